@@ -1,0 +1,25 @@
+"""Copy the top-level rules/ and templates/ into the package when building a
+wheel, so that a non-editable install finds them at run time
+(transpiler/resources.py looks in the source tree first, then in the package)."""
+import shutil
+from pathlib import Path
+
+from setuptools import setup
+from setuptools.command.build_py import build_py
+
+
+class BuildWithData(build_py):
+    def run(self):
+        super().run()
+        root = Path(__file__).parent
+        dest = Path(self.build_lib) / "transpiler" / "data"
+        for name in ("rules", "templates", "schemas"):
+            src = root / name if name != "schemas" else root / "transpiler" / "schemas"
+            if src.is_dir():
+                target = dest / name
+                if target.exists():
+                    shutil.rmtree(target)
+                shutil.copytree(src, target)
+
+
+setup(cmdclass={"build_py": BuildWithData})

@@ -1,0 +1,79 @@
+"""Named value converters that rule tables refer to (`roughness.pbrt3_to_alpha`).
+
+A converter is a small pure function registered under a dotted name, with the
+name of its inverse where one exists. Forward converters run on import
+(native value -> canonical value); the inverse runs on export. Extra
+positional arguments are other parameter values named by the rule (`args`
+on import are native names, `export_args` on export are canonical names).
+
+A converter that cannot represent its input exactly returns `Approx(value,
+reason)`; the engine records that as `approximated` in the report. It never
+returns NaN or inf: out-of-domain input is clamped with an Approx, or raises
+`ValueError` with a one-line message.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable
+
+
+@dataclass(frozen=True)
+class Approx:
+    """A converted value that is not exact, with the reason it is not."""
+
+    value: Any
+    reason: str
+
+
+@dataclass(frozen=True)
+class Converter:
+    name: str
+    func: Callable[..., Any]
+    inverse: str | None
+    doc: str
+
+
+REGISTRY: dict[str, Converter] = {}
+
+
+def converter(name: str, inverse: str | None = None) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """Register `func` under `name`; `inverse` names the converter that undoes it."""
+
+    def register(func: Callable[..., Any]) -> Callable[..., Any]:
+        if name in REGISTRY:
+            raise RuntimeError(f"converter {name!r} registered twice")
+        REGISTRY[name] = Converter(name, func, inverse, (func.__doc__ or "").strip().split("\n")[0])
+        return func
+
+    return register
+
+
+def get(name: str) -> Converter:
+    load_all()
+    try:
+        return REGISTRY[name]
+    except KeyError:
+        raise KeyError(f"unknown converter {name!r}") from None
+
+
+def unwrap(value: Any) -> tuple[Any, str | None]:
+    """Split an `Approx` into (value, reason); plain values give (value, None)."""
+    if isinstance(value, Approx):
+        return value.value, value.reason
+    return value, None
+
+
+_LOADED = False
+
+
+def load_all() -> None:
+    """Import every converter module so that the registry is complete."""
+    global _LOADED
+    if _LOADED:
+        return
+    _LOADED = True
+    import importlib
+    import pkgutil
+
+    for info in pkgutil.iter_modules(__path__):
+        importlib.import_module(f"{__name__}.{info.name}")
