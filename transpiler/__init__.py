@@ -1,2 +1,7 @@
 """transpiler: convert scene descriptions between physically based renderers."""
 __version__ = "0.1.0"
+
+from .api import Scene, convert, load, save  # noqa: E402
+from .errors import TranspileError  # noqa: E402
+
+__all__ = ["Scene", "load", "save", "convert", "TranspileError", "__version__"]

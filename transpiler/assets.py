@@ -1,0 +1,66 @@
+"""Referenced files (meshes, images, spectra): copied next to the output scene
+with relative paths, so that OUTDIR renders where it lies."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from .errors import ConversionError
+from .native import NativeScene, Node
+from .report import Report
+
+
+def collect(native: NativeScene, source_dir: Path, missing: str, report: Report) -> dict[Path, str]:
+    """Rewrite every {"file": abs} value to a path relative to OUTDIR; return source -> relative name."""
+    plan: dict[Path, str] = {}
+    used: set[str] = set()
+
+    def visit(node: Node) -> None:
+        for name, p in list(node.params.items()):
+            v = p.value
+            if isinstance(v, dict) and "file" in v:
+                src = Path(v["file"])
+                if not src.is_file():
+                    where = f"{node.kind} {node.id or node.type} parameter {name!r}"
+                    if missing == "warn":
+                        report.add("export", where, "dropped", reason=f"referenced file {src} is missing; path kept")
+                        p.value = _relative(src, source_dir)
+                        continue
+                    raise ConversionError(f"{where}: referenced file not found: {src}")
+                rel = plan.get(src)
+                if rel is None:
+                    rel = _relative(src, source_dir)
+                    base, k = rel, 1
+                    while rel in used:
+                        k += 1
+                        stem, dot, ext = base.rpartition(".")
+                        rel = f"{stem}-{k}.{ext}" if dot else f"{base}-{k}"
+                    used.add(rel)
+                    plan[src] = rel
+                p.value = rel
+        for child in node.children.values():
+            if isinstance(child, Node):
+                visit(child)
+
+    for node in native.nodes:
+        visit(node)
+    return plan
+
+
+def _relative(src: Path, source_dir: Path) -> str:
+    """Keep the folder layout below the scene's folder; flatten anything outside it."""
+    try:
+        rel = src.resolve().relative_to(source_dir.resolve())
+        return rel.as_posix()
+    except ValueError:
+        return Path("assets", src.name).as_posix()
+
+
+def copy_into(plan: dict[Path, str], stage: Path) -> None:
+    import shutil
+
+    for src, rel in sorted(plan.items(), key=lambda kv: kv[1]):
+        dest = stage / rel
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(src, dest)
+        os.chmod(dest, 0o644)

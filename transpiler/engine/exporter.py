@@ -1,0 +1,381 @@
+"""Export: canonical tree -> native tree of the target, driven by its rule table.
+
+The rule for a canonical element is the first whose `canonical` type matches
+and whose `export_when` holds. A canonical type the target lacks goes through
+the table's `fallbacks` (a named canonical-to-canonical converter plus the
+reason, reported as approximated). Wrapper materials the target expresses
+differently are `unwrap`ped (pbrt's materials are two-sided, so a canonical
+`twosided` disappears) or `merge`d into their inner material (a bump map
+becomes pbrt's `bumpmap` parameter).
+"""
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import canonical, converters
+from ..errors import ConversionError
+from ..native import NativeScene, Node, Param
+from ..report import Report
+from . import expr
+from .tables import LineDict, RuleTable
+from .values import equal, from_literal
+
+_MAX_FALLBACKS = 8
+# Pseudo-parameters that are structure, not parameters, in the native tree.
+_EXTRA_KEYS = {"reverse_orientation", "datatype"}
+
+
+class Exporter:
+    def __init__(self, table: RuleTable, scene: dict, report: Report):
+        self.table = table
+        self.scene = scene
+        self.report = report
+        self.out = NativeScene(format=table.format, source=Path(scene.get("source", {}).get("file", "")))
+        self._materials: dict[tuple, str | None] = {}
+        self._textures: dict[str, str | None] = {}
+        self._media: dict[str, str | None] = {}
+        self._names: set[str] = set()
+
+    def run(self) -> NativeScene:
+        for key in canonical.SINGLE:
+            if self.scene.get(key):
+                node = self.element(self.scene[key])
+                if node is not None:
+                    self.out.nodes.append(node)
+        for mid in self.scene["media"]:
+            self.medium(mid)
+        for light in self.scene["lights"]:
+            node = self.element(light)
+            if node is not None:
+                self.out.nodes.append(node)
+        for shape in self.scene["shapes"]:
+            node = self.element(shape)
+            if node is not None:
+                self.out.nodes.append(node)
+        for inst in self.scene["instances"]:
+            node = self.element(inst)
+            if node is not None:
+                self.out.nodes.append(node)
+        # Named materials and textures nothing references are kept, so that no
+        # definition disappears silently; anonymous unused ones are reported.
+        for mid, m in self.scene["materials"].items():
+            if not mid.startswith("_"):
+                self.material(mid)
+        for tid in self.scene["textures"]:
+            if not tid.startswith("_") and not any(k[0] == tid for k in self._textures):
+                self.texture(tid)
+        self.out.extra["objects"] = list(self.scene.get("objects", []))
+        return self.out
+
+    # -- references ----------------------------------------------------------
+    def material(self, mid: str, marks: frozenset = frozenset(), merges: tuple = (), name: str | None = None) -> str | None:
+        key = (mid, marks, merges, name)
+        if key in self._materials:
+            return self._materials[key]
+        self._materials[key] = None  # guards against reference cycles
+        e = self.scene["materials"].get(mid)
+        if e is None:
+            raise ConversionError(f"reference to unknown material {mid!r}")
+        e, rule = self._rule(e, marks)
+        if rule is None:
+            return None
+        if "unwrap" in rule:
+            ref = e["params"].get(rule["unwrap"])
+            if not isinstance(ref, dict) or "ref" not in ref:
+                self.report.add("export", canonical.describe(e), "dropped", reason="wrapper without an inner material",
+                                source=e.get("loc"))
+                return None
+            new_merges = merges
+            if "merge" in rule and rule["merge"]["from"] in e["params"]:
+                m = rule["merge"]
+                new_merges = merges + ((m["param"], m.get("type"), _freeze(e["params"][m["from"]])),)
+                self.report.add("export", canonical.describe(e), "converted", param=m["from"],
+                                converter=f"merge.{m['param']}", source=e.get("loc"))
+            else:
+                self.report.add("export", canonical.describe(e), "exact",
+                                reason=f"expressed by the {self.table.format} material itself", source=e.get("loc"))
+            dropped = set(e["params"]) - {rule["unwrap"], rule.get("merge", {}).get("from")}
+            for pname in sorted(dropped):
+                self.report.add("export", canonical.describe(e), "dropped", param=pname,
+                                reason=f"{self.table.format} has no counterpart", source=e.get("loc"))
+            native_id = self.material(ref["ref"], marks | {e["type"]}, new_merges, _public(name) or _public(e.get("id") or mid))
+            self._materials[key] = native_id
+            return native_id
+        node = self._build(e, rule, marks)
+        for pname, ptype, value in merges:
+            node.params[pname] = Param(ptype or "texture", self._deps(_thaw(value), ptype))
+        node.id = self._unique(_public(name) or e.get("id") or mid)
+        self.out.nodes.append(node)
+        self._materials[key] = node.id
+        return node.id
+
+    def texture(self, tid: str, datatype: str = "spectrum") -> str | None:
+        """Export a texture once per data type it is used as (pbrt separates float and spectrum textures)."""
+        key = (tid, datatype)
+        if key in self._textures:
+            return self._textures[key]
+        self._textures[key] = None
+        e = self.scene["textures"].get(tid)
+        if e is None:
+            raise ConversionError(f"reference to unknown texture {tid!r}")
+        node = self.element(e)
+        if node is not None:
+            name = e.get("id") or tid
+            if any(k[0] == tid and k != key and v for k, v in self._textures.items()):
+                name = f"{name}-{datatype}"
+            node.id = self._unique(name)
+            node.extra["datatype"] = datatype
+            self.out.nodes.append(node)
+            self._textures[key] = node.id
+        return self._textures[key]
+
+    def medium(self, mid: str) -> str | None:
+        if mid in self._media:
+            return self._media[mid]
+        self._media[mid] = None
+        e = self.scene["media"].get(mid)
+        if e is None:
+            raise ConversionError(f"reference to unknown medium {mid!r}")
+        node = self.element(e)
+        if node is not None:
+            node.id = self._unique(e.get("id") or mid)
+            self.out.nodes.append(node)
+            self._media[mid] = node.id
+        return self._media[mid]
+
+    def _unique(self, name: str) -> str:
+        base, k = name, 1
+        while name in self._names:
+            k += 1
+            name = f"{base}-{k}"
+        self._names.add(name)
+        return name
+
+    # -- elements --------------------------------------------------------------
+    def element(self, e: dict) -> Node | None:
+        e, rule = self._rule(e, frozenset())
+        if rule is None:
+            return None
+        return self._build(e, rule, frozenset())
+
+    def _rule(self, e: dict, marks: frozenset) -> tuple[dict, LineDict | None]:
+        """The export rule for e, applying the table's fallbacks until one matches."""
+        cls = e["class"]
+        for _ in range(_MAX_FALLBACKS):
+            names = dict(e["params"])
+            names.update({f"wrapped_{m}": True for m in marks})
+            rule = self.table.export_rule(cls, e["type"], names)
+            if rule is not None:
+                return e, rule
+            fb = self.table.cls(cls).fallbacks.get(e["type"])
+            if fb is None:
+                break
+            conv = converters.get(fb["converter"])
+            before = canonical.describe(e)
+            e = conv.func(copy.deepcopy(e), self.scene)
+            self.report.add("export", before, "approximated", converter=conv.name,
+                            reason=f"{fb['reason']} (now {e['type']})", source=e.get("loc"))
+        self.report.add("export", canonical.describe(e), "dropped",
+                        reason=f"{self.table.format} has no {cls} of this kind and no fallback for it",
+                        source=e.get("loc"))
+        return e, None
+
+    def _build(self, e: dict, rule: LineDict, marks: frozenset) -> Node:
+        what = canonical.describe(e)
+        node = Node(kind=e["class"], type=rule["native"], id=e.get("id"))
+        params = e["params"]
+        consumed: set[str] = set()
+        names = dict(params)
+        names.update({f"wrapped_{m}": True for m in marks})
+        status = "approximated" if "approximate" in rule else "exact"
+        self.report.add("export", what, status, reason=rule.get("approximate"), source=e.get("loc"))
+        for w in rule.get("wrap", []):
+            if w not in marks:
+                self.report.add("export", what, "approximated",
+                                reason=f"{self.table.format} {rule['native']} is always {w}; the source material was not",
+                                source=e.get("loc"))
+        for cname, fixed in (rule.get("fixed") or {}).items():
+            consumed.add(cname)
+            want = from_literal(fixed["value"], None) if "value" in fixed else expr.evaluate(fixed["expr"], names)
+            have = params.get(cname, expr.MISSING)
+            if have is not expr.MISSING and not equal(have, want, 1e-6):
+                self.report.add("export", what, "approximated", param=cname,
+                                reason=fixed.get("reason") or f"{self.table.format} {rule['native']} implies {cname} = {want}",
+                                source=e.get("loc"))
+        for pname, prule in (rule.get("params") or {}).items():
+            if prule.get("export") is False or "drop" in prule or "wrap" in prule:
+                continue
+            if "export_when" in prule and not expr.evaluate(prule["export_when"], names):
+                cn = prule.get("canonical")
+                consumed.update(cn if isinstance(cn, list) else [cn] if cn else [])
+                continue
+            value = self._param_value(e, node, pname, prule, consumed)
+            if value is None:
+                continue
+            if pname == "@transform":
+                node.transform = np.asarray(value, dtype=np.float64)
+            elif pname.startswith("@") and pname[1:] in _EXTRA_KEYS:
+                node.extra[pname[1:]] = value
+            else:
+                node.params[pname] = Param(_slot(prule, value), value)
+        for role in ("material", "interior", "exterior"):
+            if role in e:
+                consumed.add(role)
+        for cname in sorted(set(params) - consumed):
+            if cname == "object":
+                continue
+            self.report.add("export", what, "dropped", param=cname,
+                            reason=f"{self.table.format} {rule['native']} has no counterpart", source=e.get("loc"))
+        self._structure(e, node)
+        return node
+
+    def _param_value(self, e: dict, node: Node, pname: str, prule: LineDict, consumed: set) -> Any:
+        what = canonical.describe(e)
+        params = e["params"]
+        if "export_value" in prule:
+            return from_literal(prule["export_value"], prule.get("type"))
+        cname = prule.get("canonical")
+        cnames = cname if isinstance(cname, list) else ([cname] if cname else [])
+        export_args = [params.get(a) for a in prule.get("export_args", [])]
+        consumed.update(cnames)
+        consumed.update(prule.get("export_args", []))
+        present = [c for c in cnames if c in params]
+        if cnames and not present:
+            return None
+        values = [params.get(c) for c in cnames]
+        if isinstance(cname, list) and "converter" not in prule:
+            if not all(equal(values[0], v, 1e-9) for v in values[1:]):
+                return None  # e.g. an isotropic native parameter for anisotropic values
+            values = values[:1]
+        status, conv_name, reason = "exact", None, None
+        if "converter" in prule:
+            conv = converters.get(prule["converter"])
+            inv_name = conv.inverse if cnames else conv.name
+            if inv_name is None:
+                raise ConversionError(f"converter {conv.name} has no inverse for export of {pname!r}")
+            inv = converters.get(inv_name)
+            args = [self._native_arg(node, a) for a in prule.get("args", [])]
+            try:
+                result = inv.func(*values, *args, *export_args)
+            except (ValueError, ArithmeticError) as exc:
+                raise ConversionError(f"{what} parameter {pname!r}: {exc}") from None
+            value, reason = converters.unwrap(result)
+            conv_name = inv.name
+            status = "approximated" if reason else "converted"
+        else:
+            value = values[0]
+        if isinstance(value, dict):
+            value, vconv, vreason = self._typed_out(value)
+            if vconv:
+                conv_name = conv_name or vconv
+                if vreason:
+                    status, reason = "approximated", vreason
+                elif status == "exact":
+                    status = "converted"
+        value = self._deps(value, prule.get("type"))
+        if cnames:
+            self.report.add("export", what, status, param=cnames[0] if len(cnames) == 1 else ",".join(cnames),
+                            converter=conv_name, reason=reason, source=e.get("loc"))
+        return value
+
+    def _typed_out(self, value: dict) -> tuple[Any, str | None, str | None]:
+        """Apply the table's value converters (e.g. pbrt-v3's peak-normalised blackbody)."""
+        for native_kind, vrule in self.table.values.items():
+            kind = vrule.get("canonical")
+            if kind and kind in value and "converter" in vrule:
+                conv = converters.get(vrule["converter"])
+                if conv.inverse:
+                    inv = converters.get(conv.inverse)
+                    out, reason = converters.unwrap(inv.func(value))
+                    return {"native": native_kind, "value": out}, inv.name, reason
+        return value, None, None
+
+    def _deps(self, value: Any, slot: str | None = None) -> Any:
+        """Export what a value references and point it at the native id."""
+        if isinstance(value, dict):
+            if "texture" in value:
+                datatype = "float" if slot in ("float_texture", "float") else "spectrum"
+                return {"texture": self.texture(value["texture"], datatype)}
+            if "ref" in value:
+                return {"ref": self.material(value["ref"])}
+            if "medium" in value:
+                return {"medium": self.medium(value["medium"])}
+        return value
+
+    def _native_arg(self, node: Node, name: str) -> Any:
+        if ":" in name:
+            kind, pname = name.split(":", 1)
+            src = self.scene.get(kind)
+            return src["params"].get(pname) if src else None
+        if name == "@transform":
+            return node.transform
+        p = node.params.get(name)
+        return p.value if p is not None else None
+
+    def _structure(self, e: dict, node: Node) -> None:
+        if e.get("material"):
+            mid = self.material(e["material"])
+            if mid:
+                node.children["bsdf"] = mid
+        if e.get("emitter"):
+            light = self.element(e["emitter"])
+            if light is not None:
+                node.children["emitter"] = light
+        for role in ("interior", "exterior"):
+            if e.get(role):
+                mid = self.medium(e[role])
+                if mid:
+                    node.children[role] = mid
+        if e.get("object"):
+            node.extra["object"] = e["object"]
+
+
+def _slot(prule: LineDict, value: Any) -> str:
+    if isinstance(value, dict) and "native" in value:
+        return value["native"]
+    return prule.get("type") or _infer(value)
+
+
+def _infer(value: Any) -> str:
+    if isinstance(value, bool):
+        return "bool"
+    if isinstance(value, int):
+        return "integer"
+    if isinstance(value, float):
+        return "float"
+    if isinstance(value, str):
+        return "string"
+    if isinstance(value, dict):
+        if "texture" in value:
+            return "texture"
+        if "ref" in value:
+            return "material"
+        return "spectrum"
+    if isinstance(value, np.ndarray) and value.shape == (4, 4):
+        return "matrix"
+    return "floats"
+
+
+def _freeze(v: Any) -> Any:
+    if isinstance(v, dict):
+        return tuple(sorted((k, _freeze(x)) for k, x in v.items()))
+    if isinstance(v, list):
+        return ("__list__",) + tuple(_freeze(x) for x in v)
+    return v
+
+
+def _thaw(v: Any) -> Any:
+    if isinstance(v, tuple) and v and v[0] == "__list__":
+        return [_thaw(x) for x in v[1:]]
+    if isinstance(v, tuple):
+        return {k: _thaw(x) for k, x in v}
+    return v
+
+
+def _public(name: str | None) -> str | None:
+    """A name worth keeping in the output: not one the importer generated."""
+    return name if name and not name.startswith("_") else None

@@ -1,0 +1,345 @@
+"""Import: native tree -> canonical tree, driven by one format's rule table.
+
+For each native node the table gives a rule (by kind, native type and an
+optional `when` condition on its parameters). The rule renames parameters,
+applies named converters, makes the format's defaults explicit and says what
+is dropped; this module only applies it and records every decision in the
+report, with the source location.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .. import canonical, converters
+from ..errors import ConversionError
+from ..native import NativeScene, Node, Param
+from ..report import Report
+from . import expr
+from .tables import LineDict, RuleTable
+from .values import from_literal, plain
+
+_MATERIAL_CLASSES = {"material": "materials", "texture": "textures", "medium": "media"}
+_REF_KIND = {"material": "ref", "texture": "texture", "medium": "medium"}
+
+
+class Importer:
+    def __init__(self, table: RuleTable, native: NativeScene, report: Report):
+        self.table = table
+        self.native = native
+        self.report = report
+        self.scene = canonical.new_scene({"file": str(native.source), "format": native.format})
+        self.by_id: dict[str, Node] = {n.id: n for n in native.nodes if n.id}
+        self.first: dict[str, Node] = {}
+        for n in native.nodes:
+            self.first.setdefault(n.kind, n)
+        self._counter = 0
+        self._imported: dict[int, str] = {}  # id(Node) -> canonical id of nested nodes
+
+    # -- entry point -------------------------------------------------------
+    def run(self) -> dict:
+        seen_single: set[str] = set()
+        for node in self.native.nodes:
+            kind = node.kind
+            if kind in canonical.SINGLE:
+                if kind in seen_single:
+                    self.report.add("import", f"{kind} ({node.type})", "dropped",
+                                    reason=f"a scene has one {kind}; the first one is used", source=_loc(node))
+                    continue
+                seen_single.add(kind)
+                e = self.element(node)
+                if e is not None:
+                    self.scene[kind] = e
+            elif kind in _MATERIAL_CLASSES:
+                self.register(node)
+            elif kind in ("light", "shape", "instance"):
+                e = self.element(node)
+                if e is not None:
+                    self.scene[canonical.LISTED[kind]].append(e)
+            else:
+                self.report.add("import", f"{kind} ({node.type})", "dropped",
+                                reason=f"{self.table.format} {kind} elements have no canonical counterpart",
+                                source=_loc(node))
+        objects = sorted({s["object"] for s in self.scene["shapes"] if "object" in s})
+        self.scene["objects"] = objects
+        return self.scene
+
+    # -- elements ------------------------------------------------------------
+    def register(self, node: Node) -> str | None:
+        """Import a material/texture/medium once and return its canonical id."""
+        key = id(node)
+        if key in self._imported:
+            return self._imported[key]
+        cid = node.id or self._new_id(node.kind)
+        self._imported[key] = cid
+        e = self.element(node, cid)
+        if e is None:
+            self._imported[key] = None
+            return None
+        self.scene[_MATERIAL_CLASSES[node.kind]][cid] = e
+        return e.get("id", cid)
+
+    def _new_id(self, kind: str) -> str:
+        self._counter += 1
+        return f"_{kind}{self._counter}"
+
+    def element(self, node: Node, cid: str | None = None) -> dict | None:
+        names = self._names(node)
+        rule = self.table.import_rule(node.kind, node.type, names)
+        what = f"{node.kind}{' ' + repr(node.id) if node.id and not node.id.startswith('_') else ''} ({node.type})"
+        if rule is None:
+            unknown = self.table.cls(node.kind).unknown
+            if unknown and unknown.get("canonical"):
+                self.report.add("import", what, "approximated", reason=unknown["reason"], source=_loc(node))
+                e = canonical.element(node.kind, unknown["canonical"],
+                                      {k: from_literal(v, None) for k, v in (unknown.get("params") or {}).items()},
+                                      _loc(node), id=cid, native={"format": self.table.format, "type": node.type})
+                self._structure(node, e)
+                return e
+            reason = (unknown or {}).get("reason") or f"no {self.table.format} rule for {node.kind} type {node.type!r}"
+            self.report.add("import", what, "dropped", reason=reason, source=_loc(node))
+            return None
+        if "drop" in rule:
+            self.report.add("import", what, "dropped", reason=rule["drop"], source=_loc(node))
+            return None
+        e = canonical.element(node.kind, rule["canonical"], {}, _loc(node), id=cid,
+                              native={"format": self.table.format, "type": node.type})
+        if "approximate" in rule:
+            self.report.add("import", what, "approximated", reason=rule["approximate"], source=_loc(node))
+        else:
+            self.report.add("import", what, "exact", source=_loc(node))
+        for cname, fixed in (rule.get("fixed") or {}).items():
+            if "value" in fixed:
+                e["params"][cname] = from_literal(fixed["value"], None)
+        wraps: list[tuple[str, str | None, Any]] = [(w, None, None) for w in rule.get("wrap", [])]
+        covered = set()
+        for pname, prule in (rule.get("params") or {}).items():
+            covered.add(pname)
+            if prule.get("import") is False:
+                continue
+            self._param(node, e, pname, prule, wraps)
+        for pname, p in node.params.items():
+            if pname not in covered:
+                self.report.add("import", what, "dropped", param=pname,
+                                reason=f"no rule for this {self.table.format} {node.type} parameter",
+                                source=str(p.loc) if p.loc else _loc(node))
+        self._structure(node, e)
+        if wraps and node.kind == "material":
+            e = self._wrap(e, wraps)
+        return e
+
+    def _param(self, node: Node, e: dict, pname: str, prule: LineDict, wraps: list) -> None:
+        p = self._native_param(node, pname)
+        what = canonical.describe(e)
+        if p is None:
+            if "default" not in prule or prule.get("canonical") is None:
+                return
+            value, source, explicit = from_literal(prule["default"], prule.get("type")), None, False
+        else:
+            value, source, explicit = None, (str(p.loc) if p.loc else _loc(node)), True
+        if "drop" in prule:
+            if explicit:
+                self.report.add("import", what, "dropped", param=pname, reason=prule["drop"], source=source)
+            return
+        cname = prule.get("canonical")
+        if cname is None and "wrap" not in prule:
+            return  # consumed as an argument of another parameter's converter
+        status, conv_name, reason = "exact", None, None
+        if explicit:
+            value, vconv, vreason = self.value(p, prule.get("type"), node)
+            if vconv:
+                status, conv_name, reason = ("approximated" if vreason else "converted"), vconv, vreason
+        if "wrap" in prule:
+            wraps.append((prule["wrap"], cname, value))
+            if explicit:
+                self.report.add("import", what, "converted", param=pname, converter=f"wrap.{prule['wrap']}",
+                                source=source)
+            return
+        if "converter" in prule:
+            conv = converters.get(prule["converter"])
+            args = [self._arg(node, a) for a in prule.get("args", [])]
+            try:
+                result = conv.func(value, *args)
+            except (ValueError, ArithmeticError) as exc:
+                raise ConversionError(f"{what} parameter {pname!r}: {exc}", p.loc if p else node.loc) from None
+            value, areason = converters.unwrap(result)
+            conv_name = conv.name
+            if areason:
+                status, reason = "approximated", areason
+            elif status == "exact":
+                status = "converted"
+        if isinstance(cname, list):
+            parts = list(value) if isinstance(value, (tuple, list)) and len(value) == len(cname) and "converter" in prule else [value] * len(cname)
+            for cn, v in zip(cname, parts):
+                e["params"][cn] = plain(v)
+        else:
+            e["params"][cname] = plain(value)
+        if explicit:
+            self.report.add("import", what, status, param=pname, converter=conv_name, reason=reason, source=source)
+
+    def _wrap(self, inner: dict, wraps: list[tuple[str, str | None, Any]]) -> dict:
+        """Wrap a material in canonical wrappers (twosided, bumpmap); the outermost keeps the id."""
+        outer_id = inner.get("id") or self._new_id("material")
+        current = inner
+        for n, (wtype, cname, value) in enumerate(wraps, 1):
+            inner_id = f"_{outer_id}.{n}"
+            current["id"] = inner_id
+            self.scene["materials"][inner_id] = current
+            params = {"bsdf": {"ref": inner_id}}
+            if cname is not None:
+                params[cname] = value
+            current = canonical.element("material", wtype, params, current.get("loc"), id=outer_id)
+        return current
+
+    # -- structure: the roles every format has ----------------------------------
+    def _structure(self, node: Node, e: dict) -> None:
+        for role, child in node.children.items():
+            if role == "bsdf":
+                mid = self._ref_id(child, "material")
+                if mid:
+                    e["material"] = mid
+            elif role == "emitter" and isinstance(child, Node):
+                light = self.element(child)
+                if light is not None:
+                    e["emitter"] = light
+            elif role in ("interior", "exterior"):
+                mid = self._ref_id(child, "medium")
+                if mid:
+                    e[role] = mid
+            elif role == "object" and isinstance(child, str):
+                e["params"]["object"] = child
+            else:
+                self.report.add("import", canonical.describe(e), "dropped", param=role,
+                                reason=f"no canonical counterpart for a {self.table.format} {role} child",
+                                source=_loc(child) if isinstance(child, Node) else _loc(node))
+        if "object" in node.extra:
+            e["object"] = str(node.extra["object"])
+
+    def _ref_id(self, child: Node | str, kind: str) -> str | None:
+        if isinstance(child, Node):
+            return self.register(child)
+        target = self.by_id.get(child)
+        if target is None:
+            raise ConversionError(f"reference to unknown {kind} {child!r}")
+        return self.register(target)
+
+    # -- values ------------------------------------------------------------------
+    def value(self, p: Param, slot: str | None, node: Node) -> tuple[Any, str | None, str | None]:
+        """Native Param -> (canonical value, converter name or None, approximation reason)."""
+        t, v = p.type, p.value
+        if t == "node":
+            if v.kind in _MATERIAL_CLASSES:
+                cid = self.register(v)
+                return ({_REF_KIND[v.kind]: cid} if cid else None), None, None
+            return v, None, None  # phase/volume nodes go to a converter as they are
+        if t == "ref":
+            target = self.by_id.get(v)
+            if target is None:
+                raise ConversionError(f"reference to unknown id {v!r}", p.loc)
+            cid = self.register(target) if target.kind in _MATERIAL_CLASSES else v
+            return {_REF_KIND.get(target.kind, "ref"): cid}, None, None
+        if t == "texture":
+            return {"texture": v}, None, None
+        if slot == "file" and isinstance(v, str):
+            return {"file": self._resolve(v, node)}, None, None
+        if slot == "material" and isinstance(v, str):
+            target = self.by_id.get(v)
+            return {"ref": self.register(target) if target else v}, None, None
+        vrule = self.table.values.get(_value_kind(p))
+        if vrule and "converter" in vrule:
+            conv = converters.get(vrule["converter"])
+            out, reason = converters.unwrap(conv.func(v))
+            return _typed(vrule.get("canonical"), out), conv.name, reason
+        if t == "rgb":
+            return {"rgb": [float(x) for x in np.asarray(v, dtype=float).reshape(-1)[:3]]}, None, None
+        if t == "spectrum":
+            if p.extra.get("file"):
+                return {"spectrum_file": str(v)}, None, None
+            if isinstance(v, np.ndarray):
+                return {"spectrum": np.asarray(v, dtype=float).reshape(-1, 2).tolist()}, None, None
+            return float(v), None, None
+        if t == "matrix":
+            return np.asarray(v, dtype=np.float64), None, None
+        if slot == "spectrum" and isinstance(v, (int, float)) and not isinstance(v, bool):
+            return float(v), None, None
+        return plain(v), None, None
+
+    def _resolve(self, name: str, node: Node) -> str:
+        """A referenced file, relative to the file that names it, else to the main scene file."""
+        from pathlib import Path
+
+        p = Path(name)
+        if p.is_absolute():
+            return str(p)
+        bases = []
+        if node.loc is not None and node.loc.file:
+            bases.append(Path(node.loc.file).parent)
+        bases.append(Path(self.native.source).parent)
+        for base in bases:
+            if (base / p).exists():
+                return str((base / p).resolve())
+        return str((bases[0] / p).absolute())
+
+    def _native_param(self, node: Node, pname: str) -> Param | None:
+        if pname == "@transform":
+            return Param("matrix", node.transform, node.loc) if node.transform is not None else None
+        if pname.startswith("@") and pname[1:] in node.extra:
+            return Param("extra", node.extra[pname[1:]], node.loc)
+        return node.params.get(pname)
+
+    def _arg(self, node: Node, name: str) -> Any:
+        """The native value of a converter argument: `param`, `@transform`, or `kind:param`."""
+        if ":" in name:
+            kind, pname = name.split(":", 1)
+            other = self.first.get(kind)
+            if other is None:
+                return self._default_of(kind, None, pname)
+            return self._arg(other, pname)
+        p = self._native_param(node, name)
+        if p is not None:
+            return plain(p.value) if p.type != "matrix" else np.asarray(p.value, dtype=np.float64)
+        return self._default_of(node.kind, node, name)
+
+    def _default_of(self, kind: str, node: Node | None, pname: str) -> Any:
+        names = self._names(node) if node else {}
+        for rule in self.table.cls(kind).rules:
+            if node is not None and rule["native"] != node.type:
+                continue
+            if node is not None and "when" in rule and not expr.evaluate(rule["when"], names):
+                continue
+            prule = (rule.get("params") or {}).get(pname)
+            if prule is not None and "default" in prule:
+                return from_literal(prule["default"], prule.get("type"))
+            if node is not None:
+                break
+        if pname == "@transform":
+            return np.eye(4)
+        return None
+
+    @staticmethod
+    def _names(node: Node) -> dict:
+        names = {}
+        for k, p in node.params.items():
+            v = p.value
+            names[k] = v if isinstance(v, (int, float, str, bool)) else ({"texture": v} if p.type == "texture" else True)
+        return names
+
+
+def _value_kind(p: Param) -> str:
+    if p.type == "spectrum":
+        if p.extra.get("file"):
+            return "spectrum_file"
+        if p.extra.get("raw"):
+            return "spectrum_raw"
+    return p.type
+
+
+def _typed(kind: str | None, out: Any) -> Any:
+    if kind == "rgb":
+        return {"rgb": [float(x) for x in np.asarray(out, dtype=float).reshape(-1)[:3]]}
+    return plain(out)
+
+
+def _loc(node: Node) -> str | None:
+    return str(node.loc) if node.loc else None

@@ -1,0 +1,65 @@
+"""Typed values between native parameters and the canonical tree.
+
+Canonical typed values: numbers/bools/strings, {"rgb": [r,g,b]} (linear
+Rec.709), {"spectrum": [[nm, v], ...]}, {"spectrum_file": path},
+{"blackbody": T, "scale": s} (absolute Planck radiance x s), {"named": name},
+{"texture": id}, {"ref": material id}, {"medium": id}, {"file": path}, 4x4 or
+bulk numpy arrays. Format-specific meanings (pbrt-v3's peak-normalised
+blackbody, Mitsuba's srgb) are named converters in the table's `values`.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+SMALL = 16  # numeric arrays up to this size become lists in the tree
+
+
+def plain(value: Any) -> Any:
+    """Numpy scalars to Python, small arrays to lists, big arrays kept as arrays."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        if value.ndim == 2 and value.shape == (4, 4):
+            return value.astype(np.float64)
+        if value.size <= SMALL and value.ndim == 1:
+            return [v.item() for v in value]
+        return value
+    return value
+
+
+def from_literal(value: Any, slot: str | None) -> Any:
+    """A default written in a rule table, as a canonical value for a slot type."""
+    if slot in ("spectrum",) and isinstance(value, list) and len(value) == 3:
+        return {"rgb": [float(v) for v in value]}
+    if isinstance(value, dict):
+        return dict(value)
+    if slot == "matrix" and value is not None:
+        return np.asarray(value, dtype=np.float64).reshape(4, 4)
+    return value
+
+
+def equal(a: Any, b: Any, rtol: float = 1e-9) -> bool:
+    """Value equality that treats a gray rgb as its number and compares arrays numerically."""
+    if isinstance(a, dict) and "rgb" in a and not isinstance(b, dict):
+        return all(_close(x, b, rtol) for x in a["rgb"])
+    if isinstance(b, dict) and "rgb" in b and not isinstance(a, dict):
+        return equal(b, a, rtol)
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(equal(a[k], b[k], rtol) for k in a)
+    if isinstance(a, (list, tuple, np.ndarray)) or isinstance(b, (list, tuple, np.ndarray)):
+        try:
+            return bool(np.allclose(np.asarray(a, dtype=float), np.asarray(b, dtype=float), rtol=rtol, atol=1e-12))
+        except (TypeError, ValueError):
+            return False
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool) and not isinstance(b, bool):
+        return _close(a, b, rtol)
+    return a == b
+
+
+def _close(a: Any, b: Any, rtol: float) -> bool:
+    try:
+        return abs(float(a) - float(b)) <= rtol * max(abs(float(a)), abs(float(b))) + 1e-12
+    except (TypeError, ValueError):
+        return False

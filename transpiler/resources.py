@@ -1,0 +1,31 @@
+"""Where rule tables, templates and schemas live at run time.
+
+In a source checkout they are the top-level `rules/` and `templates/`; in an
+installed wheel they are copied into `transpiler/data/` by setup.py. Looking
+in the package first would break editable installs, so the source tree wins
+when it is there.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+_PKG = Path(__file__).resolve().parent
+
+
+def _find(name: str) -> Path:
+    for candidate in (_PKG.parent / name, _PKG / "data" / name):
+        if candidate.is_dir():
+            return candidate
+    raise FileNotFoundError(f"cannot find the {name}/ directory of transpiler")
+
+
+def rules_dir() -> Path:
+    return _find("rules")
+
+
+def templates_dir() -> Path:
+    return _find("templates")
+
+
+def schemas_dir() -> Path:
+    return _PKG / "schemas"

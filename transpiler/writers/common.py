@@ -1,0 +1,51 @@
+"""What every writer shares: the Jinja environment over templates/, number
+formatting done by numpy in one call per array, and atomic file output."""
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+import jinja2
+import numpy as np
+
+from ..errors import ConversionError
+from ..resources import templates_dir
+
+
+@lru_cache(maxsize=None)
+def environment(autoescape: bool) -> jinja2.Environment:
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates_dir())),
+        autoescape=autoescape,
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+    )
+    return env
+
+
+def num(v: Any) -> str:
+    """One number, shortest text that reads back to the same double."""
+    if isinstance(v, (bool, np.bool_)):
+        raise ConversionError("a boolean where a number is expected")
+    f = float(v)
+    if not np.isfinite(f):
+        raise ConversionError(f"refusing to write a non-finite number ({f})")
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if f == int(f) and abs(f) < 1e15:
+        return str(int(f))
+    return repr(f)
+
+
+def nums(values: Any, integer: bool = False) -> str:
+    """Many numbers, formatted by numpy in one call (never a Python loop per float)."""
+    a = np.asarray(values)
+    if a.dtype.kind == "f" and not np.isfinite(a).all():
+        raise ConversionError("refusing to write non-finite numbers")
+    if integer or a.dtype.kind in "iu":
+        return " ".join(a.astype(np.int64).reshape(-1).astype(str).tolist())
+    flat = a.astype(np.float64, copy=False).reshape(-1)
+    # astype(str) is numpy's shortest round-trip repr, done in C for the whole array.
+    return " ".join(flat.astype(str).tolist())

@@ -1,0 +1,112 @@
+"""pbrt writer: lays the exported native tree out as pbrt's options block and
+world block, and renders templates/pbrt-v3.pbrt.j2. Syntax lives in the
+template and in `param()`; what to write was decided by the rule table."""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .. import transforms
+from ..errors import ConversionError
+from ..native import NativeScene, Node, Param
+from .common import environment, num, nums
+
+_INT_SLOTS = {"integer", "integers"}
+
+
+def _string(s: str) -> str:
+    return '"' + str(s).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def param(name: str, p: Param, dialect: str = "pbrt-v3") -> str:
+    """One `"type name" [ values ]` pair of a pbrt parameter list."""
+    slot, v = p.type, p.value
+    if isinstance(v, dict) and "native" in v:
+        slot, v = v["native"], v["value"]
+    if isinstance(v, dict):
+        if "texture" in v:
+            return f'"texture {name}" {_string(v["texture"])}'
+        if "ref" in v:
+            return f'"string {name}" {_string(v["ref"])}'
+        if "rgb" in v:
+            return f'"rgb {name}" [ {nums(v["rgb"])} ]'
+        if "spectrum" in v:
+            return f'"spectrum {name}" [ {nums(v["spectrum"])} ]'
+        if "spectrum_file" in v:
+            return f'"spectrum {name}" {_string(v["spectrum_file"])}'
+        if "file" in v:
+            return f'"string {name}" {_string(v["file"])}'
+        if "blackbody" in v:
+            raise ConversionError(f"parameter {name!r}: a blackbody needs a rule converter for {dialect}")
+        if "named" in v:
+            raise ConversionError(f"parameter {name!r}: named spectrum {v['named']!r} needs a rule converter for {dialect}")
+        raise ConversionError(f"parameter {name!r}: cannot write value {v!r}")
+    if slot == "bool":
+        return f'"bool {name}" "{"true" if v else "false"}"' if dialect == "pbrt-v3" else f'"bool {name}" {"true" if v else "false"}'
+    if slot in ("string", "file", "material"):
+        if isinstance(v, (list, tuple)):
+            return f'"string {name}" [ {" ".join(_string(x) for x in v)} ]'
+        return f'"string {name}" {_string(v)}'
+    if slot == "texture":
+        return f'"texture {name}" {_string(v)}'
+    if slot in ("spectrum", "rgb"):
+        a = np.asarray(v, dtype=np.float64).reshape(-1)
+        if a.size == 1:
+            a = np.repeat(a, 3)
+        return f'"rgb {name}" [ {nums(a)} ]'
+    if slot == "float_texture":
+        return f'"float {name}" [ {num(v)} ]'
+    if slot == "blackbody":
+        return f'"blackbody {name}" [ {nums(v)} ]'
+    if slot in _INT_SLOTS:
+        return f'"integer {name}" [ {nums(v, integer=True)} ]'
+    if slot == "floats":
+        return f'"float {name}" [ {nums(v)} ]'
+    if slot in ("point", "vector", "normal", "point2", "float"):
+        tname = {"point": "point", "vector": "vector", "normal": "normal", "point2": "point2", "float": "float"}[slot]
+        if np.ndim(v) == 0:
+            return f'"{tname} {name}" [ {num(v)} ]'
+        return f'"{tname} {name}" [ {nums(v)} ]'
+    raise ConversionError(f"parameter {name!r}: no pbrt syntax for slot {slot!r}")
+
+
+def params(node: Node, dialect: str = "pbrt-v3") -> str:
+    return " ".join(param(k, p, dialect) for k, p in node.params.items())
+
+
+def matrix(m: Any) -> str:
+    return "[ " + nums(transforms.to_column_major(np.asarray(m, dtype=np.float64))) + " ]"
+
+
+def layout(native: NativeScene) -> dict:
+    """Group nodes the way a pbrt file orders them."""
+    by_kind: dict[str, list[Node]] = {}
+    for n in native.nodes:
+        by_kind.setdefault(n.kind, []).append(n)
+    first = {k: v[0] for k, v in by_kind.items() if k in ("camera", "film", "sampler", "filter", "integrator", "accelerator")}
+    shapes = by_kind.get("shape", [])
+    objects: dict[str, list[Node]] = {}
+    for s in shapes:
+        if "object" in s.extra:
+            objects.setdefault(s.extra["object"], []).append(s)
+    return {
+        **first,
+        "textures": by_kind.get("texture", []),
+        "materials": by_kind.get("material", []),
+        "media": by_kind.get("medium", []),
+        "lights": by_kind.get("light", []),
+        "shapes": [s for s in shapes if "object" not in s.extra],
+        "objects": objects,
+        "instances": by_kind.get("instance", []),
+    }
+
+
+def write(native: NativeScene, source: str, dialect: str = "pbrt-v3") -> str:
+    env = environment(False)
+    template = env.get_template(f"{dialect}.pbrt.j2")
+    return template.render(
+        scene=layout(native), source=source,
+        params=lambda n: params(n, dialect), matrix=matrix, string=_string,
+        is_identity=lambda m: m is None or np.allclose(m, np.eye(4), rtol=0, atol=0),
+    )
