@@ -1,0 +1,123 @@
+"""Camera conversions: field of view between image axes, and the camera
+frame. Canonical fov spans the image x (width) axis; canonical camera
+to_world follows Mitsuba (local +z forward, +y up, local +x = image left)."""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .. import transforms
+from . import Approx, converter
+from ._common import Number, as_array, invert4, as_matrix4, out, wrap
+
+AXES = ("x", "y", "diagonal", "smaller", "larger")
+# A perspective fov must lie in (0, 180); results at or above this are clamped.
+FOV_MAX_DEG = 179.999
+_FLIP_X = transforms.scale(-1.0, 1.0, 1.0)
+
+
+def _axis(axis: str | None) -> str:
+    """The axis name, lowercased; None (not given) is Mitsuba's default "x" (mitsuba.md 2)."""
+    if axis is None:
+        return "x"
+    if not isinstance(axis, str) or axis.strip().lower() not in AXES:
+        raise ValueError(f"fov axis must be one of {', '.join(AXES)}, got {axis!r}")
+    return axis.strip().lower()
+
+
+def _axis_length(axis: str, w: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """Image extent along `axis` in the same units as the width (Mitsuba parse_fov, mitsuba.md 2)."""
+    if axis == "x":
+        return w
+    if axis == "y":
+        return h
+    if axis == "diagonal":
+        return np.hypot(w, h)
+    if axis == "smaller":  # y if aspect > 1 else x
+        return np.where(w > h, h, w)
+    return np.where(w > h, w, h)  # larger: x if aspect > 1 else y
+
+
+def _size(width: Any, height: Any) -> tuple[np.ndarray, np.ndarray]:
+    if width is None or height is None:
+        raise ValueError("the image width and height are needed to convert this field of view")
+    w, _ = as_array(width, "image width")
+    h, _ = as_array(height, "image height")
+    if np.any(w <= 0) or np.any(h <= 0):
+        raise ValueError(f"image size must be positive, got {width!r} x {height!r}")
+    return w, h
+
+
+def _convert(fov_deg: Number, scale: np.ndarray) -> Number | Approx:
+    f, scalar = as_array(fov_deg, "fov")
+    if np.any(f <= 0) or np.any(f >= 180):
+        raise ValueError(f"fov must lie in (0, 180) degrees, got {fov_deg!r}")
+    res = np.degrees(2.0 * np.arctan(np.tan(np.radians(f) / 2.0) * scale))
+    if np.any(res <= 0):
+        raise ValueError("field of view collapses to zero on the target axis")
+    clamped = bool(np.any(res > FOV_MAX_DEG))
+    res = np.minimum(res, FOV_MAX_DEG)
+    return wrap(out(res, scalar and np.ndim(res) == 0), clamped,
+                f"field of view reaches 180 degrees on the target axis; clamped to {FOV_MAX_DEG}")
+
+
+def _ratio(axis: str | None, width: Any, height: Any) -> np.ndarray:
+    """L_axis / width; the image size is needed for every axis but x."""
+    ax = _axis(axis)
+    if ax == "x" and width is None and height is None:
+        return np.float64(1.0)
+    w, h = _size(width, height)
+    return _axis_length(ax, w, h) / w
+
+
+@converter("camera.fov_to_x", inverse="camera.fov_from_x")
+def fov_to_x(fov_deg: Number, axis: str | None, width: Number | None = None, height: Number | None = None) -> Number | Approx:
+    """Fov spanning `axis` to fov spanning image x: tan(fx/2) = tan(f/2)*w/L_axis (Mitsuba parse_fov, mitsuba.md 2; pbrt.md 3)."""
+    return _convert(fov_deg, 1.0 / _ratio(axis, width, height))
+
+
+@converter("camera.fov_from_x", inverse="camera.fov_to_x")
+def fov_from_x(fov_x_deg: Number, axis: str | None, width: Number | None = None, height: Number | None = None) -> Number | Approx:
+    """Fov spanning image x to fov spanning `axis`: tan(f/2) = tan(fx/2)*L_axis/w (mitsuba.md 2; pbrt.md 3: pbrt's fov spans the smaller axis)."""
+    return _convert(fov_x_deg, _ratio(axis, width, height))
+
+
+@converter("camera.pbrt_fov_to_x", inverse="camera.x_to_pbrt_fov")
+def pbrt_fov_to_x(fov_deg: Number, width: Number, height: Number) -> Number | Approx:
+    """pbrt perspective fov (spans the shorter image axis, pbrt.md 3 and 12.4) to fov spanning image x."""
+    return fov_to_x(fov_deg, "smaller", width, height)
+
+
+@converter("camera.x_to_pbrt_fov", inverse="camera.pbrt_fov_to_x")
+def x_to_pbrt_fov(fov_x_deg: Number, width: Number, height: Number) -> Number | Approx:
+    """Fov spanning image x to pbrt's perspective fov, which spans the shorter image axis (pbrt.md 3, VERIFIED.md)."""
+    return fov_from_x(fov_x_deg, "smaller", width, height)
+
+
+@converter("camera.pbrt_to_world", inverse="camera.world_to_pbrt")
+def pbrt_to_world(ctm: Any) -> np.ndarray:
+    """pbrt CTM at Camera (world-to-camera) to canonical to_world = inverse(CTM) @ Scale(-1,1,1) (pbrt.md 2, VERIFIED.md)."""
+    return invert4(ctm, "camera transform") @ _FLIP_X
+
+
+@converter("camera.world_to_pbrt", inverse="camera.pbrt_to_world")
+def world_to_pbrt(to_world: Any) -> np.ndarray:
+    """Canonical camera to_world to the pbrt CTM at Camera = Scale(-1,1,1) @ inverse(to_world) (pbrt.md 2, VERIFIED.md)."""
+    return _FLIP_X @ invert4(to_world, "camera to_world")
+
+
+def lookat_of(to_world: Any, tol: float = 1e-6) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(eye, target, up) of a look-at that rebuilds `to_world` (transforms.look_at_to_world),
+    with target = eye + forward. Raises ValueError when no look-at can: the 3x3
+    part must be a rotation (orthonormal, det +1); write the matrix instead."""
+    m = as_matrix4(to_world, "to_world")
+    if not np.array_equal(m[3], [0.0, 0.0, 0.0, 1.0]):
+        raise ValueError("to_world is projective; a look-at cannot express it")
+    r = m[:3, :3]
+    if not np.allclose(r @ r.T, np.eye(3), atol=tol) or np.linalg.det(r) <= 0:
+        raise ValueError("to_world is not a rotation plus translation; a look-at cannot express it")
+    eye = m[:3, 3].copy()
+    forward = r[:, 2] / np.linalg.norm(r[:, 2])
+    up = r[:, 1] / np.linalg.norm(r[:, 1])
+    return eye, eye + forward, up

@@ -1,0 +1,54 @@
+"""Path depth conversions. Canonical `max_bounces` counts scattering events as
+pbrt's `maxdepth` does: 0 = emission only, 1 = direct lighting, -1 = unlimited."""
+from __future__ import annotations
+
+from typing import Any
+
+from . import Approx, converter
+from ._common import as_int
+
+UNLIMITED = -1
+# What pbrt gets for an unlimited depth: deep enough that Russian roulette ends paths first.
+PBRT_UNLIMITED_STANDIN = 100
+
+
+@converter("depth.mitsuba_to_bounces", inverse="depth.bounces_to_mitsuba")
+def mitsuba_to_bounces(m: Any) -> int | Approx:
+    """Mitsuba max_depth to bounces: max_depth - 1, -1 unlimited, 0 renders black (mitsuba.md 4 and pitfall 12)."""
+    d = as_int(m, "max_depth")
+    if d == UNLIMITED:
+        return UNLIMITED
+    if d < UNLIMITED:
+        raise ValueError(f"Mitsuba max_depth must be >= -1, got {d}")
+    if d == 0:
+        return Approx(0, "Mitsuba max_depth 0 renders black; nearest is emission only (0 bounces)")
+    return d - 1
+
+
+@converter("depth.bounces_to_mitsuba", inverse="depth.mitsuba_to_bounces")
+def bounces_to_mitsuba(b: Any) -> int:
+    """Bounces to Mitsuba max_depth = bounces + 1, -1 unlimited (mitsuba.md 4, pbrt.md 4.4)."""
+    d = as_int(b, "max_bounces")
+    if d == UNLIMITED:
+        return UNLIMITED
+    if d < UNLIMITED:
+        raise ValueError(f"max_bounces must be >= -1, got {d}")
+    return d + 1
+
+
+@converter("depth.pbrt_to_bounces", inverse="depth.bounces_to_pbrt")
+def pbrt_to_bounces(d: Any) -> int:
+    """pbrt maxdepth to bounces: identity (pbrt.md 4.4); pbrt has no unlimited, a negative maxdepth renders like 0."""
+    n = as_int(d, "maxdepth")
+    return max(n, 0)
+
+
+@converter("depth.bounces_to_pbrt", inverse="depth.pbrt_to_bounces")
+def bounces_to_pbrt(b: Any) -> int | Approx:
+    """Bounces to pbrt maxdepth: identity; unlimited (-1) becomes 100 since pbrt has no unlimited depth (pbrt.md 4.4)."""
+    d = as_int(b, "max_bounces")
+    if d == UNLIMITED:
+        return Approx(PBRT_UNLIMITED_STANDIN, "pbrt has no unlimited depth")
+    if d < UNLIMITED:
+        raise ValueError(f"max_bounces must be >= -1, got {d}")
+    return d

@@ -1,0 +1,80 @@
+"""Index of refraction: Mitsuba's named IORs and Fresnel reflectance at normal incidence."""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import Approx, converter
+from ._common import Number, as_array, out, wrap
+
+# Mitsuba 0.6 src/bsdfs/ior.h and Mitsuba 3 include/mitsuba/render/ior.h (mitsuba.md 5.1);
+# the lookup lowercases the name.
+NAMED_IOR: dict[str, float] = {
+    "vacuum": 1.0,
+    "helium": 1.000036,
+    "hydrogen": 1.000132,
+    "air": 1.000277,
+    "carbon dioxide": 1.00045,
+    "water": 1.3330,
+    "acetone": 1.36,
+    "ethanol": 1.361,
+    "carbon tetrachloride": 1.461,
+    "glycerol": 1.4729,
+    "benzene": 1.501,
+    "silicone oil": 1.52045,
+    "bromine": 1.661,
+    "water ice": 1.31,
+    "fused quartz": 1.458,
+    "pyrex": 1.470,
+    "acrylic glass": 1.49,
+    "polypropylene": 1.49,
+    "bk7": 1.5046,
+    "sodium chloride": 1.544,
+    "amber": 1.55,
+    "pet": 1.5750,
+    "diamond": 2.419,
+}
+
+
+@converter("ior.named")
+def named(name: Any) -> float:
+    """Mitsuba IOR name (case-insensitive, e.g. "bk7" 1.5046, "diamond" 2.419) or a number to a float IOR (mitsuba.md 5.1, Mitsuba 3 include/mitsuba/render/ior.h)."""
+    if isinstance(name, str):
+        key = " ".join(name.strip().lower().split())
+        if key in NAMED_IOR:
+            return NAMED_IOR[key]
+        try:
+            value = float(key)
+        except ValueError:
+            raise ValueError(f"unknown IOR name {name!r}") from None
+    else:
+        a, scalar = as_array(name, "IOR")
+        if not scalar:
+            raise ValueError(f"IOR must be a name or one number, got {name!r}")
+        value = float(a)
+    if not np.isfinite(value) or value <= 0:
+        raise ValueError(f"IOR must be a positive number, got {name!r}")
+    return value
+
+
+@converter("ior.fresnel_f0", inverse="ior.f0_to_eta")
+def fresnel_f0(eta: Number) -> Number:
+    """Normal-incidence Fresnel reflectance of a dielectric, F0 = ((eta-1)/(eta+1))^2 (eta 1 gives 0; Schlick 1994)."""
+    a, scalar = as_array(eta, "IOR")
+    if np.any(a <= 0):
+        raise ValueError(f"IOR must be positive, got {eta!r}")
+    return out(((a - 1.0) / (a + 1.0)) ** 2, scalar)
+
+
+_F0_MAX = 1.0 - 1e-12
+
+
+@converter("ior.f0_to_eta", inverse="ior.fresnel_f0")
+def f0_to_eta(f0: Number) -> Number | Approx:
+    """Normal-incidence reflectance to the IOR >= 1 that gives it, eta = (1+sqrt(F0))/(1-sqrt(F0)) (inverse of F0 = ((eta-1)/(eta+1))^2)."""
+    a, scalar = as_array(f0, "F0")
+    clamped = bool(np.any((a < 0) | (a > _F0_MAX)))
+    a = np.clip(a, 0.0, _F0_MAX)
+    s = np.sqrt(a)
+    return wrap(out((1.0 + s) / (1.0 - s), scalar), clamped, "F0 outside [0, 1) clamped")
