@@ -49,6 +49,12 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report)
 
 def _relative(src: Path, source_dir: Path) -> str:
     """Keep the folder layout below the scene's folder; flatten anything outside it."""
+    from .meshes import generated_dir
+
+    try:
+        return src.resolve().relative_to(generated_dir().resolve()).as_posix()
+    except ValueError:
+        pass
     try:
         rel = src.resolve().relative_to(source_dir.resolve())
         return rel.as_posix()

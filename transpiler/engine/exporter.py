@@ -202,7 +202,7 @@ class Exporter:
             consumed.add(cname)
             want = from_literal(fixed["value"], None) if "value" in fixed else expr.evaluate(fixed["expr"], names)
             have = params.get(cname, expr.MISSING)
-            if have is not expr.MISSING and not equal(have, want, 1e-6):
+            if have is not expr.MISSING and not equal(have, want, fixed.get("tolerance", 1e-6)):
                 self.report.add("export", what, "approximated", param=cname,
                                 reason=fixed.get("reason") or f"{self.table.format} {rule['native']} implies {cname} = {want}",
                                 source=e.get("loc"))
@@ -222,9 +222,7 @@ class Exporter:
                 node.extra[pname[1:]] = value
             else:
                 node.params[pname] = Param(_slot(prule, value), value)
-        for role in ("material", "interior", "exterior"):
-            if role in e:
-                consumed.add(role)
+        consumed.update(rule.get("ignore") or {})
         for cname in sorted(set(params) - consumed):
             if cname == "object":
                 continue
@@ -246,8 +244,10 @@ class Exporter:
         present = [c for c in cnames if c in params]
         if cnames and not present:
             return None
+        if not cnames and "converter" not in prule:
+            return None  # an import-only argument of another parameter
         values = [params.get(c) for c in cnames]
-        if isinstance(cname, list) and "converter" not in prule:
+        if isinstance(cname, list) and ("converter" not in prule or prule.get("broadcast")):
             if not all(equal(values[0], v, 1e-9) for v in values[1:]):
                 return None  # e.g. an isotropic native parameter for anisotropic values
             values = values[:1]
@@ -308,9 +308,16 @@ class Exporter:
 
     def _native_arg(self, node: Node, name: str) -> Any:
         if ":" in name:
+            # Another element's native parameter: read the canonical value it maps to.
             kind, pname = name.split(":", 1)
             src = self.scene.get(kind)
-            return src["params"].get(pname) if src else None
+            if not src:
+                return None
+            for rule in self.table.cls(kind).rules:
+                prule = (rule.get("params") or {}).get(pname)
+                if prule is not None and isinstance(prule.get("canonical"), str):
+                    return src["params"].get(prule["canonical"])
+            return None
         if name == "@transform":
             return node.transform
         p = node.params.get(name)
@@ -357,6 +364,8 @@ def _infer(value: Any) -> str:
         return "spectrum"
     if isinstance(value, np.ndarray) and value.shape == (4, 4):
         return "matrix"
+    if isinstance(value, Node):
+        return "node"
     return "floats"
 
 

@@ -276,6 +276,8 @@ class Importer:
         if node.loc is not None and node.loc.file:
             bases.append(Path(node.loc.file).parent)
         bases.append(Path(self.native.source).parent)
+        # Some scenes name files relative to an ancestor (the folder a renderer was run from).
+        bases += list(Path(self.native.source).resolve().parents)[1:4]
         for base in bases:
             if (base / p).exists():
                 return str((base / p).resolve())

@@ -37,12 +37,13 @@ def _make_loader(file: str) -> type:
         pass
 
     def construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> LineDict:
+        has_merge = any(k.tag == "tag:yaml.org,2002:merge" for k, _ in node.value)
         loader.flatten_mapping(node)
         d = LineDict()
         d.file, d.line, d.key_lines = file, node.start_mark.line + 1, {}
         for key_node, value_node in node.value:
             key = loader.construct_object(key_node, deep=True)
-            if key in d:
+            if key in d and not has_merge:
                 raise RuleError(f"duplicate key {key!r}", Loc(file, key_node.start_mark.line + 1, key_node.start_mark.column + 1))
             d[key] = loader.construct_object(value_node, deep=True)
             d.key_lines[key] = key_node.start_mark.line + 1

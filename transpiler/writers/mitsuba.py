@@ -37,6 +37,8 @@ def prop(name: str, p: Param, indent: str) -> str:
     n = _name(name)
     if isinstance(v, dict) and "native" in v:
         slot, v = v["native"], v["value"]
+    if isinstance(v, Node):
+        return str(element(v, indent, with_id=False))
     if isinstance(v, dict):
         if "texture" in v:
             return f'{indent}<ref{n} id="{_attr(v["texture"])}"/>'

@@ -1,0 +1,149 @@
+# Mitsuba 0.5/0.6 shapes (mitsuba.md 7), textures (8) and media (9).
+format: mitsuba-0.6
+classes:
+  shape:
+    rules:
+      - native: sphere
+        canonical: sphere
+        params:
+          center: {canonical: ~, type: point, export_value: [0, 0, 0]}
+          toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                    converter: shape.mitsuba_sphere_to_world, args: [center]}
+          radius: {canonical: radius, type: float, default: 1}
+          flipNormals: {canonical: flip_normals, type: bool, default: false}
+        fixed:
+          z_min: {expr: "0 - radius", reason: "Mitsuba spheres are whole"}
+          z_max: {expr: "radius", reason: "Mitsuba spheres are whole"}
+          phi_max: {value: 360, reason: "Mitsuba spheres are whole"}
+      - native: cylinder
+        canonical: cylinder
+        params:
+          toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], import: false}
+          p0: {canonical: [to_world, z_min, z_max], type: point, default: [0, 0, 0], converter: shape.mitsuba_cylinder, args: [p1, toWorld]}
+          p1: {canonical: z_max, type: point, import: false, converter: shape.cylinder_p1}
+          radius: {canonical: radius, type: float, default: 1}
+          flipNormals: {canonical: flip_normals, type: bool, default: false}
+        fixed:
+          phi_max: {value: 360, reason: "Mitsuba cylinders are whole"}
+      - native: disk
+        canonical: disk
+        params:
+          toWorld: {canonical: [to_world, radius, height], type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                    converter: shape.mitsuba_disk}
+          flipNormals: {canonical: flip_normals, type: bool, default: false}
+        fixed:
+          inner_radius: {value: 0, reason: "Mitsuba disks have no hole"}
+          phi_max: {value: 360, reason: "Mitsuba disks are whole"}
+      - native: rectangle
+        canonical: rectangle
+        params: &common
+          toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          flipNormals: {canonical: flip_normals, type: bool, default: false}
+      - {native: cube, canonical: cube, params: *common}
+      - native: ply
+        canonical: plymesh
+        params:
+          <<: *common
+          filename: {canonical: filename, type: file}
+          faceNormals: {canonical: face_normals, type: bool, default: false}
+          maxSmoothAngle: {drop: "normal re-smoothing is not converted"}
+          srgb: {drop: "vertex colours are not converted"}
+        ignore: {alpha: "shape alpha is not written", shadow_alpha: "not written"}
+      - native: obj
+        canonical: objmesh
+        params:
+          <<: *common
+          filename: {canonical: filename, type: file}
+          faceNormals: {canonical: face_normals, type: bool, default: false}
+          flipTexCoords: {canonical: flip_tex_coords, type: bool, default: true}
+          maxSmoothAngle: {drop: "normal re-smoothing is not converted"}
+          shapeIndex: {drop: "OBJ sub-mesh selection is not converted"}
+          collapse: {drop: "a loader option"}
+          loadMaterials: {drop: "OBJ .mtl materials are not imported"}
+      - native: serialized
+        canonical: serialized
+        params:
+          <<: *common
+          filename: {canonical: filename, type: file}
+          shapeIndex: {canonical: shape_index, type: integer, default: 0}
+          faceNormals: {canonical: face_normals, type: bool, default: false}
+          maxSmoothAngle: {drop: "normal re-smoothing is not converted"}
+      - native: hair
+        drop: "hair curves are not converted yet"
+      - native: heightfield
+        drop: "height fields are not converted yet"
+    fallbacks:
+      trianglemesh: {converter: fallback.mesh_to_ply, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
+      loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}
+  instance:
+    rules:
+      - native: instance
+        canonical: instance
+        params:
+          toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          object: {canonical: object, type: string}
+  texture:
+    rules:
+      - native: bitmap
+        canonical: bitmap
+        params:
+          filename: {canonical: filename, type: file}
+          wrapMode: {canonical: wrap, type: string, default: repeat, converter: texture.mitsuba_wrap}
+          wrapModeU: {canonical: wrap, type: string, export: false, converter: texture.mitsuba_wrap}
+          wrapModeV: {canonical: wrap_v, type: string, export: false, converter: texture.mitsuba_wrap}
+          gamma: {canonical: gamma, type: float, default: ~, converter: texture.mitsuba_gamma, args: [filename]}
+          filterType: {canonical: filter, type: string, default: ewa}
+          maxAnisotropy: {canonical: max_anisotropy, type: float, default: 20}
+          uscale: {canonical: uscale, type: float, default: 1}
+          vscale: {canonical: vscale, type: float, default: 1}
+          uoffset: {canonical: uoffset, type: float, default: 0}
+          voffset: {canonical: voffset, type: float, default: 0}
+          cache: {drop: "a loader option"}
+          channel: {drop: "single-channel selection is not converted"}
+        fixed:
+          scale: {value: 1, reason: "Mitsuba bitmaps have no value scale"}
+          mapping: {value: uv, reason: "Mitsuba textures use the uv mapping"}
+      - native: checkerboard
+        canonical: checkerboard
+        params:
+          color0: {canonical: color0, type: spectrum, default: 0.4}
+          color1: {canonical: color1, type: spectrum, default: 0.2}
+          uscale: {canonical: uscale, type: float, default: 1}
+          vscale: {canonical: vscale, type: float, default: 1}
+          uoffset: {canonical: uoffset, type: float, default: 0}
+          voffset: {canonical: voffset, type: float, default: 0}
+        fixed:
+          dimension: {value: 2}
+          mapping: {value: uv, reason: "Mitsuba textures use the uv mapping"}
+      - native: scale
+        canonical: scale
+        params:
+          value: {canonical: value, type: spectrum, default: 1}
+          "@texture0": {canonical: value, type: spectrum, export: false}
+          scale: {canonical: scale, type: float, default: 1}
+      - native: vertexcolors
+        drop: "vertex colours are not converted yet"
+      - native: gridtexture
+        drop: "the grid texture is not converted yet"
+      - native: wireframe
+        drop: "the wireframe texture is not converted yet"
+      - native: curvature
+        drop: "the curvature texture is not converted yet"
+    unknown:
+      reason: "this Mitsuba texture has no counterpart; parameters using it are dropped"
+  medium:
+    rules:
+      - native: homogeneous
+        canonical: homogeneous
+        params:
+          sigmaA: {canonical: sigma_a, type: spectrum}
+          sigmaS: {canonical: sigma_s, type: spectrum}
+          sigmaT: {canonical: ~, type: spectrum}
+          albedo: {canonical: sigma_s, type: spectrum, export: false, converter: medium.sigma_t_albedo, args: [sigmaT]}
+          scale: {canonical: scale, type: float, default: 1}
+          "@phase0": {canonical: g, type: float, default: 0, converter: phase.g_of}
+          material: {drop: "medium presets are not converted yet"}
+          strategy: {drop: "a sampling strategy with no counterpart"}
+          densityMultiplier: {drop: "refused by Mitsuba 0.6 itself"}
+      - native: heterogeneous
+        drop: "grid media are not converted yet"

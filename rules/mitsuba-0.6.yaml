@@ -1,0 +1,232 @@
+# Mitsuba 0.5/0.6: values, sensor, film, sampler, rfilter, integrator.
+# Facts: ../shared/reference/mitsuba.md (sections named per rule), read from mitsuba-renderer/mitsuba 0.6.
+format: mitsuba-0.6
+values:
+  srgb: {canonical: rgb, converter: value.srgb, note: "sRGB-encoded, linearised (mitsuba.md 1.3)"}
+  blackbody: {canonical: blackbody, converter: value.mitsuba_blackbody}
+classes:
+  camera:
+    rules:
+      - native: perspective
+        canonical: perspective
+        export_when: "lens_radius == 0 or not has_lens_radius"
+        params: &sensor
+          toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                    note: "local +x is the image's left (mitsuba.md 2)"}
+          fovAxis: {canonical: ~, type: string, default: x, export_value: x}
+          fov: {canonical: fov, type: float, default: 90, converter: view.mitsuba_fov_to_x,
+                args: [fovAxis, "film:width", "film:height"]}
+          shutterOpen: {canonical: shutter_open, type: float, default: 0}
+          shutterOpenTime: {drop: "motion blur is not converted"}
+          nearClip: {canonical: near_clip, type: float, default: 0.01}
+          farClip: {canonical: far_clip, type: float, default: 10000}
+          focalLength: {drop: "focal lengths are not converted; give fov"}
+        fixed:
+          lens_radius: {value: 0}
+        ignore: {focus_distance: "a pinhole camera has no focus", shutter_close: "motion blur is not converted"}
+      - native: thinlens
+        canonical: perspective
+        params:
+          <<: *sensor
+          apertureRadius: {canonical: lens_radius, type: float, default: 0.03}
+          focusDistance: {canonical: focus_distance, type: float, default: 0}
+        ignore: {shutter_close: "the shutter interval is not written"}
+      - native: orthographic
+        canonical: orthographic
+        params:
+          toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          nearClip: {canonical: near_clip, type: float, default: 0.01}
+          farClip: {canonical: far_clip, type: float, default: 10000}
+        ignore: {lens_radius: "no lens", focus_distance: "no lens", shutter_open: "not written", shutter_close: "not written"}
+    unknown:
+      reason: "this Mitsuba sensor type has no counterpart"
+  film:
+    rules:
+      - native: ldrfilm
+        canonical: image
+        export_when: "file_format in ['png', 'jpeg']"
+        params: &film
+          width: {canonical: width, type: integer, default: 768}
+          height: {canonical: height, type: integer, default: 576}
+          cropOffsetX: {canonical: crop_window, type: integer, default: 0, converter: film.mitsuba_crop_window,
+                        args: [cropOffsetY, cropWidth, cropHeight, width, height]}
+          cropOffsetY: {canonical: crop_window, type: integer, import: false, converter: film.crop_offset_y, args: [width, height]}
+          cropWidth: {canonical: crop_window, type: integer, import: false, converter: film.crop_width, args: [width, height]}
+          cropHeight: {canonical: crop_window, type: integer, import: false, converter: film.crop_height, args: [width, height]}
+          fileFormat: {canonical: file_format, type: string, default: png, converter: film.mitsuba_format}
+          pixelFormat: {canonical: pixel_format, type: string, default: rgb}
+          exposure: {canonical: exposure_scale, type: float, default: 0, converter: film.stops_to_scale}
+          gamma: {drop: "the output gamma is a display choice; pbrt writes sRGB PNGs"}
+          tonemapMethod: {drop: "tone mapping is a display choice"}
+          banner: {drop: "the banner is a display choice"}
+          highQualityEdges: {drop: "no counterpart"}
+          attachLog: {drop: "no counterpart"}
+          componentFormat: {drop: "the output precision is a file choice"}
+        ignore: {diagonal_mm: "only realistic cameras use the film diagonal", max_sample_luminance: "no counterpart"}
+      - native: hdrfilm
+        canonical: image
+        params:
+          <<: *film
+          fileFormat: {canonical: file_format, type: string, default: openexr, converter: film.mitsuba_format}
+          exposure: {canonical: exposure_scale, type: float, export: false, converter: film.stops_to_scale}
+        fixed:
+          exposure_scale: {value: 1, reason: "hdrfilm has no exposure; the scale is not applied"}
+      - native: tiledhdrfilm
+        canonical: image
+        export: false
+        params:
+          width: {canonical: width, type: integer, default: 768}
+          height: {canonical: height, type: integer, default: 576}
+          pixelFormat: {canonical: pixel_format, type: string, default: rgb}
+          componentFormat: {drop: "the output precision is a file choice"}
+  sampler:
+    rules:
+      - {native: independent, canonical: independent, params: {sampleCount: {canonical: sample_count, type: integer, default: 4}}}
+      - native: stratified
+        canonical: stratified
+        params:
+          sampleCount: {canonical: sample_count, type: integer, default: 4}
+          dimension: {drop: "the number of precomputed dimensions has no counterpart"}
+        ignore: {jitter: "Mitsuba's stratified sampler always jitters"}
+      - native: ldsampler
+        canonical: lowdiscrepancy
+        params:
+          sampleCount: {canonical: sample_count, type: integer, default: 4}
+          dimension: {drop: "the number of precomputed dimensions has no counterpart"}
+      - native: halton
+        canonical: halton
+        params:
+          sampleCount: {canonical: sample_count, type: integer, default: 4}
+          scramble: {drop: "scrambling has no counterpart"}
+      - native: hammersley
+        canonical: hammersley
+        params:
+          sampleCount: {canonical: sample_count, type: integer, default: 4}
+          scramble: {drop: "scrambling has no counterpart"}
+      - native: sobol
+        canonical: sobol
+        params:
+          sampleCount: {canonical: sample_count, type: integer, default: 4}
+          scramble: {drop: "scrambling has no counterpart"}
+    fallbacks:
+      maxmindist: {converter: fallback.sampler_to_lowdiscrepancy, reason: "Mitsuba 0.6 has no max-min-distance sampler; ldsampler is the nearest"}
+  filter:
+    rules:
+      - native: box
+        canonical: box
+        fixed:
+          radius_x: {value: 0.5, reason: "Mitsuba's box filter has a fixed radius of 0.5 pixels"}
+          radius_y: {value: 0.5, reason: "Mitsuba's box filter has a fixed radius of 0.5 pixels"}
+      - native: tent
+        canonical: tent
+        fixed:
+          radius_x: {value: 1, reason: "Mitsuba 0.6's tent filter has a fixed radius of 1 pixel"}
+          radius_y: {value: 1, reason: "Mitsuba 0.6's tent filter has a fixed radius of 1 pixel"}
+      - native: gaussian
+        canonical: gaussian
+        params:
+          stddev: {canonical: stddev, type: float, default: 0.5}
+        fixed:
+          radius_x: {expr: "4 * stddev", reason: "Mitsuba's gaussian radius is 4 standard deviations"}
+          radius_y: {expr: "4 * stddev", reason: "Mitsuba's gaussian radius is 4 standard deviations"}
+      - native: catmullrom
+        canonical: mitchell
+        export_when: "B == 0 and C == 0.5"
+        fixed:
+          B: {value: 0}
+          C: {value: 0.5}
+          radius_x: {value: 2}
+          radius_y: {value: 2}
+      - native: mitchell
+        canonical: mitchell
+        params:
+          B: {canonical: B, type: float, default: 0.333333333333}
+          C: {canonical: C, type: float, default: 0.333333333333}
+        fixed:
+          radius_x: {value: 2, reason: "Mitsuba's Mitchell filter has a fixed radius of 2 pixels"}
+          radius_y: {value: 2, reason: "Mitsuba's Mitchell filter has a fixed radius of 2 pixels"}
+      - native: lanczos
+        canonical: lanczos
+        params:
+          lobes: {canonical: [radius_x, radius_y, tau], broadcast: true, type: integer, default: 3}
+  integrator:
+    rules:
+      - native: path
+        canonical: path
+        params: &path
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces,
+                     note: "Mitsuba counts path vertices: max_depth = bounces + 1 (mitsuba.md 4)"}
+          rrDepth: {canonical: rr_depth, type: integer, default: 5}
+          hideEmitters: {canonical: hide_emitters, type: bool, default: false}
+          strictNormals: {drop: "no counterpart (and Mitsuba 3 rejects it)"}
+        ignore: {rr_threshold: "Mitsuba starts Russian roulette at rrDepth", light_sample_strategy: "Mitsuba samples lights by power"}
+      - {native: volpath, canonical: volpath, params: *path,
+         ignore: {rr_threshold: "Mitsuba starts Russian roulette at rrDepth", light_sample_strategy: "Mitsuba samples lights by power"}}
+      - {native: volpath_simple, canonical: volpath, export: false, params: *path}
+      - native: direct
+        canonical: direct
+        params:
+          shadingSamples: {canonical: shading_samples, type: integer, default: 1}
+          emitterSamples: {canonical: emitter_samples, type: integer}
+          bsdfSamples: {canonical: bsdf_samples, type: integer}
+          hideEmitters: {canonical: hide_emitters, type: bool, default: false}
+          strictNormals: {drop: "no counterpart (and Mitsuba 3 rejects it)"}
+      - native: bdpt
+        canonical: bdpt
+        params:
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          rrDepth: {canonical: rr_depth, type: integer, default: 5}
+          lightImage: {canonical: light_image, type: bool, default: true}
+          sampleDirect: {canonical: sample_direct, type: bool, default: true}
+        ignore: {light_sample_strategy: "no counterpart", visualize_strategies: "no counterpart", visualize_weights: "no counterpart"}
+      - native: pssmlt
+        canonical: pssmlt
+        params:
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          rrDepth: {canonical: rr_depth, type: integer, default: 5}
+          bidirectional: {canonical: bidirectional, type: bool, default: true}
+          directSamples: {canonical: direct_samples, type: integer, default: 16}
+          luminanceSamples: {canonical: bootstrap_samples, type: integer, default: 100000}
+          twoStage: {canonical: two_stage, type: bool, default: false}
+          pLarge: {canonical: large_step_probability, type: float, default: 0.3}
+      - native: mlt
+        canonical: mlt
+        params:
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          luminanceSamples: {canonical: bootstrap_samples, type: integer, default: 100000}
+        approximate: "Mitsuba's mlt is Veach-style path-space MLT, pbrt's is primary-sample-space MLT"
+      - native: erpt
+        canonical: erpt
+        params:
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+      - native: ptracer
+        canonical: ptracer
+        params:
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          rrDepth: {canonical: rr_depth, type: integer, default: 5}
+      - native: photonmapper
+        canonical: photonmapper
+        params:
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+      - native: sppm
+        canonical: sppm
+        params:
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          photonCount: {canonical: photons_per_iteration, type: integer, default: 250000}
+          initialRadius: {canonical: initial_radius, type: float, default: 0}
+          maxPasses: {canonical: iterations, type: integer, default: -1}
+      - native: ppm
+        canonical: ppm
+        params:
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+      - native: ao
+        canonical: ao
+        params:
+          shadingSamples: {canonical: shading_samples, type: integer, default: 1}
+          rayLength: {canonical: ray_length, type: float, default: -1}
+        ignore: {cosine_sampling: "Mitsuba's ao always samples the cosine"}
+    fallbacks:
+      whitted: {converter: fallback.integrator_to_direct, reason: "Mitsuba 0.6 has no Whitted integrator; direct illumination instead"}
+    unknown:
+      canonical: path
+      reason: "this Mitsuba integrator has no counterpart; path tracing instead"

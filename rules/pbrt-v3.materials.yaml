@@ -1,0 +1,158 @@
+# pbrt-v3 materials (pbrt.md 5.1-5.2, read from mmp/pbrt-v3 src/materials/*.cpp).
+# Every pbrt-v3 material reflects on both sides, so import wraps reflective ones
+# in a canonical `twosided` and export unwraps it. Roughness goes through the
+# v3 polynomial (src/core/microfacet.h RoughnessToAlpha) unless remaproughness is
+# false; on export remaproughness is true when the alpha is reachable, else false.
+format: pbrt-v3
+classes:
+  material:
+    rules:
+      - native: matte
+        canonical: diffuse
+        wrap: [twosided]
+        params:
+          Kd: {canonical: reflectance, type: spectrum, default: 0.5}
+          sigma: {canonical: sigma, type: float_texture, default: 0, note: "Oren-Nayar sigma in degrees"}
+          bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
+      - native: plastic
+        canonical: plastic_additive
+        wrap: [twosided]
+        params:
+          Kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.25}
+          Ks: {canonical: specular_reflectance, type: spectrum, default: 0.25}
+          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt3_remap_ok, export_args: [alpha]}
+          roughness: {canonical: alpha, type: float_texture, default: 0.1, converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
+          bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
+      - native: substrate
+        canonical: substrate
+        wrap: [twosided]
+        params:
+          Kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.5}
+          Ks: {canonical: specular_reflectance, type: spectrum, default: 0.5}
+          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt3_remap_ok, export_args: [alpha_u, alpha_v]}
+          uroughness: {canonical: alpha_u, type: float_texture, default: 0.1, converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
+          vroughness: {canonical: alpha_v, type: float_texture, default: 0.1, converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
+          bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
+      - native: mirror
+        canonical: conductor
+        wrap: [twosided]
+        export_when: "eta == 0 and k == 1 and alpha_u == 0 and alpha_v == 0"
+        fixed:
+          eta: {value: 0}
+          k: {value: 1}
+          alpha_u: {value: 0}
+          alpha_v: {value: 0}
+          distribution: {value: ggx}
+        params:
+          Kr: {canonical: specular_reflectance, type: spectrum, default: 0.9}
+          bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
+      - native: metal
+        canonical: conductor
+        wrap: [twosided]
+        fixed:
+          distribution: {value: ggx, reason: "pbrt-v3 metal is Trowbridge-Reitz (GGX) only; the Beckmann alpha is used as the GGX alpha"}
+          specular_reflectance: {value: 1, reason: "pbrt-v3 metal has no specular reflectance factor"}
+        params:
+          eta: {canonical: eta, type: spectrum, default: {named: metal-Cu-eta}, converter: value.named_conductor,
+                note: "default copper (src/materials/metal.cpp CopperN)"}
+          k: {canonical: k, type: spectrum, default: {named: metal-Cu-k}, converter: value.named_conductor}
+          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt3_remap_ok, export_args: [alpha_u, alpha_v]}
+          roughness: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0.01,
+                      converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
+          uroughness: {canonical: alpha_u, type: float_texture, converter: roughness.pbrt3_to_alpha, args: [remaproughness],
+                       export_when: "alpha_u != alpha_v"}
+          vroughness: {canonical: alpha_v, type: float_texture, converter: roughness.pbrt3_to_alpha, args: [remaproughness],
+                       export_when: "alpha_u != alpha_v"}
+          bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
+      - native: glass
+        canonical: dielectric
+        fixed:
+          distribution: {value: ggx, reason: "pbrt-v3 glass is Trowbridge-Reitz (GGX) only; the Beckmann alpha is used as the GGX alpha"}
+        params:
+          Kr: {canonical: specular_reflectance, type: spectrum, default: 1}
+          Kt: {canonical: specular_transmittance, type: spectrum, default: 1}
+          "@ext_ior": {canonical: ext_ior, default: 1.0, export: false, note: "pbrt's glass sits in vacuum"}
+          eta: {canonical: int_ior, type: float_texture, default: 1.5, converter: value.pbrt_eta, export_args: [ext_ior]}
+          index: {canonical: int_ior, type: float_texture, export: false}
+          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt3_remap_ok, export_args: [alpha_u, alpha_v]}
+          uroughness: {canonical: alpha_u, type: float_texture, default: 0, converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
+          vroughness: {canonical: alpha_v, type: float_texture, default: 0, converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
+          bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
+      - native: translucent
+        canonical: translucent
+        wrap: [twosided]
+        params:
+          Kd: {canonical: diffuse, type: spectrum, default: 0.25}
+          Ks: {canonical: specular, type: spectrum, default: 0.25}
+          reflect: {canonical: reflect, type: spectrum, default: 0.5}
+          transmit: {canonical: transmit, type: spectrum, default: 0.5}
+          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt3_remap_ok, export_args: [alpha]}
+          roughness: {canonical: alpha, type: float_texture, default: 0.1, converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
+          bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
+      - native: uber
+        canonical: uber
+        wrap: [twosided]
+        params:
+          Kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.25}
+          Ks: {canonical: specular_reflectance, type: spectrum, default: 0.25}
+          Kr: {canonical: mirror_reflectance, type: spectrum, default: 0}
+          Kt: {canonical: transmittance, type: spectrum, default: 0}
+          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt3_remap_ok, export_args: [alpha_u, alpha_v]}
+          roughness: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0.1,
+                      converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
+          uroughness: {canonical: alpha_u, type: float_texture, converter: roughness.pbrt3_to_alpha, args: [remaproughness],
+                       export_when: "alpha_u != alpha_v"}
+          vroughness: {canonical: alpha_v, type: float_texture, converter: roughness.pbrt3_to_alpha, args: [remaproughness],
+                       export_when: "alpha_u != alpha_v"}
+          eta: {canonical: eta, type: float_texture, default: 1.5}
+          index: {canonical: eta, type: float_texture, export: false}
+          opacity: {canonical: opacity, type: spectrum, default: 1}
+          bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
+      - native: mix
+        canonical: blend
+        params:
+          amount: {canonical: weight, type: spectrum, default: 0.5, converter: value.to_gray,
+                   note: "v3 mix = amount*m1 + (1-amount)*m2 (src/materials/mixmat.cpp): m1 is the blend's second"}
+          namedmaterial1: {canonical: bsdf_b, type: material}
+          namedmaterial2: {canonical: bsdf_a, type: material}
+      - native: none
+        canonical: "null"
+      - native: ""
+        canonical: "null"
+        export: false
+      - native: __twosided
+        canonical: twosided
+        import: false
+        unwrap: bsdf
+      - native: __bumpmap
+        canonical: bumpmap
+        import: false
+        unwrap: bsdf
+        merge: {param: bumpmap, from: map, type: float_texture}
+      - native: __mask
+        canonical: mask
+        import: false
+        unwrap: bsdf
+        approximate: "pbrt-v3 has no opacity material; the opacity is dropped (a shape alpha texture would cut it)"
+      - native: disney
+        drop: "the Disney material has no counterpart yet"
+      - native: fourier
+        drop: "measured Fourier BSDFs have no counterpart"
+      - native: kdsubsurface
+        drop: "subsurface scattering materials are not converted yet"
+      - native: subsurface
+        drop: "subsurface scattering materials are not converted yet"
+      - native: hair
+        drop: "the hair material is not converted yet"
+    unknown:
+      canonical: diffuse
+      params: {reflectance: 0.5}
+      reason: "pbrt-v3 falls back to matte for an unknown material type (src/core/api.cpp MakeMaterial)"
+    fallbacks:
+      plastic: {converter: fallback.plastic_to_substrate, reason: "pbrt-v3's plastic is not energy-conserving; substrate (FresnelBlend) with Ks = F0(IOR) is the closer layered model"}
+      thindielectric: {converter: fallback.thin_to_dielectric, reason: "pbrt-v3 has no thin dielectric; a solid dielectric refracts where the sheet would not"}
+      coating: {converter: fallback.coating_to_base, reason: "pbrt-v3 has no coating layer"}
+      phong: {converter: fallback.phong_to_plastic, reason: "pbrt-v3 has no Phong BRDF; alpha = sqrt(2/(n+2))"}
+      ward: {converter: fallback.ward_to_plastic, reason: "pbrt-v3 has no Ward BRDF"}
+      difftrans: {converter: fallback.difftrans_to_translucent, reason: "diffuse transmission as translucent with Ks = 0, reflect = 0, transmit = 1"}
+      mixture: {converter: fallback.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixes"}

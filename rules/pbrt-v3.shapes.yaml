@@ -1,0 +1,85 @@
+# pbrt-v3 shapes and instances (pbrt.md 8; src/shapes/*.cpp).
+format: pbrt-v3
+classes:
+  shape:
+    rules:
+      - native: sphere
+        canonical: sphere
+        params: &quadric_common
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          "@reverse_orientation": {canonical: flip_normals, default: false}
+          radius: {canonical: radius, type: float, default: 1}
+          zmin: {canonical: z_min, type: float}
+          zmax: {canonical: z_max, type: float}
+          phimax: {canonical: phi_max, type: float, default: 360}
+          alpha: {canonical: alpha, type: float_texture}
+          shadowalpha: {canonical: shadow_alpha, type: float_texture}
+      - native: cylinder
+        canonical: cylinder
+        params:
+          <<: *quadric_common
+          zmin: {canonical: z_min, type: float, default: -1}
+          zmax: {canonical: z_max, type: float, default: 1}
+      - native: disk
+        canonical: disk
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          "@reverse_orientation": {canonical: flip_normals, default: false}
+          height: {canonical: height, type: float, default: 0}
+          radius: {canonical: radius, type: float, default: 1}
+          innerradius: {canonical: inner_radius, type: float, default: 0}
+          phimax: {canonical: phi_max, type: float, default: 360}
+      - native: trianglemesh
+        canonical: trianglemesh
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          "@reverse_orientation": {canonical: flip_normals, default: false}
+          indices: {canonical: indices, type: integers}
+          P: {canonical: positions, type: point}
+          N: {canonical: normals, type: normal}
+          S: {canonical: tangents, type: vector}
+          uv: {canonical: uvs, type: floats}
+          st: {canonical: uvs, type: floats, export: false}
+          faceIndices: {canonical: face_indices, type: integers}
+          alpha: {canonical: alpha, type: float_texture}
+          shadowalpha: {canonical: shadow_alpha, type: float_texture}
+          discarddegenerateUVs: {drop: "a v3 loader option with no counterpart"}
+      - native: plymesh
+        canonical: plymesh
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          "@reverse_orientation": {canonical: flip_normals, default: false}
+          filename: {canonical: filename, type: file}
+          alpha: {canonical: alpha, type: float_texture}
+          shadowalpha: {canonical: shadow_alpha, type: float_texture}
+      - native: loopsubdiv
+        canonical: loopsubdiv
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          "@reverse_orientation": {canonical: flip_normals, default: false}
+          levels: {canonical: levels, type: integer, default: 3}
+          nlevels: {canonical: levels, type: integer, export: false}
+          indices: {canonical: indices, type: integers}
+          P: {canonical: positions, type: point}
+      - native: cone
+        drop: "cones are tessellated only from issue 3 on"
+      - native: paraboloid
+        drop: "paraboloids are tessellated only from issue 3 on"
+      - native: hyperboloid
+        drop: "hyperboloids are tessellated only from issue 3 on"
+      - native: heightfield
+        drop: "height fields are not converted yet"
+      - native: nurbs
+        drop: "NURBS are not converted yet"
+      - native: curve
+        drop: "curves are not converted yet"
+    fallbacks:
+      rectangle: {converter: fallback.rectangle_to_mesh, reason: "pbrt-v3 has no rectangle; two triangles (exact)"}
+      cube: {converter: fallback.cube_to_mesh, reason: "pbrt-v3 has no cube; twelve triangles (exact)"}
+  instance:
+    rules:
+      - native: instance
+        canonical: instance
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          name: {canonical: object, type: string}

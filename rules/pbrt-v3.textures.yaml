@@ -1,0 +1,68 @@
+# pbrt-v3 textures and media (pbrt.md 9, 10; src/textures/*.cpp, src/media/*.cpp).
+format: pbrt-v3
+classes:
+  texture:
+    rules:
+      - native: imagemap
+        canonical: bitmap
+        params: &mapping2d
+          "@datatype": {canonical: ~}
+          filename: {canonical: filename, type: file}
+          wrap: {canonical: wrap, type: string, default: repeat, converter: texture.pbrt_wrap}
+          scale: {canonical: scale, type: float, default: 1}
+          gamma: {canonical: gamma, type: bool, default: ~, converter: texture.pbrt3_gamma, args: [filename]}
+          trilinear: {canonical: filter, type: bool, default: false, converter: texture.pbrt3_filter}
+          maxanisotropy: {canonical: max_anisotropy, type: float, default: 8}
+          mapping: {canonical: mapping, type: string, default: uv}
+          uscale: {canonical: uscale, type: float, default: 1}
+          vscale: {canonical: vscale, type: float, default: 1}
+          udelta: {canonical: uoffset, type: float, default: 0}
+          vdelta: {canonical: voffset, type: float, default: 0}
+        ignore: {}
+      - native: checkerboard
+        canonical: checkerboard
+        params:
+          "@datatype": {canonical: ~}
+          tex1: {canonical: color0, type: spectrum, default: 1}
+          tex2: {canonical: color1, type: spectrum, default: 0}
+          dimension: {canonical: dimension, type: integer, default: 2}
+          aamode: {canonical: ~, type: string}
+          mapping: {canonical: mapping, type: string, default: uv}
+          uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
+                   note: "Mitsuba's checks are 0.5 uv wide, pbrt's 1 uv (mitsuba.md 8)"}
+          vscale: {canonical: vscale, type: float, default: 1, converter: value.half}
+          udelta: {canonical: uoffset, type: float, default: 0}
+          vdelta: {canonical: voffset, type: float, default: 0}
+      - native: scale
+        canonical: scale
+        params:
+          "@datatype": {canonical: ~}
+          tex1: {canonical: value, type: spectrum, default: 1}
+          tex2: {canonical: scale, type: spectrum, default: 1}
+      - native: constant
+        canonical: constant
+        params:
+          "@datatype": {canonical: ~}
+          value: {canonical: value, type: spectrum, default: 1}
+      - native: mix
+        canonical: mix
+        params:
+          "@datatype": {canonical: ~}
+          tex1: {canonical: color0, type: spectrum, default: 0}
+          tex2: {canonical: color1, type: spectrum, default: 1}
+          amount: {canonical: amount, type: float_texture, default: 0.5}
+    unknown:
+      reason: "this pbrt-v3 texture type is not converted yet; parameters using it are dropped"
+  medium:
+    rules:
+      - native: homogeneous
+        canonical: homogeneous
+        params:
+          "@transform": {canonical: ~}
+          sigma_a: {canonical: sigma_a, type: spectrum, default: [0.0011, 0.0024, 0.014]}
+          sigma_s: {canonical: sigma_s, type: spectrum, default: [2.55, 3.21, 3.77]}
+          scale: {canonical: scale, type: float, default: 1}
+          g: {canonical: g, type: float, default: 0}
+          preset: {drop: "named medium presets are not converted yet"}
+      - native: heterogeneous
+        drop: "grid media are not converted yet"

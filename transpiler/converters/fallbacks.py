@@ -1,0 +1,283 @@
+"""Canonical-to-canonical fallbacks: how an element whose type a target lacks
+becomes the nearest type it has. Rule tables name them in `fallbacks`, with the
+reason, and the report records each use as approximated.
+
+Each takes (element, scene) and returns the replacement element; it may add
+helper elements (inner materials, generated meshes) to the scene.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import meshes
+from . import converter
+
+
+def _spec_scale(v, s: float):
+    """A constant spectrum times a number (textures and files are kept unscaled)."""
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return v * s
+    if isinstance(v, dict) and "rgb" in v:
+        return {"rgb": [c * s for c in v["rgb"]]}
+    return v
+
+
+def _f0(int_ior: float, ext_ior: float) -> float:
+    eta = float(int_ior) / float(ext_ior) if ext_ior else float(int_ior)
+    return ((eta - 1.0) / (eta + 1.0)) ** 2
+
+
+@converter("fallback.plastic_to_substrate")
+def plastic_to_substrate(e: dict, scene: dict) -> dict:
+    """Layered plastic -> pbrt substrate: Kd = diffuse, Ks = F0(eta) x specular, alpha kept (Bitterli's mapping)."""
+    p = e["params"]
+    f0 = _f0(p.get("int_ior", 1.49), p.get("ext_ior", 1.000277))
+    alpha = p.get("alpha", 0.0)
+    e["type"] = "substrate"
+    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
+                   "specular_reflectance": _spec_scale(p.get("specular_reflectance", 1.0), f0),
+                   "alpha_u": alpha, "alpha_v": alpha}
+    return e
+
+
+@converter("fallback.substrate_to_plastic")
+def substrate_to_plastic(e: dict, scene: dict) -> dict:
+    """pbrt substrate (FresnelBlend) -> layered plastic with IOR 1.5 and the mean alpha."""
+    p = e["params"]
+    alpha = math.sqrt(float(p.get("alpha_u", 0.1)) * float(p.get("alpha_v", 0.1)))
+    ks = p.get("specular_reflectance", 0.5)
+    e["type"] = "plastic"
+    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
+                   "specular_reflectance": _clamp1(_spec_scale(ks, 1.0 / _f0(1.5, 1.0))),
+                   "int_ior": 1.5, "ext_ior": 1.0, "alpha": alpha, "distribution": "ggx", "nonlinear": False}
+    return e
+
+
+def _clamp1(v):
+    if isinstance(v, (int, float)):
+        return min(float(v), 1.0)
+    if isinstance(v, dict) and "rgb" in v:
+        return {"rgb": [min(c, 1.0) for c in v["rgb"]]}
+    return v
+
+
+@converter("fallback.plastic_additive_to_plastic")
+def plastic_additive_to_plastic(e: dict, scene: dict) -> dict:
+    """pbrt-v3 plastic (Lambert + microfacet lobe, Fresnel 1.5) -> layered plastic, IOR 1.5."""
+    p = e["params"]
+    e["type"] = "plastic"
+    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.25),
+                   "specular_reflectance": _clamp1(p.get("specular_reflectance", 0.25)),
+                   "int_ior": 1.5, "ext_ior": 1.0, "alpha": p.get("alpha", 0.0),
+                   "distribution": "ggx", "nonlinear": False}
+    return e
+
+
+@converter("fallback.plastic_to_plastic_additive")
+def plastic_to_plastic_additive(e: dict, scene: dict) -> dict:
+    """Layered plastic -> pbrt-v3 plastic: same reflectances and alpha, no layer coupling."""
+    p = e["params"]
+    e["type"] = "plastic_additive"
+    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
+                   "specular_reflectance": p.get("specular_reflectance", 1.0), "alpha": p.get("alpha", 0.0)}
+    return e
+
+
+@converter("fallback.thin_to_dielectric")
+def thin_to_dielectric(e: dict, scene: dict) -> dict:
+    """Thin dielectric sheet -> solid dielectric with the same IOR (refraction now bends rays)."""
+    e["type"] = "dielectric"
+    e["params"].setdefault("alpha_u", 0.0)
+    e["params"].setdefault("alpha_v", 0.0)
+    e["params"].setdefault("distribution", "ggx")
+    return e
+
+
+@converter("fallback.coating_to_base")
+def coating_to_base(e: dict, scene: dict) -> dict:
+    """A dielectric coating over a base: a diffuse base becomes plastic; any other base is kept uncoated."""
+    p = e["params"]
+    base = scene["materials"].get((p.get("bsdf") or {}).get("ref", ""))
+    if base is not None and base["type"] == "diffuse":
+        e["type"] = "plastic"
+        e["params"] = {"diffuse_reflectance": base["params"].get("reflectance", 0.5),
+                       "specular_reflectance": p.get("specular_reflectance", 1.0),
+                       "int_ior": p.get("int_ior", 1.5046), "ext_ior": p.get("ext_ior", 1.000277),
+                       "alpha": p.get("alpha", 0.0), "distribution": p.get("distribution", "beckmann"),
+                       "nonlinear": False}
+        return e
+    if base is None:
+        return {"class": "material", "type": "diffuse", "params": {"reflectance": 0.5}, "id": e.get("id"),
+                "loc": e.get("loc")}
+    out = dict(base)
+    out["id"] = e.get("id")
+    return out
+
+
+@converter("fallback.phong_to_plastic")
+def phong_to_plastic(e: dict, scene: dict) -> dict:
+    """Mitsuba 0.6 phong -> rough plastic with alpha = sqrt(2/(n+2)) (mitsuba.md 1.8)."""
+    p = e["params"]
+    n = float(p.get("exponent", 30.0))
+    e["type"] = "plastic"
+    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
+                   "specular_reflectance": p.get("specular_reflectance", 0.2), "int_ior": 1.5, "ext_ior": 1.0,
+                   "alpha": math.sqrt(2.0 / (n + 2.0)), "distribution": "beckmann", "nonlinear": False}
+    return e
+
+
+@converter("fallback.ward_to_plastic")
+def ward_to_plastic(e: dict, scene: dict) -> dict:
+    """Mitsuba 0.6 ward -> rough plastic with the geometric-mean alpha (anisotropy lost)."""
+    p = e["params"]
+    alpha = math.sqrt(float(p.get("alpha_u", 0.1)) * float(p.get("alpha_v", 0.1)))
+    e["type"] = "plastic"
+    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
+                   "specular_reflectance": p.get("specular_reflectance", 0.2), "int_ior": 1.5, "ext_ior": 1.0,
+                   "alpha": alpha, "distribution": "beckmann", "nonlinear": False}
+    return e
+
+
+@converter("fallback.difftrans_to_translucent")
+def difftrans_to_translucent(e: dict, scene: dict) -> dict:
+    """Diffuse transmitter -> pbrt translucent with Kd = transmittance, reflect 0, transmit 1, Ks 0."""
+    e["type"] = "translucent"
+    e["params"] = {"diffuse": e["params"].get("transmittance", 0.5), "specular": 0.0, "reflect": 0.0,
+                   "transmit": 1.0, "alpha": 0.0}
+    return e
+
+
+@converter("fallback.translucent_to_difftrans")
+def translucent_to_difftrans(e: dict, scene: dict) -> dict:
+    """pbrt translucent -> diffuse transmitter of transmit x Kd (its reflection lobes are lost)."""
+    p = e["params"]
+    t = p.get("transmit", 0.5)
+    t = float(t) if isinstance(t, (int, float)) else 0.5
+    e["type"] = "difftrans"
+    e["params"] = {"transmittance": _spec_scale(p.get("diffuse", 0.25), t)}
+    return e
+
+
+@converter("fallback.uber_to_plastic")
+def uber_to_plastic(e: dict, scene: dict) -> dict:
+    """pbrt uber -> layered plastic with Kd, Ks, eta and the mean alpha (Kr, Kt and opacity lost)."""
+    p = e["params"]
+    alpha = math.sqrt(float(p.get("alpha_u", 0.1)) * float(p.get("alpha_v", 0.1)))
+    eta = p.get("eta", 1.5)
+    e["type"] = "plastic"
+    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.25),
+                   "specular_reflectance": _clamp1(p.get("specular_reflectance", 0.25)),
+                   "int_ior": float(eta) if isinstance(eta, (int, float)) else 1.5, "ext_ior": 1.0,
+                   "alpha": alpha, "distribution": "ggx", "nonlinear": False}
+    return e
+
+
+@converter("fallback.mixture_to_blend")
+def mixture_to_blend(e: dict, scene: dict) -> dict:
+    """N-way mixture (weights w_i) -> nested two-way blends: blend_k mixes the first k with weight w_k / sum(w_1..k)."""
+    p = e["params"]
+    refs = [p[k] for k in sorted(p) if k.startswith("bsdf_")]
+    weights = [float(w) for w in p.get("weights", [])]
+    if len(weights) != len(refs) or not refs:
+        return {"class": "material", "type": "diffuse", "params": {"reflectance": 0.5}, "id": e.get("id")}
+    total = sum(weights)
+    current, acc = refs[0], weights[0]
+    for k in range(1, len(refs)):
+        acc_new = acc + weights[k]
+        w = weights[k] / acc_new if acc_new > 0 else 0.0
+        bid = f"_{e.get('id', 'mixture')}.blend{k}"
+        node = {"class": "material", "type": "blend", "id": bid,
+                "params": {"weight": w, "bsdf_a": current, "bsdf_b": refs[k]}}
+        if k < len(refs) - 1:
+            scene["materials"][bid] = node
+            current = {"ref": bid}
+        acc = acc_new
+    node["id"] = e.get("id")
+    if total < 1.0 - 1e-9:
+        node["params"]["_absorbed"] = 1.0 - total
+    return node
+
+
+@converter("fallback.rectangle_to_mesh")
+def rectangle_to_mesh(e: dict, scene: dict) -> dict:
+    """Mitsuba rectangle -> the same two triangles as an inline mesh (exact)."""
+    e["type"] = "trianglemesh"
+    e["params"].update(meshes.rectangle())
+    return e
+
+
+@converter("fallback.cube_to_mesh")
+def cube_to_mesh(e: dict, scene: dict) -> dict:
+    """Mitsuba cube -> its 12 triangles with per-face normals and uv (exact)."""
+    e["type"] = "trianglemesh"
+    e["params"].update(meshes.cube())
+    return e
+
+
+@converter("fallback.loopsubdiv_to_mesh")
+def loopsubdiv_to_mesh(e: dict, scene: dict) -> dict:
+    """Loop subdivision surface -> its control mesh (subdivision is not applied)."""
+    e["type"] = "trianglemesh"
+    e["params"].pop("levels", None)
+    return e
+
+
+@converter("fallback.mesh_to_ply")
+def mesh_to_ply(e: dict, scene: dict) -> dict:
+    """Inline triangle mesh -> a binary PLY file next to the scene (exact; tangents are not kept)."""
+    p = e["params"]
+    mesh = {k: p.get(k) for k in ("positions", "indices", "normals", "uvs")}
+    if mesh["indices"] is None and np.size(mesh["positions"]) == 9:
+        mesh["indices"] = np.arange(3)
+    path = meshes.write_generated_ply(mesh, e.get("id") or "mesh")
+    keep = {k: v for k, v in p.items() if k not in ("positions", "indices", "normals", "uvs", "tangents")}
+    keep["filename"] = {"file": str(path)}
+    e["type"] = "plymesh"
+    e["params"] = keep
+    return e
+
+
+@converter("fallback.sky_to_constant")
+def sky_to_constant(e: dict, scene: dict) -> dict:
+    """A physical sky -> a constant environment of its scale (the sky's gradient and colour are lost)."""
+    s = e["params"].get("scale", 1.0)
+    return {"class": "light", "type": "constant", "params": {"radiance": float(s) if isinstance(s, (int, float)) else 1.0},
+            "loc": e.get("loc")}
+
+
+@converter("fallback.sun_to_directional")
+def sun_to_directional(e: dict, scene: dict) -> dict:
+    """A sun -> a directional light along its direction (the sun's spectrum and disk are lost)."""
+    d = e["params"].get("sun_direction")
+    d = np.asarray(d if d is not None else [0.0, 1.0, 0.0], dtype=np.float64)
+    d = d / (np.linalg.norm(d) or 1.0)
+    s = e["params"].get("scale", 1.0)
+    return {"class": "light", "type": "directional",
+            "params": {"direction": (-d).tolist(), "irradiance": float(s) if isinstance(s, (int, float)) else 1.0},
+            "loc": e.get("loc")}
+
+
+def _retype(new_type: str, keep: tuple[str, ...]):
+    def fn(e: dict, scene: dict) -> dict:
+        e["type"] = new_type
+        e["params"] = {k: v for k, v in e["params"].items() if k in keep}
+        return e
+    return fn
+
+
+_SAMPLER_KEEP = ("sample_count",)
+_INTEGRATOR_KEEP = ("max_bounces", "rr_depth", "hide_emitters")
+for _name, _type, _keep in [
+    ("sampler_to_halton", "halton", _SAMPLER_KEEP),
+    ("sampler_to_lowdiscrepancy", "lowdiscrepancy", _SAMPLER_KEEP),
+    ("sampler_to_independent", "independent", _SAMPLER_KEEP),
+    ("integrator_to_path", "path", _INTEGRATOR_KEEP),
+    ("integrator_to_volpath", "volpath", _INTEGRATOR_KEEP),
+    ("integrator_to_direct", "direct", ("hide_emitters",)),
+    ("integrator_to_mlt", "mlt", ("max_bounces",)),
+    ("integrator_to_sppm", "sppm", ("max_bounces",)),
+    ("integrator_to_bdpt", "bdpt", ("max_bounces", "rr_depth")),
+]:
+    converter(f"fallback.{_name}")(_retype(_type, _keep))

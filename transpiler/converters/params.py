@@ -1,0 +1,573 @@
+"""Parameter converters that belong to one format's way of spelling a value:
+film file names, crop windows, sampler grids, Mitsuba's sphere centre and
+disk frame, light scales, texture gamma and wrap names. Named in rule tables."""
+from __future__ import annotations
+
+import math
+from pathlib import PurePosixPath
+from typing import Any
+
+import numpy as np
+
+from .. import transforms
+from ..native import Node, Param
+from . import Approx, converter, get
+
+# -- typed values -------------------------------------------------------------
+
+
+@converter("value.identity", inverse="value.identity")
+def identity(v: Any, *_: Any) -> Any:
+    """The value unchanged (used where only the name or slot changes)."""
+    return v
+
+
+@converter("value.mitsuba_blackbody", inverse="value.blackbody_to_mitsuba")
+def mitsuba_blackbody(v: Any) -> dict:
+    """Mitsuba 0.6 <blackbody temperature scale>: absolute Planck radiance x scale, already canonical (mitsuba.md 10)."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    return {"blackbody": float(a[0]), "scale": float(a[1]) if a.size > 1 else 1.0}
+
+
+@converter("value.blackbody_to_mitsuba", inverse="value.mitsuba_blackbody")
+def blackbody_to_mitsuba(v: dict) -> dict:
+    """Canonical blackbody as Mitsuba 0.6 writes it (same units)."""
+    return {"blackbody": float(v["blackbody"]), "scale": float(v.get("scale", 1.0))}
+
+
+@converter("value.srgb")
+def srgb(v: Any) -> Any:
+    """Mitsuba 0.6 <srgb>: sRGB-encoded values, linearised (IEC 61966-2-1), mitsuba.md 1.3."""
+    out = get("color.srgb_to_linear").func(np.asarray(v, dtype=np.float64).reshape(-1))
+    return out
+
+
+@converter("value.to_gray", inverse="value.identity")
+def to_gray(v: Any) -> Any:
+    """A blend weight as one number: an rgb becomes its mean (approximated unless gray); textures pass."""
+    if isinstance(v, dict) and "rgb" in v:
+        r = v["rgb"]
+        mean = float(sum(r) / 3.0)
+        if max(r) - min(r) > 1e-9:
+            return Approx(mean, "a coloured blend weight became its mean")
+        return mean
+    return v
+
+
+@converter("value.numbers", inverse="value.numbers_text")
+def numbers(v: Any) -> list:
+    """A comma/space separated list of numbers in a string (Mitsuba mixturebsdf weights)."""
+    if isinstance(v, str):
+        return [float(x) for x in v.replace(",", " ").split()]
+    return [float(x) for x in np.asarray(v, dtype=np.float64).reshape(-1)]
+
+
+@converter("value.numbers_text", inverse="value.numbers")
+def numbers_text(v: Any) -> str:
+    """Numbers written back as Mitsuba's comma separated string."""
+    return ", ".join(repr(float(x)) for x in v)
+
+
+@converter("value.half", inverse="value.double")
+def half(v: Any) -> Any:
+    """x / 2 (pbrt's checkerboard has 1-uv checks, Mitsuba's 0.5-uv checks; mitsuba.md 8)."""
+    return float(v) / 2.0
+
+
+@converter("value.double", inverse="value.half")
+def double(v: Any) -> Any:
+    """x * 2."""
+    return float(v) * 2.0
+
+
+@converter("value.pbrt_eta", inverse="value.eta_over_ext")
+def pbrt_eta(v: Any) -> Any:
+    """pbrt glass `eta` (relative IOR, outside = vacuum) as the interior IOR."""
+    return float(v)
+
+
+@converter("value.eta_over_ext", inverse="value.pbrt_eta")
+def eta_over_ext(int_ior: Any, ext_ior: Any = 1.0) -> Any:
+    """Interior over exterior IOR: pbrt's relative eta."""
+    ext = float(ext_ior) if isinstance(ext_ior, (int, float)) else 1.0
+    return float(int_ior) / ext if ext > 0 else float(int_ior)
+
+
+@converter("value.mitsuba_ior", inverse="value.identity")
+def mitsuba_ior(v: Any) -> float:
+    """Mitsuba intIOR/extIOR: a number or a named material (`bk7`, `air`; mitsuba.md 5.1)."""
+    if isinstance(v, str):
+        try:
+            return float(v)
+        except ValueError:
+            return get("ior.named").func(v)
+    return float(v)
+
+
+@converter("value.mitsuba_conductor", inverse="value.conductor_to_mitsuba")
+def mitsuba_conductor(name: Any) -> tuple:
+    """Mitsuba conductor `material` preset -> canonical (eta, k): named spectra, `none` = (0, 1) (mitsuba.md 5.2)."""
+    n = str(name)
+    if n.lower() == "none":
+        return (0.0, 1.0)
+    return ({"named": f"metal-{n}-eta"}, {"named": f"metal-{n}-k"})
+
+
+@converter("value.conductor_to_mitsuba", inverse="value.mitsuba_conductor")
+def conductor_to_mitsuba(eta: Any, k: Any) -> str:
+    """Canonical (eta, k) named spectra -> the Mitsuba `material` name."""
+    if isinstance(eta, dict) and "named" in eta:
+        return str(eta["named"]).removeprefix("metal-").removesuffix("-eta")
+    return "none"
+
+
+@converter("value.named_conductor", inverse="value.conductor_spectrum_rgb")
+def named_conductor(v: Any) -> Any:
+    """A conductor eta/k value as given (named spectra stay named)."""
+    return v
+
+
+@converter("value.conductor_spectrum_rgb", inverse="value.named_conductor")
+def conductor_spectrum_rgb(v: Any) -> Any:
+    """A named conductor spectrum reduced to RGB for formats without named spectra."""
+    if isinstance(v, dict) and "named" in v:
+        name = str(v["named"])
+        metal, part = name.removeprefix("metal-").rsplit("-", 1)
+        eta, k = get("spectrum.conductor_rgb").func(metal)
+        rgb = eta if part == "eta" else k
+        return Approx({"rgb": [float(x) for x in np.asarray(rgb).reshape(3)]},
+                      f"spectral {name} reduced to RGB")
+    return v
+
+
+# -- emission -------------------------------------------------------------------
+
+
+def _times(v: Any, s: Any) -> Any:
+    if s is None:
+        return v
+    if isinstance(s, dict) and "rgb" in s:
+        s_rgb = np.asarray(s["rgb"], dtype=np.float64)
+    else:
+        s_rgb = np.full(3, float(s))
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        out = float(v) * s_rgb
+    elif isinstance(v, dict) and "rgb" in v:
+        out = np.asarray(v["rgb"], dtype=np.float64) * s_rgb
+    elif isinstance(v, dict) and "blackbody" in v and np.allclose(s_rgb, s_rgb[0]):
+        return {"blackbody": v["blackbody"], "scale": v.get("scale", 1.0) * float(s_rgb[0])}
+    elif isinstance(v, dict) and "spectrum" in v and np.allclose(s_rgb, s_rgb[0]):
+        pairs = np.asarray(v["spectrum"], dtype=np.float64).reshape(-1, 2).copy()
+        pairs[:, 1] *= s_rgb[0]
+        return {"spectrum": pairs.tolist()}
+    elif np.allclose(s_rgb, 1.0):
+        return v
+    else:
+        return Approx(v, "a scale on a texture or spectrum file was not applied")
+    if np.allclose(out, out[0]):
+        return float(out[0])
+    return {"rgb": [float(x) for x in out]}
+
+
+@converter("emission.scaled", inverse="emission.unscaled")
+def scaled(v: Any, scale: Any = None) -> Any:
+    """pbrt light value x its `scale` spectrum (pbrt.md 7.1): the canonical emission is the product."""
+    return _times(v, scale)
+
+
+@converter("emission.unscaled", inverse="emission.scaled")
+def unscaled(v: Any, scale: Any = None) -> Any:
+    """Canonical emission written with the scale the rule writes (normally 1)."""
+    if scale is None:
+        return v
+    s = scale["rgb"] if isinstance(scale, dict) else [scale] * 3
+    return _times(v, {"rgb": [1.0 / float(x) for x in s]})
+
+
+@converter("emission.float_scale", inverse="emission.identity_scale")
+def float_scale(v: Any) -> Any:
+    """Mitsuba envmap `scale` (a float) as the canonical scale."""
+    return float(v)
+
+
+@converter("emission.identity_scale", inverse="emission.float_scale")
+def identity_scale(v: Any) -> Any:
+    """Canonical envmap scale as Mitsuba's float: a coloured scale becomes its luminance."""
+    if isinstance(v, dict) and "rgb" in v:
+        r = v["rgb"]
+        if max(r) - min(r) > 1e-9:
+            return Approx(0.2126 * r[0] + 0.7152 * r[1] + 0.0722 * r[2], "a coloured environment scale became its luminance")
+        return float(r[0])
+    return float(v) if isinstance(v, (int, float)) else Approx(1.0, "a textured environment scale was dropped")
+
+
+# -- camera and film --------------------------------------------------------------
+
+
+@converter("view.smaller_fov_to_x", inverse="view.x_fov_to_smaller")
+def smaller_fov_to_x(fov: Any, width: Any, height: Any) -> Any:
+    """pbrt `fov` spans the shorter image side (pbrt.md 3); canonical fov spans x."""
+    return get("camera.fov_to_x").func(fov, "smaller", width, height)
+
+
+@converter("view.x_fov_to_smaller", inverse="view.smaller_fov_to_x")
+def x_fov_to_smaller(fov_x: Any, width: Any, height: Any) -> Any:
+    """Canonical x fov to pbrt's shorter-side fov."""
+    return get("camera.fov_from_x").func(fov_x, "smaller", width, height)
+
+
+@converter("view.mitsuba_fov_to_x", inverse="view.x_fov_to_mitsuba")
+def mitsuba_fov_to_x(fov: Any, axis: Any, width: Any, height: Any) -> Any:
+    """Mitsuba `fov` along `fovAxis` (default x) to canonical x fov (mitsuba.md 2)."""
+    return get("camera.fov_to_x").func(fov, str(axis or "x"), width, height)
+
+
+@converter("view.x_fov_to_mitsuba", inverse="view.mitsuba_fov_to_x")
+def x_fov_to_mitsuba(fov_x: Any, axis: Any, width: Any, height: Any) -> Any:
+    """Canonical x fov along the fovAxis the rule writes."""
+    return get("camera.fov_from_x").func(fov_x, str(axis or "x"), width, height)
+
+
+_EXT = {".exr": "exr", ".png": "png", ".tga": "tga", ".pfm": "pfm", ".jpg": "jpeg", ".jpeg": "jpeg", ".hdr": "hdr"}
+
+
+@converter("film.filename_to_format", inverse="film.format_to_filename")
+def filename_to_format(name: Any) -> str:
+    """pbrt picks the image format from the film filename's extension (pbrt.md 4.1)."""
+    return _EXT.get(PurePosixPath(str(name)).suffix.lower(), "exr")
+
+
+@converter("film.format_to_filename", inverse="film.filename_to_format")
+def format_to_filename(fmt: Any) -> str:
+    """An output file name with the canonical format's extension."""
+    ext = {v: k for k, v in _EXT.items() if k != ".jpeg"}.get(str(fmt), ".exr")
+    return "render" + ext
+
+
+_MTS_FMT = {"openexr": "exr", "exr": "exr", "rgbe": "hdr", "hdr": "hdr", "pfm": "pfm", "png": "png", "jpeg": "jpeg",
+            "jpg": "jpeg"}
+
+
+@converter("film.mitsuba_format", inverse="film.format_to_mitsuba")
+def mitsuba_format(v: Any) -> str:
+    """Mitsuba fileFormat names to canonical file formats."""
+    return _MTS_FMT.get(str(v).lower(), str(v).lower())
+
+
+@converter("film.format_to_mitsuba", inverse="film.mitsuba_format")
+def format_to_mitsuba(v: Any) -> Any:
+    """Canonical file format as Mitsuba's fileFormat."""
+    return {"exr": "openexr", "hdr": "rgbe"}.get(str(v), str(v))
+
+
+@converter("film.stops_to_scale", inverse="film.scale_to_stops")
+def stops_to_scale(e: Any) -> float:
+    """Mitsuba ldrfilm `exposure` in stops -> a linear multiplier 2^e (mitsuba.md 3)."""
+    return float(2.0 ** float(e))
+
+
+@converter("film.scale_to_stops", inverse="film.stops_to_scale")
+def scale_to_stops(s: Any) -> Any:
+    """A linear multiplier as stops; a non-positive multiplier cannot be one."""
+    s = float(s)
+    if s <= 0:
+        return Approx(0.0, "a film scale <= 0 has no exposure in stops")
+    return math.log2(s)
+
+
+def _full(width: int, height: int, off_x, off_y, cw, ch):
+    w, h = int(width), int(height)
+    ox = 0 if off_x is None else int(off_x)
+    oy = 0 if off_y is None else int(off_y)
+    cw = w if cw is None else int(cw)
+    ch = h if ch is None else int(ch)
+    return [ox / w, (ox + cw) / w, oy / h, (oy + ch) / h]
+
+
+@converter("film.mitsuba_crop_window", inverse="film.crop_offset_x")
+def mitsuba_crop_window(off_x: Any, off_y: Any, cw: Any, ch: Any, width: Any, height: Any) -> list:
+    """Mitsuba crop offset/size in pixels -> canonical crop window [x0, x1, y0, y1] in NDC, y from the top."""
+    return _full(width, height, off_x, off_y, cw, ch)
+
+
+def _px(window: Any, i: int, size: Any) -> int:
+    return int(round(float(window[i]) * int(size)))
+
+
+def _wh(args: tuple) -> tuple[int, int]:
+    """The film width and height: the last two converter arguments."""
+    return int(args[-2]), int(args[-1])
+
+
+@converter("film.crop_offset_x", inverse="film.mitsuba_crop_window")
+def crop_offset_x(window: Any, *args: Any) -> int:
+    """Crop window -> Mitsuba cropOffsetX (pixels)."""
+    width, height = _wh(args)
+    return _px(window, 0, width)
+
+
+@converter("film.crop_offset_y", inverse="film.crop_offset_y")
+def crop_offset_y(window: Any, *args: Any) -> int:
+    """Crop window -> Mitsuba cropOffsetY (pixels)."""
+    width, height = _wh(args)
+    return _px(window, 2, height)
+
+
+@converter("film.crop_width", inverse="film.crop_width")
+def crop_width(window: Any, *args: Any) -> int:
+    """Crop window -> Mitsuba cropWidth (pixels)."""
+    width, height = _wh(args)
+    return _px(window, 1, width) - _px(window, 0, width)
+
+
+@converter("film.crop_height", inverse="film.crop_height")
+def crop_height(window: Any, *args: Any) -> int:
+    """Crop window -> Mitsuba cropHeight (pixels)."""
+    width, height = _wh(args)
+    return _px(window, 3, height) - _px(window, 2, height)
+
+
+@converter("sampler.stratified_count", inverse="sampler.count_to_xsamples")
+def stratified_count(xs: Any, ys: Any = 4) -> int:
+    """pbrt stratified xsamples x ysamples -> samples per pixel (pbrt.md 4.2)."""
+    return int(xs) * int(ys if ys is not None else 4)
+
+
+@converter("sampler.count_to_xsamples", inverse="sampler.stratified_count")
+def count_to_xsamples(n: Any, *_: Any) -> Any:
+    """Samples per pixel -> the side of the square stratified grid (rounded up)."""
+    side = max(1, math.isqrt(max(int(n) - 1, 0)) + 1) if int(n) > 1 else 1
+    if side * side != int(n):
+        return Approx(side, f"{n} samples is not a square; the grid holds {side * side}")
+    return side
+
+
+@converter("sampler.count_to_ysamples")
+def count_to_ysamples(n: Any) -> int:
+    """Samples per pixel -> ysamples of the square grid."""
+    return max(1, math.isqrt(max(int(n) - 1, 0)) + 1) if int(n) > 1 else 1
+
+
+# -- shapes ---------------------------------------------------------------------
+
+
+def _mat(m: Any) -> np.ndarray:
+    return np.eye(4) if m is None else np.asarray(m, dtype=np.float64).reshape(4, 4)
+
+
+@converter("shape.mitsuba_sphere_to_world", inverse="shape.world_to_mitsuba_sphere")
+def mitsuba_sphere_to_world(to_world: Any, center: Any = None) -> np.ndarray:
+    """Mitsuba sphere `center` folded into the transform: to_world . Translate(center) (mitsuba.md 7)."""
+    c = np.zeros(3) if center is None else np.asarray(center, dtype=np.float64).reshape(3)
+    return _mat(to_world) @ transforms.translate(*c)
+
+
+@converter("shape.world_to_mitsuba_sphere", inverse="shape.mitsuba_sphere_to_world")
+def world_to_mitsuba_sphere(to_world: Any, *_: Any) -> np.ndarray:
+    """Canonical sphere transform written as Mitsuba's toWorld (the centre stays at the origin)."""
+    return _mat(to_world)
+
+
+@converter("shape.mitsuba_disk", inverse="shape.disk_to_mitsuba")
+def mitsuba_disk(to_world: Any) -> tuple:
+    """Mitsuba's unit disk at z = 0: canonical (to_world, radius 1, height 0) (mitsuba.md 7)."""
+    return (_mat(to_world), 1.0, 0.0)
+
+
+@converter("shape.disk_to_mitsuba", inverse="shape.mitsuba_disk")
+def disk_to_mitsuba(to_world: Any, radius: Any = 1.0, height: Any = 0.0) -> np.ndarray:
+    """A disk of radius r at height h as Mitsuba's unit disk: to_world . T(0,0,h) . S(r,r,1)."""
+    r = 1.0 if radius is None else float(radius)
+    h = 0.0 if height is None else float(height)
+    return _mat(to_world) @ transforms.translate(0, 0, h) @ transforms.scale(r, r, 1.0)
+
+
+@converter("shape.mitsuba_cylinder", inverse="shape.cylinder_p0")
+def mitsuba_cylinder(p0: Any, p1: Any, to_world: Any) -> tuple:
+    """Mitsuba cylinder p0 -> p1 as canonical (to_world, z_min 0, z_max |p1 - p0|) along local +z."""
+    a = np.zeros(3) if p0 is None else np.asarray(p0, dtype=np.float64).reshape(3)
+    b = np.array([0.0, 0.0, 1.0]) if p1 is None else np.asarray(p1, dtype=np.float64).reshape(3)
+    d = b - a
+    length = float(np.linalg.norm(d))
+    if length == 0.0:
+        raise ValueError("cylinder p0 and p1 coincide")
+    frame = transforms.look_at_to_world(a, b, _perp(d / length))
+    return (_mat(to_world) @ frame, 0.0, length)
+
+
+def _perp(d: np.ndarray) -> np.ndarray:
+    a = np.array([1.0, 0.0, 0.0]) if abs(d[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    return np.cross(d, a)
+
+
+@converter("shape.cylinder_p0", inverse="shape.mitsuba_cylinder")
+def cylinder_p0(to_world: Any, z_min: Any, z_max: Any, *_: Any) -> list:
+    """Canonical cylinder z range -> Mitsuba p0 = (0, 0, z_min) in the written toWorld frame."""
+    return [0.0, 0.0, float(z_min)]
+
+
+@converter("shape.cylinder_p1", inverse="shape.cylinder_p1")
+def cylinder_p1(z_max: Any, *_: Any) -> list:
+    """Canonical cylinder z_max -> Mitsuba p1 = (0, 0, z_max)."""
+    return [0.0, 0.0, float(z_max)]
+
+
+@converter("shape.mitsuba_point_position", inverse="shape.position_to_mitsuba")
+def mitsuba_point_position(position: Any, to_world: Any = None) -> list:
+    """Mitsuba point light: `position`, or toWorld applied to the origin (mitsuba.md 6)."""
+    p = np.zeros(3) if position is None else np.asarray(position, dtype=np.float64).reshape(3)
+    h = _mat(to_world) @ np.append(p, 1.0)
+    return (h[:3] / h[3]).tolist()
+
+
+@converter("shape.position_to_mitsuba", inverse="shape.mitsuba_point_position")
+def position_to_mitsuba(position: Any, *_: Any) -> list:
+    """Canonical position written as Mitsuba's `position`."""
+    return [float(x) for x in np.asarray(position, dtype=np.float64).reshape(3)]
+
+
+@converter("shape.mitsuba_direction", inverse="shape.direction_to_mitsuba")
+def mitsuba_direction(direction: Any, to_world: Any = None) -> list:
+    """Mitsuba directional `direction`, or toWorld's +z (mitsuba.md 6): the direction light travels."""
+    if direction is None:
+        d = _mat(to_world)[:3, 2]
+    else:
+        d = _mat(to_world)[:3, :3] @ np.asarray(direction, dtype=np.float64).reshape(3)
+    n = np.linalg.norm(d)
+    if n == 0:
+        raise ValueError("directional light direction has zero length")
+    return (d / n).tolist()
+
+
+@converter("shape.direction_to_mitsuba", inverse="shape.mitsuba_direction")
+def direction_to_mitsuba(direction: Any, *_: Any) -> list:
+    """Canonical direction written as Mitsuba's `direction`."""
+    return [float(x) for x in np.asarray(direction, dtype=np.float64).reshape(3)]
+
+
+@converter("spot.mitsuba_beam", inverse="value.identity")
+def mitsuba_beam(beam: Any, cutoff: Any) -> float:
+    """Mitsuba spot beamWidth; absent, it is 3/4 of cutoffAngle (mitsuba.md 6)."""
+    c = 20.0 if cutoff is None else float(cutoff)
+    return 0.75 * c if beam is None else float(beam)
+
+
+# -- textures ----------------------------------------------------------------------
+
+
+_SRGB_EXT = {".png", ".tga", ".jpg", ".jpeg", ".bmp"}
+
+
+@converter("texture.pbrt3_gamma", inverse="texture.gamma_to_pbrt3")
+def pbrt3_gamma(flag: Any, filename: Any = None) -> Any:
+    """pbrt-v3 imagemap `gamma` bool (default true for .png/.tga): canonical gamma "srgb" or 1.0 (pbrt.md 9.3)."""
+    if flag is None:
+        ext = PurePosixPath(str((filename or {}).get("file", "") if isinstance(filename, dict) else filename or "")).suffix.lower()
+        flag = ext in (".png", ".tga")
+    return "srgb" if flag else 1.0
+
+
+@converter("texture.gamma_to_pbrt3", inverse="texture.pbrt3_gamma")
+def gamma_to_pbrt3(gamma: Any, *_: Any) -> Any:
+    """Canonical gamma as pbrt-v3's bool: sRGB -> true, 1 -> false; other gammas approximated."""
+    if gamma == "srgb":
+        return True
+    g = float(gamma)
+    if abs(g - 1.0) < 1e-9:
+        return False
+    return Approx(g > 1.5, f"pbrt-v3 images are sRGB or linear; gamma {g} approximated by {'sRGB' if g > 1.5 else 'linear'}")
+
+
+@converter("texture.mitsuba_gamma", inverse="texture.gamma_to_mitsuba")
+def mitsuba_gamma(g: Any, filename: Any = None) -> Any:
+    """Mitsuba bitmap `gamma`: absent = sRGB for 8-bit formats and linear for EXR/HDR, -1 = sRGB (mitsuba.md 8)."""
+    if g is None:
+        ext = PurePosixPath(str(filename.get("file", "") if isinstance(filename, dict) else filename or "")).suffix.lower()
+        return "srgb" if ext in _SRGB_EXT else 1.0
+    g = float(g)
+    return "srgb" if g == -1.0 else g
+
+
+@converter("texture.gamma_to_mitsuba", inverse="texture.mitsuba_gamma")
+def gamma_to_mitsuba(gamma: Any, *_: Any) -> float:
+    """Canonical gamma as Mitsuba's: sRGB -> -1."""
+    return -1.0 if gamma == "srgb" else float(gamma)
+
+
+@converter("texture.mitsuba_wrap", inverse="texture.wrap_to_mitsuba")
+def mitsuba_wrap(v: Any) -> str:
+    """Mitsuba wrapMode (repeat, mirror, clamp, zero, one) in canonical names (zero -> black)."""
+    return {"zero": "black"}.get(str(v), str(v))
+
+
+@converter("texture.wrap_to_mitsuba", inverse="texture.mitsuba_wrap")
+def wrap_to_mitsuba(v: Any) -> str:
+    """Canonical wrap mode as Mitsuba's."""
+    return {"black": "zero"}.get(str(v), str(v))
+
+
+@converter("texture.pbrt_wrap", inverse="texture.wrap_to_pbrt")
+def pbrt_wrap(v: Any) -> str:
+    """pbrt wrap (repeat, black, clamp) is already canonical."""
+    return str(v)
+
+
+@converter("texture.wrap_to_pbrt", inverse="texture.pbrt_wrap")
+def wrap_to_pbrt(v: Any) -> Any:
+    """Canonical wrap as pbrt's: mirror and one have no pbrt counterpart."""
+    v = str(v)
+    if v in ("repeat", "black", "clamp"):
+        return v
+    return Approx("repeat" if v == "mirror" else "clamp", f"pbrt-v3 has no {v!r} wrap mode")
+
+
+@converter("texture.pbrt3_filter", inverse="texture.filter_to_pbrt3")
+def pbrt3_filter(trilinear: Any) -> str:
+    """pbrt-v3 imagemap `trilinear` (false = EWA) as a canonical filter name."""
+    return "trilinear" if trilinear else "ewa"
+
+
+@converter("texture.filter_to_pbrt3", inverse="texture.pbrt3_filter")
+def filter_to_pbrt3(name: Any) -> Any:
+    """Canonical filter as pbrt-v3's trilinear flag (bilinear and nearest become trilinear)."""
+    if name == "ewa":
+        return False
+    if name == "trilinear":
+        return True
+    return Approx(True, f"pbrt-v3 filters images with EWA or trilinear MIP-mapping, not {name}")
+
+
+# -- media -------------------------------------------------------------------------
+
+
+@converter("phase.g_of", inverse="phase.node_of_g")
+def g_of(node: Any) -> Any:
+    """A Mitsuba phase function node as Henyey-Greenstein g: isotropic 0, hg its g (default 0.8)."""
+    if isinstance(node, Node):
+        if node.type == "isotropic":
+            return 0.0
+        if node.type == "hg":
+            p = node.params.get("g")
+            return float(p.value) if p is not None else 0.8
+        return Approx(0.0, f"phase function {node.type!r} became isotropic")
+    return float(node)
+
+
+@converter("phase.node_of_g", inverse="phase.g_of")
+def node_of_g(g: Any) -> Node:
+    """Henyey-Greenstein g as a Mitsuba phase node (isotropic when g = 0)."""
+    if float(g) == 0.0:
+        return Node(kind="phase", type="isotropic")
+    return Node(kind="phase", type="hg", params={"g": Param("float", float(g))})
+
+
+@converter("medium.sigma_t_albedo", inverse="medium.sigma_s_of")
+def sigma_t_albedo(sigma_t: Any, albedo: Any) -> Any:
+    """Mitsuba sigmaT + albedo -> sigma_s = albedo * sigma_t (sigma_a is the rest)."""
+    return _times(albedo if albedo is not None else 1.0, sigma_t)
+
+
+@converter("medium.sigma_s_of", inverse="medium.sigma_t_albedo")
+def sigma_s_of(sigma_s: Any, *_: Any) -> Any:
+    """Canonical sigma_s unchanged."""
+    return sigma_s
