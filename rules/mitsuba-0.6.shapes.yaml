@@ -73,7 +73,7 @@ classes:
       - native: heightfield
         drop: "height fields are not converted yet"
     fallbacks:
-      trianglemesh: {converter: fallback.mesh_to_ply, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
+      trianglemesh: {exact: true, converter: fallback.mesh_to_ply, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
       loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}
   instance:
     rules:

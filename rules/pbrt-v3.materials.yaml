@@ -52,6 +52,7 @@ classes:
         fixed:
           distribution: {value: ggx, reason: "pbrt-v3 metal is Trowbridge-Reitz (GGX) only; the Beckmann alpha is used as the GGX alpha"}
           specular_reflectance: {value: 1, reason: "pbrt-v3 metal has no specular reflectance factor"}
+          ext_ior: {value: 1.0, tolerance: 0.001, reason: "pbrt-v3 conductors sit in vacuum"}
         params:
           eta: {canonical: eta, type: spectrum, default: {named: metal-Cu-eta}, converter: value.named_conductor,
                 note: "default copper (src/materials/metal.cpp CopperN)"}

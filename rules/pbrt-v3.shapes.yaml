@@ -74,8 +74,8 @@ classes:
       - native: curve
         drop: "curves are not converted yet"
     fallbacks:
-      rectangle: {converter: fallback.rectangle_to_mesh, reason: "pbrt-v3 has no rectangle; two triangles (exact)"}
-      cube: {converter: fallback.cube_to_mesh, reason: "pbrt-v3 has no cube; twelve triangles (exact)"}
+      rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "pbrt-v3 has no rectangle; two triangles (exact)"}
+      cube: {exact: true, converter: fallback.cube_to_mesh, reason: "pbrt-v3 has no cube; twelve triangles (exact)"}
   instance:
     rules:
       - native: instance

@@ -133,7 +133,9 @@ def conductor_spectrum_rgb(v: Any) -> Any:
     if isinstance(v, dict) and "named" in v:
         name = str(v["named"])
         metal, part = name.removeprefix("metal-").rsplit("-", 1)
-        eta, k = get("spectrum.conductor_rgb").func(metal)
+        from . import unwrap
+
+        (eta, k), _ = unwrap(get("spectrum.conductor_rgb").func(metal))
         rgb = eta if part == "eta" else k
         return Approx({"rgb": [float(x) for x in np.asarray(rgb).reshape(3)]},
                       f"spectral {name} reduced to RGB")

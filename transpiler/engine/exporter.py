@@ -177,7 +177,7 @@ class Exporter:
             conv = converters.get(fb["converter"])
             before = canonical.describe(e)
             e = conv.func(copy.deepcopy(e), self.scene)
-            self.report.add("export", before, "approximated", converter=conv.name,
+            self.report.add("export", before, "converted" if fb.get("exact") else "approximated", converter=conv.name,
                             reason=f"{fb['reason']} (now {e['type']})", source=e.get("loc"))
         self.report.add("export", canonical.describe(e), "dropped",
                         reason=f"{self.table.format} has no {cls} of this kind and no fallback for it",
