@@ -150,6 +150,8 @@ def _times(v: Any, s: Any) -> Any:
         return v
     if isinstance(s, dict) and "rgb" in s:
         s_rgb = np.asarray(s["rgb"], dtype=np.float64)
+    elif isinstance(s, (list, tuple, np.ndarray)):
+        s_rgb = np.resize(np.asarray(s, dtype=np.float64).reshape(-1), 3)
     else:
         s_rgb = np.full(3, float(s))
     if isinstance(v, (int, float)) and not isinstance(v, bool):

@@ -31,6 +31,10 @@ class Importer:
         self.report = report
         self.scene = canonical.new_scene({"file": str(native.source), "format": native.format})
         self.by_id: dict[str, Node] = {n.id: n for n in native.nodes if n.id}
+        # Ids of nested elements too (a Mitsuba bsdf with an id inside a bumpmap).
+        for key, node in (native.extra.get("ids") or {}).items():
+            if isinstance(node, Node):
+                self.by_id.setdefault(key, node)
         self.first: dict[str, Node] = {}
         for n in native.nodes:
             self.first.setdefault(n.kind, n)
