@@ -130,11 +130,6 @@ classes:
         import: false
         unwrap: bsdf
         merge: {param: bumpmap, from: map, type: float_texture}
-      - native: __mask
-        canonical: mask
-        import: false
-        unwrap: bsdf
-        approximate: "pbrt-v3 has no opacity material; the opacity is dropped (a shape alpha texture would cut it)"
       - native: disney
         drop: "the Disney material has no counterpart yet"
       - native: fourier
@@ -156,4 +151,5 @@ classes:
       phong: {converter: fallback.phong_to_plastic, reason: "pbrt-v3 has no Phong BRDF; alpha = sqrt(2/(n+2))"}
       ward: {converter: fallback.ward_to_plastic, reason: "pbrt-v3 has no Ward BRDF"}
       difftrans: {converter: fallback.difftrans_to_translucent, reason: "diffuse transmission as translucent with Ks = 0, reflect = 0, transmit = 1"}
+      mask: {converter: fallback.mask_to_uber, reason: "pbrt-v3 has no opacity wrapper; uber carries the opacity over a diffuse base (as Bitterli's pbrt exports do), any other base loses it"}
       mixture: {converter: fallback.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixes"}

@@ -2,11 +2,12 @@
 converting the Mitsuba file to pbrt-v3 gives the reference pbrt file's camera,
 resolution, light emission and material types, compared on canonical trees.
 
-Which pass and why not: every pair compares camera, resolution and emission.
-Material types are compared where the reference uses the same mapping as ours
-(Mitsuba diffuse -> matte, conductor -> metal, dielectric -> glass,
-roughplastic -> substrate); the reference's hand choices that differ are listed
-in KNOWN_TYPE_DIFFERENCES with the reason.
+Which pass and why not: all 12 pairs match in camera (position, direction, up,
+fov within 0.01 degrees) and resolution. Emission values match in 11; `lamp` is
+listed in NO_AREA_COMPARE with the reason. Material types match for every shared
+material name (diffuse -> matte, conductor -> metal/mirror, dielectric -> glass,
+roughplastic -> substrate, mask over diffuse -> uber) except the two listed in
+KNOWN_TYPE_DIFFERENCES, where the reference made a different hand choice.
 """
 from __future__ import annotations
 
@@ -24,6 +25,28 @@ PAIRS = sorted(p.stem for p in (BASE / "mitsuba").glob("*.xml") if (BASE / "pbrt
 def camera(tree):
     m = np.asarray(tree["camera"]["params"]["to_world"])
     return m[:3, 3], m[:3, 2], m[:3, 1], tree["camera"]["params"]["fov"]
+
+
+def inner_type(tree, mid):
+    """The canonical type of a material under its twosided/bumpmap/mask wrappers."""
+    while True:
+        m = tree["materials"][mid]
+        ref = m["params"].get("bsdf")
+        if m["type"] in ("twosided", "bumpmap", "mask") and isinstance(ref, dict):
+            mid = ref["ref"]
+            continue
+        return m["type"]
+
+
+# (scene, material) -> (our type, the reference's type, why they differ).
+KNOWN_TYPE_DIFFERENCES = {
+    ("bathroom", "BulbGlass"): ("dielectric", "uber",
+                                "Mitsuba thindielectric: the reference fakes thin glass with uber's Kt; we fall back "
+                                "to a solid dielectric (reported as approximated)"),
+    ("material-testball", "Material"): ("conductor", "substrate",
+                                        "Mitsuba coating over roughconductor: we keep the conductor and drop the coat "
+                                        "(reported); the reference chose substrate"),
+}
 
 
 def emissions(tree):
@@ -50,11 +73,21 @@ def test_mitsuba_to_pbrt_matches_the_reference(name, tmp_path):
     assert abs(fg - fr) < 0.01, (fg, fr)
     for key in ("width", "height"):
         assert got["film"]["params"][key] == ref["film"]["params"][key]
+    for mid in sorted(set(got["materials"]) & set(ref["materials"])):
+        if mid.startswith("_"):
+            continue
+        ours, theirs = inner_type(got, mid), inner_type(ref, mid)
+        if (name, mid) in KNOWN_TYPE_DIFFERENCES:
+            assert (ours, theirs) == KNOWN_TYPE_DIFFERENCES[(name, mid)][:2]
+        else:
+            assert ours == theirs, (mid, ours, theirs)
     if name not in NO_AREA_COMPARE:
         eg, er = emissions(got), emissions(ref)
         assert eg.shape == er.shape and np.allclose(eg, er, rtol=1e-5), (eg, er)
 
 
-# Scenes whose reference pbrt file lights the scene differently (not an area-light match).
-NO_AREA_COMPARE = {"classroom", "dining-room", "gray-white-room", "material-testball", "teapot", "lamp",
-                   "modern_living_room"}
+# Scenes whose area lights are not compared, with the reason.
+NO_AREA_COMPARE = {
+    "lamp": "its area lights sit on OBJ meshes; pbrt-v3 cannot read OBJ and OBJ->PLY conversion comes with "
+            "issue 3, so those shapes are dropped (and reported) for now",
+}

@@ -281,3 +281,31 @@ for _name, _type, _keep in [
     ("integrator_to_bdpt", "bdpt", ("max_bounces", "rr_depth")),
 ]:
     converter(f"fallback.{_name}")(_retype(_type, _keep))
+
+
+@converter("fallback.mask_to_uber")
+def mask_to_uber(e: dict, scene: dict) -> dict:
+    """An opacity mask: over a (two-sided) diffuse base it becomes pbrt's uber with Kd and opacity
+    (the mapping Bitterli's pbrt exports use); over any other base the base is kept and opacity lost."""
+    p = e["params"]
+    ref = (p.get("bsdf") or {}).get("ref")
+    base, sided = scene["materials"].get(ref), False
+    if base is not None and base["type"] == "twosided":
+        sided = True
+        base = scene["materials"].get((base["params"].get("bsdf") or {}).get("ref", ""))
+    if base is None:
+        return {"class": "material", "type": "diffuse", "params": {"reflectance": 0.5}, "id": e.get("id")}
+    if base["type"] != "diffuse":
+        out = dict(base)
+        out["id"] = e.get("id")
+        return out
+    uber_id = f"_{e.get('id') or 'mask'}.uber"
+    scene["materials"][uber_id] = {
+        "class": "material", "type": "uber", "id": uber_id, "loc": e.get("loc"),
+        "params": {"diffuse_reflectance": base["params"].get("reflectance", 0.5), "specular_reflectance": 0.0,
+                   "mirror_reflectance": 0.0, "transmittance": 0.0, "alpha_u": 0.0, "alpha_v": 0.0,
+                   "eta": 1.5, "opacity": p.get("opacity", 0.5)}}
+    if sided:
+        return {"class": "material", "type": "twosided", "id": e.get("id"), "loc": e.get("loc"),
+                "params": {"bsdf": {"ref": uber_id}}}
+    return dict(scene["materials"][uber_id], id=e.get("id"))

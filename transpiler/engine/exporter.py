@@ -32,7 +32,10 @@ _EXTRA_KEYS = {"reverse_orientation", "datatype"}
 class Exporter:
     def __init__(self, table: RuleTable, scene: dict, report: Report):
         self.table = table
-        self.scene = scene
+        # Fallbacks may add helper elements; they go into a copy, never into the caller's tree.
+        self.scene = dict(scene)
+        for key in ("materials", "textures", "media"):
+            self.scene[key] = dict(scene[key])
         self.report = report
         self.out = NativeScene(format=table.format, source=Path(scene.get("source", {}).get("file", "")))
         self._materials: dict[tuple, str | None] = {}
@@ -62,9 +65,14 @@ class Exporter:
                 self.out.nodes.append(node)
         # Named materials and textures nothing references are kept, so that no
         # definition disappears silently; anonymous unused ones are reported.
-        for mid, m in self.scene["materials"].items():
+        for mid in list(self.scene["materials"]):
             if not mid.startswith("_"):
                 self.material(mid)
+        referenced = {k[0] for k, v in self._materials.items() if v}
+        for mid, m in list(self.scene["materials"].items()):
+            if mid.startswith("_") and mid not in referenced and not _inner_of_any(mid, self.scene["materials"]):
+                self.report.add("export", canonical.describe(m), "dropped",
+                                reason="no shape or material references it", source=m.get("loc"))
         for tid in self.scene["textures"]:
             if not tid.startswith("_") and not any(k[0] == tid for k in self._textures):
                 self.texture(tid)
@@ -388,3 +396,12 @@ def _thaw(v: Any) -> Any:
 def _public(name: str | None) -> str | None:
     """A name worth keeping in the output: not one the importer generated."""
     return name if name and not name.startswith("_") else None
+
+
+def _inner_of_any(mid: str, materials: dict) -> bool:
+    """True when some material refers to `mid` (so it was written through that material)."""
+    for m in materials.values():
+        for v in m["params"].values():
+            if isinstance(v, dict) and v.get("ref") == mid:
+                return True
+    return False
