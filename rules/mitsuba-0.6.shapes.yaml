@@ -138,7 +138,7 @@ classes:
         params:
           sigmaA: {canonical: sigma_a, type: spectrum}
           sigmaS: {canonical: sigma_s, type: spectrum}
-          sigmaT: {canonical: ~, type: spectrum}
+          sigmaT: {canonical: sigma_a, type: spectrum, export: false, converter: medium.sigma_a_of, args: [albedo]}
           albedo: {canonical: sigma_s, type: spectrum, export: false, converter: medium.sigma_t_albedo, args: [sigmaT]}
           scale: {canonical: scale, type: float, default: 1}
           "@phase0": {canonical: g, type: float, default: 0, converter: phase.g_of}

@@ -76,8 +76,8 @@ classes:
           eta: {canonical: int_ior, type: float_texture, default: 1.5, converter: value.pbrt_eta, export_args: [ext_ior]}
           index: {canonical: int_ior, type: float_texture, export: false}
           remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt3_remap_ok, export_args: [alpha_u, alpha_v]}
-          uroughness: {canonical: alpha_u, type: float_texture, default: 0, converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
-          vroughness: {canonical: alpha_v, type: float_texture, default: 0, converter: roughness.pbrt3_to_alpha, args: [remaproughness]}
+          uroughness: {canonical: alpha_u, type: float_texture, default: 0, converter: roughness.pbrt3_dielectric_to_alpha, args: [remaproughness]}
+          vroughness: {canonical: alpha_v, type: float_texture, default: 0, converter: roughness.pbrt3_dielectric_to_alpha, args: [remaproughness]}
           bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
       - native: translucent
         canonical: translucent

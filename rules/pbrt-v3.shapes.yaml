@@ -34,12 +34,12 @@ classes:
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           "@reverse_orientation": {canonical: flip_normals, default: false}
-          indices: {canonical: indices, type: integers}
-          P: {canonical: positions, type: point}
-          N: {canonical: normals, type: normal}
-          S: {canonical: tangents, type: vector}
-          uv: {canonical: uvs, type: floats}
-          st: {canonical: uvs, type: floats, export: false}
+          indices: {canonical: indices, type: integers, converter: array.rows3, note: "canonical meshes are N x 3 / N x 2 arrays"}
+          P: {canonical: positions, type: point, converter: array.rows3}
+          N: {canonical: normals, type: normal, converter: array.rows3}
+          S: {canonical: tangents, type: vector, converter: array.rows3}
+          uv: {canonical: uvs, type: floats, converter: array.rows2}
+          st: {canonical: uvs, type: floats, export: false, converter: array.rows2}
           faceIndices: {canonical: face_indices, type: integers}
           alpha: {canonical: alpha, type: float_texture}
           shadowalpha: {canonical: shadow_alpha, type: float_texture}
@@ -59,8 +59,8 @@ classes:
           "@reverse_orientation": {canonical: flip_normals, default: false}
           levels: {canonical: levels, type: integer, default: 3}
           nlevels: {canonical: levels, type: integer, export: false}
-          indices: {canonical: indices, type: integers}
-          P: {canonical: positions, type: point}
+          indices: {canonical: indices, type: integers, converter: array.rows3}
+          P: {canonical: positions, type: point, converter: array.rows3}
       - native: cone
         drop: "cones are tessellated only from issue 3 on"
       - native: paraboloid

@@ -31,8 +31,8 @@ classes:
           uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
                    note: "Mitsuba's checks are 0.5 uv wide, pbrt's 1 uv (mitsuba.md 8)"}
           vscale: {canonical: vscale, type: float, default: 1, converter: value.half}
-          udelta: {canonical: uoffset, type: float, default: 0}
-          vdelta: {canonical: voffset, type: float, default: 0}
+          udelta: {canonical: uoffset, type: float, default: 0, converter: value.half}
+          vdelta: {canonical: voffset, type: float, default: 0, converter: value.half}
       - native: scale
         canonical: scale
         params:

@@ -18,13 +18,14 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report)
     def visit(node: Node) -> None:
         for name, p in list(node.params.items()):
             v = p.value
-            if isinstance(v, dict) and "file" in v:
-                src = Path(v["file"])
+            key = "file" if isinstance(v, dict) and "file" in v else "spectrum_file"
+            if isinstance(v, dict) and key in v:
+                src = Path(v[key])
                 if not src.is_file():
                     where = f"{node.kind} {node.id or node.type} parameter {name!r}"
                     if missing == "warn":
                         report.add("export", where, "dropped", reason=f"referenced file {src} is missing; path kept")
-                        p.value = _relative(src, source_dir)
+                        p.value = _relative(src, source_dir) if key == "file" else {key: _relative(src, source_dir)}
                         continue
                     raise ConversionError(f"{where}: referenced file not found: {src}")
                 rel = plan.get(src)
@@ -37,7 +38,7 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report)
                         rel = f"{stem}-{k}.{ext}" if dot else f"{base}-{k}"
                     used.add(rel)
                     plan[src] = rel
-                p.value = rel
+                p.value = rel if key == "file" else {key: rel}
         for child in node.children.values():
             if isinstance(child, Node):
                 visit(child)

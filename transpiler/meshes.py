@@ -25,7 +25,7 @@ def generated_dir() -> Path:
 def rectangle() -> dict:
     """Mitsuba `rectangle`: [-1,1]^2 in z=0, normal +z, uv = ((x+1)/2, (y+1)/2) (mitsuba.md 7)."""
     p = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], dtype=np.float64)
-    return {"positions": p, "indices": np.array([0, 1, 2, 0, 2, 3], dtype=np.int64),
+    return {"positions": p, "indices": np.array([[0, 1, 2], [0, 2, 3]], dtype=np.int64),
             "normals": np.tile([0.0, 0.0, 1.0], (4, 1)), "uvs": (p[:, :2] + 1) / 2}
 
 
@@ -46,7 +46,7 @@ def cube() -> dict:
     positions = np.concatenate([f[0] for f in faces])
     normals = np.concatenate([np.tile(f[1], (4, 1)) for f in faces])
     base = (np.arange(6) * 4)[:, None]
-    indices = (base + np.array([0, 1, 2, 0, 2, 3])).reshape(-1).astype(np.int64)
+    indices = (base + np.array([0, 1, 2, 0, 2, 3])).reshape(-1, 3).astype(np.int64)
     uvs = np.tile(np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float64), (6, 1))
     return {"positions": positions, "indices": indices, "normals": normals, "uvs": uvs}
 

@@ -575,3 +575,57 @@ def sigma_t_albedo(sigma_t: Any, albedo: Any) -> Any:
 def sigma_s_of(sigma_s: Any, *_: Any) -> Any:
     """Canonical sigma_s unchanged."""
     return sigma_s
+
+
+@converter("roughness.pbrt3_dielectric_to_alpha", inverse="roughness.alpha_to_pbrt3_dielectric")
+def pbrt3_dielectric_to_alpha(r: Any, remap: Any = True) -> Any:
+    """pbrt-v3 glass roughness: exactly 0 is perfectly specular before any remapping (src/materials/glass.cpp), else the v3 polynomial."""
+    if isinstance(r, (int, float)) and float(r) == 0.0:
+        return 0.0
+    return get("roughness.pbrt3_to_alpha").func(r, remap)
+
+
+@converter("roughness.alpha_to_pbrt3_dielectric", inverse="roughness.pbrt3_dielectric_to_alpha")
+def alpha_to_pbrt3_dielectric(alpha: Any, remap: Any = True, *rest: Any) -> Any:
+    """Canonical alpha as pbrt-v3 glass roughness: 0 stays 0 (specular)."""
+    if isinstance(alpha, (int, float)) and float(alpha) == 0.0:
+        return 0.0
+    return get("roughness.alpha_to_pbrt3").func(alpha, remap, *rest)
+
+
+@converter("array.rows3", inverse="array.flat")
+def rows3(v: Any) -> np.ndarray:
+    """A flat list of 3-vectors (pbrt P, N, S, indices) as an N x 3 array, the canonical mesh layout."""
+    a = np.asarray(v)
+    if a.size % 3:
+        raise ValueError(f"{a.size} values are not a whole number of 3-vectors")
+    return a.reshape(-1, 3)
+
+
+@converter("array.rows2", inverse="array.flat")
+def rows2(v: Any) -> np.ndarray:
+    """A flat list of 2-vectors (pbrt uv) as an N x 2 array."""
+    a = np.asarray(v)
+    if a.size % 2:
+        raise ValueError(f"{a.size} values are not a whole number of 2-vectors")
+    return a.reshape(-1, 2)
+
+
+@converter("array.flat", inverse="array.rows3")
+def flat(v: Any, *_: Any) -> np.ndarray:
+    """Canonical N x k mesh arrays flattened the way pbrt lists them."""
+    return np.asarray(v).reshape(-1)
+
+
+@converter("medium.sigma_a_of", inverse="value.identity")
+def sigma_a_of(sigma_t: Any, albedo: Any = None) -> Any:
+    """Mitsuba sigmaT + albedo -> sigma_a = (1 - albedo) * sigma_t."""
+    if albedo is None:
+        return sigma_t
+    if isinstance(albedo, dict) and "rgb" in albedo:
+        one_minus = {"rgb": [1.0 - c for c in albedo["rgb"]]}
+    elif isinstance(albedo, (list, tuple, np.ndarray)):
+        one_minus = {"rgb": [1.0 - float(c) for c in np.resize(np.asarray(albedo, dtype=float), 3)]}
+    else:
+        one_minus = 1.0 - float(albedo)
+    return _times(one_minus, sigma_t)

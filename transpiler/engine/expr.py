@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ast
 import math
+import operator
 from functools import lru_cache
 from typing import Any, Mapping
 
@@ -105,8 +106,12 @@ def _eval(node: ast.AST, names: Mapping[str, Any]) -> Any:
         a, b = _eval(node.left, names), _eval(node.right, names)
         if a is MISSING or b is MISSING:
             return MISSING
-        ops = {ast.Add: a.__add__, ast.Sub: a.__sub__, ast.Mult: a.__mul__, ast.Div: a.__truediv__, ast.Pow: a.__pow__}
-        return ops[type(node.op)](b)
+        ops = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
+               ast.Pow: operator.pow}
+        try:
+            return ops[type(node.op)](_comparable(a), _comparable(b))
+        except (TypeError, ZeroDivisionError):
+            return MISSING
     if isinstance(node, ast.Compare):
         left = _eval(node.left, names)
         for op, comp in zip(node.ops, node.comparators):

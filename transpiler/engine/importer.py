@@ -123,6 +123,11 @@ class Importer:
             if prule.get("import") is False:
                 continue
             self._param(node, e, pname, prule, wraps)
+        for cname, fixed in (rule.get("fixed") or {}).items():
+            if "expr" in fixed and cname not in e["params"]:
+                value = expr.evaluate(fixed["expr"], e["params"])
+                if value is not expr.MISSING:
+                    e["params"][cname] = plain(value)
         for pname, p in node.params.items():
             if pname not in covered:
                 self.report.add("import", what, "dropped", param=pname,
@@ -259,7 +264,7 @@ class Importer:
             return {"rgb": [float(x) for x in np.asarray(v, dtype=float).reshape(-1)[:3]]}, None, None
         if t == "spectrum":
             if p.extra.get("file"):
-                return {"spectrum_file": str(v)}, None, None
+                return {"spectrum_file": self._resolve(str(v), node)}, None, None
             if isinstance(v, np.ndarray):
                 return {"spectrum": np.asarray(v, dtype=float).reshape(-1, 2).tolist()}, None, None
             return float(v), None, None
