@@ -81,7 +81,7 @@ classes:
         canonical: instance
         params:
           toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
-          object: {canonical: object, type: string}
+          object: {canonical: object, type: object, note: "the shapegroup, written as <ref id>"}
   texture:
     rules:
       - native: bitmap

@@ -114,11 +114,10 @@ def test_field_of_view_spans_the_shorter_side_in_pbrt(tmp_path):
     text = to_pbrt(s, tmp_path)
     fov = float(text.split('"float fov" [ ')[1].split()[0])
     assert fov == pytest.approx(23.4018, abs=1e-4)  # VERIFIED.md: 2 atan(tan(22.5 deg) * 80/160)
-    # pbrt's CTM at Camera = Scale(-1,1,1) * inverse(Mitsuba to_world) (VERIFIED.md, pbrt.md 2).
-    m = [float(x) for x in text.split("Transform [ ")[1].split(" ]")[0].split()]
-    ctm = np.array(m).reshape(4, 4).T
-    c = s.tree["camera"]["params"]["to_world"]
-    assert np.allclose(ctm, np.diag([-1, 1, 1, 1]) @ np.linalg.inv(c), atol=1e-12)
+    # The flip goes before the LookAt (VERIFIED.md), and reading it back gives the same camera.
+    assert "Scale -1 1 1\nLookAt 5.0 3.5 6.0  " in text
+    back = transpiler.load(tmp_path / "pbrt" / "in.pbrt").tree["camera"]["params"]["to_world"]
+    assert np.allclose(back, s.tree["camera"]["params"]["to_world"], atol=1e-12)
 
 
 def test_pbrt_envmap_frame_is_rotated_into_mitsubas(tmp_path):

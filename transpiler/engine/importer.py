@@ -192,7 +192,7 @@ class Importer:
         outer_id = inner.get("id") or self._new_id("material")
         current = inner
         for n, (wtype, cname, value) in enumerate(wraps, 1):
-            inner_id = f"_{outer_id}.{n}"
+            inner_id = f"_{outer_id.lstrip('_')}.{n}"
             current["id"] = inner_id
             self.scene["materials"][inner_id] = current
             params = {"bsdf": {"ref": inner_id}}

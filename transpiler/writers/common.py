@@ -46,6 +46,6 @@ def nums(values: Any, integer: bool = False) -> str:
         raise ConversionError("refusing to write non-finite numbers")
     if integer or a.dtype.kind in "iu":
         return " ".join(a.astype(np.int64).reshape(-1).astype(str).tolist())
-    flat = a.astype(np.float64, copy=False).reshape(-1)
+    flat = a.astype(np.float64, copy=False).reshape(-1) + 0.0  # + 0.0 turns -0.0 into 0.0
     # astype(str) is numpy's shortest round-trip repr, done in C for the whole array.
     return " ".join(flat.astype(str).tolist())

@@ -59,6 +59,8 @@ def prop(name: str, p: Param, indent: str) -> str:
         if "blackbody" in v:
             return f'{indent}<blackbody{n} temperature="{num(v["blackbody"])}" scale="{num(v.get("scale", 1.0))}"/>'
         raise ConversionError(f"property {name!r}: cannot write value {v!r} in Mitsuba XML")
+    if slot == "object":
+        return f'{indent}<ref id="{_attr(v)}"/>'
     if slot == "bool":
         return f'{indent}<boolean{n} value="{"true" if v else "false"}"/>'
     if slot in ("string", "file", "material"):

@@ -44,7 +44,7 @@ def param(name: str, p: Param, dialect: str = "pbrt-v3") -> str:
         raise ConversionError(f"parameter {name!r}: cannot write value {v!r}")
     if slot == "bool":
         return f'"bool {name}" "{"true" if v else "false"}"' if dialect == "pbrt-v3" else f'"bool {name}" {"true" if v else "false"}'
-    if slot in ("string", "file", "material"):
+    if slot in ("string", "file", "material", "object"):
         if isinstance(v, (list, tuple)):
             return f'"string {name}" [ {" ".join(_string(x) for x in v)} ]'
         return f'"string {name}" {_string(v)}'
@@ -79,6 +79,24 @@ def matrix(m: Any) -> str:
     return "[ " + nums(transforms.to_column_major(np.asarray(m, dtype=np.float64))) + " ]"
 
 
+def camera_transform(ctm: Any) -> str:
+    """The camera's CTM, as `Scale -1 1 1` + `LookAt` when it is a flipped rigid look-at
+    (the form VERIFIED.md checked against Mitsuba), else as a `Transform`."""
+    ctm = np.asarray(ctm, dtype=np.float64)
+    flip = np.diag([-1.0, 1.0, 1.0, 1.0])
+    try:
+        world = transforms.inverse(flip @ ctm)
+    except ValueError:
+        return f"Transform {matrix(ctm)}"
+    r = world[:3, :3]
+    if transforms.is_rigid(world, 1e-9) and np.linalg.det(r) > 0 and np.allclose(world[3], [0, 0, 0, 1]):
+        eye, d, up = world[:3, 3], r[:, 2], r[:, 1]
+        rebuilt = flip @ transforms.inverse(transforms.look_at_to_world(eye, eye + d, up))
+        if np.allclose(rebuilt, ctm, rtol=1e-12, atol=1e-12):
+            return f"Scale -1 1 1\nLookAt {nums(eye)}  {nums(eye + d)}  {nums(up)}"
+    return f"Transform {matrix(ctm)}"
+
+
 def layout(native: NativeScene) -> dict:
     """Group nodes the way a pbrt file orders them."""
     by_kind: dict[str, list[Node]] = {}
@@ -107,6 +125,6 @@ def write(native: NativeScene, source: str, dialect: str = "pbrt-v3") -> str:
     template = env.get_template(f"{dialect}.pbrt.j2")
     return template.render(
         scene=layout(native), source=source,
-        params=lambda n: params(n, dialect), matrix=matrix, string=_string,
+        params=lambda n: params(n, dialect), matrix=matrix, string=_string, camera_transform=camera_transform,
         is_identity=lambda m: m is None or np.allclose(m, np.eye(4), rtol=0, atol=0),
     )
