@@ -93,7 +93,9 @@ def camera_transform(ctm: Any) -> str:
         eye, d, up = world[:3, 3], r[:, 2], r[:, 1]
         rebuilt = flip @ transforms.inverse(transforms.look_at_to_world(eye, eye + d, up))
         if np.allclose(rebuilt, ctm, rtol=1e-12, atol=1e-12):
-            return f"Scale -1 1 1\nLookAt {nums(eye)}  {nums(eye + d)}  {nums(up)}"
+            # Two inversions leave ~1e-16 noise; 15 significant digits keep every real digit.
+            tidy = [np.array([float(f"{x:.15g}") for x in v]) for v in (eye, eye + d, up)]
+            return "Scale -1 1 1\nLookAt " + "  ".join(nums(v) for v in tidy)
     return f"Transform {matrix(ctm)}"
 
 
