@@ -11,6 +11,9 @@ classes:
     rules:
       - native: perspective
         canonical: perspective
+        fixed: &noclip
+          near_clip: {value: 0.01, tolerance: 0.5, reason: "pbrt-v3 cameras have no near clipping plane"}
+          far_clip: {value: 10000, tolerance: 0.5, reason: "pbrt-v3 cameras have no far clipping plane"}
         params:
           "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world,
                          note: "CTM at Camera is world-to-camera; camera space is left-handed (pbrt.md 2)"}
@@ -25,6 +28,7 @@ classes:
           screenwindow: {drop: "a custom screen window is not converted"}
       - native: orthographic
         canonical: orthographic
+        fixed: *noclip
         params:
           "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world}
           lensradius: {canonical: lens_radius, type: float, default: 0}
@@ -45,6 +49,8 @@ classes:
           scale: {canonical: exposure_scale, type: float, default: 1}
           diagonal: {canonical: diagonal_mm, type: float, default: 35}
           maxsampleluminance: {canonical: max_sample_luminance, type: float}
+        fixed:
+          pixel_format: {value: rgb, reason: "pbrt-v3 writes RGB images"}
   sampler:
     rules:
       - {native: halton, canonical: halton, params: {pixelsamples: {canonical: sample_count, type: integer, default: 16},
