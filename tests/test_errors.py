@@ -60,3 +60,11 @@ def test_missing_asset_is_located_and_warn_mode_reports_it(tmp_path):
 def test_sample_scenes_convert_without_error(tmp_path):
     for scene, to in (("cornell-box.pbrt", "mitsuba-0.6"), ("cornell-box.xml", "pbrt-v3")):
         assert convert(SCENES / scene, tmp_path / scene, to).returncode == 0
+
+
+def test_what_the_reader_skips_is_in_the_report(tmp_path):
+    src = tmp_path / "s.pbrt"
+    src.write_text('WorldBegin\nCamera "perspective"\nShape "sphere"\nWorldEnd\n')
+    scene = __import__("transpiler").load(src)
+    skipped = [e for e in scene.report.entries if e.reason and e.reason.startswith("reader:")]
+    assert len(skipped) == 1 and skipped[0].status == "dropped" and skipped[0].source == f"{src}:2:1"

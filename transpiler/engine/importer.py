@@ -8,6 +8,7 @@ report, with the source location.
 """
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import numpy as np
@@ -20,6 +21,7 @@ from . import expr
 from .tables import LineDict, RuleTable
 from .values import from_literal, plain
 
+_LOCATED = re.compile(r"^(.+?:\d+:\d+): (.*)$", re.S)
 _MATERIAL_CLASSES = {"material": "materials", "texture": "textures", "medium": "media"}
 _REF_KIND = {"material": "ref", "texture": "texture", "medium": "medium"}
 
@@ -65,9 +67,24 @@ class Importer:
                 self.report.add("import", f"{kind} ({node.type})", "dropped",
                                 reason=f"{self.table.format} {kind} elements have no canonical counterpart",
                                 source=_loc(node))
+        self._reader_warnings()
         objects = sorted({s["object"] for s in self.scene["shapes"] if "object" in s})
         self.scene["objects"] = objects
         return self.scene
+
+    def _reader_warnings(self) -> None:
+        """What a reader skipped or simplified (a misplaced directive, a motion key) goes into the report."""
+        messages = list(self.native.extra.get("warnings") or [])
+        for n in self.native.nodes:
+            messages += [m if _LOCATED.match(m) else f"{n.loc}: {m}" for m in n.extra.get("warnings", [])]
+        seen: set[str] = set()
+        for m in messages:
+            found = _LOCATED.match(m)
+            where, text = (found.group(1), found.group(2)) if found else (None, m)
+            if (where, text) in seen:
+                continue
+            seen.add((where, text))
+            self.report.add("import", "scene", "dropped", reason=f"reader: {text}", source=where)
 
     # -- elements ------------------------------------------------------------
     def register(self, node: Node) -> str | None:
