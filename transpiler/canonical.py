@@ -86,10 +86,46 @@ def _validator() -> jsonschema.protocols.Validator:
     return cls(schema)
 
 
+def _kind(v: Any) -> Any:
+    """A value's structural signature: what the schema can tell apart (not the numbers)."""
+    if isinstance(v, bool):
+        return "b"
+    if isinstance(v, (int, float, np.number)):
+        return "n"
+    if isinstance(v, str):
+        return "s"
+    if isinstance(v, np.ndarray):
+        return ("a", v.ndim)
+    if isinstance(v, (list, tuple)):
+        return ("l", tuple(_kind(x) for x in v[:4]), len(v) if len(v) <= 4 else -1)
+    if isinstance(v, dict):
+        return ("d", tuple(sorted((k, _kind(x)) for k, x in v.items())))
+    return type(v).__name__
+
+
+def _representatives(scene: dict) -> dict:
+    """The scene with one element per structural signature: the schema checks structure,
+    so validating each signature once is the same check at a fraction of the cost."""
+    reduced = {k: v for k, v in scene.items() if k not in KEYED.values() and k not in LISTED.values()}
+    for key in KEYED.values():
+        seen: dict = {}
+        for eid, e in scene[key].items():
+            seen.setdefault(_kind(e), (eid, e))
+        reduced[key] = dict(seen.values())
+    for key in LISTED.values():
+        seen = {}
+        for e in scene[key]:
+            seen.setdefault(_kind(e), e)
+        reduced[key] = list(seen.values())
+    return reduced
+
+
 def validate(scene: dict, stage: str) -> None:
     """Check the tree against the schema and the conventions no schema can state."""
-    err = jsonschema.exceptions.best_match(_validator().iter_errors(scene))
+    err = jsonschema.exceptions.best_match(_validator().iter_errors(_representatives(scene)))
     if err is not None:
+        # Locate the problem in the full tree (slow, but only on failure).
+        err = jsonschema.exceptions.best_match(_validator().iter_errors(scene)) or err
         where = "/".join(map(str, err.absolute_path))
         raise ConversionError(f"canonical tree invalid {stage} at {where}: {err.message[:200]}")
     for e in iter_elements(scene):

@@ -32,8 +32,11 @@ class LineDict(dict):
         return Loc(self.file, line, 1)
 
 
+_BASE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml composes in C when available
+
+
 def _make_loader(file: str) -> type:
-    class Loader(yaml.SafeLoader):
+    class Loader(_BASE_LOADER):  # type: ignore[misc, valid-type]
         pass
 
     def construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> LineDict:
@@ -67,6 +70,11 @@ def rule_schema() -> dict:
     return json.loads((schemas_dir() / "rules.schema.json").read_text(encoding="utf-8"))
 
 
+@lru_cache(maxsize=1)
+def _validator() -> jsonschema.protocols.Validator:
+    return jsonschema.Draft202012Validator(rule_schema())
+
+
 def _line_of(doc: Any, path: list) -> Loc | None:
     """The location of the deepest mapping on `path` (a jsonschema error path)."""
     node, best = doc, None
@@ -84,10 +92,13 @@ def _line_of(doc: Any, path: list) -> Loc | None:
 
 def validate_file(path: Path) -> list[tuple[Loc | None, str]]:
     """All problems of one rule file: schema violations, unknown converters, bad expressions."""
-    doc = load_yaml(path)
+    return validate_doc(load_yaml(path), path)
+
+
+def validate_doc(doc: Any, path: Path) -> list[tuple[Loc | None, str]]:
+    """All problems of one loaded rule file."""
     problems: list[tuple[Loc | None, str]] = []
-    validator = jsonschema.Draft202012Validator(rule_schema())
-    for err in sorted(validator.iter_errors(doc), key=lambda e: list(map(str, e.absolute_path))):
+    for err in sorted(_validator().iter_errors(doc), key=lambda e: list(map(str, e.absolute_path))):
         where = "/".join(map(str, err.absolute_path)) or "(top)"
         problems.append((_line_of(doc, list(err.absolute_path)) or Loc(str(path)), f"{where}: {err.message}"))
     if problems:
@@ -169,11 +180,11 @@ def load_table(fmt: str) -> RuleTable:
         raise RuleError(f"no rule table for format {fmt!r} in {rules_dir()}")
     table = RuleTable(fmt, files)
     for path in files:
-        problems = validate_file(path)
+        doc = load_yaml(path)
+        problems = validate_doc(doc, path)
         if problems:
             loc, msg = problems[0]
             raise RuleError(msg, loc)
-        doc = load_yaml(path)
         if doc["format"] != fmt:
             raise RuleError(f"file declares format {doc['format']!r}, expected {fmt!r}", doc.loc("format"))
         table.values.update(doc.get("values", {}))
