@@ -4,6 +4,7 @@ format: mitsuba-0.6
 values:
   srgb: {canonical: rgb, converter: value.srgb, note: "sRGB-encoded, linearised (mitsuba.md 1.3)"}
   blackbody: {canonical: blackbody, converter: value.mitsuba_blackbody}
+  spectrum_raw: {canonical: rgb, converter: value.raw_rgb}
 classes:
   camera:
     rules:

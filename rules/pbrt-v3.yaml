@@ -2,6 +2,7 @@
 # Facts: ../shared/reference/pbrt.md (sections named per rule), read from mmp/pbrt-v3.
 format: pbrt-v3
 values:
+  xyz: {canonical: rgb, converter: value.xyz_to_rgb}
   blackbody:
     canonical: blackbody
     converter: spectrum.pbrt3_blackbody_to_planck

@@ -80,3 +80,22 @@ def test_pbrt_roughness_survives_the_polynomial_and_its_inverse(tmp_path):
     alpha_c = resolve(c, c["shapes"][0]["material"])[1]["alpha_u"]
     assert abs(alpha_a - 0.3130) < 1e-3  # pbrt.md 5.1 table: r = 0.05 -> alpha 0.313
     assert abs(alpha_c - alpha_a) <= 1e-6 * alpha_a
+
+
+def test_mitsuba_sample_round_trip_keeps_every_exact_material(tmp_path):
+    a, c = trip(SCENES / "cornell-box.xml", "pbrt-v3", "mitsuba-0.6", tmp_path)
+    for name in ("white", "red", "green"):
+        assert resolve(a, name)[1]["reflectance"] == resolve(c, name)[1]["reflectance"]
+    ga, gc = resolve(a, "glass")[1], resolve(c, "glass")[1]
+    assert (ga["int_ior"], ga["ext_ior"]) == (gc["int_ior"], gc["ext_ior"]) == (1.5, 1.0)
+    # Mitsuba alpha 0.1 -> pbrt-v3 roughness through the inverse polynomial -> alpha again.
+    au, cu = resolve(a, "gold")[1], resolve(c, "gold")[1]
+    assert au["alpha_u"] == 0.1 and abs(cu["alpha_u"] - 0.1) <= 1e-6 * 0.1
+    lights_a = [s["emitter"]["params"]["radiance"] for s in a["shapes"] if "emitter" in s]
+    lights_c = [s["emitter"]["params"]["radiance"] for s in c["shapes"] if "emitter" in s]
+    assert lights_a == lights_c == [{"rgb": [17.0, 12.0, 4.0]}]
+    # Rectangles and the cube come back as PLY meshes (exact fallbacks), in the same places.
+    assert [s["type"] for s in c["shapes"]].count("plymesh") == 7
+    for sa, sc in zip(a["shapes"], c["shapes"]):
+        if sa["type"] in ("rectangle", "cube"):
+            assert close(sa["params"]["to_world"], sc["params"]["to_world"])

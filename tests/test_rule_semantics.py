@@ -176,3 +176,10 @@ def test_inline_meshes_are_n_by_3_arrays(tmp_path):
     s = pbrt_scene(tmp_path, 'Shape "trianglemesh" "integer indices" [ 0 1 2 ] "point P" [ 0 0 0 1 0 0 0 1 0 ]')
     p = s.tree["shapes"][0]["params"]
     assert p["positions"].shape == (3, 3) and p["indices"].shape == (1, 3)
+
+
+def test_pbrt_xyz_colour_becomes_linear_srgb(tmp_path):
+    s = pbrt_scene(tmp_path, 'Material "matte" "xyz Kd" [ 0.9505 1.0 1.089 ]\nShape "sphere"')
+    rgb = inner(s.tree, s.tree["shapes"][0]["material"])["params"]["reflectance"]["rgb"]
+    assert rgb == pytest.approx([1.0, 1.0, 1.0], abs=2e-3)  # D65 white
+    assert any(e.converter == "value.xyz_to_rgb" for e in s.report.entries)

@@ -629,3 +629,27 @@ def sigma_a_of(sigma_t: Any, albedo: Any = None) -> Any:
     else:
         one_minus = 1.0 - float(albedo)
     return _times(one_minus, sigma_t)
+
+
+# XYZ to linear sRGB (Rec. 709 primaries, D65), the matrix pbrt-v3 uses (src/core/spectrum.h XYZToRGB).
+_XYZ_TO_RGB = np.array([[3.240479, -1.537150, -0.498535],
+                        [-0.969256, 1.875991, 0.041556],
+                        [0.055648, -0.204043, 1.057311]])
+
+
+@converter("value.xyz_to_rgb")
+def xyz_to_rgb(v: Any) -> Any:
+    """pbrt-v3 `xyz` values as linear sRGB (src/core/spectrum.h XYZToRGB)."""
+    rgb = _XYZ_TO_RGB @ np.asarray(v, dtype=np.float64).reshape(3)
+    if (rgb < 0).any():
+        return Approx(np.maximum(rgb, 0.0), "an XYZ colour outside the sRGB gamut was clipped")
+    return rgb
+
+
+@converter("value.raw_rgb")
+def raw_rgb(v: Any) -> Any:
+    """Mitsuba 0.6 `<spectrum>` with bare numbers: in RGB builds three numbers are raw RGB (mitsuba.md 1.3)."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    if a.size == 3:
+        return a
+    return Approx(np.full(3, float(a.mean())), f"{a.size} raw spectral bins averaged to a gray value")
