@@ -19,7 +19,7 @@ from .errors import Loc
 
 # Node kinds shared by every format.
 KINDS = (
-    "camera", "film", "sampler", "filter", "integrator",
+    "camera", "film", "sampler", "filter", "integrator", "accelerator",
     "material", "texture", "medium", "light", "shape", "instance",
 )
 
