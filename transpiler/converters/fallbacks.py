@@ -29,11 +29,33 @@ def _f0(int_ior: float, ext_ior: float) -> float:
     return ((eta - 1.0) / (eta + 1.0)) ** 2
 
 
+def _number(v, default: float) -> float:
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else default
+
+
+def _mean_alpha(p: dict, default: float = 0.1):
+    """One isotropic alpha for u/v alphas: their geometric mean; a shared texture is kept."""
+    au, av = p.get("alpha_u", default), p.get("alpha_v", default)
+    if isinstance(au, dict) or isinstance(av, dict):
+        return au if au == av else (au if isinstance(au, dict) else av)
+    return math.sqrt(float(au) * float(av))
+
+
+def _plastic(e: dict, diffuse, specular, alpha, int_ior: float = 1.5, ext_ior: float = 1.0,
+             distribution: str = "ggx") -> dict:
+    """Turn e into a canonical layered plastic."""
+    e["type"] = "plastic"
+    e["params"] = {"diffuse_reflectance": diffuse, "specular_reflectance": _clamp1(specular),
+                   "int_ior": int_ior, "ext_ior": ext_ior, "alpha": alpha, "distribution": distribution,
+                   "nonlinear": False}
+    return e
+
+
 @converter("fallback.plastic_to_substrate")
 def plastic_to_substrate(e: dict, scene: dict) -> dict:
     """Layered plastic -> pbrt substrate: Kd = diffuse, Ks = F0(eta) x specular, alpha kept (Bitterli's mapping)."""
     p = e["params"]
-    f0 = _f0(p.get("int_ior", 1.49), p.get("ext_ior", 1.000277))
+    f0 = _f0(_number(p.get("int_ior"), 1.49), _number(p.get("ext_ior"), 1.000277))
     alpha = p.get("alpha", 0.0)
     e["type"] = "substrate"
     e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
@@ -46,13 +68,8 @@ def plastic_to_substrate(e: dict, scene: dict) -> dict:
 def substrate_to_plastic(e: dict, scene: dict) -> dict:
     """pbrt substrate (FresnelBlend) -> layered plastic with IOR 1.5 and the mean alpha."""
     p = e["params"]
-    alpha = math.sqrt(float(p.get("alpha_u", 0.1)) * float(p.get("alpha_v", 0.1)))
     ks = p.get("specular_reflectance", 0.5)
-    e["type"] = "plastic"
-    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
-                   "specular_reflectance": _clamp1(_spec_scale(ks, 1.0 / _f0(1.5, 1.0))),
-                   "int_ior": 1.5, "ext_ior": 1.0, "alpha": alpha, "distribution": "ggx", "nonlinear": False}
-    return e
+    return _plastic(e, p.get("diffuse_reflectance", 0.5), _spec_scale(ks, 1.0 / _f0(1.5, 1.0)), _mean_alpha(p))
 
 
 def _clamp1(v):
@@ -67,12 +84,7 @@ def _clamp1(v):
 def plastic_additive_to_plastic(e: dict, scene: dict) -> dict:
     """pbrt-v3 plastic (Lambert + microfacet lobe, Fresnel 1.5) -> layered plastic, IOR 1.5."""
     p = e["params"]
-    e["type"] = "plastic"
-    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.25),
-                   "specular_reflectance": _clamp1(p.get("specular_reflectance", 0.25)),
-                   "int_ior": 1.5, "ext_ior": 1.0, "alpha": p.get("alpha", 0.0),
-                   "distribution": "ggx", "nonlinear": False}
-    return e
+    return _plastic(e, p.get("diffuse_reflectance", 0.25), p.get("specular_reflectance", 0.25), p.get("alpha", 0.0))
 
 
 @converter("fallback.plastic_to_plastic_additive")
@@ -101,13 +113,9 @@ def coating_to_base(e: dict, scene: dict) -> dict:
     p = e["params"]
     base = scene["materials"].get((p.get("bsdf") or {}).get("ref", ""))
     if base is not None and base["type"] == "diffuse":
-        e["type"] = "plastic"
-        e["params"] = {"diffuse_reflectance": base["params"].get("reflectance", 0.5),
-                       "specular_reflectance": p.get("specular_reflectance", 1.0),
-                       "int_ior": p.get("int_ior", 1.5046), "ext_ior": p.get("ext_ior", 1.000277),
-                       "alpha": p.get("alpha", 0.0), "distribution": p.get("distribution", "beckmann"),
-                       "nonlinear": False}
-        return e
+        return _plastic(e, base["params"].get("reflectance", 0.5), p.get("specular_reflectance", 1.0),
+                        p.get("alpha", 0.0), _number(p.get("int_ior"), 1.5046), _number(p.get("ext_ior"), 1.000277),
+                        p.get("distribution", "beckmann"))
     if base is None:
         return {"class": "material", "type": "diffuse", "params": {"reflectance": 0.5}, "id": e.get("id"),
                 "loc": e.get("loc")}
@@ -120,24 +128,17 @@ def coating_to_base(e: dict, scene: dict) -> dict:
 def phong_to_plastic(e: dict, scene: dict) -> dict:
     """Mitsuba 0.6 phong -> rough plastic with alpha = sqrt(2/(n+2)) (mitsuba.md 1.8)."""
     p = e["params"]
-    n = float(p.get("exponent", 30.0))
-    e["type"] = "plastic"
-    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
-                   "specular_reflectance": p.get("specular_reflectance", 0.2), "int_ior": 1.5, "ext_ior": 1.0,
-                   "alpha": math.sqrt(2.0 / (n + 2.0)), "distribution": "beckmann", "nonlinear": False}
-    return e
+    n = _number(p.get("exponent"), 30.0)
+    return _plastic(e, p.get("diffuse_reflectance", 0.5), p.get("specular_reflectance", 0.2),
+                    math.sqrt(2.0 / (n + 2.0)), distribution="beckmann")
 
 
 @converter("fallback.ward_to_plastic")
 def ward_to_plastic(e: dict, scene: dict) -> dict:
     """Mitsuba 0.6 ward -> rough plastic with the geometric-mean alpha (anisotropy lost)."""
     p = e["params"]
-    alpha = math.sqrt(float(p.get("alpha_u", 0.1)) * float(p.get("alpha_v", 0.1)))
-    e["type"] = "plastic"
-    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
-                   "specular_reflectance": p.get("specular_reflectance", 0.2), "int_ior": 1.5, "ext_ior": 1.0,
-                   "alpha": alpha, "distribution": "beckmann", "nonlinear": False}
-    return e
+    return _plastic(e, p.get("diffuse_reflectance", 0.5), p.get("specular_reflectance", 0.2), _mean_alpha(p),
+                    distribution="beckmann")
 
 
 @converter("fallback.difftrans_to_translucent")
@@ -164,14 +165,8 @@ def translucent_to_difftrans(e: dict, scene: dict) -> dict:
 def uber_to_plastic(e: dict, scene: dict) -> dict:
     """pbrt uber -> layered plastic with Kd, Ks, eta and the mean alpha (Kr, Kt and opacity lost)."""
     p = e["params"]
-    alpha = math.sqrt(float(p.get("alpha_u", 0.1)) * float(p.get("alpha_v", 0.1)))
-    eta = p.get("eta", 1.5)
-    e["type"] = "plastic"
-    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.25),
-                   "specular_reflectance": _clamp1(p.get("specular_reflectance", 0.25)),
-                   "int_ior": float(eta) if isinstance(eta, (int, float)) else 1.5, "ext_ior": 1.0,
-                   "alpha": alpha, "distribution": "ggx", "nonlinear": False}
-    return e
+    return _plastic(e, p.get("diffuse_reflectance", 0.25), p.get("specular_reflectance", 0.25), _mean_alpha(p),
+                    int_ior=_number(p.get("eta"), 1.5))
 
 
 @converter("fallback.mixture_to_blend")
