@@ -184,8 +184,13 @@ def unscaled(v: Any, scale: Any = None) -> Any:
     """Canonical emission written with the scale the rule writes (normally 1)."""
     if scale is None:
         return v
-    s = scale["rgb"] if isinstance(scale, dict) else [scale] * 3
-    return _times(v, {"rgb": [1.0 / float(x) for x in s]})
+    if isinstance(scale, dict):
+        s = np.asarray(scale["rgb"], dtype=np.float64)
+    else:
+        s = np.resize(np.asarray(scale, dtype=np.float64).reshape(-1), 3)
+    if (s == 0).any():
+        return Approx(v, "a light scale of 0 cannot be undone; the emission is written unscaled")
+    return _times(v, {"rgb": (1.0 / s).tolist()})
 
 
 @converter("emission.float_scale", inverse="emission.identity_scale")
