@@ -38,3 +38,11 @@ def test_parameter_rule_outside_the_schema_is_located(tmp_path):
     res = lint(tmp_path)
     assert res.returncode == 1
     assert "pbrt-v3.yaml:8:" in res.stderr and "colour" in res.stderr
+
+
+def test_exported_parameter_needs_an_invertible_converter(tmp_path):
+    p = tmp_path / "pbrt-v3.yaml"
+    p.write_text("format: pbrt-v3\nclasses:\n  material:\n    rules:\n      - native: matte\n        canonical: diffuse\n"
+                 "        params:\n          Kd: {canonical: reflectance, converter: color.rgb_luminance}\n")
+    res = lint(tmp_path)
+    assert res.returncode == 1 and "pbrt-v3.yaml:8:" in res.stderr and "no inverse" in res.stderr

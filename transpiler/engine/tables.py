@@ -104,6 +104,10 @@ def validate_doc(doc: Any, path: Path) -> list[tuple[Loc | None, str]]:
     if problems:
         return problems
     converters.load_all()
+    for prule in _param_rules(doc):
+        name = prule.get("converter")
+        if name in converters.REGISTRY and _exported_through(prule) and converters.REGISTRY[name].inverse is None:
+            problems.append((prule.loc("converter"), f"converter {name!r} has no inverse, but this parameter is exported"))
     for owner, key, value in _walk(doc):
         if key == "converter" and value not in converters.REGISTRY:
             problems.append((owner.loc(key), f"unknown converter {value!r}"))
@@ -115,6 +119,20 @@ def validate_doc(doc: Any, path: Path) -> list[tuple[Loc | None, str]]:
             except RuleError as exc:
                 problems.append((owner.loc(key), exc.message))
     return problems
+
+
+def _param_rules(doc: Any):
+    for section in (doc.get("classes") or {}).values():
+        for rule in section.get("rules", []):
+            if rule.get("export") is False:
+                continue
+            yield from (rule.get("params") or {}).values()
+
+
+def _exported_through(prule: LineDict) -> bool:
+    """A parameter rule whose canonical value is written back through the converter's inverse."""
+    return (prule.get("canonical") is not None and prule.get("export") is not False
+            and "drop" not in prule and "export_value" not in prule)
 
 
 def _walk(node: Any):
