@@ -33,7 +33,6 @@ classes:
         canonical: trianglemesh
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
-          "@reverse_orientation": {canonical: flip_normals, default: false}
           indices: {canonical: indices, type: integers, converter: array.rows3, note: "canonical meshes are N x 3 / N x 2 arrays"}
           P: {canonical: positions, type: point, converter: array.rows3}
           N: {canonical: normals, type: normal, converter: array.rows3}
@@ -44,12 +43,15 @@ classes:
           alpha: {canonical: alpha, type: float_texture}
           shadowalpha: {canonical: shadow_alpha, type: float_texture}
           discarddegenerateUVs: {drop: "a v3 loader option with no counterpart"}
+          "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_mesh_orientation,
+                                   args: ["@transform", N], note: "after N: a mirrored mesh without N faces the other way"}
       - native: plymesh
         canonical: plymesh
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
-          "@reverse_orientation": {canonical: flip_normals, default: false}
           filename: {canonical: filename, type: file}
+          "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_ply_orientation,
+                                   args: ["@transform", filename]}
           alpha: {canonical: alpha, type: float_texture}
           shadowalpha: {canonical: shadow_alpha, type: float_texture}
       - native: loopsubdiv

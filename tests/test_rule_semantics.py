@@ -183,3 +183,28 @@ def test_pbrt_xyz_colour_becomes_linear_srgb(tmp_path):
     rgb = inner(s.tree, s.tree["shapes"][0]["material"])["params"]["reflectance"]["rgb"]
     assert rgb == pytest.approx([1.0, 1.0, 1.0], abs=2e-3)  # D65 white
     assert any(e.converter == "value.xyz_to_rgb" for e in s.report.entries)
+
+
+def test_mirrored_mesh_without_normals_keeps_its_facing(tmp_path):
+    # pbrt flips the winding normal under a mirroring transform; Mitsuba does not, so the
+    # converted mesh gets flipNormals (pbrt-v3 src/shapes/triangle.cpp).
+    s = pbrt_scene(tmp_path, 'Scale -1 1 1\nShape "trianglemesh" "integer indices" [ 0 1 2 ] "point P" [ 0 0 0 1 0 0 0 1 0 ]')
+    assert s.tree["shapes"][0]["params"]["flip_normals"] is True
+    root = to_mitsuba(s, tmp_path)
+    assert root.find("shape/boolean[@name='flipNormals']").get("value") == "true"
+    back = transpiler.load(transpiler.save(transpiler.load(tmp_path / "mts" / "in.xml"), tmp_path / "p2", "pbrt-v3"))
+    assert back.tree["shapes"][0]["params"]["flip_normals"] is True
+    text = (tmp_path / "p2" / "in.pbrt").read_text()
+    assert "ReverseOrientation" not in text  # the mirror alone reproduces pbrt's facing
+
+
+@pytest.mark.parametrize("with_normals", [False, True])
+def test_mirrored_ply_orientation_depends_on_its_normals(tmp_path, with_normals):
+    from transpiler import meshes
+
+    mesh = {"positions": np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0.0]]), "indices": np.array([[0, 1, 2]]),
+            "normals": np.tile([0, 0, 1.0], (3, 1)) if with_normals else None}
+    meshes.write_ply(mesh, tmp_path / "tri.ply")
+    s = pbrt_scene(tmp_path, 'Scale 1 1 -1\nShape "plymesh" "string filename" "tri.ply"')
+    # Without N pbrt flips the mirrored winding normal; with N, N decides (pbrt-v3 triangle.cpp).
+    assert s.tree["shapes"][0]["params"]["flip_normals"] is (not with_normals)

@@ -658,3 +658,31 @@ def raw_rgb(v: Any) -> Any:
     if a.size == 3:
         return a
     return Approx(np.full(3, float(a.mean())), f"{a.size} raw spectral bins averaged to a gray value")
+
+
+@converter("shape.pbrt_mesh_orientation", inverse="shape.pbrt_mesh_orientation")
+def pbrt_mesh_orientation(reverse: Any, ctm: Any = None, normals: Any = None) -> bool:
+    """pbrt-v3 flips a triangle's winding normal when ReverseOrientation XOR the transform mirrors,
+    unless the mesh has N (then N decides); Mitsuba and the canonical tree use the world winding
+    (pbrt-v3 src/shapes/triangle.cpp Triangle::Intersect, pbrt.md 2). Its own inverse."""
+    mirrored = ctm is not None and float(np.linalg.det(np.asarray(ctm, dtype=np.float64)[:3, :3])) < 0
+    has_n = normals is not None and np.size(normals) > 0
+    return bool(reverse) ^ (mirrored and not has_n)
+
+
+def ply_has_normals(path: Any) -> bool:
+    """Whether a PLY file declares vertex normals (nx), read from its header only."""
+    try:
+        with open(str(path.get("file") if isinstance(path, dict) else path), "rb") as f:
+            head = f.read(8192)
+    except (OSError, TypeError):
+        return False
+    header = head.split(b"end_header", 1)[0]
+    return any(line.split()[-1:] == [b"nx"] for line in header.splitlines() if line.startswith(b"property"))
+
+
+@converter("shape.pbrt_ply_orientation", inverse="shape.pbrt_ply_orientation")
+def pbrt_ply_orientation(reverse: Any, ctm: Any = None, filename: Any = None) -> bool:
+    """The pbrt-v3 mirrored-winding rule of shape.pbrt_mesh_orientation for a PLY file: its header tells
+    whether it has normals. Its own inverse."""
+    return pbrt_mesh_orientation(reverse, ctm, [1.0] if ply_has_normals(filename) else None)

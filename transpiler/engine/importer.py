@@ -326,8 +326,17 @@ class Importer:
             return self._arg(other, pname)
         p = self._native_param(node, name)
         if p is not None:
-            return plain(p.value) if p.type != "matrix" else np.asarray(p.value, dtype=np.float64)
+            if p.type == "matrix":
+                return np.asarray(p.value, dtype=np.float64)
+            if isinstance(p.value, str) and self._slot_of(node, name) == "file":
+                return {"file": self._resolve(p.value, node)}
+            return plain(p.value)
         return self._default_of(node.kind, node, name)
+
+    def _slot_of(self, node: Node, pname: str) -> str | None:
+        rule = self.table.import_rule(node.kind, node.type, self._names(node))
+        prule = ((rule or {}).get("params") or {}).get(pname) or {}
+        return prule.get("type")
 
     def _default_of(self, kind: str, node: Node | None, pname: str) -> Any:
         names = self._names(node) if node else {}
