@@ -80,23 +80,32 @@ def matrix(m: Any) -> str:
 
 
 def camera_transform(ctm: Any) -> str:
-    """The camera's CTM, as `Scale -1 1 1` + `LookAt` when it is a flipped rigid look-at
-    (the form VERIFIED.md checked against Mitsuba), else as a `Transform`."""
+    """The camera's CTM as `LookAt`, or `Scale -1 1 1` + `LookAt` (the form VERIFIED.md checked against
+    Mitsuba), when it is one of those; otherwise as a `Transform` matrix."""
     ctm = np.asarray(ctm, dtype=np.float64)
     flip = np.diag([-1.0, 1.0, 1.0, 1.0])
-    try:
-        world = transforms.inverse(flip @ ctm)
-    except ValueError:
-        return f"Transform {matrix(ctm)}"
-    r = world[:3, :3]
-    if transforms.is_rigid(world, 1e-9) and np.linalg.det(r) > 0 and np.allclose(world[3], [0, 0, 0, 1]):
-        eye, d, up = world[:3, 3], r[:, 2], r[:, 1]
-        rebuilt = flip @ transforms.inverse(transforms.look_at_to_world(eye, eye + d, up))
-        if np.allclose(rebuilt, ctm, rtol=1e-12, atol=1e-12):
-            # Two inversions leave ~1e-16 noise; 15 significant digits keep every real digit.
-            tidy = [np.array([float(f"{x:.15g}") for x in v]) for v in (eye, eye + d, up)]
-            return "Scale -1 1 1\nLookAt " + "  ".join(nums(v) for v in tidy)
+    for prefix, pre in (("", np.eye(4)), ("Scale -1 1 1\n", flip)):
+        look = _as_look_at(pre @ ctm)
+        if look is not None:
+            return prefix + look
     return f"Transform {matrix(ctm)}"
+
+
+def _as_look_at(camera_from_world: np.ndarray) -> str | None:
+    try:
+        world = transforms.inverse(camera_from_world)
+    except ValueError:
+        return None
+    r = world[:3, :3]
+    if not (transforms.is_rigid(world, 1e-9) and np.linalg.det(r) > 0 and np.allclose(world[3], [0, 0, 0, 1])):
+        return None
+    eye, d, up = world[:3, 3], r[:, 2], r[:, 1]
+    # Two inversions leave ~1e-16 noise; 15 significant digits keep every real digit.
+    tidy = [np.array([float(f"{x:.15g}") for x in v]) for v in (eye, eye + d, up)]
+    rebuilt = transforms.inverse(transforms.look_at_to_world(*tidy))
+    if not np.allclose(rebuilt, camera_from_world, rtol=1e-9, atol=1e-9):
+        return None
+    return "LookAt " + "  ".join(nums(v) for v in tidy)
 
 
 def layout(native: NativeScene) -> dict:
