@@ -1,0 +1,46 @@
+"""The in-memory triangle mesh every mesh reader returns and every writer takes."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Mesh:
+    """A triangle mesh. One index addresses position, normal, uv and colour together.
+
+    positions: (N, 3) float32 or float64. indices: (F, 3) int32 or int64, counter-clockwise
+    (right-hand winding normal is the outside). normals: (N, 3) or None. uvs: (N, 2) or None,
+    as stored in the file (no v flip). colors: (N, 3) float32 in [0, 1] or None.
+    name: the object/group name in the file; material: the OBJ `usemtl` name, if any.
+    """
+
+    positions: np.ndarray
+    indices: np.ndarray
+    normals: np.ndarray | None = None
+    uvs: np.ndarray | None = None
+    colors: np.ndarray | None = None
+    name: str = ""
+    material: str | None = None
+
+    @property
+    def n_vertices(self) -> int:
+        return int(len(self.positions))
+
+    @property
+    def n_triangles(self) -> int:
+        return int(len(self.indices))
+
+    def validate(self) -> None:
+        """Raise ValueError when shapes or index ranges are inconsistent."""
+        n = self.n_vertices
+        if self.positions.ndim != 2 or self.positions.shape[1] != 3:
+            raise ValueError(f"positions must be (N, 3), got {self.positions.shape}")
+        if self.indices.ndim != 2 or self.indices.shape[1] != 3:
+            raise ValueError(f"indices must be (F, 3), got {self.indices.shape}")
+        if self.indices.size and (self.indices.min() < 0 or self.indices.max() >= n):
+            raise ValueError("a triangle index is out of range")
+        for name, arr, k in (("normals", self.normals, 3), ("uvs", self.uvs, 2), ("colors", self.colors, 3)):
+            if arr is not None and arr.shape != (n, k):
+                raise ValueError(f"{name} must be ({n}, {k}), got {arr.shape}")
