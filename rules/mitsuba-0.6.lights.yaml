@@ -29,7 +29,7 @@ classes:
       - native: envmap
         canonical: envmap
         params:
-          filename: {canonical: filename, type: file}
+          filename: {canonical: filename, type: image}
           scale: {canonical: scale, type: float, default: 1, converter: emission.float_scale}
           toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           gamma: {drop: "the environment map's gamma override is not converted"}

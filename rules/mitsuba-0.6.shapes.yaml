@@ -87,7 +87,7 @@ classes:
       - native: bitmap
         canonical: bitmap
         params:
-          filename: {canonical: filename, type: file}
+          filename: {canonical: filename, type: image}
           wrapMode: {canonical: wrap, type: string, default: repeat, converter: texture.mitsuba_wrap}
           wrapModeU: {canonical: wrap, type: string, export: false, converter: texture.mitsuba_wrap}
           wrapModeV: {canonical: wrap_v, type: string, export: false, converter: texture.mitsuba_wrap}

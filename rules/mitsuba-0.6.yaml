@@ -1,6 +1,9 @@
 # Mitsuba 0.5/0.6: values, sensor, film, sampler, rfilter, integrator.
 # Facts: ../shared/reference/mitsuba.md (sections named per rule), read from mitsuba-renderer/mitsuba 0.6.
 format: mitsuba-0.6
+assets:
+  images: [png, jpeg, exr, hdr, pfm, tga, bmp]
+  note: "mitsuba src/libcore/bitmap.cpp"
 values:
   srgb: {canonical: rgb, converter: value.srgb, note: "sRGB-encoded, linearised (mitsuba.md 1.3)"}
   blackbody: {canonical: blackbody, converter: value.mitsuba_blackbody}

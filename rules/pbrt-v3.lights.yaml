@@ -39,7 +39,7 @@ classes:
         params:
           scale: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
           L: {canonical: scale, type: spectrum, default: 1, converter: emission.scaled, args: [scale]}
-          mapname: {canonical: filename, type: file}
+          mapname: {canonical: filename, type: image}
           "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                          note: "lat-long z-up to Mitsuba's y-up frame, det -1 (pbrt.md 7.4, VERIFIED.md)"}
           samples: {drop: "a sampling hint with no counterpart"}
@@ -59,7 +59,7 @@ classes:
         params:
           scale: {canonical: ~, type: spectrum, default: 1}
           L: {canonical: scale, type: spectrum, default: 1, converter: emission.scaled, args: [scale]}
-          mapname: {canonical: filename, type: file}
+          mapname: {canonical: filename, type: image}
           "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
       - native: diffuse
         canonical: area

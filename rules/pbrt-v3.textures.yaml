@@ -7,7 +7,7 @@ classes:
         canonical: bitmap
         params: &mapping2d
           "@datatype": {canonical: ~}
-          filename: {canonical: filename, type: file}
+          filename: {canonical: filename, type: image}
           wrap: {canonical: wrap, type: string, default: repeat, converter: texture.pbrt_wrap}
           scale: {canonical: scale, type: float, default: 1}
           gamma: {canonical: gamma, type: bool, default: ~, converter: texture.pbrt3_gamma, args: [filename]}

@@ -1,6 +1,9 @@
 # pbrt-v3: values, camera, film, sampler, filter, integrator.
 # Facts: ../shared/reference/pbrt.md (sections named per rule), read from mmp/pbrt-v3.
 format: pbrt-v3
+assets:
+  images: [exr, tga, png, pfm]
+  note: "pbrt-v3 src/core/imageio.cpp ReadImage (pbrt.md 7.1)"
 values:
   xyz: {canonical: rgb, converter: value.xyz_to_rgb}
   blackbody:

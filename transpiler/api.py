@@ -27,21 +27,23 @@ class Scene:
     files: list[Path] = field(default_factory=list)
 
 
-def load(path: str | os.PathLike, format: str | None = None) -> Scene:
-    """Read a scene file into the canonical tree (validated against the schema)."""
+def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_assets: bool = False) -> Scene:
+    """Read a scene file into the canonical tree (validated against the schema).
+
+    Referenced files must lie in the scene's folder unless allow_outside_assets is true."""
     path = Path(path)
     if not path.is_file():
         raise ParseError("input file not found" if not path.exists() else "input is not a file", None) from None
     fmt = format or formats.detect(path)
     native = formats.get(fmt).read(path)
     report = Report(source=str(path), source_format=fmt)
-    tree = Importer(load_table(fmt), native, report).run()
+    tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
     canonical.validate(tree, "after import")
     return Scene(tree, report, fmt, path, list(native.files) or [path])
 
 
 def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets: str = "error",
-         name: str | None = None) -> Path:
+         name: str | None = None, tessellation: int | None = None) -> Path:
     """Write the scene and every file it references into OUTDIR; return the scene file's path.
 
     Everything is written into a staging folder first and moved into place at
@@ -53,8 +55,9 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     report = scene.report
     report.target_format = format
     canonical.validate(scene.tree, "before export")
-    native = Exporter(load_table(format), scene.tree, report).run()
-    plan = assets.collect(native, scene.source.parent, missing_assets, report)
+    table = load_table(format)
+    native = Exporter(table, scene.tree, report, {"tessellation": tessellation}).run()
+    plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     text = fmt.write(native, scene.source.name)
     scene_name = (name or scene.source.stem) + fmt.extension
     inputs = {p.resolve() for p in scene.files}
@@ -82,14 +85,15 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
 
 
 def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, from_format: str | None = None,
-            strict: bool = False, missing_assets: str = "error") -> tuple[Path, Report]:
+            strict: bool = False, missing_assets: str = "error", allow_outside_assets: bool = False,
+            tessellation: int | None = None) -> tuple[Path, Report]:
     """Read INPUT, write it as format `to` into OUTDIR; with strict, any loss is an error."""
-    scene = load(input, from_format)
+    scene = load(input, from_format, allow_outside_assets=allow_outside_assets)
     if strict:
         # Run the export into a throwaway folder first so a lossy conversion writes nothing.
         probe = Report(str(scene.source), scene.format, to)
         probe.entries = list(scene.report.entries)
-        Exporter(load_table(to), scene.tree, probe).run()
+        Exporter(load_table(to), scene.tree, probe, {"tessellation": tessellation}).run()
         lossy = probe.lossy()
         if lossy:
             first = lossy[0]
@@ -98,7 +102,7 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
                                   + (f": {first.reason}" if first.reason else "")
                                   + (f" ({len(lossy) - 1} more)" if len(lossy) > 1 else ""),
                                   _loc_of(first.source))
-    path = save(scene, outdir, to, missing_assets=missing_assets)
+    path = save(scene, outdir, to, missing_assets=missing_assets, tessellation=tessellation)
     return path, scene.report
 
 

@@ -10,8 +10,11 @@ from .native import NativeScene, Node
 from .report import Report
 
 
-def collect(native: NativeScene, source_dir: Path, missing: str, report: Report) -> dict[Path, str]:
-    """Rewrite every {"file": abs} value to a path relative to OUTDIR; return source -> relative name."""
+def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
+            readable_images: set[str] | None = None) -> dict[Path, str]:
+    """Rewrite every {"file": abs} value to a path relative to OUTDIR; return source -> relative name.
+
+    An image (slot `image`) in a format the target does not read is converted first."""
     plan: dict[Path, str] = {}
     used: set[str] = set()
 
@@ -28,6 +31,8 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report)
                         p.value = _relative(src, source_dir) if key == "file" else {key: _relative(src, source_dir)}
                         continue
                     raise ConversionError(f"{where}: referenced file not found: {src}")
+                if p.type == "image" and readable_images is not None:
+                    src = _readable_image(src, readable_images, node, name, report)
                 rel = plan.get(src)
                 if rel is None:
                     rel = _relative(src, source_dir)
@@ -71,3 +76,32 @@ def copy_into(plan: dict[Path, str], stage: Path) -> None:
         dest.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(src, dest)
         os.chmod(dest, 0o644)
+
+
+_IMAGE_EXT = {".png": "png", ".jpg": "jpeg", ".jpeg": "jpeg", ".exr": "exr", ".hdr": "hdr", ".rgbe": "hdr",
+              ".pfm": "pfm", ".tga": "tga", ".bmp": "bmp"}
+_EXT_OF = {"png": ".png", "jpeg": ".jpg", "exr": ".exr", "hdr": ".hdr", "pfm": ".pfm", "tga": ".tga", "bmp": ".bmp"}
+
+
+def _readable_image(src: Path, readable: set[str], node: Node, name: str, report: Report) -> Path:
+    """The image itself if the target reads its format, else a converted copy in the generated folder."""
+    fmt = _IMAGE_EXT.get(src.suffix.lower())
+    if fmt is None or fmt in readable:
+        return src
+    from . import images
+    from .meshes import generated_dir
+
+    target = images.pick_target_format(fmt, readable)
+    dest = generated_dir() / "textures" / (src.stem + _EXT_OF[target])
+    k = 1
+    while dest.exists():
+        k += 1
+        dest = dest.with_name(f"{src.stem}-{k}{_EXT_OF[target]}")
+    try:
+        reason = images.convert_image(src, dest)
+    except (ValueError, OSError) as exc:
+        raise ConversionError(f"{node.kind} {node.id or node.type} parameter {name!r}: cannot convert image {src}: {exc}")
+    report.add("export", f"{node.kind} {node.id or node.type}", "converted" if fmt in ("jpeg", "bmp", "tga") else
+               "approximated", param=name, converter=f"image.{fmt}_to_{target}",
+               reason=f"the target does not read {fmt} images: {reason}")
+    return dest

@@ -25,6 +25,10 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--strict", action="store_true", help="fail on any approximation or drop")
     c.add_argument("--missing-assets", choices=("error", "warn"), default="error",
                    help="a referenced file that does not exist: fail (default) or report it")
+    c.add_argument("--allow-outside-assets", action="store_true",
+                   help="accept referenced files outside the input scene's folder")
+    c.add_argument("--tessellation", type=int, metavar="N",
+                   help="segments around a full circle when a shape the target lacks is tessellated (default 64)")
     c.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
     lint = sub.add_parser("lint", help="validate rule tables")
     lint.add_argument("rules_dir", nargs="?", type=Path)
@@ -65,7 +69,8 @@ def _convert(args: argparse.Namespace) -> int:
 
     try:
         path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
-                               missing_assets=args.missing_assets)
+                               missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
+                               tessellation=args.tessellation)
     except TranspileError as exc:
         if exc.loc is None:
             exc.loc = _default_loc(args.input)

@@ -30,12 +30,14 @@ _EXTRA_KEYS = {"reverse_orientation", "datatype"}
 
 
 class Exporter:
-    def __init__(self, table: RuleTable, scene: dict, report: Report):
+    def __init__(self, table: RuleTable, scene: dict, report: Report, options: dict | None = None):
         self.table = table
         # Fallbacks may add helper elements; they go into a copy, never into the caller's tree.
         self.scene = dict(scene)
         for key in ("materials", "textures", "media"):
             self.scene[key] = dict(scene[key])
+        # Conversion options (tessellation resolution, ...) for the fallbacks that need them.
+        self.scene["options"] = dict(options or {})
         self.report = report
         self.out = NativeScene(format=table.format, source=Path(scene.get("source", {}).get("file", "")))
         self._materials: dict[tuple, str | None] = {}
@@ -184,9 +186,12 @@ class Exporter:
                 break
             conv = converters.get(fb["converter"])
             before = canonical.describe(e)
-            e = conv.func(copy.deepcopy(e), self.scene)
+            result = conv.func(copy.deepcopy(e), self.scene)
+            # A fallback may say what it did in figures (a tessellation's deviation): (element, detail).
+            e, detail = result if isinstance(result, tuple) else (result, None)
+            extra = f"; {detail}" if detail else ""
             self.report.add("export", before, "converted" if fb.get("exact") else "approximated", converter=conv.name,
-                            reason=f"{fb['reason']} (now {e['type']})", source=e.get("loc"))
+                            reason=f"{fb['reason']} (now {e['type']}{extra})", source=e.get("loc"))
         self.report.add("export", canonical.describe(e), "dropped",
                         reason=f"{self.table.format} has no {cls} of this kind and no fallback for it",
                         source=e.get("loc"))

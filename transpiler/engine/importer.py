@@ -27,7 +27,8 @@ _REF_KIND = {"material": "ref", "texture": "texture", "medium": "medium"}
 
 
 class Importer:
-    def __init__(self, table: RuleTable, native: NativeScene, report: Report):
+    def __init__(self, table: RuleTable, native: NativeScene, report: Report, options: dict | None = None):
+        self.options = dict(options or {})
         self.table = table
         self.native = native
         self.report = report
@@ -267,8 +268,8 @@ class Importer:
             return {_REF_KIND.get(target.kind, "ref"): cid}, None, None
         if t == "texture":
             return {"texture": v}, None, None
-        if slot == "file" and isinstance(v, str):
-            return {"file": self._resolve(v, node)}, None, None
+        if slot in ("file", "image") and isinstance(v, str):
+            return {"file": self._resolve(v, node, p.loc)}, None, None
         if slot == "material" and isinstance(v, str):
             target = self.by_id.get(v)
             return {"ref": self.register(target) if target else v}, None, None
@@ -291,23 +292,23 @@ class Importer:
             return float(v), None, None
         return plain(v), None, None
 
-    def _resolve(self, name: str, node: Node) -> str:
-        """A referenced file, relative to the file that names it, else to the main scene file."""
+    def _resolve(self, name: str, node: Node, loc=None) -> str:
+        """A referenced file: relative to the file that names it, then to the main scene file, the
+        format's search paths and (as some scenes assume) a few ancestors of the scene's folder.
+        A file outside the scene's folder is refused unless outside assets are allowed."""
         from pathlib import Path
 
         p = Path(name)
-        if p.is_absolute():
-            return str(p)
-        bases = []
-        if node.loc is not None and node.loc.file:
-            bases.append(Path(node.loc.file).parent)
-        bases.append(Path(self.native.source).parent)
-        # Some scenes name files relative to an ancestor (the folder a renderer was run from).
-        bases += list(Path(self.native.source).resolve().parents)[1:4]
-        for base in bases:
-            if (base / p).exists():
-                return str((base / p).resolve())
-        return str((bases[0] / p).absolute())
+        top = Path(self.native.source).resolve().parent
+        bases = [] if p.is_absolute() else [Path(node.loc.file).parent] if node.loc is not None and node.loc.file else []
+        bases += [top] + [top / d for d in self.native.extra.get("paths") or []]
+        bases += list(top.parents)[:3]
+        found = next((b / p for b in ([Path("/")] if p.is_absolute() else bases) if (b / p).exists()), None)
+        path = (found or ((bases[0] if bases else top) / p)).resolve()
+        if not self.options.get("allow_outside_assets") and not path.is_relative_to(top):
+            raise ConversionError(f"referenced file {name!r} lies outside the scene's folder {top} "
+                                  "(use --allow-outside-assets to accept it)", loc or node.loc)
+        return str(path)
 
     def _native_param(self, node: Node, pname: str) -> Param | None:
         if pname == "@transform":
@@ -328,8 +329,8 @@ class Importer:
         if p is not None:
             if p.type == "matrix":
                 return np.asarray(p.value, dtype=np.float64)
-            if isinstance(p.value, str) and self._slot_of(node, name) == "file":
-                return {"file": self._resolve(p.value, node)}
+            if isinstance(p.value, str) and self._slot_of(node, name) in ("file", "image"):
+                return {"file": self._resolve(p.value, node, p.loc)}
             return plain(p.value)
         return self._default_of(node.kind, node, name)
 

@@ -162,6 +162,7 @@ class RuleTable:
     files: list[Path]
     values: dict[str, dict] = field(default_factory=dict)
     classes: dict[str, ClassRules] = field(default_factory=dict)
+    images: set[str] | None = None  # image formats the renderer reads (None: not stated)
 
     def cls(self, name: str) -> ClassRules:
         return self.classes.get(name) or ClassRules()
@@ -206,6 +207,8 @@ def load_table(fmt: str) -> RuleTable:
         if doc["format"] != fmt:
             raise RuleError(f"file declares format {doc['format']!r}, expected {fmt!r}", doc.loc("format"))
         table.values.update(doc.get("values", {}))
+        if "images" in (doc.get("assets") or {}):
+            table.images = set(doc["assets"]["images"])
         for cname, section in doc.get("classes", {}).items():
             cr = table.classes.setdefault(cname, ClassRules())
             cr.rules.extend(section.get("rules", []))
