@@ -63,7 +63,7 @@ def prop(name: str, p: Param, indent: str) -> str:
         return f'{indent}<ref id="{_attr(v)}"/>'
     if slot == "bool":
         return f'{indent}<boolean{n} value="{"true" if v else "false"}"/>'
-    if slot in ("string", "file", "material"):
+    if slot in ("string", "file", "image", "material"):
         return f'{indent}<string{n} value="{_attr(v)}"/>'
     if slot == "integer":
         return f'{indent}<integer{n} value="{num(int(v))}"/>'

@@ -44,7 +44,7 @@ def param(name: str, p: Param, dialect: str = "pbrt-v3") -> str:
         raise ConversionError(f"parameter {name!r}: cannot write value {v!r}")
     if slot == "bool":
         return f'"bool {name}" "{"true" if v else "false"}"' if dialect == "pbrt-v3" else f'"bool {name}" {"true" if v else "false"}'
-    if slot in ("string", "file", "material", "object"):
+    if slot in ("string", "file", "image", "material", "object"):
         if isinstance(v, (list, tuple)):
             return f'"string {name}" [ {" ".join(_string(x) for x in v)} ]'
         return f'"string {name}" {_string(v)}'
