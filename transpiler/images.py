@@ -1,0 +1,665 @@
+"""Image files (textures, environment maps): reading, writing, and converting
+between the formats the renderers read.
+
+Nothing is decoded here by hand; each format goes through a maintained library:
+
+- PNG (8-bit), JPEG, TGA, BMP: Pillow.
+- PNG with 16-bit colour (Pillow reduces 16-bit RGB/RGBA to 8 bits), Radiance
+  HDR (RGBE, flat or run-length encoded) and PFM (either byte order, stored
+  bottom-to-top): OpenCV (``opencv-python-headless``), which ships its codecs
+  inside the wheel and downloads nothing at run time.
+- OpenEXR: the official ``OpenEXR`` Python bindings (3.x).
+
+Every library is imported on first use, so a scene without images needs none of
+them; a missing one is reported as one line naming the package to install.
+
+Pixel convention (:class:`Image`): float32 array (H, W, C), C in {1, 3, 4}, row 0
+is the top row of the picture as displayed, whatever the file's storage order.
+Integer formats hold the stored code values divided by 255 or 65535, *not*
+linearised (``encoding == "srgb"``); float formats hold the stored values
+(``encoding == "linear"``).
+"""
+from __future__ import annotations
+
+import shutil
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator, Union
+
+import numpy as np
+
+from .errors import TranspileError
+
+__all__ = [
+    "Image",
+    "ImageError",
+    "FORMATS",
+    "image_format",
+    "read_image",
+    "write_image",
+    "convert_image",
+    "readable_by",
+    "pick_target_format",
+]
+
+BitDepth = Union[int, str]  # 8, 16, 32 or "16-half"
+
+INTEGER_FORMATS = ("png", "jpeg", "tga", "bmp")
+FLOAT_FORMATS = ("exr", "hdr", "pfm")
+FORMATS = INTEGER_FORMATS + FLOAT_FORMATS
+
+_EXTENSIONS = {
+    ".png": "png",
+    ".jpg": "jpeg",
+    ".jpeg": "jpeg",
+    ".jpe": "jpeg",
+    ".exr": "exr",
+    ".hdr": "hdr",
+    ".rgbe": "hdr",
+    ".pic": "hdr",
+    ".pfm": "pfm",
+    ".tga": "tga",
+    ".bmp": "bmp",
+}
+
+# Channels each format can store (anything else is adapted on write).
+_CHANNELS = {
+    "png": {1, 3, 4},
+    "tga": {1, 3, 4},
+    "exr": {1, 3, 4},
+    "jpeg": {1, 3},
+    "bmp": {1, 3},  # 32-bit BI_RGB BMP alpha is "reserved": Pillow reads it back as RGB
+    "pfm": {1, 3},
+    "hdr": {3},
+}
+
+
+class ImageError(TranspileError, ValueError):
+    """An image file is missing, corrupt, unsupported, or a library is absent (one line)."""
+
+
+@dataclass
+class Image:
+    """Decoded pixels plus what the file said about them.
+
+    pixels: float32 (H, W, C), C in {1, 3, 4}, row 0 = top row as displayed.
+    encoding: "srgb" (integer formats, code values / max, not linearised) or "linear".
+    bit_depth: 8 or 16 (integer formats), 32 (float32; also RGBE) or "16-half".
+    format: one of FORMATS.
+    """
+
+    pixels: np.ndarray
+    encoding: str = "linear"
+    bit_depth: BitDepth = 32
+    format: str = "exr"
+
+    def __post_init__(self) -> None:
+        px = np.asarray(self.pixels, dtype=np.float32)
+        if px.ndim == 2:
+            px = px[:, :, None]
+        if px.ndim != 3 or px.shape[2] not in (1, 3, 4):
+            raise ImageError(f"image pixels must be (H, W, C) with C in 1, 3, 4; got shape {px.shape}")
+        self.pixels = px
+        if self.encoding not in ("srgb", "linear"):
+            raise ImageError(f"image encoding must be 'srgb' or 'linear', not {self.encoding!r}")
+        if self.bit_depth not in (8, 16, 32, "16-half"):
+            raise ImageError(f"image bit depth must be 8, 16, 32 or '16-half', not {self.bit_depth!r}")
+
+    @property
+    def height(self) -> int:
+        return int(self.pixels.shape[0])
+
+    @property
+    def width(self) -> int:
+        return int(self.pixels.shape[1])
+
+    @property
+    def channels(self) -> int:
+        return int(self.pixels.shape[2])
+
+
+# --------------------------------------------------------------------------- formats
+
+
+def image_format(path: str | Path) -> str:
+    """The format named by a file's extension (case-insensitive)."""
+    ext = Path(path).suffix.lower()
+    try:
+        return _EXTENSIONS[ext]
+    except KeyError:
+        known = ", ".join(sorted(_EXTENSIONS))
+        raise ImageError(f"{path}: unsupported image extension {ext or '(none)'!r} (known: {known})") from None
+
+
+def _sniff(head: bytes) -> str | None:
+    """The format told by a file's first bytes (its magic number); None for TGA or unknown."""
+    if head.startswith(b"\x89PNG\r\n\x1a\n"):
+        return "png"
+    if head.startswith(b"\xff\xd8\xff"):
+        return "jpeg"
+    if head.startswith(b"\x76\x2f\x31\x01"):
+        return "exr"
+    if head.startswith(b"#?"):
+        return "hdr"
+    if head[:2] in (b"PF", b"Pf") and head[2:3].isspace():
+        return "pfm"
+    if head.startswith(b"BM"):
+        return "bmp"
+    return None
+
+
+def _detect(path: Path) -> str:
+    """Check that path is a readable file and return its format (content first, then extension)."""
+    if not path.exists():
+        raise ImageError(f"image file not found: {path}")
+    if not path.is_file():
+        raise ImageError(f"not a file: {path}")
+    try:
+        with open(path, "rb") as f:
+            head = f.read(16)
+    except OSError as e:
+        raise ImageError(f"{path}: cannot read: {_one_line(e)}") from None
+    by_ext = _EXTENSIONS.get(path.suffix.lower())
+    sniffed = _sniff(head)
+    if sniffed is not None:
+        return sniffed  # a misnamed file is read as what it is
+    if by_ext == "tga":  # TGA has no magic number at the start
+        return "tga"
+    if by_ext is None:
+        raise ImageError(f"{path}: unsupported image format (extension {path.suffix or '(none)'!r})")
+    what = "empty file" if not head else "unrecognised content"
+    raise ImageError(f"{path}: not a valid {by_ext.upper()} file ({what})")
+
+
+def _one_line(e: BaseException | str) -> str:
+    return " ".join(str(e).split()) or type(e).__name__
+
+
+def _kind(bit_depth: BitDepth) -> str:
+    return "int" if bit_depth in (8, 16) else "float"
+
+
+# --------------------------------------------------------------------------- libraries
+
+
+def _need(module: str, package: str, purpose: str):
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise ImageError(f"{purpose} needs the Python package {package!r} (pip install {package})") from None
+
+
+def _pil(purpose: str):
+    _need("PIL", "Pillow", purpose)
+    from PIL import Image as PILImage
+
+    return PILImage
+
+
+def _cv2(purpose: str):
+    return _need("cv2", "opencv-python-headless", purpose)
+
+
+def _exr(purpose: str):
+    return _need("OpenEXR", "OpenEXR", purpose)
+
+
+@contextmanager
+def _cv2_quiet(cv2) -> Iterator[None]:
+    """OpenCV logs decode failures to stderr; we report them ourselves as one line."""
+    logging = getattr(getattr(cv2, "utils", None), "logging", None)
+    if logging is None or not hasattr(logging, "setLogLevel"):
+        yield
+        return
+    old = logging.getLogLevel()
+    logging.setLogLevel(logging.LOG_LEVEL_SILENT)
+    try:
+        yield
+    finally:
+        logging.setLogLevel(old)
+
+
+def _bgr_swap(a: np.ndarray) -> np.ndarray:
+    """OpenCV orders colour channels B, G, R(, A); swap to or from R, G, B(, A)."""
+    if a.ndim == 3 and a.shape[2] == 3:
+        return a[:, :, ::-1]
+    if a.ndim == 3 and a.shape[2] == 4:
+        return a[:, :, [2, 1, 0, 3]]
+    return a
+
+
+# --------------------------------------------------------------------------- reading
+
+
+def read_image(path: str | Path) -> Image:
+    """Read an image file; raise ImageError (a ValueError) with one line if it cannot be read."""
+    path = Path(path)
+    fmt = _detect(path)
+    reader = {
+        "png": _read_pillow,
+        "jpeg": _read_pillow,
+        "tga": _read_pillow,
+        "bmp": _read_pillow,
+        "exr": _read_exr,
+        "hdr": _read_hdr,
+        "pfm": _read_pfm,
+    }[fmt]
+    return reader(path, fmt)
+
+
+_PIL_FORMAT = {"png": "PNG", "jpeg": "JPEG", "tga": "TGA", "bmp": "BMP"}
+
+
+def _read_pillow(path: Path, fmt: str) -> Image:
+    PILImage = _pil(f"reading {fmt.upper()} images")
+    try:
+        with PILImage.open(path, formats=[_PIL_FORMAT[fmt]]) as im:
+            if fmt == "png" and _png_is_16bit_colour(im):
+                return _read_png16(path)
+            im.load()
+            mode = im.mode
+            if mode.startswith("I"):  # 16-bit greyscale PNG ("I;16", "I;16B", or "I")
+                a = np.asarray(im).astype(np.float32)
+                return Image(a / np.float32(65535), "srgb", 16, fmt)
+            if mode == "1":
+                im = im.convert("L")
+            elif mode == "LA":
+                la = np.asarray(im)
+                a = np.stack([la[..., 0], la[..., 0], la[..., 0], la[..., 1]], axis=-1)
+                return Image(a.astype(np.float32) / np.float32(255), "srgb", 8, fmt)
+            elif mode in ("P", "PA"):
+                im = im.convert("RGBA" if mode == "PA" or "transparency" in im.info else "RGB")
+            elif mode not in ("L", "RGB", "RGBA"):  # CMYK or YCbCr JPEG, RGBX, ...
+                im = im.convert("RGBA" if "A" in mode or "a" in mode else "RGB")
+            a = np.asarray(im)
+    except ImageError:
+        raise
+    except Exception as e:  # PIL.UnidentifiedImageError, OSError (truncated), SyntaxError, ...
+        raise ImageError(f"{path}: cannot read {fmt.upper()} image: {_one_line(e)}") from None
+    return Image(a.astype(np.float32) / np.float32(255), "srgb", 8, fmt)
+
+
+def _png_is_16bit_colour(im) -> bool:
+    """Pillow has no 16-bit colour modes: it would reduce RGB/RGBA/LA at 16 bits to 8."""
+    if im.mode.startswith("I") or not getattr(im, "tile", None):
+        return False
+    args = im.tile[0][3]
+    rawmode = args if isinstance(args, str) else (args[0] if args else "")
+    return ";16" in str(rawmode)
+
+
+def _read_png16(path: Path) -> Image:
+    cv2 = _cv2("reading 16-bit colour PNG images")
+    with _cv2_quiet(cv2):
+        a = cv2.imdecode(np.fromfile(path, dtype=np.uint8), cv2.IMREAD_UNCHANGED)
+    if a is None or a.dtype != np.uint16:
+        raise ImageError(f"{path}: cannot read 16-bit PNG image")
+    return Image(_bgr_swap(a).astype(np.float32) / np.float32(65535), "srgb", 16, "png")
+
+
+def _read_exr(path: Path, fmt: str = "exr") -> Image:
+    OpenEXR = _exr("reading OpenEXR images")
+    try:
+        with OpenEXR.File(str(path), separate_channels=True) as f:
+            part = f.parts[0]
+            header = part.header
+            channels = {name: ch for name, ch in part.channels.items()}
+            names = _exr_pick_channels(path, list(channels))
+            for n in names:
+                ch = channels[n]
+                if ch.xSampling != 1 or ch.ySampling != 1:
+                    raise ImageError(f"{path}: EXR channel {n!r} is subsampled; not supported")
+            planes = [np.asarray(channels[n].pixels) for n in names]
+    except ImageError:
+        raise
+    except Exception as e:
+        raise ImageError(f"{path}: cannot read EXR image: {_one_line(e)}") from None
+    dtypes = {p.dtype for p in planes}
+    bit_depth: BitDepth = "16-half" if dtypes == {np.dtype(np.float16)} else 32
+    if len(names) == 2:  # Y + A: replicate the grey into R, G, B
+        planes = [planes[0], planes[0], planes[0], planes[1]]
+    a = np.stack([p.astype(np.float32) for p in planes], axis=-1)
+    a = _exr_display_window(a, header)
+    return Image(a, "linear", bit_depth, "exr")
+
+
+def _exr_pick_channels(path: Path, names: list[str]) -> list[str]:
+    """R, G, B(, A) of the unnamed layer, else of the first layer that has them; else Y(, A); else a lone channel."""
+    have = set(names)
+    layers = [""] + sorted({n.rsplit(".", 1)[0] + "." for n in names if "." in n})
+    for p in layers:
+        if {p + "R", p + "G", p + "B"} <= have:
+            return [p + c for c in "RGB"] + ([p + "A"] if p + "A" in have else [])
+    for p in layers:
+        if p + "Y" in have:
+            return [p + "Y"] + ([p + "A"] if p + "A" in have else [])
+    if len(names) == 1:
+        return names
+    raise ImageError(f"{path}: EXR has no R, G, B or Y channels (found: {', '.join(sorted(names))})")
+
+
+def _exr_display_window(a: np.ndarray, header: dict) -> np.ndarray:
+    """Place the data window inside the display window (pixels outside the data are 0)."""
+    try:
+        (dx0, dy0), (dx1, dy1) = (tuple(int(v) for v in w) for w in header["dataWindow"])
+        (wx0, wy0), (wx1, wy1) = (tuple(int(v) for v in w) for w in header["displayWindow"])
+    except (KeyError, TypeError, ValueError):
+        return a
+    if (dx0, dy0, dx1, dy1) == (wx0, wy0, wx1, wy1):
+        return a
+    out = np.zeros((wy1 - wy0 + 1, wx1 - wx0 + 1, a.shape[2]), dtype=np.float32)
+    x0, y0, x1, y1 = max(dx0, wx0), max(dy0, wy0), min(dx1, wx1), min(dy1, wy1)
+    if x0 <= x1 and y0 <= y1:
+        out[y0 - wy0 : y1 - wy0 + 1, x0 - wx0 : x1 - wx0 + 1] = a[y0 - dy0 : y1 - dy0 + 1, x0 - dx0 : x1 - dx0 + 1]
+    return out
+
+
+def _hdr_header(path: Path) -> list[str]:
+    """The text lines of a Radiance header, up to and including the resolution line."""
+    lines: list[str] = []
+    with open(path, "rb") as f:
+        for _ in range(128):
+            raw = f.readline(4096)
+            if not raw:
+                break
+            line = raw.decode("latin-1").strip()
+            lines.append(line)
+            if line[:2] in ("-Y", "+Y", "-X", "+X"):
+                break
+    return lines
+
+
+def _read_hdr(path: Path, fmt: str = "hdr") -> Image:
+    cv2 = _cv2("reading Radiance HDR images")
+    try:
+        header = _hdr_header(path)
+    except OSError as e:
+        raise ImageError(f"{path}: cannot read: {_one_line(e)}") from None
+    if any(line.startswith("FORMAT=") and "xyze" in line.lower() for line in header):
+        raise ImageError(f"{path}: Radiance HDR in XYZE is not supported (only RGBE)")
+    with _cv2_quiet(cv2):
+        a = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if a is None or a.dtype != np.float32 or a.ndim != 3:
+        res = header[-1] if header and header[-1][:2] in ("-Y", "+Y", "-X", "+X") else ""
+        hint = f" (resolution line {res!r}; only '-Y H +X W' is read)" if res and not res.startswith("-Y") else ""
+        raise ImageError(f"{path}: cannot read Radiance HDR image: corrupt or unsupported{hint}")
+    return Image(_bgr_swap(a), "linear", 32, "hdr")
+
+
+def _read_pfm(path: Path, fmt: str = "pfm") -> Image:
+    cv2 = _cv2("reading PFM images")
+    try:
+        data = np.fromfile(path, dtype=np.uint8)
+    except OSError as e:
+        raise ImageError(f"{path}: cannot read: {_one_line(e)}") from None
+    tokens = bytes(data[:256]).split(None, 4)
+    try:
+        scale = float(tokens[3])
+    except (IndexError, ValueError):
+        raise ImageError(f"{path}: cannot read PFM image: bad header") from None
+    with _cv2_quiet(cv2):
+        a = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
+    if a is None or a.dtype != np.float32:
+        raise ImageError(f"{path}: cannot read PFM image: corrupt or truncated")
+    s = abs(scale)
+    if s not in (0.0, 1.0):
+        # The header's |scale| multiplies the stored values in pbrt-v3, pbrt-v4, Mitsuba 0.6 and 3
+        # (their PFM readers); OpenCV's decoder multiplies by 1/|scale| instead, so undo that and
+        # apply it as they do (computed in float64: within one float32 ulp of stored * |scale|).
+        a = (a.astype(np.float64) * (s * s)).astype(np.float32)
+    return Image(_bgr_swap(a), "linear", 32, "pfm")
+
+
+# --------------------------------------------------------------------------- writing
+
+
+def _fit_channels(px: np.ndarray, fmt: str) -> tuple[np.ndarray, list[str]]:
+    """Adapt the channels to what fmt stores; return the notes for the report."""
+    c = px.shape[2]
+    if c in _CHANNELS[fmt]:
+        return px, []
+    if c == 4:
+        px = px[:, :, :3]
+        if 3 in _CHANNELS[fmt]:
+            return px, [f"alpha channel dropped ({fmt} has none)"]
+        c = 3
+    if c == 1 and 3 in _CHANNELS[fmt]:
+        return np.repeat(px, 3, axis=2), [f"grey channel copied to R, G, B ({fmt} has no greyscale)"]
+    raise ImageError(f"cannot store {c} channels in {fmt}")  # not reached with the table above
+
+
+def _quantise(px: np.ndarray, bits: int) -> np.ndarray:
+    top = 255 if bits == 8 else 65535
+    q = np.rint(np.nan_to_num(px, nan=0.0, posinf=top, neginf=0.0) * np.float32(top))
+    return np.clip(q, 0, top).astype(np.uint8 if bits == 8 else np.uint16)
+
+
+def _out_depth(image: Image, fmt: str) -> BitDepth:
+    if fmt == "png":
+        return 16 if image.bit_depth == 16 else 8
+    if fmt in ("jpeg", "tga", "bmp"):
+        return 8
+    if fmt == "exr":
+        return "16-half" if image.bit_depth == "16-half" else 32
+    return 32  # hdr, pfm
+
+
+def write_image(image: Image, path: str | Path) -> None:
+    """Write image to path in the format its extension names.
+
+    Integer formats round and clamp to [0, max]; float formats keep float32 (EXR
+    as half when image.bit_depth is "16-half"). Channels a format cannot hold are
+    adapted: alpha is dropped (JPEG, BMP, PFM, HDR), grey is copied to RGB (HDR).
+    """
+    path = Path(path)
+    fmt = image_format(path)
+    px, _ = _fit_channels(image.pixels, fmt)
+    depth = _out_depth(image, fmt)
+    try:
+        if fmt in INTEGER_FORMATS:
+            q = _quantise(px, 16 if depth == 16 else 8)
+            if depth == 16:
+                _write_png16(q, path)
+            else:
+                _write_pillow(q, path, fmt)
+        elif fmt == "exr":
+            _write_exr(px, path, half=depth == "16-half")
+        else:
+            _write_cv2_float(px, path, fmt)
+    except ImageError:
+        raise
+    except Exception as e:
+        raise ImageError(f"{path}: cannot write {fmt.upper()} image: {_one_line(e)}") from None
+
+
+def _write_pillow(q: np.ndarray, path: Path, fmt: str) -> None:
+    PILImage = _pil(f"writing {fmt.upper()} images")
+    # uint8 (H, W) / (H, W, 3) / (H, W, 4) become modes L / RGB / RGBA
+    im = PILImage.fromarray(np.ascontiguousarray(q[:, :, 0] if q.shape[2] == 1 else q))
+    options = {"quality": 95, "subsampling": 0} if fmt == "jpeg" else {}
+    im.save(path, format=_PIL_FORMAT[fmt], **options)
+
+
+def _write_png16(q: np.ndarray, path: Path) -> None:
+    if q.shape[2] == 1:  # Pillow writes 16-bit greyscale ("I;16"), but not 16-bit colour
+        PILImage = _pil("writing 16-bit PNG images")
+        PILImage.fromarray(np.ascontiguousarray(q[:, :, 0])).save(path, format="PNG")
+        return
+    cv2 = _cv2("writing 16-bit colour PNG images")
+    with _cv2_quiet(cv2):
+        ok, buf = cv2.imencode(".png", np.ascontiguousarray(_bgr_swap(q)))
+    if not ok:
+        raise ImageError(f"{path}: OpenCV could not encode a 16-bit PNG")
+    path.write_bytes(buf.tobytes())
+
+
+def _write_exr(px: np.ndarray, path: Path, half: bool) -> None:
+    OpenEXR = _exr("writing OpenEXR images")
+    dtype = np.float16 if half else np.float32
+    names = {1: "Y", 3: "RGB", 4: "RGBA"}[px.shape[2]]
+    channels = {n: np.ascontiguousarray(px[:, :, i].astype(dtype)) for i, n in enumerate(names)}
+    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+    with OpenEXR.File(header, channels) as f:
+        f.write(str(path))
+
+
+def _write_cv2_float(px: np.ndarray, path: Path, fmt: str) -> None:
+    cv2 = _cv2(f"writing {'Radiance HDR' if fmt == 'hdr' else 'PFM'} images")
+    a = px.astype(np.float32)
+    if fmt == "hdr":  # RGBE holds no negative or non-finite values
+        a = np.clip(np.nan_to_num(a, nan=0.0, posinf=np.finfo(np.float32).max, neginf=0.0), 0.0, None)
+        params = [cv2.IMWRITE_HDR_COMPRESSION, cv2.IMWRITE_HDR_COMPRESSION_RLE]
+    else:
+        params = []
+    a = a[:, :, 0] if a.shape[2] == 1 else np.ascontiguousarray(_bgr_swap(a))
+    with _cv2_quiet(cv2):
+        ok, buf = cv2.imencode("." + fmt, a, params)
+    if not ok:
+        raise ImageError(f"{path}: OpenCV could not encode {fmt.upper()}")
+    path.write_bytes(buf.tobytes())
+
+
+# --------------------------------------------------------------------------- converting
+
+
+def convert_image(src: str | Path | Image, dst_path: str | Path) -> str:
+    """Write src (a path or an Image) as the format dst_path's extension names.
+
+    A file already in that format is copied byte for byte. Returns a one-line
+    reason for the conversion report, saying what was kept and what was lost.
+    """
+    dst_path = Path(dst_path)
+    dst_fmt = image_format(dst_path)
+    if isinstance(src, Image):
+        image = src
+    else:
+        src = Path(src)
+        src_fmt = _detect(src)
+        if src_fmt == dst_fmt:
+            try:
+                if src.resolve() != dst_path.resolve():
+                    shutil.copyfile(src, dst_path)
+            except OSError as e:
+                raise ImageError(f"{dst_path}: cannot copy {src}: {_one_line(e)}") from None
+            return f"{src_fmt} kept: copied unchanged"
+        image = read_image(src)
+    reason = _describe(image, dst_fmt)
+    write_image(image, dst_path)
+    return reason
+
+
+def _describe(image: Image, dst: str) -> str:
+    src = image.format
+    px = image.pixels
+    depth = _out_depth(image, dst)
+    _, channel_notes = _fit_channels(px, dst)
+    notes: list[str] = []
+    lossy = False
+    src_kind = _kind(image.bit_depth)
+    if src_kind == "int":
+        bits = image.bit_depth
+        if dst in INTEGER_FORMATS:
+            if dst == "jpeg" and src != "jpeg":
+                lossy = True
+                notes.append("JPEG compression (quality 95)")
+            if bits == 16 and depth == 8:
+                lossy = True
+                notes.append("16-bit values quantised to 8 bits")
+            if not lossy:
+                notes.append(f"{'decoded ' if src == 'jpeg' else ''}{bits}-bit values kept exactly")
+        elif dst == "hdr":
+            lossy = True
+            notes.append(f"{bits}-bit sRGB-encoded values written as stored (value/{2**bits - 1}, not linearised)")
+            notes.append("RGBE quantisation (8-bit mantissa, exponent shared by a pixel's channels)")
+        else:
+            notes.append(
+                f"{bits}-bit sRGB-encoded values written as stored (value/{2**bits - 1}, not linearised) "
+                f"as float32: the scene must still treat them as sRGB"
+            )
+    else:
+        finite = np.isfinite(px)
+        if dst in INTEGER_FORMATS:
+            lossy = True
+            clamped = int(np.count_nonzero((px < 0) | (px > 1) | ~finite))
+            notes.append("linear float values written as stored (not sRGB-encoded)")
+            notes.append(f"{clamped} values clamped to [0, 1]" if clamped else "values within [0, 1]")
+            notes.append(f"quantised to {depth} bits")
+            if dst == "jpeg":
+                notes.append("JPEG compression (quality 95)")
+        elif dst == "hdr":
+            if src != "hdr":
+                lossy = True
+                notes.append("RGBE quantisation (8-bit mantissa, exponent shared by a pixel's channels: ~1% of the largest)")
+                negative = int(np.count_nonzero((px < 0) | ~finite))
+                if negative:
+                    notes.append(f"{negative} negative or non-finite values set to 0")
+            else:
+                notes.append("RGBE values kept")
+        else:  # exr or pfm
+            kept = "half" if image.bit_depth == "16-half" else "float"
+            notes.append(f"{kept} values kept exactly" + (" (as float32)" if kept == "half" and depth == 32 else ""))
+    for n in channel_notes:
+        if n.startswith("alpha"):
+            lossy = True
+        notes.append(n)
+    head = f"{src} -> {dst}: " + ("lossy: " if lossy else "")
+    return head + "; ".join(notes)
+
+
+# --------------------------------------------------------------------------- renderers
+
+_ALL = frozenset(FORMATS)
+
+_READABLE: dict[str, frozenset[str]] = {
+    # mmp/pbrt-v3 src/core/imageio.cpp, ReadImage(): by extension .exr, .tga, .png, .pfm only
+    # (else "Unable to load image stored in format ..."). No .hdr, .jpg or .bmp. PNG goes
+    # through lodepng_decode24_file: 8-bit RGB, so alpha and 16 bits are lost.
+    "pbrt-v3": frozenset({"exr", "tga", "png", "pfm"}),
+    # mmp/pbrt-v4 src/pbrt/util/image.cpp, Image::Read(): .exr, .png (lodepng, 8/16-bit),
+    # .pfm, .hdr (stbi_loadf), .qoi; any other extension through stb_image (built with
+    # STBI_NO_PNG, STBI_NO_PIC), so JPEG, TGA, BMP as 8-bit with alpha dropped.
+    "pbrt-v4": frozenset({"exr", "png", "pfm", "hdr", "jpeg", "tga", "bmp"}),
+    # mitsuba-renderer/mitsuba src/libcore/bitmap.cpp, Bitmap::readStream(): detected by
+    # content: BMP ("BM", uncompressed, 40-byte header), RGBE ("#?"), PFM, PPM, JPEG, PNG,
+    # OpenEXR, and TGA only with the TGA 2.0 footer "TRUEVISION-XFILE." (Pillow writes it).
+    "mitsuba-0.6": frozenset({"png", "jpeg", "exr", "hdr", "pfm", "tga", "bmp"}),
+    # mitsuba-renderer/mitsuba3 src/core/bitmap.cpp, Bitmap::read() / detect_file_format():
+    # the same detection and formats as 0.6 (BMP, JPEG, OpenEXR, RGBE, PFM, PPM, TGA 2.0, PNG).
+    "mitsuba-3": frozenset({"png", "jpeg", "exr", "hdr", "pfm", "tga", "bmp"}),
+    # LuxCoreRender/LuxCore src/slg/imagemap/imagemap.cpp, ImageMap::Init(): OpenImageIO
+    # ImageInput::open(), so any format OIIO has a plugin for: bmp, hdr, jpeg, openexr,
+    # png, pnm (which reads .pfm: OIIO src/pnm.imageio), targa, tiff, ...
+    "luxcore": _ALL,
+}
+
+
+def readable_by(target: str) -> set[str]:
+    """The image formats (of FORMATS) that a renderer reads."""
+    try:
+        return set(_READABLE[target])
+    except KeyError:
+        raise ImageError(f"unknown renderer {target!r} (known: {', '.join(sorted(_READABLE))})") from None
+
+
+# Nearest formats first: lossless, then keeping the way the renderer interprets the values
+# (8-bit formats are decoded as sRGB, float formats as linear), then lossy.
+_PREFERENCE = {
+    "int": ("png", "tga", "bmp", "exr", "pfm", "jpeg", "hdr"),
+    "float": ("exr", "pfm", "hdr", "png", "tga", "bmp", "jpeg"),
+}
+
+
+def pick_target_format(src_format: str, readable: set[str]) -> str:
+    """src_format if the renderer reads it, else the nearest lossless format it reads:
+    integer formats go to png (then tga, bmp, exr, pfm), float formats to exr (then pfm)."""
+    if src_format not in FORMATS:
+        raise ImageError(f"unknown image format {src_format!r} (known: {', '.join(FORMATS)})")
+    if src_format in readable:
+        return src_format
+    for fmt in _PREFERENCE["int" if src_format in INTEGER_FORMATS else "float"]:
+        if fmt in readable:
+            return fmt
+    raise ImageError(f"no image format the renderer reads (it reads: {', '.join(sorted(readable)) or 'none'})")
