@@ -42,6 +42,9 @@ classes:
       - {native: cube, canonical: cube, params: *common}
       - native: ply
         canonical: plymesh
+        export_when: "uv_origin == 'top' or not has_uv_origin"
+        fixed: &top
+          uv_origin: {value: top, note: "Mitsuba's ply keeps v, and Mitsuba images put v = 0 on the top row (mitsuba.md 8)"}
         params:
           <<: *common
           filename: {canonical: filename, type: file}
@@ -55,13 +58,15 @@ classes:
           <<: *common
           filename: {canonical: filename, type: file}
           faceNormals: {canonical: face_normals, type: bool, default: false}
-          flipTexCoords: {canonical: flip_tex_coords, type: bool, default: true}
+          flipTexCoords: {canonical: uv_origin, type: bool, default: true, converter: mesh.flip_to_uv_origin}
           maxSmoothAngle: {drop: "normal re-smoothing is not converted"}
           shapeIndex: {drop: "OBJ sub-mesh selection is not converted"}
           collapse: {drop: "a loader option"}
           loadMaterials: {drop: "OBJ .mtl materials are not imported"}
       - native: serialized
         canonical: serialized
+        export_when: "uv_origin == 'top' or not has_uv_origin"
+        fixed: *top
         params:
           <<: *common
           filename: {canonical: filename, type: file}
@@ -73,7 +78,8 @@ classes:
       - native: heightfield
         drop: "height fields are not converted yet"
     fallbacks:
-      trianglemesh: {exact: true, converter: fallback.mesh_to_ply, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
+      trianglemesh: {exact: true, converter: fallback.mesh_to_ply_top, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
+      plymesh: {exact: true, converter: fallback.file_to_ply_top, reason: "the PLY's uvs count v from the image bottom; rewritten with Mitsuba's top-row origin"}
       loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}
   instance:
     rules:

@@ -47,6 +47,9 @@ classes:
                                    args: ["@transform", N], note: "after N: a mirrored mesh without N faces the other way"}
       - native: plymesh
         canonical: plymesh
+        export_when: "uv_origin == 'bottom' or not has_uv_origin"
+        fixed:
+          uv_origin: {value: bottom, note: "pbrt puts uv (0,0) at the image's bottom-left (pbrt.md 9.1)"}
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           filename: {canonical: filename, type: file}
@@ -76,6 +79,9 @@ classes:
       - native: curve
         drop: "curves are not converted yet"
     fallbacks:
+      plymesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "the PLY's uvs count v from the image top; rewritten with pbrt's bottom-left origin"}
+      objmesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no OBJ; its groups written as one binary PLY"}
+      serialized: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no Mitsuba .serialized; written as a binary PLY"}
       rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "pbrt-v3 has no rectangle; two triangles (exact)"}
       cube: {exact: true, converter: fallback.cube_to_mesh, reason: "pbrt-v3 has no cube; twelve triangles (exact)"}
   instance:

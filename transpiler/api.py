@@ -52,11 +52,13 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     """
     outdir = Path(outdir)
     fmt = formats.get(format)
+    if fmt.write is None:
+        raise ConversionError(f"writing {format} is not supported yet")
     report = scene.report
     report.target_format = format
     canonical.validate(scene.tree, "before export")
     table = load_table(format)
-    native = Exporter(table, scene.tree, report, {"tessellation": tessellation}).run()
+    native = Exporter(table, scene.tree, report, {"tessellation": tessellation, "missing_assets": missing_assets}).run()
     plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     text = fmt.write(native, scene.source.name)
     scene_name = (name or scene.source.stem) + fmt.extension
@@ -93,7 +95,7 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
         # Run the export into a throwaway folder first so a lossy conversion writes nothing.
         probe = Report(str(scene.source), scene.format, to)
         probe.entries = list(scene.report.entries)
-        Exporter(load_table(to), scene.tree, probe, {"tessellation": tessellation}).run()
+        Exporter(load_table(to), scene.tree, probe, {"tessellation": tessellation, "missing_assets": missing_assets}).run()
         lossy = probe.lossy()
         if lossy:
             first = lossy[0]

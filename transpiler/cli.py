@@ -18,7 +18,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("convert", help="convert a scene to another format")
     c.add_argument("input", type=Path)
-    c.add_argument("--to", required=True, choices=sorted(formats.FORMATS), metavar="FORMAT")
+    c.add_argument("--to", required=True, choices=formats.writable(), metavar="FORMAT")
     c.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT")
     c.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
     c.add_argument("--report", type=Path, metavar="FILE", help="write the full conversion report as JSON")

@@ -45,3 +45,7 @@ class ConversionError(TranspileError):
 
 class RuleError(TranspileError):
     """A rule table is invalid (schema violation, unknown converter)."""
+
+
+class MissingAsset(ConversionError):
+    """A file the scene references does not exist."""

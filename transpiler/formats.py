@@ -19,7 +19,7 @@ class Format:
     description: str
     extension: str
     read: Callable[[Path], NativeScene]
-    write: Callable[[NativeScene, str], str]
+    write: Callable[[NativeScene, str], str] | None  # None: read only, for now
 
 
 def _read_pbrt_v3(path: Path) -> NativeScene:
@@ -49,7 +49,12 @@ def _write_mitsuba_06(native: NativeScene, source: str) -> str:
 FORMATS: dict[str, Format] = {
     "pbrt-v3": Format("pbrt-v3", "pbrt-v3 .pbrt", ".pbrt", _read_pbrt_v3, _write_pbrt_v3),
     "mitsuba-0.6": Format("mitsuba-0.6", "Mitsuba 0.5/0.6 XML", ".xml", _read_mitsuba, _write_mitsuba_06),
+    "mitsuba-3": Format("mitsuba-3", "Mitsuba 3 XML (read only for now)", ".xml", _read_mitsuba, None),
 }
+
+
+def writable() -> list[str]:
+    return [f.id for f in FORMATS.values() if f.write is not None]
 
 
 def get(fmt: str) -> Format:
@@ -71,8 +76,6 @@ def detect(path: Path) -> str:
             raise ParseError(f"cannot read input: {exc.strerror}", None) from None
         import re
 
-        m = re.search(r'<scene[^>]*version\s*=\s*"(\d+)\.', head)
-        if m and int(m.group(1)) >= 2:
-            raise ParseError("Mitsuba 3 scenes are not supported yet (format mitsuba-3)")
-        return "mitsuba-0.6"
+        m = re.search(r'<scene[^>]*version\s*=\s*["\'](\d+)\.', head)
+        return "mitsuba-3" if m and int(m.group(1)) >= 2 else "mitsuba-0.6"
     raise ParseError(f"cannot tell the format of {path.name}; give --from ({', '.join(FORMATS)})")

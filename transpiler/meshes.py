@@ -23,10 +23,15 @@ def generated_dir() -> Path:
 
 
 def rectangle() -> dict:
-    """Mitsuba `rectangle`: [-1,1]^2 in z=0, normal +z, uv = ((x+1)/2, (y+1)/2) (mitsuba.md 7)."""
+    """Mitsuba `rectangle`: [-1,1]^2 in z=0, normal +z, uv = ((x+1)/2, (y+1)/2) (mitsuba.md 7).
+
+    Mitsuba's v = 0 is the image's top row; canonical uvs put v = 0 at the bottom (pbrt's
+    convention), so v is returned as 1 - (y+1)/2."""
     p = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], dtype=np.float64)
+    uv = (p[:, :2] + 1) / 2
+    uv[:, 1] = 1.0 - uv[:, 1]
     return {"positions": p, "indices": np.array([[0, 1, 2], [0, 2, 3]], dtype=np.int64),
-            "normals": np.tile([0.0, 0.0, 1.0], (4, 1)), "uvs": (p[:, :2] + 1) / 2}
+            "normals": np.tile([0.0, 0.0, 1.0], (4, 1)), "uvs": uv}
 
 
 def cube() -> dict:
@@ -47,7 +52,8 @@ def cube() -> dict:
     normals = np.concatenate([np.tile(f[1], (4, 1)) for f in faces])
     base = (np.arange(6) * 4)[:, None]
     indices = (base + np.array([0, 1, 2, 0, 2, 3])).reshape(-1, 3).astype(np.int64)
-    uvs = np.tile(np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float64), (6, 1))
+    # Mitsuba's per-face uv with v flipped into the canonical bottom-left convention.
+    uvs = np.tile(np.array([[0, 1], [1, 1], [1, 0], [0, 0]], dtype=np.float64), (6, 1))
     return {"positions": positions, "indices": indices, "normals": normals, "uvs": uvs}
 
 
@@ -87,3 +93,47 @@ def write_generated_ply(mesh: dict, stem: str) -> Path:
             h.update(np.ascontiguousarray(mesh[key]).tobytes())
     safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in stem) or "mesh"
     return write_ply(mesh, generated_dir() / "meshes" / f"{safe}-{h.hexdigest()[:8]}.ply")
+
+
+def merge(parts: list) -> "Mesh":
+    """Several meshes (OBJ groups) as one; an attribute missing from any part is dropped from all."""
+    from .meshio import Mesh
+
+    if len(parts) == 1:
+        return parts[0]
+    offsets = np.cumsum([0] + [m.n_vertices for m in parts[:-1]])
+    idx = np.concatenate([m.indices.astype(np.int64) + o for m, o in zip(parts, offsets)])
+
+    def cat(name: str):
+        arrays = [getattr(m, name) for m in parts]
+        return None if any(a is None for a in arrays) else np.concatenate(arrays)
+
+    return Mesh(np.concatenate([m.positions for m in parts]), idx, cat("normals"), cat("uvs"), cat("colors"),
+                name=parts[0].name)
+
+
+def flip_v(mesh: "Mesh") -> "Mesh":
+    """The same mesh with v -> 1 - v (between the top-left and bottom-left image origins)."""
+    from dataclasses import replace
+
+    if mesh.uvs is None:
+        return mesh
+    uv = np.array(mesh.uvs, copy=True)
+    uv[:, 1] = 1.0 - uv[:, 1]
+    return replace(mesh, uvs=uv.astype(mesh.uvs.dtype, copy=False))
+
+
+def write_generated(mesh: "Mesh", stem: str) -> Path:
+    """Write a Mesh as binary PLY into the generated folder, named by its content (deterministic)."""
+    from .meshio.ply import write_ply as write
+
+    h = hashlib.sha1()
+    for arr in (mesh.positions, mesh.indices, mesh.normals, mesh.uvs, mesh.colors):
+        if arr is not None:
+            h.update(np.ascontiguousarray(arr).tobytes())
+    safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in stem) or "mesh"
+    path = generated_dir() / "meshes" / f"{safe}-{h.hexdigest()[:8]}.ply"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists():
+        write(mesh, path)
+    return path

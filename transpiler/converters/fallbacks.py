@@ -8,6 +8,7 @@ helper elements (inner materials, generated meshes) to the scene.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -219,19 +220,66 @@ def loopsubdiv_to_mesh(e: dict, scene: dict) -> dict:
     return e
 
 
-@converter("fallback.mesh_to_ply")
-def mesh_to_ply(e: dict, scene: dict) -> dict:
-    """Inline triangle mesh -> a binary PLY file next to the scene (exact; tangents are not kept)."""
-    p = e["params"]
-    mesh = {k: p.get(k) for k in ("positions", "indices", "normals", "uvs")}
-    if mesh["indices"] is None and np.size(mesh["positions"]) == 9:
-        mesh["indices"] = np.arange(3)
-    path = meshes.write_generated_ply(mesh, e.get("id") or "mesh")
-    keep = {k: v for k, v in p.items() if k not in ("positions", "indices", "normals", "uvs", "tangents")}
-    keep["filename"] = {"file": str(path)}
+def _inline_mesh(p: dict):
+    from ..meshio import Mesh
+
+    pos = np.asarray(p["positions"], dtype=np.float64).reshape(-1, 3)
+    idx = p.get("indices")
+    idx = np.arange(3).reshape(1, 3) if idx is None and len(pos) == 3 else np.asarray(idx).reshape(-1, 3)
+
+    def opt(name: str, k: int):
+        a = p.get(name)
+        return None if a is None or np.size(a) != len(pos) * k else np.asarray(a, dtype=np.float64).reshape(-1, k)
+
+    return Mesh(pos, idx.astype(np.int64), opt("normals", 3), opt("uvs", 2))
+
+
+_FILE_KEYS = ("positions", "indices", "normals", "uvs", "tangents", "face_indices")
+
+
+def _to_ply(e: dict, mesh, origin_now: str, origin: str) -> tuple[dict, str]:
+    """Point e at a generated PLY of `mesh`, with uvs in the `origin` convention."""
+    if origin != origin_now:
+        mesh = meshes.flip_v(mesh)
+    path = meshes.write_generated(mesh, e.get("id") or Path(str(e["params"].get("filename", {}).get("file", "mesh"))).stem)
+    params = {k: v for k, v in e["params"].items() if k not in _FILE_KEYS}
+    params["filename"] = {"file": str(path)}
+    params["uv_origin"] = origin
     e["type"] = "plymesh"
-    e["params"] = keep
-    return e
+    e["params"] = params
+    return e, f"{mesh.n_triangles} triangles"
+
+
+def _read(e: dict):
+    from ..errors import MissingAsset
+
+    f = e["params"]["filename"]["file"]
+    if not Path(f).is_file():
+        raise MissingAsset(f"referenced mesh file not found: {f}")
+    from ..meshio import obj, ply, serialized
+    if e["type"] == "objmesh":
+        return meshes.merge(obj.read_obj(f))
+    if e["type"] == "serialized":
+        return serialized.read_serialized(f, int(e["params"].get("shape_index", 0)))
+    return ply.read_ply(f)
+
+
+def _register_mesh_fallbacks() -> None:
+    for origin in ("bottom", "top"):
+        def inline(e: dict, scene: dict, origin=origin):
+            # Canonical inline uvs use the bottom-left image origin.
+            return _to_ply(e, _inline_mesh(e["params"]), "bottom", origin)
+
+        def from_file(e: dict, scene: dict, origin=origin):
+            return _to_ply(e, _read(e), e["params"].get("uv_origin", "bottom"), origin)
+
+        inline.__doc__ = f"Inline triangle mesh -> a binary PLY next to the scene, uvs with v = 0 at the image {origin} (exact)."
+        from_file.__doc__ = f"A mesh file (OBJ, serialized, PLY) -> a binary PLY, uvs with v = 0 at the image {origin} (exact)."
+        converter(f"fallback.mesh_to_ply_{origin}")(inline)
+        converter(f"fallback.file_to_ply_{origin}")(from_file)
+
+
+_register_mesh_fallbacks()
 
 
 @converter("fallback.sky_to_constant")

@@ -686,3 +686,61 @@ def pbrt_ply_orientation(reverse: Any, ctm: Any = None, filename: Any = None) ->
     """The pbrt-v3 mirrored-winding rule of shape.pbrt_mesh_orientation for a PLY file: its header tells
     whether it has normals. Its own inverse."""
     return pbrt_mesh_orientation(reverse, ctm, [1.0] if ply_has_normals(filename) else None)
+
+
+@converter("mesh.flip_to_uv_origin", inverse="mesh.uv_origin_to_flip")
+def flip_to_uv_origin(flip: Any) -> str:
+    """Mitsuba obj `flipTexCoords` (default true: v -> 1 - v, mitsuba.md 7) as the image origin the file's
+    v refers to: flipping means the file's v = 0 is the image bottom (OBJ's convention)."""
+    return "bottom" if flip else "top"
+
+
+@converter("mesh.uv_origin_to_flip", inverse="mesh.flip_to_uv_origin")
+def uv_origin_to_flip(origin: Any) -> bool:
+    """A mesh file's uv origin as Mitsuba's flipTexCoords."""
+    return str(origin) != "top"
+
+
+@converter("texture.mitsuba3_raw_to_gamma", inverse="texture.gamma_to_mitsuba3_raw")
+def mitsuba3_raw_to_gamma(raw: Any, filename: Any = None) -> Any:
+    """Mitsuba 3 bitmap `raw`: true reads values as stored (linear); false decodes sRGB for 8-bit formats
+    and reads EXR/HDR as linear (mitsuba.md 8)."""
+    if raw:
+        return 1.0
+    return texture_gamma_default(filename)
+
+
+def texture_gamma_default(filename: Any) -> Any:
+    ext = PurePosixPath(str(filename.get("file", "") if isinstance(filename, dict) else filename or "")).suffix.lower()
+    return "srgb" if ext in _SRGB_EXT else 1.0
+
+
+@converter("texture.gamma_to_mitsuba3_raw", inverse="texture.mitsuba3_raw_to_gamma")
+def gamma_to_mitsuba3_raw(gamma: Any, filename: Any = None) -> Any:
+    """Canonical gamma as Mitsuba 3's raw flag: raw when the file's default decoding is not what is wanted."""
+    if gamma == texture_gamma_default(filename):
+        return False
+    if gamma == 1.0 or gamma == "linear":
+        return True
+    return Approx(False, f"Mitsuba 3 bitmaps decode sRGB or nothing; gamma {gamma} approximated by sRGB")
+
+
+@converter("texture.to_uv_params", inverse="texture.params_to_uv")
+def to_uv_params(m: Any) -> tuple:
+    """Mitsuba 3 `to_uv` (uv' = M (u, v, 1)) as (uscale, vscale, uoffset, voffset) when it has no rotation."""
+    a = np.asarray(m, dtype=np.float64).reshape(4, 4)
+    # A 3x3 to_uv read into a 4x4 keeps its translation in column 2, a translate element in column 3.
+    out = (float(a[0, 0]), float(a[1, 1]), float(a[0, 2] + a[0, 3]), float(a[1, 2] + a[1, 3]))
+    if abs(a[0, 1]) > 1e-12 or abs(a[1, 0]) > 1e-12:
+        return Approx(out, "a rotated or sheared uv transform became its scale and offset")
+    return out
+
+
+@converter("texture.params_to_uv", inverse="texture.to_uv_params")
+def params_to_uv(us: Any, vs: Any, uo: Any, vo: Any, *_: Any) -> np.ndarray:
+    """(uscale, vscale, uoffset, voffset) as a Mitsuba 3 to_uv matrix: uv * s + o (not Mitsuba's own upgrade,
+    which computes (uv + o) * s; mitsuba.md pitfall 3)."""
+    m = np.eye(4)
+    m[0, 0], m[1, 1] = float(us if us is not None else 1), float(vs if vs is not None else 1)
+    m[0, 3], m[1, 3] = float(uo or 0.0), float(vo or 0.0)
+    return m

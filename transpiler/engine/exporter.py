@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from .. import canonical, converters
-from ..errors import ConversionError
+from ..errors import ConversionError, Loc, MissingAsset
 from ..native import NativeScene, Node, Param
 from ..report import Report
 from . import expr
@@ -186,7 +186,15 @@ class Exporter:
                 break
             conv = converters.get(fb["converter"])
             before = canonical.describe(e)
-            result = conv.func(copy.deepcopy(e), self.scene)
+            try:
+                result = conv.func(copy.deepcopy(e), self.scene)
+            except MissingAsset as exc:
+                if self.scene["options"].get("missing_assets") != "warn":
+                    exc.loc = exc.loc or _loc(e)
+                    raise
+                self.report.add("export", canonical.describe(e), "dropped", reason=f"{exc.message}; shape dropped",
+                                source=e.get("loc"))
+                return e, None
             # A fallback may say what it did in figures (a tessellation's deviation): (element, detail).
             e, detail = result if isinstance(result, tuple) else (result, None)
             extra = f"; {detail}" if detail else ""
@@ -410,3 +418,12 @@ def _inner_of_any(mid: str, materials: dict) -> bool:
             if isinstance(v, dict) and v.get("ref") == mid:
                 return True
     return False
+
+
+def _loc(e: dict) -> Loc | None:
+    src = e.get("loc")
+    if not src:
+        return None
+    file, _, rest = src.rpartition(":")
+    file2, _, line = file.rpartition(":")
+    return Loc(file2, int(line), int(rest)) if line.isdigit() and rest.isdigit() else Loc(src)

@@ -1,0 +1,111 @@
+# Mitsuba 3 BSDFs (mitsuba.md 5; mitsuba3 v3.9.1 src/bsdfs). One-sided like 0.6; `twosided` maps to the wrapper.
+format: mitsuba-3
+classes:
+  material:
+    rules:
+      - native: diffuse
+        canonical: diffuse
+        params:
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.5}
+        fixed:
+          sigma: {value: 0, reason: "Mitsuba 3's diffuse is Lambertian (roughdiffuse was removed)"}
+      - native: conductor
+        canonical: conductor
+        export_when: "alpha_u == 0 and alpha_v == 0"
+        params: &conductor
+          material: {canonical: [eta, k], type: string, default: none, converter: value.mitsuba_conductor,
+                     export_when: "named(eta, 'metal-') or (eta == 0 and k == 1)",
+                     note: "Mitsuba 3 defaults to a perfect mirror, 0.6 to copper (mitsuba.md 5.2, pitfall 4)"}
+          eta: {canonical: eta, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1)"}
+          k: {canonical: k, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1)"}
+          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
+        fixed:
+          alpha_u: {value: 0}
+          alpha_v: {value: 0}
+          ext_ior: {value: 1.0, tolerance: 0.001, reason: "Mitsuba 3 conductors have no exterior IOR"}
+        ignore: {distribution: "a smooth conductor has no microfacet distribution"}
+      - native: roughconductor
+        canonical: conductor
+        params:
+          <<: *conductor
+          distribution: {canonical: distribution, type: string, default: beckmann}
+          alpha: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0.1, export_when: "alpha_u == alpha_v"}
+          alpha_u: {canonical: alpha_u, type: float_texture, export_when: "alpha_u != alpha_v"}
+          alpha_v: {canonical: alpha_v, type: float_texture, export_when: "alpha_u != alpha_v"}
+          sample_visible: {canonical: ~, type: bool}
+        fixed:
+          ext_ior: {value: 1.0, tolerance: 0.001, reason: "Mitsuba 3 conductors have no exterior IOR"}
+      - native: dielectric
+        canonical: dielectric
+        export_when: "alpha_u == 0 and alpha_v == 0"
+        params: &dielectric
+          int_ior: {canonical: int_ior, type: float, default: bk7, converter: value.mitsuba_ior}
+          ext_ior: {canonical: ext_ior, type: float, default: air, converter: value.mitsuba_ior}
+          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
+          specular_transmittance: {canonical: specular_transmittance, type: spectrum, default: 1}
+        fixed:
+          alpha_u: {value: 0}
+          alpha_v: {value: 0}
+        ignore: {distribution: "a smooth dielectric has no microfacet distribution"}
+      - native: roughdielectric
+        canonical: dielectric
+        params:
+          <<: *dielectric
+          distribution: {canonical: distribution, type: string, default: beckmann}
+          alpha: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0.1, export_when: "alpha_u == alpha_v"}
+          alpha_u: {canonical: alpha_u, type: float_texture, export_when: "alpha_u != alpha_v"}
+          alpha_v: {canonical: alpha_v, type: float_texture, export_when: "alpha_u != alpha_v"}
+          sample_visible: {canonical: ~, type: bool}
+      - native: thindielectric
+        canonical: thindielectric
+        params: *dielectric
+      - native: plastic
+        canonical: plastic
+        export_when: "alpha == 0"
+        params: &plastic
+          int_ior: {canonical: int_ior, type: float, default: polypropylene, converter: value.mitsuba_ior}
+          ext_ior: {canonical: ext_ior, type: float, default: air, converter: value.mitsuba_ior}
+          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
+          diffuse_reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5}
+          nonlinear: {canonical: nonlinear, type: bool, default: false}
+        fixed:
+          alpha: {value: 0}
+        ignore: {distribution: "a smooth plastic has no microfacet distribution"}
+      - native: roughplastic
+        canonical: plastic
+        params:
+          <<: *plastic
+          distribution: {canonical: distribution, type: string, default: beckmann}
+          alpha: {canonical: alpha, type: float, default: 0.1, note: "a scalar only (mitsuba.md 5.3)"}
+          sample_visible: {canonical: ~, type: bool}
+      - native: twosided
+        canonical: twosided
+        params:
+          "@bsdf0": {canonical: bsdf, type: material}
+          "@bsdf1": {canonical: bsdf_back, type: material}
+      - native: bumpmap
+        canonical: bumpmap
+        params:
+          "@texture0": {canonical: map, type: float_texture}
+          map: {canonical: map, type: float_texture, export: false}
+          scale: {canonical: scale, type: float, default: 1}
+          "@bsdf0": {canonical: bsdf, type: material}
+          flip_invalid_normals: {drop: "no counterpart"}
+          use_shadowing_function: {drop: "no counterpart"}
+      - native: mask
+        canonical: mask
+        params:
+          opacity: {canonical: opacity, type: spectrum, default: 0.5}
+          "@bsdf0": {canonical: bsdf, type: material}
+      - native: blendbsdf
+        canonical: blend
+        params:
+          weight: {canonical: weight, type: float_texture, default: 0.5}
+          "@bsdf0": {canonical: bsdf_a, type: material}
+          "@bsdf1": {canonical: bsdf_b, type: material}
+      - native: "null"
+        canonical: "null"
+    unknown:
+      canonical: diffuse
+      params: {reflectance: 0.5}
+      reason: "this Mitsuba 3 BSDF has no counterpart yet; a gray diffuse keeps the geometry visible"

@@ -1,0 +1,117 @@
+# Mitsuba 3 shapes (mitsuba.md 7), textures (8) and media (9).
+format: mitsuba-3
+classes:
+  shape:
+    rules:
+      - native: sphere
+        canonical: sphere
+        params:
+          center: {canonical: ~, type: point, export_value: [0, 0, 0]}
+          to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                     converter: shape.mitsuba_sphere_to_world, args: [center]}
+          radius: {canonical: radius, type: float, default: 1}
+          flip_normals: {canonical: flip_normals, type: bool, default: false}
+        fixed:
+          z_min: {expr: "0 - radius", reason: "Mitsuba spheres are whole"}
+          z_max: {expr: "radius", reason: "Mitsuba spheres are whole"}
+          phi_max: {value: 360, reason: "Mitsuba spheres are whole"}
+      - native: cylinder
+        canonical: cylinder
+        params:
+          to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], import: false}
+          p0: {canonical: [to_world, z_min, z_max], type: point, default: [0, 0, 0], converter: shape.mitsuba_cylinder, args: [p1, to_world]}
+          p1: {canonical: z_max, type: point, import: false, converter: shape.cylinder_p1}
+          radius: {canonical: radius, type: float, default: 1}
+          flip_normals: {canonical: flip_normals, type: bool, default: false}
+        fixed:
+          phi_max: {value: 360, reason: "Mitsuba cylinders are whole"}
+      - native: disk
+        canonical: disk
+        params:
+          to_world: {canonical: [to_world, radius, height], type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                     converter: shape.mitsuba_disk}
+          flip_normals: {canonical: flip_normals, type: bool, default: false}
+        fixed:
+          inner_radius: {value: 0, reason: "Mitsuba disks have no hole"}
+          phi_max: {value: 360, reason: "Mitsuba disks are whole"}
+      - native: rectangle
+        canonical: rectangle
+        params: &common
+          to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          flip_normals: {canonical: flip_normals, type: bool, default: false}
+      - {native: cube, canonical: cube, params: *common}
+      - native: ply
+        canonical: plymesh
+        export_when: "uv_origin == 'top' or not has_uv_origin"
+        params:
+          <<: *common
+          filename: {canonical: filename, type: file}
+          face_normals: {canonical: face_normals, type: bool, default: false}
+          flip_tex_coords: {canonical: uv_origin, type: bool, default: false, converter: mesh.flip_to_uv_origin,
+                            note: "Mitsuba 3's ply does not flip v by default (mitsuba.md 7)"}
+      - native: obj
+        canonical: objmesh
+        params:
+          <<: *common
+          filename: {canonical: filename, type: file}
+          face_normals: {canonical: face_normals, type: bool, default: false}
+          flip_tex_coords: {canonical: uv_origin, type: bool, default: true, converter: mesh.flip_to_uv_origin}
+      - native: serialized
+        canonical: serialized
+        export_when: "uv_origin == 'top' or not has_uv_origin"
+        fixed:
+          uv_origin: {value: top}
+        params:
+          <<: *common
+          filename: {canonical: filename, type: file}
+          shape_index: {canonical: shape_index, type: integer, default: 0}
+          face_normals: {canonical: face_normals, type: bool, default: false}
+    fallbacks:
+      trianglemesh: {exact: true, converter: fallback.mesh_to_ply_top, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
+      loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}
+    unknown:
+      reason: "this Mitsuba 3 shape is not converted yet"
+  instance:
+    rules:
+      - native: instance
+        canonical: instance
+        params:
+          to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          object: {canonical: object, type: object}
+  texture:
+    rules:
+      - native: bitmap
+        canonical: bitmap
+        params:
+          filename: {canonical: filename, type: image}
+          wrap_mode: {canonical: wrap, type: string, default: repeat}
+          raw: {canonical: gamma, type: bool, default: false, converter: texture.mitsuba3_raw_to_gamma, args: [filename],
+                note: "no gamma in Mitsuba 3: raw=false decodes sRGB for 8-bit images (mitsuba.md 8)"}
+          filter_type: {canonical: filter, type: string, default: bilinear}
+          to_uv: {canonical: [uscale, vscale, uoffset, voffset], type: matrix, converter: texture.to_uv_params}
+        fixed:
+          scale: {value: 1, reason: "Mitsuba bitmaps have no value scale"}
+          mapping: {value: uv, reason: "Mitsuba textures use the uv mapping"}
+      - native: checkerboard
+        canonical: checkerboard
+        params:
+          color0: {canonical: color0, type: spectrum, default: 0.4}
+          color1: {canonical: color1, type: spectrum, default: 0.2}
+          to_uv: {canonical: [uscale, vscale, uoffset, voffset], type: matrix, converter: texture.to_uv_params}
+        fixed:
+          dimension: {value: 2}
+          mapping: {value: uv, reason: "Mitsuba textures use the uv mapping"}
+    unknown:
+      reason: "this Mitsuba 3 texture has no counterpart; parameters using it are dropped"
+  medium:
+    rules:
+      - native: homogeneous
+        canonical: homogeneous
+        params:
+          sigma_t: {canonical: sigma_a, type: spectrum, default: 1, export: false, converter: medium.sigma_a_of, args: [albedo]}
+          albedo: {canonical: sigma_s, type: spectrum, default: 0.75, export: false, converter: medium.sigma_t_albedo, args: [sigma_t]}
+          scale: {canonical: scale, type: float, default: 1}
+          "@phase0": {canonical: g, type: float, default: 0, converter: phase.g_of}
+          sample_emitters: {drop: "a sampling option"}
+      - native: heterogeneous
+        drop: "grid media are not converted yet"

@@ -1,0 +1,159 @@
+# Mitsuba 3 (scene versions 2.x and 3.x): values, sensor, film, sampler, rfilter, integrator.
+# Facts: ../shared/reference/mitsuba.md, read from mitsuba-renderer/mitsuba3 v3.9.1. Names are the snake_case
+# forms of 0.6's (mitsuba.md 1.7). Import side for now; the writer and the removed-plugin fallbacks come with issue 4.
+format: mitsuba-3
+assets:
+  images: [png, jpeg, exr, hdr, pfm, tga, bmp]
+  note: "mitsuba3 src/core/bitmap.cpp"
+values:
+  spectrum_raw: {canonical: rgb, converter: value.raw_rgb}
+classes:
+  camera:
+    rules:
+      - native: perspective
+        canonical: perspective
+        export_when: "lens_radius == 0 or not has_lens_radius"
+        params: &sensor
+          to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                     note: "local +x is the image's left (mitsuba.md 2)"}
+          fov_axis: {canonical: ~, type: string, default: x, export_value: x}
+          fov: {canonical: fov, type: float, default: 90, converter: view.mitsuba_fov_to_x,
+                args: [fov_axis, "film:width", "film:height"]}
+          shutter_open: {canonical: shutter_open, type: float, default: 0}
+          shutter_close: {canonical: shutter_close, type: float, default: 0}
+          near_clip: {canonical: near_clip, type: float, default: 0.01}
+          far_clip: {canonical: far_clip, type: float, default: 10000}
+          focus_distance: {canonical: focus_distance, type: float}
+          focal_length: {drop: "focal lengths are not converted; give fov"}
+          principal_point_offset_x: {drop: "principal point offsets are not converted"}
+          principal_point_offset_y: {drop: "principal point offsets are not converted"}
+        fixed:
+          lens_radius: {value: 0}
+      - native: thinlens
+        canonical: perspective
+        params:
+          <<: *sensor
+          aperture_radius: {canonical: lens_radius, type: float}
+          focus_distance: {canonical: focus_distance, type: float, default: 0}
+      - native: orthographic
+        canonical: orthographic
+        params:
+          to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          near_clip: {canonical: near_clip, type: float, default: 0.01}
+          far_clip: {canonical: far_clip, type: float, default: 10000}
+    unknown:
+      reason: "this Mitsuba 3 sensor type has no counterpart"
+  film:
+    rules:
+      - native: hdrfilm
+        canonical: image
+        params:
+          width: {canonical: width, type: integer, default: 768}
+          height: {canonical: height, type: integer, default: 576}
+          crop_offset_x: {canonical: crop_window, type: integer, default: 0, converter: film.mitsuba_crop_window,
+                          args: [crop_offset_y, crop_width, crop_height, width, height]}
+          crop_offset_y: {canonical: crop_window, type: integer, import: false, converter: film.crop_offset_y, args: [width, height]}
+          crop_width: {canonical: crop_window, type: integer, import: false, converter: film.crop_width, args: [width, height]}
+          crop_height: {canonical: crop_window, type: integer, import: false, converter: film.crop_height, args: [width, height]}
+          file_format: {canonical: file_format, type: string, default: openexr, converter: film.mitsuba_format}
+          pixel_format: {canonical: pixel_format, type: string, default: rgb}
+          component_format: {drop: "the output precision is a file choice"}
+          sample_border: {drop: "no counterpart"}
+          banner: {drop: "ignored by Mitsuba 3 itself"}
+        fixed:
+          exposure_scale: {value: 1, reason: "hdrfilm has no exposure; the scale is not applied"}
+  sampler:
+    rules:
+      - {native: independent, canonical: independent, params: {sample_count: {canonical: sample_count, type: integer, default: 4},
+                                                               seed: {canonical: seed, type: integer, default: 0}}}
+      - native: stratified
+        canonical: stratified
+        params:
+          sample_count: {canonical: sample_count, type: integer, default: 4}
+          seed: {canonical: seed, type: integer, default: 0}
+          jitter: {canonical: jitter, type: bool, default: true}
+      - native: ldsampler
+        canonical: lowdiscrepancy
+        params:
+          sample_count: {canonical: sample_count, type: integer, default: 4}
+          seed: {canonical: seed, type: integer, default: 0}
+      - native: multijitter
+        canonical: multijitter
+        params:
+          sample_count: {canonical: sample_count, type: integer, default: 4}
+          seed: {canonical: seed, type: integer, default: 0}
+          jitter: {canonical: jitter, type: bool, default: true}
+      - native: orthogonal
+        canonical: orthogonal
+        params:
+          sample_count: {canonical: sample_count, type: integer, default: 4}
+          seed: {canonical: seed, type: integer, default: 0}
+          strength: {canonical: strength, type: integer, default: 2}
+  filter:
+    rules:
+      - native: box
+        canonical: box
+        fixed:
+          radius_x: {value: 0.5, reason: "Mitsuba 3's box filter has a fixed radius of 0.5 pixels"}
+          radius_y: {value: 0.5, reason: "Mitsuba 3's box filter has a fixed radius of 0.5 pixels"}
+      - native: tent
+        canonical: tent
+        params:
+          radius: {canonical: [radius_x, radius_y], broadcast: true, type: float, default: 1}
+      - native: gaussian
+        canonical: gaussian
+        params:
+          stddev: {canonical: stddev, type: float, default: 0.5}
+        fixed:
+          radius_x: {expr: "4 * stddev", reason: "Mitsuba's gaussian radius is 4 standard deviations"}
+          radius_y: {expr: "4 * stddev", reason: "Mitsuba's gaussian radius is 4 standard deviations"}
+      - native: catmullrom
+        canonical: mitchell
+        export_when: "B == 0 and C == 0.5"
+        fixed:
+          B: {value: 0}
+          C: {value: 0.5}
+          radius_x: {value: 2}
+          radius_y: {value: 2}
+      - native: mitchell
+        canonical: mitchell
+        params:
+          B: {canonical: B, type: float, default: 0.333333333333}
+          C: {canonical: C, type: float, default: 0.333333333333}
+        fixed:
+          radius_x: {value: 2}
+          radius_y: {value: 2}
+      - native: lanczos
+        canonical: lanczos
+        params:
+          lobes: {canonical: [radius_x, radius_y, tau], broadcast: true, type: integer, default: 3}
+  integrator:
+    rules:
+      - native: path
+        canonical: path
+        params: &path
+          max_depth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces,
+                      note: "Mitsuba counts path vertices: max_depth = bounces + 1 (mitsuba.md 4)"}
+          rr_depth: {canonical: rr_depth, type: integer, default: 5}
+          hide_emitters: {canonical: hide_emitters, type: bool, default: false}
+      - {native: volpath, canonical: volpath, params: *path}
+      - {native: volpathmis, canonical: volpath, export: false, params: *path}
+      - {native: prb, canonical: path, export: false, params: *path}
+      - {native: prbvolpath, canonical: volpath, export: false, params: *path}
+      - native: direct
+        canonical: direct
+        params:
+          shading_samples: {canonical: shading_samples, type: integer, default: 1}
+          emitter_samples: {canonical: emitter_samples, type: integer}
+          bsdf_samples: {canonical: bsdf_samples, type: integer}
+          hide_emitters: {canonical: hide_emitters, type: bool, default: false}
+      - native: ptracer
+        canonical: ptracer
+        params:
+          max_depth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          rr_depth: {canonical: rr_depth, type: integer, default: 5}
+          hide_emitters: {canonical: hide_emitters, type: bool, default: false}
+          samples_per_pass: {drop: "a scheduling option"}
+    unknown:
+      canonical: path
+      reason: "this Mitsuba 3 integrator has no counterpart; path tracing instead"
