@@ -5,6 +5,7 @@ classes:
     rules:
       - native: sphere
         canonical: sphere
+        export_when: "(not has_phi_max or phi_max >= 360) and (not has_z_min or z_min <= 0 - radius) and (not has_z_max or z_max >= radius)"
         params:
           center: {canonical: ~, type: point, export_value: [0, 0, 0]}
           to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
@@ -17,6 +18,7 @@ classes:
           phi_max: {value: 360, reason: "Mitsuba spheres are whole"}
       - native: cylinder
         canonical: cylinder
+        export_when: "not has_phi_max or phi_max >= 360"
         params:
           to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], import: false}
           p0: {canonical: [to_world, z_min, z_max], type: point, default: [0, 0, 0], converter: shape.mitsuba_cylinder, args: [p1, to_world]}
@@ -27,6 +29,7 @@ classes:
           phi_max: {value: 360, reason: "Mitsuba cylinders are whole"}
       - native: disk
         canonical: disk
+        export_when: "(not has_phi_max or phi_max >= 360) and (not has_inner_radius or inner_radius == 0)"
         params:
           to_world: {canonical: [to_world, radius, height], type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                      converter: shape.mitsuba_disk}
@@ -67,6 +70,12 @@ classes:
           shape_index: {canonical: shape_index, type: integer, default: 0}
           face_normals: {canonical: face_normals, type: bool, default: false}
     fallbacks:
+      sphere: {converter: fallback.tessellate, reason: "Mitsuba spheres are whole; the partial sphere is tessellated"}
+      cylinder: {converter: fallback.tessellate, reason: "Mitsuba cylinders are whole; the partial cylinder is tessellated"}
+      disk: {converter: fallback.tessellate, reason: "Mitsuba disks have no hole and are whole; the disk is tessellated"}
+      cone: {converter: fallback.tessellate, reason: "Mitsuba has no cone; tessellated"}
+      paraboloid: {converter: fallback.tessellate, reason: "Mitsuba has no paraboloid; tessellated"}
+      hyperboloid: {converter: fallback.tessellate, reason: "Mitsuba has no hyperboloid; tessellated"}
       trianglemesh: {exact: true, converter: fallback.mesh_to_ply_top, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
       loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}
     unknown:

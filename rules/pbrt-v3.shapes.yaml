@@ -67,11 +67,30 @@ classes:
           indices: {canonical: indices, type: integers, converter: array.rows3}
           P: {canonical: positions, type: point, converter: array.rows3}
       - native: cone
-        drop: "cones are tessellated only from issue 3 on"
+        canonical: cone
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          "@reverse_orientation": {canonical: flip_normals, default: false}
+          radius: {canonical: radius, type: float, default: 1}
+          height: {canonical: height, type: float, default: 1}
+          phimax: {canonical: phi_max, type: float, default: 360}
       - native: paraboloid
-        drop: "paraboloids are tessellated only from issue 3 on"
+        canonical: paraboloid
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          "@reverse_orientation": {canonical: flip_normals, default: false}
+          radius: {canonical: radius, type: float, default: 1}
+          zmin: {canonical: z_min, type: float, default: 0}
+          zmax: {canonical: z_max, type: float, default: 1}
+          phimax: {canonical: phi_max, type: float, default: 360}
       - native: hyperboloid
-        drop: "hyperboloids are tessellated only from issue 3 on"
+        canonical: hyperboloid
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          "@reverse_orientation": {canonical: flip_normals, default: false}
+          p1: {canonical: p1, type: point, default: [0, 0, 0]}
+          p2: {canonical: p2, type: point, default: [1, 1, 1]}
+          phimax: {canonical: phi_max, type: float, default: 360}
       - native: heightfield
         drop: "height fields are not converted yet"
       - native: nurbs

@@ -352,3 +352,23 @@ def mask_to_uber(e: dict, scene: dict) -> dict:
         return {"class": "material", "type": "twosided", "id": e.get("id"), "loc": e.get("loc"),
                 "params": {"bsdf": {"ref": uber_id}}}
     return dict(scene["materials"][uber_id], id=e.get("id"))
+
+
+_ANALYTIC = ("radius", "z_min", "z_max", "phi_max", "inner_radius", "height", "p1", "p2")
+
+
+@converter("fallback.tessellate")
+def tessellate_shape(e: dict, scene: dict):
+    """An analytic shape the target lacks -> a triangle mesh (resolution from --tessellation, default 64 segments
+    around a full circle), with the maximum distance from the exact surface stated in the report."""
+    from ..tessellate import tessellate
+
+    resolution = (scene.get("options") or {}).get("tessellation")
+    mesh, deviation = tessellate(e["type"], e["params"], resolution=resolution)
+    size = max(float(np.abs(mesh.positions).max()), 1e-30)
+    params = {k: v for k, v in e["params"].items() if k not in _ANALYTIC}
+    params.update(positions=mesh.positions, indices=mesh.indices, normals=mesh.normals, uvs=mesh.uvs)
+    e["type"] = "trianglemesh"
+    e["params"] = params
+    return e, (f"{mesh.n_triangles} triangles, max deviation {deviation:.3g} "
+               f"({deviation / size:.2%} of its size), {resolution or 64} segments per circle")

@@ -46,6 +46,10 @@ class Exporter:
         self._names: set[str] = set()
 
     def run(self) -> NativeScene:
+        if self.scene["instances"] and not self.table.cls("instance").rules:
+            from ..passes import flatten_instances
+
+            self.scene = flatten_instances(self.scene, self.report)
         for key in canonical.SINGLE:
             if self.scene.get(key):
                 node = self.element(self.scene[key])
