@@ -31,6 +31,8 @@ classes:
           phimax: {canonical: phi_max, type: float, default: 360}
       - native: trianglemesh
         canonical: trianglemesh
+        export_when: "not has_indices or 3 * len(indices) < 500"
+        note: "bigger meshes go to PLY files, as pbrt-v4's --toply does (500 or more indices)"
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           indices: {canonical: indices, type: integers, converter: array.rows3, note: "canonical meshes are N x 3 / N x 2 arrays"}
@@ -98,6 +100,7 @@ classes:
       - native: curve
         drop: "curves are not converted yet"
     fallbacks:
+      trianglemesh: {exact: true, converter: fallback.mesh_to_ply_bottom, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
       plymesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "the PLY's uvs count v from the image top; rewritten with pbrt's bottom-left origin"}
       objmesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no OBJ; its groups written as one binary PLY"}
       serialized: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no Mitsuba .serialized; written as a binary PLY"}

@@ -59,3 +59,23 @@ def test_whole_sphere_stays_analytic(tmp_path):
     p.write_text('WorldBegin\nShape "sphere" "float radius" [ 2 ]\nWorldEnd\n')
     text = transpiler.save(transpiler.load(p), tmp_path / "m", "mitsuba-0.6").read_text()
     assert 'type="sphere"' in text and "ply" not in text
+
+
+def test_big_inline_meshes_go_to_ply_for_pbrt(tmp_path):
+    from transpiler.meshio.ply import read_ply
+
+    n = 20
+    g = np.stack(np.meshgrid(np.arange(n), np.arange(n)), -1).reshape(-1, 2)
+    pos = np.concatenate([g, np.zeros((len(g), 1))], 1).astype(float)
+    q = np.arange(n * n).reshape(n, n)
+    a, b, c, d = q[:-1, :-1].ravel(), q[:-1, 1:].ravel(), q[1:, 1:].ravel(), q[1:, :-1].ravel()
+    idx = np.stack([a, b, c, a, c, d], 1).ravel()  # 2166 indices
+    small = '"integer indices" [ 0 1 2 ] "point P" [ 0 0 0 1 0 0 0 1 0 ]'
+    big = f'"integer indices" [ {" ".join(map(str, idx))} ] "point P" [ {" ".join(map(str, pos.ravel()))} ]'
+    p = tmp_path / "m.pbrt"
+    p.write_text(f'WorldBegin\nShape "trianglemesh" {small}\nShape "trianglemesh" {big}\nWorldEnd\n')
+    out = transpiler.save(transpiler.load(p), tmp_path / "o", "pbrt-v3")
+    text = out.read_text()
+    assert text.count('Shape "trianglemesh"') == 1 and text.count('Shape "plymesh"') == 1
+    mesh = read_ply(next((tmp_path / "o" / "meshes").glob("*.ply")))
+    assert mesh.n_triangles == len(idx) // 3 and np.array_equal(mesh.indices.ravel(), idx)

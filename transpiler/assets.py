@@ -31,11 +31,12 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
                         p.value = _relative(src, source_dir) if key == "file" else {key: _relative(src, source_dir)}
                         continue
                     raise ConversionError(f"{where}: referenced file not found: {src}")
+                wanted = _relative(src, source_dir)
                 if p.type == "image" and readable_images is not None:
-                    src = _readable_image(src, readable_images, node, name, report)
+                    src, wanted = _readable_image(src, wanted, readable_images, node, name, report)
                 rel = plan.get(src)
                 if rel is None:
-                    rel = _relative(src, source_dir)
+                    rel = wanted
                     base, k = rel, 1
                     while rel in used:
                         k += 1
@@ -83,20 +84,20 @@ _IMAGE_EXT = {".png": "png", ".jpg": "jpeg", ".jpeg": "jpeg", ".exr": "exr", ".h
 _EXT_OF = {"png": ".png", "jpeg": ".jpg", "exr": ".exr", "hdr": ".hdr", "pfm": ".pfm", "tga": ".tga", "bmp": ".bmp"}
 
 
-def _readable_image(src: Path, readable: set[str], node: Node, name: str, report: Report) -> Path:
-    """The image itself if the target reads its format, else a converted copy in the generated folder."""
+def _readable_image(src: Path, rel: str, readable: set[str], node: Node, name: str,
+                    report: Report) -> tuple[Path, str]:
+    """The image itself if the target reads its format, else a converted copy (in the generated
+    folder) and its name in OUTDIR: the same place, with the new format's extension."""
     fmt = _IMAGE_EXT.get(src.suffix.lower())
     if fmt is None or fmt in readable:
-        return src
+        return src, rel
     from . import images
     from .meshes import generated_dir
 
     target = images.pick_target_format(fmt, readable)
-    dest = generated_dir() / "textures" / (src.stem + _EXT_OF[target])
-    k = 1
-    while dest.exists():
-        k += 1
-        dest = dest.with_name(f"{src.stem}-{k}{_EXT_OF[target]}")
+    new_rel = str(Path(rel).with_suffix(_EXT_OF[target]).as_posix())
+    dest = generated_dir() / "converted" / new_rel
+    dest.parent.mkdir(parents=True, exist_ok=True)
     try:
         reason = images.convert_image(src, dest)
     except (ValueError, OSError) as exc:
@@ -104,4 +105,4 @@ def _readable_image(src: Path, readable: set[str], node: Node, name: str, report
     report.add("export", f"{node.kind} {node.id or node.type}", "converted" if fmt in ("jpeg", "bmp", "tga") else
                "approximated", param=name, converter=f"image.{fmt}_to_{target}",
                reason=f"the target does not read {fmt} images: {reason}")
-    return dest
+    return dest, new_rel
