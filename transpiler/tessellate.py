@@ -45,15 +45,19 @@ Deviation bounds (delta = dphi / 2 = phi_max / (2 n_phi)):
   lies on the arc's side of the chord; then every point of the arc is within
   max(rho (1 - cos delta), h) of the polyline, and
       deviation <= max(rho_max (1 - cos delta), max_j sin(delta) dt |tau| / (2 rho_min,j))
-  where rho_min,j is the smallest radius of row j. A segment in a plane through the axis
-  (tau = 0) is a cone or cylinder: planar cells, bound rho_max (1 - cos delta).
+  where rho_min,j is the smallest radius of row j. The rows are chosen so that the twist term
+  does not exceed the phi term, so the bound is rho_max (1 - cos delta), which the widest
+  boundary arc reaches. (The twist term is measured in a horizontal cut, so it overstates the
+  3D distance where the surface is tilted; letting it dominate would loosen the bound.) A
+  segment in a plane through the axis (tau = 0) is a cone or cylinder: planar cells.
 
 Resolution: ``resolution`` is the number of segments of a full circle (default 64), scaled by
 phi_max / 360, at least 3. Rings are then the fewest whose profile term does not exceed the
 phi term. ``tolerance`` is relative to the shape's size, size = max(largest distance from the z
 axis, half the z extent); the absolute tolerance is split evenly between the phi term and the
-profile term where the bound is at most their sum (sphere, paraboloid), and each term gets all of it
-where the bound is their maximum or has one term. Given both, ``resolution`` is a minimum.
+profile term where the bound is at most their sum (sphere, paraboloid); elsewhere the phi term
+gets all of it (and hyperboloid rows follow the phi term as above). Given both, ``resolution``
+is a minimum.
 """
 from __future__ import annotations
 
@@ -383,7 +387,8 @@ def hyperboloid(p1: Any = (0.0, 0.0, 0.0), p2: Any = (1.0, 1.0, 1.0), phi_max: f
     As pbrt's constructor does, p1 and p2 are swapped when p2.z == 0. v = (z - p1.z) / (p2.z - p1.z);
     the normal is cross(dpdu, dpdv) (away from the axis when p2 is above p1). Deviation:
     max(rho_max (1 - cos(dphi / 2)), max_j sin(dphi / 2) dt |tau| / (2 rho_min,j)),
-    tau = det(d_xy, p1_xy), d = p2 - p1 (0 when the segment is in a plane through the axis).
+    tau = det(d_xy, p1_xy), d = p2 - p1 (0 when the segment is in a plane through the axis);
+    the rows are the fewest that keep the second term at or below the first.
     """
     _check_controls(resolution, tolerance)
     a = np.asarray(p1, dtype=np.float64).reshape(3)
@@ -418,15 +423,16 @@ def hyperboloid(p1: Any = (0.0, 0.0, 0.0), p2: Any = (1.0, 1.0, 1.0), phi_max: f
     if planar:
         # A cone or cylinder: straight profile, planar cells; a ring where the segment meets the axis.
         axis_tol = 1e-12 * rho_max
-        cross = dxy2 > 0 and 0.0 < t_star < 1.0 and math.hypot(a[0] + t_star * d[0], a[1] + t_star * d[1]) <= axis_tol
+        cross = dxy2 > 0 and 0.0 < t_star < 1.0 and min(rho1, rho2) > axis_tol  # a double cone
         t = np.array([0.0, t_star, 1.0]) if cross else np.array([0.0, 1.0])
         pts = a[None, :] + t[:, None] * d[None, :]
         rho = np.hypot(pts[:, 0], pts[:, 1])
         collapsed = rho <= axis_tol
         deviation = rho_max * fac
     else:
-        n_v = _ring_counts(lambda n: float(twist(np.linspace(0.0, 1.0, n + 1)).max()),
-                           _targets(resolution, eps, rho_max * fac))
+        # Rows keep the twist term at or below the phi term even when a tolerance is given: the
+        # phi term is then reached (at the widest boundary ring) and the bound stays tight.
+        n_v = _ring_counts(lambda n: float(twist(np.linspace(0.0, 1.0, n + 1)).max()), [rho_max * fac])
         t = np.linspace(0.0, 1.0, n_v + 1)
         pts = a[None, :] + t[:, None] * d[None, :]
         collapsed = np.zeros(len(t), bool)
