@@ -200,11 +200,12 @@ def test_mirrored_mesh_without_normals_keeps_its_facing(tmp_path):
 
 @pytest.mark.parametrize("with_normals", [False, True])
 def test_mirrored_ply_orientation_depends_on_its_normals(tmp_path, with_normals):
-    from transpiler import meshes
+    from transpiler.meshio import Mesh
+    from transpiler.meshio.ply import write_ply
 
-    mesh = {"positions": np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0.0]]), "indices": np.array([[0, 1, 2]]),
-            "normals": np.tile([0, 0, 1.0], (3, 1)) if with_normals else None}
-    meshes.write_ply(mesh, tmp_path / "tri.ply")
+    mesh = Mesh(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype=np.float32), np.array([[0, 1, 2]], dtype=np.int32),
+                np.tile(np.float32([0, 0, 1]), (3, 1)) if with_normals else None)
+    write_ply(mesh, tmp_path / "tri.ply")
     s = pbrt_scene(tmp_path, 'Scale 1 1 -1\nShape "plymesh" "string filename" "tri.ply"')
     # Without N pbrt flips the mirrored winding normal; with N, N decides (pbrt-v3 triangle.cpp).
     assert s.tree["shapes"][0]["params"]["flip_normals"] is (not with_normals)

@@ -1,5 +1,5 @@
-"""Mesh data the converters generate: Mitsuba's rectangle and cube as triangle
-meshes, and binary little-endian PLY output, all with numpy (no per-vertex loops)."""
+"""Mesh data the converters generate: Mitsuba's rectangle and cube as triangle meshes,
+merged OBJ groups, v-flipped uvs, and generated PLY files (written by meshio.ply), all numpy."""
 from __future__ import annotations
 
 import atexit
@@ -55,44 +55,6 @@ def cube() -> dict:
     # Mitsuba's per-face uv with v flipped into the canonical bottom-left convention.
     uvs = np.tile(np.array([[0, 1], [1, 1], [1, 0], [0, 0]], dtype=np.float64), (6, 1))
     return {"positions": positions, "indices": indices, "normals": normals, "uvs": uvs}
-
-
-def write_ply(mesh: dict, path: Path) -> Path:
-    """Binary little-endian PLY with float32 attributes and int32 triangle lists."""
-    p = np.asarray(mesh["positions"], dtype=np.float32).reshape(-1, 3)
-    idx = np.asarray(mesh["indices"], dtype=np.int32).reshape(-1, 3)
-    cols = [("x", p[:, 0]), ("y", p[:, 1]), ("z", p[:, 2])]
-    if mesh.get("normals") is not None and np.size(mesh["normals"]) == p.size:
-        n = np.asarray(mesh["normals"], dtype=np.float32).reshape(-1, 3)
-        cols += [("nx", n[:, 0]), ("ny", n[:, 1]), ("nz", n[:, 2])]
-    if mesh.get("uvs") is not None and np.size(mesh["uvs"]) == len(p) * 2:
-        uv = np.asarray(mesh["uvs"], dtype=np.float32).reshape(-1, 2)
-        cols += [("u", uv[:, 0]), ("v", uv[:, 1])]
-    vertex = np.empty(len(p), dtype=[(name, "<f4") for name, _ in cols])
-    for name, data in cols:
-        vertex[name] = data
-    face = np.empty(len(idx), dtype=[("n", "u1"), ("i", "<i4", (3,))])
-    face["n"] = 3
-    face["i"] = idx
-    header = ["ply", "format binary_little_endian 1.0", "comment written by transpiler",
-              f"element vertex {len(p)}"] + [f"property float {name}" for name, _ in cols] + [
-        f"element face {len(idx)}", "property list uchar int vertex_indices", "end_header"]
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "wb") as f:
-        f.write(("\n".join(header) + "\n").encode("ascii"))
-        f.write(vertex.tobytes())
-        f.write(face.tobytes())
-    return path
-
-
-def write_generated_ply(mesh: dict, stem: str) -> Path:
-    """Write a mesh into the generated folder under a name derived from its content (deterministic)."""
-    h = hashlib.sha1()
-    for key in ("positions", "indices", "normals", "uvs"):
-        if mesh.get(key) is not None:
-            h.update(np.ascontiguousarray(mesh[key]).tobytes())
-    safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in stem) or "mesh"
-    return write_ply(mesh, generated_dir() / "meshes" / f"{safe}-{h.hexdigest()[:8]}.ply")
 
 
 def merge(parts: list) -> "Mesh":
