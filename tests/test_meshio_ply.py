@@ -330,6 +330,25 @@ def test_random_100k_triangle_mesh_round_trip(tmp_path):
     back.validate()
 
 
+def test_writer_packs_rows_in_chunks(tmp_path, monkeypatch):
+    # a tiny chunk makes every element span many chunks, with a short last one
+    from transpiler.meshio import ply
+    monkeypatch.setattr(ply, "_WRITE_CHUNK", 100)
+    rng = np.random.default_rng(5)
+    n = 1001
+    mesh = Mesh(positions=rng.standard_normal((n, 3)).astype(np.float32),
+                indices=rng.integers(0, n, size=(777, 3)).astype(np.int64),
+                uvs=rng.random((n, 2)).astype(np.float32), colors=rng.random((n, 3)).astype(np.float32))
+    p = tmp_path / "chunks.ply"
+    write_ply(mesh, p)
+    size = len(p.read_bytes()) - p.read_bytes().index(b"end_header\n") - len(b"end_header\n")
+    assert size == n * (5 * 4 + 3) + 777 * 13
+    back = read_ply(p)
+    assert np.array_equal(back.positions, mesh.positions) and np.array_equal(back.uvs, mesh.uvs)
+    assert np.array_equal(back.indices, mesh.indices)
+    assert np.abs(back.colors - mesh.colors).max() <= 0.5 / 255 + 1e-7
+
+
 def test_empty_mesh_round_trip(tmp_path):
     mesh = Mesh(positions=np.zeros((0, 3), np.float32), indices=np.zeros((0, 3), np.int32))
     p = tmp_path / "empty.ply"
@@ -375,10 +394,23 @@ def test_ply_header_reads_only_the_header(tmp_path):
         read_ply(p)
 
 
-def test_crlf_ascii_file(tmp_path):
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_crlf_header_and_ascii_body(tmp_path, fmt):
     p = tmp_path / "crlf.ply"
-    make_ply(p, "ascii", [("vertex", XYZ, grid_vertices(4)), ("face", FACE, rows([(0, 1, 2, 3)]))], newline="\r\n")
-    assert read_ply(p).indices.tolist() == [[0, 1, 2], [0, 2, 3]]
+    make_ply(p, fmt, [("vertex", XYZ, grid_vertices(4)), ("face", FACE, rows([(0, 1, 2, 3)]))], newline="\r\n")
+    m = read_ply(p)
+    assert m.indices.tolist() == [[0, 1, 2], [0, 2, 3]]
+    assert m.positions.tolist() == [list(v) for v in grid_vertices(4)]
+
+
+@pytest.mark.parametrize("fmt", ["binary_little_endian", "binary_big_endian"])
+def test_negative_list_count(tmp_path, fmt):
+    p = tmp_path / "neg.ply"
+    make_ply(p, fmt, [("vertex", XYZ, grid_vertices(3)), ("face", FACE, rows([(0, 1, 2)]))])
+    data = bytearray(p.read_bytes())
+    data[-13] = 0xFF  # the count byte of the only face, as a char: -1
+    p.write_bytes(bytes(data).replace(b"list uchar int", b"list char  int"))
+    _one_line_error(p, "truncated body \\(or bad list counts\\)")
 
 
 # ---------------------------------------------------------------------------------- errors

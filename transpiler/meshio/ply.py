@@ -3,22 +3,28 @@
 `read_ply(path) -> Mesh` reads ascii, binary_little_endian and binary_big_endian files;
 `write_ply(mesh, path)` writes binary_little_endian; `ply_header(path)` reads the header only.
 
-Reading, binary: an element whose rows have a fixed size is one `np.fromfile` with a structured
-dtype. A list element (faces) is first read the same way on the guess that every row has the
-list lengths of its first row (all triangles, all quads), and the guess is checked on the count
-fields. When the counts are mixed, the row starts are found without a loop over rows: the byte
-position of the next row is computed for *every* byte position at once, and the chain from the
-element's first byte is followed by pointer doubling (log2(rows) numpy gathers). Values are then
-gathered at those offsets.
+Reading, binary: the file is memory-mapped and an element whose rows have a fixed size is one
+`np.frombuffer` with a structured dtype; each attribute (x y z, nx ny nz, ...) is then copied
+out as one opaque item per row. A list element (faces) is read the same way on the guess that
+every row has the list lengths of its first row (all triangles, all quads), and the guess is
+checked on the count fields. When the counts are mixed, the row starts are found without a loop
+over rows: the offset of the next row is computed for every candidate offset at once, and the
+chain from the element's first byte is followed by pointer doubling (log2(rows) numpy gathers).
+For faces the candidates are first narrowed to offsets where a row of >= 3 in-range indices
+could start. Values are then gathered at the row offsets.
 
 Reading, ascii: the body is parsed by one `np.fromstring` call; the rows are the non-empty
 lines, found from the token and newline positions; lists are walked property by property over
 all rows at once. Numbers go through float64 on the way, so float32 data written in ascii with
 up to 9 significant digits comes back as the nearest float32 (binary is bit-exact).
 
-Polygons are triangulated as fans (v0, vi, vi+1), grouped by vertex count, in file order.
-Any element other than vertex and face, and any property that is not read, is skipped.
-A malformed file raises ValueError with a one-line message naming the file.
+Polygons are triangulated as fans (v0, vi, vi+1), grouped by vertex count, in file order; rows
+with fewer than 3 indices give no triangle. Any element other than vertex and face, and any
+property that is not read, is skipped. A malformed file raises ValueError with a one-line
+message naming the file.
+
+Writing: the vertex and face rows are packed into a reused structured array (one vectorised copy
+per attribute, a few MB at a time) whose buffer is written as is.
 """
 from __future__ import annotations
 
@@ -27,6 +33,7 @@ import os
 import re
 import warnings
 from dataclasses import dataclass, field
+
 import numpy as np
 
 from .mesh import Mesh
@@ -46,6 +53,7 @@ _COLOR_NAMES = (("red", "green", "blue"), ("diffuse_red", "diffuse_green", "diff
 _FACE_LISTS = ("vertex_indices", "vertex_index")
 _END_HEADER = re.compile(rb"\nend_header[ \t\r]*\n")
 _HEADER_CHUNK = 1 << 16
+_WRITE_CHUNK = 4 << 20  # bytes of rows packed per write
 _MAX_HEADER = 1 << 26
 
 
@@ -640,8 +648,9 @@ def _read_ascii(f, h: _Header, path, wanted: set[str]) -> dict[str, _Table]:
                 if p.is_list:
                     c = values[idx]
                     c = np.where(pos <= last, c, 0)
-                    if np.any(c < 0) or not np.all(c == np.round(c)):
-                        i = r + int(np.flatnonzero((c < 0) | (c != np.round(c)))[0])
+                    bad = ~(np.isfinite(c) & (c >= 0) & (c == np.round(c)))
+                    if bad.any():
+                        i = r + int(np.flatnonzero(bad)[0])
                         raise _bad(path, f"line {line(i)}: bad list count in element {elem.name!r}")
                     c = c.astype(np.int64)
                     lists.setdefault(p.name, _List(counts=c, source=values, start=pos + 1))
@@ -765,42 +774,69 @@ def read_ply(path) -> Mesh:
 
 # ------------------------------------------------------------------------------------ writer
 
+def _write_rows(f, dtype: np.dtype, n: int, fill, preset=None) -> None:
+    """Write n rows of a structured dtype. The rows are packed into one reused structured array of
+    about _WRITE_CHUNK bytes by fill(rows, start, stop) (one vectorised copy per attribute) and
+    its buffer is written as is: the bytes of tobytes(), without the copy, and without holding a
+    second copy of the whole element (a buffer that stays in cache also packs faster)."""
+    if n == 0:
+        return
+    per = max(1, _WRITE_CHUNK // max(dtype.itemsize, 1))
+    rows = np.empty(min(n, per), dtype=dtype)
+    if preset is not None:
+        preset(rows)
+    for start in range(0, n, per):
+        stop = min(n, start + per)
+        chunk = rows[: stop - start]
+        fill(chunk, start, stop)
+        f.write(chunk.view(np.uint8).data)
+
+
 def write_ply(mesh: Mesh, path) -> None:
     """Write a binary little-endian PLY: float (or double for float64 arrays) x y z [nx ny nz] [u v],
     uchar red green blue when the mesh has colours, and faces as `list uchar int vertex_indices`."""
     mesh.validate()
+    if mesh.indices.dtype.kind not in "iu":
+        raise ValueError(f"indices must be integers, got {mesh.indices.dtype}")
     n, nf = mesh.n_vertices, mesh.n_triangles
-
-    def ftype(a):
-        return np.dtype("<f8") if a.dtype == np.float64 else np.dtype("<f4")
 
     fields, header_props, data = [], [], []
     for key, arr, names in (("p", mesh.positions, ("x", "y", "z")), ("n", mesh.normals, ("nx", "ny", "nz")),
                             ("t", mesh.uvs, ("u", "v"))):
         if arr is None:
             continue
-        t = ftype(np.asarray(arr))
+        arr = np.asarray(arr)
+        t = np.dtype("<f8") if arr.dtype == np.float64 else np.dtype("<f4")
         fields.append((key, t, (len(names),)))
         header_props += [f"property {'double' if t.itemsize == 8 else 'float'} {nm}" for nm in names]
         data.append((key, arr))
-    if mesh.colors is not None:
+    colors = None if mesh.colors is None else np.asarray(mesh.colors)
+    if colors is not None:
         fields.append(("c", np.dtype("u1"), (3,)))
         header_props += ["property uchar red", "property uchar green", "property uchar blue"]
-        c = np.rint(np.clip(np.asarray(mesh.colors, dtype=np.float64), 0.0, 1.0) * 255.0)
-        data.append(("c", c.astype(np.uint8)))
-    vertex = np.empty(n, dtype=fields)
-    for key, arr in data:
-        _put_rows(vertex, key, arr)
+    vertex_dtype = np.dtype(fields)
+
+    def fill_vertices(rows, start, stop):
+        for key, arr in data:
+            _put_rows(rows, key, arr[start:stop])
+        if colors is not None:
+            c = np.clip(colors[start:stop].astype(np.float64), 0.0, 1.0) * 255.0
+            rows["c"] = np.rint(c)
+
     itype = "<i4" if n <= np.iinfo(np.int32).max else "<u4"
-    face = np.empty(nf, dtype=[("n", "u1"), ("i", itype, (3,))])
-    face["n"] = 3
-    _put_rows(face, "i", mesh.indices)
+    face_dtype = np.dtype([("n", "u1"), ("i", itype, (3,))])
+
+    def set_counts(rows):
+        rows["n"] = 3
+
+    def fill_faces(rows, start, stop):
+        _put_rows(rows, "i", mesh.indices[start:stop])
+
     header = ["ply", "format binary_little_endian 1.0", "comment written by transpiler",
               f"element vertex {n}", *header_props,
               f"element face {nf}", f"property list uchar {'int' if itype == '<i4' else 'uint'} vertex_indices",
               "end_header"]
     with open(path, "wb") as f:
         f.write(("\n".join(header) + "\n").encode("ascii"))
-        # the structured arrays' own buffers: the bytes of tobytes() without the copy
-        f.write(vertex.view(np.uint8).data if n else b"")
-        f.write(face.view(np.uint8).data if nf else b"")
+        _write_rows(f, vertex_dtype, n, fill_vertices)
+        _write_rows(f, face_dtype, nf, fill_faces, preset=set_counts)
