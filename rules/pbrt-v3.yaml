@@ -197,7 +197,8 @@ classes:
       - native: kdtree
         canonical: kdtree
         params:
-          intersectcost: {canonical: intersect_cost, type: integer, default: 80}
+          intersectcost: {canonical: intersect_cost, type: integer, default: 80,
+                          note: "80 in pbrt-v3 src/accelerators/kdtreeaccel.cpp CreateKdTreeAccelerator (pbrt.md 4.5 says 5)"}
           traversalcost: {canonical: traversal_cost, type: integer, default: 1}
           emptybonus: {canonical: empty_bonus, type: float, default: 0.5}
           maxprims: {canonical: max_prims, type: integer, default: 1}
