@@ -49,3 +49,15 @@ def nums(values: Any, integer: bool = False) -> str:
     flat = a.astype(np.float64, copy=False).reshape(-1) + 0.0  # + 0.0 turns -0.0 into 0.0
     # astype(str) is numpy's shortest round-trip repr, done in C for the whole array.
     return " ".join(flat.astype(str).tolist())
+
+
+# The canonical typed-value kinds (engine/values.py), in the order a dict is tested for them.
+VALUE_KINDS = ("texture", "ref", "medium", "rgb", "spectrum", "spectrum_file", "file", "blackbody", "named")
+
+
+def value_kind(v: dict) -> str:
+    """Which typed value a canonical dict is, so each writer needs only a table of syntax per kind."""
+    for kind in VALUE_KINDS:
+        if kind in v:
+            return kind
+    raise ConversionError(f"not a canonical typed value: {v!r}")

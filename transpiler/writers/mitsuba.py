@@ -10,7 +10,7 @@ from markupsafe import Markup, escape
 
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
-from .common import environment, num, nums
+from .common import environment, num, nums, value_kind
 
 _TAGS = {"camera": "sensor", "film": "film", "sampler": "sampler", "filter": "rfilter", "integrator": "integrator",
          "material": "bsdf", "texture": "texture", "medium": "medium", "light": "emitter", "shape": "shape"}
@@ -31,6 +31,24 @@ def _triple(v: Any) -> str:
     return ", ".join(nums(a).split(" "))
 
 
+def _spectrum_pairs(v: dict) -> str:
+    pairs = np.asarray(v["spectrum"], dtype=np.float64).reshape(-1, 2)
+    return _attr(", ".join(f"{num(a)}:{num(b)}" for a, b in pairs))
+
+
+# Mitsuba XML for each canonical typed value (n is the ` name="..."` attribute or nothing).
+_TYPED = {
+    "texture": lambda n, v: f'<ref{n} id="{_attr(v["texture"])}"/>',
+    "ref": lambda n, v: f'<ref{n} id="{_attr(v["ref"])}"/>',
+    "medium": lambda n, v: f'<ref{n} id="{_attr(v["medium"])}"/>',
+    "rgb": lambda n, v: f'<rgb{n} value="{_triple(v["rgb"])}"/>',
+    "spectrum": lambda n, v: f'<spectrum{n} value="{_spectrum_pairs(v)}"/>',
+    "spectrum_file": lambda n, v: f'<spectrum{n} filename="{_attr(v["spectrum_file"])}"/>',
+    "file": lambda n, v: f'<string{n} value="{_attr(v["file"])}"/>',
+    "blackbody": lambda n, v: f'<blackbody{n} temperature="{num(v["blackbody"])}" scale="{num(v.get("scale", 1.0))}"/>',
+}
+
+
 def prop(name: str, p: Param, indent: str) -> str:
     """One property element."""
     slot, v = p.type, p.value
@@ -40,25 +58,10 @@ def prop(name: str, p: Param, indent: str) -> str:
     if isinstance(v, Node):
         return str(element(v, indent, with_id=False))
     if isinstance(v, dict):
-        if "texture" in v:
-            return f'{indent}<ref{n} id="{_attr(v["texture"])}"/>'
-        if "ref" in v:
-            return f'{indent}<ref{n} id="{_attr(v["ref"])}"/>'
-        if "medium" in v:
-            return f'{indent}<ref{n} id="{_attr(v["medium"])}"/>'
-        if "rgb" in v:
-            return f'{indent}<rgb{n} value="{_triple(v["rgb"])}"/>'
-        if "spectrum" in v:
-            pairs = np.asarray(v["spectrum"], dtype=np.float64).reshape(-1, 2)
-            text = ", ".join(f"{num(a)}:{num(b)}" for a, b in pairs)
-            return f'{indent}<spectrum{n} value="{_attr(text)}"/>'
-        if "spectrum_file" in v:
-            return f'{indent}<spectrum{n} filename="{_attr(v["spectrum_file"])}"/>'
-        if "file" in v:
-            return f'{indent}<string{n} value="{_attr(v["file"])}"/>'
-        if "blackbody" in v:
-            return f'{indent}<blackbody{n} temperature="{num(v["blackbody"])}" scale="{num(v.get("scale", 1.0))}"/>'
-        raise ConversionError(f"property {name!r}: cannot write value {v!r} in Mitsuba XML")
+        kind = value_kind(v)
+        if kind not in _TYPED:
+            raise ConversionError(f"property {name!r}: cannot write a {kind} value in Mitsuba XML")
+        return indent + _TYPED[kind](n, v)
     if slot == "object":
         return f'{indent}<ref id="{_attr(v)}"/>'
     if slot == "bool":

@@ -10,7 +10,7 @@ import numpy as np
 from .. import transforms
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
-from .common import environment, num, nums
+from .common import environment, num, nums, value_kind
 
 _INT_SLOTS = {"integer", "integers"}
 
@@ -19,29 +19,27 @@ def _string(s: str) -> str:
     return '"' + str(s).replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
+# pbrt syntax for each canonical typed value (blackbody and named spectra are converted by rules first).
+_TYPED = {
+    "texture": lambda n, x: f'"texture {n}" {_string(x)}',
+    "ref": lambda n, x: f'"string {n}" {_string(x)}',
+    "rgb": lambda n, x: f'"rgb {n}" [ {nums(x)} ]',
+    "spectrum": lambda n, x: f'"spectrum {n}" [ {nums(x)} ]',
+    "spectrum_file": lambda n, x: f'"spectrum {n}" {_string(x)}',
+    "file": lambda n, x: f'"string {n}" {_string(x)}',
+}
+
+
 def param(name: str, p: Param, dialect: str = "pbrt-v3") -> str:
     """One `"type name" [ values ]` pair of a pbrt parameter list."""
     slot, v = p.type, p.value
     if isinstance(v, dict) and "native" in v:
         slot, v = v["native"], v["value"]
     if isinstance(v, dict):
-        if "texture" in v:
-            return f'"texture {name}" {_string(v["texture"])}'
-        if "ref" in v:
-            return f'"string {name}" {_string(v["ref"])}'
-        if "rgb" in v:
-            return f'"rgb {name}" [ {nums(v["rgb"])} ]'
-        if "spectrum" in v:
-            return f'"spectrum {name}" [ {nums(v["spectrum"])} ]'
-        if "spectrum_file" in v:
-            return f'"spectrum {name}" {_string(v["spectrum_file"])}'
-        if "file" in v:
-            return f'"string {name}" {_string(v["file"])}'
-        if "blackbody" in v:
-            raise ConversionError(f"parameter {name!r}: a blackbody needs a rule converter for {dialect}")
-        if "named" in v:
-            raise ConversionError(f"parameter {name!r}: named spectrum {v['named']!r} needs a rule converter for {dialect}")
-        raise ConversionError(f"parameter {name!r}: cannot write value {v!r}")
+        kind = value_kind(v)
+        if kind not in _TYPED:
+            raise ConversionError(f"parameter {name!r}: a {kind} value needs a rule converter for {dialect}")
+        return _TYPED[kind](name, v[kind])
     if slot == "bool":
         return f'"bool {name}" "{"true" if v else "false"}"' if dialect == "pbrt-v3" else f'"bool {name}" {"true" if v else "false"}'
     if slot in ("string", "file", "image", "material", "object"):
