@@ -5,7 +5,9 @@ that packs every row with the struct module, so the reader is checked against ex
 """
 from __future__ import annotations
 
+import os
 import struct
+import time
 
 import numpy as np
 import pytest
@@ -504,3 +506,65 @@ def test_no_vertex_element(tmp_path):
     p = tmp_path / "nov.ply"
     make_ply(p, "ascii", [("point", XYZ, grid_vertices(2))])
     _one_line_error(p, "no 'vertex' element")
+
+
+def _random_mesh(n: int, nf: int, seed: int = 3) -> Mesh:
+    rng = np.random.default_rng(seed)
+    return Mesh(positions=rng.standard_normal((n, 3)).astype(np.float32),
+                indices=rng.integers(0, n, size=(nf, 3)).astype(np.int32),
+                normals=rng.standard_normal((n, 3)).astype(np.float32),
+                uvs=rng.random((n, 2), dtype=np.float32))
+
+
+def test_threaded_copies_and_pipelined_writes_are_bit_exact(tmp_path, monkeypatch):
+    """Big meshes are copied in parallel row ranges and written in pipelined chunks; force both
+    on a small mesh (uneven ranges, several chunks) and compare every bit."""
+    import transpiler.meshio.ply as ply
+    monkeypatch.setattr(ply, "_PARALLEL_ROWS", 8)
+    monkeypatch.setattr(ply, "_COPY_ROWS", 5)
+    monkeypatch.setattr(ply, "_WRITE_CHUNK", 200)
+    monkeypatch.setattr(ply.os, "cpu_count", lambda: 3)
+    mesh = _random_mesh(1001, 777)
+    p = tmp_path / "big.ply"
+    write_ply(mesh, p)
+    monkeypatch.setattr(ply, "_WRITE_CHUNK", 1 << 20)
+    q = tmp_path / "one-chunk.ply"
+    write_ply(mesh, q)
+    assert p.read_bytes() == q.read_bytes()
+    back = read_ply(p)
+    for key in ("positions", "normals", "uvs", "indices"):
+        a, b = getattr(mesh, key), getattr(back, key)
+        assert b.flags.c_contiguous and np.array_equal(_bits(a) if a.dtype.kind == "f" else a,
+                                                       _bits(b) if b.dtype.kind == "f" else b), key
+    raw = bytearray(p.read_bytes())  # face 700's second index set to 1001, in the last row range
+    raw[-13 * (777 - 700) + 1 + 4: -13 * (777 - 700) + 1 + 8] = struct.pack("<i", 1001)
+    (tmp_path / "bad.ply").write_bytes(bytes(raw))
+    with pytest.raises(ValueError, match="face index 1001 out of range for 1001 vertices"):
+        read_ply(tmp_path / "bad.ply")
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
+def test_reading_works_in_a_forked_child_after_the_parent_used_its_threads(tmp_path, monkeypatch):
+    """A forked child inherits the module's pool object but not its threads; it must not hang."""
+    import transpiler.meshio.ply as ply
+    monkeypatch.setattr(ply, "_PARALLEL_ROWS", 8)
+    mesh = _random_mesh(300, 200)
+    p = tmp_path / "m.ply"
+    write_ply(mesh, p)
+    read_ply(p)  # the parent starts its threads
+    pid = os.fork()
+    if pid == 0:  # child: exit 0 only if the read completes and is right
+        try:
+            os._exit(0 if np.array_equal(read_ply(p).indices, mesh.indices) else 3)
+        except BaseException:
+            os._exit(4)
+    deadline = time.monotonic() + 30
+    while True:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        if time.monotonic() > deadline:
+            os.kill(pid, 9)
+            pytest.fail("the forked child hung reading a PLY file")
+        time.sleep(0.02)
+    assert os.waitstatus_to_exitcode(status) == 0

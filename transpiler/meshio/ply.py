@@ -7,8 +7,9 @@ Reading, binary: the file is memory-mapped and an element whose rows have a fixe
 `np.frombuffer` with a structured dtype; each attribute (x y z, nx ny nz, ...) is then copied
 out as one opaque item per row. A list element (faces) is read the same way on the guess that
 every row has the list lengths of its first row (all triangles, all quads), and the guess is
-checked on the count fields. When the counts are mixed, the row starts are found without a loop
-over rows: the offset of the next row is computed for every candidate offset at once, and the
+checked on the count fields. Copies and checks of big elements run in parallel row ranges on a
+small thread pool (numpy releases the GIL), all of a row's attributes copied in one pass. When
+the counts are mixed, the row starts are found without a loop over rows: the offset of the next row is computed for every candidate offset at once, and the
 chain from the element's first byte is followed by pointer doubling (log2(rows) numpy gathers).
 For faces the candidates are first narrowed to offsets where a row of >= 3 in-range indices
 could start. Values are then gathered at the row offsets.
@@ -24,7 +25,8 @@ property that is not read, is skipped. A malformed file raises ValueError with a
 message naming the file.
 
 Writing: the vertex and face rows are packed into a reused structured array (one vectorised copy
-per attribute, a few MB at a time) whose buffer is written as is.
+per attribute, a few MB at a time) whose buffer is written as is; the next chunk is packed on a
+worker thread while one is written.
 """
 from __future__ import annotations
 
@@ -32,6 +34,7 @@ import mmap
 import os
 import re
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -239,15 +242,33 @@ class _Table:
             return self.block[:, int(self.fields[name][1:])]
         return self.columns[name]
 
+    def _run(self, names) -> tuple | None:
+        """(offset, dtype) of the named fixed properties when they lie side by side in each
+        binary row with one type, else None."""
+        if self.struct is None:
+            return None
+        fields = self.struct.dtype.fields
+        first, off0 = fields[self.fields[names[0]]][:2]
+        if all(fields[self.fields[nm]][0] == first and fields[self.fields[nm]][1] == off0 + i * first.itemsize
+               for i, nm in enumerate(names)):
+            return off0, first
+        return None
+
+    def stack_many(self, groups) -> list[np.ndarray]:
+        """[self.stack(names, dtype) for names, dtype in groups], binary runs copied in one pass."""
+        runs = [self._run(names) for names, _ in groups]
+        if len(groups) > 1 and all(runs):
+            specs = [(off, dt, len(names)) for (off, dt), (names, _) in zip(runs, groups)]
+            blocks = _rows_blocks(self.struct, self.n, self.struct.dtype.itemsize, specs)
+            return [b if b.dtype == np.dtype(dtype) else b.astype(dtype) for b, (_, dtype) in zip(blocks, groups)]
+        return [self.stack(names, dtype) for names, dtype in groups]
+
     def stack(self, names, dtype) -> np.ndarray:
         """(n, len(names)) C-contiguous array of the named properties, converted to dtype."""
         dtype = np.dtype(dtype)
-        if self.struct is not None:
-            fields = self.struct.dtype.fields
-            first, off0 = fields[self.fields[names[0]]][:2]
-            if all(fields[self.fields[nm]][0] == first and fields[self.fields[nm]][1] == off0 + i * first.itemsize
-                   for i, nm in enumerate(names)):
-                return _rows_block(self.struct, self.n, off0, self.struct.dtype.itemsize, first, len(names), dtype)
+        run = self._run(names)
+        if run is not None:
+            return _rows_block(self.struct, self.n, run[0], self.struct.dtype.itemsize, run[1], len(names), dtype)
         if self.block is not None:
             idx = [int(self.fields[nm][1:]) for nm in names]
             if idx == list(range(idx[0], idx[0] + len(idx))):
@@ -280,15 +301,83 @@ class _List:
 
 # ------------------------------------------------------------------------------------ binary
 
+# Copies and reductions over more rows than this are split across threads: numpy releases the
+# GIL for plain copies and integer reductions, and one core alone cannot de-interleave rows as
+# fast as the file comes out of the page cache (2 cores: 2x on a 2M-triangle read).
+_PARALLEL_ROWS = 1 << 18
+_POOL: ThreadPoolExecutor | None = None
+
+
+def _forget_pool() -> None:
+    """A forked child has none of its parent's threads: it starts a pool of its own."""
+    global _POOL
+    _POOL = None
+
+
+os.register_at_fork(after_in_child=_forget_pool)
+
+
+def _pool() -> ThreadPoolExecutor:
+    """The module's worker threads, started on first use."""
+    global _POOL
+    if _POOL is None:
+        _POOL = ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 1), thread_name_prefix="ply")
+    return _POOL
+
+
+def _row_ranges(n: int) -> list[tuple[int, int]]:
+    """[lo, hi) row ranges, one per worker thread, or a single range for a small n."""
+    workers = os.cpu_count() or 1
+    if n < _PARALLEL_ROWS or workers == 1:
+        return [(0, n)]
+    step = -(-n // workers)
+    return [(lo, min(n, lo + step)) for lo in range(0, n, step)]
+
+
+def _in_parallel(fn, n: int) -> list:
+    """[fn(lo, hi) for each row range of n], the ranges run on the module's thread pool."""
+    ranges = _row_ranges(n)
+    if len(ranges) == 1:
+        return [fn(0, n)]
+    return list(_pool().map(lambda r: fn(*r), ranges))
+
+
+def _min_max(a: np.ndarray) -> tuple:
+    """(a.min(), a.max()) over the first axis' row ranges in parallel; a is not empty."""
+    parts = _in_parallel(lambda lo, hi: (a[lo:hi].min(), a[lo:hi].max()), len(a))
+    return min(p[0] for p in parts), max(p[1] for p in parts)
+
+
+_COPY_ROWS = 1 << 15  # rows per step of a fused copy: the source bytes stay in cache across attributes
+
+
+def _rows_blocks(buf, n: int, stride: int, specs) -> list[np.ndarray]:
+    """For each (offset, dt, k) of specs, the (n, k) C-contiguous copy of k consecutive `dt` values
+    found every `stride` bytes from `offset` in buf. Each is copied as one opaque k-value item per
+    row (much faster than a strided (n, k) copy); the attributes are copied together, a few
+    thousand rows at a time, so the rows are read from memory once, in parallel row ranges."""
+    raws, blocks = [], []
+    for offset, dt, k in specs:
+        item = np.dtype(f"V{dt.itemsize * k}")
+        raws.append(np.ndarray((n,), dtype=item, buffer=buf, offset=offset, strides=(stride,)))
+        blocks.append(np.empty(n, dtype=item))  # always a copy: buf may be a read-only file map
+
+    def copy(lo: int, hi: int) -> None:
+        for a in range(lo, hi, _COPY_ROWS):
+            b = min(hi, a + _COPY_ROWS)
+            for raw, block in zip(raws, blocks):
+                block[a:b] = raw[a:b]
+    if n:
+        _in_parallel(copy, n)
+    return [block.view(dt).reshape(n, k) for block, (_, dt, k) in zip(blocks, specs)]
+
+
 def _rows_block(buf, n: int, offset: int, stride: int, dt: np.dtype, k: int, out_dtype=None) -> np.ndarray:
-    """(n, k) C-contiguous copy of k consecutive `dt` values found every `stride` bytes from
-    `offset` in buf. Copied as one opaque k-value item per row (much faster than a strided
-    (n, k) copy), then byte-swapped or converted if `out_dtype` asks for it."""
+    """_rows_blocks for one attribute, then byte-swapped or converted if `out_dtype` asks for it."""
     out_dtype = np.dtype(out_dtype if out_dtype is not None else dt.newbyteorder("="))
     if n == 0 or k == 0:
         return np.empty((n, k), dtype=out_dtype)
-    raw = np.ndarray((n,), dtype=np.dtype(f"V{dt.itemsize * k}"), buffer=buf, offset=offset, strides=(stride,))
-    block = raw.copy().view(dt).reshape(n, k)  # always a copy: buf may be a read-only file map
+    block = _rows_blocks(buf, n, stride, [(offset, dt, k)])[0]
     return block if block.dtype == out_dtype else block.astype(out_dtype)
 
 
@@ -477,8 +566,8 @@ def _read_binary_list_element(buf: np.ndarray, off: int, elem: _Element, endian:
             arr = np.frombuffer(buf, dtype=dt, count=n, offset=off)
             ok = True
             for li, i in enumerate(i for i, p in enumerate(elem.props) if p.is_list):
-                c = arr[f"n{i}"]
-                ok = ok and c.min() == counts[li] == c.max()
+                lo, hi = _min_max(arr[f"n{i}"])
+                ok = ok and lo == counts[li] == hi
             if ok:
                 if not keep:
                     return None, n * dt.itemsize
@@ -720,14 +809,17 @@ def _mesh_from_tables(tables: dict[str, _Table], path, ascii_: bool) -> Mesh:
     if not v.has("x", "y", "z"):
         raise _bad(path, "the vertex element has no x, y, z properties")
     n = v.n
-    positions = v.stack(("x", "y", "z"), _float_type([v.types[c] for c in "xyz"]))
-    normals = uvs = colors = None
+    groups = [("x", "y", "z")]
     if v.has("nx", "ny", "nz"):
-        normals = v.stack(("nx", "ny", "nz"), _float_type([v.types[c] for c in ("nx", "ny", "nz")]))
-    for names in _UV_NAMES:
-        if v.has(*names):
-            uvs = v.stack(names, _float_type([v.types[c] for c in names]))
-            break
+        groups.append(("nx", "ny", "nz"))
+    uv_names = next((names for names in _UV_NAMES if v.has(*names)), None)
+    if uv_names is not None:
+        groups.append(uv_names)
+    arrays = v.stack_many([(names, _float_type([v.types[c] for c in names])) for names in groups])
+    positions = arrays[0]
+    normals = arrays[1] if len(groups) > 1 and groups[1][0] == "nx" else None
+    uvs = arrays[-1] if uv_names is not None else None
+    colors = None
     for names in _COLOR_NAMES:
         if v.has(*names):
             types = [v.types[c] for c in names]
@@ -750,7 +842,7 @@ def _mesh_from_tables(tables: dict[str, _Table], path, ascii_: bool) -> Mesh:
         if tris.size:
             # one pass: seen as unsigned, a negative index is larger than any vertex count
             as_unsigned = tris.view(tris.dtype.str.replace("i", "u")) if tris.dtype.kind == "i" else tris
-            if as_unsigned.max() >= n:
+            if _min_max(as_unsigned.reshape(-1))[1] >= n:
                 lo, hi = int(tris.min()), int(tris.max())
                 raise _bad(path, f"face index {lo if lo < 0 else hi} out of range for {n} vertices")
         indices = tris.astype(idx_type, copy=False)
@@ -775,21 +867,39 @@ def read_ply(path) -> Mesh:
 # ------------------------------------------------------------------------------------ writer
 
 def _write_rows(f, dtype: np.dtype, n: int, fill, preset=None) -> None:
-    """Write n rows of a structured dtype. The rows are packed into one reused structured array of
-    about _WRITE_CHUNK bytes by fill(rows, start, stop) (one vectorised copy per attribute) and
-    its buffer is written as is: the bytes of tobytes(), without the copy, and without holding a
-    second copy of the whole element (a buffer that stays in cache also packs faster)."""
+    """Write n rows of a structured dtype. The rows are packed into one of two reused structured
+    arrays of about _WRITE_CHUNK bytes by fill(rows, start, stop) (one vectorised copy per
+    attribute), and each buffer is written as is: the bytes of tobytes(), without the copy and
+    without a second copy of the whole element. The next chunk is packed on a worker thread
+    while this one is written (numpy and file writes release the GIL)."""
     if n == 0:
         return
     per = max(1, _WRITE_CHUNK // max(dtype.itemsize, 1))
-    rows = np.empty(min(n, per), dtype=dtype)
+    starts = range(0, n, per)
+    buffers = [np.empty(min(n, per), dtype=dtype) for _ in range(min(2, len(starts)))]
     if preset is not None:
-        preset(rows)
-    for start in range(0, n, per):
+        for rows in buffers:
+            preset(rows)
+
+    def pack(j: int) -> np.ndarray:
+        start = starts[j]
         stop = min(n, start + per)
-        chunk = rows[: stop - start]
+        chunk = buffers[j % 2][: stop - start]
         fill(chunk, start, stop)
-        f.write(chunk.view(np.uint8).data)
+        return chunk
+    if len(starts) == 1:
+        f.write(pack(0).view(np.uint8).data)
+        return
+    pool = _pool()
+    pending = pool.submit(pack, 0)
+    try:
+        for j in range(len(starts)):
+            chunk = pending.result()
+            if j + 1 < len(starts):
+                pending = pool.submit(pack, j + 1)  # packs the other buffer, written last round
+            f.write(chunk.view(np.uint8).data)
+    finally:
+        pending.cancel() or pending.exception()  # never leave a packer running on a failure
 
 
 def write_ply(mesh: Mesh, path) -> None:
