@@ -34,6 +34,18 @@ def _write_pbrt_v3(native: NativeScene, source: str) -> str:
     return pbrt.write(native, source, "pbrt-v3")
 
 
+def _read_pbrt_v4(path: Path) -> NativeScene:
+    from .readers.pbrt import read_pbrt
+
+    return read_pbrt(path, dialect="pbrt-v4")
+
+
+def _write_pbrt_v4(native: NativeScene, source: str) -> str:
+    from .writers import pbrt
+
+    return pbrt.write(native, source, "pbrt-v4")
+
+
 def _read_mitsuba(path: Path) -> NativeScene:
     from .readers.mitsuba import read_mitsuba
 
@@ -46,10 +58,17 @@ def _write_mitsuba_06(native: NativeScene, source: str) -> str:
     return mitsuba.write(native, source, "0.6.0")
 
 
+def _write_mitsuba_3(native: NativeScene, source: str) -> str:
+    from .writers import mitsuba
+
+    return mitsuba.write(native, source, "3.0.0")
+
+
 FORMATS: dict[str, Format] = {
     "pbrt-v3": Format("pbrt-v3", "pbrt-v3 .pbrt", ".pbrt", _read_pbrt_v3, _write_pbrt_v3),
+    "pbrt-v4": Format("pbrt-v4", "pbrt-v4 .pbrt", ".pbrt", _read_pbrt_v4, _write_pbrt_v4),
     "mitsuba-0.6": Format("mitsuba-0.6", "Mitsuba 0.5/0.6 XML", ".xml", _read_mitsuba, _write_mitsuba_06),
-    "mitsuba-3": Format("mitsuba-3", "Mitsuba 3 XML (read only for now)", ".xml", _read_mitsuba, None),
+    "mitsuba-3": Format("mitsuba-3", "Mitsuba 3 XML", ".xml", _read_mitsuba, _write_mitsuba_3),
 }
 
 
