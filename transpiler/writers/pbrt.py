@@ -1,5 +1,5 @@
 """pbrt writer: lays the exported native tree out as pbrt's options block and
-world block, and renders templates/pbrt-v3.pbrt.j2. Syntax lives in the
+world block, and renders templates/<dialect>.pbrt.j2 (pbrt-v3 or pbrt-v4). Syntax lives in the
 template and in `param()`; what to write was decided by the rule table."""
 from __future__ import annotations
 
@@ -27,6 +27,13 @@ _TYPED = {
     "spectrum": lambda n, x: f'"spectrum {n}" [ {nums(x)} ]',
     "spectrum_file": lambda n, x: f'"spectrum {n}" {_string(x)}',
     "file": lambda n, x: f'"string {n}" {_string(x)}',
+}
+
+
+# Type names of geometric slots per dialect: pbrt-v4 knows only point3/vector3 (paramdict.cpp ParameterTypeTraits).
+_GEOMETRIC = {
+    "pbrt-v3": {"point": "point", "vector": "vector", "normal": "normal", "point2": "point2", "float": "float"},
+    "pbrt-v4": {"point": "point3", "vector": "vector3", "normal": "normal", "point2": "point2", "float": "float"},
 }
 
 
@@ -61,8 +68,10 @@ def param(name: str, p: Param, dialect: str = "pbrt-v3") -> str:
         return f'"integer {name}" [ {nums(v, integer=True)} ]'
     if slot == "floats":
         return f'"float {name}" [ {nums(v)} ]'
+    if slot == "named":
+        return f'"spectrum {name}" {_string(v)}'
     if slot in ("point", "vector", "normal", "point2", "float"):
-        tname = {"point": "point", "vector": "vector", "normal": "normal", "point2": "point2", "float": "float"}[slot]
+        tname = _GEOMETRIC.get(dialect, _GEOMETRIC["pbrt-v3"])[slot]
         if np.ndim(v) == 0:
             return f'"{tname} {name}" [ {num(v)} ]'
         return f'"{tname} {name}" [ {nums(v)} ]'

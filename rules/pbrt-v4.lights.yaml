@@ -1,0 +1,81 @@
+# pbrt-v4 lights (pbrt.md 7.2-7.4; src/pbrt/lights.cpp). Every v4 light takes a float `scale`;
+# a blackbody or sampled spectrum is normalised to luminance 1 before it (emission.pbrt4_normalized),
+# an rgb value is not (only its illuminant is divided out), so rgb values read as in pbrt-v3.
+# On export the spectrum's shape goes to I/L and its luminance to `scale` (emission.pbrt4_light_scale).
+format: pbrt-v4
+classes:
+  light:
+    rules:
+      - native: point
+        canonical: point
+        params:
+          scale: {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [intensity]}
+          I: {canonical: intensity, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale],
+              note: "default: the colour space's illuminant, rgb (1, 1, 1) as rendered"}
+          "@transform": {canonical: ~}
+          from: {canonical: position, type: point, default: [0, 0, 0], converter: light.pbrt4_point_position,
+                 args: ["@transform"], note: "v4 light-to-world = CTM * Translate(from) (lights.cpp PointLight::Create)"}
+          power: {drop: "a target power is not converted (it rescales I by P / 4pi, pbrt.md 7.3)"}
+      - native: spot
+        canonical: spot
+        params:
+          scale: {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [intensity]}
+          I: {canonical: intensity, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale]}
+          "@transform": {canonical: to_world, import: false}
+          from: {canonical: to_world, type: point, default: [0, 0, 0], converter: light.pbrt_spot_to_world,
+                 args: [to, "@transform"], export_value: [0, 0, 0],
+                 note: "CTM * Translate(from) * Inverse(dirToZ) as in v3 (lights.cpp SpotLight::Create)"}
+          to: {canonical: ~, type: point, default: [0, 0, 1], export_value: [0, 0, 1]}
+          coneangle: {canonical: cutoff_angle, type: float, default: 30}
+          conedeltaangle: {canonical: beam_width, type: float, default: 5, converter: spot.pbrt_delta_to_beam, args: [coneangle]}
+          power: {drop: "a target power is not converted (pbrt.md 7.3)"}
+        approximate: "pbrt's spot falloff is smoothstep in cos, the canonical (Mitsuba) one linear in angle (VERIFIED.md: equal means)"
+      - native: distant
+        canonical: directional
+        params:
+          scale: {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [irradiance]}
+          L: {canonical: irradiance, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale]}
+          "@transform": {canonical: ~}
+          from: {canonical: direction, type: point, default: [0, 0, 0], converter: light.pbrt_distant_direction,
+                 args: [to, "@transform"], export_value: [0, 0, 0], note: "direction = CTM (to - from), as v3 (lights.cpp DistantLight::Create)"}
+          to: {canonical: direction, type: point, default: [0, 0, 1], import: false}
+          illuminance: {drop: "a target illuminance is not converted (pbrt.md 7.3)"}
+      - native: infinite
+        canonical: envmap
+        when: "has_filename"
+        export_when: "mapping == 'equal_area'"
+        note: "pbrt-v4 reads only square equal-area octahedral maps (lights.cpp ImageInfiniteLight; pbrt.md 7.4)"
+        fixed:
+          mapping: {value: equal_area, reason: "pbrt-v4 environment maps are equal-area octahedral images"}
+        params:
+          scale: {canonical: scale, type: float, default: 1, converter: emission.float_scale,
+                  note: "image lights divide by the image colour space's illuminant only: pixel values pass through (pbrt.md 7.3)"}
+          filename: {canonical: filename, type: image}
+          "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                         note: "the light frame of pbrt-v3's lat-long, which imgtool makeequiarea keeps (pbrt.md 7.4, VERIFIED.md Environment map)"}
+          illuminance: {drop: "a target illuminance is not converted (pbrt.md 7.3)"}
+          portal: {drop: "portals are a sampling aid with no counterpart"}
+      - native: infinite
+        canonical: constant
+        params:
+          scale: {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [radiance]}
+          L: {canonical: radiance, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale]}
+          "@transform": {canonical: ~}
+          illuminance: {drop: "a target illuminance is not converted (pbrt.md 7.3)"}
+          portal: {drop: "portals are a sampling aid with no counterpart"}
+      - native: diffuse
+        canonical: area
+        params:
+          scale: {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [radiance]}
+          L: {canonical: radiance, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale]}
+          twosided: {canonical: twosided, type: bool, default: false}
+          filename: {drop: "image-textured area lights are not converted"}
+          power: {drop: "a target power is not converted (it needs the shape's area, pbrt.md 7.3)"}
+      - native: goniometric
+        drop: "goniometric lights are not converted yet"
+      - native: projection
+        drop: "projection lights are not converted yet"
+    fallbacks:
+      sky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sky; a constant environment of the sky's scale"}
+      sunsky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sun and sky; a constant environment (the sun is lost)"}
+      sun: {converter: fallback.sun_to_directional, reason: "pbrt-v4 has no sun model; a distant light along the sun direction"}

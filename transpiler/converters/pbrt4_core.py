@@ -1,0 +1,245 @@
+"""pbrt-v4 value conventions of the core tables (rules/pbrt-v4.yaml, pbrt-v4.lights.yaml,
+pbrt-v4.shapes.yaml): luminance-normalised light spectra, one-value blackbody, named
+spectra, the film's exposure (iso x shutter interval), point-light placement, the
+light sampler and bilinear patches.
+
+Light normalisation (pbrt-v4 src/pbrt/lights.cpp, each `::Create`:
+`scale /= SpectrumToPhotometric(L)`; src/pbrt/util/spectrum.cpp
+SpectrumToPhotometric = InnerProduct(Y, s), the 1 nm sum over 360..830 nm, using
+only the illuminant of an RGB value). The film (src/pbrt/film.cpp, PixelSensor
+with the cie1931 sensor) integrates x-bar, y-bar, z-bar against the radiance with
+no division by CIE_Y_integral, so:
+- `rgb L [r g b]` with `scale` s renders as rgb (r, g, b) * s, the same as pbrt-v3;
+  canonical radiance = rgb * s.
+- `blackbody T` or a sampled `spectrum` S renders with luminance Y = s: its shape is
+  kept, its level discarded. Canonical values render with Y = sum(ybar L) / sum(ybar)
+  (pbrt-v3 and Mitsuba: a flat spectrum of 1 has Y 1), so
+  canonical L = S * s * sum(ybar) / sum(ybar S), i.e. for a blackbody
+  {"blackbody": T, "scale": s * sum(ybar) / sum(ybar B_abs(T))} (pbrt.md 7.3).
+Both sums use the CIE 1931 fit of converters/color.py on its 1 nm grid 360..830 nm,
+so the ratio does not depend on the fit's absolute level.
+
+Film exposure (src/pbrt/film.cpp PixelSensor::Create: imagingRatio =
+exposureTime * iso / 100; src/pbrt/scene.cpp: exposureTime = shutterclose -
+shutteropen of the camera): canonical exposure_scale = iso / 100 * (close - open)."""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import Approx, converter
+from ._common import as_array, as_matrix4, as_vec3, invert4
+from .color import CMF, LAMBDAS
+from .spectrum import _peak, _temperature, planck
+
+_YBAR = CMF[:, 1]
+_Y_SUM = float(_YBAR.sum())
+
+
+def luminance_integral(value: dict) -> float:
+    """sum over 1 nm steps of ybar(lambda) S(lambda), 360..830 nm, for a canonical blackbody or sampled spectrum
+    (pbrt-v4 SpectrumToPhotometric), divided by the same sum for a flat spectrum of 1 (so flat 1 gives 1)."""
+    if "blackbody" in value:
+        t, _ = _temperature(value["blackbody"])
+        s = float(value.get("scale", 1.0)) * np.asarray(planck(LAMBDAS, float(t)))
+    elif "spectrum" in value:
+        pairs = np.asarray(value["spectrum"], dtype=np.float64).reshape(-1, 2)
+        # pbrt-v4 PiecewiseLinearSpectrum is 0 outside its wavelength range.
+        s = np.interp(LAMBDAS, pairs[:, 0], pairs[:, 1], left=0.0, right=0.0)
+    else:
+        raise ValueError(f"not a blackbody or sampled spectrum: {value!r}")
+    return float((_YBAR * s).sum()) / _Y_SUM
+
+
+def _scale_number(scale: Any) -> float:
+    if scale is None:
+        return 1.0
+    if isinstance(scale, dict) and "rgb" in scale:
+        r = scale["rgb"]
+        if max(r) - min(r) > 1e-12:
+            raise ValueError("a pbrt-v4 light scale is a float, not a colour")
+        return float(r[0])
+    a, _ = as_array(scale, "light scale")
+    return float(a.reshape(-1)[0])
+
+
+def _times(v: Any, s: float) -> Any:
+    if isinstance(v, dict):
+        if "rgb" in v:
+            return {"rgb": [float(x) * s for x in v["rgb"]]}
+        if "blackbody" in v:
+            return {"blackbody": v["blackbody"], "scale": float(v.get("scale", 1.0)) * s}
+        if "spectrum" in v:
+            pairs = np.asarray(v["spectrum"], dtype=np.float64).reshape(-1, 2).copy()
+            pairs[:, 1] *= s
+            return {"spectrum": pairs.tolist()}
+        return v
+    return float(v) * s
+
+
+@converter("emission.pbrt4_normalized", inverse="emission.pbrt4_unnormalized")
+def pbrt4_normalized(v: Any, scale: Any = None) -> Any:
+    """pbrt-v4 light spectrum and float `scale` to canonical emission: rgb and numbers times scale; a blackbody or
+    sampled spectrum rescaled to luminance `scale` (pbrt-v4 lights.cpp `scale /= SpectrumToPhotometric`, pbrt.md 7.3)."""
+    s = _scale_number(scale)
+    if isinstance(v, dict) and ("blackbody" in v or "spectrum" in v):
+        y = luminance_integral(v)
+        if y <= 0:
+            raise ValueError("a light spectrum with zero luminance cannot be normalised (pbrt-v4 divides by it)")
+        return _times(v, s / y)
+    if isinstance(v, dict) and ("named" in v or "spectrum_file" in v or "texture" in v):
+        return Approx(v, "pbrt-v4 normalises a named or file spectrum to luminance 1; its level is not converted")
+    return _times(v, s)
+
+
+@converter("emission.pbrt4_unnormalized", inverse="emission.pbrt4_normalized")
+def pbrt4_unnormalized(v: Any, scale: Any = None) -> Any:
+    """Canonical emission to the pbrt-v4 light spectrum written next to `emission.pbrt4_light_scale`: rgb and numbers
+    as they are, a blackbody as `blackbody [T]`, a sampled spectrum as its samples (pbrt.md 7.3)."""
+    if isinstance(v, dict) and "blackbody" in v:
+        return {"native": "blackbody", "value": [float(v["blackbody"])]}
+    return v
+
+
+@converter("emission.pbrt4_light_scale")
+def pbrt4_light_scale(v: Any) -> float:
+    """The pbrt-v4 float light `scale` that reproduces a canonical emission written by `emission.pbrt4_unnormalized`:
+    1 for rgb and numbers, the luminance of a blackbody or sampled spectrum (pbrt-v4 lights.cpp, pbrt.md 7.3)."""
+    if isinstance(v, dict) and ("blackbody" in v or "spectrum" in v):
+        return luminance_integral(v)
+    return 1.0
+
+
+@converter("spectrum.pbrt4_blackbody", inverse="spectrum.blackbody_to_pbrt4")
+def pbrt4_blackbody(values: Any) -> dict:
+    """pbrt-v4 "blackbody [T]", Planck normalised to 1 at Wien's peak (src/pbrt/util/spectrum.h BlackbodySpectrum),
+    to canonical {"blackbody": T, "scale": 1 / B_nm(lambda_max, T)}; lights renormalise it (emission.pbrt4_normalized)."""
+    a, _ = as_array(values, "blackbody")
+    a = a.reshape(-1)
+    if a.size != 1:
+        raise ValueError(f"pbrt-v4 blackbody takes one temperature, got {a.size} values")
+    t, _ = _temperature(a[0])
+    return {"blackbody": float(t), "scale": float(1.0 / _peak(t))}
+
+
+@converter("spectrum.blackbody_to_pbrt4", inverse="spectrum.pbrt4_blackbody")
+def blackbody_to_pbrt4(value: Any) -> list[float] | Approx:
+    """Canonical blackbody to pbrt-v4 "blackbody [T]" (peak-normalised); another level cannot be written in the
+    value itself (lights write it as their `scale`, emission.pbrt4_light_scale)."""
+    T = float(value["blackbody"])
+    t, _ = _temperature(T)
+    expected = 1.0 / float(_peak(t))
+    s = float(value.get("scale", expected))
+    if abs(s - expected) > 1e-9 * expected:
+        return Approx([T], f"pbrt-v4 blackbody values are peak-normalised; the factor {s / expected:.6g} is lost")
+    return [T]
+
+
+@converter("spectrum.pbrt4_named", inverse="spectrum.named_to_pbrt4")
+def pbrt4_named(name: Any) -> dict:
+    """pbrt-v4 named spectrum ("metal-Cu-eta", "glass-BK7", "stdillum-D65"; src/pbrt/util/spectrum.cpp
+    GetNamedSpectrum), which the pbrt-v4 reader types `named`, to canonical {"named": name}."""
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"a named spectrum must be a non-empty string, got {name!r}")
+    return {"named": name}
+
+
+@converter("spectrum.named_to_pbrt4", inverse="spectrum.pbrt4_named")
+def named_to_pbrt4(value: Any) -> str:
+    """Canonical {"named": name} to the pbrt-v4 spectrum name."""
+    return str(value["named"])
+
+
+def _interval(shutter_open: Any, shutter_close: Any) -> float:
+    o = 0.0 if shutter_open is None else float(shutter_open)
+    c = 1.0 if shutter_close is None else float(shutter_close)
+    if not (np.isfinite(o) and np.isfinite(c)):
+        raise ValueError("shutter times must be finite")
+    return abs(c - o)  # pbrt-v4 swaps reversed shutter times (cameras.cpp CameraBaseParameters)
+
+
+@converter("film.pbrt4_iso_to_scale", inverse="film.scale_to_pbrt4_iso")
+def pbrt4_iso_to_scale(iso: Any, shutter_open: Any = None, shutter_close: Any = None) -> float:
+    """pbrt-v4 film `iso` to the canonical linear exposure_scale = iso / 100 * (shutterclose - shutteropen)
+    (src/pbrt/film.cpp PixelSensor::Create imagingRatio; pbrt.md 4.1)."""
+    a, _ = as_array(iso, "iso")
+    v = float(a.reshape(-1)[0])
+    if v < 0:
+        raise ValueError(f"iso must not be negative, got {v!r}")
+    return v / 100.0 * _interval(shutter_open, shutter_close)
+
+
+@converter("film.scale_to_pbrt4_iso", inverse="film.pbrt4_iso_to_scale")
+def scale_to_pbrt4_iso(scale: Any, shutter_open: Any = None, shutter_close: Any = None) -> float | Approx:
+    """Canonical exposure_scale to pbrt-v4 `iso` = 100 * scale / (shutterclose - shutteropen) (src/pbrt/film.cpp)."""
+    a, _ = as_array(scale, "exposure scale")
+    s = float(a.reshape(-1)[0])
+    if s < 0:
+        raise ValueError(f"exposure scale must not be negative, got {s!r}")
+    dt = _interval(shutter_open, shutter_close)
+    if dt == 0:
+        return Approx(100.0 * s, "the shutter interval is 0, so pbrt-v4 renders black whatever the iso")
+    return 100.0 * s / dt
+# -- light placement, light sampler, bilinear patches -----------------------------
+
+@converter("light.pbrt4_point_position", inverse="light.position_to_pbrt4")
+def pbrt4_point_position(from_xyz: Any, ctm: Any = None) -> np.ndarray:
+    """pbrt-v4 point light world position = CTM * from: light-to-world is CTM * Translate(from), the offset is in
+    light space (src/pbrt/lights.cpp PointLight::Create; pbrt.md 7.2; pbrt-v3 applied it in world space)."""
+
+
+    f = as_vec3(from_xyz, "from")
+    m = np.eye(4) if ctm is None else as_matrix4(ctm, "light transform")
+    h = m @ np.append(f, 1.0)
+    if h[3] == 0.0 or not np.all(np.isfinite(h)):
+        raise ValueError("light transform maps the point to infinity")
+    return h[:3] / h[3]
+
+
+@converter("light.position_to_pbrt4", inverse="light.pbrt4_point_position")
+def position_to_pbrt4(position: Any, ctm: Any = None) -> np.ndarray:
+    """World position to pbrt-v4 point light `from` = CTM^-1 * position (identity when no CTM is written)."""
+
+
+    p = as_vec3(position, "position")
+    if ctm is None:
+        return p.copy()
+    h = invert4(ctm, "light transform") @ np.append(p, 1.0)
+    return h[:3] / h[3]
+
+
+_V4_SAMPLERS = {"bvh": "spatial", "power": "power", "uniform": "uniform", "exhaustive": "exhaustive"}
+
+
+@converter("integrator.pbrt4_light_sampler", inverse="integrator.light_sampler_to_pbrt4")
+def pbrt4_light_sampler(name: Any) -> str:
+    """pbrt-v4 `lightsampler` (bvh, power, uniform, exhaustive; src/pbrt/lightsamplers.cpp) to the canonical
+    light_sample_strategy, whose names are pbrt-v3's: the light BVH plays the part of v3's `spatial`."""
+    s = str(name)
+    if s not in _V4_SAMPLERS:
+        raise ValueError(f"unknown pbrt-v4 light sampler {name!r} (bvh, power, uniform or exhaustive)")
+    return _V4_SAMPLERS[s]
+
+
+@converter("integrator.light_sampler_to_pbrt4", inverse="integrator.pbrt4_light_sampler")
+def light_sampler_to_pbrt4(name: Any) -> str | Approx:
+    """Canonical light_sample_strategy to pbrt-v4 `lightsampler`: spatial -> bvh; an unknown strategy -> bvh, approximated."""
+    back = {v: k for k, v in _V4_SAMPLERS.items()}
+    s = str(name)
+    if s in back:
+        return back[s]
+    return Approx("bvh", f"pbrt-v4 has no light sampler {s!r}; its default bvh is used")
+
+
+@converter("mesh.pbrt4_bilinear_indices")
+def pbrt4_bilinear_indices(indices: Any) -> np.ndarray:
+    """pbrt-v4 bilinearmesh indices (p00 p10 p01 p11 per patch, pbrt.md 8) to canonical triangles (2 per patch,
+    meshio/bilinear.py): the patch's two triangles span the same four corners (a non-planar patch is approximated
+    by its diagonal split)."""
+    from ..meshio.bilinear import bilinear_to_triangles
+
+    a = np.asarray(indices)
+    if a.size == 0 or a.size % 4:
+        raise ValueError(f"bilinearmesh indices must come in fours, got {a.size}")
+    return bilinear_to_triangles(a.astype(np.int64).reshape(-1, 4))
