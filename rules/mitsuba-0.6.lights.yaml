@@ -68,7 +68,7 @@ classes:
           sunRadiusScale: {canonical: sun_radius_scale, type: float, default: 1}
           sunScale: {canonical: sun_scale, type: float, default: 1}
           skyScale: {canonical: sky_scale, type: float, default: 1}
-          toWorld: {canonical: to_world, type: matrix}
+          toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           samplingWeight: {drop: "a sampling hint with no counterpart"}
       - {native: sun, canonical: sun, params: *sky}
       - {native: sunsky, canonical: sunsky, params: *sky}

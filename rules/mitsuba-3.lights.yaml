@@ -46,5 +46,33 @@ classes:
           sampling_weight: {drop: "a sampling hint with no counterpart"}
         fixed:
           twosided: {value: false, reason: "Mitsuba area lights emit on the normal side only"}
+      - native: sunsky
+        canonical: sunsky
+        params:
+          turbidity: {canonical: turbidity, type: float, default: 3}
+          albedo: {canonical: albedo, type: spectrum, default: 0.3, converter: value.mitsuba3_reflectance,
+                   note: "Mitsuba 3's default is 0.3, 0.6's 0.15 (mitsuba.md pitfall 8): always written"}
+          year: {canonical: year, type: integer, default: 2010}
+          month: {canonical: month, type: integer, default: 7}
+          day: {canonical: day, type: integer, default: 10}
+          hour: {canonical: hour, type: float, default: 15}
+          minute: {canonical: minute, type: float, default: 0}
+          second: {canonical: second, type: float, default: 0}
+          latitude: {canonical: latitude, type: float, default: 35.6894}
+          longitude: {canonical: longitude, type: float, default: 139.6917}
+          timezone: {canonical: timezone, type: float, default: 9}
+          sun_direction: {canonical: sun_direction, type: vector, note: "world space in both versions"}
+          sun_scale: {canonical: sun_scale, type: float, default: 1}
+          sky_scale: {canonical: sky_scale, type: float, default: 1}
+          to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                     converter: light.mitsuba3_sky_to_world,
+                     note: "Mitsuba 3's sky is Z-up with X north, 0.6's (canonical) Y-up (src/emitters/sunsky.cpp)"}
+          sun_aperture: {drop: "the sun's apparent size is not converted"}
+          complex_sun: {drop: "the sun model option is not converted"}
+        ignore: {stretch: "Mitsuba 3's sky ends at the horizon", resolution: "Mitsuba 3 evaluates the sky analytically",
+                 sun_radius_scale: "the sun's apparent size is not converted", scale: "folded into sun_scale and sky_scale"}
+    fallbacks:
+      sky: {converter: fallback.sky_to_sunsky, reason: "Mitsuba 3 has no sky emitter; a sunsky, with the sun of a matching sun emitter or none (mitsuba.md 1.8)"}
+      sun: {converter: fallback.sun_to_sunsky, reason: "Mitsuba 3 has no sun emitter; a sunsky, with the sky of a matching sky emitter or none (mitsuba.md 1.8)"}
     unknown:
       reason: "this Mitsuba 3 emitter is not converted yet"

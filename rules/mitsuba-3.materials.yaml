@@ -6,7 +6,7 @@ classes:
       - native: diffuse
         canonical: diffuse
         params:
-          reflectance: {canonical: reflectance, type: spectrum, default: 0.5}
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
         fixed:
           sigma: {value: 0, reason: "Mitsuba 3's diffuse is Lambertian (roughdiffuse was removed)"}
       - native: conductor
@@ -18,7 +18,7 @@ classes:
                      note: "Mitsuba 3 defaults to a perfect mirror, 0.6 to copper (mitsuba.md 5.2, pitfall 4)"}
           eta: {canonical: eta, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1)"}
           k: {canonical: k, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1)"}
-          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
+          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
         fixed:
           alpha_u: {value: 0}
           alpha_v: {value: 0}
@@ -41,8 +41,8 @@ classes:
         params: &dielectric
           int_ior: {canonical: int_ior, type: float, default: bk7, converter: value.mitsuba_ior}
           ext_ior: {canonical: ext_ior, type: float, default: air, converter: value.mitsuba_ior}
-          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
-          specular_transmittance: {canonical: specular_transmittance, type: spectrum, default: 1}
+          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
+          specular_transmittance: {canonical: specular_transmittance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
         fixed:
           alpha_u: {value: 0}
           alpha_v: {value: 0}
@@ -65,8 +65,8 @@ classes:
         params: &plastic
           int_ior: {canonical: int_ior, type: float, default: polypropylene, converter: value.mitsuba_ior}
           ext_ior: {canonical: ext_ior, type: float, default: air, converter: value.mitsuba_ior}
-          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
-          diffuse_reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5}
+          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
+          diffuse_reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
           nonlinear: {canonical: nonlinear, type: bool, default: false}
         fixed:
           alpha: {value: 0}
@@ -95,7 +95,7 @@ classes:
       - native: mask
         canonical: mask
         params:
-          opacity: {canonical: opacity, type: spectrum, default: 0.5}
+          opacity: {canonical: opacity, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
           "@bsdf0": {canonical: bsdf, type: material}
       - native: blendbsdf
         canonical: blend
@@ -105,7 +105,24 @@ classes:
           "@bsdf1": {canonical: bsdf_b, type: material}
       - native: "null"
         canonical: "null"
+      - native: principledthin
+        canonical: difftrans
+        import: false
+        approximate: "Mitsuba 3 has no diffuse transmitter (mitsuba.md 1.8); principledthin with diff_trans 2 sends all its diffuse light through, and adds a dielectric (IOR 1.5) specular reflection"
+        params:
+          base_color: {canonical: transmittance, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
+          diff_trans: {canonical: ~, type: float, export_value: 2}
+          roughness: {canonical: ~, type: float, export_value: 1}
     unknown:
       canonical: diffuse
       params: {reflectance: 0.5}
       reason: "this Mitsuba 3 BSDF has no counterpart yet; a gray diffuse keeps the geometry visible"
+    fallbacks:
+      phong: {converter: fallback.phong_to_plastic, reason: "Mitsuba 3 has no phong; rough plastic with alpha = sqrt(2/(n+2)) matches the lobe width (mitsuba.md 1.8)"}
+      ward: {converter: fallback.ward_to_plastic, reason: "Mitsuba 3 has no ward; rough plastic with the geometric-mean alpha (anisotropy lost; mitsuba.md 1.8)"}
+      coating: {converter: fallback.coating_to_base, reason: "Mitsuba 3 has no coating; over a diffuse base it is plastic, over any other base the base is kept uncoated (mitsuba.md 1.8)"}
+      mixture: {converter: fallback.mixture_to_blend, reason: "Mitsuba 3 has no mixturebsdf; nested blendbsdfs whose weights multiply out to the mixture's (mitsuba.md 1.8)"}
+      plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
+      substrate: {converter: fallback.substrate_to_plastic, reason: "Mitsuba 3 has no FresnelBlend; rough plastic with IOR 1.5 and the mean alpha"}
+      translucent: {converter: fallback.translucent_to_difftrans, reason: "Mitsuba 3 has no translucent material; its reflection lobes are lost"}
+      uber: {converter: fallback.uber_to_plastic, reason: "Mitsuba 3 has no uber material; rough plastic with its Kd, Ks and eta"}

@@ -69,6 +69,19 @@ classes:
           filename: {canonical: filename, type: file}
           shape_index: {canonical: shape_index, type: integer, default: 0}
           face_normals: {canonical: face_normals, type: bool, default: false}
+      - native: bsplinecurve
+        canonical: bspline_curves
+        params:
+          to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          filename: {canonical: filename, type: file,
+                     note: "a text file of control points and radii, one per line (src/shapes/bsplinecurve.cpp)"}
+          silhouette_sampling_weight: {drop: "a differentiable-rendering option"}
+      - native: linearcurve
+        canonical: linear_curves
+        params:
+          to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          filename: {canonical: filename, type: file}
+          silhouette_sampling_weight: {drop: "a differentiable-rendering option"}
     fallbacks:
       sphere: {converter: fallback.tessellate, reason: "Mitsuba spheres are whole; the partial sphere is tessellated"}
       cylinder: {converter: fallback.tessellate, reason: "Mitsuba cylinders are whole; the partial cylinder is tessellated"}
@@ -77,6 +90,7 @@ classes:
       paraboloid: {converter: fallback.tessellate, reason: "Mitsuba has no paraboloid; tessellated"}
       hyperboloid: {converter: fallback.tessellate, reason: "Mitsuba has no hyperboloid; tessellated"}
       trianglemesh: {exact: true, converter: fallback.mesh_to_ply_top, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
+      plymesh: {exact: true, converter: fallback.file_to_ply_top, reason: "the PLY's uvs count v from the image bottom; rewritten with Mitsuba's top-row origin"}
       loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}
     unknown:
       reason: "this Mitsuba 3 shape is not converted yet"
@@ -96,7 +110,7 @@ classes:
           wrap_mode: {canonical: wrap, type: string, default: repeat}
           raw: {canonical: gamma, type: bool, default: false, converter: texture.mitsuba3_raw_to_gamma, args: [filename],
                 note: "no gamma in Mitsuba 3: raw=false decodes sRGB for 8-bit images (mitsuba.md 8)"}
-          filter_type: {canonical: filter, type: string, default: bilinear}
+          filter_type: {canonical: filter, type: string, default: bilinear, converter: texture.mitsuba3_filter}
           to_uv: {canonical: [uscale, vscale, uoffset, voffset], type: matrix, converter: texture.to_uv_params}
         fixed:
           scale: {value: 1, reason: "Mitsuba bitmaps have no value scale"}
@@ -104,8 +118,8 @@ classes:
       - native: checkerboard
         canonical: checkerboard
         params:
-          color0: {canonical: color0, type: spectrum, default: 0.4}
-          color1: {canonical: color1, type: spectrum, default: 0.2}
+          color0: {canonical: color0, type: spectrum, default: 0.4, converter: value.mitsuba3_reflectance}
+          color1: {canonical: color1, type: spectrum, default: 0.2, converter: value.mitsuba3_reflectance}
           to_uv: {canonical: [uscale, vscale, uoffset, voffset], type: matrix, converter: texture.to_uv_params}
         fixed:
           dimension: {value: 2}
@@ -117,9 +131,11 @@ classes:
       - native: homogeneous
         canonical: homogeneous
         params:
-          sigma_t: {canonical: sigma_a, type: spectrum, default: 1, export: false, converter: medium.sigma_a_of, args: [albedo]}
-          albedo: {canonical: sigma_s, type: spectrum, default: 0.75, export: false, converter: medium.sigma_t_albedo, args: [sigma_t]}
-          scale: {canonical: scale, type: float, default: 1}
+          sigma_t: {canonical: [sigma_a, sigma_s, scale], type: spectrum, default: 1, converter: medium.mitsuba3_sigma,
+                    args: [albedo, scale],
+                    note: "sigma_t = sigma_a + sigma_s, over its largest component when above 1 (RGB above 1 is refused; mitsuba.md pitfall 6)"}
+          albedo: {canonical: [sigma_a, sigma_s], type: spectrum, import: false, converter: medium.mitsuba3_albedo}
+          scale: {canonical: [sigma_a, sigma_s, scale], type: float, import: false, converter: medium.mitsuba3_scale}
           "@phase0": {canonical: g, type: float, default: 0, converter: phase.g_of}
           sample_emitters: {drop: "a sampling option"}
       - native: heterogeneous

@@ -1,12 +1,15 @@
 # Mitsuba 3 (scene versions 2.x and 3.x): values, sensor, film, sampler, rfilter, integrator.
 # Facts: ../shared/reference/mitsuba.md, read from mitsuba-renderer/mitsuba3 v3.9.1. Names are the snake_case
-# forms of 0.6's (mitsuba.md 1.7). Import side for now; the writer and the removed-plugin fallbacks come with issue 4.
+# forms of 0.6's (mitsuba.md 1.7). Plugins 3 removed get the fallbacks of mitsuba.md 1.8
+# (transpiler/converters/fallbacks_mitsuba3.py), each reported.
 format: mitsuba-3
 assets:
   images: [png, jpeg, exr, hdr, pfm, tga, bmp]
   note: "mitsuba3 src/core/bitmap.cpp"
 values:
   spectrum_raw: {canonical: rgb, converter: value.raw_rgb}
+  blackbody: {canonical: blackbody, converter: value.mitsuba3_blackbody,
+              note: "<spectrum type=\"blackbody\"> has no scale and renders in spectral variants only (mitsuba.md 10)"}
 classes:
   camera:
     rules:
@@ -55,7 +58,8 @@ classes:
           crop_offset_y: {canonical: crop_window, type: integer, import: false, converter: film.crop_offset_y, args: [width, height]}
           crop_width: {canonical: crop_window, type: integer, import: false, converter: film.crop_width, args: [width, height]}
           crop_height: {canonical: crop_window, type: integer, import: false, converter: film.crop_height, args: [width, height]}
-          file_format: {canonical: file_format, type: string, default: openexr, converter: film.mitsuba_format}
+          file_format: {canonical: file_format, type: string, default: openexr, converter: film.mitsuba3_format,
+                        note: "hdrfilm writes only openexr, rgbe and pfm (src/films/hdrfilm.cpp)"}
           pixel_format: {canonical: pixel_format, type: string, default: rgb}
           component_format: {drop: "the output precision is a file choice"}
           sample_border: {drop: "no counterpart"}
@@ -89,6 +93,14 @@ classes:
           sample_count: {canonical: sample_count, type: integer, default: 4}
           seed: {canonical: seed, type: integer, default: 0}
           strength: {canonical: strength, type: integer, default: 2}
+    fallbacks:
+      halton: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Halton sampler (mitsuba.md 1.8)"}
+      hammersley: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Hammersley sampler (mitsuba.md 1.8)"}
+      sobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Sobol sampler (mitsuba.md 1.8)"}
+      zsobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Z-Sobol sampler"}
+      paddedsobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no padded Sobol sampler"}
+      pmj02bn: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no pmj02bn sampler"}
+      maxmindist: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no max-min-distance sampler"}
   filter:
     rules:
       - native: box
@@ -154,6 +166,19 @@ classes:
           rr_depth: {canonical: rr_depth, type: integer, default: 5}
           hide_emitters: {canonical: hide_emitters, type: bool, default: false}
           samples_per_pass: {drop: "a scheduling option"}
+    fallbacks:
+      bdpt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no bidirectional path tracer (mitsuba.md 1.8)"}
+      mlt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Metropolis light transport (mitsuba.md 1.8)"}
+      pssmlt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no primary-sample-space MLT (mitsuba.md 1.8)"}
+      erpt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no energy redistribution path tracer (mitsuba.md 1.8)"}
+      sppm: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (mitsuba.md 1.8)"}
+      ppm: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (mitsuba.md 1.8)"}
+      photonmapper: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (mitsuba.md 1.8)"}
+      whitted: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Whitted integrator"}
+      ao: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no ambient occlusion integrator (mitsuba.md 1.8)"}
+      simplepath: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3's path tracer stands in for pbrt-v4's simple one"}
+      lightpath: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3's light tracer differs; path tracing instead"}
+      randomwalk: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3's path tracer stands in for a random walk"}
     unknown:
       canonical: path
       reason: "this Mitsuba 3 integrator has no counterpart; path tracing instead"

@@ -200,8 +200,13 @@ class Exporter:
                                 source=e.get("loc"))
                 return e, None
             # A fallback may say what it did in figures (a tessellation's deviation): (element, detail).
-            e, detail = result if isinstance(result, tuple) else (result, None)
+            new, detail = result if isinstance(result, tuple) else (result, None)
             extra = f"; {detail}" if detail else ""
+            if new is None:  # merged into another element (a sun into the sky of the same sunsky)
+                self.report.add("export", before, "approximated", converter=conv.name,
+                                reason=f"{fb['reason']} (merged{extra})", source=e.get("loc"))
+                return e, None
+            e = new
             self.report.add("export", before, "converted" if fb.get("exact") else "approximated", converter=conv.name,
                             reason=f"{fb['reason']} (now {e['type']}{extra})", source=e.get("loc"))
         self.report.add("export", canonical.describe(e), "dropped",
@@ -322,13 +327,21 @@ class Exporter:
     def _deps(self, value: Any, slot: str | None = None) -> Any:
         """Export what a value references and point it at the native id."""
         if isinstance(value, dict):
+            # A reference to something that could not be exported (dropped, with its own report
+            # entry) is no value at all: never a reference to a missing id in the output.
             if "texture" in value:
                 datatype = "float" if slot in ("float_texture", "float") else "spectrum"
-                return {"texture": self.texture(value["texture"], datatype)}
+                tid = self.texture(value["texture"], datatype)
+                return None if tid is None else {"texture": tid}
             if "ref" in value:
-                return {"ref": self.material(value["ref"])}
+                mid = self.material(value["ref"])
+                return None if mid is None else {"ref": mid}
             if "medium" in value:
-                return {"medium": self.medium(value["medium"])}
+                med = self.medium(value["medium"])
+                return None if med is None else {"medium": med}
+        if isinstance(value, list) and value and all(isinstance(x, dict) and "ref" in x for x in value):
+            # A list of material references (pbrt-v4 mix `materials`): each is exported, the list holds their names.
+            return [self.material(x["ref"]) for x in value]
         return value
 
     def _native_arg(self, node: Node, name: str) -> Any:

@@ -257,7 +257,13 @@ class _Reader:
             tag = child.tag
             if not isinstance(tag, str):  # processing instruction, entity reference
                 continue
-            if tag in OBJECT_KINDS or (tag == "spectrum" and child.get("type") is not None):
+            if tag == "spectrum" and child.get("type") == "blackbody":
+                # Mitsuba 3's blackbody is a spectrum plugin with one temperature: read it as the
+                # typed value it stands for, like 0.6's <blackbody> tag (mitsuba.md 1.3)
+                loc = self._loc(child, ctx)
+                name = self._req(child, "name", ctx, loc)
+                out.append(_Entry("prop", name, "blackbody", self._blackbody_plugin(child, ctx, loc), loc))
+            elif tag in OBJECT_KINDS or (tag == "spectrum" and child.get("type") is not None):
                 node, flat = self._object(child, ctx, stack, parent)
                 name = self._attr(child, "name", ctx)
                 out.append(_Entry("node", name, tag, node, node.loc if node else self._loc(child, ctx), flat))
@@ -542,6 +548,24 @@ class _Reader:
         elif len(nums) != 3:
             raise ParseError(f"<{tag}>: need 1 or 3 numbers, got {len(nums)}", loc)
         return np.array(nums, dtype=np.float64)
+
+    def _blackbody_plugin(self, el: Any, ctx: _File, loc: Loc) -> Param:
+        """`<spectrum type="blackbody"><float name="temperature" .../></spectrum>` as a blackbody
+        value of scale 1 (Mitsuba 3's plugin has no scale; src/spectra/blackbody.cpp)."""
+        temp = None
+        for child in el:
+            if not isinstance(child.tag, str):
+                continue
+            cloc = self._loc(child, ctx)
+            if child.tag == "float" and self._attr(child, "name", ctx) == "temperature":
+                temp = _num(self._req(child, "value", ctx, cloc), cloc, "blackbody temperature")
+            elif child.tag in PROPERTY_TAGS and self._attr(child, "name", ctx) in ("wavelength_min", "wavelength_max"):
+                continue
+            else:
+                raise ParseError(f"<spectrum type=\"blackbody\">: unexpected <{child.tag}>", cloc)
+        if temp is None:
+            raise ParseError('<spectrum type="blackbody"> needs <float name="temperature">', loc)
+        return Param("blackbody", np.array([temp, 1.0], dtype=np.float64), loc)
 
     def _spectrum(self, el: Any, ctx: _File, loc: Loc) -> Param:
         value = self._attr(el, "value", ctx)

@@ -1,8 +1,13 @@
 """Mitsuba XML writer: nests the exported native tree the way Mitsuba expects
 (film and sampler inside the sensor, rfilter inside the film, emitters inside
-shapes) and renders templates/mitsuba-0.6.xml.j2 with XML autoescaping."""
+shapes) and renders templates/mitsuba-0.6.xml.j2 with XML autoescaping.
+
+One writer serves 0.6 and 3: what to write was decided by each version's rule table;
+the only syntax that differs is the name of an object's transform and the blackbody
+tag (0.6 `<blackbody>`, 3 a `<spectrum type="blackbody">` plugin; mitsuba.md 1.3)."""
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -36,6 +41,15 @@ def _spectrum_pairs(v: dict) -> str:
     return _attr(", ".join(f"{num(a)}:{num(b)}" for a, b in pairs))
 
 
+def _blackbody_plugin(n: str, v: dict) -> str:
+    """Mitsuba 3's blackbody: a spectrum plugin with a temperature and no scale (mitsuba.md 1.3, 10).
+    A scaled blackbody was sampled into a spectrum by the rule table's value converter."""
+    if float(v.get("scale", 1.0)) != 1.0:
+        raise ConversionError("Mitsuba 3's blackbody has no scale; the rule table must sample it")
+    return (f'<spectrum{n} type="blackbody"><float name="temperature" value="{num(v["blackbody"])}"/>'
+            f'</spectrum>')
+
+
 # Mitsuba XML for each canonical typed value (n is the ` name="..."` attribute or nothing).
 _TYPED = {
     "texture": lambda n, v: f'<ref{n} id="{_attr(v["texture"])}"/>',
@@ -47,21 +61,36 @@ _TYPED = {
     "file": lambda n, v: f'<string{n} value="{_attr(v["file"])}"/>',
     "blackbody": lambda n, v: f'<blackbody{n} temperature="{num(v["blackbody"])}" scale="{num(v.get("scale", 1.0))}"/>',
 }
+_TYPED_3 = {**_TYPED, "blackbody": _blackbody_plugin}
 
 
-def prop(name: str, p: Param, indent: str) -> str:
+@dataclass(frozen=True)
+class _Syntax:
+    transform: str          # the property name of an object's transform
+    typed: dict             # typed value kind -> XML
+
+
+_SYNTAX = {"0": _Syntax("toWorld", _TYPED), "3": _Syntax("to_world", _TYPED_3)}
+
+
+def _syntax(version: str) -> _Syntax:
+    major = version.split(".")[0]
+    return _SYNTAX["3" if int(major) >= 2 else "0"]
+
+
+def prop(name: str, p: Param, indent: str, syntax: _Syntax = _SYNTAX["0"]) -> str:
     """One property element."""
     slot, v = p.type, p.value
     n = _name(name)
     if isinstance(v, dict) and "native" in v:
         slot, v = v["native"], v["value"]
     if isinstance(v, Node):
-        return str(element(v, indent, with_id=False))
+        return str(element(v, indent, with_id=False, syntax=syntax))
     if isinstance(v, dict):
         kind = value_kind(v)
-        if kind not in _TYPED:
+        if kind not in syntax.typed:
             raise ConversionError(f"property {name!r}: cannot write a {kind} value in Mitsuba XML")
-        return indent + _TYPED[kind](n, v)
+        return indent + syntax.typed[kind](n, v)
     if slot == "object":
         return f'{indent}<ref id="{_attr(v)}"/>'
     if slot == "bool":
@@ -84,7 +113,8 @@ def prop(name: str, p: Param, indent: str) -> str:
     raise ConversionError(f"property {name!r}: no Mitsuba syntax for slot {slot!r}")
 
 
-def element(node: Node, indent: str = "\t", nested: dict[str, list[Node]] | None = None, with_id: bool = True) -> Markup:
+def element(node: Node, indent: str = "\t", nested: dict[str, list[Node]] | None = None, with_id: bool = True,
+            syntax: _Syntax = _SYNTAX["0"]) -> Markup:
     """One object element with its properties and nested objects."""
     tag = _TAGS.get(node.kind, node.kind)
     if node.kind == "instance":
@@ -95,11 +125,11 @@ def element(node: Node, indent: str = "\t", nested: dict[str, list[Node]] | None
     lines = [head + ">"]
     inner = indent + "\t"
     for k, p in node.params.items():
-        lines.append(prop(k, p, inner))
+        lines.append(prop(k, p, inner, syntax))
     if node.transform is not None:
-        lines.append(prop("toWorld", Param("matrix", node.transform), inner))
+        lines.append(prop(syntax.transform, Param("matrix", node.transform), inner, syntax))
     for child in (nested or {}).get(node.kind, []):
-        lines.append(str(element(child, inner, nested, with_id=False)))
+        lines.append(str(element(child, inner, nested, with_id=False, syntax=syntax)))
     if "bsdf" in node.children:
         lines.append(f'{inner}<ref id="{_attr(node.children["bsdf"])}"/>')
     for role in ("interior", "exterior"):
@@ -108,7 +138,7 @@ def element(node: Node, indent: str = "\t", nested: dict[str, list[Node]] | None
     if "object" in node.children:
         lines.append(f'{inner}<ref id="{_attr(node.children["object"])}"/>')
     if "emitter" in node.children:
-        lines.append(str(element(node.children["emitter"], inner, with_id=False)))
+        lines.append(str(element(node.children["emitter"], inner, with_id=False, syntax=syntax)))
     lines.append(f"{indent}</{tag}>")
     return Markup("\n".join(lines))
 
@@ -145,5 +175,9 @@ def write(native: NativeScene, source: str, version: str = "0.6.0") -> str:
         sensor_nested["camera"] = kids
         if film is not None and scene.get("filter") is not None:
             sensor_nested["film"] = [scene["filter"]]
-    return template.render(scene=scene, source=source, version=version, element=element, nested=sensor_nested,
+    syntax = _syntax(version)
+
+    def element_in(node: Node, indent: str = "\t", nested: dict | None = None, with_id: bool = True) -> Markup:
+        return element(node, indent, nested, with_id, syntax)
+    return template.render(scene=scene, source=source, version=version, element=element_in, nested=sensor_nested,
                            Markup=Markup)

@@ -1,0 +1,111 @@
+"""Export fallbacks for the plugins Mitsuba 3 removed (mitsuba.md 1.8): canonical -> canonical,
+named in rules/mitsuba-3*.yaml `fallbacks:`. Each returns the replacement element, or
+(element, detail) where the detail gives the figures the report should carry."""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import converter
+
+
+def _count(v: Any, default: int = 4) -> int:
+    try:
+        return max(1, int(v))
+    except (TypeError, ValueError):
+        return default
+
+
+def _power_of_four(n: int) -> bool:
+    return n >= 4 and n & (n - 1) == 0 and (n.bit_length() - 1) % 2 == 0
+
+
+@converter("fallback.sampler_to_mitsuba3")
+def sampler_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
+    """A quasi-random sampler Mitsuba 3 lacks (halton, hammersley, sobol, ...) -> its ldsampler
+    when the sample count is a power of four, which ldsampler keeps (it rounds any other count
+    up to one: 8 -> 16; src/samplers/ldsampler.cpp, mitsuba.md 3); else the independent sampler,
+    which keeps the count."""
+    n = _count(e["params"].get("sample_count"))
+    kind = "lowdiscrepancy" if _power_of_four(n) else "independent"
+    e = {"class": "sampler", "type": kind, "params": {"sample_count": n}, "loc": e.get("loc")}
+    return e, f"{n} samples per pixel kept"
+
+
+@converter("fallback.integrator_to_mitsuba3")
+def integrator_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
+    """An integrator Mitsuba 3 lacks (bdpt, mlt, pssmlt, erpt, sppm, photon mapping, ...) -> the
+    unidirectional path tracer, `volpath` when the scene has participating media (only volpath
+    renders them; mitsuba.md 4), with the same depth. Converged images agree; noise does not."""
+    p = e["params"]
+    keep = {k: p[k] for k in ("max_bounces", "rr_depth", "hide_emitters") if k in p}
+    kind = "volpath" if scene.get("media") else "path"
+    return {"class": "integrator", "type": kind, "params": keep, "loc": e.get("loc")}, \
+        "media present" if kind == "volpath" else "no media"
+
+
+def _number(v: Any, default: float) -> float:
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else default
+
+
+def _to_sunsky(e: dict, sun_scale: float, sky_scale: float) -> dict:
+    p = dict(e["params"])
+    for k in ("scale", "stretch", "resolution", "sun_radius_scale", "_merged"):
+        p.pop(k, None)
+    p["sun_scale"], p["sky_scale"] = sun_scale, sky_scale
+    p.setdefault("to_world", np.eye(4))  # written even when identity: Mitsuba 3's sky frame differs
+    return {"class": "light", "type": "sunsky", "params": p, "loc": e.get("loc")}
+
+
+_SHARED = ("turbidity", "year", "month", "day", "hour", "minute", "second", "latitude", "longitude", "timezone",
+           "sun_direction", "to_world")
+
+
+def _same_sky(a: dict, b: dict) -> bool:
+    """Whether a sky and a sun describe the same sun position and atmosphere."""
+    from ..engine.values import equal
+
+    pa, pb = a["params"], b["params"]
+    return all((k in pa) == (k in pb) and (k not in pa or equal(pa[k], pb[k], 1e-6)) for k in _SHARED)
+
+
+def _merge_partner(e: dict, scene: dict, other: str) -> dict | None:
+    """The first unmerged light of type `other` with e's sun and atmosphere, marked as merged:
+    Mitsuba 3 allows one environment emitter, so a 0.6 sky and sun become one sunsky."""
+    for light in scene.get("lights", []):
+        if light.get("type") == other and not light["params"].get("_merged") and _same_sky(e, light):
+            light["params"]["_merged"] = True
+            return light
+    return None
+
+
+@converter("fallback.sky_to_sunsky")
+def sky_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
+    """0.6 `sky` -> Mitsuba 3 `sunsky` with the sky's scale as sky_scale (mitsuba.md 1.8, pitfall 8),
+    and the sun of a 0.6 `sun` with the same position and turbidity merged in (Mitsuba 3 takes one
+    environment emitter), else switched off (sun_scale 0). Both are Hosek-Wilkie skies; the
+    stretch below the horizon and the resolution have no counterpart."""
+    if e["params"].get("_merged"):
+        return None, "into the sunsky made from the sun with the same position"
+    sky = _number(e["params"].get("scale"), 1.0) * _number(e["params"].get("sky_scale"), 1.0)
+    sun_light = _merge_partner(e, scene, "sun")
+    sun = 0.0 if sun_light is None else \
+        _number(sun_light["params"].get("scale"), 1.0) * _number(sun_light["params"].get("sun_scale"), 1.0)
+    merged = "" if sun_light is None else f", the sun at {sun_light.get('loc', '?')} merged in"
+    return _to_sunsky(e, sun, sky), f"sky_scale {sky:g}, sun_scale {sun:g}{merged}"
+
+
+@converter("fallback.sun_to_sunsky")
+def sun_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
+    """0.6 `sun` -> Mitsuba 3 `sunsky` with the sun's scale as sun_scale and, unless a sky with the
+    same sun position is merged in, the sky off (sky_scale 0) (mitsuba.md 1.8); the sun radius
+    scale has no counterpart."""
+    if e["params"].get("_merged"):
+        return None, "into the sunsky made from the sky with the same sun position"
+    sun = _number(e["params"].get("scale"), 1.0) * _number(e["params"].get("sun_scale"), 1.0)
+    sky_light = _merge_partner(e, scene, "sky")
+    sky = 0.0 if sky_light is None else \
+        _number(sky_light["params"].get("scale"), 1.0) * _number(sky_light["params"].get("sky_scale"), 1.0)
+    merged = "" if sky_light is None else f", the sky at {sky_light.get('loc', '?')} merged in"
+    return _to_sunsky(e, sun, sky), f"sun_scale {sun:g}, sky_scale {sky:g}{merged}"
