@@ -73,8 +73,20 @@ classes:
           power: {drop: "a target power is not converted (it needs the shape's area, pbrt.md 7.3)"}
       - native: goniometric
         drop: "goniometric lights are not converted yet"
+        note: "parameters pbrt-v4 reads (lights.cpp GoniometricLight::Create), listed for pbrt4_check"
+        params:
+          I: {drop: "not converted", type: spectrum}
+          scale: {drop: "not converted", type: float}
+          power: {drop: "not converted", type: float}
+          filename: {drop: "not converted", type: string}
       - native: projection
         drop: "projection lights are not converted yet"
+        note: "parameters pbrt-v4 reads (lights.cpp ProjectionLight::Create), listed for pbrt4_check"
+        params:
+          scale: {drop: "not converted", type: float}
+          power: {drop: "not converted", type: float}
+          fov: {drop: "not converted", type: float}
+          filename: {drop: "not converted", type: string}
     fallbacks:
       sky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sky; a constant environment of the sky's scale"}
       sunsky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sun and sky; a constant environment (the sun is lost)"}

@@ -90,6 +90,18 @@ classes:
           scheme: {drop: "pbrt-v4 reads the subdivision scheme but only implements Loop"}
       - native: curve
         drop: "curves are not converted yet"
+        note: "parameters pbrt-v4 reads (shapes.cpp Curve::Create), listed for pbrt4_check"
+        params:
+          P: {drop: "not converted", type: point}
+          basis: {drop: "not converted", type: string}
+          degree: {drop: "not converted", type: integer}
+          type: {drop: "not converted", type: string}
+          width: {drop: "not converted", type: float}
+          width0: {drop: "not converted", type: float}
+          width1: {drop: "not converted", type: float}
+          N: {drop: "not converted", type: normal}
+          splitdepth: {drop: "not converted", type: integer}
+          alpha: {drop: "not converted", type: float_texture}
     fallbacks:
       trianglemesh: {exact: true, converter: fallback.mesh_to_ply_bottom, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
       plymesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "the PLY's uvs count v from the image top; rewritten with pbrt's bottom-left origin"}

@@ -49,8 +49,21 @@ classes:
           screenwindow: {drop: "a custom screen window is not converted"}
       - native: realistic
         drop: "realistic (lens-system) cameras are not converted"
+        note: "parameters pbrt-v4 reads (cameras.cpp RealisticCamera::Create), listed for pbrt4_check"
+        params:
+          lensfile: {drop: "not converted"}
+          aperturediameter: {drop: "not converted"}
+          focusdistance: {drop: "not converted"}
+          aperture: {drop: "not converted"}
+          shutteropen: {drop: "not converted", type: float}
+          shutterclose: {drop: "not converted", type: float}
       - native: spherical
         drop: "spherical (environment) cameras are not converted"
+        note: "parameters pbrt-v4 reads (cameras.cpp SphericalCamera::Create), listed for pbrt4_check"
+        params:
+          mapping: {drop: "not converted", type: string}
+          shutteropen: {drop: "not converted", type: float}
+          shutterclose: {drop: "not converted", type: float}
   film:
     rules:
       - &rgbfilm

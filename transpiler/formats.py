@@ -83,11 +83,62 @@ def get(fmt: str) -> Format:
         raise KeyError(f"unknown format {fmt!r} (known: {', '.join(FORMATS)})") from None
 
 
+# Signals that tell pbrt-v4 from pbrt-v3 text (pbrt.md 0, 1): each is one kind of evidence, counted once.
+# v4: its own directives, bare bools, its film/sampler/material names and filter radii.
+_PBRT_V4_SIGNS = (
+    r'^[ \t]*(?:ColorSpace|Option|Import|Attribute)[ \t]+"',
+    r'"bool[ \t]+[A-Za-z_]\w*"[ \t\r\n]*\[?[ \t\r\n]*(?:true|false)\b',
+    r'^[ \t]*Film[ \t]+"(?:rgb|gbuffer|spectral)"',
+    r'^[ \t]*Sampler[ \t]+"(?:zsobol|paddedsobol|pmj02bn|independent)"',
+    r'(?:^[ \t]*Material[ \t]+|"string[ \t]+type"[ \t\r\n]*\[?[ \t\r\n]*)"(?:diffuse|coateddiffuse|coatedconductor|'
+    r'conductor|dielectric|thindielectric|diffusetransmission|measured|interface)"',
+    r'"float[ \t]+[xy]radius"',
+    r'"(?:point3|vector3)[ \t]+\w+"',
+)
+# v3: WorldEnd, quoted bools, its film/sampler/material names, filter widths and v3-only types.
+_PBRT_V3_SIGNS = (
+    r'^[ \t]*WorldEnd\b',
+    r'"bool[ \t]+[A-Za-z_]\w*"[ \t\r\n]*\[?[ \t\r\n]*"(?:true|false)"',
+    r'^[ \t]*Film[ \t]+"image"',
+    r'^[ \t]*Sampler[ \t]+"(?:lowdiscrepancy|02sequence|maxmindist|random)"',
+    r'(?:^[ \t]*Material[ \t]+|"string[ \t]+type"[ \t\r\n]*\[?[ \t\r\n]*)"(?:matte|plastic|metal|glass|mirror|'
+    r'substrate|uber|translucent|kdsubsurface|fourier)"',
+    r'"float[ \t]+[xy]width"',
+    r'"(?:point|vector|color|xyz)[ \t]+\w+"',
+)
+
+
+def _pbrt_dialect(head: str) -> str:
+    """pbrt-v4 when more kinds of v4-only evidence than v3-only evidence appear in the text (comments removed);
+    pbrt-v3 otherwise, and for a file with no evidence either way (the v3 reader is the lenient default)."""
+    import re
+
+    text = re.sub(r"#[^\n]*", "", head)
+    v4 = sum(1 for p in _PBRT_V4_SIGNS if re.search(p, text, re.M))
+    v3 = sum(1 for p in _PBRT_V3_SIGNS if re.search(p, text, re.M))
+    return "pbrt-v4" if v4 > v3 else "pbrt-v3"
+
+
 def detect(path: Path) -> str:
-    """Guess a file's format from its name and first bytes."""
+    """Guess a file's format from its name and first bytes.
+
+    A `.pbrt` file is pbrt-v4 or pbrt-v3 by a scan of its first 64 KB (`_PBRT_V4_SIGNS` against
+    `_PBRT_V3_SIGNS`; a tie, e.g. a file of shapes only, stays pbrt-v3)."""
     suffix = path.suffix.lower()
-    if suffix == ".pbrt":
-        return "pbrt-v3"
+    if suffix == ".pbrt" or path.name.lower().endswith(".pbrt.gz"):
+        try:
+            data = path.read_bytes()
+        except OSError as exc:
+            raise ParseError(f"cannot read input: {exc.strerror}", None) from None
+        if path.name.lower().endswith(".gz"):
+            import gzip
+            import zlib
+
+            try:
+                data = gzip.GzipFile(fileobj=__import__("io").BytesIO(data)).read(65536)
+            except (OSError, EOFError, zlib.error):
+                return "pbrt-v3"
+        return _pbrt_dialect(data[:65536].decode("utf-8", "replace"))
     if suffix == ".xml":
         try:
             head = path.read_bytes()[:4096].decode("utf-8", "replace")

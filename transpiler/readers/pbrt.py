@@ -653,6 +653,11 @@ class _PbrtV3Reader:
                 k += 1
                 id_ = f"{name}#{k}"
         used.add(id_)
+        if prev:
+            # pbrt-v4 refuses a redefinition (scene.cpp "redefined"), so writers keep the new id.
+            node.extra.setdefault("warnings", []).append(
+                f"{ns} '{name}' is defined again with different parameters; this definition "
+                f"is renamed '{id_}' (pbrt-v4 refuses redefinitions)")
         prev.append((id_, node))
         node.id = id_
         return id_, True
@@ -912,6 +917,9 @@ class _PbrtV3Reader:
             k += 1
             id_ = f"{ntok.value}#{k}"
         used.add(id_)
+        if ntok.value in self.objects:
+            self._warn(f"object '{ntok.value}' is defined again; this definition is renamed '{id_}' "
+                       "(pbrt-v4 refuses redefinitions)", self._loc(tok))
         self.objects[ntok.value] = id_
         self.object, self.object_loc = id_, self._loc(tok)
 
@@ -1098,7 +1106,12 @@ class _PbrtV4Reader(_PbrtV3Reader):
         if st.named_material is not None and st.named_material not in st.materials:
             # pbrt-v4 allows NamedMaterial before MakeNamedMaterial; resolved at the end.
             return st.named_material, True
-        return super()._shape_material(loc)
+        had_default = self._default_material is not None
+        result = super()._shape_material(loc)
+        if not had_default and self._default_material is not None:
+            # pbrt-v4's default material is diffuse 0.5 (scene.cpp GraphicsState), not v3's matte.
+            next(n for n in reversed(self.nodes) if n.id == self._default_material).type = "diffuse"
+        return result
 
     def _shape(self, tok: Token) -> None:
         super()._shape(tok)
