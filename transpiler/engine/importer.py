@@ -278,6 +278,9 @@ class Importer:
             conv = converters.get(vrule["converter"])
             out, reason = converters.unwrap(conv.func(v))
             return _typed(vrule.get("canonical"), out), conv.name, reason
+        if t == "rgb" and slot == "rgb" and np.size(v) > 3:
+            # An array of colours (pbrt-v4 rgbgrid sigma_a/sigma_s/Le): all of them, 3 per voxel.
+            return plain(np.asarray(v, dtype=float).reshape(-1)), None, None
         if t == "rgb":
             return {"rgb": [float(x) for x in np.asarray(v, dtype=float).reshape(-1)[:3]]}, None, None
         if t == "spectrum":

@@ -1,0 +1,157 @@
+# pbrt-v4 textures (pbrt.md 9; settled against mmp/pbrt-v4 src/pbrt/textures.cpp, textures.h,
+# util/mipmap.cpp, util/image.cpp). Canonical texture conventions: docs/canonical.md section 7.
+# - 2D mapping (textures.cpp TextureMapping2D::Create): `mapping` uv (default), spherical, cylindrical, planar;
+#   uv: s = uscale u + udelta, t = vscale v + vdelta, the canonical u' = u uscale + uoffset; planar adds v1, v2.
+# - imagemap: `encoding` "sRGB" | "linear" | "gamma g" (pbrt-v4's replacement of v3's `gamma` bool), default sRGB
+#   for .png, else linear, and only PNG honours it (pbrt.md 9.3): canonical `gamma` "srgb" or a number.
+#   `filter` point | bilinear (default) | trilinear | ewa (canonical nearest bilinear trilinear ewa); `wrap` repeat |
+#   black | clamp | octahedralsphere; `invert` (pbrt-v4 only: max(0, 1 - scale v)).
+# - The CTM at `Texture` is texture space for 3D textures (fbm, wrinkled, windy, marble, checkerboard of
+#   dimension 3): it is kept as canonical `to_world` for those only (a spherical/cylindrical/planar 2D mapping
+#   loses it: the canonical 2D textures carry no frame, as in pbrt-v3.textures.yaml).
+# - Float/spectrum: textures carry no data type; export derives it from the slot (exporter._deps). pbrt-v4 has
+#   fbm, wrinkled and windy as float textures only and marble as a spectrum texture only (textures.cpp).
+format: pbrt-v4
+classes:
+  texture:
+    rules:
+      - native: imagemap
+        canonical: bitmap
+        params:
+          "@datatype": {canonical: ~}
+          filename: {canonical: filename, type: image}
+          wrap: {canonical: wrap, type: string, default: repeat, converter: texture.pbrt4_wrap}
+          scale: {canonical: scale, type: float, default: 1}
+          invert: {canonical: invert, type: bool, note: "pbrt-v4 only; not defaulted so other targets see it only when given"}
+          encoding: {canonical: gamma, type: string, default: ~, converter: texture.pbrt4_encoding, args: [filename]}
+          filter: {canonical: filter, type: string, default: bilinear, converter: texture.pbrt4_filter}
+          maxanisotropy: {canonical: max_anisotropy, type: float, default: 8}
+          mapping: &mapping {canonical: mapping, type: string, default: uv}
+          uscale: &uscale {canonical: uscale, type: float, default: 1}
+          vscale: &vscale {canonical: vscale, type: float, default: 1}
+          udelta: &udelta {canonical: uoffset, type: float, default: 0}
+          vdelta: &vdelta {canonical: voffset, type: float, default: 0}
+          v1: &v1 {canonical: v1, type: vector, note: "planar mapping only"}
+          v2: &v2 {canonical: v2, type: vector}
+        ignore: {wrap_v: "pbrt-v4 has one wrap mode for both axes"}
+      - native: checkerboard
+        canonical: checkerboard
+        when: "dimension == 3"
+        export_when: "dimension == 3"
+        params:
+          "@datatype": {canonical: ~}
+          "@transform": {canonical: to_world, type: matrix, note: "3D checks live in texture space (the CTM)"}
+          tex1: {canonical: color0, type: spectrum, default: 1}
+          tex2: {canonical: color1, type: spectrum, default: 0}
+          dimension: {canonical: dimension, type: integer, default: 2}
+      - native: checkerboard
+        canonical: checkerboard
+        params:
+          "@datatype": {canonical: ~}
+          tex1: {canonical: color0, type: spectrum, default: 1}
+          tex2: {canonical: color1, type: spectrum, default: 0}
+          dimension: {canonical: dimension, type: integer, default: 2}
+          mapping: *mapping
+          uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
+                   note: "Mitsuba's checks are 0.5 uv wide, pbrt's 1 uv (mitsuba.md 8; textures.cpp Checkerboard)"}
+          vscale: {canonical: vscale, type: float, default: 1, converter: value.half}
+          udelta: {canonical: uoffset, type: float, default: 0, converter: value.half}
+          vdelta: {canonical: voffset, type: float, default: 0, converter: value.half}
+          v1: *v1
+          v2: *v2
+          aamode: {drop: "pbrt-v3's antialiasing mode; pbrt-v4 refuses it as unused"}
+      - native: scale
+        canonical: scale
+        params:
+          "@datatype": {canonical: ~}
+          tex: {canonical: value, type: spectrum, default: 1}
+          scale: {canonical: scale, type: float_texture, default: 1, converter: value.pbrt4_gray,
+                  note: "a float texture in pbrt-v4 (textures.cpp ScaledTexture); a coloured canonical scale becomes its mean"}
+      - native: constant
+        canonical: constant
+        params:
+          "@datatype": {canonical: ~}
+          value: {canonical: value, type: spectrum, default: 1}
+      - native: mix
+        canonical: mix
+        params:
+          "@datatype": {canonical: ~}
+          tex1: {canonical: color0, type: spectrum, default: 0}
+          tex2: {canonical: color1, type: spectrum, default: 1}
+          amount: {canonical: amount, type: float_texture, default: 0.5, note: "(1 - amount) tex1 + amount tex2 (textures.h MixTexture)"}
+      # amt = |n . dir|; result amt tex1 + (1 - amt) tex2 (textures.h DirectionMixTexture): color1 = tex1, as for mix.
+      - native: directionmix
+        canonical: directionmix
+        params:
+          "@datatype": {canonical: ~}
+          "@transform": {canonical: ~}
+          tex1: {canonical: color1, type: spectrum, default: 0}
+          tex2: {canonical: color0, type: spectrum, default: 1}
+          dir: {canonical: direction, type: vector, default: [0, 1, 0], converter: texture.pbrt4_dir_to_world, args: ["@transform"],
+                note: "a unit world direction: pbrt-v4 transforms dir by the CTM (textures.cpp DirectionMixTexture Create)"}
+      - native: bilerp
+        canonical: bilerp
+        params:
+          "@datatype": {canonical: ~}
+          v00: {canonical: v00, type: spectrum, default: 0}
+          v01: {canonical: v01, type: spectrum, default: 1}
+          v10: {canonical: v10, type: spectrum, default: 0}
+          v11: {canonical: v11, type: spectrum, default: 1}
+          mapping: *mapping
+          uscale: *uscale
+          vscale: *vscale
+          udelta: *udelta
+          vdelta: *vdelta
+          v1: *v1
+          v2: *v2
+      - native: dots
+        canonical: dots
+        params:
+          "@datatype": {canonical: ~}
+          inside: {canonical: inside, type: spectrum, default: 1}
+          outside: {canonical: outside, type: spectrum, default: 0}
+          mapping: *mapping
+          uscale: *uscale
+          vscale: *vscale
+          udelta: *udelta
+          vdelta: *vdelta
+          v1: *v1
+          v2: *v2
+      - native: fbm
+        canonical: fbm
+        params:
+          "@datatype": {canonical: ~}
+          "@transform": &texspace {canonical: to_world, type: matrix, note: "texture space of a 3D texture: the CTM at Texture"}
+          octaves: {canonical: octaves, type: integer, default: 8}
+          roughness: {canonical: roughness, type: float, default: 0.5, note: "the noise's octave falloff, not a microfacet roughness"}
+      - native: wrinkled
+        canonical: wrinkled
+        params:
+          "@datatype": {canonical: ~}
+          "@transform": *texspace
+          octaves: {canonical: octaves, type: integer, default: 8}
+          roughness: {canonical: roughness, type: float, default: 0.5}
+      - native: windy
+        canonical: windy
+        params:
+          "@datatype": {canonical: ~}
+          "@transform": *texspace
+      - native: marble
+        canonical: marble
+        params:
+          "@datatype": {canonical: ~}
+          "@transform": *texspace
+          octaves: {canonical: octaves, type: integer, default: 8}
+          roughness: {canonical: roughness, type: float, default: 0.5}
+          scale: {canonical: scale, type: float, default: 1}
+          variation: {canonical: variation, type: float, default: 0.2}
+      - native: ptex
+        canonical: ptex
+        params:
+          "@datatype": {canonical: ~}
+          filename: {canonical: filename, type: file}
+          encoding: {canonical: gamma, type: string, default: ~, converter: texture.pbrt4_ptex_encoding,
+                     note: "default \"gamma 2.2\" (textures.cpp PtexTexture Create)"}
+          scale: {canonical: scale, type: float, default: 1}
+    unknown:
+      reason: "pbrt-v4 refuses an unknown texture type (textures.cpp: fatal); parameters using it are dropped"

@@ -1,0 +1,326 @@
+"""pbrt-v4 materials (rules/pbrt-v4.materials.yaml): import from small pbrt-v4 snippets and export to pbrt-v4
+from canonical trees built from pbrt-v3 and Mitsuba 0.6 snippets, with exact values. Facts: pbrt.md 5, 6;
+VERIFIED.md "Conductor roughness"; mmp/pbrt-v4 src/pbrt/materials.{h,cpp}."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+import transpiler
+from transpiler import converters
+from transpiler.engine.exporter import Exporter
+from transpiler.engine.tables import load_table
+from transpiler.engine.values import equal
+from transpiler.report import Report
+
+converters.load_all()
+
+
+def conv(name):
+    return converters.get(name).func
+
+
+def v4(tmp_path, world: str) -> transpiler.Scene:
+    p = tmp_path / "in.pbrt"
+    p.write_text('Film "rgb" "integer xresolution" [ 16 ] "integer yresolution" [ 16 ]\nCamera "perspective"\n'
+                 "WorldBegin\n" + world + "\n")
+    return transpiler.load(p, "pbrt-v4")
+
+
+def v3(tmp_path, world: str) -> transpiler.Scene:
+    p = tmp_path / "in3.pbrt"
+    p.write_text("WorldBegin\n" + world + "\nWorldEnd\n")
+    return transpiler.load(p, "pbrt-v3")
+
+
+def mitsuba(tmp_path, body: str) -> transpiler.Scene:
+    p = tmp_path / "in.xml"
+    p.write_text(f'<scene version="0.6.0">\n{body}\n</scene>\n')
+    return transpiler.load(p)
+
+
+def export(scene: transpiler.Scene):
+    """The pbrt-v4 native tree of a canonical scene, and the export report."""
+    report = Report()
+    native = Exporter(load_table("pbrt-v4"), scene.tree, report).run()
+    return {n.id: n for n in native.nodes if n.kind == "material"}, report
+
+
+def inner(tree, mid):
+    m = tree["materials"][mid]
+    while m["type"] in ("twosided", "bumpmap", "normalmap", "mask"):
+        m = tree["materials"][m["params"]["bsdf"]["ref"]]
+    return m
+
+
+def pv(node, name):
+    return node.params[name].value
+
+
+# -- roughness converters: alpha = sqrt(r) (util/scattering.h; VERIFIED.md) -----------------------------------
+
+@pytest.mark.parametrize("r,alpha", [(0.0, 0.0), (1.0, 1.0), (0.09, 0.3), (0.01, 0.1), (0.25, 0.5)])
+def test_pbrt4_roughness_is_the_square_of_alpha(r, alpha):
+    assert conv("roughness.pbrt4_to_alpha")(r, True) == pytest.approx(alpha, abs=1e-15)
+    assert conv("roughness.alpha_to_pbrt4")(alpha, True) == pytest.approx(r, abs=1e-15)
+
+
+def test_pbrt4_roughness_exact_at_the_ends_and_identity_without_remap():
+    assert conv("roughness.pbrt4_to_alpha")(0.0, True) == 0.0
+    assert conv("roughness.pbrt4_to_alpha")(1.0, True) == 1.0
+    assert conv("roughness.alpha_to_pbrt4")(0.0, True) == 0.0
+    assert conv("roughness.alpha_to_pbrt4")(1.0, True) == 1.0
+    assert conv("roughness.pbrt4_to_alpha")(0.3, False) == 0.3
+    assert conv("roughness.alpha_to_pbrt4")(0.3, False) == 0.3
+    # sqrt then square gives the written value back, not 0.010000000000000002
+    assert conv("roughness.alpha_to_pbrt4")(conv("roughness.pbrt4_to_alpha")(0.01, True), True) == 0.01
+
+
+def test_pbrt4_roughness_never_gives_nan():
+    out = conv("roughness.pbrt4_to_alpha")(-0.5, True)
+    assert isinstance(out, converters.Approx) and out.value == 0.0
+    with pytest.raises(ValueError):
+        conv("roughness.pbrt4_to_alpha")(float("nan"), True)
+    t = {"texture": "r"}
+    assert conv("roughness.pbrt4_to_alpha")(t, False) == t
+    assert isinstance(conv("roughness.alpha_to_pbrt4")(t, True), converters.Approx)
+    assert conv("roughness.pbrt4_remap_ok")(0.1, 0.2) is True
+    assert conv("roughness.pbrt4_remap_ok")(0.1, t) is False
+    assert conv("roughness.pbrt4_remap_ok")(0.1, None) is True
+
+
+# -- import from pbrt-v4 ----------------------------------------------------------------------------------------
+
+def test_conductor_roughness_imports_as_sqrt_and_defaults_to_copper(tmp_path):
+    s = v4(tmp_path, 'MakeNamedMaterial "c" "string type" "conductor" "float roughness" [ 0.09 ]')
+    assert s.tree["materials"]["c"]["type"] == "twosided"  # pbrt-v4 BxDFs are two-sided (bxdfs.h)
+    m = inner(s.tree, "c")
+    assert m["params"]["alpha_u"] == m["params"]["alpha_v"] == pytest.approx(0.3, abs=1e-15)
+    assert m["params"]["eta"] == {"named": "metal-Cu-eta"} and m["params"]["k"] == {"named": "metal-Cu-k"}
+    assert m["params"]["distribution"] == "ggx"
+
+
+def test_conductor_default_roughness_is_zero_and_remap_false_is_alpha(tmp_path):
+    s = v4(tmp_path, 'MakeNamedMaterial "a" "string type" "conductor"\n'
+                     'MakeNamedMaterial "b" "string type" "conductor" "bool remaproughness" false "float roughness" [ 0.3 ]\n'
+                     'MakeNamedMaterial "c" "string type" "conductor" "float uroughness" [ 0.04 ] "float vroughness" [ 1 ]')
+    assert inner(s.tree, "a")["params"]["alpha_u"] == 0.0
+    assert inner(s.tree, "b")["params"]["alpha_u"] == 0.3
+    c = inner(s.tree, "c")["params"]
+    assert (c["alpha_u"], c["alpha_v"]) == (pytest.approx(0.2, abs=1e-15), 1.0)
+
+
+def test_named_spectra_are_kept(tmp_path):
+    s = v4(tmp_path, 'MakeNamedMaterial "au" "string type" "conductor" "spectrum eta" "metal-Au-eta" "spectrum k" "metal-Au-k"\n'
+                     'MakeNamedMaterial "g" "string type" "dielectric" "spectrum eta" "glass-BK7"')
+    au = inner(s.tree, "au")["params"]
+    assert au["eta"] == {"named": "metal-Au-eta"} and au["k"] == {"named": "metal-Au-k"}
+    g = s.tree["materials"]["g"]
+    assert g["type"] == "dielectric"  # not wrapped
+    assert g["params"]["int_ior_spectrum"] == {"named": "glass-BK7"} and g["params"]["int_ior"] == 1.5168
+    nodes, _ = export(s)
+    assert pv(nodes["g"], "eta") == {"native": "named", "value": "glass-BK7"}
+    assert pv(nodes["au"], "eta") == {"native": "named", "value": "metal-Au-eta"}
+
+
+def test_conductor_reflectance_form_gives_the_same_normal_reflectance(tmp_path):
+    s = v4(tmp_path, 'MakeNamedMaterial "r" "string type" "conductor" "rgb reflectance" [ 0.8 0.8 0.8 ]')
+    p = inner(s.tree, "r")["params"]
+    assert p["eta"] == 1.0 and p["k"] == pytest.approx(4.0)  # k = 2 sqrt(r)/sqrt(1-r) (materials.h)
+    f0 = ((p["eta"] - 1) ** 2 + p["k"] ** 2) / ((p["eta"] + 1) ** 2 + p["k"] ** 2)
+    assert f0 == pytest.approx(0.8)
+
+
+def test_dielectric_ior_one_and_float_eta(tmp_path):
+    s = v4(tmp_path, 'MakeNamedMaterial "g" "string type" "dielectric" "float eta" [ 1 ]\n'
+                     'MakeNamedMaterial "t" "string type" "thindielectric"')
+    assert s.tree["materials"]["g"]["params"]["int_ior"] == 1.0
+    assert s.tree["materials"]["t"]["params"]["int_ior"] == 1.5
+    nodes, _ = export(s)
+    assert pv(nodes["g"], "eta") == 1.0 and nodes["t"].type == "thindielectric"
+
+
+def test_mix_amount_is_the_weight_of_the_second_material(tmp_path):
+    # materials.h MixMaterial::ChooseMaterial: `amt < u ? materials[0] : materials[1]`: B with probability amount.
+    s = v4(tmp_path, 'MakeNamedMaterial "a" "string type" "diffuse"\nMakeNamedMaterial "b" "string type" "conductor"\n'
+                     'MakeNamedMaterial "m" "string type" "mix" "string materials" [ "a" "b" ] "float amount" [ 0.25 ]')
+    blend = s.tree["materials"]["m"]
+    assert blend["type"] == "blend" and blend["params"]["weight"] == 0.25
+    assert blend["params"]["bsdf_a"] == {"ref": "a"} and blend["params"]["bsdf_b"] == {"ref": "b"}
+    nodes, _ = export(s)
+    assert pv(nodes["m"], "materials") == ["a", "b"] and pv(nodes["m"], "amount") == 0.25
+
+
+def test_coateddiffuse_is_the_layered_plastic(tmp_path):
+    s = v4(tmp_path, 'MakeNamedMaterial "p" "string type" "coateddiffuse" "rgb reflectance" [ 0.2 0.3 0.4 ] "float roughness" [ 0.04 ]')
+    p = inner(s.tree, "p")
+    assert p["type"] == "plastic" and p["params"]["alpha"] == pytest.approx(0.2)
+    assert p["params"]["int_ior"] == 1.5 and p["params"]["diffuse_reflectance"] == {"rgb": [0.2, 0.3, 0.4]}
+    nodes, _ = export(s)
+    assert nodes["p"].type == "coateddiffuse" and pv(nodes["p"], "roughness") == 0.04
+    assert pv(nodes["p"], "remaproughness") is True
+
+
+def test_displacement_and_normalmap_become_wrappers_and_come_back(tmp_path):
+    (tmp_path / "n.png").write_bytes(b"")
+    s = v4(tmp_path, 'Texture "b" "float" "constant" "float value" [ 0.1 ]\n'
+                     'MakeNamedMaterial "d" "string type" "diffuse" "texture displacement" "b" "string normalmap" "n.png"')
+    tree = s.tree
+    assert tree["materials"]["d"]["type"] == "normalmap"
+    assert tree["materials"][tree["materials"]["d"]["params"]["bsdf"]["ref"]]["type"] == "bumpmap"
+    nodes, _ = export(s)
+    assert nodes["d"].type == "diffuse" and pv(nodes["d"], "displacement") == {"texture": "b"}
+    assert pv(nodes["d"], "normalmap")["file"].endswith("n.png")
+
+
+def test_other_v4_materials_import(tmp_path):
+    (tmp_path / "x.bsdf").write_bytes(b"")
+    s = v4(tmp_path, 'MakeNamedMaterial "ms" "string type" "measured" "string filename" "x.bsdf"\n'
+                     'MakeNamedMaterial "ss" "string type" "subsurface" "string name" "Skin1"\n'
+                     'MakeNamedMaterial "h" "string type" "hair" "float eumelanin" [ 0.3 ]\n'
+                     'MakeNamedMaterial "dt" "string type" "diffusetransmission" "float scale" [ 2 ] "rgb transmittance" [ 0.3 0.3 0.3 ]\n'
+                     'MakeNamedMaterial "i" "string type" "interface"\n'
+                     'MakeNamedMaterial "cc" "string type" "coatedconductor" "float interface.roughness" [ 0.01 ]')
+    t = s.tree["materials"]
+    assert inner(s.tree, "ms")["type"] == "measured"
+    assert t["ss"]["params"]["preset"] == "Skin1" and t["ss"]["params"]["eta"] == 1.33
+    assert t["h"]["params"]["eumelanin"] == 0.3 and t["h"]["params"]["eta"] == 1.55
+    assert t["dt"]["params"]["transmittance"] == pytest.approx(0.6) and t["dt"]["params"]["reflectance"] == pytest.approx(0.5)
+    assert t["i"]["type"] == "null"
+    cc = inner(s.tree, "cc")["params"]
+    assert cc["interface_alpha_u"] == pytest.approx(0.1) and cc["conductor_eta"] == {"named": "metal-Cu-eta"}
+    nodes, report = export(s)
+    assert {nodes[k].type for k in ("ms", "ss", "h", "dt", "i", "cc")} == {
+        "measured", "subsurface", "hair", "diffusetransmission", "interface", "coatedconductor"}
+    assert pv(nodes["dt"], "scale") == 1 and pv(nodes["dt"], "transmittance") == pytest.approx(0.6)
+
+
+def test_measured_is_not_convertible_to_pbrt_v3(tmp_path):
+    (tmp_path / "x.bsdf").write_bytes(b"")
+    s = v4(tmp_path, 'MakeNamedMaterial "ms" "string type" "measured" "string filename" "x.bsdf"')
+    report = Report()
+    Exporter(load_table("pbrt-v3"), s.tree, report).run()
+    assert any(e.status == "dropped" and "measured" in e.element for e in report.entries)
+
+
+# -- export from pbrt-v3 canonical trees: v3 defaults made explicit -------------------------------------------
+
+def test_v3_plastic_defaults_become_explicit_v4_values(tmp_path):
+    s = v3(tmp_path, 'MakeNamedMaterial "p" "string type" "plastic"')
+    alpha = inner(s.tree, "p")["params"]["alpha"]
+    assert alpha == pytest.approx(0.4621, abs=1e-3)  # v3 roughness 0.1 through the polynomial (pbrt.md 5.1)
+    nodes, report = export(s)
+    n = nodes["p"]
+    assert n.type == "coateddiffuse"
+    assert equal(pv(n, "reflectance"), 0.25)  # v3 Kd 0.25, not v4's 0.5
+    assert pv(n, "remaproughness") is True and pv(n, "roughness") == pytest.approx(alpha ** 2, rel=1e-14)
+    assert any(e.converter == "fallback_v4.plastic_additive_to_coateddiffuse" and e.status == "approximated"
+               for e in report.entries)
+
+
+def test_v3_metal_default_roughness_and_mirror(tmp_path):
+    s = v3(tmp_path, 'MakeNamedMaterial "m" "string type" "metal"\nMakeNamedMaterial "r" "string type" "mirror"')
+    alpha = inner(s.tree, "m")["params"]["alpha_u"]
+    assert alpha == pytest.approx(0.1389, abs=1e-3)  # v3 roughness 0.01 (pbrt.md 5.1 table)
+    nodes, _ = export(s)
+    assert pv(nodes["m"], "roughness") == pytest.approx(alpha ** 2, rel=1e-14)
+    assert pv(nodes["m"], "eta") == {"native": "named", "value": "metal-Cu-eta"}
+    r = nodes["r"]
+    assert r.type == "conductor" and equal(pv(r, "reflectance"), 0.9) and pv(r, "roughness") == 0.0
+    assert "eta" not in r.params and "k" not in r.params  # reflectance with eta/k is fatal in pbrt-v4
+
+
+def test_v3_mix_keeps_its_weights(tmp_path):
+    s = v3(tmp_path, 'MakeNamedMaterial "a" "string type" "matte"\nMakeNamedMaterial "b" "string type" "glass"\n'
+                     'MakeNamedMaterial "m" "string type" "mix" "rgb amount" [ 0.3 0.3 0.3 ] '
+                     '"string namedmaterial1" "a" "string namedmaterial2" "b"')
+    nodes, _ = export(s)
+    # v3: 0.3 a + 0.7 b. v4 picks materials[1] with probability amount: [b, a] with 0.3.
+    assert pv(nodes["m"], "materials") == ["b", "a"] and pv(nodes["m"], "amount") == pytest.approx(0.3)
+
+
+def test_v3_matte_sigma_is_reported_and_glass_index_one(tmp_path):
+    s = v3(tmp_path, 'MakeNamedMaterial "d" "string type" "matte" "float sigma" [ 20 ]\n'
+                     'MakeNamedMaterial "g" "string type" "glass" "float index" [ 1 ]')
+    nodes, report = export(s)
+    assert nodes["d"].type == "diffuse" and "sigma" not in nodes["d"].params
+    assert any(e.param == "sigma" and e.status == "approximated" for e in report.entries)
+    assert pv(nodes["g"], "eta") == 1.0 and pv(nodes["g"], "roughness") == 0.0
+
+
+def test_v3_substrate_uber_translucent(tmp_path):
+    s = v3(tmp_path, 'MakeNamedMaterial "s" "string type" "substrate" "rgb Ks" [ 0.04 0.04 0.04 ]\n'
+                     'MakeNamedMaterial "u" "string type" "uber" "rgb Ks" [ 0 0 0 ]\n'
+                     'MakeNamedMaterial "t" "string type" "translucent"')
+    nodes, _ = export(s)
+    assert nodes["s"].type == "coateddiffuse" and pv(nodes["s"], "eta") == pytest.approx(1.5)  # F0 0.04 <-> IOR 1.5
+    assert nodes["u"].type == "diffuse"  # Ks 0, as --upgrade does
+    t = nodes["t"]
+    assert t.type == "diffusetransmission"
+    assert pv(t, "reflectance") == pytest.approx(0.125) and pv(t, "transmittance") == pytest.approx(0.125)
+
+
+def test_bumpmap_becomes_displacement(tmp_path):
+    s = v3(tmp_path, 'Texture "b" "float" "constant" "float value" [ 0.5 ]\n'
+                     'MakeNamedMaterial "d" "string type" "matte" "texture bumpmap" "b"')
+    nodes, _ = export(s)
+    assert pv(nodes["d"], "displacement") == {"texture": "b"}
+
+
+# -- export from Mitsuba 0.6 canonical trees ----------------------------------------------------------------
+
+def test_mitsuba_alpha_and_layered_plastic(tmp_path):
+    s = mitsuba(tmp_path, '<bsdf type="roughconductor" id="c"><float name="alpha" value="0.1"/>'
+                          '<string name="distribution" value="ggx"/></bsdf>'
+                          '<bsdf type="roughplastic" id="p"><float name="alpha" value="0.1"/></bsdf>'
+                          '<bsdf type="conductor" id="m"><string name="material" value="none"/></bsdf>')
+    nodes, report = export(s)
+    assert pv(nodes["c"], "roughness") == 0.01 and pv(nodes["c"], "remaproughness") is True
+    assert nodes["p"].type == "coateddiffuse" and pv(nodes["p"], "roughness") == 0.01
+    assert pv(nodes["p"], "eta") == pytest.approx(1.49 / 1.000277)
+    # A perfect mirror (eta 0, k 1, no reflectance factor) stays eta 0 / k 1.
+    assert pv(nodes["m"], "eta") == 0.0 and pv(nodes["m"], "k") == 1.0
+
+
+def test_mitsuba_metal_pbrt_v4_lacks_is_reduced_to_rgb(tmp_path):
+    s = mitsuba(tmp_path, '<bsdf type="conductor" id="c"><string name="material" value="Cr"/></bsdf>')
+    nodes, report = export(s)
+    assert "rgb" in pv(nodes["c"], "eta")
+    assert any(e.converter == "value.spectrum_to_pbrt4" and e.status == "approximated" for e in report.entries)
+
+
+def test_mitsuba_coating_blend_mixture_mask_difftrans(tmp_path):
+    s = mitsuba(tmp_path, '<bsdf type="coating" id="cc"><bsdf type="conductor"><string name="material" value="Au"/></bsdf></bsdf>'
+                          '<bsdf type="coating" id="cd"><bsdf type="diffuse"/></bsdf>'
+                          '<bsdf type="mask" id="mk"><float name="opacity" value="0.5"/><bsdf type="diffuse"/></bsdf>'
+                          '<bsdf type="difftrans" id="dt"/>'
+                          '<bsdf type="blendbsdf" id="bl"><float name="weight" value="0.7"/><ref id="cd"/><ref id="dt"/></bsdf>'
+                          '<bsdf type="mixturebsdf" id="mx"><string name="weights" value="0.2, 0.3, 0.5"/>'
+                          '<bsdf type="diffuse"/><bsdf type="conductor"/><bsdf type="dielectric"/></bsdf>')
+    nodes, report = export(s)
+    assert nodes["cc"].type == "coatedconductor"
+    assert pv(nodes["cc"], "conductor.eta") == {"native": "named", "value": "metal-Au-eta"}
+    assert pv(nodes["cc"], "interface.eta") == pytest.approx(1.5046 / 1.000277)
+    assert nodes["cd"].type == "coateddiffuse"
+    assert nodes["mk"].type == "diffuse"
+    assert any(e.converter == "fallback_v4.mask_to_base" and "opacity 0.5" in (e.reason or "") for e in report.entries)
+    assert nodes["dt"].type == "diffusetransmission" and pv(nodes["dt"], "reflectance") == 0
+    assert pv(nodes["bl"], "materials") == ["cd", "dt"] and pv(nodes["bl"], "amount") == 0.7
+    outer = nodes["mx"]
+    assert outer.type == "mix" and pv(outer, "amount") == pytest.approx(0.5)
+    first = nodes[pv(outer, "materials")[0]]
+    assert first.type == "mix" and pv(first, "amount") == pytest.approx(0.6)  # 0.2 a + 0.3 b + 0.5 c
+
+
+def test_written_file_passes_the_pbrt_v4_parameter_check(tmp_path):
+    from transpiler.pbrt4_check import check_file
+
+    s = v3(tmp_path, 'MakeNamedMaterial "p" "string type" "plastic"\nMakeNamedMaterial "m" "string type" "metal"\n'
+                     'MakeNamedMaterial "r" "string type" "mirror"\nMakeNamedMaterial "t" "string type" "translucent"\n'
+                     'MakeNamedMaterial "x" "string type" "mix" "string namedmaterial1" "p" "string namedmaterial2" "m"\n'
+                     'NamedMaterial "x"\nShape "sphere"')
+    s.tree["film"] = {"class": "film", "type": "image", "params": {"width": 16, "height": 16}}
+    out = transpiler.save(s, tmp_path / "out", "pbrt-v4")
+    assert check_file(out) == []
+    assert math.isfinite(float(out.read_text().split('"float roughness" [ ')[1].split()[0]))

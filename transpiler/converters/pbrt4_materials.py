@@ -1,0 +1,325 @@
+"""Value converters of pbrt-v4's materials, textures and media tables
+(rules/pbrt-v4.materials.yaml, rules/pbrt-v4.textures.yaml, rules/pbrt-v4.media.yaml):
+named spectra, the conductor `reflectance` form, mix material pairs, image
+encodings, filters and wrap modes. Each cites the pbrt-v4 source it follows
+(mmp/pbrt-v4, src/pbrt/...)."""
+from __future__ import annotations
+
+import math
+from pathlib import Path, PurePosixPath
+from typing import Any
+
+import numpy as np
+
+from . import Approx, converter, get, unwrap
+
+# src/pbrt/util/spectrum.cpp GetNamedSpectrum (pbrt.md 6).
+V4_GLASSES = ("glass-BK7", "glass-BAF10", "glass-FK51A", "glass-LASF9", "glass-F5", "glass-F10", "glass-F11")
+V4_METALS = ("Ag", "Al", "Au", "Cu", "CuZn", "MgO", "TiO2")
+V4_ILLUMINANTS = ("stdillum-A", "stdillum-D50", "stdillum-D65") + tuple(f"stdillum-F{i}" for i in range(1, 13)) + (
+    "illum-acesD60",)
+V4_NAMED = frozenset(V4_GLASSES + tuple(f"metal-{m}-{p}" for m in V4_METALS for p in ("eta", "k")) + V4_ILLUMINANTS)
+
+# A representative IOR for each named glass: the catalogue n_d (587.6 nm, Schott). pbrt-v4 samples the full
+# dispersion curve; a target with one number gets this one. glass-F5/F10/F11 hold the SF5/SF10/SF11 data.
+GLASS_ND = {"glass-BK7": 1.5168, "glass-BAF10": 1.6700, "glass-FK51A": 1.4866, "glass-LASF9": 1.8503,
+            "glass-F5": 1.6727, "glass-F10": 1.7283, "glass-F11": 1.7847}
+
+
+def _name_of(v: Any) -> str | None:
+    """The pbrt-v4 spectrum name a value spells, if it is one: a bare string, a {"named"} value, or a
+    {"spectrum_file"} whose file does not exist and whose base name is a named spectrum (the pbrt reader
+    reads every quoted spectrum as a file name, as pbrt-v3 does)."""
+    if isinstance(v, str):
+        return v if v in V4_NAMED else None
+    if isinstance(v, dict):
+        if "named" in v:
+            return str(v["named"])
+        if "spectrum_file" in v:
+            path = str(v["spectrum_file"])
+            base = PurePosixPath(path).name
+            if base in V4_NAMED and not Path(path).is_file():
+                return base
+    return None
+
+
+@converter("value.pbrt4_spectrum", inverse="value.spectrum_to_pbrt4")
+def pbrt4_spectrum(v: Any, *_: Any) -> Any:
+    """A pbrt-v4 spectrum value: a named spectrum ("metal-Cu-eta", "glass-BK7") becomes {"named": name};
+    numbers, rgb, sampled spectra, files and textures pass unchanged (src/pbrt/util/spectrum.cpp)."""
+    name = _name_of(v)
+    return {"named": name} if name is not None else v
+
+
+@converter("value.spectrum_to_pbrt4", inverse="value.pbrt4_spectrum")
+def spectrum_to_pbrt4(v: Any, *_: Any) -> Any:
+    """A canonical spectrum for pbrt-v4: names pbrt-v4 knows stay named; a conductor it lacks
+    (metal-Cr-eta...) is reduced to RGB, approximated; everything else passes."""
+    if isinstance(v, dict) and "named" in v:
+        name = str(v["named"])
+        if name in V4_NAMED:
+            return {"named": name}
+        if name.startswith("metal-"):
+            out, reason = unwrap(get("value.conductor_spectrum_rgb").func(v))
+            return Approx(out, f"pbrt-v4 has no named spectrum {name!r}; {reason or 'reduced to RGB'}")
+        raise ValueError(f"pbrt-v4 has no named spectrum {name!r}")
+    return v
+
+
+@converter("value.pbrt4_glass_eta", inverse="value.glass_to_pbrt4")
+def pbrt4_glass_eta(v: Any, *_: Any) -> tuple:
+    """pbrt-v4 dielectric `eta` given as a named glass -> (representative IOR n_d, {"named": glass}):
+    canonical int_ior stays a number, int_ior_spectrum keeps the dispersion for pbrt-v4 (materials.cpp
+    DielectricMaterial::Create reads eta as a float or a spectrum)."""
+    name = _name_of(v)
+    if name in GLASS_ND:
+        return (GLASS_ND[name], {"named": name})
+    raise ValueError(f"not a pbrt-v4 named glass: {v!r}")
+
+
+@converter("value.glass_to_pbrt4", inverse="value.pbrt4_glass_eta")
+def glass_to_pbrt4(int_ior: Any, spectrum: Any = None, *_: Any) -> Any:
+    """Canonical (int_ior, int_ior_spectrum) as pbrt-v4's eta: the named glass when pbrt-v4 knows it, else the number."""
+    name = _name_of(spectrum)
+    if name in GLASS_ND:
+        return {"named": name}
+    if spectrum is not None:
+        return Approx(float(int_ior), f"pbrt-v4 has no named glass for {spectrum!r}; the IOR {float(int_ior)} is used")
+    return float(int_ior)
+
+
+def _k_of(r: float) -> float:
+    r = min(max(float(r), 0.0), 0.9999)
+    return 2.0 * math.sqrt(r) / math.sqrt(1.0 - r)
+
+
+@converter("conductor.pbrt4_reflectance")
+def pbrt4_reflectance(r: Any, *_: Any) -> Any:
+    """pbrt-v4 conductor `reflectance` r -> canonical (eta, k, specular_reflectance) = (1, 2 sqrt(r)/sqrt(1-r), 1),
+    r clamped to [0, 0.9999] (src/pbrt/materials.h ConductorMaterial::GetBxDF): the normal-incidence Fresnel
+    reflectance of that conductor is r. RGB is converted per channel (pbrt-v4 does it per wavelength of the
+    upsampled spectrum); a texture becomes a perfect mirror (eta 0, k 1) scaled by it."""
+    if isinstance(r, dict) and "texture" in r:
+        return Approx((0.0, 1.0, r), "a textured conductor reflectance became a perfect mirror scaled by the texture")
+    if isinstance(r, dict) and "rgb" in r:
+        ch = [float(c) for c in r["rgb"]]
+        k = [_k_of(c) for c in ch]
+        clamped = any(c > 0.9999 or c < 0 for c in ch)
+        if max(ch) - min(ch) <= 1e-12:
+            value = (1.0, k[0], 1.0)
+            return Approx(value, "reflectance above 0.9999 clamped (as pbrt-v4 does)") if clamped else value
+        return Approx((1.0, {"rgb": k}, 1.0), "coloured reflectance converted per RGB channel, not per wavelength")
+    if isinstance(r, (int, float)) and not isinstance(r, bool):
+        value = (1.0, _k_of(r), 1.0)
+        return Approx(value, "reflectance outside [0, 0.9999] clamped (as pbrt-v4 does)") if not 0 <= r <= 0.9999 else value
+    return Approx((0.0, 1.0, r), f"a {type(r).__name__} conductor reflectance became a mirror scaled by it")
+
+
+@converter("material.pbrt4_mix_pair", inverse="material.pair_to_pbrt4")
+def pbrt4_mix_pair(names: Any, *_: Any) -> tuple:
+    """pbrt-v4 mix `"string materials" [A B]` -> canonical (bsdf_a, bsdf_b) = (A, B): MixMaterial::ChooseMaterial
+    (src/pbrt/materials.h) returns materials[1] with probability `amount`, the canonical blend weight of bsdf_b."""
+    if isinstance(names, str):
+        names = names.split()
+    names = [n["ref"] if isinstance(n, dict) and "ref" in n else str(n) for n in list(names)]
+    if len(names) != 2:
+        raise ValueError(f"pbrt-v4 mix needs exactly two material names, got {names!r}")
+    return ({"ref": names[0]}, {"ref": names[1]})
+
+
+@converter("material.pair_to_pbrt4", inverse="material.pbrt4_mix_pair")
+def pair_to_pbrt4(a: Any, b: Any, *_: Any) -> list:
+    """Canonical blend (bsdf_a, bsdf_b) as pbrt-v4's materials list [bsdf_a, bsdf_b] (the exporter names them)."""
+    return [a, b]
+
+
+@converter("value.pbrt4_gray", inverse="value.gray_to_pbrt4")
+def pbrt4_gray(v: Any, *_: Any) -> Any:
+    """A pbrt-v4 float(-texture) parameter that the canonical tree may hold as a spectrum: unchanged on import."""
+    return v
+
+
+@converter("value.gray_to_pbrt4", inverse="value.pbrt4_gray")
+def gray_to_pbrt4(v: Any, *_: Any) -> Any:
+    """A canonical spectrum written to a pbrt-v4 float slot (mix amount, scale texture `scale`): an rgb becomes its
+    mean, approximated unless gray; numbers and textures pass."""
+    if isinstance(v, dict) and "rgb" in v:
+        r = [float(c) for c in v["rgb"]]
+        mean = sum(r) / 3.0
+        if max(r) - min(r) > 1e-9:
+            return Approx(mean, "pbrt-v4 takes a float here; the coloured value became its mean")
+        return mean
+    if isinstance(v, dict) and "texture" not in v:
+        return Approx(1.0, f"pbrt-v4 takes a float here; {v!r} became 1")
+    return v
+
+
+# -- textures ----------------------------------------------------------------------
+
+
+def _ext(filename: Any) -> str:
+    f = filename.get("file", "") if isinstance(filename, dict) else (filename or "")
+    return PurePosixPath(str(f)).suffix.lower()
+
+
+# 8-bit formats pbrt-v4 reads through stb_image: always sRGB, whatever `encoding` says (pbrt.md 9.3).
+_STB_8BIT = {".jpg", ".jpeg", ".tga", ".bmp"}
+_LINEAR_FLOAT = {".exr", ".pfm", ".hdr"}
+
+
+def encoding_to_gamma(enc: Any) -> Any:
+    """A pbrt-v4 ColorEncoding name as a canonical gamma: "sRGB" -> "srgb", "linear" -> 1.0, "gamma g" -> g."""
+    s = str(enc).strip()
+    if s.lower() == "srgb":
+        return "srgb"
+    if s.lower() == "linear":
+        return 1.0
+    parts = s.split()
+    if len(parts) == 2 and parts[0].lower() == "gamma":
+        g = float(parts[1])
+        if not math.isfinite(g) or g <= 0:
+            raise ValueError(f"bad gamma in encoding {enc!r}")
+        return g
+    raise ValueError(f"unknown pbrt-v4 color encoding {enc!r} (sRGB, linear or \"gamma g\")")
+
+
+@converter("texture.pbrt4_encoding", inverse="texture.gamma_to_pbrt4")
+def pbrt4_encoding(enc: Any, filename: Any = None) -> Any:
+    """pbrt-v4 imagemap `encoding` as canonical gamma. Absent: sRGB for .png, linear otherwise
+    (src/pbrt/textures.cpp ImageTexture Create). Only PNG honours it: 8-bit JPEG/TGA/BMP are always sRGB,
+    EXR/PFM/HDR always linear (pbrt.md 9.3), so those files give their real decoding."""
+    ext = _ext(filename)
+    if enc is None:
+        return "srgb" if ext == ".png" else 1.0
+    g = encoding_to_gamma(enc)
+    if ext in _STB_8BIT and g != "srgb":
+        return Approx("srgb", f"pbrt-v4 decodes {ext} files as sRGB whatever the encoding; {enc!r} has no effect")
+    if ext in _LINEAR_FLOAT and g != 1.0:
+        return Approx(1.0, f"pbrt-v4 reads {ext} files as linear; encoding {enc!r} has no effect")
+    return g
+
+
+@converter("texture.gamma_to_pbrt4", inverse="texture.pbrt4_encoding")
+def gamma_to_pbrt4(gamma: Any, filename: Any = None, *_: Any) -> Any:
+    """Canonical gamma as pbrt-v4's encoding string ("sRGB", "linear", "gamma g"); approximated where pbrt-v4
+    ignores the encoding of the file's format (8-bit JPEG/TGA/BMP are sRGB, EXR/PFM/HDR linear)."""
+    if gamma == "srgb" or gamma is None:
+        enc = "sRGB"
+    else:
+        g = float(gamma)
+        if not math.isfinite(g) or g <= 0:
+            raise ValueError(f"bad gamma {gamma!r}")
+        enc = "linear" if abs(g - 1.0) < 1e-9 else f"gamma {g:g}"
+    ext = _ext(filename)
+    if ext in _STB_8BIT and enc != "sRGB":
+        return Approx(enc, f"pbrt-v4 decodes {ext} files as sRGB and ignores encoding {enc!r}")
+    if ext in _LINEAR_FLOAT and enc != "linear":
+        return Approx(enc, f"pbrt-v4 reads {ext} files as linear and ignores encoding {enc!r}")
+    return enc
+
+
+@converter("texture.pbrt4_ptex_encoding", inverse="texture.gamma_to_pbrt4_ptex")
+def pbrt4_ptex_encoding(enc: Any, *_: Any) -> Any:
+    """pbrt-v4 ptex `encoding` (default "gamma 2.2", src/pbrt/textures.cpp PtexTexture Create) as canonical gamma."""
+    return encoding_to_gamma("gamma 2.2" if enc is None else enc)
+
+
+@converter("texture.gamma_to_pbrt4_ptex", inverse="texture.pbrt4_ptex_encoding")
+def gamma_to_pbrt4_ptex(gamma: Any, *_: Any) -> str:
+    """Canonical gamma as a pbrt-v4 ptex encoding string."""
+    if gamma == "srgb":
+        return "sRGB"
+    g = float(gamma)
+    return "linear" if abs(g - 1.0) < 1e-9 else f"gamma {g:g}"
+
+
+_V4_FILTERS = {"point": "nearest", "bilinear": "bilinear", "trilinear": "trilinear", "ewa": "ewa"}
+
+
+@converter("texture.pbrt4_filter", inverse="texture.filter_to_pbrt4")
+def pbrt4_filter(name: Any, *_: Any) -> str:
+    """pbrt-v4 imagemap `filter` (point, bilinear, trilinear, ewa; src/pbrt/util/mipmap.cpp) as a canonical
+    filter name (point = nearest)."""
+    key = str(name).strip().lower()
+    if key not in _V4_FILTERS:
+        raise ValueError(f"unknown pbrt-v4 image filter {name!r}")
+    return _V4_FILTERS[key]
+
+
+@converter("texture.filter_to_pbrt4", inverse="texture.pbrt4_filter")
+def filter_to_pbrt4(name: Any, *_: Any) -> Any:
+    """Canonical filter as pbrt-v4's (nearest = point)."""
+    inv = {v: k for k, v in _V4_FILTERS.items()}
+    key = str(name)
+    if key in inv:
+        return inv[key]
+    return Approx("bilinear", f"pbrt-v4 has no {key!r} image filter; bilinear used")
+
+
+@converter("texture.pbrt4_wrap", inverse="texture.wrap_to_pbrt4")
+def pbrt4_wrap(v: Any, *_: Any) -> str:
+    """pbrt-v4 wrap (repeat, black, clamp, octahedralsphere; src/pbrt/util/image.cpp ParseWrapMode) in canonical names."""
+    s = str(v).strip().lower()
+    if s not in ("repeat", "black", "clamp", "octahedralsphere"):
+        raise ValueError(f"unknown pbrt-v4 wrap mode {v!r}")
+    return s
+
+
+@converter("texture.wrap_to_pbrt4", inverse="texture.pbrt4_wrap")
+def wrap_to_pbrt4(v: Any, *_: Any) -> Any:
+    """Canonical wrap as pbrt-v4's: mirror and one have no pbrt-v4 counterpart."""
+    s = str(v)
+    if s in ("repeat", "black", "clamp", "octahedralsphere"):
+        return s
+    return Approx("repeat" if s == "mirror" else "clamp", f"pbrt-v4 has no {s!r} wrap mode")
+
+
+@converter("texture.pbrt4_dir_to_world", inverse="texture.world_dir_to_pbrt4")
+def pbrt4_dir_to_world(d: Any, ctm: Any = None, *_: Any) -> list:
+    """pbrt-v4 directionmix `dir` in texture space -> a unit world direction: normalize(CTM d)
+    (src/pbrt/textures.cpp DirectionMixTexture Create applies renderFromTexture)."""
+    v = np.asarray(d, dtype=np.float64).reshape(3)
+    if ctm is not None:
+        v = np.asarray(ctm, dtype=np.float64)[:3, :3] @ v
+    n = float(np.linalg.norm(v))
+    if not math.isfinite(n) or n == 0:
+        raise ValueError(f"directionmix dir must be a non-zero vector, got {d!r}")
+    return [float(x) for x in v / n]
+
+
+@converter("texture.world_dir_to_pbrt4", inverse="texture.pbrt4_dir_to_world")
+def world_dir_to_pbrt4(d: Any, ctm: Any = None, *_: Any) -> list:
+    """A canonical world direction as pbrt-v4's `dir` under the texture's CTM (identity when none is written)."""
+    v = np.asarray(d, dtype=np.float64).reshape(3)
+    if ctm is not None:
+        v = np.linalg.solve(np.asarray(ctm, dtype=np.float64)[:3, :3], v)
+    n = float(np.linalg.norm(v))
+    if not math.isfinite(n) or n == 0:
+        raise ValueError(f"direction must be a non-zero vector, got {d!r}")
+    return [float(x) for x in v / n]
+
+
+@converter("value.pbrt4_eta", inverse="value.eta_to_pbrt4")
+def pbrt4_eta(v: Any, *_: Any) -> Any:
+    """A pbrt-v4 interface IOR (coateddiffuse `eta`, coatedconductor `interface.eta`: a float or a spectrum,
+    src/pbrt/materials.cpp): a number stays; a named glass becomes its n_d, approximated (dispersion lost)."""
+    name = _name_of(v)
+    if name in GLASS_ND:
+        return Approx(GLASS_ND[name], f"the dispersion of {name} is not kept here; n_d {GLASS_ND[name]} used")
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        if not math.isfinite(float(v)) or float(v) <= 0:
+            raise ValueError(f"IOR must be a positive number, got {v!r}")
+        return float(v)
+    raise ValueError(f"pbrt-v4 IOR must be a number or a named glass, got {v!r}")
+
+
+@converter("value.eta_to_pbrt4", inverse="value.pbrt4_eta")
+def eta_to_pbrt4(int_ior: Any, ext_ior: Any = None, *_: Any) -> Any:
+    """Canonical interior (over exterior) IOR as pbrt-v4's relative eta: pbrt-v4 surfaces sit in vacuum."""
+    ext = float(ext_ior) if isinstance(ext_ior, (int, float)) and not isinstance(ext_ior, bool) and ext_ior > 0 else 1.0
+    if isinstance(int_ior, dict):
+        name = _name_of(int_ior)
+        if name in GLASS_ND:
+            return {"named": name}
+        raise ValueError(f"pbrt-v4 IOR must be a number or a named glass, got {int_ior!r}")
+    return float(int_ior) / ext
