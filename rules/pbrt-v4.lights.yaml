@@ -88,6 +88,8 @@ classes:
           fov: {drop: "not converted", type: float}
           filename: {drop: "not converted", type: string}
     fallbacks:
+      envmap: {converter: fallback.envmap_to_equal_area,
+               reason: "pbrt-v4 reads square equal-area environment maps only; the lat-long map is resampled as imgtool makeequiarea does, same light transform (pbrt.md 7.4, VERIFIED.md)"}
       sky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sky; a constant environment of the sky's scale"}
       sunsky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sun and sky; a constant environment (the sun is lost)"}
       sun: {converter: fallback.sun_to_directional, reason: "pbrt-v4 has no sun model; a distant light along the sun direction"}

@@ -195,7 +195,8 @@ def test_v3_redefinition_is_renamed_and_reported(tmp_path):
 
 @pytest.mark.parametrize("text,fmt", [
     ('WorldBegin\nShape "sphere"\nWorldEnd\n', "pbrt-v3"),
-    ('WorldBegin\nShape "sphere"\n', "pbrt-v3"),  # no evidence either way: the default
+    ('WorldBegin\nShape "sphere"\n', "pbrt-v4"),  # a whole file without WorldEnd
+    ('Shape "sphere"\n', "pbrt-v3"),  # no evidence either way: the default
     ('Film "rgb"\nWorldBegin\nShape "sphere"\n', "pbrt-v4"),
     ('WorldBegin\nAttributeBegin\nShape "sphere" "bool x" [ true ]\nAttributeEnd\n', "pbrt-v4"),
     ('WorldBegin\nShape "sphere" "bool x" "true"\nWorldEnd\n', "pbrt-v3"),

@@ -94,6 +94,8 @@ _PBRT_V4_SIGNS = (
     r'conductor|dielectric|thindielectric|diffusetransmission|measured|interface)"',
     r'"float[ \t]+[xy]radius"',
     r'"(?:point3|vector3)[ \t]+\w+"',
+    r'^[ \t]*LightSource[ \t]+"infinite"[^A-Z]*"string[ \t]+filename"',
+    r'^[ \t]*(?:LightSource|AreaLightSource)[ \t]+"[a-z]+"[^A-Z]*"float[ \t]+scale"',
 )
 # v3: WorldEnd, quoted bools, its film/sampler/material names, filter widths and v3-only types.
 _PBRT_V3_SIGNS = (
@@ -108,13 +110,16 @@ _PBRT_V3_SIGNS = (
 )
 
 
-def _pbrt_dialect(head: str) -> str:
+def _pbrt_dialect(head: str, complete: bool = False) -> str:
     """pbrt-v4 when more kinds of v4-only evidence than v3-only evidence appear in the text (comments removed);
-    pbrt-v3 otherwise, and for a file with no evidence either way (the v3 reader is the lenient default)."""
+    pbrt-v3 otherwise, and for a file with no evidence either way (the v3 reader is the lenient default).
+    `complete`: `head` is the whole file, so a missing WorldEnd counts too."""
     import re
 
     text = re.sub(r"#[^\n]*", "", head)
     v4 = sum(1 for p in _PBRT_V4_SIGNS if re.search(p, text, re.M))
+    if complete and re.search(r"^[ \t]*WorldBegin\b", text, re.M) and not re.search(r"^[ \t]*WorldEnd\b", text, re.M):
+        v4 += 1  # a whole file with a world block and no WorldEnd: pbrt-v3 requires one
     v3 = sum(1 for p in _PBRT_V3_SIGNS if re.search(p, text, re.M))
     return "pbrt-v4" if v4 > v3 else "pbrt-v3"
 
@@ -138,7 +143,7 @@ def detect(path: Path) -> str:
                 data = gzip.GzipFile(fileobj=__import__("io").BytesIO(data)).read(65536)
             except (OSError, EOFError, zlib.error):
                 return "pbrt-v3"
-        return _pbrt_dialect(data[:65536].decode("utf-8", "replace"))
+        return _pbrt_dialect(data[:65536].decode("utf-8", "replace"), complete=len(data) <= 65536)
     if suffix == ".xml":
         try:
             head = path.read_bytes()[:4096].decode("utf-8", "replace")

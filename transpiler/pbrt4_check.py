@@ -99,7 +99,7 @@ def check_nodes(nodes: list[Node]) -> list[str]:
         emitter = node.children.get("emitter")
         if isinstance(emitter, Node):
             check(emitter, "AreaLightSource")
-    return problems
+    return list(dict.fromkeys(problems))  # one AreaLightSource may light several shapes
 
 
 def check_file(path: str | Path) -> list[str]:
