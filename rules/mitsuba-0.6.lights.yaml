@@ -28,6 +28,8 @@ classes:
           samplingWeight: {drop: "a sampling hint with no counterpart"}
       - native: envmap
         canonical: envmap
+        export_when: "mapping == 'latlong' or not has_mapping"
+        ignore: {mapping: "Mitsuba 0.6 reads lat-long maps only (export_when); others are resampled by the envmap fallback"}
         params:
           filename: {canonical: filename, type: image}
           scale: {canonical: scale, type: float, default: 1, converter: emission.float_scale}
@@ -74,3 +76,5 @@ classes:
       - {native: sunsky, canonical: sunsky, params: *sky}
       - native: collimated
         drop: "collimated beams have no counterpart"
+    fallbacks:
+      envmap: {converter: fallback.envmap_to_latlong, reason: "Mitsuba 0.6 reads lat-long environment maps only; the map is resampled, same frame"}

@@ -43,7 +43,8 @@ def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_as
 
 
 def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets: str = "error",
-         name: str | None = None, tessellation: int | None = None) -> Path:
+         name: str | None = None, tessellation: int | None = None, envmap_resolution: int | None = None,
+         envmap_supersample: int | None = None) -> Path:
     """Write the scene and every file it references into OUTDIR; return the scene file's path.
 
     Everything is written into a staging folder first and moved into place at
@@ -58,7 +59,9 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     report.target_format = format
     canonical.validate(scene.tree, "before export")
     table = load_table(format)
-    native = Exporter(table, scene.tree, report, {"tessellation": tessellation, "missing_assets": missing_assets}).run()
+    native = Exporter(table, scene.tree, report, {"tessellation": tessellation, "missing_assets": missing_assets,
+                                                  "envmap_resolution": envmap_resolution,
+                                                  "envmap_supersample": envmap_supersample}).run()
     plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     text = fmt.write(native, scene.source.name)
     scene_name = (name or scene.source.stem) + fmt.extension
@@ -88,14 +91,17 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
 
 def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, from_format: str | None = None,
             strict: bool = False, missing_assets: str = "error", allow_outside_assets: bool = False,
-            tessellation: int | None = None) -> tuple[Path, Report]:
+            tessellation: int | None = None, envmap_resolution: int | None = None,
+            envmap_supersample: int | None = None) -> tuple[Path, Report]:
     """Read INPUT, write it as format `to` into OUTDIR; with strict, any loss is an error."""
     scene = load(input, from_format, allow_outside_assets=allow_outside_assets)
     if strict:
         # Run the export into a throwaway folder first so a lossy conversion writes nothing.
         probe = Report(str(scene.source), scene.format, to)
         probe.entries = list(scene.report.entries)
-        Exporter(load_table(to), scene.tree, probe, {"tessellation": tessellation, "missing_assets": missing_assets}).run()
+        Exporter(load_table(to), scene.tree, probe, {"tessellation": tessellation, "missing_assets": missing_assets,
+                                                     "envmap_resolution": envmap_resolution,
+                                                     "envmap_supersample": envmap_supersample}).run()
         lossy = probe.lossy()
         if lossy:
             first = lossy[0]
@@ -104,7 +110,8 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
                                   + (f": {first.reason}" if first.reason else "")
                                   + (f" ({len(lossy) - 1} more)" if len(lossy) > 1 else ""),
                                   _loc_of(first.source))
-    path = save(scene, outdir, to, missing_assets=missing_assets, tessellation=tessellation)
+    path = save(scene, outdir, to, missing_assets=missing_assets, tessellation=tessellation,
+                envmap_resolution=envmap_resolution, envmap_supersample=envmap_supersample)
     return path, scene.report
 
 

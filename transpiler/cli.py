@@ -29,6 +29,11 @@ def _parser() -> argparse.ArgumentParser:
                    help="accept referenced files outside the input scene's folder")
     c.add_argument("--tessellation", type=int, metavar="N",
                    help="segments around a full circle when a shape the target lacks is tessellated (default 64)")
+    c.add_argument("--envmap-resolution", type=int, metavar="N",
+                   help="size of a resampled environment map: the side of an equal-area square, the width of a "
+                        "lat-long map (default: the source's texel count)")
+    c.add_argument("--envmap-supersample", type=int, metavar="S",
+                   help="S x S samples per texel when an environment map is resampled (default 4)")
     c.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
     lint = sub.add_parser("lint", help="validate rule tables")
     lint.add_argument("rules_dir", nargs="?", type=Path)
@@ -70,7 +75,8 @@ def _convert(args: argparse.Namespace) -> int:
     try:
         path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
                                missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
-                               tessellation=args.tessellation)
+                               tessellation=args.tessellation, envmap_resolution=args.envmap_resolution,
+                               envmap_supersample=args.envmap_supersample)
     except TranspileError as exc:
         if exc.loc is None:
             exc.loc = _default_loc(args.input)

@@ -1,0 +1,147 @@
+"""Export fallbacks that resample an environment map into the parameterisation a
+target reads: lat-long (pbrt-v3, Mitsuba 0.6 and 3) or pbrt-v4's square
+equal-area octahedral map.
+
+The canonical `envmap` keeps its image in the parameterisation it was read in and
+says which in the param `mapping` ("latlong", the default when absent, or
+"equal_area"; docs/canonical.md). A rule table exports only the mapping its format
+reads (`export_when`) and names one of these fallbacks for the others. The light
+transform is not touched: pbrt-v3's lat-long and pbrt-v4's equal-area map use the
+same light space (transpiler/equal_area.py; pbrt.md 7.4; VERIFIED.md
+"Environment map"), and the canonical frame relates to both by the same matrix.
+
+The resampled map is written as a float32 RGB EXR into the generated-assets folder
+(meshes.generated_dir(), copied into OUTDIR by assets.collect), named by the
+source's name, the new mapping and resolution; the conversion is deterministic, so
+the same input gives the same bytes.
+"""
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import numpy as np
+
+from .. import equal_area, images, meshes
+from ..errors import ConversionError, Loc, MissingAsset
+from . import converter
+
+MAPPINGS = ("latlong", "equal_area")
+_LABEL = {"latlong": "lat-long", "equal_area": "equal-area"}
+
+# (source, its mtime and size, target mapping, resolution option, supersample) -> (path, detail)
+_DONE: dict[tuple, tuple[Path, str]] = {}
+# generated file name -> the key that produced it (two sources with the same name get distinct files)
+_NAMES: dict[str, tuple] = {}
+
+
+def _loc(e: dict) -> Loc | None:
+    src = e.get("loc")
+    if not src:
+        return None
+    head, _, col = str(src).rpartition(":")
+    file, _, line = head.rpartition(":")
+    return Loc(file, int(line), int(col)) if line.isdigit() and col.isdigit() else Loc(str(src))
+
+
+def _option_int(options: dict, key: str, default: int | None) -> int | None:
+    v = options.get(key)
+    if v is None:
+        return default
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
+        raise ConversionError(f"option {key} must be a positive integer, not {v!r}")
+    return int(v)
+
+
+def _rgb(px: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """The RGB an environment light uses (pbrt-v4's ImageInfiniteLight requires R, G, B)."""
+    if px.shape[2] == 1:
+        return np.repeat(px, 3, axis=2), ["grey copied to R, G, B"]
+    if px.shape[2] == 4:
+        return px[:, :, :3], ["alpha dropped"]
+    return px, []
+
+
+def _name(src: Path, target: str, size: str, key: tuple) -> str:
+    safe = "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in src.stem) or "envmap"
+    name = f"{safe}-{target}-{size}.exr"
+    owner = _NAMES.setdefault(name, key)
+    if owner != key:
+        name = f"{safe}-{hashlib.sha1(repr(key).encode()).hexdigest()[:8]}-{target}-{size}.exr"
+        _NAMES.setdefault(name, key)
+    return name
+
+
+def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str]:
+    params = e.get("params") or {}
+    mapping = params.get("mapping", "latlong")
+    if mapping not in MAPPINGS:
+        raise ConversionError(f"envmap mapping {mapping!r} is not one of {', '.join(MAPPINGS)}", _loc(e))
+    if mapping == target:
+        raise ConversionError(f"envmap is already {_LABEL[target]}, yet the target's rule does not take it", _loc(e))
+    f = params.get("filename")
+    if not isinstance(f, dict) or "file" not in f:
+        raise ConversionError("envmap without an image file cannot be resampled", _loc(e))
+    src = Path(f["file"])
+    if not src.is_file():
+        raise MissingAsset(f"referenced environment map not found: {src}", _loc(e))
+    options = scene.get("options") or {}
+    resolution = _option_int(options, "envmap_resolution", None)
+    supersample = _option_int(options, "envmap_supersample", equal_area.DEFAULT_SUPERSAMPLE)
+    st = src.stat()
+    key = (str(src.resolve()), st.st_mtime_ns, st.st_size, target, resolution, supersample)
+    done = _DONE.get(key)
+    if done is None or not done[0].is_file():
+        try:
+            image = images.read_image(src)
+        except images.ImageError as exc:
+            # MissingAsset, so that --missing-assets=warn reports it instead of failing.
+            raise MissingAsset(f"environment map {src} cannot be read: {exc.message}", _loc(e)) from None
+        px, notes = _rgb(image.pixels)
+        bad = int(np.count_nonzero(~np.isfinite(px)))
+        if bad:
+            notes.append(f"{bad} non-finite values set to 0")
+        if image.encoding == "srgb":
+            notes.append(f"{image.bit_depth}-bit values resampled as stored (value/{2 ** image.bit_depth - 1}, not linearised)")
+        h, w = px.shape[:2]
+        try:
+            if target == "equal_area":
+                r = equal_area.resample_latlong_to_equal_area(px, resolution, supersample)
+                size = f"{r.image.shape[0]}"
+                what = f"{w}x{h} lat-long -> {size}x{size} equal-area"
+            else:
+                width = resolution
+                r = equal_area.resample_equal_area_to_latlong(px, width, None, supersample)
+                size = f"{r.image.shape[1]}x{r.image.shape[0]}"
+                what = f"{w}x{h} equal-area -> {size} lat-long"
+        except ValueError as exc:
+            raise ConversionError(f"environment map {src}: {exc}", _loc(e)) from None
+        out = meshes.generated_dir() / "envmaps" / _name(src, target, size, key)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        images.write_image(images.Image(r.image, "linear", 32, "exr"), out)
+        factors = ", ".join(f"{x:.6g}" for x in r.factor)
+        detail = (f"{what}, {supersample}x{supersample} samples per texel, total radiance "
+                  f"{r.change_percent:+.4f}% (renormalised by x{factors}; {r.raw_change_percent:+.4f}% before)")
+        if notes:
+            detail += "; " + "; ".join(notes)
+        done = (out, detail)
+        _DONE[key] = done
+    out, detail = done
+    new_params = dict(params)
+    new_params["filename"] = {"file": str(out)}
+    new_params["mapping"] = target
+    e = dict(e)
+    e["params"] = new_params
+    return e, detail
+
+
+@converter("fallback.envmap_to_equal_area")
+def envmap_to_equal_area(e: dict, scene: dict) -> tuple[dict, str]:
+    """A lat-long envmap -> pbrt-v4's square equal-area map, resampled (equal_area.py), same light transform."""
+    return _remap(e, scene, "equal_area")
+
+
+@converter("fallback.envmap_to_latlong")
+def envmap_to_latlong(e: dict, scene: dict) -> tuple[dict, str]:
+    """An equal-area envmap -> a 2:1 lat-long map, resampled (equal_area.py), same light transform."""
+    return _remap(e, scene, "latlong")
