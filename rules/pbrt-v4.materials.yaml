@@ -173,7 +173,7 @@ classes:
           specular_transmittance: *dielectric_t
         params:
           "@ext_ior": {canonical: ext_ior, default: 1.0, export: false, note: "pbrt-v4's dielectrics sit in vacuum"}
-          eta: {canonical: int_ior, type: float, default: 1.5, converter: value.pbrt_eta, export_args: [ext_ior],
+          eta: {canonical: int_ior, type: float, default: 1.5, converter: value.pbrt4_eta, export_args: [ext_ior],
                 note: "relative IOR; eta 1 is an index-matched (invisible) boundary"}
           remaproughness: *rough_remap
           roughness: *rough_iso
@@ -189,7 +189,7 @@ classes:
           specular_transmittance: {value: 1, reason: "pbrt-v4 thindielectric has no transmittance factor"}
         params:
           "@ext_ior": {canonical: ext_ior, default: 1.0, export: false}
-          eta: {canonical: int_ior, type: float, default: 1.5, converter: value.pbrt_eta, export_args: [ext_ior]}
+          eta: {canonical: int_ior, type: float, default: 1.5, converter: value.pbrt4_eta, export_args: [ext_ior]}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
 

@@ -17,7 +17,8 @@ classes:
     rules:
       - native: imagemap
         canonical: bitmap
-        params:
+        export_when: "not has_wrap_v or wrap_v == wrap"
+        params: &imagemap
           "@datatype": {canonical: ~}
           filename: {canonical: filename, type: image}
           wrap: {canonical: wrap, type: string, default: repeat, converter: texture.pbrt4_wrap}
@@ -33,6 +34,14 @@ classes:
           vdelta: &vdelta {canonical: voffset, type: float, default: 0}
           v1: &v1 {canonical: v1, type: vector, note: "planar mapping only"}
           v2: &v2 {canonical: v2, type: vector}
+        ignore: {wrap_v: "equal to wrap here (the rule below takes a different one)"}
+      # Export only: a canonical bitmap whose v wrap mode differs from its u wrap mode (Mitsuba wrapModeV).
+      - native: imagemap
+        canonical: bitmap
+        import: false
+        export_when: "has_wrap_v and wrap_v != wrap"
+        approximate: "pbrt-v4 has one wrap mode for both image axes; the v axis takes the u axis's mode"
+        params: *imagemap
         ignore: {wrap_v: "pbrt-v4 has one wrap mode for both axes"}
       - native: checkerboard
         canonical: checkerboard

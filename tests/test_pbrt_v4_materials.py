@@ -324,3 +324,10 @@ def test_written_file_passes_the_pbrt_v4_parameter_check(tmp_path):
     out = transpiler.save(s, tmp_path / "out", "pbrt-v4")
     assert check_file(out) == []
     assert math.isfinite(float(out.read_text().split('"float roughness" [ ')[1].split()[0]))
+
+
+def test_sampled_spectrum_eta_becomes_its_value_at_587nm(tmp_path):
+    s = v4(tmp_path, 'MakeNamedMaterial "g" "string type" "dielectric" "spectrum eta" [ 400 1.6 800 1.4 ]')
+    g = s.tree["materials"]["g"]["params"]
+    assert g["int_ior"] == pytest.approx(1.6 - 0.2 * (187.6 / 400))
+    assert any(e.param == "eta" and e.status == "approximated" for e in s.report.entries)

@@ -260,3 +260,13 @@ def test_rgbgrid_cloud_nanovdb(tmp_path):
     _, report = export(s.tree, "pbrt-v3")
     for t in ("rgbgrid", "cloud", "nanovdb"):
         assert any(e.status == "dropped" and t in e.element and e.param is None for e in report.entries), t
+
+
+def test_mitsuba_wrap_v_that_differs_is_reported(tmp_path):
+    tex(tmp_path, "a.png")
+    s = mitsuba(tmp_path, '<texture type="bitmap" id="t"><string name="filename" value="a.png"/>'
+                          '<string name="wrapModeU" value="repeat"/><string name="wrapModeV" value="clamp"/></texture>')
+    nodes, report = export(s.tree)
+    n = nodes[("texture", "t")]
+    assert pv(n, "wrap") == "repeat" and "wrap_v" not in n.params
+    assert any(e.status == "approximated" and "one wrap mode" in (e.reason or "") for e in report.entries)

@@ -310,7 +310,15 @@ def pbrt4_eta(v: Any, *_: Any) -> Any:
         if not math.isfinite(float(v)) or float(v) <= 0:
             raise ValueError(f"IOR must be a positive number, got {v!r}")
         return float(v)
-    raise ValueError(f"pbrt-v4 IOR must be a number or a named glass, got {v!r}")
+    if isinstance(v, dict) and "spectrum" in v:
+        pairs = np.asarray(v["spectrum"], dtype=np.float64).reshape(-1, 2)
+        n = float(np.interp(587.6, pairs[:, 0], pairs[:, 1]))
+        if not math.isfinite(n) or n <= 0:
+            raise ValueError(f"IOR spectrum must be positive, got {v!r}")
+        return Approx(n, f"a sampled IOR spectrum became its value at 587.6 nm ({n:.6g}); the dispersion is not kept")
+    if isinstance(v, dict) and "spectrum_file" in v:
+        return Approx(1.5, f"an IOR spectrum file ({v['spectrum_file']}) is not read; IOR 1.5 used")
+    raise ValueError(f"pbrt-v4 IOR must be a number, a named glass or a spectrum, got {v!r}")
 
 
 @converter("value.eta_to_pbrt4", inverse="value.pbrt4_eta")
