@@ -226,3 +226,29 @@ def test_corpus_coverage_is_what_the_acceptance_lists():
     print("\n".join(ids))
     if CORPUS.exists():
         assert sum(not i.startswith("sample:") for i in ids) >= 15
+
+
+def _render_constant(xml_path) -> np.ndarray:
+    img = np.asarray(mi.render(mi.load_file(str(xml_path)), spp=4))
+    return img.reshape(-1, img.shape[-1]).mean(axis=0)
+
+
+_CONSTANT = ('<scene version="{v}"><integrator type="path"/><emitter type="constant"><spectrum name="radiance" value="5"/></emitter>'
+             '<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="4"/>'
+             '<integer name="height" value="4"/></film></sensor></scene>')
+
+
+@pytest.mark.parametrize("version", ["0.6.0", "3.0.0"])
+def test_a_one_number_emitter_spectrum_keeps_its_colour(version, tmp_path):
+    """0.6: `<spectrum value="5">` on an emitter is D65 x 5, white (5, 5, 5) in RGB builds; 3: it is
+    equal-energy, (6.02, 4.74, 4.54) in RGB (mitsuba.md pitfall 5). Mitsuba 3 renders our output of
+    each with the colour its source version gives it."""
+    src = tmp_path / "c.xml"
+    src.write_text(_CONSTANT.format(v=version))
+    out, _ = transpiler.convert(src, tmp_path / "out", "mitsuba-3")
+    got = _render_constant(out)
+    if version == "0.6.0":
+        assert np.allclose(got, [5.0, 5.0, 5.0], rtol=1e-4)
+    else:
+        assert np.allclose(got, _render_constant(src), rtol=2e-3)
+        assert np.allclose(got, 5 * np.array([1.2048, 0.9483, 0.9089]), rtol=5e-3)

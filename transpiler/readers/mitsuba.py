@@ -590,7 +590,13 @@ class _Reader:
                 nums = _nums(v, loc, "<spectrum>")
                 if not nums:
                     raise ParseError("<spectrum>: empty value", loc)
-                if len(nums) == 1:
+                if len(nums) == 1 and ctx.v3:
+                    # Mitsuba 3's one-number spectrum is equal-energy (uniform over all wavelengths),
+                    # not 0.6's D65-times-v white: on an emitter it renders v (1.2048, 0.9483, 0.9089)
+                    # in RGB (src/core/properties.cpp; mitsuba.md 10, pitfall 5). As a flat sampled
+                    # spectrum it keeps that meaning in every target.
+                    p = Param("spectrum", np.array([[360.0, nums[0]], [830.0, nums[0]]]), loc, {"uniform": True})
+                elif len(nums) == 1:
                     p = Param("spectrum", nums[0], loc)
                 else:
                     p = Param("spectrum", np.array(nums, dtype=np.float64), loc, {"raw": True})
