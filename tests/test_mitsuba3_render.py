@@ -1,9 +1,11 @@
-"""Mitsuba 0.6 -> Mitsuba 3 checked by rendering (issue 4): Bitterli's Cornell box as Mitsuba 0.6
+"""Conversions to Mitsuba 3 checked by rendering (issue 4): Bitterli's Cornell box as Mitsuba 0.6 (and as pbrt-v3)
 (lahagemann copy) converted by us, against the Mitsuba team's own Mitsuba 3 version of the same
 scene (gonsolo__bitterli), both rendered by Mitsuba 3 at the same small size, sample count and
 seed. The difference must be within the renders' own noise, estimated from two seeds of the
 reference."""
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,25 +20,30 @@ mi = pytest.importorskip("mitsuba")
 SIZE, SPP = 64, 64  # 64 = 4^3: Mitsuba 3's ldsampler (our sobol replacement) keeps it unrounded
 
 PAIRS = [("cornell-box", "lahagemann__pbr_scene_converter/test_files/mitsuba/cornell-box.xml",
+          "gonsolo__bitterli/cornell-box/mitsuba/scene_v3.xml"),
+         # Bitterli's pbrt-v3 version of the same box: the camera handedness flip, pbrt's fov axis,
+         # the area light's L and the twosided matte materials are all checked by this render
+         ("cornell-box-from-pbrt-v3", "lahagemann__pbr_scene_converter/test_files/pbrt/cornell-box.pbrt",
           "gonsolo__bitterli/cornell-box/mitsuba/scene_v3.xml")]
 
 
-def _small(xml, dest) -> str:
+def _small(xml) -> str:
     """Our converted file with its film set to SIZE x SIZE (the scene itself untouched)."""
     tree = etree.parse(str(xml))
     for name in ("width", "height", "crop_width", "crop_height"):
         for el in tree.xpath(f"//film/integer[@name='{name}']"):
             el.set("value", str(SIZE))
+    dest = Path(xml).with_name("small-" + Path(xml).name)  # beside it: the meshes are relative to it
     tree.write(str(dest))
     return str(dest)
 
 
 @pytest.mark.parametrize("name,ours_src,theirs", PAIRS, ids=[p[0] for p in PAIRS])
-def test_converted_06_scene_renders_like_the_official_mitsuba3_version(name, ours_src, theirs, tmp_path):
+def test_converted_scene_renders_like_the_official_mitsuba3_version(name, ours_src, theirs, tmp_path):
     need_corpus()
     mi.set_variant("scalar_rgb")
     out, _ = transpiler.convert(CORPUS / ours_src, tmp_path / "out", "mitsuba-3")
-    ours = mi.load_file(_small(out, tmp_path / "small.xml"))
+    ours = mi.load_file(_small(out))
     ref = mi.load_file(str(CORPUS / theirs), resx=SIZE, resy=SIZE, spp=SPP)
     a = np.asarray(mi.render(ours, spp=SPP, seed=0))
     r0 = np.asarray(mi.render(ref, spp=SPP, seed=0))
