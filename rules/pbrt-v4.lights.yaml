@@ -10,17 +10,18 @@ classes:
         canonical: point
         params:
           scale: {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [intensity]}
-          I: {canonical: intensity, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale],
+          I: {canonical: intensity, type: spectrum, default: 1, converter: emission.pbrt4_point_power, args: [scale, power],
               note: "default: the colour space's illuminant, rgb (1, 1, 1) as rendered"}
           "@transform": {canonical: ~}
           from: {canonical: position, type: point, default: [0, 0, 0], converter: light.pbrt4_point_position,
                  args: ["@transform"], note: "v4 light-to-world = CTM * Translate(from) (lights.cpp PointLight::Create)"}
-          power: {drop: "a target power is not converted (it rescales I by P / 4pi, pbrt.md 7.3)"}
+          power: {canonical: ~, type: float, note: "folded into the intensity (emission.pbrt4_point_power); never written"}
       - native: spot
         canonical: spot
         params:
           scale: {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [intensity]}
-          I: {canonical: intensity, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale]}
+          I: {canonical: intensity, type: spectrum, default: 1, converter: emission.pbrt4_spot_power,
+              args: [scale, power, coneangle, conedeltaangle]}
           "@transform": {canonical: to_world, import: false}
           from: {canonical: to_world, type: point, default: [0, 0, 0], converter: light.pbrt_spot_to_world,
                  args: [to, "@transform"], export_value: [0, 0, 0],
@@ -28,18 +29,18 @@ classes:
           to: {canonical: ~, type: point, default: [0, 0, 1], export_value: [0, 0, 1]}
           coneangle: {canonical: cutoff_angle, type: float, default: 30}
           conedeltaangle: {canonical: beam_width, type: float, default: 5, converter: spot.pbrt_delta_to_beam, args: [coneangle]}
-          power: {drop: "a target power is not converted (pbrt.md 7.3)"}
+          power: {canonical: ~, type: float, note: "folded into the intensity (emission.pbrt4_spot_power); never written"}
         approximate: "pbrt's spot falloff is smoothstep in cos, the canonical (Mitsuba) one linear in angle (VERIFIED.md: equal means)"
       - native: distant
         canonical: directional
         params:
           scale: {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [irradiance]}
-          L: {canonical: irradiance, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale]}
+          L: {canonical: irradiance, type: spectrum, default: 1, converter: emission.pbrt4_distant_illuminance, args: [scale, illuminance]}
           "@transform": {canonical: ~}
           from: {canonical: direction, type: point, default: [0, 0, 0], converter: light.pbrt_distant_direction,
                  args: [to, "@transform"], export_value: [0, 0, 0], note: "direction = CTM (to - from), as v3 (lights.cpp DistantLight::Create)"}
           to: {canonical: direction, type: point, default: [0, 0, 1], import: false}
-          illuminance: {drop: "a target illuminance is not converted (pbrt.md 7.3)"}
+          illuminance: {canonical: ~, type: float, note: "folded into the irradiance (emission.pbrt4_distant_illuminance); never written"}
       - native: infinite
         canonical: envmap
         when: "has_filename"
@@ -59,9 +60,9 @@ classes:
         canonical: constant
         params:
           scale: {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [radiance]}
-          L: {canonical: radiance, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale]}
+          L: {canonical: radiance, type: spectrum, default: 1, converter: emission.pbrt4_uniform_illuminance, args: [scale, illuminance]}
           "@transform": {canonical: ~}
-          illuminance: {drop: "a target illuminance is not converted (pbrt.md 7.3)"}
+          illuminance: {canonical: ~, type: float, note: "folded into the radiance (emission.pbrt4_uniform_illuminance); never written"}
           portal: {drop: "portals are a sampling aid with no counterpart"}
       - native: diffuse
         canonical: area

@@ -80,6 +80,7 @@ def test_v4_parameter_types_are_read_to_exact_values(tmp_path):
     ('Attribute "camera" "float fov" 30\n', ":3:11:", "Attribute target 'camera' unknown"),
     ('NamedMaterial "nowhere"\nShape "sphere"\n', ":4:1:", "named material 'nowhere' is not defined"),
     ('AttributeBegin\nShape "sphere"\n', ":3:1:", "AttributeBegin is not closed"),
+    ('Texture "t" "color" "constant"\n', ":3:13:", "texture type 'color' unknown (float or spectrum expected)"),
 ])
 def test_bad_input_is_a_located_parse_error(tmp_path, text, where, what):
     msg = error(tmp_path, HEAD + text)
@@ -89,6 +90,13 @@ def test_bad_input_is_a_located_parse_error(tmp_path, text, where, what):
 def test_world_only_directive_in_the_options_block_is_an_error(tmp_path):
     msg = error(tmp_path, 'Shape "sphere"\nWorldBegin\n')
     assert msg.endswith("scene.pbrt:1:1: 'Shape' is only allowed inside the world block"), msg
+
+
+def test_normal3_is_read_as_normal_with_a_warning(tmp_path):
+    s = read(tmp_path, HEAD + 'Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "normal3 N" [0 0 1 0 0 1 0 0 1]\n')
+    n = nodes(s, "shape")[0].params["N"]
+    assert n.type == "normal" and n.value.tolist() == [0, 0, 1, 0, 0, 1, 0, 0, 1]
+    assert len(s.extra["warnings"]) == 1 and "pbrt-v4 accepts only 'normal'" in s.extra["warnings"][0]
 
 
 def test_no_world_end_needed_and_world_end_is_reported(tmp_path):

@@ -284,3 +284,26 @@ def test_check_reports_a_syntax_error_as_one_problem(tmp_path):
     p.write_text('WorldBegin\nShape "sphere" "bool x" "true"\nWorldEnd\n')
     (problem,) = check_file(p)
     assert problem.endswith("v3.pbrt:2:25: bool parameter 'x' takes bare true or false in pbrt-v4, got string \"true\"")
+
+
+def test_power_and_illuminance_targets_fold_into_the_emission():
+    """pbrt-v4 lights.cpp: point x P/4pi, spot x P/k_e, distant x E, uniform infinite x E/pi (after normalisation)."""
+    assert conv("emission.pbrt4_point_power")({"rgb": [1, 2, 3]}, 1.0, 4 * math.pi) == {"rgb": pytest.approx([1, 2, 3])}
+    assert conv("emission.pbrt4_point_power")({"rgb": [1, 2, 3]}, 2.0, None) == {"rgb": [2.0, 4.0, 6.0]}
+    k_e = 2 * math.pi * ((1 - math.cos(math.radians(25))) + (math.cos(math.radians(25)) - math.cos(math.radians(30))) / 2)
+    assert conv("emission.pbrt4_spot_power")(1.0, 1.0, 10.0, 30.0, 5.0) == pytest.approx(10.0 / k_e, rel=1e-12)
+    assert conv("emission.pbrt4_distant_illuminance")({"rgb": [1, 1, 1]}, 0.5, 3.0) == {"rgb": [1.5, 1.5, 1.5]}
+    assert conv("emission.pbrt4_uniform_illuminance")(2.0, 1.0, math.pi) == pytest.approx(2.0)
+    bb = conv("emission.pbrt4_point_power")(conv("spectrum.pbrt4_blackbody")([3000]), 1.0, 8 * math.pi)
+    assert conv("emission.pbrt4_light_scale")(bb) == pytest.approx(2.0, rel=1e-12)  # luminance 1 x 8pi/4pi
+
+
+def test_a_v4_point_light_with_a_power_reads_to_its_intensity(tmp_path):
+    src = tmp_path / "p.pbrt"
+    src.write_text('WorldBegin\nTranslate 0 1 0\nLightSource "point" "rgb I" [ 1 1 1 ] "float power" 12.566370614359172 '
+                   '"point3 from" [ 1 0 0 ]\n')
+    (light,) = transpiler.load(src).tree["lights"]
+    assert light["params"]["intensity"] == {"rgb": pytest.approx([1.0, 1.0, 1.0])}
+    assert light["params"]["position"] == [1.0, 1.0, 0.0]
+    out = transpiler.save(transpiler.load(src), tmp_path / "o", "pbrt-v4")
+    assert "power" not in out.read_text() and check_file(out) == []

@@ -93,8 +93,52 @@ def pbrt4_normalized(v: Any, scale: Any = None) -> Any:
     return _times(v, s)
 
 
+def _target(v: Any, scale: Any, target: Any, k_e: float) -> Any:
+    """pbrt4_normalized, then x target / k_e when a target (power or illuminance) > 0 is given (lights.cpp)."""
+    base = pbrt4_normalized(v, scale)
+    if target is None or float(target) <= 0:
+        return base
+    value, reason = (base.value, base.reason) if isinstance(base, Approx) else (base, None)
+    out = _times(value, float(target) / k_e)
+    return Approx(out, reason) if reason else out
+
+
+@converter("emission.pbrt4_point_power", inverse="emission.pbrt4_unnormalized")
+def pbrt4_point_power(v: Any, scale: Any = None, power: Any = None) -> Any:
+    """pbrt-v4 point light I, scale and `power` P: the normalised intensity x P / 4pi when P > 0
+    (lights.cpp PointLight::Create k_e = 4 Pi; an rgb I keeps its own level, as pbrt-v4 does)."""
+    return _target(v, scale, power, 4.0 * np.pi)
+
+
+@converter("emission.pbrt4_spot_power", inverse="emission.pbrt4_unnormalized")
+def pbrt4_spot_power(v: Any, scale: Any = None, power: Any = None, coneangle: Any = 30.0,
+                     conedelta: Any = 5.0) -> Any:
+    """pbrt-v4 spot light I, scale and `power` P: x P / k_e, k_e = 2 pi ((1 - cosStart) + (cosStart - cosEnd) / 2),
+    cosEnd = cos(coneangle), cosStart = cos(coneangle - conedeltaangle) (lights.cpp SpotLight::Create)."""
+    c_end = np.cos(np.radians(30.0 if coneangle is None else float(coneangle)))
+    c_start = np.cos(np.radians((30.0 if coneangle is None else float(coneangle))
+                                - (5.0 if conedelta is None else float(conedelta))))
+    k_e = 2.0 * np.pi * ((1.0 - c_start) + (c_start - c_end) / 2.0)
+    if power is not None and float(power) > 0 and k_e <= 0:
+        raise ValueError("a spot light of zero cone angle cannot be given a power")
+    return _target(v, scale, power, float(k_e) if k_e > 0 else 1.0)
+
+
+@converter("emission.pbrt4_distant_illuminance", inverse="emission.pbrt4_unnormalized")
+def pbrt4_distant_illuminance(v: Any, scale: Any = None, illuminance: Any = None) -> Any:
+    """pbrt-v4 distant light L, scale and `illuminance` E: x E when E > 0 (lights.cpp DistantLight::Create)."""
+    return _target(v, scale, illuminance, 1.0)
+
+
+@converter("emission.pbrt4_uniform_illuminance", inverse="emission.pbrt4_unnormalized")
+def pbrt4_uniform_illuminance(v: Any, scale: Any = None, illuminance: Any = None) -> Any:
+    """pbrt-v4 uniform infinite light L, scale and `illuminance` E: x E / pi when E > 0 (lights.cpp
+    Light::Create "infinite", k_e = Pi)."""
+    return _target(v, scale, illuminance, float(np.pi))
+
+
 @converter("emission.pbrt4_unnormalized", inverse="emission.pbrt4_normalized")
-def pbrt4_unnormalized(v: Any, scale: Any = None) -> Any:
+def pbrt4_unnormalized(v: Any, *_: Any) -> Any:
     """Canonical emission to the pbrt-v4 light spectrum written next to `emission.pbrt4_light_scale`: rgb and numbers
     as they are, a blackbody as `blackbody [T]`, a sampled spectrum as its samples (pbrt.md 7.3)."""
     if isinstance(v, dict) and "blackbody" in v:

@@ -170,6 +170,8 @@ class _PbrtV3Reader:
     types = _TYPES_V3
     groups = _GROUP_V3
     truncate_integers = True
+    spectrum_texture_names: tuple[str, ...] = ("spectrum", "color")
+    texture_names_hint = "float, spectrum or color"
 
     def __init__(self, path: Path, dialect: str):
         self.path = path
@@ -817,11 +819,11 @@ class _PbrtV3Reader:
             return
         if dtok.value == "float":
             datatype, which = "float", "ftex"
-        elif dtok.value in ("spectrum", "color"):
+        elif dtok.value in self.spectrum_texture_names:
             datatype, which = "spectrum", "stex"
         else:
             raise self.lex.error(f"texture type '{dtok.value}' unknown "
-                                 "(float, spectrum or color expected)", dtok)
+                                 f"({self.texture_names_hint} expected)", dtok)
         self._resolve(params, "texture", datatype)
         node = Node("texture", ctok.value, params, self._loc(tok), transform=self.ctm[0],
                     extra={"datatype": datatype})
@@ -956,7 +958,7 @@ _TYPES_V4 = {
     "integer": "integer", "float": "float",
     "point2": "point2", "vector2": "vector2",
     "point3": "point", "vector3": "vector",
-    "normal": "normal", "normal3": "normal",
+    "normal": "normal", "normal3": "normal3",  # normal3: read as normal, with a warning
     "bool": "bool", "string": "string", "texture": "texture",
     "rgb": "rgb", "blackbody": "blackbody", "spectrum": "spectrum",
 }
@@ -1001,6 +1003,8 @@ class _PbrtV4Reader(_PbrtV3Reader):
     types = _TYPES_V4
     groups = _GROUP_V4
     truncate_integers = False
+    spectrum_texture_names = ("spectrum",)  # "color" is fatal in pbrt-v4 (scene.cpp Texture)
+    texture_names_hint = "float or spectrum"
 
     def __init__(self, path: Path, dialect: str):
         super().__init__(path, dialect)
@@ -1036,7 +1040,11 @@ class _PbrtV4Reader(_PbrtV3Reader):
     # -- parameters ------------------------------------------------------------
     def _params(self) -> dict[str, Param]:
         params = super()._params()
-        for p in params.values():
+        for name, p in params.items():
+            if p.type == "normal3":
+                p.type = "normal"
+                self._warn(f"parameter type 'normal3' of '{name}': pbrt-v4 accepts only 'normal' "
+                           "(paramdict.cpp); read as normal", p.loc, key=("normal3", name))
             if p.extra.pop("named", False):
                 p.type = "named"
         kind = _ATTRIBUTE_KIND.get(self.dtok.value) if self.dtok is not None else None
@@ -1051,6 +1059,8 @@ class _PbrtV4Reader(_PbrtV3Reader):
     def _convert(self, ptype: str, name: str, vtok: Token, items: list[Token] | None,
                  loc: Loc, extra: dict[str, Any]) -> Any:
         lex = self.lex
+        if ptype == "normal3":
+            ptype = "normal"
         if ptype == "bool":
             out = []
             for t in self._words(vtok, items):
