@@ -177,3 +177,13 @@ def test_cli_takes_the_envmap_options(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["convert", str(src), "--to", "mitsuba-0.6", "-o", str(tmp_path / "o2"), "--envmap-supersample", "x"])
     assert exc.value.code == 2
+
+
+def test_grey_and_rgba_maps_become_rgb_as_pbrt_v4_requires(tmp_path):
+    """pbrt-v4 lights.cpp: an ImageInfiniteLight image without R, G, B channels is fatal."""
+    grey = write(tmp_path / "grey.exr", sky()[:, :, :1])
+    e, detail = fb("envmap_to_equal_area")(envmap(grey), {"options": {}})
+    assert images.read_image(e["params"]["filename"]["file"]).pixels.shape[2] == 3 and "grey copied" in detail
+    rgba = write(tmp_path / "rgba.exr", np.concatenate([sky(), np.ones((H, W, 1), np.float32)], axis=2))
+    e, detail = fb("envmap_to_equal_area")(envmap(rgba), {"options": {}})
+    assert images.read_image(e["params"]["filename"]["file"]).pixels.shape[2] == 3 and "alpha dropped" in detail

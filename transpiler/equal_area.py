@@ -39,12 +39,18 @@ Differences from pbrt's code, on purpose:
   `RemapPixelCoords` maps it onto pixel 1: `p[0] = -p[0]`); pbrt only ever looks up
   in-range texels for an infinite light, so this only affects our bilinear reads.
 
-Resampling is a box filter over the output texel's solid angle (s x s stratified
-samples, uniform in solid angle), each sample a bilinear read of the source.
-The totals (integral of L over the sphere) of a sharp map move by up to ~1% with
-bilinear reads (the hat function's integral differs from a texel's solid angle,
-most at the poles), so by default the result is rescaled per channel to keep the
-source's total exactly; the factor is returned in `Resampled`.
+Resampling (figures from tests/test_equal_area.py, 64x32 maps, 4x4 supersampling):
+- lat-long -> equal-area is a normalised splat: each source texel is cut into pieces
+  of equal solid angle, each spread bilinearly over the output texels around it,
+  each output texel the mean of what reached it. Point-sampling the source instead
+  (what imgtool does, through a Gaussian) misses or multiplies the thin polar texels:
+  a single bright texel in a polar row moved the total by -12% to +43% at 4x4 samples;
+  the splat keeps it within 0.5% and a constant map exactly constant.
+- equal-area -> lat-long is a gather: s x s samples per output texel, uniform in solid
+  angle, each a bilinear read of the (uniformly parameterised) square map.
+Both then rescale each channel so that the total radiance (the integral of L over the
+sphere, texel values times solid angles) equals the source's exactly; `Resampled`
+returns the factor and the change before it (below 0.02% for smooth maps).
 """
 from __future__ import annotations
 
@@ -80,9 +86,10 @@ __all__ = [
 ]
 
 DEFAULT_SUPERSAMPLE = 4
-"""4 x 4 samples per output texel: each output texel then averages bilinear reads
-spaced a quarter texel apart, so a source texel of the same size is covered by
-about 16 samples; smooth maps keep their total within 1e-4 before renormalising."""
+"""s = 4: lat-long -> equal-area cuts source texels into pieces at most 1/4 of an output
+texel wide (so every output texel gathers about 16 or more); equal-area -> lat-long takes
+4 x 4 samples per output texel. A sharp texel then keeps its energy within 0.5% before
+renormalising (0.12% at s = 8), a smooth map within 0.01%; a 2048x1024 map takes ~25 s."""
 
 _CHUNK = 1 << 19  # samples evaluated per numpy block (bounds memory at ~100 MB)
 
@@ -530,13 +537,14 @@ def latlong_to_equal_area(img: ArrayLike, resolution: int | None = None,
     """A lat-long map in pbrt-v3's light-space convention (H, W, C) to the square (R, R, C)
     equal-area map pbrt-v4's ImageInfiniteLight reads, such that every light-space
     direction gets the radiance the lat-long map gives it: what `imgtool makeequiarea`
-    does (src/pbrt/cmd/imgtool.cpp), with a box filter instead of its Gaussian so that
-    the total is kept.
+    does (src/pbrt/cmd/imgtool.cpp, with Gaussian-filtered point samples), here by an
+    area-weighted splat so that polar texels keep their energy and the total is kept.
 
     resolution: R; None = default_equal_area_resolution (the same texel count).
-    supersample: s x s stratified samples per output texel, each a bilinear read of
-    the source (wrap in u, clamp at the poles). renormalize: rescale each channel so
-    that the total radiance equals the source's (total_radiance_latlong)."""
+    supersample: s; the source is cut into pieces at most 1/s of an output texel wide
+    (about s x s or more per output texel), spread with bilinear weights (octahedral
+    wrap across the square's edges). renormalize: rescale each channel so that the
+    total radiance equals the source's (total_radiance_latlong)."""
     return resample_latlong_to_equal_area(img, resolution, supersample, renormalize).image
 
 
