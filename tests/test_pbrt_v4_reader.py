@@ -240,3 +240,12 @@ def test_every_corpus_v4_scene_with_its_files_reads():
     for r in rows:
         s = read_pbrt(CORPUS / r["path"], "pbrt-v4")
         assert nodes(s, "camera") and nodes(s, "shape"), r["path"]
+
+
+def test_detect_reads_gzipped_pbrt(tmp_path):
+    import gzip
+
+    p = tmp_path / "s.pbrt.gz"
+    p.write_bytes(gzip.compress(b'Film "rgb"\nWorldBegin\nShape "sphere"\n'))
+    assert formats.detect(p) == "pbrt-v4"
+    assert len(nodes(read_pbrt(p, "pbrt-v4"), "shape")) == 1
