@@ -193,7 +193,18 @@ classes:
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
 
-      # Lambertian reflection and transmission; `scale` multiplies both (materials.cpp), folded into them.
+      # Lambertian reflection and transmission; `scale` multiplies both (materials.cpp): folded into constant
+      # values; kept as canonical `scale` when one of them is a texture (the product cannot be written).
+      - native: diffusetransmission
+        canonical: difftrans
+        when: "is_texture(reflectance) or is_texture(transmittance)"
+        export_when: "has_scale"
+        params:
+          scale: {canonical: scale, type: float, default: 1}
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.25}
+          transmittance: {canonical: transmittance, type: spectrum, default: 0.25}
+          displacement: {wrap: bumpmap, canonical: map, type: float_texture}
+          normalmap: {wrap: normalmap, canonical: filename, type: image}
       - native: diffusetransmission
         canonical: difftrans
         export_when: "has_reflectance"

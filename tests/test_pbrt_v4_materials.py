@@ -331,3 +331,14 @@ def test_sampled_spectrum_eta_becomes_its_value_at_587nm(tmp_path):
     g = s.tree["materials"]["g"]["params"]
     assert g["int_ior"] == pytest.approx(1.6 - 0.2 * (187.6 / 400))
     assert any(e.param == "eta" and e.status == "approximated" for e in s.report.entries)
+
+
+def test_diffusetransmission_scale_on_a_texture_is_kept(tmp_path):
+    s = v4(tmp_path, 'Texture "t" "spectrum" "constant" "rgb value" [ 0.5 0.5 0.5 ]\n'
+                     'MakeNamedMaterial "dt" "string type" "diffusetransmission" "texture reflectance" "t" '
+                     '"texture transmittance" "t" "float scale" [ 0.5 ]')
+    p = s.tree["materials"]["dt"]["params"]
+    assert p == {"scale": 0.5, "reflectance": {"texture": "t"}, "transmittance": {"texture": "t"}}
+    assert not [e for e in s.report.entries if e.status in ("approximated", "dropped")]
+    nodes, _ = export(s)
+    assert pv(nodes["dt"], "scale") == 0.5 and pv(nodes["dt"], "reflectance") == {"texture": "t"}

@@ -363,7 +363,8 @@ class Importer:
         names = {}
         for k, p in node.params.items():
             v = p.value
-            names[k] = v if isinstance(v, (int, float, str, bool)) else ({"texture": v} if p.type == "texture" else True)
+            # A texture reference is {"texture": name} (so `is_texture(x)` holds in `when`), not its bare name.
+            names[k] = {"texture": v} if p.type == "texture" else (v if isinstance(v, (int, float, str, bool)) else True)
         return names
 
 
