@@ -17,19 +17,32 @@ import transpiler
 
 mi = pytest.importorskip("mitsuba")
 
-SIZE, SPP = 64, 64  # 64 = 4^3: Mitsuba 3's ldsampler (our sobol replacement) keeps it unrounded
+SIZE, SPP = 64, 256  # 256 = 4^4: Mitsuba 3's ldsampler (our sobol replacement) keeps it unrounded
 
 PAIRS = [("cornell-box", "lahagemann__pbr_scene_converter/test_files/mitsuba/cornell-box.xml",
-          "gonsolo__bitterli/cornell-box/mitsuba/scene_v3.xml"),
+          "gonsolo__bitterli/cornell-box/mitsuba/scene_v3.xml", {}),
          # Bitterli's pbrt-v3 version of the same box: the camera handedness flip, pbrt's fov axis,
          # the area light's L and the twosided matte materials are all checked by this render
          ("cornell-box-from-pbrt-v3", "lahagemann__pbr_scene_converter/test_files/pbrt/cornell-box.pbrt",
-          "gonsolo__bitterli/cornell-box/mitsuba/scene_v3.xml")]
+          "gonsolo__bitterli/cornell-box/mitsuba/scene_v3.xml", {}),
+         # and its pbrt-v4 version (v4 syntax and light units), which differs from the Mitsuba 3 one in
+         # two named ways: its author cut maxdepth from 65 to 4 (a "gonsolo 65" comment in the file), so
+         # the reference renders with max_depth 5 (= 4 + 1); and it filters pixels with a gaussian where
+         # the Mitsuba 3 version has a tent (visible at the edges of the directly seen light), so our
+         # output gets the reference's tent before rendering.
+         ("cornell-box-from-pbrt-v4", "gonsolo__bitterli/cornell-box/pbrt/scene-v4.pbrt",
+          "gonsolo__bitterli/cornell-box/mitsuba/scene_v3.xml", {"max_depth": 5, "rfilter": "tent"})]
 
 
-def _small(xml) -> str:
-    """Our converted file with its film set to SIZE x SIZE (the scene itself untouched)."""
+def _small(xml, rfilter: str | None = None) -> str:
+    """Our converted file with its film set to SIZE x SIZE (the scene itself untouched), and
+    the reference's pixel filter where the pair's scenes differ in it."""
     tree = etree.parse(str(xml))
+    if rfilter is not None:
+        for el in tree.xpath("//film/rfilter"):
+            el.attrib["type"] = rfilter
+            for child in list(el):
+                el.remove(child)
     for name in ("width", "height", "crop_width", "crop_height"):
         for el in tree.xpath(f"//film/integer[@name='{name}']"):
             el.set("value", str(SIZE))
@@ -38,13 +51,14 @@ def _small(xml) -> str:
     return str(dest)
 
 
-@pytest.mark.parametrize("name,ours_src,theirs", PAIRS, ids=[p[0] for p in PAIRS])
-def test_converted_scene_renders_like_the_official_mitsuba3_version(name, ours_src, theirs, tmp_path):
+@pytest.mark.parametrize("name,ours_src,theirs,ref_args", PAIRS, ids=[p[0] for p in PAIRS])
+def test_converted_scene_renders_like_the_official_mitsuba3_version(name, ours_src, theirs, ref_args, tmp_path):
     need_corpus()
     mi.set_variant("scalar_rgb")
     out, _ = transpiler.convert(CORPUS / ours_src, tmp_path / "out", "mitsuba-3")
-    ours = mi.load_file(_small(out))
-    ref = mi.load_file(str(CORPUS / theirs), resx=SIZE, resy=SIZE, spp=SPP)
+    ref_args = dict(ref_args)
+    ours = mi.load_file(_small(out, ref_args.pop("rfilter", None)))
+    ref = mi.load_file(str(CORPUS / theirs), resx=SIZE, resy=SIZE, spp=SPP, **ref_args)
     a = np.asarray(mi.render(ours, spp=SPP, seed=0))
     r0 = np.asarray(mi.render(ref, spp=SPP, seed=0))
     r1 = np.asarray(mi.render(ref, spp=SPP, seed=1))
