@@ -134,6 +134,11 @@ def sphere_to_square(d: ArrayLike) -> np.ndarray:
     x = np.where(ok, d[..., 0] / safe_n, 0.0)
     y = np.where(ok, d[..., 1] / safe_n, 0.0)
     z = np.where(ok, d[..., 2] / safe_n, 1.0)
+    return np.stack(_unit_to_square(x, y, z), axis=-1)
+
+
+def _unit_to_square(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """sphere_to_square for components of unit vectors, as (u, v)."""
     ax, ay, az = np.abs(x), np.abs(y), np.abs(z)
     r = np.sqrt((ax * ax + ay * ay) / (1.0 + np.minimum(az, 1.0)))  # sqrt(1 - |z|), stable at the poles
     a, b = np.maximum(ax, ay), np.minimum(ax, ay)
@@ -146,7 +151,7 @@ def sphere_to_square(d: ArrayLike) -> np.ndarray:
     u, v = np.where(south, 1.0 - v, u), np.where(south, 1.0 - u, v)
     u = np.copysign(u, x)
     v = np.copysign(v, y)
-    return np.stack([0.5 * (u + 1.0), 0.5 * (v + 1.0)], axis=-1)
+    return 0.5 * (u + 1.0), 0.5 * (v + 1.0)
 
 
 def wrap_equal_area_square(uv: ArrayLike) -> np.ndarray:
@@ -244,6 +249,16 @@ def _octahedral_remap(px: np.ndarray, py: np.ndarray, res: int) -> tuple[np.ndar
     """Integer texel indices up to one texel outside the square, folded back by the
     octahedral wrap (pbrt-v4 src/pbrt/util/image.h `RemapPixelCoords`, OctahedralSphere;
     here pixel -1 mirrors onto pixel 0, the texel its footprint mirrors onto)."""
+    outside = (px < 0) | (px >= res) | (py < 0) | (py >= res)
+    if not outside.any():
+        return px, py
+    px, py = px.copy(), py.copy()
+    px[outside], py[outside] = _octahedral_fold(px[outside], py[outside], res)
+    return px, py
+
+
+def _octahedral_fold(px: np.ndarray, py: np.ndarray, res: int) -> tuple[np.ndarray, np.ndarray]:
+    """The fold itself, for indices known to lie outside the square."""
     lo, hi = px < 0, px >= res
     px = np.where(lo, -1 - px, np.where(hi, 2 * res - 1 - px, px))
     py = np.where(lo | hi, res - 1 - py, py)
@@ -457,25 +472,23 @@ def resample_latlong_to_equal_area(img: ArrayLike, resolution: int | None = None
             z = edges[rows][:, None] - dz[:, None] * fz[None, :]  # (n, kz), uniform in z
             st = np.sqrt(np.maximum(1.0 - z * z, 0.0))
             shape = (len(rows), kz, w, int(k))
-            d = np.stack([np.broadcast_to(st[:, :, None, None] * cp[None, None], shape),
-                          np.broadcast_to(st[:, :, None, None] * sp[None, None], shape),
-                          np.broadcast_to(z[:, :, None, None], shape)], axis=-1)
-            uv = sphere_to_square(d)
+            stb = st[:, :, None, None]
+            u, v = _unit_to_square(stb * cp[None, None], stb * sp[None, None], np.broadcast_to(z[:, :, None, None], shape))
             piece = dz * (dphi / (kz * k))  # solid angle of one piece, per row
-            x = uv[..., 0] * res - 0.5
-            y = uv[..., 1] * res - 0.5
+            x = u * res - 0.5
+            y = v * res - 0.5
             x0, y0 = np.floor(x), np.floor(y)
-            fx, fy = x - x0, y - y0
-            x0, y0 = x0.astype(np.int64), y0.astype(np.int64)
+            fx, fy = (x - x0).ravel(), (y - y0).ravel()
+            x0, y0 = x0.astype(np.int64).ravel(), y0.astype(np.int64).ravel()
             omega = np.broadcast_to(piece[:, None, None, None], shape).ravel()
             radiance = np.broadcast_to(a[rows][:, None, :, None, :], shape + (c,)).reshape(-1, c)
-            idx = np.concatenate([(py * res + px).ravel() for px, py in
+            idx = np.concatenate([py * res + px for px, py in
                                   (_octahedral_remap(x0 + ox, y0 + oy, res) for ox, oy in ((0, 0), (1, 0), (0, 1), (1, 1)))])
-            wts = np.concatenate([((1 - fx) * (1 - fy)).ravel(), (fx * (1 - fy)).ravel(),
-                                  ((1 - fx) * fy).ravel(), (fx * fy).ravel()]) * np.tile(omega, 4)
-            weight_acc += np.bincount(idx, weights=wts, minlength=res * res)
+            gx, gy = 1.0 - fx, 1.0 - fy
+            wts = (np.stack([gx * gy, fx * gy, gx * fy, fx * fy]) * omega[None, :])  # (4, N)
+            weight_acc += np.bincount(idx, weights=wts.ravel(), minlength=res * res)
             for ch in range(c):
-                energy_acc[ch] += np.bincount(idx, weights=wts * np.tile(radiance[:, ch], 4), minlength=res * res)
+                energy_acc[ch] += np.bincount(idx, weights=(wts * radiance[None, :, ch]).ravel(), minlength=res * res)
     reached = weight_acc > 0.0
     out = np.where(reached[:, None], energy_acc.T / np.where(reached, weight_acc, 1.0)[:, None], 0.0)
     if not reached.all():  # only when the split was capped (a huge upsampling): bilinear reads there
@@ -521,11 +534,9 @@ def resample_equal_area_to_latlong(img: ArrayLike, width: int | None = None, hei
         z = edges[j0:j1, None] + (edges[j0 + 1:j1 + 1, None] - edges[j0:j1, None]) * offs[None, :]  # (n, s)
         st = np.sqrt(np.maximum(1.0 - z * z, 0.0))
         shape = (j1 - j0, s, w, s)
-        d = np.stack([np.broadcast_to(st[:, :, None, None] * cp[None, None], shape),
-                      np.broadcast_to(st[:, :, None, None] * sp[None, None], shape),
-                      np.broadcast_to(z[:, :, None, None], shape)], axis=-1)
-        uv = sphere_to_square(d)
-        out[j0:j1] = _bilerp_equal_area(a, uv[..., 0], uv[..., 1]).mean(axis=(1, 3))
+        stb = st[:, :, None, None]
+        u, v = _unit_to_square(stb * cp[None, None], stb * sp[None, None], np.broadcast_to(z[:, :, None, None], shape))
+        out[j0:j1] = _bilerp_equal_area(a, u, v).mean(axis=(1, 3))
     total_in = total_radiance_equal_area(a)
     total_raw = np.einsum("h,hwc->c", latlong_solid_angles(h, w), out)
     factor = _renormalise(out, total_in, total_raw, renormalize)
