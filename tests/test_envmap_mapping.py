@@ -132,7 +132,7 @@ def _as_equal_area(scene, tmp_path):
     return light
 
 
-@pytest.mark.parametrize("target", ["pbrt-v3", "mitsuba-0.6"])
+@pytest.mark.parametrize("target", ["pbrt-v3", "mitsuba-0.6", "mitsuba-3"])
 def test_an_equal_area_envmap_is_resampled_on_export(tmp_path, target):
     scene = transpiler.load(_v3_scene(tmp_path))
     light = _as_equal_area(scene, tmp_path)

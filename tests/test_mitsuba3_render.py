@@ -69,3 +69,38 @@ def test_converted_scene_renders_like_the_official_mitsuba3_version(name, ours_s
     assert a.shape == r0.shape == (SIZE, SIZE, 3)
     assert diff <= noise, "the converted scene differs from the official one by more than the noise"
     assert abs(a.mean() - r1.mean()) <= 0.02 * r1.mean()
+
+
+VIEWS = [("1,0,0", "0,1,0"), ("0,0,-1", "0,1,0"), ("0,1,0", "0,0,1")]
+
+
+@pytest.mark.parametrize("target,up", VIEWS, ids=["+x", "-z", "+y"])
+def test_an_envmap_through_pbrt_v4_equal_area_renders_the_same_in_mitsuba3(target, up, tmp_path):
+    """A lat-long envmap (with one bright patch) as a Mitsuba 3 envmap, converted to pbrt-v4 (square
+    equal-area map, pbrt light transform) and back to Mitsuba 3 (lat-long again): Mitsuba 3 renders
+    the same view of it, mean within 1% and per pixel within the resampling's blur. (VERIFIED.md
+    checked the same frame against pbrt-v4 itself.)"""
+    from transpiler import images
+
+    mi.set_variant("scalar_rgb")
+    h, w = 64, 128
+    v, u = np.meshgrid((np.arange(h) + 0.5) / h, (np.arange(w) + 0.5) / w, indexing="ij")
+    sky = np.stack([0.5 + 0.4 * np.sin(2 * np.pi * u), 0.5 + 0.4 * np.cos(np.pi * v),
+                    0.3 + 0.2 * np.sin(4 * np.pi * u) * np.sin(np.pi * v)], -1).astype(np.float32)
+    sky[10:14, 30:36] = 20.0
+    images.write_image(images.Image(sky, "linear", 32, "exr"), tmp_path / "sky.exr")
+    (tmp_path / "ref.xml").write_text(
+        '<scene version="3.0.0"><integrator type="path"/><emitter type="envmap"><string name="filename" '
+        f'value="sky.exr"/></emitter><sensor type="perspective"><float name="fov" value="90"/><transform '
+        f'name="to_world"><lookat origin="0,0,0" target="{target}" up="{up}"/></transform><film type="hdrfilm">'
+        '<integer name="width" value="16"/><integer name="height" value="16"/></film></sensor></scene>')
+    v4, _ = transpiler.convert(tmp_path / "ref.xml", tmp_path / "v4", "pbrt-v4")
+    assert "equal_area" in v4.read_text()
+    back, _ = transpiler.convert(v4, tmp_path / "back", "mitsuba-3")
+    a = np.asarray(mi.render(mi.load_file(str(tmp_path / "ref.xml")), spp=16))
+    b = np.asarray(mi.render(mi.load_file(str(back)), spp=16))
+    print(f"\nview {target}: mean {a.mean():.4f} -> {b.mean():.4f}, mean |diff| {np.abs(a - b).mean() / a.mean():.2%}")
+    assert b.mean() == pytest.approx(a.mean(), rel=0.01)
+    # Two resamplings (to a 91x91 square and back) blur the 4x6-texel patch: up to 5% per pixel
+    # where it is in view; a wrong orientation would put the patch elsewhere (tens of percent).
+    assert np.abs(a - b).mean() <= 0.10 * a.mean()
