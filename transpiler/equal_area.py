@@ -32,8 +32,9 @@ lat-long map converted here is what `imgtool makeequiarea` would produce
 
 Differences from pbrt's code, on purpose:
 - sphere_to_square uses the exact arctangent where pbrt-v4 uses a 6th-degree
-  minimax polynomial; the two agree to a few 1e-7 in uv, far below a texel, and
-  the exact form makes the round trip exact to rounding.
+  minimax polynomial; the two differ by at most 4e-6 in phi * 2 / pi (the
+  polynomial's constant term), 2e-6 in uv, far below a texel, and the exact form
+  makes the round trip exact to rounding.
 - 1 - |z| is computed as (x^2 + y^2) / (1 + |z|), which keeps precision at the poles.
 - The integer octahedral wrap mirrors pixel -1 onto pixel 0 (pbrt-v4's
   `RemapPixelCoords` maps it onto pixel 1: `p[0] = -p[0]`); pbrt only ever looks up
@@ -124,7 +125,7 @@ def sphere_to_square(d: ArrayLike) -> np.ndarray:
     (normalised here; a zero vector counts as +z) to points of [0,1]^2 (..., 2).
 
     The exact inverse of square_to_sphere (pbrt approximates the arctangent by a
-    polynomial; the difference is below 1e-6 in uv)."""
+    polynomial; the difference is at most 2e-6 in uv)."""
     d = np.asarray(d, dtype=np.float64)
     if d.shape[-1:] != (3,):
         raise ValueError(f"sphere_to_square expects (..., 3) directions, got shape {d.shape}")
