@@ -342,3 +342,50 @@ def test_diffusetransmission_scale_on_a_texture_is_kept(tmp_path):
     assert not [e for e in s.report.entries if e.status in ("approximated", "dropped")]
     nodes, _ = export(s)
     assert pv(nodes["dt"], "scale") == 0.5 and pv(nodes["dt"], "reflectance") == {"texture": "t"}
+
+
+def test_textured_alpha_is_written_without_remapping(tmp_path):
+    s = mitsuba(tmp_path, '<texture type="checkerboard" id="t"/>'
+                          '<bsdf type="roughconductor" id="c"><ref name="alpha" id="t"/>'
+                          '<string name="distribution" value="ggx"/></bsdf>')
+    nodes, report = export(s)
+    assert pv(nodes["c"], "remaproughness") is False and pv(nodes["c"], "roughness") == {"texture": "t"}
+    assert not [e for e in report.entries if e.status == "approximated" and e.param == "alpha_u,alpha_v"]
+
+
+ROUND_TRIP = """Texture "ck" "spectrum" "checkerboard" "float uscale" [ 4 ] "rgb tex1" [ 1 0 0 ]
+Texture "bump" "float" "fbm" "integer octaves" [ 4 ]
+MakeNamedMaterial "d" "string type" "diffuse" "texture reflectance" "ck" "texture displacement" "bump"
+MakeNamedMaterial "cu" "string type" "conductor" "float roughness" [ 0.09 ]
+MakeNamedMaterial "au" "string type" "conductor" "spectrum eta" "metal-Au-eta" "spectrum k" "metal-Au-k" "float uroughness" [ 0.01 ] "float vroughness" [ 0.04 ]
+MakeNamedMaterial "refl" "string type" "conductor" "rgb reflectance" [ 0.8 0.8 0.8 ]
+MakeNamedMaterial "g" "string type" "dielectric" "spectrum eta" "glass-BK7" "float roughness" [ 0.25 ]
+MakeNamedMaterial "g2" "string type" "dielectric" "float eta" [ 1.33 ] "bool remaproughness" false "float roughness" [ 0.3 ]
+MakeNamedMaterial "cd" "string type" "coateddiffuse" "rgb reflectance" [ 0.2 0.3 0.4 ] "float roughness" [ 0.04 ] "float thickness" [ 0.1 ]
+MakeNamedMaterial "cc" "string type" "coatedconductor" "float interface.roughness" [ 0.01 ] "spectrum conductor.eta" "metal-Ag-eta" "spectrum conductor.k" "metal-Ag-k"
+MakeNamedMaterial "dt" "string type" "diffusetransmission" "float scale" [ 2 ] "rgb transmittance" [ 0.3 0.3 0.3 ]
+MakeNamedMaterial "mx" "string type" "mix" "string materials" [ "d" "cu" ] "float amount" [ 0.25 ]
+MakeNamedMaterial "ss" "string type" "subsurface" "string name" "Skin1"
+MakeNamedMaterial "hr" "string type" "hair" "float eumelanin" [ 0.3 ]
+MakeNamedMaterial "if" "string type" "interface"
+NamedMaterial "mx"
+Shape "sphere"
+"""
+
+
+def test_pbrt_v4_round_trip_keeps_every_material(tmp_path):
+    from transpiler.pbrt4_check import check_file
+
+    a = v4(tmp_path, ROUND_TRIP)
+    out = transpiler.save(a, tmp_path / "out", "pbrt-v4")
+    assert check_file(out) == []
+    b = transpiler.load(out, "pbrt-v4")
+    for mid in ("d", "cu", "au", "refl", "g", "g2", "cd", "cc", "dt", "mx", "ss", "hr", "if"):
+        ma, mb = inner(a.tree, mid), inner(b.tree, mid)
+        assert ma["type"] == mb["type"], mid
+        assert ma["params"].keys() == mb["params"].keys(), mid
+        for k, v in ma["params"].items():
+            if isinstance(v, dict) and "ref" in v:
+                continue  # inner ids are generated
+            assert equal(v, mb["params"][k], 1e-12), (mid, k, v, mb["params"][k])
+    assert not [e for e in b.report.entries if e.status in ("approximated", "dropped") and "material" in e.element]

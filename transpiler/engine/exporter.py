@@ -341,7 +341,8 @@ class Exporter:
                 return None if med is None else {"medium": med}
         if isinstance(value, list) and value and all(isinstance(x, dict) and "ref" in x for x in value):
             # A list of material references (pbrt-v4 mix `materials`): each is exported, the list holds their names.
-            return [self.material(x["ref"]) for x in value]
+            names = [self.material(x["ref"]) for x in value]
+            return None if any(n is None for n in names) else names  # never a name 'None'; the drop is reported
         return value
 
     def _native_arg(self, node: Node, name: str) -> Any:
