@@ -139,6 +139,20 @@ def test_import_reads_the_file_like_include(tmp_path):
     assert error(tmp_path, HEAD + 'Import "missing.pbrt"\n').endswith(":3:1: cannot open included file 'missing.pbrt'")
 
 
+def test_import_starts_from_a_copy_of_the_state_and_keeps_its_names(tmp_path):
+    (tmp_path / "part.pbrt").write_text('Translate 0 0 5\nMakeNamedMaterial "red" "string type" "diffuse"\n'
+                                        'NamedMaterial "red"\nShape "disk"\n')
+    s = read(tmp_path, HEAD + 'Translate 1 0 0\nImport "part.pbrt"\nShape "sphere"\nNamedMaterial "red"\nShape "disk"\n')
+    part, sphere, disk = nodes(s, "shape")
+    assert part.transform[:3, 3].tolist() == [1, 0, 5] and part.children["bsdf"] == "red"
+    assert sphere.transform[:3, 3].tolist() == [1, 0, 0]  # the Translate inside the import did not come back
+    assert sphere.children["bsdf"] == "_default_material"  # nor did its NamedMaterial
+    assert disk.children["bsdf"] == "red"  # but the material it defined is global
+    (tmp_path / "open.pbrt").write_text('AttributeBegin\nShape "disk"\n')
+    msg = error(tmp_path, HEAD + 'Import "open.pbrt"\n')
+    assert msg.endswith("open.pbrt:1:1: AttributeBegin is not closed at the end of the imported file"), msg
+
+
 def test_named_materials_are_global_and_may_be_used_before_they_are_defined(tmp_path):
     s = read(tmp_path, HEAD + 'NamedMaterial "late"\nShape "sphere"\n'
                               'AttributeBegin\nMakeNamedMaterial "late" "string type" "diffuse"\nAttributeEnd\n'

@@ -991,6 +991,23 @@ _ATTRIBUTE_KIND = {"Shape": "shape", "LightSource": "light", "AreaLightSource": 
 _WORLD_ONLY_V4 = (_WORLD_ONLY - {"TransformBegin", "TransformEnd", "WorldEnd"}) | {"Import"}
 
 
+_IMPORT_END = "\x00ImportEnd"  # a token no file can contain: the end of an Import-ed file
+
+
+class _ImportLexer(Lexer):
+    """The lexer of an `Import`ed file: at its end it hands out one `_IMPORT_END` word, so the
+    reader restores the graphics state the file started from (pbrt-v4 scene.cpp Import)."""
+
+    _ended = False
+
+    def next(self) -> Token | None:
+        tok = super().next()
+        if tok is None and not self._ended:
+            self._ended = True
+            return Token(WORD, _IMPORT_END, len(self.text))
+        return tok
+
+
 class _PbrtV4Reader(_PbrtV3Reader):
     """pbrt-v4 syntax on top of the v3 graphics state (pbrt.md 0, 1; src/pbrt/parser.cpp, scene.cpp).
 
@@ -1014,7 +1031,8 @@ class _PbrtV4Reader(_PbrtV3Reader):
         self.scene.extra["options"] = {}
         self.scene.extra["color_spaces"] = []
         self.handlers.update({
-            "Import": self._include, "ColorSpace": self._color_space, "Option": self._option,
+            "Import": self._import, _IMPORT_END: self._import_end,
+            "ColorSpace": self._color_space, "Option": self._option,
             "Attribute": self._attribute,
         })
 
@@ -1131,6 +1149,20 @@ class _PbrtV4Reader(_PbrtV3Reader):
             self._pending_materials.append((node, name))
 
     # -- v4 directives -------------------------------------------------------------
+    def _import(self, tok: Token) -> None:
+        """Import: the file starts from a copy of the graphics state and its changes do not come back
+        (like Include inside AttributeBegin/End); names it defines are global (pbrt.md 1.4)."""
+        self._allowed(tok)
+        self._push(tok, "Import", True)
+        self._include(tok)
+        self.lex.__class__ = _ImportLexer
+
+    def _import_end(self, tok: Token) -> None:
+        f = self.stack[-1] if self.stack else None
+        if f is not None and f.kind != "Import":
+            raise ParseError(f"{f.kind} is not closed at the end of the imported file", f.loc)
+        self._pop(tok, "Import")
+
     def _attribute(self, tok: Token) -> None:
         ttok = self._string_arg()
         target = ttok.value
