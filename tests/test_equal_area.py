@@ -247,3 +247,24 @@ def test_tiny_and_explicit_sizes():
 def test_upsampling_far_beyond_the_source_reaches_every_texel():
     out = ea.latlong_to_equal_area(np.ones((2, 4, 1)), resolution=300, supersample=2)
     assert np.isfinite(out).all() and np.allclose(out, 1, rtol=1e-5)
+
+
+def test_no_half_texel_shift_either_way():
+    """Texel centres at (i + .5) / R and (i + .5) / W: the error of a linear map projected on
+    the direction one texel step moves is zero (a half-texel slip would give 0.5)."""
+    img = (1 + latlong_centres()).astype(np.float32)
+    out = ea.latlong_to_equal_area(img)
+    rows, cols = np.meshgrid(np.arange(R), np.arange(R), indexing="ij")
+    err = out - (1 + equal_area_centres())
+    inner = (slice(1, -1), slice(1, -1))
+    for step in ((0, 0.5), (0.5, 0)):
+        dd = (ea.equal_area_texel_direction(rows + step[0], cols + step[1], R)
+              - ea.equal_area_texel_direction(rows - step[0], cols - step[1], R))
+        shift = (err * dd).sum(-1)[inner].sum() / (dd * dd).sum(-1)[inner].sum()
+        assert abs(shift) < 0.01
+    back = ea.equal_area_to_latlong(out, W, H)
+    rows, cols = np.meshgrid(np.arange(H), np.arange(W), indexing="ij")
+    for step in ((0, 0.5), (0.5, 0)):
+        dd = (ea.latlong_texel_direction(rows + step[0], cols + step[1], H, W)
+              - ea.latlong_texel_direction(rows - step[0], cols - step[1], H, W))
+        assert abs(((back - img) * dd).sum() / (dd * dd).sum()) < 0.01
