@@ -389,3 +389,58 @@ def test_pbrt_v4_round_trip_keeps_every_material(tmp_path):
                 continue  # inner ids are generated
             assert equal(v, mb["params"][k], 1e-12), (mid, k, v, mb["params"][k])
     assert not [e for e in b.report.entries if e.status in ("approximated", "dropped") and "material" in e.element]
+
+
+# -- fallbacks_v4 on hand-built canonical elements ------------------------------------------------------------
+
+def fb(name):
+    return converters.get(f"fallback_v4.{name}").func
+
+
+def mat(type_, id_=None, **params):
+    return {"class": "material", "type": type_, "id": id_, "params": params}
+
+
+def test_fallback_plastic_additive_keeps_kd_and_alpha():
+    out, detail = fb("plastic_additive_to_coateddiffuse")(mat("plastic_additive", "p", diffuse_reflectance=0.25,
+                                                             specular_reflectance=0.25, alpha=0.4621), {})
+    assert out["type"] == "plastic" and out["params"]["diffuse_reflectance"] == 0.25
+    assert out["params"]["alpha"] == pytest.approx(0.4621) and out["params"]["int_ior"] == 1.5
+    assert out["params"]["nonlinear"] is True and "Ks 0.25 dropped" in detail
+
+
+def test_fallback_substrate_ior_from_ks_and_anisotropy_kept():
+    out, detail = fb("substrate_to_coateddiffuse")(mat("substrate", "s", diffuse_reflectance=0.5,
+                                                       specular_reflectance=0.04, alpha_u=0.1, alpha_v=0.4), {})
+    assert out["params"]["int_ior"] == pytest.approx(1.5)
+    assert (out["params"]["alpha_u"], out["params"]["alpha_v"]) == (0.1, 0.4)
+    assert out["params"]["alpha"] == pytest.approx(0.2)
+
+
+def test_fallback_coating_over_twosided_conductor_and_over_other():
+    scene = {"materials": {"ts": mat("twosided", "ts", bsdf={"ref": "c"}),
+                           "c": mat("conductor", "c", eta={"named": "metal-Au-eta"}, k={"named": "metal-Au-k"},
+                                    alpha_u=0.2, alpha_v=0.2),
+                           "g": mat("dielectric", "g", int_ior=1.5)}}
+    out, _ = fb("coating_to_coated")(mat("coating", "x", bsdf={"ref": "ts"}, int_ior=1.5, ext_ior=1.0, alpha=0.1), scene)
+    assert out["type"] == "coatedconductor" and out["params"]["conductor_eta"] == {"named": "metal-Au-eta"}
+    assert out["params"]["conductor_alpha_u"] == 0.2 and out["params"]["interface_alpha_u"] == 0.1
+    out, detail = fb("coating_to_coated")(mat("coating", "y", bsdf={"ref": "g"}), scene)
+    assert out["type"] == "dielectric" and out["id"] == "y" and "dropped" in detail
+
+
+def test_fallback_uber_reports_what_it_drops():
+    out, detail = fb("uber_to_coateddiffuse")(mat("uber", "u", diffuse_reflectance=0.3, specular_reflectance=0.25,
+                                                 mirror_reflectance=0.1, transmittance=0.0, opacity=0.5,
+                                                 alpha_u=0.2, alpha_v=0.2, eta=1.4), {})
+    assert out["type"] == "plastic" and out["params"]["int_ior"] == 1.4
+    assert "Kr 0.1" in detail and "opacity 0.5" in detail and "Kt" not in detail
+
+
+def test_fallbacks_for_other_targets():
+    out, _ = fb("coatedconductor_to_conductor")(mat("coatedconductor", "c", interface_eta=1.5,
+                                                    conductor_eta={"named": "metal-Ag-eta"}, conductor_k={"named": "metal-Ag-k"},
+                                                    conductor_alpha_u=0.1, conductor_alpha_v=0.1), {})
+    assert out["type"] == "conductor" and out["params"]["eta"] == {"named": "metal-Ag-eta"}
+    out, _ = fb("measured_to_diffuse")(mat("measured", "m", filename={"file": "/x.bsdf"}), {})
+    assert out["type"] == "diffuse" and out["params"]["reflectance"] == 0.5

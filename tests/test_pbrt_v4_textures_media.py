@@ -270,3 +270,40 @@ def test_mitsuba_wrap_v_that_differs_is_reported(tmp_path):
     n = nodes[("texture", "t")]
     assert pv(n, "wrap") == "repeat" and "wrap_v" not in n.params
     assert any(e.status == "approximated" and "one wrap mode" in (e.reason or "") for e in report.entries)
+
+
+TEXTURES = """Texture "k" "spectrum" "constant" "rgb value" [ 0.1 0.2 0.3 ]
+Texture "img" "spectrum" "imagemap" "string filename" "a.png" "string encoding" "gamma 2.2" "string filter" "trilinear" "string wrap" "clamp"
+Texture "s" "spectrum" "scale" "texture tex" "k" "float scale" [ 2 ]
+Texture "x" "spectrum" "mix" "texture tex1" "k" "float amount" [ 0.3 ]
+Texture "c" "spectrum" "checkerboard" "float uscale" [ 4 ] "float vdelta" [ 0.5 ]
+Texture "d" "float" "dots" "float inside" [ 0.7 ] "string mapping" "planar" "vector3 v1" [ 0 1 0 ] "vector3 v2" [ 0 0 1 ]
+Texture "b" "spectrum" "bilerp" "rgb v11" [ 0.5 0.5 0 ]
+Texture "f" "float" "fbm" "float roughness" [ 0.25 ]
+Texture "m" "spectrum" "marble" "integer octaves" [ 3 ]
+Texture "dm" "spectrum" "directionmix" "vector3 dir" [ 0 0 1 ]
+MakeNamedMedium "h" "string type" "homogeneous" "rgb sigma_s" [ 0.2 0.3 0.4 ] "rgb Le" [ 0.5 0.5 0.5 ]
+MakeNamedMedium "p" "string type" "homogeneous" "string preset" "Ketchup"
+MakeNamedMedium "g" "string type" "uniformgrid" "float density" [ 0 1 ] "integer nx" [ 2 ] "float Lescale" [ 3 ] "rgb Le" [ 1 1 1 ]
+MakeNamedMedium "cl" "string type" "cloud" "float frequency" [ 3 ]
+"""
+
+
+def test_pbrt_v4_round_trip_keeps_textures_and_media(tmp_path):
+    from transpiler.pbrt4_check import check_file
+
+    tex(tmp_path, "a.png")
+    a = v4(tmp_path, TEXTURES)
+    out = transpiler.save(a, tmp_path / "out", "pbrt-v4")
+    assert check_file(out) == []
+    b = transpiler.load(out, "pbrt-v4")
+    for kind in ("textures", "media"):
+        assert a.tree[kind].keys() == b.tree[kind].keys()
+        for i, ea in a.tree[kind].items():
+            eb = b.tree[kind][i]
+            assert ea["type"] == eb["type"] and ea["params"].keys() == eb["params"].keys(), i
+            for k, v in ea["params"].items():
+                if k == "filename":
+                    continue  # copied next to the output
+                assert equal(v, eb["params"][k], 1e-12), (i, k, v, eb["params"][k])
+    assert not [e for e in b.report.entries if e.status in ("approximated", "dropped") and e.element.startswith(("texture", "medium"))]

@@ -155,6 +155,8 @@ def coating_to_coated(e: dict, scene: dict) -> tuple[dict, str]:
     lost = []
     if not _is_zero(p.get("sigma_a", 0.0)):
         lost.append(f"coating sigma_a {_fmt(p['sigma_a'])}")
+    if _num(p.get("specular_reflectance", 1.0)) != 1.0:
+        lost.append(f"coating specular reflectance {_fmt(p['specular_reflectance'])}")
     if base is not None and base["type"] == "diffuse":
         out = _coated_diffuse(e, base["params"].get("reflectance", 0.5), {"alpha": alpha}, eta / ext)
         return out, "coating over diffuse: coateddiffuse" + (f"; dropped {', '.join(lost)}" if lost else "")
