@@ -54,7 +54,8 @@ def test_rgb_lights_are_not_renormalised_and_spectra_are():
     assert f({"rgb": [17, 12, 4]}, 2.0) == {"rgb": [34.0, 24.0, 8.0]}
     assert f(3.0, 0.5) == 1.5
     assert f({"spectrum": [[300, 4], [900, 4]]}, 1.0) == {"spectrum": [[300.0, 1.0], [900.0, 1.0]]}
-    assert isinstance(f({"named": "stdillum-D65"}, 1.0), Approx)
+    assert f({"named": "stdillum-D65"}, 2.0) == {"rgb": [2.0, 2.0, 2.0]}  # the sRGB white at luminance 2
+    assert isinstance(f({"named": "stdillum-A"}, 1.0), Approx)
     with pytest.raises(ValueError):
         f({"spectrum": [[900, 1], [1000, 1]]}, 1.0)  # no luminance at all
     with pytest.raises(ValueError):

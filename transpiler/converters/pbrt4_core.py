@@ -88,6 +88,10 @@ def pbrt4_normalized(v: Any, scale: Any = None) -> Any:
         if y <= 0:
             raise ValueError("a light spectrum with zero luminance cannot be normalised (pbrt-v4 divides by it)")
         return _times(v, s / y)
+    if isinstance(v, dict) and v.get("named") == "stdillum-D65":
+        # D65 at luminance 1 is rgb (1, 1, 1) in linear sRGB, whose white is D65 (colorspace.cpp sRGB);
+        # it is also what a v4 light emits when it is given no spectrum at all.
+        return {"rgb": [s, s, s]}
     if isinstance(v, dict) and ("named" in v or "spectrum_file" in v or "texture" in v):
         return Approx(v, "pbrt-v4 normalises a named or file spectrum to luminance 1; its level is not converted")
     return _times(v, s)
