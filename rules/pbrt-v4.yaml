@@ -104,14 +104,17 @@ classes:
           lambdamax: {drop: "spectral range has no counterpart"}
   sampler:
     rules:
-      - native: zsobol
+      - native: sobol
         canonical: sobol
         params: &sobolparams
           pixelsamples: {canonical: sample_count, type: integer, default: 16}
           seed: {canonical: seed, type: integer}
           randomization: {canonical: ~, type: string, drop: "the scrambling of the sequence has no counterpart"}
-      - {native: sobol, canonical: sobol, export: false, params: *sobolparams,
-         note: "zsobol is pbrt-v4's default and its better-distributed Sobol' sampler; export writes zsobol"}
+      - native: zsobol
+        canonical: sobol
+        export: false
+        params: *sobolparams
+        approximate: "zsobol (pbrt-v4's default) is the Sobol' sequence in Morton order with blue-noise pixel decorrelation; it imports as Sobol' and is written back as sobol"
       - native: paddedsobol
         canonical: lowdiscrepancy
         params: *sobolparams
