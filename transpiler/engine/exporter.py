@@ -196,7 +196,7 @@ class Exporter:
                 if self.scene["options"].get("missing_assets") != "warn":
                     exc.loc = exc.loc or _loc(e)
                     raise
-                self.report.add("export", canonical.describe(e), "dropped", reason=f"{exc.message}; shape dropped",
+                self.report.add("export", canonical.describe(e), "dropped", reason=f"{exc.message}; {e['class']} dropped",
                                 source=e.get("loc"))
                 return e, None
             # A fallback may say what it did in figures (a tessellation's deviation): (element, detail).
