@@ -255,7 +255,7 @@ classes:
         drop: "the function integrator integrates a test function, not a scene"
     fallbacks:
       whitted: {converter: fallback.integrator_to_path, reason: "pbrt-v4 has no Whitted integrator; path tracing converges to the reference image"}
-      direct: {converter: fallback.integrator_to_path, reason: "pbrt-v4 has no direct-lighting integrator; a path tracer (with the same max depth) instead, as --upgrade does"}
+      direct: {converter: fallback.direct_to_path_depth1, reason: "pbrt-v4 has no direct-lighting integrator; a path tracer with maxdepth 1, as --upgrade does"}
       pssmlt: {converter: fallback.integrator_to_mlt, reason: "pbrt-v4 mlt is primary-sample-space MLT over bdpt"}
       erpt: {converter: fallback.integrator_to_mlt, reason: "pbrt-v4 has no ERPT; mlt is the nearest Markov-chain integrator"}
       photonmapper: {converter: fallback.integrator_to_sppm, reason: "pbrt-v4 has no plain photon mapper; sppm is the progressive variant"}

@@ -308,3 +308,13 @@ def test_a_v4_point_light_with_a_power_reads_to_its_intensity(tmp_path):
     assert light["params"]["position"] == [1.0, 1.0, 0.0]
     out = transpiler.save(transpiler.load(src), tmp_path / "o", "pbrt-v4")
     assert "power" not in out.read_text() and check_file(out) == []
+
+
+def test_v3_directlighting_becomes_a_depth_one_path_tracer(tmp_path):
+    src = tmp_path / "d.pbrt"
+    src.write_text('Integrator "directlighting" "integer maxdepth" 3\nWorldBegin\nShape "sphere"\nWorldEnd\n')
+    scene = transpiler.load(src)
+    out = transpiler.save(scene, tmp_path / "o", "pbrt-v4")
+    assert 'Integrator "path" "integer maxdepth" [ 1 ]' in out.read_text()
+    assert any(e.converter == "fallback.direct_to_path_depth1" and e.status == "approximated" for e in scene.report.entries)
+    assert check_file(out) == []

@@ -291,3 +291,13 @@ def pbrt4_bilinear_indices(indices: Any) -> np.ndarray:
     if a.size == 0 or a.size % 4:
         raise ValueError(f"bilinearmesh indices must come in fours, got {a.size}")
     return bilinear_to_triangles(a.astype(np.int64).reshape(-1, 4))
+
+
+@converter("fallback.direct_to_path_depth1")
+def direct_to_path_depth1(e: dict, scene: dict) -> dict:
+    """A direct-lighting integrator -> a path tracer with max_bounces 1 (emission plus direct light), as pbrt-v4's
+    --upgrade rewrites directlighting (parser.cpp); specular chains beyond the first bounce are lost."""
+    keep = {k: v for k, v in e["params"].items() if k in ("hide_emitters",)}
+    keep["max_bounces"] = 1
+    e["type"], e["params"] = "path", keep
+    return e
