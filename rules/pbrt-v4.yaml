@@ -73,7 +73,7 @@ classes:
           xresolution: {canonical: width, type: integer, default: 1280}
           yresolution: {canonical: height, type: integer, default: 720}
           cropwindow: {canonical: crop_window, type: floats, default: [0, 1, 0, 1]}
-          filename: {canonical: file_format, type: string, default: pbrt.exr, converter: film.filename_to_format}
+          filename: {canonical: file_format, type: string, default: pbrt.exr, converter: film.pbrt4_filename_to_format}
           iso: {canonical: exposure_scale, type: float, default: 100, converter: film.pbrt4_iso_to_scale,
                 args: ["camera:shutteropen", "camera:shutterclose"],
                 note: "brightness x (shutterclose - shutteropen) x iso/100 (film.cpp PixelSensor::Create imagingRatio, pbrt.md 4.1)"}

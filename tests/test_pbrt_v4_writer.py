@@ -318,3 +318,12 @@ def test_v3_directlighting_becomes_a_depth_one_path_tracer(tmp_path):
     assert 'Integrator "path" "integer maxdepth" [ 1 ]' in out.read_text()
     assert any(e.converter == "fallback.direct_to_path_depth1" and e.status == "approximated" for e in scene.report.entries)
     assert check_file(out) == []
+
+
+def test_film_formats_pbrt_v4_cannot_write_become_exr():
+    f = conv("film.format_to_pbrt4_filename")
+    assert [f(x) for x in ("exr", "png", "pfm")] == ["render.exr", "render.png", "render.pfm"]
+    for x in ("tga", "jpeg", "hdr"):
+        r = f(x)
+        assert isinstance(r, Approx) and r.value == "render.exr"
+    assert conv("film.pbrt4_filename_to_format")("a/b.PNG") == "png"

@@ -301,3 +301,21 @@ def direct_to_path_depth1(e: dict, scene: dict) -> dict:
     keep["max_bounces"] = 1
     e["type"], e["params"] = "path", keep
     return e
+
+
+@converter("film.pbrt4_filename_to_format", inverse="film.format_to_pbrt4_filename")
+def pbrt4_filename_to_format(name: Any) -> str:
+    """pbrt-v4 film filename to the canonical file format, by extension (film.filename_to_format)."""
+    from . import get
+
+    return get("film.filename_to_format").func(name)
+
+
+@converter("film.format_to_pbrt4_filename", inverse="film.pbrt4_filename_to_format")
+def format_to_pbrt4_filename(fmt: Any) -> str | Approx:
+    """Canonical file format to a pbrt-v4 film filename: pbrt-v4 writes only EXR, PNG, PFM (and QOI)
+    (src/pbrt/util/image.cpp Image::Write), so TGA, JPEG and HDR outputs become EXR, approximated."""
+    f = str(fmt)
+    if f in ("exr", "png", "pfm"):
+        return "render." + f
+    return Approx("render.exr", f"pbrt-v4 cannot write {f} images (util/image.cpp Image::Write); the film writes EXR")
