@@ -444,3 +444,22 @@ def test_fallbacks_for_other_targets():
     assert out["type"] == "conductor" and out["params"]["eta"] == {"named": "metal-Ag-eta"}
     out, _ = fb("measured_to_diffuse")(mat("measured", "m", filename={"file": "/x.bsdf"}), {})
     assert out["type"] == "diffuse" and out["params"]["reflectance"] == 0.5
+
+
+def test_brass_becomes_rgb_so_every_target_can_take_it(tmp_path):
+    s = v4(tmp_path, 'MakeNamedMaterial "b" "string type" "conductor" "spectrum eta" "metal-CuZn-eta" "spectrum k" "metal-CuZn-k"')
+    p = inner(s.tree, "b")["params"]
+    assert p["eta"]["rgb"] == pytest.approx([0.5192, 0.4882, 1.0410], abs=1e-4)
+    assert any(e.param == "eta" and e.status == "approximated" for e in s.report.entries)
+    transpiler.save(s, tmp_path / "v3", "pbrt-v3")  # no unknown-conductor error
+
+
+def test_fallback_coatedconductor_to_coating_for_mitsuba_tables():
+    scene = {"materials": {}}
+    out, _ = fb("coatedconductor_to_coating")(mat("coatedconductor", "cc", interface_eta=1.5, interface_alpha_u=0.1,
+                                                  interface_alpha_v=0.1, conductor_eta={"named": "metal-Au-eta"},
+                                                  conductor_k={"named": "metal-Au-k"}, conductor_alpha_u=0.0,
+                                                  conductor_alpha_v=0.0, thickness=0.01), scene)
+    assert out["type"] == "coating" and out["params"]["alpha"] == 0.1 and out["params"]["int_ior"] == 1.5
+    base = scene["materials"][out["params"]["bsdf"]["ref"]]
+    assert base["type"] == "conductor" and base["params"]["eta"] == {"named": "metal-Au-eta"}

@@ -206,3 +206,21 @@ def measured_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
     """A measured (RGL .bsdf) material -> gray diffuse, for targets that cannot read the file."""
     f = e["params"].get("filename")
     return _diffuse(e, 0.5), f"measured BSDF {f.get('file') if isinstance(f, dict) else f} not readable by the target"
+
+
+@converter("fallback_v4.coatedconductor_to_coating")
+def coatedconductor_to_coating(e: dict, scene: dict) -> tuple[dict, str]:
+    """pbrt-v4 coatedconductor -> a canonical coating (Mitsuba's dielectric coating) over its conductor, for targets
+    that have a coating wrapper but no coated conductor; the layer's thickness, albedo and g are not carried over."""
+    p = e["params"]
+    base, _ = coatedconductor_to_conductor(dict(e, params=dict(p)), scene)
+    base_id = f"_{(e.get('id') or 'coatedconductor').lstrip('_')}.conductor"
+    base = dict(base, id=base_id)
+    scene["materials"][base_id] = base
+    alpha_u, alpha_v = p.get("interface_alpha_u", 0.0), p.get("interface_alpha_v", 0.0)
+    alpha = alpha_u if alpha_u == alpha_v else _mean_alpha({"alpha_u": alpha_u, "alpha_v": alpha_v})
+    out = {"class": "material", "type": "coating", "id": e.get("id"), "loc": e.get("loc"),
+           "params": {"bsdf": {"ref": base_id}, "int_ior": _num(p.get("interface_eta", 1.5)) or 1.5, "ext_ior": 1.0,
+                      "alpha": alpha, "distribution": "ggx", "specular_reflectance": 1.0}}
+    lost = [k for k in ("thickness", "albedo", "g") if k in p and not (k != "thickness" and _is_zero(p[k]))]
+    return out, ("layer " + ", ".join(lost) + " not carried over") if lost else "coating over the conductor"

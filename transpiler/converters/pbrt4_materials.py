@@ -43,11 +43,23 @@ def _name_of(v: Any) -> str | None:
     return None
 
 
+# pbrt-v4's brass (metal-CuZn-*, src/pbrt/util/spectrum.cpp CuZn_eta / CuZn_k) is not among the canonical named
+# conductors (converters/spectrum.py, the Mitsuba data/ior set), so it enters the canonical tree as RGB, reduced
+# the way that table was (color.spectrum_to_rgb with illuminant=True; the same reduction of pbrt-v4's Cu data gives
+# the table's Cu within 1.6%).
+_V4_ONLY_METALS_RGB = {"metal-CuZn-eta": (0.5191559, 0.4881617, 1.0409732),
+                       "metal-CuZn-k": (4.3023480, 2.5590721, 1.5894310)}
+
+
 @converter("value.pbrt4_spectrum", inverse="value.spectrum_to_pbrt4")
 def pbrt4_spectrum(v: Any, *_: Any) -> Any:
     """A pbrt-v4 spectrum value: a named spectrum ("metal-Cu-eta", "glass-BK7") becomes {"named": name};
-    numbers, rgb, sampled spectra, files and textures pass unchanged (src/pbrt/util/spectrum.cpp)."""
+    numbers, rgb, sampled spectra, files and textures pass unchanged (src/pbrt/util/spectrum.cpp). A pbrt-v4 metal
+    the canonical named conductors lack (CuZn) becomes RGB, approximated."""
     name = _name_of(v)
+    if name in _V4_ONLY_METALS_RGB:
+        return Approx({"rgb": list(_V4_ONLY_METALS_RGB[name])},
+                      f"{name} is not a canonical named conductor; its spectrum reduced to RGB")
     return {"named": name} if name is not None else v
 
 
