@@ -195,11 +195,17 @@ def test_media_coordinate_systems_objects_lights_and_textures(tmp_path):
     assert light.type == "infinite" and light.params["filename"].value == "sky.exr"
 
 
-def test_v3_reader_keeps_its_syntax():
-    """The v3 dialect still reads quoted bools and refuses a bare one."""
-    from transpiler.readers.pbrt import _DIALECTS
-
-    assert set(_DIALECTS) == {"pbrt-v3", "pbrt-v4"}
+def test_v3_dialect_keeps_its_syntax(tmp_path):
+    """The same text the v4 dialect refuses is what the v3 dialect reads: quoted bools, `point`, `color`."""
+    p = tmp_path / "v3.pbrt"
+    p.write_text('WorldBegin\nShape "trianglemesh" "point P" [0 0 0 1 0 0 0 1 0] "bool b" "true" "color c" [1 2 3]\n'
+                 'Texture "t" "color" "constant"\nWorldEnd\n')
+    s = read_pbrt(p, "pbrt-v3")
+    mesh = nodes(s, "shape")[0].params
+    assert (mesh["P"].type, mesh["b"].value, mesh["c"].type) == ("point", True, "rgb")
+    assert nodes(s, "texture")[0].extra["datatype"] == "spectrum" and s.extra["warnings"] == []
+    with pytest.raises(ParseError):
+        read_pbrt(p, "pbrt-v4")
 
 
 def test_v3_redefinition_is_renamed_and_reported(tmp_path):

@@ -185,7 +185,7 @@ def test_v4_output_reads_back_with_the_same_values(written):
     assert len(back["instances"]) == 1 and back["objects"] == ["thing"]
 
 
-def test_mirror_cone_is_tessellated_and_the_redefined_material_renamed(written):
+def test_cone_is_tessellated_and_the_redefined_material_renamed(written):
     scene, out, text = written
     entries = scene.report.entries
     assert any(e.converter == "fallback.tessellate" and "cone" in (e.element or "") for e in entries)
@@ -236,9 +236,10 @@ def test_envmap_is_resampled_to_equal_area_with_the_v3_light_transform(tmp_path)
     (env,) = back["lights"]
     assert env["params"]["mapping"] == "equal_area"
     assert np.allclose(env["params"]["to_world"], scene.tree["lights"][0]["params"]["to_world"], atol=1e-12)
-    img = Image.open(env["params"]["filename"]["file"]) if env["params"]["filename"]["file"].endswith(".png") else None
-    if img is not None:
-        assert img.size[0] == img.size[1]
+    from transpiler.images import read_image
+
+    pixels = np.asarray(read_image(env["params"]["filename"]["file"]).pixels)
+    assert pixels.shape[0] == pixels.shape[1]  # pbrt-v4 refuses a non-square equal-area map
 
 
 def test_v4_envmap_keeps_its_image_and_light_transform(tmp_path):
