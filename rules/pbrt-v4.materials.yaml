@@ -32,7 +32,7 @@ classes:
         fixed:
           sigma: {value: 0, reason: "pbrt-v4 diffuse is Lambertian: DiffuseMaterial::Create reads no Oren-Nayar sigma (materials.cpp); --upgrade drops it silently"}
         params:
-          reflectance: {canonical: reflectance, type: spectrum, default: 0.5}
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.5, converter: value.pbrt4_albedo}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
         ignore: {fast_approx: "Mitsuba's Oren-Nayar speed switch; pbrt-v4 diffuse is Lambertian"}
@@ -52,7 +52,7 @@ classes:
           distribution: {value: ggx, reason: "pbrt-v4 conductors are Trowbridge-Reitz (GGX) only; the Beckmann alpha is used as the GGX alpha"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "pbrt-v4 conductors sit in vacuum"}
         params: &conductor_roughness_after_reflectance
-          reflectance: {canonical: specular_reflectance, type: spectrum}
+          reflectance: {canonical: specular_reflectance, type: spectrum, converter: value.pbrt4_albedo}
           remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt4_remap_ok, export_args: [alpha_u, alpha_v]}
           roughness: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0,
                       converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
@@ -94,7 +94,7 @@ classes:
           distribution: {value: ggx, reason: "pbrt-v4's coat is Trowbridge-Reitz (GGX) only; the Beckmann alpha is used as the GGX alpha"}
           nonlinear: {value: true, reason: "pbrt-v4 simulates the bounces inside the coat (LayeredBxDF random walk, bxdfs.h): the colour shift that Mitsuba's nonlinear=false removes stays"}
         params:
-          reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5}
+          reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: value.pbrt4_albedo}
           eta: {canonical: int_ior, type: float, default: 1.5, converter: value.pbrt4_eta, export_args: [ext_ior]}
           remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt4_remap_ok, export_args: [alpha, alpha_u, alpha_v]}
           roughness: {canonical: alpha, type: float_texture, default: 0, converter: roughness.pbrt4_to_alpha, args: [remaproughness],
@@ -102,7 +102,7 @@ classes:
           uroughness: {canonical: alpha_u, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
           vroughness: {canonical: alpha_v, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
           thickness: {canonical: thickness, type: float_texture, note: "pbrt-v4 only (default 0.01); absent: pbrt-v4's default applies"}
-          albedo: {canonical: albedo, type: spectrum, note: "albedo of the medium inside the coat (default 0)"}
+          albedo: {canonical: albedo, type: spectrum, converter: value.pbrt4_albedo, note: "albedo of the medium inside the coat (default 0)"}
           g: {canonical: g, type: float_texture}
           maxdepth: {canonical: max_depth, type: integer}
           nsamples: {canonical: nsamples, type: integer}
@@ -129,14 +129,14 @@ classes:
                           export_when: "not has_reflectance", note: "divided by interface.eta inside pbrt-v4 (materials.cpp)"}
           conductor.k: {canonical: conductor_k, type: spectrum, default: {named: metal-Cu-k}, converter: value.pbrt4_spectrum,
                         export_when: "not has_reflectance"}
-          reflectance: {canonical: reflectance, type: spectrum, note: "instead of conductor.eta/k; both are fatal"}
+          reflectance: {canonical: reflectance, type: spectrum, converter: value.pbrt4_albedo, note: "instead of conductor.eta/k; both are fatal"}
           conductor.roughness: {canonical: [conductor_alpha_u, conductor_alpha_v], broadcast: true, type: float_texture, default: 0,
                                 converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
           conductor.uroughness: {canonical: conductor_alpha_u, type: float_texture, converter: roughness.pbrt4_to_alpha,
                                  args: [remaproughness], export_when: "conductor_alpha_u != conductor_alpha_v"}
           conductor.vroughness: {canonical: conductor_alpha_v, type: float_texture, converter: roughness.pbrt4_to_alpha,
                                  args: [remaproughness], export_when: "conductor_alpha_u != conductor_alpha_v"}
-          albedo: {canonical: albedo, type: spectrum}
+          albedo: {canonical: albedo, type: spectrum, converter: value.pbrt4_albedo}
           g: {canonical: g, type: float_texture}
           maxdepth: {canonical: max_depth, type: integer}
           nsamples: {canonical: nsamples, type: integer}
@@ -201,8 +201,8 @@ classes:
         export_when: "has_scale"
         params:
           scale: {canonical: scale, type: float, default: 1}
-          reflectance: {canonical: reflectance, type: spectrum, default: 0.25}
-          transmittance: {canonical: transmittance, type: spectrum, default: 0.25}
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.25, converter: value.pbrt4_albedo}
+          transmittance: {canonical: transmittance, type: spectrum, default: 0.25, converter: value.pbrt4_albedo}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
       - native: diffusetransmission
@@ -210,8 +210,8 @@ classes:
         export_when: "has_reflectance"
         params:
           scale: {canonical: ~, type: float, default: 1, export_value: 1}
-          reflectance: {canonical: reflectance, type: spectrum, default: 0.25, converter: emission.scaled, args: [scale]}
-          transmittance: {canonical: transmittance, type: spectrum, default: 0.25, converter: emission.scaled, args: [scale]}
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.25, converter: value.pbrt4_scaled_albedo, args: [scale]}
+          transmittance: {canonical: transmittance, type: spectrum, default: 0.25, converter: value.pbrt4_scaled_albedo, args: [scale]}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
       - native: diffusetransmission
@@ -220,7 +220,7 @@ classes:
         note: "Mitsuba's difftrans only transmits: reflectance 0 must be written (pbrt-v4's default is 0.25)"
         params:
           reflectance: {canonical: ~, type: spectrum, export_value: 0}
-          transmittance: {canonical: transmittance, type: spectrum}
+          transmittance: {canonical: transmittance, type: spectrum, converter: value.pbrt4_albedo}
 
       - native: mix
         canonical: blend
@@ -243,7 +243,7 @@ classes:
         note: "pbrt-v4 uses one of sigma_a, reflectance (alias color) or eumelanin/pheomelanin (default eumelanin 1.3, materials.cpp HairMaterial::Create); none is defaulted here so the choice stays pbrt-v4's"
         params:
           sigma_a: {canonical: sigma_a, type: spectrum}
-          reflectance: {canonical: reflectance, type: spectrum}
+          reflectance: {canonical: reflectance, type: spectrum, converter: value.pbrt4_albedo}
           color: {canonical: reflectance, type: spectrum, export: false}
           eumelanin: {canonical: eumelanin, type: float_texture}
           pheomelanin: {canonical: pheomelanin, type: float_texture}
@@ -261,7 +261,7 @@ classes:
           name: {canonical: preset, type: string}
           sigma_a: {canonical: sigma_a, type: spectrum}
           sigma_s: {canonical: sigma_s, type: spectrum}
-          reflectance: {canonical: reflectance, type: spectrum}
+          reflectance: {canonical: reflectance, type: spectrum, converter: value.pbrt4_albedo}
           mfp: {canonical: mfp, type: spectrum}
           scale: {canonical: scale, type: float, default: 1}
           eta: {canonical: eta, type: float, default: 1.33}

@@ -463,3 +463,16 @@ def test_fallback_coatedconductor_to_coating_for_mitsuba_tables():
     assert out["type"] == "coating" and out["params"]["alpha"] == 0.1 and out["params"]["int_ior"] == 1.5
     base = scene["materials"][out["params"]["bsdf"]["ref"]]
     assert base["type"] == "conductor" and base["params"]["eta"] == {"named": "metal-Au-eta"}
+
+
+def test_albedo_above_one_is_clamped_for_pbrt_v4(tmp_path):
+    # pbrt-v4 refuses an rgb albedo > 1 (paramdict.cpp) and clamps scale x value to [0, 1] (materials.h).
+    s = v3(tmp_path, 'MakeNamedMaterial "d" "string type" "matte" "rgb Kd" [ 1.2 0.5 0.1 ]')
+    nodes, report = export(s)
+    assert pv(nodes["d"], "reflectance") == {"rgb": [1.0, 0.5, 0.1]}
+    assert any(e.converter == "value.albedo_to_pbrt4" and e.status == "approximated" for e in report.entries)
+    t = v4(tmp_path, 'MakeNamedMaterial "dt" "string type" "diffusetransmission" "float scale" [ 2 ] '
+                     '"rgb transmittance" [ 0.6 0.6 0.6 ]')
+    assert t.tree["materials"]["dt"]["params"]["transmittance"] == pytest.approx(1.2)
+    nodes, _ = export(t)
+    assert equal(pv(nodes["dt"], "transmittance"), 1.0) and pv(nodes["dt"], "scale") == 1

@@ -343,3 +343,56 @@ def eta_to_pbrt4(int_ior: Any, ext_ior: Any = None, *_: Any) -> Any:
             return {"named": name}
         raise ValueError(f"pbrt-v4 IOR must be a number or a named glass, got {int_ior!r}")
     return float(int_ior) / ext
+
+
+# -- albedos -------------------------------------------------------------------------------------------------
+
+_ALBEDO_REASON = ("pbrt-v4 refuses an rgb albedo above 1 (src/pbrt/paramdict.cpp) and clamps albedos to [0, 1] "
+                  "when rendering (src/pbrt/materials.h): clamped to 1")
+
+
+def _clamp_albedo(v: Any) -> Any:
+    """A canonical reflectance-like value clamped to [0, 1] the way pbrt-v4 renders it; textures and spectra pass."""
+    if isinstance(v, bool):
+        return v
+    if isinstance(v, (int, float)):
+        if 0.0 <= v <= 1.0:
+            return v
+        return Approx(min(max(float(v), 0.0), 1.0), _ALBEDO_REASON)
+    if isinstance(v, dict) and "rgb" in v:
+        rgb = [float(c) for c in v["rgb"]]
+        if all(0.0 <= c <= 1.0 for c in rgb):
+            return v
+        return Approx({"rgb": [min(max(c, 0.0), 1.0) for c in rgb]}, _ALBEDO_REASON)
+    return v
+
+
+@converter("value.pbrt4_albedo", inverse="value.albedo_to_pbrt4")
+def pbrt4_albedo(v: Any, *_: Any) -> Any:
+    """A pbrt-v4 albedo-type value (reflectance, transmittance, albedo): unchanged on import (pbrt-v4 already refused
+    rgb values above 1)."""
+    return v
+
+
+@converter("value.albedo_to_pbrt4", inverse="value.pbrt4_albedo")
+def albedo_to_pbrt4(v: Any, *_: Any) -> Any:
+    """A canonical albedo for pbrt-v4: numbers and rgb above 1 (pbrt-v3 accepts them) clamped to 1, approximated."""
+    return _clamp_albedo(v)
+
+
+@converter("value.pbrt4_scaled_albedo", inverse="value.albedo_to_pbrt4_scaled")
+def pbrt4_scaled_albedo(v: Any, scale: Any = None) -> Any:
+    """pbrt-v4 diffusetransmission reflectance/transmittance x its `scale` (materials.cpp): the canonical value is the
+    product (emission.scaled's arithmetic)."""
+    return get("emission.scaled").func(v, scale)
+
+
+@converter("value.albedo_to_pbrt4_scaled", inverse="value.pbrt4_scaled_albedo")
+def albedo_to_pbrt4_scaled(v: Any, scale: Any = None) -> Any:
+    """The canonical product written back with the scale the rule writes (1), clamped to [0, 1] as pbrt-v4 clamps
+    scale x value when rendering (materials.h DiffuseTransmissionMaterial)."""
+    out, reason = unwrap(get("emission.unscaled").func(v, scale))
+    clamped, creason = unwrap(_clamp_albedo(out))
+    if reason or creason:
+        return Approx(clamped, "; ".join(r for r in (reason, creason) if r))
+    return clamped
