@@ -105,6 +105,20 @@ classes:
           "@bsdf1": {canonical: bsdf_b, type: material}
       - native: "null"
         canonical: "null"
+      - native: hair
+        canonical: hair
+        export_when: "not has_reflectance and ((has_sigma_a and not has_eumelanin and not has_pheomelanin) or (not has_sigma_a and has_eumelanin and has_pheomelanin))"
+        note: "the Chiang et al. hair model of pbrt-v4, with pbrt's names renamed (src/bsdfs/hair.cpp); one absorption description only"
+        params:
+          sigma_a: {canonical: sigma_a, type: spectrum}
+          eumelanin: {canonical: eumelanin, type: float}
+          pheomelanin: {canonical: pheomelanin, type: float}
+          int_ior: {canonical: eta, type: float, default: amber, converter: value.mitsuba_ior}
+          ext_ior: {canonical: ~, type: float, export_value: 1.0,
+                    note: "pbrt's eta is relative to vacuum; Mitsuba 3 divides int_ior by ext_ior (default air)"}
+          longitudinal_roughness: {canonical: beta_m, type: float, default: 0.3}
+          azimuthal_roughness: {canonical: beta_n, type: float, default: 0.3}
+          scale_tilt: {canonical: scale_angle, type: float, default: 2}
       - native: principledthin
         canonical: difftrans
         import: false
@@ -118,6 +132,7 @@ classes:
       params: {reflectance: 0.5}
       reason: "this Mitsuba 3 BSDF has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
+      hair: {exact: true, converter: fallback.hair_to_mitsuba3, reason: "Mitsuba 3's hair takes exactly one absorption description; pbrt-v4's choice among them made explicit"}
       phong: {converter: fallback.phong_to_plastic, reason: "Mitsuba 3 has no phong; rough plastic with alpha = sqrt(2/(n+2)) matches the lobe width (mitsuba.md 1.8)"}
       ward: {converter: fallback.ward_to_plastic, reason: "Mitsuba 3 has no ward; rough plastic with the geometric-mean alpha (anisotropy lost; mitsuba.md 1.8)"}
       coating: {converter: fallback.coating_to_base, reason: "Mitsuba 3 has no coating; over a diffuse base it is plastic, over any other base the base is kept uncoated (mitsuba.md 1.8)"}

@@ -252,3 +252,44 @@ def test_a_one_number_emitter_spectrum_keeps_its_colour(version, tmp_path):
     else:
         assert np.allclose(got, _render_constant(src), rtol=2e-3)
         assert np.allclose(got, 5 * np.array([1.2048, 0.9483, 0.9089]), rtol=5e-3)
+
+
+HAIR = """Camera "perspective" "float fov" [ 30 ]
+Film "rgb" "integer xresolution" [ 8 ] "integer yresolution" [ 8 ]
+WorldBegin
+MakeNamedMaterial "a" "string type" "hair" "rgb sigma_a" [ 0.2 0.3 0.4 ] "float eumelanin" [ 5 ]
+MakeNamedMaterial "b" "string type" "hair" "float eumelanin" [ 4 ]
+MakeNamedMaterial "c" "string type" "hair" "rgb reflectance" [ 0.5 0.4 0.3 ] "float beta_n" [ 0.5 ]
+MakeNamedMaterial "d" "string type" "hair" "float beta_m" [ 0.2 ]
+NamedMaterial "a"
+Shape "sphere"
+NamedMaterial "b"
+Shape "sphere"
+NamedMaterial "c"
+Shape "sphere"
+NamedMaterial "d"
+Shape "sphere"
+"""
+
+
+def test_pbrt_v4_hair_becomes_mitsuba3_hair_with_one_absorption(tmp_path):
+    """pbrt-v4 takes sigma_a before reflectance before melanin (materials.cpp); Mitsuba 3 refuses
+    two at once, and defaults pheomelanin to 0.2 where pbrt has 0."""
+    (tmp_path / "hair.pbrt").write_text(HAIR)
+    out, report = transpiler.convert(tmp_path / "hair.pbrt", tmp_path / "out", "mitsuba-3", from_format="pbrt-v4")
+    root = etree.parse(str(out)).getroot()
+    hair = {h.get("id"): h for h in root.xpath("//bsdf[@type='hair']")}
+    inner = {k: v for k, v in hair.items()}
+    assert len(inner) == 4, list(inner)
+
+    def props(h):
+        return {c.get("name"): c.get("value") for c in h}
+    a, b, c, d = (props(inner[k]) for k in sorted(inner))
+    assert "sigma_a" in a and "eumelanin" not in a
+    assert b["eumelanin"] == "4" and b["pheomelanin"] == "0" and "sigma_a" not in b
+    sig = [float(x) for x in c["sigma_a"].split(",")]
+    denom = 5.969 - 0.215 * 0.5 + 2.532 * 0.25 - 10.73 * 0.125 + 5.574 * 0.0625 + 0.245 * 0.03125
+    assert sig == pytest.approx([(math.log(x) / denom) ** 2 for x in (0.5, 0.4, 0.3)])
+    assert d["eumelanin"] == "1.3" and d["pheomelanin"] == "0" and d["longitudinal_roughness"] == "0.2"
+    assert all(p["int_ior"] == "1.55" and p["ext_ior"] == "1" for p in (a, b, c, d))
+    mi.load_file(str(out))

@@ -109,3 +109,42 @@ def sun_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
         _number(sky_light["params"].get("scale"), 1.0) * _number(sky_light["params"].get("sky_scale"), 1.0)
     merged = "" if sky_light is None else f", the sky at {sky_light.get('loc', '?')} merged in"
     return _to_sunsky(e, sun, sky), f"sun_scale {sun:g}, sky_scale {sky:g}{merged}"
+
+
+def _sigma_a_from_reflectance(c: Any, beta_n: float) -> Any:
+    """pbrt-v4's HairBxDF::SigmaAFromReflectance (src/pbrt/bxdfs.cpp): the absorption that gives
+    hair of azimuthal roughness beta_n the colour c (per channel, c in (0, 1])."""
+    from .mitsuba3 import _colour, _rgb
+
+    rgb = _rgb(c)
+    if rgb is None:
+        return None
+    rgb = np.clip(rgb, 1e-4, 1.0)
+    b = float(beta_n)
+    denom = 5.969 - 0.215 * b + 2.532 * b**2 - 10.73 * b**3 + 5.574 * b**4 + 0.245 * b**5
+    return _colour((np.log(rgb) / denom) ** 2)
+
+
+@converter("fallback.hair_to_mitsuba3")
+def hair_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
+    """A hair BSDF with exactly one absorption description, as Mitsuba 3's hair requires (it refuses
+    sigma_a together with melanin, src/bsdfs/hair.cpp), chosen in pbrt-v4's order of precedence
+    (src/pbrt/materials.cpp HairMaterial::Create): sigma_a, else the reflectance turned into sigma_a
+    by pbrt's own formula, else melanin concentrations with pbrt's defaults written out (eumelanin
+    1.3, pheomelanin 0; Mitsuba 3's pheomelanin default is 0.2)."""
+    p = dict(e["params"])
+    refl = p.pop("reflectance", None)
+    if "sigma_a" in p:
+        p.pop("eumelanin", None)
+        p.pop("pheomelanin", None)
+        how = "sigma_a kept"
+    elif refl is not None and _sigma_a_from_reflectance(refl, _number(p.get("beta_n"), 0.3)) is not None:
+        p.pop("eumelanin", None)
+        p.pop("pheomelanin", None)
+        p["sigma_a"] = _sigma_a_from_reflectance(refl, _number(p.get("beta_n"), 0.3))
+        how = "reflectance turned into sigma_a"
+    else:
+        p["eumelanin"] = _number(p.get("eumelanin"), 1.3 if "pheomelanin" not in p else 0.0)
+        p["pheomelanin"] = _number(p.get("pheomelanin"), 0.0)
+        how = f"eumelanin {p['eumelanin']:g}, pheomelanin {p['pheomelanin']:g}"
+    return {**e, "params": p}, how
