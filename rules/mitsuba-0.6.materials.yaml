@@ -167,6 +167,10 @@ classes:
       params: {reflectance: 0.5}
       reason: "this Mitsuba BSDF has no counterpart; a gray diffuse keeps the geometry visible"
     fallbacks:
+      coatedconductor: {converter: fallback_v4.coatedconductor_to_coating, reason: "Mitsuba 0.6 has no coated conductor; a dielectric coating over the conductor"}
+      measured: {converter: fallback_v4.measured_to_diffuse, reason: "pbrt-v4's measured BSDFs are not converted; a gray diffuse keeps the geometry visible"}
+      subsurface: {converter: fallback.subsurface_to_diffuse, reason: "subsurface scattering is not converted to Mitsuba 0.6's dipole; a diffuse surface of the material's albedo"}
+      hair: {converter: fallback.hair_to_diffuse, reason: "Mitsuba 0.6 has no hair BSDF; a diffuse surface of the hair's colour"}
       plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
       substrate: {converter: fallback.substrate_to_plastic, reason: "Mitsuba 0.6 has no FresnelBlend; rough plastic with IOR 1.5 and the mean alpha"}
       translucent: {converter: fallback.translucent_to_difftrans, reason: "Mitsuba 0.6 has no translucent material; its reflection lobes are lost"}

@@ -132,6 +132,9 @@ classes:
       params: {reflectance: 0.5}
       reason: "this Mitsuba 3 BSDF has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
+      coatedconductor: {converter: fallback_v4.coatedconductor_to_conductor, reason: "Mitsuba 3 has no coated conductor; the conductor alone (the clear coat is lost)"}
+      measured: {converter: fallback_v4.measured_to_diffuse, reason: "pbrt-v4's measured BSDFs are not converted; a gray diffuse keeps the geometry visible"}
+      subsurface: {converter: fallback.subsurface_to_diffuse, reason: "Mitsuba 3's subsurface scattering needs a medium inside every shape; a diffuse surface of the material's albedo"}
       hair: {exact: true, converter: fallback.hair_to_mitsuba3, reason: "Mitsuba 3's hair takes exactly one absorption description; pbrt-v4's choice among them made explicit"}
       phong: {converter: fallback.phong_to_plastic, reason: "Mitsuba 3 has no phong; rough plastic with alpha = sqrt(2/(n+2)) matches the lobe width (mitsuba.md 1.8)"}
       ward: {converter: fallback.ward_to_plastic, reason: "Mitsuba 3 has no ward; rough plastic with the geometric-mean alpha (anisotropy lost; mitsuba.md 1.8)"}

@@ -139,12 +139,25 @@ classes:
       - native: subsurface
         drop: "subsurface scattering materials are not converted yet"
       - native: hair
-        drop: "the hair material is not converted yet"
+        canonical: hair
+        note: "Chiang et al. hair, the model and precedence pbrt-v4 kept (sigma_a, else color, else melanin; src/materials/hair.cpp); none is defaulted here so the choice stays pbrt's"
+        params:
+          sigma_a: {canonical: sigma_a, type: spectrum}
+          color: {canonical: reflectance, type: spectrum}
+          eumelanin: {canonical: eumelanin, type: float_texture}
+          pheomelanin: {canonical: pheomelanin, type: float_texture}
+          eta: {canonical: eta, type: float_texture, default: 1.55}
+          beta_m: {canonical: beta_m, type: float_texture, default: 0.3}
+          beta_n: {canonical: beta_n, type: float_texture, default: 0.3}
+          alpha: {canonical: scale_angle, type: float_texture, default: 2, note: "cuticle scale tilt in degrees"}
     unknown:
       canonical: diffuse
       params: {reflectance: 0.5}
       reason: "pbrt-v3 falls back to matte for an unknown material type (src/core/api.cpp MakeMaterial)"
     fallbacks:
+      coatedconductor: {converter: fallback_v4.coatedconductor_to_conductor, reason: "pbrt-v3 has no coated conductor; the conductor alone (the clear coat is lost)"}
+      measured: {converter: fallback_v4.measured_to_diffuse, reason: "pbrt-v3 cannot read pbrt-v4's measured BSDFs; a gray diffuse keeps the geometry visible"}
+      subsurface: {converter: fallback.subsurface_to_diffuse, reason: "pbrt-v4's subsurface parameters are not converted to pbrt-v3's; a diffuse surface of the material's albedo"}
       plastic: {converter: fallback.plastic_to_substrate, reason: "pbrt-v3's plastic is not energy-conserving; substrate (FresnelBlend) with Ks = F0(IOR) is the closer layered model"}
       thindielectric: {converter: fallback.thin_to_dielectric, reason: "pbrt-v3 has no thin dielectric; a solid dielectric refracts where the sheet would not"}
       coating: {converter: fallback.coating_to_base, reason: "pbrt-v3 has no coating layer"}

@@ -148,3 +148,23 @@ def hair_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
         p["pheomelanin"] = _number(p.get("pheomelanin"), 0.0)
         how = f"eumelanin {p['eumelanin']:g}, pheomelanin {p['pheomelanin']:g}"
     return {**e, "params": p}, how
+
+
+@converter("fallback.subsurface_to_diffuse")
+def subsurface_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
+    """A subsurface-scattering material (pbrt-v4 `subsurface`) -> a diffuse surface of its
+    `reflectance` (the multiple-scattering albedo pbrt inverts to get the medium), else 0.5: for
+    targets whose subsurface needs an interior medium on every shape (Mitsuba: a dielectric boundary
+    plus a homogeneous medium and volpath; mitsuba.md 1.8). Light no longer travels under the surface."""
+    refl = e["params"].get("reflectance", 0.5)
+    return {"class": "material", "type": "diffuse", "id": e.get("id"), "loc": e.get("loc"),
+            "params": {"reflectance": refl}}, "reflectance kept" if "reflectance" in e["params"] else "gray 0.5"
+
+
+@converter("fallback.hair_to_diffuse")
+def hair_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
+    """A hair BSDF -> a diffuse surface of its reflectance (else a brown 0.3, 0.2, 0.1), for targets
+    without a hair model (Mitsuba 0.6): the fibre's specular and transmitted lobes are lost."""
+    refl = e["params"].get("reflectance", {"rgb": [0.3, 0.2, 0.1]})
+    return {"class": "material", "type": "diffuse", "id": e.get("id"), "loc": e.get("loc"),
+            "params": {"reflectance": refl}}, "reflectance kept" if "reflectance" in e["params"] else "brown"
