@@ -196,12 +196,14 @@ def test_other_v4_materials_import(tmp_path):
     assert pv(nodes["dt"], "scale") == 1 and pv(nodes["dt"], "transmittance") == pytest.approx(0.6)
 
 
-def test_measured_is_not_convertible_to_pbrt_v3(tmp_path):
+def test_measured_becomes_a_reported_gray_diffuse_in_pbrt_v3(tmp_path):
+    """pbrt-v3 cannot read pbrt-v4's RGL .bsdf files: the fallback keeps the geometry visible."""
     (tmp_path / "x.bsdf").write_bytes(b"")
     s = v4(tmp_path, 'MakeNamedMaterial "ms" "string type" "measured" "string filename" "x.bsdf"')
     report = Report()
     Exporter(load_table("pbrt-v3"), s.tree, report).run()
-    assert any(e.status == "dropped" and "measured" in e.element for e in report.entries)
+    hits = [e for e in report.entries if e.converter == "fallback_v4.measured_to_diffuse"]
+    assert hits and hits[0].status == "approximated" and "measured" in hits[0].element
 
 
 # -- export from pbrt-v3 canonical trees: v3 defaults made explicit -------------------------------------------
