@@ -63,16 +63,22 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
                                                   "envmap_resolution": envmap_resolution,
                                                   "envmap_supersample": envmap_supersample}).run()
     plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
-    text = fmt.write(native, scene.source.name)
-    scene_name = (name or scene.source.stem) + fmt.extension
+    stem = name or scene.source.stem
+    written = fmt.write(native, scene.source.name)
+    # A writer returns the scene text, or (suffix, text) pairs when the format splits a scene over
+    # several files (LuxCore .cfg + .scn, Lux .lxs + .lxm + .lxo); the first is the one to open.
+    files = [(stem + fmt.extension, written)] if isinstance(written, str) else \
+        [(stem + suffix, text) for suffix, text in written]
+    scene_name = files[0][0]
     inputs = {p.resolve() for p in scene.files}
-    for rel in [scene_name, *plan.values()]:
+    for rel in [*(f for f, _ in files), *plan.values()]:
         if (outdir / rel).resolve() in inputs:
             raise ConversionError(f"refusing to overwrite the input file {outdir / rel}")
     outdir.parent.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=".transpiler-", dir=outdir.parent if not outdir.exists() else outdir))
     try:
-        (stage / scene_name).write_text(text, encoding="utf-8")
+        for rel, text in files:
+            (stage / rel).write_text(text, encoding="utf-8")
         assets.copy_into(plan, stage)
         if not outdir.exists():
             stage.rename(outdir)
@@ -85,7 +91,7 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         raise
-    report.outputs = [scene_name, *sorted(plan.values())]
+    report.outputs = [f for f, _ in files] + sorted(plan.values())
     return outdir / scene_name
 
 

@@ -19,7 +19,8 @@ class Format:
     description: str
     extension: str
     read: Callable[[Path], NativeScene]
-    write: Callable[[NativeScene, str], str] | None  # None: read only, for now
+    # The scene text, or (suffix, text) pairs for a scene split over several files (main first).
+    write: Callable[[NativeScene, str], "str | list[tuple[str, str]]"] | None  # None: read only
 
 
 def _read_pbrt_v3(path: Path) -> NativeScene:
@@ -64,11 +65,37 @@ def _write_mitsuba_3(native: NativeScene, source: str) -> str:
     return mitsuba.write(native, source, "3.0.0")
 
 
+def _read_luxrender(path: Path) -> NativeScene:
+    from .readers.pbrt import read_pbrt
+
+    return read_pbrt(path, dialect="luxrender")  # the shared pbrt-style tokenizer (DESIGN.md)
+
+
+def _write_luxrender(native: NativeScene, source: str):
+    from .writers import lux
+
+    return lux.write(native, source)
+
+
+def _read_luxcore(path: Path) -> NativeScene:
+    from .readers.luxcore import read_luxcore
+
+    return read_luxcore(path)
+
+
+def _write_luxcore(native: NativeScene, source: str):
+    from .writers import luxcore
+
+    return luxcore.write(native, source)
+
+
 FORMATS: dict[str, Format] = {
     "pbrt-v3": Format("pbrt-v3", "pbrt-v3 .pbrt", ".pbrt", _read_pbrt_v3, _write_pbrt_v3),
     "pbrt-v4": Format("pbrt-v4", "pbrt-v4 .pbrt", ".pbrt", _read_pbrt_v4, _write_pbrt_v4),
     "mitsuba-0.6": Format("mitsuba-0.6", "Mitsuba 0.5/0.6 XML", ".xml", _read_mitsuba, _write_mitsuba_06),
     "mitsuba-3": Format("mitsuba-3", "Mitsuba 3 XML", ".xml", _read_mitsuba, _write_mitsuba_3),
+    "luxrender": Format("luxrender", "LuxRender 1.x .lxs (+ .lxm/.lxo)", ".lxs", _read_luxrender, _write_luxrender),
+    "luxcore": Format("luxcore", "LuxCoreRender 2.x SDL .cfg + .scn", ".cfg", _read_luxcore, _write_luxcore),
 }
 
 
