@@ -80,20 +80,33 @@ def _merge_partner(e: dict, scene: dict, other: str) -> dict | None:
     return None
 
 
+def _strength(light: dict | None, kind: str) -> float:
+    """The radiance scale a 0.6 sky or sun contributes to a sunsky (0 when there is none)."""
+    if light is None:
+        return 0.0
+    return _number(light["params"].get("scale"), 1.0) * _number(light["params"].get(f"{kind}_scale"), 1.0)
+
+
+def _sky_or_sun(e: dict, scene: dict, kind: str) -> tuple[dict | None, str]:
+    """A 0.6 `sky` or `sun` (kind) as one Mitsuba 3 `sunsky`, the partner of the other kind with the
+    same sun position merged in; the partner itself then vanishes (None: merged)."""
+    other = "sun" if kind == "sky" else "sky"
+    if e["params"].get("_merged"):
+        return None, f"into the sunsky made from the {other} with the same sun position"
+    partner = _merge_partner(e, scene, other)
+    scales = {kind: _strength(e, kind), other: _strength(partner, other)}
+    merged = "" if partner is None else f", the {other} at {partner.get('loc', '?')} merged in"
+    return _to_sunsky(e, scales["sun"], scales["sky"]), \
+        f"{kind}_scale {scales[kind]:g}, {other}_scale {scales[other]:g}{merged}"
+
+
 @converter("fallback.sky_to_sunsky")
 def sky_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
     """0.6 `sky` -> Mitsuba 3 `sunsky` with the sky's scale as sky_scale (mitsuba.md 1.8, pitfall 8),
     and the sun of a 0.6 `sun` with the same position and turbidity merged in (Mitsuba 3 takes one
     environment emitter), else switched off (sun_scale 0). Both are Hosek-Wilkie skies; the
     stretch below the horizon and the resolution have no counterpart."""
-    if e["params"].get("_merged"):
-        return None, "into the sunsky made from the sun with the same position"
-    sky = _number(e["params"].get("scale"), 1.0) * _number(e["params"].get("sky_scale"), 1.0)
-    sun_light = _merge_partner(e, scene, "sun")
-    sun = 0.0 if sun_light is None else \
-        _number(sun_light["params"].get("scale"), 1.0) * _number(sun_light["params"].get("sun_scale"), 1.0)
-    merged = "" if sun_light is None else f", the sun at {sun_light.get('loc', '?')} merged in"
-    return _to_sunsky(e, sun, sky), f"sky_scale {sky:g}, sun_scale {sun:g}{merged}"
+    return _sky_or_sun(e, scene, "sky")
 
 
 @converter("fallback.sun_to_sunsky")
@@ -101,14 +114,7 @@ def sun_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
     """0.6 `sun` -> Mitsuba 3 `sunsky` with the sun's scale as sun_scale and, unless a sky with the
     same sun position is merged in, the sky off (sky_scale 0) (mitsuba.md 1.8); the sun radius
     scale has no counterpart."""
-    if e["params"].get("_merged"):
-        return None, "into the sunsky made from the sky with the same sun position"
-    sun = _number(e["params"].get("scale"), 1.0) * _number(e["params"].get("sun_scale"), 1.0)
-    sky_light = _merge_partner(e, scene, "sky")
-    sky = 0.0 if sky_light is None else \
-        _number(sky_light["params"].get("scale"), 1.0) * _number(sky_light["params"].get("sky_scale"), 1.0)
-    merged = "" if sky_light is None else f", the sky at {sky_light.get('loc', '?')} merged in"
-    return _to_sunsky(e, sun, sky), f"sun_scale {sun:g}, sky_scale {sky:g}{merged}"
+    return _sky_or_sun(e, scene, "sun")
 
 
 def _sigma_a_from_reflectance(c: Any, beta_n: float) -> Any:
