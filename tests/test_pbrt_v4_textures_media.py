@@ -13,26 +13,9 @@ from transpiler.engine.tables import load_table
 from transpiler.engine.values import equal
 from transpiler.report import Report
 
+from snippets import mitsuba, v3, v4
+
 converters.load_all()
-
-
-def v4(tmp_path, world: str) -> transpiler.Scene:
-    p = tmp_path / "in.pbrt"
-    p.write_text('Film "rgb" "integer xresolution" [ 16 ] "integer yresolution" [ 16 ]\nCamera "perspective"\n'
-                 "WorldBegin\n" + world + "\n")
-    return transpiler.load(p, "pbrt-v4")
-
-
-def v3(tmp_path, world: str) -> transpiler.Scene:
-    p = tmp_path / "in3.pbrt"
-    p.write_text("WorldBegin\n" + world + "\nWorldEnd\n")
-    return transpiler.load(p, "pbrt-v3")
-
-
-def mitsuba(tmp_path, body: str) -> transpiler.Scene:
-    p = tmp_path / "in.xml"
-    p.write_text(f'<scene version="0.6.0">\n{body}\n</scene>\n')
-    return transpiler.load(p)
 
 
 def export(tree: dict, fmt: str = "pbrt-v4"):

@@ -1,0 +1,26 @@
+"""Small scenes written by tests: a world block (or XML body) wrapped into a whole file and loaded."""
+from __future__ import annotations
+
+import transpiler
+
+
+def v4(tmp_path, world: str) -> transpiler.Scene:
+    """A pbrt-v4 file: a 16x16 rgb film, a perspective camera, then `world` (v4 needs no WorldEnd)."""
+    p = tmp_path / "in.pbrt"
+    p.write_text('Film "rgb" "integer xresolution" [ 16 ] "integer yresolution" [ 16 ]\nCamera "perspective"\n'
+                 "WorldBegin\n" + world + "\n")
+    return transpiler.load(p, "pbrt-v4")
+
+
+def v3(tmp_path, world: str) -> transpiler.Scene:
+    """A pbrt-v3 file holding only `world`."""
+    p = tmp_path / "in3.pbrt"
+    p.write_text("WorldBegin\n" + world + "\nWorldEnd\n")
+    return transpiler.load(p, "pbrt-v3")
+
+
+def mitsuba(tmp_path, body: str) -> transpiler.Scene:
+    """A Mitsuba 0.6 file holding `body`."""
+    p = tmp_path / "in.xml"
+    p.write_text(f'<scene version="0.6.0">\n{body}\n</scene>\n')
+    return transpiler.load(p)
