@@ -24,3 +24,22 @@ def mitsuba(tmp_path, body: str) -> transpiler.Scene:
     p = tmp_path / "in.xml"
     p.write_text(f'<scene version="0.6.0">\n{body}\n</scene>\n')
     return transpiler.load(p)
+
+
+def camera(tree: dict) -> tuple:
+    """A canonical camera's (eye, view direction, up, fov): the columns of its to_world, then fov."""
+    import numpy as np
+
+    m = np.asarray(tree["camera"]["params"]["to_world"])
+    return m[:3, 3], m[:3, 2], m[:3, 1], tree["camera"]["params"]["fov"]
+
+
+def inner_type(tree: dict, mid: str) -> str:
+    """The canonical type of a material under its twosided/bumpmap/mask wrappers."""
+    while True:
+        m = tree["materials"][mid]
+        ref = m["params"].get("bsdf")
+        if m["type"] in ("twosided", "bumpmap", "mask") and isinstance(ref, dict):
+            mid = ref["ref"]
+            continue
+        return m["type"]

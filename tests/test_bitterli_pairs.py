@@ -15,27 +15,12 @@ import numpy as np
 import pytest
 
 from conftest import CORPUS
+from snippets import camera, inner_type
 
 import transpiler
 
 BASE = CORPUS / "lahagemann__pbr_scene_converter" / "test_files"
 PAIRS = sorted(p.stem for p in (BASE / "mitsuba").glob("*.xml") if (BASE / "pbrt" / f"{p.stem}.pbrt").exists())
-
-
-def camera(tree):
-    m = np.asarray(tree["camera"]["params"]["to_world"])
-    return m[:3, 3], m[:3, 2], m[:3, 1], tree["camera"]["params"]["fov"]
-
-
-def inner_type(tree, mid):
-    """The canonical type of a material under its twosided/bumpmap/mask wrappers."""
-    while True:
-        m = tree["materials"][mid]
-        ref = m["params"].get("bsdf")
-        if m["type"] in ("twosided", "bumpmap", "mask") and isinstance(ref, dict):
-            mid = ref["ref"]
-            continue
-        return m["type"]
 
 
 # (scene, material) -> (our type, the reference's type, why they differ).

@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 
 from conftest import CORPUS, ROOT, SCENES, corpus_rows
+from snippets import camera, inner_type
 
 import transpiler
 from transpiler.pbrt4_check import check_file
@@ -66,22 +67,6 @@ ACCEPTED = {
     "veach-mis": "gonsolo's copy: 1 spp instead of 64 (# gonsolo)",
     "volumetric-caustic": "gonsolo's copy: 512x512, 8 spp and volpath where the v3 file asks for bdpt",
 }
-
-
-def camera(tree):
-    m = np.asarray(tree["camera"]["params"]["to_world"])
-    return m[:3, 3], m[:3, 2], m[:3, 1], tree["camera"]["params"]["fov"]
-
-
-def inner_type(tree, mid):
-    """A material's type under its twosided/bumpmap wrappers."""
-    while True:
-        m = tree["materials"][mid]
-        ref = m["params"].get("bsdf")
-        if m["type"] in ("twosided", "bumpmap", "mask") and isinstance(ref, dict):
-            mid = ref["ref"]
-            continue
-        return m["type"]
 
 
 def emissions(tree):
