@@ -180,4 +180,6 @@ def detect(path: Path) -> str:
 
         m = re.search(r'<scene[^>]*version\s*=\s*["\'](\d+)\.', head)
         return "mitsuba-3" if m and int(m.group(1)) >= 2 else "mitsuba-0.6"
+    if suffix in (".lxs", ".lxm", ".lxo"):
+        return "luxrender"  # LuxRender 1.x scene and its include fragments (lux.md 1.1)
     raise ParseError(f"cannot tell the format of {path.name}; give --from ({', '.join(FORMATS)})")

@@ -1,0 +1,657 @@
+"""LuxRender 1.x value conversions (lux.md; Lux 1.x sources named per function).
+
+The ones with physics in them: the area light's power normalisation
+(Le = L * gain * P * efficacy / (pi * A * Y(L)) unless power or efficacy is 0,
+Lux `lights/area.cpp`), the point and spot light's (`lights/pointlight.cpp`,
+`lights/spot.cpp`), the field of view with an explicit screen window
+(`cameras/perspective.cpp`), metal presets, the `index`-scaled glossy Ks and the
+(gain * texel)^gamma of image maps (`core/mipmap.h`).
+"""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .. import transforms
+from . import Approx, converter
+from .camera import fov_from_x as _cam_fov_from_x, fov_to_x as _cam_fov_to_x
+from .color import rgb_luminance
+
+# Lux 1.x area light defaults (lux.md 3; lights/area.cpp): 100 W at 17 lm/W.
+AREA_POWER_DEFAULT = 100.0
+AREA_EFFICACY_DEFAULT = 17.0
+
+
+def _num(v: Any, default: float) -> float:
+    if v is None:
+        return default
+    if isinstance(v, dict) and "rgb" in v:
+        return float(np.mean(v["rgb"]))
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return float(np.mean(np.asarray(v, dtype=np.float64)))
+    return float(v)
+
+
+def _luminance(L: Any) -> float | None:
+    """Y of an emission value: Rec.709 weights for rgb (a grey value is its own Y); None if unknown."""
+    if isinstance(L, dict):
+        if "rgb" in L:
+            return float(rgb_luminance(L["rgb"]))
+        return None
+    if isinstance(L, (int, float)):
+        return float(L)
+    if isinstance(L, (list, tuple, np.ndarray)) and np.size(L) == 3:
+        return float(rgb_luminance(list(np.asarray(L, dtype=np.float64))))
+    return None
+
+
+def _times(L: Any, s: float) -> Any:
+    if isinstance(L, dict) and "rgb" in L:
+        return {"rgb": [float(x) * s for x in L["rgb"]]}
+    if isinstance(L, dict) and "blackbody" in L:
+        return {"blackbody": L["blackbody"], "scale": float(L.get("scale", 1.0)) * s}
+    if isinstance(L, dict) and "spectrum" in L:
+        return {"spectrum": [[w, v * s] for w, v in L["spectrum"]]}
+    if isinstance(L, (int, float)):
+        return float(L) * s
+    return L
+
+
+def power_factor(power: Any, efficacy: Any, area: float | None, luminance: float | None) -> float | None:
+    """P * efficacy / (pi * A * Y), or 1 when P * efficacy is 0 (no normalisation); None if A or Y is unknown
+    but needed (Lux lights/area.cpp: gain *= power * efficacy / (area * pi * Y) when that product is > 0)."""
+    pe = _num(power, AREA_POWER_DEFAULT) * _num(efficacy, AREA_EFFICACY_DEFAULT)
+    if not pe > 0 or not math.isfinite(pe):
+        return 1.0
+    if area is None or luminance is None or area <= 0 or luminance <= 0:
+        return None
+    return pe / (math.pi * area * luminance)
+
+
+# -- area of a Lux shape ------------------------------------------------------------
+
+def _similarity_scale(m: np.ndarray) -> tuple[float, bool]:
+    """The linear scale of a 4x4 transform and whether it is a similarity (uniform scale)."""
+    r = np.asarray(m, dtype=np.float64)[:3, :3]
+    s = np.linalg.svd(r, compute_uv=False)
+    return float(np.cbrt(abs(np.linalg.det(r)))), bool(np.allclose(s, s[0], rtol=1e-6))
+
+
+def _triangle_area(pos: np.ndarray, tri: np.ndarray) -> float:
+    a, b, c = pos[tri[:, 0]], pos[tri[:, 1]], pos[tri[:, 2]]
+    return float(0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum())
+
+
+def lux_mesh_triangles(tri: Any, quads: Any) -> np.ndarray:
+    """Triangles of a Lux mesh: triindices plus each quad (a, b, c, d) as (a, b, c), (a, c, d)."""
+    parts = []
+    if tri is not None and np.size(tri):
+        parts.append(np.asarray(tri, dtype=np.int64).reshape(-1, 3))
+    if quads is not None and np.size(quads):
+        q = np.asarray(quads, dtype=np.int64).reshape(-1, 4)
+        parts.append(np.concatenate([q[:, [0, 1, 2]], q[:, [0, 2, 3]]]))
+    return np.concatenate(parts) if parts else np.empty((0, 3), dtype=np.int64)
+
+
+def shape_area(shape: Any) -> tuple[float | None, str | None]:
+    """World-space area of the native Lux shape node an area light is attached to (Lux uses the area of
+    the whole Shape, prim->Area()); (area, None) when exact, (area, reason) when approximated,
+    (None, reason) when it cannot be computed."""
+    if shape is None or not hasattr(shape, "params"):
+        return None, "the shape of the area light is unknown"
+    m = np.asarray(shape.transform if shape.transform is not None else np.eye(4), dtype=np.float64)
+    p = {k: v.value for k, v in shape.params.items()}
+    t = shape.type
+    s, similar = _similarity_scale(m)
+    note = None if similar else "the shape's transform scales unevenly; its area is approximated with the mean scale"
+    phimax = float(p.get("phimax", 360.0)) / 360.0
+    if t in ("trianglemesh", "mesh", "waldtrianglemesh", "barytrianglemesh", "loopsubdiv"):
+        pos = np.asarray(p.get("P"), dtype=np.float64).reshape(-1, 3)
+        tri = p.get("triindices", p.get("indices"))
+        faces = lux_mesh_triangles(tri, p.get("quadindices"))
+        world = pos @ m[:3, :3].T + m[:3, 3]
+        return _triangle_area(world, faces), None
+    if t == "plymesh":
+        from ..meshio import ply
+
+        fname = p.get("filename")
+        try:
+            from pathlib import Path
+
+            path = Path(str(fname))
+            if not path.is_absolute() and shape.loc is not None:
+                path = Path(shape.loc.file).parent / path
+            mesh = ply.read_ply(path)
+        except (OSError, ValueError):
+            return None, f"the PLY file {fname!r} of the area light could not be read for its area"
+        world = np.asarray(mesh.positions, dtype=np.float64) @ m[:3, :3].T + m[:3, 3]
+        return _triangle_area(world, np.asarray(mesh.indices, dtype=np.int64)), None
+    if t == "sphere":
+        r = float(p.get("radius", 1.0))
+        zmin, zmax = float(p.get("zmin", -r)), float(p.get("zmax", r))
+        zmin, zmax = max(-r, min(zmin, zmax)), min(r, max(zmin, zmax))
+        return 2 * math.pi * r * (zmax - zmin) * phimax * s * s, note
+    if t == "disk":
+        r, ri = float(p.get("radius", 1.0)), float(p.get("innerradius", 0.0))
+        return math.pi * (r * r - ri * ri) * phimax * s * s, note
+    if t == "cylinder":
+        r = float(p.get("radius", 1.0))
+        return 2 * math.pi * r * abs(float(p.get("zmax", 1.0)) - float(p.get("zmin", -1.0))) * phimax * s * s, note
+    if t == "cone":
+        r, h = float(p.get("radius", 1.0)), float(p.get("height", 1.0))
+        return math.pi * r * math.hypot(r, h) * phimax * s * s, note
+    return None, f"the area of a {t} shape is not computed"
+
+
+@converter("lux.area_radiance", inverse="lux.radiance_to_area_L")
+def area_radiance(L: Any, gain: Any = 1.0, power: Any = AREA_POWER_DEFAULT, efficacy: Any = AREA_EFFICACY_DEFAULT,
+                  shape: Any = None, textures: Any = None) -> Any:
+    """Lux area light L -> canonical radiance Le = L * gain * P * efficacy / (pi * A * Y(L)) (lux.md 3; Lux
+    lights/area.cpp), Le = L * gain when P * efficacy is 0. A = world area of the whole shape, Y = Rec.709
+    luminance of L. A blackbody texture L (textures/blackbody.cpp) becomes a canonical blackbody whose
+    luminance is the normalised one."""
+    g = _num(gain, 1.0)
+    tex = (textures or {}).get("L") if isinstance(textures, dict) else None
+    pe = _num(power, AREA_POWER_DEFAULT) * _num(efficacy, AREA_EFFICACY_DEFAULT)
+    normalised = pe > 0 and math.isfinite(pe)
+    area, area_note = shape_area(shape) if normalised else (None, None)
+    if isinstance(L, dict) and "texture" in L:
+        if tex is not None and tex.type == "blackbody":
+            T = float(tex.params["temperature"].value) if "temperature" in tex.params else 6500.0
+            unit = _planck_luminance(T)
+            if not normalised:
+                # Lux's blackbody texture is normalised to luminance 1 (textures/blackbody.cpp, assumed).
+                return Approx({"blackbody": T, "scale": g / unit},
+                              "Lux's blackbody colour is taken at luminance 1 (its normalisation is assumed)")
+            if area is None:
+                return Approx({"blackbody": T, "scale": g / unit},
+                              f"power normalisation not applied: {area_note}")
+            value = {"blackbody": T, "scale": g * pe / (math.pi * area) / unit}
+            return Approx(value, area_note) if area_note else value
+        return Approx(L, "a textured L is kept without Lux's gain and power normalisation")
+    y = _luminance(L)
+    if not normalised:
+        return _times(L, g)
+    f = power_factor(power, efficacy, area, y)
+    if f is None:
+        return Approx(_times(L, g), f"power normalisation (P = {_num(power, AREA_POWER_DEFAULT)} W) not applied: "
+                      + (area_note or "the luminance of L is unknown"))
+    value = _times(L, g * f)
+    return Approx(value, area_note) if area_note else value
+
+
+def _texture_value(L: Any, textures: Any) -> tuple[Any, str | None]:
+    """A light's L that names a blackbody texture -> a canonical blackbody of luminance 1 (Lux's blackbody
+    colour is taken as luminance-normalised, textures/blackbody.cpp); other values unchanged."""
+    if not (isinstance(L, dict) and "texture" in L):
+        return L, None
+    tex = (textures or {}).get("L") if isinstance(textures, dict) else None
+    if tex is not None and getattr(tex, "type", None) == "blackbody":
+        T = float(tex.params["temperature"].value) if "temperature" in tex.params else 6500.0
+        return ({"blackbody": T, "scale": 1.0 / _planck_luminance(T)},
+                "Lux's blackbody colour is taken at luminance 1 (its normalisation is assumed)")
+    return Approx(1.0, "a textured light colour is not converted; white instead").value, \
+        "a textured light colour is not converted; white instead"
+
+
+def _planck_luminance(T: float) -> float:
+    """Y of the absolute Planck radiance B(lambda, T) on the canonical colour grid."""
+    from .color import LAMBDAS, spectrum_to_xyz
+    from .spectrum import planck
+
+    lam = np.asarray(LAMBDAS, dtype=np.float64)
+    b = np.asarray(planck(lam, T), dtype=np.float64)
+    return float(spectrum_to_xyz(np.stack([lam, b], axis=1))[1])
+
+
+@converter("lux.radiance_to_area_L", inverse="lux.area_radiance")
+def radiance_to_area_L(radiance: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = AREA_EFFICACY_DEFAULT,
+                       *_: Any) -> Any:
+    """Canonical radiance -> Lux L for a light written with `power` 0 (no normalisation): L = Le / gain."""
+    if _num(power, 0.0) * _num(efficacy, AREA_EFFICACY_DEFAULT) > 0:
+        raise ValueError("export writes area lights with power 0; a normalised power needs the shape's area")
+    return _times(radiance, 1.0 / (_num(gain, 1.0) or 1.0))
+
+
+@converter("lux.point_intensity", inverse="lux.intensity_to_point_L")
+def point_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.0, textures: Any = None) -> Any:
+    """Lux point light: I = L * gain, times P * efficacy / (4 pi Y(L)) when that product is > 0
+    (lux.md 3; Lux lights/pointlight.cpp). A blackbody texture L becomes a blackbody value of luminance 1."""
+    L, note = _texture_value(L, textures)
+    if note:
+        out = point_intensity(L, gain, power, efficacy)
+        return Approx(out.value if isinstance(out, Approx) else out, note)
+    g = _num(gain, 1.0)
+    pe = _num(power, 0.0) * _num(efficacy, 0.0)
+    if pe > 0:
+        y = _luminance(L)
+        if y is None or y <= 0:
+            return Approx(_times(L, g), "power normalisation not applied: the luminance of L is unknown")
+        g *= pe / (4 * math.pi * y)
+    return _times(L, g)
+
+
+@converter("lux.intensity_to_point_L", inverse="lux.point_intensity")
+def intensity_to_point_L(intensity: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.0, *_: Any) -> Any:
+    """Canonical intensity -> Lux point/spot L written with gain 1 and power 0."""
+    return _times(intensity, 1.0 / (_num(gain, 1.0) or 1.0))
+
+
+@converter("lux.spot_intensity", inverse="lux.intensity_to_point_L")
+def spot_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.0,
+                   cone: Any = 30.0, delta: Any = 5.0, textures: Any = None) -> Any:
+    """Lux spot light: I = L * gain, times P * efficacy / (2 pi Y (1 - (cos start + cos cone) / 2)) when
+    P * efficacy > 0 (lux.md 3; Lux lights/spot.cpp)."""
+    L, note = _texture_value(L, textures)
+    if note:
+        out = spot_intensity(L, gain, power, efficacy, cone, delta)
+        return Approx(out.value if isinstance(out, Approx) else out, note)
+    g = _num(gain, 1.0)
+    pe = _num(power, 0.0) * _num(efficacy, 0.0)
+    if pe > 0:
+        y = _luminance(L)
+        if y is None or y <= 0:
+            return Approx(_times(L, g), "power normalisation not applied: the luminance of L is unknown")
+        c, d = math.radians(_num(cone, 30.0)), math.radians(_num(delta, 5.0))
+        g *= pe / (2 * math.pi * y * (1 - 0.5 * (math.cos(c - d) + math.cos(c))))
+    return _times(L, g)
+
+
+@converter("lux.gain", inverse="lux.ungain")
+def gain(L: Any, g: Any = 1.0) -> Any:
+    """L * gain (Lux distant, infinite and sky lights, lux.md 3)."""
+    return _times(L, _num(g, 1.0))
+
+
+@converter("lux.ungain", inverse="lux.gain")
+def ungain(value: Any, g: Any = 1.0) -> Any:
+    """Canonical value -> Lux L written with the given gain (1 on export)."""
+    return _times(value, 1.0 / (_num(g, 1.0) or 1.0))
+
+
+# -- camera ---------------------------------------------------------------------------
+
+@converter("lux.fov_to_x", inverse="lux.x_to_fov")
+def fov_to_x(fov: Any, screenwindow: Any = None, width: Any = None, height: Any = None) -> Any:
+    """Lux perspective fov -> canonical fov spanning image x. The screen extent +-1 maps to tan(fov/2), so
+    tan(fx/2) = tan(fov/2) * (sw[1] - sw[0]) / 2; the default window puts +-1 on the shorter side, as pbrt
+    (lux.md 1.3; Lux cameras/perspective.cpp, core/camera.cpp)."""
+    w = 1280 if width is None else width
+    h = 720 if height is None else height
+    if screenwindow is None:
+        return _cam_fov_to_x(fov, "smaller", w, h)
+    sw = np.asarray(screenwindow, dtype=np.float64).reshape(-1)
+    if sw.size != 4:
+        raise ValueError(f"screenwindow takes 4 numbers, got {sw.size}")
+    half_x, half_y = (sw[1] - sw[0]) / 2.0, (sw[3] - sw[2]) / 2.0
+    if half_x <= 0 or half_y <= 0:
+        raise ValueError("screenwindow must have positive extent")
+    res = float(np.degrees(2 * np.arctan(np.tan(np.radians(float(fov)) / 2) * half_x)))
+    notes = []
+    if abs(sw[0] + sw[1]) > 1e-9 or abs(sw[2] + sw[3]) > 1e-9:
+        notes.append("an off-centre screen window (lens shift) is not kept")
+    if abs(half_x / half_y - float(w) / float(h)) > 1e-6 * (float(w) / float(h)):
+        notes.append("the screen window's aspect differs from the image's (non-square pixels)")
+    if res >= 179.999:
+        res = 179.999
+        notes.append("field of view clamped to 179.999")
+    return Approx(res, "; ".join(notes)) if notes else res
+
+
+@converter("lux.x_to_fov", inverse="lux.fov_to_x")
+def x_to_fov(fov_x: Any, screenwindow: Any = None, width: Any = None, height: Any = None) -> Any:
+    """Canonical fov (image x) -> Lux fov for the default screen window (shorter side), written without a
+    screenwindow."""
+    return _cam_fov_from_x(fov_x, "smaller", 1280 if width is None else width, 720 if height is None else height)
+
+
+# -- materials --------------------------------------------------------------------------
+
+_METAL_PRESETS = {"aluminium": "Al", "aluminum": "Al", "silver": "Ag", "gold": "Au", "copper": "Cu"}
+# LuxCore's reduction of the amorphous carbon preset to RGB (lux.md 7, pyluxcore 2.11.2).
+_CARBON = ([2.4502, 2.3509, 2.1683], [0.7292, 0.8435, 0.8963])
+
+
+def _metal(name: Any, which: int) -> Any:
+    key = str(name or "aluminium").strip().lower()
+    if key in _METAL_PRESETS:
+        return {"named": f"metal-{_METAL_PRESETS[key]}-{'eta' if which == 0 else 'k'}"}
+    if key == "amorphous carbon":
+        return Approx({"rgb": _CARBON[which]}, "amorphous carbon as LuxCore's RGB reduction of the preset (lux.md 7)")
+    return Approx({"named": f"metal-Al-{'eta' if which == 0 else 'k'}"},
+                  f"metal data {name!r} (an .nk file or unknown preset) is not read; aluminium, Lux's default, instead")
+
+
+@converter("lux.metal_eta", inverse="lux.eta_to_metal")
+def metal_eta(name: Any) -> Any:
+    """Lux metal `name` preset (amorphous carbon, silver, gold, copper, aluminium; default aluminium) -> eta
+    (lux.md 2; Lux materials/metal.cpp)."""
+    return _metal(name, 0)
+
+
+@converter("lux.metal_k", inverse="lux.eta_to_metal")
+def metal_k(_unused: Any, name: Any = None) -> Any:
+    """Lux metal `name` preset -> k (the name comes as the argument)."""
+    return _metal(name, 1)
+
+
+@converter("lux.eta_to_metal", inverse="lux.metal_eta")
+def eta_to_metal(eta: Any, *_: Any) -> Any:
+    """A canonical named conductor eta -> the Lux metal preset name."""
+    if isinstance(eta, dict) and "named" in eta:
+        sym = str(eta["named"]).split("-")[1] if str(eta["named"]).count("-") >= 2 else ""
+        for k, v in _METAL_PRESETS.items():
+            if v == sym and k != "aluminum":
+                return k
+    raise ValueError(f"no Lux metal preset for {eta!r}")
+
+
+def _f0(index: float) -> float:
+    return ((index - 1.0) / (index + 1.0)) ** 2
+
+
+@converter("lux.glossy_ks", inverse="lux.ks_unscaled")
+def glossy_ks(Ks: Any, index: Any = 0.0) -> Any:
+    """Lux glossy Ks: when `index` > 0 the specular colour is Ks * ((index - 1) / (index + 1))^2 (lux.md 2;
+    Lux materials/glossy2.cpp)."""
+    n = _num(index, 0.0)
+    if isinstance(Ks, dict) and "texture" in Ks:
+        return Ks if n <= 0 else Approx(Ks, "a textured Ks with an index is kept without the Fresnel factor")
+    return Ks if n <= 0 else _times(Ks, _f0(n))
+
+
+@converter("lux.ks_unscaled", inverse="lux.glossy_ks")
+def ks_unscaled(Ks: Any, index: Any = 0.0) -> Any:
+    """Canonical specular reflectance -> Lux glossy Ks written with index 0."""
+    return Ks
+
+
+@converter("lux.coating_ior", inverse="lux.ior_to_index")
+def coating_ior(index: Any, Ks: Any = 1.0) -> Any:
+    """Lux glossycoating (index, Ks) -> a coat IOR: `index` when > 0 (with Ks 1 that is exact at normal
+    incidence), else the IOR whose F0 is the mean of Ks: n = (1 + sqrt F0) / (1 - sqrt F0)."""
+    n = _num(index, 0.0)
+    if n > 0:
+        ks = _num(Ks, 1.0) if not (isinstance(Ks, dict) and "texture" in Ks) else None
+        return n if ks is not None and abs(ks - 1.0) < 1e-9 else Approx(n, "the coat's Ks factor is not kept")
+    if isinstance(Ks, dict) and "texture" in Ks:
+        return Approx(1.5, "a textured coat Ks is not converted; IOR 1.5")
+    f0 = min(max(_num(Ks, 1.0), 1e-6), 0.999)
+    r = math.sqrt(f0)
+    return Approx((1 + r) / (1 - r), "the coat's specular colour becomes the IOR of equal normal reflectance")
+
+
+@converter("lux.ior_to_index", inverse="lux.coating_ior")
+def ior_to_index(ior: Any, *_: Any) -> Any:
+    """Canonical coat IOR -> Lux glossycoating `index` (written with Ks 1)."""
+    return _num(ior, 1.5)
+
+
+@converter("lux.approx_eta", inverse="lux.unsupported")
+def approx_eta(Ks: Any) -> Any:
+    """shinymetal's colour -> an eta of that normal reflectance with the k below (LuxCore fresnelapproxn,
+    lux.md 6.6: n = (1 + sqrt R) / (1 - sqrt R))."""
+    return _approx_nk(Ks, 0)
+
+
+@converter("lux.approx_k", inverse="lux.unsupported")
+def approx_k(Ks: Any) -> Any:
+    """shinymetal's colour -> k = 2 sqrt(R / (1 - R)) (LuxCore fresnelapproxk, lux.md 6.6)."""
+    return _approx_nk(Ks, 1)
+
+
+def _approx_nk(Ks: Any, which: int) -> Any:
+    if isinstance(Ks, dict) and "texture" in Ks:
+        return Approx({"rgb": [0.2, 0.2, 0.2] if which == 0 else [3.0, 3.0, 3.0]}, "a textured colour is not converted")
+    if isinstance(Ks, dict) and "rgb" in Ks:
+        R = np.asarray(Ks["rgb"], dtype=np.float64)
+    else:
+        R = np.full(3, _num(Ks, 1.0))
+    R = np.clip(R, 0.0, 0.999)
+    v = (1 + np.sqrt(R)) / (1 - np.sqrt(R)) if which == 0 else 2 * np.sqrt(R / (1 - R))
+    return Approx({"rgb": [float(x) for x in v]}, "shinymetal's colours become an approximate complex IOR")
+
+
+@converter("lux.unsupported")
+def unsupported(*_: Any) -> Any:
+    """No inverse: the target writes another material."""
+    raise ValueError("this Lux parameter is not written on export")
+
+
+# -- textures and media ---------------------------------------------------------------------
+
+@converter("lux.gain_to_scale", inverse="lux.scale_to_gain")
+def gain_to_scale(g: Any, gamma: Any = 1.0) -> Any:
+    """Lux imagemap value = (gain * texel)^gamma (lux.md 5; core/mipmap.h), so canonical scale = gain^gamma."""
+    gm = _num(gamma, 1.0)
+    return _num(g, 1.0) ** gm
+
+
+@converter("lux.scale_to_gain", inverse="lux.gain_to_scale")
+def scale_to_gain(scale: Any, gamma: Any = 1.0) -> Any:
+    """Canonical scale -> Lux gain = scale^(1/gamma)."""
+    gm = _num(gamma, 1.0) or 1.0
+    s = _num(scale, 1.0)
+    if s < 0:
+        raise ValueError("a negative image scale has no Lux gain")
+    return s ** (1.0 / gm)
+
+
+_FILTERS = {"bilinear": "bilinear", "mipmap_trilinear": "trilinear", "mipmap_ewa": "ewa", "nearest": "nearest"}
+
+
+@converter("lux.filtertype", inverse="lux.filter_to_type")
+def filtertype(v: Any) -> Any:
+    """Lux imagemap filtertype -> canonical filter (lux.md 5)."""
+    key = str(v or "bilinear")
+    if key in _FILTERS:
+        return _FILTERS[key]
+    return Approx("bilinear", f"filter type {key!r} unknown; bilinear")
+
+
+@converter("lux.filter_to_type", inverse="lux.filtertype")
+def filter_to_type(v: Any) -> Any:
+    """Canonical filter -> Lux filtertype."""
+    inv = {b: a for a, b in _FILTERS.items()}
+    return inv.get(str(v), "bilinear")
+
+
+@converter("lux.wrap", inverse="lux.wrap_to_lux")
+def wrap(v: Any) -> Any:
+    """Lux imagemap wrap (repeat black white clamp) -> canonical wrap; white becomes `one`."""
+    key = str(v or "repeat")
+    return {"repeat": "repeat", "black": "black", "white": "one", "clamp": "clamp"}.get(
+        key, Approx("repeat", f"wrap {key!r} unknown; repeat"))
+
+
+@converter("lux.wrap_to_lux", inverse="lux.wrap")
+def wrap_to_lux(v: Any) -> Any:
+    """Canonical wrap -> Lux wrap (mirror is not in Lux: repeat, approximated)."""
+    key = str(v or "repeat")
+    m = {"repeat": "repeat", "black": "black", "one": "white", "clamp": "clamp"}
+    return m[key] if key in m else Approx("repeat", f"Lux image maps have no {key!r} wrap; repeat")
+
+
+@converter("lux.uv_flip", inverse="lux.uv_flip")
+def uv_flip(uv: Any) -> Any:
+    """Lux inline uvs (t = 0 at the image's top row, lux.md 5) <-> canonical uvs (v = 0 at the bottom):
+    (u, v) -> (u, 1 - v), as N x 2 rows."""
+    a = np.asarray(uv, dtype=np.float64)
+    a = a.reshape(-1, 2).copy()
+    a[:, 1] = 1.0 - a[:, 1]
+    return a
+
+
+@converter("lux.uv_unflip", inverse="lux.uv_flip")
+def uv_unflip(uv: Any) -> Any:
+    """Canonical uvs -> Lux's flat uv list with v -> 1 - v."""
+    return uv_flip(uv).reshape(-1)
+
+
+@converter("lux.mesh_indices", inverse="array.flat")
+def mesh_indices(tri: Any, indices: Any = None, quads: Any = None) -> np.ndarray:
+    """Lux mesh `triindices` (or `indices`) plus `quadindices` split in two -> canonical F x 3 indices
+    (lux.md 4; Lux shapes/mesh.cpp)."""
+    t = tri if tri is not None and np.size(tri) else indices
+    faces = lux_mesh_triangles(t, quads)
+    if not len(faces):
+        raise ValueError("a Lux mesh needs triindices, indices or quadindices")
+    return faces
+
+
+@converter("lux.mean", inverse="lux.gray_color")
+def mean(v: Any) -> Any:
+    """A Lux colour given where the canonical value is a number (the medium's g) -> its mean."""
+    if isinstance(v, dict) and "rgb" in v:
+        return float(np.mean(v["rgb"]))
+    if isinstance(v, dict):
+        return Approx(0.0, "a textured value is not converted")
+    return _num(v, 0.0)
+
+
+@converter("lux.gray_color", inverse="lux.mean")
+def gray_color(v: Any) -> Any:
+    """A canonical number -> a Lux grey colour."""
+    return {"rgb": [float(v)] * 3}
+
+
+@converter("lux.sigma", inverse="lux.sigma_scaled")
+def sigma(v: Any) -> Any:
+    """Lux volume coefficients are canonical as they are (per scene unit)."""
+    return v
+
+
+@converter("lux.sigma_scaled", inverse="lux.sigma")
+def sigma_scaled(v: Any, scale: Any = 1.0) -> Any:
+    """Canonical sigma times the medium's scale: Lux volumes have no scale parameter."""
+    return _times(v, _num(scale, 1.0))
+
+
+@converter("lux.sky_to_world", inverse="lux.world_to_sky")
+def sky_to_world(ctm: Any) -> np.ndarray:
+    """Lux sky lights have local +Z as zenith (lux.md 8); the canonical sky frame is Mitsuba 0.6's, +Y up:
+    to_world = CTM @ Rx(90) (y -> z)."""
+    return np.asarray(ctm, dtype=np.float64) @ transforms.rotate(90.0, (1.0, 0.0, 0.0))
+
+
+@converter("lux.world_to_sky", inverse="lux.sky_to_world")
+def world_to_sky(to_world: Any) -> np.ndarray:
+    """Canonical sky to_world -> the Lux CTM at the LightSource."""
+    return np.asarray(to_world, dtype=np.float64) @ transforms.rotate(-90.0, (1.0, 0.0, 0.0))
+
+
+@converter("lux.sun_direction", inverse="lux.direction_to_sundir")
+def sun_direction(sundir: Any, ctm: Any = None) -> list:
+    """Lux `sundir` (towards the sun, light space) -> canonical world `sun_direction` = normalize(CTM sundir)."""
+    d = np.asarray(sundir, dtype=np.float64).reshape(3)
+    m = np.eye(4) if ctm is None else np.asarray(ctm, dtype=np.float64)
+    w = m[:3, :3] @ d
+    n = np.linalg.norm(w)
+    if n == 0:
+        raise ValueError("sundir is zero")
+    return [float(x) for x in w / n]
+
+
+@converter("lux.direction_to_sundir", inverse="lux.sun_direction")
+def direction_to_sundir(direction: Any, ctm: Any = None) -> list:
+    """Canonical world sun direction -> Lux `sundir` in the space of the LightSource's CTM."""
+    m = np.eye(4) if ctm is None else np.asarray(ctm, dtype=np.float64)
+    d = np.linalg.solve(m[:3, :3], np.asarray(direction, dtype=np.float64).reshape(3))
+    return [float(x) for x in d / (np.linalg.norm(d) or 1.0)]
+
+
+@converter("lux.exr_to_format", inverse="lux.format_to_exr")
+def exr_to_format(write_exr: Any) -> str:
+    """fleximage writes a PNG by default and an EXR with `write_exr` true (lux.md 1.2)."""
+    return "exr" if write_exr is True or str(write_exr).lower() == "true" else "png"
+
+
+@converter("lux.format_to_exr", inverse="lux.exr_to_format")
+def format_to_exr(fmt: Any) -> Any:
+    """Canonical file format -> fleximage `write_exr` (a PNG is written anyway)."""
+    f = str(fmt or "png")
+    if f in ("exr", "png"):
+        return f == "exr"
+    return Approx(f in ("hdr", "pfm"), f"fleximage writes PNG, TGA or EXR, not {f}")
+
+
+@converter("lux.sample_count", inverse="lux.count_to_pixelsamples")
+def sample_count(pixelsamples: Any, haltspp: Any = None) -> Any:
+    """Lux renders progressively; the film's `haltspp` (when > 0) is the samples per pixel, else the
+    sampler's pixelsamples per pass stands for it (approximated)."""
+    h = _num(haltspp, -1.0)
+    if h > 0:
+        return int(h)
+    return Approx(int(_num(pixelsamples, 4)), "Lux renders until stopped; pixelsamples per pass taken as the count")
+
+
+@converter("lux.count_to_pixelsamples", inverse="lux.sample_count")
+def count_to_pixelsamples(count: Any, *_: Any) -> Any:
+    """Canonical samples per pixel -> the sampler's pixelsamples (the film's haltspp stops the render there)."""
+    return int(_num(count, 4))
+
+
+@converter("lux.haltspp", inverse="lux.haltspp")
+def haltspp(count: Any = None, *_: Any) -> Any:
+    """The film's haltspp on export: the canonical sample count, so Lux stops where the source would."""
+    return int(_num(count, -1)) if count is not None else -1
+
+
+@converter("lux.shinymetal_nk", inverse="lux.unsupported")
+def shinymetal_nk(Ks: Any) -> Any:
+    """shinymetal's glossy colour Ks -> (eta, k) of a conductor with that normal reflectance (the
+    approximation LuxCore's fresnelapproxn/k make, lux.md 6.6)."""
+    eta, k = _approx_nk(Ks, 0), _approx_nk(Ks, 1)
+    return Approx((eta.value, k.value), eta.reason)
+
+
+@converter("lux.index", inverse="lux.ior_over_ext")
+def index(v: Any) -> Any:
+    """Lux glass `index` -> canonical int_ior (exterior vacuum); a textured index (a constant texture in
+    many exports) is not followed: 1.5, Lux's default, approximated."""
+    if isinstance(v, dict):
+        return Approx(1.5, "a textured glass index is not converted; 1.5 (Lux's default)")
+    return float(v)
+
+
+@converter("lux.ior_over_ext", inverse="lux.index")
+def ior_over_ext(int_ior: Any, ext_ior: Any = 1.0, *_: Any) -> Any:
+    """Canonical int_ior / ext_ior -> Lux glass `index` (Lux glass sits in vacuum)."""
+    e = _num(ext_ior, 1.0) or 1.0
+    return _num(int_ior, 1.5) / e
+
+
+@converter("lux.color_to_blackbody", inverse="lux.blackbody_to_color")
+def color_to_blackbody(v: Any) -> Any:
+    """Never used on import (Lux has no blackbody type); the inverse writes blackbodies as colours."""
+    return v
+
+
+@converter("lux.blackbody_to_color", inverse="lux.color_to_blackbody")
+def blackbody_to_color(v: Any) -> Any:
+    """A canonical blackbody (scale x Planck radiance) -> a Lux colour (linear sRGB of the emission,
+    CIE 1931 fit): Lux 1.x has no blackbody parameter type, only a blackbody texture (lux.md 1.1, 5)."""
+    from .color import LAMBDAS, spectrum_to_rgb
+    from .spectrum import planck
+
+    lam = np.asarray(LAMBDAS, dtype=np.float64)
+    b = np.asarray(planck(lam, float(v["blackbody"])), dtype=np.float64) * float(v.get("scale", 1.0))
+    rgb = spectrum_to_rgb(np.stack([lam, b], axis=1), illuminant=True)
+    return Approx([float(x) for x in rgb.value], f"blackbody {v['blackbody']} K written as an RGB colour")
+
+
+@converter("lux.color_to_spectrum", inverse="lux.spectrum_to_color")
+def color_to_spectrum(v: Any) -> Any:
+    """Never used on import (Lux has no spectrum type); the inverse writes sampled spectra as colours."""
+    return v
+
+
+@converter("lux.spectrum_to_color", inverse="lux.color_to_spectrum")
+def spectrum_to_color(v: Any) -> Any:
+    """A canonical sampled spectrum -> a Lux colour (reflectance-style reduction, CIE 1931 fit)."""
+    from .color import spectrum_to_rgb
+
+    rgb = spectrum_to_rgb(v["spectrum"])
+    return Approx([float(x) for x in rgb.value], rgb.reason)

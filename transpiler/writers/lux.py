@@ -1,0 +1,95 @@
+"""LuxRender 1.x writer: the exported native tree as three files, the way Lux exporters lay a scene out
+(lux.md 1.1): `<stem>.lxs` (camera, film, sampler, integrators, lights, with `Include` lines inside the world
+block), `<stem>-Materials.lxm` (textures, materials, volumes) and `<stem>-Geometry.lxo` (shapes, objects,
+instances). Syntax lives in templates/luxrender.lxs.j2 and in `param()`: Lux's `color` type, quoted bools,
+texture references, no rgb/spectrum/blackbody types (lux.md 1.1)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import ConversionError
+from ..native import NativeScene, Node, Param
+from . import pbrt as _pbrt
+from .common import environment, num, nums, value_kind
+
+_string = _pbrt._string
+MATERIALS_SUFFIX = "-Materials.lxm"
+GEOMETRY_SUFFIX = "-Geometry.lxo"
+
+_TYPED = {
+    "texture": lambda n, x: f'"texture {n}" {_string(x)}',
+    "ref": lambda n, x: f'"string {n}" {_string(x)}',
+    "rgb": lambda n, x: f'"color {n}" [{nums(x)}]',
+    "file": lambda n, x: f'"string {n}" {_string(x)}',
+}
+
+
+def param(name: str, p: Param) -> str:
+    """One `"type name" [values]` pair in Lux 1.x syntax."""
+    slot, v = p.type, p.value
+    if isinstance(v, dict) and "native" in v:
+        slot, v = v["native"], v["value"]
+    if isinstance(v, dict):
+        kind = value_kind(v)
+        if kind not in _TYPED:
+            raise ConversionError(f"parameter {name!r}: a {kind} value needs a rule converter for LuxRender")
+        return _TYPED[kind](name, v[kind])
+    if slot == "bool" or isinstance(v, (bool, np.bool_)):
+        return f'"bool {name}" ["{"true" if v else "false"}"]'
+    if slot in ("string", "file", "image", "material", "object"):
+        if isinstance(v, (list, tuple)):
+            return f'"string {name}" [{" ".join(_string(x) for x in v)}]'
+        return f'"string {name}" [{_string(v)}]'
+    if slot == "texture":
+        return f'"texture {name}" [{_string(v)}]'
+    if slot in ("spectrum", "rgb", "blackbody_color", "spectrum_color"):
+        a = np.asarray(v, dtype=np.float64).reshape(-1)
+        if a.size == 1:
+            a = np.repeat(a, 3)
+        return f'"color {name}" [{nums(a)}]'
+    if slot in ("integer", "integers"):
+        return f'"integer {name}" [{nums(v, integer=True)}]'
+    if slot in ("float_texture", "float", "floats"):
+        return f'"float {name}" [{num(v) if np.ndim(v) == 0 else nums(v)}]'
+    if slot in ("point", "vector", "normal"):
+        return f'"{slot} {name}" [{nums(v)}]'
+    if isinstance(v, (int, np.integer)):
+        return f'"integer {name}" [{int(v)}]'
+    if isinstance(v, (float, np.floating)):
+        return f'"float {name}" [{num(v)}]'
+    raise ConversionError(f"parameter {name!r}: no LuxRender syntax for slot {slot!r}")
+
+
+def params(node: Node, skip: tuple[str, ...] = ()) -> str:
+    return "\n    ".join(param(k, p) for k, p in node.params.items() if k not in skip)
+
+
+def camera_transform(ctm: Any) -> str:
+    """The camera CTM (world-to-camera) as Lux's `LookAt` (camera x = cross(dir, up): CTM = Scale(-1,1,1) x
+    pbrt's look-at matrix, lux.md 1.4), or `Scale -1 1 1` + `LookAt` for a mirrored (pbrt-style) frame,
+    else as a `Transform` matrix."""
+    ctm = np.asarray(ctm, dtype=np.float64)
+    flip = np.diag([-1.0, 1.0, 1.0, 1.0])
+    for prefix, pre in (("", flip), ("Scale -1 1 1\n", np.eye(4))):
+        look = _pbrt._as_look_at(pre @ ctm)
+        if look is not None:
+            return prefix + look
+    return f"Transform {_pbrt.matrix(ctm)}"
+
+
+def write(native: NativeScene, source: str, stem: str | None = None) -> list[tuple[str, str]]:
+    """The three files as (suffix, text) pairs, the .lxs first (api.save() prefixes the scene's stem)."""
+    stem = stem or Path(source).stem
+    env = environment(False)
+    scene = _pbrt.layout(native)
+    ctx = dict(scene=scene, source=source, params=params, matrix=_pbrt.matrix, string=_string,
+               camera_transform=camera_transform, num=num,
+               is_identity=lambda m: m is None or np.allclose(m, np.eye(4), rtol=0, atol=0),
+               materials_file=stem + MATERIALS_SUFFIX, geometry_file=stem + GEOMETRY_SUFFIX)
+    out = []
+    for part, suffix in (("main", ".lxs"), ("materials", MATERIALS_SUFFIX), ("geometry", GEOMETRY_SUFFIX)):
+        out.append((suffix, env.get_template("luxrender.lxs.j2").render(part=part, **ctx)))
+    return out
