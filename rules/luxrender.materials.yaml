@@ -266,7 +266,7 @@ classes:
       - native: mix
         canonical: blend
         params:
-          amount: {canonical: weight, type: spectrum, default: 0.5, converter: value.to_gray,
+          amount: {canonical: weight, type: float_texture, default: 0.5, converter: value.to_gray,
                    note: "(1 - amount) m1 + amount m2 (materials/mixmaterial.cpp): m2 is the blend's second"}
           namedmaterial1: {canonical: bsdf_a, type: material}
           namedmaterial2: {canonical: bsdf_b, type: material}

@@ -105,7 +105,8 @@ def test_native_tree_texture_helper_and_includes(scene_file):
     assert mats["red"].params["Kd"].value.tolist() == [0.1, 0.2, 0.3]
     # A fresnel texture is kept with its data type.
     tex = {n.id: n for n in native.nodes if n.kind == "texture"}
-    assert tex["ior"].extra["datatype"] == "fresnel"
+    fres = {n.id: n for n in native.nodes if n.kind == "fresnel"}
+    assert fres["ior"].extra["datatype"] == "fresnel" and "ior" not in tex
     # Bools are quoted strings; the volume integrator joins the integrator node.
     film = next(n for n in native.nodes if n.kind == "film")
     assert film.params["write_exr"].value is True

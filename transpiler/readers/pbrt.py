@@ -1461,8 +1461,10 @@ class _LuxReader(_PbrtV3Reader):
             raise self.lex.error(f"texture type '{dtok.value}' unknown ({self.texture_names_hint} expected)", dtok)
         datatype, which = kinds[dtok.value]
         self._resolve(params, "texture", "float" if datatype == "fresnel" else datatype)
-        node = Node("texture", ctok.value, params, self._loc(tok), transform=self.ctm[0],
-                    extra={"datatype": datatype})
+        # A fresnel texture is a complex-IOR source, not a colour or float: its own node kind, so that no
+        # texture rule takes it for a colour (the import reports it as not converted).
+        node = Node("fresnel" if datatype == "fresnel" else "texture", ctok.value, params, self._loc(tok),
+                    transform=self.ctm[0], extra={"datatype": datatype})
         id_, new = self._define("texture", ntok.value, node)
         if new:
             self.nodes.append(node)

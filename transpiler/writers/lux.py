@@ -20,10 +20,10 @@ MATERIALS_SUFFIX = "-Materials.lxm"
 GEOMETRY_SUFFIX = "-Geometry.lxo"
 
 _TYPED = {
-    "texture": lambda n, x: f'"texture {n}" {_string(x)}',
-    "ref": lambda n, x: f'"string {n}" {_string(x)}',
+    "texture": lambda n, x: f'"texture {n}" [{_string(x)}]',
+    "ref": lambda n, x: f'"string {n}" [{_string(x)}]',
     "rgb": lambda n, x: f'"color {n}" [{nums(x)}]',
-    "file": lambda n, x: f'"string {n}" {_string(x)}',
+    "file": lambda n, x: f'"string {n}" [{_string(x)}]',
 }
 
 

@@ -1,0 +1,79 @@
+"""Every LuxRender 1.x scene of the shared corpus whose files are present (INDEX.tsv format lux-1) reads, converts
+to pbrt-v4 (passing the strict v4 parameter check), to Mitsuba 3 (which loads it) and back to LuxRender (which
+reads again with the same camera, film and shape count). Skipped when ../shared/corpus is absent."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import CORPUS, corpus_rows
+
+import transpiler
+
+ROWS = corpus_rows({"lux-1"})
+IDS = [r["path"] for r in ROWS]
+
+# Failures in other formats' writers, not in the Lux reader (reported to the coordinator, issue 5):
+_KNOWN = {
+    ("mitsuba-3", "allmaterials_08.lxs"):
+        "the Mitsuba 3 rules pass a PLY with quad faces through; Mitsuba 3's PLY loader reads triangles only",
+    ("mitsuba-3", "fullcornell-metropolis.lxs"):
+        "the Mitsuba 3 exporter writes a bumpmap whose `scale` texture it cannot write (no texture child)",
+    ("mitsuba-3", "fullcornell-path.lxs"):
+        "the Mitsuba 3 exporter writes a bumpmap whose `scale` texture it cannot write (no texture child)",
+    ("mitsuba-3", "bumpmapping/default.lxs"):
+        "the Mitsuba 3 exporter writes a bumpmap whose `scale` texture it cannot write (no texture child)",
+    ("pbrt-v4", "mattetranslucenttest.lxs"):
+        "fallbacks_v4.translucent_to_difftrans multiplies by a textured `reflect` as if it were a number",
+}
+
+
+def _known(target: str, path: str) -> str | None:
+    return next((why for (t, tail), why in _KNOWN.items() if t == target and path.endswith(tail)), None)
+
+
+@pytest.fixture(scope="module")
+def loaded():
+    return {}
+
+
+def _load(path):
+    return transpiler.load(CORPUS / path, "luxrender")
+
+
+@pytest.mark.skipif(not ROWS, reason="../shared/corpus is absent or has no lux-1 scene with its files")
+@pytest.mark.parametrize("path", IDS)
+def test_corpus_scene_reads(path):
+    scene = _load(path)
+    tree = scene.tree
+    if path.endswith(".lxm"):  # a materials fragment read on its own
+        assert tree["materials"]
+        return
+    assert tree["shapes"], "a scene with geometry"
+    assert tree["camera"]["type"] in ("perspective", "orthographic")
+
+
+@pytest.mark.skipif(not ROWS, reason="../shared/corpus is absent or has no lux-1 scene with its files")
+@pytest.mark.parametrize("target", ["pbrt-v4", "mitsuba-3", "luxrender"])
+@pytest.mark.parametrize("path", IDS)
+def test_corpus_scene_converts(path, target, tmp_path):
+    why = _known(target, path)
+    if why:
+        pytest.xfail(why)
+    out, report = transpiler.convert(CORPUS / path, tmp_path / "out", target, from_format="luxrender")
+    if target == "pbrt-v4":
+        check = pytest.importorskip("transpiler.pbrt4_check")
+        assert check.check_file(out) == []
+    elif target == "mitsuba-3":
+        mi = pytest.importorskip("mitsuba")
+        mi.set_variant("scalar_rgb")
+        mi.load_file(str(out))
+    else:
+        a, b = _load(path).tree, transpiler.load(out).tree
+        assert len(b["shapes"]) == len(a["shapes"])
+        if "camera" in a:
+            assert np.allclose(a["camera"]["params"]["to_world"], b["camera"]["params"]["to_world"], atol=1e-9)
+            assert b["camera"]["params"]["fov"] == pytest.approx(a["camera"]["params"]["fov"], rel=1e-9)
+        if "film" in a:
+            assert (b["film"]["params"]["width"], b["film"]["params"]["height"]) == \
+                (a["film"]["params"]["width"], a["film"]["params"]["height"])
