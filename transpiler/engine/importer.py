@@ -175,6 +175,10 @@ class Importer:
         status, conv_name, reason = "exact", None, None
         if explicit:
             value, vconv, vreason = self.value(p, prule.get("type"), node)
+            if value is None:  # it referenced an element this table dropped (reported there)
+                self.report.add("import", what, "dropped", param=pname,
+                                reason="it references an element that was dropped", source=source)
+                return
             if vconv:
                 status, conv_name, reason = ("approximated" if vreason else "converted"), vconv, vreason
         if "wrap" in prule:
@@ -267,12 +271,24 @@ class Importer:
             cid = self.register(target) if target.kind in _MATERIAL_CLASSES else v
             return {_REF_KIND.get(target.kind, "ref"): cid}, None, None
         if t == "texture":
+            target = self.by_id.get(v)
+            if target is not None and target.kind == "texture" and p.extra.get("untyped"):
+                cid = self.register(target)  # a texture this table drops is no reference (LuxCore names)
+                return ({"texture": cid} if cid else None), None, None
             return {"texture": v}, None, None
         if slot in ("file", "image") and isinstance(v, str):
             return {"file": self._resolve(v, node, p.loc)}, None, None
         if slot == "material" and isinstance(v, str):
             target = self.by_id.get(v)
             return {"ref": self.register(target) if target else v}, None, None
+        if p.extra.get("untyped"):
+            # LuxCore SDL values carry no type (lux.md 6.1): the rule's slot says what the numbers are.
+            if slot == "spectrum" and np.size(v) == 3:
+                return {"rgb": [float(x) for x in np.asarray(v, dtype=float).reshape(-1)]}, None, None
+            if slot in ("float", "float_texture", "spectrum") and np.size(v) == 1:
+                return float(v), None, None
+            if slot == "bool" and np.size(v) == 1:
+                return (str(v).strip().lower() in ("1", "true")) if isinstance(v, str) else bool(v), None, None
         vrule = self.table.values.get(_value_kind(p))
         if vrule and "converter" in vrule:
             conv = converters.get(vrule["converter"])

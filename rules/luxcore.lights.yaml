@@ -1,0 +1,159 @@
+# LuxCore lights (lux.md 6.7; src/slg/scene/parselights.cpp, src/slg/lights/*.cpp) and material emission
+# (lux.md 6.5; src/slg/materials/material.cpp UpdateEmittedFactor), which the reader turns into an `area`
+# emitter of each object using the material. `transformation` is light to world (@transform).
+format: luxcore
+classes:
+  light:
+    rules:
+      - native: point
+        canonical: point
+        params:
+          "@transform": {canonical: ~}
+          position: {canonical: position, type: point, default: [0, 0, 0], converter: luxcore.transformed_point,
+                     args: ["@transform"]}
+          color: {canonical: intensity, type: spectrum, default: 1, converter: luxcore.point_intensity,
+                  args: [gain, power, efficiency],
+                  note: "I = color x gain / (4 pi) W/sr (src/slg/lights/pointlight.cpp; lux.md pitfall 3, measured)"}
+          gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
+          power: {canonical: ~, type: float}
+          efficiency: {canonical: ~, type: float}
+          efficency: {drop: "the legacy power spelling is not converted"}
+          importance: {drop: "a sampling hint"}
+          id: {drop: "light groups are not converted"}
+          temperature: {drop: "white-balance temperatures are not converted"}
+          normalizebycolor: {drop: "no counterpart"}
+      - native: sphere
+        canonical: point
+        export: false
+        approximate: "a sphere light of radius r as a point light of the same intensity"
+        params:
+          "@transform": {canonical: ~}
+          position: {canonical: position, type: point, default: [0, 0, 0], converter: luxcore.transformed_point,
+                     args: ["@transform"]}
+          color: {canonical: intensity, type: spectrum, default: 1, converter: luxcore.point_intensity,
+                  args: [gain, power, efficiency]}
+          gain: {canonical: ~, type: spectrum, default: 1}
+          power: {canonical: ~, type: float}
+          efficiency: {canonical: ~, type: float}
+          radius: {drop: "the sphere's radius is not kept"}
+          importance: {drop: "a sampling hint"}
+          id: {drop: "light groups are not converted"}
+      - native: spot
+        canonical: spot
+        approximate: "LuxCore's spot falls off as pbrt-v3's (lux.md 3), not linearly as Mitsuba's"
+        params:
+          "@transform": {canonical: to_world, import: false}
+          position: {canonical: to_world, type: point, default: [0, 0, 0], converter: light.pbrt_spot_to_world,
+                     args: [target, "@transform"], export_value: [0, 0, 0]}
+          target: {canonical: ~, type: point, default: [0, 0, 1], export_value: [0, 0, 1]}
+          color: {canonical: intensity, type: spectrum, default: 1, converter: luxcore.gained, args: [gain, power, efficiency],
+                  note: "I(axis) = color x gain, no 4 pi (src/slg/lights/spotlight.cpp; lux.md pitfall 3)"}
+          gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
+          power: {canonical: ~, type: float}
+          efficiency: {canonical: ~, type: float}
+          coneangle: {canonical: cutoff_angle, type: float, default: 30}
+          conedeltaangle: {canonical: beam_width, type: float, default: 5, converter: spot.pbrt_delta_to_beam, args: [coneangle]}
+          importance: {drop: "a sampling hint"}
+          id: {drop: "light groups are not converted"}
+      - native: sharpdistant
+        canonical: directional
+        params: &distant
+          "@transform": {canonical: ~}
+          direction: {canonical: direction, type: vector, default: [0, 0, 1], converter: luxcore.transformed_direction,
+                      args: ["@transform"], note: "the direction the light travels (lux.md pitfall 11)"}
+          color: {canonical: irradiance, type: spectrum, default: 1, converter: luxcore.gained, args: [gain, power, efficiency],
+                  note: "irradiance across the beam = color x gain (lux.md 6.7, measured)"}
+          gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
+          power: {canonical: ~, type: float}
+          efficiency: {canonical: ~, type: float}
+          importance: {drop: "a sampling hint"}
+          id: {drop: "light groups are not converted"}
+      - native: distant
+        canonical: directional
+        export: false
+        approximate: "a distant light spread over a cone of half-angle theta (default 10 degrees) as a sharp directional light"
+        params:
+          <<: *distant
+          theta: {drop: "the cone half-angle is not kept"}
+      - native: infinite
+        canonical: envmap
+        export_when: "mapping == 'latlong' or not has_mapping"
+        ignore: {mapping: "LuxCore reads lat-long maps only (export_when); others are resampled by the envmap fallback"}
+        params:
+          file: {canonical: filename, type: image, converter: luxcore.env_file, args: [gamma]}
+          gamma: {canonical: filename, type: float, import: false, converter: luxcore.file_gamma,
+                  note: "LuxCore applies gamma 2.2 by default, also to HDR maps (lux.md pitfall 5): written always"}
+          gain: {canonical: scale, type: float, default: 1, converter: luxcore.mean}
+          "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical,
+                         default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                         note: "LuxCore's lat-long is pbrt-v3's (u = atan2(y, x)/2pi, v = acos(z)/pi; lux.md 8): the same frame change"}
+          sampleupperhemisphereonly: {drop: "no counterpart"}
+          storage: {drop: "an image storage option"}
+          importance: {drop: "a sampling hint"}
+          id: {drop: "light groups are not converted"}
+          visibilitymapcache.enable: {drop: "a sampling cache"}
+      - native: constantinfinite
+        canonical: constant
+        params:
+          color: {canonical: radiance, type: spectrum, default: 1, converter: luxcore.gained, args: [gain]}
+          gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
+          importance: {drop: "a sampling hint"}
+          id: {drop: "light groups are not converted"}
+          visibilitymapcache.enable: {drop: "a sampling cache"}
+      - native: sun
+        canonical: sun
+        approximate: "LuxCore's sun (gain-scaled, its own spectral model) as Mitsuba 0.6's sun; brightness units differ"
+        params:
+          "@transform": {canonical: ~}
+          dir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxcore.transformed_direction,
+                args: ["@transform"], note: "towards the sun (lux.md pitfall 11)"}
+          turbidity: {canonical: turbidity, type: float, default: 2.2}
+          relsize: {canonical: sun_radius_scale, type: float, default: 1}
+          gain: {canonical: scale, type: float, default: 1, converter: luxcore.mean}
+          importance: {drop: "a sampling hint"}
+          id: {drop: "light groups are not converted"}
+      - native: sky2
+        canonical: sky
+        approximate: "LuxCore's Hosek-Wilkie sky2 as Mitsuba 0.6's sky (another model); brightness units differ"
+        params:
+          "@transform": {canonical: ~}
+          dir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxcore.transformed_direction,
+                args: ["@transform"]}
+          turbidity: {canonical: turbidity, type: float, default: 2.2}
+          groundalbedo: {canonical: albedo, type: spectrum}
+          gain: {canonical: scale, type: float, default: 1, converter: luxcore.mean}
+          ground.enable: {drop: "the ground disk is not converted"}
+          ground.color: {drop: "the ground disk is not converted"}
+          ground.autoscale: {drop: "the ground disk is not converted"}
+          importance: {drop: "a sampling hint"}
+          id: {drop: "light groups are not converted"}
+          visibilitymapcache.enable: {drop: "a sampling cache"}
+        ignore: {stretch: "no counterpart", resolution: "no counterpart", year: "LuxCore's sky takes a direction",
+                 month: "", day: "", hour: "", minute: "", second: "", latitude: "", longitude: "", timezone: "",
+                 sun_scale: "", sky_scale: "", sun_radius_scale: "", to_world: "the direction is in world space"}
+      - native: area
+        canonical: area
+        params:
+          emission: {canonical: radiance, type: spectrum, default: 0, converter: luxcore.gained,
+                     args: [emission.gain, emission.power, emission.efficiency],
+                     note: "Le = emission x gain; with power x efficiency > 0 LuxCore divides by pi A Y (lux.md 6.5)"}
+          emission.gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
+          emission.power: {canonical: ~, type: float}
+          emission.efficiency: {canonical: ~, type: float}
+          emission.efficency: {drop: "the legacy power spelling is not converted"}
+          emission.normalizebycolor: {drop: "no counterpart"}
+          emission.id: {drop: "light groups are not converted"}
+          emission.importance: {drop: "a sampling hint"}
+          emission.samples: {drop: "a sampling hint"}
+          emission.theta: {drop: "emission cones are not converted"}
+          emission.temperature: {drop: "white-balance temperatures are not converted"}
+          emission.mapfile: {drop: "emission maps are not converted"}
+          emission.iesfile: {drop: "IES profiles are not converted"}
+          emission.directlightsampling.type: {drop: "a sampling option"}
+        fixed:
+          twosided: {value: false, reason: "LuxCore emission is one-sided (the front face; lux.md 6.5)"}
+    fallbacks:
+      envmap: {converter: fallback.envmap_to_latlong, reason: "LuxCore reads lat-long environment maps only; the map is resampled, same frame"}
+      sunsky: {converter: fallback.sky_to_constant, reason: "a combined sun and sky is not converted; a constant environment"}
+    unknown:
+      reason: "this LuxCore light is not converted"

@@ -1,0 +1,276 @@
+# LuxCore materials (lux.md 6.5; LuxCore src/slg/scene/parsematerials.cpp, src/slg/materials/*.cpp).
+# LuxCore's BSDFs shade both faces of a surface (the shading normal is turned towards the ray), so import wraps
+# the reflective ones in a canonical `twosided` and export unwraps it (as for pbrt-v3). Roughness uroughness /
+# vroughness drives a Schlick distribution equal to GGX with alpha^2 = u v: it is the GGX alpha (lux.md 2, 7).
+# Emission (`emission*`) and volumes (`volume.interior/exterior`) are moved by the reader onto the objects that
+# use the material (an area emitter and the shape's media).
+format: luxcore
+classes:
+  material:
+    rules:
+      - native: matte
+        canonical: diffuse
+        wrap: [twosided]
+        export_when: "not has_sigma or sigma == 0"
+        params:
+          kd: {canonical: reflectance, type: spectrum, default: 0.75}
+          bumptex: {wrap: bumpmap, canonical: map, type: float_texture}
+        fixed:
+          sigma: {value: 0}
+        ignore: {fast_approx: "no counterpart"}
+      - native: roughmatte
+        canonical: diffuse
+        wrap: [twosided]
+        params:
+          kd: {canonical: reflectance, type: spectrum, default: 0.75}
+          sigma: {canonical: sigma, type: float, default: 0, converter: luxcore.sigma_to_degrees,
+                  note: "used as radians by LuxCore (lux.md 6.5, pitfall 8); canonical sigma is in degrees"}
+        ignore: {fast_approx: "no counterpart"}
+      - native: mirror
+        canonical: conductor
+        wrap: [twosided]
+        export_when: "eta == 0 and k == 1 and (alpha_u == 0 or not has_alpha_u)"
+        params:
+          kr: {canonical: specular_reflectance, type: spectrum, default: 1}
+        fixed:
+          eta: {value: 0}
+          k: {value: 1}
+          alpha_u: {value: 0}
+          alpha_v: {value: 0}
+        ignore: {distribution: "a mirror is smooth", ext_ior: "a mirror reflects everything"}
+      - native: metal2
+        canonical: conductor
+        wrap: [twosided]
+        when: "has_preset"
+        export: false
+        params:
+          preset: {canonical: [eta, k], type: string, converter: luxcore.metal_preset,
+                   note: "LuxCore's spectral presets reduced to RGB as pyluxcore prints them (lux.md 7)"}
+          uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
+          vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
+          fresnel: {drop: "fresnel textures are not converted; the preset is used"}
+        fixed:
+          distribution: {value: ggx}
+      - native: metal2
+        canonical: conductor
+        wrap: [twosided]
+        params:
+          n: {canonical: eta, type: spectrum, default: 0.5, converter: luxcore.conductor_n,
+              note: "named and sampled spectra are reduced to RGB on export (spectrum.conductor_rgb)"}
+          k: {canonical: k, type: spectrum, default: 0.5, converter: luxcore.conductor_k}
+          uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
+          vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
+          fresnel: {drop: "fresnel textures are not converted; metal2's n and k defaults (0.5) are used"}
+          name: {drop: "the legacy preset key is not converted"}
+        fixed:
+          distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (lux.md 7)"}
+        ignore: {specular_reflectance: "metal2 has no reflectance scale", ext_ior: "metal2 has no exterior IOR"}
+      - native: glass
+        canonical: dielectric
+        export_when: "(alpha_u == 0 or not has_alpha_u) and (alpha_v == 0 or not has_alpha_v)"
+        params: &glass
+          kr: {canonical: specular_reflectance, type: spectrum, default: 1}
+          kt: {canonical: specular_transmittance, type: spectrum, default: 1}
+          interiorior: {canonical: int_ior, type: float, default: 1.0,
+                        note: "absent: the interior volume's ior (the reader copies it), else 1 (lux.md pitfall 10)"}
+          exteriorior: {canonical: ext_ior, type: float, default: 1.0}
+          cauchyb: {drop: "dispersion is not converted"}
+          filmthickness: {drop: "thin films are not converted"}
+          filmior: {drop: "thin films are not converted"}
+        fixed:
+          alpha_u: {value: 0}
+          alpha_v: {value: 0}
+        ignore: {distribution: "a smooth dielectric has no microfacet distribution"}
+      - native: roughglass
+        canonical: dielectric
+        params:
+          <<: *glass
+          uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
+          vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
+        fixed:
+          distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (lux.md 7)"}
+      - native: archglass
+        canonical: thindielectric
+        params:
+          kr: {canonical: specular_reflectance, type: spectrum, default: 1}
+          kt: {canonical: specular_transmittance, type: spectrum, default: 1}
+          interiorior: {canonical: int_ior, type: float, default: 1.5,
+                        note: "absent in the file and no volume: LuxCore uses 1 (lux.md pitfall 10); written always"}
+          exteriorior: {canonical: ext_ior, type: float, default: 1.0}
+          filmthickness: {drop: "thin films are not converted"}
+          filmior: {drop: "thin films are not converted"}
+      - native: glossy2
+        canonical: substrate
+        wrap: [twosided]
+        approximate: "LuxCore's glossy2 and pbrt's FresnelBlend (substrate) are both Ashikhmin-Shirley; the Schlick distribution and LuxCore's extras differ"
+        params:
+          kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.5}
+          bumptex: {wrap: bumpmap, canonical: map, type: float_texture}
+          ks: {canonical: specular_reflectance, type: spectrum, default: 0.5, converter: luxcore.glossy_ks, args: [index]}
+          index: {canonical: ~, type: float, export_value: 0}
+          uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
+          vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
+          ka: {drop: "coating absorption is not converted"}
+          d: {drop: "coating absorption is not converted"}
+          multibounce: {drop: "no counterpart"}
+          doublesided: {drop: "no counterpart"}
+      - native: glossycoating
+        canonical: coating
+        wrap: [twosided]
+        approximate: "LuxCore's glossy coating (Schlick) as a dielectric coat of the IOR with the same normal reflectance"
+        params:
+          base: {canonical: bsdf, type: material}
+          ks: {canonical: int_ior, type: spectrum, default: 0.5, converter: luxcore.ks_to_ior, args: [index]}
+          index: {canonical: ~, type: float, export_value: 0}
+          uroughness: {canonical: alpha, type: float_texture, default: 0.1}
+          vroughness: {canonical: ~, type: float_texture, default: 0.1}
+          ka: {drop: "coating absorption is not converted"}
+          d: {drop: "coating absorption is not converted"}
+          multibounce: {drop: "no counterpart"}
+        fixed:
+          distribution: {value: ggx}
+        ignore: {ext_ior: "the coat faces air", thickness: "folded into ka/d, not converted",
+                 sigma_a: "coating absorption is not converted", specular_reflectance: "no counterpart"}
+      - native: glossytranslucent
+        canonical: translucent
+        approximate: "LuxCore's glossy translucent as pbrt-v3's translucent: a diffuse transmission and a glossy reflection"
+        params:
+          kd: {canonical: diffuse, type: spectrum, default: 0.5}
+          kt: {canonical: transmit, type: spectrum, default: 0.5}
+          ks: {canonical: specular, type: spectrum, default: 0.5}
+          uroughness: {canonical: alpha, type: float_texture, default: 0.1}
+          vroughness: {canonical: ~, type: float_texture}
+          ks_bf: {drop: "back-face parameters are not converted"}
+          uroughness_bf: {drop: "back-face parameters are not converted"}
+          vroughness_bf: {drop: "back-face parameters are not converted"}
+          ka: {drop: "absorption is not converted"}
+          d: {drop: "absorption is not converted"}
+          index: {drop: "the index is not converted"}
+          multibounce: {drop: "no counterpart"}
+        fixed:
+          reflect: {value: 1}
+        ignore: {reflect: "glossytranslucent reflects kd"}
+      - native: mattetranslucent
+        canonical: translucent
+        import: true
+        export_when: "not has_specular or specular == 0"
+        approximate: "LuxCore's matte translucent as pbrt-v3's translucent without its glossy lobe"
+        params:
+          kr: {canonical: diffuse, type: spectrum, default: 0.5}
+          kt: {canonical: transmit, type: spectrum, default: 0.5}
+        fixed:
+          specular: {value: 0}
+          reflect: {value: 1}
+        ignore: {alpha: "no glossy lobe"}
+      - native: roughmattetranslucent
+        canonical: translucent
+        export: false
+        approximate: "LuxCore's rough matte translucent as pbrt-v3's translucent (Oren-Nayar sigma lost)"
+        params:
+          kr: {canonical: diffuse, type: spectrum, default: 0.5}
+          kt: {canonical: transmit, type: spectrum, default: 0.5}
+          sigma: {drop: "the Oren-Nayar roughness of a translucent surface is not converted"}
+        fixed:
+          specular: {value: 0}
+          reflect: {value: 1}
+      - native: mix
+        canonical: blend
+        params:
+          material1: {canonical: bsdf_a, type: material}
+          material2: {canonical: bsdf_b, type: material}
+          amount: {canonical: weight, type: float_texture, default: 0.5, note: "the weight of material2 (lux.md 6.5, pitfall 9)"}
+      - native: "null"
+        canonical: "null"
+      - native: twosided
+        canonical: twosided
+        export_when: "has_bsdf_back"
+        params:
+          frontmaterial: {canonical: bsdf, type: material}
+          backmaterial: {canonical: bsdf_back, type: material}
+      - native: __twosided
+        canonical: twosided
+        import: false
+        unwrap: bsdf
+      - native: __bumpmap
+        canonical: bumpmap
+        import: false
+        unwrap: bsdf
+        merge: {param: bumptex, from: map, type: float_texture}
+      - native: carpaint
+        canonical: diffuse
+        wrap: [twosided]
+        export: false
+        approximate: "car paint has no canonical counterpart; its diffuse base colour"
+        params:
+          kd: {canonical: reflectance, type: spectrum, default: 0.5}
+          preset: {drop: "car paint presets are not converted"}
+          ks1: {drop: "car paint lobes are not converted"}
+          ks2: {drop: "car paint lobes are not converted"}
+          ks3: {drop: "car paint lobes are not converted"}
+          r1: {drop: "car paint lobes are not converted"}
+          r2: {drop: "car paint lobes are not converted"}
+          r3: {drop: "car paint lobes are not converted"}
+          m1: {drop: "car paint lobes are not converted"}
+          m2: {drop: "car paint lobes are not converted"}
+          m3: {drop: "car paint lobes are not converted"}
+          ka: {drop: "absorption is not converted"}
+          d: {drop: "absorption is not converted"}
+      - native: velvet
+        canonical: diffuse
+        wrap: [twosided]
+        export: false
+        approximate: "velvet has no canonical counterpart; a diffuse of its colour"
+        params:
+          kd: {canonical: reflectance, type: spectrum, default: 0.5}
+          p1: {drop: "velvet's falloff is not converted"}
+          p2: {drop: "velvet's falloff is not converted"}
+          p3: {drop: "velvet's falloff is not converted"}
+          thickness: {drop: "velvet's thickness is not converted"}
+      - native: cloth
+        canonical: diffuse
+        wrap: [twosided]
+        export: false
+        approximate: "cloth has no canonical counterpart; a diffuse of its warp colour"
+        params:
+          warp_kd: {canonical: reflectance, type: spectrum, default: 0.5}
+          preset: {drop: "cloth presets are not converted"}
+          weft_kd: {drop: "cloth yarns are not converted"}
+          weft_ks: {drop: "cloth yarns are not converted"}
+          warp_ks: {drop: "cloth yarns are not converted"}
+          repeat_u: {drop: "cloth repeats are not converted"}
+          repeat_v: {drop: "cloth repeats are not converted"}
+      - native: disney
+        canonical: diffuse
+        wrap: [twosided]
+        export: false
+        approximate: "the Disney BRDF has no canonical counterpart yet; a diffuse of its base colour"
+        params:
+          basecolor: {canonical: reflectance, type: spectrum, default: 0.5}
+          subsurface: {drop: "Disney lobes are not converted"}
+          roughness: {drop: "Disney lobes are not converted"}
+          metallic: {drop: "Disney lobes are not converted"}
+          specular: {drop: "Disney lobes are not converted"}
+          speculartint: {drop: "Disney lobes are not converted"}
+          clearcoat: {drop: "Disney lobes are not converted"}
+          clearcoatgloss: {drop: "Disney lobes are not converted"}
+          anisotropic: {drop: "Disney lobes are not converted"}
+          sheen: {drop: "Disney lobes are not converted"}
+          sheentint: {drop: "Disney lobes are not converted"}
+    unknown:
+      canonical: diffuse
+      params: {reflectance: 0.5}
+      reason: "this LuxCore material has no counterpart yet; a gray diffuse keeps the geometry visible"
+    fallbacks:
+      plastic: {converter: fallback.plastic_to_substrate, reason: "LuxCore has no layered plastic; glossy2 (FresnelBlend) with Ks = F0(IOR) x specular (Bitterli's mapping)"}
+      plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's additive plastic via a layered plastic to glossy2"}
+      uber: {converter: fallback.uber_to_plastic, reason: "LuxCore has no uber material; its Kd, Ks and eta as glossy2"}
+      phong: {converter: fallback.phong_to_plastic, reason: "LuxCore has no phong; glossy2 with alpha = sqrt(2/(n+2))"}
+      ward: {converter: fallback.ward_to_plastic, reason: "LuxCore has no ward; glossy2 with the geometric-mean alpha"}
+      mixture: {converter: fallback.mixture_to_blend, reason: "LuxCore mixes two materials at a time; nested mix materials whose weights multiply out"}
+      difftrans: {converter: fallback.difftrans_to_translucent, reason: "LuxCore's matte translucent stands in for a diffuse transmitter"}
+      coatedconductor: {converter: fallback_v4.coatedconductor_to_conductor, reason: "no coated conductor here; the conductor alone (the clear coat is lost)"}
+      measured: {converter: fallback_v4.measured_to_diffuse, reason: "measured BSDFs are not converted; a gray diffuse"}
+      subsurface: {converter: fallback.subsurface_to_diffuse, reason: "subsurface scattering needs volumes; a diffuse of the material's albedo"}
+      hair: {converter: fallback_v4.measured_to_diffuse, reason: "LuxCore's hair is a strands shape; a gray diffuse"}
+      mask: {converter: luxcore.wrapper_to_base, reason: "opacity masks are not converted (LuxCore's transparency differs); the base material"}
+      normalmap: {converter: luxcore.wrapper_to_base, reason: "normal map files are not converted; the base material"}

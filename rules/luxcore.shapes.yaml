@@ -1,0 +1,175 @@
+# LuxCore shapes/objects (lux.md 6.3; src/slg/scene/parseshapes.cpp, parseobjects.cpp), textures (6.6;
+# parsetextures.cpp) and volumes (6.8; parsevolumes.cpp). An object is one shape node (the reader joins the
+# object with its shape definition; @transform = object x shape transformation, local to world).
+format: luxcore
+classes:
+  shape:
+    rules:
+      - native: mesh
+        canonical: plymesh
+        export_when: "st_uvs == True"
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          ply: {canonical: filename, type: file,
+                note: "uvs are read from s/t properties only (src/luxrays/core/exttrianglemeshfile.cpp)"}
+          appliedtransformation: {drop: "a record of a baked transformation"}
+          id: {drop: "object ids are not converted"}
+          camerainvisible: {drop: "camera visibility is not converted"}
+        fixed:
+          uv_origin: {value: top, reason: "LuxCore's uv (0, 0) is the image's top-left (lux.md 6.6)"}
+          flip_normals: {value: false, reason: "LuxCore has no normal flip; the mesh is written as it is"}
+        ignore: {st_uvs: "set by the mesh fallback", face_normals: "LuxCore interpolates the PLY's normals"}
+      - native: inlinedmesh
+        canonical: trianglemesh
+        export: false
+        params:
+          "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          vertices: {canonical: positions, type: floats, converter: luxcore.rows3}
+          faces: {canonical: indices, type: integers, converter: luxcore.rows3_int}
+          normals: {canonical: normals, type: floats, converter: luxcore.rows3}
+          uvs: {canonical: uvs, type: floats, converter: luxcore.uvs_top}
+          id: {drop: "object ids are not converted"}
+        fixed:
+          flip_normals: {value: false}
+    fallbacks:
+      trianglemesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files; written as binary PLY with s/t uvs, v = 0 at the top"}
+      plymesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "the PLY is rewritten with LuxCore's s/t uvs and top-row v origin"}
+      objmesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
+      serialized: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
+      rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "LuxCore has no analytic shapes; the rectangle's two triangles"}
+      cube: {exact: true, converter: fallback.cube_to_mesh, reason: "LuxCore has no analytic shapes; the cube's twelve triangles"}
+      sphere: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
+      cylinder: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
+      disk: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
+      cone: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
+      paraboloid: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
+      hyperboloid: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
+      loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "subdivision is not converted; the control mesh"}
+    unknown:
+      reason: "this LuxCore shape is not converted"
+  texture:
+    rules:
+      - native: imagemap
+        canonical: bitmap
+        params:
+          file: {canonical: filename, type: image}
+          gamma: {canonical: gamma, type: float, default: 2.2, converter: luxcore.gamma,
+                  note: "a pure power law on every image, EXR and HDR too (lux.md 6.6, pitfall 5): written always"}
+          gain: {canonical: scale, type: float, default: 1}
+          wrap: {canonical: wrap, type: string, default: repeat, converter: luxcore.wrap}
+          filter: {canonical: filter, type: string, default: linear, converter: luxcore.filter}
+          mapping.type: {canonical: mapping, type: string, default: uvmapping2d, converter: luxcore.mapping}
+          mapping.uvscale: {canonical: [uscale, vscale], type: floats, default: [1, 1], converter: luxcore.pair}
+          mapping.uvdelta: {canonical: [uoffset, voffset], type: floats, default: [0, 0], converter: luxcore.pair_delta_in}
+          mapping.rotation: {drop: "uv rotation is not converted"}
+          mapping.uvindex: {drop: "extra uv sets are not converted"}
+          storage: {drop: "an image storage option"}
+          channel: {drop: "channel selection is not converted"}
+          colorspace: {drop: "colour-space options other than gamma are not converted"}
+          randomizedtiling.enable: {drop: "randomized tiling is not converted"}
+        ignore: {max_anisotropy: "no counterpart", wrap_v: "one wrap mode for both axes"}
+      - native: constfloat1
+        canonical: constant
+        export_when: "value == gray(value)"
+        params:
+          value: {canonical: value, type: float, default: 1, converter: luxcore.float_value}
+      - native: constfloat3
+        canonical: constant
+        params:
+          value: {canonical: value, type: spectrum, default: 1}
+      - native: checkerboard2d
+        canonical: checkerboard
+        export_when: "dimension == 2 or not has_dimension"
+        params:
+          texture1: {canonical: color0, type: spectrum, default: 1}
+          texture2: {canonical: color1, type: spectrum, default: 0}
+          mapping.type: {canonical: mapping, type: string, default: uvmapping2d, converter: luxcore.mapping}
+          mapping.uvscale: {canonical: [uscale, vscale], type: floats, default: [1, 1], converter: luxcore.checker_scale,
+                            note: "LuxCore's checks are 1 uv wide, canonical ones 0.5"}
+          mapping.uvdelta: {canonical: [uoffset, voffset], type: floats, default: [0, 0], converter: luxcore.pair_delta_in}
+          mapping.rotation: {drop: "uv rotation is not converted"}
+        fixed:
+          dimension: {value: 2}
+      - native: checkerboard3d
+        canonical: checkerboard
+        export_when: "dimension == 3"
+        params:
+          texture1: {canonical: color0, type: spectrum, default: 1}
+          texture2: {canonical: color1, type: spectrum, default: 0}
+          mapping.type: {drop: "3D texture mappings are not converted"}
+          mapping.transformation: {drop: "3D texture mappings are not converted"}
+        fixed:
+          dimension: {value: 3}
+        ignore: {mapping: "3D checks use the global mapping", uscale: "", vscale: "", uoffset: "", voffset: ""}
+      - native: scale
+        canonical: scale
+        params:
+          texture1: {canonical: value, type: spectrum, default: 1}
+          texture2: {canonical: scale, type: spectrum, default: 1}
+      - native: mix
+        canonical: mix
+        params:
+          amount: {canonical: amount, type: float_texture, default: 0.5}
+          texture1: {canonical: color0, type: spectrum, default: 0}
+          texture2: {canonical: color1, type: spectrum, default: 1}
+      - native: blackbody
+        canonical: constant
+        export: false
+        approximate: "LuxCore's blackbody texture is scaled by its own normalisation, not the canonical Planck radiance"
+        params:
+          temperature: {canonical: value, type: float, default: 6500, converter: luxcore.blackbody}
+          normalize: {drop: "the normalisation flag is not converted"}
+      - native: band
+        drop: "band textures have no canonical counterpart"
+      - native: fresnelpreset
+        drop: "fresnel textures are read only through metal2 presets"
+      - native: fresnelconst
+        drop: "fresnel textures are not converted"
+      - native: fresnelcolor
+        drop: "fresnel textures are not converted"
+    unknown:
+      reason: "this LuxCore texture (a procedural or a node texture) has no canonical counterpart; parameters using it are dropped"
+  medium:
+    rules:
+      - native: clear
+        canonical: homogeneous
+        export_when: "sigma_s == 0"
+        params:
+          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
+          ior: {drop: "a volume's IOR is given to the glass materials that use it (reader)"}
+          priority: {drop: "volume priorities are not converted"}
+          emission: {drop: "volume emission is not converted"}
+          id: {drop: "no counterpart"}
+        fixed:
+          sigma_s: {value: 0}
+          g: {value: 0}
+        ignore: {scale: "folded into the coefficients"}
+      - native: homogeneous
+        canonical: homogeneous
+        params:
+          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma, export_args: [scale]}
+          scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.scaled_sigma, export_args: [scale]}
+          asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.mean}
+          multiscattering: {drop: "no counterpart"}
+          ior: {drop: "a volume's IOR is given to the glass materials that use it (reader)"}
+          priority: {drop: "volume priorities are not converted"}
+          emission: {drop: "volume emission is not converted"}
+          id: {drop: "no counterpart"}
+        ignore: {scale: "folded into absorption and scattering", emission: "volume emission is not converted",
+                 preset: "no counterpart"}
+      - native: heterogeneous
+        canonical: homogeneous
+        export: false
+        approximate: "the density texture is not converted; the volume's coefficients as a homogeneous medium"
+        params:
+          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
+          scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
+          asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.mean}
+          steps.size: {drop: "ray marching steps are not converted"}
+          steps.maxcount: {drop: "ray marching steps are not converted"}
+          multiscattering: {drop: "no counterpart"}
+          ior: {drop: "a volume's IOR is given to the glass materials that use it (reader)"}
+          priority: {drop: "volume priorities are not converted"}
+          id: {drop: "no counterpart"}
+    unknown:
+      reason: "this LuxCore volume type is not converted"

@@ -1,0 +1,188 @@
+# LuxCoreRender 2.x SDL: camera (.scn) and render settings (.cfg). Facts: /work/shared/reference/lux.md 6.4, 6.9,
+# VERIFIED.md "Camera: LuxCore lookat versus Mitsuba 3 lookat"; LuxCore src/slg/scene/parsecamera.cpp,
+# src/slg/cameras/projective.cpp, src/slg/engines/*. Native parameter names are the keys after `scene.camera.`
+# for the camera and the whole cfg key for film, filter, sampler and integrator (transpiler/readers/luxcore.py).
+format: luxcore
+assets:
+  images: [png, jpeg, exr, hdr, tga, bmp]
+  note: "LuxCore reads images through OpenImageIO (src/slg/imagemap/imagemapcache.cpp)"
+values:
+  spectrum: {canonical: spectrum, converter: luxcore.spectrum_in, note: "LuxCore values are RGB: spectra are reduced on export"}
+  blackbody: {canonical: blackbody, converter: luxcore.blackbody_in, note: "a blackbody value is reduced to RGB on export"}
+classes:
+  camera:
+    rules:
+      - native: perspective
+        canonical: perspective
+        params:
+          lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.lookat_to_world,
+                        args: [lookat.target, up, screenwindow],
+                        note: "no mirror between LuxCore and Mitsuba look-ats (VERIFIED.md); orig = target is the identity"}
+          lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.camera_target}
+          up: {canonical: to_world, type: vector, import: false, converter: luxcore.camera_up}
+          screenwindow: {canonical: to_world, type: floats, import: false, converter: luxcore.screenwindow,
+                         args: ["film:film.width", "film:film.height"],
+                         note: "always written: one pixel lower than LuxCore's default (its raster y is one pixel off,
+                                src/slg/cameras/perspective.cpp InitRay), x bounds swapped for a mirrored camera (measured)"}
+          fieldofview: {canonical: fov, type: float, default: 45, converter: luxcore.fov_to_x,
+                        args: ["film:film.width", "film:film.height"], note: "spans the longer image side (lux.md 6.4)"}
+          lensradius: {canonical: lens_radius, type: float, default: 0}
+          focaldistance: {canonical: focus_distance, type: float, default: 10}
+          cliphither: {canonical: near_clip, type: float}
+          clipyon: {canonical: far_clip, type: float}
+          shutteropen: {canonical: shutter_open, type: float}
+          shutterclose: {canonical: shutter_close, type: float}
+          autofocus.enable: {drop: "autofocus is not converted"}
+          autovolume.enable: {drop: "camera volumes are not converted"}
+          volume: {drop: "camera volumes are not converted"}
+          bokeh.blades: {drop: "bokeh shapes are not converted"}
+          bokeh.power: {drop: "bokeh shapes are not converted"}
+          clippingplane.enable: {drop: "clipping planes are not converted"}
+          clippingplane.center: {drop: "clipping planes are not converted"}
+          clippingplane.normal: {drop: "clipping planes are not converted"}
+          lookat: {drop: "the legacy 6-number lookat is not converted; use lookat.orig/target"}
+      - native: orthographic
+        canonical: orthographic
+        approximate: "orthographic extents are not converted (docs/canonical.md open question 4)"
+        params:
+          lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.lookat_to_world,
+                        args: [lookat.target, up]}
+          lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.camera_target}
+          up: {canonical: to_world, type: vector, import: false, converter: luxcore.camera_up}
+          cliphither: {canonical: near_clip, type: float}
+          clipyon: {canonical: far_clip, type: float}
+          screenwindow: {drop: "orthographic extents are not converted"}
+    unknown:
+      reason: "LuxCore environment and stereo cameras have no canonical counterpart"
+  film:
+    rules:
+      - native: film
+        canonical: image
+        params:
+          film.width: {canonical: width, type: integer, default: 640}
+          film.height: {canonical: height, type: integer, default: 480}
+        ignore: {file_format: "outputs are written by the render script (film.outputs)", exposure_scale: "no film scale",
+                 crop_window: "film.subregion is not written", diagonal_mm: "no counterpart",
+                 max_sample_luminance: "no counterpart", pixel_format: "the output type is RGB"}
+  filter:
+    rules:
+      - native: BOX
+        canonical: box
+        params:
+          film.filter.width: {canonical: [radius_x, radius_y], broadcast: true, type: float, default: 0.5}
+      - native: GAUSSIAN
+        canonical: gaussian
+        params:
+          film.filter.width: {canonical: [radius_x, radius_y], broadcast: true, type: float, default: 1.5}
+          film.filter.gaussian.alpha: {drop: "LuxCore's gaussian falloff is not converted to a standard deviation"}
+        ignore: {stddev: "LuxCore's gaussian has a width, not a standard deviation"}
+      - native: MITCHELL
+        canonical: mitchell
+        params:
+          film.filter.width: {canonical: [radius_x, radius_y], broadcast: true, type: float, default: 1.5}
+          film.filter.mitchell.b: {canonical: B, type: float, default: 0.333333333333}
+          film.filter.mitchell.c: {canonical: C, type: float, default: 0.333333333333}
+      - native: BLACKMANHARRIS
+        canonical: gaussian
+        export: false
+        approximate: "no Blackman-Harris filter elsewhere; a gaussian of the same width"
+        params:
+          film.filter.width: {canonical: [radius_x, radius_y], broadcast: true, type: float, default: 1.5}
+      - native: NONE
+        canonical: box
+        export: false
+        params:
+          film.filter.width: {canonical: [radius_x, radius_y], broadcast: true, type: float, default: 0.5}
+    unknown:
+      reason: "this LuxCore pixel filter has no canonical counterpart"
+  sampler:
+    rules:
+      - native: SOBOL
+        canonical: sobol
+        params: &sampler
+          batch.haltspp: {canonical: sample_count, type: integer,
+                          note: "samples per pixel: LuxCore stops there (lux.md 6.9); 0 = no limit"}
+          batch.halttime: {drop: "a time limit has no canonical counterpart"}
+          sampler.sobol.adaptive.strength: {drop: "adaptive sampling is not converted"}
+          sampler.random.adaptive.strength: {drop: "adaptive sampling is not converted"}
+      - native: RANDOM
+        canonical: independent
+        params: *sampler
+      - native: METROPOLIS
+        canonical: independent
+        export: false
+        approximate: "Metropolis sampling has no canonical counterpart; independent samples"
+        params: *sampler
+    fallbacks:
+      stratified: {converter: luxcore.fallback_sampler, reason: "LuxCore samples with SOBOL or RANDOM; SOBOL with the same samples per pixel"}
+      lowdiscrepancy: {converter: luxcore.fallback_sampler, reason: "LuxCore samples with SOBOL or RANDOM; SOBOL with the same samples per pixel"}
+      halton: {converter: luxcore.fallback_sampler, reason: "LuxCore has no Halton sampler; SOBOL with the same samples per pixel"}
+      hammersley: {converter: luxcore.fallback_sampler, reason: "LuxCore has no Hammersley sampler; SOBOL"}
+      maxmindist: {converter: luxcore.fallback_sampler, reason: "LuxCore has no max-min-distance sampler; SOBOL"}
+      multijitter: {converter: luxcore.fallback_sampler, reason: "LuxCore has no multi-jitter sampler; SOBOL"}
+      orthogonal: {converter: luxcore.fallback_sampler, reason: "LuxCore has no orthogonal-array sampler; SOBOL"}
+      zsobol: {converter: luxcore.fallback_sampler, reason: "LuxCore's SOBOL stands in for Z-Sobol"}
+      paddedsobol: {converter: luxcore.fallback_sampler, reason: "LuxCore's SOBOL stands in for padded Sobol"}
+      pmj02bn: {converter: luxcore.fallback_sampler, reason: "LuxCore has no pmj02bn sampler; SOBOL"}
+    unknown:
+      canonical: sobol
+      reason: "this LuxCore sampler has no canonical counterpart; Sobol"
+  integrator:
+    rules:
+      - native: PATHCPU
+        canonical: path
+        params: &path
+          path.pathdepth.total: {canonical: max_bounces, type: integer, default: 6, converter: luxcore.depth_to_bounces,
+                                 args: [path.pathdepth.diffuse, path.pathdepth.glossy, path.pathdepth.specular]}
+          path.pathdepth.diffuse: {canonical: max_bounces, type: integer, import: false, converter: luxcore.lobe_depth}
+          path.pathdepth.glossy: {canonical: max_bounces, type: integer, import: false, converter: luxcore.lobe_depth}
+          path.pathdepth.specular: {canonical: max_bounces, type: integer, import: false, converter: luxcore.lobe_depth}
+          path.russianroulette.depth: {canonical: rr_depth, type: integer, default: 3}
+          path.russianroulette.cap: {drop: "the Russian roulette cap has no canonical counterpart"}
+          path.clamping.variance.maxvalue: {drop: "variance clamping is not converted"}
+          path.forceblackbackground.enable: {drop: "no counterpart"}
+          path.hybridbackforward.enable: {drop: "LuxCore's light-tracing caustics are not converted"}
+          path.photongi.indirect.enabled: {drop: "PhotonGI caches are not converted"}
+          path.photongi.caustic.enabled: {drop: "PhotonGI caches are not converted"}
+          path.photongi.sampler.type: {drop: "PhotonGI caches are not converted"}
+          path.maxdepth: {drop: "the legacy path.maxdepth is not converted (path.pathdepth.total is)"}
+          light.maxdepth: {drop: "light path depths are not converted"}
+        ignore: {hide_emitters: "LuxCore shows emitters", light_sample_strategy: "lightstrategy is not written"}
+      - {native: PATHOCL, canonical: path, export: false, params: *path}
+      - {native: TILEPATHCPU, canonical: path, export: false, params: *path}
+      - {native: TILEPATHOCL, canonical: path, export: false, params: *path}
+      - {native: RTPATHCPU, canonical: path, export: false, params: *path}
+      - {native: RTPATHOCL, canonical: path, export: false, params: *path}
+      - native: BIDIRCPU
+        canonical: bdpt
+        params:
+          path.maxdepth: {canonical: max_bounces, type: integer, default: 10}
+          light.maxdepth: {drop: "the light path depth is not converted"}
+      - native: BIDIRVMCPU
+        canonical: bdpt
+        export: false
+        approximate: "vertex merging is not converted; bidirectional path tracing"
+        params:
+          path.maxdepth: {canonical: max_bounces, type: integer, default: 10}
+          light.maxdepth: {drop: "the light path depth is not converted"}
+      - native: LIGHTCPU
+        canonical: ptracer
+        params:
+          light.maxdepth: {canonical: max_bounces, type: integer, default: 5}
+    fallbacks:
+      volpath: {exact: true, converter: luxcore.fallback_integrator, reason: "LuxCore's path tracer renders volumes itself"}
+      direct: {converter: luxcore.fallback_integrator, reason: "LuxCore has no direct-lighting integrator; a path tracer"}
+      mlt: {converter: luxcore.fallback_integrator, reason: "LuxCore's Metropolis is a sampler; a path tracer"}
+      pssmlt: {converter: luxcore.fallback_integrator, reason: "LuxCore's Metropolis is a sampler; a path tracer"}
+      erpt: {converter: luxcore.fallback_integrator, reason: "no ERPT in LuxCore; a path tracer"}
+      sppm: {converter: luxcore.fallback_integrator, reason: "no SPPM in LuxCore 2.x; a path tracer"}
+      ppm: {converter: luxcore.fallback_integrator, reason: "no photon mapper in LuxCore; a path tracer"}
+      photonmapper: {converter: luxcore.fallback_integrator, reason: "no photon mapper in LuxCore; a path tracer"}
+      whitted: {converter: luxcore.fallback_integrator, reason: "no Whitted integrator in LuxCore; a path tracer"}
+      ao: {converter: luxcore.fallback_integrator, reason: "no ambient occlusion integrator in LuxCore; a path tracer"}
+      simplepath: {converter: luxcore.fallback_integrator, reason: "LuxCore's path tracer"}
+      lightpath: {converter: luxcore.fallback_integrator, reason: "LuxCore's path tracer"}
+      randomwalk: {converter: luxcore.fallback_integrator, reason: "LuxCore's path tracer"}
+    unknown:
+      canonical: path
+      reason: "this LuxCore render engine has no canonical counterpart; path tracing"

@@ -1,0 +1,55 @@
+"""Render a LuxCore .cfg with pyluxcore in this process and save the linear RGB film as .npy.
+
+Run as a script in a subprocess (`python tests/luxcore_render.py CFG OUT.npy [W H SPP]`): pyluxcore
+2.11.2 aborts at interpreter exit (lux.md 9.3), so the script ends with os._exit. The film is read
+with GetOutputFloat(RGB), which fills the buffer bottom row first (VERIFIED.md), and flipped to run
+top to bottom like Mitsuba's images. Relative names in the cfg are resolved from its folder."""
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+
+def main(argv: list[str]) -> int:
+    import numpy as np
+    import pyluxcore
+
+    cfg, out = argv[0], argv[1]
+    width, height, spp = (int(argv[2]), int(argv[3]), int(argv[4])) if len(argv) >= 5 else (32, 24, 1)
+    os.chdir(os.path.dirname(os.path.abspath(cfg)))
+    pyluxcore.Init(lambda msg: None)
+    props = pyluxcore.Properties(os.path.basename(cfg))
+    props.Set(pyluxcore.Property("film.width", width))
+    props.Set(pyluxcore.Property("film.height", height))
+    props.Set(pyluxcore.Property("batch.haltspp", spp))
+    props.Set(pyluxcore.Property("batch.halttime", 120))
+    props.Set(pyluxcore.Property("renderengine.type", "PATHCPU"))
+    props.Set(pyluxcore.Property("sampler.type", "SOBOL"))
+    config = pyluxcore.RenderConfig(props)
+    session = pyluxcore.RenderSession(config)
+    session.Start()
+    t0 = time.time()
+    while not session.HasDone():
+        time.sleep(0.02)
+        session.UpdateStats()
+        if time.time() - t0 > 300:
+            break
+    session.Stop()
+    film = session.GetFilm()
+    buf = np.zeros(width * height * 3, dtype=np.float32)
+    film.GetOutputFloat(pyluxcore.FilmOutputType.RGB, buf)
+    img = buf.reshape(height, width, 3)[::-1].copy()
+    np.save(out, img)
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        code = main(sys.argv[1:])
+    except Exception as exc:  # noqa: BLE001 - reported to the parent process as one line
+        sys.stderr.write(f"luxcore_render: {type(exc).__name__}: {exc}\n")
+        sys.stderr.flush()
+        os._exit(1)
+    sys.stdout.flush()
+    os._exit(code)

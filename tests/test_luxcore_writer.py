@@ -1,0 +1,154 @@
+"""LuxCoreRender SDL output, judged by LuxCore itself (issue 5): the .cfg names the .scn and renders
+on a CPU with a linear image; the sample scenes render in pyluxcore; and the probe, an asymmetric
+scene of our own written as Mitsuba 3 XML, rendered by Mitsuba 3 and by LuxCore from our conversion,
+lands every colour within 2 pixels and every image tile within 5%.
+
+pyluxcore is run in a subprocess (tests/luxcore_render.py): importing it into the test process
+before Mitsuba makes the interpreter abort at exit (free(): invalid pointer), and pyluxcore 2.11.2
+aborts at exit after a render anyway (lux.md 9.3). So availability is checked with find_spec, the
+equivalent of pytest.importorskip without the import."""
+from __future__ import annotations
+
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import SCENES
+
+import transpiler
+
+HERE = Path(__file__).resolve().parent
+HAVE_LUXCORE = importlib.util.find_spec("pyluxcore") is not None
+needs_luxcore = pytest.mark.skipif(not HAVE_LUXCORE, reason="pyluxcore is not installed")
+
+
+def render_luxcore(cfg: Path, out: Path, width: int = 32, height: int = 24, spp: int = 1) -> np.ndarray:
+    """Render `cfg` with pyluxcore (one session, halted at `spp`) and return the linear RGB image, top row first."""
+    proc = subprocess.run([sys.executable, str(HERE / "luxcore_render.py"), str(cfg), str(out), str(width),
+                           str(height), str(spp)], capture_output=True, text=True, timeout=600)
+    if proc.returncode != 0:
+        lines = [ln for ln in proc.stderr.splitlines() if ln.startswith("luxcore_render:")] or proc.stderr.splitlines()[-3:]
+        raise AssertionError(f"LuxCore failed on {cfg}: {' '.join(lines)}")
+    return np.load(out)
+
+
+def test_cfg_names_the_scn_and_renders_on_cpu(tmp_path):
+    out, _ = transpiler.convert(SCENES / "cornell-box.xml", tmp_path / "o", "luxcore")
+    assert out.suffix == ".cfg"
+    cfg = out.read_text()
+    assert 'scene.file = "cornell-box.scn"' in cfg and (tmp_path / "o" / "cornell-box.scn").is_file()
+    for line in ("renderengine.type = PATHCPU", "film.width = 400", "film.height = 400", "batch.haltspp = 64",
+                 "film.imagepipelines.0.0.type = TONEMAP_LINEAR", "film.imagepipelines.0.0.scale = 1"):
+        assert line in cfg
+    assert "GAMMA_CORRECTION" not in cfg
+    scn = (tmp_path / "o" / "cornell-box.scn").read_text()
+    # not mirrored (a Mitsuba camera), one pixel lower than LuxCore's default (its raster y is one pixel off)
+    assert "scene.camera.screenwindow = -1.0 1.0 -1.005 0.995" in scn
+    assert "nan" not in scn.lower() and "inf" not in scn.replace("infinite", "").lower()
+    plys = sorted((tmp_path / "o").rglob("*.ply"))
+    assert plys and all(b"property float s" in p.read_bytes()[:400] or b"property double s" in p.read_bytes()[:400]
+                        or b" s\n" not in p.read_bytes()[:400] for p in plys)
+
+
+def test_pbrt_camera_is_mirrored_with_the_screen_window(tmp_path):
+    out, _ = transpiler.convert(SCENES / "cornell-box.pbrt", tmp_path / "o", "luxcore")
+    scn = out.with_suffix(".scn").read_text()
+    assert "scene.camera.screenwindow = 1.0 -1.0 -1.005 0.995" in scn  # pbrt's LookAt is mirrored (VERIFIED.md)
+    back = transpiler.load(out).tree["camera"]["params"]["to_world"]
+    orig = transpiler.load(SCENES / "cornell-box.pbrt").tree["camera"]["params"]["to_world"]
+    assert np.allclose(back, orig, atol=1e-9)
+
+
+def test_linear_exr_is_written_with_gamma_1(tmp_path):
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    mi.Bitmap(np.full((4, 4, 3), 0.5, np.float32)).write(str(tmp_path / "lin.exr"))
+    from PIL import Image
+    Image.fromarray(np.full((4, 4, 3), 128, np.uint8)).save(tmp_path / "srgb.png")
+    (tmp_path / "t.xml").write_text("""<scene version="3.0.0">
+  <texture type="bitmap" id="lin"><string name="filename" value="lin.exr"/></texture>
+  <texture type="bitmap" id="png"><string name="filename" value="srgb.png"/></texture>
+  <bsdf type="diffuse" id="a"><ref name="reflectance" id="lin"/></bsdf>
+  <bsdf type="diffuse" id="b"><ref name="reflectance" id="png"/></bsdf>
+  <shape type="sphere"><ref id="a"/></shape>
+  <shape type="sphere"><point name="center" x="3" y="0" z="0"/><ref id="b"/></shape>
+</scene>""")
+    out, report = transpiler.convert(tmp_path / "t.xml", tmp_path / "o", "luxcore")
+    scn = out.with_suffix(".scn").read_text()
+    assert "scene.textures.lin.gamma = 1" in scn.splitlines()
+    assert "scene.textures.png.gamma = 2.2" in scn.splitlines()
+    assert any(e.converter == "luxcore.gamma_out" and e.status == "approximated" for e in report.entries)
+
+
+@needs_luxcore
+@pytest.mark.parametrize("sample", ["cornell-box.pbrt", "cornell-box.xml"])
+def test_sample_scene_renders_in_luxcore(sample, tmp_path):
+    out, _ = transpiler.convert(SCENES / sample, tmp_path / "o", "luxcore")
+    img = render_luxcore(out, tmp_path / "img.npy", 32, 24, 4)
+    assert img.shape == (24, 32, 3) and np.isfinite(img).all() and img.mean() > 0.01
+
+
+# The probe: distinctly coloured spheres at +x, +y and +z, a camera off every axis, a 64x40 film.
+PROBE = """<scene version="3.0.0">
+  <integrator type="path"><integer name="max_depth" value="4"/></integrator>
+  <sensor type="perspective">
+    <float name="fov" value="50"/>
+    <transform name="to_world"><lookat origin="5.5, 4, 7" target="0.3, 0.6, 0.2" up="0, 1, 0"/></transform>
+    <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+    <film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="40"/>
+      <rfilter type="box"/></film>
+  </sensor>
+  <emitter type="constant"><rgb name="radiance" value="1, 1, 1"/></emitter>
+  <bsdf type="diffuse" id="red"><rgb name="reflectance" value="0.9, 0.05, 0.05"/></bsdf>
+  <bsdf type="diffuse" id="green"><rgb name="reflectance" value="0.05, 0.9, 0.05"/></bsdf>
+  <bsdf type="diffuse" id="blue"><rgb name="reflectance" value="0.05, 0.05, 0.9"/></bsdf>
+  <bsdf type="diffuse" id="grey"><rgb name="reflectance" value="0.4, 0.4, 0.4"/></bsdf>
+  <shape type="sphere"><point name="center" x="2" y="0.5" z="0"/><float name="radius" value="0.6"/><ref id="red"/></shape>
+  <shape type="sphere"><point name="center" x="0" y="2" z="0"/><float name="radius" value="0.6"/><ref id="green"/></shape>
+  <shape type="sphere"><point name="center" x="0" y="0.5" z="2"/><float name="radius" value="0.6"/><ref id="blue"/></shape>
+  <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><scale value="4"/>
+    <translate y="-0.1"/></transform><ref id="grey"/></shape>
+</scene>
+"""
+
+
+def _centroids(img: np.ndarray) -> dict:
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    masks = {"red": (r > 2.5 * g) & (r > 2.5 * b), "green": (g > 2.5 * r) & (g > 2.5 * b),
+             "blue": (b > 2.5 * r) & (b > 2.5 * g)}
+    out = {}
+    for name, m in masks.items():
+        ys, xs = np.nonzero(m)
+        out[name] = (float(xs.mean()), float(ys.mean()), int(m.sum())) if len(xs) else None
+    return out
+
+
+@needs_luxcore
+def test_probe_luxcore_matches_mitsuba3(tmp_path):
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    (tmp_path / "probe.xml").write_text(PROBE)
+    ref = np.asarray(mi.render(mi.load_file(str(tmp_path / "probe.xml")), spp=256), dtype=np.float64)[..., :3]
+    out, _ = transpiler.convert(tmp_path / "probe.xml", tmp_path / "lux", "luxcore")
+    img = render_luxcore(out, tmp_path / "probe.npy", 64, 40, 256).astype(np.float64)
+    assert img.shape == ref.shape == (40, 64, 3)
+    cm, cl = _centroids(ref), _centroids(img)
+    print("\nprobe centroids (x, y, pixels) Mitsuba 3 / LuxCore:")
+    for name in ("red", "green", "blue"):
+        assert cm[name] and cl[name], f"{name} not found: {cm[name]} {cl[name]}"
+        dx, dy = cl[name][0] - cm[name][0], cl[name][1] - cm[name][1]
+        print(f"  {name:5s} {cm[name]} / {cl[name]}  offset ({dx:+.2f}, {dy:+.2f}) px")
+        assert abs(dx) <= 2 and abs(dy) <= 2
+    assert cm["red"][0] > cm["blue"][0]  # +x on the right of +z from this camera: no mirror
+    tiles = []
+    for ty in range(4):
+        for tx in range(4):
+            sl = (slice(ty * 10, ty * 10 + 10), slice(tx * 16, tx * 16 + 16))
+            a, b = ref[sl].mean(), img[sl].mean()
+            tiles.append((b - a) / a)
+    print("  tile differences (LuxCore - Mitsuba) / Mitsuba: " + " ".join(f"{t:+.1%}" for t in tiles))
+    assert max(abs(t) for t in tiles) < 0.05

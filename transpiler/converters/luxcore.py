@@ -1,0 +1,730 @@
+"""Converters for LuxCoreRender 2.x SDL (rules/luxcore*.yaml); facts from /work/shared/reference/lux.md
+and the LuxCore source (LuxCoreRender/LuxCore src/slg/...), cited per function.
+
+Camera: LuxCore's lookat frame renders like Mitsuba's (VERIFIED.md "LuxCore lookat versus Mitsuba 3"),
+so canonical to_world = transforms.look_at_to_world(orig, target, up); a mirrored canonical camera
+(determinant -1, e.g. from a pbrt LookAt) is written as the unmirrored look-at plus a screen window
+with its x bounds swapped, which LuxCore renders mirrored (measured: a +x quad moves from column 55 to 8
+of 64). fieldofview spans the longer image side (lux.md 6.4).
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import transforms
+from . import Approx, converter
+from ._common import as_array, as_vec3, wrap
+
+_FLIP_X = np.diag([-1.0, 1.0, 1.0, 1.0])
+_FOUR_PI = 4.0 * math.pi
+
+
+# -- camera -------------------------------------------------------------------------------------
+def _mirrored(screenwindow: Any) -> bool:
+    if screenwindow is None:
+        return False
+    sw = np.asarray(screenwindow, dtype=np.float64).reshape(-1)
+    return sw.size == 4 and sw[0] > sw[1]
+
+
+@converter("luxcore.lookat_to_world", inverse="luxcore.world_to_orig")
+def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow: Any = None) -> np.ndarray:
+    """lookat.orig/target/up (defaults target 0 0 0, up 0 0 1; lux.md 6.4) -> canonical to_world;
+    a screen window with swapped x bounds mirrors the image (to_world @ Scale(-1, 1, 1))."""
+    o = as_vec3(orig, "lookat.orig")
+    t = as_vec3(target if target is not None else [0.0, 0.0, 0.0], "lookat.target")
+    u = as_vec3(up if up is not None else [0.0, 0.0, 1.0], "up")
+    if np.allclose(o, t):
+        m = np.eye(4)  # LuxCore: camera at the origin looking along +z (lux.md 6.4)
+    else:
+        m = transforms.look_at_to_world(o, t, u)
+    return m @ _FLIP_X if _mirrored(screenwindow) else m
+
+
+def _rigid(to_world: Any) -> tuple[np.ndarray, bool]:
+    m = np.asarray(to_world, dtype=np.float64).reshape(4, 4)
+    mirrored = bool(np.linalg.det(m[:3, :3]) < 0)
+    return (m @ _FLIP_X if mirrored else m), mirrored
+
+
+def _lookat(to_world: Any):
+    from .camera import lookat_of
+
+    m, _ = _rigid(to_world)
+    return lookat_of(m, tol=1e-4)
+
+
+@converter("luxcore.world_to_orig", inverse="luxcore.lookat_to_world")
+def world_to_orig(to_world: Any, *_: Any) -> list:
+    """Canonical to_world -> lookat.orig (the camera position)."""
+    return _lookat(to_world)[0].tolist()
+
+
+@converter("luxcore.camera_target", inverse="luxcore.world_to_target")
+def camera_target(target: Any, *_: Any) -> Any:
+    """Import side of lookat.target: consumed by luxcore.lookat_to_world."""
+    return target
+
+
+@converter("luxcore.world_to_target", inverse="luxcore.camera_target")
+def world_to_target(to_world: Any, *_: Any) -> list:
+    """Canonical to_world -> lookat.target (one unit along the view direction)."""
+    return _lookat(to_world)[1].tolist()
+
+
+@converter("luxcore.camera_up", inverse="luxcore.world_to_up")
+def camera_up(up: Any, *_: Any) -> Any:
+    """Import side of up: consumed by luxcore.lookat_to_world."""
+    return up
+
+
+@converter("luxcore.world_to_up", inverse="luxcore.camera_up")
+def world_to_up(to_world: Any, *_: Any) -> list:
+    """Canonical to_world -> up (the image's up direction)."""
+    return _lookat(to_world)[2].tolist()
+
+
+@converter("luxcore.screenwindow", inverse="luxcore.world_to_screenwindow")
+def screenwindow(sw: Any, *_: Any) -> Any:
+    """Import side of screenwindow: a mirror is folded into to_world; other windows are not converted."""
+    if sw is not None and np.size(sw) == 4:
+        return sw
+    return None
+
+
+@converter("luxcore.world_to_screenwindow", inverse="luxcore.screenwindow")
+def world_to_screenwindow(to_world: Any, width: Any = None, height: Any = None) -> list:
+    """LuxCore's default screen window (+-1 on the longer side; src/slg/cameras/projective.cpp Update), x bounds
+    swapped for a mirrored canonical camera, y bounds lowered by one pixel: PerspectiveCamera::InitRay maps
+    film y to raster y = height - filmY - 1 (src/slg/cameras/perspective.cpp), one pixel off the pixel
+    centre, which renders the image one pixel low (measured: +0.9 to +1.1 px against Mitsuba 3)."""
+    _, mirrored = _rigid(to_world)
+    w, h = float(width or 640), float(height or 480)
+    x0, x1, y0, y1 = (-1.0, 1.0, -h / w, h / w) if w >= h else (-w / h, w / h, -1.0, 1.0)
+    dy = (y1 - y0) / h
+    if mirrored:
+        x0, x1 = x1, x0
+    return [x0, x1, y0 - dy, y1 - dy]
+
+
+@converter("luxcore.fov_to_x", inverse="luxcore.x_to_fov")
+def fov_to_x(fov: Any, width: Any = None, height: Any = None) -> Any:
+    """fieldofview (degrees, spans the longer image side; lux.md 6.4, VERIFIED.md) -> canonical fov along x."""
+    from .camera import fov_to_x as generic
+
+    return generic(fov, "larger", width or 640, height or 480)
+
+
+@converter("luxcore.x_to_fov", inverse="luxcore.fov_to_x")
+def x_to_fov(fov_x: Any, width: Any = None, height: Any = None) -> Any:
+    """Canonical fov along x -> fieldofview along the longer image side."""
+    from .camera import fov_from_x
+
+    return fov_from_x(fov_x, "larger", width or 640, height or 480)
+
+
+# -- render settings ----------------------------------------------------------------------------
+@converter("luxcore.depth_to_bounces", inverse="luxcore.bounces_to_depth")
+def depth_to_bounces(total: Any, diffuse: Any = None, glossy: Any = None, specular: Any = None) -> Any:
+    """path.pathdepth.total (6) -> max_bounces: LuxCore counts scattering events as pbrt's maxdepth does
+    (depth 1 = direct light; src/slg/engines/pathtracer.cpp PathDepthInfo). The per-lobe limits
+    (diffuse 4, glossy 4, specular 6; lux.md 6.9) have no canonical counterpart."""
+    t = int(total)
+    lobes = [int(x) for x in (diffuse, glossy, specular) if x is not None]
+    if lobes and min(lobes) < t:
+        return Approx(t, f"LuxCore's per-lobe depth limits (diffuse {diffuse}, glossy {glossy}, specular {specular}) "
+                         f"below the total {t} are not kept")
+    return t
+
+
+@converter("luxcore.bounces_to_depth", inverse="luxcore.depth_to_bounces")
+def bounces_to_depth(bounces: Any, *_: Any) -> Any:
+    """max_bounces -> a LuxCore path depth; unlimited (-1) becomes 64."""
+    b = int(bounces)
+    if b < 0:
+        return Approx(64, "LuxCore has no unlimited path depth; 64")
+    return max(b, 1) if b else Approx(1, "LuxCore's smallest path depth is 1 (direct light)")
+
+
+@converter("luxcore.lobe_depth", inverse="luxcore.bounces_to_lobe_depth")
+def lobe_depth(v: Any, *_: Any) -> Any:
+    """Import side of the per-lobe depths: read by luxcore.depth_to_bounces."""
+    return v
+
+
+@converter("luxcore.bounces_to_lobe_depth", inverse="luxcore.lobe_depth")
+def bounces_to_lobe_depth(bounces: Any, *_: Any) -> int:
+    """max_bounces -> each per-lobe depth, so that the total alone limits the path."""
+    b = int(bounces)
+    return 64 if b < 0 else max(b, 1)
+
+
+@converter("luxcore.fallback_sampler")
+def fallback_sampler(e: dict, scene: dict) -> dict:
+    """Any sampler -> LuxCore's SOBOL with the same samples per pixel."""
+    e["type"] = "sobol"
+    e["params"] = {k: v for k, v in e["params"].items() if k == "sample_count"}
+    return e
+
+
+@converter("luxcore.fallback_integrator")
+def fallback_integrator(e: dict, scene: dict) -> dict:
+    """Any integrator -> LuxCore's path tracer (PATHCPU) with the same depth."""
+    e["type"] = "path"
+    e["params"] = {k: v for k, v in e["params"].items() if k in ("max_bounces", "rr_depth")}
+    return e
+
+
+# -- values -------------------------------------------------------------------------------------
+def _gray(v: Any) -> Any:
+    if isinstance(v, dict) and "rgb" in v:
+        return float(np.mean(v["rgb"]))
+    return v
+
+
+@converter("luxcore.mean", inverse="luxcore.to_rgb")
+def mean(v: Any, *_: Any) -> Any:
+    """An RGB where one number is meant (LuxCore's RGB asymmetry -> g): the mean, approximated when unequal."""
+    if isinstance(v, dict) and "rgb" in v:
+        r = v["rgb"]
+        m = float(np.mean(r))
+        return m if max(r) - min(r) < 1e-9 else Approx(m, "the RGB value is reduced to its mean")
+    if isinstance(v, (list, np.ndarray)) and np.size(v) == 3:
+        a = np.asarray(v, dtype=float)
+        return float(a.mean()) if np.ptp(a) < 1e-9 else Approx(float(a.mean()), "the RGB value is reduced to its mean")
+    return v
+
+
+@converter("luxcore.to_rgb", inverse="luxcore.mean")
+def to_rgb(v: Any, *_: Any) -> Any:
+    """One number -> the same number in each RGB channel."""
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return {"rgb": [float(v)] * 3}
+    return v
+
+
+def _times(v: Any, s: Any) -> Any:
+    if s is None:
+        return v
+    if isinstance(s, dict) and "rgb" in s:
+        sv = np.asarray(s["rgb"], dtype=float)
+    else:
+        sv = np.asarray(s, dtype=float).reshape(-1)
+        if sv.size not in (1, 3):
+            return v
+    if isinstance(v, dict) and "rgb" in v:
+        out = (np.asarray(v["rgb"], dtype=float) * sv).tolist()
+    elif isinstance(v, (int, float)) and not isinstance(v, bool):
+        out = (float(v) * sv).tolist()
+    else:
+        if np.allclose(sv, 1.0):
+            return v
+        return Approx(v, "a textured colour's gain is not applied")
+    out = out if isinstance(out, list) else [out]
+    if len(out) == 1:
+        return out[0]
+    return {"rgb": out}
+
+
+@converter("luxcore.gained", inverse="luxcore.ungained")
+def gained(color: Any, gain: Any = None, power: Any = None, efficiency: Any = None) -> Any:
+    """color x gain (LuxCore's emission, constantinfinite, spot, sharpdistant; lux.md 6.5, 6.7). A power
+    normalisation (power x efficiency > 0) needs the emitter's area and is not applied."""
+    v = _times(color, gain)
+    if power is not None and efficiency is not None and float(power) * float(efficiency) > 0:
+        value = v.value if isinstance(v, Approx) else v
+        return Approx(value, "LuxCore's power/efficiency normalisation (P x efficacy / (pi A Y)) is not applied")
+    return v
+
+
+@converter("luxcore.ungained", inverse="luxcore.gained")
+def ungained(v: Any, *_: Any) -> Any:
+    """Canonical emission -> LuxCore colour, written with gain 1."""
+    return v
+
+
+@converter("luxcore.point_intensity", inverse="luxcore.intensity_to_point")
+def point_intensity(color: Any, gain: Any = None, power: Any = None, efficiency: Any = None) -> Any:
+    """LuxCore point/sphere light: intensity I = color x gain / (4 pi) W/sr (src/slg/lights/pointlight.cpp;
+    lux.md 6.7, pitfall 3)."""
+    v = gained(color, gain, power, efficiency)
+    reason = v.reason if isinstance(v, Approx) else None
+    value = _times(v.value if isinstance(v, Approx) else v, 1.0 / _FOUR_PI)
+    return Approx(value, reason) if reason else value
+
+
+@converter("luxcore.intensity_to_point", inverse="luxcore.point_intensity")
+def intensity_to_point(v: Any, *_: Any) -> Any:
+    """Canonical intensity (W/sr) -> LuxCore point colour = 4 pi I, written with gain 1."""
+    return _times(v, _FOUR_PI)
+
+
+@converter("luxcore.transformed_point", inverse="luxcore.untransformed_point")
+def transformed_point(position: Any, transform: Any = None) -> list:
+    """A light's position through its transformation (light to world)."""
+    p = as_vec3(position if position is not None else [0, 0, 0], "position")
+    if transform is not None:
+        m = np.asarray(transform, dtype=np.float64).reshape(4, 4)
+        q = m @ np.append(p, 1.0)
+        p = q[:3] / q[3]
+    return p.tolist()
+
+
+@converter("luxcore.untransformed_point", inverse="luxcore.transformed_point")
+def untransformed_point(position: Any, *_: Any) -> list:
+    """A world position, written with no transformation."""
+    return as_vec3(position, "position").tolist()
+
+
+@converter("luxcore.transformed_direction", inverse="luxcore.untransformed_direction")
+def transformed_direction(direction: Any, transform: Any = None) -> list:
+    """A light's direction through its transformation, normalised."""
+    d = as_vec3(direction if direction is not None else [0, 0, 1], "direction")
+    if transform is not None:
+        d = np.asarray(transform, dtype=np.float64).reshape(4, 4)[:3, :3] @ d
+    n = float(np.linalg.norm(d))
+    if n == 0:
+        raise ValueError("a light direction of length zero")
+    return (d / n).tolist()
+
+
+@converter("luxcore.untransformed_direction", inverse="luxcore.transformed_direction")
+def untransformed_direction(direction: Any, *_: Any) -> list:
+    """A world direction, written with no transformation."""
+    return transformed_direction(direction)
+
+
+@converter("luxcore.sigma_to_degrees", inverse="luxcore.degrees_to_sigma")
+def sigma_to_degrees(sigma: Any) -> Any:
+    """roughmatte sigma is used as radians (lux.md 6.5, pitfall 8) -> canonical Oren-Nayar degrees, at most 90."""
+    if isinstance(sigma, dict):
+        return sigma
+    d = math.degrees(float(sigma))
+    return wrap(min(d, 90.0), d > 90.0, "an Oren-Nayar sigma above 90 degrees saturates; clamped to 90")
+
+
+@converter("luxcore.degrees_to_sigma", inverse="luxcore.sigma_to_degrees")
+def degrees_to_sigma(deg: Any) -> Any:
+    """Canonical Oren-Nayar sigma (degrees) -> roughmatte sigma (radians)."""
+    if isinstance(deg, dict):
+        return deg
+    return math.radians(float(deg))
+
+
+@converter("luxcore.glossy_ks", inverse="luxcore.ks_to_glossy")
+def glossy_ks(ks: Any, index: Any = None) -> Any:
+    """glossy2/glossycoating ks; with index > 0 LuxCore uses ks x ((n-1)/(n+1))^2 (lux.md 6.5)."""
+    if index is not None and not isinstance(index, dict) and float(_gray(index)) > 0:
+        n = float(_gray(index))
+        return _times(ks, ((n - 1.0) / (n + 1.0)) ** 2)
+    return ks
+
+
+@converter("luxcore.ks_to_glossy", inverse="luxcore.glossy_ks")
+def ks_to_glossy(ks: Any, *_: Any) -> Any:
+    """Canonical specular reflectance at normal incidence -> ks, written with index 0."""
+    return ks
+
+
+@converter("luxcore.ks_to_ior", inverse="luxcore.ior_to_ks")
+def ks_to_ior(ks: Any, index: Any = None) -> Any:
+    """glossycoating: the coat's normal-incidence reflectance ks -> an IOR, n = (1 + sqrt F0) / (1 - sqrt F0)
+    (or the index itself when given)."""
+    if index is not None and not isinstance(index, dict) and float(_gray(index)) > 0:
+        return float(_gray(index))
+    f0 = _gray(ks)
+    if isinstance(f0, dict):
+        return Approx(1.5, "a textured coating reflectance becomes IOR 1.5")
+    f0 = min(max(float(f0), 0.0), 0.999)
+    s = math.sqrt(f0)
+    n = (1.0 + s) / (1.0 - s)
+    return wrap(n, isinstance(ks, dict) and "rgb" in ks and np.ptp(ks["rgb"]) > 1e-9,
+                "a coloured coating reflectance is reduced to one IOR")
+
+
+@converter("luxcore.ior_to_ks", inverse="luxcore.ks_to_ior")
+def ior_to_ks(ior: Any, *_: Any) -> float:
+    """A coating's IOR -> the normal-incidence reflectance ((n-1)/(n+1))^2."""
+    n = float(ior)
+    return ((n - 1.0) / (n + 1.0)) ** 2
+
+
+# metal2 presets: LuxCore's spectral tables reduced to RGB, as pyluxcore 2.11.2 prints them (lux.md 7;
+# src/slg/textures/fresnel/fresnelpreset.cpp).
+_PRESETS = {
+    "aluminium": ((1.4116, 0.9283, 0.5787), (7.7377, 6.6217, 5.3420)),
+    "silver": ((0.1295, 0.1223, 0.1516), (4.0647, 3.3002, 2.3772)),
+    "gold": ((0.0981, 0.3737, 1.5706), (3.3536, 2.5260, 1.7678)),
+    "copper": ((0.1121, 0.9802, 1.2103), (3.3117, 2.5754, 2.3627)),
+    "amorphous carbon": ((2.4502, 2.3509, 2.1683), (0.7292, 0.8435, 0.8963)),
+}
+
+
+@converter("luxcore.metal_preset", inverse="luxcore.preset_of")
+def metal_preset(name: Any) -> tuple:
+    """metal2 `preset` -> (eta, k) as RGB (lux.md 7); an unknown name is an error in LuxCore too."""
+    key = str(name).strip().lower()
+    if key not in _PRESETS:
+        raise ValueError(f"unknown metal2 preset {name!r} (LuxCore knows {', '.join(sorted(_PRESETS))})")
+    n, k = _PRESETS[key]
+    return {"rgb": list(n)}, {"rgb": list(k)}
+
+
+@converter("luxcore.preset_of", inverse="luxcore.metal_preset")
+def preset_of(eta: Any, k: Any = None) -> Any:
+    """Never written: export gives n and k (see luxcore.conductor_rgb)."""
+    return None
+
+
+@converter("luxcore.conductor_n", inverse="luxcore.conductor_rgb_n")
+def conductor_n(v: Any, *_: Any) -> Any:
+    """metal2 n / k as given (RGB or a texture)."""
+    return v
+
+
+def _conductor_rgb(v: Any, index: int) -> Any:
+    if isinstance(v, dict) and "named" in v:
+        from .spectrum import conductor_rgb
+
+        res = conductor_rgb(v["named"])
+        pair = res.value if isinstance(res, Approx) else res
+        return Approx({"rgb": [float(x) for x in pair[index]]}, f"named conductor {v['named']} reduced to RGB")
+    if isinstance(v, dict) and "spectrum" in v:
+        from .color import spectrum_to_rgb
+
+        res = spectrum_to_rgb(v["spectrum"])
+        res = res.value if isinstance(res, Approx) else res
+        rgb = res["rgb"] if isinstance(res, dict) else res
+        return Approx({"rgb": [float(x) for x in np.asarray(rgb, dtype=float).reshape(-1)[:3]]},
+                      "sampled spectrum reduced to RGB")
+    return v
+
+
+@converter("luxcore.conductor_rgb_n", inverse="luxcore.conductor_n")
+def conductor_rgb_n(v: Any, *_: Any) -> Any:
+    """Canonical eta (rgb, named spectrum, sampled spectrum) -> metal2 n as RGB."""
+    return _conductor_rgb(v, 0)
+
+
+@converter("luxcore.conductor_k", inverse="luxcore.conductor_rgb_k")
+def conductor_k(v: Any, *_: Any) -> Any:
+    """metal2 k as given."""
+    return v
+
+
+@converter("luxcore.conductor_rgb_k", inverse="luxcore.conductor_k")
+def conductor_rgb_k(v: Any, *_: Any) -> Any:
+    """Canonical k -> metal2 k as RGB."""
+    return _conductor_rgb(v, 1)
+
+
+# -- textures -----------------------------------------------------------------------------------
+_LINEAR = (".exr", ".hdr", ".pfm")
+
+
+@converter("luxcore.gamma", inverse="luxcore.gamma_out")
+def gamma(g: Any) -> Any:
+    """imagemap gamma (default 2.2, a pure power law on every format, EXR and HDR too; lux.md 6.6) -> canonical gamma."""
+    return float(g)
+
+
+@converter("luxcore.gamma_out", inverse="luxcore.gamma")
+def gamma_out(g: Any, *_: Any) -> Any:
+    """Canonical gamma -> LuxCore's power law: "srgb" becomes 2.2 (the sRGB curve is not a power law)."""
+    if isinstance(g, str):
+        return Approx(2.2, "LuxCore's gamma is a pure power law; the sRGB curve is written as gamma 2.2")
+    return float(g)
+
+
+@converter("luxcore.env_file", inverse="luxcore.env_file_out")
+def env_file(f: Any, g: Any = None) -> Any:
+    """infinite `file`: LuxCore applies gamma (default 2.2) to the map, also to HDR files (lux.md 6.7, pitfall 5);
+    the canonical environment map is linear radiance, so a gamma other than 1 is not kept."""
+    name = str(f.get("file", "")) if isinstance(f, dict) else str(f)
+    g = 2.2 if g is None else float(g)
+    linear_file = Path(name).suffix.lower() in _LINEAR
+    expected = 1.0 if linear_file else 2.2
+    if abs(g - expected) > 1e-6:
+        return Approx(f, f"LuxCore applies gamma {g} to this map; the canonical map is read without it")
+    return f
+
+
+@converter("luxcore.env_file_out", inverse="luxcore.env_file")
+def env_file_out(f: Any, *_: Any) -> Any:
+    """The environment map file as it is."""
+    return f
+
+
+@converter("luxcore.file_gamma", inverse="luxcore.gamma_of_file")
+def file_gamma(g: Any, *_: Any) -> Any:
+    """Import side of an environment map's gamma: read by luxcore.env_file."""
+    return g
+
+
+@converter("luxcore.gamma_of_file", inverse="luxcore.file_gamma")
+def gamma_of_file(f: Any, *_: Any) -> float:
+    """The gamma that reads a map as linear radiance: 1 for EXR/HDR/PFM, 2.2 for 8-bit images."""
+    name = str(f.get("file", "")) if isinstance(f, dict) else str(f)
+    return 1.0 if Path(name).suffix.lower() in _LINEAR else 2.2
+
+
+@converter("luxcore.pair", inverse="luxcore.pair_scale")
+def pair(v: Any) -> tuple:
+    """mapping.uvscale (2 numbers) -> (uscale, vscale)."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    if a.size == 1:
+        a = np.repeat(a, 2)
+    return float(a[0]), float(a[1])
+
+
+@converter("luxcore.pair_scale", inverse="luxcore.pair")
+def pair_scale(u: Any, v: Any = None, *_: Any) -> list:
+    """(uscale, vscale) -> mapping.uvscale; a missing one is 1."""
+    return [float(1.0 if u is None else u), float(1.0 if v is None else v)]
+
+
+@converter("luxcore.pair_delta_in", inverse="luxcore.pair_delta")
+def pair_delta_in(v: Any) -> tuple:
+    """mapping.uvdelta -> (uoffset, voffset)."""
+    return pair(v)
+
+
+@converter("luxcore.pair_delta", inverse="luxcore.pair_delta_in")
+def pair_delta(u: Any, v: Any = None, *_: Any) -> list:
+    """(uoffset, voffset) -> mapping.uvdelta; a missing one is 0."""
+    return [float(0.0 if u is None else u), float(0.0 if v is None else v)]
+
+
+@converter("luxcore.checker_scale", inverse="luxcore.checker_scale_out")
+def checker_scale(v: Any) -> tuple:
+    """checkerboard2d checks are 1 uv wide (as pbrt's; src/slg/textures/checkerboard.cpp), canonical ones
+    0.5: the canonical scale is half LuxCore's."""
+    u, w = pair(v)
+    return u / 2.0, w / 2.0
+
+
+@converter("luxcore.checker_scale_out", inverse="luxcore.checker_scale")
+def checker_scale_out(u: Any, v: Any = None, *_: Any) -> list:
+    """Canonical checkerboard scale -> LuxCore uvscale (doubled)."""
+    return [2.0 * float(0.5 if u is None else u), 2.0 * float(0.5 if v is None else v)]
+
+
+@converter("luxcore.wrap", inverse="luxcore.wrap_out")
+def wrap_mode(v: Any) -> str:
+    """imagemap wrap repeat|black|white|clamp -> canonical repeat|black|one|clamp."""
+    return {"white": "one"}.get(str(v), str(v))
+
+
+@converter("luxcore.wrap_out", inverse="luxcore.wrap")
+def wrap_out(v: Any, *_: Any) -> Any:
+    """Canonical wrap -> LuxCore's; mirror has no counterpart (repeat)."""
+    s = str(v)
+    if s == "one":
+        return "white"
+    if s in ("repeat", "black", "clamp"):
+        return s
+    return Approx("repeat", f"LuxCore has no {s!r} wrap mode; repeat")
+
+
+@converter("luxcore.filter", inverse="luxcore.filter_out")
+def filter_mode(v: Any) -> str:
+    """imagemap filter linear|nearest -> canonical bilinear|nearest."""
+    return "nearest" if str(v) == "nearest" else "bilinear"
+
+
+@converter("luxcore.filter_out", inverse="luxcore.filter")
+def filter_out(v: Any, *_: Any) -> Any:
+    """Canonical filter -> linear|nearest (trilinear/EWA become linear)."""
+    s = str(v)
+    if s == "nearest":
+        return "nearest"
+    return "linear" if s == "bilinear" else Approx("linear", f"LuxCore filters images linearly or not at all; {s} is linear")
+
+
+@converter("luxcore.blackbody", inverse="luxcore.blackbody_out")
+def blackbody(t: Any) -> dict:
+    """blackbody texture temperature -> a blackbody value; LuxCore's own scale (normalize false) is not
+    the canonical Planck radiance, so the value is reported approximated by the rule."""
+    return {"blackbody": float(t), "scale": 1.0}
+
+
+@converter("luxcore.blackbody_out", inverse="luxcore.blackbody")
+def blackbody_out(v: Any, *_: Any) -> Any:
+    """A blackbody value -> its temperature."""
+    return float(v["blackbody"]) if isinstance(v, dict) and "blackbody" in v else v
+
+
+# -- meshes -------------------------------------------------------------------------------------
+def _ply_uv_names(path: Path) -> set[str]:
+    with open(path, "rb") as f:
+        head = f.read(8192)
+    end = head.find(b"end_header")
+    names = set()
+    for line in head[: end if end >= 0 else len(head)].decode("ascii", "replace").splitlines():
+        parts = line.split()
+        if len(parts) >= 3 and parts[0] == "property" and parts[1] != "list":
+            names.add(parts[-1])
+    return names
+
+
+@converter("luxcore.mesh_to_ply")
+def mesh_to_ply(e: dict, scene: dict):
+    """Any mesh -> a PLY LuxCore reads: uvs as `s t` with v = 0 at the image's top row (lux.md 6.3,
+    src/luxrays/core/exttrianglemeshfile.cpp reads only s/t). A PLY that already has that form is kept."""
+    from . import fallbacks
+    from ..errors import MissingAsset
+
+    p = e["params"]
+    if e["type"] == "plymesh":
+        f = Path(p["filename"]["file"])
+        if not f.is_file():
+            raise MissingAsset(f"referenced mesh file not found: {f}")
+        names = _ply_uv_names(f)
+        has_uv = bool(names & {"u", "v", "s", "t", "texture_u", "texture_v", "texture_s", "texture_t"})
+        if not has_uv or (p.get("uv_origin", "bottom") == "top" and {"s", "t"} <= names):
+            p["st_uvs"] = True
+            p.pop("uv_origin", None) if not has_uv else None
+            return e, "kept as it is"
+    if e["type"] == "trianglemesh":
+        new, detail = fallbacks._to_ply(e, fallbacks._inline_mesh(p), "bottom", "top")
+    else:
+        new, detail = fallbacks._to_ply(e, fallbacks._read(e), p.get("uv_origin", "bottom"), "top")
+    src = Path(new["params"]["filename"]["file"])
+    data = bytearray(src.read_bytes())
+    end = data.find(b"end_header")
+    data[:end] = bytes(data[:end]).replace(b" u\n", b" s\n").replace(b" v\n", b" t\n")  # same length
+    path = src.with_name(src.stem + "-st.ply")  # the shared generated PLY stays as other writers want it
+    if not path.exists():
+        path.write_bytes(bytes(data))
+    new["params"]["filename"] = {"file": str(path)}
+    new["params"]["st_uvs"] = True
+    return new, detail
+
+
+@converter("luxcore.wrapper_to_base")
+def wrapper_to_base(e: dict, scene: dict) -> dict:
+    """A wrapper LuxCore does not express (an opacity mask, a normal map) -> its base material, unwrapped."""
+    ref = (e["params"].get("bsdf") or {}).get("ref", "")
+    base = scene["materials"].get(ref)
+    if base is None:
+        return {"class": "material", "type": "diffuse", "params": {"reflectance": 0.5}, "id": e.get("id"),
+                "loc": e.get("loc")}
+    out = dict(base)
+    out["id"] = e.get("id")
+    return out
+
+
+@converter("luxcore.rows3", inverse="luxcore.flat")
+def rows3(v: Any) -> np.ndarray:
+    """An inlinedmesh list (3n numbers) -> n x 3 rows."""
+    return np.asarray(v, dtype=np.float64).reshape(-1, 3)
+
+
+@converter("luxcore.rows3_int", inverse="luxcore.flat")
+def rows3_int(v: Any) -> np.ndarray:
+    """inlinedmesh faces (3m integers) -> m x 3 rows."""
+    return np.asarray(v, dtype=np.int64).reshape(-1, 3)
+
+
+@converter("luxcore.flat", inverse="luxcore.rows3")
+def flat(v: Any) -> np.ndarray:
+    """Rows -> one flat list."""
+    return np.asarray(v).reshape(-1)
+
+
+@converter("luxcore.uvs_top", inverse="luxcore.uvs_bottom")
+def uvs_top(v: Any) -> np.ndarray:
+    """inlinedmesh uvs (v = 0 at the image top, lux.md 6.6) -> canonical inline uvs (v = 0 at the bottom)."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1, 2).copy()
+    a[:, 1] = 1.0 - a[:, 1]
+    return a
+
+
+@converter("luxcore.uvs_bottom", inverse="luxcore.uvs_top")
+def uvs_bottom(v: Any) -> np.ndarray:
+    """Canonical inline uvs -> LuxCore's (v flipped), flat."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1, 2).copy()
+    a[:, 1] = 1.0 - a[:, 1]
+    return a.reshape(-1)
+
+
+@converter("luxcore.mapping", inverse="luxcore.mapping_out")
+def mapping(v: Any) -> Any:
+    """uvmapping2d -> canonical uv; other LuxCore mappings are kept by name (approximated)."""
+    s = str(v)
+    return "uv" if s == "uvmapping2d" else Approx(s, f"the {s} texture mapping is not converted")
+
+
+@converter("luxcore.mapping_out", inverse="luxcore.mapping")
+def mapping_out(v: Any, *_: Any) -> Any:
+    """Canonical uv -> uvmapping2d."""
+    s = str(v)
+    return "uvmapping2d" if s == "uv" else Approx("uvmapping2d", f"the {s} texture mapping is written as uv")
+
+
+@converter("luxcore.scaled_sigma", inverse="luxcore.sigma_times_scale")
+def scaled_sigma(v: Any) -> Any:
+    """A volume coefficient (per scene unit) as it is; a textured one (a density grid) becomes 1."""
+    if isinstance(v, dict) and "texture" in v:
+        return Approx(1.0, "a textured volume coefficient (density grid) is not converted; 1")
+    return v
+
+
+@converter("luxcore.sigma_times_scale", inverse="luxcore.scaled_sigma")
+def sigma_times_scale(v: Any, scale: Any = None) -> Any:
+    """Canonical sigma x scale -> LuxCore's coefficient (LuxCore has no scale)."""
+    return _times(v, scale) if scale is not None else v
+
+
+@converter("luxcore.spectrum_in", inverse="luxcore.spectrum_to_rgb")
+def spectrum_in(v: Any) -> Any:
+    """LuxCore SDL has no sampled-spectrum values (its values are RGB; lux.md 6.1): never read."""
+    return v
+
+
+@converter("luxcore.spectrum_to_rgb", inverse="luxcore.spectrum_in")
+def spectrum_to_rgb(v: Any) -> Any:
+    """A sampled spectrum -> linear sRGB (color.spectrum_to_rgb, reflectance convention), approximated."""
+    from .color import spectrum_to_rgb as reduce
+
+    res = reduce(v["spectrum"] if isinstance(v, dict) else v)
+    rgb = res.value if isinstance(res, Approx) else res
+    return Approx({"rgb": [float(x) for x in np.asarray(rgb, dtype=float).reshape(-1)[:3]]},
+                  "sampled spectrum reduced to RGB")
+
+
+@converter("luxcore.blackbody_in", inverse="luxcore.blackbody_to_rgb")
+def blackbody_in(v: Any) -> Any:
+    """LuxCore SDL has no blackbody values (a blackbody is a texture): never read."""
+    return v
+
+
+@converter("luxcore.blackbody_to_rgb", inverse="luxcore.blackbody_in")
+def blackbody_to_rgb(v: Any) -> Any:
+    """A blackbody (scale x Planck radiance) -> the linear sRGB of that emission (illuminant convention), approximated."""
+    from .color import spectrum_to_rgb as reduce
+    from .spectrum import planck
+
+    lam = np.arange(360.0, 831.0, 5.0)
+    values = np.asarray(planck(lam, float(v["blackbody"])), dtype=float) * float(v.get("scale", 1.0))
+    res = reduce(np.stack([lam, values], axis=1), True)
+    rgb = res.value if isinstance(res, Approx) else res
+    return Approx({"rgb": [float(x) for x in np.asarray(rgb, dtype=float).reshape(-1)[:3]]},
+                  f"blackbody {float(v['blackbody']):g} K reduced to RGB")
+
+
+@converter("luxcore.float_value", inverse="luxcore.gray_value")
+def float_value(v: Any) -> Any:
+    """constfloat1 value as it is."""
+    return v
+
+
+@converter("luxcore.gray_value", inverse="luxcore.float_value")
+def gray_value(v: Any, *_: Any) -> Any:
+    """A gray colour -> its one number (constfloat1 takes exactly one; the rule's export_when ensures gray)."""
+    g = _gray(v)
+    return float(g) if isinstance(g, (int, float)) else v
