@@ -182,4 +182,6 @@ def detect(path: Path) -> str:
         return "mitsuba-3" if m and int(m.group(1)) >= 2 else "mitsuba-0.6"
     if suffix in (".lxs", ".lxm", ".lxo"):
         return "luxrender"  # LuxRender 1.x scene and its include fragments (lux.md 1.1)
+    if suffix in (".cfg", ".scn"):
+        return "luxcore"  # LuxCoreRender SDL: render configuration or scene (lux.md 6.2)
     raise ParseError(f"cannot tell the format of {path.name}; give --from ({', '.join(FORMATS)})")
