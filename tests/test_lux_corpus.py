@@ -56,10 +56,10 @@ def test_corpus_scene_reads(path):
 @pytest.mark.skipif(not ROWS, reason="../shared/corpus is absent or has no lux-1 scene with its files")
 @pytest.mark.parametrize("target", ["pbrt-v4", "mitsuba-3", "luxrender"])
 @pytest.mark.parametrize("path", IDS)
-def test_corpus_scene_converts(path, target, tmp_path):
+def test_corpus_scene_converts(path, target, tmp_path, request):
     why = _known(target, path)
-    if why:
-        pytest.xfail(why)
+    if why:  # runs anyway: an XPASS says the other writer was fixed
+        request.applymarker(pytest.mark.xfail(reason=why, strict=False))
     out, report = transpiler.convert(CORPUS / path, tmp_path / "out", target, from_format="luxrender")
     if target == "pbrt-v4":
         check = pytest.importorskip("transpiler.pbrt4_check")

@@ -272,3 +272,30 @@ def test_fragment_read_alone(tmp_path):
     f.write_text('MakeNamedMaterial "m" "string type" ["matte"] "color Kd" [0.2 0.3 0.4]\n')
     t = transpiler.load(f).tree
     assert _inner(t, "m")["params"]["reflectance"] == {"rgb": [0.2, 0.3, 0.4]}
+
+
+def test_light_converters_exact_values():
+    # Spot with power: gain *= P eff / (2 pi Y (1 - (cos(cone - delta) + cos cone) / 2)) (lux.md 3).
+    c, d = math.radians(30), math.radians(5)
+    want = 2.0 * 50 * 3 / (2 * math.pi * 1.0 * (1 - 0.5 * (math.cos(c - d) + math.cos(c))))
+    assert lux.spot_intensity(1.0, 2.0, 50.0, 3.0, 30.0, 5.0) == pytest.approx(want, rel=1e-14)
+    assert lux.spot_intensity({"rgb": [1, 1, 1]}, 2.0) == {"rgb": [2.0, 2.0, 2.0]}
+    # sundir is transformed by the CTM's linear part and normalised.
+    assert lux.sun_direction([0, 0, 2], transforms.rotate(90, (1, 0, 0))) == pytest.approx([0, -1, 0], abs=1e-12)
+    assert lux.direction_to_sundir([0, -1, 0], transforms.rotate(90, (1, 0, 0))) == pytest.approx([0, 0, 1], abs=1e-12)
+    # The sky frame: Lux zenith +Z -> canonical (Mitsuba 0.6) zenith +Y, and back.
+    m = lux.sky_to_world(np.eye(4))
+    assert np.allclose(m[:3, :3] @ [0, 1, 0], [0, 0, 1], atol=1e-12)
+    assert np.allclose(lux.world_to_sky(m), np.eye(4), atol=1e-12)
+    # Image maps: (gain t)^gamma = gain^gamma t^gamma, and back.
+    assert lux.gain_to_scale(3.0, 2.2) == pytest.approx(3.0 ** 2.2)
+    assert lux.scale_to_gain(3.0 ** 2.2, 2.2) == pytest.approx(3.0)
+    # Glossy Ks with an index, coating IOR from index or from Ks.
+    assert lux.glossy_ks(1.0, 1.5) == pytest.approx(0.04)
+    assert lux.coating_ior(1.6, 1.0) == 1.6
+    r = lux.coating_ior(0.0, 0.04)
+    assert isinstance(r, Approx) and r.value == pytest.approx(1.5)
+    # Metal presets.
+    assert lux.metal_eta("silver") == {"named": "metal-Ag-eta"} and lux.metal_k(None, "copper") == {"named": "metal-Cu-k"}
+    assert lux.eta_to_metal({"named": "metal-Al-eta"}) == "aluminium"
+    assert isinstance(lux.metal_eta("my.nk"), Approx)
