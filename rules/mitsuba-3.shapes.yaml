@@ -124,6 +124,8 @@ classes:
         fixed:
           dimension: {value: 2}
           mapping: {value: uv, reason: "Mitsuba textures use the uv mapping"}
+    fallbacks:
+      scale: {converter: fallback.scale_texture_to_inner, reason: "Mitsuba 3 has no scale texture (mitsuba.md 1.8); the scaled texture with the factor in its own scale"}
     unknown:
       reason: "this Mitsuba 3 texture has no counterpart; parameters using it are dropped"
   medium:

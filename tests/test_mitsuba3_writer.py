@@ -293,3 +293,24 @@ def test_pbrt_v4_hair_becomes_mitsuba3_hair_with_one_absorption(tmp_path):
     assert d["eumelanin"] == "1.3" and d["pheomelanin"] == "0" and d["longitudinal_roughness"] == "0.2"
     assert all(p["int_ior"] == "1.55" and p["ext_ior"] == "1" for p in (a, b, c, d))
     mi.load_file(str(out))
+
+
+def test_a_scale_texture_becomes_its_texture_with_the_factor_reported(tmp_path):
+    """Mitsuba 3 has no scale texture: a bump map scaled by 0.05 keeps its bitmap, and the lost
+    factor is in the report (Mitsuba 3's bitmap has no value multiplier either)."""
+    from PIL import Image
+
+    Image.fromarray(np.full((4, 4, 3), 100, np.uint8)).save(tmp_path / "bump.png")
+    (tmp_path / "s.pbrt").write_text(
+        'Camera "perspective"\nFilm "image" "integer xresolution" [ 8 ] "integer yresolution" [ 8 ]\nWorldBegin\n'
+        'Texture "img" "float" "imagemap" "string filename" "bump.png"\n'
+        'Texture "bump" "float" "scale" "texture tex1" "img" "float tex2" [ 0.05 ]\n'
+        'Material "matte" "texture bumpmap" "bump"\nShape "sphere"\nWorldEnd\n')
+    out, report = transpiler.convert(tmp_path / "s.pbrt", tmp_path / "out", "mitsuba-3")
+    (fb,) = [e for e in report.entries if e.converter == "fallback.scale_texture_to_inner"]
+    assert fb.status == "approximated" and "scale x 0.05" in fb.reason
+    assert any(e.param == "scale" and e.status == "approximated" and "bump" in e.element for e in report.entries)
+    root = etree.parse(str(out)).getroot()
+    (bump,) = root.xpath("//bsdf[@type='bumpmap']")
+    assert root.xpath(f"//texture[@id='{bump.xpath('ref/@id')[0]}']/@type") == ["bitmap"]
+    mi.load_file(str(out))

@@ -174,3 +174,37 @@ def hair_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
     refl = e["params"].get("reflectance", {"rgb": [0.3, 0.2, 0.1]})
     return {"class": "material", "type": "diffuse", "id": e.get("id"), "loc": e.get("loc"),
             "params": {"reflectance": refl}}, "reflectance kept" if "reflectance" in e["params"] else "brown"
+
+
+@converter("fallback.scale_texture_to_inner")
+def scale_texture_to_inner(e: dict, scene: dict) -> tuple[dict, str]:
+    """A `scale` texture (value x scale, either of them a texture) -> the texture operand, with the
+    other operand, when it is a number, folded into that texture's own `scale` (a bitmap's value
+    multiplier), for targets without a scale texture (Mitsuba 3; mitsuba.md 1.8). Whether the
+    target applies that multiplier is its rule's to say; a product of two textures keeps the first."""
+    p = e["params"]
+    textures = scene.get("textures", {})
+
+    def gray(v: Any) -> Any:  # a gray colour is its number (docs/canonical.md 3)
+        if isinstance(v, dict) and "rgb" in v and len(set(float(c) for c in v["rgb"])) == 1:
+            return float(v["rgb"][0])
+        return v
+    operands = [gray(p.get("value", 1.0)), gray(p.get("scale", 1.0))]
+    tex = [textures.get(v["texture"]) for v in operands if isinstance(v, dict) and "texture" in v]
+    tex = [t for t in tex if t is not None]
+    numbers = [float(v) for v in operands if isinstance(v, (int, float)) and not isinstance(v, bool)]
+    if not tex:
+        value = numbers[0] * numbers[1] if len(numbers) == 2 else (numbers[0] if numbers else 1.0)
+        return {"class": "texture", "type": "constant", "id": e.get("id"), "loc": e.get("loc"),
+                "params": {"value": value}}, f"a constant {value:g}"
+    inner = tex[0]
+    factor = numbers[0] if numbers else 1.0
+    out = {**inner, "id": e.get("id"), "loc": e.get("loc"), "params": dict(inner["params"])}
+    s = out["params"].get("scale", 1.0)
+    out["params"]["scale"] = (float(s) if isinstance(s, (int, float)) else 1.0) * factor
+    lost = "; the second texture of the product is lost" if len(tex) > 1 else ""
+    others = [v for v in operands if not (isinstance(v, dict) and "texture" in v)
+              and not (isinstance(v, (int, float)) and not isinstance(v, bool))]
+    if others:
+        lost += f"; the colour factor {others[0]} is lost"
+    return out, f"the {inner['type']} texture with its scale x {factor:g}{lost}"
