@@ -152,3 +152,44 @@ def test_probe_luxcore_matches_mitsuba3(tmp_path):
             tiles.append((b - a) / a)
     print("  tile differences (LuxCore - Mitsuba) / Mitsuba: " + " ".join(f"{t:+.1%}" for t in tiles))
     assert max(abs(t) for t in tiles) < 0.05
+
+
+# Light units: a point light, a spot and a sun-like directional light over a grey floor, no environment.
+LIGHTS = """<scene version="3.0.0">
+  <integrator type="path"><integer name="max_depth" value="2"/></integrator>
+  <sensor type="perspective">
+    <float name="fov" value="60"/>
+    <transform name="to_world"><lookat origin="0.5, 6, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+    <film type="hdrfilm"><integer name="width" value="48"/><integer name="height" value="32"/><rfilter type="box"/></film>
+  </sensor>
+  <emitter type="point"><point name="position" x="-1.5" y="1.5" z="0"/><rgb name="intensity" value="4, 3, 2"/></emitter>
+  <emitter type="spot"><transform name="to_world"><lookat origin="1.5, 2, 0" target="1.5, 0, 0" up="0, 0, 1"/></transform>
+    <rgb name="intensity" value="6, 6, 6"/><float name="cutoff_angle" value="30"/><float name="beam_width" value="25"/></emitter>
+  <emitter type="directional"><vector name="direction" x="0.3" y="-1" z="-0.2"/><rgb name="irradiance" value="0.2, 0.3, 0.4"/></emitter>
+  <bsdf type="diffuse" id="grey"><rgb name="reflectance" value="0.5, 0.5, 0.5"/></bsdf>
+  <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><scale value="4"/></transform><ref id="grey"/></shape>
+</scene>
+"""
+
+
+def test_light_units_are_written(tmp_path):
+    (tmp_path / "lights.xml").write_text(LIGHTS)
+    out, _ = transpiler.convert(tmp_path / "lights.xml", tmp_path / "lux", "luxcore")
+    scn = out.with_suffix(".scn").read_text().splitlines()
+    point = [ln for ln in scn if ln.startswith("scene.lights.") and ".color = " in ln]
+    assert any(ln.endswith(" = " + " ".join(str(4 * np.pi * c) for c in (4.0, 3.0, 2.0))) for ln in point), point
+    assert any(".type = sharpdistant" in ln for ln in scn) and any(".type = spot" in ln for ln in scn)
+
+
+@needs_luxcore
+def test_light_units_render_as_in_mitsuba3(tmp_path):
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    (tmp_path / "lights.xml").write_text(LIGHTS)
+    ref = np.asarray(mi.render(mi.load_file(str(tmp_path / "lights.xml")), spp=256), dtype=np.float64)[..., :3]
+    out, _ = transpiler.convert(tmp_path / "lights.xml", tmp_path / "lux", "luxcore")
+    img = render_luxcore(out, tmp_path / "lights.npy", 48, 32, 256).astype(np.float64)
+    ratio = img.mean(axis=(0, 1)) / ref.mean(axis=(0, 1))
+    print(f"\nlights: mean RGB LuxCore / Mitsuba 3 = {np.round(ratio, 4).tolist()}")
+    assert np.all(np.abs(ratio - 1) < 0.05)
