@@ -77,3 +77,28 @@ def test_corpus_scene_converts(path, target, tmp_path, request):
         if "film" in a:
             assert (b["film"]["params"]["width"], b["film"]["params"]["height"]) == \
                 (a["film"]["params"]["width"], a["film"]["params"]["height"])
+
+
+OTHER = [r for r in corpus_rows({"pbrt-v3", "pbrt-v4", "mitsuba-0.5/0.6", "mitsuba-3"})
+         if int(r["size_bytes"] or 0) < 3_000_000]
+_FROM = {"pbrt-v3": None, "pbrt-v4": None, "mitsuba-0.5/0.6": "mitsuba-0.6", "mitsuba-3": "mitsuba-3"}
+
+
+@pytest.mark.skipif(not OTHER, reason="../shared/corpus is absent")
+@pytest.mark.parametrize("row", OTHER, ids=[r["path"] for r in OTHER])
+def test_other_corpus_scenes_write_as_lux(row, tmp_path):
+    """Scenes of the other formats reach Lux (fallbacks for what Lux lacks) and read back with the same
+    camera and film."""
+    from transpiler.api import save
+
+    scene = transpiler.load(CORPUS / row["path"], _FROM[row["format"]])
+    out = save(scene, tmp_path / "out", "luxrender", missing_assets="warn")
+    back = transpiler.load(out).tree
+    a = scene.tree
+    if "camera" in a and "camera" in back:
+        assert np.allclose(a["camera"]["params"]["to_world"], back["camera"]["params"]["to_world"], atol=1e-6)
+        if "fov" in a["camera"]["params"]:
+            assert back["camera"]["params"]["fov"] == pytest.approx(a["camera"]["params"]["fov"], rel=1e-6)
+    if "film" in a:
+        assert (back["film"]["params"]["width"], back["film"]["params"]["height"]) == \
+            (a["film"]["params"]["width"], a["film"]["params"]["height"])
