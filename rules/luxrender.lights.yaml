@@ -70,8 +70,7 @@ classes:
           gain: {canonical: ~, type: float, default: 1, export_value: 1}
           L: {canonical: scale, type: spectrum, default: 1, converter: lux.gain, args: [gain]}
           mapname: {canonical: filename, type: image}
-          gamma: {canonical: ~, type: float, default: 1, export_value: 1,
-                  note: "value = (gain * texel)^gamma (lux.md 5, 12.5); 1 keeps the file's values"}
+          gamma: {drop: "the map's gamma (value = (gain * texel)^gamma, lux.md 5, 12.5) is not applied; the file's values are used as they are (gamma 1, Lux's default, which export leaves implicit)"}
           mapping: {drop: "angular and vcross environment maps are not converted; read as lat-long"}
           "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           nsamples: {drop: "a sampling hint with no counterpart"}

@@ -299,3 +299,14 @@ def test_light_converters_exact_values():
     assert lux.metal_eta("silver") == {"named": "metal-Ag-eta"} and lux.metal_k(None, "copper") == {"named": "metal-Cu-k"}
     assert lux.eta_to_metal({"named": "metal-Al-eta"}) == "aluminium"
     assert isinstance(lux.metal_eta("my.nk"), Approx)
+
+
+def test_camera_volume_is_the_exterior_at_camera(tmp_path):
+    f = tmp_path / "v.lxs"
+    f.write_text('MakeNamedVolume "air" "homogeneous" "color sigma_s" [0.1 0.1 0.1]\n'
+                 'Exterior "air"\nCamera "perspective"\nWorldBegin\nWorldEnd\n')
+    t = transpiler.load(f).tree
+    assert t["camera"]["exterior"] == "air"
+    g = tmp_path / "u.lxs"
+    g.write_text('Exterior "nothing"\nCamera "perspective"\nWorldBegin\nWorldEnd\n')
+    assert "exterior" not in transpiler.load(g).tree["camera"]

@@ -1259,6 +1259,22 @@ class _LuxReader(_PbrtV3Reader):
             # A .lxm/.lxo read on its own is a fragment of the world block (lux.md 1.1).
             self.in_world = self.world_begin = True
 
+    def _finish_camera(self) -> None:
+        # The camera's volume is the Exterior current at Camera (set there, when defined); an undefined
+        # name is no volume, as for shapes.
+        if self._camera is not None:
+            node, name = self._camera
+            if name and "exterior" not in node.children:
+                mid = self._medium(name, node.loc)
+                if mid:
+                    node.children["exterior"] = mid
+
+    def _world_end(self, tok: Token) -> None:
+        n = len(self.warnings)
+        super()._world_end(tok)
+        # pbrt-v3's rule for the camera's medium does not apply: Lux takes the Exterior current at Camera.
+        self.warnings[n:] = [w for w in self.warnings[n:] if "gives the camera the outside medium" not in w]
+
     def read(self) -> NativeScene:
         scene = super().read()
         if self.path.suffix.lower() in _LUX_FRAGMENTS:
