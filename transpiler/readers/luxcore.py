@@ -269,6 +269,7 @@ class _Builder:
                 self.first_loc.setdefault((cat, name), p.loc)
             elif parts[1] == "world" and key == "scene.world.volume.default":
                 self.native.extra["world_volume"] = p.tokens[0] if p.tokens else None
+                self.warnings.append(f"{p.loc}: the world's default volume is not converted")
             else:
                 self.warnings.append(f"{p.loc}: scene property {key!r} is not converted")
         names = {c: set(g) for c, g in self.groups.items()}
