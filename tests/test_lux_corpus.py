@@ -17,8 +17,6 @@ IDS = [r["path"] for r in ROWS]
 _KNOWN = {
     ("mitsuba-3", "allmaterials_08.lxs"):
         "the Mitsuba 3 rules pass a PLY with quad faces through; Mitsuba 3's PLY loader reads triangles only",
-    ("pbrt-v4", "mattetranslucenttest.lxs"):
-        "fallbacks_v4.translucent_to_difftrans multiplies by a textured `reflect` as if it were a number",
 }
 
 

@@ -461,3 +461,15 @@ def test_albedo_above_one_is_clamped_for_pbrt_v4(tmp_path):
     assert t.tree["materials"]["dt"]["params"]["transmittance"] == pytest.approx(1.2)
     nodes, _ = export(t)
     assert equal(pv(nodes["dt"], "transmittance"), 1.0) and pv(nodes["dt"], "scale") == 1
+
+
+def test_translucent_with_a_textured_factor_keeps_kd_and_says_so():
+    """A textured `reflect` cannot be multiplied into Kd here: Kd is kept, and the detail says the
+    factor was not applied (a Lux mattetranslucent scene has one; it used to crash)."""
+    e = {"class": "material", "type": "translucent", "id": "t",
+         "params": {"diffuse": {"rgb": [0.5, 0.4, 0.3]}, "reflect": {"texture": "r"}, "transmit": 0.5}}
+    out, detail = conv("fallback_v4.translucent_to_difftrans")(e, {"materials": {}, "textures": {}})
+    assert out["type"] == "difftrans"
+    assert out["params"]["reflectance"] == {"rgb": [0.5, 0.4, 0.3]}
+    assert out["params"]["transmittance"] == {"rgb": [0.25, 0.2, 0.15]}
+    assert "not applied" in detail

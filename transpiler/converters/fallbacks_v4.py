@@ -114,6 +114,10 @@ def uber_to_coateddiffuse(e: dict, scene: dict) -> tuple[dict, str]:
     return e, ("dropped: " + ", ".join(lost)) if lost else "nothing else to drop"
 
 
+def _is_one(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and float(v) == 1.0
+
+
 @converter("fallback_v4.translucent_to_difftrans")
 def translucent_to_difftrans(e: dict, scene: dict) -> tuple[dict, str]:
     """pbrt-v3 translucent -> pbrt-v4 diffusetransmission with reflectance = reflect x Kd and
@@ -123,8 +127,14 @@ def translucent_to_difftrans(e: dict, scene: dict) -> tuple[dict, str]:
     scaled = get("emission.scaled").func
     from . import unwrap
 
-    refl, r1 = unwrap(scaled(kd, p.get("reflect", 0.5)))
-    trans, r2 = unwrap(scaled(kd, p.get("transmit", 0.5)))
+    def times(factor: Any) -> tuple[Any, Any]:
+        if any(isinstance(v, dict) and "texture" in v for v in (kd, factor)):
+            if isinstance(factor, dict) and "texture" in factor:
+                return kd, "textured factor"  # a texture times a texture has no value here
+            return kd, "textured Kd" if not _is_one(factor) else None
+        return unwrap(scaled(kd, factor))
+    refl, r1 = times(p.get("reflect", 0.5))
+    trans, r2 = times(p.get("transmit", 0.5))
     e["type"] = "difftrans"
     e["params"] = {"reflectance": refl, "transmittance": trans}
     ks = p.get("specular", 0.25)
