@@ -196,3 +196,23 @@ def test_missing_scene_file_is_located(tmp_path):
     with pytest.raises(ParseError) as exc:
         read_luxcore(f)
     assert str(exc.value).startswith(f"{f}:2:14: ")
+
+
+def test_legacy_spellings(tmp_path):
+    """Deprecated forms LuxCore still parses: a 6-number camera lookat (up forced to +z), top-level
+    scene.infinitelight/sunlight/skylight, path.maxdepth setting all four depths, `efficency`."""
+    (tmp_path / "s.scn").write_text(
+        "scene.camera.lookat = 0 -5 1 0 0 1\nscene.camera.up = 1 0 0\n"
+        "scene.infinitelight.file = env.exr\nscene.infinitelight.gamma = 1\n"
+        "scene.lights.l.type = point\nscene.lights.l.power = 10\nscene.lights.l.efficency = 2\n"
+        "scene.lights.l.color = 1 1 1\n")
+    (tmp_path / "env.exr").write_bytes(b"")
+    (tmp_path / "r.cfg").write_text("scene.file = s.scn\npath.maxdepth = 3\n")
+    tree = transpiler.load(tmp_path / "r.cfg").tree
+    m = np.asarray(tree["camera"]["params"]["to_world"])
+    assert m[:3, 3].tolist() == [0.0, -5.0, 1.0] and np.allclose(m[:3, 1], [0, 0, 1])  # up +z, not the file's
+    types = sorted(l["type"] for l in tree["lights"])
+    assert types == ["envmap", "point"]
+    point = next(l for l in tree["lights"] if l["type"] == "point")
+    assert point["params"]["intensity"]["rgb"] == pytest.approx([20 / (4 * math.pi)] * 3)  # P x efficacy / (4 pi Y)
+    assert tree["integrator"]["params"]["max_bounces"] == 3

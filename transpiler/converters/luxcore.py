@@ -251,7 +251,16 @@ def ungained(v: Any, *_: Any) -> Any:
 def point_intensity(color: Any, gain: Any = None, power: Any = None, efficiency: Any = None) -> Any:
     """LuxCore point/sphere light: intensity I = color x gain / (4 pi) W/sr (src/slg/lights/pointlight.cpp;
     lux.md 6.7, pitfall 3)."""
-    v = gained(color, gain, power, efficiency)
+    if power is not None and efficiency is not None and float(power) * float(efficiency) > 0:
+        # With power: I = color x gain x P x efficacy / (4 pi Y(color x gain)) (lux.md 6.7; pointlight.cpp).
+        c = _times(color, gain)
+        rgb = c["rgb"] if isinstance(c, dict) and "rgb" in c else ([float(c)] * 3 if isinstance(c, (int, float)) else None)
+        if rgb is None:
+            return Approx(c, "a textured point light colour: its power normalisation is not applied")
+        y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
+        k = float(power) * float(efficiency) / (_FOUR_PI * y) if y > 0 else 0.0
+        return {"rgb": [x * k for x in rgb]}
+    v = gained(color, gain)
     reason = v.reason if isinstance(v, Approx) else None
     value = _times(v.value if isinstance(v, Approx) else v, 1.0 / _FOUR_PI)
     return Approx(value, reason) if reason else value

@@ -32,6 +32,7 @@ __all__ = ["read_luxcore", "parse_properties"]
 
 _INT = re.compile(r"[+-]?\d+\Z")
 _FLOAT = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\Z")
+_LEGACY_LIGHTS = {"skylight": "sky2", "infinitelight": "infinite", "sunlight": "sun"}
 _CATEGORIES = {"textures": "texture", "volumes": "medium", "materials": "material", "lights": "light",
                "shapes": "_shape", "objects": "_object"}
 # Material keys that name another material / texture slots that may name a texture (lux.md 6.5).
@@ -241,6 +242,13 @@ def _cfg_nodes(native: NativeScene, cfg: dict[str, _Prop], warnings: list[str]) 
             nodes[kind] = Node(kind, tp.tokens[0], loc=tp.loc)
     if "film" not in nodes:
         nodes["film"] = Node("film", "film", loc=Loc(str(native.source)))
+    integ = nodes.get("integrator")
+    if integ is not None and not integ.type.startswith("BIDIR") and "path.maxdepth" in integ.params and \
+            not any(k.startswith("path.pathdepth.") for k in integ.params):
+        # The legacy path.maxdepth sets all four path depths when none is given (src/slg/engines/pathtracer.cpp).
+        legacy = integ.params.pop("path.maxdepth")
+        for lobe in ("total", "diffuse", "glossy", "specular"):
+            integ.params[f"path.pathdepth.{lobe}"] = Param(legacy.type, legacy.value, legacy.loc, dict(legacy.extra))
     for kind in ("film", "filter", "sampler", "integrator"):
         if kind in nodes:
             native.nodes.append(nodes[kind])
@@ -267,6 +275,10 @@ class _Builder:
                 cat, name = parts[1], parts[2]
                 self.groups[cat].setdefault(name, {})[".".join(parts[3:])] = p
                 self.first_loc.setdefault((cat, name), p.loc)
+            elif parts[1] in _LEGACY_LIGHTS and len(parts) >= 3:
+                # Deprecated top-level lights, still parsed by LuxCore (src/slg/scene/parselights.cpp).
+                self.groups["lights"].setdefault(parts[1], {})[".".join(parts[2:])] = p
+                self.first_loc.setdefault(("lights", parts[1]), p.loc)
             elif parts[1] == "world" and key == "scene.world.volume.default":
                 self.native.extra["world_volume"] = p.tokens[0] if p.tokens else None
                 self.warnings.append(f"{p.loc}: the world's default volume is not converted")
@@ -351,11 +363,17 @@ class _Builder:
         default = {"materials": "matte", "lights": "point", "volumes": "homogenous", "textures": "imagemap"}.get(cat)
         if tp is None and default is None:
             raise ParseError(f"{cat[:-1]} {name!r} has no type", loc)
+        if cat == "lights" and name in _LEGACY_LIGHTS and tp is None:
+            default = _LEGACY_LIGHTS[name]
+        if cat == "lights" and name in _LEGACY_LIGHTS and tp is None:
+            default = _LEGACY_LIGHTS[name]
         ntype = tp.tokens[0] if tp is not None and tp.tokens else default
         node = Node(kind, ntype, loc=tp.loc if tp is not None else loc, id=self.ids.get(cat, {}).get(name, name))
         for key, p in ps.items():
             if key == "type":
                 continue
+            if key.endswith("efficency"):  # the legacy spelling LuxCore still accepts (lux.md 6.5)
+                key = key[:-len("efficency")] + "efficiency"
             if key == "transformation" and kind in ("light", "texture"):
                 node.transform = _matrix(p)
                 continue
@@ -372,6 +390,14 @@ class _Builder:
         for key, p in self.camera.items():
             if key != "type":
                 node.params[key] = _value(p)
+        legacy = node.params.get("lookat")
+        if legacy is not None and np.size(legacy.value) == 6 and legacy.type in ("integer", "float"):
+            # Deprecated `lookat` = orig and target, with up forced to +z (src/slg/scene/parsecamera.cpp).
+            v = np.asarray(legacy.value, dtype=np.float64)
+            del node.params["lookat"]
+            node.params["lookat.orig"] = Param("float", v[:3], legacy.loc, {"untyped": True})
+            node.params["lookat.target"] = Param("float", v[3:], legacy.loc, {"untyped": True})
+            node.params["up"] = Param("float", np.array([0.0, 0.0, 1.0]), legacy.loc, {"untyped": True})
         self.native.nodes.append(node)
 
     def _object(self, name: str, ps: dict[str, _Prop]) -> Node | None:
