@@ -48,7 +48,8 @@ classes:
         export_when: "uv_origin == 'top' or not has_uv_origin"
         params:
           <<: *common
-          filename: {canonical: filename, type: file}
+          filename: {canonical: filename, type: file, converter: mesh.mitsuba3_ply,
+                     note: "Mitsuba 3 reads triangle PLYs only; polygon files are triangulated on export"}
           face_normals: {canonical: face_normals, type: bool, default: false}
           flip_tex_coords: {canonical: uv_origin, type: bool, default: false, converter: mesh.flip_to_uv_origin,
                             note: "Mitsuba 3's ply does not flip v by default (mitsuba.md 7)"}

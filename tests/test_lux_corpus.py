@@ -15,8 +15,6 @@ IDS = [r["path"] for r in ROWS]
 
 # Failures in other formats' writers, not in the Lux reader (reported to the coordinator, issue 5):
 _KNOWN = {
-    ("mitsuba-3", "allmaterials_08.lxs"):
-        "the Mitsuba 3 rules pass a PLY with quad faces through; Mitsuba 3's PLY loader reads triangles only",
 }
 
 

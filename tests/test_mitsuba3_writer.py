@@ -314,3 +314,25 @@ def test_a_scale_texture_becomes_its_texture_with_the_factor_reported(tmp_path):
     (bump,) = root.xpath("//bsdf[@type='bumpmap']")
     assert root.xpath(f"//texture[@id='{bump.xpath('ref/@id')[0]}']/@type") == ["bitmap"]
     mi.load_file(str(out))
+
+
+def test_a_polygon_ply_is_triangulated_for_mitsuba3(tmp_path):
+    """Mitsuba 3's PLY loader takes triangles only; pbrt, Lux and LuxCore read quads. A quad file
+    is rewritten as two triangles over the same vertices; a triangle file is passed through."""
+    from transpiler.meshio.ply import read_ply
+
+    (tmp_path / "quad.ply").write_text(
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n")
+    (tmp_path / "q.xml").write_text(
+        '<scene version="3.0.0"><shape type="ply"><string name="filename" value="quad.ply"/></shape></scene>')
+    out, _ = transpiler.convert(tmp_path / "q.xml", tmp_path / "out", "mitsuba-3")
+    (name,) = etree.parse(str(out)).xpath("//shape[@type='ply']/string[@name='filename']/@value")
+    mesh = read_ply(out.parent / name)
+    assert mesh.indices.tolist() == [[0, 1, 2], [0, 2, 3]]
+    assert mesh.positions.tolist() == [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
+    mi.load_file(str(out))
+    again, _ = transpiler.convert(out, tmp_path / "again", "mitsuba-3")  # now triangles: kept as they are
+    (name2,) = etree.parse(str(again)).xpath("//shape[@type='ply']/string[@name='filename']/@value")
+    assert (again.parent / name2).read_bytes() == (out.parent / name).read_bytes()

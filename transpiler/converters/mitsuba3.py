@@ -218,3 +218,34 @@ def blackbody_to_mitsuba3(v: dict) -> dict:
         return {"blackbody": float(v["blackbody"]), "scale": 1.0}
     values = np.asarray(planck(_BB_NM, float(v["blackbody"])), dtype=np.float64) * scale
     return {"spectrum": np.stack([_BB_NM, values], axis=1).tolist()}
+
+
+# -- PLY faces --------------------------------------------------------------------------------------
+
+@converter("mesh.mitsuba3_ply", inverse="mesh.to_mitsuba3_ply")
+def mitsuba3_ply(v: Any) -> Any:
+    """A PLY file Mitsuba 3 reads: unchanged (it holds triangles only)."""
+    return v
+
+
+@converter("mesh.to_mitsuba3_ply", inverse="mesh.mitsuba3_ply")
+def to_mitsuba3_ply(v: Any, *_: Any) -> Any:
+    """A PLY file for Mitsuba 3, whose loader takes triangles only (src/shapes/ply.cpp): a file
+    with quads or polygons (pbrt, Lux and LuxCore read them) is rewritten as triangle fans, exactly
+    (same vertices; `transpiler.meshio.ply`), into the generated folder; a triangle file is kept."""
+    from pathlib import Path
+
+    from ..meshes import write_generated
+    from ..meshio.ply import ply_header, read_ply
+
+    path = Path(v["file"]) if isinstance(v, dict) and "file" in v else None
+    if path is None or path.suffix.lower() != ".ply" or not path.is_file():
+        return v
+    try:
+        faces = next((e["count"] for e in ply_header(path)["elements"] if e["name"] == "face"), 0)
+        mesh = read_ply(path)
+    except ValueError:
+        return v  # an unreadable file stays as it is: Mitsuba 3 gives its own error
+    if mesh.n_triangles == faces:
+        return v
+    return {"file": str(write_generated(mesh, path.stem))}
