@@ -54,16 +54,17 @@ classes:
           turbidity: {canonical: turbidity, type: float, default: 3}
           albedo: {canonical: albedo, type: spectrum, default: 0.3, converter: value.mitsuba3_reflectance,
                    note: "Mitsuba 3's default is 0.3, 0.6's 0.15 (mitsuba.md pitfall 8): always written"}
-          year: {canonical: year, type: integer, default: 2010}
-          month: {canonical: month, type: integer, default: 7}
-          day: {canonical: day, type: integer, default: 10}
-          hour: {canonical: hour, type: float, default: 15}
-          minute: {canonical: minute, type: float, default: 0}
-          second: {canonical: second, type: float, default: 0}
-          latitude: {canonical: latitude, type: float, default: 35.6894}
-          longitude: {canonical: longitude, type: float, default: 139.6917}
-          timezone: {canonical: timezone, type: float, default: 9}
-          sun_direction: {canonical: sun_direction, type: vector, note: "world space in both versions"}
+          year: {canonical: year, type: integer, default: 2010, export_when: "not has_sun_direction"}
+          month: {canonical: month, type: integer, default: 7, export_when: "not has_sun_direction"}
+          day: {canonical: day, type: integer, default: 10, export_when: "not has_sun_direction"}
+          hour: {canonical: hour, type: float, default: 15, export_when: "not has_sun_direction"}
+          minute: {canonical: minute, type: float, default: 0, export_when: "not has_sun_direction"}
+          second: {canonical: second, type: float, default: 0, export_when: "not has_sun_direction"}
+          latitude: {canonical: latitude, type: float, default: 35.6894, export_when: "not has_sun_direction"}
+          longitude: {canonical: longitude, type: float, default: 139.6917, export_when: "not has_sun_direction"}
+          timezone: {canonical: timezone, type: float, default: 9, export_when: "not has_sun_direction"}
+          sun_direction: {canonical: sun_direction, type: vector,
+                          note: "world space in both versions; when given, the date and place are not written (Mitsuba 3 refuses both)"}
           sun_scale: {canonical: sun_scale, type: float, default: 1}
           sky_scale: {canonical: sky_scale, type: float, default: 1}
           to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],

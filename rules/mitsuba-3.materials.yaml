@@ -85,6 +85,8 @@ classes:
           "@bsdf1": {canonical: bsdf_back, type: material}
       - native: bumpmap
         canonical: bumpmap
+        requires: {"@texture0": bsdf}
+        note: "Mitsuba 3 refuses a bumpmap without its texture ([BumpMap] Exactly one Texture child)"
         params:
           "@texture0": {canonical: map, type: float_texture}
           map: {canonical: map, type: float_texture, export: false}

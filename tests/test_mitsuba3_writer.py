@@ -336,3 +336,34 @@ def test_a_polygon_ply_is_triangulated_for_mitsuba3(tmp_path):
     again, _ = transpiler.convert(out, tmp_path / "again", "mitsuba-3")  # now triangles: kept as they are
     (name2,) = etree.parse(str(again)).xpath("//shape[@type='ply']/string[@name='filename']/@value")
     assert (again.parent / name2).read_bytes() == (out.parent / name).read_bytes()
+
+
+def test_skies_with_different_suns_still_make_one_sunsky(tmp_path):
+    """Mitsuba 3 takes one environment emitter: a sky and a sun whose sun positions differ (as
+    LuxCore's sky2 and sun may) merge anyway, on the sun's position, and the report says so."""
+    (tmp_path / "s.xml").write_text(
+        '<scene version="0.6.0"><emitter type="sky"><vector name="sunDirection" x="0" y="1" z="0"/></emitter>'
+        '<emitter type="sun"><vector name="sunDirection" x="0.6" y="0.8" z="0"/><float name="scale" value="3"/>'
+        '</emitter></scene>')
+    out, report = transpiler.convert(tmp_path / "s.xml", tmp_path / "out", "mitsuba-3")
+    (env,) = etree.parse(str(out)).xpath("/scene/emitter[@type='sunsky']")
+    (d,) = env.xpath("vector[@name='sun_direction']")
+    assert [float(d.get(c)) for c in "xyz"] == [0.6, 0.8, 0.0]
+    assert float(_value(env, "float", "sun_scale")) == 3.0 and float(_value(env, "float", "sky_scale")) == 1.0
+    assert any("positions differ" in (e.reason or "") for e in report.entries)
+    mi.load_file(str(out))
+
+
+def test_a_bumpmap_whose_texture_cannot_be_written_is_left_out(tmp_path):
+    """Mitsuba 3 refuses a bumpmap without its texture: when the map has no Mitsuba 3 counterpart
+    (a procedural texture), the wrapper is dropped, reported, and its material stands alone."""
+    (tmp_path / "b.pbrt").write_text(
+        'Camera "perspective"\nFilm "rgb" "integer xresolution" [ 8 ] "integer yresolution" [ 8 ]\nWorldBegin\n'
+        'Texture "w" "float" "wrinkled"\n'
+        'Material "diffuse" "texture displacement" "w" "rgb reflectance" [ 0.2 0.4 0.6 ]\nShape "sphere"\n')
+    out, report = transpiler.convert(tmp_path / "b.pbrt", tmp_path / "out", "mitsuba-3", from_format="pbrt-v4")
+    root = etree.parse(str(out)).getroot()
+    assert not root.xpath("//bsdf[@type='bumpmap']")
+    assert root.xpath("//bsdf[@type='diffuse']/rgb[@name='reflectance']/@value") == ["0.2, 0.4, 0.6"]
+    assert any(e.status == "dropped" and "wrapper is left out" in (e.reason or "") for e in report.entries)
+    mi.load_file(str(out))

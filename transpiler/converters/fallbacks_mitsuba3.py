@@ -70,14 +70,17 @@ def _same_sky(a: dict, b: dict) -> bool:
     return all((k in pa) == (k in pb) and (k not in pa or equal(pa[k], pb[k], 1e-6)) for k in _SHARED)
 
 
-def _merge_partner(e: dict, scene: dict, other: str) -> dict | None:
-    """The first unmerged light of type `other` with e's sun and atmosphere, marked as merged:
-    Mitsuba 3 allows one environment emitter, so a 0.6 sky and sun become one sunsky."""
-    for light in scene.get("lights", []):
-        if light.get("type") == other and not light["params"].get("_merged") and _same_sky(e, light):
-            light["params"]["_merged"] = True
-            return light
-    return None
+def _merge_partner(e: dict, scene: dict, other: str) -> tuple[dict | None, bool]:
+    """The first unmerged light of type `other`, marked as merged, and whether it has e's sun and
+    atmosphere: Mitsuba 3 allows one environment emitter, so a sky and a sun become one sunsky
+    (one with the same sun position if there is one, else the first; LuxCore's sky2 and sun may
+    disagree on where the sun is)."""
+    candidates = [light for light in scene.get("lights", [])
+                  if light.get("type") == other and not light["params"].get("_merged")]
+    for light in sorted(candidates, key=lambda light: not _same_sky(e, light)):
+        light["params"]["_merged"] = True
+        return light, _same_sky(e, light)
+    return None, True
 
 
 def _strength(light: dict | None, kind: str) -> float:
@@ -93,11 +96,19 @@ def _sky_or_sun(e: dict, scene: dict, kind: str) -> tuple[dict | None, str]:
     other = "sun" if kind == "sky" else "sky"
     if e["params"].get("_merged"):
         return None, f"into the sunsky made from the {other} with the same sun position"
-    partner = _merge_partner(e, scene, other)
+    partner, same = _merge_partner(e, scene, other)
     scales = {kind: _strength(e, kind), other: _strength(partner, other)}
     merged = "" if partner is None else f", the {other} at {partner.get('loc', '?')} merged in"
-    return _to_sunsky(e, scales["sun"], scales["sky"]), \
-        f"{kind}_scale {scales[kind]:g}, {other}_scale {scales[other]:g}{merged}"
+    out = _to_sunsky(e, scales["sun"], scales["sky"])
+    if not same:  # one sun position for both: the sun's own
+        sun = e if kind == "sun" else partner
+        for k in _SHARED:
+            out["params"].pop(k, None)
+            if k in sun["params"]:
+                out["params"][k] = sun["params"][k]
+        out["params"].setdefault("to_world", np.eye(4))
+        merged += " (their sun positions differ: the sun's is used for both)"
+    return out, f"{kind}_scale {scales[kind]:g}, {other}_scale {scales[other]:g}{merged}"
 
 
 @converter("fallback.sky_to_sunsky")

@@ -120,6 +120,18 @@ class Exporter:
             self._materials[key] = native_id
             return native_id
         node = self._build(e, rule, marks)
+        for native_param, inner in (rule.get("requires") or {}).items():
+            # A wrapper whose essential parameter could not be written (a bump map over a texture the
+            # target lacks) is left out rather than written broken: its inner material stands alone.
+            ref = e["params"].get(inner)
+            if native_param not in node.params and isinstance(ref, dict) and "ref" in ref:
+                self.report.add("export", canonical.describe(e), "dropped",
+                                reason=f"{self.table.format} {rule['native']} needs {native_param!r}, which could not "
+                                       f"be written; the wrapper is left out and its {inner} stands alone",
+                                source=e.get("loc"))
+                native_id = self.material(ref["ref"], marks, merges, _public(name) or _public(e.get("id") or mid))
+                self._materials[key] = native_id
+                return native_id
         for pname, ptype, value in merges:
             node.params[pname] = Param(ptype or "texture", self._deps(_thaw(value), ptype))
         node.id = self._unique(_public(name) or e.get("id") or mid)
