@@ -78,16 +78,7 @@ def test_luxcore_corpus_scene_loads_in_mitsuba3(row, tmp_path):
     mi = pytest.importorskip("mitsuba")
     mi.set_variant("scalar_rgb")
     out = _convert(row, tmp_path / "out", "mitsuba-3")
-    try:
-        mi.load_file(str(out))
-    except RuntimeError as exc:
-        # Limits of the Mitsuba 3 output that are not LuxCore's to fix (reported, see the issue 5 report):
-        # LuxCore's own PLY files (quads, trailing data) are passed through unchanged, Mitsuba 3 takes one
-        # environment emitter, and a bump map over a texture Mitsuba 3 lacks loses its map.
-        for known in ("[PLYMesh]", "Only one environment emitter", "[BumpMap]"):
-            if known in str(exc):
-                pytest.skip(f"Mitsuba 3 output limitation: {str(exc).splitlines()[0][-200:]}")
-        raise
+    mi.load_file(str(out))  # every one: polygon PLYs are triangulated, one sunsky, no broken bumpmaps
 
 
 def test_corpus_present_or_skipped():
