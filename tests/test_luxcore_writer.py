@@ -193,3 +193,44 @@ def test_light_units_render_as_in_mitsuba3(tmp_path):
     ratio = img.mean(axis=(0, 1)) / ref.mean(axis=(0, 1))
     print(f"\nlights: mean RGB LuxCore / Mitsuba 3 = {np.round(ratio, 4).tolist()}")
     assert np.all(np.abs(ratio - 1) < 0.05)
+
+
+@needs_luxcore
+@pytest.mark.parametrize("sample", ["cornell-box.xml"])
+def test_sample_cornell_box_renders_alike_in_luxcore_and_mitsuba3(sample, tmp_path):
+    """The sample Cornell box, written by us for LuxCore and for Mitsuba 3 at the same 48x48 film,
+    rendered by each renderer: the red and green walls land on the same pixels (centroid within 2 px)
+    and the mean of each of 16 tiles agrees within 5%."""
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    size = 48
+    scene = transpiler.load(SCENES / sample)
+    scene.tree["film"]["params"].update(width=size, height=size)
+    scene.tree["film"]["params"].pop("crop_window", None)
+    mts = transpiler.save(scene, tmp_path / "mts", "mitsuba-3")
+    scene = transpiler.load(SCENES / sample)
+    scene.tree["film"]["params"].update(width=size, height=size)
+    scene.tree["film"]["params"].pop("crop_window", None)
+    lux = transpiler.save(scene, tmp_path / "lux", "luxcore")
+    ref = np.asarray(mi.render(mi.load_file(str(mts)), spp=256), dtype=np.float64)[..., :3]
+    img = render_luxcore(lux, tmp_path / "cb.npy", size, size, 256).astype(np.float64)
+    assert img.shape == ref.shape == (size, size, 3)
+    def walls(im):  # the box's walls under its warm light: red clearly red, green merely greenest
+        r, g, b = im[..., 0], im[..., 1], im[..., 2]
+        out = {}
+        for name, m in (("red", (r > 2 * g) & (r > 2 * b)), ("green", (g > 1.2 * r) & (g > 1.2 * b))):
+            ys, xs = np.nonzero(m)
+            out[name] = (float(xs.mean()), float(ys.mean()), int(m.sum())) if len(xs) else None
+        return out
+    cm, cl = walls(ref), walls(img)
+    print(f"\n{sample}: centroids (x, y, pixels) Mitsuba 3 / LuxCore:")
+    for name in ("red", "green"):
+        assert cm[name] and cl[name], f"{name} not found: {cm[name]} {cl[name]}"
+        dx, dy = cl[name][0] - cm[name][0], cl[name][1] - cm[name][1]
+        print(f"  {name:5s} {cm[name]} / {cl[name]}  offset ({dx:+.2f}, {dy:+.2f}) px")
+        assert abs(dx) <= 2 and abs(dy) <= 2
+    t = size // 4
+    tiles = [(img[y:y + t, x:x + t].mean() - ref[y:y + t, x:x + t].mean()) / ref[y:y + t, x:x + t].mean()
+             for y in range(0, size, t) for x in range(0, size, t)]
+    print("  tile differences (LuxCore - Mitsuba) / Mitsuba: " + " ".join(f"{d:+.1%}" for d in tiles))
+    assert max(abs(d) for d in tiles) < 0.05
