@@ -43,3 +43,11 @@ def inner_type(tree: dict, mid: str) -> str:
             mid = ref["ref"]
             continue
         return m["type"]
+
+
+def inner(tree: dict, mid: str) -> dict:
+    """The material element under its import wrappers (twosided, bumpmap)."""
+    m = tree["materials"][mid]
+    while m["type"] in ("twosided", "bumpmap"):
+        m = tree["materials"][m["params"]["bsdf"]["ref"]]
+    return m

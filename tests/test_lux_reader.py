@@ -8,6 +8,8 @@ import math
 import numpy as np
 import pytest
 
+from snippets import inner as _inner
+
 import transpiler
 from transpiler import transforms
 from transpiler.converters import Approx, lux
@@ -77,14 +79,6 @@ def scene_file(tmp_path):
     (tmp_path / "sub" / "scene-mat.lxm").write_text(MATS)
     (tmp_path / "sub" / "scene-geo.lxo").write_text(GEO)
     return tmp_path / "scene.lxs"
-
-
-def _inner(tree, mid):
-    """The material under import wrappers (twosided, bumpmap)."""
-    m = tree["materials"][mid]
-    while m["type"] in ("twosided", "bumpmap"):
-        m = tree["materials"][m["params"]["bsdf"]["ref"]]
-    return m
 
 
 def test_detect_lux_suffixes(tmp_path):

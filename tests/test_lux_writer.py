@@ -13,6 +13,8 @@ import pytest
 from conftest import SCENES
 from test_lux_reader import GEO, MAIN, MATS
 
+from snippets import inner as _inner
+
 import transpiler
 from transpiler.engine.values import equal
 
@@ -35,13 +37,6 @@ def lux_scene(tmp_path):
     (tmp_path / "sub" / "scene-geo.lxo").write_text(GEO)
     _png(tmp_path / "r.png")
     return tmp_path / "scene.lxs"
-
-
-def _inner(tree, mid):
-    m = tree["materials"][mid]
-    while m["type"] in ("twosided", "bumpmap"):
-        m = tree["materials"][m["params"]["bsdf"]["ref"]]
-    return m
 
 
 def test_three_files_and_lux_syntax(lux_scene, tmp_path):

@@ -116,10 +116,12 @@ PROBE = """<scene version="3.0.0">
 """
 
 
-def _centroids(img: np.ndarray) -> dict:
-    r, g, b = img[..., 0], img[..., 1], img[..., 2]
-    masks = {"red": (r > 2.5 * g) & (r > 2.5 * b), "green": (g > 2.5 * r) & (g > 2.5 * b),
-             "blue": (b > 2.5 * r) & (b > 2.5 * g)}
+def _centroids(img: np.ndarray, ratio: dict | None = None) -> dict:
+    """(x, y, pixel count) of the pixels where each primary beats the other two by its ratio."""
+    ratio = {"red": 2.5, "green": 2.5, "blue": 2.5} if ratio is None else ratio
+    rgb = {"red": img[..., 0], "green": img[..., 1], "blue": img[..., 2]}
+    masks = {name: np.logical_and.reduce([rgb[name] > k * rgb[o] for o in rgb if o != name])
+             for name, k in ratio.items()}
     out = {}
     for name, m in masks.items():
         ys, xs = np.nonzero(m)
@@ -215,14 +217,8 @@ def test_sample_cornell_box_renders_alike_in_luxcore_and_mitsuba3(sample, tmp_pa
     ref = np.asarray(mi.render(mi.load_file(str(mts)), spp=256), dtype=np.float64)[..., :3]
     img = render_luxcore(lux, tmp_path / "cb.npy", size, size, 256).astype(np.float64)
     assert img.shape == ref.shape == (size, size, 3)
-    def walls(im):  # the box's walls under its warm light: red clearly red, green merely greenest
-        r, g, b = im[..., 0], im[..., 1], im[..., 2]
-        out = {}
-        for name, m in (("red", (r > 2 * g) & (r > 2 * b)), ("green", (g > 1.2 * r) & (g > 1.2 * b))):
-            ys, xs = np.nonzero(m)
-            out[name] = (float(xs.mean()), float(ys.mean()), int(m.sum())) if len(xs) else None
-        return out
-    cm, cl = walls(ref), walls(img)
+    # the walls under the box's warm light: red clearly red, green merely greenest
+    cm, cl = _centroids(ref, {"red": 2.0, "green": 1.2}), _centroids(img, {"red": 2.0, "green": 1.2})
     print(f"\n{sample}: centroids (x, y, pixels) Mitsuba 3 / LuxCore:")
     for name in ("red", "green"):
         assert cm[name] and cl[name], f"{name} not found: {cm[name]} {cl[name]}"

@@ -227,23 +227,28 @@ def _clean(img: ArrayLike, what: str) -> np.ndarray:
     return np.nan_to_num(a, nan=0.0, posinf=0.0, neginf=0.0)
 
 
+def _bilerp_weights(n_x: int, n_y: int, u: np.ndarray, v: np.ndarray):
+    """Texel (x0, y0) below (u, v) and the bilinear fractions, texel centres at (i + .5) / n."""
+    x = u * n_x - 0.5
+    y = v * n_y - 0.5
+    x0 = np.floor(x)
+    y0 = np.floor(y)
+    return x0.astype(np.int64), y0.astype(np.int64), (x - x0)[..., None], (y - y0)[..., None]
+
+
+def _bilerp(at, x0: np.ndarray, y0: np.ndarray, dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """Bilinear blend of the four texels at(x, y) around (x0 + dx, y0 + dy)."""
+    return ((1.0 - dy) * ((1.0 - dx) * at(x0, y0) + dx * at(x0 + 1, y0))
+            + dy * ((1.0 - dx) * at(x0, y0 + 1) + dx * at(x0 + 1, y0 + 1)))
+
+
 def _bilerp_latlong(img: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Bilinear read of a lat-long map at (u, v); texel centres at (i + .5) / W; wrap in u,
     clamp in v (imgtool makeequiarea's WrapMode2D(Repeat, Clamp))."""
     h, w, c = img.shape
-    x = u * w - 0.5
-    y = v * h - 0.5
-    x0 = np.floor(x)
-    y0 = np.floor(y)
-    dx = (x - x0)[..., None]
-    dy = (y - y0)[..., None]
-    x0 = x0.astype(np.int64)
-    y0 = y0.astype(np.int64)
-    xa, xb = np.mod(x0, w), np.mod(x0 + 1, w)
-    ya, yb = np.clip(y0, 0, h - 1), np.clip(y0 + 1, 0, h - 1)
     flat = img.reshape(-1, c)
-    return ((1.0 - dy) * ((1.0 - dx) * flat[ya * w + xa] + dx * flat[ya * w + xb])
-            + dy * ((1.0 - dx) * flat[yb * w + xa] + dx * flat[yb * w + xb]))
+    x0, y0, dx, dy = _bilerp_weights(w, h, u, v)
+    return _bilerp(lambda px, py: flat[np.clip(py, 0, h - 1) * w + np.mod(px, w)], x0, y0, dx, dy)
 
 
 def _octahedral_remap(px: np.ndarray, py: np.ndarray, res: int) -> tuple[np.ndarray, np.ndarray]:
@@ -273,22 +278,13 @@ def _bilerp_equal_area(img: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndar
     """Bilinear read of a square equal-area map at (u, v), texel centres at (i + .5) / R,
     neighbours across an edge found by the octahedral wrap."""
     res, _, c = img.shape
-    x = u * res - 0.5
-    y = v * res - 0.5
-    x0 = np.floor(x)
-    y0 = np.floor(y)
-    dx = (x - x0)[..., None]
-    dy = (y - y0)[..., None]
-    x0 = x0.astype(np.int64)
-    y0 = y0.astype(np.int64)
     flat = img.reshape(-1, c)
 
     def at(px, py):
         qx, qy = _octahedral_remap(px, py, res)
         return flat[qy * res + qx]
 
-    return ((1.0 - dy) * ((1.0 - dx) * at(x0, y0) + dx * at(x0 + 1, y0))
-            + dy * ((1.0 - dx) * at(x0, y0 + 1) + dx * at(x0 + 1, y0 + 1)))
+    return _bilerp(at, *_bilerp_weights(res, res, u, v))
 
 
 # --------------------------------------------------------------------------- totals
