@@ -230,3 +230,17 @@ def test_sample_cornell_box_renders_alike_in_luxcore_and_mitsuba3(sample, tmp_pa
              for y in range(0, size, t) for x in range(0, size, t)]
     print("  tile differences (LuxCore - Mitsuba) / Mitsuba: " + " ".join(f"{d:+.1%}" for d in tiles))
     assert max(abs(d) for d in tiles) < 0.05
+
+
+@pytest.mark.parametrize("fmt, side_files", [("luxcore", ["box.scn"]),
+                                             ("luxrender", ["box-Materials.lxm", "box-Geometry.lxo"])])
+def test_a_renamed_output_names_its_own_side_files(fmt, side_files, tmp_path):
+    """save(name=...) renames every file of a split scene, and the main file points at the renamed ones
+    (a cfg naming cornell-box.scn next to box.scn would not load)."""
+    scene = transpiler.load(SCENES / "cornell-box.xml")
+    main = transpiler.save(scene, tmp_path / "o", fmt, name="box")
+    text = main.read_text()
+    assert main.name == "box" + main.suffix
+    for f in side_files:
+        assert (tmp_path / "o" / f).is_file() and f'"{f}"' in text
+    assert "cornell-box" not in text.replace("cornell-box.xml", "")

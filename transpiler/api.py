@@ -64,7 +64,7 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
                                                   "envmap_supersample": envmap_supersample}).run()
     plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     stem = name or scene.source.stem
-    written = fmt.write(native, scene.source.name)
+    written = fmt.write(native, scene.source.name, stem)
     # A writer returns the scene text, or (suffix, text) pairs when the format splits a scene over
     # several files (LuxCore .cfg + .scn, Lux .lxs + .lxm + .lxo); the first is the one to open.
     files = [(stem + fmt.extension, written)] if isinstance(written, str) else \

@@ -20,7 +20,7 @@ class Format:
     extension: str
     read: Callable[[Path], NativeScene]
     # The scene text, or (suffix, text) pairs for a scene split over several files (main first).
-    write: Callable[[NativeScene, str], "str | list[tuple[str, str]]"] | None  # None: read only
+    write: Callable[[NativeScene, str, str], "str | list[tuple[str, str]]"] | None  # (native, source name, output stem); None: read only
 
 
 def _read_pbrt_v3(path: Path) -> NativeScene:
@@ -29,7 +29,7 @@ def _read_pbrt_v3(path: Path) -> NativeScene:
     return read_pbrt(path, dialect="pbrt-v3")
 
 
-def _write_pbrt_v3(native: NativeScene, source: str) -> str:
+def _write_pbrt_v3(native: NativeScene, source: str, stem: str) -> str:
     from .writers import pbrt
 
     return pbrt.write(native, source, "pbrt-v3")
@@ -41,7 +41,7 @@ def _read_pbrt_v4(path: Path) -> NativeScene:
     return read_pbrt(path, dialect="pbrt-v4")
 
 
-def _write_pbrt_v4(native: NativeScene, source: str) -> str:
+def _write_pbrt_v4(native: NativeScene, source: str, stem: str) -> str:
     from .writers import pbrt
 
     return pbrt.write(native, source, "pbrt-v4")
@@ -53,13 +53,13 @@ def _read_mitsuba(path: Path) -> NativeScene:
     return read_mitsuba(path)
 
 
-def _write_mitsuba_06(native: NativeScene, source: str) -> str:
+def _write_mitsuba_06(native: NativeScene, source: str, stem: str) -> str:
     from .writers import mitsuba
 
     return mitsuba.write(native, source, "0.6.0")
 
 
-def _write_mitsuba_3(native: NativeScene, source: str) -> str:
+def _write_mitsuba_3(native: NativeScene, source: str, stem: str) -> str:
     from .writers import mitsuba
 
     return mitsuba.write(native, source, "3.0.0")
@@ -71,10 +71,10 @@ def _read_luxrender(path: Path) -> NativeScene:
     return read_pbrt(path, dialect="luxrender")  # the shared pbrt-style tokenizer (DESIGN.md)
 
 
-def _write_luxrender(native: NativeScene, source: str):
+def _write_luxrender(native: NativeScene, source: str, stem: str):
     from .writers import lux
 
-    return lux.write(native, source)
+    return lux.write(native, source, stem)
 
 
 def _read_luxcore(path: Path) -> NativeScene:
@@ -83,10 +83,10 @@ def _read_luxcore(path: Path) -> NativeScene:
     return read_luxcore(path)
 
 
-def _write_luxcore(native: NativeScene, source: str):
+def _write_luxcore(native: NativeScene, source: str, stem: str):
     from .writers import luxcore
 
-    return luxcore.write(native, source)
+    return luxcore.write(native, source, stem)
 
 
 FORMATS: dict[str, Format] = {

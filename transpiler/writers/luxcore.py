@@ -208,11 +208,12 @@ class _Writer:
         return out
 
 
-def write(native: NativeScene, source: str) -> list[tuple[str, str]]:
-    """The scene as [(".cfg", cfg text), (".scn", scene text)]; the cfg names the scn next to it."""
+def write(native: NativeScene, source: str, stem: str | None = None) -> list[tuple[str, str]]:
+    """The scene as [(".cfg", cfg text), (".scn", scene text)]; the cfg names `<stem>.scn` next to it
+    (api.save() prefixes the same stem, so a renamed output still finds its scene file)."""
     w = _Writer(native)
     sections = w.scene()
-    stem = Path(source).stem
+    stem = stem or Path(source).stem
     env = environment(False)
     scn = env.get_template("luxcore.scn.j2").render(source=source, sections=sections)
     cfg = env.get_template("luxcore.cfg.j2").render(source=source, scene_file=_quote(stem + ".scn"),
