@@ -134,18 +134,24 @@ classes:
       - native: area
         canonical: area
         params:
-          emission: {canonical: radiance, type: spectrum, default: 0, converter: luxcore.gained,
-                     args: [emission.gain, emission.power, emission.efficiency],
-                     note: "Le = emission x gain; with power x efficiency > 0 LuxCore divides by pi A Y (lux.md 6.5)"}
+          emission: {canonical: radiance, type: spectrum, default: 0, converter: luxcore.emission_radiance,
+                     args: [emission.gain, emission.power, emission.efficiency, emission.normalizebycolor,
+                            emission.gain.normalizebycolor, emission.theta, "@parent"],
+                     note: "Le = emission x gain, and with power x efficiency > 0 x P x efficiency / (pi A Y(emission)),
+                            A the world area of the object's whole mesh (src/slg/materials/material.cpp
+                            UpdateEmittedFactor, src/slg/lights/trianglelight.cpp Preprocess; lux.md 6.5)"}
           emission.gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
-          emission.power: {canonical: ~, type: float}
-          emission.efficiency: {canonical: ~, type: float}
-          emission.efficency: {drop: "the legacy power spelling is not converted"}
-          emission.normalizebycolor: {drop: "no counterpart"}
+          emission.power: {canonical: ~, type: float, default: 0, export_value: 0}
+          emission.efficiency: {canonical: ~, type: float, default: 0, export_value: 0,
+                                note: "legacy spelling efficency, read when efficiency is absent (parsematerials.cpp)"}
+          emission.efficency: {drop: "LuxCore reads emission.efficiency when both spellings are given"}
+          emission.normalizebycolor: {canonical: ~, type: bool, default: true}
+          emission.gain.normalizebycolor: {canonical: ~, type: bool, default: false}
+          emission.theta: {canonical: ~, type: float, default: 90,
+                           note: "the emission cone's half-angle: it changes the normalisation; a cone under 90 is approximated"}
           emission.id: {drop: "light groups are not converted"}
           emission.importance: {drop: "a sampling hint"}
           emission.samples: {drop: "a sampling hint"}
-          emission.theta: {drop: "emission cones are not converted"}
           emission.temperature: {drop: "white-balance temperatures are not converted"}
           emission.mapfile: {drop: "emission maps are not converted"}
           emission.iesfile: {drop: "IES profiles are not converted"}

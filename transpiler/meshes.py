@@ -99,3 +99,45 @@ def write_generated(mesh: "Mesh", stem: str) -> Path:
     if not path.exists():
         write(mesh, path)
     return path
+
+
+# -- areas (the power normalisation of Lux and LuxCore area lights divides by the emitter's world area) --
+def world_area(positions, indices, to_world=None) -> float:
+    """Total area of triangles `indices` (F x 3) over `positions` (N x 3) mapped by the 4x4 `to_world`
+    (object to world; exact under any affine map, uneven scales and shears included)."""
+    p = np.asarray(positions, dtype=np.float64).reshape(-1, 3)
+    tri = np.asarray(indices, dtype=np.int64).reshape(-1, 3)
+    if to_world is not None:
+        m = np.asarray(to_world, dtype=np.float64).reshape(4, 4)
+        p = p @ m[:3, :3].T + m[:3, 3]
+    a, b, c = p[tri[:, 0]], p[tri[:, 1]], p[tri[:, 2]]
+    return float(0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum())
+
+
+def mesh_file_area(path, to_world=None) -> float:
+    """World area of the triangles of a PLY file (polygons as fans: the area of a planar polygon)."""
+    from .meshio import ply
+
+    mesh = ply.read_ply(Path(path))
+    return world_area(mesh.positions, mesh.indices, to_world)
+
+
+def shape_world_area(shape: dict) -> tuple[float | None, str | None]:
+    """World area of a canonical mesh shape (trianglemesh, plymesh, rectangle, cube): (area, None), or
+    (None, reason) when it cannot be computed (another type, an unreadable file)."""
+    params = shape.get("params") or {}
+    t = shape.get("type")
+    m = params.get("to_world")
+    if t == "trianglemesh" and params.get("positions") is not None and params.get("indices") is not None:
+        return world_area(params["positions"], params["indices"], m), None
+    if t in ("rectangle", "cube"):
+        mesh = rectangle() if t == "rectangle" else cube()
+        return world_area(mesh["positions"], mesh["indices"], m), None
+    if t == "plymesh":
+        f = params.get("filename")
+        name = f.get("file") if isinstance(f, dict) else f
+        try:
+            return mesh_file_area(name, m), None
+        except (OSError, ValueError, TypeError):
+            return None, f"the mesh file {name!r} could not be read for its area"
+    return None, f"the area of a {t} shape is not computed"

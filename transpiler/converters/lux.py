@@ -10,11 +10,12 @@ Lux `lights/area.cpp`), the point and spot light's (`lights/pointlight.cpp`,
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .. import transforms
+from .. import meshes, transforms
 from . import Approx, converter
 from .camera import fov_from_x as _cam_fov_from_x, fov_to_x as _cam_fov_to_x
 from .color import rgb_luminance
@@ -79,11 +80,6 @@ def _similarity_scale(m: np.ndarray) -> tuple[float, bool]:
     return float(np.cbrt(abs(np.linalg.det(r)))), bool(np.allclose(s, s[0], rtol=1e-6))
 
 
-def _triangle_area(pos: np.ndarray, tri: np.ndarray) -> float:
-    a, b, c = pos[tri[:, 0]], pos[tri[:, 1]], pos[tri[:, 2]]
-    return float(0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum())
-
-
 def lux_mesh_triangles(tri: Any, quads: Any) -> np.ndarray:
     """Triangles of a Lux mesh: triindices plus each quad (a, b, c, d) as (a, b, c), (a, c, d)."""
     parts = []
@@ -110,24 +106,16 @@ def shape_area(shape: Any) -> tuple[float | None, str | None]:
     if t in ("trianglemesh", "mesh", "waldtrianglemesh", "barytrianglemesh", "loopsubdiv"):
         pos = np.asarray(p.get("P"), dtype=np.float64).reshape(-1, 3)
         tri = p.get("triindices", p.get("indices"))
-        faces = lux_mesh_triangles(tri, p.get("quadindices"))
-        world = pos @ m[:3, :3].T + m[:3, 3]
-        return _triangle_area(world, faces), None
+        return meshes.world_area(pos, lux_mesh_triangles(tri, p.get("quadindices")), m), None
     if t == "plymesh":
-        from ..meshio import ply
-
         fname = p.get("filename")
+        path = Path(str(fname))
+        if not path.is_absolute() and shape.loc is not None:
+            path = Path(shape.loc.file).parent / path
         try:
-            from pathlib import Path
-
-            path = Path(str(fname))
-            if not path.is_absolute() and shape.loc is not None:
-                path = Path(shape.loc.file).parent / path
-            mesh = ply.read_ply(path)
+            return meshes.mesh_file_area(path, m), None
         except (OSError, ValueError):
             return None, f"the PLY file {fname!r} of the area light could not be read for its area"
-        world = np.asarray(mesh.positions, dtype=np.float64) @ m[:3, :3].T + m[:3, 3]
-        return _triangle_area(world, np.asarray(mesh.indices, dtype=np.int64)), None
     if t == "sphere":
         r = float(p.get("radius", 1.0))
         zmin, zmax = float(p.get("zmin", -r)), float(p.get("zmax", r))

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import transforms
+from .. import meshes, transforms
 from . import Approx, converter
 from ._common import as_array, as_vec3, wrap
 
@@ -244,6 +244,76 @@ def gained(color: Any, gain: Any = None, power: Any = None, efficiency: Any = No
 @converter("luxcore.ungained", inverse="luxcore.gained")
 def ungained(v: Any, *_: Any) -> Any:
     """Canonical emission -> LuxCore colour, written with gain 1."""
+    return v
+
+
+def _y(rgb: Any) -> float:
+    """LuxCore's luminance of an RGB (luxrays Spectrum::Y, include/luxrays/core/color/color.h)."""
+    return 0.212671 * float(rgb[0]) + 0.715160 * float(rgb[1]) + 0.072169 * float(rgb[2])
+
+
+def _bool(v: Any, default: bool) -> bool:
+    if v is None:
+        return default
+    if isinstance(v, str):
+        return v.strip().lower() in ("1", "true")
+    return bool(np.asarray(v).reshape(-1)[0]) if np.size(v) else default
+
+
+def _constant_rgb(v: Any) -> list | None:
+    if isinstance(v, dict) and "rgb" in v:
+        return [float(x) for x in v["rgb"]]
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return [float(v)] * 3
+    return None
+
+
+@converter("luxcore.emission_radiance", inverse="luxcore.radiance_to_emission")
+def emission_radiance(color: Any, gain: Any = None, power: Any = None, efficiency: Any = None,
+                      normalizebycolor: Any = True, gain_normalizebycolor: Any = False, theta: Any = 90.0,
+                      shape: Any = None) -> Any:
+    """A material's emission -> the radiance of the object's area light (src/slg/materials/material.cpp
+    UpdateEmittedFactor, GetEmittedRadiance; src/slg/lights/trianglelight.cpp). With P x efficiency > 0:
+    Le = emission x gain x P x efficiency / (Y(emission) x K x A), Y dropped when normalizebycolor is false,
+    K = pi (theta 90), 2 pi (1 - cos theta) (0 < theta < 90) or 1 (theta 0), A = the world area of the
+    object's whole mesh (TriangleLight::Preprocess: mesh->GetMeshArea(localToWorld), one per object).
+    Without it, Le = emission x gain (/ Y(emission) with emission.gain.normalizebycolor). `shape` is the
+    canonical shape holding the emitter (`@parent`)."""
+    v = _times(color, gain)
+    if isinstance(v, Approx):
+        return v
+    rgb = _constant_rgb(color)
+    p = max(0.0, float(_gray(power) if power is not None else 0.0))
+    eff = max(0.0, float(_gray(efficiency) if efficiency is not None else 0.0))
+    th = min(max(float(theta if theta is not None else 90.0), 0.0), 90.0)
+    cone = None if th >= 90.0 else (f"LuxCore emits only within {th:g} degrees of the normal; the area light "
+                                    "emits over the whole hemisphere")
+    y = _y(rgb) if rgb is not None else None
+    factor = p * eff
+    if factor > 0 and _bool(normalizebycolor, True):
+        factor = factor / y if y is not None and y > 0 else math.inf
+    if not (factor > 0 and math.isfinite(factor)):
+        # LuxCore falls back to the plain gain (a black, infinite or NaN factor; material.cpp).
+        if _bool(gain_normalizebycolor, False):
+            if y is None:
+                return Approx(v, "a textured emission's gain normalisation by its luminance is not applied")
+            v = _times(v, 1.0 / y) if y > 0 else v
+        return Approx(v, cone) if cone else v
+    if rgb is None:
+        return Approx(v, "a textured emission: LuxCore's power normalisation (P x efficiency / (pi A Y)) is not applied")
+    area, why = (None, "the emitting shape is unknown") if shape is None else meshes.shape_world_area(shape)
+    if area is None:
+        return Approx(v, f"LuxCore's power normalisation (P x efficiency / (pi A Y)) is not applied: {why}")
+    if area <= 0:
+        return Approx(_times(v, 0.0), "the emitting mesh has no area; LuxCore emits nothing")
+    k = math.pi if th >= 90.0 else (2.0 * math.pi * (1.0 - math.cos(math.radians(th))) if th > 0 else 1.0)
+    out = _times(v, factor / (k * area))
+    return Approx(out, cone) if cone else out
+
+
+@converter("luxcore.radiance_to_emission", inverse="luxcore.emission_radiance")
+def radiance_to_emission(v: Any, *_: Any) -> Any:
+    """Canonical radiance -> LuxCore emission, written with gain 1, power 0 and efficiency 0 (no normalisation)."""
     return v
 
 

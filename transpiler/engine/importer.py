@@ -106,7 +106,9 @@ class Importer:
         self._counter += 1
         return f"_{kind}{self._counter}"
 
-    def element(self, node: Node, cid: str | None = None) -> dict | None:
+    def element(self, node: Node, cid: str | None = None, parent: dict | None = None) -> dict | None:
+        """One native node -> a canonical element; `parent` is the canonical element that holds it (the
+        shape of an emitter), which its rule's converters may take as the argument `@parent`."""
         names = self._names(node)
         rule = self.table.import_rule(node.kind, node.type, names)
         what = f"{node.kind}{' ' + repr(node.id) if node.id and not node.id.startswith('_') else ''} ({node.type})"
@@ -140,7 +142,7 @@ class Importer:
             covered.add(pname)
             if prule.get("import") is False:
                 continue
-            self._param(node, e, pname, prule, wraps)
+            self._param(node, e, pname, prule, wraps, parent)
         for cname, fixed in (rule.get("fixed") or {}).items():
             if "expr" in fixed and cname not in e["params"]:
                 value = expr.evaluate(fixed["expr"], e["params"])
@@ -156,7 +158,7 @@ class Importer:
             e = self._wrap(e, wraps)
         return e
 
-    def _param(self, node: Node, e: dict, pname: str, prule: LineDict, wraps: list) -> None:
+    def _param(self, node: Node, e: dict, pname: str, prule: LineDict, wraps: list, parent: dict | None = None) -> None:
         p = self._native_param(node, pname)
         what = canonical.describe(e)
         if p is None:
@@ -189,7 +191,7 @@ class Importer:
             return
         if "converter" in prule:
             conv = converters.get(prule["converter"])
-            args = [self._arg(node, a) for a in prule.get("args", [])]
+            args = [parent if a == "@parent" else self._arg(node, a) for a in prule.get("args", [])]
             try:
                 result = conv.func(value, *args)
             except (ValueError, ArithmeticError) as exc:
@@ -231,7 +233,7 @@ class Importer:
                 if mid:
                     e["material"] = mid
             elif role == "emitter" and isinstance(child, Node):
-                light = self.element(child)
+                light = self.element(child, parent=e)
                 if light is not None:
                     e["emitter"] = light
             elif role in ("interior", "exterior"):

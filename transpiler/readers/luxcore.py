@@ -372,7 +372,9 @@ class _Builder:
         for key, p in ps.items():
             if key == "type":
                 continue
-            if key.endswith("efficency"):  # the legacy spelling LuxCore still accepts (lux.md 6.5)
+            if key.endswith("efficency") and key[:-len("efficency")] + "efficiency" not in ps:
+                # The legacy spelling, read only when the right one is absent (Properties::Get with an
+                # alternative name, src/luxrays/utils/properties.cpp; lux.md 6.5).
                 key = key[:-len("efficency")] + "efficiency"
             if key == "transformation" and kind in ("light", "texture"):
                 node.transform = _matrix(p)
