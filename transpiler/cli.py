@@ -1,7 +1,8 @@
-"""Command line: `transpiler convert | lint | formats` (contracts in DESIGN.md).
+"""Command line: `transpiler convert | verify | lint | formats` (contracts in DESIGN.md).
 
 Exit status: 0 done, 1 the input or the conversion failed (one located line
-on stderr, never a traceback), 2 wrong usage.
+on stderr, never a traceback), 2 wrong usage. `verify` adds 1 fail, 3 inconclusive,
+4 not verifiable (no renderer here reads a side).
 """
 from __future__ import annotations
 
@@ -35,6 +36,25 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--envmap-supersample", type=int, metavar="S",
                    help="S x S samples per texel when an environment map is resampled (default 4)")
     c.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
+    c.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
+    v = sub.add_parser("verify", help="convert, render both sides with their own renderers, and compare")
+    v.add_argument("input", type=Path, help="a scene file, or a folder of scenes")
+    v.add_argument("--to", required=True, choices=formats.writable(), metavar="FORMAT")
+    v.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT")
+    v.add_argument("--reference", type=Path, metavar="FILE",
+                   help="render this version of the scene (any format) instead of the source")
+    v.add_argument("--size", default=None, metavar="W[xH]", help="render size (default 64 wide, the film's aspect)")
+    v.add_argument("--spp", type=int, metavar="N", help="samples per pixel of each render (default 64)")
+    v.add_argument("--seeds", type=int, metavar="K", help="renders per side, with seeds 0..K-1 (default 4, at least 2)")
+    v.add_argument("--tolerance", type=float, default=0.05, metavar="T",
+                   help="largest relative difference of a tile mean that still passes (default 0.05)")
+    v.add_argument("--pbrt", metavar="EXE", help="the pbrt-v4 executable (default: pbrt on PATH)")
+    v.add_argument("--jobs", type=int, default=1, metavar="N", help="scenes verified at once (folder input)")
+    v.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
+    v.add_argument("--allow-outside-assets", action="store_true",
+                   help="accept referenced files outside the input scene's folder")
+    v.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
+    v.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     lint = sub.add_parser("lint", help="validate rule tables")
     lint.add_argument("rules_dir", nargs="?", type=Path)
     sub.add_parser("formats", help="list the supported formats")
@@ -62,6 +82,17 @@ def main(argv: list[str] | None = None) -> int:
             if not problems:
                 print(f"{directory}: all rule tables valid")
             return 1 if problems else 0
+        if getattr(args, "rules", None) is not None:
+            import os
+
+            from .resources import RULES_ENV
+
+            if not args.rules.is_dir():
+                print(f"transpiler: error: {args.rules}: not a directory", file=sys.stderr)
+                return 2
+            os.environ[RULES_ENV] = str(args.rules.resolve())
+        if args.command == "verify":
+            return _verify(args)
         return _convert(args)
     except KeyboardInterrupt:
         print("transpiler: interrupted", file=sys.stderr)
@@ -95,6 +126,63 @@ def _convert(args: argparse.Namespace) -> int:
         print(report.summary(), file=sys.stderr)
         print(f"wrote {path}", file=sys.stderr)
     return 0
+
+
+def _verify(args: argparse.Namespace) -> int:
+    from .errors import TranspileError
+    from .verify.settings import parse_size
+
+    try:
+        width, height = parse_size(args.size) if args.size else (None, None)
+    except ValueError as exc:
+        print(f"transpiler: error: {exc}", file=sys.stderr)
+        return 2
+    if args.seeds is not None and args.seeds < 2:
+        print("transpiler: error: --seeds must be at least 2 (the verdict needs the spread between renders)",
+              file=sys.stderr)
+        return 2
+    if args.spp is not None and args.spp < 1 or args.jobs < 1 or not 0 < args.tolerance < 1:
+        print("transpiler: error: --spp and --jobs must be positive and --tolerance in (0, 1)", file=sys.stderr)
+        return 2
+    options = dict(width=width, height=height, spp=args.spp, pbrt=args.pbrt, tolerance=args.tolerance,
+                   show_progress=not args.quiet,
+                   convert_options={"allow_outside_assets": args.allow_outside_assets})
+    try:
+        if args.input.is_dir():
+            from .verify.run import EXIT, table, verify_folder
+
+            if args.reference:
+                print("transpiler: error: --reference takes one scene, not a folder", file=sys.stderr)
+                return 2
+            results = verify_folder(args.input, args.to, args.output, jobs=args.jobs, seeds=args.seeds, **options)
+            print(table(results))
+            return max((EXIT[r.verdict] for r in results), default=0)
+        from .verify.run import verify
+
+        result = verify(args.input, args.to, args.output, from_format=args.from_format, reference=args.reference,
+                        seeds=args.seeds, **options)
+    except TranspileError as exc:
+        if exc.loc is None:
+            exc.loc = _default_loc(args.input)
+        print(f"transpiler: error: {exc}", file=sys.stderr)
+        return 1
+    except OSError as exc:
+        print(f"transpiler: error: {exc.filename or args.input}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
+    except Exception as exc:  # a bug: still one line, never a traceback
+        print(f"transpiler: internal error verifying {args.input}: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
+    print(f"{result.verdict}: {result.reason}")
+    c = result.comparison
+    if c is not None:
+        print(f"  mean RGB source {_rgb(c.mean_source)}, converted {_rgb(c.mean_converted)}; relMSE {c.relmse:.5f}; "
+              f"{c.significant_pixels} of {c.pixels} pixels differ significantly")
+        print(f"  wrote {result.picture} and {Path(args.output) / 'verify.json'}")
+    return result.exit_code
+
+
+def _rgb(v) -> str:
+    return "(" + ", ".join(f"{x:.4f}" for x in v) + ")"
 
 
 def _default_loc(path: Path):

@@ -7,8 +7,12 @@ when it is there.
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
+#: Environment variable naming a rules/ directory to use instead of the bundled one (`--rules DIR`):
+#: for trying edited rule tables without touching the installed package.
+RULES_ENV = "TRANSPILER_RULES"
 _PKG = Path(__file__).resolve().parent
 
 
@@ -20,6 +24,9 @@ def _find(name: str) -> Path:
 
 
 def rules_dir() -> Path:
+    override = os.environ.get(RULES_ENV)
+    if override:
+        return Path(override)
     return _find("rules")
 
 

@@ -1,0 +1,1 @@
+"""Render both sides of a conversion and compare them (issue 6)."""

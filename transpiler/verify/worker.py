@@ -1,0 +1,150 @@
+"""Render one scene K times (one per seed) with Mitsuba 3 or LuxCore, in a process of its own.
+
+Run as `python -m transpiler.verify.worker SPEC.json`; SPEC names the renderer, the scene, the settings, the
+seeds and the .npy file that receives the (K, H, W, 3) float32 linear RGB images, top row first. Each render
+runs in a child process because pyluxcore 2.11 aborts the interpreter at exit when mitsuba was imported
+first (lux.md 9.3) and because it lets `verify --jobs` render scenes side by side. The worker prints
+`done <seed>` after each render so the parent can move its progress bar; an error is one line on stderr
+beginning with `worker:` and exit status 1.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from typing import Any
+
+import numpy as np
+
+#: Longest time one LuxCore render may take before it is stopped (halt conditions are only checked
+#: when the session's stats are updated, lux.md 9.2, so the loop below checks both).
+LUXCORE_TIMEOUT_S = 600.0
+
+
+def _rgb(a: np.ndarray) -> np.ndarray:
+    """A film's pixels as H x W x 3: luminance films are repeated, alpha and extra channels dropped."""
+    a = np.asarray(a, dtype=np.float32)
+    if a.ndim == 2:
+        a = a[:, :, None]
+    if a.shape[2] == 1:
+        return np.repeat(a, 3, axis=2)
+    if a.shape[2] == 2:  # luminance + alpha
+        return np.repeat(a[:, :, :1], 3, axis=2)
+    return a[:, :, :3]
+
+
+def render_mitsuba3(spec: dict[str, Any]) -> list[np.ndarray]:
+    """Load the file as it is; only the film size, integrator, sample count and seed are overridden."""
+    import mitsuba as mi
+
+    from ..converters.depth import bounces_to_mitsuba
+
+    mi.set_variant(spec.get("variant", "scalar_rgb"))
+    scene = mi.load_file(spec["scene"])
+    sensor = scene.sensors()[0]
+    params = mi.traverse(sensor)
+    # Film.traverse exposes `size`; setting it alone resets the crop window to the whole film and the
+    # camera recomputes its projection (mitsuba3 src/render/film.cpp, parameters_changed).
+    params["film.size"] = [spec["width"], spec["height"]]
+    params.update()
+    integrator = mi.load_dict({"type": spec["integrator"], "max_depth": bounces_to_mitsuba(spec["max_bounces"])})
+    out = []
+    for seed in spec["seeds"]:
+        img = mi.render(scene, sensor=sensor, integrator=integrator, spp=spec["spp"], seed=seed)
+        out.append(_rgb(np.asarray(img)))
+        print(f"done {seed}", flush=True)
+    return out
+
+
+def render_luxcore(spec: dict[str, Any]) -> list[np.ndarray]:
+    """Load the .cfg as it is; override film size, engine, depth, sample count and seed; write no files."""
+    import pyluxcore
+
+    from ..converters.luxcore import bounces_to_depth, bounces_to_lobe_depth
+    from ..converters import Approx
+
+    cfg = os.path.abspath(spec["scene"])
+    os.chdir(os.path.dirname(cfg))  # LuxCore resolves relative names from the working directory
+    pyluxcore.Init(lambda msg: None)
+    props = pyluxcore.Properties(os.path.basename(cfg))
+    for prefix in ("film.outputs", "periodicsave", "batch.halt", "film.noiseestimation"):
+        for name in props.GetAllNames(prefix):
+            props.Delete(name)
+    w, h = spec["width"], spec["height"]
+    full_w = props.Get("film.width", [640]).GetInt()  # LuxCore's film defaults (slg/film/film.cpp)
+    full_h = props.Get("film.height", [480]).GetInt()
+    total = bounces_to_depth(spec["max_bounces"])
+    total = total.value if isinstance(total, Approx) else total
+    lobe = bounces_to_lobe_depth(spec["max_bounces"])
+    overrides = {"film.width": w, "film.height": h, "batch.haltspp": spec["spp"],
+                 "renderengine.type": "PATHCPU", "sampler.type": "RANDOM",
+                 "path.pathdepth.total": total, "path.pathdepth.diffuse": lobe,
+                 "path.pathdepth.glossy": lobe, "path.pathdepth.specular": lobe}
+    for k, v in overrides.items():
+        props.Set(pyluxcore.Property(k, v))
+    scene_props = pyluxcore.Properties(props.Get("scene.file").GetString())
+    scene_props.Set(pyluxcore.Property("scene.camera.screenwindow",
+                                       _screenwindow_at(scene_props, full_w, full_h, h)))
+    out = []
+    for seed in spec["seeds"]:
+        props.Set(pyluxcore.Property("renderengine.seed", int(seed) + 1))  # LuxCore seeds start at 1
+        scene = pyluxcore.Scene()
+        scene.Parse(scene_props)
+        config = pyluxcore.RenderConfig(props, scene)
+        session = pyluxcore.RenderSession(config)
+        session.Start()
+        t0 = time.time()
+        while not session.HasDone():
+            time.sleep(0.01)
+            session.UpdateStats()
+            if time.time() - t0 > LUXCORE_TIMEOUT_S:
+                raise RuntimeError(f"LuxCore did not reach {spec['spp']} spp in {LUXCORE_TIMEOUT_S:.0f} s")
+        session.Stop()
+        buf = np.zeros(w * h * 3, dtype=np.float32)
+        # GetOutputFloat(RGB) is the linear radiance before the image pipeline, bottom row first (VERIFIED.md)
+        session.GetFilm().GetOutputFloat(pyluxcore.FilmOutputType.RGB, buf)
+        out.append(buf.reshape(h, w, 3)[::-1].copy())
+        print(f"done {seed}", flush=True)
+    return out
+
+
+def _screenwindow_at(scene_props: Any, full_w: int, full_h: int, h: int) -> list[float]:
+    """The screen window that makes LuxCore's image at height `h` frame the scene as at the file's height.
+
+    LuxCore's perspective raster is one pixel off in y at any resolution (measured; the LuxCore writer
+    corrects it for the film's own size: converters/luxcore.screenwindow), so a file rendered smaller
+    would move by one small pixel minus one full-size pixel. The window's y bounds move by that
+    difference; without a window in the file, LuxCore's default is used (slg/cameras/projective.cpp).
+    """
+    if scene_props.IsDefined("scene.camera.screenwindow"):
+        sw = [float(x) for x in scene_props.Get("scene.camera.screenwindow").GetFloats()]
+    else:
+        frame = full_w / full_h
+        sw = [-frame, frame, -1.0, 1.0] if frame < 1 else [-1.0, 1.0, -1.0 / frame, 1.0 / frame]
+    dy = (sw[3] - sw[2]) * (1.0 / h - 1.0 / full_h)
+    return [sw[0], sw[1], sw[2] - dy, sw[3] - dy]
+
+
+RENDERERS = {"mitsuba-3": render_mitsuba3, "luxcore": render_luxcore}
+
+
+def main(argv: list[str]) -> int:
+    with open(argv[0], encoding="utf-8") as f:
+        spec = json.load(f)
+    images = RENDERERS[spec["renderer"]](spec)
+    np.save(spec["out"], np.stack(images))
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        code = main(sys.argv[1:])
+    except Exception as exc:  # noqa: BLE001 - the parent reports it as one line
+        msg = " ".join(str(exc).split())
+        sys.stderr.write(f"worker: {type(exc).__name__}: {msg}\n")
+        sys.stderr.flush()
+        os._exit(1)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)  # pyluxcore may abort in its atexit handlers (lux.md 9.3)
