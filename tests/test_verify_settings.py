@@ -1,0 +1,115 @@
+"""`transpiler verify` without rendering: settings chosen from the scene, the pbrt-v4 patch, the
+not-verifiable path, scene discovery in folders and usage errors (issue 6)."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from conftest import SCENES
+from snippets import mitsuba, v3
+from transpiler.verify.adapters import PbrtV4, not_verifiable, patch_pbrt_v4
+from transpiler.verify.run import find_scenes
+from transpiler.verify.settings import RenderSettings, choose, parse_size
+
+import transpiler
+
+
+def test_the_sample_gets_depth_for_its_glass_and_keeps_the_film_aspect():
+    s = choose(transpiler.load(SCENES / "cornell-box.xml").tree, width=80)
+    # diffuse walls 5, + 4 for the smooth glass sphere; the gold is rough, so no conductor chain
+    assert (s.width, s.height, s.integrator, s.max_bounces, s.spp, s.seeds) == (80, 80, "path", 9, 64, 4)
+    assert any("dielectric" in r for r in s.reasons)
+
+
+def test_a_diffuse_scene_renders_with_the_base_depth_and_a_wide_film_keeps_its_ratio(tmp_path):
+    scene = mitsuba(tmp_path, '<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="300"/>'
+                              '<integer name="height" value="100"/></film></sensor>'
+                              '<shape type="sphere"><bsdf type="diffuse"/></shape>')
+    s = choose(scene.tree)
+    assert (s.width, s.height, s.integrator, s.max_bounces) == (64, 21, "path", 5)
+    assert choose(scene.tree, width=30, height=7).height == 7
+
+
+def test_media_ask_for_volumetric_transport_and_mirrors_for_more_depth(tmp_path):
+    scene = v3(tmp_path, 'MakeNamedMedium "fog" "string type" "homogeneous"\n'
+                         'AttributeBegin\nMediumInterface "fog" ""\nMaterial "mirror"\nShape "sphere"\nAttributeEnd')
+    s = choose(scene.tree)
+    assert s.integrator == "volpath"
+    assert s.max_bounces == 5 + 2 + 4  # base, a smooth conductor (the mirror), media
+
+
+def test_an_unused_medium_does_not_switch_to_volumetric_transport(tmp_path):
+    scene = v3(tmp_path, 'MakeNamedMedium "fog" "string type" "homogeneous"\nShape "sphere"')
+    assert choose(scene.tree).integrator == "path"
+
+
+@pytest.mark.parametrize("text, expected", [("64", (64, None)), ("64x48", (64, 48)), ("8X4", (8, 4))])
+def test_size_parses(text, expected):
+    assert parse_size(text) == expected
+
+
+@pytest.mark.parametrize("text", ["", "x", "0", "64x", "-3", "5000", "4x4x4"])
+def test_a_bad_size_is_a_clear_error(text):
+    with pytest.raises(ValueError, match="--size"):
+        parse_size(text)
+
+
+def test_pbrt_v4_patch_sets_size_and_integrator_and_keeps_the_film_settings():
+    text = ('LookAt 0 0 5  0 0 0  0 1 0\nCamera "perspective" "float fov" 45\n'
+            'Film "rgb" "integer xresolution" [ 1280 ] "integer yresolution" 720\n'
+            '    "float iso" 200 "string filename" "out.exr" "float cropwindow" [ 0 0.5 0 0.5 ]\n'
+            'Integrator "bdpt" "integer maxdepth" [ 12 ]\nWorldBegin\nShape "sphere"\n')
+    out = patch_pbrt_v4(text, RenderSettings(64, 36, 16, 2, "volpath", 7))
+    assert 'Integrator "volpath" "integer maxdepth" [ 7 ]' in out and "bdpt" not in out
+    assert 'Film "rgb" "integer xresolution" [ 64 ] "integer yresolution" [ 36 ]' in out
+    assert '"float iso" 200' in out and '"string filename" "out.exr"' in out
+    assert "1280" not in out and "720" not in out and "cropwindow" not in out
+    assert out.count("xresolution") == 1 and out.endswith('WorldBegin\nShape "sphere"\n')
+
+
+def test_pbrt_v4_patch_adds_what_the_file_leaves_to_defaults():
+    out = patch_pbrt_v4('Camera "perspective"\nWorldBegin\n', RenderSettings(32, 32, 16, 2, "path", 5))
+    assert out.startswith('Film "rgb" "integer xresolution" [ 32 ] "integer yresolution" [ 32 ]\n'
+                          'Integrator "path" "integer maxdepth" [ 5 ]\n')
+
+
+def test_formats_without_a_renderer_here_are_not_verifiable():
+    assert "mitsuba-0.6" in not_verifiable("mitsuba-0.6") and "--reference" in not_verifiable("luxrender")
+    assert "no pbrt executable" in PbrtV4().unavailable() or PbrtV4().unavailable() is None
+    assert "not found" in not_verifiable("pbrt-v4", pbrt="/nonexistent/pbrt")
+
+
+def test_a_source_no_renderer_reads_is_reported_not_faked(tmp_path):
+    """Mitsuba 0.6 has no renderer here: exit 4, the converted scene is still written, no picture."""
+    proc = subprocess.run([sys.executable, "-m", "transpiler", "verify", str(SCENES / "cornell-box.xml"),
+                           "--to", "mitsuba-3", "-o", str(tmp_path / "v"), "-q"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 4, proc.stderr
+    assert proc.stdout.startswith("not verifiable: the source (mitsuba-0.6): no renderer")
+    report = json.loads((tmp_path / "v" / "verify.json").read_text())
+    assert report["verdict"] == "not verifiable" and report["comparison"] is None
+    assert (tmp_path / "v" / "converted" / "cornell-box.xml").is_file()
+    assert not (tmp_path / "v" / "verify.png").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--size", "0"], "--size"), (["--seeds", "1"], "--seeds must be at least 2"),
+    (["--tolerance", "2"], "--tolerance"), (["--rules", "/nonexistent"], "not a directory")])
+def test_usage_errors_exit_2_with_one_line(args, message, tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "transpiler", "verify", str(SCENES / "cornell-box.xml"),
+                           "--to", "luxcore", "-o", str(tmp_path / "v"), *args], capture_output=True, text=True)
+    assert proc.returncode == 2 and message in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_folder_mode_finds_whole_scenes_only(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "scene.pbrt").write_text('Camera "perspective"\nWorldBegin\n')
+    (tmp_path / "a" / "geometry.pbrt").write_text('Shape "sphere"\n')  # an include
+    (tmp_path / "b.xml").write_text('<scene version="3.0.0"/>')
+    (tmp_path / "notes.xml").write_text("<notes/>")
+    (tmp_path / "c.cfg").write_text('scene.file = "c.scn"\n')
+    (tmp_path / "c.scn").write_text("")
+    assert [p.relative_to(tmp_path).as_posix() for p in find_scenes(tmp_path)] == ["a/scene.pbrt", "b.xml", "c.cfg"]
