@@ -80,8 +80,10 @@ classes:
         export_when: "mapping == 'latlong' or not has_mapping"
         ignore: {mapping: "LuxCore reads lat-long maps only (export_when); others are resampled by the envmap fallback"}
         params:
-          file: {canonical: filename, type: image, converter: luxcore.env_file, args: [gamma]}
-          gamma: {canonical: filename, type: float, import: false, converter: luxcore.file_gamma,
+          file: {canonical: [filename, gamma], type: image, converter: envmap.file_gamma_in, args: [gamma],
+                 note: "radiance = gain x texel^gamma on every format (src/slg/imagemap/imagemap.h; lux.md pitfall 5)"}
+          gamma: {canonical: filename, type: float, default: 2.2, import: false, converter: envmap.gamma_consumed,
+                  export_args: [gamma],
                   note: "LuxCore applies gamma 2.2 by default, also to HDR maps (lux.md pitfall 5): written always"}
           gain: {canonical: scale, type: float, default: 1, converter: luxcore.mean}
           "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical,

@@ -64,6 +64,15 @@ classes:
         ignore: {file_format: "outputs are written by the render script (film.outputs)", exposure_scale: "no film scale",
                  crop_window: "film.subregion is not written", diagonal_mm: "no counterpart",
                  max_sample_luminance: "no counterpart", pixel_format: "the output type is RGB"}
+  # Filters agree inside the image but not on its outermost pixels. LuxCore importance-samples the filter
+  # around each pixel centre (src/slg/engines/pathtracer.cpp GenerateEyeRay: filmX = pixel + 0.5 + a filter
+  # offset), so a border pixel averages rays up to the filter width beyond the frame; Mitsuba 3 (and pbrt)
+  # draw samples inside the film only and splat them with the filter (src/render/integrator.cpp,
+  # imageblock.cpp), so a border pixel is weighted towards the inside. No parameter of either renderer
+  # changes this: it is a renderer difference, not converted. Measured on the sample Cornell box at 48x48,
+  # 1024 spp, gaussian width 2 (tests/test_luxcore_writer.py): the one-pixel ring is 16-17% darker in
+  # LuxCore (the frame's black surroundings enter it), every inner tile within 3.2%; with a box filter of
+  # width 0.5 the ring agrees within 0.8%.
   filter:
     rules:
       - native: BOX

@@ -69,8 +69,10 @@ classes:
         params: &infinite_map
           gain: {canonical: ~, type: float, default: 1, export_value: 1}
           L: {canonical: scale, type: spectrum, default: 1, converter: lux.gain, args: [gain]}
-          mapname: {canonical: filename, type: image}
-          gamma: {drop: "the map's gamma (value = (gain * texel)^gamma, lux.md 5, 12.5) is not applied; the file's values are used as they are (gamma 1, Lux's default, which export leaves implicit)"}
+          mapname: {canonical: [filename, gamma], type: image, converter: envmap.file_gamma_in, args: [gamma],
+                    note: "the map is read as texel^gamma, the gain applied to the light (lights/infinite.cpp)"}
+          gamma: {canonical: filename, type: float, default: 1, import: false, converter: envmap.gamma_consumed,
+                  export_args: [gamma], note: "Lux's default is 1, also for 8-bit maps: written always"}
           mapping: {drop: "angular and vcross environment maps are not converted; read as lat-long"}
           "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           nsamples: {drop: "a sampling hint with no counterpart"}

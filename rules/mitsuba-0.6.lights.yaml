@@ -28,7 +28,7 @@ classes:
           samplingWeight: {drop: "a sampling hint with no counterpart"}
       - native: envmap
         canonical: envmap
-        export_when: "mapping == 'latlong' or not has_mapping"
+        export_when: "(mapping == 'latlong' or not has_mapping) and not has_gamma"
         ignore: {mapping: "Mitsuba 0.6 reads lat-long maps only (export_when); others are resampled by the envmap fallback"}
         params:
           filename: {canonical: filename, type: image}
@@ -77,4 +77,4 @@ classes:
       - native: collimated
         drop: "collimated beams have no counterpart"
     fallbacks:
-      envmap: {converter: fallback.envmap_to_latlong, reason: "Mitsuba 0.6 reads lat-long environment maps only; the map is resampled, same frame"}
+      envmap: {converter: fallback.envmap_to_latlong, reason: "Mitsuba 0.6 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}

@@ -36,7 +36,7 @@ classes:
       - native: infinite
         canonical: envmap
         when: "has_mapname"
-        export_when: "mapping == 'latlong' or not has_mapping"
+        export_when: "(mapping == 'latlong' or not has_mapping) and not has_gamma"
         ignore: {mapping: "pbrt-v3 reads lat-long maps only (export_when); others are resampled by the envmap fallback"}
         params:
           scale: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
@@ -88,4 +88,4 @@ classes:
       sky: {converter: fallback.sky_to_constant, reason: "pbrt-v3 has no analytic sky; a constant environment of the sky's scale"}
       sunsky: {converter: fallback.sky_to_constant, reason: "pbrt-v3 has no analytic sun and sky; a constant environment (the sun is lost)"}
       sun: {converter: fallback.sun_to_directional, reason: "pbrt-v3 has no sun model; a distant light along the sun direction"}
-      envmap: {converter: fallback.envmap_to_latlong, reason: "pbrt-v3 reads lat-long environment maps only; the map is resampled, same light transform"}
+      envmap: {converter: fallback.envmap_to_latlong, reason: "pbrt-v3 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same light transform"}

@@ -44,7 +44,7 @@ classes:
       - native: infinite
         canonical: envmap
         when: "has_filename"
-        export_when: "mapping == 'equal_area'"
+        export_when: "mapping == 'equal_area' and not has_gamma"
         note: "pbrt-v4 reads only square equal-area octahedral maps (lights.cpp ImageInfiniteLight; pbrt.md 7.4)"
         fixed:
           mapping: {value: equal_area, reason: "pbrt-v4 environment maps are equal-area octahedral images"}
@@ -90,7 +90,7 @@ classes:
           filename: {drop: "not converted", type: string}
     fallbacks:
       envmap: {converter: fallback.envmap_to_equal_area,
-               reason: "pbrt-v4 reads square equal-area environment maps only; the lat-long map is resampled as imgtool makeequiarea does, same light transform (pbrt.md 7.4, VERIFIED.md)"}
+               reason: "pbrt-v4 reads square equal-area maps with no gamma only; a lat-long map is resampled as imgtool makeequiarea does, a gamma applied (texel^gamma) into a float EXR, same light transform (pbrt.md 7.4, VERIFIED.md)"}
       sky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sky; a constant environment of the sky's scale"}
       sunsky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sun and sky; a constant environment (the sun is lost)"}
       sun: {converter: fallback.sun_to_directional, reason: "pbrt-v4 has no sun model; a distant light along the sun direction"}

@@ -49,7 +49,7 @@ def fresh_cache():
 
 def test_latlong_becomes_an_equal_area_exr_with_the_figures(tmp_path):
     src = write(tmp_path / "sky.exr", sky())
-    e, detail = fb("envmap_to_equal_area")(envmap(src), {"options": {}})
+    e, detail, _ = fb("envmap_to_equal_area")(envmap(src), {"options": {}})
     out = images.read_image(e["params"]["filename"]["file"])
     r = ea.default_equal_area_resolution(H, W)
     assert e["params"]["mapping"] == "equal_area" and e["params"]["scale"] == 2.0 and e["id"] == "env"
@@ -62,7 +62,7 @@ def test_latlong_becomes_an_equal_area_exr_with_the_figures(tmp_path):
 
 def test_options_set_resolution_and_supersampling(tmp_path):
     src = write(tmp_path / "sky.exr", sky())
-    e, detail = fb("envmap_to_equal_area")(envmap(src), {"options": {"envmap_resolution": W, "envmap_supersample": 2}})
+    e, detail, _ = fb("envmap_to_equal_area")(envmap(src), {"options": {"envmap_resolution": W, "envmap_supersample": 2}})
     assert images.read_image(e["params"]["filename"]["file"]).pixels.shape == (W, W, 3)
     assert "2x2 samples" in detail and e["params"]["filename"]["file"].endswith(f"sky-equal_area-{W}.exr")
     with pytest.raises(ConversionError, match="envmap_supersample"):
@@ -72,7 +72,7 @@ def test_options_set_resolution_and_supersampling(tmp_path):
 def test_equal_area_becomes_a_2_to_1_latlong(tmp_path):
     square = ea.latlong_to_equal_area(sky())
     src = write(tmp_path / "v4sky.exr", square)
-    e, detail = fb("envmap_to_latlong")(envmap(src, mapping="equal_area"), {"options": {}})
+    e, detail, _ = fb("envmap_to_latlong")(envmap(src, mapping="equal_area"), {"options": {}})
     out = images.read_image(e["params"]["filename"]["file"]).pixels
     assert e["params"]["mapping"] == "latlong" and out.shape == (H, W, 3)
     assert "equal-area ->" in detail
@@ -81,12 +81,12 @@ def test_equal_area_becomes_a_2_to_1_latlong(tmp_path):
 
 def test_output_is_deterministic(tmp_path):
     src = write(tmp_path / "sky.exr", sky())
-    e1, d1 = fb("envmap_to_equal_area")(envmap(src), {"options": {}})
+    e1, d1, _ = fb("envmap_to_equal_area")(envmap(src), {"options": {}})
     first = open(e1["params"]["filename"]["file"], "rb").read()
     envmap_mapping._DONE.clear()
     envmap_mapping._NAMES.clear()
     os.remove(e1["params"]["filename"]["file"])
-    e2, d2 = fb("envmap_to_equal_area")(envmap(src), {"options": {}})
+    e2, d2, _ = fb("envmap_to_equal_area")(envmap(src), {"options": {}})
     assert e2["params"]["filename"] == e1["params"]["filename"] and d1 == d2
     assert open(e2["params"]["filename"]["file"], "rb").read() == first
 
@@ -182,8 +182,8 @@ def test_cli_takes_the_envmap_options(tmp_path, capsys):
 def test_grey_and_rgba_maps_become_rgb_as_pbrt_v4_requires(tmp_path):
     """pbrt-v4 lights.cpp: an ImageInfiniteLight image without R, G, B channels is fatal."""
     grey = write(tmp_path / "grey.exr", sky()[:, :, :1])
-    e, detail = fb("envmap_to_equal_area")(envmap(grey), {"options": {}})
+    e, detail, _ = fb("envmap_to_equal_area")(envmap(grey), {"options": {}})
     assert images.read_image(e["params"]["filename"]["file"]).pixels.shape[2] == 3 and "grey copied" in detail
     rgba = write(tmp_path / "rgba.exr", np.concatenate([sky(), np.ones((H, W, 1), np.float32)], axis=2))
-    e, detail = fb("envmap_to_equal_area")(envmap(rgba), {"options": {}})
+    e, detail, _ = fb("envmap_to_equal_area")(envmap(rgba), {"options": {}})
     assert images.read_image(e["params"]["filename"]["file"]).pixels.shape[2] == 3 and "alpha dropped" in detail

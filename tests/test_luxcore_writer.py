@@ -198,11 +198,20 @@ def test_light_units_render_as_in_mitsuba3(tmp_path):
 
 
 @needs_luxcore
-@pytest.mark.parametrize("sample", ["cornell-box.xml"])
+@pytest.mark.parametrize("sample", ["cornell-box.xml", "cornell-box.pbrt"])
 def test_sample_cornell_box_renders_alike_in_luxcore_and_mitsuba3(sample, tmp_path):
     """The sample Cornell box, written by us for LuxCore and for Mitsuba 3 at the same 48x48 film,
     rendered by each renderer: the red and green walls land on the same pixels (centroid within 2 px)
-    and the mean of each of 16 tiles agrees within 5%."""
+    and the mean of each of 16 tiles, without the image's outermost ring of pixels, agrees within 5%.
+
+    The ring is left out because the two renderers filter it differently, and no parameter converts that
+    (rules/luxcore.yaml, filter): LuxCore importance-samples the pixel filter around each pixel centre, so
+    a border pixel averages rays up to the filter width (here a gaussian of width 2) beyond the frame,
+    while Mitsuba 3 samples inside the film only. Measured at 1024 spp: the ring is 16.7% (xml) and 16.3%
+    (pbrt) darker in LuxCore, which made the corner tiles -2% to -5.9% with the ring in them; the inner
+    tiles agree within 3.2% and 2.4%; the same scenes with a box filter of width 0.5 agree on the ring
+    within 0.8%. Pixel offsets, the depth convention and the light's sidedness were ruled out: the inner
+    tiles agree and the box-filter ring does too."""
     mi = pytest.importorskip("mitsuba")
     mi.set_variant("scalar_rgb")
     size = 48
@@ -225,11 +234,20 @@ def test_sample_cornell_box_renders_alike_in_luxcore_and_mitsuba3(sample, tmp_pa
         dx, dy = cl[name][0] - cm[name][0], cl[name][1] - cm[name][1]
         print(f"  {name:5s} {cm[name]} / {cl[name]}  offset ({dx:+.2f}, {dy:+.2f}) px")
         assert abs(dx) <= 2 and abs(dy) <= 2
+    inner = np.zeros((size, size), dtype=bool)
+    inner[1:-1, 1:-1] = True
     t = size // 4
-    tiles = [(img[y:y + t, x:x + t].mean() - ref[y:y + t, x:x + t].mean()) / ref[y:y + t, x:x + t].mean()
-             for y in range(0, size, t) for x in range(0, size, t)]
-    print("  tile differences (LuxCore - Mitsuba) / Mitsuba: " + " ".join(f"{d:+.1%}" for d in tiles))
+    tiles = []
+    for y in range(0, size, t):
+        for x in range(0, size, t):
+            m = inner[y:y + t, x:x + t]
+            a, b = ref[y:y + t, x:x + t][m].mean(), img[y:y + t, x:x + t][m].mean()
+            tiles.append((b - a) / a)
+    ring = img[~inner].mean() / ref[~inner].mean() - 1
+    print("  tile differences without the ring (LuxCore - Mitsuba) / Mitsuba: " + " ".join(f"{d:+.1%}" for d in tiles))
+    print(f"  the outermost ring of pixels: {ring:+.1%} (the filters' border handling differs)")
     assert max(abs(d) for d in tiles) < 0.05
+    assert -0.30 < ring < -0.05  # the documented renderer difference; a change here invalidates the docstring
 
 
 @pytest.mark.parametrize("fmt, side_files", [("luxcore", ["box.scn"]),

@@ -20,7 +20,8 @@ import transpiler
 def test_the_sample_gets_depth_for_its_glass_and_keeps_the_film_aspect():
     s = choose(transpiler.load(SCENES / "cornell-box.xml").tree, width=80)
     # diffuse walls 5, + 4 for the smooth glass sphere; the gold is rough, so no conductor chain
-    assert (s.width, s.height, s.integrator, s.max_bounces, s.spp, s.seeds) == (80, 80, "path", 9, 64, 4)
+    # 4 x 32 samples per pixel for the caustics under the glass sphere, 8 seeds per side
+    assert (s.width, s.height, s.integrator, s.max_bounces, s.spp, s.seeds) == (80, 80, "path", 9, 128, 8)
     assert any("dielectric" in r for r in s.reasons)
 
 
@@ -29,7 +30,7 @@ def test_a_diffuse_scene_renders_with_the_base_depth_and_a_wide_film_keeps_its_r
                               '<integer name="height" value="100"/></film></sensor>'
                               '<shape type="sphere"><bsdf type="diffuse"/></shape>')
     s = choose(scene.tree)
-    assert (s.width, s.height, s.integrator, s.max_bounces) == (64, 21, "path", 5)
+    assert (s.width, s.height, s.integrator, s.max_bounces, s.spp) == (64, 21, "path", 5, 32)
     assert choose(scene.tree, width=30, height=7).height == 7
 
 
@@ -39,6 +40,7 @@ def test_media_ask_for_volumetric_transport_and_mirrors_for_more_depth(tmp_path)
     s = choose(scene.tree)
     assert s.integrator == "volpath"
     assert s.max_bounces == 5 + 2 + 4  # base, a smooth conductor (the mirror), media
+    assert s.spp == 64
 
 
 def test_an_unused_medium_does_not_switch_to_volumetric_transport(tmp_path):

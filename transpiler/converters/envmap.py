@@ -32,3 +32,60 @@ def pbrt_to_canonical(light_to_world: Any) -> np.ndarray:
 def canonical_to_pbrt(to_world: Any) -> np.ndarray:
     """Canonical envmap to_world to pbrt lat-long light-to-world = T @ R^-1 (pbrt.md 7.4, mitsuba.md 6, VERIFIED.md)."""
     return as_matrix4(to_world, "environment to_world") @ R_MITSUBA_FROM_PBRT
+
+
+# -- the map's gamma (docs/canonical.md 9) --------------------------------------------------
+# LuxCore's infinite light reads the map as gain x texel^gamma, default gamma 2.2, on every format
+# (src/slg/imagemap/imagemap.h, lux.md pitfall 5); LuxRender 1.x's as texel^gamma, default 1
+# (lights/infinite.cpp: createMIPMap(..., gamma)). Canonical `gamma` g says the same: radiance =
+# scale x t^g, t the stored texel (integer formats as code value / max). It is absent when the
+# renderer's ordinary decoding gives the same: a float image at gamma 1.
+
+
+def _is_float_image(f: Any) -> bool:
+    from .. import images
+
+    name = f.get("file", "") if isinstance(f, dict) else str(f)
+    try:
+        return images.image_format(name) in images.FLOAT_FORMATS
+    except images.ImageError:
+        return False
+
+
+@converter("envmap.file_gamma_in", inverse="envmap.file_gamma_out")
+def file_gamma_in(f: Any, gamma: Any = None) -> tuple:
+    """An environment map's file and its power-law gamma -> (filename, canonical gamma); the gamma is
+    None (no canonical value) for a float image at gamma 1, which every renderer reads the same."""
+    if gamma is None or isinstance(gamma, (dict, str)):
+        return f, None
+    g = float(np.asarray(gamma, dtype=float).reshape(-1)[0])
+    if not g > 0 or not np.isfinite(g):
+        raise ValueError(f"an environment map gamma must be a positive number, not {gamma!r}")
+    return f, (None if abs(g - 1.0) < 1e-9 and _is_float_image(f) else g)
+
+
+@converter("envmap.file_gamma_out", inverse="envmap.file_gamma_in")
+def file_gamma_out(f: Any, *_: Any) -> Any:
+    """The environment map file as it is (its gamma is written by envmap.gamma_of_file)."""
+    return f
+
+
+@converter("envmap.gamma_consumed", inverse="envmap.gamma_of_file")
+def gamma_consumed(g: Any, *_: Any) -> Any:
+    """Import side of a native gamma that envmap.file_gamma_in reads with the file."""
+    return g
+
+
+@converter("envmap.gamma_of_file", inverse="envmap.gamma_consumed")
+def gamma_of_file(f: Any, *rest: Any) -> Any:
+    """The power-law gamma to write for an environment map: the canonical `gamma` (the last argument)
+    when set, else what reads the file as the canonical map does: 1 for a float image, 2.2 for an
+    8-bit one (approximated: the canonical reading of an 8-bit map is the sRGB curve)."""
+    from . import Approx
+
+    g = rest[-1] if rest else None
+    if g is not None:
+        return float(g)
+    if _is_float_image(f):
+        return 1.0
+    return Approx(2.2, "the sRGB curve of an 8-bit environment map is written as gamma 2.2 (a pure power law)")

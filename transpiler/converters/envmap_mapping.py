@@ -10,6 +10,10 @@ transform is not touched: pbrt-v3's lat-long and pbrt-v4's equal-area map use th
 same light space (transpiler/equal_area.py; pbrt.md 7.4; VERIFIED.md
 "Environment map"), and the canonical frame relates to both by the same matrix.
 
+A map with a canonical `gamma` (LuxCore's and LuxRender 1.x's power law, radiance = texel^gamma) goes
+through the same fallbacks for targets that cannot state a gamma (export_when `not has_gamma`): its
+texels are raised to the gamma, before any resampling, and the result has no gamma.
+
 The resampled map is written as a float32 RGB EXR into the generated-assets folder
 (meshes.generated_dir(), copied into OUTDIR by assets.collect), named by the
 source's name, the new mapping and resolution; the conversion is deterministic, so
@@ -72,12 +76,15 @@ def _name(src: Path, target: str, size: str, key: tuple) -> str:
     return name
 
 
-def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str]:
+def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str, bool]:
+    """The envmap as a float EXR in the `target` mapping with its `gamma` applied (t^gamma, docs/canonical.md
+    9): resampled when the mapping differs, linearised when the map has a gamma, both in one pass."""
     params = e.get("params") or {}
     mapping = params.get("mapping", "latlong")
+    gamma = params.get("gamma")
     if mapping not in MAPPINGS:
         raise ConversionError(f"envmap mapping {mapping!r} is not one of {', '.join(MAPPINGS)}", _loc(e))
-    if mapping == target:
+    if mapping == target and gamma is None:
         raise ConversionError(f"envmap is already {_LABEL[target]}, yet the target's rule does not take it", _loc(e))
     f = params.get("filename")
     if not isinstance(f, dict) or "file" not in f:
@@ -89,7 +96,9 @@ def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str]:
     resolution = _option_int(options, "envmap_resolution", None)
     supersample = _option_int(options, "envmap_supersample", equal_area.DEFAULT_SUPERSAMPLE)
     st = src.stat()
-    key = (str(src.resolve()), st.st_mtime_ns, st.st_size, target, resolution, supersample)
+    resample = mapping != target
+    key = (str(src.resolve()), st.st_mtime_ns, st.st_size, target, resolution if resample else None,
+           supersample if resample else None, gamma)
     done = _DONE.get(key)
     if done is None or not done[0].is_file():
         try:
@@ -100,48 +109,65 @@ def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str]:
         px, notes = _rgb(image.pixels)
         bad = int(np.count_nonzero(~np.isfinite(px)))
         if bad:
+            px = np.where(np.isfinite(px), px, 0.0)
             notes.append(f"{bad} non-finite values set to 0")
-        if image.encoding == "srgb":
+        steps = []
+        if gamma is not None:
+            g = float(gamma)
+            neg = int(np.count_nonzero(px < 0))
+            px = np.maximum(px.astype(np.float64), 0.0) ** g
+            steps.append(f"gamma {g:g} applied (texel^{g:g}{', stored values / ' + str(2 ** image.bit_depth - 1) if image.encoding == 'srgb' else ''})")
+            if neg:
+                notes.append(f"{neg} negative values set to 0 before the gamma")
+        elif image.encoding == "srgb":
             notes.append(f"{image.bit_depth}-bit values resampled as stored (value/{2 ** image.bit_depth - 1}, not linearised)")
         h, w = px.shape[:2]
         try:
-            if target == "equal_area":
+            if not resample:
+                out_px, size = px.astype(np.float32), f"{w}x{h}"
+            elif target == "equal_area":
                 r = equal_area.resample_latlong_to_equal_area(px, resolution, supersample)
-                size = f"{r.image.shape[0]}"
-                what = f"{w}x{h} lat-long -> {size}x{size} equal-area"
+                out_px, size = r.image, f"{r.image.shape[0]}"
+                steps.append(f"{w}x{h} lat-long -> {size}x{size} equal-area")
             else:
-                width = resolution
-                r = equal_area.resample_equal_area_to_latlong(px, width, None, supersample)
-                size = f"{r.image.shape[1]}x{r.image.shape[0]}"
-                what = f"{w}x{h} equal-area -> {size} lat-long"
+                r = equal_area.resample_equal_area_to_latlong(px, resolution, None, supersample)
+                out_px, size = r.image, f"{r.image.shape[1]}x{r.image.shape[0]}"
+                steps.append(f"{w}x{h} equal-area -> {size} lat-long")
         except ValueError as exc:
             raise ConversionError(f"environment map {src}: {exc}", _loc(e)) from None
-        out = meshes.generated_dir() / "envmaps" / _name(src, target, size, key)
+        label = target if gamma is None else (f"{target}-g{float(gamma):g}" if resample else f"linear-g{float(gamma):g}")
+        out = meshes.generated_dir() / "envmaps" / _name(src, label, size, key)
         out.parent.mkdir(parents=True, exist_ok=True)
-        images.write_image(images.Image(r.image, "linear", 32, "exr"), out)
-        factors = ", ".join(f"{x:.6g}" for x in r.factor)
-        detail = (f"{what}, {supersample}x{supersample} samples per texel, total radiance "
-                  f"{r.change_percent:+.4f}% (renormalised by x{factors}; {r.raw_change_percent:+.4f}% before)")
+        images.write_image(images.Image(np.asarray(out_px, dtype=np.float32), "linear", 32, "exr"), out)
+        detail = ", ".join(steps)
+        if resample:
+            factors = ", ".join(f"{x:.6g}" for x in r.factor)
+            detail += (f", {supersample}x{supersample} samples per texel, total radiance "
+                       f"{r.change_percent:+.4f}% (renormalised by x{factors}; {r.raw_change_percent:+.4f}% before)")
+        detail += f"; written as float EXR {out.name}"
         if notes:
             detail += "; " + "; ".join(notes)
         done = (out, detail)
         _DONE[key] = done
     out, detail = done
     new_params = dict(params)
+    new_params.pop("gamma", None)
     new_params["filename"] = {"file": str(out)}
     new_params["mapping"] = target
     e = dict(e)
     e["params"] = new_params
-    return e, detail
+    return e, detail, not resample  # raising texels to a power into a float image is exact; resampling is not
 
 
 @converter("fallback.envmap_to_equal_area")
-def envmap_to_equal_area(e: dict, scene: dict) -> tuple[dict, str]:
-    """A lat-long envmap -> pbrt-v4's square equal-area map, resampled (equal_area.py), same light transform."""
+def envmap_to_equal_area(e: dict, scene: dict) -> tuple[dict, str, bool]:
+    """A lat-long envmap -> pbrt-v4's square equal-area map, resampled (equal_area.py), same light transform;
+    a map with a gamma is linearised too."""
     return _remap(e, scene, "equal_area")
 
 
 @converter("fallback.envmap_to_latlong")
-def envmap_to_latlong(e: dict, scene: dict) -> tuple[dict, str]:
-    """An equal-area envmap -> a 2:1 lat-long map, resampled (equal_area.py), same light transform."""
+def envmap_to_latlong(e: dict, scene: dict) -> tuple[dict, str, bool]:
+    """An equal-area envmap -> a 2:1 lat-long map, resampled (equal_area.py), same light transform; a map with
+    a gamma (a lat-long one too) is linearised into a float EXR (texel^gamma)."""
     return _remap(e, scene, "latlong")

@@ -502,7 +502,6 @@ def conductor_rgb_k(v: Any, *_: Any) -> Any:
 
 
 # -- textures -----------------------------------------------------------------------------------
-_LINEAR = (".exr", ".hdr", ".pfm")
 
 
 @converter("luxcore.gamma", inverse="luxcore.gamma_out")
@@ -517,38 +516,6 @@ def gamma_out(g: Any, *_: Any) -> Any:
     if isinstance(g, str):
         return Approx(2.2, "LuxCore's gamma is a pure power law; the sRGB curve is written as gamma 2.2")
     return float(g)
-
-
-@converter("luxcore.env_file", inverse="luxcore.env_file_out")
-def env_file(f: Any, g: Any = None) -> Any:
-    """infinite `file`: LuxCore applies gamma (default 2.2) to the map, also to HDR files (lux.md 6.7, pitfall 5);
-    the canonical environment map is linear radiance, so a gamma other than 1 is not kept."""
-    name = str(f.get("file", "")) if isinstance(f, dict) else str(f)
-    g = 2.2 if g is None else float(g)
-    linear_file = Path(name).suffix.lower() in _LINEAR
-    expected = 1.0 if linear_file else 2.2
-    if abs(g - expected) > 1e-6:
-        return Approx(f, f"LuxCore applies gamma {g} to this map; the canonical map is read without it")
-    return f
-
-
-@converter("luxcore.env_file_out", inverse="luxcore.env_file")
-def env_file_out(f: Any, *_: Any) -> Any:
-    """The environment map file as it is."""
-    return f
-
-
-@converter("luxcore.file_gamma", inverse="luxcore.gamma_of_file")
-def file_gamma(g: Any, *_: Any) -> Any:
-    """Import side of an environment map's gamma: read by luxcore.env_file."""
-    return g
-
-
-@converter("luxcore.gamma_of_file", inverse="luxcore.file_gamma")
-def gamma_of_file(f: Any, *_: Any) -> float:
-    """The gamma that reads a map as linear radiance: 1 for EXR/HDR/PFM, 2.2 for 8-bit images."""
-    name = str(f.get("file", "")) if isinstance(f, dict) else str(f)
-    return 1.0 if Path(name).suffix.lower() in _LINEAR else 2.2
 
 
 @converter("luxcore.pair", inverse="luxcore.pair_scale")

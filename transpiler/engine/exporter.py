@@ -211,15 +211,17 @@ class Exporter:
                 self.report.add("export", canonical.describe(e), "dropped", reason=f"{exc.message}; {e['class']} dropped",
                                 source=e.get("loc"))
                 return e, None
-            # A fallback may say what it did in figures (a tessellation's deviation): (element, detail).
-            new, detail = result if isinstance(result, tuple) else (result, None)
+            # A fallback may say what it did in figures (a tessellation's deviation): (element, detail), and
+            # whether this time it was exact: (element, detail, exact) (an environment map only linearised).
+            new, detail = result[:2] if isinstance(result, tuple) else (result, None)
+            exact = result[2] if isinstance(result, tuple) and len(result) > 2 else fb.get("exact")
             extra = f"; {detail}" if detail else ""
             if new is None:  # merged into another element (a sun into the sky of the same sunsky)
                 self.report.add("export", before, "approximated", converter=conv.name,
                                 reason=f"{fb['reason']} (merged{extra})", source=e.get("loc"))
                 return e, None
             e = new
-            self.report.add("export", before, "converted" if fb.get("exact") else "approximated", converter=conv.name,
+            self.report.add("export", before, "converted" if exact else "approximated", converter=conv.name,
                             reason=f"{fb['reason']} (now {e['type']}{extra})", source=e.get("loc"))
         self.report.add("export", canonical.describe(e), "dropped",
                         reason=f"{self.table.format} has no {cls} of this kind and no fallback for it",

@@ -202,11 +202,14 @@ class Importer:
                 status, reason = "approximated", areason
             elif status == "exact":
                 status = "converted"
+        # A converter's None is no canonical value: the native one is what the canonical default means
+        # (an environment map's gamma 1 on a float image).
         if isinstance(cname, list):
             parts = list(value) if isinstance(value, (tuple, list)) and len(value) == len(cname) and "converter" in prule else [value] * len(cname)
             for cn, v in zip(cname, parts):
-                e["params"][cn] = plain(v)
-        else:
+                if v is not None or "converter" not in prule:
+                    e["params"][cn] = plain(v)
+        elif value is not None or "converter" not in prule:
             e["params"][cname] = plain(value)
         if explicit:
             self.report.add("import", what, status, param=pname, converter=conv_name, reason=reason, source=source)

@@ -120,11 +120,20 @@ def verify(input: str | Path, to: str, outdir: str | Path, *, from_format: str |
     t = time.monotonic()
     cmp = compare(src, conv, tiles=tiles, tolerance=tolerance)
     png = outdir / "verify.png"
-    write_comparison_png(png, src.mean(axis=0), conv.mean(axis=0))
+    write_comparison_png(png, _mean(src), _mean(conv))
     times["compare"] = time.monotonic() - t
     result.comparison, result.verdict, result.reason, result.picture = cmp, cmp.verdict, cmp.reason, str(png)
     _write_json(outdir, result, times, t_start)
     return result
+
+
+def _mean(images: Any) -> Any:
+    """Per-pixel mean of K renders, skipping a render's non-finite samples (the picture stays finite)."""
+    import numpy as np
+
+    a = np.where(np.isfinite(images), images, np.nan)
+    with np.errstate(all="ignore"):
+        return np.nan_to_num(np.nanmean(a, axis=0), nan=0.0)
 
 
 def _rmdir(path: Path) -> None:
@@ -183,8 +192,8 @@ def table(results: list[VerifyResult]) -> str:
     rows = [("scene", "from -> to", "verdict", "worst tile", "rel diff", "relMSE", "time s")]
     for r in results:
         c = r.comparison
-        worst = f"({c.worst_tile.row},{c.worst_tile.col})" if c is not None else "-"
-        rel = f"{c.worst_tile.rel_diff:+.2%}" if c is not None else "-"
+        worst = f"({c.worst_tile.row},{c.worst_tile.col}) {c.worst_tile.quantity}" if c is not None else "-"
+        rel = f"{c.worst_tile.diff(c.worst_tile.quantity)[0]:+.2%}" if c is not None else "-"
         relmse = f"{c.relmse:.4f}" if c is not None else "-"
         rows.append((r.scene, f"{r.source_format or '?'} -> {r.target}", r.verdict, worst, rel, relmse,
                      f"{r.times.get('total', 0.0):.1f}"))

@@ -21,8 +21,13 @@ SPECULAR_EXTRA = {"dielectric": 4, "thindielectric": 2, "conductor": 2}
 MEDIA_EXTRA = 4
 MAX_BOUNCES = 16
 DEFAULT_WIDTH = 64
-DEFAULT_SPP = 64
-DEFAULT_SEEDS = 4
+#: Samples per pixel of each render for diffuse and glossy transport; the verdict's power comes from the
+#: seeds: 8 renders per side give Welch's test about 14 degrees of freedom (compare.py), where 4 give 6.
+DEFAULT_SPP = 32
+DEFAULT_SEEDS = 8
+#: More samples where paths are noisy: light reaching diffuse surfaces through smooth glass (caustics) and
+#: scattering in media converge far slower than direct light, so their tiles would stay inconclusive.
+SPP_FACTOR = {"dielectric": 4, "media": 2}
 #: Material types whose lobes are perfectly specular when their roughness is zero (canonical section 6.3).
 _SPECULAR_WHEN_SMOOTH = {"dielectric", "thindielectric", "conductor"}
 #: Wrappers whose inner BSDFs carry the appearance.
@@ -117,5 +122,11 @@ def choose(tree: dict[str, Any], *, width: int | None = None, height: int | None
         reasons.append(f"volumetric path tracing and +{MEDIA_EXTRA} bounces: the scene has participating media")
     bounces = min(bounces, MAX_BOUNCES)
     reasons.insert(1, f"{bounces} bounces ({BASE_BOUNCES} for diffuse and glossy transport)")
-    return RenderSettings(width=w, height=height, spp=spp or DEFAULT_SPP, seeds=seeds or DEFAULT_SEEDS,
+    if spp is None:
+        spp = DEFAULT_SPP
+        for what, factor in SPP_FACTOR.items():
+            if what in kinds or (what == "media" and media):
+                spp *= factor
+                reasons.append(f"x{factor} samples per pixel for {'smooth glass (caustics)' if what != 'media' else 'media'}")
+    return RenderSettings(width=w, height=height, spp=spp, seeds=seeds or DEFAULT_SEEDS,
                           integrator="volpath" if media else "path", max_bounces=bounces, reasons=reasons)
