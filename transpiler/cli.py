@@ -172,7 +172,7 @@ def _verify(args: argparse.Namespace) -> int:
     except Exception as exc:  # a bug: still one line, never a traceback
         print(f"transpiler: internal error verifying {args.input}: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 1
-    print(f"{result.verdict}: {result.reason}")
+    print(result.reason if result.reason.startswith(result.verdict) else f"{result.verdict}: {result.reason}")
     c = result.comparison
     if c is not None:
         print(f"  mean RGB source {_rgb(c.mean_source)}, converted {_rgb(c.mean_converted)}; relMSE {c.relmse:.5f}; "

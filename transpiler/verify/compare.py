@@ -53,9 +53,11 @@ Tiles (confidence intervals)
     The image is cut into ``tiles[0]`` rows x ``tiles[1]`` columns, edges at ``i * H // rows`` (sizes may
     differ by one pixel). For each render, tile and quantity the mean over the tile's pixels; since the renders
     are independent, the spread of these K means across seeds estimates the noise of their average. The
-    relative difference is ``C/S - 1`` (C, S the averages of the converted and source tile means); a tile
-    whose source mean is below 1% of the image mean (`DARK_FRACTION`) is measured against the image mean
-    instead, ``(C - S) / image mean``, so black tiles do not explode. The noise of C and S is Welch's: the
+    relative difference is ``C/S - 1`` (C, S the averages of the converted and source tile means); a quantity
+    whose source mean is below its floor is measured against the floor instead, ``(C - S) / floor``, so black
+    tiles do not explode: the floor is 10% of the image mean (`TILE_DARK_FRACTION`), and for a colour channel
+    also the tile's luminance, so a channel that carries little of what is seen (the blue of a red wall) is
+    judged by what its change does to the tile, while a red/green swap still differs by far more than that. The noise of C and S is Welch's: the
     sample variances of the per-render tile means over K_c and K_s, degrees of freedom by Welch-Satterthwaite
     (on v_C and r^2 v_S for a ratio, r = C/S). The interval of a difference against the image mean is Welch's,
     ``rel +- t se``; that of a ratio is Fieller's (Fieller 1954, JRSS B 16:175): the rho with
@@ -63,15 +65,17 @@ Tiles (confidence intervals)
     noisy -- one firefly dominating a source tile in one render makes S no longer significantly above zero and
     the interval unbounded (inconclusive) instead of a narrow interval around -100%. Two intervals are formed:
 
-    - the interval at level 1 - alpha (`ci_low`, `ci_high`, `channel_ci_*`), with t = t(1 - alpha/2, df);
+    - the equivalence interval at level 1 - 2 x equivalence_alpha (`ci_low`, `ci_high`, `channel_ci_*`; 90% at
+      the default 0.05), with t = t(1 - equivalence_alpha, df);
     - the simultaneous interval at level 1 - alpha over all m = 4 x tiles intervals, by Bonferroni
       (`sim_ci_low`, `sim_ci_high`, `channel_sim_ci_*`), with t = t(1 - alpha/(2m), df).
 
 Verdict (equivalence testing)
-    A tile PASSES when, for all four quantities, its 1 - alpha interval lies strictly inside
+    A tile PASSES when, for all four quantities, its equivalence interval lies strictly inside
     [-tolerance, +tolerance]: two one-sided tests (Schuirmann 1987, J. Pharmacokin. Biopharm. 15:657), each at
-    level alpha/2. The image-wide pass is an intersection-union test -- every tile must pass -- which is a
-    level-alpha test without any multiplicity correction (Berger 1982, Technometrics 24:295; Berger & Hsu 1996,
+    level equivalence_alpha (0.05, the convention of equivalence testing, i.e. the 90% interval). The
+    image-wide pass is an intersection-union test -- every tile must pass -- which is a level-equivalence_alpha
+    test without any multiplicity correction (Berger 1982, Technometrics 24:295; Berger & Hsu 1996,
     Stat. Sci. 11:283), so pass needs no more samples as tiles are added.
     A tile FAILS when, for some quantity, its *simultaneous* interval lies entirely outside the tolerance band.
     "Some tile differs" is a union over the tiles and needs the family-wise correction: with plain 1 - alpha
@@ -114,6 +118,12 @@ RELMSE_EPS = 1e-2
 #: A tile (or pixel) whose source mean is below this fraction of the image mean is measured against the image
 #: mean; it is also the absolute part of the pixel test's margin.
 DARK_FRACTION = 0.01
+#: A tile quantity darker than this fraction of the image mean is judged against that fraction of the image
+#: mean: a 5% error in a tile a tenth as bright as the image is half a percent of the image's light, and such
+#: tiles are the noisiest (a dark corner would otherwise stay inconclusive at any affordable sample count).
+TILE_DARK_FRACTION = 0.1
+#: Level of each one-sided test of a tile's equivalence (pass); fails and pixels use `alpha` (0.01).
+EQUIVALENCE_ALPHA = 0.05
 #: Default largest fraction of significant pixels (and of non-finite samples) that does not fail a conversion.
 MAX_SIGNIFICANT_FRACTION = 0.01
 
@@ -131,7 +141,7 @@ class Tile:
     source_mean: list[float]  # RGB, mean over the tile and the renders
     converted_mean: list[float]
     rel_diff: float  # of luminance
-    ci_low: float  # its interval at level 1 - alpha
+    ci_low: float  # its equivalence interval, level 1 - 2 equivalence_alpha
     ci_high: float
     verdict: str  # 'pass' | 'fail' | 'inconclusive'
     sim_ci_low: float = math.nan  # simultaneous interval (Bonferroni over all tiles and quantities)
@@ -343,8 +353,12 @@ def _tile_stats(s: np.ndarray, c: np.ndarray, ref: np.ndarray) -> _TileStats:
     ks, kc = s.shape[0], c.shape[0]
     sm, cm = s.mean(axis=0), c.mean(axis=0)
     vs, vc = s.var(axis=0, ddof=1) / ks, c.var(axis=0, ddof=1) / kc
-    ratio = sm >= DARK_FRACTION * ref
-    denom = np.where(ratio, sm, ref)
+    # The scale a difference is judged on: the quantity's own mean, but no less than the tile's luminance
+    # for a colour channel (a 3% change of a channel holding a seventh of the tile's luminance is a 0.4%
+    # change of what is seen) and no less than TILE_DARK_FRACTION of the image mean for any quantity.
+    scale = np.maximum(np.array([0.0, sm[0], sm[0], sm[0]]), TILE_DARK_FRACTION * ref)
+    ratio = sm >= scale
+    denom = np.where(ratio, sm, scale)
     r = np.where(ratio, cm / denom, 1.0)
     df = _welch_df(vc, r * r * vs, np.full(4, kc - 1), np.full(4, ks - 1))
     return _TileStats(sm, cm, vs, vc, ratio, denom, df)
@@ -360,7 +374,8 @@ def _verdict_of(lo: np.ndarray, hi: np.ndarray, slo: np.ndarray, shi: np.ndarray
 
 
 def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int] = (4, 4), tolerance: float = 0.05,
-            alpha: float = 0.01, max_significant_fraction: float = MAX_SIGNIFICANT_FRACTION) -> Comparison:
+            alpha: float = 0.01, equivalence_alpha: float = EQUIVALENCE_ALPHA,
+            max_significant_fraction: float = MAX_SIGNIFICANT_FRACTION) -> Comparison:
     """Compare K_s source renders with K_c converted renders, each (K, H, W, 3) linear RGB (module docstring)."""
     from scipy.stats import t as student
 
@@ -372,7 +387,8 @@ def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int]
     h, w = src.shape[1:3]
     if not (1 <= rows <= h and 1 <= cols <= w):
         raise ValueError(f"tiles {rows} x {cols} do not fit a {w} x {h} image")
-    if not (0.0 < alpha < 1.0) or not (tolerance >= 0.0) or not (0.0 <= max_significant_fraction <= 1.0):
+    if not (0.0 < alpha < 1.0) or not (0.0 < equivalence_alpha < 0.5) or not (tolerance >= 0.0) \
+            or not (0.0 <= max_significant_fraction <= 1.0):
         raise ValueError(f"need 0 < alpha < 1, tolerance >= 0, 0 <= max_significant_fraction <= 1; got alpha={alpha},"
                          f" tolerance={tolerance}, max_significant_fraction={max_significant_fraction}")
     s, c = _side(src, "source"), _side(conv, "converted")
@@ -418,7 +434,7 @@ def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int]
     for i, j, npx, st, sm, cm in raw:
         if st is not None:
             rel = st.rel
-            lo, hi = st.interval(student.ppf(1 - alpha / 2, st.df))
+            lo, hi = st.interval(student.ppf(1 - equivalence_alpha, st.df))
             slo, shi = st.interval(student.ppf(1 - alpha / (2 * m), st.df))
             verdict, fails = _verdict_of(lo, hi, slo, shi, tolerance)
             pick = np.where(fails, np.abs(rel), -1.0) if fails.any() else np.abs(rel)
