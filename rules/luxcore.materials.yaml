@@ -48,9 +48,41 @@ classes:
                    note: "LuxCore's spectral presets reduced to RGB as pyluxcore prints them (lux.md 7)"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
-          fresnel: {drop: "fresnel textures are not converted; the preset is used"}
+          fresnel: {drop: "LuxCore uses the preset when both are given (parsematerials.cpp); the fresnel texture is not read"}
+          name: {drop: "LuxCore reads `preset` before the legacy `name` (parsematerials.cpp)"}
         fixed:
           distribution: {value: ggx}
+      - native: metal2
+        canonical: conductor
+        wrap: [twosided]
+        when: "has_name"
+        export: false
+        note: "`name` is the legacy spelling of `preset` (src/slg/scene/parsematerials.cpp)"
+        params:
+          name: {canonical: [eta, k], type: string, converter: luxcore.metal_preset}
+          uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
+          vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
+          fresnel: {drop: "LuxCore uses the preset when both are given (parsematerials.cpp); the fresnel texture is not read"}
+        fixed:
+          distribution: {value: ggx}
+      - native: metal2
+        canonical: conductor
+        wrap: [twosided]
+        when: "has_fresnel"
+        export_when: "not is_texture(eta) and not is_texture(k)"
+        note: "the fresnel texture's complex IOR becomes eta and k (converters/lux_fresnel.py: fresnelcolor by LuxCore's
+               n, k approximation of its kr, fresnelconst n k, fresnelpreset as the named spectrum, fresnelsopra /
+               fresnelluxpop files as sampled spectra); export writes fresnelpreset for Al/Ag/Au/Cu named spectra,
+               else fresnelconst (metal2.cpp evaluates both with the same conductor Fresnel)"
+        params:
+          fresnel: {canonical: [eta, k], type: texture, converter: fresnel.luxcore_nk}
+          uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
+          vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
+          n: {drop: "LuxCore uses the fresnel texture when both are given (parsematerials.cpp)"}
+          k: {drop: "LuxCore uses the fresnel texture when both are given (parsematerials.cpp)"}
+        fixed:
+          distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (lux.md 7)"}
+        ignore: {specular_reflectance: "metal2 has no reflectance scale", ext_ior: "metal2 has no exterior IOR"}
       - native: metal2
         canonical: conductor
         wrap: [twosided]
@@ -60,8 +92,6 @@ classes:
           k: {canonical: k, type: spectrum, default: 0.5, converter: luxcore.conductor_k}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
-          fresnel: {drop: "fresnel textures are not converted; metal2's n and k defaults (0.5) are used"}
-          name: {drop: "the legacy preset key is not converted"}
         fixed:
           distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (lux.md 7)"}
         ignore: {specular_reflectance: "metal2 has no reflectance scale", ext_ior: "metal2 has no exterior IOR"}
@@ -261,6 +291,7 @@ classes:
       params: {reflectance: 0.5}
       reason: "this LuxCore material has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
+      layered: {converter: fallback.layered_to_blend, reason: "LuxCore has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
       plastic: {converter: fallback.plastic_to_substrate, reason: "LuxCore has no layered plastic; glossy2 (FresnelBlend) with Ks = F0(IOR) x specular (Bitterli's mapping)"}
       plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's additive plastic via a layered plastic to glossy2"}
       uber: {converter: fallback.uber_to_plastic, reason: "LuxCore has no uber material; its Kd, Ks and eta as glossy2"}

@@ -120,15 +120,108 @@ classes:
           temperature: {canonical: value, type: float, default: 6500, converter: luxcore.blackbody}
           normalize: {drop: "the normalisation flag is not converted"}
       - native: band
-        drop: "band textures have no canonical counterpart"
+        canonical: band
+        note: "a colour ramp over amount in [0, 1] (src/slg/textures/band.cpp); up to 16 offsetN/valueN pairs are read"
+        params:
+          amount: {canonical: amount, type: float_texture, default: 0.5}
+          interpolation: {canonical: [interpolation, offsets, values], type: string, default: linear, converter: luxtex.band_in,
+                          args: [offset0, value0, offset1, value1, offset2, value2, offset3, value3, offset4, value4, offset5, value5, offset6, value6, offset7, value7, offset8, value8, offset9, value9, offset10, value10, offset11, value11, offset12, value12, offset13, value13, offset14, value14, offset15, value15],
+                          note: "offsetN/valueN from N = 0 until an offset is missing (parsetextures.cpp); export writes them back"}
+          offset0: {canonical: ~, type: float}
+          value0: {canonical: ~, type: spectrum}
+          offset1: {canonical: ~, type: float}
+          value1: {canonical: ~, type: spectrum}
+          offset2: {canonical: ~, type: float}
+          value2: {canonical: ~, type: spectrum}
+          offset3: {canonical: ~, type: float}
+          value3: {canonical: ~, type: spectrum}
+          offset4: {canonical: ~, type: float}
+          value4: {canonical: ~, type: spectrum}
+          offset5: {canonical: ~, type: float}
+          value5: {canonical: ~, type: spectrum}
+          offset6: {canonical: ~, type: float}
+          value6: {canonical: ~, type: spectrum}
+          offset7: {canonical: ~, type: float}
+          value7: {canonical: ~, type: spectrum}
+          offset8: {canonical: ~, type: float}
+          value8: {canonical: ~, type: spectrum}
+          offset9: {canonical: ~, type: float}
+          value9: {canonical: ~, type: spectrum}
+          offset10: {canonical: ~, type: float}
+          value10: {canonical: ~, type: spectrum}
+          offset11: {canonical: ~, type: float}
+          value11: {canonical: ~, type: spectrum}
+          offset12: {canonical: ~, type: float}
+          value12: {canonical: ~, type: spectrum}
+          offset13: {canonical: ~, type: float}
+          value13: {canonical: ~, type: spectrum}
+          offset14: {canonical: ~, type: float}
+          value14: {canonical: ~, type: spectrum}
+          offset15: {canonical: ~, type: float}
+          value15: {canonical: ~, type: spectrum}
+      - native: fbm
+        canonical: fbm
+        params: &noise
+          octaves: {canonical: octaves, type: integer, default: 8}
+          roughness: {canonical: roughness, type: float, default: 0.5}
+          mapping.type: &map3 {canonical: mapping, type: string, default: uvmapping3d, converter: luxtex.mapping3d,
+                                note: "3D mappings (parsetextures.cpp CreateTextureMapping3D)"}
+          mapping.transformation: &map3t {canonical: to_world, type: floats, converter: luxtex.texture_to_world,
+                                          note: "world (or uv / local) to texture space; canonical to_world is its inverse"}
+          mapping.uvindex: &uvindex {drop: "extra uv sets are not converted"}
+      - {native: wrinkled, canonical: wrinkled, params: *noise}
+      - native: windy
+        canonical: windy
+        params:
+          mapping.type: *map3
+          mapping.transformation: *map3t
+          mapping.uvindex: *uvindex
+      - native: marble
+        canonical: marble
+        params:
+          octaves: {canonical: octaves, type: integer, default: 8}
+          roughness: {canonical: roughness, type: float, default: 0.5}
+          scale: {canonical: scale, type: float, default: 1}
+          variation: {canonical: variation, type: float, default: 0.2}
+          mapping.type: *map3
+          mapping.transformation: *map3t
+          mapping.uvindex: *uvindex
+      - native: dots
+        canonical: dots
+        params:
+          inside: {canonical: inside, type: spectrum, default: 1}
+          outside: {canonical: outside, type: spectrum, default: 0}
+          mapping.type: {canonical: mapping, type: string, default: uvmapping2d, converter: luxcore.mapping}
+          mapping.uvscale: {canonical: [uscale, vscale], type: floats, default: [1, 1], converter: luxcore.pair}
+          mapping.uvdelta: {canonical: [uoffset, voffset], type: floats, default: [0, 0], converter: luxcore.pair_delta_in}
+          mapping.rotation: {drop: "uv rotation is not converted"}
+          mapping.uvindex: *uvindex
+      - native: brick
+        canonical: brick
+        params:
+          bricktex: {canonical: brick, type: spectrum, default: [1, 1, 1]}
+          mortartex: {canonical: mortar, type: spectrum, default: [0.2, 0.2, 0.2]}
+          brickmodtex: {canonical: modulation, type: spectrum, default: [1, 1, 1]}
+          brickmodbias: {canonical: modulation_bias, type: float, default: 0}
+          brickbond: {canonical: bond, type: string, default: running}
+          brickwidth: {canonical: width, type: float, default: 0.3}
+          brickheight: {canonical: height, type: float, default: 0.1}
+          brickdepth: {canonical: depth, type: float, default: 0.15}
+          mortarsize: {canonical: mortar_size, type: float, default: 0.01}
+          brickrun: {canonical: run, type: float, default: 0.75}
+          mapping.type: *map3
+          mapping.transformation: *map3t
+          mapping.uvindex: *uvindex
       - native: fresnelpreset
-        drop: "fresnel textures are read only through metal2 presets"
-      - native: fresnelconst
-        drop: "fresnel textures are not converted"
-      - native: fresnelcolor
-        drop: "fresnel textures are not converted"
+        drop: &unused_fresnel "a fresnel texture becomes the eta and k of the metal2 that names it; no material names this one"
+      - {native: fresnelconst, drop: *unused_fresnel}
+      - {native: fresnelcolor, drop: *unused_fresnel}
+      - {native: fresnelsopra, drop: *unused_fresnel}
+      - {native: fresnelluxpop, drop: *unused_fresnel}
+      - {native: fresnelcauchy, drop: *unused_fresnel}
+      - {native: fresnelabbe, drop: *unused_fresnel}
     unknown:
-      reason: "this LuxCore texture (a procedural or a node texture) has no canonical counterpart; parameters using it are dropped"
+      reason: "this LuxCore texture (a Blender procedural or a node texture) has no canonical counterpart; parameters using it are dropped"
   medium:
     rules:
       - native: clear

@@ -160,14 +160,18 @@ classes:
       - native: metal2
         canonical: conductor
         wrap: [twosided]
-        export: false
-        approximate: "metal2's fresnel texture is not read: a Lux metal2 without its fresnel data is aluminium-like here"
+        export_when: "not is_texture(eta) and not is_texture(k)"
+        note: "the fresnel texture's complex IOR becomes eta and k (converters/lux_fresnel.py: fresnelcolor by Lux's n, k
+               approximation of its Kr, constant = a dielectric IOR (k 0), preset as the named spectrum, sopra / luxpop /
+               fresnelname files as sampled spectra); export writes `preset` for Al/Ag/Au/Cu named spectra (after the
+               `metal` rule), else fresnelcolor with the Kr that keeps the normal reflectance (Lux 1.x has no n, k constant)"
         fixed:
-          distribution: {value: ggx}
-          eta: {value: {named: metal-Al-eta}}
-          k: {value: {named: metal-Al-k}}
+          distribution: {value: ggx, reason: "Lux's Schlick distribution is GGX-like (lux.md 2)"}
+          specular_reflectance: {value: 1, reason: "Lux metal2 has no reflectance factor"}
+          ext_ior: {value: 1.0, tolerance: 0.001, reason: "Lux conductors sit in vacuum"}
         params:
-          fresnel: {drop: "fresnel (complex IOR) textures are not converted"}
+          fresnel: {canonical: [eta, k], type: texture, default: 5, converter: fresnel.lux_nk,
+                    note: "default: a constant fresnel 5, i.e. eta 5, k 0 (materials/metal2.cpp, textures/constant.h)"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
           bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
@@ -279,7 +283,19 @@ classes:
           usefrontforfront: {drop: "not converted"}
           usefrontforback: {drop: "not converted"}
       - native: layered
-        drop: "layered materials (up to four with opacities) are not converted yet"
+        canonical: layered
+        note: "up to four materials stacked front (namedmaterial1) to back, each mixed with a null by its opacity
+               (materials/layeredmaterial.cpp, core/reflection/bsdf/layeredbsdf.cpp); targets without it get nested
+               blends (fallback.layered_to_blend)"
+        params:
+          namedmaterial1: {canonical: bsdf_0, type: material}
+          namedmaterial2: {canonical: bsdf_1, type: material}
+          namedmaterial3: {canonical: bsdf_2, type: material}
+          namedmaterial4: {canonical: bsdf_3, type: material}
+          opacity1: {canonical: opacity_0, type: float_texture, default: 1}
+          opacity2: {canonical: opacity_1, type: float_texture, default: 1}
+          opacity3: {canonical: opacity_2, type: float_texture, default: 1}
+          opacity4: {canonical: opacity_3, type: float_texture, default: 1}
       - native: "null"
         canonical: "null"
       - native: __twosided
@@ -302,7 +318,7 @@ classes:
       uber: {converter: fallback.uber_to_plastic, reason: "Lux 1.x has no uber material; a plastic of its diffuse and specular colours"}
       phong: {converter: fallback.phong_to_plastic, reason: "Lux 1.x has no Phong BRDF; alpha = sqrt(2/(n+2))"}
       ward: {converter: fallback.ward_to_plastic, reason: "Lux 1.x has no Ward BRDF"}
-      conductor: {converter: lux_fallback.conductor_to_preset, reason: "Lux 1.x metal reads presets or .nk files only; the preset of nearest normal reflectance (aluminium, silver, gold, copper)"}
+      conductor: {converter: lux_fallback.conductor_to_preset, reason: "a textured eta or k has no Lux fresnel texture; the metal preset of nearest normal reflectance (aluminium, silver, gold, copper)"}
       coatedconductor: {converter: fallback_v4.coatedconductor_to_conductor, reason: "Lux 1.x has no coated conductor; the conductor alone"}
       measured: {converter: fallback_v4.measured_to_diffuse, reason: "Lux cannot read measured BSDFs; a gray diffuse"}
       subsurface: {converter: fallback.subsurface_to_diffuse, reason: "Lux 1.x subsurface is a volume; a diffuse surface of the material's albedo"}

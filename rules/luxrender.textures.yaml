@@ -57,8 +57,99 @@ classes:
           tex1: {canonical: color0, type: spectrum, default: 0}
           tex2: {canonical: color1, type: spectrum, default: 1}
           amount: {canonical: amount, type: float_texture, default: 0.5}
+      - native: band
+        canonical: band
+        note: "a colour ramp over amount (textures/band.h): `offsets` and tex1..texN (not tex0, as lux.md 5 has it); linear only"
+        fixed:
+          interpolation: {value: linear, reason: "Lux 1.x bands interpolate linearly (textures/band.h)"}
+        params:
+          "@datatype": {canonical: ~}
+          amount: {canonical: amount, type: float_texture, default: 0}
+          offsets: {canonical: [offsets, values], type: floats, converter: luxtex.lux_band_in, args: [tex1, tex2, tex3, tex4, tex5, tex6, tex7, tex8, tex9, tex10, tex11, tex12, tex13, tex14, tex15, tex16],
+                    note: "up to 16 entries are read; a texture entry is not evaluated"}
+          tex1: {canonical: ~, type: spectrum}
+          tex2: {canonical: ~, type: spectrum}
+          tex3: {canonical: ~, type: spectrum}
+          tex4: {canonical: ~, type: spectrum}
+          tex5: {canonical: ~, type: spectrum}
+          tex6: {canonical: ~, type: spectrum}
+          tex7: {canonical: ~, type: spectrum}
+          tex8: {canonical: ~, type: spectrum}
+          tex9: {canonical: ~, type: spectrum}
+          tex10: {canonical: ~, type: spectrum}
+          tex11: {canonical: ~, type: spectrum}
+          tex12: {canonical: ~, type: spectrum}
+          tex13: {canonical: ~, type: spectrum}
+          tex14: {canonical: ~, type: spectrum}
+          tex15: {canonical: ~, type: spectrum}
+          tex16: {canonical: ~, type: spectrum}
+      - native: fbm
+        canonical: fbm
+        params: &lux_noise
+          "@datatype": {canonical: ~}
+          "@transform": &lux_texspace {canonical: to_world, type: matrix, note: "texture space of a 3D texture: the CTM at Texture"}
+          octaves: {canonical: octaves, type: integer, default: 8}
+          roughness: {canonical: roughness, type: float, default: 0.5}
+          coordinates: &lux_coords {canonical: mapping, type: string, default: global,
+                                    note: "3D coordinates global (default), local, uv, globalnormal, localnormal (lux.md 5)"}
+          scale: &lux_place {drop: "3D texture placement (scale, rotate, translate) is not converted; the CTM is"}
+          rotate: *lux_place
+          translate: *lux_place
+      - {native: wrinkled, canonical: wrinkled, params: *lux_noise}
+      - native: windy
+        canonical: windy
+        params:
+          "@datatype": {canonical: ~}
+          "@transform": *lux_texspace
+          coordinates: *lux_coords
+          scale: *lux_place
+          rotate: *lux_place
+          translate: *lux_place
+      - native: marble
+        canonical: marble
+        params:
+          "@datatype": {canonical: ~}
+          "@transform": *lux_texspace
+          octaves: {canonical: octaves, type: integer, default: 8}
+          roughness: {canonical: roughness, type: float, default: 0.5}
+          scale: {canonical: scale, type: float, default: 1, note: "marble's own scale (a float); the placement vector of the same name is not told apart"}
+          variation: {canonical: variation, type: float, default: 0.2}
+          coordinates: *lux_coords
+          rotate: *lux_place
+          translate: *lux_place
+      - native: dots
+        canonical: dots
+        params:
+          "@datatype": {canonical: ~}
+          inside: {canonical: inside, type: spectrum, default: 1}
+          outside: {canonical: outside, type: spectrum, default: 0}
+          mapping: {canonical: mapping, type: string, default: uv}
+          uscale: {canonical: uscale, type: float, default: 1}
+          vscale: {canonical: vscale, type: float, default: 1}
+          udelta: {canonical: uoffset, type: float, default: 0}
+          vdelta: {canonical: voffset, type: float, default: 0}
+      - native: brick
+        canonical: brick
+        params:
+          "@datatype": {canonical: ~}
+          "@transform": *lux_texspace
+          bricktex: {canonical: brick, type: spectrum, default: [1, 1, 1]}
+          mortartex: {canonical: mortar, type: spectrum, default: [0.2, 0.2, 0.2]}
+          brickmodtex: {canonical: modulation, type: spectrum, default: [1, 1, 1]}
+          brickbond: {canonical: bond, type: string, default: running}
+          brickwidth: {canonical: width, type: float, default: 0.3}
+          brickheight: {canonical: height, type: float, default: 0.1}
+          brickdepth: {canonical: depth, type: float, default: 0.15}
+          mortarsize: {canonical: mortar_size, type: float, default: 0.01}
+          brickrun: {canonical: run, type: float, default: 0.75}
+          brickbevel: {drop: "the brick bevel is not converted"}
+          coordinates: *lux_coords
+          scale: *lux_place
+          rotate: *lux_place
+          translate: *lux_place
+        ignore: {modulation_bias: "LuxCore only"}
     unknown:
-      reason: "this Lux texture type (procedural, spectral or fresnel data) is not converted yet; parameters using it are dropped"
+      reason: "this Lux texture type (a Blender procedural or spectral data) is not converted yet; parameters using it are dropped"
   medium:
     rules:
       - native: homogeneous

@@ -167,6 +167,7 @@ classes:
       params: {reflectance: 0.5}
       reason: "this Mitsuba BSDF has no counterpart; a gray diffuse keeps the geometry visible"
     fallbacks:
+      layered: {converter: fallback.layered_to_blend, reason: "Mitsuba 0.6 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
       coatedconductor: {converter: fallback_v4.coatedconductor_to_coating, reason: "Mitsuba 0.6 has no coated conductor; a dielectric coating over the conductor"}
       measured: {converter: fallback_v4.measured_to_diffuse, reason: "pbrt-v4's measured BSDFs are not converted; a gray diffuse keeps the geometry visible"}
       subsurface: {converter: fallback.subsurface_to_diffuse, reason: "subsurface scattering is not converted to Mitsuba 0.6's dipole; a diffuse surface of the material's albedo"}

@@ -144,6 +144,14 @@ classes:
         drop: "the wireframe texture is not converted yet"
       - native: curvature
         drop: "the curvature texture is not converted yet"
+    fallbacks:
+      band: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      fbm: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no fbm texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      wrinkled: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no wrinkled texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      windy: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no windy texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      marble: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no marble texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      dots: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no dots texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      brick: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
     unknown:
       reason: "this Mitsuba texture has no counterpart; parameters using it are dropped"
   medium:

@@ -134,6 +134,7 @@ classes:
       params: {reflectance: 0.5}
       reason: "this Mitsuba 3 BSDF has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
+      layered: {converter: fallback.layered_to_blend, reason: "Mitsuba 3 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
       coatedconductor: {converter: fallback_v4.coatedconductor_to_conductor, reason: "Mitsuba 3 has no coated conductor; the conductor alone (the clear coat is lost)"}
       measured: {converter: fallback_v4.measured_to_diffuse, reason: "pbrt-v4's measured BSDFs are not converted; a gray diffuse keeps the geometry visible"}
       subsurface: {converter: fallback.subsurface_to_diffuse, reason: "Mitsuba 3's subsurface scattering needs a medium inside every shape; a diffuse surface of the material's albedo"}

@@ -127,6 +127,13 @@ classes:
           mapping: {value: uv, reason: "Mitsuba textures use the uv mapping"}
     fallbacks:
       scale: {converter: fallback.scale_texture_to_inner, reason: "Mitsuba 3 has no scale texture (mitsuba.md 1.8); the scaled texture with the factor in its own scale"}
+      band: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      fbm: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no fbm texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      wrinkled: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no wrinkled texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      windy: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no windy texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      marble: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no marble texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      dots: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no dots texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      brick: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
     unknown:
       reason: "this Mitsuba 3 texture has no counterpart; parameters using it are dropped"
   medium:

@@ -155,6 +155,7 @@ classes:
       params: {reflectance: 0.5}
       reason: "pbrt-v3 falls back to matte for an unknown material type (src/core/api.cpp MakeMaterial)"
     fallbacks:
+      layered: {converter: fallback.layered_to_blend, reason: "pbrt-v3 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
       coatedconductor: {converter: fallback_v4.coatedconductor_to_conductor, reason: "pbrt-v3 has no coated conductor; the conductor alone (the clear coat is lost)"}
       measured: {converter: fallback_v4.measured_to_diffuse, reason: "pbrt-v3 cannot read pbrt-v4's measured BSDFs; a gray diffuse keeps the geometry visible"}
       subsurface: {converter: fallback.subsurface_to_diffuse, reason: "pbrt-v4's subsurface parameters are not converted to pbrt-v3's; a diffuse surface of the material's albedo"}

@@ -51,6 +51,14 @@ classes:
           tex1: {canonical: color0, type: spectrum, default: 0}
           tex2: {canonical: color1, type: spectrum, default: 1}
           amount: {canonical: amount, type: float_texture, default: 0.5}
+    fallbacks:
+      band: {converter: fallback.texture_to_constant, reason: "pbrt-v3 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      fbm: {converter: fallback.texture_to_constant, reason: "pbrt-v3's fbm texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
+      wrinkled: {converter: fallback.texture_to_constant, reason: "pbrt-v3's wrinkled texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
+      windy: {converter: fallback.texture_to_constant, reason: "pbrt-v3's windy texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
+      marble: {converter: fallback.texture_to_constant, reason: "pbrt-v3's marble texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
+      dots: {converter: fallback.texture_to_constant, reason: "pbrt-v3's dots texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
+      brick: {converter: fallback.texture_to_constant, reason: "pbrt-v3 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
     unknown:
       reason: "this pbrt-v3 texture type is not converted yet; parameters using it are dropped"
   medium:

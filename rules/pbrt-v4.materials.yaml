@@ -302,6 +302,7 @@ classes:
     unknown:
       reason: "pbrt-v4 refuses an unknown material type (materials.cpp Material::Create: fatal); it is dropped"
     fallbacks:
+      layered: {converter: fallback.layered_to_blend, reason: "pbrt-v4 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
       plastic_additive: {converter: fallback_v4.plastic_additive_to_coateddiffuse, reason: "pbrt-v4 has no additive plastic; coateddiffuse with Kd, IOR 1.5 and the same alpha (Ks has no counterpart)"}
       substrate: {converter: fallback_v4.substrate_to_coateddiffuse, reason: "pbrt-v4 has no FresnelBlend; coateddiffuse whose coat F0 equals Ks"}
       uber: {converter: fallback_v4.uber_to_coateddiffuse, reason: "pbrt-v4 has no uber material; coateddiffuse with its Kd, eta and alpha"}

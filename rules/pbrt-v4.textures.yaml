@@ -162,5 +162,8 @@ classes:
           encoding: {canonical: gamma, type: string, default: ~, converter: texture.pbrt4_ptex_encoding,
                      note: "default \"gamma 2.2\" (textures.cpp PtexTexture Create)"}
           scale: {canonical: scale, type: float, default: 1}
+    fallbacks:
+      band: {converter: fallback.texture_to_constant, reason: "pbrt-v4 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      brick: {converter: fallback.texture_to_constant, reason: "pbrt-v4 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
     unknown:
       reason: "pbrt-v4 refuses an unknown texture type (textures.cpp: fatal); parameters using it are dropped"

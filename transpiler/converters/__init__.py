@@ -26,6 +26,14 @@ class Approx:
 
 
 @dataclass(frozen=True)
+class Note:
+    """A converted value that is exact, with a note the report shows (the formula that made it)."""
+
+    value: Any
+    note: str
+
+
+@dataclass(frozen=True)
 class Converter:
     name: str
     func: Callable[..., Any]
@@ -60,6 +68,8 @@ def unwrap(value: Any) -> tuple[Any, str | None]:
     """Split an `Approx` into (value, reason); plain values give (value, None)."""
     if isinstance(value, Approx):
         return value.value, value.reason
+    if isinstance(value, Note):
+        return value.value, None
     return value, None
 
 

@@ -44,6 +44,7 @@ class Exporter:
         self._textures: dict[str, str | None] = {}
         self._media: dict[str, str | None] = {}
         self._names: set[str] = set()
+        self._inlined: dict[str, Any] = {}  # texture id -> the constant written in its place
 
     def run(self) -> NativeScene:
         if self.scene["instances"] and not self.table.cls("instance").rules:
@@ -148,7 +149,14 @@ class Exporter:
         e = self.scene["textures"].get(tid)
         if e is None:
             raise ConversionError(f"reference to unknown texture {tid!r}")
-        node = self.element(e)
+        e2, rule = self._rule(e, frozenset(), inline_constant=True)
+        node = self._build(e2, rule, frozenset()) if rule is not None else None
+        if rule is None and e2 is not e and e2["type"] == "constant" and "value" in e2["params"]:
+            # A fallback made a constant and the target has no constant texture: its value is written in place.
+            self._inlined[tid] = e2["params"]["value"]
+            self.report.add("export", canonical.describe(e2), "converted", converter="inline.constant",
+                            reason=f"{self.table.format} has no constant texture; the value is written where it is used",
+                            source=e.get("loc"))
         if node is not None:
             name = e.get("id") or tid
             if any(k[0] == tid and k != key and v for k, v in self._textures.items()):
@@ -188,8 +196,9 @@ class Exporter:
             return None
         return self._build(e, rule, frozenset())
 
-    def _rule(self, e: dict, marks: frozenset) -> tuple[dict, LineDict | None]:
-        """The export rule for e, applying the table's fallbacks until one matches."""
+    def _rule(self, e: dict, marks: frozenset, inline_constant: bool = False) -> tuple[dict, LineDict | None]:
+        """The export rule for e, applying the table's fallbacks until one matches. With `inline_constant`, a
+        constant texture the target cannot define is returned without a rule and without a report entry."""
         cls = e["class"]
         for _ in range(_MAX_FALLBACKS):
             names = dict(e["params"])
@@ -223,6 +232,8 @@ class Exporter:
             e = new
             self.report.add("export", before, "converted" if exact else "approximated", converter=conv.name,
                             reason=f"{fb['reason']} (now {e['type']}{extra})", source=e.get("loc"))
+        if inline_constant and cls == "texture" and e["type"] == "constant" and "value" in e["params"]:
+            return e, None
         self.report.add("export", canonical.describe(e), "dropped",
                         reason=f"{self.table.format} has no {cls} of this kind and no fallback for it",
                         source=e.get("loc"))
@@ -260,7 +271,12 @@ class Exporter:
             value = self._param_value(e, node, pname, prule, consumed)
             if value is None:
                 continue
-            if pname == "@transform":
+            if isinstance(value, dict) and "native_params" in value:
+                # A converter that writes several native parameters (LuxCore band offsetN/valueN).
+                for k, v in value["native_params"].items():
+                    if v is not None:
+                        node.params[k] = Param(_infer(v), v)
+            elif pname == "@transform":
                 node.transform = np.asarray(value, dtype=np.float64)
             elif pname.startswith("@") and pname[1:] in _EXTRA_KEYS:
                 node.extra[pname[1:]] = value
@@ -312,7 +328,9 @@ class Exporter:
             status = "approximated" if reason else "converted"
         else:
             value = values[0]
-        if isinstance(value, dict):
+        if isinstance(value, Node) and value.kind == "texture":
+            value = self._helper(value, e, pname)
+        elif isinstance(value, dict):
             value, vconv, vreason = self._typed_out(value)
             if vconv:
                 conv_name = conv_name or vconv
@@ -320,11 +338,24 @@ class Exporter:
                     status, reason = "approximated", vreason
                 elif status == "exact":
                     status = "converted"
-        value = self._deps(value, prule.get("type"))
+            value = self._deps(value, prule.get("type"), inline=not pname.startswith("@") and e["type"] != "bumpmap")
+        else:
+            value = self._deps(value, prule.get("type"))
         if cnames:
             self.report.add("export", what, status, param=cnames[0] if len(cnames) == 1 else ",".join(cnames),
                             converter=conv_name, reason=reason, source=e.get("loc"))
         return value
+
+    def _helper(self, helper: Node, e: dict, pname: str) -> dict:
+        """A native node a converter made for one parameter (metal2's fresnel texture): defined in the output
+        under `<element>-<param>`, and the parameter references it."""
+        base = e.get("id") or e["class"]
+        if base.startswith("_"):  # an import wrapper's inner element `_<outer>.<n>`: the outer's name
+            head, _, tail = base[1:].rpartition(".")
+            base = head if head and tail.isdigit() else base[1:]
+        helper.id = self._unique(f"{base}-{pname}")
+        self.out.nodes.append(helper)
+        return {"texture": helper.id}
 
     def _typed_out(self, value: dict) -> tuple[Any, str | None, str | None]:
         """Apply the table's value converters (e.g. pbrt-v3's peak-normalised blackbody)."""
@@ -338,14 +369,21 @@ class Exporter:
                     return {"native": native_kind, "value": out}, inv.name, reason
         return value, None, None
 
-    def _deps(self, value: Any, slot: str | None = None) -> Any:
-        """Export what a value references and point it at the native id."""
+    def _deps(self, value: Any, slot: str | None = None, inline: bool = True) -> Any:
+        """Export what a value references and point it at the native id. A texture a fallback turned into a
+        constant the target cannot define is written as its value (`inline`), except where the slot must be a
+        texture element (a child role `@...`, a bump map: a constant height is no bump, the wrapper goes)."""
         if isinstance(value, dict):
             # A reference to something that could not be exported (dropped, with its own report
             # entry) is no value at all: never a reference to a missing id in the output.
             if "texture" in value:
                 datatype = "float" if slot in ("float_texture", "float") else "spectrum"
                 tid = self.texture(value["texture"], datatype)
+                if tid is None and inline and value["texture"] in self._inlined:
+                    v = self._inlined[value["texture"]]
+                    if datatype == "float" and isinstance(v, dict) and "rgb" in v:
+                        v = float(np.mean(v["rgb"]))  # a float slot takes the colour's mean
+                    return v
                 return None if tid is None else {"texture": tid}
             if "ref" in value:
                 mid = self.material(value["ref"])

@@ -202,6 +202,8 @@ class Importer:
                 status, reason = "approximated", areason
             elif status == "exact":
                 status = "converted"
+            if isinstance(result, converters.Note) and status == "converted":
+                reason = result.note
         # A converter's None is no canonical value: the native one is what the canonical default means
         # (an environment map's gamma 1 on a float image).
         if isinstance(cname, list):

@@ -297,8 +297,11 @@ class _Builder:
                 self.ids[cat][n] = nid
         self._camera()
         self.constants: dict[str, Param] = {}
+        self.texture_nodes: dict[str, Node] = {}
+        self.inlined: set[int] = set()  # fresnel textures a material took inline
         for name, ps in self.groups["textures"].items():
             node = self._element("texture", "textures", name, ps)
+            self.texture_nodes[name] = node
             value = node.params.get("value")
             if node.type in ("constfloat1", "constfloat3") and value is not None and value.type in ("integer", "float"):
                 self.constants[name] = value
@@ -334,6 +337,7 @@ class _Builder:
                 node.params["interiorior"] = _value(vol["ior"])
             self.material_nodes[name] = node
             self.native.nodes.append(node)
+        self.native.nodes[:] = [n for n in self.native.nodes if id(n) not in self.inlined]
         for name, ps in self.groups["lights"].items():
             self.native.nodes.append(self._element("light", "lights", name, ps))
         for name, ps in self.groups["objects"].items():
@@ -348,6 +352,13 @@ class _Builder:
             v = param.value
             if cat == "materials" and key in _MATERIAL_REFS and v in self.materials:
                 return Param("ref", self.ids["materials"][v], param.loc)
+            if cat == "materials" and key == "fresnel" and v in self.texture_nodes:
+                # metal2's `fresnel` names a fresnel texture, a complex IOR rather than a colour
+                # (parsematerials.cpp): the material takes its definition inline, as its own node kind.
+                tex = self.texture_nodes[v]
+                self.inlined.add(id(tex))
+                return Param("node", Node("fresnel", tex.type, dict(tex.params), tex.loc, id=tex.id,
+                                          extra=dict(tex.extra)), param.loc)
             const = self.constants.get(v)
             if const is not None:
                 # A constant texture where LuxCore also takes an inline constant (lux.md 6.1): its value.

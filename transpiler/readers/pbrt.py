@@ -1244,6 +1244,7 @@ class _LuxReader(_PbrtV3Reader):
         self._motion_depth = 0
         self._motion_first = False
         self._by_id: dict[str, Node] = {}  # texture id -> its definition
+        self._inlined: set[int] = set()  # fresnel textures a material took inline
         self.handlers.update({
             "SurfaceIntegrator": self._surface_integrator, "VolumeIntegrator": self._volume_integrator_directive,
             "Renderer": self._renderer, "LightGroup": self._light_group,
@@ -1277,6 +1278,7 @@ class _LuxReader(_PbrtV3Reader):
 
     def read(self) -> NativeScene:
         scene = super().read()
+        scene.nodes[:] = [n for n in scene.nodes if id(n) not in self._inlined]
         if self.path.suffix.lower() in _LUX_FRAGMENTS:
             self.warnings[:] = [w for w in self.warnings if not w.endswith("no WorldEnd")]
         return scene
@@ -1317,6 +1319,16 @@ class _LuxReader(_PbrtV3Reader):
                 p = params.get(pname)
                 if p is not None and p.type == "string":
                     self._material_ref(pname, p)
+            for pname, p in list(params.items()):
+                inlined = self._by_id.get(p.extra.get("inlined_texture", ""))
+                if inlined is not None and inlined.kind == "fresnel":
+                    self._inlined.add(id(inlined))  # a constant fresnel, already inlined as its IOR
+                target = self._by_id.get(p.value) if p.type == "texture" and isinstance(p.value, str) else None
+                if target is not None and target.kind == "fresnel":
+                    # A fresnel texture is a complex IOR, not a colour: the material takes its definition
+                    # inline (metal2 `fresnel`, lux.md 5), and it leaves the list of textures.
+                    params[pname] = Param("node", target, p.loc, {"fresnel_texture": target.id})
+                    self._inlined.add(id(target))
 
     def _inline_constants(self, params: dict[str, Param]) -> None:
         """A reference to a `constant` texture becomes its value (LuxBlend wraps every value in one; Lux

@@ -1,0 +1,328 @@
+"""Fresnel (complex IOR) textures of LuxRender 1.x and LuxCore as a canonical conductor's eta and k.
+
+Both renderers give metal2 its Fresnel term through a `fresnel` texture (lux.md 2, 5, 6.5, 6.6). The
+reader hands the texture's definition (a native Node) to these converters as the value of metal2's
+`fresnel` parameter; they return (eta, k):
+
+* fresnelcolor (LuxCore `kr`, Lux `Kr`, default 0.5): LuxCore's and Lux's own approximation of a complex IOR
+  from a reflection colour R (clamped to [0, 0.999]): n = (1 + sqrt R) / (1 - sqrt R), k = 2 sqrt(R / (1 - R))
+  (LuxCore src/slg/textures/fresnel/fresneltexture.cpp ApproxN/ApproxK, used by fresnelcolor.cpp Evaluate;
+  Lux core/reflection/fresnel.cpp FresnelApproxEta/FresnelApproxK, textures/fresnelcolor.h).
+* fresnelconst (LuxCore `n`, `k`, defaults 1 1; src/slg/scene/parsetextures.cpp): eta = n, k = k.
+* Lux `constant` fresnel (`value`, default 1) and a bare number: a dielectric Fresnel of IOR value, i.e. eta =
+  value, k = 0 (Lux textures/constant.h ConstantFresnelTexture); Lux metal2's default fresnel is 5
+  (materials/metal2.cpp).
+* fresnelpreset (LuxCore `preset` or `name`, Lux `preset` `name`): aluminium, silver, gold, copper -> the canonical
+  named spectra metal-Al/Ag/Au/Cu (LuxCore and Lux tabulate SOPRA data for them, src/slg/textures/fresnel/
+  fresnelpreset.cpp, Lux textures/tabulatedfresnel.cpp; the canonical spectra are Mitsuba's data/ior files of
+  the same metals); amorphous carbon, which the canonical tree does not name, as LuxCore's RGB reduction
+  (lux.md 7).
+* fresnelsopra / fresnelluxpop (LuxCore `file`), Lux sopra / luxpop / fresnelname (`filename`): the nk data file
+  read into sampled spectra (SOPRA: a header `unit first last count` then count+1 lines of n k on an even grid of
+  eV, um, 1/cm or nm; LuxPop: lines `wavelength_angstrom n k`, `;` comments; fresnelsopra.cpp,
+  fresnelluxpop.cpp, Lux tabulatedfresnel.cpp). Lux's fresnelname tries SOPRA, LuxPop, then the preset name.
+
+On export the inverse converters build the native fresnel texture a metal2 needs (a Node, which the exporter
+defines next to the material): LuxCore fresnelpreset where the named spectrum is one of its presets, else
+fresnelconst with RGB n and k; Lux 1.x preset, or fresnelcolor whose Kr gives the conductor's normal-incidence
+reflectance back through Lux's approximation (Lux 1.x has no n, k constant).
+"""
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import Approx, Note, converter
+from ..native import Node, Param
+
+_PRESETS = {"aluminium": "Al", "aluminum": "Al", "silver": "Ag", "gold": "Au", "copper": "Cu"}
+_PRESET_NAMES = {"Al": "aluminium", "Ag": "silver", "Au": "gold", "Cu": "copper"}
+# LuxCore's RGB reduction of its amorphous carbon table (lux.md 7, pyluxcore 2.11.2).
+_CARBON = ([2.4502, 2.3509, 2.1683], [0.7292, 0.8435, 0.8963])
+_NUM = r"(\d*\.?\d+(?:[eE][-+]?\d+)?)"
+_SOPRA_HEADER = re.compile(r"(\d+)[^.\d]+" + _NUM + r"[^.\d]+" + _NUM + r"[^.\d]+(\d+)")
+_PAIR = re.compile(_NUM + r"[^.\d]+" + _NUM)
+_TRIPLE = re.compile(_NUM + r"\s+" + _NUM + r"\s+" + _NUM)
+_HC_EV_NM = 4.13566733e-15 * 299792458.0 * 1e9  # lambda [nm] = hc / E [eV] (fresnelsopra.cpp eVtolambda)
+
+
+def approx_nk(R: Any) -> tuple[list[float], list[float]]:
+    """LuxCore/Lux FresnelApproxN/K of a reflection colour: R clamped to [0, 0.999],
+    n = (1 + sqrt R) / (1 - sqrt R), k = 2 sqrt(R / (1 - R)) (fresneltexture.cpp; Lux fresnel.cpp)."""
+    r = np.clip(np.asarray(R, dtype=np.float64).reshape(-1), 0.0, 0.999)
+    if r.size == 1:
+        r = np.repeat(r, 3)
+    s = np.sqrt(r)
+    return [float(x) for x in (1 + s) / (1 - s)], [float(x) for x in 2 * np.sqrt(r / (1 - r))]
+
+
+def normal_reflectance(eta: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """Conductor Fresnel at normal incidence: ((n - 1)^2 + k^2) / ((n + 1)^2 + k^2)."""
+    return ((eta - 1) ** 2 + k ** 2) / ((eta + 1) ** 2 + k ** 2)
+
+
+def _value(node: Node, *names: str) -> Any:
+    for n in names:
+        if n in node.params:
+            return node.params[n]
+    return None
+
+
+def _rgb_of(p: Param | None, default: float) -> tuple[list[float] | None, str | None]:
+    """A colour parameter of a fresnel texture as 3 numbers; a texture reference is not evaluated."""
+    if p is None:
+        return [default] * 3, None
+    if p.type in ("texture", "node", "ref") or isinstance(p.value, str):
+        return None, f"its colour is a texture ({p.value}), which is not evaluated"
+    a = np.asarray(p.value, dtype=np.float64).reshape(-1)
+    if a.size == 1:
+        a = np.repeat(a, 3)
+    if a.size != 3 or not np.all(np.isfinite(a)):
+        raise ValueError(f"a fresnel texture colour takes 1 or 3 numbers, got {a.size}")
+    return [float(x) for x in a], None
+
+
+def _find(name: str, node: Node) -> Path | None:
+    p = Path(name)
+    if p.is_absolute():
+        return p if p.is_file() else None
+    here = Path(node.loc.file).resolve().parent if node.loc is not None and node.loc.file else Path.cwd()
+    for base in [here, *list(here.parents)[:3]]:
+        if (base / p).is_file():
+            return base / p
+    return None
+
+
+def read_sopra(path: Path) -> tuple[list, list]:
+    """A SOPRA .nk file -> (eta, k) as [[nm, v], ...], wavelength ascending (fresnelsopra.cpp)."""
+    lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    m = _SOPRA_HEADER.search(lines[0]) if lines else None
+    if m is None:
+        raise ValueError(f"{path}: bad SOPRA header")
+    unit, a, b, count = m.group(1), float(m.group(2)), float(m.group(3)), int(m.group(4))
+    to_nm = {"1": lambda x: _HC_EV_NM / x, "2": lambda x: x * 1000.0, "3": lambda x: 1e7 / x, "4": lambda x: x}
+    if unit not in to_nm:
+        raise ValueError(f"{path}: unknown SOPRA unit code {unit!r}")
+    first, last = (b, a) if unit in ("1", "3") else (a, b)
+    delta = (last - first) / count
+    rows = []
+    for i, line in zip(range(count, -1, -1), lines[1:]):
+        pm = _PAIR.search(line)
+        if pm is None:
+            raise ValueError(f"{path}: unparseable SOPRA data line {count - i + 1}")
+        rows.append((to_nm[unit](first + delta * i), float(pm.group(1)), float(pm.group(2))))
+    if len(rows) != count + 1:
+        raise ValueError(f"{path}: {count + 1} SOPRA data lines expected, found {len(rows)}")
+    rows.sort()
+    return [[w, n] for w, n, _ in rows], [[w, k] for w, _, k in rows]
+
+
+def read_luxpop(path: Path) -> tuple[list, list]:
+    """A LuxPop .nk file (lines `angstrom n k`, `;` comments) -> (eta, k) as [[nm, v], ...] (fresnelluxpop.cpp)."""
+    rows = []
+    for line in path.read_text(encoding="utf-8", errors="replace").splitlines():
+        if not line.strip() or line.startswith(";"):
+            continue
+        m = _TRIPLE.search(line)
+        if m is None:
+            raise ValueError(f"{path}: unparseable LuxPop line {line[:40]!r}")
+        rows.append((float(m.group(1)) * 0.1, float(m.group(2)), float(m.group(3))))
+    if not rows:
+        raise ValueError(f"{path}: no LuxPop data")
+    rows.sort()
+    return [[w, n] for w, n, _ in rows], [[w, k] for w, _, k in rows]
+
+
+def _preset(name: Any, lux1: bool) -> Any:
+    key = str(name).strip().lower()
+    if key in _PRESETS:
+        sym = _PRESETS[key]
+        return {"named": f"metal-{sym}-eta"}, {"named": f"metal-{sym}-k"}
+    if key == "amorphous carbon":
+        return Approx(({"rgb": list(_CARBON[0])}, {"rgb": list(_CARBON[1])}),
+                      "amorphous carbon has no canonical named spectrum; LuxCore's RGB reduction of it (lux.md 7)")
+    if lux1:  # Lux 1.x warns and uses aluminium (textures/tabulatedfresnel.cpp FresnelPreset)
+        return Approx(({"named": "metal-Al-eta"}, {"named": "metal-Al-k"}),
+                      f"unknown fresnel preset {name!r}: aluminium, as Lux uses")
+    raise ValueError(f"unknown fresnel preset {name!r} (LuxCore knows aluminium, silver, gold, copper, amorphous carbon)")
+
+
+def _nk_file(node: Node, name: Any, kind: str, lux1: bool) -> Any:
+    """sopra / luxpop / fresnelname data -> sampled spectra; a missing file as the renderer's fallback."""
+    path = _find(str(name), node)
+    if path is None:
+        if lux1 and kind == "fresnelname":
+            return _preset(name, True)
+        if lux1:  # Lux logs the error and the metal2 has no fresnel: aluminium stands in
+            return Approx(({"named": "metal-Al-eta"}, {"named": "metal-Al-k"}),
+                          f"the nk file {name!r} was not found; aluminium instead")
+        return Approx(({"named": "metal-Al-eta"}, {"named": "metal-Al-k"}),
+                      f"the nk file {name!r} was not found (LuxCore refuses the scene); aluminium instead")
+    readers = {"sopra": [read_sopra], "luxpop": [read_luxpop], "fresnelname": [read_sopra, read_luxpop]}[kind]
+    for read in readers:
+        try:
+            eta, k = read(path)
+        except (ValueError, IndexError):
+            continue
+        return {"spectrum": eta}, {"spectrum": k}
+    if kind == "fresnelname":
+        return _preset(name, True)
+    raise ValueError(f"{path}: not a readable {kind} nk file")
+
+
+def _with_reason(result: Any, reason: str) -> Approx:
+    value, why = (result.value, result.reason) if isinstance(result, Approx) else (result, None)
+    return Approx(value, f"{why}; {reason}" if why else reason)
+
+
+def _color_nk(p: Param | None) -> Any:
+    rgb, why = _rgb_of(p, 0.5)
+    if rgb is None:
+        rgb = [0.5] * 3
+    eta, k = approx_nk(rgb)
+    text = (f"fresnelcolor: eta = (1 + sqrt R) / (1 - sqrt R), k = 2 sqrt(R / (1 - R)) of R = "
+            f"({rgb[0]:g}, {rgb[1]:g}, {rgb[2]:g}) clamped to [0, 0.999], the renderer's own approximation")
+    out = ({"rgb": eta}, {"rgb": k})
+    if why:
+        return Approx(out, f"{text}; {why}, its default 0.5 is used")
+    return Note(out, text)
+
+
+@converter("fresnel.luxcore_nk", inverse="fresnel.nk_to_luxcore")
+def luxcore_nk(fresnel: Any) -> Any:
+    """LuxCore metal2 `fresnel` (the fresnel texture's definition) -> (eta, k) (module docstring)."""
+    if isinstance(fresnel, (int, float)) and not isinstance(fresnel, bool):
+        return {"rgb": [float(fresnel)] * 3}, {"rgb": [0.0] * 3}
+    if not isinstance(fresnel, Node):
+        raise ValueError(f"metal2 fresnel names no fresnel texture: {fresnel!r}")
+    t = fresnel.type
+    if t == "fresnelcolor":
+        return _color_nk(_value(fresnel, "kr"))
+    if t == "fresnelconst":
+        n, nwhy = _rgb_of(_value(fresnel, "n"), 1.0)
+        k, kwhy = _rgb_of(_value(fresnel, "k"), 1.0)
+        if nwhy or kwhy:
+            raise ValueError("fresnelconst n and k are colours, not textures (parsetextures.cpp GetColor)")
+        return {"rgb": n}, {"rgb": k}
+    if t == "fresnelpreset":
+        p = _value(fresnel, "preset", "name")
+        return _preset(p.value if p is not None else "aluminium", False)
+    if t in ("fresnelsopra", "fresnelluxpop"):
+        p = _value(fresnel, "file")
+        default = "sopra.nk" if t == "fresnelsopra" else "luxpop.nk"
+        return _nk_file(fresnel, p.value if p is not None else default, t[7:], False)
+    return Approx(({"named": "metal-Al-eta"}, {"named": "metal-Al-k"}),
+                  f"the {t} fresnel texture (a dielectric dispersion model) is not converted; aluminium instead")
+
+
+@converter("fresnel.lux_nk", inverse="fresnel.nk_to_lux")
+def lux_nk(fresnel: Any) -> Any:
+    """Lux 1.x metal2 `fresnel` (a fresnel texture's definition or a number, default 5) -> (eta, k)."""
+    if isinstance(fresnel, (int, float)) and not isinstance(fresnel, bool):
+        return {"rgb": [float(fresnel)] * 3}, {"rgb": [0.0] * 3}
+    if not isinstance(fresnel, Node):
+        raise ValueError(f"metal2 fresnel names no fresnel texture: {fresnel!r}")
+    t = fresnel.type
+    if t == "fresnelcolor":
+        return _color_nk(_value(fresnel, "Kr"))
+    if t == "constant":
+        p = _value(fresnel, "value")
+        v = float(np.asarray(p.value, dtype=np.float64).reshape(-1)[0]) if p is not None else 1.0
+        return {"rgb": [v] * 3}, {"rgb": [0.0] * 3}
+    if t == "preset":
+        p = _value(fresnel, "name", "filename")
+        return _preset(p.value if p is not None else "", True)
+    if t in ("sopra", "luxpop", "fresnelname"):
+        p = _value(fresnel, "filename", "name") if t != "fresnelname" else _value(fresnel, "filename", "name")
+        return _nk_file(fresnel, p.value if p is not None else "", t, True)
+    return Approx(({"named": "metal-Al-eta"}, {"named": "metal-Al-k"}),
+                  f"the Lux {t} fresnel texture is not converted; aluminium instead")
+
+
+# -- export ----------------------------------------------------------------------------------------
+def _reduced(v: Any, index: int) -> tuple[np.ndarray | None, str | None]:
+    """A canonical eta or k as RGB numbers (named and sampled spectra reduced), or None for a texture."""
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return np.full(3, float(v)), None
+    if isinstance(v, dict) and "rgb" in v:
+        return np.asarray(v["rgb"], dtype=np.float64), None
+    if isinstance(v, dict) and "named" in v:
+        from .spectrum import conductor_rgb
+
+        pair = conductor_rgb(v["named"]).value
+        return np.asarray(pair[index], dtype=np.float64), f"named {v['named']} reduced to RGB"
+    if isinstance(v, dict) and "spectrum" in v:
+        from .color import spectrum_to_rgb
+
+        res = spectrum_to_rgb(v["spectrum"])
+        return np.asarray(res.value, dtype=np.float64).reshape(-1)[:3], "sampled spectrum reduced to RGB"
+    return None, None
+
+
+def _preset_of(eta: Any, k: Any) -> str | None:
+    if isinstance(eta, dict) and isinstance(k, dict) and "named" in eta and "named" in k:
+        se, sk = str(eta["named"]), str(k["named"])
+        for sym, name in _PRESET_NAMES.items():
+            if se == f"metal-{sym}-eta" and sk == f"metal-{sym}-k":
+                return name
+    return None
+
+
+@converter("fresnel.nk_to_luxcore", inverse="fresnel.luxcore_nk")
+def nk_to_luxcore(eta: Any, k: Any = None, *_: Any) -> Any:
+    """Canonical (eta, k) -> the LuxCore fresnel texture for metal2: fresnelpreset for the named spectra of its
+    presets (LuxCore's SOPRA tables of the same metals), else fresnelconst with RGB n, k."""
+    preset = _preset_of(eta, k)
+    if preset is not None:
+        return Approx(Node("texture", "fresnelpreset", {"name": Param("string", preset)}),
+                      f"named {eta['named']}/{k['named']} written as LuxCore's {preset} preset (its own SOPRA table)")
+    n, nwhy = _reduced(eta, 0)
+    kk, kwhy = _reduced(k if k is not None else 0.0, 1)
+    if n is None or kk is None:
+        raise ValueError("a textured eta or k has no fresnelconst")
+    node = Node("texture", "fresnelconst", {"n": Param("spectrum", {"rgb": [float(x) for x in n]}),
+                                            "k": Param("spectrum", {"rgb": [float(x) for x in kk]})})
+    why = "; ".join(w for w in (nwhy, kwhy) if w)
+    return Approx(node, why) if why else node
+
+
+def _kr_for_f0(f0: float) -> float:
+    """The reflection colour R whose Lux approximation (approx_nk) has normal reflectance f0: with s = sqrt R
+    that reflectance is 2 s^2 / (1 + s + s^2 - s^3), increasing in s on [0, sqrt 0.999]; solved by bisection."""
+    lo, hi = 0.0, math.sqrt(0.999)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if 2 * mid * mid / (1 + mid + mid * mid - mid ** 3) < f0:
+            lo = mid
+        else:
+            hi = mid
+    return (0.5 * (lo + hi)) ** 2
+
+
+@converter("fresnel.nk_to_lux", inverse="fresnel.lux_nk")
+def nk_to_lux(eta: Any, k: Any = None, *_: Any) -> Any:
+    """Canonical (eta, k) -> a Lux 1.x fresnel texture for metal2: `preset` for the named spectra of Lux's
+    presets, else `fresnelcolor` with the Kr whose approximate n, k have the conductor's normal-incidence
+    reflectance (the angular falloff is Lux's, not the conductor's)."""
+    preset = _preset_of(eta, k)
+    if preset is not None:
+        return Approx(Node("texture", "preset", {"name": Param("string", preset)}),
+                      f"named {eta['named']}/{k['named']} written as Lux's {preset} preset (its own SOPRA table)")
+    n, nwhy = _reduced(eta, 0)
+    kk, kwhy = _reduced(k if k is not None else 0.0, 1)
+    if n is None or kk is None:
+        raise ValueError("a textured eta or k has no Lux fresnel texture")
+    if np.all(kk == 0) and np.ptp(n) < 1e-12:
+        # k = 0 with one IOR: Lux's constant fresnel texture is that dielectric Fresnel (textures/constant.h)
+        return Node("texture", "constant", {"value": Param("float", float(n[0]))}, extra={"datatype": "fresnel"})
+    f0 = normal_reflectance(n, kk)
+    kr = [_kr_for_f0(float(f)) for f in f0]
+    node = Node("texture", "fresnelcolor", {"Kr": Param("spectrum", {"rgb": kr})})
+    why = ("Lux 1.x has no constant n, k: fresnelcolor Kr = ({:.4g}, {:.4g}, {:.4g}) gives back the normal "
+           "reflectance ({:.4g}, {:.4g}, {:.4g}) through Lux's n, k approximation").format(*kr, *f0)
+    extra = "; ".join(w for w in (nwhy, kwhy) if w)
+    return Approx(node, f"{why}; {extra}" if extra else why)

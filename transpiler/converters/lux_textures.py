@@ -1,0 +1,279 @@
+"""LuxCore and LuxRender 1.x band and procedural textures, and Lux 1.x `layered` materials: the converters that
+move their parameters in and out of the canonical tree, and the export fallbacks for targets without them.
+
+Band (LuxCore src/slg/textures/band.cpp, parsetextures.cpp; Lux textures/band.h): a colour ramp over a float
+`amount` clamped to [0, 1]: below the first offset the first value, above the last the last value, between them
+linear (LuxCore also `cubic` and `none` = step). LuxCore writes it as `offsetN`/`valueN` keys (N from 0), Lux 1.x as
+`float offsets [...]` and textures `tex1`..`texN` (band.h CreateSWCSpectrumTexture; lux.md 5 says tex0, but the
+loop reads tex1..texN). Canonical `band`: `amount`, `offsets` (list), `values` (list of [r, g, b]),
+`interpolation`. A target without it gets a constant: the band's mean over amount uniform in [0, 1].
+
+Procedurals (fbm, wrinkled, windy, marble, dots, brick; src/slg/textures/<name>.cpp, Lux textures/<name>.cpp)
+keep their parameters under canonical names (docs/canonical.md 7); a target without them gets a constant, the
+representative value stated by `representative()`.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import Approx, converter
+
+MAX_BAND = 16  # offsetN/valueN pairs the rule tables list (rules/luxcore.shapes.yaml)
+
+# LuxCore's marble spline colours (src/slg/textures/marble.cpp), scaled by 1.5 there.
+_MARBLE = [(.58, .58, .6), (.58, .58, .6), (.58, .58, .6), (.5, .5, .5), (.6, .59, .58), (.58, .58, .6),
+           (.58, .58, .6), (.2, .2, .33), (.58, .58, .6)]
+
+
+def _color(v: Any) -> list[float] | None:
+    if isinstance(v, dict) and "rgb" in v:
+        return [float(x) for x in v["rgb"]]
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return [float(v)] * 3
+    if isinstance(v, (list, tuple, np.ndarray)) and np.size(v) in (1, 3):
+        a = np.asarray(v, dtype=np.float64).reshape(-1)
+        return [float(x) for x in (np.repeat(a, 3) if a.size == 1 else a)]
+    return None
+
+
+@converter("luxtex.band_in", inverse="luxtex.band_out")
+def band_in(interpolation: Any, *pairs: Any) -> Any:
+    """LuxCore band `interpolation` with offset0, value0, offset1, value1, ... (up to 16 pairs) ->
+    (interpolation, offsets, values); a pair stops at the first missing offset (parsetextures.cpp)."""
+    offsets, values, notes = [], [], []
+    for i in range(0, len(pairs), 2):
+        off, val = pairs[i], pairs[i + 1] if i + 1 < len(pairs) else None
+        if off is None:
+            break
+        c = _color(1.0 if val is None else val)
+        if c is None:
+            notes.append(f"value{i // 2} is a texture, which a band value cannot be in LuxCore; 0.5")
+            c = [0.5] * 3
+        offsets.append(float(off))
+        values.append(c)
+    if not offsets:
+        raise ValueError("an empty band texture (LuxCore refuses it: parsetextures.cpp)")
+    interp = str(interpolation or "linear")
+    if interp not in ("linear", "cubic", "none"):
+        raise ValueError(f"unknown band interpolation {interp!r} (linear, cubic or none)")
+    out = (interp, offsets, values)
+    return Approx(out, "; ".join(notes)) if notes else out
+
+
+@converter("luxtex.band_out", inverse="luxtex.band_in")
+def band_out(interpolation: Any, offsets: Any = None, values: Any = None, *_: Any) -> dict:
+    """Canonical band -> LuxCore's `interpolation`, `offsetN`, `valueN` keys (several native parameters)."""
+    out: dict[str, Any] = {"interpolation": str(interpolation or "linear")}
+    for i, (o, v) in enumerate(zip(offsets or [], values or [])):
+        out[f"offset{i}"] = float(o)
+        out[f"value{i}"] = {"rgb": [float(x) for x in v]}
+    return {"native_params": out}
+
+
+@converter("luxtex.lux_band_in", inverse="luxtex.lux_band_out")
+def lux_band_in(offsets: Any, *tex: Any) -> Any:
+    """Lux 1.x band `offsets` with tex1..texN -> (offsets, values); Lux interpolates linearly (band.h)."""
+    offs = [float(x) for x in np.asarray(offsets, dtype=np.float64).reshape(-1)]
+    values, notes = [], []
+    for i in range(len(offs)):
+        v = tex[i] if i < len(tex) else None
+        c = _color(0.0 if v is None else v)  # Lux's default tex value is 0 (band.h)
+        if c is None:
+            notes.append(f"tex{i + 1} is a texture, which is not evaluated; 0.5")
+            c = [0.5] * 3
+        values.append(c)
+    if len(tex) < len(offs):
+        notes.append(f"only {len(tex)} band entries are read")
+    out = (offs, values)
+    return Approx(out, "; ".join(notes)) if notes else out
+
+
+@converter("luxtex.lux_band_out", inverse="luxtex.lux_band_in")
+def lux_band_out(offsets: Any, values: Any = None, *_: Any) -> dict:
+    """Canonical band -> Lux 1.x `offsets` and `tex1`..`texN` colours."""
+    out: dict[str, Any] = {"offsets": [float(x) for x in offsets or []]}
+    for i, v in enumerate(values or []):
+        out[f"tex{i + 1}"] = {"rgb": [float(x) for x in v]}
+    return {"native_params": out}
+
+
+@converter("luxtex.linear_only", inverse="luxtex.linear_only_out")
+def linear_only(_: Any) -> str:
+    """Lux 1.x bands interpolate linearly (band.h): canonical interpolation `linear`."""
+    return "linear"
+
+
+@converter("luxtex.linear_only_out", inverse="luxtex.linear_only")
+def linear_only_out(interpolation: Any, *_: Any) -> Any:
+    """Canonical interpolation -> nothing to write; Lux interpolates linearly, others are approximated."""
+    s = str(interpolation or "linear")
+    return None if s == "linear" else Approx(None, f"Lux 1.x bands interpolate linearly, not {s}")
+
+
+@converter("luxtex.texture_to_world", inverse="luxtex.world_to_texture")
+def texture_to_world(v: Any) -> np.ndarray:
+    """LuxCore 3D mapping.transformation (16 numbers, column-major, lux.md 6.3) is world to texture space
+    (src/slg/textures/mapping/mapping.cpp GlobalMapping3D::Map: worldToLocal * p) -> canonical to_world, its
+    inverse (texture space to world, as pbrt-v4's texture CTM)."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    if a.size != 16:
+        raise ValueError(f"a transformation is 16 numbers, got {a.size}")
+    m = a.reshape(4, 4).T
+    if abs(np.linalg.det(m)) < 1e-300:
+        raise ValueError("a texture mapping transformation that cannot be inverted")
+    return np.linalg.inv(m)
+
+
+@converter("luxtex.world_to_texture", inverse="luxtex.texture_to_world")
+def world_to_texture(m: Any, *_: Any) -> list:
+    """Canonical to_world -> LuxCore's 16 column-major numbers of its inverse."""
+    inv = np.linalg.inv(np.asarray(m, dtype=np.float64).reshape(4, 4))
+    return [float(x) for x in inv.T.reshape(-1)]
+
+
+_MAPPINGS = {"uvmapping3d": "uv", "globalmapping3d": "global", "localmapping3d": "local",
+             "localrandommapping3d": "localrandom", "uvmapping2d": "uv2d"}
+
+
+@converter("luxtex.mapping3d", inverse="luxtex.mapping3d_out")
+def mapping3d(v: Any) -> str:
+    """LuxCore 3D mapping.type -> canonical 3D mapping name (uv, global, local, ...)."""
+    s = str(v)
+    return _MAPPINGS.get(s, s)
+
+
+@converter("luxtex.mapping3d_out", inverse="luxtex.mapping3d")
+def mapping3d_out(v: Any, *_: Any) -> str:
+    """Canonical 3D mapping name -> LuxCore mapping.type."""
+    inv = {b: a for a, b in _MAPPINGS.items()}
+    return inv.get(str(v), "globalmapping3d")
+
+
+# -- representative constants ------------------------------------------------------------------
+def band_mean(offsets: list, values: list, interpolation: str = "linear") -> list[float]:
+    """Mean of the band over amount uniform in [0, 1] (band.cpp GetSpectrumValue): the first value below the
+    first offset, the last above the last offset, trapezoids between (linear and, approximately, cubic) or
+    steps (none)."""
+    o = np.clip(np.asarray(offsets, dtype=np.float64), 0.0, 1.0)
+    v = np.asarray(values, dtype=np.float64).reshape(len(o), 3)
+    total = o[0] * v[0] + (1.0 - o[-1]) * v[-1]
+    for i in range(len(o) - 1):
+        w = o[i + 1] - o[i]
+        total = total + (w * v[i] if interpolation == "none" else 0.5 * w * (v[i] + v[i + 1]))
+    return [float(x) for x in total]
+
+
+def representative(e: dict, scene: dict) -> tuple[Any, str]:
+    """(value, what it is) of a constant standing in for a band or procedural texture."""
+    p, t = e["params"], e["type"]
+    textures = scene.get("textures", {})
+
+    def const(v: Any, default: float) -> list[float] | None:
+        if v is None:
+            return [default] * 3
+        if isinstance(v, dict) and "texture" in v:
+            inner = textures.get(v["texture"])
+            if inner is not None and inner["type"] == "constant":
+                return _color(inner["params"].get("value"))
+            return None
+        return _color(v)
+
+    if t == "band":
+        return band_mean(p["offsets"], p["values"], p.get("interpolation", "linear")), \
+            "the band's mean value over amount in [0, 1]"
+    if t in ("fbm", "windy"):
+        return 0.0, "0, the mean of its signed Perlin noise"
+    if t == "wrinkled":
+        return 0.5, "0.5, a middle value of its (positive) turbulence"
+    if t == "marble":
+        m = (1.5 * np.mean(np.asarray(_MARBLE), axis=0)).tolist()
+        return m, "the mean of LuxCore's nine marble spline colours times its 1.5 scale"
+    if t == "dots":
+        a, b = const(p.get("inside"), 1.0), const(p.get("outside"), 0.0)
+        if a is None or b is None:
+            return 0.5, "0.5: its inside or outside is a texture"
+        return [(x + y) / 2 for x, y in zip(a, b)], "the mean of its inside and outside values"
+    if t == "brick":
+        a, b = const(p.get("brick"), 1.0), const(p.get("mortar"), 0.2)
+        if a is None or b is None:
+            return 0.5, "0.5: its brick or mortar colour is a texture"
+        w, h, m = float(p.get("width", 0.3)), float(p.get("height", 0.1)), float(p.get("mortar_size", 0.01))
+        fm = 1.0 - max(0.0, 1.0 - m / w) * max(0.0, 1.0 - m / h) if w > 0 and h > 0 else 0.0
+        return [(1 - fm) * x + fm * y for x, y in zip(a, b)], \
+            f"the brick and mortar colours weighted by their area on a brick face (mortar {fm:.3f}; modulation ignored)"
+    return 0.5, "0.5"
+
+
+@converter("fallback.texture_to_constant")
+def texture_to_constant(e: dict, scene: dict) -> tuple[dict, str]:
+    """A band or procedural texture the target lacks -> a constant of its representative value."""
+    value, what = representative(e, scene)
+    if isinstance(value, list):
+        value = value[0] if max(value) - min(value) < 1e-12 else {"rgb": value}
+    return {"class": "texture", "type": "constant", "id": e.get("id"), "loc": e.get("loc"),
+            "params": {"value": value}}, f"a constant: {what}"
+
+
+# -- Lux 1.x layered --------------------------------------------------------------------------
+def _number(v: Any) -> float | None:
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return float(v)
+    if isinstance(v, dict) and "rgb" in v and max(v["rgb"]) - min(v["rgb"]) < 1e-12:
+        return float(v["rgb"][0])
+    return None
+
+
+@converter("fallback.layered_to_blend")
+def layered_to_blend(e: dict, scene: dict) -> tuple[dict, str]:
+    """Lux 1.x layered (bsdf_0 in front ... bsdf_3 at the back, each seen through its opacity; materials/
+    layeredmaterial.cpp) -> nested blends, front to back: L_i = blend(L_{i+1}, bsdf_i, weight opacity_i), the last
+    layer a mask of its opacity. Each layer thus gets opacity_i x prod_{j<i} (1 - opacity_j) and the rest passes
+    through; light a layer transmits to the one behind it and the scattering between layers are not followed."""
+    p = e["params"]
+    layers = [(p[f"bsdf_{i}"], p.get(f"opacity_{i}", 1.0)) for i in range(4) if isinstance(p.get(f"bsdf_{i}"), dict)]
+    notes = []
+    kept = []
+    for i, (ref, op) in enumerate(layers):
+        n = _number(op)
+        if n is not None and n <= 0:
+            notes.append(f"layer {i + 1} has opacity 0 and is left out")
+            continue
+        kept.append((ref, op, n))
+        if n is not None and n >= 1:
+            if i + 1 < len(layers):
+                notes.append(f"layers behind layer {i + 1} (opacity 1) are hidden")
+            break
+    base = (e.get("id") or "layered").lstrip("_")
+    if not kept:
+        return {"class": "material", "type": "null", "id": e.get("id"), "loc": e.get("loc"), "params": {}}, \
+            "no visible layer: a null material"
+    made: list[dict] = []  # innermost first; the last one made is the outermost
+    ref, op, n = kept[-1]
+    current = ref
+    if n is None or n < 1:
+        made.append({"class": "material", "type": "mask", "id": f"_{base}.layer{len(kept)}", "loc": e.get("loc"),
+                     "params": {"opacity": op, "bsdf": ref}})
+        current = {"ref": made[-1]["id"]}
+    for k in range(len(kept) - 2, -1, -1):
+        ref_k, op_k, _ = kept[k]
+        made.append({"class": "material", "type": "blend", "id": f"_{base}.layer{k + 1}", "loc": e.get("loc"),
+                     "params": {"bsdf_a": current, "bsdf_b": ref_k, "weight": op_k}})
+        current = {"ref": made[-1]["id"]}
+    for m in made[:-1]:
+        scene["materials"][m["id"]] = m
+    if made:
+        node = dict(made[-1], id=e.get("id"), loc=e.get("loc"))
+    else:  # one opaque layer: that material itself
+        inner = scene["materials"].get(ref.get("ref", ""))
+        node = dict(inner, id=e.get("id"), loc=e.get("loc") or inner.get("loc")) if inner is not None else \
+            {"class": "material", "type": "null", "id": e.get("id"), "loc": e.get("loc"), "params": {}}
+    numbers = [k[2] for k in kept]
+    if all(x is not None for x in numbers):
+        w, rest = [], 1.0
+        for x in numbers:
+            w.append(rest * x)
+            rest *= 1.0 - x
+        notes.insert(0, "layer weights " + ", ".join(f"{x:.4g}" for x in w) + f", {rest:.4g} passes through")
+    return node, "; ".join(notes)
