@@ -5,6 +5,7 @@ texel^gamma with gamma 1 by default (lights/infinite.cpp). The canonical envmap 
 cannot state one, get a float EXR copy with the gamma applied. Checked at exact pixel values."""
 from __future__ import annotations
 
+import importlib.util
 import re
 
 import numpy as np
@@ -136,3 +137,28 @@ def test_a_map_without_gamma_is_written_to_luxcore_as_linear(tmp_path):
     out, _ = transpiler.convert(tmp_path / "m.xml", tmp_path / "o", "luxcore")
     assert "scene.lights.light.gamma = 1" in out.with_suffix(".scn").read_text().splitlines()
     assert "gamma" not in _env(transpiler.load(out))
+
+
+@pytest.mark.skipif(importlib.util.find_spec("pyluxcore") is None, reason="pyluxcore is not installed")
+def test_luxcore_default_gamma_renders_alike_in_mitsuba3(tmp_path):
+    """LuxCore renders an EXR environment (texel (0.5, 0.25, 2), gain 3, gamma left at LuxCore's 2.2), Mitsuba 3
+    our conversion (a float EXR of texel^2.2): the mean of each channel agrees within 2%, and is
+    3 x (0.2176, 0.0474, 4.5948), not 3 x the stored texel as before the gamma was kept."""
+    from test_luxcore_writer import render_luxcore
+
+    mi = pytest.importorskip("mitsuba")
+    mi.set_variant("scalar_rgb")
+    images.write_image(images.Image(np.tile(np.float32([0.5, 0.25, 2.0]), (8, 16, 1)), "linear", 32, "exr"),
+                       tmp_path / "env.exr")
+    scene = _luxcore(tmp_path, "env.exr", None)
+    (tmp_path / "s.cfg").write_text("scene.file = s.scn\nfilm.width = 32\nfilm.height = 16\n"
+                                    "film.filter.type = BOX\nfilm.filter.width = 0.5\n")
+    scene = transpiler.load(tmp_path / "s.cfg")
+    mts = transpiler.save(scene, tmp_path / "mts", "mitsuba-3")
+    ref = np.asarray(mi.render(mi.load_file(str(mts)), spp=16), dtype=np.float64)[..., :3]
+    img = render_luxcore(tmp_path / "s.cfg", tmp_path / "env.npy", 32, 16, 16).astype(np.float64)
+    expected = 3 * np.array([0.5, 0.25, 2.0]) ** 2.2
+    print(f"\nenvironment gamma 2.2: mean RGB LuxCore {np.round(img.mean(axis=(0, 1)), 4).tolist()}, "
+          f"Mitsuba 3 {np.round(ref.mean(axis=(0, 1)), 4).tolist()}, expected {np.round(expected, 4).tolist()}")
+    assert np.allclose(img.mean(axis=(0, 1)), expected, rtol=0.02)
+    assert np.allclose(ref.mean(axis=(0, 1)), expected, rtol=0.02)
