@@ -6,20 +6,22 @@ import atexit
 import hashlib
 import shutil
 import tempfile
+import threading
 from pathlib import Path
 
 import numpy as np
 
-_GENERATED: Path | None = None
+_GENERATED = threading.local()
 
 
 def generated_dir() -> Path:
-    """A per-process folder for files that converters create (moved into OUTDIR by assets)."""
-    global _GENERATED
-    if _GENERATED is None:
-        _GENERATED = Path(tempfile.mkdtemp(prefix="transpiler-generated-"))
-        atexit.register(shutil.rmtree, _GENERATED, True)
-    return _GENERATED
+    """A folder for files that converters create (moved into OUTDIR by assets), one per thread so that
+    conversions running side by side (`verify --jobs`) never write or read each other's files."""
+    path = getattr(_GENERATED, "path", None)
+    if path is None:
+        path = _GENERATED.path = Path(tempfile.mkdtemp(prefix="transpiler-generated-"))
+        atexit.register(shutil.rmtree, path, True)
+    return path
 
 
 def rectangle() -> dict:

@@ -13,6 +13,8 @@ returns NaN or inf: out-of-domain input is clamped with an Approx, or raises
 """
 from __future__ import annotations
 
+import threading
+
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -74,16 +76,24 @@ def unwrap(value: Any) -> tuple[Any, str | None]:
 
 
 _LOADED = False
+_LOAD_LOCK = threading.RLock()
 
 
 def load_all() -> None:
-    """Import every converter module so that the registry is complete."""
+    """Import every converter module so that the registry is complete.
+
+    Thread-safe (`verify --jobs` converts scenes side by side): the flag is set only once every module
+    is imported, so no thread sees a half-filled registry; the lock is re-entrant because a converter
+    module may itself call get() while it is imported."""
     global _LOADED
     if _LOADED:
         return
-    _LOADED = True
     import importlib
     import pkgutil
 
-    for info in pkgutil.iter_modules(__path__):
-        importlib.import_module(f"{__name__}.{info.name}")
+    with _LOAD_LOCK:
+        if _LOADED:
+            return
+        for info in pkgutil.iter_modules(__path__):
+            importlib.import_module(f"{__name__}.{info.name}")
+        _LOADED = True
