@@ -13,6 +13,7 @@ import json
 import os
 import sys
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -65,9 +66,14 @@ def render_luxcore(spec: dict[str, Any]) -> list[np.ndarray]:
     from ..converters import Approx
 
     cfg = os.path.abspath(spec["scene"])
-    os.chdir(os.path.dirname(cfg))  # LuxCore resolves relative names from the working directory
     pyluxcore.Init(lambda msg: None)
-    props = pyluxcore.Properties(os.path.basename(cfg))
+    props = pyluxcore.Properties(cfg)
+    # LuxCore resolves relative names from the working directory: the folder from which the cfg's
+    # scene.file is found, the cfg's own or an ancestor (LuxCore's own scenes name paths from the
+    # repository root), as the reader finds it (readers/luxcore.py _find_scene_file).
+    scene_file = props.Get("scene.file").GetString()
+    here = Path(cfg).parent
+    os.chdir(next((b for b in [here, *list(here.parents)[:4]] if (b / scene_file).is_file()), here))
     for prefix in ("film.outputs", "periodicsave", "batch.halt", "film.noiseestimation"):
         for name in props.GetAllNames(prefix):
             props.Delete(name)
