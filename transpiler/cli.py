@@ -101,24 +101,14 @@ def main(argv: list[str] | None = None) -> int:
 
 def _convert(args: argparse.Namespace) -> int:
     from .api import convert
-    from .errors import TranspileError
 
     try:
         path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
                                missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
                                tessellation=args.tessellation, envmap_resolution=args.envmap_resolution,
                                envmap_supersample=args.envmap_supersample)
-    except TranspileError as exc:
-        if exc.loc is None:
-            exc.loc = _default_loc(args.input)
-        print(f"transpiler: error: {exc}", file=sys.stderr)
-        return 1
-    except OSError as exc:
-        print(f"transpiler: error: {exc.filename or args.input}: {exc.strerror or exc}", file=sys.stderr)
-        return 1
-    except Exception as exc:  # a bug: still one line, never a traceback
-        print(f"transpiler: internal error converting {args.input}: {type(exc).__name__}: {exc}", file=sys.stderr)
-        return 1
+    except Exception as exc:  # noqa: BLE001 - every failure is one line (_error_line)
+        return _error_line(exc, args.input, "converting")
     if args.report:
         args.report.parent.mkdir(parents=True, exist_ok=True)
         args.report.write_text(report.to_json() + "\n", encoding="utf-8")
@@ -129,7 +119,6 @@ def _convert(args: argparse.Namespace) -> int:
 
 
 def _verify(args: argparse.Namespace) -> int:
-    from .errors import TranspileError
     from .verify.settings import parse_size
 
     try:
@@ -161,17 +150,8 @@ def _verify(args: argparse.Namespace) -> int:
 
         result = verify(args.input, args.to, args.output, from_format=args.from_format, reference=args.reference,
                         seeds=args.seeds, **options)
-    except TranspileError as exc:
-        if exc.loc is None:
-            exc.loc = _default_loc(args.input)
-        print(f"transpiler: error: {exc}", file=sys.stderr)
-        return 1
-    except OSError as exc:
-        print(f"transpiler: error: {exc.filename or args.input}: {exc.strerror or exc}", file=sys.stderr)
-        return 1
-    except Exception as exc:  # a bug: still one line, never a traceback
-        print(f"transpiler: internal error verifying {args.input}: {type(exc).__name__}: {exc}", file=sys.stderr)
-        return 1
+    except Exception as exc:  # noqa: BLE001 - every failure is one line (_error_line)
+        return _error_line(exc, args.input, "verifying")
     print(result.reason if result.reason.startswith(result.verdict) else f"{result.verdict}: {result.reason}")
     c = result.comparison
     if c is not None:
@@ -183,6 +163,21 @@ def _verify(args: argparse.Namespace) -> int:
 
 def _rgb(v) -> str:
     return "(" + ", ".join(f"{x:.4f}" for x in v) + ")"
+
+
+def _error_line(exc: Exception, input: Path, doing: str) -> int:
+    """Report a failed command as one line on stderr (located where the error knows where); exit 1."""
+    from .errors import TranspileError
+
+    if isinstance(exc, TranspileError):
+        if exc.loc is None:
+            exc.loc = _default_loc(input)
+        print(f"transpiler: error: {exc}", file=sys.stderr)
+    elif isinstance(exc, OSError):
+        print(f"transpiler: error: {exc.filename or input}: {exc.strerror or exc}", file=sys.stderr)
+    else:  # a bug: still one line, never a traceback
+        print(f"transpiler: internal error {doing} {input}: {type(exc).__name__}: {exc}", file=sys.stderr)
+    return 1
 
 
 def _default_loc(path: Path):
