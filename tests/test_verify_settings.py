@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -115,3 +116,57 @@ def test_folder_mode_finds_whole_scenes_only(tmp_path):
     (tmp_path / "c.cfg").write_text('scene.file = "c.scn"\n')
     (tmp_path / "c.scn").write_text("")
     assert [p.relative_to(tmp_path).as_posix() for p in find_scenes(tmp_path)] == ["a/scene.pbrt", "b.xml", "c.cfg"]
+
+
+FAKE_PBRT = r'''#!PYTHON
+"""A stand-in for the pbrt-v4 executable that records its command line and writes an image whose pixels
+say what it was given: the resolution of the patched Film, R = seed, G = spp, B = maxdepth."""
+import re, sys, json
+from pathlib import Path
+import numpy as np
+from transpiler.images import Image, write_image
+args = sys.argv[1:]
+Path(LOG).open("a").write(json.dumps(args) + "\n")
+opt = {args[i]: args[i + 1] for i in range(len(args) - 1) if args[i] in ("--spp", "--seed", "--outfile")}
+text = Path(args[-1]).read_text()
+w = int(re.search(r'"integer xresolution" \[ (\d+) \]', text).group(1))
+h = int(re.search(r'"integer yresolution" \[ (\d+) \]', text).group(1))
+depth = int(re.search(r'Integrator "\w+" "integer maxdepth" \[ (\d+) \]', text).group(1))
+assert Path(args[-1]).with_name("mesh.ply").read_text() == "ply"  # the scene's own files resolve beside it
+px = np.empty((h, w, 3), np.float32)
+px[...] = (int(opt["--seed"]), int(opt["--spp"]), depth)
+write_image(Image(px), opt["--outfile"])
+'''
+
+
+def test_the_pbrt_adapter_runs_the_executable_with_the_settings(tmp_path):
+    """The pbrt-v4 adapter's contract with a stand-in executable (no pbrt is installed here): --spp, --seed and
+    --outfile on its command line, the verification size and integrator in a patched copy of the scene that
+    still finds the scene's own files, the input untouched, K images back."""
+    import os
+
+    import numpy as np
+
+    log = tmp_path / "calls.jsonl"
+    exe = tmp_path / "pbrt"
+    exe.write_text(FAKE_PBRT.replace("#!PYTHON", "#!" + sys.executable).replace("LOG", repr(str(log))))
+    exe.chmod(0o755)
+    scene_dir = tmp_path / "scene"
+    scene_dir.mkdir()
+    (scene_dir / "mesh.ply").write_text("ply")
+    text = 'Film "rgb" "integer xresolution" [ 400 ] "integer yresolution" [ 300 ]\nCamera "perspective"\nWorldBegin\n'
+    (scene_dir / "s.pbrt").write_text(text)
+    env_path = os.environ.get("PYTHONPATH", "")
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(Path(transpiler.__file__).parents[1]), env_path])
+    try:
+        images = PbrtV4(str(exe)).render(scene_dir / "s.pbrt", RenderSettings(8, 6, 16, 3, "path", 5), [0, 1, 2],
+                                         tmp_path / "work")
+    finally:
+        os.environ["PYTHONPATH"] = env_path
+    assert images.shape == (3, 6, 8, 3)
+    assert [tuple(im[0, 0]) for im in images] == [(0, 16, 5), (1, 16, 5), (2, 16, 5)]
+    calls = [json.loads(line) for line in log.read_text().splitlines()]
+    assert [c[:5] for c in calls] == [["--quiet", "--spp", "16", "--seed", str(k)] for k in range(3)]
+    assert (scene_dir / "s.pbrt").read_text() == text and sorted(p.name for p in scene_dir.iterdir()) == ["mesh.ply", "s.pbrt"]
+    assert not any((tmp_path / "work").iterdir())  # the patched copy is gone
+    assert np.isfinite(images).all()

@@ -147,6 +147,7 @@ class PbrtV4(Renderer):
         if exe is None:
             raise RenderError(self.unavailable() or "pbrt is not available")
         scene = Path(scene).resolve()
+        workdir.mkdir(parents=True, exist_ok=True)
         stage = Path(tempfile.mkdtemp(prefix="pbrt-", dir=workdir))
         try:
             for entry in scene.parent.iterdir():
