@@ -71,9 +71,8 @@ classes:
         when: "has_fresnel"
         export_when: "not is_texture(eta) and not is_texture(k)"
         note: "the fresnel texture's complex IOR becomes eta and k (converters/lux_fresnel.py: fresnelcolor by LuxCore's
-               n, k approximation of its kr, fresnelconst n k, fresnelpreset as the named spectrum, fresnelsopra /
-               fresnelluxpop files as sampled spectra); export writes fresnelpreset for Al/Ag/Au/Cu named spectra,
-               else fresnelconst (metal2.cpp evaluates both with the same conductor Fresnel)"
+               n, k approximation of its kr, fresnelconst n k, fresnelpreset as the RGB n, k LuxCore renders it with,
+               fresnelsopra / fresnelluxpop files as sampled spectra); export writes fresnelconst (RGB n, k)"
         params:
           fresnel: {canonical: [eta, k], type: texture, converter: fresnel.luxcore_nk}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}

@@ -12,20 +12,22 @@ reader hands the texture's definition (a native Node) to these converters as the
 * Lux `constant` fresnel (`value`, default 1) and a bare number: a dielectric Fresnel of IOR value, i.e. eta =
   value, k = 0 (Lux textures/constant.h ConstantFresnelTexture); Lux metal2's default fresnel is 5
   (materials/metal2.cpp).
-* fresnelpreset (LuxCore `preset` or `name`, Lux `preset` `name`): aluminium, silver, gold, copper -> the canonical
-  named spectra metal-Al/Ag/Au/Cu (LuxCore and Lux tabulate SOPRA data for them, src/slg/textures/fresnel/
-  fresnelpreset.cpp, Lux textures/tabulatedfresnel.cpp; the canonical spectra are Mitsuba's data/ior files of
-  the same metals); amorphous carbon, which the canonical tree does not name, as LuxCore's RGB reduction
-  (lux.md 7).
+* Lux 1.x `preset` (`name`): aluminium, silver, gold, copper -> the canonical named spectra metal-Al/Ag/Au/Cu
+  (Lux renders spectrally from SOPRA tables of these metals, textures/tabulatedfresnel.cpp; the canonical spectra
+  are Mitsuba's data/ior files of the same metals, as for Lux's `metal` presets); amorphous carbon, which the
+  canonical tree does not name, as LuxCore's RGB reduction (lux.md 7). LuxCore `fresnelpreset` (`preset` or
+  `name`): LuxCore renders in RGB and reduces the same tables to RGB n, k with its own colour system
+  (src/slg/textures/fresnel/fresnelpreset.cpp), so the import takes those RGB values (lux.md 7, as metal2's
+  `preset`): exact, and they differ from the RGB of the named spectra by up to 10% in normal reflectance.
 * fresnelsopra / fresnelluxpop (LuxCore `file`), Lux sopra / luxpop / fresnelname (`filename`): the nk data file
   read into sampled spectra (SOPRA: a header `unit first last count` then count+1 lines of n k on an even grid of
   eV, um, 1/cm or nm; LuxPop: lines `wavelength_angstrom n k`, `;` comments; fresnelsopra.cpp,
   fresnelluxpop.cpp, Lux tabulatedfresnel.cpp). Lux's fresnelname tries SOPRA, LuxPop, then the preset name.
 
 On export the inverse converters build the native fresnel texture a metal2 needs (a Node, which the exporter
-defines next to the material): LuxCore fresnelpreset where the named spectrum is one of its presets, else
-fresnelconst with RGB n and k; Lux 1.x preset, or fresnelcolor whose Kr gives the conductor's normal-incidence
-reflectance back through Lux's approximation (Lux 1.x has no n, k constant).
+defines next to the material): LuxCore fresnelconst with RGB n and k (named spectra reduced to RGB); Lux 1.x
+`preset` for the named Al/Ag/Au/Cu spectra, `constant` for a dielectric IOR (k 0), else fresnelcolor whose Kr gives
+the conductor's normal-incidence reflectance back through Lux's approximation (Lux 1.x has no n, k constant).
 """
 from __future__ import annotations
 
@@ -209,8 +211,14 @@ def luxcore_nk(fresnel: Any) -> Any:
             raise ValueError("fresnelconst n and k are colours, not textures (parsetextures.cpp GetColor)")
         return {"rgb": n}, {"rgb": k}
     if t == "fresnelpreset":
+        # LuxCore renders in RGB: it reduces its SOPRA table to RGB n, k with its own colour system
+        # (fresnelpreset.cpp); those values, as pyluxcore prints them (lux.md 7), are what it renders.
+        from .luxcore import metal_preset
+
         p = _value(fresnel, "preset", "name")
-        return _preset(p.value if p is not None else "aluminium", False)
+        name = str(p.value if p is not None else "aluminium")
+        return Note(metal_preset(name), f"LuxCore's {name} preset: its SOPRA table as the RGB n, k LuxCore renders "
+                                        "(lux.md 7)")
     if t in ("fresnelsopra", "fresnelluxpop"):
         p = _value(fresnel, "file")
         default = "sopra.nk" if t == "fresnelsopra" else "luxpop.nk"
@@ -274,12 +282,9 @@ def _preset_of(eta: Any, k: Any) -> str | None:
 
 @converter("fresnel.nk_to_luxcore", inverse="fresnel.luxcore_nk")
 def nk_to_luxcore(eta: Any, k: Any = None, *_: Any) -> Any:
-    """Canonical (eta, k) -> the LuxCore fresnel texture for metal2: fresnelpreset for the named spectra of its
-    presets (LuxCore's SOPRA tables of the same metals), else fresnelconst with RGB n, k."""
-    preset = _preset_of(eta, k)
-    if preset is not None:
-        return Approx(Node("texture", "fresnelpreset", {"name": Param("string", preset)}),
-                      f"named {eta['named']}/{k['named']} written as LuxCore's {preset} preset (its own SOPRA table)")
+    """Canonical (eta, k) -> the LuxCore fresnel texture for metal2: fresnelconst with RGB n, k (named and sampled
+    spectra reduced to RGB). Not fresnelpreset for the named metals: LuxCore's SOPRA tables differ from the
+    canonical (Mitsuba) spectra of the same metals by up to 10% in normal reflectance (gold, blue channel)."""
     n, nwhy = _reduced(eta, 0)
     kk, kwhy = _reduced(k if k is not None else 0.0, 1)
     if n is None or kk is None:

@@ -64,7 +64,19 @@ def param(name: str, p: Param) -> str:
 
 
 def params(node: Node, skip: tuple[str, ...] = ()) -> str:
-    return "\n    ".join(param(k, p) for k, p in node.params.items() if k not in skip)
+    floats = node.kind == "texture" and node.extra.get("datatype") == "float"
+    return "\n    ".join(param(k, _float_of(p) if floats else p) for k, p in node.params.items() if k not in skip)
+
+
+def _float_of(p: Param) -> Param:
+    """A colour slot of a float texture (band tex1.., mix tex1/tex2) in Lux's float syntax: the colour's mean
+    (Lux reads a float texture's operands as floats, lux.md 5)."""
+    v = p.value
+    if p.type == "spectrum" and isinstance(v, dict) and "rgb" in v:
+        return Param("float", float(np.mean(v["rgb"])), p.loc)
+    if p.type == "spectrum" and isinstance(v, (int, float)) and not isinstance(v, bool):
+        return Param("float", float(v), p.loc)
+    return p
 
 
 def camera_transform(ctm: Any) -> str:
