@@ -257,3 +257,21 @@ def test_luxcore_fbm_stays_fbm_in_pbrt_v4_and_a_constant_in_mitsuba3(tmp_path):
     v4 = transpiler.save(s, tmp_path / "v4", "pbrt-v4").read_text()  # pbrt-v4 has fbm: kept with its space
     assert '"fbm" "integer octaves" [ 4 ] "float roughness" [ 0.5 ]' in v4
     assert "Transform [ 0.5 0.0 0.0 0.0 0.0 0.5 0.0 0.0 0.0 0.0 0.5 0.0 -0.5 0.0 0.0 1.0 ]" in v4
+
+
+def test_lux_fresnelname_reads_a_luxpop_file_and_a_missing_sopra_is_aluminium(tmp_path):
+    (tmp_path / "y.nk").write_text("; LuxPop: angstrom n k\n4000 1.5 0.5\n6000 1.7 0.7\n")
+    s = lux(tmp_path, 'Texture "fn" "fresnel" "fresnelname" "string filename" ["y.nk"]\n'
+                      'Texture "fs" "fresnel" "sopra" "string filename" ["gone.nk"]\n'
+                      'MakeNamedMaterial "a" "string type" ["metal2"] "texture fresnel" ["fn"]\n'
+                      'MakeNamedMaterial "b" "string type" ["metal2"] "texture fresnel" ["fs"]\n'
+                      + "".join(f'AttributeBegin\nNamedMaterial "{m}"\nShape "sphere"\nAttributeEnd\n' for m in "ab"))
+    a, b = inner(s.tree, "a")["params"], inner(s.tree, "b")["params"]
+    # fresnelname tries SOPRA (the header does not parse), then LuxPop (Lux textures/tabulatedfresnel.cpp)
+    assert a["eta"] == {"spectrum": [[400.0, 1.5], [600.0, 1.7]]} and a["k"] == {"spectrum": [[400.0, 0.5], [600.0, 0.7]]}
+    assert b["eta"] == {"named": "metal-Al-eta"}
+    e = next(e for e in s.report.entries if e.element.startswith("material 'b'") and e.param == "fresnel")
+    assert e.status == "approximated" and "'gone.nk' was not found" in e.reason
+    # to Mitsuba 3 the sampled spectra stay spectral or are reduced there; nothing is dropped on the way
+    out, report = transpiler.convert(tmp_path / "in.lxs", tmp_path / "mi", "mitsuba-3")
+    assert not any(x.status == "dropped" and "fresnel" in (x.reason or "") for x in report.entries)
