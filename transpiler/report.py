@@ -39,6 +39,8 @@ class Report:
     target_format: str = ""
     entries: list[Entry] = field(default_factory=list)
     outputs: list[str] = field(default_factory=list)
+    # expensive steps (engine/steps.py): one dict per run, with its kind, converter, element, seconds, cached
+    steps: list[dict[str, Any]] = field(default_factory=list)
 
     def add(self, stage: str, element: str, status: str, param: str | None = None,
             converter: str | None = None, reason: str | None = None, source: str | None = None) -> None:
@@ -59,7 +61,15 @@ class Report:
             "outputs": self.outputs,
             "summary": {s: self.counts().get(s, 0) for s in STATUSES},
             "entries": [asdict(e) for e in self.entries],
+            "step_totals": self.step_totals(),
+            "steps": [dict(r, seconds=round(r["seconds"], 6)) for r in self.steps],
         }
+
+    def step_totals(self) -> dict[str, dict[str, Any]]:
+        """Per kind of expensive step: computed, reused and seconds (engine/steps.py)."""
+        from .engine.steps import totals
+
+        return {k: dict(v, seconds=round(v["seconds"], 6)) for k, v in totals(self.steps).items()}
 
     def to_json(self) -> str:
         return json.dumps(self.to_dict(), indent=1)
@@ -70,7 +80,12 @@ class Report:
         head = f"{self.source} ({self.source_format} -> {self.target_format}): " + ", ".join(
             f"{c.get(s, 0)} {s}" for s in STATUSES)
         lossy = self.lossy()
-        lines = [head] + ["  " + e.line() for e in lossy[:max_lines]]
+        lines = [head]
+        spent = [f"{k} {v['computed']}" + (f" (+{v['reused']} reused)" if v["reused"] else "") + f" {v['seconds']:.3f} s"
+                 for k, v in self.step_totals().items() if v["computed"] or v["reused"]]
+        if spent:
+            lines.append("  expensive steps: " + "; ".join(spent))
+        lines += ["  " + e.line() for e in lossy[:max_lines]]
         if len(lossy) > max_lines:
             lines.append(f"  ... {len(lossy) - max_lines} more approximated or dropped (see --report)")
         return "\n".join(lines)

@@ -21,6 +21,7 @@ from ..errors import ConversionError, Loc, MissingAsset
 from ..native import NativeScene, Node, Param
 from ..report import Report
 from . import expr
+from .steps import Steps
 from .tables import LineDict, RuleTable
 from .values import equal, from_literal
 
@@ -45,6 +46,7 @@ class Exporter:
         self._media: dict[str, str | None] = {}
         self._names: set[str] = set()
         self._inlined: dict[str, Any] = {}  # texture id -> the constant written in its place
+        self.steps = Steps()  # expensive fallbacks: timed, run once per distinct element
 
     def run(self) -> NativeScene:
         if self.scene["instances"] and not self.table.cls("instance").rules:
@@ -84,6 +86,7 @@ class Exporter:
             if not tid.startswith("_") and not any(k[0] == tid for k in self._textures):
                 self.texture(tid)
         self.out.extra["objects"] = list(self.scene.get("objects", []))
+        self.report.steps.extend(self.steps.runs)
         return self.out
 
     # -- references ----------------------------------------------------------
@@ -212,7 +215,7 @@ class Exporter:
             conv = converters.get(fb["converter"])
             before = canonical.describe(e)
             try:
-                result = conv.func(copy.deepcopy(e), self.scene)
+                result = self.steps.run(conv.name, conv.func, e, self.scene, before)
             except MissingAsset as exc:
                 if self.scene["options"].get("missing_assets") != "warn":
                     exc.loc = exc.loc or _loc(e)

@@ -1,0 +1,114 @@
+"""Expensive conversion steps: which fallbacks are costly, timing them, and running each distinct one once.
+
+Resampling an environment map, tessellating a shape, fitting one material model to another and baking a
+texture cost far more than a rename, so a user must see what they cost (issue 7, item 4): every run of one
+of these fallbacks is timed and listed in the report, and a fallback is run once per distinct input (the
+element's type and parameters and the conversion options): a hundred materials that are the same plastic
+cost one fit. A step runs only when the exporter meets an element that needs it, so a scene without
+environment maps, skies, procedural textures or approximated materials spends nothing in any of them.
+
+Only fallbacks that are pure functions of their element are listed: merging fallbacks (a sun into the
+sky's sunsky) look at other elements and are neither timed as a step nor cached.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+#: Converter name -> the kind of expensive step it is (the report's `steps` and `step_totals`).
+STEP_OF: dict[str, str] = {
+    "fallback.envmap_to_equal_area": "resampling",
+    "fallback.envmap_to_latlong": "resampling",
+    "fallback.tessellate": "tessellation",
+    "fallback.loopsubdiv_to_mesh": "tessellation",
+    "fallback.plastic_to_substrate": "fitting",
+    "fallback.plastic_to_glossy2": "fitting",
+    "fallback.substrate_to_plastic": "fitting",
+    "fallback.phong_to_plastic": "fitting",
+    "fallback.ward_to_plastic": "fitting",
+    "fallback.uber_to_plastic": "fitting",
+    "fallback_v4.substrate_to_coateddiffuse": "fitting",
+    "fallback_v4.uber_to_coateddiffuse": "fitting",
+    "fallback.texture_to_constant": "baking",
+}
+KINDS = ("resampling", "tessellation", "fitting", "baking")
+
+
+def _digest(value: Any, h: "hashlib._Hash") -> None:
+    """Feed a canonical value to the hash: arrays by dtype, shape and bytes, the rest as sorted JSON."""
+    if isinstance(value, np.ndarray):
+        h.update(f"nd{value.dtype.str}{value.shape}".encode())
+        h.update(np.ascontiguousarray(value).tobytes())
+    elif isinstance(value, dict):
+        h.update(b"{")
+        for k in sorted(value):
+            h.update(json.dumps(k).encode())
+            _digest(value[k], h)
+        h.update(b"}")
+    elif isinstance(value, (list, tuple)):
+        h.update(b"[")
+        for v in value:
+            _digest(v, h)
+        h.update(b"]")
+    else:
+        h.update(json.dumps(value, default=str).encode())
+
+
+def key_of(converter: str, e: dict, options: dict) -> str:
+    """What decides a step's result: the converter, the element's class, type and parameters, the options."""
+    h = hashlib.sha256(converter.encode())
+    _digest({"class": e.get("class"), "type": e.get("type"), "params": e.get("params", {})}, h)
+    _digest({k: v for k, v in sorted(options.items()) if isinstance(v, (int, float, str, bool, type(None)))}, h)
+    return h.hexdigest()
+
+
+class Steps:
+    """Runs fallbacks for one export: times the expensive ones, reuses the result of a repeated one."""
+
+    def __init__(self) -> None:
+        self._cache: dict[str, Any] = {}
+        self.runs: list[dict[str, Any]] = []
+
+    def run(self, name: str, func: Callable[[dict, dict], Any], e: dict, scene: dict, describe: str) -> Any:
+        """`func(copy of e, scene)`, or a copy of the result of an earlier run on an equal element."""
+        kind = STEP_OF.get(name)
+        if kind is None:
+            return func(copy.deepcopy(e), scene)
+        key = key_of(name, e, scene.get("options", {}))
+        t0 = time.perf_counter()
+        cached = key in self._cache
+        if cached:
+            result = _rebind(copy.deepcopy(self._cache[key]), e)
+        else:
+            result = func(copy.deepcopy(e), scene)
+            self._cache[key] = copy.deepcopy(result)
+        self.runs.append({"step": kind, "converter": name, "element": describe, "cached": cached,
+                          "seconds": time.perf_counter() - t0, "source": e.get("loc")})
+        return result
+
+
+def _rebind(result: Any, e: dict) -> Any:
+    """A cached result given to element `e`: its own id, location and structure, the cached type and params."""
+    new = result[0] if isinstance(result, tuple) else result
+    if isinstance(new, dict):
+        for k, v in e.items():
+            if k not in ("type", "params", "class"):
+                new[k] = copy.deepcopy(v)
+    return result
+
+
+def totals(runs: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Per kind of step (all four listed): how many were computed, how many reused an equal element's
+    result, and the seconds spent."""
+    out = {k: {"computed": 0, "reused": 0, "seconds": 0.0} for k in KINDS}
+    for r in runs:
+        t = out.setdefault(r["step"], {"computed": 0, "reused": 0, "seconds": 0.0})
+        t["reused" if r["cached"] else "computed"] += 1
+        t["seconds"] += r["seconds"]
+    return out
