@@ -10,7 +10,6 @@ becomes pbrt's `bumpmap` parameter).
 """
 from __future__ import annotations
 
-import copy
 from pathlib import Path
 from typing import Any
 
