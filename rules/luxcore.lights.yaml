@@ -161,7 +161,7 @@ classes:
         fixed:
           twosided: {value: false, reason: "LuxCore emission is one-sided (the front face; lux.md 6.5)"}
     fallbacks:
-      envmap: {converter: fallback.envmap_to_latlong, reason: "LuxCore reads lat-long environment maps only; the map is resampled, same frame"}
+      envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "LuxCore reads lat-long environment maps only; the map is resampled, same frame"}
       sunsky: {converter: fallback.sky_to_constant, reason: "a combined sun and sky is not converted; a constant environment"}
     unknown:
       reason: "this LuxCore light is not converted"

@@ -38,12 +38,12 @@ classes:
       serialized: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
       rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "LuxCore has no analytic shapes; the rectangle's two triangles"}
       cube: {exact: true, converter: fallback.cube_to_mesh, reason: "LuxCore has no analytic shapes; the cube's twelve triangles"}
-      sphere: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
-      cylinder: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
-      disk: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
-      cone: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
-      paraboloid: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
-      hyperboloid: {converter: fallback.tessellate, reason: "LuxCore has no analytic shapes; tessellated"}
+      sphere: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      cylinder: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      disk: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      cone: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      paraboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      hyperboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
       loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "subdivision is not converted; the control mesh"}
     unknown:
       reason: "this LuxCore shape is not converted"

@@ -128,4 +128,4 @@ classes:
       - native: projection
         drop: "projection lights are not converted yet"
     fallbacks:
-      envmap: {converter: fallback.envmap_to_latlong, reason: "Lux 1.x reads lat-long environment maps; the map is resampled, same light transform"}
+      envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Lux 1.x reads lat-long environment maps; the map is resampled, same light transform"}

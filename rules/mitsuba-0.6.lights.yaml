@@ -77,4 +77,4 @@ classes:
       - native: collimated
         drop: "collimated beams have no counterpart"
     fallbacks:
-      envmap: {converter: fallback.envmap_to_latlong, reason: "Mitsuba 0.6 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}
+      envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Mitsuba 0.6 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}

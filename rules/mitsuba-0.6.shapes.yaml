@@ -81,12 +81,12 @@ classes:
       - native: heightfield
         drop: "height fields are not converted yet"
     fallbacks:
-      sphere: {converter: fallback.tessellate, reason: "Mitsuba spheres are whole; the partial sphere is tessellated"}
-      cylinder: {converter: fallback.tessellate, reason: "Mitsuba cylinders are whole; the partial cylinder is tessellated"}
-      disk: {converter: fallback.tessellate, reason: "Mitsuba disks have no hole and are whole; the disk is tessellated"}
-      cone: {converter: fallback.tessellate, reason: "Mitsuba has no cone; tessellated"}
-      paraboloid: {converter: fallback.tessellate, reason: "Mitsuba has no paraboloid; tessellated"}
-      hyperboloid: {converter: fallback.tessellate, reason: "Mitsuba has no hyperboloid; tessellated"}
+      sphere: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba spheres are whole; the partial sphere is tessellated"}
+      cylinder: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba cylinders are whole; the partial cylinder is tessellated"}
+      disk: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba disks have no hole and are whole; the disk is tessellated"}
+      cone: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba has no cone; tessellated"}
+      paraboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba has no paraboloid; tessellated"}
+      hyperboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba has no hyperboloid; tessellated"}
       trianglemesh: {exact: true, converter: fallback.mesh_to_ply_top, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
       plymesh: {exact: true, converter: fallback.file_to_ply_top, reason: "the PLY's uvs count v from the image bottom; rewritten with Mitsuba's top-row origin"}
       loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}

@@ -75,7 +75,7 @@ classes:
         ignore: {stretch: "Mitsuba 3's sky ends at the horizon", resolution: "Mitsuba 3 evaluates the sky analytically",
                  sun_radius_scale: "the sun's apparent size is not converted", scale: "folded into sun_scale and sky_scale"}
     fallbacks:
-      envmap: {converter: fallback.envmap_to_latlong, reason: "Mitsuba 3 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}
+      envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Mitsuba 3 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}
       sky: {converter: fallback.sky_to_sunsky, reason: "Mitsuba 3 has no sky emitter; a sunsky, with the sun of a matching sun emitter or none (mitsuba.md 1.8)"}
       sun: {converter: fallback.sun_to_sunsky, reason: "Mitsuba 3 has no sun emitter; a sunsky, with the sky of a matching sky emitter or none (mitsuba.md 1.8)"}
     unknown:

@@ -88,4 +88,4 @@ classes:
       sky: {converter: fallback.sky_to_constant, reason: "pbrt-v3 has no analytic sky; a constant environment of the sky's scale"}
       sunsky: {converter: fallback.sky_to_constant, reason: "pbrt-v3 has no analytic sun and sky; a constant environment (the sun is lost)"}
       sun: {converter: fallback.sun_to_directional, reason: "pbrt-v3 has no sun model; a distant light along the sun direction"}
-      envmap: {converter: fallback.envmap_to_latlong, reason: "pbrt-v3 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same light transform"}
+      envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "pbrt-v3 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same light transform"}

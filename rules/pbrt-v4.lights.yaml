@@ -89,7 +89,7 @@ classes:
           fov: {drop: "not converted", type: float}
           filename: {drop: "not converted", type: string}
     fallbacks:
-      envmap: {converter: fallback.envmap_to_equal_area,
+      envmap: {converter: fallback.envmap_to_equal_area, accuracy: [envmap.resolution, envmap.supersample],
                reason: "pbrt-v4 reads square equal-area maps with no gamma only; a lat-long map is resampled as imgtool makeequiarea does, a gamma applied (texel^gamma) into a float EXR, same light transform (pbrt.md 7.4, VERIFIED.md)"}
       sky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sky; a constant environment of the sky's scale"}
       sunsky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sun and sky; a constant environment (the sun is lost)"}

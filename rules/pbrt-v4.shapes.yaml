@@ -109,9 +109,9 @@ classes:
       serialized: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v4 reads no Mitsuba .serialized; written as a binary PLY"}
       rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "pbrt-v4 has no rectangle; two triangles (exact)"}
       cube: {exact: true, converter: fallback.cube_to_mesh, reason: "pbrt-v4 has no cube; twelve triangles (exact)"}
-      cone: {converter: fallback.tessellate, reason: "pbrt-v4 has no cone; tessellated"}
-      paraboloid: {converter: fallback.tessellate, reason: "pbrt-v4 has no paraboloid; tessellated"}
-      hyperboloid: {converter: fallback.tessellate, reason: "pbrt-v4 has no hyperboloid; tessellated"}
+      cone: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "pbrt-v4 has no cone; tessellated"}
+      paraboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "pbrt-v4 has no paraboloid; tessellated"}
+      hyperboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "pbrt-v4 has no hyperboloid; tessellated"}
   instance:
     rules:
       - native: instance

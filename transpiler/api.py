@@ -42,26 +42,43 @@ def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_as
     return Scene(tree, report, fmt, path, list(native.files) or [path])
 
 
+def export_options(missing_assets: str = "error", accuracy: str = "default", settings: dict | None = None,
+                   tessellation: int | None = None, envmap_resolution: int | None = None,
+                   envmap_supersample: int | None = None) -> tuple[dict, dict]:
+    """The exporter's options and the accuracy knob values: `accuracy` picks a level, `settings` (knob name ->
+    value) and the shortcut arguments override single knobs (transpiler/accuracy.py)."""
+    from . import accuracy as acc
+
+    shortcuts = {"tessellation.segments": tessellation, "envmap.resolution": envmap_resolution,
+                 "envmap.supersample": envmap_supersample}
+    try:
+        knobs = acc.resolve(accuracy, {**{k: v for k, v in shortcuts.items() if v is not None}, **(settings or {})})
+    except ValueError as exc:
+        raise ConversionError(str(exc)) from None
+    return {"missing_assets": missing_assets, **acc.options(knobs), "accuracy_knobs": knobs}, knobs
+
+
 def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets: str = "error",
          name: str | None = None, tessellation: int | None = None, envmap_resolution: int | None = None,
-         envmap_supersample: int | None = None) -> Path:
+         envmap_supersample: int | None = None, accuracy: str = "default", settings: dict | None = None) -> Path:
     """Write the scene and every file it references into OUTDIR; return the scene file's path.
 
     Everything is written into a staging folder first and moved into place at
     the end, so a failure leaves no half-written output; input files are never
-    overwritten.
+    overwritten. `accuracy` and `settings` choose the approximate steps' knobs (transpiler/accuracy.py).
     """
     outdir = Path(outdir)
     fmt = formats.get(format)
     if fmt.write is None:
         raise ConversionError(f"writing {format} is not supported yet")
+    options, knobs = export_options(missing_assets, accuracy, settings, tessellation, envmap_resolution,
+                                    envmap_supersample)
     report = scene.report
     report.target_format = format
+    report.accuracy = {"level": accuracy, "knobs": knobs}
     canonical.validate(scene.tree, "before export")
     table = load_table(format)
-    native = Exporter(table, scene.tree, report, {"tessellation": tessellation, "missing_assets": missing_assets,
-                                                  "envmap_resolution": envmap_resolution,
-                                                  "envmap_supersample": envmap_supersample}).run()
+    native = Exporter(table, scene.tree, report, options).run()
     plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     stem = name or scene.source.stem
     written = fmt.write(native, scene.source.name, stem)
@@ -98,16 +115,17 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
 def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, from_format: str | None = None,
             strict: bool = False, missing_assets: str = "error", allow_outside_assets: bool = False,
             tessellation: int | None = None, envmap_resolution: int | None = None,
-            envmap_supersample: int | None = None) -> tuple[Path, Report]:
+            envmap_supersample: int | None = None, accuracy: str = "default",
+            settings: dict | None = None) -> tuple[Path, Report]:
     """Read INPUT, write it as format `to` into OUTDIR; with strict, any loss is an error."""
     scene = load(input, from_format, allow_outside_assets=allow_outside_assets)
+    knob_args = dict(tessellation=tessellation, envmap_resolution=envmap_resolution,
+                     envmap_supersample=envmap_supersample, accuracy=accuracy, settings=settings)
     if strict:
         # Run the export into a throwaway folder first so a lossy conversion writes nothing.
         probe = Report(str(scene.source), scene.format, to)
         probe.entries = list(scene.report.entries)
-        Exporter(load_table(to), scene.tree, probe, {"tessellation": tessellation, "missing_assets": missing_assets,
-                                                     "envmap_resolution": envmap_resolution,
-                                                     "envmap_supersample": envmap_supersample}).run()
+        Exporter(load_table(to), scene.tree, probe, export_options(missing_assets, **knob_args)[0]).run()
         lossy = probe.lossy()
         if lossy:
             first = lossy[0]
@@ -116,8 +134,7 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
                                   + (f": {first.reason}" if first.reason else "")
                                   + (f" ({len(lossy) - 1} more)" if len(lossy) > 1 else ""),
                                   _loc_of(first.source))
-    path = save(scene, outdir, to, missing_assets=missing_assets, tessellation=tessellation,
-                envmap_resolution=envmap_resolution, envmap_supersample=envmap_supersample)
+    path = save(scene, outdir, to, missing_assets=missing_assets, **knob_args)
     return path, scene.report
 
 

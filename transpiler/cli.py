@@ -35,6 +35,7 @@ def _parser() -> argparse.ArgumentParser:
                         "lat-long map (default: the source's texel count)")
     c.add_argument("--envmap-supersample", type=int, metavar="S",
                    help="S x S samples per texel when an environment map is resampled (default 4)")
+    _accuracy_args(c)
     c.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
     c.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
     v = sub.add_parser("verify", help="convert, render both sides with their own renderers, and compare")
@@ -53,12 +54,22 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
     v.add_argument("--allow-outside-assets", action="store_true",
                    help="accept referenced files outside the input scene's folder")
+    _accuracy_args(v)
     v.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
     v.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     lint = sub.add_parser("lint", help="validate rule tables")
     lint.add_argument("rules_dir", nargs="?", type=Path)
     sub.add_parser("formats", help="list the supported formats")
     return p
+
+
+def _accuracy_args(p: argparse.ArgumentParser) -> None:
+    from .accuracy import KNOBS, LEVELS
+
+    p.add_argument("--accuracy", choices=LEVELS, default="default",
+                   help="how much work the approximate steps (tessellation, resampling, ...) may take")
+    p.add_argument("--set", dest="sets", action="append", metavar="NAME=VALUE",
+                   help="override one accuracy knob: " + ", ".join(sorted(KNOBS)))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -102,11 +113,20 @@ def main(argv: list[str] | None = None) -> int:
 def _convert(args: argparse.Namespace) -> int:
     from .api import convert
 
+    from .accuracy import parse_sets, resolve
+
+    try:
+        settings = parse_sets(args.sets)
+        resolve(args.accuracy, settings)  # a bad knob is wrong usage (exit 2), found before any work
+    except ValueError as exc:
+        print(f"transpiler: error: {exc}", file=sys.stderr)
+        return 2
     try:
         path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
                                missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
                                tessellation=args.tessellation, envmap_resolution=args.envmap_resolution,
-                               envmap_supersample=args.envmap_supersample)
+                               envmap_supersample=args.envmap_supersample, accuracy=args.accuracy,
+                               settings=settings)
     except Exception as exc:  # noqa: BLE001 - every failure is one line (_error_line)
         return _error_line(exc, args.input, "converting")
     if args.report:
@@ -133,9 +153,18 @@ def _verify(args: argparse.Namespace) -> int:
     if args.spp is not None and args.spp < 1 or args.jobs < 1 or not 0 < args.tolerance < 1:
         print("transpiler: error: --spp and --jobs must be positive and --tolerance in (0, 1)", file=sys.stderr)
         return 2
+    from .accuracy import parse_sets, resolve
+
+    try:
+        settings = parse_sets(args.sets)
+        resolve(args.accuracy, settings)  # a bad knob is wrong usage (exit 2), found before any work
+    except ValueError as exc:
+        print(f"transpiler: error: {exc}", file=sys.stderr)
+        return 2
     options = dict(width=width, height=height, spp=args.spp, pbrt=args.pbrt, tolerance=args.tolerance,
                    show_progress=not args.quiet,
-                   convert_options={"allow_outside_assets": args.allow_outside_assets})
+                   convert_options={"allow_outside_assets": args.allow_outside_assets, "accuracy": args.accuracy,
+                                    "settings": settings})
     try:
         if args.input.is_dir():
             from .verify.run import EXIT, table, verify_folder

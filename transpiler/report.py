@@ -41,6 +41,8 @@ class Report:
     outputs: list[str] = field(default_factory=list)
     # expensive steps (engine/steps.py): one dict per run, with its kind, converter, element, seconds, cached
     steps: list[dict[str, Any]] = field(default_factory=list)
+    # the accuracy level and every knob's value used by the export (transpiler/accuracy.py)
+    accuracy: dict[str, Any] = field(default_factory=dict)
 
     def add(self, stage: str, element: str, status: str, param: str | None = None,
             converter: str | None = None, reason: str | None = None, source: str | None = None) -> None:
@@ -61,6 +63,7 @@ class Report:
             "outputs": self.outputs,
             "summary": {s: self.counts().get(s, 0) for s in STATUSES},
             "entries": [asdict(e) for e in self.entries],
+            "accuracy": self.accuracy,
             "step_totals": self.step_totals(),
             "steps": [dict(r, seconds=round(r["seconds"], 6)) for r in self.steps],
         }

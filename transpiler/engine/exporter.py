@@ -227,6 +227,10 @@ class Exporter:
             new, detail = result[:2] if isinstance(result, tuple) else (result, None)
             exact = result[2] if isinstance(result, tuple) and len(result) > 2 else fb.get("exact")
             extra = f"; {detail}" if detail else ""
+            knobs = self.scene["options"].get("accuracy_knobs") or {}
+            if fb.get("accuracy"):  # the knob values this approximation used (transpiler/accuracy.py)
+                extra += "; " + ", ".join(f"{k}={knobs.get(k, 'default') if knobs.get(k) is not None else 'source'}"
+                                          for k in fb["accuracy"])
             if new is None:  # merged into another element (a sun into the sky of the same sunsky)
                 self.report.add("export", before, "approximated", converter=conv.name,
                                 reason=f"{fb['reason']} (merged{extra})", source=e.get("loc"))

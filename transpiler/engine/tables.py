@@ -118,6 +118,14 @@ def validate_doc(doc: Any, path: Path) -> list[tuple[Loc | None, str]]:
                 expr.compile_expr(value)
             except RuleError as exc:
                 problems.append((owner.loc(key), exc.message))
+    from .. import accuracy
+
+    for section in (doc.get("classes") or {}).values():
+        for fb in (section.get("fallbacks") or {}).values():
+            for knob in fb.get("accuracy") or []:
+                if knob not in accuracy.KNOBS:
+                    problems.append((fb.loc("accuracy"), f"unknown accuracy knob {knob!r} "
+                                     f"(known: {', '.join(sorted(accuracy.KNOBS))}; transpiler/accuracy.py)"))
     return problems
 
 

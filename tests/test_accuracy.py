@@ -1,0 +1,85 @@
+"""Accuracy knobs (issue 7, item 1; transpiler/accuracy.py): levels, per-knob overrides, the rules that
+name them, and the report that records them."""
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from conftest import ROOT
+
+import transpiler
+from transpiler import accuracy
+
+
+def test_levels_and_overrides():
+    assert accuracy.resolve("fast")["tessellation.segments"] == 32
+    assert accuracy.resolve()["tessellation.segments"] == 64 and accuracy.resolve()["envmap.supersample"] == 4
+    high = accuracy.resolve("high", {"envmap.supersample": "3"})
+    assert high["tessellation.segments"] == 256 and high["envmap.supersample"] == 3
+    assert accuracy.resolve()["envmap.resolution"] is None  # the source's texel count
+
+
+@pytest.mark.parametrize("level, sets, message", [
+    ("best", {}, "--accuracy must be one of fast, default, high"),
+    ("default", {"tessellation.segmnts": "3"}, "no such accuracy knob"),
+    ("default", {"tessellation.segments": "many"}, "expected int"),
+    ("default", {"tessellation.segments": "2"}, "outside [3, 65536]"),
+    ("default", {"envmap.supersample": "0"}, "outside [1, 64]")])
+def test_bad_settings_are_one_line_errors(level, sets, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        accuracy.resolve(level, sets)
+
+
+def test_set_arguments_parse():
+    assert accuracy.parse_sets(["a.b=1", " c.d = x "]) == {"a.b": "1", "c.d": "x"}
+    for bad in ("a.b", "=1", "a.b="):
+        with pytest.raises(ValueError, match="NAME=VALUE"):
+            accuracy.parse_sets([bad])
+
+
+def test_every_knob_is_named_by_a_rule():
+    named = set()
+    for path in (ROOT / "rules").glob("*.yaml"):
+        doc = yaml.safe_load(path.read_text())
+        for section in (doc.get("classes") or {}).values():
+            for fb in (section.get("fallbacks") or {}).values():
+                named.update(fb.get("accuracy", []))
+    assert named == set(accuracy.KNOBS)
+
+
+CONE = 'WorldBegin\nShape "cone" "float radius" 1 "float height" 2\nWorldEnd\n'
+
+
+@pytest.mark.parametrize("level, segments", [("fast", 32), ("default", 64), ("high", 256)])
+def test_the_level_sets_the_tessellation_and_the_report_says_so(level, segments, tmp_path):
+    (tmp_path / "cone.pbrt").write_text(CONE)
+    _, report = transpiler.convert(tmp_path / "cone.pbrt", tmp_path / "o", "mitsuba-3", accuracy=level)
+    entry = next(e for e in report.entries if e.converter == "fallback.tessellate")
+    assert f"{segments} segments per circle; tessellation.segments={segments}" in entry.reason
+    assert report.to_dict()["accuracy"] == {"level": level, "knobs": accuracy.resolve(level)}
+
+
+def test_set_overrides_one_knob_from_the_command_line(tmp_path):
+    (tmp_path / "cone.pbrt").write_text(CONE)
+    proc = subprocess.run([sys.executable, "-m", "transpiler", "convert", str(tmp_path / "cone.pbrt"), "--to",
+                           "mitsuba-3", "-o", str(tmp_path / "o"), "--accuracy", "fast", "--set",
+                           "tessellation.segments=12", "--report", str(tmp_path / "r.json")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert "12 triangles" in proc.stderr and "tessellation.segments=12" in proc.stderr
+    knobs = json.loads((tmp_path / "r.json").read_text())["accuracy"]
+    assert knobs["level"] == "fast" and knobs["knobs"]["tessellation.segments"] == 12
+    assert knobs["knobs"]["envmap.supersample"] == 2
+
+
+def test_a_bad_knob_is_wrong_usage(tmp_path):
+    (tmp_path / "cone.pbrt").write_text(CONE)
+    proc = subprocess.run([sys.executable, "-m", "transpiler", "convert", str(tmp_path / "cone.pbrt"), "--to",
+                           "mitsuba-3", "-o", str(tmp_path / "o"), "--set", "tessellation.segmnts=12"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "no such accuracy knob" in proc.stderr and not (tmp_path / "o").exists()

@@ -1,0 +1,78 @@
+"""Accuracy knobs of the approximate conversion steps: one table, three levels, per-knob overrides (issue 7).
+
+Each knob names the setting of one approximate step; the rule tables name the knobs a fallback reads
+(`accuracy:` in a table's `fallbacks`, checked by `transpiler lint`), and the report records every value
+used. `--accuracy fast|default|high` picks a column of `KNOBS`; `--set NAME=VALUE` overrides one knob.
+The levels sit on the error-against-time curves that `python -m transpiler.bench accuracy` measures
+(benchmarks/accuracy.py): `default` at the knee, where more work stops buying much accuracy, `fast` a step
+below it, `high` well past it.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+LEVELS = ("fast", "default", "high")
+
+
+@dataclass(frozen=True)
+class Knob:
+    """One setting of an approximate step: its values per level, the exporter option it sets, and its range."""
+
+    name: str
+    doc: str
+    levels: tuple[Any, Any, Any]  # fast, default, high; None = decided by the source (e.g. its texel count)
+    option: str
+    kind: type
+    low: float
+    high: float
+
+    def parse(self, text: Any) -> Any:
+        """A value from `--set`, checked against the knob's type and range (ValueError with one line)."""
+        try:
+            value = self.kind(text)
+        except (TypeError, ValueError):
+            raise ValueError(f"--set {self.name}: expected {self.kind.__name__}, got {text!r}") from None
+        if not self.low <= value <= self.high:
+            raise ValueError(f"--set {self.name}: {value} is outside [{self.low:g}, {self.high:g}]")
+        return value
+
+
+KNOBS: dict[str, Knob] = {k.name: k for k in (
+    Knob("tessellation.segments", "segments around a full circle when an analytic shape is tessellated "
+         "(max deviation from the surface falls as 1/segments^2)", (32, 64, 256), "tessellation", int, 3, 65536),
+    Knob("envmap.supersample", "S x S samples per texel when an environment map is resampled",
+         (2, 4, 8), "envmap_supersample", int, 1, 64),
+    Knob("envmap.resolution", "size of a resampled environment map (the side of pbrt-v4's square, the width of a "
+         "lat-long map); unset: the source's texel count", (None, None, None), "envmap_resolution", int, 4, 65536),
+)}
+
+
+def resolve(level: str = "default", settings: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Knob name -> value for `level`, with `settings` (name -> value or text) applied on top."""
+    if level not in LEVELS:
+        raise ValueError(f"--accuracy must be one of {', '.join(LEVELS)}, not {level!r}")
+    values = {name: knob.levels[LEVELS.index(level)] for name, knob in KNOBS.items()}
+    for name, raw in (settings or {}).items():
+        if name not in KNOBS:
+            raise ValueError(f"--set {name}: no such accuracy knob (known: {', '.join(sorted(KNOBS))})")
+        if raw is not None:
+            values[name] = KNOBS[name].parse(raw)
+    return values
+
+
+def parse_sets(items: list[str] | None) -> dict[str, str]:
+    """`--set NAME=VALUE` arguments -> {name: text}."""
+    out: dict[str, str] = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        if not sep or not name or not value:
+            raise ValueError(f"--set takes NAME=VALUE, got {item!r}")
+        out[name.strip()] = value.strip()
+    return out
+
+
+def options(values: Mapping[str, Any]) -> dict[str, Any]:
+    """The exporter options these knob values set (the names the fallbacks read)."""
+    return {KNOBS[name].option: value for name, value in values.items()}
