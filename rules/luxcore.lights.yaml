@@ -106,9 +106,11 @@ classes:
         canonical: sun
         approximate: "LuxCore's sun (gain-scaled, its own spectral model) as Mitsuba 0.6's sun; brightness units differ"
         params:
-          "@transform": {canonical: ~}
-          dir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxcore.transformed_direction,
-                args: ["@transform"], note: "towards the sun (lux.md pitfall 11)"}
+          "@transform": {canonical: to_world, type: matrix, converter: luxcore.sky_frame_to_world,
+                         default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                         note: "LuxCore's sky and sun are Z-up in light space, the canonical sky Y-up (converters/luxcore_sky.py)"}
+          dir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxcore.sky_dir_in,
+                args: ["@transform"], export_args: [to_world], note: "towards the sun (lux.md pitfall 11)"}
           turbidity: {canonical: turbidity, type: float, default: 2.2}
           relsize: {canonical: sun_radius_scale, type: float, default: 1}
           gain: {canonical: scale, type: float, default: 1, converter: luxcore.mean}
@@ -118,9 +120,11 @@ classes:
         canonical: sky
         approximate: "LuxCore's Hosek-Wilkie sky2 as Mitsuba 0.6's sky (another model); brightness units differ"
         params:
-          "@transform": {canonical: ~}
-          dir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxcore.transformed_direction,
-                args: ["@transform"]}
+          "@transform": {canonical: to_world, type: matrix, converter: luxcore.sky_frame_to_world,
+                         default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                         note: "LuxCore's sky and sun are Z-up in light space, the canonical sky Y-up (converters/luxcore_sky.py)"}
+          dir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxcore.sky_dir_in,
+                args: ["@transform"], export_args: [to_world]}
           turbidity: {canonical: turbidity, type: float, default: 2.2}
           groundalbedo: {canonical: albedo, type: spectrum}
           gain: {canonical: scale, type: float, default: 1, converter: luxcore.mean}
@@ -132,7 +136,7 @@ classes:
           visibilitymapcache.enable: {drop: "a sampling cache"}
         ignore: {stretch: "no counterpart", resolution: "no counterpart", year: "LuxCore's sky takes a direction",
                  month: "", day: "", hour: "", minute: "", second: "", latitude: "", longitude: "", timezone: "",
-                 sun_scale: "", sky_scale: "", sun_radius_scale: "", to_world: "the direction is in world space"}
+                 sun_scale: "", sky_scale: "", sun_radius_scale: ""}
       - native: area
         canonical: area
         params:

@@ -1,0 +1,51 @@
+"""LuxCore's sky2 and sun are Z-up in light space, the canonical sky Y-up (converters/luxcore_sky.py): the
+frame is changed both ways, so a sun above LuxCore's horizon stays above the horizon in every target."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import CORPUS
+from snippets import mitsuba
+
+import transpiler
+from transpiler.converters import luxcore_sky
+
+
+def test_the_frame_change_round_trips_and_keeps_the_sun_above_the_horizon():
+    t = np.eye(4)
+    t[:3, 3] = (1, 2, 3)
+    to_world = luxcore_sky.sky_frame_to_world(t)
+    assert np.allclose(to_world @ [0, 1, 0, 0], [0, 0, 1, 0])  # canonical up is LuxCore's +Z
+    assert np.allclose(luxcore_sky.world_to_sky_frame(to_world), t)
+    world = luxcore_sky.sky_dir_in([0.3, -0.4, 0.5], t)
+    assert np.allclose(luxcore_sky.sky_dir_out(world, None, to_world), np.array([0.3, -0.4, 0.5]) / np.sqrt(0.5))
+    with pytest.raises(ValueError, match="non-zero length"):
+        luxcore_sky.sky_dir_in([0, 0, 0])
+
+
+def test_a_mitsuba_sky_becomes_a_luxcore_sky2_with_its_zenith_up(tmp_path):
+    scene = mitsuba(tmp_path, '<emitter type="sky"><vector name="sunDirection" x="0" y="1" z="1"/></emitter>')
+    out = transpiler.save(scene, tmp_path / "o", "luxcore")
+    scn = (out.parent / "in.scn").read_text()
+    assert "scene.lights.light.dir = 0.0 -0.7071067811865475 0.7071067811865475" in scn
+    # column-major: LuxCore's local +Z (its zenith) goes to the world's +Y
+    assert "scene.lights.light.transformation = 1.0 0.0 0.0 0.0 0.0 0.0 -1.0 0.0 0.0 1.0 0.0 0.0" in scn
+    back = transpiler.load(out)
+    sky = next(light for light in back.tree["lights"] if light["type"] == "sky")
+    assert np.allclose(sky["params"]["sun_direction"], [0, 2 ** -0.5, 2 ** -0.5])
+    assert np.allclose(sky["params"]["to_world"], np.eye(4))
+
+
+def test_luxcore_sky2_reaches_mitsuba3_with_the_sun_above_its_horizon(tmp_path):
+    cfg = CORPUS / "LuxCoreRender__LuxCore/scenes/sky/sky2.cfg"
+    if not cfg.exists():
+        pytest.skip("../shared/corpus is absent")
+    from lxml import etree
+
+    out, _ = transpiler.convert(cfg, tmp_path / "o", "mitsuba-3", allow_outside_assets=True)
+    emitter = etree.parse(str(out)).find(".//emitter[@type='sunsky']")
+    d = np.array([float(emitter.find("vector[@name='sun_direction']").get(k)) for k in "xyz"])
+    m = np.array([float(x) for x in emitter.find("transform/matrix").get("value").split()]).reshape(4, 4)
+    local = np.linalg.solve(m[:3, :3], d)  # Mitsuba 3's sunsky is Z-up in its local frame
+    assert local[2] == pytest.approx(0.783085, abs=1e-5)  # LuxCore's dir z: the sun's elevation is kept
