@@ -118,7 +118,7 @@ classes:
           id: {drop: "light groups are not converted"}
       - native: sky2
         canonical: sky
-        approximate: "LuxCore's Hosek-Wilkie sky2 as Mitsuba 0.6's sky (another model); brightness units differ"
+        approximate: "LuxCore's Hosek-Wilkie sky2 as Mitsuba's sky (Mitsuba 3 uses Hosek-Wilkie too; 0.6 Preetham), its brightness calibrated"
         params:
           "@transform": {canonical: to_world, type: matrix, converter: luxcore.sky_frame_to_world,
                          default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
@@ -127,7 +127,8 @@ classes:
                 args: ["@transform"], export_args: [to_world]}
           turbidity: {canonical: turbidity, type: float, default: 2.2}
           groundalbedo: {canonical: albedo, type: spectrum}
-          gain: {canonical: scale, type: float, default: 1, converter: luxcore.mean}
+          gain: {canonical: scale, type: float, default: 1, converter: luxcore.sky2_gain,
+                 note: "brightness calibrated against Mitsuba 3's sunsky by rendering (converters/luxcore_sky.py)"}
           ground.enable: {drop: "the ground disk is not converted"}
           ground.color: {drop: "the ground disk is not converted"}
           ground.autoscale: {drop: "the ground disk is not converted"}

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from . import converter
+from . import Approx, converter
 from ._common import as_vec3
 
 R = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
@@ -59,3 +59,29 @@ def sky_dir_out(world_dir: Any, *args: Any) -> list:
     to_world = args[-1] if args else None
     t = world_to_sky_frame(to_world)
     return _normalised(np.linalg.solve(t[:3, :3], as_vec3(world_dir, "sun_direction")))
+
+
+#: LuxCore sky2 radiance over Mitsuba 3 sunsky radiance (sky only) for the same sun and turbidity, measured by
+#: rendering both (tests/test_luxcore_sky.py re-measures it): 48,600 to 65,800 over sun elevations 15, 45 and
+#: 75 degrees and views to the zenith, away from the sun and to the side (turbidity 2.2). Both are the
+#: Hosek-Wilkie model; LuxCore evaluates its RGB dataset unscaled. The median is used: within +-15%.
+SKY2_PER_SUNSKY = 55000.0
+
+
+@converter("luxcore.sky2_gain", inverse="luxcore.sky2_scale")
+def sky2_gain(gain: Any, *_: Any) -> Any:
+    """LuxCore sky2 `gain` -> the canonical sky scale (Mitsuba's units): mean gain x SKY2_PER_SUNSKY."""
+    from .luxcore import mean
+
+    m = mean(gain if gain is not None else 1.0)
+    value = (m.value if hasattr(m, "value") else m) * SKY2_PER_SUNSKY
+    return Approx(value, f"LuxCore's sky2 is {SKY2_PER_SUNSKY:.0f} times as bright as Mitsuba's sky model for the "
+                         "same sun (measured by rendering, +-15% over sun elevations and views)")
+
+
+@converter("luxcore.sky2_scale", inverse="luxcore.sky2_gain")
+def sky2_scale(scale: Any, *_: Any) -> Any:
+    """The canonical sky scale -> LuxCore sky2 `gain` (RGB): scale / SKY2_PER_SUNSKY."""
+    s = float(np.mean(scale["rgb"])) if isinstance(scale, dict) and "rgb" in scale else float(scale)
+    return Approx({"rgb": [s / SKY2_PER_SUNSKY] * 3},
+                  f"Mitsuba's sky model is 1/{SKY2_PER_SUNSKY:.0f} as bright as LuxCore's sky2 (measured, +-15%)")
