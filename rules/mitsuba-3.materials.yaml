@@ -13,11 +13,11 @@ classes:
         canonical: conductor
         export_when: "alpha_u == 0 and alpha_v == 0"
         params: &conductor
-          material: {canonical: [eta, k], type: string, default: none, converter: value.mitsuba_conductor,
-                     export_when: "named(eta, 'metal-') or (eta == 0 and k == 1)",
-                     note: "Mitsuba 3 defaults to a perfect mirror, 0.6 to copper (mitsuba.md 5.2, pitfall 4)"}
-          eta: {canonical: eta, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1)"}
-          k: {canonical: k, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1)"}
+          material: {canonical: [eta, k], type: string, default: none, converter: conductor.mitsuba_material,
+                     export_when: "named(eta, 'metal-') or (eta == 0 and k == 1) or near_named(eta, k)",
+                     note: "Mitsuba 3 defaults to a perfect mirror, 0.6 to copper (mitsuba.md 5.2, pitfall 4); an RGB eta/k that is a preset's own RGB reduction is written as the preset (spectrum.py picks_named)"}
+          eta: {canonical: eta, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
+          k: {canonical: k, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
           specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
         fixed:
           alpha_u: {value: 0}

@@ -68,9 +68,10 @@ classes:
           specular_reflectance: {value: 1, reason: "pbrt-v4 conductor eta/k have no reflectance factor (materials.cpp ConductorMaterial::Create)"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "pbrt-v4 conductors sit in vacuum"}
         params:
-          eta: {canonical: eta, type: spectrum, default: {named: metal-Cu-eta}, converter: value.pbrt4_spectrum,
-                note: "default copper, metal-Cu-eta / metal-Cu-k (materials.cpp ConductorMaterial::Create)"}
-          k: {canonical: k, type: spectrum, default: {named: metal-Cu-k}, converter: value.pbrt4_spectrum}
+          eta: {canonical: eta, type: spectrum, default: {named: metal-Cu-eta}, converter: value.pbrt4_conductor_eta, export_args: [k],
+                note: "default copper, metal-Cu-eta / metal-Cu-k (materials.cpp ConductorMaterial::Create); an RGB eta/k within 2% of one of
+                       pbrt-v4's named metals is written as that metal's spectrum (converters/spectrum.py conductor_to_named)"}
+          k: {canonical: k, type: spectrum, default: {named: metal-Cu-k}, converter: value.pbrt4_conductor_k, export_args: [eta]}
           reflectance: {canonical: [eta, k, specular_reflectance], type: spectrum, converter: conductor.pbrt4_reflectance,
                         export: false, note: "eta 1, k = 2 sqrt(r)/sqrt(1-r), r <= 0.9999 (materials.h); given with eta/k it is fatal in pbrt-v4"}
           remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt4_remap_ok, export_args: [alpha_u, alpha_v]}
@@ -125,10 +126,10 @@ classes:
                                  args: [remaproughness], export_when: "interface_alpha_u != interface_alpha_v"}
           interface.vroughness: {canonical: interface_alpha_v, type: float_texture, converter: roughness.pbrt4_to_alpha,
                                  args: [remaproughness], export_when: "interface_alpha_u != interface_alpha_v"}
-          conductor.eta: {canonical: conductor_eta, type: spectrum, default: {named: metal-Cu-eta}, converter: value.pbrt4_spectrum,
-                          export_when: "not has_reflectance", note: "divided by interface.eta inside pbrt-v4 (materials.cpp)"}
-          conductor.k: {canonical: conductor_k, type: spectrum, default: {named: metal-Cu-k}, converter: value.pbrt4_spectrum,
-                        export_when: "not has_reflectance"}
+          conductor.eta: {canonical: conductor_eta, type: spectrum, default: {named: metal-Cu-eta}, converter: value.pbrt4_conductor_eta,
+                          export_args: [conductor_k], export_when: "not has_reflectance", note: "divided by interface.eta inside pbrt-v4 (materials.cpp)"}
+          conductor.k: {canonical: conductor_k, type: spectrum, default: {named: metal-Cu-k}, converter: value.pbrt4_conductor_k,
+                        export_args: [conductor_eta], export_when: "not has_reflectance"}
           reflectance: {canonical: reflectance, type: spectrum, converter: value.pbrt4_albedo, note: "instead of conductor.eta/k; both are fatal"}
           conductor.roughness: {canonical: [conductor_alpha_u, conductor_alpha_v], broadcast: true, type: float_texture, default: 0,
                                 converter: roughness.pbrt4_to_alpha, args: [remaproughness]}

@@ -679,7 +679,7 @@ def test_spectrum_flat():
     flat = [[300.0, 1.0], [900.0, 1.0]]
     assert color.spectrum_to_xyz(flat)[1] == pytest.approx(1.0, abs=1e-12)
     emit = color.spectrum_to_rgb(flat, True)
-    assert is_approx(emit) and emit.reason == "spectrum reduced to RGB (CIE 1931 fit, 1 nm)"
+    assert is_approx(emit) and emit.reason == "spectrum reduced to RGB (CIE 1931 table, 1 nm)"
     # mitsuba.md 10: a flat spectrum of 1 in Mitsuba RGB builds is (1.2048, 0.9483, 0.9089)
     np.testing.assert_allclose(emit.value, (1.2048, 0.9483, 0.9089), rtol=0.01)
     refl = color.spectrum_to_rgb(flat)
@@ -784,16 +784,20 @@ def test_conductors():
         assert eta.shape == (3,) and k.shape == (3,)
         assert np.all(eta > 0) and np.all(k > 0) and finite(eta) and finite(k)
     eta, k = spectrum.conductor_rgb("Cu").value
-    np.testing.assert_allclose(eta, (0.2004376970, 0.9240334304, 1.1022119527))
-    np.testing.assert_allclose(k, (3.9129485033, 2.4528477015, 2.1421879552))
-    for alias in ("metal-Cu-eta", "metal-Cu-k", "metal-cu-eta", "cu", "Cu_palik"):
+    # Mitsuba data/ior/Cu.{eta,k}.spd reduced through the CIE 1931 table at 1 nm, D65-weighted (spectrum.py);
+    # without the white weighting it is tunabrain/tungsten's ComplexIorData.hpp (0.2004376970, 0.9240334304, 1.1022119527)
+    np.testing.assert_allclose(eta, (0.1044943986, 0.9781712472, 1.2046721070), rtol=1e-8)
+    np.testing.assert_allclose(k, (3.2733339990, 2.5923517470, 2.3692463250), rtol=1e-8)
+    np.testing.assert_allclose(spectrum.conductor_rgb("Cu", white="E").value[0], (0.2004376970, 0.9240334304, 1.1022119527),
+                               rtol=2e-4)
+    for alias in ("metal-Cu-eta", "metal-Cu-k", "metal-cu-eta", "cu"):
         np.testing.assert_allclose(spectrum.conductor_rgb(alias).value[0], eta)
     # gold and copper reflect red more than blue: eta rises from red to blue
     au_eta, _ = spectrum.conductor_rgb("Au").value
     assert au_eta[0] < au_eta[2]
     for name in spectrum.CONDUCTOR_NAMES:
         e, kk = spectrum.conductor_rgb(name).value
-        assert np.all(e > 0) and np.all(kk >= 0)
+        assert np.all(e >= 0) and np.all(kk >= 0)  # AlSb's data ends at 590 nm: red eta is 0, as in Mitsuba 3
         assert spectrum.MITSUBA_MATERIAL[name]
     for bad in ("unobtainium", "metal-Xx-eta", 3, ""):
         with pytest.raises(ValueError):

@@ -140,7 +140,7 @@ def test_mitsuba_gold_and_rgb_metal_become_luxcore_fresnelconst(tmp_path):
     out, report = transpiler.convert(tmp_path / "in.xml", tmp_path / "o", "luxcore")
     lines = out.with_suffix(".scn").read_text().splitlines()
     # the named Au spectrum reduced to RGB (spectrum.py), not LuxCore's own gold table
-    assert "scene.textures.au-fresnel.n = 0.1431189557 0.3749570432 1.4424785571" in lines
+    assert "scene.textures.au-fresnel.n = 0.08005042839 0.4046552778 1.561354419" in lines
     assert "scene.textures.x-fresnel.type = fresnelconst" in lines and "scene.textures.x-fresnel.n = 0.2 0.9 1.1" in lines
     e = next(e for e in report.entries if e.converter == "fresnel.nk_to_luxcore" and e.status == "approximated")
     assert "named metal-Au-eta reduced to RGB" in e.reason

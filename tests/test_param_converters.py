@@ -94,7 +94,7 @@ def test_conductor_presets():
     assert fwd("value.mitsuba_conductor", "none") == (0.0, 1.0)
     assert inv("value.mitsuba_conductor", {"named": "metal-Au-eta"}, {"named": "metal-Au-k"}) == "Au"
     rgb = fwd("value.conductor_spectrum_rgb", {"named": "metal-Cu-eta"})
-    assert isinstance(rgb, Approx) and rgb.value["rgb"][0] == pytest.approx(0.2004, abs=1e-3)
+    assert isinstance(rgb, Approx) and rgb.value["rgb"][0] == pytest.approx(0.1045, abs=1e-3)
 
 
 def test_phase_function_g():

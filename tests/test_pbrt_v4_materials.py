@@ -272,7 +272,7 @@ def test_mitsuba_metal_pbrt_v4_lacks_is_reduced_to_rgb(tmp_path):
     s = mitsuba(tmp_path, '<bsdf type="conductor" id="c"><string name="material" value="Cr"/></bsdf>')
     nodes, report = export(s)
     assert "rgb" in pv(nodes["c"], "eta")
-    assert any(e.converter == "value.spectrum_to_pbrt4" and e.status == "approximated" for e in report.entries)
+    assert any(e.converter == "value.conductor_eta_to_pbrt4" and e.status == "approximated" for e in report.entries)
 
 
 def test_mitsuba_coating_blend_mixture_mask_difftrans(tmp_path):
@@ -434,7 +434,7 @@ def test_fallbacks_for_other_targets():
 def test_brass_becomes_rgb_so_every_target_can_take_it(tmp_path):
     s = v4(tmp_path, 'MakeNamedMaterial "b" "string type" "conductor" "spectrum eta" "metal-CuZn-eta" "spectrum k" "metal-CuZn-k"')
     p = inner(s.tree, "b")["params"]
-    assert p["eta"]["rgb"] == pytest.approx([0.5192, 0.4882, 1.0410], abs=1e-4)
+    assert p["eta"]["rgb"] == pytest.approx([0.4184, 0.5199, 1.1231], abs=1e-4)  # D65 reduction (spectrum.py)
     assert any(e.param == "eta" and e.status == "approximated" for e in s.report.entries)
     transpiler.save(s, tmp_path / "v3", "pbrt-v3")  # no unknown-conductor error
 

@@ -62,7 +62,7 @@ def test_mitsuba_copper_becomes_rgb_eta_k_with_a_report_entry(tmp_path):
     m = s.tree["materials"]["c"]
     assert m["params"]["eta"] == {"named": "metal-Cu-eta"}
     text = to_pbrt(s, tmp_path)
-    assert '"string type" "mirror"' not in text and '"rgb eta" [ 0.2004' in text
+    assert '"string type" "mirror"' not in text and '"rgb eta" [ 0.1044' in text
     assert any(e.converter == "value.conductor_spectrum_rgb" and e.status == "approximated" for e in s.report.entries)
 
 

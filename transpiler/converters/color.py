@@ -1,6 +1,7 @@
 """Colour conversions. Canonical rgb is linear sRGB (Rec.709 primaries, D65 white)."""
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -60,54 +61,78 @@ XYZ_TO_RGB = np.array(
      [-0.969256, 1.875991, 0.041556],
      [0.055648, -0.204043, 1.057311]]
 )
-# Bradford cone response matrix (Lam 1985), for chromatic adaptation.
-_BRADFORD = np.array(
-    [[0.8951, 0.2664, -0.1614],
-     [-0.7502, 1.7135, 0.0367],
-     [0.0389, -0.0685, 1.0296]]
-)
-# D65 white of the matrix above (XYZ_TO_RGB^-1 applied to rgb (1, 1, 1)), Y = 1.
-_WHITE_D65 = np.linalg.solve(XYZ_TO_RGB, np.ones(3))
-_WHITE_D65 = _WHITE_D65 / _WHITE_D65[1]
+# -- CIE 1931 integration ---------------------------------------------------------------------------------------
+#
+# The CIE 1931 2-degree observer is the tabulated standard (CIE 018:2019 / ISO 11664-1, 360-830 nm at 1 nm) and D65
+# the CIE table at 5 nm (CIE 15:2004), both read from data/ (sources in their headers). Between samples both are
+# linear. A spectrum S (piecewise linear between its samples) is integrated with the trapezoid rule on the grid
+# 360, 360 + h, ..., 830 nm, h = `step_nm` (the accuracy knob, STEP_NM by default).
+#
+# Normalisation (the two conventions Mitsuba 3 uses, src/core/properties.cpp and src/core/spectrum.cpp
+# spectrum_list_to_srgb, with d65 = !emitter):
+# - emission (`illuminant=True`; eta and k with spectrum.py's white="E"): XYZ = int(S cmf) / int(y-bar), no white
+#   weighting, so a flat spectrum of 1 has Y = 1 and is the equal-energy white E, which the sRGB matrix maps to
+#   (1.2048, 0.9483, 0.9089) (Mitsuba 3 RGB variants' emitters and conductor data, mitsuba.md 10; pbrt-v3
+#   RGBSpectrum::FromSampled; pbrt-v4 SpectrumToXYZ divides by CIE_Y_integral the same way).
+# - reflectance (`illuminant=False`): S is weighted by D65, XYZ = int(S D65 cmf) / int(D65 y-bar) (Mitsuba 3's
+#   d65=true reduction; pbrt-v4's RGBAlbedo/UnboundedSpectrum also have flat <-> grey under its D65 colour space;
+#   eta, k and glass IORs by default, spectrum.py), and
+#   the RGB is divided by the RGB of a flat 1 under the same rule, so flat 1 is (1, 1, 1) exactly at every step
+#   (without it, the 6-digit XYZ->sRGB matrix's white differs from the tabulated D65's by < 3e-4).
+# Measured error of the RGB against a 0.1 nm reference, step by step: the table in spectrum.py's docstring.
+
+_DATA = Path(__file__).resolve().parent / "data"
 
 
-def _adaptation(src: np.ndarray, dst: np.ndarray) -> np.ndarray:
-    gain = (_BRADFORD @ dst) / (_BRADFORD @ src)
-    return np.linalg.solve(_BRADFORD, np.diag(gain) @ _BRADFORD)
+def _csv(name: str) -> np.ndarray:
+    """The numeric rows of a data/ CSV file (comment lines start with #, then one header line)."""
+    rows = [line.split(",") for line in (_DATA / name).read_text(encoding="ascii").splitlines()
+            if line[:1].isdigit()]
+    return np.array(rows, dtype=np.float64)
 
 
-
-# CIE 1931 2-degree colour matching functions, multi-lobe piecewise Gaussian fit
-# of Wyman, Sloan & Shirley 2013, "Simple Analytic Approximations to the CIE XYZ
-# Color Matching Functions", JCGT 2(2), eqs. 2-4: (weight, mean nm, sigma below, sigma above).
-_WSS_X = ((1.056, 599.8, 37.9, 31.0), (0.362, 442.0, 16.0, 26.7), (-0.065, 501.1, 20.4, 26.2))
-_WSS_Y = ((0.821, 568.8, 46.9, 40.5), (0.286, 530.9, 16.3, 31.1))
-_WSS_Z = ((1.217, 437.0, 11.8, 36.0), (0.681, 459.0, 26.0, 13.8))
+_CIE = _csv("cie1931_2deg_1nm.csv")
+_D65 = _csv("cie_d65_5nm.csv")
 
 LAMBDA_MIN, LAMBDA_MAX = 360.0, 830.0
-LAMBDAS = np.arange(LAMBDA_MIN, LAMBDA_MAX + 0.5, 1.0)  # 1 nm steps, 471 samples
-
-
-def _lobes(lam: np.ndarray, lobes: tuple) -> np.ndarray:
-    res = np.zeros_like(lam)
-    for w, mu, s1, s2 in lobes:
-        t = (lam - mu) / np.where(lam < mu, s1, s2)
-        res += w * np.exp(-0.5 * t * t)
-    return res
+LAMBDAS = _CIE[:, 0].copy()  # 1 nm steps, 471 samples
+CMF = _CIE[:, 1:4].copy()  # the CIE 1931 table itself, (471, 3)
+STEP_NM = 1.0  # default integration step (nm); see spectrum.py for the error-vs-step figures
+STEP_MIN, STEP_MAX = 0.01, 50.0
 
 
 def cie_xyz(lam_nm: Any) -> np.ndarray:
-    """CIE 1931 x-bar, y-bar, z-bar at `lam_nm` (Wyman-Sloan-Shirley 2013 fit); shape (..., 3)."""
+    """CIE 1931 x-bar, y-bar, z-bar at `lam_nm` (the 1 nm table, linear between samples, 0 outside 360-830); shape (..., 3)."""
     lam = np.asarray(lam_nm, dtype=np.float64)
-    return np.stack([_lobes(lam, _WSS_X), _lobes(lam, _WSS_Y), _lobes(lam, _WSS_Z)], axis=-1)
+    return np.stack([np.interp(lam, LAMBDAS, CMF[:, i], left=0.0, right=0.0) for i in range(3)], axis=-1)
 
 
-CMF = cie_xyz(LAMBDAS)
-_Y_SUM = float(CMF[:, 1].sum())
-# Equal-energy white as the fit sees it (XYZ of a flat spectrum of 1), adapted
-# to D65 for reflectances so that flat 1 maps to rgb (1, 1, 1).
-_WHITE_E_FIT = CMF.sum(axis=0) / _Y_SUM
-E_TO_D65 = _adaptation(_WHITE_E_FIT, _WHITE_D65)
+def d65(lam_nm: Any) -> np.ndarray:
+    """CIE D65 relative spectral power at `lam_nm` (the 5 nm table, linear between samples, 100 at 560 nm)."""
+    return np.interp(np.asarray(lam_nm, dtype=np.float64), _D65[:, 0], _D65[:, 1], left=0.0, right=0.0)
+
+
+def grid(step_nm: float = STEP_NM) -> tuple[np.ndarray, np.ndarray]:
+    """(wavelengths, trapezoid weights) over 360-830 nm with steps of at most `step_nm` (the range is split
+    into ceil(470 / step_nm) equal steps)."""
+    h = float(step_nm)
+    if not np.isfinite(h) or not STEP_MIN <= h <= STEP_MAX:
+        raise ValueError(f"step_nm must lie in [{STEP_MIN:g}, {STEP_MAX:g}] nm, got {step_nm!r}")
+    n = int(np.ceil((LAMBDA_MAX - LAMBDA_MIN) / h - 1e-9))
+    lam = np.linspace(LAMBDA_MIN, LAMBDA_MAX, n + 1)
+    w = np.full(n + 1, (LAMBDA_MAX - LAMBDA_MIN) / n)
+    w[0] *= 0.5
+    w[-1] *= 0.5
+    return lam, w
+
+
+def _weights(step_nm: float, illuminant: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(wavelengths, (N, 3) weights) such that XYZ = values @ weights, normalised as described above."""
+    lam, w = grid(step_nm)
+    cmf = cie_xyz(lam) * w[:, None]
+    if not illuminant:
+        cmf = cmf * d65(lam)[:, None]
+    return lam, cmf / cmf[:, 1].sum()
 
 
 def parse_samples(samples: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -128,46 +153,69 @@ def parse_samples(samples: Any) -> tuple[np.ndarray, np.ndarray]:
     return lam, val
 
 
-def sample_on_grid(lam: np.ndarray, val: np.ndarray, extrapolate: bool = False) -> np.ndarray:
-    """Piecewise-linear values on the 1 nm grid; zero outside the samples (Mitsuba) or held
-    at the end values when `extrapolate` (pbrt-v3 InterpolateSpectrumSamples, src/core/spectrum.cpp)."""
+def sample_on_grid(lam: np.ndarray, val: np.ndarray, extrapolate: bool = False, at: np.ndarray | None = None) -> np.ndarray:
+    """Piecewise-linear values at `at` (default the 1 nm grid); zero outside the samples (Mitsuba 3
+    spectrum_list_to_srgb, pbrt-v4 PiecewiseLinearSpectrum) or held at the end values when `extrapolate`
+    (pbrt-v3 InterpolateSpectrumSamples, src/core/spectrum.cpp)."""
+    x = LAMBDAS if at is None else at
     if extrapolate:
-        return np.interp(LAMBDAS, lam, val)
-    return np.interp(LAMBDAS, lam, val, left=0.0, right=0.0)
+        return np.interp(x, lam, val)
+    return np.interp(x, lam, val, left=0.0, right=0.0)
 
 
-def spectrum_to_xyz(samples: Any, extrapolate: bool = False) -> np.ndarray:
-    """XYZ = sum(S * cmf) / sum(y-bar) over 360..830 nm at 1 nm: a flat spectrum of 1 has Y = 1 (equal-energy)."""
+def spectrum_to_xyz(samples: Any, extrapolate: bool = False, illuminant: bool = True,
+                    step_nm: float = STEP_NM) -> np.ndarray:
+    """XYZ of a sampled spectrum over 360-830 nm (trapezoid, `step_nm`): emission normalisation by default
+    (int(S cmf) / int(y-bar), flat 1 has Y = 1); `illuminant=False` weights by D65 (flat 1 is D65's white, Y = 1)."""
     lam, val = parse_samples(samples)
-    s = sample_on_grid(lam, val, extrapolate)
-    return (s @ CMF) / _Y_SUM
+    x, wts = _weights(step_nm, illuminant)
+    return sample_on_grid(lam, val, extrapolate, x) @ wts
 
 
-REASON = "spectrum reduced to RGB (CIE 1931 fit, 1 nm)"
+def xyz_to_rgb(xyz: Any, illuminant: bool = True, step_nm: float = STEP_NM) -> np.ndarray:
+    """Linear sRGB of an XYZ from spectrum_to_xyz (reflectances white-balanced so flat 1 is exactly (1, 1, 1))."""
+    rgb = XYZ_TO_RGB @ np.asarray(xyz, dtype=np.float64)
+    if not illuminant:
+        rgb = rgb / _white_rgb(float(step_nm))
+    return rgb
+
+
+_WHITE_CACHE: dict[float, np.ndarray] = {}
+
+
+def _white_rgb(step_nm: float) -> np.ndarray:
+    """RGB of a flat reflectance of 1 under D65 before white balancing (within 3e-4 of (1, 1, 1))."""
+    if step_nm not in _WHITE_CACHE:
+        _, wts = _weights(step_nm, False)
+        _WHITE_CACHE[step_nm] = XYZ_TO_RGB @ wts.sum(axis=0)
+    return _WHITE_CACHE[step_nm]
+
+
+def reduce_rgb(samples: Any, illuminant: bool = False, extrapolate: bool = False,
+               step_nm: float = STEP_NM) -> np.ndarray:
+    """Linear sRGB of a sampled spectrum, unclamped (out-of-gamut components may be negative)."""
+    return xyz_to_rgb(spectrum_to_xyz(samples, extrapolate, illuminant, step_nm), illuminant, step_nm)
+
+
+REASON = "spectrum reduced to RGB (CIE 1931 table, {step:g} nm)"
 
 
 @converter("color.spectrum_to_rgb")
-def spectrum_to_rgb(samples: Any, illuminant: bool = False, extrapolate: bool = False) -> Approx:
-    """Sampled spectrum (N,2 nm/value) to linear sRGB via CIE 1931 (Wyman-Sloan-Shirley fit, 1 nm, 360-830), XYZ normalised by sum(y-bar) so flat 1 has Y = 1.
+def spectrum_to_rgb(samples: Any, illuminant: bool = False, extrapolate: bool = False,
+                    step_nm: float = STEP_NM) -> Approx:
+    """Sampled spectrum (N,2 nm/value) to linear sRGB through the CIE 1931 table (360-830 nm, trapezoid of `step_nm`).
 
-    Normalisation: XYZ = sum(S x-bar, S y-bar, S z-bar) / sum(y-bar) over the
-    1 nm grid, so a flat spectrum of 1 (equal-energy white) has Y = 1.
-    - illuminant=True (emission): XYZ goes straight through the XYZ->sRGB
-      matrix, so flat 1 gives about (1.2048, 0.9483, 0.9089): Mitsuba 3's
-      emitter and conductor convention (mitsuba.md 10), and what pbrt-v3
-      (src/core/spectrum.h RGBSpectrum::FromSampled) and Mitsuba 0.6 RGB builds
-      do with every spectrum. A rule reproducing those exactly passes True.
-    - illuminant=False (reflectance): XYZ is first adapted from white E to
-      D65 (Bradford), so a flat reflectance stays neutral (flat 1 -> rgb 1), an
-      approximation of Mitsuba 3's D65-weighted reduction (mitsuba.md 10).
-    Samples are interpolated piecewise linearly, zero outside their range
-    (`extrapolate` holds the end values, as pbrt-v3 does). Negative rgb
-    components (outside the sRGB gamut) are clamped to 0.
+    - illuminant=True (emission): XYZ = int(S cmf) / int(y-bar), straight through the XYZ->sRGB
+      matrix, so flat 1 gives (1.2048, 0.9483, 0.9089): Mitsuba 3's emitter and conductor convention
+      (src/core/properties.cpp, include/mitsuba/render/ior.h; mitsuba.md 10), and what pbrt-v3
+      (RGBSpectrum::FromSampled) and Mitsuba 0.6 RGB builds do with every spectrum.
+    - illuminant=False (reflectance): weighted by D65 and normalised so flat 1 gives rgb (1, 1, 1)
+      (Mitsuba 3's d65 reduction of non-emitter spectra).
+    Samples are interpolated piecewise linearly, zero outside their range (`extrapolate` holds the
+    end values, as pbrt-v3 does). Negative components (outside the sRGB gamut) are clamped to 0.
     """
-    xyz = spectrum_to_xyz(samples, as_bool(extrapolate, False))
-    if not as_bool(illuminant, False):
-        xyz = E_TO_D65 @ xyz
-    rgb = XYZ_TO_RGB @ xyz
+    rgb = reduce_rgb(samples, as_bool(illuminant, False), as_bool(extrapolate, False), step_nm)
+    reason = REASON.format(step=float(step_nm))
     if np.any(rgb < 0):
-        return Approx(np.maximum(rgb, 0.0), REASON + "; negative components clamped to 0")
-    return Approx(rgb, REASON)
+        return Approx(np.maximum(rgb, 0.0), reason + "; negative components clamped to 0")
+    return Approx(rgb, reason)

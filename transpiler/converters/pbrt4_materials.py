@@ -44,22 +44,23 @@ def _name_of(v: Any) -> str | None:
 
 
 # pbrt-v4's brass (metal-CuZn-*, src/pbrt/util/spectrum.cpp CuZn_eta / CuZn_k) is not among the canonical named
-# conductors (converters/spectrum.py, the Mitsuba data/ior set), so it enters the canonical tree as RGB, reduced
-# the way that table was (color.spectrum_to_rgb with illuminant=True; the same reduction of pbrt-v4's Cu data gives
-# the table's Cu within 1.6%).
-_V4_ONLY_METALS_RGB = {"metal-CuZn-eta": (0.5191559, 0.4881617, 1.0409732),
-                       "metal-CuZn-k": (4.3023480, 2.5590721, 1.5894310)}
+# conductors (the Mitsuba presets every target knows, converters/spectrum.py), so it enters the canonical tree as its
+# table reduced to RGB (spectrum.named_rgb); on export to pbrt-v4 that RGB is nearest metal-CuZn and becomes the
+# name again (value.conductor_eta_to_pbrt4).
+_V4_ONLY_METALS = frozenset(f"metal-{m}-{p}" for m in ("CuZn",) for p in ("eta", "k"))
 
 
 @converter("value.pbrt4_spectrum", inverse="value.spectrum_to_pbrt4")
 def pbrt4_spectrum(v: Any, *_: Any) -> Any:
     """A pbrt-v4 spectrum value: a named spectrum ("metal-Cu-eta", "glass-BK7") becomes {"named": name};
     numbers, rgb, sampled spectra, files and textures pass unchanged (src/pbrt/util/spectrum.cpp). A pbrt-v4 metal
-    the canonical named conductors lack (CuZn) becomes RGB, approximated."""
+    the canonical named conductors lack (CuZn) becomes its spectrum reduced to RGB, approximated."""
     name = _name_of(v)
-    if name in _V4_ONLY_METALS_RGB:
-        return Approx({"rgb": list(_V4_ONLY_METALS_RGB[name])},
-                      f"{name} is not a canonical named conductor; its spectrum reduced to RGB")
+    if name in _V4_ONLY_METALS:
+        from .spectrum import named_rgb
+
+        return Approx({"rgb": [float(x) for x in named_rgb(name)]},
+                      f"{name} is not a canonical named conductor; its spectrum reduced to RGB (CIE 1931, 1 nm)")
     return {"named": name} if name is not None else v
 
 
@@ -76,6 +77,49 @@ def spectrum_to_pbrt4(v: Any, *_: Any) -> Any:
             return Approx(out, f"pbrt-v4 has no named spectrum {name!r}; {reason or 'reduced to RGB'}")
         raise ValueError(f"pbrt-v4 has no named spectrum {name!r}")
     return v
+
+
+_V4_CONDUCTORS = ("Ag", "Al", "Au", "Cu", "CuZn", "MgO", "TiO2")  # V4_METALS, as spectrum.py conductor keys
+
+
+def _conductor_to_pbrt4(part: str, eta: Any, k: Any) -> Any:
+    from .spectrum import conductor_to_named
+
+    v = conductor_to_named(eta, k, part, _V4_CONDUCTORS, "pbrt-v4")
+    out, reason = unwrap(v)
+    if isinstance(out, dict) and "named" in out:
+        return Approx(spectrum_to_pbrt4(out), reason) if reason else spectrum_to_pbrt4(out)
+    res = spectrum_to_pbrt4(out)
+    if reason:
+        inner, why = unwrap(res)
+        return Approx(inner, f"{why}; {reason}" if why else reason)
+    return res
+
+
+@converter("value.pbrt4_conductor_eta", inverse="value.conductor_eta_to_pbrt4")
+def pbrt4_conductor_eta(v: Any, *_: Any) -> Any:
+    """pbrt-v4 conductor `eta` (value.pbrt4_spectrum on import)."""
+    return pbrt4_spectrum(v)
+
+
+@converter("value.conductor_eta_to_pbrt4", inverse="value.pbrt4_conductor_eta")
+def conductor_eta_to_pbrt4(eta: Any, k: Any = None, *_: Any) -> Any:
+    """Canonical conductor eta (with its k) for pbrt-v4: an RGB pair nearest one of pbrt-v4's named metals within
+    spectrum.PICK_TOLERANCE becomes that metal's spectrum, else stays RGB (either way a report entry says which);
+    names, spectra, textures and greys as value.spectrum_to_pbrt4."""
+    return _conductor_to_pbrt4("eta", eta, k)
+
+
+@converter("value.pbrt4_conductor_k", inverse="value.conductor_k_to_pbrt4")
+def pbrt4_conductor_k(v: Any, *_: Any) -> Any:
+    """pbrt-v4 conductor `k` (value.pbrt4_spectrum on import)."""
+    return pbrt4_spectrum(v)
+
+
+@converter("value.conductor_k_to_pbrt4", inverse="value.pbrt4_conductor_k")
+def conductor_k_to_pbrt4(k: Any, eta: Any = None, *_: Any) -> Any:
+    """Canonical conductor k (with its eta) for pbrt-v4: as value.conductor_eta_to_pbrt4."""
+    return _conductor_to_pbrt4("k", eta, k)
 
 
 @converter("value.pbrt4_glass_eta", inverse="value.glass_to_pbrt4")

@@ -1,16 +1,34 @@
-"""Spectral values: blackbody emitters and named conductors.
+"""Spectral values: blackbody emitters, the named conductor and glass spectra, and their reduction to RGB.
 
 Canonical blackbody: {"blackbody": T_kelvin, "scale": s}, meaning s times the
 absolute Planck spectral radiance in W m^-2 sr^-1 nm^-1 (Mitsuba's units,
 mitsuba.md 10, Mitsuba 0.6 src/libcore/spectrum.cpp, Mitsuba 3
-src/spectra/blackbody.cpp)."""
+src/spectra/blackbody.cpp).
+
+STEP_NM, the accuracy knob: the trapezoid step over 360-830 nm. Error against a 0.1 nm reference, the max over
+the three channels of |rgb(h) - rgb(0.1 nm)| / max(rgb(0.1 nm)) (tests/test_spectra.py measures it again):
+
+  step nm        0.5      1        2        5        10       20
+  Cu eta         4.6e-06  2.1e-05  2.5e-05  3.0e-04  1.1e-03  5.5e-03
+  Cu k           7.0e-07  2.0e-06  1.4e-06  1.4e-05  6.7e-04  3.1e-03
+  Au eta         3.0e-06  1.5e-05  3.6e-06  3.6e-05  1.1e-03  5.2e-03
+  Au k           6.7e-07  2.8e-06  6.4e-06  1.2e-05  4.2e-04  2.5e-03
+  blackbody 2700 3.9e-07  1.6e-06  1.9e-06  1.9e-06  2.2e-04  6.8e-04
+  blackbody 6500 5.0e-07  2.1e-06  9.7e-07  3.0e-06  1.1e-03  5.6e-03
+
+Error grows about as h^2 from 5 nm up (the CMF's detail is skipped) and falls to a floor of 1e-6 .. 3e-5 at
+1-2 nm, where the CIE table's own 1 nm step is reached and what is left is the trapezoid's error on the products of
+linear pieces; going below 1 nm buys nothing a renderer could show. Default 1 nm (a reduction costs about 1 ms).
+"""
 from __future__ import annotations
 
+import json
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
-from . import Approx, converter
+from . import Approx, color, converter
 from ._common import Number, as_array, out
 
 # Constants of Mitsuba's blackbody (mitsuba.md 10). pbrt-v3 (src/core/spectrum.cpp
@@ -103,67 +121,277 @@ def planck_to_pbrt3_blackbody(value: Any) -> list[float]:
     return [float(T), sv]
 
 
-# Named conductors, (eta, k) reduced to linear sRGB. Data: tunabrain/tungsten
-# src/core/bsdfs/ComplexIorData.hpp (RGB reductions of the Mitsuba spectral files
-# mitsuba-renderer/mitsuba data/ior/<name>.{eta,k}.spd, CIE without white
-# weighting, the convention of Mitsuba RGB variants for conductors, mitsuba.md 10).
-# Cross-checked: reducing those .spd files with color.spectrum_to_rgb(illuminant=True)
-# agrees within 1.5%. Tiny negative k values in the source (MgO, TiO2) are set to 0.
-# Keys are the element names used in canonical {"named": "metal-<X>-eta"}.
-_CONDUCTORS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] = {
-    "Ag": ((0.1552646489, 0.1167232965, 0.1383806959), (4.8283433224, 3.1222459278, 2.1469504455)),
-    "Al": ((1.6574599595, 0.8803689579, 0.5212287346), (9.2238691996, 6.2695232477, 4.8370012281)),
-    "Au": ((0.1431189557, 0.3749570432, 1.4424785571), (3.9831604247, 2.3857207478, 1.6032152899)),
-    "Be": ((4.1850592788, 3.1850604423, 2.7840913457), (3.8354398268, 3.0101260162, 2.8690088743)),
-    "Cr": ((4.3696828663, 2.9167024892, 1.6547005413), (5.2064337956, 4.2313645277, 3.7549467933)),
-    "Cu": ((0.2004376970, 0.9240334304, 1.1022119527), (3.9129485033, 2.4528477015, 2.1421879552)),
-    "Hg": ((2.3989314904, 1.4400254917, 0.9095512090), (6.3276269444, 4.3719414152, 3.4217899270)),
-    "Ir": ((3.0864098394, 2.0821938440, 1.6178866805), (5.5921510077, 4.0671757150, 3.2672611269)),
-    "K": ((0.0640493070, 0.0464100621, 0.0381842017), (2.1042155920, 1.3489364357, 0.9132113889)),
-    "Li": ((0.2657871942, 0.1956102432, 0.2209198538), (3.5401743407, 2.3111306542, 1.6685930000)),
-    "MgO": ((2.0895885542, 1.6507224525, 1.5948759692), (0.0, 0.0, 0.0)),
-    "Mo": ((4.4837010280, 3.5254578255, 2.7760769438), (4.1111307988, 3.4208716252, 3.1506031404)),
-    "Na": ((0.0602665320, 0.0561412435, 0.0619909494), (3.1792906496, 2.1124800781, 1.5790940266)),
-    "Nb": ((3.4201353595, 2.7901921379, 2.3955856658), (3.4413817900, 2.7376437930, 2.5799132708)),
-    "Ni": ((2.3672753521, 1.6633583302, 1.4670554172), (4.4988329911, 3.0501643957, 2.3454274399)),
-    "Rh": ((2.5857954933, 1.8601866068, 1.5544279524), (6.7822927110, 4.7029501026, 3.9760892461)),
-    "Ta": ((2.0625846607, 2.3930915569, 2.6280684948), (2.4080467973, 1.7413705864, 1.9470377016)),
-    "TiN": ((1.6484691607, 1.1504482522, 1.3797795097), (3.3684596226, 1.9434888540, 1.1020123347)),
-    "TiO2": ((3.4566203131, 2.8017076558, 2.9051485020), (0.0001026662, 0.0, 0.0006356902)),
-    "V": ((4.2775126218, 3.5131538236, 2.7611257461), (3.4911844504, 2.8893580874, 3.1116965117)),
-    "W": ((4.3707029924, 3.3002972445, 2.9982666528), (3.5006778591, 2.6048652781, 2.2731930614)),
-}
-# Mitsuba `material` preset holding each conductor (mitsuba.md 5.2); Na, Ni, V exist only as *_palik.
-MITSUBA_MATERIAL = {name: name for name in _CONDUCTORS}
-MITSUBA_MATERIAL.update({"Na": "Na_palik", "Ni": "Ni_palik", "V": "V_palik"})
-CONDUCTOR_NAMES = tuple(sorted(_CONDUCTORS))
+# -- named spectra --------------------------------------------------------------------------------------------
+#
+# data/named_spectra.json holds the measured tables (wavelength nm, value), each entry naming the file it was read
+# from: every conductor preset of Mitsuba (mitsuba-renderer/mitsuba data/ior/<X>.{eta,k}.spd, the same files as
+# Mitsuba 3.9.1's resources/data/ior, mitsuba.md 5.2: luxpop.com / Palik 1985-1991 optical constants), pbrt-v4's
+# brass (src/pbrt/util/spectrum.cpp CuZn_eta/k; its Ag, Al, Au, Cu, MgO, TiO2 are Mitsuba's values) and pbrt-v4's
+# seven glasses (GlassBK7_eta ... GlassSF11_eta, refractiveindex.info, CC0). Canonical names: metal-<X>-eta,
+# metal-<X>-k, glass-<G> (pbrt-v4's names; X a Mitsuba file stem, e.g. Cu, Cu_palik, TiO2-e, a-C).
+#
+# Reduction to RGB (color.py): eta, k and glass IORs are not emission, so they are reduced like reflectances:
+# weighted by D65 and white-balanced, so a flat spectrum gives a grey RGB of the same value (color.py). That is the
+# relation pbrt-v4 assumes between an RGB eta/k and its spectrum (RGBUnboundedSpectrum: an RGB is upsampled to the
+# spectrum that has that RGB under the colour space's D65 illuminant, grey <-> flat; src/pbrt/util/spectrum.h,
+# colorspace.cpp) and Mitsuba 3 for every non-emitter spectrum (src/core/properties.cpp, d65 = !emitter). Zero
+# outside the samples (Mitsuba 3 spectrum_list_to_srgb, pbrt-v4 PiecewiseLinearSpectrum); glass IORs hold their end
+# values (an IOR of 0 below 370 nm is no glass; pbrt-v3 InterpolateSpectrumSamples holds them too). Negatives are
+# clamped to 0.
+# The other convention, white="E" (no white weighting: Mitsuba 3 RGB variants loading a preset, include/mitsuba/
+# render/ior.h ior_from_file -> spectrum_list_to_srgb(d65=false); pbrt-v3 RGBSpectrum::FromSampled; Mitsuba 0.6 RGB;
+# tunabrain/tungsten ComplexIorData.hpp, which it reproduces to 1e-4), tints a flat spectrum (flat 1.5 -> (1.81,
+# 1.42, 1.36)). Measured against the truth, the normal-incidence reflectance R0 = ((n-1)^2+k^2)/((n+1)^2+k^2)
+# computed per wavelength and then reduced, the R0 of the RGB eta, k is off by (max over channels):
+#   D65: Cu 0.010, Au 0.047, Ag 0.001, Al 0.001, Cr 0.003, CuZn 0.018
+#   E:   Cu 0.028, Au 0.055, Ag 0.009, Al 0.015, Cr 0.053, CuZn 0.045
+# so D65 is the default, and the reverse pick (below) recognises RGB made either way.
+# STEP_NM: the accuracy knob, see the module docstring.
+STEP_NM = color.STEP_NM
+
+_NAMED_FILE = color._DATA / "named_spectra.json"
+_NAMED: dict[str, dict] = json.loads(_NAMED_FILE.read_text(encoding="utf-8"))["spectra"]
+NAMED_SPECTRA = tuple(sorted(_NAMED))
+GLASS_NAMES = tuple(n for n in NAMED_SPECTRA if n.startswith("glass-"))
+# Element keys of the conductors: the Mitsuba presets, and pbrt-v4's brass.
+_STEMS = sorted({n[len("metal-"):].rsplit("-", 1)[0] for n in NAMED_SPECTRA if n.startswith("metal-")})
+PBRT4_ONLY = ("CuZn",)
+# The canonical named conductors (every Mitsuba preset; Na, Ni and V exist only as *_palik and are kept as the
+# canonical names they were before).
+_ALIASES = {"Na": "Na_palik", "Ni": "Ni_palik", "V": "V_palik"}
+CONDUCTOR_NAMES = tuple(sorted([k for k in _STEMS if k not in PBRT4_ONLY] + list(_ALIASES)))
+# Mitsuba `material` preset holding each conductor (mitsuba.md 5.2).
+MITSUBA_MATERIAL = {name: _ALIASES.get(name, name) for name in CONDUCTOR_NAMES}
+
+
+def named_samples(name: str) -> np.ndarray:
+    """The (N, 2) table (nm, value) of a named spectrum ("metal-Cu-eta", "glass-BK7"), as shipped."""
+    if name not in _NAMED:
+        raise ValueError(f"unknown named spectrum {name!r}")
+    e = _NAMED[name]
+    return np.stack([np.asarray(e["nm"], dtype=np.float64), np.asarray(e["value"], dtype=np.float64)], axis=1)
+
+
+def named_source(name: str) -> str:
+    """Where a named spectrum's table was read from, and the origin that file states."""
+    if name not in _NAMED:
+        raise ValueError(f"unknown named spectrum {name!r}")
+    return f"{_NAMED[name]['from']} ({_NAMED[name]['origin']})"
 
 
 def conductor_key(name: str) -> str:
-    """Element key of a conductor name: "Cu", "metal-Cu-eta", "metal-Cu-k", "Cu_palik" (case-insensitive)."""
+    """Element key of a conductor name: "Cu", "metal-Cu-eta", "metal-Cu-k", "Cu_palik", "CuZn" (case-insensitive)."""
     if not isinstance(name, str):
         raise ValueError(f"conductor name must be a string, got {name!r}")
     s = name.strip()
     low = s.lower()
     if low.startswith("metal-"):
-        s = s[6:]
-        low = low[6:]
+        s, low = s[6:], low[6:]
         for suffix in ("-eta", "-k"):
             if low.endswith(suffix):
-                s = s[: -len(suffix)]
-                low = low[: -len(suffix)]
+                s, low = s[: -len(suffix)], low[: -len(suffix)]
                 break
-    if low.endswith("_palik"):
-        s, low = s[:-6], low[:-6]
-    for key in _CONDUCTORS:
+    for key in list(_ALIASES) + _STEMS:
         if key.lower() == low:
             return key
-    raise ValueError(f"unknown conductor {name!r} (known: {', '.join(CONDUCTOR_NAMES)})")
+    if low.endswith("_palik"):
+        return conductor_key(s[:-6])
+    raise ValueError(f"unknown conductor {name!r} (known: {', '.join(CONDUCTOR_NAMES + PBRT4_ONLY)})")
+
+
+def _table_name(key: str, part: str) -> str:
+    return f"metal-{_ALIASES.get(key, key)}-{part}"
+
+
+WHITES = ("D65", "E")
+
+
+@lru_cache(maxsize=1024)
+def _named_rgb(name: str, step_nm: float, white: str) -> tuple[float, float, float]:
+    if white not in WHITES:
+        raise ValueError(f"white must be one of {WHITES}, got {white!r}")
+    glass = name.startswith("glass-")
+    rgb = color.reduce_rgb(named_samples(name), illuminant=white == "E", extrapolate=glass, step_nm=step_nm)
+    # 10 significant digits: far below the integration error, and written files stay short
+    return tuple(float(f"{x:.10g}") for x in np.maximum(rgb, 0.0))
+
+
+def named_rgb(name: str, step_nm: float = STEP_NM, white: str = "D65") -> np.ndarray:
+    """A named spectrum reduced to linear sRGB (`white` "D65" or "E", above; conductors by any conductor_key spelling)."""
+    if name not in _NAMED:
+        if name.startswith("metal-"):
+            part = "k" if name.lower().endswith("-k") else "eta"
+            name = _table_name(conductor_key(name), part)
+        else:
+            raise ValueError(f"unknown named spectrum {name!r}")
+    return np.array(_named_rgb(name, float(step_nm), str(white)))
 
 
 @converter("spectrum.conductor_rgb")
-def conductor_rgb(name: str) -> Approx:
-    """Named conductor ("Cu", "metal-Cu-eta") to (eta_rgb, k_rgb), Mitsuba data/ior spectra reduced to RGB (tunabrain/tungsten ComplexIorData.hpp)."""
+def conductor_rgb(name: str, step_nm: float = STEP_NM, white: str = "D65") -> Approx:
+    """Named conductor ("Cu", "metal-Cu-eta") to (eta_rgb, k_rgb): its measured eta and k spectra reduced to linear sRGB
+    through the CIE 1931 table, D65-weighted so flat is grey (`white="E"`: Mitsuba 3 RGB variants' preset loading),
+    trapezoid step `step_nm`."""
     key = conductor_key(name)
-    eta, k = _CONDUCTORS[key]
-    return Approx((np.array(eta), np.array(k)), f"conductor {key} spectrum reduced to RGB")
+    eta = named_rgb(_table_name(key, "eta"), step_nm, white)
+    k = named_rgb(_table_name(key, "k"), step_nm, white)
+    how = "" if white == "D65" else ", no white weighting"
+    return Approx((eta, k), f"conductor {key} spectrum reduced to RGB (CIE 1931, {float(step_nm):g} nm{how})")
+
+
+@converter("spectrum.glass_rgb")
+def glass_rgb(name: str, step_nm: float = STEP_NM) -> Approx:
+    """Named glass ("glass-BK7") IOR spectrum to an RGB IOR (CIE 1931, D65-weighted so flat is grey, ends held)."""
+    if name not in GLASS_NAMES:
+        raise ValueError(f"unknown named glass {name!r} (known: {', '.join(GLASS_NAMES)})")
+    return Approx(named_rgb(name, step_nm), f"{name} IOR spectrum reduced to RGB (CIE 1931, {float(step_nm):g} nm)")
+
+
+def glass_ior(name: str, nm: float = 587.56) -> float:
+    """A named glass's IOR at one wavelength (default the helium d line, where catalogues quote n_d)."""
+    if name not in GLASS_NAMES:
+        raise ValueError(f"unknown named glass {name!r}")
+    t = named_samples(name)
+    return float(np.interp(nm, t[:, 0], t[:, 1]))
+
+
+# -- blackbody to RGB ---------------------------------------------------------------------------------------------
+
+@converter("spectrum.blackbody_rgb")
+def blackbody_rgb(value: Any, step_nm: float = STEP_NM) -> Approx:
+    """Canonical blackbody {"blackbody": T, "scale": s} (or T, or (T, s)) to the linear sRGB of s x B(lambda, T),
+    emission convention: XYZ = int(B cmf) / int(y-bar) over 360-830 nm, Planck evaluated on the integration grid
+    (trapezoid of `step_nm`), as Mitsuba 3's RGB variants reduce an emitter spectrum (d65=false; mitsuba.md 10).
+    Its Y is then the canonical luminance (blackbody 6500 K, scale 1: Y = 4.21e4)."""
+    T, s = _canonical_pair(value)
+    t, _ = _temperature(T)
+    lam, _w = color.grid(step_nm)
+    b = np.asarray(planck(lam, float(t)), dtype=np.float64) * s
+    _, wts = color._weights(float(step_nm), True)
+    rgb = color.XYZ_TO_RGB @ (b @ wts)
+    if not np.all(np.isfinite(rgb)):
+        raise ValueError("blackbody RGB overflows at this temperature and scale")
+    reason = f"blackbody {float(t):g} K reduced to RGB (CIE 1931, {float(step_nm):g} nm)"
+    if np.any(rgb < 0):
+        return Approx(np.maximum(rgb, 0.0), reason + "; negative components (outside the sRGB gamut) clamped to 0")
+    return Approx(rgb, reason)
+
+
+def step_error(which: str, step_nm: float, reference_nm: float = 0.1) -> float:
+    """max |rgb(step) - rgb(reference)| / max(rgb(reference)) for "metal-Cu-eta", "glass-BK7" or "blackbody-2700"."""
+    if which.startswith("blackbody-"):
+        T = float(which.split("-", 1)[1])
+        a = np.asarray(blackbody_rgb(T, step_nm).value)
+        ref = np.asarray(blackbody_rgb(T, reference_nm).value)
+    else:
+        a, ref = named_rgb(which, step_nm), named_rgb(which, reference_nm)
+    return float(np.max(np.abs(a - ref)) / np.max(np.abs(ref)))
+
+
+# -- RGB back to a named conductor (targets that want spectra) ------------------------------------------------------
+#
+# A conductor whose eta and k are RGB, written for a target that renders spectra (pbrt-v4; Mitsuba's `material`
+# presets): the named conductor whose reduced RGB (above) is nearest is written instead when it lies within
+# PICK_TOLERANCE, else the RGB is kept (the target upsamples it to a smooth spectrum, pbrt-v4 RGBUnboundedSpectrum).
+# Distance: relative RMS over the six components, ||rgb_named - rgb|| / ||rgb|| of the vectors (eta_r, eta_g, eta_b,
+# k_r, k_g, k_b), the smaller of the distances to the D65 and to the E reduction of each named conductor, so the
+# RGB tables in circulation (Mitsuba RGB, pbrt-v3, tungsten: the E reduction) are recognised too. 2% takes back what this module reduced (distance < 1e-4 at any step of 5 nm or less) and other
+# reductions of the same tables (tungsten's ComplexIorData: 1e-4; the Wyman-Sloan-Shirley CMF fit this module used
+# before: under 1.5%). The nearest two metals of pbrt-v4's set (Au, CuZn) lie 12.5% apart; among Mitsuba's presets
+# the *_palik tables mostly equal their plain ones in the visible (a tie goes to the plain name), Cu and Cu_palik
+# differ by 0.3%, and the next nearest pair (SiC, TiO2-e, both near-dielectrics) by 2.6%.
+PICK_TOLERANCE = 0.02
+
+
+def _rgb3(v: Any) -> np.ndarray | None:
+    if isinstance(v, bool):
+        return None
+    if isinstance(v, (int, float)):
+        return np.full(3, float(v))
+    if isinstance(v, dict) and "rgb" in v:
+        a = np.asarray(v["rgb"], dtype=np.float64).reshape(-1)
+        return a if a.size == 3 and np.all(np.isfinite(a)) else None
+    return None
+
+
+def nearest_conductor(eta: Any, k: Any, names: Any = None, step_nm: float = STEP_NM,
+                      whites: tuple[str, ...] = WHITES) -> tuple[str, float]:
+    """(key, relative RMS distance) of the named conductor among `names` (default all) whose RGB eta, k (under any
+    reduction of `whites`) is nearest."""
+    e, kk = _rgb3(eta), _rgb3(k)
+    if e is None or kk is None:
+        raise ValueError(f"eta and k must be numbers or rgb to pick a named conductor, got {eta!r}, {k!r}")
+    target = np.concatenate([e, kk])
+    norm = float(np.linalg.norm(target)) or 1.0
+    best, dist = "", float("inf")
+    for key in (CONDUCTOR_NAMES + PBRT4_ONLY if names is None else tuple(names)):
+        d = min(float(np.linalg.norm(np.concatenate(conductor_rgb(key, step_nm, w).value) - target)) / norm
+                for w in whites)
+        if d < dist - 1e-12:  # ties (a *_palik table equal to the plain one) keep the first, sorted name
+            best, dist = key, d
+    return best, dist
+
+
+def conductor_to_named(eta: Any, k: Any, part: str, names: Any, target: str,
+                       tolerance: float = PICK_TOLERANCE) -> Any:
+    """The `part` ("eta" or "k") of a conductor for a spectral target: named spectra, sampled spectra, textures and
+    grey values pass unchanged (a grey RGB is a flat spectrum); a coloured RGB pair becomes the nearest named
+    conductor of `names` within `tolerance` (Approx), or stays RGB (Approx: the target upsamples it)."""
+    v = eta if part == "eta" else k
+    e, kk = _rgb3(eta), _rgb3(k)
+    if e is None or kk is None or (np.ptp(e) <= 1e-12 and np.ptp(kk) <= 1e-12):
+        return v
+    key, dist = nearest_conductor(eta, k, names)
+    if dist <= tolerance:
+        return Approx({"named": _table_name(key, part)},
+                      f"RGB eta/k nearest the named conductor {key} (relative RMS {dist:.2%} <= {tolerance:.0%}): "
+                      f"written as its measured spectrum, which {target} renders spectrally")
+    return Approx(v, f"RGB eta/k kept: the nearest named conductor {key} lies {dist:.1%} away (> {tolerance:.0%}); "
+                     f"{target} upsamples the RGB to a smooth spectrum")
+
+
+# Mitsuba's `material` presets are picked only for an RGB that is the canonical (D65) reduction of the preset, to
+# MITSUBA_PICK_TOLERANCE: Mitsuba's RGB variants, the common ones, render an RGB eta/k as given, so any other RGB is
+# exact as it is, and a preset read back into an RGB format comes back as that same reduction (round trips stay
+# exact). What it picks: the RGB this module wrote for a named conductor (e.g. Mitsuba -> LuxCore -> Mitsuba).
+MITSUBA_PICK_TOLERANCE = 1e-6
+
+
+def picks_named(eta: Any, k: Any, names: Any = None, tolerance: float = MITSUBA_PICK_TOLERANCE,
+                whites: tuple[str, ...] = ("D65",)) -> bool:
+    """Whether a coloured RGB eta/k lies within `tolerance` of a named conductor of `names` (default all)."""
+    e, kk = _rgb3(eta), _rgb3(k)
+    if e is None or kk is None or (np.ptp(e) <= 1e-12 and np.ptp(kk) <= 1e-12):
+        return False
+    return nearest_conductor(eta, k, names, whites=whites)[1] <= tolerance
+
+
+@converter("conductor.mitsuba_material", inverse="conductor.material_to_mitsuba")
+def mitsuba_material(name: Any) -> Any:
+    """Mitsuba conductor `material` preset -> canonical (eta, k): named spectra, `none` = (0, 1) (mitsuba.md 5.2)."""
+    n = str(name).strip()
+    if n.lower() == "none":
+        return (0.0, 1.0)
+    try:
+        key = conductor_key(n)
+    except ValueError:
+        key = n  # not a preset Mitsuba ships: kept by name, as written
+    return ({"named": f"metal-{key}-eta"}, {"named": f"metal-{key}-k"})
+
+
+@converter("conductor.material_to_mitsuba", inverse="conductor.mitsuba_material")
+def material_to_mitsuba(eta: Any, k: Any = None, *_: Any) -> Any:
+    """Canonical (eta, k) -> Mitsuba's `material`: the preset of a named conductor (Na, Ni, V: the *_palik files),
+    `none` for eta 0 / k 1, and for a coloured RGB pair that is a preset's reduction (MITSUBA_PICK_TOLERANCE) that
+    preset (the rule table writes eta/k otherwise)."""
+    if isinstance(eta, dict) and "named" in eta:
+        key = conductor_key(str(eta["named"]))
+        if key in MITSUBA_MATERIAL:
+            return MITSUBA_MATERIAL[key]
+        raise ValueError(f"Mitsuba has no conductor preset for {eta['named']!r}")
+    if picks_named(eta, k, CONDUCTOR_NAMES):
+        key, dist = nearest_conductor(eta, k, CONDUCTOR_NAMES, whites=("D65",))
+        return Approx(MITSUBA_MATERIAL[key],
+                      f"RGB eta/k is the reduction of Mitsuba's {MITSUBA_MATERIAL[key]} preset (relative RMS {dist:.1e}):"
+                      f" written as the preset, whose measured spectra spectral variants render spectrally")
+    return "none"

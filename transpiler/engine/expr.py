@@ -31,9 +31,17 @@ def _scalar(v: Any) -> Any:
     return None
 
 
+def _near_named(eta: Any, k: Any) -> bool:
+    """A coloured RGB eta/k that is a named conductor's RGB (spectrum.picks_named; Mitsuba's `material` presets)."""
+    from ..converters.spectrum import picks_named
+
+    return picks_named(eta, k)
+
+
 FUNCS = {
     "is_texture": _is_texture,
     "named": _named,
+    "near_named": _near_named,
     "gray": _scalar,
     "abs": abs,
     "min": min,
@@ -124,7 +132,7 @@ def _eval(node: ast.AST, names: Mapping[str, Any]) -> Any:
         return [_eval(e, names) for e in node.elts]
     if isinstance(node, ast.Call):
         args = [_eval(a, names) for a in node.args]
-        if any(a is MISSING for a in args) and node.func.id not in ("is_texture", "named"):
+        if any(a is MISSING for a in args) and node.func.id not in ("is_texture", "named", "near_named"):
             return MISSING
         return FUNCS[node.func.id](*args)
     raise RuleError(f"cannot evaluate {ast.dump(node)}")
