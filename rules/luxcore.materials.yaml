@@ -131,7 +131,7 @@ classes:
       - native: glossy2
         canonical: substrate
         wrap: [twosided]
-        approximate: "LuxCore's glossy2 and pbrt's FresnelBlend (substrate) are both Ashikhmin-Shirley; the Schlick distribution and LuxCore's extras differ"
+        approximate: "LuxCore's glossy2 is a Schlick coat over a Lambert base (glossy2.cpp): its diffuse Kd/pi (1 - Schlick(ks, wi.h)) is not FresnelBlend's Ashikhmin-Shirley lobe (albedo 0.996 vs 23/28 of Kd (1-Ks); canonical.md 6.4), and its Schlick distribution and extras differ; kd and ks are copied"
         params:
           kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.5}
           bumptex: {wrap: bumpmap, canonical: map, type: float_texture}
@@ -291,7 +291,7 @@ classes:
       reason: "this LuxCore material has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
       layered: {converter: fallback.layered_to_blend, reason: "LuxCore has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
-      plastic: {converter: fallback.plastic_to_substrate, reason: "LuxCore has no layered plastic; glossy2 (FresnelBlend) with Ks = F0(IOR) x specular (Bitterli's mapping)"}
+      plastic: {converter: fallback.plastic_to_glossy2, reason: "LuxCore has no layered plastic; glossy2 with Ks = F0(IOR) x specular (Bitterli's mapping) and Kd matching the plastic's diffuse albedo under glossy2's Kd/pi (1 - Schlick(Ks, wi.h)) lobe (converters/plastic_fit.py)"}
       plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's additive plastic via a layered plastic to glossy2"}
       uber: {converter: fallback.uber_to_plastic, reason: "LuxCore has no uber material; its Kd, Ks and eta as glossy2"}
       phong: {converter: fallback.phong_to_plastic, reason: "LuxCore has no phong; glossy2 with alpha = sqrt(2/(n+2))"}

@@ -144,6 +144,6 @@ classes:
       coating: {converter: fallback.coating_to_base, reason: "Mitsuba 3 has no coating; over a diffuse base it is plastic, over any other base the base is kept uncoated (mitsuba.md 1.8)"}
       mixture: {converter: fallback.mixture_to_blend, reason: "Mitsuba 3 has no mixturebsdf; nested blendbsdfs whose weights multiply out to the mixture's (mitsuba.md 1.8)"}
       plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
-      substrate: {converter: fallback.substrate_to_plastic, reason: "Mitsuba 3 has no FresnelBlend; rough plastic with IOR 1.5 and the mean alpha"}
+      substrate: {converter: fallback.substrate_to_plastic, reason: "Mitsuba 3 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (converters/plastic_fit.py)"}
       translucent: {converter: fallback.translucent_to_difftrans, reason: "Mitsuba 3 has no translucent material; its reflection lobes are lost"}
       uber: {converter: fallback.uber_to_plastic, reason: "Mitsuba 3 has no uber material; rough plastic with its Kd, Ks and eta"}

@@ -36,8 +36,8 @@ def test_mixture_that_absorbs_light_says_so():
 
 
 def test_plastic_becomes_substrate_with_fresnel_f0():
-    out = fb("plastic_to_substrate")(mat("plastic", diffuse_reflectance=0.5, specular_reflectance=1.0,
-                                         int_ior=1.5, ext_ior=1.0, alpha=0.2), {})
+    out, _ = fb("plastic_to_substrate")(mat("plastic", diffuse_reflectance=0.5, specular_reflectance=1.0,
+                                            int_ior=1.5, ext_ior=1.0, alpha=0.2), {})
     assert out["type"] == "substrate" and out["params"]["specular_reflectance"] == pytest.approx(0.04)
     assert out["params"]["alpha_u"] == out["params"]["alpha_v"] == 0.2
 

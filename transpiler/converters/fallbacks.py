@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from .. import meshes
-from . import converter
+from . import converter, plastic_fit
 
 
 def _spec_scale(v, s: float):
@@ -52,25 +53,148 @@ def _plastic(e: dict, diffuse, specular, alpha, int_ior: float = 1.5, ext_ior: f
     return e
 
 
-@converter("fallback.plastic_to_substrate")
-def plastic_to_substrate(e: dict, scene: dict) -> dict:
-    """Layered plastic -> pbrt substrate: Kd = diffuse, Ks = F0(eta) x specular, alpha kept (Bitterli's mapping)."""
+def _channels(v) -> np.ndarray | None:
+    """A constant reflectance as an array (a number gives one channel); None for textures and spectra."""
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return np.array([float(v)])
+    if isinstance(v, dict) and "rgb" in v and len(v) == 1:
+        return np.asarray(v["rgb"], dtype=float)
+    return None
+
+
+def _constant(a: np.ndarray, like) -> Any:
+    """Channels back as the kind of value `like` was (a number stays a number)."""
+    vals = [float(x) for x in a]
+    if isinstance(like, dict) or len(vals) > 1:
+        return {"rgb": vals if len(vals) > 1 else vals * 3}
+    return vals[0]
+
+
+def _scaled_texture(v: dict, factor: np.ndarray, scene: dict, eid: str | None, slot: str) -> dict:
+    """A canonical `scale` texture holding texture reference v times factor; returns its reference."""
+    textures = scene.setdefault("textures", {})
+    base = f"_{eid or 'material'}.{slot}"
+    tid, n = base, 1
+    while tid in textures:
+        n += 1
+        tid = f"{base}{n}"
+    s = float(factor[0]) if np.ptp(factor) < 1e-12 else {"rgb": [float(x) for x in np.broadcast_to(factor, 3)]}
+    textures[tid] = {"class": "texture", "type": "scale", "id": tid, "params": {"value": v, "scale": s}}
+    return {"texture": tid}
+
+
+def _fit_scale(v, factor: np.ndarray, scene: dict, eid: str | None, slot: str, lo: float = 0.0,
+               hi: float = 1.0) -> tuple[Any, str]:
+    """v x factor (per channel) clamped to [lo, hi]: a constant is scaled, a texture wrapped in `scale`
+    (its texels are not clamped here: the targets clamp Kd/Ks at 1), another value kept. Returns (value, note)."""
+    c = _channels(v)
+    if c is not None:
+        out = c * factor
+        clipped = np.clip(out, lo, hi)
+        note = f"; clamped from {np.round(out, 4).tolist()}" if np.any(np.abs(clipped - out) > 1e-12) else ""
+        return _constant(clipped, v), note
+    if isinstance(v, dict) and "texture" in v:
+        if np.allclose(factor, 1.0, atol=1e-12):
+            return v, ""
+        return _scaled_texture(v, factor, scene, eid, slot), f"; the {slot} texture wrapped in a scale texture"
+    return v, f"; the {slot} value (not a constant or texture) kept unfitted"
+
+
+def _plastic_eta(p: dict) -> float:
+    return _number(p.get("int_ior"), 1.49) / (_number(p.get("ext_ior"), 1.000277) or 1.0)
+
+
+def _plastic_to_fresnelblend(e: dict, scene: dict, model: str) -> tuple[dict, str]:
+    """Layered plastic -> a FresnelBlend-family substrate of the `model` (plastic_fit.lobe_factor):
+    Ks = F0(eta) x specular (Bitterli's mapping), alpha kept, and Kd chosen so that the diffuse lobe's
+    cosine-weighted hemispherical-hemispherical albedo equals the plastic's:
+        Kd = A_plastic(rho, eta, alpha, distribution, nonlinear) / (c (1 - Ks)),  clamped to [0, 1],
+    A_plastic = rho Tbar^2 / (eta^2 (1 - F_int [x rho if nonlinear])) and c = 23/28 (pbrt-v3 FresnelBlend) or
+    1 - Q = 0.99632 (LuxCore glossy2 / Lux glossy) (converters/plastic_fit.py). Only the mean matches: against
+    the plastic's directional albedo, glossy2's is 5% lower at normal incidence and 20% higher at 75 degrees,
+    FresnelBlend's 12% higher and 26% lower; the specular part is not fitted (docs/canonical.md 6.4)."""
     p = e["params"]
-    f0 = _f0(_number(p.get("int_ior"), 1.49), _number(p.get("ext_ior"), 1.000277))
+    eta = _plastic_eta(p)
+    f0 = _f0(eta, 1.0)
     alpha = p.get("alpha", 0.0)
+    dist = p.get("distribution") or "beckmann"
+    nonlinear = bool(p.get("nonlinear", False))
+    notes = []
+    if isinstance(alpha, (int, float)) and not isinstance(alpha, bool):
+        a = float(alpha)
+    else:
+        a = 0.0
+        notes.append("a textured alpha: Kd fitted for a smooth coat")
+    spec = p.get("specular_reflectance", 1.0)
+    ks, ks_note = _fit_scale(spec, np.array([f0]), scene, e.get("id"), "ks")
+    ks_c = _channels(ks)
+    if ks_c is None:
+        ks_c = np.array([f0])
+        notes.append(f"Ks not constant: Kd fitted for Ks = F0 = {f0:.4f}")
+    rho = p.get("diffuse_reflectance", 0.5)
+    c = plastic_fit.lobe_factor(model)
+    rho_c = _channels(rho)
+    one_minus_ks = np.maximum(1.0 - ks_c, 1e-12)
+    if rho_c is not None:
+        factor = plastic_fit.plastic_albedo(rho_c, eta, a, dist, nonlinear) / (c * one_minus_ks)
+        factor = np.where(rho_c > 0.0, factor / np.where(rho_c > 0.0, rho_c, 1.0), 0.0)
+    else:
+        at = 0.5 if nonlinear else 1.0
+        factor = plastic_fit.plastic_albedo(at, eta, a, dist, nonlinear) / (at * c * one_minus_ks)
+        if nonlinear:
+            notes.append("nonlinear plastic over a texture: Kd scaled by the factor at rho 0.5")
+    kd, kd_note = _fit_scale(rho, np.atleast_1d(factor), scene, e.get("id"), "kd")
     e["type"] = "substrate"
-    e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
-                   "specular_reflectance": _spec_scale(p.get("specular_reflectance", 1.0), f0),
-                   "alpha_u": alpha, "alpha_v": alpha}
-    return e
+    e["params"] = {"diffuse_reflectance": kd, "specular_reflectance": ks, "alpha_u": alpha, "alpha_v": alpha}
+    formula = "FresnelBlend 23/28" if model == "fresnelblend" else "Schlick coat 1-Q"
+    f = np.atleast_1d(factor)
+    shown = f"{f[0]:.4f}" if np.ptp(f) < 1e-12 else str(np.round(f, 4).tolist())
+    detail = (f"Kd = A_plastic(rho, eta {eta:.4g}, alpha, nonlinear)/(c (1-Ks)), c = {c:.5f} ({formula}): "
+              f"diffuse albedo matched, Kd = rho x {shown}{kd_note}{ks_note}")
+    return e, "; ".join([detail] + notes)
+
+
+def _fresnelblend_to_plastic(e: dict, scene: dict, model: str) -> tuple[dict, str]:
+    """The inverse of _plastic_to_fresnelblend for a plastic of IOR 1.5, GGX, linear: specular = Ks / F0(1.5),
+    rho = plastic_rho(c (1 - Ks) Kd, 1.5, alpha), alpha = the mean alpha."""
+    p = e["params"]
+    f0 = _f0(1.5, 1.0)
+    alpha = _mean_alpha(p)
+    a = float(alpha) if isinstance(alpha, (int, float)) and not isinstance(alpha, bool) else 0.0
+    ks = p.get("specular_reflectance", 0.5)
+    ks_c = _channels(ks)
+    c = plastic_fit.lobe_factor(model)
+    one_minus_ks = 1.0 - (np.clip(ks_c, 0.0, 1.0) if ks_c is not None else f0)
+    factor = c * one_minus_ks * plastic_fit.plastic_rho(1.0, 1.5, a, "ggx", False)
+    kd, note = _fit_scale(p.get("diffuse_reflectance", 0.5), np.atleast_1d(factor), scene, e.get("id"), "kd")
+    if ks_c is None:
+        spec, snote = ks, "; a Ks texture kept unscaled as the specular reflectance, Kd fitted for Ks = F0(1.5)"
+    else:
+        spec, snote = _fit_scale(ks, np.array([1.0 / f0]), scene, e.get("id"), "ks")
+    out = _plastic(e, kd, spec, alpha)
+    return out, f"rho = plastic_rho(c (1-Ks) Kd, 1.5, alpha), c = {c:.5f}: diffuse albedo matched{note}{snote}"
+
+
+@converter("fallback.plastic_to_substrate")
+def plastic_to_substrate(e: dict, scene: dict) -> tuple[dict, str]:
+    """Layered plastic -> pbrt-v3 substrate (FresnelBlend): Ks = F0(eta) x specular, alpha kept,
+    Kd = A_plastic / ((23/28)(1 - Ks)) so that the diffuse albedo matches (`_plastic_to_fresnelblend`)."""
+    return _plastic_to_fresnelblend(e, scene, "fresnelblend")
+
+
+@converter("fallback.plastic_to_glossy2")
+def plastic_to_glossy2(e: dict, scene: dict) -> tuple[dict, str]:
+    """Layered plastic -> LuxCore glossy2 / Lux glossy (Kd/pi (1 - Schlick(Ks, wi.h)) diffuse): Ks = F0(eta) x
+    specular, alpha kept, Kd = A_plastic / ((1 - Q)(1 - Ks)) (`_plastic_to_fresnelblend`)."""
+    return _plastic_to_fresnelblend(e, scene, "schlick")
 
 
 @converter("fallback.substrate_to_plastic")
-def substrate_to_plastic(e: dict, scene: dict) -> dict:
-    """pbrt substrate (FresnelBlend) -> layered plastic with IOR 1.5 and the mean alpha."""
-    p = e["params"]
-    ks = p.get("specular_reflectance", 0.5)
-    return _plastic(e, p.get("diffuse_reflectance", 0.5), _spec_scale(ks, 1.0 / _f0(1.5, 1.0)), _mean_alpha(p))
+def substrate_to_plastic(e: dict, scene: dict) -> tuple[dict, str]:
+    """A substrate -> layered plastic with IOR 1.5, the mean alpha and the diffuse albedo kept: the inverse of
+    plastic_to_glossy2 for a substrate read from LuxCore or Lux, else of plastic_to_substrate."""
+    fmt = (e.get("native") or {}).get("format")
+    return _fresnelblend_to_plastic(e, scene, "schlick" if fmt in ("luxcore", "luxrender") else "fresnelblend")
 
 
 def _clamp1(v):
