@@ -71,12 +71,13 @@ def test_pbrt_v4_patch_sets_size_and_integrator_and_keeps_the_film_settings():
     assert '"float iso" 200' in out and '"string filename" "out.exr"' in out
     assert "1280" not in out and "720" not in out and "cropwindow" not in out
     assert out.count("xresolution") == 1 and out.endswith('WorldBegin\nShape "sphere"\n')
+    assert out.startswith('PixelFilter "box"\n')
 
 
 def test_pbrt_v4_patch_adds_what_the_file_leaves_to_defaults():
     out = patch_pbrt_v4('Camera "perspective"\nWorldBegin\n', RenderSettings(32, 32, 16, 2, "path", 5))
     assert out.startswith('Film "rgb" "integer xresolution" [ 32 ] "integer yresolution" [ 32 ]\n'
-                          'Integrator "path" "integer maxdepth" [ 5 ]\n')
+                          'PixelFilter "box"\nIntegrator "path" "integer maxdepth" [ 5 ]\n')
 
 
 def test_formats_without_a_renderer_here_are_not_verifiable():

@@ -186,7 +186,8 @@ def _directive_span(text: str, name: str) -> tuple[int, int] | None:
 
 
 def patch_pbrt_v4(text: str, s: RenderSettings) -> str:
-    """The main pbrt-v4 file with the Film's size set (crop removed) and the Integrator replaced."""
+    """The main pbrt-v4 file with the Film's size set (crop removed), the Integrator replaced and a box
+    PixelFilter."""
     from ..converters.depth import bounces_to_pbrt
 
     depth = bounces_to_pbrt(s.max_bounces)
@@ -194,6 +195,9 @@ def patch_pbrt_v4(text: str, s: RenderSettings) -> str:
     integrator = f'Integrator "{s.integrator}" "integer maxdepth" [ {depth} ]\n'
     span = _directive_span(text, "Integrator")
     text = text[:span[0]] + integrator + text[span[1]:] if span else integrator + text
+    span = _directive_span(text, "PixelFilter")
+    box = 'PixelFilter "box"\n'  # pbrt-v4's box: radius 0.5, one pixel (as on the other side)
+    text = text[:span[0]] + box + text[span[1]:] if span else box + text
     span = _directive_span(text, "Film")
     size = f'"integer xresolution" [ {s.width} ] "integer yresolution" [ {s.height} ]'
     if span is None:

@@ -1,5 +1,9 @@
 """Render settings for a verification, chosen from what the scene contains (issue 6, item 3).
 
+Every render uses a one-pixel box pixel filter (the adapters set it): the renderers apply wider filters
+differently at the frame's edge (LuxCore importance-samples the filter across it, Mitsuba 3 splats inside
+the film), which showed as differences along every edge that no conversion causes.
+
 Both sides of a verification render with the same settings, stated once here in canonical terms
 (`max_bounces` counts scattering events as pbrt's maxdepth does, docs/canonical.md section 5) and
 converted to each renderer's own convention by the adapters. The scene decides what it needs: volumetric

@@ -35,14 +35,37 @@ def _rgb(a: np.ndarray) -> np.ndarray:
     return a[:, :, :3]
 
 
+def _load_mitsuba3_with_box_filter(mi: Any, path: str) -> Any:
+    """The scene with every film's pixel filter replaced by a one-pixel box (as on the other side of the
+    verification), from a patched copy in a temporary folder; the file's own folder stays first on the file
+    resolver, so every name in it resolves as before. A film in an included file keeps its filter."""
+    import tempfile
+
+    from lxml import etree
+
+    src = Path(path).resolve()
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, remove_blank_text=False)
+    tree = etree.parse(str(src), parser)
+    for film in tree.iter("film"):
+        for old in film.findall("rfilter"):
+            film.remove(old)
+        etree.SubElement(film, "rfilter", type="box")
+    mi.Thread.thread().file_resolver().prepend(str(src.parent))
+    with tempfile.TemporaryDirectory(prefix="verify-m3-") as tmp:
+        patched = Path(tmp) / src.name
+        tree.write(str(patched), xml_declaration=True, encoding="utf-8")
+        return mi.load_file(str(patched))
+
+
 def render_mitsuba3(spec: dict[str, Any]) -> list[np.ndarray]:
-    """Load the file as it is; only the film size, integrator, sample count and seed are overridden."""
+    """Load the file as it is but for a box pixel filter; only the film size, integrator, sample count and
+    seed are overridden besides."""
     import mitsuba as mi
 
     from ..converters.depth import bounces_to_mitsuba
 
     mi.set_variant(spec.get("variant", "scalar_rgb"))
-    scene = mi.load_file(spec["scene"])
+    scene = _load_mitsuba3_with_box_filter(mi, spec["scene"])
     sensor = scene.sensors()[0]
     params = mi.traverse(sensor)
     # Film.traverse exposes `size`; setting it alone resets the crop window to the whole film and the
@@ -85,6 +108,10 @@ def render_luxcore(spec: dict[str, Any]) -> list[np.ndarray]:
     lobe = bounces_to_lobe_depth(spec["max_bounces"])
     overrides = {"film.width": w, "film.height": h, "batch.haltspp": spec["spp"],
                  "renderengine.type": "PATHCPU", "sampler.type": "RANDOM",
+                 # a one-pixel box, as on the other side: LuxCore importance-samples its filter across the
+                 # frame's edge where Mitsuba 3 splats inside it, so wider filters differ at every edge
+                 "film.filter.type": "BOX", "film.filter.width": 0.5,
+                 "film.filter.xwidth": 0.5, "film.filter.ywidth": 0.5,
                  "path.pathdepth.total": total, "path.pathdepth.diffuse": lobe,
                  "path.pathdepth.glossy": lobe, "path.pathdepth.specular": lobe}
     for k, v in overrides.items():
