@@ -46,6 +46,9 @@ classes:
           uv: {canonical: uvs, type: point2, converter: array.rows2, note: "v4 takes only point2 uv (shapes.cpp TriangleMesh)"}
           faceIndices: {canonical: face_indices, type: integers}
           alpha: {canonical: alpha, type: float_texture}
+          "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: shape.pbrt_flat_shading,
+                            args: [N], export_args: [normals],
+                            note: "pbrt shades a mesh without N flat; Mitsuba would smooth it (converters/shading.py)"}
           "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_mesh_orientation,
                                    args: ["@transform", N], note: "after N: a mirrored mesh without N faces the other way (pbrt.md 2)"}
         ignore: *noshadowalpha

@@ -1,0 +1,39 @@
+"""A mesh without normals: pbrt shades it flat, Mitsuba smooths it unless face_normals (converters/shading.py).
+Found by `transpiler verify`: the pbrt sample's box rendered with smooth shading in Mitsuba 3."""
+from __future__ import annotations
+
+from snippets import v3
+
+import transpiler
+
+BOX_FACE = ('Shape "trianglemesh" "integer indices" [ 0 1 2 0 2 3 ] "point P" [ 0 0 0  1 0 0  1 1 0  0 1 0 ]')
+
+
+def test_a_pbrt_mesh_without_normals_is_flat_in_mitsuba(tmp_path):
+    scene = v3(tmp_path, BOX_FACE)
+    assert scene.tree["shapes"][0]["params"]["face_normals"] is True
+    out = transpiler.save(scene, tmp_path / "m3", "mitsuba-3")
+    assert '<boolean name="face_normals" value="true"/>' in out.read_text()
+
+
+def test_a_pbrt_mesh_with_normals_stays_smooth(tmp_path):
+    scene = v3(tmp_path, BOX_FACE + ' "normal N" [ 0 0 1  0 0 1  0 0 1  0 0 1 ]')
+    assert scene.tree["shapes"][0]["params"]["face_normals"] is False
+    out = transpiler.save(scene, tmp_path / "m3", "mitsuba-3")
+    assert 'face_normals" value="true"' not in out.read_text()
+
+
+def test_smooth_shading_pbrt_cannot_give_is_reported(tmp_path):
+    scene = v3(tmp_path, BOX_FACE)
+    scene.tree["shapes"][0]["params"]["face_normals"] = False  # as a Mitsuba mesh without normals
+    transpiler.save(scene, tmp_path / "p", "pbrt-v3")
+    entry = next(e for e in scene.report.entries if e.converter == "shape.pbrt_shading_out")
+    assert entry.status == "approximated" and "pbrt shades it flat" in entry.reason
+
+
+def test_flat_survives_the_round_trip_to_pbrt_exactly(tmp_path):
+    scene = v3(tmp_path, BOX_FACE)
+    m3 = transpiler.save(scene, tmp_path / "m3", "mitsuba-3")
+    back = transpiler.load(m3)
+    transpiler.save(back, tmp_path / "p", "pbrt-v3")
+    assert not [e for e in back.report.entries if e.converter == "shape.pbrt_shading_out" and e.status != "converted"]
