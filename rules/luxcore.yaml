@@ -7,8 +7,10 @@ assets:
   images: [png, jpeg, exr, hdr, tga, bmp]
   note: "LuxCore reads images through OpenImageIO (src/slg/imagemap/imagemapcache.cpp)"
 values:
-  spectrum: {canonical: spectrum, converter: luxcore.spectrum_in, note: "LuxCore values are RGB: spectra are reduced on export"}
-  blackbody: {canonical: blackbody, converter: luxcore.blackbody_in, note: "a blackbody value is reduced to RGB on export"}
+  spectrum: {canonical: spectrum, converter: luxcore.spectrum_in, accuracy: [spectrum.step_nm],
+             note: "LuxCore values are RGB: spectra are reduced on export"}
+  blackbody: {canonical: blackbody, converter: luxcore.blackbody_in, accuracy: [spectrum.step_nm],
+              note: "a blackbody value is reduced to RGB on export"}
 classes:
   camera:
     rules:

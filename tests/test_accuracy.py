@@ -49,6 +49,8 @@ def test_every_knob_is_named_by_a_rule():
         for section in (doc.get("classes") or {}).values():
             for fb in (section.get("fallbacks") or {}).values():
                 named.update(fb.get("accuracy", []))
+        for value_rule in (doc.get("values") or {}).values():
+            named.update(value_rule.get("accuracy", []))
     assert named == set(accuracy.KNOBS)
 
 
@@ -83,3 +85,19 @@ def test_a_bad_knob_is_wrong_usage(tmp_path):
                            "mitsuba-3", "-o", str(tmp_path / "o"), "--set", "tessellation.segmnts=12"],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "no such accuracy knob" in proc.stderr and not (tmp_path / "o").exists()
+
+
+def test_the_spectrum_step_reaches_the_reduction(tmp_path):
+    """spectrum.step_nm is read by the spectral reductions through the running conversion's knobs: the
+    gold written at a 5 nm step differs from the one at 0.5 nm, and each report records its step."""
+    from conftest import SCENES
+
+    gold = {}
+    for step in ("5", "0.5"):
+        out, report = transpiler.convert(SCENES / "cornell-box.xml", tmp_path / step, "pbrt-v3",
+                                         settings={"spectrum.step_nm": step})
+        text = out.read_text()
+        gold[step] = text[text.index('MakeNamedMaterial "gold"'):].split("MakeNamedMaterial", 2)[1]
+        assert report.accuracy["knobs"]["spectrum.step_nm"] == float(step)
+    assert gold["5"] != gold["0.5"]
+    assert accuracy.value("spectrum.step_nm") == 1.0  # outside a conversion: the default level

@@ -9,7 +9,9 @@ below it, `high` well past it.
 """
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,7 +48,32 @@ KNOBS: dict[str, Knob] = {k.name: k for k in (
          (2, 4, 8), "envmap_supersample", int, 1, 64),
     Knob("envmap.resolution", "size of a resampled environment map (the side of pbrt-v4's square, the width of a "
          "lat-long map); unset: the source's texel count", (None, None, None), "envmap_resolution", int, 4, 65536),
+    Knob("spectrum.step_nm", "wavelength step (nm) of the CIE 1931 integration that reduces named spectra and "
+         "blackbodies to RGB (converters/spectrum.py; the error stops falling at the table's own 1 nm)",
+         (5.0, 1.0, 0.5), "spectrum_step_nm", float, 0.05, 50.0),
 )}
+
+#: The knob values of the conversion running in this thread (api.save sets them): for converters that are
+#: given values only, not the exporter's options (a spectrum's reduction to RGB).
+_CURRENT: ContextVar[Mapping[str, Any] | None] = ContextVar("transpiler_accuracy", default=None)
+
+
+def value(name: str) -> Any:
+    """The value of knob `name` in the running conversion, or its `default` level outside one."""
+    current = _CURRENT.get()
+    if current is not None and current.get(name) is not None:
+        return current[name]
+    return KNOBS[name].levels[LEVELS.index("default")]
+
+
+@contextmanager
+def using(values: Mapping[str, Any]) -> Iterator[None]:
+    """Make `values` the running conversion's knobs for the block (thread- and context-local)."""
+    token = _CURRENT.set(dict(values))
+    try:
+        yield
+    finally:
+        _CURRENT.reset(token)
 
 
 def resolve(level: str = "default", settings: Mapping[str, Any] | None = None) -> dict[str, Any]:

@@ -78,7 +78,10 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     report.accuracy = {"level": accuracy, "knobs": knobs}
     canonical.validate(scene.tree, "before export")
     table = load_table(format)
-    native = Exporter(table, scene.tree, report, options).run()
+    from . import accuracy
+
+    with accuracy.using(knobs):
+        native = Exporter(table, scene.tree, report, options).run()
     plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     stem = name or scene.source.stem
     written = fmt.write(native, scene.source.name, stem)
@@ -125,7 +128,11 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
         # Run the export into a throwaway folder first so a lossy conversion writes nothing.
         probe = Report(str(scene.source), scene.format, to)
         probe.entries = list(scene.report.entries)
-        Exporter(load_table(to), scene.tree, probe, export_options(missing_assets, **knob_args)[0]).run()
+        from . import accuracy
+
+        probe_options, probe_knobs = export_options(missing_assets, **knob_args)
+        with accuracy.using(probe_knobs):
+            Exporter(load_table(to), scene.tree, probe, probe_options).run()
         lossy = probe.lossy()
         if lossy:
             first = lossy[0]

@@ -149,6 +149,15 @@ def planck_to_pbrt3_blackbody(value: Any) -> list[float]:
 # STEP_NM: the accuracy knob, see the module docstring.
 STEP_NM = color.STEP_NM
 
+
+def _step(step_nm: float | None) -> float:
+    """The integration step: the caller's, else the running conversion's `spectrum.step_nm` knob."""
+    if step_nm is not None:
+        return float(step_nm)
+    from .. import accuracy
+
+    return float(accuracy.value("spectrum.step_nm"))
+
 _NAMED_FILE = color._DATA / "named_spectra.json"
 _NAMED: dict[str, dict] = json.loads(_NAMED_FILE.read_text(encoding="utf-8"))["spectra"]
 NAMED_SPECTRA = tuple(sorted(_NAMED))
@@ -216,8 +225,9 @@ def _named_rgb(name: str, step_nm: float, white: str) -> tuple[float, float, flo
     return tuple(float(f"{x:.10g}") for x in np.maximum(rgb, 0.0))
 
 
-def named_rgb(name: str, step_nm: float = STEP_NM, white: str = "D65") -> np.ndarray:
+def named_rgb(name: str, step_nm: float | None = None, white: str = "D65") -> np.ndarray:
     """A named spectrum reduced to linear sRGB (`white` "D65" or "E", above; conductors by any conductor_key spelling)."""
+    step_nm = _step(step_nm)
     if name not in _NAMED:
         if name.startswith("metal-"):
             part = "k" if name.lower().endswith("-k") else "eta"
@@ -228,10 +238,11 @@ def named_rgb(name: str, step_nm: float = STEP_NM, white: str = "D65") -> np.nda
 
 
 @converter("spectrum.conductor_rgb")
-def conductor_rgb(name: str, step_nm: float = STEP_NM, white: str = "D65") -> Approx:
+def conductor_rgb(name: str, step_nm: float | None = None, white: str = "D65") -> Approx:
     """Named conductor ("Cu", "metal-Cu-eta") to (eta_rgb, k_rgb): its measured eta and k spectra reduced to linear sRGB
     through the CIE 1931 table, D65-weighted so flat is grey (`white="E"`: Mitsuba 3 RGB variants' preset loading),
     trapezoid step `step_nm`."""
+    step_nm = _step(step_nm)
     key = conductor_key(name)
     eta = named_rgb(_table_name(key, "eta"), step_nm, white)
     k = named_rgb(_table_name(key, "k"), step_nm, white)
@@ -240,8 +251,9 @@ def conductor_rgb(name: str, step_nm: float = STEP_NM, white: str = "D65") -> Ap
 
 
 @converter("spectrum.glass_rgb")
-def glass_rgb(name: str, step_nm: float = STEP_NM) -> Approx:
+def glass_rgb(name: str, step_nm: float | None = None) -> Approx:
     """Named glass ("glass-BK7") IOR spectrum to an RGB IOR (CIE 1931, D65-weighted so flat is grey, ends held)."""
+    step_nm = _step(step_nm)
     if name not in GLASS_NAMES:
         raise ValueError(f"unknown named glass {name!r} (known: {', '.join(GLASS_NAMES)})")
     return Approx(named_rgb(name, step_nm), f"{name} IOR spectrum reduced to RGB (CIE 1931, {float(step_nm):g} nm)")
@@ -258,11 +270,12 @@ def glass_ior(name: str, nm: float = 587.56) -> float:
 # -- blackbody to RGB ---------------------------------------------------------------------------------------------
 
 @converter("spectrum.blackbody_rgb")
-def blackbody_rgb(value: Any, step_nm: float = STEP_NM) -> Approx:
+def blackbody_rgb(value: Any, step_nm: float | None = None) -> Approx:
     """Canonical blackbody {"blackbody": T, "scale": s} (or T, or (T, s)) to the linear sRGB of s x B(lambda, T),
     emission convention: XYZ = int(B cmf) / int(y-bar) over 360-830 nm, Planck evaluated on the integration grid
     (trapezoid of `step_nm`), as Mitsuba 3's RGB variants reduce an emitter spectrum (d65=false; mitsuba.md 10).
     Its Y is then the canonical luminance (blackbody 6500 K, scale 1: Y = 4.21e4)."""
+    step_nm = _step(step_nm)
     T, s = _canonical_pair(value)
     t, _ = _temperature(T)
     lam, _w = color.grid(step_nm)
@@ -314,10 +327,11 @@ def _rgb3(v: Any) -> np.ndarray | None:
     return None
 
 
-def nearest_conductor(eta: Any, k: Any, names: Any = None, step_nm: float = STEP_NM,
+def nearest_conductor(eta: Any, k: Any, names: Any = None, step_nm: float | None = None,
                       whites: tuple[str, ...] = WHITES) -> tuple[str, float]:
     """(key, relative RMS distance) of the named conductor among `names` (default all) whose RGB eta, k (under any
     reduction of `whites`) is nearest."""
+    step_nm = _step(step_nm)
     e, kk = _rgb3(eta), _rgb3(k)
     if e is None or kk is None:
         raise ValueError(f"eta and k must be numbers or rgb to pick a named conductor, got {eta!r}, {k!r}")

@@ -120,12 +120,13 @@ def validate_doc(doc: Any, path: Path) -> list[tuple[Loc | None, str]]:
                 problems.append((owner.loc(key), exc.message))
     from .. import accuracy
 
-    for section in (doc.get("classes") or {}).values():
-        for fb in (section.get("fallbacks") or {}).values():
-            for knob in fb.get("accuracy") or []:
-                if knob not in accuracy.KNOBS:
-                    problems.append((fb.loc("accuracy"), f"unknown accuracy knob {knob!r} "
-                                     f"(known: {', '.join(sorted(accuracy.KNOBS))}; transpiler/accuracy.py)"))
+    users = [fb for section in (doc.get("classes") or {}).values() for fb in (section.get("fallbacks") or {}).values()]
+    users += list((doc.get("values") or {}).values())
+    for user in users:  # fallbacks and value rules may name the accuracy knobs they read
+        for knob in user.get("accuracy") or []:
+            if knob not in accuracy.KNOBS:
+                problems.append((user.loc("accuracy"), f"unknown accuracy knob {knob!r} "
+                                 f"(known: {', '.join(sorted(accuracy.KNOBS))}; transpiler/accuracy.py)"))
     return problems
 
 
