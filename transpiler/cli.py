@@ -63,6 +63,19 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _accuracy_settings(args: argparse.Namespace) -> dict | None:
+    """The --set knobs, checked against --accuracy before any work; None (after a one-line error) when bad."""
+    from .accuracy import parse_sets, resolve
+
+    try:
+        settings = parse_sets(args.sets)
+        resolve(args.accuracy, settings)
+    except ValueError as exc:
+        print(f"transpiler: error: {exc}", file=sys.stderr)
+        return None
+    return settings
+
+
 def _accuracy_args(p: argparse.ArgumentParser) -> None:
     from .accuracy import KNOBS, LEVELS
 
@@ -113,13 +126,8 @@ def main(argv: list[str] | None = None) -> int:
 def _convert(args: argparse.Namespace) -> int:
     from .api import convert
 
-    from .accuracy import parse_sets, resolve
-
-    try:
-        settings = parse_sets(args.sets)
-        resolve(args.accuracy, settings)  # a bad knob is wrong usage (exit 2), found before any work
-    except ValueError as exc:
-        print(f"transpiler: error: {exc}", file=sys.stderr)
+    settings = _accuracy_settings(args)
+    if settings is None:
         return 2
     try:
         path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
@@ -153,13 +161,8 @@ def _verify(args: argparse.Namespace) -> int:
     if args.spp is not None and args.spp < 1 or args.jobs < 1 or not 0 < args.tolerance < 1:
         print("transpiler: error: --spp and --jobs must be positive and --tolerance in (0, 1)", file=sys.stderr)
         return 2
-    from .accuracy import parse_sets, resolve
-
-    try:
-        settings = parse_sets(args.sets)
-        resolve(args.accuracy, settings)  # a bad knob is wrong usage (exit 2), found before any work
-    except ValueError as exc:
-        print(f"transpiler: error: {exc}", file=sys.stderr)
+    settings = _accuracy_settings(args)
+    if settings is None:
         return 2
     options = dict(width=width, height=height, spp=args.spp, pbrt=args.pbrt, tolerance=args.tolerance,
                    show_progress=not args.quiet,

@@ -194,14 +194,27 @@ def _color_nk(p: Param | None) -> Any:
     return Note(out, text)
 
 
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _dielectric(eta: float) -> tuple[dict, dict]:
+    """A real IOR as (eta, k): k = 0."""
+    return {"rgb": [eta] * 3}, {"rgb": [0.0] * 3}
+
+
+def _texture_type(fresnel: Any) -> str:
+    if not isinstance(fresnel, Node):
+        raise ValueError(f"metal2 fresnel names no fresnel texture: {fresnel!r}")
+    return fresnel.type
+
+
 @converter("fresnel.luxcore_nk", inverse="fresnel.nk_to_luxcore")
 def luxcore_nk(fresnel: Any) -> Any:
     """LuxCore metal2 `fresnel` (the fresnel texture's definition) -> (eta, k) (module docstring)."""
-    if isinstance(fresnel, (int, float)) and not isinstance(fresnel, bool):
-        return {"rgb": [float(fresnel)] * 3}, {"rgb": [0.0] * 3}
-    if not isinstance(fresnel, Node):
-        raise ValueError(f"metal2 fresnel names no fresnel texture: {fresnel!r}")
-    t = fresnel.type
+    if _is_number(fresnel):
+        return _dielectric(float(fresnel))
+    t = _texture_type(fresnel)
     if t == "fresnelcolor":
         return _color_nk(_value(fresnel, "kr"))
     if t == "fresnelconst":
@@ -230,17 +243,14 @@ def luxcore_nk(fresnel: Any) -> Any:
 @converter("fresnel.lux_nk", inverse="fresnel.nk_to_lux")
 def lux_nk(fresnel: Any) -> Any:
     """Lux 1.x metal2 `fresnel` (a fresnel texture's definition or a number, default 5) -> (eta, k)."""
-    if isinstance(fresnel, (int, float)) and not isinstance(fresnel, bool):
-        return {"rgb": [float(fresnel)] * 3}, {"rgb": [0.0] * 3}
-    if not isinstance(fresnel, Node):
-        raise ValueError(f"metal2 fresnel names no fresnel texture: {fresnel!r}")
-    t = fresnel.type
+    if _is_number(fresnel):
+        return _dielectric(float(fresnel))
+    t = _texture_type(fresnel)
     if t == "fresnelcolor":
         return _color_nk(_value(fresnel, "Kr"))
     if t == "constant":
         p = _value(fresnel, "value")
-        v = float(np.asarray(p.value, dtype=np.float64).reshape(-1)[0]) if p is not None else 1.0
-        return {"rgb": [v] * 3}, {"rgb": [0.0] * 3}
+        return _dielectric(float(np.asarray(p.value, dtype=np.float64).reshape(-1)[0]) if p is not None else 1.0)
     if t == "preset":
         p = _value(fresnel, "name", "filename")
         return _preset(p.value if p is not None else "", True)
