@@ -2,9 +2,19 @@
 from __future__ import annotations
 
 import csv
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# Property-based tests (tests/test_properties*.py): CI runs a fixed seed and a bounded number of examples;
+# TRANSPILER_HYPOTHESIS=thorough runs many more (still derandomized, so a failure reproduces).
+settings.register_profile("ci", max_examples=60, derandomize=True, deadline=None, database=None,
+                          print_blob=True)
+settings.register_profile("thorough", max_examples=2000, derandomize=True, deadline=None, database=None,
+                          print_blob=True)
+settings.load_profile(os.environ.get("TRANSPILER_HYPOTHESIS", "ci"))
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent / "shared"

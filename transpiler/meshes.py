@@ -106,14 +106,22 @@ def write_generated(mesh: "Mesh", stem: str) -> Path:
 # -- areas (the power normalisation of Lux and LuxCore area lights divides by the emitter's world area) --
 def world_area(positions, indices, to_world=None) -> float:
     """Total area of triangles `indices` (F x 3) over `positions` (N x 3) mapped by the 4x4 `to_world`
-    (object to world; exact under any affine map, uneven scales and shears included)."""
+    (object to world; exact under any affine map, uneven scales and shears included).
+
+    Domain: any finite positions and affine to_world; zero-area (degenerate) triangles add 0, an empty or
+    all-degenerate mesh has area 0. The edges are taken in object space and mapped by the linear part
+    only: a translation does not change an area, and adding one first (1e8 to a 1e-8 triangle) would
+    round the edges away."""
     p = np.asarray(positions, dtype=np.float64).reshape(-1, 3)
     tri = np.asarray(indices, dtype=np.int64).reshape(-1, 3)
-    if to_world is not None:
-        m = np.asarray(to_world, dtype=np.float64).reshape(4, 4)
-        p = p @ m[:3, :3].T + m[:3, 3]
+    if tri.size == 0:
+        return 0.0
     a, b, c = p[tri[:, 0]], p[tri[:, 1]], p[tri[:, 2]]
-    return float(0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum())
+    e1, e2 = b - a, c - a
+    if to_world is not None:
+        lin = np.asarray(to_world, dtype=np.float64).reshape(4, 4)[:3, :3]
+        e1, e2 = e1 @ lin.T, e2 @ lin.T
+    return float(0.5 * np.linalg.norm(np.cross(e1, e2), axis=1).sum())
 
 
 def mesh_file_area(path, to_world=None) -> float:

@@ -73,13 +73,18 @@ def _ratio(axis: str | None, width: Any, height: Any) -> np.ndarray:
 
 @converter("camera.fov_to_x", inverse="camera.fov_from_x")
 def fov_to_x(fov_deg: Number, axis: str | None, width: Number | None = None, height: Number | None = None) -> Number | Approx:
-    """Fov spanning `axis` to fov spanning image x: tan(fx/2) = tan(f/2)*w/L_axis (Mitsuba parse_fov, mitsuba.md 2; pbrt.md 3)."""
+    """Fov spanning `axis` to fov spanning image x: tan(fx/2) = tan(f/2)*w/L_axis (Mitsuba parse_fov, mitsuba.md 2; pbrt.md 3).
+
+    Domain: fov in (0, 180) degrees, width and height > 0 (aspect 1:1000 either way included); a result
+    above 179.999 is clamped to it and reported; a fov outside (0, 180) raises ValueError."""
     return _convert(fov_deg, 1.0 / _ratio(axis, width, height))
 
 
 @converter("camera.fov_from_x", inverse="camera.fov_to_x")
 def fov_from_x(fov_x_deg: Number, axis: str | None, width: Number | None = None, height: Number | None = None) -> Number | Approx:
-    """Fov spanning image x to fov spanning `axis`: tan(f/2) = tan(fx/2)*L_axis/w (mitsuba.md 2; pbrt.md 3: pbrt's fov spans the smaller axis)."""
+    """Fov spanning image x to fov spanning `axis`: tan(f/2) = tan(fx/2)*L_axis/w (mitsuba.md 2; pbrt.md 3: pbrt's fov spans the smaller axis).
+
+    Domain: as fov_to_x; round trip 1e-9 relative when neither step clamps."""
     return _convert(fov_x_deg, _ratio(axis, width, height))
 
 
@@ -97,13 +102,18 @@ def x_to_pbrt_fov(fov_x_deg: Number, width: Number, height: Number) -> Number | 
 
 @converter("camera.pbrt_to_world", inverse="camera.world_to_pbrt")
 def pbrt_to_world(ctm: Any) -> np.ndarray:
-    """pbrt CTM at Camera (world-to-camera) to canonical to_world = inverse(CTM) @ Scale(-1,1,1) (pbrt.md 2, VERIFIED.md)."""
+    """pbrt CTM at Camera (world-to-camera) to canonical to_world = inverse(CTM) @ Scale(-1,1,1) (pbrt.md 2, VERIFIED.md).
+
+    Domain: an invertible 4x4 of condition number <= 1e12 (mirrors, translations of 1e8 and scales of 1e-8
+    included; round trip 1e-13 x condition number); a worse one raises ValueError (_common.invert4)."""
     return invert4(ctm, "camera transform") @ _FLIP_X
 
 
 @converter("camera.world_to_pbrt", inverse="camera.pbrt_to_world")
 def world_to_pbrt(to_world: Any) -> np.ndarray:
-    """Canonical camera to_world to the pbrt CTM at Camera = Scale(-1,1,1) @ inverse(to_world) (pbrt.md 2, VERIFIED.md)."""
+    """Canonical camera to_world to the pbrt CTM at Camera = Scale(-1,1,1) @ inverse(to_world) (pbrt.md 2, VERIFIED.md).
+
+    Domain: as pbrt_to_world."""
     return _FLIP_X @ invert4(to_world, "camera to_world")
 
 

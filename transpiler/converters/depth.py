@@ -14,7 +14,9 @@ PBRT_UNLIMITED_STANDIN = 100
 
 @converter("depth.mitsuba_to_bounces", inverse="depth.bounces_to_mitsuba")
 def mitsuba_to_bounces(m: Any) -> int | Approx:
-    """Mitsuba max_depth to bounces: max_depth - 1, -1 unlimited, 0 renders black (mitsuba.md 4 and pitfall 12)."""
+    """Mitsuba max_depth to bounces: max_depth - 1, -1 unlimited, 0 renders black (mitsuba.md 4 and pitfall 12).
+
+    Domain: integers >= -1; 0 gives 0 bounces, reported; below -1 raises ValueError."""
     d = as_int(m, "max_depth")
     if d == UNLIMITED:
         return UNLIMITED
@@ -27,7 +29,7 @@ def mitsuba_to_bounces(m: Any) -> int | Approx:
 
 @converter("depth.bounces_to_mitsuba", inverse="depth.mitsuba_to_bounces")
 def bounces_to_mitsuba(b: Any) -> int:
-    """Bounces to Mitsuba max_depth = bounces + 1, -1 unlimited (mitsuba.md 4, pbrt.md 4.4)."""
+    """Bounces to Mitsuba max_depth = bounces + 1, -1 unlimited (mitsuba.md 4, pbrt.md 4.4). Domain: integers >= -1, exact."""
     d = as_int(b, "max_bounces")
     if d == UNLIMITED:
         return UNLIMITED
@@ -38,14 +40,18 @@ def bounces_to_mitsuba(b: Any) -> int:
 
 @converter("depth.pbrt_to_bounces", inverse="depth.bounces_to_pbrt")
 def pbrt_to_bounces(d: Any) -> int:
-    """pbrt maxdepth to bounces: identity (pbrt.md 4.4); pbrt has no unlimited, a negative maxdepth renders like 0."""
+    """pbrt maxdepth to bounces: identity (pbrt.md 4.4); pbrt has no unlimited, a negative maxdepth renders like 0.
+
+    Domain: any integer (exact)."""
     n = as_int(d, "maxdepth")
     return max(n, 0)
 
 
 @converter("depth.bounces_to_pbrt", inverse="depth.pbrt_to_bounces")
 def bounces_to_pbrt(b: Any) -> int | Approx:
-    """Bounces to pbrt maxdepth: identity; unlimited (-1) becomes 100 since pbrt has no unlimited depth (pbrt.md 4.4)."""
+    """Bounces to pbrt maxdepth: identity; unlimited (-1) becomes 100 since pbrt has no unlimited depth (pbrt.md 4.4).
+
+    Domain: integers >= -1; -1 is reported; below -1 raises ValueError."""
     d = as_int(b, "max_bounces")
     if d == UNLIMITED:
         return Approx(PBRT_UNLIMITED_STANDIN, "pbrt has no unlimited depth")

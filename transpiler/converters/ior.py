@@ -60,7 +60,9 @@ def named(name: Any) -> float:
 
 @converter("ior.fresnel_f0", inverse="ior.f0_to_eta")
 def fresnel_f0(eta: Number) -> Number:
-    """Normal-incidence Fresnel reflectance of a dielectric, F0 = ((eta-1)/(eta+1))^2 (eta 1 gives 0; Schlick 1994)."""
+    """Normal-incidence Fresnel reflectance of a dielectric, F0 = ((eta-1)/(eta+1))^2 (eta 1 gives 0; Schlick 1994).
+
+    Domain: eta > 0 (1 and 1 + 1e-9 included: F0 0 and 2.5e-19); eta <= 0 raises ValueError."""
     a, scalar = as_array(eta, "IOR")
     if np.any(a <= 0):
         raise ValueError(f"IOR must be positive, got {eta!r}")
@@ -72,7 +74,9 @@ _F0_MAX = 1.0 - 1e-12
 
 @converter("ior.f0_to_eta", inverse="ior.fresnel_f0")
 def f0_to_eta(f0: Number) -> Number | Approx:
-    """Normal-incidence reflectance to the IOR >= 1 that gives it, eta = (1+sqrt(F0))/(1-sqrt(F0)) (inverse of F0 = ((eta-1)/(eta+1))^2)."""
+    """Normal-incidence reflectance to the IOR >= 1 that gives it, eta = (1+sqrt(F0))/(1-sqrt(F0)) (inverse of F0 = ((eta-1)/(eta+1))^2).
+
+    Domain: F0 in [0, 1 - 1e-12] (eta up to 4e12); outside, clamped into it and reported."""
     a, scalar = as_array(f0, "F0")
     clamped = bool(np.any((a < 0) | (a > _F0_MAX)))
     a = np.clip(a, 0.0, _F0_MAX)

@@ -44,7 +44,9 @@ def _coordinate_system(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 @converter("light.pbrt3_point_position", inverse="light.position_to_pbrt3")
 def pbrt3_point_position(from_xyz: Any, ctm: Any = None) -> np.ndarray:
-    """pbrt-v3 point light world position = CTM(origin) + from, light-to-world Translate(from)*CTM (pbrt-v3 src/lights/point.cpp, pbrt.md 7.1)."""
+    """pbrt-v3 point light world position = CTM(origin) + from, light-to-world Translate(from)*CTM (pbrt-v3 src/lights/point.cpp, pbrt.md 7.1).
+
+    Domain: finite `from` and an affine CTM (mirrors, 1e8 translations, 1e-8 scales); round trip 1e-13 of the magnitudes."""
     f = as_vec3(from_xyz, "from")
     m = np.eye(4) if ctm is None else as_matrix4(ctm, "light transform")
     return _apply_point(m, np.zeros(3)) + f
@@ -52,7 +54,9 @@ def pbrt3_point_position(from_xyz: Any, ctm: Any = None) -> np.ndarray:
 
 @converter("light.position_to_pbrt3", inverse="light.pbrt3_point_position")
 def position_to_pbrt3(position: Any, ctm: Any = None) -> np.ndarray:
-    """World position to pbrt-v3 point light `from` = position - CTM(origin); with no CTM (identity written) from = position (pbrt.md 7.1)."""
+    """World position to pbrt-v3 point light `from` = position - CTM(origin); with no CTM (identity written) from = position (pbrt.md 7.1).
+
+    Domain: as pbrt3_point_position."""
     p = as_vec3(position, "position")
     if ctm is None:
         return p.copy()
@@ -61,7 +65,9 @@ def position_to_pbrt3(position: Any, ctm: Any = None) -> np.ndarray:
 
 @converter("light.pbrt_spot_to_world", inverse="light.spot_to_world_to_pbrt")
 def pbrt_spot_to_world(from_xyz: Any, to_xyz: Any, ctm: Any = None) -> np.ndarray:
-    """pbrt spot from/to/CTM to a 4x4 to_world whose +z is the spot direction: CTM*Translate(from)*Inverse(dirToZ) (pbrt-v3 src/lights/spot.cpp)."""
+    """pbrt spot from/to/CTM to a 4x4 to_world whose +z is the spot direction: CTM*Translate(from)*Inverse(dirToZ) (pbrt-v3 src/lights/spot.cpp).
+
+    Domain: from != to, any affine CTM; from == to has no direction and raises ValueError."""
     f = as_vec3(from_xyz, "from")
     t = as_vec3(to_xyz, "to")
     m = np.eye(4) if ctm is None else as_matrix4(ctm, "light transform")
@@ -80,7 +86,8 @@ def spot_to_world_to_pbrt(to_world: Any, to_xyz: Any = None, ctm: Any = None) ->
     """Spot to_world to pbrt (from, to) = (origin, origin + local +z) in the frame of `ctm` (identity if None) (pbrt-v3 src/lights/spot.cpp); roll about +z is not kept.
 
     `to_xyz` is the slot of the forward converter's `to` argument, which the
-    engine passes again on export; it is not used."""
+    engine passes again on export; it is not used. Domain: a to_world with a nonzero +z column; a CTM of
+    condition number <= 1e12 (else ValueError, _common.invert4)."""
     m = as_matrix4(to_world, "spot to_world")
     if ctm is not None:
         m = invert4(ctm, "light transform") @ m
@@ -91,7 +98,9 @@ def spot_to_world_to_pbrt(to_world: Any, to_xyz: Any = None, ctm: Any = None) ->
 
 @converter("light.pbrt_distant_direction", inverse="light.direction_to_pbrt_distant")
 def pbrt_distant_direction(from_xyz: Any, to_xyz: Any, ctm: Any = None) -> np.ndarray:
-    """pbrt distant light from/to/CTM to the world direction the light travels, normalize(CTM * (to - from)) (pbrt-v3 src/lights/distant.cpp, pbrt.md 7.1)."""
+    """pbrt distant light from/to/CTM to the world direction the light travels, normalize(CTM * (to - from)) (pbrt-v3 src/lights/distant.cpp, pbrt.md 7.1).
+
+    Domain: CTM * (to - from) nonzero (else ValueError)."""
     f = as_vec3(from_xyz, "from")
     t = as_vec3(to_xyz, "to")
     m = np.eye(4) if ctm is None else as_matrix4(ctm, "light transform")
@@ -103,7 +112,8 @@ def direction_to_pbrt_distant(direction: Any, to_xyz: Any = None, ctm: Any = Non
     """Travel direction to pbrt distant (from, to) = ((0,0,0), CTM^-1 direction), CTM identity if None (pbrt-v3 src/lights/distant.cpp).
 
     `to_xyz` is the slot of the forward converter's `to` argument, which the
-    engine passes again on export; it is not used."""
+    engine passes again on export; it is not used. Domain: a nonzero direction; a CTM of condition number
+    <= 1e12 (else ValueError); round trip to 1e-9 x condition number."""
     d = _unit(as_vec3(direction, "direction"), "direction")
     if ctm is not None:
         d = _unit(invert4(ctm, "light transform")[:3, :3] @ d, "direction in light space")

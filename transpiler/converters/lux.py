@@ -231,7 +231,10 @@ def intensity_to_point_L(intensity: Any, gain: Any = 1.0, power: Any = 0.0, effi
 def spot_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.0,
                    cone: Any = 30.0, delta: Any = 5.0, textures: Any = None) -> Any:
     """Lux spot light: I = L * gain, times P * efficacy / (2 pi Y (1 - (cos start + cos cone) / 2)) when
-    P * efficacy > 0 (lux.md 3; Lux lights/spot.cpp)."""
+    P * efficacy > 0 (lux.md 3; Lux lights/spot.cpp).
+
+    Domain: cone and delta in [0, 180] degrees. A cone of zero solid angle (cone 0) emits nothing in Lux
+    (its normalisation divides by 0): the power is not applied and that is reported."""
     L, note = _texture_value(L, textures)
     if note:
         out = spot_intensity(L, gain, power, efficacy, cone, delta)
@@ -243,7 +246,10 @@ def spot_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.
         if y is None or y <= 0:
             return Approx(_times(L, g), "power normalisation not applied: the luminance of L is unknown")
         c, d = math.radians(_num(cone, 30.0)), math.radians(_num(delta, 5.0))
-        g *= pe / (2 * math.pi * y * (1 - 0.5 * (math.cos(c - d) + math.cos(c))))
+        solid = 2 * math.pi * (1 - 0.5 * (math.cos(c - d) + math.cos(c)))
+        if not solid > 0:
+            return Approx(_times(L, g), "a spot light of zero cone emits nothing; its power normalisation is not applied")
+        g *= pe / (y * solid)
     return _times(L, g)
 
 
@@ -412,19 +418,41 @@ def unsupported(*_: Any) -> Any:
 
 @converter("lux.gain_to_scale", inverse="lux.scale_to_gain")
 def gain_to_scale(g: Any, gamma: Any = 1.0) -> Any:
-    """Lux imagemap value = (gain * texel)^gamma (lux.md 5; core/mipmap.h), so canonical scale = gain^gamma."""
-    gm = _num(gamma, 1.0)
-    return _num(g, 1.0) ** gm
+    """Lux imagemap value = (gain * texel)^gamma (lux.md 5; core/mipmap.h), so canonical scale = gain^gamma.
+
+    Domain: gain >= 0, gamma >= 0 (exact). A negative gain (a negative power of it is not real) is clamped
+    to 0 and a negative gamma to 0 (Lux's gamma 0 makes every texel 1), both reported."""
+    gm, gv = _num(gamma, 1.0), _num(g, 1.0)
+    reasons = []
+    if gv < 0:
+        gv = 0.0
+        reasons.append("a negative image gain clamped to 0")
+    if gm < 0:
+        gm = 0.0
+        reasons.append("a negative image gamma clamped to 0")
+    with np.errstate(over="ignore"):
+        res = float(np.float64(gv) ** gm)  # 0^0 = 1, as Lux's pow() gives it
+    if not math.isfinite(res):
+        res = 1.0e300
+        reasons.append("the image scale gain^gamma overflows; clamped to 1e300")
+    return Approx(res, "; ".join(reasons)) if reasons else res
 
 
 @converter("lux.scale_to_gain", inverse="lux.gain_to_scale")
 def scale_to_gain(scale: Any, gamma: Any = 1.0) -> Any:
-    """Canonical scale -> Lux gain = scale^(1/gamma)."""
-    gm = _num(gamma, 1.0) or 1.0
+    """Canonical scale -> Lux gain = scale^(1/gamma). Domain: scale >= 0, gamma > 0 (a gamma of 0 or less is
+    written as 1, reported); a negative scale raises (no gain gives it)."""
+    gm = _num(gamma, 1.0)
     s = _num(scale, 1.0)
     if s < 0:
         raise ValueError("a negative image scale has no Lux gain")
-    return s ** (1.0 / gm)
+    if not gm > 0:
+        return Approx(s, f"an image gamma of {gm:g} has no inverse; the gain is written for gamma 1")
+    with np.errstate(over="ignore"):
+        g = float(np.float64(s) ** (1.0 / gm))
+    if not math.isfinite(g):
+        return Approx(1.0e300, "the Lux gain scale^(1/gamma) overflows; clamped to 1e300")
+    return g
 
 
 _FILTERS = {"bilinear": "bilinear", "mipmap_trilinear": "trilinear", "mipmap_ewa": "ewa", "nearest": "nearest"}
@@ -544,10 +572,19 @@ def sun_direction(sundir: Any, ctm: Any = None) -> list:
 
 @converter("lux.direction_to_sundir", inverse="lux.sun_direction")
 def direction_to_sundir(direction: Any, ctm: Any = None) -> list:
-    """Canonical world sun direction -> Lux `sundir` in the space of the LightSource's CTM."""
-    m = np.eye(4) if ctm is None else np.asarray(ctm, dtype=np.float64)
-    d = np.linalg.solve(m[:3, :3], np.asarray(direction, dtype=np.float64).reshape(3))
-    return [float(x) for x in d / (np.linalg.norm(d) or 1.0)]
+    """Canonical world sun direction -> Lux `sundir` in the space of the LightSource's CTM.
+
+    Domain: a nonzero direction and a CTM of condition number <= 1e12; a singular CTM or a zero direction
+    raises a one-line ValueError (np.linalg.solve gave a LinAlgError or a zero sundir)."""
+    from ._common import invert4
+
+    d = np.asarray(direction, dtype=np.float64).reshape(3)
+    if ctm is not None:
+        d = invert4(ctm, "sun light transform")[:3, :3] @ d
+    n = float(np.linalg.norm(d))
+    if not n > 0 or not math.isfinite(n):
+        raise ValueError("the sun direction has zero length")
+    return [float(x) for x in d / n]
 
 
 @converter("lux.exr_to_format", inverse="lux.format_to_exr")

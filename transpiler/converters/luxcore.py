@@ -34,11 +34,15 @@ def _mirrored(screenwindow: Any) -> bool:
 @converter("luxcore.lookat_to_world", inverse="luxcore.world_to_orig")
 def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow: Any = None) -> np.ndarray:
     """lookat.orig/target/up (defaults target 0 0 0, up 0 0 1; lux.md 6.4) -> canonical to_world;
-    a screen window with swapped x bounds mirrors the image (to_world @ Scale(-1, 1, 1))."""
+    a screen window with swapped x bounds mirrors the image (to_world @ Scale(-1, 1, 1)).
+
+    Domain: any finite points; only an orig equal to target is degenerate (LuxCore's camera then sits at the
+    origin looking along +z). The test is exact: a relative tolerance would call a camera 1e8 from the origin
+    looking 1 unit ahead degenerate."""
     o = as_vec3(orig, "lookat.orig")
     t = as_vec3(target if target is not None else [0.0, 0.0, 0.0], "lookat.target")
     u = as_vec3(up if up is not None else [0.0, 0.0, 1.0], "up")
-    if np.allclose(o, t):
+    if not np.any(t - o):
         m = np.eye(4)  # LuxCore: camera at the origin looking along +z (lux.md 6.4)
     else:
         m = transforms.look_at_to_world(o, t, u)
@@ -72,8 +76,13 @@ def camera_target(target: Any, *_: Any) -> Any:
 
 @converter("luxcore.world_to_target", inverse="luxcore.camera_target")
 def world_to_target(to_world: Any, *_: Any) -> list:
-    """Canonical to_world -> lookat.target (one unit along the view direction)."""
-    return _lookat(to_world)[1].tolist()
+    """Canonical to_world -> lookat.target, max(1, |orig|) along the view direction: one unit ahead near the
+    origin, farther for a distant camera, whose direction target - orig would otherwise keep only the digits
+    LuxCore's float32 points leave of |orig| (at 1e8, none: the camera looked nowhere)."""
+    eye, _, _ = _lookat(to_world)  # checks that to_world is a rotation plus translation
+    m, _ = _rigid(to_world)
+    forward = m[:3, 2] / np.linalg.norm(m[:3, 2])
+    return (eye + max(1.0, float(np.linalg.norm(eye))) * forward).tolist()
 
 
 @converter("luxcore.camera_up", inverse="luxcore.world_to_up")
@@ -278,7 +287,10 @@ def emission_radiance(color: Any, gain: Any = None, power: Any = None, efficienc
     K = pi (theta 90), 2 pi (1 - cos theta) (0 < theta < 90) or 1 (theta 0), A = the world area of the
     object's whole mesh (TriangleLight::Preprocess: mesh->GetMeshArea(localToWorld), one per object).
     Without it, Le = emission x gain (/ Y(emission) with emission.gain.normalizebycolor). `shape` is the
-    canonical shape holding the emitter (`@parent`)."""
+    canonical shape holding the emitter (`@parent`).
+
+    Domain: power, efficiency >= 0 (negative clamped to 0), theta in [0, 90] degrees (clamped), any mesh:
+    zero-area triangles add nothing, a mesh of zero area emits nothing (reported)."""
     v = _times(color, gain)
     if isinstance(v, Approx):
         return v
@@ -306,7 +318,9 @@ def emission_radiance(color: Any, gain: Any = None, power: Any = None, efficienc
         return Approx(v, f"LuxCore's power normalisation (P x efficiency / (pi A Y)) is not applied: {why}")
     if area <= 0:
         return Approx(_times(v, 0.0), "the emitting mesh has no area; LuxCore emits nothing")
-    k = math.pi if th >= 90.0 else (2.0 * math.pi * (1.0 - math.cos(math.radians(th))) if th > 0 else 1.0)
+    # 2 pi (1 - cos theta) written as 4 pi sin^2(theta / 2): the same number without the cancellation that
+    # makes it 0 below theta ~ 1e-6 degrees (and the division by it fail).
+    k = math.pi if th >= 90.0 else (4.0 * math.pi * math.sin(math.radians(th) / 2.0) ** 2 if th > 0 else 1.0)
     out = _times(v, factor / (k * area))
     return Approx(out, cone) if cone else out
 
@@ -379,16 +393,22 @@ def untransformed_direction(direction: Any, *_: Any) -> list:
 
 @converter("luxcore.sigma_to_degrees", inverse="luxcore.degrees_to_sigma")
 def sigma_to_degrees(sigma: Any) -> Any:
-    """roughmatte sigma is used as radians (lux.md 6.5, pitfall 8) -> canonical Oren-Nayar degrees, at most 90."""
+    """roughmatte sigma is used as radians (lux.md 6.5, pitfall 8) -> canonical Oren-Nayar degrees, at most 90.
+
+    Domain: sigma in [0, pi/2] radians. Above, clamped to 90 degrees; a negative sigma is taken by its
+    magnitude (the Oren-Nayar terms depend on sigma^2); both reported."""
     if isinstance(sigma, dict):
         return sigma
-    d = math.degrees(float(sigma))
-    return wrap(min(d, 90.0), d > 90.0, "an Oren-Nayar sigma above 90 degrees saturates; clamped to 90")
+    s = float(sigma)
+    d = math.degrees(abs(s))
+    if d > 90.0:
+        return Approx(90.0, "an Oren-Nayar sigma above 90 degrees saturates; clamped to 90")
+    return wrap(d, s < 0, "a negative roughmatte sigma taken by its magnitude (the model depends on sigma^2)")
 
 
 @converter("luxcore.degrees_to_sigma", inverse="luxcore.sigma_to_degrees")
 def degrees_to_sigma(deg: Any) -> Any:
-    """Canonical Oren-Nayar sigma (degrees) -> roughmatte sigma (radians)."""
+    """Canonical Oren-Nayar sigma (degrees) -> roughmatte sigma (radians). Domain: any finite number (exact)."""
     if isinstance(deg, dict):
         return deg
     return math.radians(float(deg))

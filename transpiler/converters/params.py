@@ -145,7 +145,15 @@ def conductor_spectrum_rgb(v: Any) -> Any:
 # -- emission -------------------------------------------------------------------
 
 
+def _uniform(a: np.ndarray, to: float | None = None) -> bool:
+    """All entries equal (to `to` if given) within 1e-12 relative: no absolute tolerance, which would make a dim
+    colour (components below 1e-8) gray or a scale of 1 + 1e-9 one."""
+    ref = a.reshape(-1)[0] if to is None else to
+    return bool(np.all(np.abs(a - ref) <= 1e-12 * np.maximum(np.abs(a), abs(ref))))
+
+
 def _times(v: Any, s: Any) -> Any:
+    """An emission value times a scale (number or rgb); a product with three equal components is gray."""
     if s is None:
         return v
     if isinstance(s, dict) and "rgb" in s:
@@ -158,17 +166,17 @@ def _times(v: Any, s: Any) -> Any:
         out = float(v) * s_rgb
     elif isinstance(v, dict) and "rgb" in v:
         out = np.asarray(v["rgb"], dtype=np.float64) * s_rgb
-    elif isinstance(v, dict) and "blackbody" in v and np.allclose(s_rgb, s_rgb[0]):
+    elif isinstance(v, dict) and "blackbody" in v and _uniform(s_rgb):
         return {"blackbody": v["blackbody"], "scale": v.get("scale", 1.0) * float(s_rgb[0])}
-    elif isinstance(v, dict) and "spectrum" in v and np.allclose(s_rgb, s_rgb[0]):
+    elif isinstance(v, dict) and "spectrum" in v and _uniform(s_rgb):
         pairs = np.asarray(v["spectrum"], dtype=np.float64).reshape(-1, 2).copy()
         pairs[:, 1] *= s_rgb[0]
         return {"spectrum": pairs.tolist()}
-    elif np.allclose(s_rgb, 1.0):
+    elif _uniform(s_rgb, 1.0):
         return v
     else:
         return Approx(v, "a scale on a texture or spectrum file was not applied")
-    if np.allclose(out, out[0]):
+    if _uniform(out):
         return float(out[0])
     return {"rgb": [float(x) for x in out]}
 
@@ -269,15 +277,25 @@ def format_to_mitsuba(v: Any) -> Any:
     return {"exr": "openexr", "hdr": "rgbe"}.get(str(v), str(v))
 
 
+_STOPS_MAX = 1000.0
+
+
 @converter("film.stops_to_scale", inverse="film.scale_to_stops")
 def stops_to_scale(e: Any) -> float:
-    """Mitsuba ldrfilm `exposure` in stops -> a linear multiplier 2^e (mitsuba.md 3)."""
-    return float(2.0 ** float(e))
+    """Mitsuba ldrfilm `exposure` in stops -> a linear multiplier 2^e (mitsuba.md 3).
+
+    Domain: |e| <= 1000 stops (2^1024 overflows a double); outside, clamped to +-1000 and reported."""
+    x = float(e)
+    if not math.isfinite(x):
+        raise ValueError(f"exposure must be finite, got {e!r}")
+    if abs(x) > _STOPS_MAX:
+        return Approx(float(2.0 ** math.copysign(_STOPS_MAX, x)), f"exposure beyond +-{_STOPS_MAX:g} stops clamped")
+    return float(2.0 ** x)
 
 
 @converter("film.scale_to_stops", inverse="film.stops_to_scale")
 def scale_to_stops(s: Any) -> Any:
-    """A linear multiplier as stops; a non-positive multiplier cannot be one."""
+    """A linear multiplier as stops, log2(s). Domain: s > 0 (exact); s <= 0 has no stops: 0, reported."""
     s = float(s)
     if s <= 0:
         return Approx(0.0, "a film scale <= 0 has no exposure in stops")

@@ -118,14 +118,20 @@ def pbrt4_point_power(v: Any, scale: Any = None, power: Any = None) -> Any:
 def pbrt4_spot_power(v: Any, scale: Any = None, power: Any = None, coneangle: Any = 30.0,
                      conedelta: Any = 5.0) -> Any:
     """pbrt-v4 spot light I, scale and `power` P: x P / k_e, k_e = 2 pi ((1 - cosStart) + (cosStart - cosEnd) / 2),
-    cosEnd = cos(coneangle), cosStart = cos(coneangle - conedeltaangle) (lights.cpp SpotLight::Create)."""
-    c_end = np.cos(np.radians(30.0 if coneangle is None else float(coneangle)))
-    c_start = np.cos(np.radians((30.0 if coneangle is None else float(coneangle))
-                                - (5.0 if conedelta is None else float(conedelta))))
-    k_e = 2.0 * np.pi * ((1.0 - c_start) + (c_start - c_end) / 2.0)
-    if power is not None and float(power) > 0 and k_e <= 0:
-        raise ValueError("a spot light of zero cone angle cannot be given a power")
-    return _target(v, scale, power, float(k_e) if k_e > 0 else 1.0)
+    cosEnd = cos(coneangle), cosStart = cos(coneangle - conedeltaangle) (lights.cpp SpotLight::Create).
+
+    Domain: coneangle and conedeltaangle in [0, 180] degrees. A zero cone (k_e = 0) emits nothing in pbrt-v4
+    (its scale would be P / 0): the power is not applied and that is reported."""
+    end = np.radians(30.0 if coneangle is None else float(coneangle))
+    start = end - np.radians(5.0 if conedelta is None else float(conedelta))
+    # 1 - cos s = 2 sin^2(s/2) and cos s - cos e = 2 sin((e+s)/2) sin((e-s)/2): the same k_e without the
+    # cancellation that rounds it to 0 for cones below ~1e-6 degrees
+    k_e = 2.0 * np.pi * (2.0 * np.sin(start / 2.0) ** 2 + np.sin((end + start) / 2.0) * np.sin((end - start) / 2.0))
+    if power is not None and float(power) > 0 and not k_e > 0:
+        base = pbrt4_normalized(v, scale)
+        value = base.value if isinstance(base, Approx) else base
+        return Approx(value, "a spot light of zero cone emits nothing; its power is not applied")
+    return _target(v, scale, power, float(k_e))
 
 
 @converter("emission.pbrt4_distant_illuminance", inverse="emission.pbrt4_unnormalized")

@@ -45,7 +45,10 @@ ALPHA_MAX_REMAP = float(_poly(np.float64(_X_MAX)))
 
 @converter("roughness.pbrt3_to_alpha", inverse="roughness.alpha_to_pbrt3")
 def pbrt3_to_alpha(r: Number, remap: bool | None = True) -> Number | Approx:
-    """pbrt-v3 roughness to alpha: polynomial in ln(max(r, 1e-3)) when remapping (pbrt-v3 src/core/microfacet.h RoughnessToAlpha, pbrt.md 5.1), else identity."""
+    """pbrt-v3 roughness to alpha: polynomial in ln(max(r, 1e-3)) when remapping (pbrt-v3 src/core/microfacet.h RoughnessToAlpha, pbrt.md 5.1), else identity.
+
+    Domain: any finite r. Remapping, r below 1e-3 (0 and negatives included) is what pbrt renders as 1e-3: exact;
+    not remapping, a negative r is clamped to 0 and reported. Round trip with alpha_to_pbrt3: max(r, 1e-3) to 1e-9."""
     if _is_texture(r):
         return r if not as_bool(remap, True) else Approx(r, _TEXTURE_REMAP)
     a, scalar = as_array(r, "roughness")
@@ -84,7 +87,10 @@ def _solve_log_roughness(alpha: np.ndarray) -> np.ndarray:
 
 @converter("roughness.alpha_to_pbrt3", inverse="roughness.pbrt3_to_alpha")
 def alpha_to_pbrt3(alpha: Number, remap: bool | None = True) -> Number | Approx:
-    """Alpha to pbrt-v3 roughness: inverse of the RoughnessToAlpha polynomial (pbrt-v3 src/core/microfacet.h) when remapping, else identity."""
+    """Alpha to pbrt-v3 roughness: inverse of the RoughnessToAlpha polynomial (pbrt-v3 src/core/microfacet.h) when remapping, else identity.
+
+    Domain (remapping): alpha in [ALPHA_MIN_REMAP ~0.0471, ALPHA_MAX_REMAP ~1.6e8], inverted to 1e-12 relative;
+    below, roughness 1e-3 and above, the largest roughness, both reported. Not remapping: alpha >= 0."""
     if _is_texture(alpha):
         return alpha if not as_bool(remap, True) else Approx(alpha, _TEXTURE_REMAP)
     a, scalar = as_array(alpha, "alpha")
@@ -116,7 +122,9 @@ def pbrt3_remap_ok(alpha_u: Number, alpha_v: Number | None = None) -> bool:
 
 @converter("roughness.oren_nayar_sigma_to_mitsuba_alpha", inverse="roughness.mitsuba_alpha_to_oren_nayar_sigma")
 def oren_nayar_sigma_to_mitsuba_alpha(sigma_deg: Number) -> Number | Approx:
-    """Oren-Nayar sigma in degrees (pbrt matte) to Mitsuba 0.6 roughdiffuse alpha = sqrt(2)*radians(sigma) (mitsuba.md 5.4)."""
+    """Oren-Nayar sigma in degrees (pbrt matte) to Mitsuba 0.6 roughdiffuse alpha = sqrt(2)*radians(sigma) (mitsuba.md 5.4).
+
+    Domain: sigma >= 0 (exact, round trip 1e-12); a negative sigma is taken by its magnitude, reported."""
     if _is_texture(sigma_deg):
         return Approx(sigma_deg, "textured sigma kept unconverted: the factor sqrt(2)*pi/180 is not applied per texel")
     a, scalar = as_array(sigma_deg, "sigma")
@@ -127,7 +135,9 @@ def oren_nayar_sigma_to_mitsuba_alpha(sigma_deg: Number) -> Number | Approx:
 
 @converter("roughness.mitsuba_alpha_to_oren_nayar_sigma", inverse="roughness.oren_nayar_sigma_to_mitsuba_alpha")
 def mitsuba_alpha_to_oren_nayar_sigma(alpha: Number) -> Number | Approx:
-    """Mitsuba 0.6 roughdiffuse alpha to Oren-Nayar sigma in degrees, sigma = alpha/sqrt(2) radians (mitsuba.md 5.4)."""
+    """Mitsuba 0.6 roughdiffuse alpha to Oren-Nayar sigma in degrees, sigma = alpha/sqrt(2) radians (mitsuba.md 5.4).
+
+    Domain: alpha >= 0 (exact); a negative alpha is taken by its magnitude, reported."""
     if _is_texture(alpha):
         return Approx(alpha, "textured alpha kept unconverted: the factor 180/(sqrt(2)*pi) is not applied per texel")
     a, scalar = as_array(alpha, "alpha")
@@ -143,7 +153,9 @@ _MITSUBA_ALPHA_MIN = 1e-4
 
 @converter("roughness.phong_exponent_to_alpha", inverse="roughness.alpha_to_phong_exponent")
 def phong_exponent_to_alpha(n: Number) -> Number | Approx:
-    """Phong exponent to microfacet alpha = sqrt(2/(n+2)) (mitsuba.md 1.8, 5.3; Mitsuba 0.6 src/bsdfs/microfacet.h)."""
+    """Phong exponent to microfacet alpha = sqrt(2/(n+2)) (mitsuba.md 1.8, 5.3; Mitsuba 0.6 src/bsdfs/microfacet.h).
+
+    Domain: n >= 0 (alpha in (0, 1]); a negative n is clamped to 0 (alpha 1), reported."""
     a, scalar = as_array(n, "phong exponent")
     neg = bool(np.any(a < 0))
     a = np.maximum(a, 0.0)
@@ -152,7 +164,9 @@ def phong_exponent_to_alpha(n: Number) -> Number | Approx:
 
 @converter("roughness.alpha_to_phong_exponent", inverse="roughness.phong_exponent_to_alpha")
 def alpha_to_phong_exponent(alpha: Number) -> Number | Approx:
-    """Microfacet alpha to Phong exponent n = 2/alpha^2 - 2, alpha in [1e-4, 1] (mitsuba.md 1.8, 5.3)."""
+    """Microfacet alpha to Phong exponent n = 2/alpha^2 - 2, alpha in [1e-4, 1] (mitsuba.md 1.8, 5.3).
+
+    Domain: alpha in [1e-4, 1] (n in [0, 2e8 - 2]); outside, alpha is clamped into it and reported."""
     a, scalar = as_array(alpha, "alpha")
     clamped = bool(np.any((a < _MITSUBA_ALPHA_MIN) | (a > 1.0)))
     a = np.clip(a, _MITSUBA_ALPHA_MIN, 1.0)

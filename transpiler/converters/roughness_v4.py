@@ -43,7 +43,7 @@ def _tidy(a: np.ndarray) -> np.ndarray:
 def pbrt4_to_alpha(r: Number, remap: bool | None = True) -> Number | Approx:
     """pbrt-v4 roughness to alpha: sqrt(r) with remaproughness true (src/pbrt/util/scattering.h), else r itself.
 
-    Negative roughness has no meaning (sqrt would give NaN); it is clamped to 0 and reported."""
+    Domain: r >= 0; a negative roughness has no meaning (sqrt would give NaN): clamped to 0 and reported."""
     if _is_texture(r):
         return r if not as_bool(remap, True) else Approx(r, _TEXTURE_REMAP)
     a, scalar = as_array(r, "roughness")
@@ -55,7 +55,10 @@ def pbrt4_to_alpha(r: Number, remap: bool | None = True) -> Number | Approx:
 
 @converter("roughness.alpha_to_pbrt4", inverse="roughness.pbrt4_to_alpha")
 def alpha_to_pbrt4(alpha: Number, remap: bool | None = True, *_: Any) -> Number | Approx:
-    """Alpha to pbrt-v4 roughness: alpha^2 when remaproughness is written true, alpha itself when false."""
+    """Alpha to pbrt-v4 roughness: alpha^2 when remaproughness is written true, alpha itself when false.
+
+    Domain: alpha in [0, 1e154] (alpha^2 finite; below 1e-154 it squares to 0, still smooth); a negative alpha
+    is clamped to 0 and reported. Round trip with pbrt4_to_alpha: 1e-14 relative."""
     if _is_texture(alpha):
         return alpha if not as_bool(remap, True) else Approx(alpha, _TEXTURE_REMAP)
     a, scalar = as_array(alpha, "alpha")

@@ -19,7 +19,10 @@ def _cone(value: Number | None, what: str) -> tuple[np.ndarray, bool]:
 
 @converter("spot.pbrt_delta_to_beam", inverse="spot.beam_to_pbrt_delta")
 def pbrt_delta_to_beam(conedelta: Number, coneangle: Number | None, *more: Number | None) -> Number | Approx:
-    """pbrt conedeltaangle to beam_width = coneangle - conedelta, clamped to [0, coneangle] (pbrt-v3 src/lights/spot.cpp, pbrt.md 7.1)."""
+    """pbrt conedeltaangle to beam_width = coneangle - conedelta, clamped to [0, coneangle] (pbrt-v3 src/lights/spot.cpp, pbrt.md 7.1).
+
+    Domain: coneangle in [0, 180] (0 and 180 included; outside raises ValueError), conedelta in [0, coneangle];
+    a conedelta outside is clamped and reported."""
     d, s1 = as_array(conedelta, "conedeltaangle")
     c, s2 = _cone(first_given(coneangle, *more), "coneangle")
     beam = c - d
@@ -34,7 +37,7 @@ def beam_to_pbrt_delta(beam_width: Number, cutoff: Number | None, *more: Number 
 
     On export the engine passes the rule's native `args` (coneangle, possibly
     not written yet: None) before its `export_args` (cutoff); the first value
-    given is the cone angle."""
+    given is the cone angle. Domain: cutoff in [0, 180], beam_width in [0, cutoff] (outside, clamped and reported)."""
     b, s1 = as_array(beam_width, "beam_width")
     c, s2 = _cone(first_given(cutoff, *more), "cutoff")
     delta = c - b
