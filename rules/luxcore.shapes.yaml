@@ -12,13 +12,16 @@ classes:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           ply: {canonical: filename, type: file,
                 note: "uvs are read from s/t properties only (src/luxrays/core/exttrianglemeshfile.cpp)"}
+          "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: shape.ply_flat_shading,
+                            args: [ply], export_args: [filename],
+                            note: "LuxCore shades a PLY without normals flat; Mitsuba would smooth it (converters/shading.py)"}
           appliedtransformation: {drop: "a record of a baked transformation"}
           id: {drop: "object ids are not converted"}
           camerainvisible: {drop: "camera visibility is not converted"}
         fixed:
           uv_origin: {value: top, reason: "LuxCore's uv (0, 0) is the image's top-left (lux.md 6.6)"}
           flip_normals: {value: false, reason: "LuxCore has no normal flip; the mesh is written as it is"}
-        ignore: {st_uvs: "set by the mesh fallback", face_normals: "LuxCore interpolates the PLY's normals"}
+        ignore: {st_uvs: "set by the mesh fallback"}
       - native: inlinedmesh
         canonical: trianglemesh
         export: false

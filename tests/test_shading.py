@@ -37,3 +37,15 @@ def test_flat_survives_the_round_trip_to_pbrt_exactly(tmp_path):
     back = transpiler.load(m3)
     transpiler.save(back, tmp_path / "p", "pbrt-v3")
     assert not [e for e in back.report.entries if e.converter == "shape.pbrt_shading_out" and e.status != "converted"]
+
+
+def test_a_luxcore_ply_without_normals_is_flat_in_mitsuba(tmp_path):
+    """LuxCore shades a PLY without vertex normals flat: the pbrt sample's box, through LuxCore to Mitsuba 3."""
+    from conftest import SCENES
+
+    lux, _ = transpiler.convert(SCENES / "cornell-box.pbrt", tmp_path / "lc", "luxcore")
+    scene = transpiler.load(lux)
+    flat = [s["params"].get("face_normals") for s in scene.tree["shapes"]]
+    assert flat.count(True) == 2 and flat.count(False) == len(flat) - 2  # the box and the light quad
+    m3 = transpiler.save(scene, tmp_path / "m3", "mitsuba-3")
+    assert m3.read_text().count('<boolean name="face_normals" value="true"/>') == 2

@@ -29,3 +29,38 @@ def pbrt_shading_out(face_normals: Any, *args: Any) -> Any:
         return Approx(None, "Mitsuba shades a mesh without normals smoothly (computed vertex normals); "
                             "pbrt shades it flat")
     return None
+
+
+def _ply_has_normals(filename: Any) -> bool | None:
+    """Whether a PLY file's vertices carry nx, ny, nz; None when the file cannot be read (then nothing is said)."""
+    from ..meshio import ply
+
+    path = filename.get("file") if isinstance(filename, dict) else filename
+    if not isinstance(path, str):
+        return None
+    try:
+        header = ply.ply_header(path)
+    except (OSError, ValueError):
+        return None
+    vertex = next((e for e in header["elements"] if e["name"] == "vertex"), None)
+    names = {p["name"] for p in (vertex or {}).get("properties", [])}
+    return {"nx", "ny", "nz"} <= names
+
+
+@converter("shape.ply_flat_shading", inverse="shape.ply_shading_out")
+def ply_flat_shading(_: Any, filename: Any = None) -> Any:
+    """Import of a PLY mesh by a renderer that shades a mesh without normals flat (LuxCore: luxrays
+    ExtTriangleMesh uses the geometric normal when the file has none; pbrt plymesh): face_normals is true
+    exactly when the file has no vertex normals. An unreadable file says nothing (None: Mitsuba's default)."""
+    has = _ply_has_normals(filename)
+    return None if has is None else not has
+
+
+@converter("shape.ply_shading_out", inverse="shape.ply_flat_shading")
+def ply_shading_out(face_normals: Any, *args: Any) -> Any:
+    """Export to such a renderer: nothing to write (its shading follows the file), approximated when the
+    canonical mesh is to be smooth but its file (the last argument) has no normals for the target to use."""
+    if not face_normals and _ply_has_normals(args[-1] if args else None) is False:
+        return Approx(None, "Mitsuba shades a mesh without normals smoothly (computed vertex normals); "
+                            "this renderer shades it flat")
+    return None
