@@ -94,7 +94,7 @@ _GROUPS: dict[str, tuple[str, ...]] = {
         "luxtex.lux_band_out",
     ),
     _ORIENTATION: ("shape.pbrt_mesh_orientation", "shape.pbrt_ply_orientation", "shape.pbrt_flat_shading",
-                   "shape.pbrt_shading_out"),
+                   "shape.pbrt_shading_out", "shape.ply_flat_shading", "shape.ply_shading_out"),
     _SKY: ("luxcore.sky_dir_in", "luxcore.sky_dir_out", "luxcore.sky_frame_to_world", "luxcore.world_to_sky_frame",
            "luxcore.sky2_gain", "luxcore.sky2_scale"),
 }
