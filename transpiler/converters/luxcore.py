@@ -342,8 +342,10 @@ def point_intensity(color: Any, gain: Any = None, power: Any = None, efficiency:
         if rgb is None:
             return Approx(c, "a textured point light colour: its power normalisation is not applied")
         y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
-        k = float(power) * float(efficiency) / (_FOUR_PI * y) if y > 0 else 0.0
-        return {"rgb": [x * k for x in rgb]}
+        # x / y first: each channel over the luminance is at most 1/0.0722, so a subnormal colour cannot
+        # overflow (x * (P e / (4 pi y)) made inf and 0 * inf = nan; found by tests/test_properties_values.py)
+        k = float(power) * float(efficiency) / _FOUR_PI
+        return {"rgb": [x / y * k if y > 0 else 0.0 for x in rgb]}
     v = gained(color, gain)
     reason = v.reason if isinstance(v, Approx) else None
     value = _times(v.value if isinstance(v, Approx) else v, 1.0 / _FOUR_PI)
