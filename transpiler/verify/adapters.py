@@ -79,9 +79,10 @@ class _WorkerRenderer(Renderer):
                                     stdout=subprocess.PIPE, stderr=errfile, text=True, env=env)
             try:
                 assert proc.stdout is not None
-                for line in proc.stdout:
-                    if line.startswith("done "):
-                        on_render()
+                with proc.stdout:
+                    for line in proc.stdout:
+                        if line.startswith("done "):
+                            on_render()
                 proc.wait(timeout=RENDER_TIMEOUT_S)
             except subprocess.TimeoutExpired:
                 proc.kill()

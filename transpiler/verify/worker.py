@@ -37,7 +37,7 @@ def _rgb(a: np.ndarray) -> np.ndarray:
 
 def _load_mitsuba3_with_box_filter(mi: Any, path: str) -> Any:
     """The scene with every film's pixel filter replaced by a one-pixel box (as on the other side of the
-    verification), from a patched copy in a temporary folder; the file's own folder stays first on the file
+    verification) and without its integrators, from a patched copy in a temporary folder; the file's own folder stays first on the file
     resolver, so every name in it resolves as before. A film in an included file keeps its filter."""
     import tempfile
 
@@ -50,6 +50,11 @@ def _load_mitsuba3_with_box_filter(mi: Any, path: str) -> Any:
         for old in film.findall("rfilter"):
             film.remove(old)
         etree.SubElement(film, "rfilter", type="box")
+    # The scene's integrators are replaced at render time; some load only in other variants (`stokes` needs
+    # a polarized one, `direct_projective` an AD one), so they are taken out before loading.
+    root = tree.getroot()
+    for integrator in root.findall("integrator"):
+        root.remove(integrator)
     mi.Thread.thread().file_resolver().prepend(str(src.parent))
     with tempfile.TemporaryDirectory(prefix="verify-m3-") as tmp:
         patched = Path(tmp) / src.name
