@@ -241,6 +241,12 @@ def coating_to_base(e: dict, scene: dict) -> dict:
         return _plastic(e, base["params"].get("reflectance", 0.5), p.get("specular_reflectance", 1.0),
                         p.get("alpha", 0.0), _number(p.get("int_ior"), 1.5046), _number(p.get("ext_ior"), 1.000277),
                         p.get("distribution", "beckmann"))
+    return base_in_place(e, base)
+
+
+def base_in_place(e: dict, base: dict | None) -> dict:
+    """A wrapper's base material under the wrapper's id (grey diffuse when the base is missing): for the
+    wrappers a target cannot express (a coating, an opacity mask, a normal map)."""
     if base is None:
         return {"class": "material", "type": "diffuse", "params": {"reflectance": 0.5}, "id": e.get("id"),
                 "loc": e.get("loc")}

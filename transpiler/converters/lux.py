@@ -203,6 +203,13 @@ def radiance_to_area_L(radiance: Any, gain: Any = 1.0, power: Any = 0.0, efficac
     return _times(radiance, 1.0 / (_num(gain, 1.0) or 1.0))
 
 
+def _power_terms(L: Any, gain: Any, power: Any, efficacy: Any) -> tuple[float, float, float | None]:
+    """A Lux light's gain, power x efficacy, and the luminance of L (None when unknown or not positive)."""
+    pe = _num(power, 0.0) * _num(efficacy, 0.0)
+    y = _luminance(L) if pe > 0 else None
+    return _num(gain, 1.0), pe, (y if y is not None and y > 0 else None)
+
+
 @converter("lux.point_intensity", inverse="lux.intensity_to_point_L")
 def point_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.0, textures: Any = None) -> Any:
     """Lux point light: I = L * gain, times P * efficacy / (4 pi Y(L)) when that product is > 0
@@ -211,11 +218,9 @@ def point_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0
     if note:
         out = point_intensity(L, gain, power, efficacy)
         return Approx(out.value if isinstance(out, Approx) else out, note)
-    g = _num(gain, 1.0)
-    pe = _num(power, 0.0) * _num(efficacy, 0.0)
+    g, pe, y = _power_terms(L, gain, power, efficacy)
     if pe > 0:
-        y = _luminance(L)
-        if y is None or y <= 0:
+        if y is None:
             return Approx(_times(L, g), "power normalisation not applied: the luminance of L is unknown")
         g *= pe / (4 * math.pi * y)
     return _times(L, g)
@@ -239,11 +244,9 @@ def spot_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.
     if note:
         out = spot_intensity(L, gain, power, efficacy, cone, delta)
         return Approx(out.value if isinstance(out, Approx) else out, note)
-    g = _num(gain, 1.0)
-    pe = _num(power, 0.0) * _num(efficacy, 0.0)
+    g, pe, y = _power_terms(L, gain, power, efficacy)
     if pe > 0:
-        y = _luminance(L)
-        if y is None or y <= 0:
+        if y is None:
             return Approx(_times(L, g), "power normalisation not applied: the luminance of L is unknown")
         c, d = math.radians(_num(cone, 30.0)), math.radians(_num(delta, 5.0))
         solid = 2 * math.pi * (1 - 0.5 * (math.cos(c - d) + math.cos(c)))

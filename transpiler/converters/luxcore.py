@@ -676,14 +676,9 @@ def mesh_to_ply(e: dict, scene: dict):
 @converter("luxcore.wrapper_to_base")
 def wrapper_to_base(e: dict, scene: dict) -> dict:
     """A wrapper LuxCore does not express (an opacity mask, a normal map) -> its base material, unwrapped."""
-    ref = (e["params"].get("bsdf") or {}).get("ref", "")
-    base = scene["materials"].get(ref)
-    if base is None:
-        return {"class": "material", "type": "diffuse", "params": {"reflectance": 0.5}, "id": e.get("id"),
-                "loc": e.get("loc")}
-    out = dict(base)
-    out["id"] = e.get("id")
-    return out
+    from .fallbacks import base_in_place
+
+    return base_in_place(e, scene["materials"].get((e["params"].get("bsdf") or {}).get("ref", "")))
 
 
 @converter("luxcore.rows3", inverse="luxcore.flat")
