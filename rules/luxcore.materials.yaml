@@ -291,7 +291,7 @@ classes:
       reason: "this LuxCore material has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
       layered: {converter: fallback.layered_to_blend, reason: "LuxCore has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
-      plastic: {converter: fallback.plastic_to_glossy2, reason: "LuxCore has no layered plastic; glossy2 with Ks = F0(IOR) x specular (Bitterli's mapping) and Kd matching the plastic's diffuse albedo under glossy2's Kd/pi (1 - Schlick(Ks, wi.h)) lobe (converters/plastic_fit.py)"}
+      plastic: {converter: fallback.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "LuxCore has no layered plastic; glossy2 with Ks = F0(IOR) x specular (Bitterli's mapping) and Kd matching the plastic's diffuse albedo under glossy2's Kd/pi (1 - Schlick(Ks, wi.h)) lobe (converters/plastic_fit.py)"}
       plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's additive plastic via a layered plastic to glossy2"}
       uber: {converter: fallback.uber_to_plastic, reason: "LuxCore has no uber material; its Kd, Ks and eta as glossy2"}
       phong: {converter: fallback.phong_to_plastic, reason: "LuxCore has no phong; glossy2 with alpha = sqrt(2/(n+2))"}

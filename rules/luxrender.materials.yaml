@@ -313,7 +313,7 @@ classes:
       params: {reflectance: 0.9}
       reason: "an unknown Lux material type: a matte of Lux's default colour instead"
     fallbacks:
-      plastic: {converter: fallback.plastic_to_glossy2, reason: "Lux glossy is a Schlick coat over a Lambert base (schlickbsdf.cpp); Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo (converters/plastic_fit.py)"}
+      plastic: {converter: fallback.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "Lux glossy is a Schlick coat over a Lambert base (schlickbsdf.cpp); Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo (converters/plastic_fit.py)"}
       plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "the additive plastic becomes a layered plastic, then Lux glossy"}
       uber: {converter: fallback.uber_to_plastic, reason: "Lux 1.x has no uber material; a plastic of its diffuse and specular colours"}
       phong: {converter: fallback.phong_to_plastic, reason: "Lux 1.x has no Phong BRDF; alpha = sqrt(2/(n+2))"}

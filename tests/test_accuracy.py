@@ -101,3 +101,24 @@ def test_the_spectrum_step_reaches_the_reduction(tmp_path):
         assert report.accuracy["knobs"]["spectrum.step_nm"] == float(step)
     assert gold["5"] != gold["0.5"]
     assert accuracy.value("spectrum.step_nm") == 1.0  # outside a conversion: the default level
+
+
+def test_the_fit_quadrature_knob_converges_and_is_reported():
+    """fit.quadrature scales the plastic albedo fit's node counts: the rough interface's transmittance
+    converges as it rises, and the fallback's report entry names the value used."""
+    from transpiler.converters import plastic_fit
+
+    tbar = {q: plastic_fit.interface(1.49, 0.3, "beckmann", q)[0] for q in (0.25, 1.0, 4.0)}
+    assert abs(tbar[1.0] - tbar[4.0]) < abs(tbar[0.25] - tbar[4.0]) and abs(tbar[1.0] - tbar[4.0]) < 1e-4
+    with accuracy.using({"fit.quadrature": 0.25}):
+        low = plastic_fit.plastic_albedo(0.5, 1.49, 0.3, "beckmann")
+    assert float(low) == pytest.approx(float(plastic_fit.plastic_albedo(0.5, 1.49, 0.3, "beckmann")), rel=1e-2)
+    assert float(low) != float(plastic_fit.plastic_albedo(0.5, 1.49, 0.3, "beckmann"))
+
+
+def test_the_fit_knob_value_is_in_the_plastic_entry(tmp_path):
+    from conftest import SCENES
+
+    _, report = transpiler.convert(SCENES / "cornell-box.xml", tmp_path / "o", "pbrt-v3", accuracy="fast")
+    entry = next(e for e in report.entries if e.converter == "fallback.plastic_to_substrate")
+    assert "fit.quadrature=0.5" in entry.reason

@@ -66,14 +66,15 @@ def _g1(tan2: np.ndarray, alpha: float, distribution: str) -> np.ndarray:
     return np.where(t == 0.0, 1.0, g)
 
 
-def _rough(mu: np.ndarray, eta: float, alpha: float, distribution: str, transmit: bool) -> np.ndarray:
+def _rough(mu: np.ndarray, eta: float, alpha: float, distribution: str, transmit: bool,
+           n_u: int = _N_U, n_phi: int = _N_PHI) -> np.ndarray:
     """Rough transmittance (transmit) or reflectance of an interface of relative IOR eta at cos theta_i = mu:
     E over visible normals m of (1-F)(wi.m) G1(wt, m), or of F(wi.m) G1(wr, m) with wr above the surface.
     D cos(theta_m) dm is sampled through the slope CDF u (GGX tan^2 = a^2 u/(1-u), Beckmann -a^2 ln(1-u)), so
     the integrand is the visible-normal weight G1(wi, m)(wi.m)^+ / (mu cos theta_m) times the term."""
-    t, wu = _gl(_N_U)  # u = 1 - (1-t)^3 puts nodes into GGX's long tail (u -> 1)
+    t, wu = _gl(n_u)  # u = 1 - (1-t)^3 puts nodes into GGX's long tail (u -> 1)
     u, wu = 1.0 - (1.0 - t) ** 3, wu * 3.0 * (1.0 - t) ** 2
-    phi, wphi = _gl(_N_PHI, 0.0, math.pi)
+    phi, wphi = _gl(n_phi, 0.0, math.pi)
     tan2_m = alpha * alpha * (-3.0 * np.log1p(-t) if distribution == "beckmann" else u / (1.0 - t) ** 3)
     cm = 1.0 / np.sqrt(1.0 + tan2_m)
     sm = np.sqrt(1.0 - cm * cm)
@@ -101,18 +102,26 @@ def _rough(mu: np.ndarray, eta: float, alpha: float, distribution: str, transmit
     return np.einsum("mup,u,p->m", val, wu, wphi) / math.pi
 
 
+def _quadrature() -> float:
+    """The node-count multiplier of the running conversion (accuracy knob fit.quadrature, default 1)."""
+    from .. import accuracy
+
+    return float(accuracy.value("fit.quadrature"))
+
+
 @lru_cache(maxsize=256)
-def interface(eta: float, alpha: float = 0.0, distribution: str = "ggx") -> tuple[float, float]:
+def interface(eta: float, alpha: float = 0.0, distribution: str = "ggx", quadrature: float = 1.0) -> tuple[float, float]:
     """(Tbar, 1 - F_int) of a plastic's coat: Tbar = 2 int T(mu) mu dmu, F_int as Mitsuba 3 computes it
     (smooth: the exact integral 2 int F(mu, 1/eta) mu dmu, taken as Tbar/eta^2 by reciprocity; rough: Mitsuba 3's
     2 x mean over 64 equally spaced mu). Smooth eta 1 is no coat: (1, 1)."""
-    mu, w = _gl(_N_MU)
+    n_mu, n_u, n_phi = (max(4, round(n * quadrature)) for n in (_N_MU, _N_U, _N_PHI))
+    mu, w = _gl(n_mu)
     if alpha <= 0.0:
         tbar = float(2.0 * np.sum((1.0 - fresnel(mu, eta)) * mu * w))
         return tbar, tbar / (eta * eta)
-    tbar = float(2.0 * np.sum(_rough(mu, eta, alpha, distribution, True) * mu * w))
+    tbar = float(2.0 * np.sum(_rough(mu, eta, alpha, distribution, True, n_u, n_phi) * mu * w))
     mu_mi = np.maximum(1e-6, np.linspace(0.0, 1.0, _MI_RES))
-    f_int = float(2.0 * np.mean(_rough(mu_mi, 1.0 / eta, alpha, distribution, False) * mu_mi))
+    f_int = float(2.0 * np.mean(_rough(mu_mi, 1.0 / eta, alpha, distribution, False, n_u, n_phi) * mu_mi))
     return tbar, 1.0 - f_int
 
 
@@ -120,7 +129,7 @@ def plastic_albedo(rho, eta: float, alpha: float = 0.0, distribution: str = "ggx
                    nonlinear: bool = False) -> np.ndarray:
     """Hemispherical-hemispherical albedo of a plastic's diffuse lobe, per channel of rho."""
     rho = np.asarray(rho, dtype=float)
-    tbar, one_minus_fint = interface(float(eta), float(alpha), str(distribution))
+    tbar, one_minus_fint = interface(float(eta), float(alpha), str(distribution), _quadrature())
     denom = (1.0 - (1.0 - one_minus_fint) * rho) if nonlinear else one_minus_fint
     return rho * tbar * tbar / (eta * eta * denom)
 
@@ -129,7 +138,7 @@ def plastic_rho(albedo, eta: float, alpha: float = 0.0, distribution: str = "ggx
                 nonlinear: bool = False) -> np.ndarray:
     """The rho whose plastic diffuse albedo is `albedo` (the inverse of plastic_albedo)."""
     a = np.asarray(albedo, dtype=float)
-    tbar, one_minus_fint = interface(float(eta), float(alpha), str(distribution))
+    tbar, one_minus_fint = interface(float(eta), float(alpha), str(distribution), _quadrature())
     k = tbar * tbar / (eta * eta)
     if nonlinear:  # a = k rho / (1 - F rho)  ->  rho = a / (k + a F)
         return a / (k + a * (1.0 - one_minus_fint))
