@@ -41,6 +41,22 @@ class Converter:
     func: Callable[..., Any]
     inverse: str | None
     doc: str
+    domain: str  # the docstring's "Domain:" paragraph: the inputs it converts, its clamps, its round trip
+
+
+def _domain(doc: str) -> str:
+    """The paragraph of `doc` that starts with "Domain:", joined to one line ("" when there is none)."""
+    lines = [ln.strip() for ln in doc.splitlines()]
+    for i, ln in enumerate(lines):
+        at = ln.find("Domain:")
+        if at >= 0:
+            para = [ln[at + len("Domain:"):].strip()]
+            for nxt in lines[i + 1:]:
+                if not nxt:
+                    break
+                para.append(nxt)
+            return " ".join(p for p in para if p)
+    return ""
 
 
 REGISTRY: dict[str, Converter] = {}
@@ -52,7 +68,8 @@ def converter(name: str, inverse: str | None = None) -> Callable[[Callable[..., 
     def register(func: Callable[..., Any]) -> Callable[..., Any]:
         if name in REGISTRY:
             raise RuntimeError(f"converter {name!r} registered twice")
-        REGISTRY[name] = Converter(name, func, inverse, (func.__doc__ or "").strip().split("\n")[0])
+        doc = (func.__doc__ or "").strip()
+        REGISTRY[name] = Converter(name, func, inverse, doc.split("\n")[0], _domain(doc))
         return func
 
     return register

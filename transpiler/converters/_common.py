@@ -111,6 +111,12 @@ def invert4(m: Any, what: str = "matrix") -> np.ndarray:
         cond = np.linalg.cond(part)
     if not np.isfinite(cond) or cond > MAX_CONDITION:
         raise ValueError(f"{what} is singular or too ill-conditioned to invert (condition {cond:.3g})")
+    return _inverse(a, affine, what)
+
+
+def _inverse(a: np.ndarray, affine: bool, what: str) -> np.ndarray:
+    """The inverse of a finite 4x4 already judged invertible; an affine one as [A^-1, -A^-1 t]."""
+    part = a[:3, :3] if affine else a
     if affine:
         lin = np.linalg.inv(part)
         inv = np.eye(4)
@@ -121,3 +127,41 @@ def invert4(m: Any, what: str = "matrix") -> np.ndarray:
     if not np.all(np.isfinite(inv)):
         raise ValueError(f"{what} is too close to singular to invert")
     return inv
+
+
+def condition_clamped(part: np.ndarray) -> tuple[np.ndarray, float]:
+    """`part` (a square matrix) with its singular values raised to at least 1/MAX_CONDITION of the
+    largest, and the condition number it had; an all-zero or non-finite part becomes the identity
+    (condition inf). A matrix already inside the domain comes back unchanged (the same values)."""
+    with np.errstate(all="ignore"):
+        cond = float(np.linalg.cond(part)) if np.all(np.isfinite(part)) else float("inf")
+    if np.isfinite(cond) and cond <= MAX_CONDITION:
+        return part, cond
+    u, s, vt = np.linalg.svd(part)
+    if not np.all(np.isfinite(s)) or s[0] == 0.0:
+        return np.eye(part.shape[0]), float("inf")
+    s = np.maximum(s, s[0] / MAX_CONDITION)
+    return (u * s) @ vt, cond
+
+
+def invert4_clamped(m: Any, what: str = "matrix") -> tuple[np.ndarray, str | None]:
+    """Inverse of a 4x4 matrix and None, or, for a singular or ill-conditioned one (condition number
+    above MAX_CONDITION), the inverse of the nearest matrix of condition MAX_CONDITION (its smallest
+    singular values raised to 1e-12 of the largest) and the reason to report.
+
+    This is the clamp of issue 7 item 3 for transforms: a scale of 0 (a flattened object, a camera
+    with a degenerate CTM) converts to a scale of 1e-12 of the others, never to NaN or a refused file."""
+    a = as_matrix4(m, what)
+    affine = np.array_equal(a[3], [0.0, 0.0, 0.0, 1.0])
+    part = a[:3, :3] if affine else a
+    fixed, cond = condition_clamped(part)
+    reason = None
+    if fixed is not part:
+        reason = (f"{what} is singular or ill-conditioned (condition {cond:.3g}); its smallest singular "
+                  f"values were raised to 1/{MAX_CONDITION:.0e} of the largest to invert it")
+        if affine:
+            a = a.copy()
+            a[:3, :3] = fixed
+        else:
+            a = fixed
+    return _inverse(a, affine, what), reason
