@@ -302,7 +302,11 @@ def test_depth_edges():
     unl = depth.bounces_to_pbrt(-1)
     assert is_approx(unl) and unl.value == 100 and unl.reason == "pbrt has no unlimited depth"
     assert depth.pbrt_to_bounces(-3) == 0
-    for bad in (-2, 2.5, "x", float("nan")):
+    for below in (depth.mitsuba_to_bounces(-2), depth.bounces_to_mitsuba(-2)):
+        assert is_approx(below) and below.value == -1 and "unlimited" in below.reason
+    below = depth.bounces_to_pbrt(-2)
+    assert is_approx(below) and below.value == 100
+    for bad in (2.5, "x", float("nan")):
         with pytest.raises(ValueError):
             depth.mitsuba_to_bounces(bad)
         with pytest.raises(ValueError):

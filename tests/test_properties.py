@@ -197,6 +197,17 @@ def test_ior_f0_round_trip(eta: float) -> None:
     assert close(back.value, max(eta, 1 / eta), 1e-9)
 
 
+@covers("ior.fresnel_f0", "ior.named")
+@given(st.one_of(st.sampled_from([0.0, -1.0, -1e-300]), log_uniform(1e-8, 1e8).map(lambda x: -x)))
+def test_ior_not_positive(eta: float) -> None:
+    """An IOR <= 0 is taken as 1 (pbrt-v4 materials.h: a zero eta becomes 1): F0 0, reported, never NaN."""
+    f0 = run("ior.fresnel_f0", eta)
+    assert f0.approx and f0.value == 0.0
+    n = run("ior.named", eta)
+    assert n.approx and n.value == 1.0
+    assert run("ior.named", str(eta)).value == 1.0
+
+
 @covers("ior.f0_to_eta", "ior.fresnel_f0")
 @given(edges(-1.0, 2.0, 0.0, 1e-18, 0.04, 1.0 - 1e-12, 1.0))
 def test_f0_to_eta(f0: float) -> None:
@@ -277,27 +288,37 @@ def test_conductor_nk(eta, k) -> None:
 DEPTH = st.one_of(st.sampled_from([-1, 0, 1, 2, 100, 10**6]), st.integers(-1, 10**6))
 
 
+BELOW_UNLIMITED = st.one_of(st.sampled_from([-2, -10**6]), st.integers(-10**6, -2))
+
+
 @covers("depth.bounces_to_mitsuba", "depth.mitsuba_to_bounces")
-@given(DEPTH)
-def test_depth_mitsuba(b: int) -> None:
-    """bounces (-1 unlimited) <-> Mitsuba max_depth = bounces + 1: exact both ways; max_depth 0 reported."""
+@given(DEPTH, BELOW_UNLIMITED)
+def test_depth_mitsuba(b: int, below: int) -> None:
+    """bounces (-1 unlimited) <-> Mitsuba max_depth = bounces + 1: exact both ways; max_depth 0 reported;
+    below -1 (either side) clamped to -1, unlimited, and reported."""
     m = run("depth.bounces_to_mitsuba", b).value
     assert run("depth.mitsuba_to_bounces", m).value == b
     back = run("depth.mitsuba_to_bounces", b)
     assert back.approx == (b == 0)
     if b != 0:
         assert run("depth.bounces_to_mitsuba", back.value).value == b
+    for name in ("depth.bounces_to_mitsuba", "depth.mitsuba_to_bounces"):
+        r = run(name, below)
+        assert r.approx and r.value == -1 and "unlimited" in r.reason
 
 
 @covers("depth.bounces_to_pbrt", "depth.pbrt_to_bounces")
-@given(DEPTH, st.integers(-10**6, -1))
-def test_depth_pbrt(b: int, negative: int) -> None:
-    """bounces <-> pbrt maxdepth: exact for b >= 0; unlimited becomes 100 (reported); negative maxdepth is 0."""
+@given(DEPTH, st.integers(-10**6, -1), BELOW_UNLIMITED)
+def test_depth_pbrt(b: int, negative: int, below: int) -> None:
+    """bounces <-> pbrt maxdepth: exact for b >= 0; unlimited becomes 100 (reported), and so does a depth
+    below -1 (clamped to unlimited); negative maxdepth is 0."""
     d = run("depth.bounces_to_pbrt", b)
     assert d.approx == (b == -1) and d.value >= 0
     if b >= 0:
         assert run("depth.pbrt_to_bounces", d.value).value == b
     assert run("depth.pbrt_to_bounces", negative).value == 0
+    r = run("depth.bounces_to_pbrt", below)
+    assert r.approx and r.value == 100 and "unlimited" in r.reason
 
 
 @covers("luxcore.depth_to_bounces", "luxcore.bounces_to_depth", "luxcore.lobe_depth",
@@ -379,9 +400,11 @@ def test_gaussian_filter(alpha: float) -> None:
     assert close(run("filter.stddev_to_pbrt3_gaussian_alpha", s).value, alpha, 1e-12)
     a = run("filter.stddev_to_pbrt3_gaussian_alpha", alpha).value
     assert close(run("filter.pbrt3_gaussian_alpha_to_stddev", a).value, alpha, 1e-12)
-    for bad in (0.0, -alpha):
-        with pytest.raises(ValueError):
-            run("filter.pbrt3_gaussian_alpha_to_stddev", bad)
+    for bad in (0.0, -alpha):  # no Gaussian: the shared default alpha 2 = stddev 0.5, reported
+        r = run("filter.pbrt3_gaussian_alpha_to_stddev", bad)
+        assert r.approx and r.value == 0.5
+        r = run("filter.stddev_to_pbrt3_gaussian_alpha", bad)
+        assert r.approx and r.value == 2.0
 
 
 # -- spot cones ----------------------------------------------------------------------------------

@@ -11,30 +11,47 @@ UNLIMITED = -1
 # What pbrt gets for an unlimited depth: deep enough that Russian roulette ends paths first.
 PBRT_UNLIMITED_STANDIN = 100
 
+# A depth below -1 is out of the domain, not malformed: Mitsuba 3 refuses it ("max_depth must be set to -1
+# (infinite) or a value >= 0", src/render/integrator.cpp), while the renderers that accept it render it
+# unlimited: Mitsuba 0.6's particle tracer (`m_maxDepth < 0`, src/librender/particleproc.cpp) and pbrt-v4's
+# path, simplepath and lightpath integrators, whose `if (depth++ == maxDepth) break;` never matches a negative
+# maxDepth (src/pbrt/cpu/integrators.cpp). It is clamped to -1, unlimited.
+_BELOW_UNLIMITED = ("{what} {d} is below -1; clamped to -1 (unlimited), as pbrt-v4's path integrator renders a "
+                    "negative maxdepth (src/pbrt/cpu/integrators.cpp: `depth++ == maxDepth` never matches); "
+                    "Mitsuba 3 refuses it")
+
+
+def _below(what: str, d: int) -> str:
+    return _BELOW_UNLIMITED.format(what=what, d=d)
+
 
 @converter("depth.mitsuba_to_bounces", inverse="depth.bounces_to_mitsuba")
 def mitsuba_to_bounces(m: Any) -> int | Approx:
     """Mitsuba max_depth to bounces: max_depth - 1, -1 unlimited, 0 renders black (mitsuba.md 4 and pitfall 12).
 
-    Domain: integers >= -1; 0 gives 0 bounces, reported; below -1 raises ValueError."""
+    Domain: integers >= -1, exact (round trip with bounces_to_mitsuba exact); 0 gives 0 bounces, reported;
+    below -1 clamped to -1 (unlimited) and reported; a non-integer raises ValueError."""
     d = as_int(m, "max_depth")
     if d == UNLIMITED:
         return UNLIMITED
     if d < UNLIMITED:
-        raise ValueError(f"Mitsuba max_depth must be >= -1, got {d}")
+        return Approx(UNLIMITED, _below("Mitsuba max_depth", d))
     if d == 0:
         return Approx(0, "Mitsuba max_depth 0 renders black; nearest is emission only (0 bounces)")
     return d - 1
 
 
 @converter("depth.bounces_to_mitsuba", inverse="depth.mitsuba_to_bounces")
-def bounces_to_mitsuba(b: Any) -> int:
-    """Bounces to Mitsuba max_depth = bounces + 1, -1 unlimited (mitsuba.md 4, pbrt.md 4.4). Domain: integers >= -1, exact."""
+def bounces_to_mitsuba(b: Any) -> int | Approx:
+    """Bounces to Mitsuba max_depth = bounces + 1, -1 unlimited (mitsuba.md 4, pbrt.md 4.4).
+
+    Domain: integers >= -1, exact (round trip exact); below -1 clamped to -1 (unlimited) and reported;
+    a non-integer raises ValueError."""
     d = as_int(b, "max_bounces")
     if d == UNLIMITED:
         return UNLIMITED
     if d < UNLIMITED:
-        raise ValueError(f"max_bounces must be >= -1, got {d}")
+        return Approx(UNLIMITED, _below("max_bounces", d))
     return d + 1
 
 
@@ -51,10 +68,11 @@ def pbrt_to_bounces(d: Any) -> int:
 def bounces_to_pbrt(b: Any) -> int | Approx:
     """Bounces to pbrt maxdepth: identity; unlimited (-1) becomes 100 since pbrt has no unlimited depth (pbrt.md 4.4).
 
-    Domain: integers >= -1; -1 is reported; below -1 raises ValueError."""
+    Domain: integers >= 0, exact (round trip exact); -1 gives 100, reported; below -1 is clamped to -1
+    (unlimited), so 100, reported; a non-integer raises ValueError."""
     d = as_int(b, "max_bounces")
     if d == UNLIMITED:
         return Approx(PBRT_UNLIMITED_STANDIN, "pbrt has no unlimited depth")
     if d < UNLIMITED:
-        raise ValueError(f"max_bounces must be >= -1, got {d}")
+        return Approx(PBRT_UNLIMITED_STANDIN, _below("max_bounces", d) + "; pbrt has no unlimited depth")
     return d
