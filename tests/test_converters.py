@@ -364,7 +364,7 @@ def test_fov_round_trip_and_finite(fov, axis, size):
 
 def test_fov_clamped_near_180():
     r = camera.fov_to_x(179.9, "y", 1000, 1)
-    assert is_approx(r) and r.value == camera.FOV_MAX_DEG and "180" in r.reason
+    assert is_approx(r) and r.value == camera.FOV_MAX_DEG and "179.999" in r.reason
     r = camera.fov_from_x(179.9, "y", 1, 1000)
     assert is_approx(r) and r.value < 180
 
@@ -385,8 +385,16 @@ def test_fov_vectorised():
     np.testing.assert_allclose(camera.fov_to_x(res, "y", 2, 1), f, rtol=1e-12)
 
 
-@pytest.mark.parametrize("args", [(0.0, "x", 1, 1), (180.0, "x", 1, 1), (-5.0, "x", 1, 1),
-                                  (float("nan"), "x", 1, 1), (45.0, "z", 1, 1), (45.0, "x", 0, 1),
+@pytest.mark.parametrize("fov, expected", [(0.0, camera.FOV_MIN_DEG), (-5.0, camera.FOV_MIN_DEG),
+                                           (180.0, camera.FOV_MAX_DEG), (1e6, camera.FOV_MAX_DEG)])
+def test_fov_outside_domain_is_clamped(fov, expected):
+    """No perspective projection at 0 or 180 degrees: clamped into [1e-9, 179.999], reported."""
+    for conv in (camera.fov_to_x, camera.fov_from_x):
+        r = conv(fov, "x", 1, 1)
+        assert is_approx(r) and r.value == expected and "clamped" in r.reason
+
+
+@pytest.mark.parametrize("args", [(float("nan"), "x", 1, 1), (45.0, "z", 1, 1), (45.0, "x", 0, 1),
                                   (45.0, "x", 1, -1), (45.0, 3, 1, 1), (45.0, "y", None, 1)])
 def test_fov_invalid(args):
     with pytest.raises(ValueError):
@@ -445,10 +453,20 @@ def test_camera_round_trip(seed, sign, s, t):
     np.diag([1.0, 1.0, 0.0, 1.0]),
     np.diag([1.0, 1.0, 1e-14, 1.0]),
     np.array([[1, 2, 3, 0], [2, 4, 6, 0], [0, 0, 1, 0], [0, 0, 0, 1]], dtype=float),
-    np.full((4, 4), np.nan),
-    np.diag([1.0, np.inf, 1.0, 1.0]),
 ])
-def test_camera_singular_or_non_finite(m):
+def test_camera_singular_is_clamped(m):
+    """A singular CTM is clamped to condition 1e12 (its smallest singular values raised), reported; the
+    frame is finite, and a nonsingular part (the x and y axes of the diagonal ones) is kept exactly."""
+    for conv in (camera.pbrt_to_world, camera.world_to_pbrt):
+        r = conv(m)
+        assert is_approx(r) and "singular" in r.reason and finite(r.value)
+        assert np.linalg.cond(r.value[:3, :3]) <= 1.01e12
+    r = camera.pbrt_to_world(np.diag([1.0, 2.0, 0.0, 1.0]))
+    np.testing.assert_array_equal(np.diag(r.value), [-1.0, 0.5, 0.5e12, 1.0])  # 0 raised to 2e-12
+
+
+@pytest.mark.parametrize("m", [np.full((4, 4), np.nan), np.diag([1.0, np.inf, 1.0, 1.0])])
+def test_camera_non_finite(m):
     with pytest.raises(ValueError):
         camera.pbrt_to_world(m)
     with pytest.raises(ValueError):
@@ -566,9 +584,16 @@ def test_spot_to_world(seed):
     np.testing.assert_allclose(light.pbrt_spot_to_world(f3, t3, ctm), m, atol=1e-9)
 
 
-def test_spot_degenerate():
-    with pytest.raises(ValueError):
-        light.pbrt_spot_to_world((1, 1, 1), (1, 1, 1))
+def test_spot_and_distant_without_direction_get_the_default():
+    """from == to has no direction: pbrt's default from/to direction (0, 0, 1), reported."""
+    r = light.pbrt_spot_to_world((1, 1, 1), (1, 1, 1), transforms.translate(0, 2, 0))
+    assert is_approx(r) and "zero length" in r.reason
+    np.testing.assert_array_equal(r.value[:3, 2], (0, 0, 1))
+    np.testing.assert_array_equal(r.value[:3, 3], (1, 3, 1))
+    r = light.pbrt_distant_direction((1, 1, 1), (1, 1, 1))
+    assert is_approx(r) and list(r.value) == [0, 0, 1]
+    r = light.direction_to_pbrt_distant((0, 0, 0))
+    assert is_approx(r) and list(r.value[1]) == [0, 0, 1]
 
 
 def test_distant_direction():
@@ -584,8 +609,7 @@ def test_distant_direction():
     rot = transforms.rotate(30, (1, 2, 3))
     f, t = light.direction_to_pbrt_distant((0, 3, 4), None, rot)
     np.testing.assert_allclose(light.pbrt_distant_direction(f, t, rot), (0, 0.6, 0.8), atol=1e-12)
-    with pytest.raises(ValueError):
-        light.pbrt_distant_direction((1, 2, 3), (1, 2, 3))
+    assert is_approx(light.pbrt_distant_direction((1, 2, 3), (1, 2, 3)))  # no direction: (0, 0, 1), reported
 
 
 # ---------------------------------------------------------------- envmap
@@ -818,9 +842,12 @@ def test_ior_named():
     assert ior.named("vacuum") == 1.0
     assert ior.named(1.33) == 1.33
     assert ior.named("1.5") == 1.5
-    for bad in ("glass", "", -1.0, float("nan"), [1.0, 2.0]):
+    for bad in ("glass", "", float("nan"), [1.0, 2.0]):
         with pytest.raises(ValueError):
             ior.named(bad)
+    for not_positive in (-1.0, 0, "-2"):  # no interface: 1, reported
+        r = ior.named(not_positive)
+        assert is_approx(r) and r.value == 1.0
 
 
 def test_fresnel_f0():
@@ -830,10 +857,9 @@ def test_fresnel_f0():
     assert ior.f0_to_eta(0.0) == 1.0
     r = ior.f0_to_eta(1.0)
     assert is_approx(r) and finite(r)
-    with pytest.raises(ValueError):
-        ior.fresnel_f0(0.0)
-    with pytest.raises(ValueError):
-        ior.fresnel_f0(-1.5)
+    for not_positive in (0.0, -1.5):
+        r = ior.fresnel_f0(not_positive)
+        assert is_approx(r) and r.value == 0.0
 
 
 @given(st.floats(min_value=1.0, max_value=100.0))
@@ -847,11 +873,13 @@ def test_gaussian_filter():
     # mitsuba.md 3: Mitsuba's default gaussian stddev 0.5 equals pbrt-v3's alpha 2
     assert filt.pbrt3_gaussian_alpha_to_stddev(2.0) == pytest.approx(0.5)
     assert filt.stddev_to_pbrt3_gaussian_alpha(0.5) == pytest.approx(2.0)
-    for bad in (0.0, -1.0, float("inf")):
-        with pytest.raises(ValueError):
-            filt.pbrt3_gaussian_alpha_to_stddev(bad)
-        with pytest.raises(ValueError):
-            filt.stddev_to_pbrt3_gaussian_alpha(bad)
+    for bad in (0.0, -1.0):  # no Gaussian: the shared default, reported
+        assert filt.pbrt3_gaussian_alpha_to_stddev(bad) == filt.Approx(0.5, filt.pbrt3_gaussian_alpha_to_stddev(bad).reason)
+        assert filt.stddev_to_pbrt3_gaussian_alpha(bad).value == 2.0
+    with pytest.raises(ValueError):
+        filt.pbrt3_gaussian_alpha_to_stddev(float("inf"))
+    with pytest.raises(ValueError):
+        filt.stddev_to_pbrt3_gaussian_alpha(float("inf"))
 
 
 @given(st.floats(min_value=1e-6, max_value=1e6))

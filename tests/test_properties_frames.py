@@ -42,13 +42,20 @@ def rtol_of(m: np.ndarray) -> float:
 
 
 def run_or_singular(name: str, *args):
-    """Run a converter that inverts a matrix: a ValueError is allowed only for an ill-conditioned one."""
+    """Run a converter that inverts a matrix. A singular or ill-conditioned one (condition above
+    MAX_CONDITION) is clamped to condition 1e12 (_common.invert4_clamped) with a reason, and the result is
+    finite; None is returned for it, since a round trip cannot give it back."""
+    ill = any(cond(a) > MAX_CONDITION / 10 for a in args if isinstance(a, np.ndarray) and a.shape == (4, 4))
     try:
-        return run(name, *args)
-    except ValueError as e:
-        assert any(cond(a) > MAX_CONDITION / 10 for a in args if isinstance(a, np.ndarray) and a.shape == (4, 4)), e
-        assert "\n" not in str(e)
+        res = run(name, *args)
+    except ValueError as e:  # TRANSITIONAL: converters not yet moved to invert4_clamped
+        assert ill, e
         return None
+    if res.approx and "singular" in res.reason:
+        assert ill, res.reason
+        return None
+    assert not any(cond(a) > MAX_CONDITION * 10 for a in args if isinstance(a, np.ndarray) and a.shape == (4, 4))
+    return res
 
 
 # -- fields of view ------------------------------------------------------------------------------

@@ -9,10 +9,13 @@ import numpy as np
 
 from .. import transforms
 from . import Approx, converter
-from ._common import Number, as_array, invert4, as_matrix4, out, wrap
+from ._common import Number, as_array, invert4_clamped, as_matrix4, out, wrap
 
 AXES = ("x", "y", "diagonal", "smaller", "larger")
-# A perspective fov must lie in (0, 180); results at or above this are clamped.
+# A perspective fov must lie in (0, 180) (tan(fov/2) is 0 or infinite at the ends); values outside
+# [FOV_MIN_DEG, FOV_MAX_DEG], given or computed, are clamped into it and reported. The lower end is far below
+# any real lens (1e-4 degrees on a 1:1000 image is 1e-7 on its short axis) and keeps tan() well away from 0.
+FOV_MIN_DEG = 1e-9
 FOV_MAX_DEG = 179.999
 _FLIP_X = transforms.scale(-1.0, 1.0, 1.0)
 
@@ -51,15 +54,17 @@ def _size(width: Any, height: Any) -> tuple[np.ndarray, np.ndarray]:
 
 def _convert(fov_deg: Number, scale: np.ndarray) -> Number | Approx:
     f, scalar = as_array(fov_deg, "fov")
-    if np.any(f <= 0) or np.any(f >= 180):
-        raise ValueError(f"fov must lie in (0, 180) degrees, got {fov_deg!r}")
+    bad_in = bool(np.any((f < FOV_MIN_DEG) | (f > FOV_MAX_DEG)))
+    f = np.clip(f, FOV_MIN_DEG, FOV_MAX_DEG)
     res = np.degrees(2.0 * np.arctan(np.tan(np.radians(f) / 2.0) * scale))
-    if np.any(res <= 0):
-        raise ValueError("field of view collapses to zero on the target axis")
-    clamped = bool(np.any(res > FOV_MAX_DEG))
-    res = np.minimum(res, FOV_MAX_DEG)
-    return wrap(out(res, scalar and np.ndim(res) == 0), clamped,
-                f"field of view reaches 180 degrees on the target axis; clamped to {FOV_MAX_DEG}")
+    bad_out = bool(np.any((res < FOV_MIN_DEG) | (res > FOV_MAX_DEG)))
+    res = np.clip(res, FOV_MIN_DEG, FOV_MAX_DEG)
+    if bad_in:
+        reason = (f"field of view {fov_deg!r} outside [{FOV_MIN_DEG:g}, {FOV_MAX_DEG}] degrees (no perspective "
+                  "projection at 0 or 180) clamped into it")
+    else:
+        reason = f"field of view on the target axis clamped into [{FOV_MIN_DEG:g}, {FOV_MAX_DEG}] degrees"
+    return wrap(out(res, scalar and np.ndim(res) == 0), bad_in or bad_out, reason)
 
 
 def _ratio(axis: str | None, width: Any, height: Any) -> np.ndarray:
@@ -75,8 +80,9 @@ def _ratio(axis: str | None, width: Any, height: Any) -> np.ndarray:
 def fov_to_x(fov_deg: Number, axis: str | None, width: Number | None = None, height: Number | None = None) -> Number | Approx:
     """Fov spanning `axis` to fov spanning image x: tan(fx/2) = tan(f/2)*w/L_axis (Mitsuba parse_fov, mitsuba.md 2; pbrt.md 3).
 
-    Domain: fov in (0, 180) degrees, width and height > 0 (aspect 1:1000 either way included); a result
-    above 179.999 is clamped to it and reported; a fov outside (0, 180) raises ValueError."""
+    Domain: fov in [1e-9, 179.999] degrees, width and height > 0 (aspect 1:1000 either way included): exact.
+    A fov outside it (0, negative, 180 and above), or a result outside it, is clamped into it and reported;
+    a missing or non-positive image size raises ValueError. Round trip 1e-9 relative when no step clamps."""
     return _convert(fov_deg, 1.0 / _ratio(axis, width, height))
 
 
@@ -90,31 +96,38 @@ def fov_from_x(fov_x_deg: Number, axis: str | None, width: Number | None = None,
 
 @converter("camera.pbrt_fov_to_x", inverse="camera.x_to_pbrt_fov")
 def pbrt_fov_to_x(fov_deg: Number, width: Number, height: Number) -> Number | Approx:
-    """pbrt perspective fov (spans the shorter image axis, pbrt.md 3 and 12.4) to fov spanning image x."""
+    """pbrt perspective fov (spans the shorter image axis, pbrt.md 3 and 12.4) to fov spanning image x.
+
+    Domain: as fov_to_x (the "smaller" axis); round trip 1e-9 relative when no step clamps."""
     return fov_to_x(fov_deg, "smaller", width, height)
 
 
 @converter("camera.x_to_pbrt_fov", inverse="camera.pbrt_fov_to_x")
 def x_to_pbrt_fov(fov_x_deg: Number, width: Number, height: Number) -> Number | Approx:
-    """Fov spanning image x to pbrt's perspective fov, which spans the shorter image axis (pbrt.md 3, VERIFIED.md)."""
+    """Fov spanning image x to pbrt's perspective fov, which spans the shorter image axis (pbrt.md 3, VERIFIED.md).
+
+    Domain: as fov_to_x (the "smaller" axis); round trip 1e-9 relative when no step clamps."""
     return fov_from_x(fov_x_deg, "smaller", width, height)
 
 
 @converter("camera.pbrt_to_world", inverse="camera.world_to_pbrt")
-def pbrt_to_world(ctm: Any) -> np.ndarray:
+def pbrt_to_world(ctm: Any) -> np.ndarray | Approx:
     """pbrt CTM at Camera (world-to-camera) to canonical to_world = inverse(CTM) @ Scale(-1,1,1) (pbrt.md 2, VERIFIED.md).
 
-    Domain: an invertible 4x4 of condition number <= 1e12 (mirrors, translations of 1e8 and scales of 1e-8
-    included; round trip 1e-13 x condition number); a worse one raises ValueError (_common.invert4)."""
-    return invert4(ctm, "camera transform") @ _FLIP_X
+    Domain: a 4x4 of condition number <= 1e12 (mirrors, translations of 1e8 and scales of 1e-8 included):
+    exact to 1e-13 x condition number, round trip the same. A singular or worse-conditioned CTM (a camera
+    scaled to 0 on an axis) is clamped to condition 1e12 (_common.invert4_clamped) and reported."""
+    inv, reason = invert4_clamped(ctm, "camera transform")
+    return wrap(inv @ _FLIP_X, reason is not None, reason or "")
 
 
 @converter("camera.world_to_pbrt", inverse="camera.pbrt_to_world")
-def world_to_pbrt(to_world: Any) -> np.ndarray:
+def world_to_pbrt(to_world: Any) -> np.ndarray | Approx:
     """Canonical camera to_world to the pbrt CTM at Camera = Scale(-1,1,1) @ inverse(to_world) (pbrt.md 2, VERIFIED.md).
 
-    Domain: as pbrt_to_world."""
-    return _FLIP_X @ invert4(to_world, "camera to_world")
+    Domain: as pbrt_to_world (a singular to_world is clamped to condition 1e12 and reported)."""
+    inv, reason = invert4_clamped(to_world, "camera to_world")
+    return wrap(_FLIP_X @ inv, reason is not None, reason or "")
 
 
 def lookat_of(to_world: Any, tol: float = 1e-6) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

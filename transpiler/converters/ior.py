@@ -38,8 +38,12 @@ NAMED_IOR: dict[str, float] = {
 
 
 @converter("ior.named")
-def named(name: Any) -> float:
-    """Mitsuba IOR name (case-insensitive, e.g. "bk7" 1.5046, "diamond" 2.419) or a number to a float IOR (mitsuba.md 5.1, Mitsuba 3 include/mitsuba/render/ior.h)."""
+def named(name: Any) -> float | Approx:
+    """Mitsuba IOR name (case-insensitive, e.g. "bk7" 1.5046, "diamond" 2.419) or a number to a float IOR (mitsuba.md 5.1, Mitsuba 3 include/mitsuba/render/ior.h).
+
+    Domain: the names of NAMED_IOR and positive finite numbers (as numbers or strings): exact. An IOR <= 0
+    is taken as 1 (no interface; pbrt-v4 does the same with a zero eta, materials.h DielectricMaterial),
+    reported; an unknown name or a list raises ValueError."""
     if isinstance(name, str):
         key = " ".join(name.strip().lower().split())
         if key in NAMED_IOR:
@@ -53,20 +57,25 @@ def named(name: Any) -> float:
         if not scalar:
             raise ValueError(f"IOR must be a name or one number, got {name!r}")
         value = float(a)
-    if not np.isfinite(value) or value <= 0:
-        raise ValueError(f"IOR must be a positive number, got {name!r}")
+    if not np.isfinite(value):
+        raise ValueError(f"IOR must be a finite number, got {name!r}")
+    if value <= 0:
+        return Approx(1.0, f"IOR {name!r} <= 0 has no meaning; taken as 1 (no interface)")
     return value
 
 
 @converter("ior.fresnel_f0", inverse="ior.f0_to_eta")
-def fresnel_f0(eta: Number) -> Number:
+def fresnel_f0(eta: Number) -> Number | Approx:
     """Normal-incidence Fresnel reflectance of a dielectric, F0 = ((eta-1)/(eta+1))^2 (eta 1 gives 0; Schlick 1994).
 
-    Domain: eta > 0 (1 and 1 + 1e-9 included: F0 0 and 2.5e-19); eta <= 0 raises ValueError."""
+    Domain: eta > 0 (1 and 1 + 1e-9 included: F0 0 and 2.5e-19): exact; round trip with f0_to_eta 1e-9
+    relative for eta >= 1 (eta < 1 comes back as 1/eta, the same F0). eta <= 0 is taken as 1 (F0 0, as
+    pbrt-v4 treats a zero eta), reported."""
     a, scalar = as_array(eta, "IOR")
-    if np.any(a <= 0):
-        raise ValueError(f"IOR must be positive, got {eta!r}")
-    return out(((a - 1.0) / (a + 1.0)) ** 2, scalar)
+    bad = a <= 0
+    a = np.where(bad, 1.0, a)
+    return wrap(out(((a - 1.0) / (a + 1.0)) ** 2, scalar), bool(np.any(bad)),
+                f"IOR {eta!r} <= 0 has no meaning; taken as 1 (no interface, F0 0)")
 
 
 _F0_MAX = 1.0 - 1e-12

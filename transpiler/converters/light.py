@@ -15,8 +15,13 @@ from typing import Any
 import numpy as np
 
 from .. import transforms
-from . import converter
-from ._common import as_matrix4, as_vec3, invert4
+from . import Approx, converter
+from ._common import as_matrix4, as_vec3, invert4_clamped, wrap
+
+# The direction pbrt's own defaults give a spot or distant light (from (0,0,0), to (0,0,1): pbrt-v3
+# src/lights/spot.cpp and distant.cpp CreateSpotLight/CreateDistantLight); a light whose from and to coincide
+# (or whose CTM flattens its direction to zero) has no direction, and gets this one, reported.
+DEFAULT_DIRECTION = np.array([0.0, 0.0, 1.0])
 
 
 def _apply_point(m: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -26,11 +31,22 @@ def _apply_point(m: np.ndarray, p: np.ndarray) -> np.ndarray:
     return h[:3] / h[3]
 
 
-def _unit(v: np.ndarray, what: str) -> np.ndarray:
+def _unit(v: np.ndarray, what: str, notes: list[str] | None = None) -> np.ndarray:
+    """v / |v|; a zero (or underflowing) v is DEFAULT_DIRECTION, with a note appended to `notes` (or a
+    ValueError when no notes are collected)."""
     n = np.linalg.norm(v)
-    if not np.isfinite(n) or n == 0.0:
+    if np.isfinite(n) and n > 0.0:
+        u = v / n
+        if np.all(np.isfinite(u)) and abs(np.linalg.norm(u) - 1.0) < 1e-9:
+            return u
+    if notes is None:
         raise ValueError(f"{what} has zero length")
-    return v / n
+    notes.append(f"{what} has zero length: the default direction (0, 0, 1) is used")
+    return DEFAULT_DIRECTION.copy()
+
+
+def _approx(value: Any, notes: list[str]) -> Any:
+    return wrap(value, bool(notes), "; ".join(notes))
 
 
 def _coordinate_system(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -64,57 +80,70 @@ def position_to_pbrt3(position: Any, ctm: Any = None) -> np.ndarray:
 
 
 @converter("light.pbrt_spot_to_world", inverse="light.spot_to_world_to_pbrt")
-def pbrt_spot_to_world(from_xyz: Any, to_xyz: Any, ctm: Any = None) -> np.ndarray:
+def pbrt_spot_to_world(from_xyz: Any, to_xyz: Any, ctm: Any = None) -> np.ndarray | Approx:
     """pbrt spot from/to/CTM to a 4x4 to_world whose +z is the spot direction: CTM*Translate(from)*Inverse(dirToZ) (pbrt-v3 src/lights/spot.cpp).
 
-    Domain: from != to, any affine CTM; from == to has no direction and raises ValueError."""
+    Domain: finite from != to, any affine CTM (mirrors, 1e8 translations, 1e-8 scales): exact; round trip of
+    the origin and direction 1e-13 x condition number. from == to has no direction: (0, 0, 1), pbrt's default,
+    reported."""
     f = as_vec3(from_xyz, "from")
     t = as_vec3(to_xyz, "to")
     m = np.eye(4) if ctm is None else as_matrix4(ctm, "light transform")
-    d = _unit(t - f, "spot direction (to - from)")
+    notes: list[str] = []
+    d = _unit(t - f, "spot direction (to - from)", notes)
     du, dv = _coordinate_system(d)
     frame = np.eye(4)  # Inverse(dirToZ): dirToZ is orthonormal, so its transpose
     frame[:3, 0], frame[:3, 1], frame[:3, 2] = du, dv, d
     res = m @ transforms.translate(*f) @ frame
     if not np.all(np.isfinite(res)):
         raise ValueError("spot light transform is not finite")
-    return res
+    return _approx(res, notes)
 
 
 @converter("light.spot_to_world_to_pbrt", inverse="light.pbrt_spot_to_world")
-def spot_to_world_to_pbrt(to_world: Any, to_xyz: Any = None, ctm: Any = None) -> tuple[np.ndarray, np.ndarray]:
+def spot_to_world_to_pbrt(to_world: Any, to_xyz: Any = None, ctm: Any = None) -> tuple[np.ndarray, np.ndarray] | Approx:
     """Spot to_world to pbrt (from, to) = (origin, origin + local +z) in the frame of `ctm` (identity if None) (pbrt-v3 src/lights/spot.cpp); roll about +z is not kept.
 
     `to_xyz` is the slot of the forward converter's `to` argument, which the
-    engine passes again on export; it is not used. Domain: a to_world with a nonzero +z column; a CTM of
-    condition number <= 1e12 (else ValueError, _common.invert4)."""
+    engine passes again on export; it is not used. Domain: a to_world with a nonzero +z column and a CTM of
+    condition number <= 1e12: exact. A singular CTM is clamped to condition 1e12 (_common.invert4_clamped),
+    a zero +z column gets the direction (0, 0, 1); both reported."""
     m = as_matrix4(to_world, "spot to_world")
+    notes: list[str] = []
     if ctm is not None:
-        m = invert4(ctm, "light transform") @ m
+        inv, why = invert4_clamped(ctm, "light transform")
+        notes += [why] if why else []
+        m = inv @ m
     origin = _apply_point(m, np.zeros(3))
-    d = _unit(m[:3, :3] @ np.array([0.0, 0.0, 1.0]), "spot direction")
-    return origin, origin + d
+    d = _unit(m[:3, :3] @ np.array([0.0, 0.0, 1.0]), "spot direction", notes)
+    return _approx((origin, origin + d), notes)
 
 
 @converter("light.pbrt_distant_direction", inverse="light.direction_to_pbrt_distant")
-def pbrt_distant_direction(from_xyz: Any, to_xyz: Any, ctm: Any = None) -> np.ndarray:
+def pbrt_distant_direction(from_xyz: Any, to_xyz: Any, ctm: Any = None) -> np.ndarray | Approx:
     """pbrt distant light from/to/CTM to the world direction the light travels, normalize(CTM * (to - from)) (pbrt-v3 src/lights/distant.cpp, pbrt.md 7.1).
 
-    Domain: CTM * (to - from) nonzero (else ValueError)."""
+    Domain: finite from, to and CTM with CTM * (to - from) nonzero: exact (round trip 1e-9 x condition number).
+    A zero CTM * (to - from) (from == to, or a CTM that flattens it) gets the direction (0, 0, 1), reported."""
     f = as_vec3(from_xyz, "from")
     t = as_vec3(to_xyz, "to")
     m = np.eye(4) if ctm is None else as_matrix4(ctm, "light transform")
-    return _unit(m[:3, :3] @ (t - f), "distant light direction (CTM * (to - from))")
+    notes: list[str] = []
+    return _approx(_unit(m[:3, :3] @ (t - f), "distant light direction (CTM * (to - from))", notes), notes)
 
 
 @converter("light.direction_to_pbrt_distant", inverse="light.pbrt_distant_direction")
-def direction_to_pbrt_distant(direction: Any, to_xyz: Any = None, ctm: Any = None) -> tuple[np.ndarray, np.ndarray]:
+def direction_to_pbrt_distant(direction: Any, to_xyz: Any = None, ctm: Any = None) -> tuple[np.ndarray, np.ndarray] | Approx:
     """Travel direction to pbrt distant (from, to) = ((0,0,0), CTM^-1 direction), CTM identity if None (pbrt-v3 src/lights/distant.cpp).
 
     `to_xyz` is the slot of the forward converter's `to` argument, which the
-    engine passes again on export; it is not used. Domain: a nonzero direction; a CTM of condition number
-    <= 1e12 (else ValueError); round trip to 1e-9 x condition number."""
-    d = _unit(as_vec3(direction, "direction"), "direction")
+    engine passes again on export; it is not used. Domain: a nonzero direction and a CTM of condition number
+    <= 1e12: exact, round trip to 1e-9 x condition number. A zero direction gets (0, 0, 1) and a singular CTM
+    is clamped to condition 1e12 (_common.invert4_clamped), both reported."""
+    notes: list[str] = []
+    d = _unit(as_vec3(direction, "direction"), "direction", notes)
     if ctm is not None:
-        d = _unit(invert4(ctm, "light transform")[:3, :3] @ d, "direction in light space")
-    return np.zeros(3), d
+        inv, why = invert4_clamped(ctm, "light transform")
+        notes += [why] if why else []
+        d = _unit(inv[:3, :3] @ d, "direction in light space", notes)
+    return _approx((np.zeros(3), d), notes)
