@@ -525,8 +525,10 @@ def test_spot_clamps():
     assert spot.pbrt_delta_to_beam(5.0, None, 20.0) == 15.0
     with pytest.raises(ValueError):
         spot.beam_to_pbrt_delta(15.0, None)
-    with pytest.raises(ValueError):
-        spot.pbrt_delta_to_beam(5.0, -1.0)
+    r = spot.pbrt_delta_to_beam(5.0, -1.0)  # a cone outside [0, 180] is clamped (to 0 here), reported
+    assert is_approx(r) and r.value == 0.0 and "coneangle" in r.reason
+    r = spot.mitsuba_default_beam(200.0)
+    assert is_approx(r) and r.value == 135.0
     with pytest.raises(ValueError):
         spot.beam_to_pbrt_delta(5.0, float("nan"))
 

@@ -89,8 +89,9 @@ def _solve_log_roughness(alpha: np.ndarray) -> np.ndarray:
 def alpha_to_pbrt3(alpha: Number, remap: bool | None = True) -> Number | Approx:
     """Alpha to pbrt-v3 roughness: inverse of the RoughnessToAlpha polynomial (pbrt-v3 src/core/microfacet.h) when remapping, else identity.
 
-    Domain (remapping): alpha in [ALPHA_MIN_REMAP ~0.0471, ALPHA_MAX_REMAP ~1.6e8], inverted to 1e-12 relative;
-    below, roughness 1e-3 and above, the largest roughness, both reported. Not remapping: alpha >= 0."""
+    Domain: remapping, alpha in [ALPHA_MIN_REMAP ~0.0471, ALPHA_MAX_REMAP ~1.6e8], inverted to 1e-12 relative;
+    below, roughness 1e-3 and above, the largest roughness, both reported. Not remapping: alpha >= 0 (exact),
+    a negative alpha clamped to 0 and reported."""
     if _is_texture(alpha):
         return alpha if not as_bool(remap, True) else Approx(alpha, _TEXTURE_REMAP)
     a, scalar = as_array(alpha, "alpha")
@@ -108,7 +109,10 @@ def alpha_to_pbrt3(alpha: Number, remap: bool | None = True) -> Number | Approx:
 
 @converter("roughness.pbrt3_remap_ok")
 def pbrt3_remap_ok(alpha_u: Number, alpha_v: Number | None = None) -> bool:
-    """True when every alpha is finite and >= the smallest remapped alpha (~0.0471, pbrt-v3 src/core/microfacet.h), so remaproughness true can be written."""
+    """True when every alpha is finite and >= the smallest remapped alpha (~0.0471, pbrt-v3 src/core/microfacet.h), so remaproughness true can be written.
+
+    Domain: any values (numbers, arrays, textures, None for a missing alpha_v); anything not a finite number
+    gives False (write remaproughness false). Never raises."""
     vals = [alpha_u] if alpha_v is None else [alpha_u, alpha_v]
     for v in vals:
         try:

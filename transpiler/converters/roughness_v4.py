@@ -75,7 +75,10 @@ def alpha_to_pbrt4(alpha: Number, remap: bool | None = True, *_: Any) -> Number 
 @converter("roughness.pbrt4_remap_ok")
 def pbrt4_remap_ok(*alphas: Any) -> bool:
     """The remaproughness flag to write: true unless some roughness slot is a texture (or not a finite number),
-    whose texels could not be squared."""
+    whose texels could not be squared.
+
+    Domain: any values (None slots ignored); a texture, non-number or an alpha whose square overflows gives
+    False. Never raises."""
     present = [a for a in alphas if a is not None]
     for v in present:
         if _is_texture(v):

@@ -8,12 +8,15 @@ from . import Approx, converter
 from ._common import Number, as_array, first_given, out, wrap
 
 
-def _cone(value: Number | None, what: str) -> tuple[np.ndarray, bool]:
+def _cone(value: Number | None, what: str, notes: list[str]) -> tuple[np.ndarray, bool]:
+    """The cone half-angle clamped into [0, 180] degrees (a note in `notes` when it was outside); a
+    missing one raises ValueError."""
     if value is None:
         raise ValueError(f"the spot {what} is needed for this conversion")
     a, scalar = as_array(value, what)
     if np.any(a < 0) or np.any(a > 180):
-        raise ValueError(f"{what} must lie in [0, 180] degrees, got {value!r}")
+        notes.append(f"{what} {value!r} outside [0, 180] degrees clamped into it")
+        a = np.clip(a, 0.0, 180.0)
     return a, scalar
 
 
@@ -21,14 +24,17 @@ def _cone(value: Number | None, what: str) -> tuple[np.ndarray, bool]:
 def pbrt_delta_to_beam(conedelta: Number, coneangle: Number | None, *more: Number | None) -> Number | Approx:
     """pbrt conedeltaangle to beam_width = coneangle - conedelta, clamped to [0, coneangle] (pbrt-v3 src/lights/spot.cpp, pbrt.md 7.1).
 
-    Domain: coneangle in [0, 180] (0 and 180 included; outside raises ValueError), conedelta in [0, coneangle];
-    a conedelta outside is clamped and reported."""
+    Domain: coneangle in [0, 180] (0 and 180 included), conedelta in [0, coneangle]: exact, round trip
+    1e-12 absolute. A coneangle outside [0, 180] and a conedelta outside [0, coneangle] are clamped into them
+    and reported; a missing coneangle raises ValueError."""
+    notes: list[str] = []
     d, s1 = as_array(conedelta, "conedeltaangle")
-    c, s2 = _cone(first_given(coneangle, *more), "coneangle")
+    c, s2 = _cone(first_given(coneangle, *more), "coneangle", notes)
     beam = c - d
-    clamped = bool(np.any((beam < 0) | (beam > c)))
+    if np.any((beam < 0) | (beam > c)):
+        notes.append("conedeltaangle outside [0, coneangle]; beam width clamped")
     beam = np.clip(beam, 0.0, c)
-    return wrap(out(beam, s1 and s2), clamped, "conedeltaangle outside [0, coneangle]; beam width clamped")
+    return wrap(out(beam, s1 and s2), bool(notes), "; ".join(notes))
 
 
 @converter("spot.beam_to_pbrt_delta", inverse="spot.pbrt_delta_to_beam")
@@ -37,17 +43,23 @@ def beam_to_pbrt_delta(beam_width: Number, cutoff: Number | None, *more: Number 
 
     On export the engine passes the rule's native `args` (coneangle, possibly
     not written yet: None) before its `export_args` (cutoff); the first value
-    given is the cone angle. Domain: cutoff in [0, 180], beam_width in [0, cutoff] (outside, clamped and reported)."""
+    given is the cone angle. Domain: cutoff in [0, 180], beam_width in [0, cutoff]: exact, round trip 1e-12
+    absolute; outside, clamped into them and reported."""
+    notes: list[str] = []
     b, s1 = as_array(beam_width, "beam_width")
-    c, s2 = _cone(first_given(cutoff, *more), "cutoff")
+    c, s2 = _cone(first_given(cutoff, *more), "cutoff", notes)
     delta = c - b
-    clamped = bool(np.any((delta < 0) | (delta > c)))
+    if np.any((delta < 0) | (delta > c)):
+        notes.append("beam width outside [0, cutoff]; conedeltaangle clamped")
     delta = np.clip(delta, 0.0, c)
-    return wrap(out(delta, s1 and s2), clamped, "beam width outside [0, cutoff]; conedeltaangle clamped")
+    return wrap(out(delta, s1 and s2), bool(notes), "; ".join(notes))
 
 
 @converter("spot.mitsuba_default_beam")
-def mitsuba_default_beam(cutoff: Number) -> Number:
-    """Mitsuba's default spot beamWidth/beam_width = 0.75 * cutoff angle (mitsuba.md 6)."""
-    c, scalar = _cone(cutoff, "cutoff")
-    return out(0.75 * c, scalar)
+def mitsuba_default_beam(cutoff: Number) -> Number | Approx:
+    """Mitsuba's default spot beamWidth/beam_width = 0.75 * cutoff angle (mitsuba.md 6).
+
+    Domain: cutoff in [0, 180] degrees (exact); outside, clamped into it and reported."""
+    notes: list[str] = []
+    c, scalar = _cone(cutoff, "cutoff", notes)
+    return wrap(out(0.75 * c, scalar), bool(notes), "; ".join(notes))
