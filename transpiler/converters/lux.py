@@ -17,7 +17,8 @@ import numpy as np
 
 from .. import meshes, transforms
 from . import Approx, converter
-from .camera import fov_from_x as _cam_fov_from_x, fov_to_x as _cam_fov_to_x
+from .camera import FOV_MAX_DEG, FOV_MIN_DEG, _size as _cam_size, fov_from_x as _cam_fov_from_x, fov_to_x as _cam_fov_to_x
+from ._common import as_array as _as_array, as_matrix4, as_vec3, condition_clamped, invert4_clamped
 from .color import rgb_luminance
 
 # Lux 1.x area light defaults (lux.md 3; lights/area.cpp): 100 W at 17 lm/W.
@@ -273,8 +274,15 @@ def ungain(value: Any, g: Any = 1.0) -> Any:
 @converter("lux.fov_to_x", inverse="lux.x_to_fov")
 def fov_to_x(fov: Any, screenwindow: Any = None, width: Any = None, height: Any = None) -> Any:
     """Lux perspective fov -> canonical fov spanning image x. The screen extent +-1 maps to tan(fov/2), so
-    tan(fx/2) = tan(fov/2) * (sw[1] - sw[0]) / 2; the default window puts +-1 on the shorter side, as pbrt
-    (lux.md 1.3; Lux cameras/perspective.cpp, core/camera.cpp)."""
+    tan(fx/2) = tan(fov/2) * |sw[1] - sw[0]| / 2; the default window puts +-1 on the shorter side, as pbrt
+    (lux.md 1.3; Lux cameras/perspective.cpp, core/camera.cpp).
+
+    Domain: fov in [1e-9, 179.999] degrees, any 4-number screen window, image sizes > 0; exact for the default or
+    a centred window of the image's aspect (round trip with x_to_fov 1e-9 relative). Outside: fov and the result
+    clamped into [1e-9, 179.999]; an inverted window (x1 < x0 or y1 < y0), which Lux renders mirrored (core/
+    camera.cpp RasterToScreen scales by x1 - x0, y0 - y1), keeps its fov, not the mirror; a window of zero extent
+    gives the smallest fov; an off-centre or other-aspect window is kept only as its x extent; all reported. A
+    screenwindow of other than 4 numbers, or a size <= 0, raises ValueError."""
     w = 1280 if width is None else width
     h = 720 if height is None else height
     if screenwindow is None:
@@ -282,18 +290,35 @@ def fov_to_x(fov: Any, screenwindow: Any = None, width: Any = None, height: Any 
     sw = np.asarray(screenwindow, dtype=np.float64).reshape(-1)
     if sw.size != 4:
         raise ValueError(f"screenwindow takes 4 numbers, got {sw.size}")
-    half_x, half_y = (sw[1] - sw[0]) / 2.0, (sw[3] - sw[2]) / 2.0
-    if half_x <= 0 or half_y <= 0:
-        raise ValueError("screenwindow must have positive extent")
-    res = float(np.degrees(2 * np.arctan(np.tan(np.radians(float(fov)) / 2) * half_x)))
+    if not np.all(np.isfinite(sw)):
+        raise ValueError(f"screenwindow must be finite, got {list(sw)}")
+    wf, hf = (float(x) for x in _cam_size(w, h))
     notes = []
-    if abs(sw[0] + sw[1]) > 1e-9 or abs(sw[2] + sw[3]) > 1e-9:
+    f = float(_as_array(fov, "fov")[0])
+    if not FOV_MIN_DEG <= f <= FOV_MAX_DEG:
+        notes.append(f"field of view {f:g} clamped into [{FOV_MIN_DEG:g}, {FOV_MAX_DEG}] degrees")
+        f = min(max(f, FOV_MIN_DEG), FOV_MAX_DEG)
+    dx, dy = float(sw[1] - sw[0]), float(sw[3] - sw[2])
+    if dx < 0 or dy < 0:
+        what = " and ".join(x for x, d in (("left-right (x1 < x0)", dx), ("upside down (y1 < y0)", dy)) if d < 0)
+        notes.append(f"an inverted screen window renders Lux's image mirrored {what} (core/camera.cpp "
+                     "RasterToScreen); the field of view of its extent is kept, the mirror is not")
+    half_x, half_y = abs(dx) / 2.0, abs(dy) / 2.0
+    if half_x == 0:
+        notes.append(f"a screen window of zero width (Lux sends every pixel column along one ray) gives the smallest "
+                     f"field of view, {FOV_MIN_DEG:g} degrees")
+    if half_y == 0:
+        notes.append("a screen window of zero height (Lux sends every pixel row along one ray): its aspect is not kept")
+    with np.errstate(under="ignore"):
+        res = float(np.degrees(2 * np.arctan(np.tan(np.radians(f) / 2) * half_x)))
+    if abs(sw[0] + sw[1]) > 1e-9 * max(abs(dx), 1.0) or abs(sw[2] + sw[3]) > 1e-9 * max(abs(dy), 1.0):
         notes.append("an off-centre screen window (lens shift) is not kept")
-    if abs(half_x / half_y - float(w) / float(h)) > 1e-6 * (float(w) / float(h)):
+    if half_x and half_y and abs(half_x * hf - half_y * wf) > 1e-6 * half_y * wf:
         notes.append("the screen window's aspect differs from the image's (non-square pixels)")
-    if res >= 179.999:
-        res = 179.999
-        notes.append("field of view clamped to 179.999")
+    if not FOV_MIN_DEG <= res <= FOV_MAX_DEG:
+        if half_x:
+            notes.append(f"the x field of view {res:.6g} clamped into [{FOV_MIN_DEG:g}, {FOV_MAX_DEG}] degrees")
+        res = min(max(res, FOV_MIN_DEG), FOV_MAX_DEG)
     return Approx(res, "; ".join(notes)) if notes else res
 
 
@@ -443,19 +468,26 @@ def gain_to_scale(g: Any, gamma: Any = 1.0) -> Any:
 
 @converter("lux.scale_to_gain", inverse="lux.gain_to_scale")
 def scale_to_gain(scale: Any, gamma: Any = 1.0) -> Any:
-    """Canonical scale -> Lux gain = scale^(1/gamma). Domain: scale >= 0, gamma > 0 (a gamma of 0 or less is
-    written as 1, reported); a negative scale raises (no gain gives it)."""
+    """Canonical scale -> Lux gain = scale^(1/gamma).
+
+    Domain: scale >= 0, gamma > 0: exact (round trip with gain_to_scale 1e-9 relative for gamma >= 0.05,
+    tests/test_properties.py). A negative scale, which no gain gives (Lux computes (gain * texel)^gamma), is
+    clamped to 0 (gain 0: black); a gamma of 0 or less has no inverse and the scale is written as the gain (for
+    gamma 1); a gain above 1e300 is clamped to 1e300; all reported."""
     gm = _num(gamma, 1.0)
     s = _num(scale, 1.0)
+    neg = None
     if s < 0:
-        raise ValueError("a negative image scale has no Lux gain")
+        s, neg = 0.0, f"a negative image scale ({s:g}) has no Lux gain ((gain x texel)^gamma is never negative); gain 0"
     if not gm > 0:
-        return Approx(s, f"an image gamma of {gm:g} has no inverse; the gain is written for gamma 1")
+        why = f"an image gamma of {gm:g} has no inverse; the gain is written for gamma 1"
+        return Approx(s, f"{neg}; {why}" if neg else why)
     with np.errstate(over="ignore"):
         g = float(np.float64(s) ** (1.0 / gm))
     if not math.isfinite(g):
-        return Approx(1.0e300, "the Lux gain scale^(1/gamma) overflows; clamped to 1e300")
-    return g
+        why = "the Lux gain scale^(1/gamma) overflows; clamped to 1e300"
+        return Approx(1.0e300, f"{neg}; {why}" if neg else why)
+    return Approx(g, neg) if neg else g
 
 
 _FILTERS = {"bilinear": "bilinear", "mipmap_trilinear": "trilinear", "mipmap_ewa": "ewa", "nearest": "nearest"}
@@ -561,33 +593,69 @@ def world_to_sky(to_world: Any) -> np.ndarray:
     return np.asarray(to_world, dtype=np.float64) @ transforms.rotate(-90.0, (1.0, 0.0, 0.0))
 
 
+# Lux 1.x sky and sky2 default sundir (lights/sky.cpp, sky2.cpp CreateLight: FindOneVector("sundir",
+# Vector(0,0,1))); the sun light's own default is (0, 0, -1) (lights/sun.cpp), which the rule table gives as
+# its default. A zero sundir has no direction: Lux normalises it to NaN (sun.cpp Normalize(LightToWorld *
+# lightDir); sky.cpp discards Normalize's result and keeps the zero vector), so the sky's default stands in.
+SUNDIR_DEFAULT = (0.0, 0.0, 1.0)
+_ZERO_SUNDIR = ("a zero sundir has no direction (Lux makes it NaN: lights/sun.cpp, sky.cpp); Lux's sky default "
+                "sundir (0, 0, 1) instead")
+
+
+def _unit(v: np.ndarray) -> np.ndarray | None:
+    """v / |v| computed without overflow or underflow; None for a zero vector."""
+    big = float(np.max(np.abs(v)))
+    if not big > 0:
+        return None
+    w = v / big
+    return w / np.linalg.norm(w)
+
+
 @converter("lux.sun_direction", inverse="lux.direction_to_sundir")
-def sun_direction(sundir: Any, ctm: Any = None) -> list:
-    """Lux `sundir` (towards the sun, light space) -> canonical world `sun_direction` = normalize(CTM sundir)."""
-    d = np.asarray(sundir, dtype=np.float64).reshape(3)
-    m = np.eye(4) if ctm is None else np.asarray(ctm, dtype=np.float64)
-    w = m[:3, :3] @ d
-    n = np.linalg.norm(w)
-    if n == 0:
-        raise ValueError("sundir is zero")
-    return [float(x) for x in w / n]
+def sun_direction(sundir: Any, ctm: Any = None) -> list | Approx:
+    """Lux `sundir` (towards the sun, light space) -> canonical world `sun_direction` = normalize(CTM sundir).
+
+    Domain: any finite 3-vector and 4x4 CTM: exact (unit length to 1e-12). A zero sundir is Lux's sky default
+    (0, 0, 1) (reported); a sundir the CTM maps to zero (in a singular CTM's null space) goes through the CTM
+    with its smallest singular values raised to 1e-12 of the largest (_common.condition_clamped), reported.
+    Not 3 numbers, a CTM not 16, or non-finite raises ValueError."""
+    d = as_vec3(sundir, "sundir")
+    m = np.eye(4) if ctm is None else as_matrix4(ctm, "sun light transform")
+    reasons = []
+    if _unit(d) is None:
+        d = np.asarray(SUNDIR_DEFAULT)
+        reasons.append(_ZERO_SUNDIR)
+    lin = m[:3, :3]
+    scale = float(np.max(np.abs(lin)))
+    w = _unit((lin / scale) @ _unit(d)) if scale > 0 else None
+    if w is None:
+        fixed, cond = condition_clamped(lin / scale if scale > 0 else lin)
+        w = _unit(fixed @ _unit(d))
+        reasons.append(f"the sun light transform (condition {cond:.3g}) maps sundir to zero; its smallest singular "
+                       "values were raised to 1e-12 of the largest")
+    res = [float(x) for x in w]
+    return Approx(res, "; ".join(reasons)) if reasons else res
 
 
 @converter("lux.direction_to_sundir", inverse="lux.sun_direction")
-def direction_to_sundir(direction: Any, ctm: Any = None) -> list:
+def direction_to_sundir(direction: Any, ctm: Any = None) -> list | Approx:
     """Canonical world sun direction -> Lux `sundir` in the space of the LightSource's CTM.
 
-    Domain: a nonzero direction and a CTM of condition number <= 1e12; a singular CTM or a zero direction
-    raises a one-line ValueError (np.linalg.solve gave a LinAlgError or a zero sundir)."""
-    from ._common import invert4
-
-    d = np.asarray(direction, dtype=np.float64).reshape(3)
+    Domain: any finite 3-vector and 4x4 CTM; exact (unit length) for a CTM of condition number <= 1e12. A singular
+    or ill-conditioned CTM is inverted through _common.invert4_clamped, a zero direction is written as Lux's sky
+    default sundir (0, 0, 1), both reported; not 3 numbers or a CTM not 16 raises ValueError. Round trip with
+    sun_direction: 1e-9 x condition number (tests/test_properties_frames.py)."""
+    d = as_vec3(direction, "sun direction")
+    if _unit(d) is None:
+        return Approx(list(SUNDIR_DEFAULT), _ZERO_SUNDIR)
+    why = None
     if ctm is not None:
-        d = invert4(ctm, "sun light transform")[:3, :3] @ d
-    n = float(np.linalg.norm(d))
-    if not n > 0 or not math.isfinite(n):
-        raise ValueError("the sun direction has zero length")
-    return [float(x) for x in d / n]
+        inv, why = invert4_clamped(ctm, "sun light transform")
+        lin = inv[:3, :3]
+        d = (lin / float(np.max(np.abs(lin)))) @ _unit(d)
+    u = _unit(d)  # an invertible linear part maps a nonzero vector to a nonzero one
+    res = [float(x) for x in u]
+    return Approx(res, why) if why else res
 
 
 @converter("lux.exr_to_format", inverse="lux.format_to_exr")

@@ -78,9 +78,15 @@ def _rgb_of(p: Param | None, default: float) -> tuple[list[float] | None, str | 
     """A colour parameter of a fresnel texture as 3 numbers; a texture reference is not evaluated."""
     if p is None:
         return [default] * 3, None
-    if p.type in ("texture", "node", "ref") or isinstance(p.value, str):
+    v = p.value
+    if isinstance(v, dict) and "rgb" in v:  # the colour node the exporters write ({"rgb": [r, g, b]})
+        v = v["rgb"]
+    if p.type in ("texture", "node", "ref") or isinstance(v, (str, dict)):
         return None, f"its colour is a texture ({p.value}), which is not evaluated"
-    a = np.asarray(p.value, dtype=np.float64).reshape(-1)
+    try:
+        a = np.asarray(v, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise ValueError(f"a fresnel texture colour must be numbers, got {p.value!r}") from None
     if a.size == 1:
         a = np.repeat(a, 3)
     if a.size != 3 or not np.all(np.isfinite(a)):
@@ -181,6 +187,19 @@ def _with_reason(result: Any, reason: str) -> Approx:
     return Approx(value, f"{why}; {reason}" if why else reason)
 
 
+_NEG_ETA = "a negative eta (no refractive index is) clamped to 0, a perfect mirror at normal incidence"
+
+
+def _eta_clamped(eta: Any) -> tuple[Any, bool]:
+    """eta (a number or a list) with negative components raised to 0, and whether any was."""
+    if isinstance(eta, (list, tuple, np.ndarray)):
+        a = np.asarray(eta, dtype=np.float64)
+        return [float(x) for x in np.maximum(a, 0.0)], bool(np.any(a < 0))
+    if not math.isfinite(float(eta)):
+        raise ValueError(f"a fresnel IOR must be finite, got {eta!r}")
+    return max(float(eta), 0.0), float(eta) < 0
+
+
 def _color_nk(p: Param | None) -> Any:
     rgb, why = _rgb_of(p, 0.5)
     if rgb is None:
@@ -203,6 +222,10 @@ def _dielectric(eta: float) -> tuple[dict, dict]:
     return {"rgb": [eta] * 3}, {"rgb": [0.0] * 3}
 
 
+def _is_constant(fresnel: Any) -> bool:
+    return isinstance(fresnel, Node) and fresnel.type == "constant"
+
+
 def _texture_type(fresnel: Any) -> str:
     if not isinstance(fresnel, Node):
         raise ValueError(f"metal2 fresnel names no fresnel texture: {fresnel!r}")
@@ -213,7 +236,8 @@ def _texture_type(fresnel: Any) -> str:
 def luxcore_nk(fresnel: Any) -> Any:
     """LuxCore metal2 `fresnel` (the fresnel texture's definition) -> (eta, k) (module docstring)."""
     if _is_number(fresnel):
-        return _dielectric(float(fresnel))
+        eta, neg = _eta_clamped(fresnel)
+        return Approx(_dielectric(eta), _NEG_ETA) if neg else _dielectric(eta)
     t = _texture_type(fresnel)
     if t == "fresnelcolor":
         return _color_nk(_value(fresnel, "kr"))
@@ -222,7 +246,8 @@ def luxcore_nk(fresnel: Any) -> Any:
         k, kwhy = _rgb_of(_value(fresnel, "k"), 1.0)
         if nwhy or kwhy:
             raise ValueError("fresnelconst n and k are colours, not textures (parsetextures.cpp GetColor)")
-        return {"rgb": n}, {"rgb": k}
+        n, neg = _eta_clamped(n)
+        return Approx(({"rgb": n}, {"rgb": k}), _NEG_ETA) if neg else ({"rgb": n}, {"rgb": k})
     if t == "fresnelpreset":
         # LuxCore renders in RGB: it reduces its SOPRA table to RGB n, k with its own colour system
         # (fresnelpreset.cpp); those values, as pyluxcore prints them (lux.md 7), are what it renders.
@@ -243,14 +268,17 @@ def luxcore_nk(fresnel: Any) -> Any:
 @converter("fresnel.lux_nk", inverse="fresnel.nk_to_lux")
 def lux_nk(fresnel: Any) -> Any:
     """Lux 1.x metal2 `fresnel` (a fresnel texture's definition or a number, default 5) -> (eta, k)."""
-    if _is_number(fresnel):
-        return _dielectric(float(fresnel))
+    if _is_number(fresnel) or _is_constant(fresnel):
+        if _is_number(fresnel):
+            v = float(fresnel)
+        else:
+            p = _value(fresnel, "value")
+            v = float(np.asarray(p.value, dtype=np.float64).reshape(-1)[0]) if p is not None else 1.0
+        eta, neg = _eta_clamped(v)
+        return Approx(_dielectric(eta), _NEG_ETA) if neg else _dielectric(eta)
     t = _texture_type(fresnel)
     if t == "fresnelcolor":
         return _color_nk(_value(fresnel, "Kr"))
-    if t == "constant":
-        p = _value(fresnel, "value")
-        return _dielectric(float(np.asarray(p.value, dtype=np.float64).reshape(-1)[0]) if p is not None else 1.0)
     if t == "preset":
         p = _value(fresnel, "name", "filename")
         return _preset(p.value if p is not None else "", True)
@@ -299,6 +327,10 @@ def nk_to_luxcore(eta: Any, k: Any = None, *_: Any) -> Any:
     kk, kwhy = _reduced(k if k is not None else 0.0, 1)
     if n is None or kk is None:
         raise ValueError("a textured eta or k has no fresnelconst")
+    if not (np.all(np.isfinite(n)) and np.all(np.isfinite(kk))):
+        raise ValueError(f"a conductor's eta and k must be finite, got {list(n)} and {list(kk)}")
+    if np.any(n < 0):
+        n, nwhy = np.maximum(n, 0.0), "; ".join(w for w in (nwhy, _NEG_ETA) if w)
     node = Node("texture", "fresnelconst", {"n": Param("spectrum", {"rgb": [float(x) for x in n]}),
                                             "k": Param("spectrum", {"rgb": [float(x) for x in kk]})})
     why = "; ".join(w for w in (nwhy, kwhy) if w)
@@ -331,7 +363,11 @@ def nk_to_lux(eta: Any, k: Any = None, *_: Any) -> Any:
     kk, kwhy = _reduced(k if k is not None else 0.0, 1)
     if n is None or kk is None:
         raise ValueError("a textured eta or k has no Lux fresnel texture")
-    if np.all(kk == 0) and np.ptp(n) < 1e-12:
+    if not (np.all(np.isfinite(n)) and np.all(np.isfinite(kk))):
+        raise ValueError(f"a conductor's eta and k must be finite, got {list(n)} and {list(kk)}")
+    if np.any(n < 0):
+        n, nwhy = np.maximum(n, 0.0), "; ".join(w for w in (nwhy, _NEG_ETA) if w)
+    if np.all(kk == 0) and np.ptp(n) < 1e-12 and n[0] > 0 and not nwhy:
         # k = 0 with one IOR: Lux's constant fresnel texture is that dielectric Fresnel (textures/constant.h)
         return Node("texture", "constant", {"value": Param("float", float(n[0]))}, extra={"datatype": "fresnel"})
     f0 = normal_reflectance(n, kk)

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from . import Approx, converter
+from ._common import MAX_CONDITION, _inverse, as_matrix4, invert4_clamped
 
 MAX_BAND = 16  # offsetN/valueN pairs the rule tables list (rules/luxcore.shapes.yaml)
 
@@ -112,25 +113,46 @@ def linear_only_out(interpolation: Any, *_: Any) -> Any:
     return None if s == "linear" else Approx(None, f"Lux 1.x bands interpolate linearly, not {s}")
 
 
+def _invert(m: Any, what: str) -> tuple[np.ndarray, str | None]:
+    """_common.invert4_clamped, with a slack of 1e-3 on MAX_CONDITION: the inverse of a matrix of condition 1e12
+    (which world_to_texture writes without a clamp) computes a condition up to ~cond x eps = 2e-4 relative above
+    1e12, and reading it back must not report a clamp."""
+    a = as_matrix4(m, what)
+    affine = np.array_equal(a[3], [0.0, 0.0, 0.0, 1.0])
+    with np.errstate(all="ignore"):
+        cond = float(np.linalg.cond(a[:3, :3] if affine else a))
+    if np.isfinite(cond) and cond <= MAX_CONDITION * (1 + 1e-3):
+        return _inverse(a, affine, what), None
+    return invert4_clamped(a, what)
+
+
 @converter("luxtex.texture_to_world", inverse="luxtex.world_to_texture")
-def texture_to_world(v: Any) -> np.ndarray:
+def texture_to_world(v: Any) -> np.ndarray | Approx:
     """LuxCore 3D mapping.transformation (16 numbers, column-major, lux.md 6.3) is world to texture space
     (src/slg/textures/mapping/mapping.cpp GlobalMapping3D::Map: worldToLocal * p) -> canonical to_world, its
-    inverse (texture space to world, as pbrt-v4's texture CTM)."""
+    inverse (texture space to world, as pbrt-v4's texture CTM).
+
+    Domain: any 16 finite numbers; exact (an inverse) for condition number <= 1e12 (+0.1% for rounding). A
+    singular or ill-conditioned one is inverted through _common.invert4_clamped (smallest singular values raised
+    to 1e-12 of the largest), reported; not 16 numbers or non-finite raises ValueError. Round trip with
+    world_to_texture: 1e-13 x condition number (tests/test_properties_frames.py)."""
     a = np.asarray(v, dtype=np.float64).reshape(-1)
     if a.size != 16:
         raise ValueError(f"a transformation is 16 numbers, got {a.size}")
-    m = a.reshape(4, 4).T
-    if abs(np.linalg.det(m)) < 1e-300:
-        raise ValueError("a texture mapping transformation that cannot be inverted")
-    return np.linalg.inv(m)
+    inv, why = _invert(a.reshape(4, 4).T, "texture mapping transformation")
+    return Approx(inv, why) if why else inv
 
 
 @converter("luxtex.world_to_texture", inverse="luxtex.texture_to_world")
-def world_to_texture(m: Any, *_: Any) -> list:
-    """Canonical to_world -> LuxCore's 16 column-major numbers of its inverse."""
-    inv = np.linalg.inv(np.asarray(m, dtype=np.float64).reshape(4, 4))
-    return [float(x) for x in inv.T.reshape(-1)]
+def world_to_texture(m: Any, *_: Any) -> list | Approx:
+    """Canonical to_world -> LuxCore's 16 column-major numbers of its inverse.
+
+    Domain: a finite 4x4 matrix; exact for condition number <= 1e12 (+0.1% for rounding), else inverted
+    through _common.invert4_clamped and reported; not 16 values or non-finite raises ValueError. Round trip with
+    texture_to_world: 1e-13 x condition number."""
+    inv, why = _invert(m, "texture to_world")
+    res = [float(x) for x in inv.T.reshape(-1)]
+    return Approx(res, why) if why else res
 
 
 _MAPPINGS = {"uvmapping3d": "uv", "globalmapping3d": "global", "localmapping3d": "local",
