@@ -799,9 +799,12 @@ def test_blackbody_pairs_and_errors():
     assert spectrum.planck_to_pbrt3_blackbody((5000, 1.0))[0] == 5000.0
     with pytest.raises(ValueError):
         spectrum.planck_to_pbrt3_blackbody({"rgb": [1, 1, 1]})
-    for bad in ([0, 1], [-10, 1], [3000], [float("nan"), 1]):
+    for bad in ([3000], [float("nan"), 1]):  # structural: not a (T, s) pair, not a number
         with pytest.raises(ValueError):
             spectrum.pbrt3_blackbody_to_planck(bad)
+    for cold in ([0, 1], [-10, 1]):  # T <= 0 emits nothing: black, reported
+        res = spectrum.pbrt3_blackbody_to_planck(cold)
+        assert is_approx(res) and res.value == {"blackbody": spectrum.T_MIN, "scale": 0.0}
     with pytest.raises(ValueError):
         spectrum.planck(500.0, 0.0)
 

@@ -56,8 +56,8 @@ def test_rgb_lights_are_not_renormalised_and_spectra_are():
     assert f({"spectrum": [[300, 4], [900, 4]]}, 1.0) == {"spectrum": [[300.0, 1.0], [900.0, 1.0]]}
     assert f({"named": "stdillum-D65"}, 2.0) == {"rgb": [2.0, 2.0, 2.0]}  # the sRGB white at luminance 2
     assert isinstance(f({"named": "stdillum-A"}, 1.0), Approx)
-    with pytest.raises(ValueError):
-        f({"spectrum": [[900, 1], [1000, 1]]}, 1.0)  # no luminance at all
+    dark = f({"spectrum": [[900, 1], [1000, 1]]}, 1.0)  # no luminance: pbrt-v4 would divide by 0; black, reported
+    assert isinstance(dark, Approx) and dark.value == {"spectrum": [[900.0, 0.0], [1000.0, 0.0]]}
     with pytest.raises(ValueError):
         f({"rgb": [1, 1, 1]}, {"rgb": [1, 2, 3]})  # a v4 scale is a float
 
@@ -71,8 +71,10 @@ def test_film_iso_and_shutter_interval_give_the_exposure_scale():
     assert back(2.0, 0, 0.5) == 400.0
     assert back(1.0, None, None) == 100.0
     assert isinstance(back(1.0, 0.5, 0.5), Approx)
-    with pytest.raises(ValueError):
-        to(-1, 0, 1)
+    neg = to(-1, 0, 1)  # a negative iso is clamped to 0 (black), reported
+    assert isinstance(neg, Approx) and neg.value == 0.0
+    neg = back(-1.0, 0, 1)
+    assert isinstance(neg, Approx) and neg.value == 0.0
 
 
 def test_point_light_from_is_in_light_space_in_v4():

@@ -29,9 +29,9 @@ from typing import Any
 import numpy as np
 
 from . import Approx, converter
-from ._common import as_array, as_matrix4, as_vec3, invert4
+from ._common import as_array, as_matrix4, as_vec3, invert4_clamped
 from .color import CMF, LAMBDAS
-from .spectrum import _peak, _temperature, planck
+from .spectrum import T_MIN, _join, _peak, clamp_finite, clamp_temperature, planck
 
 _YBAR = CMF[:, 1]
 _Y_SUM = float(_YBAR.sum())
@@ -41,7 +41,9 @@ def luminance_integral(value: dict) -> float:
     """sum over 1 nm steps of ybar(lambda) S(lambda), 360..830 nm, for a canonical blackbody or sampled spectrum
     (pbrt-v4 SpectrumToPhotometric), divided by the same sum for a flat spectrum of 1 (so flat 1 gives 1)."""
     if "blackbody" in value:
-        t, _ = _temperature(value["blackbody"])
+        t, black, _ = clamp_temperature(value["blackbody"])
+        if black:
+            return 0.0
         s = float(value.get("scale", 1.0)) * np.asarray(planck(LAMBDAS, float(t)))
     elif "spectrum" in value:
         pairs = np.asarray(value["spectrum"], dtype=np.float64).reshape(-1, 2)
@@ -49,7 +51,9 @@ def luminance_integral(value: dict) -> float:
         s = np.interp(LAMBDAS, pairs[:, 0], pairs[:, 1], left=0.0, right=0.0)
     else:
         raise ValueError(f"not a blackbody or sampled spectrum: {value!r}")
-    return float((_YBAR * s).sum()) / _Y_SUM
+    with np.errstate(over="ignore", invalid="ignore"):
+        y = float((_YBAR * s).sum()) / _Y_SUM
+    return float(clamp_finite(y, "the luminance")[0])
 
 
 def _scale_number(scale: Any) -> float:
@@ -62,6 +66,47 @@ def _scale_number(scale: Any) -> float:
         return float(r[0])
     a, _ = as_array(scale, "light scale")
     return float(a.reshape(-1)[0])
+
+
+def _clamped_blackbody(v: Any) -> tuple[Any, str | None]:
+    """A canonical blackbody with its temperature clamped into [T_MIN, T_MAX] (T <= 0: scale 0, black), and the
+    reason; any other value unchanged."""
+    if not (isinstance(v, dict) and "blackbody" in v):
+        return v, None
+    t, black, why = clamp_temperature(v["blackbody"])
+    if why is None:
+        return v, None
+    return {"blackbody": t, "scale": 0.0 if black else float(v.get("scale", 1.0))}, why
+
+
+def _finite_emission(v: Any) -> tuple[Any, str | None]:
+    """An emission whose numbers overflowed (a huge scale x power) clamped to the largest finite float."""
+    if isinstance(v, dict):
+        if "rgb" in v:
+            rgb, why = clamp_finite(np.asarray(v["rgb"], dtype=np.float64), "the light's emission")
+            return ({"rgb": [float(x) for x in rgb]}, why) if why else (v, None)
+        if "blackbody" in v:
+            sc, why = clamp_finite(float(v.get("scale", 1.0)), "the light's blackbody scale")
+            return ({"blackbody": v["blackbody"], "scale": float(sc)}, why) if why else (v, None)
+        if "spectrum" in v:
+            pairs, why = clamp_finite(np.asarray(v["spectrum"], dtype=np.float64), "the light's spectrum")
+            return ({"spectrum": np.asarray(pairs).tolist()}, why) if why else (v, None)
+        return v, None
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        x, why = clamp_finite(float(v), "the light's emission")
+        return float(x), why
+    return v, None
+
+
+def _result(v: Any, *reasons: str | None) -> Any:
+    """v with any overflow clamped, as an Approx when there is a reason."""
+    v, over = _finite_emission(v)
+    reason = _join(*reasons, over)
+    return Approx(v, reason) if reason else v
+
+
+_ZERO_Y = ("the light spectrum has zero luminance over 360-830 nm; pbrt-v4 divides its scale by it "
+           "(lights.cpp `scale /= SpectrumToPhotometric`, no guard: an infinite scale, NaN radiance): converted black")
 
 
 def _times(v: Any, s: float) -> Any:
@@ -84,10 +129,12 @@ def pbrt4_normalized(v: Any, scale: Any = None) -> Any:
     sampled spectrum rescaled to luminance `scale` (pbrt-v4 lights.cpp `scale /= SpectrumToPhotometric`, pbrt.md 7.3)."""
     s = _scale_number(scale)
     if isinstance(v, dict) and ("blackbody" in v or "spectrum" in v):
+        v, why = _clamped_blackbody(v)
         y = luminance_integral(v)
-        if y <= 0:
-            raise ValueError("a light spectrum with zero luminance cannot be normalised (pbrt-v4 divides by it)")
-        return _times(v, s / y)
+        if y == 0:
+            return Approx(_times(v, 0.0), _join(why, _ZERO_Y))
+        with np.errstate(over="ignore"):
+            return _result(_times(v, s / y), why)
     if isinstance(v, dict) and v.get("named") == "stdillum-D65":
         # D65 at luminance 1 is rgb (1, 1, 1) in linear sRGB, whose white is D65 (colorspace.cpp sRGB);
         # it is also what a v4 light emits when it is given no spectrum at all.
@@ -103,8 +150,8 @@ def _target(v: Any, scale: Any, target: Any, k_e: float) -> Any:
     if target is None or float(target) <= 0:
         return base
     value, reason = (base.value, base.reason) if isinstance(base, Approx) else (base, None)
-    out = _times(value, float(target) / k_e)
-    return Approx(out, reason) if reason else out
+    with np.errstate(over="ignore"):
+        return _result(_times(value, float(target) / k_e), reason)
 
 
 @converter("emission.pbrt4_point_power", inverse="emission.pbrt4_unnormalized")
@@ -151,17 +198,30 @@ def pbrt4_uniform_illuminance(v: Any, scale: Any = None, illuminance: Any = None
 def pbrt4_unnormalized(v: Any, *_: Any) -> Any:
     """Canonical emission to the pbrt-v4 light spectrum written next to `emission.pbrt4_light_scale`: rgb and numbers
     as they are, a blackbody as `blackbody [T]`, a sampled spectrum as its samples (pbrt.md 7.3)."""
+    if _black_spectrum(v):
+        return Approx({"rgb": [0.0, 0.0, 0.0]}, _BLACK_OUT)
     if isinstance(v, dict) and "blackbody" in v:
-        return {"native": "blackbody", "value": [float(v["blackbody"])]}
+        v, why = _clamped_blackbody(v)
+        out = {"native": "blackbody", "value": [float(v["blackbody"])]}
+        return Approx(out, why) if why else out
     return v
+
+
+_BLACK_OUT = ("a blackbody or sampled spectrum of zero luminance is written as rgb 0 0 0: pbrt-v4 would divide the "
+              "light's scale by its luminance, 0 (lights.cpp SpectrumToPhotometric)")
+
+
+def _black_spectrum(v: Any) -> bool:
+    """A blackbody or sampled spectrum whose luminance is 0 (scale 0, T <= 0, or nothing inside 360-830 nm)."""
+    return isinstance(v, dict) and ("blackbody" in v or "spectrum" in v) and luminance_integral(v) == 0.0
 
 
 @converter("emission.pbrt4_light_scale")
 def pbrt4_light_scale(v: Any) -> float:
     """The pbrt-v4 float light `scale` that reproduces a canonical emission written by `emission.pbrt4_unnormalized`:
     1 for rgb and numbers, the luminance of a blackbody or sampled spectrum (pbrt-v4 lights.cpp, pbrt.md 7.3)."""
-    if isinstance(v, dict) and ("blackbody" in v or "spectrum" in v):
-        return luminance_integral(v)
+    if isinstance(v, dict) and ("blackbody" in v or "spectrum" in v) and not _black_spectrum(v):
+        return luminance_integral(_clamped_blackbody(v)[0])
     return 1.0
 
 
@@ -173,21 +233,25 @@ def pbrt4_blackbody(values: Any) -> dict:
     a = a.reshape(-1)
     if a.size != 1:
         raise ValueError(f"pbrt-v4 blackbody takes one temperature, got {a.size} values")
-    t, _ = _temperature(a[0])
-    return {"blackbody": float(t), "scale": float(1.0 / _peak(t))}
+    t, black, why = clamp_temperature(a[0])
+    res = {"blackbody": float(t), "scale": 0.0 if black else float(1.0 / _peak(np.float64(t)))}
+    return Approx(res, why) if why else res
 
 
 @converter("spectrum.blackbody_to_pbrt4", inverse="spectrum.pbrt4_blackbody")
 def blackbody_to_pbrt4(value: Any) -> list[float] | Approx:
     """Canonical blackbody to pbrt-v4 "blackbody [T]" (peak-normalised); another level cannot be written in the
     value itself (lights write it as their `scale`, emission.pbrt4_light_scale)."""
-    T = float(value["blackbody"])
-    t, _ = _temperature(T)
-    expected = 1.0 / float(_peak(t))
-    s = float(value.get("scale", expected))
+    t, black, why = clamp_temperature(value["blackbody"])
+    expected = 1.0 / float(_peak(np.float64(t)))
+    s = 0.0 if black else float(value.get("scale", expected))
+    if s == 0.0:
+        return Approx([T_MIN], _join(why, f"a black blackbody (scale 0) is written as {T_MIN:g} K, whose "
+                                          "peak-normalised spectrum is 0 over 360-830 nm in pbrt-v4 (Blackbody())"))
     if abs(s - expected) > 1e-9 * expected:
-        return Approx([T], f"pbrt-v4 blackbody values are peak-normalised; the factor {s / expected:.6g} is lost")
-    return [T]
+        return Approx([t], _join(why, f"pbrt-v4 blackbody values are peak-normalised; the factor "
+                                      f"{s / expected:.6g} is lost"))
+    return Approx([t], why) if why else [t]
 
 
 @converter("spectrum.pbrt4_named", inverse="spectrum.named_to_pbrt4")
@@ -219,9 +283,13 @@ def pbrt4_iso_to_scale(iso: Any, shutter_open: Any = None, shutter_close: Any = 
     (src/pbrt/film.cpp PixelSensor::Create imagingRatio; pbrt.md 4.1)."""
     a, _ = as_array(iso, "iso")
     v = float(a.reshape(-1)[0])
+    why = None
     if v < 0:
-        raise ValueError(f"iso must not be negative, got {v!r}")
-    return v / 100.0 * _interval(shutter_open, shutter_close)
+        v, why = 0.0, (f"iso {v:g} < 0 clamped to 0 (a black image; pbrt-v4 would scale the image by the negative "
+                       "imaging ratio iso / 100 x exposure time, film.cpp)")
+    res, over = clamp_finite(v / 100.0 * _interval(shutter_open, shutter_close), "the exposure scale")
+    reason = _join(why, over)
+    return Approx(float(res), reason) if reason else float(res)
 
 
 @converter("film.scale_to_pbrt4_iso", inverse="film.pbrt4_iso_to_scale")
@@ -229,12 +297,17 @@ def scale_to_pbrt4_iso(scale: Any, shutter_open: Any = None, shutter_close: Any 
     """Canonical exposure_scale to pbrt-v4 `iso` = 100 * scale / (shutterclose - shutteropen) (src/pbrt/film.cpp)."""
     a, _ = as_array(scale, "exposure scale")
     s = float(a.reshape(-1)[0])
+    why = None
     if s < 0:
-        raise ValueError(f"exposure scale must not be negative, got {s!r}")
+        s, why = 0.0, f"exposure scale {s:g} < 0 clamped to 0 (iso 0: a black image; pbrt-v4 has no negative exposure)"
     dt = _interval(shutter_open, shutter_close)
     if dt == 0:
-        return Approx(100.0 * s, "the shutter interval is 0, so pbrt-v4 renders black whatever the iso")
-    return 100.0 * s / dt
+        iso, over = clamp_finite(100.0 * s, "the iso")
+        return Approx(float(iso), _join(why, "the shutter interval is 0, so pbrt-v4 renders black whatever the iso",
+                                        over))
+    iso, over = clamp_finite(100.0 * s / dt, "the iso")
+    reason = _join(why, over)
+    return Approx(float(iso), reason) if reason else float(iso)
 # -- light placement, light sampler, bilinear patches -----------------------------
 
 @converter("light.pbrt4_point_position", inverse="light.position_to_pbrt4")
@@ -245,10 +318,10 @@ def pbrt4_point_position(from_xyz: Any, ctm: Any = None) -> np.ndarray:
 
     f = as_vec3(from_xyz, "from")
     m = np.eye(4) if ctm is None else as_matrix4(ctm, "light transform")
-    h = m @ np.append(f, 1.0)
-    if h[3] == 0.0 or not np.all(np.isfinite(h)):
-        raise ValueError("light transform maps the point to infinity")
-    return h[:3] / h[3]
+    with np.errstate(all="ignore"):
+        h = m @ np.append(f, 1.0)
+    p, why = _dehomogenise(h)
+    return Approx(p, why) if why else p
 
 
 @converter("light.position_to_pbrt4", inverse="light.pbrt4_point_position")
@@ -259,8 +332,23 @@ def position_to_pbrt4(position: Any, ctm: Any = None) -> np.ndarray:
     p = as_vec3(position, "position")
     if ctm is None:
         return p.copy()
-    h = invert4(ctm, "light transform") @ np.append(p, 1.0)
-    return h[:3] / h[3]
+    inv, singular = invert4_clamped(ctm, "light transform")
+    with np.errstate(all="ignore"):
+        h = inv @ np.append(p, 1.0)
+    out, why = _dehomogenise(h)
+    reason = _join(singular, why)
+    return Approx(out, reason) if reason else out
+
+
+def _dehomogenise(h: np.ndarray) -> tuple[np.ndarray, str | None]:
+    """The point h[:3] / h[3]; a w of 0 (a projective transform sending the point to infinity) or an overflow gives
+    the coordinates clamped to the largest finite float (0 where undefined), with the reason."""
+    with np.errstate(all="ignore"):
+        p = h[:3] / h[3] if h[3] != 0.0 else h[:3] * np.inf
+    if np.all(np.isfinite(p)):
+        return p, None
+    fixed = np.nan_to_num(p, nan=0.0, posinf=np.finfo(np.float64).max, neginf=-np.finfo(np.float64).max)
+    return fixed, "the light transform maps the point to infinity; its coordinates clamped to the largest finite float"
 
 
 _V4_SAMPLERS = {"bvh": "spatial", "power": "power", "uniform": "uniform", "exhaustive": "exhaustive"}

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from . import Approx, converter, get, unwrap
+from ._common import as_vec3, condition_clamped, invert4_clamped
 
 # src/pbrt/util/spectrum.cpp GetNamedSpectrum (pbrt.md 6).
 V4_GLASSES = ("glass-BK7", "glass-BAF10", "glass-FK51A", "glass-LASF9", "glass-F5", "glass-F10", "glass-F11")
@@ -330,29 +331,75 @@ def wrap_to_pbrt4(v: Any, *_: Any) -> Any:
     return Approx("repeat" if s == "mirror" else "clamp", f"pbrt-v4 has no {s!r} wrap mode")
 
 
+# pbrt-v4's directionmix default `dir` (src/pbrt/textures.cpp DirectionMixTexture::Create), in texture space.
+_DEFAULT_DIR = np.array([0.0, 1.0, 0.0])
+
+
+def _unit(v: np.ndarray) -> np.ndarray | None:
+    """v / |v| computed without overflow or underflow (v first divided by its largest component); None for 0."""
+    m = float(np.abs(v).max())
+    if m == 0.0:
+        return None
+    v = v / m
+    return v / float(np.linalg.norm(v))
+
+
+def _linear(ctm: Any) -> np.ndarray:
+    """The 3x3 linear part of a CTM, divided by its largest entry (the direction it maps to does not change)."""
+    a = np.asarray(ctm, dtype=np.float64)
+    if a.size not in (9, 16) or not np.all(np.isfinite(a)):
+        raise ValueError(f"a texture CTM must be 16 (or 9) finite numbers, got {ctm!r}")
+    n = 4 if a.size == 16 else 3
+    lin = a.reshape(n, n)[:3, :3]
+    m = float(np.abs(lin).max())
+    return lin / m if m > 0 else lin
+
+
 @converter("texture.pbrt4_dir_to_world", inverse="texture.world_dir_to_pbrt4")
-def pbrt4_dir_to_world(d: Any, ctm: Any = None, *_: Any) -> list:
+def pbrt4_dir_to_world(d: Any, ctm: Any = None, *_: Any) -> list | Approx:
     """pbrt-v4 directionmix `dir` in texture space -> a unit world direction: normalize(CTM d)
-    (src/pbrt/textures.cpp DirectionMixTexture Create applies renderFromTexture)."""
-    v = np.asarray(d, dtype=np.float64).reshape(3)
-    if ctm is not None:
-        v = np.asarray(ctm, dtype=np.float64)[:3, :3] @ v
-    n = float(np.linalg.norm(v))
-    if not math.isfinite(n) or n == 0:
-        raise ValueError(f"directionmix dir must be a non-zero vector, got {d!r}")
-    return [float(x) for x in v / n]
+    (src/pbrt/textures.cpp DirectionMixTexture Create applies renderFromTexture).
+
+    Domain: any finite non-zero 3-vector and CTM (16 numbers, default identity): exact to round-off (a unit vector,
+    1e-12). A zero `dir` (pbrt-v4 would normalise it to NaN) becomes pbrt-v4's default (0, 1, 0); a singular CTM that
+    maps dir to 0 has its smallest singular values raised to 1e-12 of the largest (_common.condition_clamped): both
+    Approx. A wrong count of values raises ValueError."""
+    v = as_vec3(d, "directionmix dir")
+    why = None
+    if _unit(v) is None:
+        v, why = _DEFAULT_DIR.copy(), "a zero directionmix dir became pbrt-v4's default (0, 1, 0)"
+    if ctm is None:
+        return Approx([float(x) for x in _unit(v)], why) if why else [float(x) for x in _unit(v)]
+    lin = _linear(ctm)
+    w = _unit(lin @ _unit(v))
+    if w is None:
+        fixed, cond = condition_clamped(lin)
+        w = _unit(fixed @ _unit(v))
+        why = "; ".join(r for r in (why, f"the texture CTM (condition {cond:.3g}) maps dir to 0; its smallest singular "
+                                         "values were raised to 1e-12 of the largest") if r)
+    out = [float(x) for x in w]
+    return Approx(out, why) if why else out
 
 
 @converter("texture.world_dir_to_pbrt4", inverse="texture.pbrt4_dir_to_world")
-def world_dir_to_pbrt4(d: Any, ctm: Any = None, *_: Any) -> list:
-    """A canonical world direction as pbrt-v4's `dir` under the texture's CTM (identity when none is written)."""
-    v = np.asarray(d, dtype=np.float64).reshape(3)
-    if ctm is not None:
-        v = np.linalg.solve(np.asarray(ctm, dtype=np.float64)[:3, :3], v)
-    n = float(np.linalg.norm(v))
-    if not math.isfinite(n) or n == 0:
-        raise ValueError(f"direction must be a non-zero vector, got {d!r}")
-    return [float(x) for x in v / n]
+def world_dir_to_pbrt4(d: Any, ctm: Any = None, *_: Any) -> list | Approx:
+    """A canonical world direction as pbrt-v4's `dir` under the texture's CTM (identity when none is written):
+    normalize(CTM^-1 d).
+
+    Domain: any finite non-zero 3-vector and CTM: round trip through texture.pbrt4_dir_to_world 1e-9 x the CTM's
+    condition number. A singular CTM is inverted through _common.invert4_clamped (its smallest singular values raised
+    to 1e-12 of the largest), a zero direction becomes pbrt-v4's default dir (0, 1, 0): both Approx. A wrong count of
+    values raises ValueError."""
+    v = as_vec3(d, "direction")
+    if _unit(v) is None:
+        return Approx([0.0, 1.0, 0.0], "a zero direction became pbrt-v4's default directionmix dir (0, 1, 0)")
+    if ctm is None:
+        return [float(x) for x in _unit(v)]
+    m = np.eye(4)
+    m[:3, :3] = _linear(ctm)
+    inv, why = invert4_clamped(m, "texture CTM")
+    out = [float(x) for x in _unit(inv[:3, :3] @ _unit(v))]
+    return Approx(out, why) if why else out
 
 
 @converter("value.pbrt4_eta", inverse="value.eta_to_pbrt4")
@@ -363,18 +410,28 @@ def pbrt4_eta(v: Any, *_: Any) -> Any:
     if name in GLASS_ND:
         return Approx(GLASS_ND[name], f"the dispersion of {name} is not kept here; n_d {GLASS_ND[name]} used")
     if isinstance(v, (int, float)) and not isinstance(v, bool):
-        if not math.isfinite(float(v)) or float(v) <= 0:
-            raise ValueError(f"IOR must be a positive number, got {v!r}")
+        if not math.isfinite(float(v)):
+            raise ValueError(f"IOR must be a finite number, got {v!r}")
+        if float(v) <= 0:
+            return Approx(1.0, _ior_reason(float(v)))
         return float(v)
     if isinstance(v, dict) and "spectrum" in v:
         pairs = np.asarray(v["spectrum"], dtype=np.float64).reshape(-1, 2)
         n = float(np.interp(587.6, pairs[:, 0], pairs[:, 1]))
-        if not math.isfinite(n) or n <= 0:
-            raise ValueError(f"IOR spectrum must be positive, got {v!r}")
-        return Approx(n, f"a sampled IOR spectrum became its value at 587.6 nm ({n:.6g}); the dispersion is not kept")
+        if not math.isfinite(n):
+            raise ValueError(f"IOR spectrum must be finite, got {v!r}")
+        why = f"a sampled IOR spectrum became its value at 587.6 nm ({n:.6g}); the dispersion is not kept"
+        if n <= 0:
+            return Approx(1.0, f"{why}; {_ior_reason(n)}")
+        return Approx(n, why)
     if isinstance(v, dict) and "spectrum_file" in v:
         return Approx(1.5, f"an IOR spectrum file ({v['spectrum_file']}) is not read; IOR 1.5 used")
     raise ValueError(f"pbrt-v4 IOR must be a number, a named glass or a spectrum, got {v!r}")
+
+
+def _ior_reason(n: float) -> str:
+    return (f"IOR {n:g} <= 0 clamped to 1 (no interface): pbrt-v4 replaces an eta of 0 by 1 (materials.h "
+            "CoatedDiffuse/CoatedConductor/Dielectric `if (eta == 0) eta = 1`)")
 
 
 @converter("value.eta_to_pbrt4", inverse="value.pbrt4_eta")
@@ -386,7 +443,12 @@ def eta_to_pbrt4(int_ior: Any, ext_ior: Any = None, *_: Any) -> Any:
         if name in GLASS_ND:
             return {"named": name}
         raise ValueError(f"pbrt-v4 IOR must be a number or a named glass, got {int_ior!r}")
-    return float(int_ior) / ext
+    eta = float(int_ior) / ext
+    if not math.isfinite(eta):
+        raise ValueError(f"IOR must be a finite number, got {int_ior!r}")
+    if eta <= 0:
+        return Approx(1.0, _ior_reason(eta))
+    return eta
 
 
 # -- albedos -------------------------------------------------------------------------------------------------

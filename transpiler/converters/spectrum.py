@@ -51,6 +51,45 @@ def _temperature(T: Any) -> tuple[np.ndarray, bool]:
     return t, scalar
 
 
+_FLOAT_MAX = float(np.finfo(np.float64).max)
+
+
+def clamp_temperature(T: Any) -> tuple[float, bool, str | None]:
+    """One blackbody temperature as the converters take it: (t, black, reason). Inside [T_MIN, T_MAX]: (T, False,
+    None). T <= 0: (T_MIN, True, reason): the emission is black (pbrt-v3 and pbrt-v4 Blackbody() return 0 for
+    T <= 0, src/core/spectrum.cpp and src/pbrt/util/spectrum.h, and their peak-normalised blackbodies then divide 0
+    by a peak of 0), so callers write scale 0. 0 < T < T_MIN and T > T_MAX: clamped to the nearest end. A
+    non-number or more than one value raises ValueError."""
+    a, _ = as_array(T, "blackbody temperature")
+    if a.size != 1:
+        raise ValueError(f"a blackbody takes one temperature, got {a.size} values")
+    t = float(a.reshape(-1)[0])
+    if t <= 0:
+        return T_MIN, True, (f"blackbody temperature {t:g} K <= 0 emits nothing (pbrt's Blackbody() is 0 for T <= 0 "
+                             f"and its peak-normalised form 0/0): converted black, scale 0 at {T_MIN:g} K")
+    if t < T_MIN:
+        return T_MIN, False, f"blackbody temperature {t:g} K raised to {T_MIN:g} K, the lowest converted"
+    if t > T_MAX:
+        return T_MAX, False, f"blackbody temperature {t:g} K lowered to {T_MAX:g} K, the highest converted"
+    return t, False, None
+
+
+def clamp_finite(x: Any, what: str) -> tuple[Any, str | None]:
+    """x (a number or array) with +-inf clamped to +-the largest finite float64 (NaN to 0), and the reason (None when
+    nothing was clamped): the clamp of a product that overflowed."""
+    a = np.asarray(x, dtype=np.float64)
+    if np.all(np.isfinite(a)):
+        return x, None
+    fixed = np.nan_to_num(a, nan=0.0, posinf=_FLOAT_MAX, neginf=-_FLOAT_MAX)
+    reason = f"{what} overflows float64; clamped to the largest finite value ({_FLOAT_MAX:.6g})"
+    return (float(fixed) if fixed.ndim == 0 else fixed), reason
+
+
+def _join(*reasons: str | None) -> str | None:
+    kept = [r for r in reasons if r]
+    return "; ".join(kept) if kept else None
+
+
 def planck(lambda_nm: Any, T: Any) -> Number:
     """Planck spectral radiance B(lambda, T) in W m^-2 sr^-1 nm^-1: 2hc^2/lambda^5/(exp(hc/(lambda k T)) - 1) * 1e-9 (mitsuba.md 10).
 
@@ -84,16 +123,24 @@ def _pairs(values: Any) -> np.ndarray:
 
 @converter("spectrum.pbrt3_blackbody_to_planck", inverse="spectrum.planck_to_pbrt3_blackbody")
 def pbrt3_blackbody_to_planck(values: Any) -> dict | Approx:
-    """pbrt-v3 "blackbody [T s]" (Planck normalised to 1 at Wien's peak, times s) to canonical {"blackbody": T, "scale": s / B_nm(lambda_max, T)} (pbrt.md 1.2, pbrt-v3 src/core/spectrum.cpp BlackbodyNormalized)."""
+    """pbrt-v3 "blackbody [T s]" (Planck normalised to 1 at Wien's peak, times s) to canonical {"blackbody": T, "scale": s / B_nm(lambda_max, T)} (pbrt.md 1.2, pbrt-v3 src/core/spectrum.cpp BlackbodyNormalized).
+
+    Domain: T in [T_MIN, T_MAX] = [1, 1e7] K, any finite s: exact (round trip 1e-12 relative, 100 K..1e5 K). T <= 0
+    becomes black ({"blackbody": 1, "scale": 0}), other T outside the range are clamped to it, a scale that overflows
+    is clamped to the largest finite float, more than one pair keeps the first: each Approx. Values that are not
+    numbers or not (T, s) pairs raise ValueError."""
     p = _pairs(values)
-    t, _ = _temperature(p[:, 0])
-    scale = p[:, 1] / _peak(t)
-    if not np.all(np.isfinite(scale)):
-        raise ValueError("blackbody scale overflows at this temperature")
-    res = {"blackbody": float(t[0]), "scale": float(scale[0])}
-    if len(p) > 1:
-        return Approx(res, "only the first (temperature, scale) pair is kept, as pbrt-v3 lights and materials read one spectrum")
-    return res
+    t, black, why = clamp_temperature(p[0, 0])
+    if black:
+        scale, over = 0.0, None
+    else:
+        with np.errstate(over="ignore"):
+            scale, over = clamp_finite(float(p[0, 1]) / float(_peak(np.float64(t))), "the blackbody scale")
+    res = {"blackbody": float(t), "scale": float(scale)}
+    more = ("only the first (temperature, scale) pair is kept, as pbrt-v3 lights and materials read one spectrum"
+            if len(p) > 1 else None)
+    reason = _join(why, over, more)
+    return Approx(res, reason) if reason else res
 
 
 def _canonical_pair(v: Any) -> tuple[float, float]:
@@ -111,14 +158,21 @@ def _canonical_pair(v: Any) -> tuple[float, float]:
 
 
 @converter("spectrum.planck_to_pbrt3_blackbody", inverse="spectrum.pbrt3_blackbody_to_planck")
-def planck_to_pbrt3_blackbody(value: Any) -> list[float]:
-    """Canonical {"blackbody": T, "scale": s} to pbrt-v3 "blackbody [T s*B_nm(lambda_max, T)]" (pbrt-v3 src/core/spectrum.cpp BlackbodyNormalized)."""
+def planck_to_pbrt3_blackbody(value: Any) -> list[float] | Approx:
+    """Canonical {"blackbody": T, "scale": s} to pbrt-v3 "blackbody [T s*B_nm(lambda_max, T)]" (pbrt-v3 src/core/spectrum.cpp BlackbodyNormalized).
+
+    Domain: T in [1, 1e7] K, any finite s (or T, or (T, s)): exact (round trip 1e-12 relative). T <= 0 is written
+    black ([1, 0]), other T are clamped into the range, an overflowing s x B is clamped to the largest finite float:
+    each Approx. A value that is not a blackbody raises ValueError."""
     T, s = _canonical_pair(value)
-    t, _ = _temperature(T)
-    sv = s * float(_peak(t))
-    if not np.isfinite(sv):
-        raise ValueError("blackbody scale overflows at this temperature")
-    return [float(T), sv]
+    t, black, why = clamp_temperature(T)
+    if black:
+        return Approx([float(t), 0.0], why)
+    with np.errstate(over="ignore"):
+        sv, over = clamp_finite(s * float(_peak(np.float64(t))), "the pbrt-v3 blackbody scale")
+    reason = _join(why, over)
+    res = [float(t), float(sv)]
+    return Approx(res, reason) if reason else res
 
 
 # -- named spectra --------------------------------------------------------------------------------------------
@@ -274,17 +328,24 @@ def blackbody_rgb(value: Any, step_nm: float | None = None) -> Approx:
     """Canonical blackbody {"blackbody": T, "scale": s} (or T, or (T, s)) to the linear sRGB of s x B(lambda, T),
     emission convention: XYZ = int(B cmf) / int(y-bar) over 360-830 nm, Planck evaluated on the integration grid
     (trapezoid of `step_nm`), as Mitsuba 3's RGB variants reduce an emitter spectrum (d65=false; mitsuba.md 10).
-    Its Y is then the canonical luminance (blackbody 6500 K, scale 1: Y = 4.21e4)."""
+    Its Y is then the canonical luminance (blackbody 6500 K, scale 1: Y = 4.21e4).
+
+    Domain: T in [1, 1e7] K, any finite s: always Approx (the spectrum reduced to RGB, error per STEP_NM's table);
+    negative (out-of-gamut) components clamped to 0, T <= 0 gives black (0, 0, 0), other T are clamped into the
+    range, an overflowing product clamped to the largest finite float, each stated in the reason. A value that is
+    not a blackbody raises ValueError."""
     step_nm = _step(step_nm)
     T, s = _canonical_pair(value)
-    t, _ = _temperature(T)
+    t, black, why = clamp_temperature(T)
+    if black:
+        return Approx(np.zeros(3), why)
     lam, _w = color.grid(step_nm)
-    b = np.asarray(planck(lam, float(t)), dtype=np.float64) * s
+    b = np.asarray(planck(lam, float(t)), dtype=np.float64)
     _, wts = color._weights(float(step_nm), True)
-    rgb = color.XYZ_TO_RGB @ (b @ wts)
-    if not np.all(np.isfinite(rgb)):
-        raise ValueError("blackbody RGB overflows at this temperature and scale")
-    reason = f"blackbody {float(t):g} K reduced to RGB (CIE 1931, {float(step_nm):g} nm)"
+    unit = color.XYZ_TO_RGB @ (b @ wts)
+    with np.errstate(over="ignore"):
+        rgb, over = clamp_finite(unit * s, "the blackbody RGB")
+    reason = _join(f"blackbody {float(t):g} K reduced to RGB (CIE 1931, {float(step_nm):g} nm)", why, over)
     if np.any(rgb < 0):
         return Approx(np.maximum(rgb, 0.0), reason + "; negative components (outside the sRGB gamut) clamped to 0")
     return Approx(rgb, reason)
