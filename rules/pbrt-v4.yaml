@@ -181,7 +181,8 @@ classes:
       - &path
         native: volpath
         canonical: volpath
-        params:
+        params: &path_params
+          # volpath ends a path at `depth++ >= maxDepth` (src/pbrt/cpu/integrators.cpp): a negative maxdepth is 0
           maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
           lightsampler: {canonical: light_sample_strategy, type: string, default: bvh, converter: integrator.pbrt4_light_sampler,
                          note: "bvh, power, uniform or exhaustive (cpu/integrators.cpp); v3 spatial = v4 bvh"}
@@ -189,7 +190,13 @@ classes:
         fixed:
           hide_emitters: {value: false, reason: "pbrt-v4 cannot hide directly visible emitters"}
         ignore: {rr_depth: "pbrt-v4 starts Russian roulette by its own rule", rr_threshold: "pbrt-v4 has no Russian roulette threshold"}
-      - {<<: *path, native: path, canonical: path}
+      - <<: *path
+        native: path
+        canonical: path
+        params:
+          <<: *path_params
+          # path ends a path at `depth++ == maxDepth` (src/pbrt/cpu/integrators.cpp): a negative maxdepth is unlimited
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt4_to_bounces}
       - native: simplevolpath
         canonical: volpath
         export: false
@@ -201,7 +208,7 @@ classes:
         export: false
         approximate: "simplepath is a reference path tracer; path converges to the same image"
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt4_to_bounces}
           samplelights: {drop: "a light-sampling switch of the reference integrator"}
           samplebsdf: {drop: "a BSDF-sampling switch of the reference integrator"}
       - native: randomwalk
@@ -213,7 +220,7 @@ classes:
       - native: lightpath
         canonical: ptracer
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt4_to_bounces}
         ignore: {rr_depth: "pbrt-v4 lightpath sets its own Russian roulette", hide_emitters: "pbrt-v4 lightpath has no such switch",
                  sample_direct: "no counterpart", samples: "no counterpart"}
       - native: bdpt

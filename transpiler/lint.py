@@ -1,9 +1,11 @@
 """`transpiler lint`: validate every rule table against the rule schema and
-check that each converter a rule names exists (with its inverse)."""
+check that each converter a rule names exists (with its inverse); the canonical
+domain table (rules/canonical.domains.yaml) against its own schema."""
 from __future__ import annotations
 
 from pathlib import Path
 
+from .engine import domains
 from .engine.tables import validate_file
 from .errors import TranspileError
 
@@ -16,7 +18,7 @@ def lint(directory: Path) -> list[str]:
     problems: list[str] = []
     for path in files:
         try:
-            found = validate_file(path)
+            found = domains.validate_file(path) if path.name == domains.DOMAINS_FILE else validate_file(path)
         except TranspileError as exc:
             problems.append(str(exc))
             continue

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from . import Approx, converter
+from . import Approx, Note, converter
 from ._common import as_int
 
 UNLIMITED = -1
@@ -57,11 +57,27 @@ def bounces_to_mitsuba(b: Any) -> int | Approx:
 
 @converter("depth.pbrt_to_bounces", inverse="depth.bounces_to_pbrt")
 def pbrt_to_bounces(d: Any) -> int:
-    """pbrt maxdepth to bounces: identity (pbrt.md 4.4); pbrt has no unlimited, a negative maxdepth renders like 0.
+    """pbrt-v3 maxdepth to bounces: identity (pbrt.md 4.4); a negative maxdepth renders like 0 (pbrt-v3
+    src/integrators/path.cpp breaks at `bounces >= maxDepth` after the first hit's emission).
 
-    Domain: any integer (exact)."""
+    Domain: any integer (exact; round trip with bounces_to_pbrt exact for maxdepth >= 0); a non-integer
+    raises ValueError."""
     n = as_int(d, "maxdepth")
     return max(n, 0)
+
+
+@converter("depth.pbrt4_to_bounces", inverse="depth.bounces_to_pbrt")
+def pbrt4_to_bounces(d: Any) -> int | Note:
+    """pbrt-v4 maxdepth to bounces: identity, and a negative maxdepth is unlimited (-1): pbrt-v4's path,
+    volpath, simplepath and lightpath integrators end a path at `if (depth++ == maxDepth)`, which a negative
+    maxDepth never matches (src/pbrt/cpu/integrators.cpp), where pbrt-v3 breaks at `bounces >= maxDepth`.
+
+    Domain: any integer (exact: a negative one is what pbrt-v4 renders unlimited, noted); round trip with
+    bounces_to_pbrt exact for maxdepth >= 0; a non-integer raises ValueError."""
+    n = as_int(d, "maxdepth")
+    if n < 0:
+        return Note(UNLIMITED, f"pbrt-v4 maxdepth {n} never ends a path (depth++ == maxDepth never matches): unlimited")
+    return n
 
 
 @converter("depth.bounces_to_pbrt", inverse="depth.pbrt_to_bounces")

@@ -17,7 +17,7 @@ from .. import canonical, converters
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
 from ..report import Report
-from . import expr
+from . import domains, expr
 from .tables import LineDict, RuleTable
 from .values import from_literal, plain
 
@@ -206,15 +206,27 @@ class Importer:
                 reason = result.note
         # A converter's None is no canonical value: the native one is what the canonical default means
         # (an environment map's gamma 1 on a float image).
+        clamped: list[str] = []
         if isinstance(cname, list):
             parts = list(value) if isinstance(value, (tuple, list)) and len(value) == len(cname) and "converter" in prule else [value] * len(cname)
             for cn, v in zip(cname, parts):
                 if v is not None or "converter" not in prule:
-                    e["params"][cn] = plain(v)
+                    e["params"][cn] = self._in_domain(e, cn, plain(v), clamped)
         elif value is not None or "converter" not in prule:
-            e["params"][cname] = plain(value)
+            e["params"][cname] = self._in_domain(e, cname, plain(value), clamped)
+        if clamped:
+            status, reason = "approximated", "; ".join(([reason] if reason else []) + clamped)
         if explicit:
             self.report.add("import", what, status, param=pname, converter=conv_name, reason=reason, source=source)
+
+    @staticmethod
+    def _in_domain(e: dict, cname: str, value: Any, notes: list[str]) -> Any:
+        """`value` clamped into the domain of canonical `cname` (rules/canonical.domains.yaml); a clamp's
+        reason goes into `notes`."""
+        fixed, why = domains.clamp(e["class"], e["type"], cname, value)
+        if why:
+            notes.append(why)
+        return fixed
 
     def _wrap(self, inner: dict, wraps: list[tuple[str, str | None, Any]]) -> dict:
         """Wrap a material in canonical wrappers (twosided, bumpmap); the outermost keeps the id."""
