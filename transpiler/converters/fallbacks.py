@@ -178,21 +178,33 @@ def _fresnelblend_to_plastic(e: dict, scene: dict, model: str) -> tuple[dict, st
 @converter("fallback.plastic_to_substrate")
 def plastic_to_substrate(e: dict, scene: dict) -> tuple[dict, str]:
     """Layered plastic -> pbrt-v3 substrate (FresnelBlend): Ks = F0(eta) x specular, alpha kept,
-    Kd = A_plastic / ((23/28)(1 - Ks)) so that the diffuse albedo matches (`_plastic_to_fresnelblend`)."""
+    Kd = A_plastic / ((23/28)(1 - Ks)) so that the diffuse albedo matches (`_plastic_to_fresnelblend`).
+
+    Domain: a canonical layered plastic (diffuse_reflectance, specular_reflectance, int_ior/ext_ior, alpha,
+    distribution, nonlinear; constants or textures): becomes substrate (Kd, Ks, alpha_u = alpha_v = alpha), Kd and Ks
+    clamped to [0, 1] (stated in the detail), textures wrapped in scale textures; the specular lobe's shape is not
+    fitted; other parameters dropped."""
     return _plastic_to_fresnelblend(e, scene, "fresnelblend")
 
 
 @converter("fallback.plastic_to_glossy2")
 def plastic_to_glossy2(e: dict, scene: dict) -> tuple[dict, str]:
     """Layered plastic -> LuxCore glossy2 / Lux glossy (Kd/pi (1 - Schlick(Ks, wi.h)) diffuse): Ks = F0(eta) x
-    specular, alpha kept, Kd = A_plastic / ((1 - Q)(1 - Ks)) (`_plastic_to_fresnelblend`)."""
+    specular, alpha kept, Kd = A_plastic / ((1 - Q)(1 - Ks)) (`_plastic_to_fresnelblend`).
+
+    Domain: a canonical layered plastic, as fallback.plastic_to_substrate with the Schlick coat's c = 1 - Q: becomes
+    substrate (Kd, Ks, alpha_u/v), Kd and Ks clamped to [0, 1]; other parameters dropped."""
     return _plastic_to_fresnelblend(e, scene, "schlick")
 
 
 @converter("fallback.substrate_to_plastic")
 def substrate_to_plastic(e: dict, scene: dict) -> tuple[dict, str]:
     """A substrate -> layered plastic with IOR 1.5, the mean alpha and the diffuse albedo kept: the inverse of
-    plastic_to_glossy2 for a substrate read from LuxCore or Lux, else of plastic_to_substrate."""
+    plastic_to_glossy2 for a substrate read from LuxCore or Lux, else of plastic_to_substrate.
+
+    Domain: a canonical substrate (diffuse_reflectance, specular_reflectance, alpha_u/alpha_v, constants or textures):
+    becomes plastic of IOR 1.5, GGX, linear, the geometric-mean alpha (anisotropy lost), Kd and the specular factor
+    clamped to [0, 1]; other parameters dropped."""
     fmt = (e.get("native") or {}).get("format")
     return _fresnelblend_to_plastic(e, scene, "schlick" if fmt in ("luxcore", "luxrender") else "fresnelblend")
 
@@ -207,14 +219,20 @@ def _clamp1(v):
 
 @converter("fallback.plastic_additive_to_plastic")
 def plastic_additive_to_plastic(e: dict, scene: dict) -> dict:
-    """pbrt-v3 plastic (Lambert + microfacet lobe, Fresnel 1.5) -> layered plastic, IOR 1.5."""
+    """pbrt-v3 plastic (Lambert + microfacet lobe, Fresnel 1.5) -> layered plastic, IOR 1.5.
+
+    Domain: a pbrt-v3 plastic_additive (diffuse_reflectance, specular_reflectance, alpha): becomes layered plastic
+    with IOR 1.5/1, GGX, linear, the specular factor clamped to <= 1; other parameters dropped."""
     p = e["params"]
     return _plastic(e, p.get("diffuse_reflectance", 0.25), p.get("specular_reflectance", 0.25), p.get("alpha", 0.0))
 
 
 @converter("fallback.plastic_to_plastic_additive")
 def plastic_to_plastic_additive(e: dict, scene: dict) -> dict:
-    """Layered plastic -> pbrt-v3 plastic: same reflectances and alpha, no layer coupling."""
+    """Layered plastic -> pbrt-v3 plastic: same reflectances and alpha, no layer coupling.
+
+    Domain: a layered plastic: keeps diffuse_reflectance, specular_reflectance and alpha as pbrt-v3's additive
+    plastic; IOR, distribution, nonlinear and the layer coupling are dropped."""
     p = e["params"]
     e["type"] = "plastic_additive"
     e["params"] = {"diffuse_reflectance": p.get("diffuse_reflectance", 0.5),
@@ -224,7 +242,10 @@ def plastic_to_plastic_additive(e: dict, scene: dict) -> dict:
 
 @converter("fallback.thin_to_dielectric")
 def thin_to_dielectric(e: dict, scene: dict) -> dict:
-    """Thin dielectric sheet -> solid dielectric with the same IOR (refraction now bends rays)."""
+    """Thin dielectric sheet -> solid dielectric with the same IOR (refraction now bends rays).
+
+    Domain: a thin dielectric: becomes dielectric with every parameter kept and alpha_u/alpha_v 0, distribution ggx
+    added when absent (a solid sheet now refracts)."""
     e["type"] = "dielectric"
     e["params"].setdefault("alpha_u", 0.0)
     e["params"].setdefault("alpha_v", 0.0)
@@ -234,7 +255,11 @@ def thin_to_dielectric(e: dict, scene: dict) -> dict:
 
 @converter("fallback.coating_to_base")
 def coating_to_base(e: dict, scene: dict) -> dict:
-    """A dielectric coating over a base: a diffuse base becomes plastic; any other base is kept uncoated."""
+    """A dielectric coating over a base: a diffuse base becomes plastic; any other base is kept uncoated.
+
+    Domain: a coating (bsdf ref, int_ior, ext_ior, alpha, distribution, specular_reflectance): over a diffuse base a
+    plastic of that reflectance and coat; over any other base the base itself under the coating's id; a missing base
+    gives gray diffuse 0.5. sigma_a and thickness are dropped."""
     p = e["params"]
     base = scene["materials"].get((p.get("bsdf") or {}).get("ref", ""))
     if base is not None and base["type"] == "diffuse":
@@ -257,7 +282,10 @@ def base_in_place(e: dict, base: dict | None) -> dict:
 
 @converter("fallback.phong_to_plastic")
 def phong_to_plastic(e: dict, scene: dict) -> dict:
-    """Mitsuba 0.6 phong -> rough plastic with alpha = sqrt(2/(n+2)) (mitsuba.md 1.8)."""
+    """Mitsuba 0.6 phong -> rough plastic with alpha = sqrt(2/(n+2)) (mitsuba.md 1.8).
+
+    Domain: a Mitsuba 0.6 phong (exponent n, default 30; diffuse/specular_reflectance): plastic with alpha =
+    sqrt(2/(n+2)), Beckmann, IOR 1.5; the specular factor clamped to <= 1; other parameters dropped."""
     p = e["params"]
     n = _number(p.get("exponent"), 30.0)
     return _plastic(e, p.get("diffuse_reflectance", 0.5), p.get("specular_reflectance", 0.2),
@@ -266,7 +294,10 @@ def phong_to_plastic(e: dict, scene: dict) -> dict:
 
 @converter("fallback.ward_to_plastic")
 def ward_to_plastic(e: dict, scene: dict) -> dict:
-    """Mitsuba 0.6 ward -> rough plastic with the geometric-mean alpha (anisotropy lost)."""
+    """Mitsuba 0.6 ward -> rough plastic with the geometric-mean alpha (anisotropy lost).
+
+    Domain: a Mitsuba 0.6 ward (alpha_u, alpha_v, diffuse/specular_reflectance): plastic with the geometric-mean alpha
+    (anisotropy lost), Beckmann, IOR 1.5; other parameters (variant) dropped."""
     p = e["params"]
     return _plastic(e, p.get("diffuse_reflectance", 0.5), p.get("specular_reflectance", 0.2), _mean_alpha(p),
                     distribution="beckmann")
@@ -274,7 +305,10 @@ def ward_to_plastic(e: dict, scene: dict) -> dict:
 
 @converter("fallback.difftrans_to_translucent")
 def difftrans_to_translucent(e: dict, scene: dict) -> dict:
-    """Diffuse transmitter -> pbrt translucent with Kd = transmittance, reflect 0, transmit 1, Ks 0."""
+    """Diffuse transmitter -> pbrt translucent with Kd = transmittance, reflect 0, transmit 1, Ks 0.
+
+    Domain: a diffuse transmitter (transmittance, default 0.5): translucent with Kd = transmittance, Ks 0, reflect 0,
+    transmit 1; other parameters dropped."""
     e["type"] = "translucent"
     e["params"] = {"diffuse": e["params"].get("transmittance", 0.5), "specular": 0.0, "reflect": 0.0,
                    "transmit": 1.0, "alpha": 0.0}
@@ -283,7 +317,10 @@ def difftrans_to_translucent(e: dict, scene: dict) -> dict:
 
 @converter("fallback.translucent_to_difftrans")
 def translucent_to_difftrans(e: dict, scene: dict) -> dict:
-    """pbrt translucent -> diffuse transmitter of transmit x Kd (its reflection lobes are lost)."""
+    """pbrt translucent -> diffuse transmitter of transmit x Kd (its reflection lobes are lost).
+
+    Domain: a pbrt translucent (diffuse, transmit; a textured transmit counts as 0.5): difftrans with transmittance
+    transmit x Kd; reflect, specular and roughness dropped."""
     p = e["params"]
     t = p.get("transmit", 0.5)
     t = float(t) if isinstance(t, (int, float)) else 0.5
@@ -294,7 +331,10 @@ def translucent_to_difftrans(e: dict, scene: dict) -> dict:
 
 @converter("fallback.uber_to_plastic")
 def uber_to_plastic(e: dict, scene: dict) -> dict:
-    """pbrt uber -> layered plastic with Kd, Ks, eta and the mean alpha (Kr, Kt and opacity lost)."""
+    """pbrt uber -> layered plastic with Kd, Ks, eta and the mean alpha (Kr, Kt and opacity lost).
+
+    Domain: a pbrt uber (diffuse/specular_reflectance, alpha_u/v, eta): plastic with the mean alpha and IOR eta; Kr,
+    Kt, opacity and anisotropy dropped."""
     p = e["params"]
     return _plastic(e, p.get("diffuse_reflectance", 0.25), p.get("specular_reflectance", 0.25), _mean_alpha(p),
                     int_ior=_number(p.get("eta"), 1.5))
@@ -302,7 +342,10 @@ def uber_to_plastic(e: dict, scene: dict) -> dict:
 
 @converter("fallback.mixture_to_blend")
 def mixture_to_blend(e: dict, scene: dict) -> dict:
-    """N-way mixture (weights w_i) -> nested two-way blends: blend_k mixes the first k with weight w_k / sum(w_1..k)."""
+    """N-way mixture (weights w_i) -> nested two-way blends: blend_k mixes the first k with weight w_k / sum(w_1..k).
+
+    Domain: a mixture with bsdf_* refs and as many weights: nested two-way blends with the same weights (exact);
+    weights summing below 1 keep the absorbed rest as _absorbed; a count mismatch or no refs gives gray diffuse 0.5."""
     p = e["params"]
     refs = [p[k] for k in sorted(p) if k.startswith("bsdf_")]
     weights = [float(w) for w in p.get("weights", [])]
@@ -328,7 +371,10 @@ def mixture_to_blend(e: dict, scene: dict) -> dict:
 
 @converter("fallback.rectangle_to_mesh")
 def rectangle_to_mesh(e: dict, scene: dict) -> dict:
-    """Mitsuba rectangle -> the same two triangles as an inline mesh (exact)."""
+    """Mitsuba rectangle -> the same two triangles as an inline mesh (exact).
+
+    Domain: a Mitsuba rectangle: the same two triangles, exact; every other parameter (to_world, flip_normals,
+    emitters) kept."""
     e["type"] = "trianglemesh"
     e["params"].update(meshes.rectangle())
     return e
@@ -336,7 +382,9 @@ def rectangle_to_mesh(e: dict, scene: dict) -> dict:
 
 @converter("fallback.cube_to_mesh")
 def cube_to_mesh(e: dict, scene: dict) -> dict:
-    """Mitsuba cube -> its 12 triangles with per-face normals and uv (exact)."""
+    """Mitsuba cube -> its 12 triangles with per-face normals and uv (exact).
+
+    Domain: a Mitsuba cube: its 12 triangles with normals and uv, exact; every other parameter kept."""
     e["type"] = "trianglemesh"
     e["params"].update(meshes.cube())
     return e
@@ -344,7 +392,10 @@ def cube_to_mesh(e: dict, scene: dict) -> dict:
 
 @converter("fallback.loopsubdiv_to_mesh")
 def loopsubdiv_to_mesh(e: dict, scene: dict) -> dict:
-    """Loop subdivision surface -> its control mesh (subdivision is not applied)."""
+    """Loop subdivision surface -> its control mesh (subdivision is not applied).
+
+    Domain: a loop subdivision surface (positions, indices): its control mesh as a trianglemesh, `levels` dropped
+    (subdivision not applied, the smooth limit surface lost)."""
     e["type"] = "trianglemesh"
     e["params"].pop("levels", None)
     return e
@@ -403,8 +454,12 @@ def _register_mesh_fallbacks() -> None:
         def from_file(e: dict, scene: dict, origin=origin):
             return _to_ply(e, _read(e), e["params"].get("uv_origin", "bottom"), origin)
 
-        inline.__doc__ = f"Inline triangle mesh -> a binary PLY next to the scene, uvs with v = 0 at the image {origin} (exact)."
-        from_file.__doc__ = f"A mesh file (OBJ, serialized, PLY) -> a binary PLY, uvs with v = 0 at the image {origin} (exact)."
+        inline.__doc__ = (f"Inline triangle mesh -> a binary PLY next to the scene, uvs with v = 0 at the image {origin} "
+                          "(exact).\n\nDomain: a trianglemesh (positions, indices; normals and uvs kept when one per "
+                          "vertex, else dropped): a plymesh, exact; other parameters kept.")
+        from_file.__doc__ = (f"A mesh file (OBJ, serialized, PLY) -> a binary PLY, uvs with v = 0 at the image {origin} "
+                             "(exact).\n\nDomain: objmesh, serialized (shape_index) or plymesh elements whose file "
+                             "exists: a plymesh, exact; other parameters kept; a missing file raises MissingAsset.")
         converter(f"fallback.mesh_to_ply_{origin}")(inline)
         converter(f"fallback.file_to_ply_{origin}")(from_file)
 
@@ -414,7 +469,10 @@ _register_mesh_fallbacks()
 
 @converter("fallback.sky_to_constant")
 def sky_to_constant(e: dict, scene: dict) -> dict:
-    """A physical sky -> a constant environment of its scale (the sky's gradient and colour are lost)."""
+    """A physical sky -> a constant environment of its scale (the sky's gradient and colour are lost).
+
+    Domain: a sky light (scale a number, else 1): a constant environment of radiance scale; every other parameter
+    (turbidity, sun position, albedo) dropped."""
     s = e["params"].get("scale", 1.0)
     return {"class": "light", "type": "constant", "params": {"radiance": float(s) if isinstance(s, (int, float)) else 1.0},
             "loc": e.get("loc")}
@@ -422,10 +480,14 @@ def sky_to_constant(e: dict, scene: dict) -> dict:
 
 @converter("fallback.sun_to_directional")
 def sun_to_directional(e: dict, scene: dict) -> dict:
-    """A sun -> a directional light along its direction (the sun's spectrum and disk are lost)."""
+    """A sun -> a directional light along its direction (the sun's spectrum and disk are lost).
+
+    Domain: a sun light (sun_direction, default +y, zero-length read as +y; scale a number, else 1): directional light
+    along -sun_direction with irradiance scale; turbidity, radius and spectrum dropped."""
     d = e["params"].get("sun_direction")
     d = np.asarray(d if d is not None else [0.0, 1.0, 0.0], dtype=np.float64)
-    d = d / (np.linalg.norm(d) or 1.0)
+    n = float(np.linalg.norm(d))
+    d = d / n if n > 0 and np.isfinite(n) else np.array([0.0, 1.0, 0.0])  # a zero direction: the default, +y
     s = e["params"].get("scale", 1.0)
     return {"class": "light", "type": "directional",
             "params": {"direction": (-d).tolist(), "irradiance": float(s) if isinstance(s, (int, float)) else 1.0},
@@ -437,6 +499,9 @@ def _retype(new_type: str, keep: tuple[str, ...]):
         e["type"] = new_type
         e["params"] = {k: v for k, v in e["params"].items() if k in keep}
         return e
+    fn.__doc__ = (f"An element of a type the target lacks -> `{new_type}`, keeping {', '.join(keep)}.\n\n"
+                  f"Domain: any {'sampler' if keep == _SAMPLER_KEEP else 'integrator'} element: becomes {new_type} "
+                  f"with {', '.join(keep)} kept as they are; every other parameter is dropped.")
     return fn
 
 
@@ -459,7 +524,10 @@ for _name, _type, _keep in [
 @converter("fallback.mask_to_uber")
 def mask_to_uber(e: dict, scene: dict) -> dict:
     """An opacity mask: over a (two-sided) diffuse base it becomes pbrt's uber with Kd and opacity
-    (the mapping Bitterli's pbrt exports use); over any other base the base is kept and opacity lost."""
+    (the mapping Bitterli's pbrt exports use); over any other base the base is kept and opacity lost.
+
+    Domain: a mask (bsdf ref, opacity): over a diffuse (or twosided diffuse) base a pbrt uber of its Kd and the
+    opacity (twosided kept); over another base that base, opacity dropped; no base: gray diffuse 0.5."""
     p = e["params"]
     ref = (p.get("bsdf") or {}).get("ref")
     base, sided = scene["materials"].get(ref), False
@@ -490,7 +558,11 @@ _ANALYTIC = ("radius", "z_min", "z_max", "phi_max", "inner_radius", "height", "p
 @converter("fallback.tessellate")
 def tessellate_shape(e: dict, scene: dict):
     """An analytic shape the target lacks -> a triangle mesh (resolution from --tessellation, default 64 segments
-    around a full circle), with the maximum distance from the exact surface stated in the report."""
+    around a full circle), with the maximum distance from the exact surface stated in the report.
+
+    Domain: an analytic shape of tessellate.SHAPES (sphere, cylinder, disk, cone, paraboloid, hyperboloid, rectangle,
+    cube; parameters radius, z_min, z_max, phi_max, inner_radius, height, p1, p2): a trianglemesh, the max deviation
+    reported; other parameters (material, to_world, emitters) kept. Another type raises ValueError."""
     from ..tessellate import tessellate
 
     resolution = (scene.get("options") or {}).get("tessellation")

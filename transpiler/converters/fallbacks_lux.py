@@ -40,7 +40,11 @@ def normal_reflectance(eta: Any, k: Any) -> np.ndarray | None:
 @converter("lux_fallback.conductor_to_preset")
 def conductor_to_preset(e: dict, scene: dict) -> tuple[dict, str]:
     """A conductor whose eta/k are not a Lux preset -> the Lux metal preset (aluminium, silver, gold, copper)
-    whose normal-incidence reflectance is closest (RGB distance); roughness kept."""
+    whose normal-incidence reflectance is closest (RGB distance); roughness kept.
+
+    Domain: a conductor (eta, k as numbers, rgb or named conductor spectra; alpha_u, alpha_v, specular_reflectance):
+    the Lux preset (aluminium, silver, gold, copper) of nearest normal-incidence reflectance, alphas kept;
+    textured/sampled eta or k give aluminium; the specular factor and other parameters dropped."""
     p = e["params"]
     target = normal_reflectance(p.get("eta"), p.get("k"))
     if target is None:
@@ -63,7 +67,10 @@ def conductor_to_preset(e: dict, scene: dict) -> tuple[dict, str]:
 
 @converter("lux_fallback.mask_to_base")
 def mask_to_base(e: dict, scene: dict) -> tuple[dict, str]:
-    """A mask (opacity) wrapper -> the material it wraps (Lux 1.x would need null + mix; the cut-out is lost)."""
+    """A mask (opacity) wrapper -> the material it wraps (Lux 1.x would need null + mix; the cut-out is lost).
+
+    Domain: a mask wrapper (bsdf ref, opacity): the wrapped material under the mask's id, opacity dropped; a missing
+    base gives gray diffuse 0.5."""
     ref = e["params"].get("bsdf")
     inner = scene["materials"].get(ref["ref"]) if isinstance(ref, dict) and "ref" in ref else None
     if inner is None:
@@ -74,7 +81,9 @@ def mask_to_base(e: dict, scene: dict) -> tuple[dict, str]:
 
 @converter("lux_fallback.to_diffuse")
 def to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
-    """Any material Lux 1.x cannot express -> a gray diffuse (0.5)."""
+    """Any material Lux 1.x cannot express -> a gray diffuse (0.5).
+
+    Domain: any material element: gray diffuse 0.5; every parameter dropped."""
     e["type"] = "diffuse"
     e["params"] = {"reflectance": 0.5}
     return e, "gray diffuse 0.5"
@@ -82,5 +91,8 @@ def to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
 
 @converter("lux_fallback.unwrap_bsdf")
 def unwrap_bsdf(e: dict, scene: dict) -> tuple[dict, str]:
-    """A wrapper (normal map) -> the material it wraps; the wrapper's own data is lost."""
+    """A wrapper (normal map) -> the material it wraps; the wrapper's own data is lost.
+
+    Domain: a wrapper (normal map, bump; bsdf ref): the wrapped material under the wrapper's id, the wrapper's own
+    parameters dropped; a missing base gives gray diffuse 0.5."""
     return mask_to_base(e, scene)[0], "the normal map is lost"

@@ -13,7 +13,7 @@ from . import converter
 def _count(v: Any, default: int = 4) -> int:
     try:
         return max(1, int(v))
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return default
 
 
@@ -26,7 +26,10 @@ def sampler_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
     """A quasi-random sampler Mitsuba 3 lacks (halton, hammersley, sobol, ...) -> its ldsampler
     when the sample count is a power of four, which ldsampler keeps (it rounds any other count
     up to one: 8 -> 16; src/samplers/ldsampler.cpp, mitsuba.md 3); else the independent sampler,
-    which keeps the count."""
+    which keeps the count.
+
+    Domain: any sampler element (sample_count; a non-number read as 4, a fraction truncated, below 1 raised to
+    1): ldsampler when the count is a power of four, else independent, the count kept; every other parameter dropped."""
     n = _count(e["params"].get("sample_count"))
     kind = "lowdiscrepancy" if _power_of_four(n) else "independent"
     e = {"class": "sampler", "type": kind, "params": {"sample_count": n}, "loc": e.get("loc")}
@@ -37,7 +40,10 @@ def sampler_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
 def integrator_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
     """An integrator Mitsuba 3 lacks (bdpt, mlt, pssmlt, erpt, sppm, photon mapping, ...) -> the
     unidirectional path tracer, `volpath` when the scene has participating media (only volpath
-    renders them; mitsuba.md 4), with the same depth. Converged images agree; noise does not."""
+    renders them; mitsuba.md 4), with the same depth. Converged images agree; noise does not.
+
+    Domain: any integrator element: path (volpath when the scene has media) with max_bounces, rr_depth, hide_emitters
+    kept; every other parameter dropped."""
     p = e["params"]
     keep = {k: p[k] for k in ("max_bounces", "rr_depth", "hide_emitters") if k in p}
     kind = "volpath" if scene.get("media") else "path"
@@ -116,7 +122,11 @@ def sky_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
     """0.6 `sky` -> Mitsuba 3 `sunsky` with the sky's scale as sky_scale (mitsuba.md 1.8, pitfall 8),
     and the sun of a 0.6 `sun` with the same position and turbidity merged in (Mitsuba 3 takes one
     environment emitter), else switched off (sun_scale 0). Both are Hosek-Wilkie skies; the
-    stretch below the horizon and the resolution have no counterpart."""
+    stretch below the horizon and the resolution have no counterpart.
+
+    Domain: a Mitsuba 0.6 sky (scale, sky_scale, turbidity, date/time/place, sun_direction, to_world): one sunsky with
+    sky_scale = scale x sky_scale and a merged sun's sun_scale (else 0); stretch, resolution and sun_radius_scale
+    dropped; a sky already merged into a sun returns None."""
     return _sky_or_sun(e, scene, "sky")
 
 
@@ -124,7 +134,11 @@ def sky_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
 def sun_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
     """0.6 `sun` -> Mitsuba 3 `sunsky` with the sun's scale as sun_scale and, unless a sky with the
     same sun position is merged in, the sky off (sky_scale 0) (mitsuba.md 1.8); the sun radius
-    scale has no counterpart."""
+    scale has no counterpart.
+
+    Domain: a Mitsuba 0.6 sun (scale, sun_scale, turbidity, date/time/place, sun_direction, to_world): one sunsky with
+    sun_scale = scale x sun_scale and a merged sky's sky_scale (else 0); sun_radius_scale, stretch and resolution
+    dropped; a sun already merged returns None."""
     return _sky_or_sun(e, scene, "sun")
 
 
@@ -148,7 +162,11 @@ def hair_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
     sigma_a together with melanin, src/bsdfs/hair.cpp), chosen in pbrt-v4's order of precedence
     (src/pbrt/materials.cpp HairMaterial::Create): sigma_a, else the reflectance turned into sigma_a
     by pbrt's own formula, else melanin concentrations with pbrt's defaults written out (eumelanin
-    1.3, pheomelanin 0; Mitsuba 3's pheomelanin default is 0.2)."""
+    1.3, pheomelanin 0; Mitsuba 3's pheomelanin default is 0.2).
+
+    Domain: a hair material: sigma_a kept (melanin dropped), else a constant reflectance turned into sigma_a (pbrt-v4
+    SigmaAFromReflectance, channels clamped to [1e-4, 1]), else eumelanin/pheomelanin (defaults 1.3, 0); other
+    parameters kept."""
     p = dict(e["params"])
     refl = p.pop("reflectance", None)
     if "sigma_a" in p:
@@ -172,7 +190,10 @@ def subsurface_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
     """A subsurface-scattering material (pbrt-v4 `subsurface`) -> a diffuse surface of its
     `reflectance` (the multiple-scattering albedo pbrt inverts to get the medium), else 0.5: for
     targets whose subsurface needs an interior medium on every shape (Mitsuba: a dielectric boundary
-    plus a homogeneous medium and volpath; mitsuba.md 1.8). Light no longer travels under the surface."""
+    plus a homogeneous medium and volpath; mitsuba.md 1.8). Light no longer travels under the surface.
+
+    Domain: a subsurface material: diffuse of its reflectance (else 0.5); every other parameter (mfp, sigma_a/s, eta,
+    roughness) dropped."""
     refl = e["params"].get("reflectance", 0.5)
     return {"class": "material", "type": "diffuse", "id": e.get("id"), "loc": e.get("loc"),
             "params": {"reflectance": refl}}, "reflectance kept" if "reflectance" in e["params"] else "gray 0.5"
@@ -181,7 +202,10 @@ def subsurface_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
 @converter("fallback.hair_to_diffuse")
 def hair_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
     """A hair BSDF -> a diffuse surface of its reflectance (else a brown 0.3, 0.2, 0.1), for targets
-    without a hair model (Mitsuba 0.6): the fibre's specular and transmitted lobes are lost."""
+    without a hair model (Mitsuba 0.6): the fibre's specular and transmitted lobes are lost.
+
+    Domain: a hair material: diffuse of its reflectance (else rgb 0.3 0.2 0.1); sigma_a, melanin and roughness
+    dropped."""
     refl = e["params"].get("reflectance", {"rgb": [0.3, 0.2, 0.1]})
     return {"class": "material", "type": "diffuse", "id": e.get("id"), "loc": e.get("loc"),
             "params": {"reflectance": refl}}, "reflectance kept" if "reflectance" in e["params"] else "brown"
@@ -192,7 +216,11 @@ def scale_texture_to_inner(e: dict, scene: dict) -> tuple[dict, str]:
     """A `scale` texture (value x scale, either of them a texture) -> the texture operand, with the
     other operand, when it is a number, folded into that texture's own `scale` (a bitmap's value
     multiplier), for targets without a scale texture (Mitsuba 3; mitsuba.md 1.8). Whether the
-    target applies that multiplier is its rule's to say; a product of two textures keeps the first."""
+    target applies that multiplier is its rule's to say; a product of two textures keeps the first.
+
+    Domain: a scale texture (value, scale: numbers, gray rgb or texture refs): two numbers give a constant texture of
+    their product; one texture gets the number folded into its own scale; a second texture or a coloured factor is
+    dropped (stated in the detail)."""
     p = e["params"]
     textures = scene.get("textures", {})
 

@@ -70,7 +70,10 @@ def _fmt(v: Any) -> str:
 def plastic_additive_to_coateddiffuse(e: dict, scene: dict) -> tuple[dict, str]:
     """pbrt-v3 plastic (Lambert Kd + Ks-scaled microfacet lobe, Fresnel 1.5) -> layered plastic = pbrt-v4
     coateddiffuse with reflectance Kd, IOR 1.5 and the same alpha; Ks has no counterpart. Ks = 0 -> diffuse
-    (as pbrt-v4 --upgrade does)."""
+    (as pbrt-v4 --upgrade does).
+
+    Domain: a pbrt-v3 plastic_additive (diffuse_reflectance, specular_reflectance, alpha or alpha_u/v): Ks 0 gives
+    diffuse of Kd; else plastic (coateddiffuse form: IOR 1.5, GGX, nonlinear) of Kd and the mean alpha, Ks dropped."""
     p = e["params"]
     kd, ks = p.get("diffuse_reflectance", 0.25), p.get("specular_reflectance", 0.25)
     if _is_zero(ks):
@@ -81,7 +84,10 @@ def plastic_additive_to_coateddiffuse(e: dict, scene: dict) -> tuple[dict, str]:
 @converter("fallback_v4.substrate_to_coateddiffuse")
 def substrate_to_coateddiffuse(e: dict, scene: dict) -> tuple[dict, str]:
     """pbrt-v3 substrate (FresnelBlend: Ks is the normal-incidence reflectance F0) -> pbrt-v4 coateddiffuse with
-    the coat IOR whose F0 equals a constant Ks (eta = (1 + sqrt Ks)/(1 - sqrt Ks), kept in [1.01, 4]), u/v alpha kept."""
+    the coat IOR whose F0 equals a constant Ks (eta = (1 + sqrt Ks)/(1 - sqrt Ks), kept in [1.01, 4]), u/v alpha kept.
+
+    Domain: a substrate (diffuse/specular_reflectance, alpha_u/v): coateddiffuse of Kd with eta from a constant gray
+    Ks as F0, clamped to [1.01, 4] (a textured or coloured Ks gives 1.5); alphas kept."""
     p = e["params"]
     kd, ks = p.get("diffuse_reflectance", 0.5), p.get("specular_reflectance", 0.5)
     f0 = _num(ks)
@@ -99,7 +105,10 @@ def substrate_to_coateddiffuse(e: dict, scene: dict) -> tuple[dict, str]:
 @converter("fallback_v4.uber_to_coateddiffuse")
 def uber_to_coateddiffuse(e: dict, scene: dict) -> tuple[dict, str]:
     """pbrt-v3 uber -> pbrt-v4 coateddiffuse with Kd, eta and u/v alpha (diffuse when Ks = 0); Kr, Kt, Ks and
-    opacity have no counterpart in one pbrt-v4 material."""
+    opacity have no counterpart in one pbrt-v4 material.
+
+    Domain: a pbrt-v3 uber (Kd, Ks, Kr, Kt, eta, opacity, alpha_u/v): coateddiffuse of Kd, eta (0 or non-constant read
+    as 1.5) and the alphas, or diffuse when Ks = 0; Ks, Kr, Kt and opacity dropped (listed)."""
     p = e["params"]
     kd = p.get("diffuse_reflectance", 0.25)
     lost = [f"{k} {_fmt(p[name])}" for k, name in (("Ks", "specular_reflectance"), ("Kr", "mirror_reflectance"),
@@ -121,7 +130,10 @@ def _is_one(v: Any) -> bool:
 @converter("fallback_v4.translucent_to_difftrans")
 def translucent_to_difftrans(e: dict, scene: dict) -> tuple[dict, str]:
     """pbrt-v3 translucent -> pbrt-v4 diffusetransmission with reflectance = reflect x Kd and
-    transmittance = transmit x Kd (its Lambertian lobes exactly); the Ks microfacet lobes are lost."""
+    transmittance = transmit x Kd (its Lambertian lobes exactly); the Ks microfacet lobes are lost.
+
+    Domain: a pbrt translucent (diffuse, reflect, transmit, specular): difftrans with reflectance reflect x Kd and
+    transmittance transmit x Kd (a texture factor not applied); the Ks lobes dropped."""
     p = e["params"]
     kd = p.get("diffuse", 0.25)
     scaled = get("emission.scaled").func
@@ -156,7 +168,11 @@ def _base(scene: dict, ref: Any) -> tuple[dict | None, bool]:
 def coating_to_coated(e: dict, scene: dict) -> tuple[dict, str]:
     """Mitsuba coating over a base -> pbrt-v4's layered materials: over a diffuse base a coateddiffuse (canonical
     plastic), over a conductor a coatedconductor with the coating's IOR, thickness and alpha; any other base is
-    kept uncoated."""
+    kept uncoated.
+
+    Domain: a coating (bsdf ref, int_ior, ext_ior, alpha, sigma_a, thickness, specular_reflectance): over diffuse a
+    coateddiffuse, over a conductor a coatedconductor (interface eta = int/ext, alpha); another base kept uncoated, no
+    base gray diffuse 0.5; sigma_a, thickness and the specular factor dropped (listed)."""
     p = e["params"]
     base, _ = _base(scene, p.get("bsdf"))
     eta = _num(p.get("int_ior", 1.5046)) or 1.5046
@@ -188,7 +204,10 @@ def coating_to_coated(e: dict, scene: dict) -> tuple[dict, str]:
 @converter("fallback_v4.mask_to_base")
 def mask_to_base(e: dict, scene: dict) -> tuple[dict, str]:
     """An opacity mask -> its base material: pbrt-v4 materials have no opacity (a shape's `alpha` texture is the
-    pbrt-v4 way; the shape rules would carry it)."""
+    pbrt-v4 way; the shape rules would carry it).
+
+    Domain: a mask (bsdf ref, opacity): the base material under the mask's id, opacity dropped; no base: gray diffuse
+    0.5."""
     p = e["params"]
     ref = p.get("bsdf")
     base = scene["materials"].get(ref.get("ref", "")) if isinstance(ref, dict) else None
@@ -199,7 +218,10 @@ def mask_to_base(e: dict, scene: dict) -> tuple[dict, str]:
 
 @converter("fallback_v4.coatedconductor_to_conductor")
 def coatedconductor_to_conductor(e: dict, scene: dict) -> tuple[dict, str]:
-    """pbrt-v4 coatedconductor -> its conductor alone (for targets without a coated conductor; the clear coat is lost)."""
+    """pbrt-v4 coatedconductor -> its conductor alone (for targets without a coated conductor; the clear coat is lost).
+
+    Domain: a coatedconductor (conductor_eta/k or reflectance, conductor_alpha_u/v): a conductor of those
+    (reflectance: eta 0, k 1 scaled by it), GGX; the interface, thickness, albedo and g dropped."""
     p = e["params"]
     e["type"] = "conductor"
     e["params"] = {"eta": p.get("conductor_eta", {"named": "metal-Cu-eta"}), "k": p.get("conductor_k", {"named": "metal-Cu-k"}),
@@ -213,7 +235,9 @@ def coatedconductor_to_conductor(e: dict, scene: dict) -> tuple[dict, str]:
 
 @converter("fallback_v4.measured_to_diffuse")
 def measured_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
-    """A measured (RGL .bsdf) material -> gray diffuse, for targets that cannot read the file."""
+    """A measured (RGL .bsdf) material -> gray diffuse, for targets that cannot read the file.
+
+    Domain: a measured material (filename): gray diffuse 0.5; every parameter dropped."""
     f = e["params"].get("filename")
     return _diffuse(e, 0.5), f"measured BSDF {f.get('file') if isinstance(f, dict) else f} not readable by the target"
 
@@ -221,7 +245,10 @@ def measured_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
 @converter("fallback_v4.coatedconductor_to_coating")
 def coatedconductor_to_coating(e: dict, scene: dict) -> tuple[dict, str]:
     """pbrt-v4 coatedconductor -> a canonical coating (Mitsuba's dielectric coating) over its conductor, for targets
-    that have a coating wrapper but no coated conductor; the layer's thickness, albedo and g are not carried over."""
+    that have a coating wrapper but no coated conductor; the layer's thickness, albedo and g are not carried over.
+
+    Domain: a coatedconductor: a coating (interface_eta, the interface alphas, their mean if anisotropic) over its
+    conductor added to the scene; thickness, albedo and g dropped (listed)."""
     p = e["params"]
     base, _ = coatedconductor_to_conductor(dict(e, params=dict(p)), scene)
     base_id = f"_{(e.get('id') or 'coatedconductor').lstrip('_')}.conductor"

@@ -126,7 +126,14 @@ def _times(v: Any, s: float) -> Any:
 @converter("emission.pbrt4_normalized", inverse="emission.pbrt4_unnormalized")
 def pbrt4_normalized(v: Any, scale: Any = None) -> Any:
     """pbrt-v4 light spectrum and float `scale` to canonical emission: rgb and numbers times scale; a blackbody or
-    sampled spectrum rescaled to luminance `scale` (pbrt-v4 lights.cpp `scale /= SpectrumToPhotometric`, pbrt.md 7.3)."""
+    sampled spectrum rescaled to luminance `scale` (pbrt-v4 lights.cpp `scale /= SpectrumToPhotometric`, pbrt.md 7.3).
+
+    Domain: rgb, numbers, blackbodies and sampled spectra with any finite float scale: rgb and numbers exactly x
+    scale; a blackbody or spectrum keeps its shape exactly and is rescaled to luminance `scale` (round trip with
+    emission.pbrt4_light_scale 1e-12 relative; a negative luminance is divided by, as pbrt-v4 does). A spectrum of
+    zero luminance (pbrt-v4 divides by it unguarded) converts black, a blackbody T outside [1, 1e7] K is clamped (T <=
+    0: black), an overflow is clamped to the largest finite float, a named or file spectrum keeps its level: each
+    Approx. A colour scale raises ValueError (a v4 scale is a float)."""
     s = _scale_number(scale)
     if isinstance(v, dict) and ("blackbody" in v or "spectrum" in v):
         v, why = _clamped_blackbody(v)
@@ -157,7 +164,10 @@ def _target(v: Any, scale: Any, target: Any, k_e: float) -> Any:
 @converter("emission.pbrt4_point_power", inverse="emission.pbrt4_unnormalized")
 def pbrt4_point_power(v: Any, scale: Any = None, power: Any = None) -> Any:
     """pbrt-v4 point light I, scale and `power` P: the normalised intensity x P / 4pi when P > 0
-    (lights.cpp PointLight::Create k_e = 4 Pi; an rgb I keeps its own level, as pbrt-v4 does)."""
+    (lights.cpp PointLight::Create k_e = 4 Pi; an rgb I keeps its own level, as pbrt-v4 does).
+
+    Domain: as emission.pbrt4_normalized, with power P: P > 0 multiplies exactly by P / 4pi, P <= 0 or absent is not
+    applied (pbrt-v4 `if (phi_v > 0)`); a product that overflows is clamped to the largest finite float, Approx."""
     return _target(v, scale, power, 4.0 * np.pi)
 
 
@@ -183,21 +193,32 @@ def pbrt4_spot_power(v: Any, scale: Any = None, power: Any = None, coneangle: An
 
 @converter("emission.pbrt4_distant_illuminance", inverse="emission.pbrt4_unnormalized")
 def pbrt4_distant_illuminance(v: Any, scale: Any = None, illuminance: Any = None) -> Any:
-    """pbrt-v4 distant light L, scale and `illuminance` E: x E when E > 0 (lights.cpp DistantLight::Create)."""
+    """pbrt-v4 distant light L, scale and `illuminance` E: x E when E > 0 (lights.cpp DistantLight::Create).
+
+    Domain: as emission.pbrt4_normalized, with illuminance E: E > 0 multiplies exactly by E, E <= 0 or absent is not
+    applied (as pbrt-v4); an overflowing product is clamped to the largest finite float, Approx."""
     return _target(v, scale, illuminance, 1.0)
 
 
 @converter("emission.pbrt4_uniform_illuminance", inverse="emission.pbrt4_unnormalized")
 def pbrt4_uniform_illuminance(v: Any, scale: Any = None, illuminance: Any = None) -> Any:
     """pbrt-v4 uniform infinite light L, scale and `illuminance` E: x E / pi when E > 0 (lights.cpp
-    Light::Create "infinite", k_e = Pi)."""
+    Light::Create "infinite", k_e = Pi).
+
+    Domain: as emission.pbrt4_normalized, with illuminance E: E > 0 multiplies exactly by E / pi, E <= 0 or absent is
+    not applied (as pbrt-v4); an overflowing product is clamped to the largest finite float, Approx."""
     return _target(v, scale, illuminance, float(np.pi))
 
 
 @converter("emission.pbrt4_unnormalized", inverse="emission.pbrt4_normalized")
 def pbrt4_unnormalized(v: Any, *_: Any) -> Any:
     """Canonical emission to the pbrt-v4 light spectrum written next to `emission.pbrt4_light_scale`: rgb and numbers
-    as they are, a blackbody as `blackbody [T]`, a sampled spectrum as its samples (pbrt.md 7.3)."""
+    as they are, a blackbody as `blackbody [T]`, a sampled spectrum as its samples (pbrt.md 7.3).
+
+    Domain: any canonical emission: rgb, numbers, sampled spectra and names pass exactly; a blackbody becomes
+    `blackbody [T]` (its level is written by emission.pbrt4_light_scale), T outside [1, 1e7] K clamped, Approx; a
+    blackbody or spectrum of zero luminance is written rgb 0 0 0, Approx (pbrt-v4 would divide the scale by 0). Round
+    trip with emission.pbrt4_normalized 1e-12 relative."""
     if _black_spectrum(v):
         return Approx({"rgb": [0.0, 0.0, 0.0]}, _BLACK_OUT)
     if isinstance(v, dict) and "blackbody" in v:
@@ -219,7 +240,12 @@ def _black_spectrum(v: Any) -> bool:
 @converter("emission.pbrt4_light_scale")
 def pbrt4_light_scale(v: Any) -> float:
     """The pbrt-v4 float light `scale` that reproduces a canonical emission written by `emission.pbrt4_unnormalized`:
-    1 for rgb and numbers, the luminance of a blackbody or sampled spectrum (pbrt-v4 lights.cpp, pbrt.md 7.3)."""
+    1 for rgb and numbers, the luminance of a blackbody or sampled spectrum (pbrt-v4 lights.cpp, pbrt.md 7.3).
+
+    Domain: any canonical emission: 1 for rgb, numbers, named spectra and zero-luminance spectra (which
+    emission.pbrt4_unnormalized writes as rgb 0); for a blackbody or sampled spectrum its luminance sum(ybar S) /
+    sum(ybar) over 360-830 nm at 1 nm, exact (blackbody T clamped into [1, 1e7] K as in the spectrum it goes with; an
+    overflow clamped to the largest finite float). Undoes emission.pbrt4_normalized to 1e-12 relative."""
     if isinstance(v, dict) and ("blackbody" in v or "spectrum" in v) and not _black_spectrum(v):
         return luminance_integral(_clamped_blackbody(v)[0])
     return 1.0
@@ -228,7 +254,12 @@ def pbrt4_light_scale(v: Any) -> float:
 @converter("spectrum.pbrt4_blackbody", inverse="spectrum.blackbody_to_pbrt4")
 def pbrt4_blackbody(values: Any) -> dict:
     """pbrt-v4 "blackbody [T]", Planck normalised to 1 at Wien's peak (src/pbrt/util/spectrum.h BlackbodySpectrum),
-    to canonical {"blackbody": T, "scale": 1 / B_nm(lambda_max, T)}; lights renormalise it (emission.pbrt4_normalized)."""
+    to canonical {"blackbody": T, "scale": 1 / B_nm(lambda_max, T)}; lights renormalise it (emission.pbrt4_normalized).
+
+    Domain: one temperature T in [1, 1e7] K: exact (round trip through spectrum.blackbody_to_pbrt4 gives T back
+    exactly, 100 K..1e5 K tested). T <= 0 gives black {"blackbody": 1, "scale": 0} (pbrt-v4's own value is 0 x 1/0,
+    util/spectrum.h BlackbodySpectrum), other T are clamped into the range: Approx. More than one value or a non-
+    number raises ValueError."""
     a, _ = as_array(values, "blackbody")
     a = a.reshape(-1)
     if a.size != 1:
@@ -241,7 +272,11 @@ def pbrt4_blackbody(values: Any) -> dict:
 @converter("spectrum.blackbody_to_pbrt4", inverse="spectrum.pbrt4_blackbody")
 def blackbody_to_pbrt4(value: Any) -> list[float] | Approx:
     """Canonical blackbody to pbrt-v4 "blackbody [T]" (peak-normalised); another level cannot be written in the
-    value itself (lights write it as their `scale`, emission.pbrt4_light_scale)."""
+    value itself (lights write it as their `scale`, emission.pbrt4_light_scale).
+
+    Domain: a canonical blackbody with T in [1, 1e7] K and the peak-normalised scale (to 1e-9 relative): exact [T].
+    Another scale: [T] with the factor lost; scale 0 or T <= 0: [1] (1 K, black over 360-830 nm in pbrt-v4); T outside
+    the range: clamped; each Approx. A value with no "blackbody" raises."""
     t, black, why = clamp_temperature(value["blackbody"])
     expected = 1.0 / float(_peak(np.float64(t)))
     s = 0.0 if black else float(value.get("scale", expected))
@@ -257,7 +292,10 @@ def blackbody_to_pbrt4(value: Any) -> list[float] | Approx:
 @converter("spectrum.pbrt4_named", inverse="spectrum.named_to_pbrt4")
 def pbrt4_named(name: Any) -> dict:
     """pbrt-v4 named spectrum ("metal-Cu-eta", "glass-BK7", "stdillum-D65"; src/pbrt/util/spectrum.cpp
-    GetNamedSpectrum), which the pbrt-v4 reader types `named`, to canonical {"named": name}."""
+    GetNamedSpectrum), which the pbrt-v4 reader types `named`, to canonical {"named": name}.
+
+    Domain: any non-empty string (value.spectrum_to_pbrt4 checks it against pbrt-v4's list on export): exact; a non-
+    string or an empty string raises ValueError."""
     if not isinstance(name, str) or not name:
         raise ValueError(f"a named spectrum must be a non-empty string, got {name!r}")
     return {"named": name}
@@ -265,7 +303,11 @@ def pbrt4_named(name: Any) -> dict:
 
 @converter("spectrum.named_to_pbrt4", inverse="spectrum.pbrt4_named")
 def named_to_pbrt4(value: Any) -> str:
-    """Canonical {"named": name} to the pbrt-v4 spectrum name."""
+    """Canonical {"named": name} to the pbrt-v4 spectrum name.
+
+    Domain: a canonical {"named": name}: exact (the name as it is); any other value raises ValueError."""
+    if not (isinstance(value, dict) and "named" in value):
+        raise ValueError(f"not a named spectrum: {value!r}")
     return str(value["named"])
 
 
@@ -280,7 +322,11 @@ def _interval(shutter_open: Any, shutter_close: Any) -> float:
 @converter("film.pbrt4_iso_to_scale", inverse="film.scale_to_pbrt4_iso")
 def pbrt4_iso_to_scale(iso: Any, shutter_open: Any = None, shutter_close: Any = None) -> float:
     """pbrt-v4 film `iso` to the canonical linear exposure_scale = iso / 100 * (shutterclose - shutteropen)
-    (src/pbrt/film.cpp PixelSensor::Create imagingRatio; pbrt.md 4.1)."""
+    (src/pbrt/film.cpp PixelSensor::Create imagingRatio; pbrt.md 4.1).
+
+    Domain: iso >= 0 and finite shutter times (default 0 and 1; reversed ones swapped, as pbrt-v4 does): exact, round
+    trip 1e-12 relative when the interval is > 0. iso < 0 is clamped to 0 (black) and an overflowing product to the
+    largest finite float: Approx. A non-number raises ValueError."""
     a, _ = as_array(iso, "iso")
     v = float(a.reshape(-1)[0])
     why = None
@@ -294,7 +340,11 @@ def pbrt4_iso_to_scale(iso: Any, shutter_open: Any = None, shutter_close: Any = 
 
 @converter("film.scale_to_pbrt4_iso", inverse="film.pbrt4_iso_to_scale")
 def scale_to_pbrt4_iso(scale: Any, shutter_open: Any = None, shutter_close: Any = None) -> float | Approx:
-    """Canonical exposure_scale to pbrt-v4 `iso` = 100 * scale / (shutterclose - shutteropen) (src/pbrt/film.cpp)."""
+    """Canonical exposure_scale to pbrt-v4 `iso` = 100 * scale / (shutterclose - shutteropen) (src/pbrt/film.cpp).
+
+    Domain: exposure_scale >= 0 and finite shutter times: iso = 100 s / interval, round trip 1e-12 relative. s < 0 is
+    clamped to 0; a zero interval (black in pbrt-v4 whatever the iso) gives 100 s; an overflow the largest finite
+    float: each Approx. A non-number raises ValueError."""
     a, _ = as_array(scale, "exposure scale")
     s = float(a.reshape(-1)[0])
     why = None
@@ -313,7 +363,11 @@ def scale_to_pbrt4_iso(scale: Any, shutter_open: Any = None, shutter_close: Any 
 @converter("light.pbrt4_point_position", inverse="light.position_to_pbrt4")
 def pbrt4_point_position(from_xyz: Any, ctm: Any = None) -> np.ndarray:
     """pbrt-v4 point light world position = CTM * from: light-to-world is CTM * Translate(from), the offset is in
-    light space (src/pbrt/lights.cpp PointLight::Create; pbrt.md 7.2; pbrt-v3 applied it in world space)."""
+    light space (src/pbrt/lights.cpp PointLight::Create; pbrt.md 7.2; pbrt-v3 applied it in world space).
+
+    Domain: a finite 3-vector `from` and any finite 4x4 CTM: exact to round-off (CTM x from). A projective CTM sending
+    the point to infinity (w = 0) or an overflow gives coordinates clamped to the largest finite float, Approx. A
+    wrong count of values or a non-number raises ValueError."""
 
 
     f = as_vec3(from_xyz, "from")
@@ -326,7 +380,11 @@ def pbrt4_point_position(from_xyz: Any, ctm: Any = None) -> np.ndarray:
 
 @converter("light.position_to_pbrt4", inverse="light.pbrt4_point_position")
 def position_to_pbrt4(position: Any, ctm: Any = None) -> np.ndarray:
-    """World position to pbrt-v4 point light `from` = CTM^-1 * position (identity when no CTM is written)."""
+    """World position to pbrt-v4 point light `from` = CTM^-1 * position (identity when no CTM is written).
+
+    Domain: a finite position and CTM: CTM^-1 x position, round trip 1e-13 x the CTM's condition number (relative to
+    the magnitudes involved; tests/test_properties_frames.py). A singular or ill-conditioned CTM (condition > 1e12) is
+    inverted through _common.invert4_clamped, Approx. A wrong count of values raises ValueError."""
 
 
     p = as_vec3(position, "position")
@@ -357,7 +415,9 @@ _V4_SAMPLERS = {"bvh": "spatial", "power": "power", "uniform": "uniform", "exhau
 @converter("integrator.pbrt4_light_sampler", inverse="integrator.light_sampler_to_pbrt4")
 def pbrt4_light_sampler(name: Any) -> str:
     """pbrt-v4 `lightsampler` (bvh, power, uniform, exhaustive; src/pbrt/lightsamplers.cpp) to the canonical
-    light_sample_strategy, whose names are pbrt-v3's: the light BVH plays the part of v3's `spatial`."""
+    light_sample_strategy, whose names are pbrt-v3's: the light BVH plays the part of v3's `spatial`.
+
+    Domain: the names bvh, power, uniform, exhaustive: exact (bvh -> spatial); any other name raises ValueError."""
     s = str(name)
     if s not in _V4_SAMPLERS:
         raise ValueError(f"unknown pbrt-v4 light sampler {name!r} (bvh, power, uniform or exhaustive)")
@@ -366,7 +426,9 @@ def pbrt4_light_sampler(name: Any) -> str:
 
 @converter("integrator.light_sampler_to_pbrt4", inverse="integrator.pbrt4_light_sampler")
 def light_sampler_to_pbrt4(name: Any) -> str | Approx:
-    """Canonical light_sample_strategy to pbrt-v4 `lightsampler`: spatial -> bvh; an unknown strategy -> bvh, approximated."""
+    """Canonical light_sample_strategy to pbrt-v4 `lightsampler`: spatial -> bvh; an unknown strategy -> bvh, approximated.
+
+    Domain: spatial, power, uniform, exhaustive: exact (spatial -> bvh); any other strategy -> bvh, Approx."""
     back = {v: k for k, v in _V4_SAMPLERS.items()}
     s = str(name)
     if s in back:
@@ -378,7 +440,11 @@ def light_sampler_to_pbrt4(name: Any) -> str | Approx:
 def pbrt4_bilinear_indices(indices: Any) -> np.ndarray:
     """pbrt-v4 bilinearmesh indices (p00 p10 p01 p11 per patch, pbrt.md 8) to canonical triangles (2 per patch,
     meshio/bilinear.py): the patch's two triangles span the same four corners (a non-planar patch is approximated
-    by its diagonal split)."""
+    by its diagonal split).
+
+    Domain: a non-empty integer index list whose length is a multiple of 4: the four corners exactly, two triangles
+    per patch (a non-planar patch is approximated by its diagonal split, not reported); any other length raises
+    ValueError."""
     from ..meshio.bilinear import bilinear_to_triangles
 
     a = np.asarray(indices)
@@ -390,7 +456,10 @@ def pbrt4_bilinear_indices(indices: Any) -> np.ndarray:
 @converter("fallback.direct_to_path_depth1")
 def direct_to_path_depth1(e: dict, scene: dict) -> dict:
     """A direct-lighting integrator -> a path tracer with max_bounces 1 (emission plus direct light), as pbrt-v4's
-    --upgrade rewrites directlighting (parser.cpp); specular chains beyond the first bounce are lost."""
+    --upgrade rewrites directlighting (parser.cpp); specular chains beyond the first bounce are lost.
+
+    Domain: an integrator element (directlighting, or any type a rule names it for): becomes `path` with max_bounces
+    1; hide_emitters is kept, every other parameter (strategy, light samples) dropped."""
     keep = {k: v for k, v in e["params"].items() if k in ("hide_emitters",)}
     keep["max_bounces"] = 1
     e["type"], e["params"] = "path", keep
@@ -399,7 +468,10 @@ def direct_to_path_depth1(e: dict, scene: dict) -> dict:
 
 @converter("film.pbrt4_filename_to_format", inverse="film.format_to_pbrt4_filename")
 def pbrt4_filename_to_format(name: Any) -> str:
-    """pbrt-v4 film filename to the canonical file format, by extension (film.filename_to_format)."""
+    """pbrt-v4 film filename to the canonical file format, by extension (film.filename_to_format).
+
+    Domain: any filename: its extension .exr .png .pfm .tga .jpg/.jpeg .hdr gives that format exactly; any other
+    extension gives exr (film.filename_to_format)."""
     from . import get
 
     return get("film.filename_to_format").func(name)
@@ -408,7 +480,10 @@ def pbrt4_filename_to_format(name: Any) -> str:
 @converter("film.format_to_pbrt4_filename", inverse="film.pbrt4_filename_to_format")
 def format_to_pbrt4_filename(fmt: Any) -> str | Approx:
     """Canonical file format to a pbrt-v4 film filename: pbrt-v4 writes only EXR, PNG, PFM (and QOI)
-    (src/pbrt/util/image.cpp Image::Write), so TGA, JPEG and HDR outputs become EXR, approximated."""
+    (src/pbrt/util/image.cpp Image::Write), so TGA, JPEG and HDR outputs become EXR, approximated.
+
+    Domain: the canonical formats exr, png, pfm: exact ("render.<ext>"); any other format (tga, jpeg, hdr, unknown) ->
+    render.exr, Approx."""
     f = str(fmt)
     if f in ("exr", "png", "pfm"):
         return "render." + f

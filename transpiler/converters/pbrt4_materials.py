@@ -55,7 +55,11 @@ _V4_ONLY_METALS = frozenset(f"metal-{m}-{p}" for m in ("CuZn",) for p in ("eta",
 def pbrt4_spectrum(v: Any, *_: Any) -> Any:
     """A pbrt-v4 spectrum value: a named spectrum ("metal-Cu-eta", "glass-BK7") becomes {"named": name};
     numbers, rgb, sampled spectra, files and textures pass unchanged (src/pbrt/util/spectrum.cpp). A pbrt-v4 metal
-    the canonical named conductors lack (CuZn) becomes its spectrum reduced to RGB, approximated."""
+    the canonical named conductors lack (CuZn) becomes its spectrum reduced to RGB, approximated.
+
+    Domain: any pbrt-v4 spectrum value: a name of pbrt-v4's list (GetNamedSpectrum: 7 glasses, 7 metals' eta/k, the
+    std illuminants) becomes {"named"} exactly, metal-CuZn-* its RGB reduction (Approx); numbers, rgb, sampled
+    spectra, files and textures pass exactly. Raises nothing."""
     name = _name_of(v)
     if name in _V4_ONLY_METALS:
         from .spectrum import named_rgb
@@ -68,7 +72,11 @@ def pbrt4_spectrum(v: Any, *_: Any) -> Any:
 @converter("value.spectrum_to_pbrt4", inverse="value.pbrt4_spectrum")
 def spectrum_to_pbrt4(v: Any, *_: Any) -> Any:
     """A canonical spectrum for pbrt-v4: names pbrt-v4 knows stay named; a conductor it lacks
-    (metal-Cr-eta...) is reduced to RGB, approximated; everything else passes."""
+    (metal-Cr-eta...) is reduced to RGB, approximated; everything else passes.
+
+    Domain: any canonical spectrum: names pbrt-v4 knows stay named (exact), other metal-* names are reduced to RGB
+    (Approx); numbers, rgb, spectra, textures pass exactly. A named spectrum that is neither raises ValueError (an
+    unknown name)."""
     if isinstance(v, dict) and "named" in v:
         name = str(v["named"])
         if name in V4_NAMED:
@@ -99,7 +107,9 @@ def _conductor_to_pbrt4(part: str, eta: Any, k: Any) -> Any:
 
 @converter("value.pbrt4_conductor_eta", inverse="value.conductor_eta_to_pbrt4")
 def pbrt4_conductor_eta(v: Any, *_: Any) -> Any:
-    """pbrt-v4 conductor `eta` (value.pbrt4_spectrum on import)."""
+    """pbrt-v4 conductor `eta` (value.pbrt4_spectrum on import).
+
+    Domain: as value.pbrt4_spectrum (exact for names, numbers, rgb, spectra; CuZn reduced to RGB, Approx)."""
     return pbrt4_spectrum(v)
 
 
@@ -107,19 +117,28 @@ def pbrt4_conductor_eta(v: Any, *_: Any) -> Any:
 def conductor_eta_to_pbrt4(eta: Any, k: Any = None, *_: Any) -> Any:
     """Canonical conductor eta (with its k) for pbrt-v4: an RGB pair nearest one of pbrt-v4's named metals within
     spectrum.PICK_TOLERANCE becomes that metal's spectrum, else stays RGB (either way a report entry says which);
-    names, spectra, textures and greys as value.spectrum_to_pbrt4."""
+    names, spectra, textures and greys as value.spectrum_to_pbrt4.
+
+    Domain: canonical eta with its k: names, spectra, textures, greys exact as value.spectrum_to_pbrt4; a coloured RGB
+    pair becomes the nearest of pbrt-v4's metals within 2% relative RMS (spectrum.PICK_TOLERANCE) or stays RGB, Approx
+    either way. An unknown spectrum name raises ValueError."""
     return _conductor_to_pbrt4("eta", eta, k)
 
 
 @converter("value.pbrt4_conductor_k", inverse="value.conductor_k_to_pbrt4")
 def pbrt4_conductor_k(v: Any, *_: Any) -> Any:
-    """pbrt-v4 conductor `k` (value.pbrt4_spectrum on import)."""
+    """pbrt-v4 conductor `k` (value.pbrt4_spectrum on import).
+
+    Domain: as value.pbrt4_spectrum (exact for names, numbers, rgb, spectra; CuZn reduced to RGB, Approx)."""
     return pbrt4_spectrum(v)
 
 
 @converter("value.conductor_k_to_pbrt4", inverse="value.pbrt4_conductor_k")
 def conductor_k_to_pbrt4(k: Any, eta: Any = None, *_: Any) -> Any:
-    """Canonical conductor k (with its eta) for pbrt-v4: as value.conductor_eta_to_pbrt4."""
+    """Canonical conductor k (with its eta) for pbrt-v4: as value.conductor_eta_to_pbrt4.
+
+    Domain: as value.conductor_eta_to_pbrt4, for k (nearest pbrt-v4 metal within 2%, else RGB, Approx; greys and names
+    exact)."""
     return _conductor_to_pbrt4("k", eta, k)
 
 
@@ -127,7 +146,10 @@ def conductor_k_to_pbrt4(k: Any, eta: Any = None, *_: Any) -> Any:
 def pbrt4_glass_eta(v: Any, *_: Any) -> tuple:
     """pbrt-v4 dielectric `eta` given as a named glass -> (representative IOR n_d, {"named": glass}):
     canonical int_ior stays a number, int_ior_spectrum keeps the dispersion for pbrt-v4 (materials.cpp
-    DielectricMaterial::Create reads eta as a float or a spectrum)."""
+    DielectricMaterial::Create reads eta as a float or a spectrum).
+
+    Domain: the seven pbrt-v4 named glasses (glass-BK7, BAF10, FK51A, LASF9, F5, F10, F11): exact pair (catalogue n_d,
+    the name); anything else raises ValueError (this converter is only named for a glass)."""
     name = _name_of(v)
     if name in GLASS_ND:
         return (GLASS_ND[name], {"named": name})
@@ -136,7 +158,10 @@ def pbrt4_glass_eta(v: Any, *_: Any) -> tuple:
 
 @converter("value.glass_to_pbrt4", inverse="value.pbrt4_glass_eta")
 def glass_to_pbrt4(int_ior: Any, spectrum: Any = None, *_: Any) -> Any:
-    """Canonical (int_ior, int_ior_spectrum) as pbrt-v4's eta: the named glass when pbrt-v4 knows it, else the number."""
+    """Canonical (int_ior, int_ior_spectrum) as pbrt-v4's eta: the named glass when pbrt-v4 knows it, else the number.
+
+    Domain: a finite int_ior with an optional int_ior_spectrum: a pbrt-v4 glass name exact; no spectrum: the number
+    exact; another spectrum: the number, Approx (dispersion not written)."""
     name = _name_of(spectrum)
     if name in GLASS_ND:
         return {"named": name}
@@ -155,7 +180,11 @@ def pbrt4_reflectance(r: Any, *_: Any) -> Any:
     """pbrt-v4 conductor `reflectance` r -> canonical (eta, k, specular_reflectance) = (1, 2 sqrt(r)/sqrt(1-r), 1),
     r clamped to [0, 0.9999] (src/pbrt/materials.h ConductorMaterial::GetBxDF): the normal-incidence Fresnel
     reflectance of that conductor is r. RGB is converted per channel (pbrt-v4 does it per wavelength of the
-    upsampled spectrum); a texture becomes a perfect mirror (eta 0, k 1) scaled by it."""
+    upsampled spectrum); a texture becomes a perfect mirror (eta 0, k 1) scaled by it.
+
+    Domain: reflectance r as a number or rgb: exact (eta 1, k = 2 sqrt(r)/sqrt(1-r)) for r in [0, 0.9999]; outside
+    clamped into it as pbrt-v4 does, Approx; coloured rgb per channel, Approx; a texture or other value becomes a
+    mirror (eta 0, k 1) scaled by it, Approx. Raises nothing."""
     if isinstance(r, dict) and "texture" in r:
         return Approx((0.0, 1.0, r), "a textured conductor reflectance became a perfect mirror scaled by the texture")
     if isinstance(r, dict) and "rgb" in r:
@@ -175,7 +204,10 @@ def pbrt4_reflectance(r: Any, *_: Any) -> Any:
 @converter("material.pbrt4_mix_pair", inverse="material.pair_to_pbrt4")
 def pbrt4_mix_pair(names: Any, *_: Any) -> tuple:
     """pbrt-v4 mix `"string materials" [A B]` -> canonical (bsdf_a, bsdf_b) = (A, B): MixMaterial::ChooseMaterial
-    (src/pbrt/materials.h) returns materials[1] with probability `amount`, the canonical blend weight of bsdf_b."""
+    (src/pbrt/materials.h) returns materials[1] with probability `amount`, the canonical blend weight of bsdf_b.
+
+    Domain: exactly two material names (a list, a space-separated string or {"ref"} values): exact ({"ref": A},
+    {"ref": B}); another count raises ValueError."""
     if isinstance(names, str):
         names = names.split()
     names = [n["ref"] if isinstance(n, dict) and "ref" in n else str(n) for n in list(names)]
@@ -186,20 +218,27 @@ def pbrt4_mix_pair(names: Any, *_: Any) -> tuple:
 
 @converter("material.pair_to_pbrt4", inverse="material.pbrt4_mix_pair")
 def pair_to_pbrt4(a: Any, b: Any, *_: Any) -> list:
-    """Canonical blend (bsdf_a, bsdf_b) as pbrt-v4's materials list [bsdf_a, bsdf_b] (the exporter names them)."""
+    """Canonical blend (bsdf_a, bsdf_b) as pbrt-v4's materials list [bsdf_a, bsdf_b] (the exporter names them).
+
+    Domain: any two canonical material references: exact [a, b]. Raises nothing."""
     return [a, b]
 
 
 @converter("value.pbrt4_gray", inverse="value.gray_to_pbrt4")
 def pbrt4_gray(v: Any, *_: Any) -> Any:
-    """A pbrt-v4 float(-texture) parameter that the canonical tree may hold as a spectrum: unchanged on import."""
+    """A pbrt-v4 float(-texture) parameter that the canonical tree may hold as a spectrum: unchanged on import.
+
+    Domain: any value: passed unchanged (exact)."""
     return v
 
 
 @converter("value.gray_to_pbrt4", inverse="value.pbrt4_gray")
 def gray_to_pbrt4(v: Any, *_: Any) -> Any:
     """A canonical spectrum written to a pbrt-v4 float slot (mix amount, scale texture `scale`): an rgb becomes its
-    mean, approximated unless gray; numbers and textures pass."""
+    mean, approximated unless gray; numbers and textures pass.
+
+    Domain: numbers and textures exact; a gray rgb its value exactly; a coloured rgb its mean, Approx; any other value
+    (a spectrum) 1, Approx."""
     if isinstance(v, dict) and "rgb" in v:
         r = [float(c) for c in v["rgb"]]
         mean = sum(r) / 3.0
@@ -244,7 +283,11 @@ def encoding_to_gamma(enc: Any) -> Any:
 def pbrt4_encoding(enc: Any, filename: Any = None) -> Any:
     """pbrt-v4 imagemap `encoding` as canonical gamma. Absent: sRGB for .png, linear otherwise
     (src/pbrt/textures.cpp ImageTexture Create). Only PNG honours it: 8-bit JPEG/TGA/BMP are always sRGB,
-    EXR/PFM/HDR always linear (pbrt.md 9.3), so those files give their real decoding."""
+    EXR/PFM/HDR always linear (pbrt.md 9.3), so those files give their real decoding.
+
+    Domain: the encodings "sRGB", "linear", "gamma g" (g > 0 finite) or None: exact (absent: sRGB for .png, linear
+    otherwise); on 8-bit JPEG/TGA/BMP (always sRGB) or EXR/PFM/HDR (always linear) files a different encoding gives
+    the file's real decoding, Approx. Another name or g <= 0 raises ValueError."""
     ext = _ext(filename)
     if enc is None:
         return "srgb" if ext == ".png" else 1.0
@@ -259,7 +302,10 @@ def pbrt4_encoding(enc: Any, filename: Any = None) -> Any:
 @converter("texture.gamma_to_pbrt4", inverse="texture.pbrt4_encoding")
 def gamma_to_pbrt4(gamma: Any, filename: Any = None, *_: Any) -> Any:
     """Canonical gamma as pbrt-v4's encoding string ("sRGB", "linear", "gamma g"); approximated where pbrt-v4
-    ignores the encoding of the file's format (8-bit JPEG/TGA/BMP are sRGB, EXR/PFM/HDR linear)."""
+    ignores the encoding of the file's format (8-bit JPEG/TGA/BMP are sRGB, EXR/PFM/HDR linear).
+
+    Domain: "srgb", None or a gamma g > 0: exact ("sRGB", "linear" within 1e-9 of 1, "gamma g"); on files whose format
+    pbrt-v4 decodes one way only, another encoding is Approx. g <= 0 or non-finite raises ValueError."""
     if gamma == "srgb" or gamma is None:
         enc = "sRGB"
     else:
@@ -277,13 +323,18 @@ def gamma_to_pbrt4(gamma: Any, filename: Any = None, *_: Any) -> Any:
 
 @converter("texture.pbrt4_ptex_encoding", inverse="texture.gamma_to_pbrt4_ptex")
 def pbrt4_ptex_encoding(enc: Any, *_: Any) -> Any:
-    """pbrt-v4 ptex `encoding` (default "gamma 2.2", src/pbrt/textures.cpp PtexTexture Create) as canonical gamma."""
+    """pbrt-v4 ptex `encoding` (default "gamma 2.2", src/pbrt/textures.cpp PtexTexture Create) as canonical gamma.
+
+    Domain: as texture.pbrt4_encoding's names ("sRGB", "linear", "gamma g", g > 0), default "gamma 2.2": exact;
+    another name or g <= 0 raises ValueError."""
     return encoding_to_gamma("gamma 2.2" if enc is None else enc)
 
 
 @converter("texture.gamma_to_pbrt4_ptex", inverse="texture.pbrt4_ptex_encoding")
 def gamma_to_pbrt4_ptex(gamma: Any, *_: Any) -> str:
-    """Canonical gamma as a pbrt-v4 ptex encoding string."""
+    """Canonical gamma as a pbrt-v4 ptex encoding string.
+
+    Domain: "srgb" or a number: exact ("sRGB", "linear" within 1e-9 of 1, "gamma g"); a non-number raises ValueError."""
     if gamma == "srgb":
         return "sRGB"
     g = float(gamma)
@@ -296,7 +347,10 @@ _V4_FILTERS = {"point": "nearest", "bilinear": "bilinear", "trilinear": "triline
 @converter("texture.pbrt4_filter", inverse="texture.filter_to_pbrt4")
 def pbrt4_filter(name: Any, *_: Any) -> str:
     """pbrt-v4 imagemap `filter` (point, bilinear, trilinear, ewa; src/pbrt/util/mipmap.cpp) as a canonical
-    filter name (point = nearest)."""
+    filter name (point = nearest).
+
+    Domain: the names point, bilinear, trilinear, ewa (any case): exact (point -> nearest); another name raises
+    ValueError."""
     key = str(name).strip().lower()
     if key not in _V4_FILTERS:
         raise ValueError(f"unknown pbrt-v4 image filter {name!r}")
@@ -305,7 +359,9 @@ def pbrt4_filter(name: Any, *_: Any) -> str:
 
 @converter("texture.filter_to_pbrt4", inverse="texture.pbrt4_filter")
 def filter_to_pbrt4(name: Any, *_: Any) -> Any:
-    """Canonical filter as pbrt-v4's (nearest = point)."""
+    """Canonical filter as pbrt-v4's (nearest = point).
+
+    Domain: nearest, bilinear, trilinear, ewa: exact; any other filter -> bilinear, Approx."""
     inv = {v: k for k, v in _V4_FILTERS.items()}
     key = str(name)
     if key in inv:
@@ -315,7 +371,9 @@ def filter_to_pbrt4(name: Any, *_: Any) -> Any:
 
 @converter("texture.pbrt4_wrap", inverse="texture.wrap_to_pbrt4")
 def pbrt4_wrap(v: Any, *_: Any) -> str:
-    """pbrt-v4 wrap (repeat, black, clamp, octahedralsphere; src/pbrt/util/image.cpp ParseWrapMode) in canonical names."""
+    """pbrt-v4 wrap (repeat, black, clamp, octahedralsphere; src/pbrt/util/image.cpp ParseWrapMode) in canonical names.
+
+    Domain: the names repeat, black, clamp, octahedralsphere (any case): exact; another raises ValueError."""
     s = str(v).strip().lower()
     if s not in ("repeat", "black", "clamp", "octahedralsphere"):
         raise ValueError(f"unknown pbrt-v4 wrap mode {v!r}")
@@ -324,7 +382,9 @@ def pbrt4_wrap(v: Any, *_: Any) -> str:
 
 @converter("texture.wrap_to_pbrt4", inverse="texture.pbrt4_wrap")
 def wrap_to_pbrt4(v: Any, *_: Any) -> Any:
-    """Canonical wrap as pbrt-v4's: mirror and one have no pbrt-v4 counterpart."""
+    """Canonical wrap as pbrt-v4's: mirror and one have no pbrt-v4 counterpart.
+
+    Domain: repeat, black, clamp, octahedralsphere: exact; mirror -> repeat and anything else -> clamp, Approx."""
     s = str(v)
     if s in ("repeat", "black", "clamp", "octahedralsphere"):
         return s
@@ -405,7 +465,11 @@ def world_dir_to_pbrt4(d: Any, ctm: Any = None, *_: Any) -> list | Approx:
 @converter("value.pbrt4_eta", inverse="value.eta_to_pbrt4")
 def pbrt4_eta(v: Any, *_: Any) -> Any:
     """A pbrt-v4 interface IOR (coateddiffuse `eta`, coatedconductor `interface.eta`: a float or a spectrum,
-    src/pbrt/materials.cpp): a number stays; a named glass becomes its n_d, approximated (dispersion lost)."""
+    src/pbrt/materials.cpp): a number stays; a named glass becomes its n_d, approximated (dispersion lost).
+
+    Domain: a number > 0: exact; a named glass: its n_d, a sampled spectrum: its value at 587.6 nm, a spectrum file:
+    1.5 (each Approx, dispersion lost); an IOR <= 0 is clamped to 1 (pbrt-v4 turns eta 0 into 1), Approx. Round trip
+    with value.eta_to_pbrt4 exact. A non-finite number or another kind of value raises ValueError."""
     name = _name_of(v)
     if name in GLASS_ND:
         return Approx(GLASS_ND[name], f"the dispersion of {name} is not kept here; n_d {GLASS_ND[name]} used")
@@ -436,7 +500,10 @@ def _ior_reason(n: float) -> str:
 
 @converter("value.eta_to_pbrt4", inverse="value.pbrt4_eta")
 def eta_to_pbrt4(int_ior: Any, ext_ior: Any = None, *_: Any) -> Any:
-    """Canonical interior (over exterior) IOR as pbrt-v4's relative eta: pbrt-v4 surfaces sit in vacuum."""
+    """Canonical interior (over exterior) IOR as pbrt-v4's relative eta: pbrt-v4 surfaces sit in vacuum.
+
+    Domain: a finite int_ior (over ext_ior > 0, else 1): exact int/ext (round trip exact); a relative IOR <= 0 is
+    clamped to 1, Approx; a named glass stays named. Another dict or a non-finite result raises ValueError."""
     ext = float(ext_ior) if isinstance(ext_ior, (int, float)) and not isinstance(ext_ior, bool) and ext_ior > 0 else 1.0
     if isinstance(int_ior, dict):
         name = _name_of(int_ior)
@@ -476,27 +543,37 @@ def _clamp_albedo(v: Any) -> Any:
 @converter("value.pbrt4_albedo", inverse="value.albedo_to_pbrt4")
 def pbrt4_albedo(v: Any, *_: Any) -> Any:
     """A pbrt-v4 albedo-type value (reflectance, transmittance, albedo): unchanged on import (pbrt-v4 already refused
-    rgb values above 1)."""
+    rgb values above 1).
+
+    Domain: any value: passed unchanged (exact; pbrt-v4 already refused rgb above 1)."""
     return v
 
 
 @converter("value.albedo_to_pbrt4", inverse="value.pbrt4_albedo")
 def albedo_to_pbrt4(v: Any, *_: Any) -> Any:
-    """A canonical albedo for pbrt-v4: numbers and rgb above 1 (pbrt-v3 accepts them) clamped to 1, approximated."""
+    """A canonical albedo for pbrt-v4: numbers and rgb above 1 (pbrt-v3 accepts them) clamped to 1, approximated.
+
+    Domain: numbers and rgb in [0, 1]: exact; outside clamped to [0, 1] as pbrt-v4 renders them, Approx; textures and
+    spectra pass exactly. Round trip exact inside [0, 1]."""
     return _clamp_albedo(v)
 
 
 @converter("value.pbrt4_scaled_albedo", inverse="value.albedo_to_pbrt4_scaled")
 def pbrt4_scaled_albedo(v: Any, scale: Any = None) -> Any:
     """pbrt-v4 diffusetransmission reflectance/transmittance x its `scale` (materials.cpp): the canonical value is the
-    product (emission.scaled's arithmetic)."""
+    product (emission.scaled's arithmetic).
+
+    Domain: a value and its scale as emission.scaled: the exact product."""
     return get("emission.scaled").func(v, scale)
 
 
 @converter("value.albedo_to_pbrt4_scaled", inverse="value.pbrt4_scaled_albedo")
 def albedo_to_pbrt4_scaled(v: Any, scale: Any = None) -> Any:
     """The canonical product written back with the scale the rule writes (1), clamped to [0, 1] as pbrt-v4 clamps
-    scale x value when rendering (materials.h DiffuseTransmissionMaterial)."""
+    scale x value when rendering (materials.h DiffuseTransmissionMaterial).
+
+    Domain: the canonical product over the rule's scale (emission.unscaled; a scale of 0 Approx), clamped to [0, 1] as
+    pbrt-v4 clamps scale x value, Approx; exact inside."""
     out, reason = unwrap(get("emission.unscaled").func(v, scale))
     clamped, creason = unwrap(_clamp_albedo(out))
     if reason or creason:

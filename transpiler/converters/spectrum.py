@@ -295,7 +295,11 @@ def named_rgb(name: str, step_nm: float | None = None, white: str = "D65") -> np
 def conductor_rgb(name: str, step_nm: float | None = None, white: str = "D65") -> Approx:
     """Named conductor ("Cu", "metal-Cu-eta") to (eta_rgb, k_rgb): its measured eta and k spectra reduced to linear sRGB
     through the CIE 1931 table, D65-weighted so flat is grey (`white="E"`: Mitsuba 3 RGB variants' preset loading),
-    trapezoid step `step_nm`."""
+    trapezoid step `step_nm`.
+
+    Domain: a named conductor (CONDUCTOR_NAMES and CuZn, any conductor_key spelling), white "D65" or "E", step_nm > 0:
+    always Approx (measured spectra reduced to RGB; error per step in the module table, 2e-5 at 1 nm); negative
+    components clamped to 0. An unknown name or white raises ValueError."""
     step_nm = _step(step_nm)
     key = conductor_key(name)
     eta = named_rgb(_table_name(key, "eta"), step_nm, white)
@@ -306,7 +310,10 @@ def conductor_rgb(name: str, step_nm: float | None = None, white: str = "D65") -
 
 @converter("spectrum.glass_rgb")
 def glass_rgb(name: str, step_nm: float | None = None) -> Approx:
-    """Named glass ("glass-BK7") IOR spectrum to an RGB IOR (CIE 1931, D65-weighted so flat is grey, ends held)."""
+    """Named glass ("glass-BK7") IOR spectrum to an RGB IOR (CIE 1931, D65-weighted so flat is grey, ends held).
+
+    Domain: the named glasses GLASS_NAMES (glass-BK7, BAF10, FK51A, LASF9, F5, F10, F11), step_nm > 0: always Approx
+    (IOR spectrum reduced to RGB, ends held); an unknown name raises ValueError."""
     step_nm = _step(step_nm)
     if name not in GLASS_NAMES:
         raise ValueError(f"unknown named glass {name!r} (known: {', '.join(GLASS_NAMES)})")
@@ -443,7 +450,10 @@ def picks_named(eta: Any, k: Any, names: Any = None, tolerance: float = MITSUBA_
 
 @converter("conductor.mitsuba_material", inverse="conductor.material_to_mitsuba")
 def mitsuba_material(name: Any) -> Any:
-    """Mitsuba conductor `material` preset -> canonical (eta, k): named spectra, `none` = (0, 1) (mitsuba.md 5.2)."""
+    """Mitsuba conductor `material` preset -> canonical (eta, k): named spectra, `none` = (0, 1) (mitsuba.md 5.2).
+
+    Domain: any preset name: a conductor_key spelling gives its named eta/k spectra exactly, `none` (0, 1); an unknown
+    name is kept by name as written. Raises nothing."""
     n = str(name).strip()
     if n.lower() == "none":
         return (0.0, 1.0)
@@ -458,7 +468,11 @@ def mitsuba_material(name: Any) -> Any:
 def material_to_mitsuba(eta: Any, k: Any = None, *_: Any) -> Any:
     """Canonical (eta, k) -> Mitsuba's `material`: the preset of a named conductor (Na, Ni, V: the *_palik files),
     `none` for eta 0 / k 1, and for a coloured RGB pair that is a preset's reduction (MITSUBA_PICK_TOLERANCE) that
-    preset (the rule table writes eta/k otherwise)."""
+    preset (the rule table writes eta/k otherwise).
+
+    Domain: canonical (eta, k): a named conductor with a Mitsuba preset exact; a coloured RGB pair within 1e-6
+    relative RMS of a preset's reduction that preset (Approx); anything else `none` (the rule writes eta/k). A named
+    conductor Mitsuba lacks (CuZn) raises ValueError."""
     if isinstance(eta, dict) and "named" in eta:
         key = conductor_key(str(eta["named"]))
         if key in MITSUBA_MATERIAL:
