@@ -17,7 +17,8 @@ import numpy as np
 
 from .. import meshes, transforms
 from . import Approx, converter
-from .camera import FOV_MAX_DEG, FOV_MIN_DEG, _size as _cam_size, fov_from_x as _cam_fov_from_x, fov_to_x as _cam_fov_to_x
+from .camera import FOV_MAX_DEG, FOV_MIN_DEG, _size as _cam_size
+from .camera import fov_from_x as _cam_fov_from_x, fov_to_x as _cam_fov_to_x
 from ._common import as_array as _as_array, as_matrix4, as_vec3, condition_clamped, invert4_clamped
 from .color import rgb_luminance
 
@@ -140,7 +141,14 @@ def area_radiance(L: Any, gain: Any = 1.0, power: Any = AREA_POWER_DEFAULT, effi
     """Lux area light L -> canonical radiance Le = L * gain * P * efficacy / (pi * A * Y(L)) (lux.md 3; Lux
     lights/area.cpp), Le = L * gain when P * efficacy is 0. A = world area of the whole shape, Y = Rec.709
     luminance of L. A blackbody texture L (textures/blackbody.cpp) becomes a canonical blackbody whose
-    luminance is the normalised one."""
+    luminance is the normalised one.
+
+    Domain: L a number, an rgb, blackbody or spectrum value, or a blackbody texture; any finite gain, power,
+    efficacy. Exact when P x efficacy <= 0 (Le = L x gain) or when the shape's area is exact (meshes, PLY files,
+    spheres, disks, cylinders, cones under a uniform scale). Approximated and reported: an unevenly scaled quadric's
+    area (mean scale); an unknown area or luminance (L x gain, normalisation not applied); a textured L (kept); a
+    blackbody texture (luminance 1 assumed; T <= 0 black, T clamped into [1, 1e7] K, below ~30 K raised to 100 K).
+    Round trip with radiance_to_area_L (power 0): 1e-12 relative."""
     g = _num(gain, 1.0)
     tex = (textures or {}).get("L") if isinstance(textures, dict) else None
     pe = _num(power, AREA_POWER_DEFAULT) * _num(efficacy, AREA_EFFICACY_DEFAULT)
@@ -148,17 +156,19 @@ def area_radiance(L: Any, gain: Any = 1.0, power: Any = AREA_POWER_DEFAULT, effi
     area, area_note = shape_area(shape) if normalised else (None, None)
     if isinstance(L, dict) and "texture" in L:
         if tex is not None and tex.type == "blackbody":
-            T = float(tex.params["temperature"].value) if "temperature" in tex.params else 6500.0
-            unit = _planck_luminance(T)
+            T, unit, t_note = _texture_temperature(tex)
             if not normalised:
                 # Lux's blackbody texture is normalised to luminance 1 (textures/blackbody.cpp, assumed).
-                return Approx({"blackbody": T, "scale": g / unit},
-                              "Lux's blackbody colour is taken at luminance 1 (its normalisation is assumed)")
+                sc, over = _finite(g * unit)
+                return Approx({"blackbody": T, "scale": sc}, _join(
+                    "Lux's blackbody colour is taken at luminance 1 (its normalisation is assumed)", t_note, over))
             if area is None:
-                return Approx({"blackbody": T, "scale": g / unit},
-                              f"power normalisation not applied: {area_note}")
-            value = {"blackbody": T, "scale": g * pe / (math.pi * area) / unit}
-            return Approx(value, area_note) if area_note else value
+                sc, over = _finite(g * unit)
+                return Approx({"blackbody": T, "scale": sc},
+                              _join(f"power normalisation not applied: {area_note}", t_note, over))
+            sc, over = _finite(g * pe / (math.pi * area) * unit)
+            why = _join(area_note, t_note, over)
+            return Approx({"blackbody": T, "scale": sc}, why) if why else {"blackbody": T, "scale": sc}
         return Approx(L, "a textured L is kept without Lux's gain and power normalisation")
     y = _luminance(L)
     if not normalised:
@@ -178,11 +188,45 @@ def _texture_value(L: Any, textures: Any) -> tuple[Any, str | None]:
         return L, None
     tex = (textures or {}).get("L") if isinstance(textures, dict) else None
     if tex is not None and getattr(tex, "type", None) == "blackbody":
-        T = float(tex.params["temperature"].value) if "temperature" in tex.params else 6500.0
-        return ({"blackbody": T, "scale": 1.0 / _planck_luminance(T)},
-                "Lux's blackbody colour is taken at luminance 1 (its normalisation is assumed)")
+        T, unit, t_note = _texture_temperature(tex)
+        return ({"blackbody": T, "scale": unit},
+                _join("Lux's blackbody colour is taken at luminance 1 (its normalisation is assumed)", t_note))
     return Approx(1.0, "a textured light colour is not converted; white instead").value, \
         "a textured light colour is not converted; white instead"
+
+
+# Below about 30 K the luminance of Planck's law underflows (exp(-hc / (lambda k T)) < 1e-308 in the visible), so
+# a luminance-1 blackbody cannot be scaled: such temperatures are raised to this one (issue 7's 100 K edge).
+_T_LUMINOUS = 100.0
+
+
+def _join(*reasons: str | None) -> str | None:
+    return "; ".join(r for r in reasons if r) or None
+
+
+def _finite(x: float) -> tuple[float, str | None]:
+    """(x, None), or the largest finite float and the reason for an overflowing blackbody scale."""
+    if math.isfinite(x):
+        return x, None
+    return float(np.finfo(np.float64).max), "the blackbody's scale overflows; clamped to the largest float"
+
+
+def _texture_temperature(tex: Any) -> tuple[float, float, str | None]:
+    """A Lux blackbody texture's temperature (default 6500 K), 1 / its Planck luminance (the scale of a luminance-1
+    blackbody), and the reason for any clamp: T <= 0 is black (scale 0), T outside [1, 1e7] K clamped into it
+    (spectrum.clamp_temperature), T whose luminance underflows raised to 100 K."""
+    from .spectrum import clamp_temperature
+
+    p = tex.params.get("temperature")
+    T = float(np.asarray(p.value, dtype=np.float64).reshape(-1)[0]) if p is not None else 6500.0
+    t, black, why = clamp_temperature(T)
+    if black:
+        return t, 0.0, why
+    y = _planck_luminance(t)
+    if not (y > 0 and math.isfinite(1.0 / y)):
+        why = _join(why, f"blackbody temperature {t:g} K has no representable luminance; raised to {_T_LUMINOUS:g} K")
+        t, y = _T_LUMINOUS, _planck_luminance(_T_LUMINOUS)
+    return t, 1.0 / y, why
 
 
 def _planck_luminance(T: float) -> float:
@@ -198,7 +242,11 @@ def _planck_luminance(T: float) -> float:
 @converter("lux.radiance_to_area_L", inverse="lux.area_radiance")
 def radiance_to_area_L(radiance: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = AREA_EFFICACY_DEFAULT,
                        *_: Any) -> Any:
-    """Canonical radiance -> Lux L for a light written with `power` 0 (no normalisation): L = Le / gain."""
+    """Canonical radiance -> Lux L for a light written with `power` 0 (no normalisation): L = Le / gain.
+
+    Domain: any canonical radiance value and finite gain: L = Le / gain, exact (gain 0 is taken as 1). The rule
+    tables call it with power 0; a power x efficacy > 0 raises ValueError (a normalised Lux area light needs its
+    shape's area, which the export does not write)."""
     if _num(power, 0.0) * _num(efficacy, AREA_EFFICACY_DEFAULT) > 0:
         raise ValueError("export writes area lights with power 0; a normalised power needs the shape's area")
     return _times(radiance, 1.0 / (_num(gain, 1.0) or 1.0))
@@ -214,7 +262,11 @@ def _power_terms(L: Any, gain: Any, power: Any, efficacy: Any) -> tuple[float, f
 @converter("lux.point_intensity", inverse="lux.intensity_to_point_L")
 def point_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.0, textures: Any = None) -> Any:
     """Lux point light: I = L * gain, times P * efficacy / (4 pi Y(L)) when that product is > 0
-    (lux.md 3; Lux lights/pointlight.cpp). A blackbody texture L becomes a blackbody value of luminance 1."""
+    (lux.md 3; Lux lights/pointlight.cpp). A blackbody texture L becomes a blackbody value of luminance 1.
+
+    Domain: L a number or colour (or a blackbody texture: luminance 1, reported), any finite gain, power, efficacy:
+    exact. With P x efficacy > 0 but L of unknown or non-positive luminance the normalisation is not applied (L x
+    gain), reported. Round trip with intensity_to_point_L (gain 1, power 0): exact."""
     L, note = _texture_value(L, textures)
     if note:
         out = point_intensity(L, gain, power, efficacy)
@@ -229,7 +281,9 @@ def point_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0
 
 @converter("lux.intensity_to_point_L", inverse="lux.point_intensity")
 def intensity_to_point_L(intensity: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.0, *_: Any) -> Any:
-    """Canonical intensity -> Lux point/spot L written with gain 1 and power 0."""
+    """Canonical intensity -> Lux point/spot L written with gain 1 and power 0.
+
+    Domain: any canonical intensity and finite gain: L = I / gain, exact (gain 0 taken as 1); written with power 0."""
     return _times(intensity, 1.0 / (_num(gain, 1.0) or 1.0))
 
 
@@ -259,13 +313,20 @@ def spot_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.
 
 @converter("lux.gain", inverse="lux.ungain")
 def gain(L: Any, g: Any = 1.0) -> Any:
-    """L * gain (Lux distant, infinite and sky lights, lux.md 3)."""
+    """L * gain (Lux distant, infinite and sky lights, lux.md 3).
+
+    Domain: any canonical emission value (number, rgb, blackbody, spectrum; a texture reference passes unchanged)
+    and finite gain: exact product (a negative gain is kept, as Lux multiplies by it). Round trip with ungain: exact
+    for gain 1 (as exported), 1e-15 relative otherwise."""
     return _times(L, _num(g, 1.0))
 
 
 @converter("lux.ungain", inverse="lux.gain")
 def ungain(value: Any, g: Any = 1.0) -> Any:
-    """Canonical value -> Lux L written with the given gain (1 on export)."""
+    """Canonical value -> Lux L written with the given gain (1 on export).
+
+    Domain: any canonical value and finite gain: value / gain, exact to rounding (gain 0 taken as 1, i.e. written
+    unscaled)."""
     return _times(value, 1.0 / (_num(g, 1.0) or 1.0))
 
 
@@ -325,7 +386,11 @@ def fov_to_x(fov: Any, screenwindow: Any = None, width: Any = None, height: Any 
 @converter("lux.x_to_fov", inverse="lux.fov_to_x")
 def x_to_fov(fov_x: Any, screenwindow: Any = None, width: Any = None, height: Any = None) -> Any:
     """Canonical fov (image x) -> Lux fov for the default screen window (shorter side), written without a
-    screenwindow."""
+    screenwindow.
+
+    Domain: canonical x fov and image size > 0 (default 1280 x 720): the Lux fov of the shorter side
+    (camera.fov_from_x, axis smaller), exact; a fov or result outside [1e-9, 179.999] degrees is clamped into it and
+    reported; a size <= 0 raises ValueError. Round trip with fov_to_x: 1e-9 relative."""
     return _cam_fov_from_x(fov_x, "smaller", 1280 if width is None else width, 720 if height is None else height)
 
 
@@ -349,19 +414,29 @@ def _metal(name: Any, which: int) -> Any:
 @converter("lux.metal_eta", inverse="lux.eta_to_metal")
 def metal_eta(name: Any) -> Any:
     """Lux metal `name` preset (amorphous carbon, silver, gold, copper, aluminium; default aluminium) -> eta
-    (lux.md 2; Lux materials/metal.cpp)."""
+    (lux.md 2; Lux materials/metal.cpp).
+
+    Domain: the preset names aluminium/aluminum, silver, gold, copper (exact: named spectra metal-Al/Ag/Au/Cu-eta)
+    and amorphous carbon (LuxCore's RGB reduction, reported); any other name (an .nk file) is aluminium, Lux's
+    default, reported."""
     return _metal(name, 0)
 
 
 @converter("lux.metal_k", inverse="lux.eta_to_metal")
 def metal_k(_unused: Any, name: Any = None) -> Any:
-    """Lux metal `name` preset -> k (the name comes as the argument)."""
+    """Lux metal `name` preset -> k (the name comes as the argument).
+
+    Domain: as metal_eta, for k: the five preset names exact or as LuxCore's RGB (amorphous carbon), anything else
+    aluminium (reported)."""
     return _metal(name, 1)
 
 
 @converter("lux.eta_to_metal", inverse="lux.metal_eta")
 def eta_to_metal(eta: Any, *_: Any) -> Any:
-    """A canonical named conductor eta -> the Lux metal preset name."""
+    """A canonical named conductor eta -> the Lux metal preset name.
+
+    Domain: a canonical named conductor metal-Al/Ag/Au/Cu-eta -> aluminium, silver, gold, copper: exact; any other
+    eta (rgb, spectra, other metals) raises ValueError, so that the rule's fallback (fresnel.nk_to_lux) writes it."""
     if isinstance(eta, dict) and "named" in eta:
         sym = str(eta["named"]).split("-")[1] if str(eta["named"]).count("-") >= 2 else ""
         for k, v in _METAL_PRESETS.items():
@@ -377,7 +452,11 @@ def _f0(index: float) -> float:
 @converter("lux.glossy_ks", inverse="lux.ks_unscaled")
 def glossy_ks(Ks: Any, index: Any = 0.0) -> Any:
     """Lux glossy Ks: when `index` > 0 the specular colour is Ks * ((index - 1) / (index + 1))^2 (lux.md 2;
-    Lux materials/glossy2.cpp)."""
+    Lux materials/glossy2.cpp).
+
+    Domain: Ks a number or colour, any finite index: index <= 0 keeps Ks, index > 0 multiplies it by ((index - 1) /
+    (index + 1))^2 (exact; a negative Ks is kept). A textured Ks with index > 0 is kept without the factor,
+    reported."""
     n = _num(index, 0.0)
     if isinstance(Ks, dict) and "texture" in Ks:
         return Ks if n <= 0 else Approx(Ks, "a textured Ks with an index is kept without the Fresnel factor")
@@ -386,14 +465,20 @@ def glossy_ks(Ks: Any, index: Any = 0.0) -> Any:
 
 @converter("lux.ks_unscaled", inverse="lux.glossy_ks")
 def ks_unscaled(Ks: Any, index: Any = 0.0) -> Any:
-    """Canonical specular reflectance -> Lux glossy Ks written with index 0."""
+    """Canonical specular reflectance -> Lux glossy Ks written with index 0.
+
+    Domain: any canonical specular value, passed unchanged (exact; Lux is written with index 0)."""
     return Ks
 
 
 @converter("lux.coating_ior", inverse="lux.ior_to_index")
 def coating_ior(index: Any, Ks: Any = 1.0) -> Any:
     """Lux glossycoating (index, Ks) -> a coat IOR: `index` when > 0 (with Ks 1 that is exact at normal
-    incidence), else the IOR whose F0 is the mean of Ks: n = (1 + sqrt F0) / (1 - sqrt F0)."""
+    incidence), else the IOR whose F0 is the mean of Ks: n = (1 + sqrt F0) / (1 - sqrt F0).
+
+    Domain: index > 0: that IOR, exact when Ks is 1 (else reported: Ks is not kept). index <= 0: the IOR whose
+    normal reflectance is the mean of Ks, F0 clamped to [1e-6, 0.999] (IOR in [1.002, 4.0e3]), always approximated;
+    a textured Ks gives 1.5 (reported). Round trip with ior_to_index: exact."""
     n = _num(index, 0.0)
     if n > 0:
         ks = _num(Ks, 1.0) if not (isinstance(Ks, dict) and "texture" in Ks) else None
@@ -407,20 +492,28 @@ def coating_ior(index: Any, Ks: Any = 1.0) -> Any:
 
 @converter("lux.ior_to_index", inverse="lux.coating_ior")
 def ior_to_index(ior: Any, *_: Any) -> Any:
-    """Canonical coat IOR -> Lux glossycoating `index` (written with Ks 1)."""
+    """Canonical coat IOR -> Lux glossycoating `index` (written with Ks 1).
+
+    Domain: any canonical coat IOR (a number; None gives 1.5): passed as the index, exact."""
     return _num(ior, 1.5)
 
 
 @converter("lux.approx_eta", inverse="lux.unsupported")
 def approx_eta(Ks: Any) -> Any:
     """shinymetal's colour -> an eta of that normal reflectance with the k below (LuxCore fresnelapproxn,
-    lux.md 6.6: n = (1 + sqrt R) / (1 - sqrt R))."""
+    lux.md 6.6: n = (1 + sqrt R) / (1 - sqrt R)).
+
+    Domain: shinymetal's Ks, a number or colour: R clamped to [0, 0.999] as LuxCore does, eta = (1 + sqrt R) / (1 -
+    sqrt R) in [1, 4.0e3]; always approximated (a textured Ks gives 0.2); finite for any finite input."""
     return _approx_nk(Ks, 0)
 
 
 @converter("lux.approx_k", inverse="lux.unsupported")
 def approx_k(Ks: Any) -> Any:
-    """shinymetal's colour -> k = 2 sqrt(R / (1 - R)) (LuxCore fresnelapproxk, lux.md 6.6)."""
+    """shinymetal's colour -> k = 2 sqrt(R / (1 - R)) (LuxCore fresnelapproxk, lux.md 6.6).
+
+    Domain: as approx_eta: k = 2 sqrt(R / (1 - R)) in [0, 63.2] of R clamped to [0, 0.999]; always approximated (a
+    textured Ks gives 3)."""
     return _approx_nk(Ks, 1)
 
 
@@ -438,7 +531,9 @@ def _approx_nk(Ks: Any, which: int) -> Any:
 
 @converter("lux.unsupported")
 def unsupported(*_: Any) -> Any:
-    """No inverse: the target writes another material."""
+    """No inverse: the target writes another material.
+
+    Domain: none: it has no inverse and always raises ValueError (the export writes another material)."""
     raise ValueError("this Lux parameter is not written on export")
 
 
@@ -495,7 +590,10 @@ _FILTERS = {"bilinear": "bilinear", "mipmap_trilinear": "trilinear", "mipmap_ewa
 
 @converter("lux.filtertype", inverse="lux.filter_to_type")
 def filtertype(v: Any) -> Any:
-    """Lux imagemap filtertype -> canonical filter (lux.md 5)."""
+    """Lux imagemap filtertype -> canonical filter (lux.md 5).
+
+    Domain: the names bilinear (default), mipmap_trilinear, mipmap_ewa, nearest, exact; any other name is bilinear,
+    reported."""
     key = str(v or "bilinear")
     if key in _FILTERS:
         return _FILTERS[key]
@@ -504,14 +602,20 @@ def filtertype(v: Any) -> Any:
 
 @converter("lux.filter_to_type", inverse="lux.filtertype")
 def filter_to_type(v: Any) -> Any:
-    """Canonical filter -> Lux filtertype."""
+    """Canonical filter -> Lux filtertype.
+
+    Domain: the canonical names bilinear, trilinear, ewa, nearest (exact); any other is written bilinear (not
+    reported)."""
     inv = {b: a for a, b in _FILTERS.items()}
     return inv.get(str(v), "bilinear")
 
 
 @converter("lux.wrap", inverse="lux.wrap_to_lux")
 def wrap(v: Any) -> Any:
-    """Lux imagemap wrap (repeat black white clamp) -> canonical wrap; white becomes `one`."""
+    """Lux imagemap wrap (repeat black white clamp) -> canonical wrap; white becomes `one`.
+
+    Domain: the names repeat (default), black, white (canonical one), clamp, exact; any other name is repeat,
+    reported."""
     key = str(v or "repeat")
     return {"repeat": "repeat", "black": "black", "white": "one", "clamp": "clamp"}.get(
         key, Approx("repeat", f"wrap {key!r} unknown; repeat"))
@@ -519,7 +623,9 @@ def wrap(v: Any) -> Any:
 
 @converter("lux.wrap_to_lux", inverse="lux.wrap")
 def wrap_to_lux(v: Any) -> Any:
-    """Canonical wrap -> Lux wrap (mirror is not in Lux: repeat, approximated)."""
+    """Canonical wrap -> Lux wrap (mirror is not in Lux: repeat, approximated).
+
+    Domain: the canonical names repeat, black, one, clamp, exact; any other (mirror) is repeat, reported."""
     key = str(v or "repeat")
     m = {"repeat": "repeat", "black": "black", "one": "white", "clamp": "clamp"}
     return m[key] if key in m else Approx("repeat", f"Lux image maps have no {key!r} wrap; repeat")
@@ -528,7 +634,10 @@ def wrap_to_lux(v: Any) -> Any:
 @converter("lux.uv_flip", inverse="lux.uv_flip")
 def uv_flip(uv: Any) -> Any:
     """Lux inline uvs (t = 0 at the image's top row, lux.md 5) <-> canonical uvs (v = 0 at the bottom):
-    (u, v) -> (u, 1 - v), as N x 2 rows."""
+    (u, v) -> (u, 1 - v), as N x 2 rows.
+
+    Domain: any even count of finite numbers (N x 2 rows): (u, v) -> (u, 1 - v), exact to rounding (round trip with
+    uv_unflip 1e-9 absolute at |v| <= 1e6); an odd count raises ValueError."""
     a = np.asarray(uv, dtype=np.float64)
     a = a.reshape(-1, 2).copy()
     a[:, 1] = 1.0 - a[:, 1]
@@ -537,14 +646,19 @@ def uv_flip(uv: Any) -> Any:
 
 @converter("lux.uv_unflip", inverse="lux.uv_flip")
 def uv_unflip(uv: Any) -> Any:
-    """Canonical uvs -> Lux's flat uv list with v -> 1 - v."""
+    """Canonical uvs -> Lux's flat uv list with v -> 1 - v.
+
+    Domain: canonical N x 2 uvs: (u, 1 - v) flattened, as uv_flip (round trip 1e-9 absolute at |v| <= 1e6)."""
     return uv_flip(uv).reshape(-1)
 
 
 @converter("lux.mesh_indices", inverse="array.flat")
 def mesh_indices(tri: Any, indices: Any = None, quads: Any = None) -> np.ndarray:
     """Lux mesh `triindices` (or `indices`) plus `quadindices` split in two -> canonical F x 3 indices
-    (lux.md 4; Lux shapes/mesh.cpp)."""
+    (lux.md 4; Lux shapes/mesh.cpp).
+
+    Domain: integer triindices/indices (a multiple of 3) and quadindices (a multiple of 4, each split into two
+    triangles): exact; a mesh with no indices at all, or a count not a multiple, raises ValueError."""
     t = tri if tri is not None and np.size(tri) else indices
     faces = lux_mesh_triangles(t, quads)
     if not len(faces):
@@ -554,7 +668,10 @@ def mesh_indices(tri: Any, indices: Any = None, quads: Any = None) -> np.ndarray
 
 @converter("lux.mean", inverse="lux.gray_color")
 def mean(v: Any) -> Any:
-    """A Lux colour given where the canonical value is a number (the medium's g) -> its mean."""
+    """A Lux colour given where the canonical value is a number (the medium's g) -> its mean.
+
+    Domain: a number (exact) or an rgb colour (its mean, exact to rounding: 1e-12 relative); a textured value
+    becomes 0, reported."""
     if isinstance(v, dict) and "rgb" in v:
         return float(np.mean(v["rgb"]))
     if isinstance(v, dict):
@@ -564,32 +681,44 @@ def mean(v: Any) -> Any:
 
 @converter("lux.gray_color", inverse="lux.mean")
 def gray_color(v: Any) -> Any:
-    """A canonical number -> a Lux grey colour."""
+    """A canonical number -> a Lux grey colour.
+
+    Domain: a finite number -> an rgb grey of it, exact."""
     return {"rgb": [float(v)] * 3}
 
 
 @converter("lux.sigma", inverse="lux.sigma_scaled")
 def sigma(v: Any) -> Any:
-    """Lux volume coefficients are canonical as they are (per scene unit)."""
+    """Lux volume coefficients are canonical as they are (per scene unit).
+
+    Domain: any canonical coefficient value, unchanged (exact): Lux volume coefficients are per scene unit."""
     return v
 
 
 @converter("lux.sigma_scaled", inverse="lux.sigma")
 def sigma_scaled(v: Any, scale: Any = 1.0) -> Any:
-    """Canonical sigma times the medium's scale: Lux volumes have no scale parameter."""
+    """Canonical sigma times the medium's scale: Lux volumes have no scale parameter.
+
+    Domain: any coefficient value (number, rgb, spectrum) and finite scale: the product, exact (round trip 1e-12
+    relative, tests/test_properties.py)."""
     return _times(v, _num(scale, 1.0))
 
 
 @converter("lux.sky_to_world", inverse="lux.world_to_sky")
 def sky_to_world(ctm: Any) -> np.ndarray:
     """Lux sky lights have local +Z as zenith (lux.md 8); the canonical sky frame is Mitsuba 0.6's, +Y up:
-    to_world = CTM @ Rx(90) (y -> z)."""
+    to_world = CTM @ Rx(90) (y -> z).
+
+    Domain: any 4x4 matrix: CTM x Rx(90), exact to rounding; mirrors and singular CTMs pass through unchanged in
+    kind (round trip with world_to_sky 1e-15 relative)."""
     return np.asarray(ctm, dtype=np.float64) @ transforms.rotate(90.0, (1.0, 0.0, 0.0))
 
 
 @converter("lux.world_to_sky", inverse="lux.sky_to_world")
 def world_to_sky(to_world: Any) -> np.ndarray:
-    """Canonical sky to_world -> the Lux CTM at the LightSource."""
+    """Canonical sky to_world -> the Lux CTM at the LightSource.
+
+    Domain: any 4x4 matrix: to_world x Rx(-90), exact to rounding (round trip 1e-15 relative)."""
     return np.asarray(to_world, dtype=np.float64) @ transforms.rotate(-90.0, (1.0, 0.0, 0.0))
 
 
@@ -660,13 +789,18 @@ def direction_to_sundir(direction: Any, ctm: Any = None) -> list | Approx:
 
 @converter("lux.exr_to_format", inverse="lux.format_to_exr")
 def exr_to_format(write_exr: Any) -> str:
-    """fleximage writes a PNG by default and an EXR with `write_exr` true (lux.md 1.2)."""
+    """fleximage writes a PNG by default and an EXR with `write_exr` true (lux.md 1.2).
+
+    Domain: write_exr true (a bool or the string true, any case) gives exr; anything else png. Exact."""
     return "exr" if write_exr is True or str(write_exr).lower() == "true" else "png"
 
 
 @converter("lux.format_to_exr", inverse="lux.exr_to_format")
 def format_to_exr(fmt: Any) -> Any:
-    """Canonical file format -> fleximage `write_exr` (a PNG is written anyway)."""
+    """Canonical file format -> fleximage `write_exr` (a PNG is written anyway).
+
+    Domain: the canonical formats png and exr, exact; hdr and pfm are written as EXR, any other as PNG, both
+    reported."""
     f = str(fmt or "png")
     if f in ("exr", "png"):
         return f == "exr"
@@ -676,29 +810,46 @@ def format_to_exr(fmt: Any) -> Any:
 @converter("lux.sample_count", inverse="lux.count_to_pixelsamples")
 def sample_count(pixelsamples: Any, haltspp: Any = None) -> Any:
     """Lux renders progressively; the film's `haltspp` (when > 0) is the samples per pixel, else the
-    sampler's pixelsamples per pass stands for it (approximated)."""
+    sampler's pixelsamples per pass stands for it (approximated).
+
+    Domain: haltspp > 0 (rounded down, at least 1): exact; otherwise pixelsamples (default 4; below 1 raised to 1)
+    taken as the count, always reported (Lux renders until stopped)."""
     h = _num(haltspp, -1.0)
     if h > 0:
-        return int(h)
-    return Approx(int(_num(pixelsamples, 4)), "Lux renders until stopped; pixelsamples per pass taken as the count")
+        return max(int(h), 1)
+    n = int(_num(pixelsamples, 4))
+    why = "Lux renders until stopped; pixelsamples per pass taken as the count"
+    if n < 1:
+        n, why = 1, f"{why}; pixelsamples {n} raised to 1"
+    return Approx(n, why)
 
 
 @converter("lux.count_to_pixelsamples", inverse="lux.sample_count")
 def count_to_pixelsamples(count: Any, *_: Any) -> Any:
-    """Canonical samples per pixel -> the sampler's pixelsamples (the film's haltspp stops the render there)."""
-    return int(_num(count, 4))
+    """Canonical samples per pixel -> the sampler's pixelsamples (the film's haltspp stops the render there).
+
+    Domain: a sample count >= 1: exact (rounded down); a count below 1 is written as 1, reported."""
+    n = int(_num(count, 4))
+    if n < 1:
+        return Approx(1, f"a sample count of {n} written as pixelsamples 1 (a sampler pass takes at least one)")
+    return n
 
 
 @converter("lux.haltspp", inverse="lux.haltspp")
 def haltspp(count: Any = None, *_: Any) -> Any:
-    """The film's haltspp on export: the canonical sample count, so Lux stops where the source would."""
+    """The film's haltspp on export: the canonical sample count, so Lux stops where the source would.
+
+    Domain: a sample count (rounded down) or None (-1: no halt): exact."""
     return int(_num(count, -1)) if count is not None else -1
 
 
 @converter("lux.shinymetal_nk", inverse="lux.unsupported")
 def shinymetal_nk(Ks: Any) -> Any:
     """shinymetal's glossy colour Ks -> (eta, k) of a conductor with that normal reflectance (the
-    approximation LuxCore's fresnelapproxn/k make, lux.md 6.6)."""
+    approximation LuxCore's fresnelapproxn/k make, lux.md 6.6).
+
+    Domain: as approx_eta and approx_k together: (eta, k) of R = Ks clamped to [0, 0.999]; always approximated;
+    finite for any finite Ks."""
     eta, k = _approx_nk(Ks, 0), _approx_nk(Ks, 1)
     return Approx((eta.value, k.value), eta.reason)
 
@@ -706,7 +857,10 @@ def shinymetal_nk(Ks: Any) -> Any:
 @converter("lux.index", inverse="lux.ior_over_ext")
 def index(v: Any) -> Any:
     """Lux glass `index` -> canonical int_ior (exterior vacuum); a textured index (a constant texture in
-    many exports) is not followed: 1.5, Lux's default, approximated."""
+    many exports) is not followed: 1.5, Lux's default, approximated.
+
+    Domain: a finite number, exact; a textured index is 1.5 (Lux's default), reported. Round trip with ior_over_ext
+    (exterior 1): exact."""
     if isinstance(v, dict):
         return Approx(1.5, "a textured glass index is not converted; 1.5 (Lux's default)")
     return float(v)
@@ -714,39 +868,80 @@ def index(v: Any) -> Any:
 
 @converter("lux.ior_over_ext", inverse="lux.index")
 def ior_over_ext(int_ior: Any, ext_ior: Any = 1.0, *_: Any) -> Any:
-    """Canonical int_ior / ext_ior -> Lux glass `index` (Lux glass sits in vacuum)."""
-    e = _num(ext_ior, 1.0) or 1.0
-    return _num(int_ior, 1.5) / e
+    """Canonical int_ior / ext_ior -> Lux glass `index` (Lux glass sits in vacuum).
+
+    Domain: finite int_ior and ext_ior > 0: int_ior / ext_ior, exact to rounding (1e-12 relative); an ext_ior <= 0
+    is taken as vacuum (the index is int_ior) and an overflowing quotient is clamped to the largest float, both
+    reported."""
+    e = _num(ext_ior, 1.0)
+    n = _num(int_ior, 1.5)
+    if not e > 0:
+        return Approx(n, f"an exterior IOR of {e:g} is no medium; vacuum (1) outside instead")
+    r = n / e
+    if not math.isfinite(r):
+        return Approx(math.copysign(float(np.finfo(np.float64).max), n),
+                      "the relative IOR overflows; clamped to the largest float")
+    return r
 
 
 @converter("lux.color_to_blackbody", inverse="lux.blackbody_to_color")
 def color_to_blackbody(v: Any) -> Any:
-    """Never used on import (Lux has no blackbody type); the inverse writes blackbodies as colours."""
+    """Never used on import (Lux has no blackbody type); the inverse writes blackbodies as colours.
+
+    Domain: never used on import: passes its value unchanged (exact)."""
     return v
 
 
 @converter("lux.blackbody_to_color", inverse="lux.color_to_blackbody")
 def blackbody_to_color(v: Any) -> Any:
     """A canonical blackbody (scale x Planck radiance) -> a Lux colour (linear sRGB of the emission,
-    CIE 1931 fit): Lux 1.x has no blackbody parameter type, only a blackbody texture (lux.md 1.1, 5)."""
-    from .color import LAMBDAS, spectrum_to_rgb
-    from .spectrum import planck
+    CIE 1931 fit): Lux 1.x has no blackbody parameter type, only a blackbody texture (lux.md 1.1, 5).
 
+    Domain: a canonical blackbody {blackbody: T, scale: s}, any finite T and s: the linear sRGB of s x Planck(T)
+    (CIE 1931 fit), always approximated. T <= 0 or s = 0 is black; T clamped into [1, 1e7] K
+    (spectrum.clamp_temperature); below ~30 K Planck's law underflows to black; an overflowing colour is clamped to
+    the largest float; all reported."""
+    from .color import LAMBDAS, spectrum_to_rgb
+    from .spectrum import clamp_temperature, planck
+
+    t, black, why = clamp_temperature(v["blackbody"])
+    reason = _join(f"blackbody {v['blackbody']} K written as an RGB colour", why)
+    scale = float(v.get("scale", 1.0))
+    if black or scale == 0:
+        return Approx([0.0, 0.0, 0.0], reason)
     lam = np.asarray(LAMBDAS, dtype=np.float64)
-    b = np.asarray(planck(lam, float(v["blackbody"])), dtype=np.float64) * float(v.get("scale", 1.0))
-    rgb = spectrum_to_rgb(np.stack([lam, b], axis=1), illuminant=True)
-    return Approx([float(x) for x in rgb.value], f"blackbody {v['blackbody']} K written as an RGB colour")
+    b = np.asarray(planck(lam, t), dtype=np.float64)
+    peak = float(np.max(b))
+    if not peak > 0:  # below ~30 K Planck's law underflows in the visible: black
+        return Approx([0.0, 0.0, 0.0], reason)
+    # the colour of B / peak, times scale x peak: no overflow inside the reduction, only (maybe) in the product
+    red = spectrum_to_rgb(np.stack([lam, b / peak], axis=1), illuminant=True)
+    rgb = np.asarray(red.value, dtype=np.float64)
+    if "negative" in str(getattr(red, "reason", "")):
+        reason = _join(reason, "negative components clamped to 0")
+    with np.errstate(over="ignore"):
+        res = rgb * (scale * peak)
+    if not np.all(np.isfinite(res)):
+        big = float(np.finfo(np.float64).max)
+        res = np.clip(np.nan_to_num(res, nan=0.0, posinf=big, neginf=-big), -big, big)
+        reason = _join(reason, "the colour overflows; clamped to the largest float")
+    return Approx([float(x) for x in res], reason)
 
 
 @converter("lux.color_to_spectrum", inverse="lux.spectrum_to_color")
 def color_to_spectrum(v: Any) -> Any:
-    """Never used on import (Lux has no spectrum type); the inverse writes sampled spectra as colours."""
+    """Never used on import (Lux has no spectrum type); the inverse writes sampled spectra as colours.
+
+    Domain: never used on import: passes its value unchanged (exact)."""
     return v
 
 
 @converter("lux.spectrum_to_color", inverse="lux.color_to_spectrum")
 def spectrum_to_color(v: Any) -> Any:
-    """A canonical sampled spectrum -> a Lux colour (reflectance-style reduction, CIE 1931 fit)."""
+    """A canonical sampled spectrum -> a Lux colour (reflectance-style reduction, CIE 1931 fit).
+
+    Domain: a canonical sampled spectrum [[nm, value], ...]: its RGB (reflectance-style reduction,
+    color.spectrum_to_rgb), always approximated; an unreadable spectrum raises ValueError there."""
     from .color import spectrum_to_rgb
 
     rgb = spectrum_to_rgb(v["spectrum"])

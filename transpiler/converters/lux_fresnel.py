@@ -234,7 +234,15 @@ def _texture_type(fresnel: Any) -> str:
 
 @converter("fresnel.luxcore_nk", inverse="fresnel.nk_to_luxcore")
 def luxcore_nk(fresnel: Any) -> Any:
-    """LuxCore metal2 `fresnel` (the fresnel texture's definition) -> (eta, k) (module docstring)."""
+    """LuxCore metal2 `fresnel` (the fresnel texture's definition) -> (eta, k) (module docstring).
+
+    Domain: a number (a dielectric IOR: eta = it, k = 0) or a fresnel texture node: fresnelcolor (kr a number,
+    colour or {rgb} node, LuxCore's own n, k approximation of R clamped to [0, 0.999]; a textured kr is 0.5,
+    reported), fresnelconst (n, k colours, exact; a negative n is clamped to 0, reported; k enters only as k^2),
+    fresnelpreset (LuxCore's RGB values, exact), fresnelsopra/fresnelluxpop files (sampled spectra; a missing file
+    is aluminium, reported); other types aluminium, reported. A non-node value, a textured fresnelconst colour, an
+    unknown preset, a colour of other than 1 or 3 numbers, or an unreadable file raises ValueError. Round trip with
+    nk_to_luxcore: n, k to 1e-12 relative."""
     if _is_number(fresnel):
         eta, neg = _eta_clamped(fresnel)
         return Approx(_dielectric(eta), _NEG_ETA) if neg else _dielectric(eta)
@@ -267,7 +275,14 @@ def luxcore_nk(fresnel: Any) -> Any:
 
 @converter("fresnel.lux_nk", inverse="fresnel.nk_to_lux")
 def lux_nk(fresnel: Any) -> Any:
-    """Lux 1.x metal2 `fresnel` (a fresnel texture's definition or a number, default 5) -> (eta, k)."""
+    """Lux 1.x metal2 `fresnel` (a fresnel texture's definition or a number, default 5) -> (eta, k).
+
+    Domain: a number or a constant fresnel texture (dielectric IOR value, k = 0; a negative one clamped to 0,
+    reported), fresnelcolor (Kr as for LuxCore, clamped to [0, 0.999]), preset (aluminium, silver, gold, copper
+    exact as named spectra; amorphous carbon as RGB; unknown names aluminium, as Lux does; reported),
+    sopra/luxpop/fresnelname files (sampled spectra; missing: aluminium, reported); other types aluminium, reported.
+    A non-node value or a malformed colour raises ValueError. Round trip with nk_to_lux: the normal reflectance to
+    1e-6 (F0 below 0.999)."""
     if _is_number(fresnel) or _is_constant(fresnel):
         if _is_number(fresnel):
             v = float(fresnel)
@@ -322,7 +337,11 @@ def _preset_of(eta: Any, k: Any) -> str | None:
 def nk_to_luxcore(eta: Any, k: Any = None, *_: Any) -> Any:
     """Canonical (eta, k) -> the LuxCore fresnel texture for metal2: fresnelconst with RGB n, k (named and sampled
     spectra reduced to RGB). Not fresnelpreset for the named metals: LuxCore's SOPRA tables differ from the
-    canonical (Mitsuba) spectra of the same metals by up to 10% in normal reflectance (gold, blue channel)."""
+    canonical (Mitsuba) spectra of the same metals by up to 10% in normal reflectance (gold, blue channel).
+
+    Domain: finite eta and k as numbers, rgb, named or sampled spectra (the spectra reduced to RGB, reported):
+    fresnelconst with RGB n, k, exact for numbers and rgb; a negative eta is clamped to 0, reported. A textured or
+    non-finite eta or k raises ValueError. Round trip with luxcore_nk: 1e-12 relative."""
     n, nwhy = _reduced(eta, 0)
     kk, kwhy = _reduced(k if k is not None else 0.0, 1)
     if n is None or kk is None:
@@ -354,7 +373,13 @@ def _kr_for_f0(f0: float) -> float:
 def nk_to_lux(eta: Any, k: Any = None, *_: Any) -> Any:
     """Canonical (eta, k) -> a Lux 1.x fresnel texture for metal2: `preset` for the named spectra of Lux's
     presets, else `fresnelcolor` with the Kr whose approximate n, k have the conductor's normal-incidence
-    reflectance (the angular falloff is Lux's, not the conductor's)."""
+    reflectance (the angular falloff is Lux's, not the conductor's).
+
+    Domain: finite eta and k as numbers, rgb, named or sampled spectra: the named Al/Ag/Au/Cu pair as Lux's preset
+    (its own SOPRA table, reported); k = 0 with one eta > 0 as an exact constant fresnel; else fresnelcolor whose Kr
+    gives the conductor's normal reflectance F0 back through Lux's approximation (to 1e-12 for F0 <= 0.999; above,
+    Kr saturates at Lux's clamp 0.999), always reported. A negative eta is clamped to 0 (reported); a textured or
+    non-finite eta or k raises ValueError."""
     preset = _preset_of(eta, k)
     if preset is not None:
         return Approx(Node("texture", "preset", {"name": Param("string", preset)}),

@@ -42,7 +42,12 @@ def _color(v: Any) -> list[float] | None:
 @converter("luxtex.band_in", inverse="luxtex.band_out")
 def band_in(interpolation: Any, *pairs: Any) -> Any:
     """LuxCore band `interpolation` with offset0, value0, offset1, value1, ... (up to 16 pairs) ->
-    (interpolation, offsets, values); a pair stops at the first missing offset (parsetextures.cpp)."""
+    (interpolation, offsets, values); a pair stops at the first missing offset (parsetextures.cpp).
+
+    Domain: interpolation linear, cubic or none (default linear) and up to 16 (offset, value) pairs: offsets any
+    finite numbers, values numbers or colours of 1 or 3 numbers (a missing value is 1), exact; a texture value
+    becomes grey 0.5, reported; pairs stop at the first missing offset. No pair at all (LuxCore refuses it) or an
+    unknown interpolation raises ValueError. Round trip with band_out: exact."""
     offsets, values, notes = [], [], []
     for i in range(0, len(pairs), 2):
         off, val = pairs[i], pairs[i + 1] if i + 1 < len(pairs) else None
@@ -65,7 +70,10 @@ def band_in(interpolation: Any, *pairs: Any) -> Any:
 
 @converter("luxtex.band_out", inverse="luxtex.band_in")
 def band_out(interpolation: Any, offsets: Any = None, values: Any = None, *_: Any) -> dict:
-    """Canonical band -> LuxCore's `interpolation`, `offsetN`, `valueN` keys (several native parameters)."""
+    """Canonical band -> LuxCore's `interpolation`, `offsetN`, `valueN` keys (several native parameters).
+
+    Domain: canonical interpolation, offsets and values (3 numbers each): LuxCore offsetN/valueN keys, exact (pairs
+    beyond the shorter list are not written)."""
     out: dict[str, Any] = {"interpolation": str(interpolation or "linear")}
     for i, (o, v) in enumerate(zip(offsets or [], values or [])):
         out[f"offset{i}"] = float(o)
@@ -75,7 +83,11 @@ def band_out(interpolation: Any, offsets: Any = None, values: Any = None, *_: An
 
 @converter("luxtex.lux_band_in", inverse="luxtex.lux_band_out")
 def lux_band_in(offsets: Any, *tex: Any) -> Any:
-    """Lux 1.x band `offsets` with tex1..texN -> (offsets, values); Lux interpolates linearly (band.h)."""
+    """Lux 1.x band `offsets` with tex1..texN -> (offsets, values); Lux interpolates linearly (band.h).
+
+    Domain: Lux 1.x offsets (numbers, kept as given) with tex1..texN numbers or colours: exact; a missing tex is 0
+    (Lux's default), a textured one grey 0.5, fewer tex values than offsets reported. Round trip with lux_band_out:
+    exact."""
     offs = [float(x) for x in np.asarray(offsets, dtype=np.float64).reshape(-1)]
     values, notes = [], []
     for i in range(len(offs)):
@@ -93,7 +105,9 @@ def lux_band_in(offsets: Any, *tex: Any) -> Any:
 
 @converter("luxtex.lux_band_out", inverse="luxtex.lux_band_in")
 def lux_band_out(offsets: Any, values: Any = None, *_: Any) -> dict:
-    """Canonical band -> Lux 1.x `offsets` and `tex1`..`texN` colours."""
+    """Canonical band -> Lux 1.x `offsets` and `tex1`..`texN` colours.
+
+    Domain: canonical offsets and values (3 numbers each): Lux offsets and tex1..texN colours, exact."""
     out: dict[str, Any] = {"offsets": [float(x) for x in offsets or []]}
     for i, v in enumerate(values or []):
         out[f"tex{i + 1}"] = {"rgb": [float(x) for x in v]}
@@ -102,13 +116,18 @@ def lux_band_out(offsets: Any, values: Any = None, *_: Any) -> dict:
 
 @converter("luxtex.linear_only", inverse="luxtex.linear_only_out")
 def linear_only(_: Any) -> str:
-    """Lux 1.x bands interpolate linearly (band.h): canonical interpolation `linear`."""
+    """Lux 1.x bands interpolate linearly (band.h): canonical interpolation `linear`.
+
+    Domain: any value: interpolation linear (Lux 1.x bands interpolate linearly), exact."""
     return "linear"
 
 
 @converter("luxtex.linear_only_out", inverse="luxtex.linear_only")
 def linear_only_out(interpolation: Any, *_: Any) -> Any:
-    """Canonical interpolation -> nothing to write; Lux interpolates linearly, others are approximated."""
+    """Canonical interpolation -> nothing to write; Lux interpolates linearly, others are approximated.
+
+    Domain: the names linear (exact, nothing written), cubic and none (written as Lux's linear, reported); any other
+    name is reported the same way."""
     s = str(interpolation or "linear")
     return None if s == "linear" else Approx(None, f"Lux 1.x bands interpolate linearly, not {s}")
 
@@ -161,14 +180,20 @@ _MAPPINGS = {"uvmapping3d": "uv", "globalmapping3d": "global", "localmapping3d":
 
 @converter("luxtex.mapping3d", inverse="luxtex.mapping3d_out")
 def mapping3d(v: Any) -> str:
-    """LuxCore 3D mapping.type -> canonical 3D mapping name (uv, global, local, ...)."""
+    """LuxCore 3D mapping.type -> canonical 3D mapping name (uv, global, local, ...).
+
+    Domain: the LuxCore names uvmapping3d, globalmapping3d, localmapping3d, localrandommapping3d, uvmapping2d -> uv,
+    global, local, localrandom, uv2d, exact; any other name passes unchanged."""
     s = str(v)
     return _MAPPINGS.get(s, s)
 
 
 @converter("luxtex.mapping3d_out", inverse="luxtex.mapping3d")
 def mapping3d_out(v: Any, *_: Any) -> str:
-    """Canonical 3D mapping name -> LuxCore mapping.type."""
+    """Canonical 3D mapping name -> LuxCore mapping.type.
+
+    Domain: the canonical names uv, global, local, localrandom, uv2d -> the LuxCore names, exact; any other name is
+    written globalmapping3d (not reported)."""
     inv = {b: a for a, b in _MAPPINGS.items()}
     return inv.get(str(v), "globalmapping3d")
 
@@ -230,7 +255,11 @@ def representative(e: dict, scene: dict) -> tuple[Any, str]:
 
 @converter("fallback.texture_to_constant")
 def texture_to_constant(e: dict, scene: dict) -> tuple[dict, str]:
-    """A band or procedural texture the target lacks -> a constant of its representative value."""
+    """A band or procedural texture the target lacks -> a constant of its representative value.
+
+    Domain: element fallback for a band texture or a procedural one (fbm, windy, wrinkled, marble, dots, brick; any
+    other type gives 0.5): a constant texture of representative()'s value (the band's mean over amount in [0, 1],
+    the procedural's stated value), always an approximation, stated in the note."""
     value, what = representative(e, scene)
     if isinstance(value, list):
         value = value[0] if max(value) - min(value) < 1e-12 else {"rgb": value}
@@ -252,7 +281,12 @@ def layered_to_blend(e: dict, scene: dict) -> tuple[dict, str]:
     """Lux 1.x layered (bsdf_0 in front ... bsdf_3 at the back, each seen through its opacity; materials/
     layeredmaterial.cpp) -> nested blends, front to back: L_i = blend(L_{i+1}, bsdf_i, weight opacity_i), the last
     layer a mask of its opacity. Each layer thus gets opacity_i x prod_{j<i} (1 - opacity_j) and the rest passes
-    through; light a layer transmits to the one behind it and the scattering between layers are not followed."""
+    through; light a layer transmits to the one behind it and the scattering between layers are not followed.
+
+    Domain: element fallback for a Lux 1.x layered material: bsdf_0..bsdf_3 material references with opacity_i
+    (numbers, grey colours or textures; default 1) -> nested blends front to back, the last layer a mask of its
+    opacity; a layer of opacity <= 0 is left out, layers behind an opaque one are dropped, no visible layer gives a
+    null material, all stated in the note; inter-layer scattering is not followed."""
     p = e["params"]
     layers = [(p[f"bsdf_{i}"], p.get(f"opacity_{i}", 1.0)) for i in range(4) if isinstance(p.get(f"bsdf_{i}"), dict)]
     notes = []

@@ -21,14 +21,20 @@ _FROM_3 = {"openexr": "exr", "exr": "exr", "rgbe": "hdr", "pfm": "pfm"}
 
 @converter("film.mitsuba3_format", inverse="film.format_to_mitsuba3")
 def mitsuba3_format(v: Any) -> str:
-    """Mitsuba 3 hdrfilm `file_format` (openexr/exr, rgbe, pfm) as a canonical file format."""
+    """Mitsuba 3 hdrfilm `file_format` (openexr/exr, rgbe, pfm) as a canonical file format.
+
+    Domain: any name, lowercased: openexr or exr -> exr, rgbe -> hdr, pfm -> pfm; any other name passes through
+    lowercased. Exact; round trip with format_to_mitsuba3 exact for exr, hdr, pfm."""
     return _FROM_3.get(str(v).lower(), str(v).lower())
 
 
 @converter("film.format_to_mitsuba3", inverse="film.mitsuba3_format")
 def format_to_mitsuba3(v: Any) -> Any:
     """A canonical file format as hdrfilm's: Mitsuba 3 writes only OpenEXR, RGBE and PFM
-    (src/films/hdrfilm.cpp), so an 8-bit format becomes OpenEXR."""
+    (src/films/hdrfilm.cpp), so an 8-bit format becomes OpenEXR.
+
+    Domain: the canonical formats exr, hdr, pfm (exact: openexr, rgbe, pfm); any other (png, jpeg, tga...) becomes
+    openexr, reported."""
     fmt = str(v).lower()
     if fmt in _HDR_FORMATS:
         return _HDR_FORMATS[fmt]
@@ -53,14 +59,19 @@ def _clamp01(v: Any) -> Any:
 
 @converter("value.mitsuba3_reflectance", inverse="value.to_mitsuba3_reflectance")
 def mitsuba3_reflectance(v: Any) -> Any:
-    """A Mitsuba 3 reflectance-like value (bounded to [0, 1] by Mitsuba 3 itself) unchanged."""
+    """A Mitsuba 3 reflectance-like value (bounded to [0, 1] by Mitsuba 3 itself) unchanged.
+
+    Domain: any value, unchanged (exact): Mitsuba 3 itself bounds reflectances to [0, 1]."""
     return v
 
 
 @converter("value.to_mitsuba3_reflectance", inverse="value.mitsuba3_reflectance")
 def to_mitsuba3_reflectance(v: Any, *_: Any) -> Any:
     """A reflectance for Mitsuba 3, which refuses RGB values outside [0, 1] for non-emitters
-    ("Invalid RGB reflectance value", src/spectra/srgb.cpp; mitsuba.md pitfall 6): clamped."""
+    ("Invalid RGB reflectance value", src/spectra/srgb.cpp; mitsuba.md pitfall 6): clamped.
+
+    Domain: a number, an rgb value or a list of 1 or 3 numbers: components clamped to [0, 1] (Mitsuba 3 refuses
+    others), reported when a component changed; textures and spectra pass unchanged. Round trip exact inside [0, 1]."""
     out = _clamp01(v)
     if out is not v and out != v:
         return Approx(out, "Mitsuba 3 refuses reflectances outside [0, 1]; clamped")
@@ -71,14 +82,18 @@ def to_mitsuba3_reflectance(v: Any, *_: Any) -> Any:
 
 @converter("texture.mitsuba3_filter", inverse="texture.filter_to_mitsuba3")
 def mitsuba3_filter(v: Any) -> str:
-    """Mitsuba 3 bitmap `filter_type` (bilinear, nearest) as the canonical filter name."""
+    """Mitsuba 3 bitmap `filter_type` (bilinear, nearest) as the canonical filter name.
+
+    Domain: any name, lowercased (bilinear, nearest): exact."""
     return str(v).lower()
 
 
 @converter("texture.filter_to_mitsuba3", inverse="texture.mitsuba3_filter")
 def filter_to_mitsuba3(v: Any) -> Any:
     """A canonical texture filter as Mitsuba 3's: only bilinear and nearest exist
-    (src/textures/bitmap.cpp); MIP-mapped filters (ewa, trilinear) become bilinear."""
+    (src/textures/bitmap.cpp); MIP-mapped filters (ewa, trilinear) become bilinear.
+
+    Domain: bilinear and nearest, exact; any other filter (ewa, trilinear, ...) becomes bilinear, reported."""
     name = str(v).lower()
     if name in ("bilinear", "nearest"):
         return name
@@ -116,7 +131,12 @@ def _sigma_t(sigma_a: Any, sigma_s: Any) -> tuple[np.ndarray, np.ndarray]:
 @converter("medium.mitsuba3_sigma", inverse="medium.to_mitsuba3_sigma_t")
 def mitsuba3_sigma(sigma_t: Any, albedo: Any = None, scale: Any = None) -> tuple:
     """Mitsuba 3 homogeneous sigma_t, albedo, scale -> canonical (sigma_a, sigma_s, scale):
-    sigma_s = albedo * sigma_t, sigma_a = sigma_t - sigma_s (src/media/homogeneous.cpp)."""
+    sigma_s = albedo * sigma_t, sigma_a = sigma_t - sigma_s (src/media/homogeneous.cpp).
+
+    Domain: sigma_t and albedo as numbers, rgb values or 1/3-number lists (albedo default 0.75, scale default 1),
+    any finite values: sigma_s = albedo x sigma_t, sigma_a = sigma_t - sigma_s, exact to rounding (an albedo outside
+    [0, 1] is kept: Mitsuba 3 computes the same). A textured or spectral coefficient raises ValueError. Round trip
+    with the to_mitsuba3 side: sigma x scale to 1e-9 of the largest coefficient (tests/test_properties_values.py)."""
     t = _rgb(sigma_t)
     al = _rgb(0.75 if albedo is None else albedo)
     sc = 1.0 if scale is None else float(scale)
@@ -135,35 +155,53 @@ def _normaliser(t: np.ndarray) -> float:
 def to_mitsuba3_sigma_t(sigma_a: Any, sigma_s: Any = None, scale: Any = None, *_: Any) -> Any:
     """Canonical sigma_a + sigma_s as Mitsuba 3 sigma_t, divided by its largest component when
     that is above 1 (Mitsuba 3 refuses RGB sigma_t above 1; mitsuba.md pitfall 6); `scale` takes
-    the factor (medium.to_mitsuba3_scale)."""
+    the factor (medium.to_mitsuba3_scale).
+
+    Domain: sigma_a and sigma_s as numbers, rgb values or 1/3-number lists (None is 0): sigma_t = sigma_a + sigma_s,
+    divided by its largest component when that is above 1 (Mitsuba 3 refuses RGB above 1; to_mitsuba3_scale takes
+    the factor), exact to rounding. A textured or spectral coefficient raises ValueError."""
     t, _ = _sigma_t(sigma_a, sigma_s)
     return _colour(t / _normaliser(t))
 
 
 @converter("medium.mitsuba3_albedo", inverse="medium.to_mitsuba3_albedo")
 def mitsuba3_albedo(v: Any) -> Any:
-    """Import side of the albedo: handled by medium.mitsuba3_sigma."""
+    """Import side of the albedo: handled by medium.mitsuba3_sigma.
+
+    Domain: any value, unchanged (exact): mitsuba3_sigma does the work."""
     return v
 
 
 @converter("medium.to_mitsuba3_albedo", inverse="medium.mitsuba3_albedo")
 def to_mitsuba3_albedo(sigma_a: Any, sigma_s: Any = None, *_: Any) -> Any:
-    """Single-scattering albedo sigma_s / sigma_t (0 where the medium does not extinguish)."""
+    """Single-scattering albedo sigma_s / sigma_t (0 where the medium does not extinguish).
+
+    Domain: as to_mitsuba3_sigma_t: sigma_s / sigma_t where sigma_t > 0, 0 elsewhere (a medium that does not
+    extinguish); an albedo outside [0, 1] (a negative coefficient) is clamped into it, reported. Textured or
+    spectral raises ValueError."""
     t, s = _sigma_t(sigma_a, sigma_s)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         al = np.where(t > 0, s / np.where(t > 0, t, 1.0), 0.0)
-    return _colour(np.clip(al, 0.0, 1.0))
+    clipped = np.clip(al, 0.0, 1.0)
+    if np.any(clipped != al):
+        return Approx(_colour(clipped), "an albedo outside [0, 1] (a negative sigma_a or sigma_s) clamped into it")
+    return _colour(clipped)
 
 
 @converter("medium.mitsuba3_scale", inverse="medium.to_mitsuba3_scale")
 def mitsuba3_scale(v: Any) -> float:
-    """Import side of the scale: handled by medium.mitsuba3_sigma."""
+    """Import side of the scale: handled by medium.mitsuba3_sigma.
+
+    Domain: a finite number, exact (mitsuba3_sigma does the work)."""
     return float(v)
 
 
 @converter("medium.to_mitsuba3_scale", inverse="medium.mitsuba3_scale")
 def to_mitsuba3_scale(sigma_a: Any, sigma_s: Any = None, scale: Any = None, *_: Any) -> float:
-    """The canonical density scale times the factor taken out of sigma_t."""
+    """The canonical density scale times the factor taken out of sigma_t.
+
+    Domain: as to_mitsuba3_sigma_t: the canonical scale (default 1) times the factor taken out of sigma_t, exact to
+    rounding."""
     t, _ = _sigma_t(sigma_a, sigma_s)
     return (1.0 if scale is None else float(scale)) * _normaliser(t)
 
@@ -183,13 +221,18 @@ _SKY_3_TO_06 = np.array([[0.0, -1.0, 0.0, 0.0],
 
 @converter("light.mitsuba3_sky_to_world", inverse="light.sky_to_world_mitsuba3")
 def mitsuba3_sky_to_world(m: Any) -> np.ndarray:
-    """Mitsuba 3 sunsky to_world -> canonical sky to_world (0.6's Y-up frame, docs/canonical.md)."""
+    """Mitsuba 3 sunsky to_world -> canonical sky to_world (0.6's Y-up frame, docs/canonical.md).
+
+    Domain: any 4x4 matrix: to_world x a fixed signed permutation (det -1), exact (no rounding); round trip with
+    sky_to_world_mitsuba3 exact."""
     return np.asarray(m, dtype=np.float64).reshape(4, 4) @ np.linalg.inv(_SKY_3_TO_06)
 
 
 @converter("light.sky_to_world_mitsuba3", inverse="light.mitsuba3_sky_to_world")
 def sky_to_world_mitsuba3(m: Any, *_: Any) -> np.ndarray:
-    """Canonical sky to_world -> Mitsuba 3's, whose local frame is Z-up with X towards north."""
+    """Canonical sky to_world -> Mitsuba 3's, whose local frame is Z-up with X towards north.
+
+    Domain: any 4x4 matrix: to_world x the signed permutation, exact; round trip exact."""
     return np.asarray(m, dtype=np.float64).reshape(4, 4) @ _SKY_3_TO_06
 
 
@@ -201,7 +244,10 @@ _BB_NM = np.arange(360.0, 830.0 + 1e-9, 5.0)  # Mitsuba 3's blackbody range (wav
 @converter("value.mitsuba3_blackbody", inverse="value.blackbody_to_mitsuba3")
 def mitsuba3_blackbody(v: Any) -> dict:
     """Mitsuba 3 `<spectrum type="blackbody">` temperature: absolute Planck radiance in
-    W m^-2 sr^-1 nm^-1, no scale (src/spectra/blackbody.cpp; mitsuba.md 10): canonical as is."""
+    W m^-2 sr^-1 nm^-1, no scale (src/spectra/blackbody.cpp; mitsuba.md 10): canonical as is.
+
+    Domain: a temperature (a number, or the first of several): {blackbody: T, scale: 1}, exact (Mitsuba 3 does not
+    check T); a non-number raises ValueError."""
     a = np.asarray(v, dtype=np.float64).reshape(-1)
     return {"blackbody": float(a[0]), "scale": 1.0}
 
@@ -210,21 +256,35 @@ def mitsuba3_blackbody(v: Any) -> dict:
 def blackbody_to_mitsuba3(v: dict) -> dict:
     """A canonical blackbody for Mitsuba 3: the blackbody spectrum plugin when unscaled; it has
     no scale, so a scaled one becomes scale x Planck sampled every 5 nm over 360-830 nm
-    (the plugin's own range; Mitsuba interpolates linearly between the samples)."""
-    from .spectrum import planck
+    (the plugin's own range; Mitsuba interpolates linearly between the samples).
+
+    Domain: a canonical blackbody: scale 1 gives the blackbody plugin, exact for any T. Another scale is sampled (s
+    x Planck every 5 nm over 360-830 nm, exact at the samples; Mitsuba interpolates linearly between them): T <= 0
+    is black, T clamped into [1, 1e7] K (spectrum.clamp_temperature), an overflowing product clamped to the largest
+    float, each reported. Round trip with mitsuba3_blackbody exact for scale 1."""
+    from .spectrum import clamp_temperature, planck
 
     scale = float(v.get("scale", 1.0))
     if scale == 1.0:
         return {"blackbody": float(v["blackbody"]), "scale": 1.0}
-    values = np.asarray(planck(_BB_NM, float(v["blackbody"])), dtype=np.float64) * scale
-    return {"spectrum": np.stack([_BB_NM, values], axis=1).tolist()}
+    t, black, why = clamp_temperature(v["blackbody"])
+    with np.errstate(over="ignore"):
+        values = np.zeros_like(_BB_NM) if black else np.asarray(planck(_BB_NM, t), dtype=np.float64) * scale
+    if not np.all(np.isfinite(values)):
+        big = float(np.finfo(np.float64).max)
+        values = np.clip(np.nan_to_num(values, nan=0.0, posinf=big, neginf=-big), -big, big)
+        why = "; ".join(w for w in (why, "the scaled blackbody overflows; clamped to the largest float") if w)
+    res = {"spectrum": np.stack([_BB_NM, values], axis=1).tolist()}
+    return Approx(res, why) if why else res
 
 
 # -- PLY faces --------------------------------------------------------------------------------------
 
 @converter("mesh.mitsuba3_ply", inverse="mesh.to_mitsuba3_ply")
 def mitsuba3_ply(v: Any) -> Any:
-    """A PLY file Mitsuba 3 reads: unchanged (it holds triangles only)."""
+    """A PLY file Mitsuba 3 reads: unchanged (it holds triangles only).
+
+    Domain: any mesh file value, unchanged (exact)."""
     return v
 
 
@@ -232,7 +292,11 @@ def mitsuba3_ply(v: Any) -> Any:
 def to_mitsuba3_ply(v: Any, *_: Any) -> Any:
     """A PLY file for Mitsuba 3, whose loader takes triangles only (src/shapes/ply.cpp): a file
     with quads or polygons (pbrt, Lux and LuxCore read them) is rewritten as triangle fans, exactly
-    (same vertices; `transpiler.meshio.ply`), into the generated folder; a triangle file is kept."""
+    (same vertices; `transpiler.meshio.ply`), into the generated folder; a triangle file is kept.
+
+    Domain: a {file: path} value: a readable PLY with quads or polygons is rewritten as triangle fans (same
+    vertices, exact) into the generated folder; a triangle PLY, another file type, a missing or unreadable file is
+    kept unchanged (Mitsuba 3 gives its own error)."""
     from pathlib import Path
 
     from ..meshes import write_generated
