@@ -37,7 +37,11 @@ Steps and metrics
   spectrum shipped (conductor eta and k, glass IOR) and blackbodies of 1000, 2700, 6500 and 20000 K reduced to
   RGB; error: the largest over spectra of max_channel |rgb - ref| / max(max |ref|, 0.01), ref at 0.05 nm (the
   floor keeps a k of 1e-11 from dominating; a k or IOR error of 0.01 is optically nil). Time: the set.
-- the plastic -> FresnelBlend albedo fit (converters/plastic_fit.py) when it has a quadrature knob.
+- the plastic albedo fit (converters/plastic_fit.py; fit.quadrature, the multiplier of its Gauss-Legendre node
+  counts, 64 x 96 x 48 at 1) of the plastic fallbacks (plastic -> LuxCore glossy2, Lux glossy, pbrt substrate):
+  coats of IOR 1.33, 1.5 and 2, smooth and of alpha 0.02 to 1, GGX and Beckmann, linear and nonlinear, rho 0.5.
+  Error: the largest relative error of the diffuse lobe's albedo (what the fit matches) against the same fit at
+  q = 2 (the node count grows as q^3: q = 4 would take ~10 minutes). Time: the whole set, the per-coat cache cleared.
 This is a measurement, not a test: it asserts nothing.
 """
 from __future__ import annotations
@@ -329,18 +333,34 @@ def bench_spectrum(steps: list[float]) -> tuple[list[Row], str | None]:
     return rows, None
 
 
-def plastic_note() -> str | None:
-    """The plastic fit has a knob when one of its functions takes a quadrature argument; else a note."""
+def bench_plastic(quadratures: list[float], ref_q: float) -> tuple[list[Row], str | None]:
+    """The Gauss-Legendre node multiplier (fit.quadrature) of the plastic albedo fit, on a set of coats."""
     try:
         from transpiler.converters import plastic_fit
-    except Exception as exc:
-        return f"plastic fit skipped: converters/plastic_fit.py cannot be imported ({exc})"
-    for name, fn in inspect.getmembers(plastic_fit, inspect.isfunction):
-        if any(p in inspect.signature(fn).parameters for p in ("nodes", "n_nodes", "quadrature", "n_quad")):
-            return (f"plastic fit: plastic_fit.{name} takes a quadrature argument, but it is not an accuracy knob "
-                    "(transpiler/accuracy.py) yet; not measured")
-    return ("plastic fit skipped: converters/plastic_fit.py has no quadrature knob (its Gauss-Legendre node counts "
-            "are module constants)")
+    except Exception as exc:  # another engineer's module in flux
+        return [], f"plastic fit skipped: converters/plastic_fit.py cannot be imported ({exc})"
+    coats = [(eta, alpha, dist) for eta in (1.33, 1.5, 2.0) for alpha in (0.0, 0.02, 0.1, 0.3, 0.6, 1.0)
+             for dist in ("ggx", "beckmann")]
+    coats = [c for c in coats if c[1] > 0 or c[2] == "ggx"]  # a smooth coat has no distribution
+
+    def fit_all(q: float) -> np.ndarray:
+        plastic_fit.interface.cache_clear()  # time the quadrature, not the cache
+        with accuracy.using({"fit.quadrature": q}):
+            return np.array([[plastic_fit.plastic_albedo(0.5, eta, alpha, dist, nl)
+                              for nl in (False, True)] for eta, alpha, dist in coats], dtype=np.float64)
+
+    ref = fit_all(ref_q)
+    rows = []
+    for q in quadratures:
+        out, sec = timed(lambda: fit_all(q))
+        each = np.max(np.abs(out - ref) / ref, axis=1)
+        eta, alpha, dist = coats[int(np.argmax(each))]
+        rows.append(Row(f"plastic albedo fit ({len(coats)} coats x linear/nonlinear)", "fit.quadrature", q,
+                        f"max rel. error of the diffuse albedo (rho 0.5) vs q={ref_q:g}", float(each.max()), sec,
+                        {"median": float(np.median(each)), "worst": f"eta {eta} alpha {alpha} {dist}"}))
+        print(f"  plastic fit quadrature {q}: {each.max():.3g} ({sec:.3f} s)", file=sys.stderr, flush=True)
+    plastic_fit.interface.cache_clear()
+    return rows, None
 
 
 # ----------------------------------------------------------------------------- output
@@ -455,16 +475,19 @@ def main(argv: list[str] | None = None) -> int:
     if ns.quick:
         segs, sss, ress, h, m, grid, ref_s = [8, 16, 32, 64], [1, 2, 4], [23, 46, 64], 32, 8, 256, 16
         steps = [10.0, 5.0, 1.0]
+        quads, ref_q = [0.0625, 0.125, 0.25], 0.5
     else:
         segs = [8, 16, 32, 64, 128, 256, 512, 1024]
         sss, ress, h, m, grid, ref_s = [1, 2, 4, 8, 16], [46, 64, 91, 128, 182, 256, 364], 128, 16, 1024, 32
         steps = [50.0, 20.0, 10.0, 5.0, 2.0, 1.0, 0.5]
+        quads, ref_q = [0.0625, 0.125, 0.25, 0.5, 1.0], 2.0
     notes: list[str] = []
     tess, details = bench_tessellation(segs)
     env = bench_envmap(sss, ress, h, m, grid, ref_s)
     spec, note = bench_spectrum(steps)
-    notes += [n for n in (note, plastic_note()) if n]
-    rows = tess + env + spec
+    fit, fit_note = bench_plastic(quads, ref_q)
+    notes += [n for n in (note, fit_note) if n]
+    rows = tess + env + spec + fit
     text = table(rows)
     print(text)
     print()

@@ -121,4 +121,4 @@ def test_the_fit_knob_value_is_in_the_plastic_entry(tmp_path):
 
     _, report = transpiler.convert(SCENES / "cornell-box.xml", tmp_path / "o", "pbrt-v3", accuracy="fast")
     entry = next(e for e in report.entries if e.converter == "fallback.plastic_to_substrate")
-    assert "fit.quadrature=0.5" in entry.reason
+    assert "fit.quadrature=0.25" in entry.reason

@@ -31,9 +31,11 @@ def test_quick_run_has_a_row_per_step_and_errors_fall(tmp_path):
     assert steps[0] == "tessellation"
     assert sum(s.startswith("envmap ") and "->" in s and "resolution" not in s for s in steps) == 2
     assert any(s.startswith("envmap resolution") for s in steps)
+    assert any(s.startswith("plastic albedo fit") for s in steps)
     assert (tmp_path / "accuracy.md").is_file()
     for step, pts in by_step.items():
-        if step == "tessellation" or (step.startswith("envmap ") and "resolution" not in step):  # supersample
+        if (step == "tessellation" or (step.startswith("envmap ") and "resolution" not in step)  # supersample
+                or step.startswith("plastic albedo fit")):
             pts.sort()
             errors = [e for _, e in pts]
             assert all(a > b for a, b in zip(errors, errors[1:])), (step, pts)

@@ -52,7 +52,7 @@ KNOBS: dict[str, Knob] = {k.name: k for k in (
          "blackbodies to RGB (converters/spectrum.py; the error stops falling at the table's own 1 nm)",
          (5.0, 1.0, 0.5), "spectrum_step_nm", float, 0.05, 50.0),
     Knob("fit.quadrature", "node-count multiplier of the Gauss-Legendre quadrature of the plastic albedo fit "
-         "(converters/plastic_fit.py: 64 x 96 x 48 nodes at 1)", (0.5, 1.0, 2.0), "fit_quadrature", float, 0.0625, 8.0),
+         "(converters/plastic_fit.py: 64 x 96 x 48 nodes at 1)", (0.25, 0.5, 1.0), "fit_quadrature", float, 0.0625, 8.0),
 )}
 
 #: The knob values of the conversion running in this thread (api.save sets them): for converters that are

@@ -115,10 +115,12 @@ def interface(eta: float, alpha: float = 0.0, distribution: str = "ggx", quadrat
     (smooth: the exact integral 2 int F(mu, 1/eta) mu dmu, taken as Tbar/eta^2 by reciprocity; rough: Mitsuba 3's
     2 x mean over 64 equally spaced mu). Smooth eta 1 is no coat: (1, 1)."""
     n_mu, n_u, n_phi = (max(4, round(n * quadrature)) for n in (_N_MU, _N_U, _N_PHI))
-    mu, w = _gl(n_mu)
     if alpha <= 0.0:
+        # The smooth coat is a 1-D integral that costs nothing: never fewer than the full 64 nodes.
+        mu, w = _gl(max(n_mu, _N_MU))
         tbar = float(2.0 * np.sum((1.0 - fresnel(mu, eta)) * mu * w))
         return tbar, tbar / (eta * eta)
+    mu, w = _gl(n_mu)
     tbar = float(2.0 * np.sum(_rough(mu, eta, alpha, distribution, True, n_u, n_phi) * mu * w))
     mu_mi = np.maximum(1e-6, np.linspace(0.0, 1.0, _MI_RES))
     f_int = float(2.0 * np.mean(_rough(mu_mi, 1.0 / eta, alpha, distribution, False, n_u, n_phi) * mu_mi))
