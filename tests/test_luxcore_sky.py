@@ -9,7 +9,7 @@ from conftest import CORPUS
 from snippets import mitsuba
 
 import transpiler
-from transpiler.converters import luxcore_sky
+from transpiler.converters import Approx, luxcore_sky
 
 
 def test_the_frame_change_round_trips_and_keeps_the_sun_above_the_horizon():
@@ -20,8 +20,9 @@ def test_the_frame_change_round_trips_and_keeps_the_sun_above_the_horizon():
     assert np.allclose(luxcore_sky.world_to_sky_frame(to_world), t)
     world = luxcore_sky.sky_dir_in([0.3, -0.4, 0.5], t)
     assert np.allclose(luxcore_sky.sky_dir_out(world, None, to_world), np.array([0.3, -0.4, 0.5]) / np.sqrt(0.5))
-    with pytest.raises(ValueError, match="non-zero length"):
-        luxcore_sky.sky_dir_in([0, 0, 0])
+    # a zero-length dir is LuxCore's default (0, 0, 1) in light space (parselights.cpp), reported
+    zero = luxcore_sky.sky_dir_in([0, 0, 0], t)
+    assert isinstance(zero, Approx) and zero.value == [0.0, 0.0, 1.0] and "default" in zero.reason
 
 
 def test_a_mitsuba_sky_becomes_a_luxcore_sky2_with_its_zenith_up(tmp_path):

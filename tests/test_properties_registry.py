@@ -25,8 +25,6 @@ _TEXTURE = ("Lux/LuxCore band textures and the textured-value wrappers: their va
             "(offsets, texture references), tested in tests/test_lux_textures.py")
 _ORIENTATION = ("decides a bool (mesh winding under a mirrored CTM, flat shading of a mesh without normals): no numeric "
                 "domain; tested in test_pbrt_reader.py and the writer tests")
-_SKY = ("LuxCore sky/sun frames (converters/luxcore_sky.py), new and in progress by their owner; "
-        "tests/test_luxcore_sky.py; a property test belongs with that work")
 
 _GROUPS: dict[str, tuple[str, ...]] = {
     _ELEMENT: (
@@ -54,7 +52,7 @@ _GROUPS: dict[str, tuple[str, ...]] = {
         "luxcore.fallback_sampler", "luxcore.mesh_to_ply", "luxcore.wrapper_to_base",
     ),
     _NAMES: (
-        "envmap.file_gamma_in", "envmap.file_gamma_out", "envmap.gamma_consumed", "envmap.gamma_of_file",
+        "envmap.file_gamma_out", "envmap.gamma_consumed",
         "film.filename_to_format", "film.format_to_filename", "film.format_to_mitsuba", "film.format_to_mitsuba3",
         "film.format_to_pbrt4_filename", "film.mitsuba3_format", "film.mitsuba_format",
         "film.pbrt4_filename_to_format", "integrator.light_sampler_to_pbrt4", "integrator.pbrt4_light_sampler",
@@ -75,7 +73,7 @@ _GROUPS: dict[str, tuple[str, ...]] = {
         "luxcore.rows3_int", "mesh.mitsuba3_ply", "mesh.pbrt4_bilinear_indices", "mesh.to_mitsuba3_ply",
     ),
     _SPECTRA: (
-        "color.rgb_luminance", "color.spectrum_to_rgb", "conductor.material_to_mitsuba", "conductor.mitsuba_material",
+        "color.spectrum_to_rgb", "conductor.material_to_mitsuba", "conductor.mitsuba_material",
         "conductor.pbrt4_reflectance", "lux.color_to_spectrum", "lux.spectrum_to_color", "luxcore.conductor_k",
         "luxcore.conductor_n", "luxcore.conductor_rgb_k", "luxcore.conductor_rgb_n", "luxcore.spectrum_in",
         "luxcore.spectrum_to_rgb", "spectrum.blackbody_rgb", "spectrum.conductor_rgb", "spectrum.glass_rgb",
@@ -95,8 +93,6 @@ _GROUPS: dict[str, tuple[str, ...]] = {
     ),
     _ORIENTATION: ("shape.pbrt_mesh_orientation", "shape.pbrt_ply_orientation", "shape.pbrt_flat_shading",
                    "shape.pbrt_shading_out", "shape.ply_flat_shading", "shape.ply_shading_out"),
-    _SKY: ("luxcore.sky_dir_in", "luxcore.sky_dir_out", "luxcore.sky_frame_to_world", "luxcore.world_to_sky_frame",
-           "luxcore.sky2_gain", "luxcore.sky2_scale"),
 }
 
 EXEMPT: dict[str, str] = {name: reason for reason, names in _GROUPS.items() for name in names}

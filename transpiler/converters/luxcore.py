@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import meshes, transforms
 from . import Approx, converter
-from ._common import as_array, as_vec3, wrap
+from ._common import MAX_CONDITION, as_array, as_matrix4, as_vec3, condition_clamped, wrap
 
 _FLIP_X = np.diag([-1.0, 1.0, 1.0, 1.0])
 _FOUR_PI = 4.0 * math.pi
@@ -195,16 +195,32 @@ def _gray(v: Any) -> Any:
     return v
 
 
+def _mean3(values: Any) -> tuple[float, bool]:
+    """The mean of three numbers without overflow (components up to the largest float), and whether they differ
+    by 1e-9 or more."""
+    a = np.asarray(values, dtype=np.float64).reshape(-1)
+    if a.size and float(a.max()) == float(a.min()):
+        return float(a[0]), False  # a gray: its value exactly (3 x / 3 may be an ulp off)
+    with np.errstate(over="ignore", invalid="ignore"):
+        m = float(a.mean())
+    if not math.isfinite(m) and np.all(np.isfinite(a)):
+        m = float((a * 0.25).mean()) * 4.0  # the sum overflowed: a quarter of each is exact and cannot
+    return m, float(a.max()) - float(a.min()) >= 1e-9  # Python floats: inf, never a warning
+
+
 @converter("luxcore.mean", inverse="luxcore.to_rgb")
 def mean(v: Any, *_: Any) -> Any:
-    """An RGB where one number is meant (LuxCore's RGB asymmetry -> g): the mean, approximated when unequal."""
+    """An RGB where one number is meant (LuxCore's RGB asymmetry -> g): the mean, approximated when unequal.
+
+    Domain: an RGB ({"rgb": [r, g, b]} or three numbers) of finite components, up to the largest float: the
+    mean, exact for a gray (components within 1e-9 of each other), else reported; a plain number or a
+    texture passes through unchanged. Round trip with to_rgb: a number back exactly."""
     if isinstance(v, dict) and "rgb" in v:
-        r = v["rgb"]
-        m = float(np.mean(r))
-        return m if max(r) - min(r) < 1e-9 else Approx(m, "the RGB value is reduced to its mean")
+        m, unequal = _mean3(v["rgb"])
+        return Approx(m, "the RGB value is reduced to its mean") if unequal else m
     if isinstance(v, (list, np.ndarray)) and np.size(v) == 3:
-        a = np.asarray(v, dtype=float)
-        return float(a.mean()) if np.ptp(a) < 1e-9 else Approx(float(a.mean()), "the RGB value is reduced to its mean")
+        m, unequal = _mean3(v)
+        return Approx(m, "the RGB value is reduced to its mean") if unequal else m
     return v
 
 
@@ -375,21 +391,63 @@ def untransformed_point(position: Any, *_: Any) -> list:
     return as_vec3(position, "position").tolist()
 
 
+#: LuxCore's default light direction in light space: sharpdistant and distant `direction`, sun and sky2 `dir`
+#: (src/slg/scene/parselights.cpp: Property(propName + ".direction")(Vector(0.f, 0.f, 1.f)) and
+#: Property(propName + ".dir")(0.f, 0.f, 1.f)).
+DEFAULT_DIRECTION = (0.0, 0.0, 1.0)
+
+
+def unit_direction(direction: Any, linear: Any = None, what: str = "direction") -> tuple[list, str | None]:
+    """`linear` (a 3x3 matrix, or None for the identity) times `direction`, normalised, and the reason of a
+    clamp (None when there was none).
+
+    A zero-length direction is LuxCore's DEFAULT_DIRECTION (LuxCore itself would normalise it to NaN); a
+    direction that a singular `linear` sends to zero goes through the nearest matrix of condition number
+    MAX_CONDITION instead (_common.condition_clamped). The vector and the matrix are scaled to a largest
+    entry of 1 first (a direction does not depend on either's length), so no finite input overflows."""
+    d = as_vec3(direction if direction is not None else DEFAULT_DIRECTION, what)
+    reasons = []
+    big = float(np.abs(d).max())
+    if big == 0:
+        d = np.array(DEFAULT_DIRECTION)
+        reasons.append(f"a zero-length {what} is LuxCore's default (0, 0, 1) in light space "
+                       "(src/slg/scene/parselights.cpp)")
+    else:
+        d = d / big
+    if linear is not None:
+        m = np.asarray(linear, dtype=np.float64).reshape(3, 3)
+        mbig = float(np.abs(m).max())
+        m = m / mbig if mbig > 0 else m
+        w = m @ d
+        if not np.any(w):
+            fixed, _ = condition_clamped(m)  # the identity for an all-zero matrix
+            w = fixed @ d
+            reasons.append(f"the transformation is zero; the {what} is taken untransformed" if mbig == 0 else
+                           f"the transformation is singular and sends the {what} to zero; its smallest singular "
+                           f"values were raised to 1/{MAX_CONDITION:.0e} of the largest")
+        d = w / float(np.abs(w).max())
+    return (d / np.linalg.norm(d)).tolist(), "; ".join(reasons) or None
+
+
 @converter("luxcore.transformed_direction", inverse="luxcore.untransformed_direction")
-def transformed_direction(direction: Any, transform: Any = None) -> list:
-    """A light's direction through its transformation, normalised."""
-    d = as_vec3(direction if direction is not None else [0, 0, 1], "direction")
-    if transform is not None:
-        d = np.asarray(transform, dtype=np.float64).reshape(4, 4)[:3, :3] @ d
-    n = float(np.linalg.norm(d))
-    if n == 0:
-        raise ValueError("a light direction of length zero")
-    return (d / n).tolist()
+def transformed_direction(direction: Any, transform: Any = None) -> Any:
+    """A light's direction through its transformation (light to world: its 3x3 part), normalised.
+
+    Domain: any finite 3-vector and finite 4x4 transformation (mirrored, singular, translated or scaled
+    any amount): a unit vector, exact to round-off (|d| = 1 to 1e-15). A zero-length direction becomes LuxCore's
+    default (0, 0, 1) in light space and a direction a singular transformation sends to zero goes through the
+    nearest matrix of condition 1e12, both reported; a wrong count of values raises ValueError."""
+    m = None if transform is None else as_matrix4(transform, "light transformation")[:3, :3]
+    d, reason = unit_direction(direction, m, "light direction")
+    return wrap(d, reason is not None, reason or "")
 
 
 @converter("luxcore.untransformed_direction", inverse="luxcore.transformed_direction")
-def untransformed_direction(direction: Any, *_: Any) -> list:
-    """A world direction, written with no transformation."""
+def untransformed_direction(direction: Any, *_: Any) -> Any:
+    """A world direction, written normalised with no transformation.
+
+    Domain: any finite 3-vector; round trip with transformed_direction 1e-15 absolute (a unit vector back
+    unchanged). A zero-length direction is written as LuxCore's default (0, 0, 1), reported."""
     return transformed_direction(direction)
 
 

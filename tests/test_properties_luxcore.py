@@ -1,0 +1,255 @@
+"""Property-based tests of the LuxCore sky and sun converters (converters/luxcore_sky.py) and of LuxCore's light
+directions (converters/luxcore.py), issue 7 item 3: frames and directions under mirrored (determinant -1),
+1e8-translated, 1e-8-scaled and determinant-1e-12 transforms (a uniform scale of 1e-4, or one axis squeezed to
+1e-12 of the others: condition number 1e12), zero-length directions (LuxCore's default (0, 0, 1), reported),
+singular transforms (clamped through _common.invert4_clamped / condition_clamped, reported), and the sky2
+gain <-> sky scale calibration, inverse to one ulp.
+
+Every call goes through `properties.run` (numpy warnings are errors, values must be finite)."""
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from properties import affine, close, covers, edges, log_uniform, rotation, run
+from transpiler import transforms
+from transpiler.converters._common import MAX_CONDITION
+from transpiler.converters.luxcore_sky import SKY2_PER_SUNSKY
+
+EPS = 2.0 ** -52  # one ulp of 1, relative
+
+# The four hard cases the issue names, alone and combined with a rotation, next to hypothesis' affine() draws.
+_NAMED = [transforms.scale(-1.0, 1.0, 1.0),                      # mirrored: determinant -1
+          transforms.translate(1e8, -1e8, 1e8),                   # translated 1e8
+          transforms.scale(1e-8, 1e-8, 1e-8),                     # scaled 1e-8 (determinant 1e-24, condition 1)
+          transforms.scale(1e-4, 1e-4, 1e-4),                     # determinant 1e-12, condition 1
+          transforms.scale(1.0, 1.0, 1e-12),                      # determinant 1e-12, condition 1e12
+          transforms.translate(1e8, 0.0, 0.0) @ transforms.scale(-1e-8, 1e-8, 1e-8)]
+
+
+@st.composite
+def _named(draw) -> np.ndarray:
+    m = np.array(draw(st.sampled_from(_NAMED)), dtype=np.float64)
+    if draw(st.booleans()):
+        r = np.eye(4)
+        r[:3, :3] = rotation(draw(st.tuples(*[st.floats(-1, 1) for _ in range(4)]).filter(
+            lambda q: sum(c * c for c in q) > 1e-2)))
+        m = m @ r
+    return m
+
+
+FRAMES = st.one_of(_named(), affine())
+VEC = st.tuples(*[st.one_of(st.sampled_from([0.0, 1.0, -1.0, 1e8, -1e8, 1e-8]), st.floats(-1e8, 1e8))] * 3).map(
+    np.array)
+
+
+def cond(m: np.ndarray) -> float:
+    return float(np.linalg.cond(np.asarray(m, dtype=np.float64)[:3, :3]))
+
+
+def unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=np.float64)
+    v = v / np.abs(v).max()  # subnormal components: a norm of the raw vector would underflow to 0
+    return v / np.linalg.norm(v)
+
+
+def assert_unit(d) -> None:
+    assert len(d) == 3 and abs(np.linalg.norm(d) - 1.0) <= 1e-15
+
+
+# -- sky and sun frames --------------------------------------------------------------------------------
+
+@covers("luxcore.sky_frame_to_world", "luxcore.world_to_sky_frame")
+@given(FRAMES)
+def test_sky_frames_round_trip_bitwise(m: np.ndarray) -> None:
+    """Domain: any finite 4x4 (mirrored, translated 1e8, scaled 1e-8, determinant 1e-12). LuxCore's Z-up light
+    space <-> the canonical Y-up sky frame: T @ Rx(+90) only moves columns and flips one sign, so both round
+    trips are bitwise exact and the handedness is kept."""
+    w = run("luxcore.sky_frame_to_world", m).value
+    assert np.array_equal(w[:, 1], m[:, 2])  # canonical local up (+Y) is LuxCore's local +Z
+    assert np.array_equal(w[:, 0], m[:, 0]) and np.array_equal(w[:, 3], m[:, 3])
+    assert np.array_equal(run("luxcore.world_to_sky_frame", w).value, m)
+    assert np.array_equal(run("luxcore.sky_frame_to_world", run("luxcore.world_to_sky_frame", m).value).value, m)
+    assert np.sign(np.linalg.det(w[:3, :3])) == np.sign(np.linalg.det(m[:3, :3]))
+
+
+def test_sky_frames_reject_structurally_wrong_input() -> None:
+    """Not 16 finite values: a one-line ValueError (a structural error, not a clamp)."""
+    for bad in ([1.0] * 12, np.full((4, 4), np.nan), "identity"):
+        with pytest.raises(ValueError):
+            run("luxcore.sky_frame_to_world", bad)
+        with pytest.raises(ValueError):
+            run("luxcore.world_to_sky_frame", bad)
+
+
+# -- sun directions ------------------------------------------------------------------------------------
+
+@covers("luxcore.sky_dir_in", "luxcore.sky_dir_out")
+@given(VEC, FRAMES)
+def test_sky_dir_round_trips(v: np.ndarray, m: np.ndarray) -> None:
+    """Domain: any finite dir and transformation. LuxCore dir -> world -> dir, and a world direction -> dir ->
+    world: unit vectors, back within 1e-15 x the condition number (measured: at most 2.3 x condition x 2^-52).
+    A transformation of condition above 1e12 is inverted through invert4_clamped (reported); a zero dir is
+    LuxCore's default (0, 0, 1) (reported, tested below)."""
+    if not np.any(v):
+        return
+    c = max(cond(m), 1.0)
+    world = run("luxcore.sky_dir_in", v, m)
+    assert_unit(world.value) and not world.approx
+    W = run("luxcore.sky_frame_to_world", m).value
+    local = run("luxcore.sky_dir_out", world.value, None, W)  # the rule passes (sun_direction, ..., to_world)
+    assert_unit(local.value)
+    assert local.approx == (c > MAX_CONDITION)
+    if local.approx:
+        assert "singular or ill-conditioned" in local.reason
+        return
+    tol = 1e-15 * c
+    assert np.abs(np.array(local.value) - unit(v)).max() <= tol
+    assert np.abs(np.array(run("luxcore.sky_dir_in", local.value, m).value) - world.value).max() <= tol
+    # the other way: v as a world direction, written for the sky's to_world W, read back with W's transformation
+    written = run("luxcore.sky_dir_out", v, None, W)
+    assert not written.approx
+    back = run("luxcore.sky_dir_in", written.value, run("luxcore.world_to_sky_frame", W).value)
+    assert np.abs(np.array(back.value) - unit(v)).max() <= tol
+
+
+@covers("luxcore.sky_dir_in", "luxcore.sky_dir_out")
+@given(FRAMES)
+def test_zero_sun_direction_is_luxcores_default(m: np.ndarray) -> None:
+    """A zero-length dir is LuxCore's default (0, 0, 1) in light space (src/slg/scene/parselights.cpp:
+    Property(propName + ".dir")(0.f, 0.f, 1.f)), through the transformation; written, a zero world direction is
+    that default dir. Both reported; the value is a unit vector."""
+    r = run("luxcore.sky_dir_in", [0.0, 0.0, 0.0], m)
+    assert r.approx and "default (0, 0, 1)" in r.reason
+    assert np.abs(np.array(r.value) - unit(m[:3, 2])).max() <= 1e-15
+    assert run("luxcore.sky_dir_in", [0.0, 0.0, 0.0]).value == [0.0, 0.0, 1.0]
+    w = run("luxcore.sky_dir_out", [0.0, 0.0, 0.0], None, run("luxcore.sky_frame_to_world", m).value)
+    assert w.approx and w.value == [0.0, 0.0, 1.0] and "default" in w.reason
+
+
+@covers("luxcore.sky_dir_in", "luxcore.sky_dir_out")
+@given(st.sampled_from([0, 1, 2]), log_uniform(1e-8, 1e8), st.booleans())
+def test_singular_sky_transformations_are_clamped(axis: int, s: float, mirror: bool) -> None:
+    """A transformation with one axis scaled to 0 (determinant 0): a dir along that axis goes through the nearest
+    matrix of condition 1e12 (the same axis, reported) instead of LuxCore's NaN; writing for such a to_world
+    inverts it through invert4_clamped (reported). Never NaN, never an exception."""
+    diag = [s, s, s]
+    diag[axis] = 0.0
+    if mirror:
+        diag[(axis + 1) % 3] = -s
+    m = transforms.scale(*diag)
+    d = np.zeros(3)
+    d[axis] = 2.5
+    r = run("luxcore.sky_dir_in", d, m)
+    assert r.approx and "singular" in r.reason and np.abs(np.array(r.value) - unit(d)).max() <= 1e-12
+    other = np.zeros(3)
+    other[(axis + 2) % 3] = 1.0
+    fine = run("luxcore.sky_dir_in", other, m)
+    assert not fine.approx and fine.value == other.tolist()  # a dir the matrix keeps is not touched
+    w = run("luxcore.sky_dir_out", [1.0, 1.0, 1.0], None, run("luxcore.sky_frame_to_world", m).value)
+    assert w.approx and "singular" in w.reason
+    assert_unit(w.value)
+    zero = run("luxcore.sky_dir_in", d, np.diag([0.0, 0.0, 0.0, 1.0]))
+    assert zero.approx and zero.value == unit(d).tolist() and "zero" in zero.reason
+
+
+def test_sky_dir_rejects_structurally_wrong_input() -> None:
+    for bad in ([1.0, 2.0], "up", [np.inf, 0.0, 0.0]):
+        with pytest.raises(ValueError):
+            run("luxcore.sky_dir_in", bad)
+        with pytest.raises(ValueError):
+            run("luxcore.sky_dir_out", bad, None, np.eye(4))
+
+
+# -- LuxCore light directions (sharpdistant, distant) ------------------------------------------------------
+
+@covers("luxcore.transformed_direction", "luxcore.untransformed_direction")
+@given(VEC, FRAMES)
+def test_light_direction_zero_and_singular(v: np.ndarray, m: np.ndarray) -> None:
+    """A zero-length `direction` is LuxCore's default (0, 0, 1) in light space (parselights.cpp:
+    Property(propName + ".direction")(Vector(0.f, 0.f, 1.f))), through the transformation, reported; written with
+    no transformation, a world direction comes back unchanged (1e-15) and a zero one as (0, 0, 1), reported."""
+    zero = run("luxcore.transformed_direction", [0.0, 0.0, 0.0], m)
+    assert zero.approx and "default (0, 0, 1)" in zero.reason
+    assert np.abs(np.array(zero.value) - unit(m[:3, 2])).max() <= 1e-15
+    out = run("luxcore.untransformed_direction", [0.0, 0.0, 0.0])
+    assert out.approx and out.value == [0.0, 0.0, 1.0]
+    if np.any(v):
+        d = run("luxcore.transformed_direction", v, m)
+        assert not d.approx and np.abs(np.array(d.value) - unit(m[:3, :3] @ unit(v))).max() <= 1e-15 * max(cond(m), 1)
+        w = run("luxcore.untransformed_direction", d.value)
+        assert not w.approx and np.abs(np.array(w.value) - d.value).max() <= 1e-15
+    flat = transforms.scale(1.0, 1.0, 0.0)  # determinant 0: (0, 0, 1) has no image
+    s = run("luxcore.transformed_direction", [0.0, 0.0, 3.0], flat)
+    assert s.approx and "singular" in s.reason and s.value == [0.0, 0.0, 1.0]
+
+
+@covers("luxcore.transformed_direction")
+@given(st.tuples(*[edges(-1e308, 1e308, 0.0, 1e308, -1e308, 5e-324)] * 3), log_uniform(1e-300, 1e300))
+def test_light_direction_never_overflows(v, s: float) -> None:
+    """Components and scales up to the largest float: the direction is found without overflow (the vector and
+    the matrix are scaled to a largest entry of 1 first)."""
+    r = run("luxcore.transformed_direction", list(v), transforms.scale(s, s, s))
+    assert_unit(r.value)
+    if any(v):
+        assert np.abs(np.array(r.value) - unit(v)).max() <= 1e-15
+
+
+# -- sky2 gain <-> canonical sky scale ---------------------------------------------------------------
+
+GAIN = st.one_of(st.sampled_from([0.0, 1.0, 2.0, 1e-8, 1e8, -1.0, 1e-300, 3.2e303]),
+                 log_uniform(1e-300, 3.2e303), edges(-1e6, 1e6, 0.0, 1.0)).filter(lambda g: g == 0 or abs(g) >= 1e-300)
+SCALE = st.one_of(st.sampled_from([0.0, 1.0, SKY2_PER_SUNSKY, 1.3e-303, sys.float_info.max, -55000.0]),
+                  log_uniform(1.3e-303, 1e308), edges(-1e9, 1e9, 0.0)).filter(lambda s: s == 0 or abs(s) >= 1.3e-303)
+
+
+@covers("luxcore.sky2_gain", "luxcore.sky2_scale")
+@given(GAIN, GAIN)
+def test_sky2_gain_and_scale_are_inverse(g: float, h: float) -> None:
+    """Domain: a finite gain (number or RGB; an RGB is its mean), negative kept, |gain| >= 1e-300 or 0. scale = gain x 55000 exactly as
+    computed (one rounding), always reported (the calibration is +-15%); back to the gain within one ulp (2^-52
+    relative: two roundings), as RGB."""
+    s = run("luxcore.sky2_gain", g)
+    assert s.approx and str(round(SKY2_PER_SUNSKY)) in s.reason
+    assert s.value == g * SKY2_PER_SUNSKY
+    assert run("luxcore.sky2_gain", {"rgb": [g, g, g]}).value == s.value
+    back = run("luxcore.sky2_scale", s.value)
+    assert back.approx and len(back.value["rgb"]) == 3 and len(set(back.value["rgb"])) == 1
+    assert close(back.value["rgb"][0], g, EPS)
+    m = run("luxcore.sky2_gain", {"rgb": [g, h, g]})
+    assert close(m.value, (2 * g + h) / 3 * SKY2_PER_SUNSKY, 4 * EPS, 1e-300)
+
+
+@covers("luxcore.sky2_scale", "luxcore.sky2_gain")
+@given(SCALE)
+def test_sky2_scale_and_gain_are_inverse(s: float) -> None:
+    """Domain: a finite scale, |scale| >= 1.3e-303 or 0 (smaller ones give a subnormal gain): gain = scale / 55000
+    (RGB), back to the scale within one ulp (2^-52 relative); an RGB scale is its mean."""
+    gain = run("luxcore.sky2_scale", s)
+    assert gain.value == {"rgb": [s / SKY2_PER_SUNSKY] * 3}
+    assert run("luxcore.sky2_scale", {"rgb": [s, s, s]}).value == gain.value
+    back = run("luxcore.sky2_gain", gain.value)
+    assert close(back.value, s, EPS)
+
+
+@covers("luxcore.sky2_gain", "luxcore.sky2_scale")
+@given(st.one_of(st.sampled_from([3.3e303, 1e305, sys.float_info.max]), log_uniform(3.3e303, 1e308)),
+       st.sampled_from([1.0, -1.0]))
+def test_sky2_gain_overflow_is_clamped(g: float, sign: float) -> None:
+    """A gain whose scale would overflow (above 1.8e308 / 55000 = 3.27e303, RGB components up to the largest
+    float) is clamped to the largest finite scale, reported; never inf."""
+    for gain in (sign * g, {"rgb": [sign * g] * 3}):
+        s = run("luxcore.sky2_gain", gain)
+        assert s.approx and "clamped" in s.reason
+        assert close(s.value, sign * sys.float_info.max, 2 * EPS)
+
+
+def test_sky2_textures_are_structural_errors() -> None:
+    """A textured gain or scale has no one number: a one-line ValueError."""
+    for name in ("luxcore.sky2_gain", "luxcore.sky2_scale"):
+        with pytest.raises(ValueError, match="number or an RGB"):
+            run(name, {"texture": "t"})
