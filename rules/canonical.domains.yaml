@@ -20,6 +20,8 @@ material:
     g: {min: -0.999999, max: 0.999999, why: "the Henyey-Greenstein g must lie in (-1, 1): at +-1 the phase function is a delta pbrt divides by zero for, and Mitsuba 3 refuses it (src/phase/hg.cpp)"}
 medium:
   "*":
+    sigma_a: {min: 0, why: "a negative absorption coefficient makes transmittance exceed 1 (exp(+x)): no renderer's medium is defined there"}
+    sigma_s: {min: 0, why: "a negative scattering coefficient makes transmittance exceed 1 (exp(+x)): no renderer's medium is defined there"}
     g: {min: -0.999999, max: 0.999999, why: "the Henyey-Greenstein g must lie in (-1, 1): at +-1 the phase function is a delta pbrt divides by zero for, and Mitsuba 3 refuses it (src/phase/hg.cpp)"}
 light:
   spot:
@@ -28,3 +30,10 @@ light:
 integrator:
   "*":
     max_bounces: {min: -1, why: "a depth below -1 counts no bounces; pbrt-v4 renders it unlimited (src/pbrt/cpu/integrators.cpp: depth++ == maxDepth never matches), Mitsuba 3 refuses it: -1 (unlimited)"}
+sampler:
+  "*":
+    sample_count: {min: 1, why: "a sampler takes at least one sample per pixel (pbrt-v4 and Mitsuba 3 render nothing with 0)"}
+film:
+  "*":
+    width: {min: 1, why: "an image is at least one pixel wide"}
+    height: {min: 1, why: "an image is at least one pixel high"}

@@ -114,6 +114,8 @@ def test_clamp_keeps_kinds_and_skips_what_it_cannot_know() -> None:
     assert v == {"rgb": [0.999999, -0.999999, 0.5]} and "hg.cpp" in why
     v, why = domains.clamp("integrator", "path", "max_bounces", -5)
     assert v == -1 and isinstance(v, int) and why
+    assert domains.clamp("medium", "homogeneous", "sigma_a", {"rgb": [-1.0, 0.5, 2.0]})[0] == {"rgb": [0.0, 0.5, 2.0]}
+    assert domains.clamp("sampler", "independent", "sample_count", 0)[0] == 1
     tex = {"texture": "t1"}
     assert domains.clamp("material", "diffuse", "alpha", tex) == (tex, None)
     assert domains.clamp("material", "dielectric", "int_ior", {"named": "glass-BK7"})[1] is None
