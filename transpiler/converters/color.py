@@ -14,22 +14,33 @@ from ._common import Number, as_array, as_bool, out, wrap
 # directions exact inverses (the pieces differ by ~3e-8 in between).
 _ENC_THRESHOLD = 0.04045
 _LIN_THRESHOLD = _ENC_THRESHOLD / 12.92
+# Largest encoded value decoded: ((1e128 + 0.055) / 1.055)^2.4 ~ 8.8e306; the 2.4th power of much more overflows.
+_ENC_MAX = 1e128
 
 
 @converter("color.srgb_to_linear", inverse="color.linear_to_srgb")
 def srgb_to_linear(c: Number) -> Number | Approx:
-    """sRGB-encoded to linear, IEC 61966-2-1 piecewise curve (as Mitsuba 0.6 <srgb>, mitsuba.md 1.3); negatives clamp to 0."""
+    """sRGB-encoded to linear, IEC 61966-2-1 piecewise curve (as Mitsuba 0.6 <srgb>, mitsuba.md 1.3); negatives clamp to 0.
+
+    Domain: finite values in [0, 1e128] (scalars or arrays): the IEC 61966-2-1 curve, exact; round trip with
+    linear_to_srgb 1e-12 relative (1e-15 absolute); negatives clamped to 0 and values above 1e128 (whose decoded
+    value would overflow) to 1e128, reported; non-finite or non-numeric input raises ValueError."""
     a, scalar = as_array(c, "sRGB value")
     neg = bool(np.any(a < 0))
-    a = np.maximum(a, 0.0)
-    with np.errstate(over="ignore"):
-        res = np.where(a <= _ENC_THRESHOLD, a / 12.92, ((a + 0.055) / 1.055) ** 2.4)
-    return wrap(out(res, scalar), neg, "negative sRGB component clamped to 0")
+    big = bool(np.any(a > _ENC_MAX))
+    a = np.clip(a, 0.0, _ENC_MAX)
+    res = np.where(a <= _ENC_THRESHOLD, a / 12.92, ((a + 0.055) / 1.055) ** 2.4)
+    reasons = (["negative sRGB component clamped to 0"] if neg else []) + (
+        [f"sRGB component above {_ENC_MAX:g} clamped to it (its decoded value would overflow a double)"] if big else [])
+    return wrap(out(res, scalar), bool(reasons), "; ".join(reasons))
 
 
 @converter("color.linear_to_srgb", inverse="color.srgb_to_linear")
 def linear_to_srgb(c: Number) -> Number | Approx:
-    """Linear to sRGB-encoded, IEC 61966-2-1 piecewise curve (inverse of Mitsuba 0.6 <srgb> decoding, mitsuba.md 1.3); negatives clamp to 0."""
+    """Linear to sRGB-encoded, IEC 61966-2-1 piecewise curve (inverse of Mitsuba 0.6 <srgb> decoding, mitsuba.md 1.3); negatives clamp to 0.
+
+    Domain: finite values >= 0 (scalars or arrays): the IEC 61966-2-1 curve, exact; round trip 1e-12 relative (1e-15
+    absolute); negatives clamped to 0, reported; non-finite or non-numeric input raises ValueError."""
     a, scalar = as_array(c, "linear value")
     neg = bool(np.any(a < 0))
     a = np.maximum(a, 0.0)
@@ -44,14 +55,24 @@ LUMA = np.array([0.2126, 0.7152, 0.0722])
 
 @converter("color.rgb_luminance")
 def rgb_luminance(rgb: Any) -> Number:
-    """Luminance Y = 0.2126 R + 0.7152 G + 0.0722 B of linear Rec.709 rgb (last axis of length 3)."""
+    """Luminance Y = 0.2126 R + 0.7152 G + 0.0722 B of linear Rec.709 rgb (last axis of length 3).
+
+    Domain: a number (its own luminance) or finite values whose last axis has 3 components: the Rec.709 weighted
+    sum, exact to rounding; a sum that overflows is clamped to +-1.797e308, reported; another last-axis length or
+    non-finite input raises ValueError."""
     a, _ = as_array(rgb, "rgb")
     if a.ndim == 0:
         return float(a)  # a grey value is its own luminance
     if a.shape[-1] != 3:
         raise ValueError(f"rgb must have 3 components on its last axis, got shape {a.shape}")
-    y = a @ LUMA
-    return out(np.asarray(y), np.ndim(y) == 0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        y = np.asarray(a @ LUMA)
+        if not np.all(np.isfinite(y)):
+            # Components near the largest double: the weighted sum rounded past it. Half of it cannot.
+            big = np.finfo(np.float64).max
+            y = np.clip(np.asarray((a * 0.5) @ LUMA) * 2.0, -big, big)
+            return Approx(out(y, np.ndim(y) == 0), f"a luminance beyond +-{big:.4g} clamped to it")
+    return out(y, np.ndim(y) == 0)
 
 
 # XYZ -> linear Rec.709 RGB, the matrix pbrt-v3 (src/core/spectrum.h XYZToRGB)
@@ -213,6 +234,11 @@ def spectrum_to_rgb(samples: Any, illuminant: bool = False, extrapolate: bool = 
       (Mitsuba 3's d65 reduction of non-emitter spectra).
     Samples are interpolated piecewise linearly, zero outside their range (`extrapolate` holds the
     end values, as pbrt-v3 does). Negative components (outside the sRGB gamut) are clamped to 0.
+
+    Domain: (N, 2) samples or a flat (wavelength nm, value) list with distinct positive wavelengths and finite
+    values, step_nm in [0.01, 50]: always approximated (reduced to RGB; error vs a 0.1 nm reference in spectrum.py),
+    negative components clamped to 0; a wrong shape, repeated or non-positive wavelength, non-finite value or step
+    outside raises ValueError.
     """
     rgb = reduce_rgb(samples, as_bool(illuminant, False), as_bool(extrapolate, False), step_nm)
     reason = REASON.format(step=float(step_nm))

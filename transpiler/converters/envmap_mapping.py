@@ -162,12 +162,20 @@ def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str, bool]:
 @converter("fallback.envmap_to_equal_area")
 def envmap_to_equal_area(e: dict, scene: dict) -> tuple[dict, str, bool]:
     """A lat-long envmap -> pbrt-v4's square equal-area map, resampled (equal_area.py), same light transform;
-    a map with a gamma is linearised too."""
+    a map with a gamma is linearised too.
+
+    Domain: an envmap element whose image file (params.filename.file) exists, in mapping latlong (resampled, the
+    total radiance renormalised; not exact) or equal_area with a gamma (texels raised to it: exact); an unknown
+    mapping, no file, or an equal-area map without gamma raise ConversionError, an unreadable file MissingAsset;
+    non-finite or (before a gamma) negative texels become 0, reported."""
     return _remap(e, scene, "equal_area")
 
 
 @converter("fallback.envmap_to_latlong")
 def envmap_to_latlong(e: dict, scene: dict) -> tuple[dict, str, bool]:
     """An equal-area envmap -> a 2:1 lat-long map, resampled (equal_area.py), same light transform; a map with
-    a gamma (a lat-long one too) is linearised into a float EXR (texel^gamma)."""
+    a gamma (a lat-long one too) is linearised into a float EXR (texel^gamma).
+
+    Domain: as fallback.envmap_to_equal_area in the other direction: an equal_area map is resampled to 2:1 lat-long
+    (not exact), a lat-long one with a gamma is only linearised (exact)."""
     return _remap(e, scene, "latlong")

@@ -16,14 +16,19 @@ from . import Approx, converter
 
 @converter("shape.pbrt_flat_shading", inverse="shape.pbrt_shading_out")
 def pbrt_flat_shading(_: Any, normals: Any = None) -> bool:
-    """Import: a pbrt mesh is flat-shaded exactly when it has no N."""
+    """Import: a pbrt mesh is flat-shaded exactly when it has no N.
+
+    Domain: any value (ignored) and the mesh's N (None or an array): true exactly when N is None; exact."""
     return normals is None
 
 
 @converter("shape.pbrt_shading_out", inverse="shape.pbrt_flat_shading")
 def pbrt_shading_out(face_normals: Any, *args: Any) -> Any:
     """Export: nothing to write (pbrt's shading follows N), approximated when smooth normals that Mitsuba
-    would compute are lost (the canonical normals, the last argument, are absent and face_normals false)."""
+    would compute are lost (the canonical normals, the last argument, are absent and face_normals false).
+
+    Domain: face_normals (truthy or not) and the canonical normals (last argument): writes nothing (None); reported
+    when face_normals is false and there are no normals (pbrt shades flat)."""
     normals = args[-1] if args else None
     if not face_normals and normals is None:
         return Approx(None, "Mitsuba shades a mesh without normals smoothly (computed vertex normals); "
@@ -51,7 +56,10 @@ def _ply_has_normals(filename: Any) -> bool | None:
 def ply_flat_shading(_: Any, filename: Any = None) -> Any:
     """Import of a PLY mesh by a renderer that shades a mesh without normals flat (LuxCore: luxrays
     ExtTriangleMesh uses the geometric normal when the file has none; pbrt plymesh): face_normals is true
-    exactly when the file has no vertex normals. An unreadable file says nothing (None: Mitsuba's default)."""
+    exactly when the file has no vertex normals. An unreadable file says nothing (None: Mitsuba's default).
+
+    Domain: a PLY file name (or {file}): true when its header has no nx, ny, nz, false when it has, None when the
+    file cannot be read; exact."""
     has = _ply_has_normals(filename)
     return None if has is None else not has
 
@@ -59,7 +67,10 @@ def ply_flat_shading(_: Any, filename: Any = None) -> Any:
 @converter("shape.ply_shading_out", inverse="shape.ply_flat_shading")
 def ply_shading_out(face_normals: Any, *args: Any) -> Any:
     """Export to such a renderer: nothing to write (its shading follows the file), approximated when the
-    canonical mesh is to be smooth but its file (the last argument) has no normals for the target to use."""
+    canonical mesh is to be smooth but its file (the last argument) has no normals for the target to use.
+
+    Domain: face_normals and the PLY file (last argument): writes nothing (None); reported when face_normals is
+    false and the file has no vertex normals."""
     if not face_normals and _ply_has_normals(args[-1] if args else None) is False:
         return Approx(None, "Mitsuba shades a mesh without normals smoothly (computed vertex normals); "
                             "this renderer shades it flat")
