@@ -140,14 +140,23 @@ def test_luxcore_lookat(m: np.ndarray, size) -> None:
     assert np.abs(d32 - m[:3, 2]).max() < 1e-5
 
 
-@covers("luxcore.world_to_orig")
+@covers("luxcore.world_to_orig", "luxcore.world_to_target", "luxcore.world_to_up")
 @given(affine(rigid=False))
-def test_luxcore_lookat_refuses_scaled(m: np.ndarray) -> None:
-    """A to_world that is no rotation (scaled) has no look-at: a one-line ValueError, never a wrong camera."""
+def test_luxcore_lookat_clamps_scaled(m: np.ndarray) -> None:
+    """A to_world that is no rotation (scaled 1e-8 to 1e8, one axis squeezed to 1e-12, mirrored) has no look-at:
+    LuxCore's look-at takes its nearest rotation (the polar factor U V^T of its SVD), reported, never a refused
+    file; the position is kept exactly and the rebuilt frame is that rotation within 1e-12."""
     s = np.linalg.svd(m[:3, :3], compute_uv=False)
     assume(np.abs(s - 1).max() > 1e-3)
-    with pytest.raises(ValueError):
-        run("luxcore.world_to_orig", m)
+    orig, target, up = (run(f"luxcore.world_to_{k}", m) for k in ("orig", "target", "up"))
+    assert orig.approx and target.approx and up.approx and "not a rotation" in orig.reason
+    assert orig.value == m[:3, 3].tolist()
+    sw = run("luxcore.world_to_screenwindow", m, 64, 48).value
+    back = run("luxcore.lookat_to_world", orig.value, target.value, up.value, sw).value
+    u, _, vt = np.linalg.svd(m[:3, :3])
+    nearest = m.copy()
+    nearest[:3, :3] = u @ vt  # a mirror (det < 0) stays a mirror, written as a swapped screen window
+    assert_affine_close(back, nearest, 1e-12)
 
 
 # -- lights --------------------------------------------------------------------------------------

@@ -50,56 +50,101 @@ def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow:
 
 
 def _rigid(to_world: Any) -> tuple[np.ndarray, bool]:
-    m = np.asarray(to_world, dtype=np.float64).reshape(4, 4)
+    m = as_matrix4(to_world, "camera to_world")
     mirrored = bool(np.linalg.det(m[:3, :3]) < 0)
     return (m @ _FLIP_X if mirrored else m), mirrored
+
+
+def _frame(to_world: Any) -> tuple[np.ndarray, str | None]:
+    """The unmirrored camera frame (rotation plus translation) of `to_world`, and the reason of a clamp: a 3x3 part
+    that is no rotation (scaled, sheared, singular) is replaced by its nearest rotation, the polar factor U V^T
+    of its SVD. A projective to_world raises ValueError (camera.lookat_of)."""
+    from .camera import lookat_of
+
+    m, _ = _rigid(to_world)
+    try:
+        lookat_of(m, tol=1e-4)
+        return m, None
+    except ValueError:
+        if not np.array_equal(m[3], [0.0, 0.0, 0.0, 1.0]):
+            raise
+    u, sv, vt = np.linalg.svd(m[:3, :3])
+    r = u @ vt
+    if np.linalg.det(r) < 0:  # a singular part, which _rigid could not unmirror: turn its null axis
+        u[:, 2] = -u[:, 2]
+        r = u @ vt
+    fixed = m.copy()
+    fixed[:3, :3] = r
+    return fixed, (f"the camera's to_world is not a rotation (singular values {sv[0]:.6g}, {sv[1]:.6g}, "
+                   f"{sv[2]:.6g}); LuxCore's look-at takes its nearest rotation: a uniform scale renders the "
+                   "same, a non-uniform scale or shear is dropped")
 
 
 def _lookat(to_world: Any):
     from .camera import lookat_of
 
-    m, _ = _rigid(to_world)
-    return lookat_of(m, tol=1e-4)
+    m, reason = _frame(to_world)
+    eye, target, up = lookat_of(m, tol=1e-4)
+    return eye, target, up, m, reason
 
 
 @converter("luxcore.world_to_orig", inverse="luxcore.lookat_to_world")
-def world_to_orig(to_world: Any, *_: Any) -> list:
-    """Canonical to_world -> lookat.orig (the camera position)."""
-    return _lookat(to_world)[0].tolist()
+def world_to_orig(to_world: Any, *_: Any) -> Any:
+    """Canonical to_world -> lookat.orig (the camera position).
+
+    Domain: any finite affine 4x4: the translation, exact. A 3x3 part that is no rotation (scaled, sheared,
+    singular) is replaced by its nearest rotation (the SVD's polar factor), reported; a mirror (det < 0) is
+    written as a swapped screen window (luxcore.world_to_screenwindow). Round trip with lookat_to_world 1e-12
+    (rotation) and 1e-12 x |eye| (position). A projective or non-finite matrix raises ValueError."""
+    eye, _, _, _, reason = _lookat(to_world)
+    return wrap(eye.tolist(), reason is not None, reason or "")
 
 
 @converter("luxcore.camera_target", inverse="luxcore.world_to_target")
 def camera_target(target: Any, *_: Any) -> Any:
-    """Import side of lookat.target: consumed by luxcore.lookat_to_world."""
+    """Import side of lookat.target: consumed by luxcore.lookat_to_world.
+
+    Domain: any value, passed through unchanged (exact); luxcore.lookat_to_world converts it."""
     return target
 
 
 @converter("luxcore.world_to_target", inverse="luxcore.camera_target")
-def world_to_target(to_world: Any, *_: Any) -> list:
+def world_to_target(to_world: Any, *_: Any) -> Any:
     """Canonical to_world -> lookat.target, max(1, |orig|) along the view direction: one unit ahead near the
     origin, farther for a distant camera, whose direction target - orig would otherwise keep only the digits
-    LuxCore's float32 points leave of |orig| (at 1e8, none: the camera looked nowhere)."""
-    eye, _, _ = _lookat(to_world)  # checks that to_world is a rotation plus translation
-    m, _ = _rigid(to_world)
+    LuxCore's float32 points leave of |orig| (at 1e8, none: the camera looked nowhere).
+
+    Domain: as world_to_orig (a non-rotation 3x3 part is replaced by its nearest rotation, reported; projective
+    raises ValueError); the direction target - orig survives float32 to 1e-5 at |orig| up to 1e8."""
+    eye, _, _, m, reason = _lookat(to_world)
     forward = m[:3, 2] / np.linalg.norm(m[:3, 2])
-    return (eye + max(1.0, float(np.linalg.norm(eye))) * forward).tolist()
+    return wrap((eye + max(1.0, float(np.linalg.norm(eye))) * forward).tolist(), reason is not None, reason or "")
 
 
 @converter("luxcore.camera_up", inverse="luxcore.world_to_up")
 def camera_up(up: Any, *_: Any) -> Any:
-    """Import side of up: consumed by luxcore.lookat_to_world."""
+    """Import side of up: consumed by luxcore.lookat_to_world.
+
+    Domain: any value, passed through unchanged (exact); luxcore.lookat_to_world converts it."""
     return up
 
 
 @converter("luxcore.world_to_up", inverse="luxcore.camera_up")
-def world_to_up(to_world: Any, *_: Any) -> list:
-    """Canonical to_world -> up (the image's up direction)."""
-    return _lookat(to_world)[2].tolist()
+def world_to_up(to_world: Any, *_: Any) -> Any:
+    """Canonical to_world -> up (the image's up direction).
+
+    Domain: as world_to_orig: a unit vector, exact for a rotation; a non-rotation 3x3 part is replaced by its
+    nearest rotation, reported; projective raises ValueError."""
+    _, _, up, _, reason = _lookat(to_world)
+    return wrap(up.tolist(), reason is not None, reason or "")
 
 
 @converter("luxcore.screenwindow", inverse="luxcore.world_to_screenwindow")
 def screenwindow(sw: Any, *_: Any) -> Any:
-    """Import side of screenwindow: a mirror is folded into to_world; other windows are not converted."""
+    """Import side of screenwindow: a mirror is folded into to_world; other windows are not converted.
+
+    Domain: a 4-number window is passed on (exact) to luxcore.lookat_to_world, which reads only whether its x
+    bounds are swapped; anything else is None (LuxCore's default window)."""
     if sw is not None and np.size(sw) == 4:
         return sw
     return None
@@ -110,9 +155,15 @@ def world_to_screenwindow(to_world: Any, width: Any = None, height: Any = None) 
     """LuxCore's default screen window (+-1 on the longer side; src/slg/cameras/projective.cpp Update), x bounds
     swapped for a mirrored canonical camera, y bounds lowered by one pixel: PerspectiveCamera::InitRay maps
     film y to raster y = height - filmY - 1 (src/slg/cameras/perspective.cpp), one pixel off the pixel
-    centre, which renders the image one pixel low (measured: +0.9 to +1.1 px against Mitsuba 3)."""
+    centre, which renders the image one pixel low (measured: +0.9 to +1.1 px against Mitsuba 3).
+
+    Domain: any finite 4x4 to_world (only the sign of its determinant is read) and image sizes > 0 (None or 0:
+    640 x 480), aspect 1:1000 either way included: exact. A negative size or a to_world of other than 16
+    finite values raises ValueError."""
     _, mirrored = _rigid(to_world)
     w, h = float(width or 640), float(height or 480)
+    if w < 0 or h < 0:
+        raise ValueError(f"image size must be positive, got {width} x {height}")
     x0, x1, y0, y1 = (-1.0, 1.0, -h / w, h / w) if w >= h else (-w / h, w / h, -1.0, 1.0)
     dy = (y1 - y0) / h
     if mirrored:
@@ -122,7 +173,10 @@ def world_to_screenwindow(to_world: Any, width: Any = None, height: Any = None) 
 
 @converter("luxcore.fov_to_x", inverse="luxcore.x_to_fov")
 def fov_to_x(fov: Any, width: Any = None, height: Any = None) -> Any:
-    """fieldofview (degrees, spans the longer image side; lux.md 6.4, VERIFIED.md) -> canonical fov along x."""
+    """fieldofview (degrees, spans the longer image side; lux.md 6.4, VERIFIED.md) -> canonical fov along x.
+
+    Domain: as camera.fov_to_x (fov in [1e-9, 179.999] degrees, exact; outside clamped and reported; sizes > 0,
+    None or 0 meaning 640 x 480, a negative size raises ValueError); round trip with x_to_fov 1e-9 relative."""
     from .camera import fov_to_x as generic
 
     return generic(fov, "larger", width or 640, height or 480)
@@ -130,7 +184,10 @@ def fov_to_x(fov: Any, width: Any = None, height: Any = None) -> Any:
 
 @converter("luxcore.x_to_fov", inverse="luxcore.fov_to_x")
 def x_to_fov(fov_x: Any, width: Any = None, height: Any = None) -> Any:
-    """Canonical fov along x -> fieldofview along the longer image side."""
+    """Canonical fov along x -> fieldofview along the longer image side.
+
+    Domain: as camera.fov_from_x (fov in [1e-9, 179.999] degrees, exact; outside clamped and reported; sizes
+    > 0, None or 0 meaning 640 x 480); round trip with fov_to_x 1e-9 relative."""
     from .camera import fov_from_x
 
     return fov_from_x(fov_x, "larger", width or 640, height or 480)
