@@ -202,7 +202,8 @@ def test_light_direction_never_overflows(v, s: float) -> None:
 # -- sky2 gain <-> canonical sky scale ---------------------------------------------------------------
 
 GAIN = st.one_of(st.sampled_from([0.0, 1.0, 2.0, 1e-8, 1e8, -1.0, 1e-300, 3.2e303]),
-                 log_uniform(1e-300, 3.2e303), edges(-1e6, 1e6, 0.0, 1.0)).filter(lambda g: g == 0 or abs(g) >= 1e-300)
+                 log_uniform(1e-300, 3.2e303), edges(-1e6, 1e6, 0.0, 1.0)).filter(
+    lambda g: g == 0 or abs(g) >= 1e-300)
 SCALE = st.one_of(st.sampled_from([0.0, 1.0, SKY2_PER_SUNSKY, 1.3e-303, sys.float_info.max, -55000.0]),
                   log_uniform(1.3e-303, 1e308), edges(-1e9, 1e9, 0.0)).filter(lambda s: s == 0 or abs(s) >= 1.3e-303)
 
@@ -253,3 +254,77 @@ def test_sky2_textures_are_structural_errors() -> None:
     for name in ("luxcore.sky2_gain", "luxcore.sky2_scale"):
         with pytest.raises(ValueError, match="number or an RGB"):
             run(name, {"texture": "t"})
+
+
+# -- the other clamps of converters/luxcore.py -------------------------------------------------------
+
+BIG = st.one_of(st.sampled_from([1e308, sys.float_info.max, 1e200]), log_uniform(1e150, 1e308))
+
+
+@covers("luxcore.gained", "luxcore.point_intensity", "luxcore.intensity_to_point", "luxcore.sigma_times_scale",
+        "luxcore.mean", "luxcore.checker_scale_out")
+@given(BIG, BIG, st.sampled_from([1.0, -1.0]))
+def test_overflowing_products_are_clamped(c: float, g: float, sign: float) -> None:
+    """Colour x gain, 4 pi x intensity, sigma x scale, P x efficiency and doubled checker scales beyond the largest
+    float: clamped to it (sign kept), reported, never inf; the mean of such an RGB is finite and exact for a gray."""
+    fmax = sys.float_info.max
+    rgb = {"rgb": [sign * c, 1.0, c]}
+    for r, overflows in ((run("luxcore.gained", rgb, g), c * g > fmax),
+                         (run("luxcore.sigma_times_scale", rgb, g), c * g > fmax),
+                         (run("luxcore.intensity_to_point", rgb), 4 * np.pi * c > fmax),
+                         (run("luxcore.point_intensity", rgb, g, g, g), c * g > fmax or g * g > fmax)):
+        assert r.approx == overflows and (not overflows or "overflows" in r.reason)
+        assert all(abs(x) <= fmax for x in r.value["rgb"])
+    assert run("luxcore.gained", rgb, g).value["rgb"][0] == (sign * fmax if c * g > fmax else sign * c * g)
+    out = run("luxcore.checker_scale_out", sign * c, 0.5)
+    assert out.approx == (2 * c > fmax) and out.value[0] == (sign * min(2 * c, fmax)) and out.value[1] == 1.0
+    m = run("luxcore.mean", {"rgb": [sign * c] * 3})
+    assert m.value == sign * c and not m.approx
+    assert close(run("luxcore.mean", [c, c, c / 2]).value, c / 6 * 5, 1e-15)
+
+
+@covers("luxcore.depth_to_bounces")
+@given(st.integers(-10**6, -1), st.lists(st.integers(-100, 100), min_size=3, max_size=3))
+def test_negative_luxcore_depth_is_zero(total: int, lobes) -> None:
+    """A negative path.pathdepth.total is 0, as LuxCore reads it (pathtracer.cpp: Max(0, total)), reported."""
+    r = run("luxcore.depth_to_bounces", total, *lobes)
+    assert r.approx and r.value == 0 and "Max(0" in r.reason
+
+
+@covers("luxcore.ks_to_ior", "luxcore.ior_to_ks")
+@given(edges(-10.0, 10.0, 0.0, 0.999, 1.0, -1e-300), edges(-1e6, 0.0, 0.0, -1.0))
+def test_coating_clamps(ks: float, bad_ior: float) -> None:
+    """ks outside [0, 0.999] is clamped into it (IOR 1 to 3998), reported; an IOR <= 0 is clamped to 1 (ks 0),
+    reported (((n-1)/(n+1))^2 divided by zero at n = -1)."""
+    n = run("luxcore.ks_to_ior", ks)
+    assert 1.0 <= n.value <= 3998.0 and n.approx == (not 0.0 <= ks <= 0.999)
+    f0 = run("luxcore.ior_to_ks", bad_ior)
+    assert f0.approx and f0.value == 0.0
+    with pytest.raises(ValueError):
+        run("luxcore.ior_to_ks", {"texture": "t"})
+
+
+@covers("luxcore.transformed_point")
+@given(VEC)
+def test_point_at_infinity_uses_the_affine_part(v: np.ndarray) -> None:
+    """A projective light transformation with w = 0 for the point: its affine part, reported; never inf or NaN."""
+    m = np.eye(4)
+    m[3] = [0.0, 0.0, 0.0, 0.0]
+    r = run("luxcore.transformed_point", v, m)
+    assert r.approx and "infinity" in r.reason and r.value == v.tolist()
+    half = np.eye(4)
+    half[3, 3] = 2.0
+    assert run("luxcore.transformed_point", v, half).value == (v / 2).tolist()
+
+
+@covers("luxcore.blackbody", "luxcore.blackbody_out", "luxcore.blackbody_to_rgb")
+@given(st.one_of(edges(-1e6, 0.0, 0.0, -1.0), st.sampled_from([1e-3, 0.5, 1e8, 1e300])), log_uniform(1e-8, 1e308))
+def test_blackbody_clamps(t: float, s: float) -> None:
+    """T <= 0 emits nothing (scale 0, black RGB), other temperatures outside [1, 1e7] K are clamped into it, a
+    scaled RGB beyond the largest float clamped to it: each reported, never a refused file or inf."""
+    b = run("luxcore.blackbody", t)
+    assert b.approx and 1.0 <= b.value["blackbody"] <= 1e7 and b.value["scale"] == (0.0 if t <= 0 else 1.0)
+    rgb = run("luxcore.blackbody_to_rgb", {"blackbody": t, "scale": s})
+    assert rgb.approx and all(0 <= x <= sys.float_info.max for x in rgb.value["rgb"])
+    if t <= 0:
+        assert rgb.value["rgb"] == [0.0, 0.0, 0.0]

@@ -18,6 +18,7 @@ import numpy as np
 from .. import meshes, transforms
 from . import Approx, converter
 from ._common import MAX_CONDITION, as_array, as_matrix4, as_vec3, condition_clamped, wrap
+from .spectrum import clamp_finite, clamp_temperature
 
 _FLIP_X = np.diag([-1.0, 1.0, 1.0, 1.0])
 _FOUR_PI = 4.0 * math.pi
@@ -198,9 +199,16 @@ def x_to_fov(fov_x: Any, width: Any = None, height: Any = None) -> Any:
 def depth_to_bounces(total: Any, diffuse: Any = None, glossy: Any = None, specular: Any = None) -> Any:
     """path.pathdepth.total (6) -> max_bounces: LuxCore counts scattering events as pbrt's maxdepth does
     (depth 1 = direct light; src/slg/engines/pathtracer.cpp PathDepthInfo). The per-lobe limits
-    (diffuse 4, glossy 4, specular 6; lux.md 6.9) have no canonical counterpart."""
+    (diffuse 4, glossy 4, specular 6; lux.md 6.9) have no canonical counterpart.
+
+    Domain: integers (a float with an integral value): the total, exact when every given per-lobe limit is at
+    least the total, else the total with the lobes dropped, reported; a negative total is 0 as LuxCore reads it
+    (pathtracer.cpp Max(0, total)), reported. Round trip with bounces_to_depth exact for max_bounces >= 1. A
+    non-number raises ValueError."""
     t = int(total)
-    lobes = [int(x) for x in (diffuse, glossy, specular) if x is not None]
+    lobes = [max(0, int(x)) for x in (diffuse, glossy, specular) if x is not None]
+    if t < 0:  # LuxCore: maxPathDepth.depth = Max(0, path.pathdepth.total) (src/slg/engines/pathtracer.cpp)
+        return Approx(0, f"a negative path.pathdepth.total ({t}) is 0 in LuxCore (pathtracer.cpp: Max(0, total))")
     if lobes and min(lobes) < t:
         return Approx(t, f"LuxCore's per-lobe depth limits (diffuse {diffuse}, glossy {glossy}, specular {specular}) "
                          f"below the total {t} are not kept")
@@ -209,7 +217,10 @@ def depth_to_bounces(total: Any, diffuse: Any = None, glossy: Any = None, specul
 
 @converter("luxcore.bounces_to_depth", inverse="luxcore.depth_to_bounces")
 def bounces_to_depth(bounces: Any, *_: Any) -> Any:
-    """max_bounces -> a LuxCore path depth; unlimited (-1) becomes 64."""
+    """max_bounces -> a LuxCore path depth; unlimited (-1) becomes 64.
+
+    Domain: any integer max_bounces: >= 1 exact; 0 becomes 1 (LuxCore's smallest depth) and unlimited (-1 or any
+    negative) 64, both reported. Round trip with depth_to_bounces exact for >= 1."""
     b = int(bounces)
     if b < 0:
         return Approx(64, "LuxCore has no unlimited path depth; 64")
@@ -218,20 +229,28 @@ def bounces_to_depth(bounces: Any, *_: Any) -> Any:
 
 @converter("luxcore.lobe_depth", inverse="luxcore.bounces_to_lobe_depth")
 def lobe_depth(v: Any, *_: Any) -> Any:
-    """Import side of the per-lobe depths: read by luxcore.depth_to_bounces."""
+    """Import side of the per-lobe depths: read by luxcore.depth_to_bounces.
+
+    Domain: any value, passed through unchanged (exact); luxcore.depth_to_bounces reads it."""
     return v
 
 
 @converter("luxcore.bounces_to_lobe_depth", inverse="luxcore.lobe_depth")
 def bounces_to_lobe_depth(bounces: Any, *_: Any) -> int:
-    """max_bounces -> each per-lobe depth, so that the total alone limits the path."""
+    """max_bounces -> each per-lobe depth, so that the total alone limits the path.
+
+    Domain: any integer: >= 1 as it is, 0 becomes 1 and negative (unlimited) 64, so that only the total limits
+    the path (exact in effect, not reported)."""
     b = int(bounces)
     return 64 if b < 0 else max(b, 1)
 
 
 @converter("luxcore.fallback_sampler")
 def fallback_sampler(e: dict, scene: dict) -> dict:
-    """Any sampler -> LuxCore's SOBOL with the same samples per pixel."""
+    """Any sampler -> LuxCore's SOBOL with the same samples per pixel.
+
+    Domain: element fallback: any sampler element; its type becomes sobol and only sample_count is kept, every
+    other parameter dropped."""
     e["type"] = "sobol"
     e["params"] = {k: v for k, v in e["params"].items() if k == "sample_count"}
     return e
@@ -239,7 +258,10 @@ def fallback_sampler(e: dict, scene: dict) -> dict:
 
 @converter("luxcore.fallback_integrator")
 def fallback_integrator(e: dict, scene: dict) -> dict:
-    """Any integrator -> LuxCore's path tracer (PATHCPU) with the same depth."""
+    """Any integrator -> LuxCore's path tracer (PATHCPU) with the same depth.
+
+    Domain: element fallback: any integrator element; its type becomes path and only max_bounces and rr_depth
+    are kept, every other parameter dropped."""
     e["type"] = "path"
     e["params"] = {k: v for k, v in e["params"].items() if k in ("max_bounces", "rr_depth")}
     return e
@@ -283,7 +305,10 @@ def mean(v: Any, *_: Any) -> Any:
 
 @converter("luxcore.to_rgb", inverse="luxcore.mean")
 def to_rgb(v: Any, *_: Any) -> Any:
-    """One number -> the same number in each RGB channel."""
+    """One number -> the same number in each RGB channel.
+
+    Domain: a number (exact): the same value in each channel; any other value (an RGB, a texture) passes through
+    unchanged. Round trip with mean exact."""
     if isinstance(v, (int, float)) and not isinstance(v, bool):
         return {"rgb": [float(v)] * 3}
     return v
@@ -299,23 +324,30 @@ def _times(v: Any, s: Any) -> Any:
         if sv.size not in (1, 3):
             return v
     if isinstance(v, dict) and "rgb" in v:
-        out = (np.asarray(v["rgb"], dtype=float) * sv).tolist()
+        base = np.asarray(v["rgb"], dtype=float)
     elif isinstance(v, (int, float)) and not isinstance(v, bool):
-        out = (float(v) * sv).tolist()
+        base = np.float64(v)
     else:
         if np.allclose(sv, 1.0):
             return v
         return Approx(v, "a textured colour's gain is not applied")
-    out = out if isinstance(out, list) else [out]
-    if len(out) == 1:
-        return out[0]
-    return {"rgb": out}
+    with np.errstate(over="ignore", invalid="ignore"):
+        prod = base * sv
+    prod, over = clamp_finite(prod, "the colour x gain")
+    out = np.asarray(prod, dtype=float).reshape(-1).tolist()
+    value = out[0] if len(out) == 1 else {"rgb": out}
+    return Approx(value, over) if over else value
 
 
 @converter("luxcore.gained", inverse="luxcore.ungained")
 def gained(color: Any, gain: Any = None, power: Any = None, efficiency: Any = None) -> Any:
     """color x gain (LuxCore's emission, constantinfinite, spot, sharpdistant; lux.md 6.5, 6.7). A power
-    normalisation (power x efficiency > 0) needs the emitter's area and is not applied."""
+    normalisation (power x efficiency > 0) needs the emitter's area and is not applied.
+
+    Domain: a colour (number or RGB) times a gain (None, a number, an RGB or 1 or 3 numbers): the exact product
+    (negative kept, as LuxCore multiplies); a product beyond the largest float is clamped to it; a texture with
+    a gain other than 1, or P x efficiency > 0 (the power normalisation, which needs the area), is not applied;
+    each reported. Round trip with ungained exact (written with gain 1)."""
     v = _times(color, gain)
     if power is not None and efficiency is not None and float(power) * float(efficiency) > 0:
         value = v.value if isinstance(v, Approx) else v
@@ -325,7 +357,10 @@ def gained(color: Any, gain: Any = None, power: Any = None, efficiency: Any = No
 
 @converter("luxcore.ungained", inverse="luxcore.gained")
 def ungained(v: Any, *_: Any) -> Any:
-    """Canonical emission -> LuxCore colour, written with gain 1."""
+    """Canonical emission -> LuxCore colour, written with gain 1.
+
+    Domain: any canonical emission value, passed through unchanged and written with gain 1 (exact); round trip
+    with gained exact."""
     return v
 
 
@@ -400,25 +435,40 @@ def emission_radiance(color: Any, gain: Any = None, power: Any = None, efficienc
 
 @converter("luxcore.radiance_to_emission", inverse="luxcore.emission_radiance")
 def radiance_to_emission(v: Any, *_: Any) -> Any:
-    """Canonical radiance -> LuxCore emission, written with gain 1, power 0 and efficiency 0 (no normalisation)."""
+    """Canonical radiance -> LuxCore emission, written with gain 1, power 0 and efficiency 0 (no normalisation).
+
+    Domain: any canonical radiance, passed through unchanged and written with gain 1, power 0 and efficiency 0
+    (exact); round trip with emission_radiance exact."""
     return v
 
 
 @converter("luxcore.point_intensity", inverse="luxcore.intensity_to_point")
 def point_intensity(color: Any, gain: Any = None, power: Any = None, efficiency: Any = None) -> Any:
     """LuxCore point/sphere light: intensity I = color x gain / (4 pi) W/sr (src/slg/lights/pointlight.cpp;
-    lux.md 6.7, pitfall 3)."""
+    lux.md 6.7, pitfall 3).
+
+    Domain: a colour (number or RGB) and gain as luxcore.gained: I = colour x gain / (4 pi), exact to round-off
+    (round trip with intensity_to_point 1e-12 relative); with P x efficiency > 0, I = c x P x eff / (4 pi Y(c)),
+    a black colour giving 0; products beyond the largest float clamped to it and a textured colour not
+    normalised, reported."""
     if power is not None and efficiency is not None and float(power) * float(efficiency) > 0:
         # With power: I = color x gain x P x efficacy / (4 pi Y(color x gain)) (lux.md 6.7; pointlight.cpp).
         c = _times(color, gain)
+        over = c.reason if isinstance(c, Approx) else None
+        c = c.value if isinstance(c, Approx) else c
         rgb = c["rgb"] if isinstance(c, dict) and "rgb" in c else ([float(c)] * 3 if isinstance(c, (int, float)) else None)
         if rgb is None:
             return Approx(c, "a textured point light colour: its power normalisation is not applied")
         y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
         # x / y first: each channel over the luminance is at most 1/0.0722, so a subnormal colour cannot
         # overflow (x * (P e / (4 pi y)) made inf and 0 * inf = nan; found by tests/test_properties_values.py)
-        k = float(power) * float(efficiency) / _FOUR_PI
-        return {"rgb": [x / y * k if y > 0 else 0.0 for x in rgb]}
+        k, big = clamp_finite(float(power) * float(efficiency) / _FOUR_PI, "the point light's power x efficiency")
+        with np.errstate(over="ignore"):
+            out, big2 = clamp_finite(np.array([x / y * k if y > 0 else 0.0 for x in rgb]),
+                                     "the point light's intensity")
+        value = {"rgb": [float(x) for x in out]}
+        reason = "; ".join(r for r in (over, big, big2) if r)
+        return Approx(value, reason) if reason else value
     v = gained(color, gain)
     reason = v.reason if isinstance(v, Approx) else None
     value = _times(v.value if isinstance(v, Approx) else v, 1.0 / _FOUR_PI)
@@ -427,24 +477,45 @@ def point_intensity(color: Any, gain: Any = None, power: Any = None, efficiency:
 
 @converter("luxcore.intensity_to_point", inverse="luxcore.point_intensity")
 def intensity_to_point(v: Any, *_: Any) -> Any:
-    """Canonical intensity (W/sr) -> LuxCore point colour = 4 pi I, written with gain 1."""
+    """Canonical intensity (W/sr) -> LuxCore point colour = 4 pi I, written with gain 1.
+
+    Domain: a canonical intensity (number or RGB): 4 pi x I, exact to round-off (round trip with point_intensity
+    1e-12 relative); a product beyond the largest float is clamped to it, reported; a texture passes through."""
     return _times(v, _FOUR_PI)
 
 
 @converter("luxcore.transformed_point", inverse="luxcore.untransformed_point")
 def transformed_point(position: Any, transform: Any = None) -> list:
-    """A light's position through its transformation (light to world)."""
+    """A light's position through its transformation (light to world).
+
+    Domain: any finite 3-vector and finite 4x4 transformation: exact to round-off (affine; a projective w
+    divides, as LuxCore does). A transformation that sends the point to infinity (w = 0) is applied by its
+    affine part, and a result beyond the largest float is clamped to it, both reported; a wrong count of values
+    raises ValueError. Round trip with untransformed_point exact (the world point is written untransformed)."""
     p = as_vec3(position if position is not None else [0, 0, 0], "position")
-    if transform is not None:
-        m = np.asarray(transform, dtype=np.float64).reshape(4, 4)
+    if transform is None:
+        return p.tolist()
+    m = as_matrix4(transform, "light transformation")
+    with np.errstate(over="ignore", invalid="ignore"):
         q = m @ np.append(p, 1.0)
-        p = q[:3] / q[3]
-    return p.tolist()
+    reason = None
+    if q[3] != 1.0:  # projective: LuxCore's Transform * Point divides by w (include/luxrays/core/geometry/transform.h)
+        if q[3] == 0 or not np.isfinite(q[3]):
+            reason = "the light transformation sends the position to infinity (w = 0); its affine part is used"
+        else:
+            with np.errstate(over="ignore"):
+                q = q / q[3]
+    p, over = clamp_finite(q[:3], "the transformed light position")
+    reason = "; ".join(r for r in (reason, over) if r) or None
+    return wrap(np.asarray(p).tolist(), reason is not None, reason or "")
 
 
 @converter("luxcore.untransformed_point", inverse="luxcore.transformed_point")
 def untransformed_point(position: Any, *_: Any) -> list:
-    """A world position, written with no transformation."""
+    """A world position, written with no transformation.
+
+    Domain: any finite 3-vector, written unchanged (exact) with no transformation; round trip exact. Not 3
+    finite numbers raises ValueError."""
     return as_vec3(position, "position").tolist()
 
 
@@ -533,39 +604,67 @@ def degrees_to_sigma(deg: Any) -> Any:
 
 @converter("luxcore.glossy_ks", inverse="luxcore.ks_to_glossy")
 def glossy_ks(ks: Any, index: Any = None) -> Any:
-    """glossy2/glossycoating ks; with index > 0 LuxCore uses ks x ((n-1)/(n+1))^2 (lux.md 6.5)."""
-    if index is not None and not isinstance(index, dict) and float(_gray(index)) > 0:
-        n = float(_gray(index))
+    """glossy2/glossycoating ks; with index > 0 LuxCore uses ks x ((n-1)/(n+1))^2 (lux.md 6.5).
+
+    Domain: ks (number, RGB or texture) and index (None, a number or a gray RGB): index > 0 gives ks x
+    ((n-1)/(n+1))^2 (IOR 1 gives 0), exact to round-off; index <= 0 or None keeps ks (exact, as LuxCore); a
+    textured index is not applied, reported. Round trip with ks_to_glossy exact (written with index 0)."""
+    n = _gray(index)
+    if isinstance(n, dict):
+        return Approx(ks, "a textured glossy index is not applied (ks kept as the reflectance)")
+    if n is not None and float(n) > 0:
+        n = float(n)
         return _times(ks, ((n - 1.0) / (n + 1.0)) ** 2)
     return ks
 
 
 @converter("luxcore.ks_to_glossy", inverse="luxcore.glossy_ks")
 def ks_to_glossy(ks: Any, *_: Any) -> Any:
-    """Canonical specular reflectance at normal incidence -> ks, written with index 0."""
+    """Canonical specular reflectance at normal incidence -> ks, written with index 0.
+
+    Domain: any reflectance, passed through unchanged and written with index 0 (exact); round trip with
+    glossy_ks exact."""
     return ks
 
 
 @converter("luxcore.ks_to_ior", inverse="luxcore.ior_to_ks")
 def ks_to_ior(ks: Any, index: Any = None) -> Any:
     """glossycoating: the coat's normal-incidence reflectance ks -> an IOR, n = (1 + sqrt F0) / (1 - sqrt F0)
-    (or the index itself when given)."""
-    if index is not None and not isinstance(index, dict) and float(_gray(index)) > 0:
-        return float(_gray(index))
+    (or the index itself when given).
+
+    Domain: ks = F0 in [0, 0.999]: n = (1 + sqrt F0) / (1 - sqrt F0) in [1, 3998], exact to round-off; outside
+    clamped into it, a coloured ks reduced to its mean and a textured one IOR 1.5, each reported; an index > 0
+    is the IOR itself (exact). Round trip with ior_to_ks 1e-9 relative back to max(n, 1/n) for n in [1e-3, 1e3]."""
+    n_index = _gray(index)
+    if n_index is not None and not isinstance(n_index, dict) and float(n_index) > 0:
+        return float(n_index)
     f0 = _gray(ks)
     if isinstance(f0, dict):
         return Approx(1.5, "a textured coating reflectance becomes IOR 1.5")
-    f0 = min(max(float(f0), 0.0), 0.999)
-    s = math.sqrt(f0)
+    f0 = float(f0)
+    clamped = min(max(f0, 0.0), 0.999)
+    s = math.sqrt(clamped)
     n = (1.0 + s) / (1.0 - s)
-    return wrap(n, isinstance(ks, dict) and "rgb" in ks and np.ptp(ks["rgb"]) > 1e-9,
-                "a coloured coating reflectance is reduced to one IOR")
+    reasons = []
+    if isinstance(ks, dict) and "rgb" in ks and float(max(ks["rgb"])) - float(min(ks["rgb"])) > 1e-9:
+        reasons.append("a coloured coating reflectance is reduced to one IOR")
+    if clamped != f0:
+        reasons.append(f"a coating reflectance of {f0:g} is clamped to {clamped:g} (IOR {n:.6g})")
+    return wrap(n, bool(reasons), "; ".join(reasons))
 
 
 @converter("luxcore.ior_to_ks", inverse="luxcore.ks_to_ior")
 def ior_to_ks(ior: Any, *_: Any) -> float:
-    """A coating's IOR -> the normal-incidence reflectance ((n-1)/(n+1))^2."""
-    n = float(ior)
+    """A coating's IOR -> the normal-incidence reflectance ((n-1)/(n+1))^2.
+
+    Domain: any IOR n > 0: F0 = ((n-1)/(n+1))^2 in [0, 1), exact to round-off (n and 1/n give the same F0); n <=
+    0 is clamped to 1 (ks 0), reported; a non-number raises ValueError."""
+    try:
+        n = float(ior)
+    except (TypeError, ValueError):
+        raise ValueError(f"a coating IOR must be a number, got {ior!r}") from None
+    if not n > 0:
+        return Approx(0.0, f"a coating IOR of {n:g} <= 0 is clamped to 1 (no reflection): ks 0")
     return ((n - 1.0) / (n + 1.0)) ** 2
 
 
@@ -582,7 +681,10 @@ _PRESETS = {
 
 @converter("luxcore.metal_preset", inverse="luxcore.preset_of")
 def metal_preset(name: Any) -> tuple:
-    """metal2 `preset` -> (eta, k) as RGB (lux.md 7); an unknown name is an error in LuxCore too."""
+    """metal2 `preset` -> (eta, k) as RGB (lux.md 7); an unknown name is an error in LuxCore too.
+
+    Domain: the five names of LuxCore's metal2 presets (aluminium, silver, gold, copper, amorphous carbon; case
+    and surrounding spaces ignored) -> their RGB n and k, exact; an unknown name raises ValueError."""
     key = str(name).strip().lower()
     if key not in _PRESETS:
         raise ValueError(f"unknown metal2 preset {name!r} (LuxCore knows {', '.join(sorted(_PRESETS))})")
@@ -592,13 +694,17 @@ def metal_preset(name: Any) -> tuple:
 
 @converter("luxcore.preset_of", inverse="luxcore.metal_preset")
 def preset_of(eta: Any, k: Any = None) -> Any:
-    """Never written: export gives n and k (see luxcore.conductor_rgb)."""
+    """Never written: export gives n and k (see luxcore.conductor_rgb).
+
+    Domain: any (eta, k): returns None, nothing is written (export gives n and k through conductor_rgb_n/k)."""
     return None
 
 
 @converter("luxcore.conductor_n", inverse="luxcore.conductor_rgb_n")
 def conductor_n(v: Any, *_: Any) -> Any:
-    """metal2 n / k as given (RGB or a texture)."""
+    """metal2 n / k as given (RGB or a texture).
+
+    Domain: any metal2 n (RGB or texture), passed through unchanged (exact)."""
     return v
 
 
@@ -622,19 +728,27 @@ def _conductor_rgb(v: Any, index: int) -> Any:
 
 @converter("luxcore.conductor_rgb_n", inverse="luxcore.conductor_n")
 def conductor_rgb_n(v: Any, *_: Any) -> Any:
-    """Canonical eta (rgb, named spectrum, sampled spectrum) -> metal2 n as RGB."""
+    """Canonical eta (rgb, named spectrum, sampled spectrum) -> metal2 n as RGB.
+
+    Domain: a canonical eta: an RGB or texture passes unchanged (exact); a named conductor or a sampled spectrum
+    is reduced to RGB (spectrum.conductor_rgb, color.spectrum_to_rgb), reported."""
     return _conductor_rgb(v, 0)
 
 
 @converter("luxcore.conductor_k", inverse="luxcore.conductor_rgb_k")
 def conductor_k(v: Any, *_: Any) -> Any:
-    """metal2 k as given."""
+    """metal2 k as given.
+
+    Domain: any metal2 k (RGB or texture), passed through unchanged (exact)."""
     return v
 
 
 @converter("luxcore.conductor_rgb_k", inverse="luxcore.conductor_k")
 def conductor_rgb_k(v: Any, *_: Any) -> Any:
-    """Canonical k -> metal2 k as RGB."""
+    """Canonical k -> metal2 k as RGB.
+
+    Domain: a canonical k: an RGB or texture passes unchanged (exact); a named conductor or a sampled spectrum
+    is reduced to RGB, reported."""
     return _conductor_rgb(v, 1)
 
 
@@ -643,13 +757,18 @@ def conductor_rgb_k(v: Any, *_: Any) -> Any:
 
 @converter("luxcore.gamma", inverse="luxcore.gamma_out")
 def gamma(g: Any) -> Any:
-    """imagemap gamma (default 2.2, a pure power law on every format, EXR and HDR too; lux.md 6.6) -> canonical gamma."""
+    """imagemap gamma (default 2.2, a pure power law on every format, EXR and HDR too; lux.md 6.6) -> canonical gamma.
+
+    Domain: any number (exact, a float); a non-number raises ValueError. Round trip with gamma_out exact."""
     return float(g)
 
 
 @converter("luxcore.gamma_out", inverse="luxcore.gamma")
 def gamma_out(g: Any, *_: Any) -> Any:
-    """Canonical gamma -> LuxCore's power law: "srgb" becomes 2.2 (the sRGB curve is not a power law)."""
+    """Canonical gamma -> LuxCore's power law: "srgb" becomes 2.2 (the sRGB curve is not a power law).
+
+    Domain: a number (exact) or a named curve ("srgb": gamma 2.2, reported); round trip with gamma exact for
+    numbers."""
     if isinstance(g, str):
         return Approx(2.2, "LuxCore's gamma is a pure power law; the sRGB curve is written as gamma 2.2")
     return float(g)
@@ -657,7 +776,10 @@ def gamma_out(g: Any, *_: Any) -> Any:
 
 @converter("luxcore.pair", inverse="luxcore.pair_scale")
 def pair(v: Any) -> tuple:
-    """mapping.uvscale (2 numbers) -> (uscale, vscale)."""
+    """mapping.uvscale (2 numbers) -> (uscale, vscale).
+
+    Domain: one number (used for both) or two (exact; values after the second are ignored); round trip with
+    pair_scale exact. No number raises ValueError."""
     a = np.asarray(v, dtype=np.float64).reshape(-1)
     if a.size == 1:
         a = np.repeat(a, 2)
@@ -666,45 +788,64 @@ def pair(v: Any) -> tuple:
 
 @converter("luxcore.pair_scale", inverse="luxcore.pair")
 def pair_scale(u: Any, v: Any = None, *_: Any) -> list:
-    """(uscale, vscale) -> mapping.uvscale; a missing one is 1."""
+    """(uscale, vscale) -> mapping.uvscale; a missing one is 1.
+
+    Domain: two numbers, a missing one 1: the list, exact; round trip with pair exact."""
     return [float(1.0 if u is None else u), float(1.0 if v is None else v)]
 
 
 @converter("luxcore.pair_delta_in", inverse="luxcore.pair_delta")
 def pair_delta_in(v: Any) -> tuple:
-    """mapping.uvdelta -> (uoffset, voffset)."""
+    """mapping.uvdelta -> (uoffset, voffset).
+
+    Domain: one or two numbers as luxcore.pair (exact); round trip with pair_delta exact."""
     return pair(v)
 
 
 @converter("luxcore.pair_delta", inverse="luxcore.pair_delta_in")
 def pair_delta(u: Any, v: Any = None, *_: Any) -> list:
-    """(uoffset, voffset) -> mapping.uvdelta; a missing one is 0."""
+    """(uoffset, voffset) -> mapping.uvdelta; a missing one is 0.
+
+    Domain: two numbers, a missing one 0: the list, exact; round trip with pair_delta_in exact."""
     return [float(0.0 if u is None else u), float(0.0 if v is None else v)]
 
 
 @converter("luxcore.checker_scale", inverse="luxcore.checker_scale_out")
 def checker_scale(v: Any) -> tuple:
     """checkerboard2d checks are 1 uv wide (as pbrt's; src/slg/textures/checkerboard.cpp), canonical ones
-    0.5: the canonical scale is half LuxCore's."""
+    0.5: the canonical scale is half LuxCore's.
+
+    Domain: one or two finite numbers (as luxcore.pair): halved, exact (a power of two; a subnormal loses its
+    last bit); round trip with checker_scale_out exact."""
     u, w = pair(v)
     return u / 2.0, w / 2.0
 
 
 @converter("luxcore.checker_scale_out", inverse="luxcore.checker_scale")
 def checker_scale_out(u: Any, v: Any = None, *_: Any) -> list:
-    """Canonical checkerboard scale -> LuxCore uvscale (doubled)."""
-    return [2.0 * float(0.5 if u is None else u), 2.0 * float(0.5 if v is None else v)]
+    """Canonical checkerboard scale -> LuxCore uvscale (doubled).
+
+    Domain: two finite numbers, a missing one 0.5: doubled, exact; a doubled value beyond the largest float
+    (|scale| > 8.9e307) is clamped to it, reported. Round trip with checker_scale exact."""
+    pair = [2.0 * float(0.5 if u is None else u), 2.0 * float(0.5 if v is None else v)]
+    fixed, over = clamp_finite(np.array(pair), "the doubled checkerboard scale")
+    return Approx([float(x) for x in fixed], over) if over else pair
 
 
 @converter("luxcore.wrap", inverse="luxcore.wrap_out")
 def wrap_mode(v: Any) -> str:
-    """imagemap wrap repeat|black|white|clamp -> canonical repeat|black|one|clamp."""
+    """imagemap wrap repeat|black|white|clamp -> canonical repeat|black|one|clamp.
+
+    Domain: the names repeat, black, white, clamp (white -> one; others unchanged); any other name passes
+    through unchanged."""
     return {"white": "one"}.get(str(v), str(v))
 
 
 @converter("luxcore.wrap_out", inverse="luxcore.wrap")
 def wrap_out(v: Any, *_: Any) -> Any:
-    """Canonical wrap -> LuxCore's; mirror has no counterpart (repeat)."""
+    """Canonical wrap -> LuxCore's; mirror has no counterpart (repeat).
+
+    Domain: the names one, repeat, black, clamp (exact); any other (mirror) becomes repeat, reported."""
     s = str(v)
     if s == "one":
         return "white"
@@ -715,13 +856,17 @@ def wrap_out(v: Any, *_: Any) -> Any:
 
 @converter("luxcore.filter", inverse="luxcore.filter_out")
 def filter_mode(v: Any) -> str:
-    """imagemap filter linear|nearest -> canonical bilinear|nearest."""
+    """imagemap filter linear|nearest -> canonical bilinear|nearest.
+
+    Domain: the names nearest (exact) and linear -> bilinear; any other name becomes bilinear."""
     return "nearest" if str(v) == "nearest" else "bilinear"
 
 
 @converter("luxcore.filter_out", inverse="luxcore.filter")
 def filter_out(v: Any, *_: Any) -> Any:
-    """Canonical filter -> linear|nearest (trilinear/EWA become linear)."""
+    """Canonical filter -> linear|nearest (trilinear/EWA become linear).
+
+    Domain: the names nearest and bilinear (exact); any other (trilinear, ewa) becomes linear, reported."""
     s = str(v)
     if s == "nearest":
         return "nearest"
@@ -731,13 +876,22 @@ def filter_out(v: Any, *_: Any) -> Any:
 @converter("luxcore.blackbody", inverse="luxcore.blackbody_out")
 def blackbody(t: Any) -> dict:
     """blackbody texture temperature -> a blackbody value; LuxCore's own scale (normalize false) is not
-    the canonical Planck radiance, so the value is reported approximated by the rule."""
-    return {"blackbody": float(t), "scale": 1.0}
+    the canonical Planck radiance, so the value is reported approximated by the rule.
+
+    Domain: a temperature in [1, 1e7] K: {blackbody: T, scale: 1}, exact; T <= 0 emits nothing (scale 0) and
+    other temperatures are clamped into the range, reported; a non-number raises ValueError. Round trip with
+    blackbody_out exact inside the range."""
+    temp, black, why = clamp_temperature(t)
+    value = {"blackbody": temp, "scale": 0.0 if black else 1.0}
+    return Approx(value, why) if why else value
 
 
 @converter("luxcore.blackbody_out", inverse="luxcore.blackbody")
 def blackbody_out(v: Any, *_: Any) -> Any:
-    """A blackbody value -> its temperature."""
+    """A blackbody value -> its temperature.
+
+    Domain: a canonical blackbody -> its temperature (exact); any other value passes through. Round trip with
+    blackbody exact for T in [1, 1e7] K."""
     return float(v["blackbody"]) if isinstance(v, dict) and "blackbody" in v else v
 
 
@@ -757,7 +911,11 @@ def _ply_uv_names(path: Path) -> set[str]:
 @converter("luxcore.mesh_to_ply")
 def mesh_to_ply(e: dict, scene: dict):
     """Any mesh -> a PLY LuxCore reads: uvs as `s t` with v = 0 at the image's top row (lux.md 6.3,
-    src/luxrays/core/exttrianglemeshfile.cpp reads only s/t). A PLY that already has that form is kept."""
+    src/luxrays/core/exttrianglemeshfile.cpp reads only s/t). A PLY that already has that form is kept.
+
+    Domain: element fallback: a plymesh (kept when its uvs are already s/t with v = 0 at the top, or absent), a
+    trianglemesh, or any mesh fallbacks._read reads (obj, serialized, ...), written as a PLY with s/t uvs; a
+    missing mesh file raises MissingAsset."""
     from . import fallbacks
     from ..errors import MissingAsset
 
@@ -790,7 +948,11 @@ def mesh_to_ply(e: dict, scene: dict):
 
 @converter("luxcore.wrapper_to_base")
 def wrapper_to_base(e: dict, scene: dict) -> dict:
-    """A wrapper LuxCore does not express (an opacity mask, a normal map) -> its base material, unwrapped."""
+    """A wrapper LuxCore does not express (an opacity mask, a normal map) -> its base material, unwrapped.
+
+    Domain: element fallback: a wrapper material LuxCore does not express (opacity mask, normal map) whose bsdf
+    references a material of the scene: that base material in its place; the wrapper's own parameters are
+    dropped."""
     from .fallbacks import base_in_place
 
     return base_in_place(e, scene["materials"].get((e["params"].get("bsdf") or {}).get("ref", "")))
@@ -798,25 +960,36 @@ def wrapper_to_base(e: dict, scene: dict) -> dict:
 
 @converter("luxcore.rows3", inverse="luxcore.flat")
 def rows3(v: Any) -> np.ndarray:
-    """An inlinedmesh list (3n numbers) -> n x 3 rows."""
+    """An inlinedmesh list (3n numbers) -> n x 3 rows.
+
+    Domain: a flat list of 3n finite numbers -> n x 3 rows, exact; a count not a multiple of 3 raises
+    ValueError. Round trip with flat exact."""
     return np.asarray(v, dtype=np.float64).reshape(-1, 3)
 
 
 @converter("luxcore.rows3_int", inverse="luxcore.flat")
 def rows3_int(v: Any) -> np.ndarray:
-    """inlinedmesh faces (3m integers) -> m x 3 rows."""
+    """inlinedmesh faces (3m integers) -> m x 3 rows.
+
+    Domain: a flat list of 3m integers -> m x 3 int64 rows, exact (a float index is truncated); a count not a
+    multiple of 3 raises ValueError. Round trip with flat exact."""
     return np.asarray(v, dtype=np.int64).reshape(-1, 3)
 
 
 @converter("luxcore.flat", inverse="luxcore.rows3")
 def flat(v: Any) -> np.ndarray:
-    """Rows -> one flat list."""
+    """Rows -> one flat list.
+
+    Domain: any array of rows -> one flat list, exact; round trip with rows3 / rows3_int exact."""
     return np.asarray(v).reshape(-1)
 
 
 @converter("luxcore.uvs_top", inverse="luxcore.uvs_bottom")
 def uvs_top(v: Any) -> np.ndarray:
-    """inlinedmesh uvs (v = 0 at the image top, lux.md 6.6) -> canonical inline uvs (v = 0 at the bottom)."""
+    """inlinedmesh uvs (v = 0 at the image top, lux.md 6.6) -> canonical inline uvs (v = 0 at the bottom).
+
+    Domain: 2n finite numbers (u, v pairs): v -> 1 - v, exact to round-off (1e-9 absolute round trip with
+    uvs_bottom at |v| <= 1e6); an odd count raises ValueError."""
     a = np.asarray(v, dtype=np.float64).reshape(-1, 2).copy()
     a[:, 1] = 1.0 - a[:, 1]
     return a
@@ -824,7 +997,10 @@ def uvs_top(v: Any) -> np.ndarray:
 
 @converter("luxcore.uvs_bottom", inverse="luxcore.uvs_top")
 def uvs_bottom(v: Any) -> np.ndarray:
-    """Canonical inline uvs -> LuxCore's (v flipped), flat."""
+    """Canonical inline uvs -> LuxCore's (v flipped), flat.
+
+    Domain: 2n finite numbers: v -> 1 - v, flat, exact to round-off (round trip with uvs_top 1e-9 absolute at
+    |v| <= 1e6); an odd count raises ValueError."""
     a = np.asarray(v, dtype=np.float64).reshape(-1, 2).copy()
     a[:, 1] = 1.0 - a[:, 1]
     return a.reshape(-1)
@@ -832,21 +1008,29 @@ def uvs_bottom(v: Any) -> np.ndarray:
 
 @converter("luxcore.mapping", inverse="luxcore.mapping_out")
 def mapping(v: Any) -> Any:
-    """uvmapping2d -> canonical uv; other LuxCore mappings are kept by name (approximated)."""
+    """uvmapping2d -> canonical uv; other LuxCore mappings are kept by name (approximated).
+
+    Domain: the name uvmapping2d -> uv (exact); any other LuxCore mapping (uvrandommapping2d, globalmapping3d,
+    ...) is kept by name, reported."""
     s = str(v)
     return "uv" if s == "uvmapping2d" else Approx(s, f"the {s} texture mapping is not converted")
 
 
 @converter("luxcore.mapping_out", inverse="luxcore.mapping")
 def mapping_out(v: Any, *_: Any) -> Any:
-    """Canonical uv -> uvmapping2d."""
+    """Canonical uv -> uvmapping2d.
+
+    Domain: the name uv -> uvmapping2d (exact); any other mapping is written as uvmapping2d, reported."""
     s = str(v)
     return "uvmapping2d" if s == "uv" else Approx("uvmapping2d", f"the {s} texture mapping is written as uv")
 
 
 @converter("luxcore.scaled_sigma", inverse="luxcore.sigma_times_scale")
 def scaled_sigma(v: Any) -> Any:
-    """A volume coefficient (per scene unit) as it is; a textured one (a density grid) becomes 1."""
+    """A volume coefficient (per scene unit) as it is; a textured one (a density grid) becomes 1.
+
+    Domain: a volume coefficient (number or RGB), passed through unchanged (exact); a textured one (a density
+    grid) becomes 1, reported. Round trip with sigma_times_scale exact for scale 1."""
     if isinstance(v, dict) and "texture" in v:
         return Approx(1.0, "a textured volume coefficient (density grid) is not converted; 1")
     return v
@@ -854,19 +1038,27 @@ def scaled_sigma(v: Any) -> Any:
 
 @converter("luxcore.sigma_times_scale", inverse="luxcore.scaled_sigma")
 def sigma_times_scale(v: Any, scale: Any = None) -> Any:
-    """Canonical sigma x scale -> LuxCore's coefficient (LuxCore has no scale)."""
+    """Canonical sigma x scale -> LuxCore's coefficient (LuxCore has no scale).
+
+    Domain: a coefficient (number or RGB) times the medium's scale (None is 1): the exact product, clamped to
+    the largest float beyond it, reported; a texture with a scale other than 1 is not scaled, reported."""
     return _times(v, scale) if scale is not None else v
 
 
 @converter("luxcore.spectrum_in", inverse="luxcore.spectrum_to_rgb")
 def spectrum_in(v: Any) -> Any:
-    """LuxCore SDL has no sampled-spectrum values (its values are RGB; lux.md 6.1): never read."""
+    """LuxCore SDL has no sampled-spectrum values (its values are RGB; lux.md 6.1): never read.
+
+    Domain: any value, passed through unchanged (never read: LuxCore SDL values are RGB)."""
     return v
 
 
 @converter("luxcore.spectrum_to_rgb", inverse="luxcore.spectrum_in")
 def spectrum_to_rgb(v: Any) -> Any:
-    """A sampled spectrum -> linear sRGB (color.spectrum_to_rgb, reflectance convention), approximated."""
+    """A sampled spectrum -> linear sRGB (color.spectrum_to_rgb, reflectance convention), approximated.
+
+    Domain: a sampled spectrum (wavelength, value pairs, or {spectrum: ...}) -> linear sRGB
+    (color.spectrum_to_rgb, reflectance convention), always reported; a malformed spectrum raises ValueError."""
     from .color import spectrum_to_rgb as reduce
 
     res = reduce(v["spectrum"] if isinstance(v, dict) else v)
@@ -877,32 +1069,48 @@ def spectrum_to_rgb(v: Any) -> Any:
 
 @converter("luxcore.blackbody_in", inverse="luxcore.blackbody_to_rgb")
 def blackbody_in(v: Any) -> Any:
-    """LuxCore SDL has no blackbody values (a blackbody is a texture): never read."""
+    """LuxCore SDL has no blackbody values (a blackbody is a texture): never read.
+
+    Domain: any value, passed through unchanged (never read: LuxCore SDL has no blackbody values)."""
     return v
 
 
 @converter("luxcore.blackbody_to_rgb", inverse="luxcore.blackbody_in")
 def blackbody_to_rgb(v: Any) -> Any:
-    """A blackbody (scale x Planck radiance) -> the linear sRGB of that emission (illuminant convention), approximated."""
+    """A blackbody (scale x Planck radiance) -> the linear sRGB of that emission (illuminant convention), approximated.
+
+    Domain: {blackbody: T, scale: s}, T in [1, 1e7] K, any finite s: the linear sRGB of s x Planck (illuminant
+    convention), always reported; T <= 0 is black and other T clamped into the range, an RGB beyond the largest
+    float clamped to it, reported. A value that is not a blackbody raises ValueError."""
     from .color import spectrum_to_rgb as reduce
     from .spectrum import planck
 
+    temp, black, why = clamp_temperature(v["blackbody"])
+    if black:
+        return Approx({"rgb": [0.0, 0.0, 0.0]}, why)
     lam = np.arange(360.0, 831.0, 5.0)
-    values = np.asarray(planck(lam, float(v["blackbody"])), dtype=float) * float(v.get("scale", 1.0))
-    res = reduce(np.stack([lam, values], axis=1), True)
+    res = reduce(np.stack([lam, np.asarray(planck(lam, temp), dtype=float)], axis=1), True)
     rgb = res.value if isinstance(res, Approx) else res
-    return Approx({"rgb": [float(x) for x in np.asarray(rgb, dtype=float).reshape(-1)[:3]]},
-                  f"blackbody {float(v['blackbody']):g} K reduced to RGB")
+    with np.errstate(over="ignore", invalid="ignore"):  # the reduction is linear: the scale applied after it
+        rgb = np.asarray(rgb, dtype=float).reshape(-1)[:3] * float(v.get("scale", 1.0))
+    rgb, over = clamp_finite(rgb, "the blackbody's scaled RGB")
+    reason = "; ".join(r for r in (f"blackbody {temp:g} K reduced to RGB", why, over) if r)
+    return Approx({"rgb": [float(x) for x in rgb]}, reason)
 
 
 @converter("luxcore.float_value", inverse="luxcore.gray_value")
 def float_value(v: Any) -> Any:
-    """constfloat1 value as it is."""
+    """constfloat1 value as it is.
+
+    Domain: any value, passed through unchanged (exact); round trip with gray_value exact."""
     return v
 
 
 @converter("luxcore.gray_value", inverse="luxcore.float_value")
 def gray_value(v: Any, *_: Any) -> Any:
-    """A gray colour -> its one number (constfloat1 takes exactly one; the rule's export_when ensures gray)."""
+    """A gray colour -> its one number (constfloat1 takes exactly one; the rule's export_when ensures gray).
+
+    Domain: a number or a gray RGB (the rule exports only grays): its one number, exact (a non-gray RGB gives
+    its mean); a texture passes through. Round trip with float_value exact."""
     g = _gray(v)
     return float(g) if isinstance(g, (int, float)) else v
