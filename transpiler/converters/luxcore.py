@@ -760,7 +760,14 @@ def gamma(g: Any) -> Any:
     """imagemap gamma (default 2.2, a pure power law on every format, EXR and HDR too; lux.md 6.6) -> canonical gamma.
 
     Domain: any number (exact, a float); a non-number raises ValueError. Round trip with gamma_out exact."""
-    return float(g)
+    return _float(g, "imagemap gamma")
+
+
+def _float(v: Any, what: str) -> float:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} must be a number, got {v!r}") from None
 
 
 @converter("luxcore.gamma_out", inverse="luxcore.gamma")
@@ -778,9 +785,12 @@ def gamma_out(g: Any, *_: Any) -> Any:
 def pair(v: Any) -> tuple:
     """mapping.uvscale (2 numbers) -> (uscale, vscale).
 
-    Domain: one number (used for both) or two (exact; values after the second are ignored); round trip with
-    pair_scale exact. No number raises ValueError."""
-    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    Domain: one finite number (used for both) or two (exact; values after the second are ignored); round trip
+    with pair_scale exact. No number, or a non-finite one, raises ValueError."""
+    a, _ = as_array(v, "mapping pair")
+    a = a.reshape(-1)
+    if a.size == 0:
+        raise ValueError("a mapping pair needs one or two numbers, got none")
     if a.size == 1:
         a = np.repeat(a, 2)
     return float(a[0]), float(a[1])
@@ -1085,6 +1095,8 @@ def blackbody_to_rgb(v: Any) -> Any:
     from .color import spectrum_to_rgb as reduce
     from .spectrum import planck
 
+    if not isinstance(v, dict) or "blackbody" not in v:
+        raise ValueError(f"expected a blackbody value, got {v!r}")
     temp, black, why = clamp_temperature(v["blackbody"])
     if black:
         return Approx({"rgb": [0.0, 0.0, 0.0]}, why)
