@@ -13,11 +13,17 @@ material:
   "*":
     int_ior: {above: 0, otherwise: 1, why: "an IOR <= 0 has no interface to render: taken as 1, as pbrt-v4 does with a zero eta (src/pbrt/materials.h DielectricMaterial); Mitsuba 3 refuses a negative one (src/bsdfs/dielectric.cpp)"}
     ext_ior: {above: 0, otherwise: 1, why: "an IOR <= 0 has no interface to render: taken as 1, as pbrt-v4 does with a zero eta (src/pbrt/materials.h); Mitsuba 3 refuses a negative one (src/bsdfs/dielectric.cpp)"}
-    eta: {above: 0, otherwise: 1, why: "an IOR <= 0 has no interface to render: taken as 1 (pbrt-v4 src/pbrt/materials.h)"}
     alpha: {min: 0, why: "a negative microfacet alpha has no distribution (its square would hide the sign)"}
     alpha_u: {min: 0, why: "a negative microfacet alpha has no distribution (its square would hide the sign)"}
     alpha_v: {min: 0, why: "a negative microfacet alpha has no distribution (its square would hide the sign)"}
     g: {min: -0.999999, max: 0.999999, why: "the Henyey-Greenstein g must lie in (-1, 1): at +-1 the phase function is a delta pbrt divides by zero for, and Mitsuba 3 refuses it (src/phase/hg.cpp)"}
+  # eta is an IOR only for these; a conductor's eta is a spectrum where 0 (with k 1) is a perfect mirror
+  uber:
+    eta: &eta {above: 0, otherwise: 1, why: "an IOR <= 0 has no interface to render: taken as 1 (pbrt-v4 src/pbrt/materials.h)"}
+  hair:
+    eta: *eta
+  subsurface:
+    eta: *eta
 medium:
   "*":
     sigma_a: {min: 0, why: "a negative absorption coefficient makes transmittance exceed 1 (exp(+x)): no renderer's medium is defined there"}

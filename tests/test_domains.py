@@ -120,6 +120,8 @@ def test_clamp_keeps_kinds_and_skips_what_it_cannot_know() -> None:
     assert domains.clamp("material", "diffuse", "alpha", tex) == (tex, None)
     assert domains.clamp("material", "dielectric", "int_ior", {"named": "glass-BK7"})[1] is None
     assert domains.clamp("shape", "sphere", "radius", -1.0) == (-1.0, None)  # no domain stated: unchanged
+    assert domains.clamp("material", "conductor", "eta", 0.0) == (0.0, None)  # eta 0, k 1: a perfect mirror
+    assert domains.clamp("material", "hair", "eta", -1.55)[0] == 1.0
     assert all(math.isfinite(b.get(k, 0)) for t in domains._table(str(domains.rules_dir())).values()
                for ps in t.values() for b in ps.values() for k in ("min", "max", "above", "otherwise"))
 
