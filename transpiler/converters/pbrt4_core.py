@@ -44,7 +44,8 @@ def luminance_integral(value: dict) -> float:
         t, black, _ = clamp_temperature(value["blackbody"])
         if black:
             return 0.0
-        s = float(value.get("scale", 1.0)) * np.asarray(planck(LAMBDAS, float(t)))
+        with np.errstate(over="ignore"):
+            s = float(value.get("scale", 1.0)) * np.asarray(planck(LAMBDAS, float(t)))
     elif "spectrum" in value:
         pairs = np.asarray(value["spectrum"], dtype=np.float64).reshape(-1, 2)
         # pbrt-v4 PiecewiseLinearSpectrum is 0 outside its wavelength range.
@@ -148,7 +149,8 @@ def pbrt4_normalized(v: Any, scale: Any = None) -> Any:
         return {"rgb": [s, s, s]}
     if isinstance(v, dict) and ("named" in v or "spectrum_file" in v or "texture" in v):
         return Approx(v, "pbrt-v4 normalises a named or file spectrum to luminance 1; its level is not converted")
-    return _times(v, s)
+    with np.errstate(over="ignore"):
+        return _result(_times(v, s))
 
 
 def _target(v: Any, scale: Any, target: Any, k_e: float) -> Any:

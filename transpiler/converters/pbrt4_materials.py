@@ -503,18 +503,23 @@ def eta_to_pbrt4(int_ior: Any, ext_ior: Any = None, *_: Any) -> Any:
     """Canonical interior (over exterior) IOR as pbrt-v4's relative eta: pbrt-v4 surfaces sit in vacuum.
 
     Domain: a finite int_ior (over ext_ior > 0, else 1): exact int/ext (round trip exact); a relative IOR <= 0 is
-    clamped to 1, Approx; a named glass stays named. Another dict or a non-finite result raises ValueError."""
+    clamped to 1, one that overflows to the largest finite float, Approx; a named glass stays named. Another dict or
+    a non-finite int_ior raises ValueError."""
     ext = float(ext_ior) if isinstance(ext_ior, (int, float)) and not isinstance(ext_ior, bool) and ext_ior > 0 else 1.0
     if isinstance(int_ior, dict):
         name = _name_of(int_ior)
         if name in GLASS_ND:
             return {"named": name}
         raise ValueError(f"pbrt-v4 IOR must be a number or a named glass, got {int_ior!r}")
-    eta = float(int_ior) / ext
-    if not math.isfinite(eta):
+    n = float(int_ior)
+    if not math.isfinite(n):
         raise ValueError(f"IOR must be a finite number, got {int_ior!r}")
+    eta = n / ext
     if eta <= 0:
         return Approx(1.0, _ior_reason(eta))
+    if not math.isfinite(eta):
+        big = float(np.finfo(np.float64).max)
+        return Approx(big, f"relative IOR {n:g} / {ext:g} overflows float64; clamped to the largest finite value")
     return eta
 
 
