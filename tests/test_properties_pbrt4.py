@@ -81,15 +81,19 @@ def test_pbrt4_blackbody_outside_the_range(t: float) -> None:
     assert again.value == [clamped(t)] and again.approx
 
 
+@covers("spectrum.blackbody_rgb")
 @given(TEMP, SCALE)
 def test_blackbody_rgb_outside_the_range(t: float, s: float) -> None:
-    """spectrum.blackbody_rgb (exempt as a spectra reduction; checked here for its clamps): finite, >= 0 for s >= 0,
+    """spectrum.blackbody_rgb, the spectrum reduced to linear sRGB (always reported): finite and >= 0,
     black for T <= 0 or s = 0 (a negative s keeps only its out-of-gamut parts), always reported."""
     rgb = run("spectrum.blackbody_rgb", (t, s))
     assert rgb.approx and rgb.value.shape == (3,)
     assert np.all(np.abs(rgb.value) <= FMAX) and np.all(rgb.value >= 0)
     if t <= 0 or s == 0:
         assert np.all(rgb.value == 0.0)
+    elif 0 < s < 1e290:  # linear in the scale (no overflow): s x the unit blackbody's RGB, 1e-13 relative
+        unit = run("spectrum.blackbody_rgb", (t, 1.0)).value
+        assert np.all(np.abs(rgb.value - s * unit) <= 1e-13 * s * unit.max() + 1e-300)
 
 
 # -- light spectra with no luminance, and overflow ---------------------------------------------------

@@ -76,7 +76,7 @@ _GROUPS: dict[str, tuple[str, ...]] = {
         "color.spectrum_to_rgb", "conductor.material_to_mitsuba", "conductor.mitsuba_material",
         "conductor.pbrt4_reflectance", "lux.color_to_spectrum", "lux.spectrum_to_color", "luxcore.conductor_k",
         "luxcore.conductor_n", "luxcore.conductor_rgb_k", "luxcore.conductor_rgb_n", "luxcore.spectrum_in",
-        "luxcore.spectrum_to_rgb", "spectrum.blackbody_rgb", "spectrum.conductor_rgb", "spectrum.glass_rgb",
+        "luxcore.spectrum_to_rgb", "spectrum.conductor_rgb", "spectrum.glass_rgb",
         "spectrum.named_to_pbrt4", "spectrum.pbrt4_named", "value.conductor_eta_to_pbrt4",
         "value.conductor_k_to_pbrt4", "value.conductor_spectrum_rgb", "value.conductor_to_mitsuba",
         "value.mitsuba_conductor", "value.named_conductor", "value.pbrt4_conductor_eta", "value.pbrt4_conductor_k",
