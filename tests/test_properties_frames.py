@@ -3,9 +3,10 @@ images up to 1:1000 both ways, and transforms with determinant -1 (mirrors), det
 of 1e-4, or one axis squeezed to 1e-12: condition number 1e12), translations of 1e8 and scales of 1e-8: pbrt
 and LuxCore cameras, point/spot/distant light frames, sphere, envmap, sky and texture frames.
 
-A transform whose condition number is above `_common.MAX_CONDITION` may be refused with a ValueError
-(inverting it would keep fewer than ~4 digits); anything else must give a finite frame, and a round trip
-(converter, then its registered inverse) the input back within `rtol = 1e-13 x condition number`."""
+A transform whose condition number is above `_common.MAX_CONDITION` (inverting it would keep fewer than ~4
+digits) is clamped to that condition with a report entry (`_common.invert4_clamped`), never refused; anything
+else must give a finite frame, and a round trip (converter, then its registered inverse) the input back within
+`rtol = 1e-13 x condition number`."""
 from __future__ import annotations
 
 import numpy as np
@@ -46,11 +47,7 @@ def run_or_singular(name: str, *args):
     MAX_CONDITION) is clamped to condition 1e12 (_common.invert4_clamped) with a reason, and the result is
     finite; None is returned for it, since a round trip cannot give it back."""
     ill = any(cond(a) > MAX_CONDITION / 10 for a in args if isinstance(a, np.ndarray) and a.shape == (4, 4))
-    try:
-        res = run(name, *args)
-    except ValueError as e:  # TRANSITIONAL: converters not yet moved to invert4_clamped
-        assert ill, e
-        return None
+    res = run(name, *args)
     if res.approx and "singular" in res.reason:
         assert ill, res.reason
         return None
@@ -281,7 +278,7 @@ def test_environment_frames(m: np.ndarray) -> None:
 @given(affine())
 def test_luxcore_texture_mapping(m: np.ndarray) -> None:
     """LuxCore mapping.transformation (world to texture, column-major) <-> canonical to_world: within 1e-13 x
-    condition number, or a one-line ValueError for an ill-conditioned matrix."""
+    condition number; an ill-conditioned matrix is clamped to condition 1e12 and reported."""
     native = run_or_singular("luxtex.world_to_texture", m)
     if native is None:
         return
