@@ -60,7 +60,25 @@ def _parser() -> argparse.ArgumentParser:
     lint = sub.add_parser("lint", help="validate rule tables")
     lint.add_argument("rules_dir", nargs="?", type=Path)
     sub.add_parser("formats", help="list the supported formats")
+    cv = sub.add_parser("converters", help="list the value converters rules can name, with their domains")
+    cv.add_argument("names", nargs="*", metavar="NAME", help="converter names or prefixes (e.g. camera. or ior.named)")
     return p
+
+
+def _converters(names: list[str]) -> int:
+    """Print each converter matching `names` (all when none): name, inverse, summary and domain."""
+    from . import converters
+
+    converters.load_all()
+    chosen = [c for n, c in sorted(converters.REGISTRY.items())
+              if not names or any(n == q or (q.endswith(".") and n.startswith(q)) for q in names)]
+    if not chosen:
+        print(f"transpiler: error: no converter named {' or '.join(names)} (`transpiler converters` lists them)",
+              file=sys.stderr)
+        return 2
+    for c in chosen:
+        print(f"{c.name}{'  (inverse ' + c.inverse + ')' if c.inverse else ''}\n    {c.doc}\n    Domain: {c.domain}")
+    return 0
 
 
 def _accuracy_settings(args: argparse.Namespace) -> dict | None:
@@ -92,6 +110,8 @@ def main(argv: list[str] | None = None) -> int:
             for f in formats.FORMATS.values():
                 print(f"{f.id}\t{f.description}")
             return 0
+        if args.command == "converters":
+            return _converters(args.names)
         if args.command == "lint":
             from .lint import lint
             from .resources import rules_dir
