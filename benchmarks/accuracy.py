@@ -434,13 +434,13 @@ def plot(rows: list[Row], path: Path) -> str | None:
         import matplotlib.pyplot as plt
     except ImportError:
         return "plot skipped: matplotlib is not installed (pip install '.[bench]')"
-    fig, ax = plt.subplots(figsize=(10, 6.5), dpi=110)
+    fig, ax = plt.subplots(figsize=(13, 6.5), dpi=110)
     marks = {"fast": ("v", "fast"), "default": ("*", "default"), "high": ("^", "high")}
     seen: set[str] = set()
-    for step, rs in curves(rows).items():
+    for i, (step, rs) in enumerate(curves(rows).items()):
         t = [max(r.seconds, 1e-6) for r in rs]
         e = [max(r.error, 1e-12) for r in rs]
-        (line,) = ax.loglog(t, e, "o-", ms=4, label=f"{step} [{rs[0].knob}]")
+        (line,) = ax.loglog(t, e, "o-", ms=4, color=f"C{i % 10}", label=f"{step} [{rs[0].knob}]")
         if all("vs_exact" in r.extra for r in rs):
             ax.loglog(t, [r.extra["vs_exact"] for r in rs], "--", color=line.get_color(), alpha=0.6, lw=1,
                       label="  the same vs the environment's exact texel means")
@@ -456,7 +456,7 @@ def plot(rows: list[Row], path: Path) -> str | None:
     ax.set_ylabel("error (metric per step: see benchmarks/accuracy.md)")
     ax.set_title("Accuracy against time of the approximate steps (python -m transpiler.bench accuracy)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

@@ -246,10 +246,16 @@ def mitsuba3_blackbody(v: Any) -> dict:
     """Mitsuba 3 `<spectrum type="blackbody">` temperature: absolute Planck radiance in
     W m^-2 sr^-1 nm^-1, no scale (src/spectra/blackbody.cpp; mitsuba.md 10): canonical as is.
 
-    Domain: a temperature (a number, or the first of several): {blackbody: T, scale: 1}, exact (Mitsuba 3 does not
-    check T); a non-number raises ValueError."""
+    Domain: a temperature in [1, 1e7] K (a number, or the first of several): {blackbody: T, scale: 1}, exact.
+    Mitsuba 3 does not check T (src/spectra/blackbody.cpp): T <= 0 renders black or negative, so it becomes
+    {blackbody: 1, scale: 0}, and T outside [1, 1e7] K is clamped into it (spectrum.clamp_temperature), reported;
+    a non-number raises ValueError."""
+    from .spectrum import clamp_temperature
+
     a = np.asarray(v, dtype=np.float64).reshape(-1)
-    return {"blackbody": float(a[0]), "scale": 1.0}
+    t, black, why = clamp_temperature(a[:1])
+    value = {"blackbody": t, "scale": 0.0 if black else 1.0}
+    return Approx(value, why) if why else value
 
 
 @converter("value.blackbody_to_mitsuba3", inverse="value.mitsuba3_blackbody")

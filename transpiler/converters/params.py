@@ -29,13 +29,18 @@ def identity(v: Any, *_: Any) -> Any:
 def mitsuba_blackbody(v: Any) -> dict:
     """Mitsuba 0.6 <blackbody temperature scale>: absolute Planck radiance x scale, already canonical (mitsuba.md 10).
 
-    Domain: one or two numbers [temperature K, scale (default 1)]: exact, the values pass as given (a temperature <=
-    0 is clamped by the spectrum converters that sample it); round trip with value.blackbody_to_mitsuba exact;
+    Domain: one or two numbers [temperature K in [1, 1e7], scale (default 1)]: exact; round trip with
+    value.blackbody_to_mitsuba exact. A temperature <= 0 (black: Planck's law gives 0 or, below 0, negative radiance)
+    is {blackbody: 1, scale: 0}, one outside [1, 1e7] K is clamped into it (spectrum.clamp_temperature), reported;
     another count of values or a non-number raises ValueError."""
+    from .spectrum import clamp_temperature
+
     a = np.asarray(v, dtype=np.float64).reshape(-1)
     if a.size not in (1, 2):
         raise ValueError(f"a Mitsuba blackbody is a temperature and an optional scale, got {a.size} values")
-    return {"blackbody": float(a[0]), "scale": float(a[1]) if a.size > 1 else 1.0}
+    t, black, why = clamp_temperature(a[0])
+    value = {"blackbody": t, "scale": 0.0 if black else (float(a[1]) if a.size > 1 else 1.0)}
+    return Approx(value, why) if why else value
 
 
 @converter("value.blackbody_to_mitsuba", inverse="value.mitsuba_blackbody")
