@@ -52,10 +52,13 @@ def samples(tmp_path_factory) -> dict[tuple[str, str], Path]:
 @pytest.mark.parametrize("sample", ["cornell-box.xml", "cornell-box.pbrt"])
 @pytest.mark.parametrize("source, target", [("mitsuba-3", "luxcore"), ("luxcore", "mitsuba-3")])
 def test_the_samples_verify_between_mitsuba3_and_luxcore(samples, sample, source, target, tmp_path):
-    code, stdout, report = verify(samples[sample, source], "--to", target, "-o", tmp_path / "v")
+    # 16 seeds, not the default 8: the renders are not deterministic (LuxCore's threads), and with 8 the 90%
+    # interval of a tile whose true difference is 2-3% (the plastic cube: glossy2 is not a layered plastic)
+    # reached the +-5% band in about one run of four, an inconclusive verdict
+    code, stdout, report = verify(samples[sample, source], "--to", target, "--seeds", "16", "-o", tmp_path / "v")
     assert code == 0 and report["verdict"] == "pass", stdout
     c = report["comparison"]
-    assert c["seeds"] == 8 and report["settings"]["max_bounces"] == 9 and report["settings"]["spp"] == 128
+    assert c["seeds"] == 16 and report["settings"]["max_bounces"] == 9 and report["settings"]["spp"] == 128
     png = (tmp_path / "v" / "verify.png").read_bytes()
     assert png.startswith(b"\x89PNG\r\n\x1a\n")
     width, height = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
