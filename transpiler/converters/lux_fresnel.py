@@ -333,6 +333,20 @@ def _preset_of(eta: Any, k: Any) -> str | None:
     return None
 
 
+def _rgb_nk(eta: Any, k: Any, target: str) -> tuple[np.ndarray, np.ndarray, str | None, str | None]:
+    """A conductor's (eta, k) as RGB arrays with the reasons of their reduction; a negative eta is clamped to 0
+    (reported in the eta reason); a textured or non-finite one raises ValueError (it has no `target`)."""
+    n, nwhy = _reduced(eta, 0)
+    kk, kwhy = _reduced(k if k is not None else 0.0, 1)
+    if n is None or kk is None:
+        raise ValueError(f"a textured eta or k has no {target}")
+    if not (np.all(np.isfinite(n)) and np.all(np.isfinite(kk))):
+        raise ValueError(f"a conductor's eta and k must be finite, got {list(n)} and {list(kk)}")
+    if np.any(n < 0):
+        n, nwhy = np.maximum(n, 0.0), "; ".join(w for w in (nwhy, _NEG_ETA) if w)
+    return n, kk, nwhy, kwhy
+
+
 @converter("fresnel.nk_to_luxcore", inverse="fresnel.luxcore_nk")
 def nk_to_luxcore(eta: Any, k: Any = None, *_: Any) -> Any:
     """Canonical (eta, k) -> the LuxCore fresnel texture for metal2: fresnelconst with RGB n, k (named and sampled
@@ -342,14 +356,7 @@ def nk_to_luxcore(eta: Any, k: Any = None, *_: Any) -> Any:
     Domain: finite eta and k as numbers, rgb, named or sampled spectra (the spectra reduced to RGB, reported):
     fresnelconst with RGB n, k, exact for numbers and rgb; a negative eta is clamped to 0, reported. A textured or
     non-finite eta or k raises ValueError. Round trip with luxcore_nk: 1e-12 relative."""
-    n, nwhy = _reduced(eta, 0)
-    kk, kwhy = _reduced(k if k is not None else 0.0, 1)
-    if n is None or kk is None:
-        raise ValueError("a textured eta or k has no fresnelconst")
-    if not (np.all(np.isfinite(n)) and np.all(np.isfinite(kk))):
-        raise ValueError(f"a conductor's eta and k must be finite, got {list(n)} and {list(kk)}")
-    if np.any(n < 0):
-        n, nwhy = np.maximum(n, 0.0), "; ".join(w for w in (nwhy, _NEG_ETA) if w)
+    n, kk, nwhy, kwhy = _rgb_nk(eta, k, "fresnelconst")
     node = Node("texture", "fresnelconst", {"n": Param("spectrum", {"rgb": [float(x) for x in n]}),
                                             "k": Param("spectrum", {"rgb": [float(x) for x in kk]})})
     why = "; ".join(w for w in (nwhy, kwhy) if w)
@@ -384,14 +391,7 @@ def nk_to_lux(eta: Any, k: Any = None, *_: Any) -> Any:
     if preset is not None:
         return Approx(Node("texture", "preset", {"name": Param("string", preset)}),
                       f"named {eta['named']}/{k['named']} written as Lux's {preset} preset (its own SOPRA table)")
-    n, nwhy = _reduced(eta, 0)
-    kk, kwhy = _reduced(k if k is not None else 0.0, 1)
-    if n is None or kk is None:
-        raise ValueError("a textured eta or k has no Lux fresnel texture")
-    if not (np.all(np.isfinite(n)) and np.all(np.isfinite(kk))):
-        raise ValueError(f"a conductor's eta and k must be finite, got {list(n)} and {list(kk)}")
-    if np.any(n < 0):
-        n, nwhy = np.maximum(n, 0.0), "; ".join(w for w in (nwhy, _NEG_ETA) if w)
+    n, kk, nwhy, kwhy = _rgb_nk(eta, k, "Lux fresnel texture")
     if np.all(kk == 0) and np.ptp(n) < 1e-12 and n[0] > 0 and not nwhy:
         # k = 0 with one IOR: Lux's constant fresnel texture is that dielectric Fresnel (textures/constant.h)
         return Node("texture", "constant", {"value": Param("float", float(n[0]))}, extra={"datatype": "fresnel"})
