@@ -385,6 +385,13 @@ def test_fov_vectorised():
     np.testing.assert_allclose(camera.fov_to_x(res, "y", 2, 1), f, rtol=1e-12)
 
 
+def test_fov_on_an_image_with_a_side_of_zero_takes_it_as_one_pixel():
+    r = camera.fov_to_x(40.0, "y", 0, 100)  # 1 x 100: the x fov is 1/100 of the y one's tangent
+    assert is_approx(r) and "1 pixel" in r.reason
+    assert r.value == pytest.approx(np.degrees(2 * np.arctan(np.tan(np.radians(20.0)) / 100)), rel=1e-12)
+    assert is_approx(camera.fov_from_x(40.0, "y", 1, -1))
+
+
 @pytest.mark.parametrize("fov, expected", [(0.0, camera.FOV_MIN_DEG), (-5.0, camera.FOV_MIN_DEG),
                                            (180.0, camera.FOV_MAX_DEG), (1e6, camera.FOV_MAX_DEG)])
 def test_fov_outside_domain_is_clamped(fov, expected):
@@ -394,8 +401,8 @@ def test_fov_outside_domain_is_clamped(fov, expected):
         assert is_approx(r) and r.value == expected and "clamped" in r.reason
 
 
-@pytest.mark.parametrize("args", [(float("nan"), "x", 1, 1), (45.0, "z", 1, 1), (45.0, "x", 0, 1),
-                                  (45.0, "x", 1, -1), (45.0, 3, 1, 1), (45.0, "y", None, 1)])
+@pytest.mark.parametrize("args", [(float("nan"), "x", 1, 1), (45.0, "z", 1, 1), (45.0, 3, 1, 1),
+                                  (45.0, "y", None, 1)])
 def test_fov_invalid(args):
     with pytest.raises(ValueError):
         camera.fov_to_x(*args)

@@ -42,17 +42,19 @@ def _axis_length(axis: str, w: np.ndarray, h: np.ndarray) -> np.ndarray:
     return np.where(w > h, w, h)  # larger: x if aspect > 1 else y
 
 
-def _size(width: Any, height: Any) -> tuple[np.ndarray, np.ndarray]:
+def _size(width: Any, height: Any, notes: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """The image size; a side <= 0 is one pixel (as the film's domain, rules/canonical.domains.yaml), noted."""
     if width is None or height is None:
         raise ValueError("the image width and height are needed to convert this field of view")
     w, _ = as_array(width, "image width")
     h, _ = as_array(height, "image height")
     if np.any(w <= 0) or np.any(h <= 0):
-        raise ValueError(f"image size must be positive, got {width!r} x {height!r}")
+        notes.append(f"image size {width!r} x {height!r} has a side <= 0; taken as 1 pixel")
+        w, h = np.where(w <= 0, 1.0, w), np.where(h <= 0, 1.0, h)
     return w, h
 
 
-def _convert(fov_deg: Number, scale: np.ndarray) -> Number | Approx:
+def _convert(fov_deg: Number, scale: np.ndarray, notes: list[str] | None = None) -> Number | Approx:
     f, scalar = as_array(fov_deg, "fov")
     bad_in = bool(np.any((f < FOV_MIN_DEG) | (f > FOV_MAX_DEG)))
     f = np.clip(f, FOV_MIN_DEG, FOV_MAX_DEG)
@@ -64,15 +66,16 @@ def _convert(fov_deg: Number, scale: np.ndarray) -> Number | Approx:
                   "projection at 0 or 180) clamped into it")
     else:
         reason = f"field of view on the target axis clamped into [{FOV_MIN_DEG:g}, {FOV_MAX_DEG}] degrees"
-    return wrap(out(res, scalar and np.ndim(res) == 0), bad_in or bad_out, reason)
+    reasons = ([reason] if bad_in or bad_out else []) + list(notes or [])
+    return wrap(out(res, scalar and np.ndim(res) == 0), bool(reasons), "; ".join(reasons))
 
 
-def _ratio(axis: str | None, width: Any, height: Any) -> np.ndarray:
+def _ratio(axis: str | None, width: Any, height: Any, notes: list[str]) -> np.ndarray:
     """L_axis / width; the image size is needed for every axis but x."""
     ax = _axis(axis)
     if ax == "x" and width is None and height is None:
         return np.float64(1.0)
-    w, h = _size(width, height)
+    w, h = _size(width, height, notes)
     return _axis_length(ax, w, h) / w
 
 
@@ -82,8 +85,10 @@ def fov_to_x(fov_deg: Number, axis: str | None, width: Number | None = None, hei
 
     Domain: fov in [1e-9, 179.999] degrees, width and height > 0 (aspect 1:1000 either way included): exact.
     A fov outside it (0, negative, 180 and above), or a result outside it, is clamped into it and reported;
-    a missing or non-positive image size raises ValueError. Round trip 1e-9 relative when no step clamps."""
-    return _convert(fov_deg, 1.0 / _ratio(axis, width, height))
+    an image side <= 0 is one pixel, reported; a missing image size raises ValueError. Round trip 1e-9
+    relative when no step clamps."""
+    notes: list[str] = []
+    return _convert(fov_deg, 1.0 / _ratio(axis, width, height, notes), notes)
 
 
 @converter("camera.fov_from_x", inverse="camera.fov_to_x")
@@ -91,7 +96,8 @@ def fov_from_x(fov_x_deg: Number, axis: str | None, width: Number | None = None,
     """Fov spanning image x to fov spanning `axis`: tan(f/2) = tan(fx/2)*L_axis/w (mitsuba.md 2; pbrt.md 3: pbrt's fov spans the smaller axis).
 
     Domain: as fov_to_x; round trip 1e-9 relative when neither step clamps."""
-    return _convert(fov_x_deg, _ratio(axis, width, height))
+    notes: list[str] = []
+    return _convert(fov_x_deg, _ratio(axis, width, height, notes), notes)
 
 
 @converter("camera.pbrt_fov_to_x", inverse="camera.x_to_pbrt_fov")

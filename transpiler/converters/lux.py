@@ -342,8 +342,8 @@ def fov_to_x(fov: Any, screenwindow: Any = None, width: Any = None, height: Any 
     a centred window of the image's aspect (round trip with x_to_fov 1e-9 relative). Outside: fov and the result
     clamped into [1e-9, 179.999]; an inverted window (x1 < x0 or y1 < y0), which Lux renders mirrored (core/
     camera.cpp RasterToScreen scales by x1 - x0, y0 - y1), keeps its fov, not the mirror; a window of zero extent
-    gives the smallest fov; an off-centre or other-aspect window is kept only as its x extent; all reported. A
-    screenwindow of other than 4 numbers, or a size <= 0, raises ValueError."""
+    gives the smallest fov; an off-centre or other-aspect window is kept only as its x extent; an image side <= 0
+    is one pixel; all reported. A screenwindow of other than 4 numbers raises ValueError."""
     w = 1280 if width is None else width
     h = 720 if height is None else height
     if screenwindow is None:
@@ -353,8 +353,8 @@ def fov_to_x(fov: Any, screenwindow: Any = None, width: Any = None, height: Any 
         raise ValueError(f"screenwindow takes 4 numbers, got {sw.size}")
     if not np.all(np.isfinite(sw)):
         raise ValueError(f"screenwindow must be finite, got {list(sw)}")
-    wf, hf = (float(x) for x in _cam_size(w, h))
-    notes = []
+    notes: list[str] = []
+    wf, hf = (float(x) for x in _cam_size(w, h, notes))
     f = float(_as_array(fov, "fov")[0])
     if not FOV_MIN_DEG <= f <= FOV_MAX_DEG:
         notes.append(f"field of view {f:g} clamped into [{FOV_MIN_DEG:g}, {FOV_MAX_DEG}] degrees")

@@ -159,12 +159,13 @@ def world_to_screenwindow(to_world: Any, width: Any = None, height: Any = None) 
     centre, which renders the image one pixel low (measured: +0.9 to +1.1 px against Mitsuba 3).
 
     Domain: any finite 4x4 to_world (only the sign of its determinant is read) and image sizes > 0 (None or 0:
-    640 x 480), aspect 1:1000 either way included: exact. A negative size or a to_world of other than 16
-    finite values raises ValueError."""
+    640 x 480), aspect 1:1000 either way included: exact. A negative size is one pixel, reported; a to_world of
+    other than 16 finite values raises ValueError."""
     _, mirrored = _rigid(to_world)
     w, h = float(width or 640), float(height or 480)
     if w < 0 or h < 0:
-        raise ValueError(f"image size must be positive, got {width} x {height}")
+        sw = world_to_screenwindow(to_world, max(w, 1.0) if w >= 0 else 1.0, max(h, 1.0) if h >= 0 else 1.0)
+        return Approx(sw, f"image size {width} x {height} has a negative side; taken as 1 pixel")
     x0, x1, y0, y1 = (-1.0, 1.0, -h / w, h / w) if w >= h else (-w / h, w / h, -1.0, 1.0)
     dy = (y1 - y0) / h
     if mirrored:
