@@ -84,13 +84,16 @@ def test_luxcore_emission_power(mesh, m, rgb, power, eff, theta) -> None:
     assert all(x >= 0 for x in out)
     y = 0.212671 * rgb[0] + 0.715160 * rgb[1] + 0.072169 * rgb[2]
     area = meshes.world_area(p, tri, m)
-    if power * eff > 0 and y > 0:
+    # P x eff / Y is LuxCore's factor; one that underflows (a subnormal efficiency) is 0, and LuxCore then falls
+    # back to the plain gain (material.cpp), as the converter does; one of a few subnormal digits is not checked
+    # against the formula to 1e-9
+    if y > 0 and power * eff / y > 1e-290:
         if area == 0:
             assert le.approx and out == [0.0, 0.0, 0.0]
         else:
             k = math.pi if theta >= 90 else (4 * math.pi * math.sin(math.radians(theta) / 2) ** 2 if theta > 0 else 1.0)
             expect = [c * power * eff / (y * k * area) for c in rgb]
-            assert all(close(a, b, 1e-9) for a, b in zip(out, expect))
+            assert all(close(a, b, 1e-9, 1e-300) for a, b in zip(out, expect))
     assert run("luxcore.radiance_to_emission", le.value).value == le.value
 
 
@@ -107,5 +110,10 @@ def test_lux_area_power(mesh, m, rgb, power, efficacy, gain) -> None:
     area = meshes.world_area(p, tri, m)
     if power * efficacy > 0 and y > 0 and area == 0:
         assert le.approx
+    if power * efficacy > 0 and y > 0 and area > 0 and not le.approx:
+        # Le = (L / Y) x gain x P x efficacy / (pi A), computed so that a luminance near the smallest float
+        # cannot overflow (thorough profile: rgb (0, 0, 2.2e-308) gave inf and NaN, a smaller one 1/0)
+        expect = [c / y * gain * power * efficacy / (math.pi * area) for c in rgb]
+        assert all(close(a, b, 1e-9, 1e-300) for a, b in zip(out, expect))
     back = run("lux.radiance_to_area_L", le.value, 1.0, 0.0).value
     assert all(close(a, b, 1e-12) for a, b in zip(back["rgb"], out))

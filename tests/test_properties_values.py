@@ -128,10 +128,12 @@ def test_crop_window(size, data) -> None:
 @covers("texture.params_to_uv", "texture.to_uv_params", "value.half", "value.double")
 @given(*[edges(-1e6, 1e6, 0.0, 1.0, 1e-8)] * 4)
 def test_uv_transform(us: float, vs: float, uo: float, vo: float) -> None:
-    """uv scale/offset <-> a to_uv matrix: exact; checkerboard check size halved and doubled: exact."""
+    """uv scale/offset <-> a to_uv matrix: exact; checkerboard check size halved and doubled: exact for
+    |x| >= 4.5e-308, as value.half states (a subnormal loses its last bit: within 5e-324)."""
     m = run("texture.params_to_uv", us, vs, uo, vo).value
     assert run("texture.to_uv_params", m).value == (us, vs, uo, vo)
-    assert run("value.double", run("value.half", us).value).value == us
+    back = run("value.double", run("value.half", us).value).value
+    assert back == us if abs(us) >= 4.5e-308 else abs(back - us) <= 5e-324
 
 
 @covers("shape.mitsuba_cylinder", "shape.cylinder_p0", "shape.cylinder_p1")

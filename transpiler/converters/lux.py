@@ -62,15 +62,38 @@ def _times(L: Any, s: float) -> Any:
     return L
 
 
-def power_factor(power: Any, efficacy: Any, area: float | None, luminance: float | None) -> float | None:
-    """P * efficacy / (pi * A * Y), or 1 when P * efficacy is 0 (no normalisation); None if A or Y is unknown
-    but needed (Lux lights/area.cpp: gain *= power * efficacy / (area * pi * Y) when that product is > 0)."""
-    pe = _num(power, AREA_POWER_DEFAULT) * _num(efficacy, AREA_EFFICACY_DEFAULT)
-    if not pe > 0 or not math.isfinite(pe):
-        return 1.0
-    if area is None or luminance is None or area <= 0 or luminance <= 0:
-        return None
-    return pe / (math.pi * area * luminance)
+def _divided(L: Any, y: float) -> Any:
+    """L / y component by component (not L x (1/y), whose 1/y overflows for a luminance near the smallest float)."""
+    if isinstance(L, dict) and "rgb" in L:
+        return {"rgb": [float(x) / y for x in L["rgb"]]}
+    if isinstance(L, dict) and "blackbody" in L:
+        return {"blackbody": L["blackbody"], "scale": float(L.get("scale", 1.0)) / y}
+    if isinstance(L, dict) and "spectrum" in L:
+        return {"spectrum": [[w, v / y] for w, v in L["spectrum"]]}
+    if isinstance(L, (int, float)):
+        return float(L) / y
+    return L
+
+
+def _finite_times(L: Any, s: float) -> tuple[Any, str | None]:
+    """L x s with every component that overflows clamped to the largest float, and the reason (None when none did)."""
+    big = float(np.finfo(np.float64).max)
+    s = min(s, big)
+    with np.errstate(over="ignore", invalid="ignore"):
+        value = _times(L, s)
+    def fix(x: float) -> float:
+        return x if math.isfinite(x) else math.copysign(big, x) if not math.isnan(x) else 0.0
+    if isinstance(value, dict) and "rgb" in value:
+        out = {"rgb": [fix(x) for x in value["rgb"]]}
+    elif isinstance(value, dict) and "scale" in value:
+        out = {**value, "scale": fix(value["scale"])}
+    elif isinstance(value, dict) and "spectrum" in value:
+        out = {"spectrum": [[w, fix(v)] for w, v in value["spectrum"]]}
+    elif isinstance(value, float):
+        out = fix(value)
+    else:
+        return value, None
+    return out, (None if out == value else "the normalised radiance overflows; clamped to the largest float")
 
 
 # -- area of a Lux shape ------------------------------------------------------------
@@ -173,12 +196,23 @@ def area_radiance(L: Any, gain: Any = 1.0, power: Any = AREA_POWER_DEFAULT, effi
     y = _luminance(L)
     if not normalised:
         return _times(L, g)
-    f = power_factor(power, efficacy, area, y)
-    if f is None:
+    if area is None or y is None or not area > 0 or not y > 0:
+        if y is None or not y > 0:
+            why = "the luminance of L is unknown" if y is None else "L has no luminance to normalise by"
+        else:
+            why = area_note or "the shape has no area"
         return Approx(_times(L, g), f"power normalisation (P = {_num(power, AREA_POWER_DEFAULT)} W) not applied: "
-                      + (area_note or "the luminance of L is unknown"))
-    value = _times(L, g * f)
-    return Approx(value, area_note) if area_note else value
+                      + why)
+    # Le = (L / Y) x gain x P x efficacy / (pi A): L / Y first, bounded for any colour, so a luminance near the
+    # smallest float does not overflow 1 / (pi A Y) (Lux lights/area.cpp: gain *= P efficacy / (pi A Y) when P
+    # efficacy > 0)
+    with np.errstate(over="ignore"):
+        s_ = g * (pe / (math.pi * area)) if math.pi * area > 0 else float("inf")
+    value, over = _finite_times(_divided(L, y), s_ if math.isfinite(s_) else float(np.finfo(np.float64).max))
+    if not math.isfinite(s_):
+        over = "the normalisation P x efficacy / (pi A) overflows; clamped to the largest float"
+    why = _join(area_note, over)
+    return Approx(value, why) if why else value
 
 
 def _texture_value(L: Any, textures: Any) -> tuple[Any, str | None]:

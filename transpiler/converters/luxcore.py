@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from .. import meshes, transforms
-from . import Approx, converter
+from . import Approx, converter, unwrap
 from ._common import MAX_CONDITION, as_array, as_matrix4, as_vec3, condition_clamped, wrap
 from .spectrum import clamp_finite, clamp_temperature
 
@@ -399,7 +399,9 @@ def emission_radiance(color: Any, gain: Any = None, power: Any = None, efficienc
     canonical shape holding the emitter (`@parent`).
 
     Domain: power, efficiency >= 0 (negative clamped to 0), theta in [0, 90] degrees (clamped), any mesh:
-    zero-area triangles add nothing, a mesh of zero area emits nothing (reported)."""
+    zero-area triangles add nothing, a mesh of zero area emits nothing (reported); a factor P x eff / Y that
+    underflows to 0 is LuxCore's plain-gain fallback; a radiance beyond the largest float is clamped to it,
+    reported."""
     v = _times(color, gain)
     if isinstance(v, Approx):
         return v
@@ -430,8 +432,19 @@ def emission_radiance(color: Any, gain: Any = None, power: Any = None, efficienc
     # 2 pi (1 - cos theta) written as 4 pi sin^2(theta / 2): the same number without the cancellation that
     # makes it 0 below theta ~ 1e-6 degrees (and the division by it fail).
     k = math.pi if th >= 90.0 else (4.0 * math.pi * math.sin(math.radians(th) / 2.0) ** 2 if th > 0 else 1.0)
-    out = _times(v, factor / (k * area))
-    return Approx(out, cone) if cone else out
+    # (v / Y) x (P eff / (K A)) rather than v x (P eff / Y) / (K A): the normalised colour is bounded, so a
+    # luminance near the smallest float cannot overflow the factor; an overflowing product is clamped (_times)
+    if _bool(normalizebycolor, True):
+        v, pe = ({"rgb": [float(c) / y for c in v["rgb"]]} if isinstance(v, dict) else float(v) / y), p * eff
+    else:
+        pe = factor
+    with np.errstate(over="ignore"):
+        s = pe / (k * area)
+    out, over = unwrap(_times(v, s if math.isfinite(s) else float(np.finfo(np.float64).max)))
+    if not math.isfinite(s):
+        over = "P x efficiency / (K A) overflows; clamped to the largest float"
+    why = "; ".join(w for w in (cone, over) if w)
+    return Approx(out, why) if why else out
 
 
 @converter("luxcore.radiance_to_emission", inverse="luxcore.emission_radiance")
