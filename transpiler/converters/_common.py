@@ -65,6 +65,15 @@ def first_given(*values: Any) -> Any:
     return None
 
 
+def as_float(v: Any, what: str, kind: str = "a number") -> float:
+    """One plain number as a float; a texture, a string that is no number or None raises ValueError saying
+    that `what` must be `kind`."""
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} must be {kind}, got {v!r}") from None
+
+
 def as_int(v: Any, what: str) -> int:
     """An integer, or a float with an integral value; anything else raises."""
     if isinstance(v, (bool, np.bool_)):

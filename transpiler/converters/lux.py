@@ -76,24 +76,26 @@ def _divided(L: Any, y: float) -> Any:
 
 
 def _finite_times(L: Any, s: float) -> tuple[Any, str | None]:
-    """L x s with every component that overflows clamped to the largest float, and the reason (None when none did)."""
-    big = float(np.finfo(np.float64).max)
-    s = min(s, big)
+    """L x s with every component that overflows clamped to the largest float (spectrum.clamp_finite), and the
+    reason (None when none did)."""
+    from .spectrum import clamp_finite
+
     with np.errstate(over="ignore", invalid="ignore"):
         value = _times(L, s)
-    def fix(x: float) -> float:
-        return x if math.isfinite(x) else math.copysign(big, x) if not math.isnan(x) else 0.0
+    what = "the normalised radiance"
     if isinstance(value, dict) and "rgb" in value:
-        out = {"rgb": [fix(x) for x in value["rgb"]]}
-    elif isinstance(value, dict) and "scale" in value:
-        out = {**value, "scale": fix(value["scale"])}
-    elif isinstance(value, dict) and "spectrum" in value:
-        out = {"spectrum": [[w, fix(v)] for w, v in value["spectrum"]]}
-    elif isinstance(value, float):
-        out = fix(value)
-    else:
-        return value, None
-    return out, (None if out == value else "the normalised radiance overflows; clamped to the largest float")
+        rgb, why = clamp_finite(value["rgb"], what)
+        return ({"rgb": [float(x) for x in np.reshape(rgb, -1)]} if why else value), why
+    if isinstance(value, dict) and "scale" in value:
+        sc, why = clamp_finite(value["scale"], what)
+        return ({**value, "scale": sc} if why else value), why
+    if isinstance(value, dict) and "spectrum" in value:
+        vals, why = clamp_finite([v for _, v in value["spectrum"]], what)
+        return ({"spectrum": [[w, float(v)] for (w, _), v in zip(value["spectrum"], np.reshape(vals, -1))]}
+                if why else value), why
+    if isinstance(value, float):
+        return clamp_finite(value, what)
+    return value, None
 
 
 # -- area of a Lux shape ------------------------------------------------------------

@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import meshes, transforms
 from . import Approx, converter, unwrap
-from ._common import MAX_CONDITION, as_array, as_matrix4, as_vec3, condition_clamped, wrap
+from ._common import MAX_CONDITION, as_array, as_float, as_matrix4, as_vec3, condition_clamped, wrap
 from .spectrum import clamp_finite, clamp_temperature
 
 _FLIP_X = np.diag([-1.0, 1.0, 1.0, 1.0])
@@ -774,14 +774,7 @@ def gamma(g: Any) -> Any:
     """imagemap gamma (default 2.2, a pure power law on every format, EXR and HDR too; lux.md 6.6) -> canonical gamma.
 
     Domain: any number (exact, a float); a non-number raises ValueError. Round trip with gamma_out exact."""
-    return _float(g, "imagemap gamma")
-
-
-def _float(v: Any, what: str) -> float:
-    try:
-        return float(v)
-    except (TypeError, ValueError):
-        raise ValueError(f"{what} must be a number, got {v!r}") from None
+    return as_float(g, "imagemap gamma")
 
 
 @converter("luxcore.gamma_out", inverse="luxcore.gamma")

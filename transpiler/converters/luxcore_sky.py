@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from . import Approx, converter
-from ._common import as_matrix4, as_vec3, invert4_clamped, wrap
+from ._common import as_float, as_matrix4, as_vec3, invert4_clamped, wrap
 from .luxcore import DEFAULT_DIRECTION, mean, unit_direction
 
 R = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
@@ -91,14 +91,6 @@ SKY2_PER_SUNSKY = 55000.0
 _MAX_GAIN = sys.float_info.max / SKY2_PER_SUNSKY
 
 
-def _number(v: Any, what: str) -> float:
-    """A plain number, or the one number of luxcore.mean (an RGB reduced to its mean); a texture raises."""
-    try:
-        return float(v)
-    except (TypeError, ValueError):
-        raise ValueError(f"{what} must be a number or an RGB, got {v!r}") from None
-
-
 @converter("luxcore.sky2_gain", inverse="luxcore.sky2_scale")
 def sky2_gain(gain: Any, *_: Any) -> Any:
     """LuxCore sky2 `gain` -> the canonical sky scale (Mitsuba's units): mean gain x SKY2_PER_SUNSKY.
@@ -108,7 +100,7 @@ def sky2_gain(gain: Any, *_: Any) -> Any:
     reported. Round trip with sky2_scale: the gain back to 1 ulp (2.3e-16 relative) for |gain| >= 1e-300 or 0.
     A texture raises ValueError."""
     m = mean(gain if gain is not None else 1.0)
-    g = _number(m.value if isinstance(m, Approx) else m, "sky2 gain")
+    g = as_float(m.value if isinstance(m, Approx) else m, "sky2 gain", "a number or an RGB")
     reason = (f"LuxCore's sky2 is {SKY2_PER_SUNSKY:.0f} times as bright as Mitsuba's sky model for the same sun "
               "(measured by rendering, +-15% over sun elevations and views)")
     if abs(g) > _MAX_GAIN:
@@ -125,6 +117,6 @@ def sky2_scale(scale: Any, *_: Any) -> Any:
     round trip with sky2_gain: the scale back to 1 ulp (2.3e-16 relative) for |scale| >= 1.3e-303 (a smaller one
     gives a subnormal gain that keeps fewer digits). A texture raises ValueError."""
     m = mean(scale)
-    s = _number(m.value if isinstance(m, Approx) else m, "sky scale")
+    s = as_float(m.value if isinstance(m, Approx) else m, "sky scale", "a number or an RGB")
     return Approx({"rgb": [s / SKY2_PER_SUNSKY] * 3},
                   f"Mitsuba's sky model is 1/{SKY2_PER_SUNSKY:.0f} as bright as LuxCore's sky2 (measured, +-15%)")
