@@ -3,6 +3,7 @@ not-verifiable path, scene discovery in folders and usage errors (issue 6)."""
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -82,7 +83,8 @@ def test_pbrt_v4_patch_adds_what_the_file_leaves_to_defaults():
 
 def test_formats_without_a_renderer_here_are_not_verifiable():
     assert "mitsuba-0.6" in not_verifiable("mitsuba-0.6") and "--reference" in not_verifiable("luxrender")
-    assert "no pbrt executable" in PbrtV4().unavailable() or PbrtV4().unavailable() is None
+    why = PbrtV4().unavailable()
+    assert why is None if shutil.which("pbrt") else "no pbrt executable" in why
     assert "not found" in not_verifiable("pbrt-v4", pbrt="/nonexistent/pbrt")
 
 

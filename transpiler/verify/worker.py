@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import sys
 import time
 from pathlib import Path
@@ -166,10 +167,93 @@ def _screenwindow_at(scene_props: Any, full_w: int, full_h: int, h: int) -> list
 
 RENDERERS = {"mitsuba-3": render_mitsuba3, "luxcore": render_luxcore}
 
+#: Mitsuba 3 plugins that load only in a polarized variant (mitsuba3 src/bsdfs/polarizer.cpp, retarder.cpp,
+#: pplastic.cpp, measured_polarized.cpp; src/integrators/stokes.cpp).
+_POLARIZED = re.compile(r'type\s*=\s*"(?:stokes|polarizer|retarder|pplastic|measured_polarized)"')
+
+
+def accept_mitsuba3(spec: dict[str, Any]) -> None:
+    """Load the file as it is (a polarized variant when it uses polarized plugins, `scalar_rgb` otherwise) and
+    render one sample per pixel at the spec's size with the scene's own integrator."""
+    import mitsuba as mi
+
+    path = Path(spec["scene"]).resolve()
+    text = path.read_text(encoding="utf-8", errors="replace")
+    mi.set_variant("scalar_spectral_polarized" if _POLARIZED.search(text) else "scalar_rgb")
+    mi.Thread.thread().file_resolver().prepend(str(path.parent))
+    scene = mi.load_file(str(path))
+    if not scene.sensors():  # a scene without a camera loads but has nothing to render
+        return
+    sensor = scene.sensors()[0]
+    params = mi.traverse(sensor)
+    if "film.size" in params:
+        params["film.size"] = [spec["width"], spec["height"]]
+        params.update()
+    img = np.asarray(mi.render(scene, sensor=sensor, spp=1))
+    if not np.all(np.isfinite(img)):
+        raise RuntimeError("the render has non-finite pixels")
+
+
+def _luxcore_session(pyluxcore: Any, props: Any, scene: Any | None, spec: dict[str, Any]) -> None:
+    """One pass of a LuxCore render of `props` (and `scene`, when already parsed) at the spec's size."""
+    for prefix in ("film.outputs", "periodicsave", "batch.halt", "film.noiseestimation"):
+        for name in props.GetAllNames(prefix):
+            props.Delete(name)
+    props.Set(pyluxcore.Property("film.width", spec["width"]))
+    props.Set(pyluxcore.Property("film.height", spec["height"]))
+    props.Set(pyluxcore.Property("batch.haltspp", 1))
+    engine = props.Get("renderengine.type", ["PATHCPU"]).GetString()
+    if "OCL" in engine or engine.startswith("RT"):  # no OpenCL device here; RT engines never halt
+        props.Set(pyluxcore.Property("renderengine.type", "PATHCPU"))
+    config = pyluxcore.RenderConfig(props) if scene is None else pyluxcore.RenderConfig(props, scene)
+    session = pyluxcore.RenderSession(config)
+    session.Start()
+    t0 = time.time()
+    while not session.HasDone():
+        time.sleep(0.01)
+        session.UpdateStats()
+        if time.time() - t0 > LUXCORE_TIMEOUT_S:
+            raise RuntimeError(f"LuxCore did not finish one pass in {LUXCORE_TIMEOUT_S:.0f} s")
+    session.Stop()
+
+
+def accept_luxcore(spec: dict[str, Any]) -> None:
+    """Parse the .cfg and its scene as they are (LuxCore's RenderConfig) and render one pass."""
+    import pyluxcore
+
+    cfg = os.path.abspath(spec["scene"])
+    pyluxcore.Init(lambda msg: None)
+    props = pyluxcore.Properties(cfg)
+    scene_file = props.Get("scene.file").GetString()
+    here = Path(cfg).parent
+    os.chdir(next((b for b in [here, *list(here.parents)[:4]] if (b / scene_file).is_file()), here))
+    _luxcore_session(pyluxcore, props, None, spec)
+
+
+def accept_luxrender(spec: dict[str, Any]) -> None:
+    """Read the .lxs with LuxCore's own LuxRender importer (`pyluxcore.ParseLXS`) and render one pass of
+    what it gives."""
+    import pyluxcore
+
+    lxs = os.path.abspath(spec["scene"])
+    pyluxcore.Init(lambda msg: None)
+    os.chdir(os.path.dirname(lxs))
+    config_props, scene_props = pyluxcore.Properties(), pyluxcore.Properties()
+    pyluxcore.ParseLXS(lxs, config_props, scene_props)
+    scene = pyluxcore.Scene()
+    scene.Parse(scene_props)
+    _luxcore_session(pyluxcore, config_props, scene, spec)
+
+
+ACCEPTORS = {"mitsuba-3": accept_mitsuba3, "luxcore": accept_luxcore, "luxrender": accept_luxrender}
+
 
 def main(argv: list[str]) -> int:
     with open(argv[0], encoding="utf-8") as f:
         spec = json.load(f)
+    if spec.get("mode") == "accept":
+        ACCEPTORS[spec["renderer"]](spec)
+        return 0
     images = RENDERERS[spec["renderer"]](spec)
     np.save(spec["out"], np.stack(images))
     return 0
