@@ -39,6 +39,10 @@ classes:
           volume: {drop: "camera volumes are not converted"}
           bokeh.blades: {drop: "bokeh shapes are not converted"}
           bokeh.power: {drop: "bokeh shapes are not converted"}
+          bokeh.distribution.type: {drop: "bokeh shapes are not converted"}
+          bokeh.distribution.image: {drop: "bokeh shapes are not converted"}
+          bokeh.scale.x: {drop: "bokeh shapes are not converted"}
+          bokeh.scale.y: {drop: "bokeh shapes are not converted"}
           clippingplane.enable: {drop: "clipping planes are not converted"}
           clippingplane.center: {drop: "clipping planes are not converted"}
           clippingplane.normal: {drop: "clipping planes are not converted"}
@@ -111,7 +115,7 @@ classes:
       - native: SOBOL
         canonical: sobol
         params: &sampler
-          batch.haltspp: {canonical: sample_count, type: integer,
+          batch.haltspp: {canonical: sample_count, type: integer, converter: luxcore.haltspp_to_count,
                           note: "samples per pixel: LuxCore stops there (lux.md 6.9); 0 = no limit"}
           batch.halttime: {drop: "a time limit has no canonical counterpart"}
           sampler.sobol.adaptive.strength: {drop: "adaptive sampling is not converted"}

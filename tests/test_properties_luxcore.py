@@ -328,3 +328,21 @@ def test_blackbody_clamps(t: float, s: float) -> None:
     assert rgb.approx and all(0 <= x <= sys.float_info.max for x in rgb.value["rgb"])
     if t <= 0:
         assert rgb.value["rgb"] == [0.0, 0.0, 0.0]
+
+
+@covers("luxcore.haltspp_to_count", "luxcore.count_to_haltspp")
+@given(st.lists(st.integers(0, 2**31), min_size=1, max_size=2), st.integers(-2**31, -1), st.integers(3, 16))
+def test_haltspp_counts(counts: list[int], negative: int, many: int) -> None:
+    """One or two counts >= 0 (LuxCore's eye-path and light-path limits, src/slg/film/filmparse.cpp): the eye-path
+    one is the samples per pixel, a light-path limit is reported; a negative count or more than two raise."""
+    r = run("luxcore.haltspp_to_count", counts if len(counts) == 2 else counts[0])
+    eye, light = (counts + [0])[:2]
+    assert r.value == (light if eye == 0 and light > 0 else eye)
+    assert r.approx == (len(counts) == 2 and light > 0)
+    assert run("luxcore.count_to_haltspp", r.value).value == r.value
+    with pytest.raises(ValueError):
+        run("luxcore.haltspp_to_count", [negative, 0])
+    with pytest.raises(ValueError):
+        run("luxcore.haltspp_to_count", list(range(many)))
+    with pytest.raises(ValueError):
+        run("luxcore.haltspp_to_count", [1.5])

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 
 from .. import meshes, transforms
-from . import Approx, converter, unwrap
-from ._common import MAX_CONDITION, as_array, as_float, as_matrix4, as_vec3, condition_clamped, wrap
+from . import Approx, Note, converter, unwrap
+from ._common import MAX_CONDITION, as_array, as_float, as_int, as_matrix4, as_vec3, condition_clamped, wrap
 from .spectrum import clamp_finite, clamp_temperature
 
 _FLIP_X = np.diag([-1.0, 1.0, 1.0, 1.0])
@@ -244,6 +244,41 @@ def bounces_to_lobe_depth(bounces: Any, *_: Any) -> int:
     the path (exact in effect, not reported)."""
     b = int(bounces)
     return 64 if b < 0 else max(b, 1)
+
+
+@converter("luxcore.haltspp_to_count", inverse="luxcore.count_to_haltspp")
+def haltspp_to_count(haltspp: Any) -> Any:
+    """`batch.haltspp` -> samples per pixel. LuxCore takes one count, or two: the limits of the eye-path and
+    of the light-path samples per pixel (src/slg/film/filmparse.cpp, Film::RunTests in src/slg/film/film.cpp);
+    the eye-path limit is the camera's samples per pixel.
+
+    Domain: one or two integers >= 0 (0 = no limit); a second count > 0 (a light-tracing limit) is not kept
+    (approximated), and a light-tracing limit alone becomes the samples per pixel (approximated). Negative,
+    non-integral or more than two counts raise ValueError, as LuxCore refuses them ("Wrong number of arguments in
+    batch.haltspp property")."""
+    values = list(np.asarray(haltspp, dtype=object).reshape(-1))
+    if len(values) not in (1, 2):
+        raise ValueError(f"batch.haltspp takes one or two counts, found {len(values)}")
+    counts = [as_int(v, "batch.haltspp") for v in values]
+    if any(c < 0 for c in counts):
+        raise ValueError(f"batch.haltspp counts must be >= 0, got {' '.join(map(str, counts))}")
+    if len(counts) == 1:
+        return counts[0]
+    eye, light = counts
+    if eye > 0 and light > 0:
+        return Approx(eye, f"the eye-path limit {eye} is the samples per pixel; the light-path limit {light} "
+                           "has no canonical counterpart")
+    if light > 0:
+        return Approx(light, f"only a light-path limit ({light} samples per pixel): taken as the samples per pixel")
+    return Note(eye, f"'{eye} {light}': the eye-path limit is the samples per pixel (0 = no limit)")
+
+
+@converter("luxcore.count_to_haltspp", inverse="luxcore.haltspp_to_count")
+def count_to_haltspp(count: Any) -> Any:
+    """Samples per pixel -> `batch.haltspp`, the one-count form (src/slg/film/filmparse.cpp).
+
+    Domain: any value, written as it is (the canonical count was checked on import)."""
+    return count
 
 
 @converter("luxcore.fallback_sampler")

@@ -176,6 +176,8 @@ class Importer:
             return  # consumed as an argument of another parameter's converter
         status, conv_name, reason = "exact", None, None
         if explicit:
+            if "converter" not in prule:  # a converter takes the value as written and checks it itself
+                _check_count(p, prule.get("type"), f"{what} parameter {pname!r}", node)
             value, vconv, vreason = self.value(p, prule.get("type"), node)
             if value is None:  # it referenced an element this table dropped (reported there)
                 self.report.add("import", what, "dropped", param=pname,
@@ -401,6 +403,23 @@ class Importer:
             # A texture reference is {"texture": name} (so `is_texture(x)` holds in `when`), not its bare name.
             names[k] = {"texture": v} if p.type == "texture" else (v if isinstance(v, (int, float, str, bool)) else True)
         return names
+
+
+# Rule slots that hold exactly one value: pbrt-v4 (src/pbrt/paramdict.cpp lookupSingle, "Expected %d values")
+# and LuxCore (src/luxrays/utils/properties.cpp Property::Get, "Wrong number of values") refuse any other count.
+_ONE_VALUE_SLOTS = ("integer", "float", "bool")
+
+
+def _check_count(p: Param, slot: str | None, what: str, node: Node) -> None:
+    """Refuse, with the parameter's location, several numbers where the rule's slot takes one, so that
+    no writer receives a list for a scalar (every target benefits)."""
+    if slot not in _ONE_VALUE_SLOTS or p.type in ("node", "ref", "texture"):
+        return
+    v = p.value
+    n = np.size(v) if isinstance(v, (np.ndarray, list, tuple)) else 1
+    if n != 1:
+        found = "no value" if n == 0 else f"{n} values"
+        raise ConversionError(f"{what}: expects one {slot}, found {found}", p.loc or node.loc)
 
 
 def _value_kind(p: Param) -> str:

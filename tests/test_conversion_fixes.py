@@ -1,0 +1,114 @@
+"""Conversions that failed or came out wrong, each fixed at its root: the input is written inline (or is a
+corpus file, skipped when ../shared is absent) and the test states the exact values and report entries."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import transpiler
+from transpiler.errors import ConversionError
+from transpiler.report import Entry
+
+from conftest import CORPUS, need_corpus
+
+
+def entries(report, param: str | None = None, element: str | None = None, stage: str | None = None) -> list[Entry]:
+    """The report entries for one parameter (and element, stage) of a conversion."""
+    return [e for e in report.entries if (param is None or e.param == param)
+            and (element is None or e.element == element) and (stage is None or e.stage == stage)]
+
+
+# -- 1. a value with the wrong count ---------------------------------------------------------------
+LUXCORE_SCN = """scene.camera.lookat.orig = 0 -5 1
+scene.camera.lookat.target = 0 0 0
+scene.materials.white.type = matte
+scene.materials.white.kd = 0.5 0.5 0.5
+scene.objects.box.ply = box.ply
+scene.objects.box.material = white
+"""
+
+
+def _luxcore_cfg(tmp_path: Path, haltspp: str) -> Path:
+    (tmp_path / "scene.scn").write_text(LUXCORE_SCN)
+    cfg = tmp_path / "render.cfg"
+    cfg.write_text(f'scene.file = "scene.scn"\nsampler.type = "SOBOL"\nbatch.haltspp = {haltspp}\n')
+    return cfg
+
+
+def test_luxcore_haltspp_two_counts_is_the_eye_path_limit(tmp_path):
+    """LuxCore's two-count batch.haltspp (eye-path, light-path limits: src/slg/film/filmparse.cpp) was passed
+    on as a list and ended in a TypeError in the Mitsuba writer."""
+    cfg = _luxcore_cfg(tmp_path, "32 0")
+    scene = transpiler.load(cfg)
+    assert scene.tree["sampler"]["params"]["sample_count"] == 32
+    [e] = entries(scene.report, "batch.haltspp")
+    assert (e.status, e.converter, e.source) == ("converted", "luxcore.haltspp_to_count", f"{cfg}:3:17")
+    assert e.reason == "'32 0': the eye-path limit is the samples per pixel (0 = no limit)"
+
+    cfg = _luxcore_cfg(tmp_path, "32 8")
+    scene = transpiler.load(cfg)
+    assert scene.tree["sampler"]["params"]["sample_count"] == 32
+    [e] = entries(scene.report, "batch.haltspp")
+    assert e.status == "approximated"
+    assert e.reason == ("the eye-path limit 32 is the samples per pixel; the light-path limit 8 has no canonical "
+                        "counterpart")
+
+    cfg = _luxcore_cfg(tmp_path, "0 0")  # the corpus scenes' "no limit": at least one sample per pixel
+    scene = transpiler.load(cfg)
+    assert scene.tree["sampler"]["params"]["sample_count"] == 1
+    [e] = entries(scene.report, "batch.haltspp")
+    assert e.status == "approximated" and e.source == f"{cfg}:3:17"
+    assert e.reason.startswith("'0 0': the eye-path limit is the samples per pixel (0 = no limit); 0 outside the "
+                               "domain of sample_count ([1, inf]), clamped")
+
+
+def test_luxcore_haltspp_written_as_one_count(tmp_path):
+    """The whole conversion to Mitsuba 0.6 writes one integer sampleCount."""
+    (tmp_path / "box.ply").write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                      "property float y\nproperty float z\nelement face 1\n"
+                                      "property list uchar int vertex_indices\nend_header\n"
+                                      "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    cfg = _luxcore_cfg(tmp_path, "0 0")
+    path, _ = transpiler.convert(cfg, tmp_path / "out", "mitsuba-0.6")
+    assert '<integer name="sampleCount" value="1"/>' in path.read_text()
+
+
+def test_luxcore_haltspp_three_counts_is_a_located_error(tmp_path):
+    cfg = _luxcore_cfg(tmp_path, "1 2 3")
+    with pytest.raises(ConversionError) as ei:
+        transpiler.load(cfg)
+    assert str(ei.value) == (f"{cfg}:3:17: sampler (sobol) parameter 'batch.haltspp': "
+                             "batch.haltspp takes one or two counts, found 3")
+
+
+def test_scalar_slot_with_several_values_is_a_located_error(tmp_path):
+    """The importer's count check: a rule slot that takes one value (integer, float, bool) refuses several,
+    as pbrt-v4 does ("Expected 1 values", src/pbrt/paramdict.cpp lookupSingle), so no writer gets a list."""
+    f = tmp_path / "scene.pbrt"
+    f.write_text('Sampler "zsobol" "integer pixelsamples" [16 16]\nWorldBegin\n')
+    with pytest.raises(ConversionError) as ei:
+        transpiler.load(f, "pbrt-v4")
+    assert str(ei.value) == f"{f}:1:18: sampler (sobol) parameter 'pixelsamples': expects one integer, found 2 values"
+    (tmp_path / "scene.scn").write_text(LUXCORE_SCN)
+    cfg = tmp_path / "render.cfg"
+    cfg.write_text('scene.file = "scene.scn"\nfilm.width = 64 64\n')
+    with pytest.raises(ConversionError) as ei:
+        transpiler.load(cfg)
+    assert "parameter 'film.width': expects one integer, found 2 values" in str(ei.value)
+    assert str(ei.value).startswith(f"{cfg}:2:")
+
+
+def test_corpus_luxcore_bokeh_and_haltspp(tmp_path):
+    """randomizedmapping/cube.cfg: `batch.haltspp = 0 0` and bokeh.scale.x/y, to Mitsuba 0.6."""
+    need_corpus()
+    cfg = CORPUS / "LuxCoreRender__LuxCore/scenes/randomizedmapping/cube.cfg"
+    if not cfg.exists():
+        pytest.skip("corpus scene absent")
+    path, report = transpiler.convert(cfg, tmp_path / "out", "mitsuba-0.6", allow_outside_assets=True)
+    assert '<integer name="sampleCount" value="1"/>' in path.read_text()
+    scn = CORPUS / "LuxCoreRender__LuxCore/scenes/randomizedmapping/cube.scn"
+    for param, line in (("bokeh.scale.x", 19), ("bokeh.scale.y", 20), ("bokeh.distribution.type", 18)):
+        [e] = entries(report, param)
+        assert (e.status, e.reason) == ("dropped", "bokeh shapes are not converted")
+        assert e.source.startswith(f"{scn}:{line}:")
