@@ -409,17 +409,18 @@ def test_dollar_escape_in_v3_only(tmp_path):
     assert s.nodes[0].params["s"].value == "\\1"
 
 
-def test_include_relative_to_including_file(tmp_path):
+def test_include_relative_to_including_file_in_mitsuba3(tmp_path):
+    """Mitsuba 3.7+ (src/core/parser.cpp TagType::Include) looks in the including file's folder first."""
     (tmp_path / "parts" / "deep").mkdir(parents=True)
     (tmp_path / "parts" / "mats.xml").write_text(
-        '<scene version="0.6.0">\n'
+        '<scene version="3.0.0">\n'
         '  <bsdf type="diffuse" id="white"/>\n'
         '  <include filename="deep/more.xml"/>\n'
         "</scene>\n")
     (tmp_path / "parts" / "deep" / "more.xml").write_text(
-        '<scene version="0.6.0">\n<bsdf type="conductor" id="metal"/>\n</scene>\n')
+        '<scene version="3.0.0">\n<bsdf type="conductor" id="metal"/>\n</scene>\n')
     main = write(tmp_path, '<integrator type="path"/>\n<include filename="parts/mats.xml"/>\n'
-                           '<shape type="sphere"><ref id="metal"/></shape>')
+                           '<shape type="sphere"><ref id="metal"/></shape>', version="3.0.0")
     s = read_mitsuba(main)
     assert [(n.kind, n.id) for n in s.nodes] == [
         ("integrator", None), ("material", "white"), ("material", "metal"), ("shape", None)]
@@ -427,6 +428,59 @@ def test_include_relative_to_including_file(tmp_path):
     assert s.nodes[1].loc == Loc(str(tmp_path / "parts" / "mats.xml"), 2, 0)
     assert s.nodes[2].loc == Loc(str(tmp_path / "parts" / "deep" / "more.xml"), 2, 0)
     assert s.nodes[3].children == {"bsdf": "metal"}
+    assert s.extra["includes"] == [(tmp_path / "parts" / "mats.xml", Loc(str(main), 4, 0)),
+                                   (tmp_path / "parts" / "deep" / "more.xml",
+                                    Loc(str(tmp_path / "parts" / "mats.xml"), 3, 0))]
+
+
+def test_nested_include_resolved_from_the_main_scene_folder(tmp_path):
+    """Both renderers resolve a nested include with their global file resolver, which holds the main scene's
+    folder (Mitsuba 0.6 src/librender/scenehandler.cpp EInclude; Mitsuba 3 src/core/xml.cpp TagType::Include,
+    and parser.cpp after the including file's folder): mitsuba-data's participating_media tests include
+    "include/preamble.xml" from include/test-scene-base.xml."""
+    (tmp_path / "include").mkdir()
+    for version in ("0.6.0", "3.0.0"):
+        (tmp_path / "include" / "base.xml").write_text(
+            f'<scene version="{version}">\n  <include filename="include/preamble.xml"/>\n'
+            '  <integrator type="$integrator"/>\n</scene>\n')
+        (tmp_path / "include" / "preamble.xml").write_text(
+            f'<scene version="{version}">\n  <default name="integrator" value="volpath"/>\n</scene>\n')
+        main = write(tmp_path, '<include filename="include/base.xml"/>', version=version)
+        s = read_mitsuba(main)
+        assert [(n.kind, n.type) for n in s.nodes] == [("integrator", "volpath")]
+        assert s.files == [main, tmp_path / "include" / "base.xml", tmp_path / "include" / "preamble.xml"]
+    # Mitsuba 0.6 never looks in the including file's folder
+    (tmp_path / "include" / "base.xml").write_text(
+        '<scene version="0.6.0">\n  <include filename="preamble.xml"/>\n</scene>\n')
+    e = error(tmp_path, '<include filename="include/base.xml"/>')
+    assert str(e) == (f"{tmp_path / 'include' / 'base.xml'}:2:1: included file not found: "
+                      f"{tmp_path / 'preamble.xml'}")
+    # <path> folders come first, the latest first
+    (tmp_path / "lib").mkdir()
+    (tmp_path / "lib" / "preamble.xml").write_text(
+        '<scene version="0.6.0">\n  <default name="integrator" value="bdpt"/>\n</scene>\n')
+    s = read(tmp_path, '<path value="lib"/>\n<include filename="include/base.xml"/>\n'
+                       '<integrator type="$integrator"/>')
+    assert [(n.kind, n.type) for n in s.nodes] == [("integrator", "bdpt")]
+
+
+def test_include_outside_the_scene_folder_needs_allow_outside_assets(tmp_path):
+    """An include, like an asset, must lie inside the scene's folder unless outside assets are allowed."""
+    import transpiler
+    from transpiler.errors import ConversionError
+
+    (tmp_path / "common").mkdir()
+    (tmp_path / "common" / "lights.xml").write_text(
+        '<scene version="3.0.0">\n  <emitter type="constant"/>\n</scene>\n')
+    main = write(tmp_path / "scene", '<path value="../common"/>\n<include filename="lights.xml"/>',
+                 version="3.0.0")
+    with pytest.raises(ConversionError) as ei:
+        transpiler.load(main)
+    assert str(ei.value) == (f"{main}:4:1: included file '{tmp_path / 'scene' / '../common/lights.xml'}' lies "
+                             f"outside the scene's folder {tmp_path / 'scene'} (use --allow-outside-assets to "
+                             "accept it)")
+    scene = transpiler.load(main, allow_outside_assets=True)
+    assert [light["type"] for light in scene.tree["lights"]] == ["constant"]
 
 
 def test_include_errors(tmp_path):

@@ -46,6 +46,7 @@ class Importer:
 
     # -- entry point -------------------------------------------------------
     def run(self) -> dict:
+        self._check_includes()
         seen_single: set[str] = set()
         for node in self.native.nodes:
             kind = node.kind
@@ -72,6 +73,19 @@ class Importer:
         objects = sorted({s["object"] for s in self.scene["shapes"] if "object" in s})
         self.scene["objects"] = objects
         return self.scene
+
+    def _check_includes(self) -> None:
+        """Included scene files, like assets, must lie inside the scene's folder unless outside assets are
+        allowed (a reader lists them in `extra["includes"]` as (path, location of the include))."""
+        if self.options.get("allow_outside_assets"):
+            return
+        from pathlib import Path
+
+        top = Path(self.native.source).resolve().parent
+        for path, loc in self.native.extra.get("includes") or ():
+            if not Path(path).resolve().is_relative_to(top):
+                raise ConversionError(f"included file {str(path)!r} lies outside the scene's folder {top} "
+                                      "(use --allow-outside-assets to accept it)", loc)
 
     def _reader_warnings(self) -> None:
         """What a reader skipped or simplified (a misplaced directive, a motion key) goes into the report."""

@@ -136,6 +136,10 @@ class _Reader:
         self.objects: list[str] = []
         self.scene_params: dict[str, Param] = {}
         self.paths: list[str] = []
+        self._path_dirs: list[Path] = []  # the folders <path> added, latest first (a file resolver's order)
+        self._chain: list[Path] = []  # the files being read, the main scene first, the innermost include last
+        self._main_v3 = False  # the main file's version decides how includes are resolved
+        self.includes: list[tuple[Path, Loc]] = []
         self._anon_groups = 0
         self._ancestors: list[str] = []
 
@@ -146,6 +150,8 @@ class _Reader:
         root, ctx = self._load(path, None)
         scene = NativeScene(format="mitsuba-3" if ctx.v3 else "mitsuba-0.6", source=path)
         scene.extra["version"] = ctx.version
+        self._main_v3 = ctx.v3
+        self._chain = [path]
         entries = self._collect(root, ctx, (path.resolve(),), "scene")
         nodes = scene.nodes
         for e in entries:
@@ -167,6 +173,8 @@ class _Reader:
             scene.extra["params"] = self.scene_params
         if self.paths:
             scene.extra["paths"] = self.paths
+        if self.includes:
+            scene.extra["includes"] = self.includes
         return scene
 
     def _load(self, path: Path, at: Loc | None) -> tuple[Any, _File]:
@@ -201,18 +209,44 @@ class _Reader:
         """<include filename>: the included <scene>'s children, merged at this point."""
         loc = self._loc(el, ctx)
         fn = self._req(el, "filename", ctx, loc)
-        p = Path(fn)
-        if not p.is_absolute():
-            p = ctx.path.parent / p
         if len(stack) > MAX_INCLUDE_DEPTH:
             raise ParseError(f"include depth exceeds {MAX_INCLUDE_DEPTH} (including {fn})", loc)
+        p = self._find_include(fn, loc)
         rp = p.resolve()
         if rp in stack:
             raise ParseError(f"include cycle: {fn} is already being read", loc)
-        if not p.is_file():
-            raise ParseError(f"included file not found: {p}", loc)
         root, sub = self._load(p, loc)
-        return self._collect(root, sub, stack + (rp,), parent)
+        self.includes.append((p, loc))
+        self._chain.append(p)
+        try:
+            return self._collect(root, sub, stack + (rp,), parent)
+        finally:
+            self._chain.pop()
+
+    def _include_dirs(self) -> list[Path]:
+        """The folders an include's relative filename is looked up in, in order. Both renderers resolve it
+        with their global file resolver: the folders of <path> tags (latest first), then the main scene's folder
+        (Mitsuba 0.6 src/librender/scenehandler.cpp EInclude with the resolver of src/mitsuba/mitsuba.cpp;
+        Mitsuba 3 up to 3.6 src/core/xml.cpp TagType::Include; the resolver gets the scene's folder in
+        load_file). Mitsuba 3.7 and later (src/core/parser.cpp TagType::Include) first prepend the folder of
+        the including file, and of each file that included it, innermost first."""
+        dirs = [f.parent for f in reversed(self._chain)] if self._main_v3 else []
+        dirs += self._path_dirs + [self._chain[0].parent]
+        return list(dict.fromkeys(dirs))
+
+    def _find_include(self, fn: str, loc: Loc) -> Path:
+        """The file an <include filename> names, looked up as the renderer does (`_include_dirs`)."""
+        p = Path(fn)
+        if p.is_absolute():
+            if not p.is_file():
+                raise ParseError(f"included file not found: {p}", loc)
+            return p
+        dirs = self._include_dirs()
+        for d in dirs:
+            if (d / p).is_file():
+                return d / p
+        others = f" (nor in {', '.join(map(str, dirs[1:]))})" if len(dirs) > 1 else ""
+        raise ParseError(f"included file not found: {dirs[0] / p}{others}", loc)
 
     # ------------------------------------------------------------ attributes
     @staticmethod
@@ -292,7 +326,14 @@ class _Reader:
                 if nid is not None:
                     self._register(nid, _Target("null", "null", None, self._loc(child, ctx)))
             elif tag == "path" and parent == "scene":
-                self.paths.append(self._req(child, "value", ctx, self._loc(child, ctx)))
+                value = self._req(child, "value", ctx, self._loc(child, ctx))
+                self.paths.append(value)
+                # Relative to the file that names it, else to the main scene's folder (Mitsuba 3
+                # src/core/parser.cpp TagType::Resource); prepended, so the latest is searched first.
+                d = Path(value) if Path(value).is_absolute() else ctx.path.parent / value
+                if not d.is_dir() and not Path(value).is_absolute():
+                    d = self._chain[0].parent / value
+                self._path_dirs.insert(0, d)
             else:
                 raise ParseError(f"unknown element <{tag}>", self._loc(child, ctx))
         return out
