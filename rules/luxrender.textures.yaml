@@ -8,7 +8,8 @@ classes:
         params:
           "@datatype": {canonical: ~}
           filename: {canonical: filename, type: image}
-          gamma: {canonical: gamma, type: float, default: 1, note: "value = (gain * texel)^gamma; default 1 = linear (core/mipmap.h)"}
+          gamma: {canonical: gamma, type: float, default: 1, converter: lux.gamma,
+                  note: "value = (gain * texel)^gamma; default 1 = linear (core/mipmap.h)"}
           gain: {canonical: scale, type: float, default: 1, converter: lux.gain_to_scale, args: [gamma],
                  note: "(gain t)^gamma = gain^gamma t^gamma"}
           wrap: {canonical: wrap, type: string, default: repeat, converter: lux.wrap}

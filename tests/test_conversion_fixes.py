@@ -112,3 +112,68 @@ def test_corpus_luxcore_bokeh_and_haltspp(tmp_path):
         [e] = entries(report, param)
         assert (e.status, e.reason) == ("dropped", "bokeh shapes are not converted")
         assert e.source.startswith(f"{scn}:{line}:")
+
+
+# -- 3. a Mitsuba bitmap to LuxRender ----------------------------------------------------------------
+def _png(path: Path) -> None:
+    """A 2x2 8-bit RGB PNG."""
+    import numpy as np
+    from PIL import Image
+
+    Image.fromarray(np.array([[[200, 100, 50]] * 2] * 2, dtype=np.uint8)).save(path)
+
+
+@pytest.mark.parametrize("version", ["3.0.0", "0.6.0"])
+def test_mitsuba_bitmap_to_luxrender_writes_gamma_2_2(tmp_path, version):
+    """The canonical gamma "srgb" (Mitsuba's 8-bit decoding) reached Lux's `gamma` and its gain converter
+    ("could not convert string to float: 'srgb'"); Lux 1.x decodes by a power law, so it is gamma 2.2, reported."""
+    _png(tmp_path / "tex.png")
+    f = tmp_path / "scene.xml"
+    f.write_text(f'<scene version="{version}">\n'
+                 '  <shape type="rectangle">\n'
+                 '    <bsdf type="diffuse">\n'
+                 '      <texture type="bitmap" name="reflectance">\n'
+                 '        <string name="filename" value="tex.png"/>\n'
+                 '      </texture>\n'
+                 '    </bsdf>\n'
+                 '  </shape>\n'
+                 '</scene>\n')
+    path, report = transpiler.convert(f, tmp_path / "out", "luxrender")
+    lxm = (path.parent / "scene-Materials.lxm").read_text()
+    assert ('Texture "_texture2" "color" "imagemap"\n    "string filename" ["tex.png"]\n'
+            '    "float gamma" [2.2]\n    "float gain" [1]\n') in lxm
+    [e] = entries(report, "gamma", stage="export")
+    assert (e.element, e.status, e.converter, e.source) == ("texture (bitmap)", "approximated", "lux.gamma_out",
+                                                            f"{f}:4:1")
+    assert e.reason == "Lux 1.x decodes image maps by a pure power law; the srgb curve is written as gamma 2.2"
+    assert (tmp_path / "out" / "tex.png").is_file()
+
+
+def test_srgb_bitmap_with_a_scale_to_luxrender(tmp_path):
+    """A scaled sRGB image (pbrt-v3 imagemap "scale" 2) gets Lux's gain 2^(1/2.2): Lux computes (gain t)^gamma."""
+    _png(tmp_path / "tex.png")
+    f = tmp_path / "scene.pbrt"
+    f.write_text('WorldBegin\nTexture "t" "spectrum" "imagemap" "string filename" "tex.png" "float scale" 2\n'
+                 'Material "matte" "texture Kd" "t"\nShape "sphere"\nWorldEnd\n')
+    assert transpiler.load(f).tree["textures"]["t"]["params"]["gamma"] == "srgb"
+    path, report = transpiler.convert(f, tmp_path / "out", "luxrender")
+    assert '"float gamma" [2.2]\n    "float gain" [1.3703509847201236]\n' in (
+        path.parent / "scene-Materials.lxm").read_text()
+    [e] = entries(report, "gamma", stage="export")
+    assert (e.status, e.converter, e.source) == ("approximated", "lux.gamma_out", f"{f}:2:1")
+
+
+def test_lux_imagemap_gamma_round_trip(tmp_path):
+    """A Lux imagemap's gamma is a number both ways (lux.gamma / lux.gamma_out, exact)."""
+    _png(tmp_path / "tex.png")
+    f = tmp_path / "scene.lxs"
+    f.write_text('WorldBegin\nTexture "t" "color" "imagemap" "string filename" ["tex.png"] "float gamma" [1.8]'
+                 ' "float gain" [2]\nMakeNamedMaterial "m" "string type" ["matte"] "texture Kd" ["t"]\n'
+                 'NamedMaterial "m"\nShape "sphere"\nWorldEnd\n')
+    scene = transpiler.load(f)
+    params = scene.tree["textures"]["t"]["params"]
+    assert params["gamma"] == 1.8 and params["scale"] == pytest.approx(2 ** 1.8, rel=1e-15)
+    [e] = entries(scene.report, "gamma")
+    assert (e.status, e.converter, e.source) == ("converted", "lux.gamma", f"{f}:2:62")
+    path, report = transpiler.convert(f, tmp_path / "out", "luxrender")
+    assert '"float gamma" [1.8]\n    "float gain" [2' in (path.parent / "scene-Materials.lxm").read_text()

@@ -179,7 +179,7 @@ def test_shinymetal_nk(r: float) -> None:
     assert rgb_of(run("lux.approx_eta", L).value) == n and rgb_of(run("lux.approx_k", L).value) == k
 
 
-@covers("luxcore.gamma", "luxcore.gamma_out", "luxcore.checker_scale", "luxcore.checker_scale_out",
+@covers("luxcore.gamma", "luxcore.gamma_out", "lux.gamma", "lux.gamma_out", "luxcore.checker_scale", "luxcore.checker_scale_out",
         "luxcore.pair", "luxcore.pair_scale", "luxcore.pair_delta", "luxcore.pair_delta_in", "lux.uv_flip",
         "lux.uv_unflip", "luxcore.uvs_top", "luxcore.uvs_bottom", "value.eta_to_pbrt4", "value.pbrt4_eta")
 @given(*[edges(-1e6, 1e6, 0.0, 1.0, 1e-8)] * 2, edges(1e-3, 1e3, 1.0, 1.0 + 1e-9))
@@ -187,6 +187,9 @@ def test_linear_maps(u: float, v: float, eta: float) -> None:
     """Scales, offsets, uv flips (v -> 1 - v: 1e-9 absolute at |v| <= 1e6), gammas and relative IORs:
     exact or within round-off both ways."""
     assert run("luxcore.gamma_out", run("luxcore.gamma", u).value).value == u
+    assert run("lux.gamma_out", run("lux.gamma", u).value).value == u
+    srgb = run("lux.gamma_out", "srgb")
+    assert srgb.approx and srgb.value == 2.2
     assert run("luxcore.checker_scale", run("luxcore.checker_scale_out", u, v).value).value == (u, v)
     assert run("luxcore.pair", run("luxcore.pair_scale", u, v).value).value == (u, v)
     assert run("luxcore.pair_delta_in", run("luxcore.pair_delta", u, v).value).value == (u, v)

@@ -19,7 +19,7 @@ from .. import meshes, transforms
 from . import Approx, converter
 from .camera import FOV_MAX_DEG, FOV_MIN_DEG, _size as _cam_size
 from .camera import fov_from_x as _cam_fov_from_x, fov_to_x as _cam_fov_to_x
-from ._common import as_array as _as_array, as_matrix4, as_vec3, condition_clamped, invert4_clamped
+from ._common import as_array as _as_array, as_float as _as_float, as_matrix4, as_vec3, condition_clamped, invert4_clamped
 from .color import rgb_luminance
 
 # Lux 1.x area light defaults (lux.md 3; lights/area.cpp): 100 W at 17 lm/W.
@@ -574,6 +574,26 @@ def unsupported(*_: Any) -> Any:
 
 
 # -- textures and media ---------------------------------------------------------------------
+
+@converter("lux.gamma", inverse="lux.gamma_out")
+def gamma(g: Any) -> float:
+    """imagemap gamma -> canonical gamma: Lux 1.x decodes every texel by the pure power law (gain * texel)^gamma
+    (lux.md 5; core/mipmap.h), default 1.
+
+    Domain: any number (exact, a float); a non-number raises ValueError. Round trip with gamma_out exact."""
+    return _as_float(g, "imagemap gamma")
+
+
+@converter("lux.gamma_out", inverse="lux.gamma")
+def gamma_out(g: Any, *_: Any) -> Any:
+    """Canonical gamma -> Lux 1.x's power law: a named curve ("srgb", Mitsuba's and pbrt's 8-bit decoding) is
+    written as gamma 2.2, which the sRGB curve approximates (Lux has no sRGB curve: core/mipmap.h).
+
+    Domain: a number (exact) or a named curve (gamma 2.2, reported); round trip with gamma exact for numbers."""
+    if isinstance(g, str):
+        return Approx(2.2, f"Lux 1.x decodes image maps by a pure power law; the {g} curve is written as gamma 2.2")
+    return _as_float(g, "image gamma")
+
 
 @converter("lux.gain_to_scale", inverse="lux.scale_to_gain")
 def gain_to_scale(g: Any, gamma: Any = 1.0) -> Any:
