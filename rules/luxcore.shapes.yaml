@@ -224,7 +224,7 @@ classes:
       - {native: fresnelcauchy, drop: *unused_fresnel}
       - {native: fresnelabbe, drop: *unused_fresnel}
     unknown:
-      reason: "this LuxCore texture (a Blender procedural or a node texture) has no canonical counterpart; parameters using it are dropped"
+      reason: "this LuxCore texture (a Blender procedural or a node texture) has no canonical counterpart; parameters using it take their default (reported)"
   medium:
     rules:
       - native: clear

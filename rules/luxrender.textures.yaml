@@ -149,8 +149,20 @@ classes:
           rotate: *lux_place
           translate: *lux_place
         ignore: {modulation_bias: "LuxCore only"}
+      # Lux's harlequin colours each primitive from a palette of 31 colours, (RadicalInverse(3i + 1, 2),
+      # RadicalInverse(3i + 1, 3), RadicalInverse(3i + 1, 5)) for i < 31, picked by the primitive's address
+      # (LuxRender/Lux textures/harlequin.h, HarlequinTexture). No other format has it: the palette's mean, the
+      # value Lux's own Y() and Filter() average over, is the constant it becomes.
+      - native: harlequin
+        canonical: constant
+        export: false
+        approximate: "Lux's harlequin gives each primitive a colour of a 31-colour palette (textures/harlequin.h); the palette's mean colour instead"
+        params:
+          "@datatype": {canonical: ~}
+        fixed:
+          value: {value: {rgb: [0.49243951612903225, 0.48559670781893, 0.479483870967742]}}
     unknown:
-      reason: "this Lux texture type (a Blender procedural or spectral data) is not converted yet; parameters using it are dropped"
+      reason: "this Lux texture type (a Blender procedural or spectral data) is not converted yet; parameters using it take their default (reported)"
   medium:
     rules:
       - native: homogeneous

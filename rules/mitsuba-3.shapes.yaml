@@ -135,7 +135,7 @@ classes:
       dots: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no dots texture; a constant of its representative value (fallback.texture_to_constant states it)"}
       brick: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
     unknown:
-      reason: "this Mitsuba 3 texture has no counterpart; parameters using it are dropped"
+      reason: "this Mitsuba 3 texture has no counterpart; parameters using it take their default (reported)"
   medium:
     rules:
       - native: homogeneous

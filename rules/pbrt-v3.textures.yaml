@@ -60,7 +60,7 @@ classes:
       dots: {converter: fallback.texture_to_constant, reason: "pbrt-v3's dots texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
       brick: {converter: fallback.texture_to_constant, reason: "pbrt-v3 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
     unknown:
-      reason: "this pbrt-v3 texture type is not converted yet; parameters using it are dropped"
+      reason: "this pbrt-v3 texture type is not converted yet; parameters using it take their default (reported)"
   medium:
     rules:
       - native: homogeneous

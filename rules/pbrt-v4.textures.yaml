@@ -166,4 +166,4 @@ classes:
       band: {converter: fallback.texture_to_constant, reason: "pbrt-v4 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
       brick: {converter: fallback.texture_to_constant, reason: "pbrt-v4 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
     unknown:
-      reason: "pbrt-v4 refuses an unknown texture type (textures.cpp: fatal); parameters using it are dropped"
+      reason: "pbrt-v4 refuses an unknown texture type (textures.cpp: fatal); parameters using it take their default (reported)"

@@ -177,3 +177,75 @@ def test_lux_imagemap_gamma_round_trip(tmp_path):
     assert (e.status, e.converter, e.source) == ("converted", "lux.gamma", f"{f}:2:62")
     path, report = transpiler.convert(f, tmp_path / "out", "luxrender")
     assert '"float gamma" [1.8]\n    "float gain" [2' in (path.parent / "scene-Materials.lxm").read_text()
+
+
+# -- 4. LuxRender harlequin, and references to textures that could not be imported ---------------
+HARLEQUIN_LXS = """LookAt 0 -5 1 0 0 0 0 0 1
+Camera "perspective" "float fov" [40]
+Film "fleximage" "integer xresolution" [32] "integer yresolution" [32]
+WorldBegin
+Texture "harlequintexture" "color" "harlequin"
+Texture "clouds" "color" "blender_clouds"
+MakeNamedMaterial "m" "string type" ["matte"] "texture Kd" ["harlequintexture"]
+MakeNamedMaterial "n" "string type" ["matte"] "texture Kd" ["clouds"]
+MakeNamedMaterial "o" "string type" ["matte"] "texture Kd" ["nowhere"]
+AttributeBegin
+NamedMaterial "m"
+Shape "sphere"
+AttributeEnd
+AttributeBegin
+NamedMaterial "n"
+Shape "sphere" "float radius" [0.5]
+AttributeEnd
+NamedMaterial "o"
+Shape "sphere" "float radius" [0.25]
+WorldEnd
+"""
+PALETTE_MEAN = [0.49243951612903225, 0.48559670781893, 0.479483870967742]
+
+
+def test_lux_harlequin_is_its_palette_mean(tmp_path):
+    """Lux's harlequin (a colour per primitive from a 31-colour palette, textures/harlequin.h) imports as the
+    constant of the palette's mean, approximated at its line; to Mitsuba 3 that value is written in place."""
+    f = tmp_path / "scene.lxs"
+    f.write_text(HARLEQUIN_LXS)
+    scene = transpiler.load(f)
+    tex = scene.tree["textures"]["harlequintexture"]
+    assert (tex["type"], tex["params"]) == ("constant", {"value": {"rgb": PALETTE_MEAN}})
+    [e] = entries(scene.report, element="texture 'harlequintexture' (harlequin)")
+    assert (e.status, e.source) == ("approximated", f"{f}:5:1")
+    assert e.reason == ("Lux's harlequin gives each primitive a colour of a 31-colour palette (textures/harlequin.h); "
+                        "the palette's mean colour instead")
+    path, report = transpiler.convert(f, tmp_path / "out", "mitsuba-3")
+    assert '<rgb name="reflectance" value="0.49243951612903225, 0.48559670781893, 0.479483870967742"/>' in \
+        path.read_text()
+
+
+def test_reference_to_an_unimportable_texture_takes_the_default(tmp_path):
+    """A texture dropped on import (an unknown Lux type) or never defined was a fatal 'reference to unknown
+    texture' on export; the parameter now takes the rule's default, approximated at the parameter's line."""
+    f = tmp_path / "scene.lxs"
+    f.write_text(HARLEQUIN_LXS)
+    scene = transpiler.load(f)
+    mats = scene.tree["materials"]
+    assert mats["_n.1"]["params"]["reflectance"] == 0.9 and mats["_o.1"]["params"]["reflectance"] == 0.9
+    [n] = entries(scene.report, "Kd", element="material 'n' (diffuse)")
+    assert (n.status, n.source) == ("approximated", f"{f}:8:47")
+    assert n.reason == "texture 'clouds' (blender_clouds) could not be imported; the default 0.9 instead"
+    [o] = entries(scene.report, "Kd", element="material 'o' (diffuse)")
+    assert (o.status, o.source) == ("approximated", f"{f}:9:47")
+    assert o.reason == "texture 'nowhere' is not defined; the default 0.9 instead"
+    for target in ("mitsuba-3", "pbrt-v4", "luxcore"):
+        transpiler.convert(f, tmp_path / target, target)
+
+
+def test_pbrt_reference_to_an_undefined_texture_takes_the_default(tmp_path):
+    """pbrt-v3 uses the parameter's default for a texture name it cannot find (src/core/paramset.cpp
+    TextureParams::GetSpectrumTexture, "Couldn't find spectrum texture"); so does the import, reported."""
+    f = tmp_path / "scene.pbrt"
+    f.write_text('WorldBegin\nMaterial "matte" "texture Kd" "nope"\nShape "sphere"\nWorldEnd\n')
+    scene = transpiler.load(f)
+    assert scene.tree["materials"]["_mat1.1"]["params"]["reflectance"] == 0.5
+    [e] = entries(scene.report, "Kd")
+    assert (e.status, e.reason, e.source) == ("approximated", "texture 'nope' is not defined; the default 0.5 instead",
+                                              f"{f}:2:18")

@@ -153,8 +153,9 @@ class Exporter:
             raise ConversionError(f"reference to unknown texture {tid!r}")
         e2, rule = self._rule(e, frozenset(), inline_constant=True)
         node = self._build(e2, rule, frozenset()) if rule is not None else None
-        if rule is None and e2 is not e and e2["type"] == "constant" and "value" in e2["params"]:
-            # A fallback made a constant and the target has no constant texture: its value is written in place.
+        if rule is None and e2["type"] == "constant" and "value" in e2["params"]:
+            # A constant (the source's or a fallback's) and the target has no constant texture: its value is
+            # written in place.
             self._inlined[tid] = e2["params"]["value"]
             self.report.add("export", canonical.describe(e2), "converted", converter="inline.constant",
                             reason=f"{self.table.format} has no constant texture; the value is written where it is used",

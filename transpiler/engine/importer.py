@@ -189,7 +189,17 @@ class Importer:
         if cname is None and "wrap" not in prule:
             return  # consumed as an argument of another parameter's converter
         status, conv_name, reason = "exact", None, None
-        if explicit:
+        # A reference to a texture that is not defined or could not be imported is no fatal error: the
+        # parameter takes the rule's default, as pbrt does for an unknown texture name (or is dropped). A
+        # converter sees the reference first (a Lux light reads a blackbody texture itself).
+        lost = self._lost_texture(p) if explicit else None
+        if lost and "converter" not in prule:
+            if "default" not in prule:
+                self.report.add("import", what, "dropped", param=pname, reason=lost, source=source)
+                return
+            value = from_literal(prule["default"], prule.get("type"))
+            status, reason = "approximated", f"{lost}; the default {_show(value)} instead"
+        elif explicit:
             if "converter" not in prule:  # a converter takes the value as written and checks it itself
                 _check_count(p, prule.get("type"), f"{what} parameter {pname!r}", node)
             value, vconv, vreason = self.value(p, prule.get("type"), node)
@@ -210,12 +220,19 @@ class Importer:
             args = [parent if a == "@parent" else self._arg(node, a) for a in prule.get("args", [])]
             try:
                 result = conv.func(value, *args)
+                if lost and isinstance(converters.unwrap(result)[0], dict) and "texture" in converters.unwrap(result)[0]:
+                    if "default" not in prule:
+                        self.report.add("import", what, "dropped", param=pname, reason=lost, source=source)
+                        return
+                    default = from_literal(prule["default"], prule.get("type"))
+                    status, reason = "approximated", f"{lost}; the default {_show(default)} instead"
+                    result = conv.func(default, *args)
             except (ValueError, ArithmeticError) as exc:
                 raise ConversionError(f"{what} parameter {pname!r}: {exc}", p.loc if p else node.loc) from None
             value, areason = converters.unwrap(result)
             conv_name = conv.name
             if areason:
-                status, reason = "approximated", areason
+                status, reason = "approximated", "; ".join(r for r in (reason if lost else None, areason) if r)
             elif status == "exact":
                 status = "converted"
             if isinstance(result, converters.Note) and status == "converted":
@@ -234,6 +251,22 @@ class Importer:
             status, reason = "approximated", "; ".join(([reason] if reason else []) + clamped)
         if explicit:
             self.report.add("import", what, status, param=pname, converter=conv_name, reason=reason, source=source)
+
+    def _lost_texture(self, p: Param) -> str | None:
+        """Why a parameter's texture reference has no canonical texture (a name no texture has, or a texture
+        this table dropped: reported there), or None when it has one or is no texture reference."""
+        if p.type == "node" and isinstance(p.value, Node) and p.value.kind == "texture":
+            if self.register(p.value) is None:
+                return f"its {p.value.type} texture could not be imported"
+            return None
+        if p.type != "texture" or not isinstance(p.value, str):
+            return None
+        target = self.by_id.get(p.value)
+        if target is None or target.kind != "texture":
+            return f"texture {p.value!r} is not defined"
+        if self._imported.get(id(target), "") is None:
+            return f"texture {p.value!r} ({target.type}) could not be imported"
+        return None
 
     @staticmethod
     def _in_domain(e: dict, cname: str, value: Any, notes: list[str]) -> Any:
@@ -449,6 +482,13 @@ def _typed(kind: str | None, out: Any) -> Any:
     if kind == "rgb":
         return {"rgb": [float(x) for x in np.asarray(out, dtype=float).reshape(-1)[:3]]}
     return plain(out)
+
+
+def _show(value: Any) -> str:
+    """A canonical value as a report shows it (an rgb as its three numbers)."""
+    if isinstance(value, dict) and "rgb" in value:
+        return "rgb(" + ", ".join(f"{x:g}" for x in value["rgb"]) + ")"
+    return f"{value:g}" if isinstance(value, float) else repr(value) if isinstance(value, str) else str(value)
 
 
 def _loc(node: Node) -> str | None:
