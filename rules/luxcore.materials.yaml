@@ -74,7 +74,7 @@ classes:
                n, k approximation of its kr, fresnelconst n k, fresnelpreset as the RGB n, k LuxCore renders it with,
                fresnelsopra / fresnelluxpop files as sampled spectra); export writes fresnelconst (RGB n, k)"
         params:
-          fresnel: {canonical: [eta, k], type: texture, converter: fresnel.luxcore_nk}
+          fresnel: {canonical: [eta, k], type: texture, converter: fresnel.luxcore_nk, export_args: ["@textures"]}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
           n: {drop: "LuxCore uses the fresnel texture when both are given (parsematerials.cpp)"}

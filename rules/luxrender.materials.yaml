@@ -170,7 +170,7 @@ classes:
           specular_reflectance: {value: 1, reason: "Lux metal2 has no reflectance factor"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "Lux conductors sit in vacuum"}
         params:
-          fresnel: {canonical: [eta, k], type: texture, default: 5, converter: fresnel.lux_nk,
+          fresnel: {canonical: [eta, k], type: texture, default: 5, converter: fresnel.lux_nk, export_args: ["@textures"],
                     note: "default: a constant fresnel 5, i.e. eta 5, k 0 (materials/metal2.cpp, textures/constant.h)"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}

@@ -249,3 +249,60 @@ def test_pbrt_reference_to_an_undefined_texture_takes_the_default(tmp_path):
     [e] = entries(scene.report, "Kd")
     assert (e.status, e.reason, e.source) == ("approximated", "texture 'nope' is not defined; the default 0.5 instead",
                                               f"{f}:2:18")
+
+
+def test_pbrt_constant_texture_is_written_in_place_for_mitsuba3(tmp_path):
+    """A source constant texture referenced by a material was lost without a report entry for Mitsuba 3 (which
+    has no constant texture); its value is written where it is used, like a fallback's constant."""
+    f = tmp_path / "scene.pbrt"
+    f.write_text('WorldBegin\nTexture "c" "spectrum" "constant" "rgb value" [0.2 0.3 0.4]\n'
+                 'Material "matte" "texture Kd" "c"\nShape "sphere"\nWorldEnd\n')
+    path, report = transpiler.convert(f, tmp_path / "out", "mitsuba-3")
+    assert '<rgb name="reflectance" value="0.2, 0.3, 0.4"/>' in path.read_text()
+    [e] = [e for e in report.entries if e.converter == "inline.constant"]
+    assert (e.status, e.element, e.source) == ("converted", "texture 'c' (constant)", f"{f}:2:1")
+
+
+# -- 5. a textured conductor eta/k where only a colour fits ------------------------------------------
+def test_fresnel_texture_of_a_textured_eta_is_its_mean(tmp_path):
+    """LuxCore's fresnelconst (and Lux's fresnel textures) take colours, not textures (parsetextures.cpp
+    GetColor): a textured eta was "a textured eta or k has no fresnelconst"; given the scene's textures it is the
+    texture's mean colour, reported."""
+    from transpiler.converters import Approx, get
+
+    _png(tmp_path / "tex.png")  # 8-bit (200, 100, 50): sRGB-decoded mean
+    textures = {"t": {"class": "texture", "type": "bitmap", "params": {"filename": {"file": str(tmp_path / "tex.png")},
+                                                                      "gamma": "srgb", "scale": 2}},
+                "c": {"class": "texture", "type": "constant", "params": {"value": {"rgb": [2.0, 3.0, 4.0]}}}}
+    r = get("fresnel.nk_to_luxcore").func({"texture": "t"}, {"texture": "c"}, textures)
+    assert isinstance(r, Approx) and r.value.type == "fresnelconst"
+    n = r.value.params["n"].value["rgb"]
+    assert n == pytest.approx([2 * 0.577580461662, 2 * 0.127437684832, 2 * 0.031896034053], rel=1e-9)
+    assert r.value.params["k"].value == {"rgb": [2.0, 3.0, 4.0]}
+    assert r.reason == ("eta is the texture 't', which a fresnel texture cannot take: the mean of its decoded texels "
+                        "(1.155, 0.2549, 0.06379); k is the texture 'c', which a fresnel texture cannot take: its "
+                        "constant value (2, 3, 4)")
+    lux = get("fresnel.nk_to_lux").func({"texture": "c"}, 0.0, textures)
+    assert isinstance(lux, Approx) and lux.value.type == "fresnelcolor"
+    with pytest.raises(ValueError):  # no scene to evaluate the texture in
+        get("fresnel.nk_to_luxcore").func({"texture": "t"}, 1.0)
+
+
+def test_textured_conductor_to_luxcore_and_luxrender(tmp_path):
+    """LuxCore's metal2 takes textured n and k (parsematerials.cpp GetTexture): written as they are, exact. Lux
+    1.x has no textured n, k: the preset nearest the textures' mean reflectance (gold here, aluminium before)."""
+    f = tmp_path / "scene.pbrt"
+    f.write_text('LookAt 0 0 5 0 0 0 0 1 0\nCamera "perspective"\n'
+                 'Film "rgb" "integer xresolution" [32] "integer yresolution" [32]\nWorldBegin\n'
+                 'Texture "g" "spectrum" "constant" "rgb value" [0.08005043 0.40465528 1.56135442]\n'
+                 'Material "conductor" "texture eta" "g" "rgb k" [3.39046205 2.50377238 1.77089329]\n'
+                 'Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2]\n')
+    path, report = transpiler.convert(f, tmp_path / "luxcore", "luxcore")
+    scn = path.with_suffix(".scn").read_text()
+    assert "scene.materials._mat1_1.type = metal2\nscene.materials._mat1_1.n = \"g\"\n" in scn
+    path, report = transpiler.convert(f, tmp_path / "lux", "luxrender")
+    lxm = (path.parent / "scene-Materials.lxm").read_text()
+    assert '"string type" ["metal"]\n    "string name" ["gold"]' in lxm
+    [e] = [e for e in report.entries if e.converter == "lux_fallback.conductor_to_preset"]
+    assert (e.status, e.source) == ("approximated", f"{f}:6:1")
+    assert "eta is the texture 'g', taken as its constant value; nearest preset gold" in e.reason

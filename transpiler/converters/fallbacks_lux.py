@@ -43,12 +43,21 @@ def conductor_to_preset(e: dict, scene: dict) -> tuple[dict, str]:
     whose normal-incidence reflectance is closest (RGB distance); roughness kept.
 
     Domain: a conductor (eta, k as numbers, rgb or named conductor spectra; alpha_u, alpha_v, specular_reflectance):
-    the Lux preset (aluminium, silver, gold, copper) of nearest normal-incidence reflectance, alphas kept;
-    textured/sampled eta or k give aluminium; the specular factor and other parameters dropped."""
+    the Lux preset (aluminium, silver, gold, copper) of nearest normal-incidence reflectance, alphas kept; a textured
+    eta or k counts as the mean colour of its texture (lux_textures.texture_mean, stated); sampled spectra give
+    aluminium; the specular factor and other parameters dropped."""
+    from .lux_textures import texture_mean
+
     p = e["params"]
-    target = normal_reflectance(p.get("eta"), p.get("k"))
+    eta, k, notes = p.get("eta"), p.get("k"), []
+    for name, v in (("eta", eta), ("k", k)):
+        if isinstance(v, dict) and "texture" in v:
+            mean, what = texture_mean(v, scene.get("textures", {}))
+            notes.append(f"{name} is the texture {v['texture']!r}, taken as {what}")
+            eta, k = ({"rgb": mean}, k) if name == "eta" else (eta, {"rgb": mean})
+    target = normal_reflectance(eta, k)
     if target is None:
-        best, why = "Al", "eta/k are textures or spectra Lux metal cannot take; aluminium"
+        best, why = "Al", "eta/k are spectra Lux metal cannot take; aluminium"
     else:
         dist = {}
         for sym in _PRESETS:
@@ -56,6 +65,8 @@ def conductor_to_preset(e: dict, scene: dict) -> tuple[dict, str]:
             dist[sym] = float(np.linalg.norm(r - target))
         best = min(dist, key=dist.get)
         why = f"nearest preset {_PRESETS[best]} (normal reflectance off by {dist[best]:.3f})"
+    if notes:
+        why = "; ".join(notes + [why])
     spec = p.get("specular_reflectance", 1.0)
     e["params"] = {"eta": {"named": f"metal-{best}-eta"}, "k": {"named": f"metal-{best}-k"},
                    "alpha_u": p.get("alpha_u", 0.0), "alpha_v": p.get("alpha_v", p.get("alpha_u", 0.0)),

@@ -305,8 +305,18 @@ def lux_nk(fresnel: Any) -> Any:
 
 
 # -- export ----------------------------------------------------------------------------------------
-def _reduced(v: Any, index: int) -> tuple[np.ndarray | None, str | None]:
-    """A canonical eta or k as RGB numbers (named and sampled spectra reduced), or None for a texture."""
+def _reduced(v: Any, index: int, textures: dict | None = None) -> tuple[np.ndarray | None, str | None]:
+    """A canonical eta or k as RGB numbers (named and sampled spectra reduced; a texture, when the scene's
+    textures are given, by the mean colour it stands for: lux_textures.texture_mean), or None for a texture."""
+    if isinstance(v, dict) and "texture" in v:
+        if textures is None:
+            return None, None
+        from .lux_textures import texture_mean
+
+        mean, what = texture_mean(v, textures)
+        which = "k" if index else "eta"
+        return np.asarray(mean, dtype=np.float64), (f"{which} is the texture {v['texture']!r}, which a fresnel texture "
+                                                    f"cannot take: {what} ({', '.join(f'{x:.4g}' for x in mean)})")
     if isinstance(v, (int, float)) and not isinstance(v, bool):
         return np.full(3, float(v)), None
     if isinstance(v, dict) and "rgb" in v:
@@ -333,11 +343,13 @@ def _preset_of(eta: Any, k: Any) -> str | None:
     return None
 
 
-def _rgb_nk(eta: Any, k: Any, target: str) -> tuple[np.ndarray, np.ndarray, str | None, str | None]:
-    """A conductor's (eta, k) as RGB arrays with the reasons of their reduction; a negative eta is clamped to 0
-    (reported in the eta reason); a textured or non-finite one raises ValueError (it has no `target`)."""
-    n, nwhy = _reduced(eta, 0)
-    kk, kwhy = _reduced(k if k is not None else 0.0, 1)
+def _rgb_nk(eta: Any, k: Any, target: str, textures: dict | None = None
+            ) -> tuple[np.ndarray, np.ndarray, str | None, str | None]:
+    """A conductor's (eta, k) as RGB arrays with the reasons of their reduction; a textured one is the mean colour
+    of its texture when the scene's `textures` are given (reported); a negative eta is clamped to 0 (reported in
+    the eta reason); a textured one without `textures`, or a non-finite one, raises ValueError (no `target`)."""
+    n, nwhy = _reduced(eta, 0, textures)
+    kk, kwhy = _reduced(k if k is not None else 0.0, 1, textures)
     if n is None or kk is None:
         raise ValueError(f"a textured eta or k has no {target}")
     if not (np.all(np.isfinite(n)) and np.all(np.isfinite(kk))):
@@ -348,15 +360,17 @@ def _rgb_nk(eta: Any, k: Any, target: str) -> tuple[np.ndarray, np.ndarray, str 
 
 
 @converter("fresnel.nk_to_luxcore", inverse="fresnel.luxcore_nk")
-def nk_to_luxcore(eta: Any, k: Any = None, *_: Any) -> Any:
+def nk_to_luxcore(eta: Any, k: Any = None, textures: Any = None, *_: Any) -> Any:
     """Canonical (eta, k) -> the LuxCore fresnel texture for metal2: fresnelconst with RGB n, k (named and sampled
     spectra reduced to RGB). Not fresnelpreset for the named metals: LuxCore's SOPRA tables differ from the
     canonical (Mitsuba) spectra of the same metals by up to 10% in normal reflectance (gold, blue channel).
 
     Domain: finite eta and k as numbers, rgb, named or sampled spectra (the spectra reduced to RGB, reported):
-    fresnelconst with RGB n, k, exact for numbers and rgb; a negative eta is clamped to 0, reported. A textured or
-    non-finite eta or k raises ValueError. Round trip with luxcore_nk: 1e-12 relative."""
-    n, kk, nwhy, kwhy = _rgb_nk(eta, k, "fresnelconst")
+    fresnelconst with RGB n, k, exact for numbers and rgb; a negative eta is clamped to 0, reported. A textured eta
+    or k, which fresnelconst cannot take (parsetextures.cpp GetColor), is the mean colour of its texture given the
+    scene's `textures` (lux_textures.texture_mean), reported; without them, or non-finite, it raises ValueError.
+    Round trip with luxcore_nk: 1e-12 relative."""
+    n, kk, nwhy, kwhy = _rgb_nk(eta, k, "fresnelconst", textures if isinstance(textures, dict) else None)
     node = Node("texture", "fresnelconst", {"n": Param("spectrum", {"rgb": [float(x) for x in n]}),
                                             "k": Param("spectrum", {"rgb": [float(x) for x in kk]})})
     why = "; ".join(w for w in (nwhy, kwhy) if w)
@@ -377,7 +391,7 @@ def _kr_for_f0(f0: float) -> float:
 
 
 @converter("fresnel.nk_to_lux", inverse="fresnel.lux_nk")
-def nk_to_lux(eta: Any, k: Any = None, *_: Any) -> Any:
+def nk_to_lux(eta: Any, k: Any = None, textures: Any = None, *_: Any) -> Any:
     """Canonical (eta, k) -> a Lux 1.x fresnel texture for metal2: `preset` for the named spectra of Lux's
     presets, else `fresnelcolor` with the Kr whose approximate n, k have the conductor's normal-incidence
     reflectance (the angular falloff is Lux's, not the conductor's).
@@ -385,13 +399,14 @@ def nk_to_lux(eta: Any, k: Any = None, *_: Any) -> Any:
     Domain: finite eta and k as numbers, rgb, named or sampled spectra: the named Al/Ag/Au/Cu pair as Lux's preset
     (its own SOPRA table, reported); k = 0 with one eta > 0 as an exact constant fresnel; else fresnelcolor whose Kr
     gives the conductor's normal reflectance F0 back through Lux's approximation (to 1e-12 for F0 <= 0.999; above,
-    Kr saturates at Lux's clamp 0.999), always reported. A negative eta is clamped to 0 (reported); a textured or
-    non-finite eta or k raises ValueError."""
+    Kr saturates at Lux's clamp 0.999), always reported. A negative eta is clamped to 0 (reported); a textured eta
+    or k is the mean colour of its texture given the scene's `textures` (reported); without them, or non-finite,
+    it raises ValueError."""
     preset = _preset_of(eta, k)
     if preset is not None:
         return Approx(Node("texture", "preset", {"name": Param("string", preset)}),
                       f"named {eta['named']}/{k['named']} written as Lux's {preset} preset (its own SOPRA table)")
-    n, kk, nwhy, kwhy = _rgb_nk(eta, k, "Lux fresnel texture")
+    n, kk, nwhy, kwhy = _rgb_nk(eta, k, "Lux fresnel texture", textures if isinstance(textures, dict) else None)
     if np.all(kk == 0) and np.ptp(n) < 1e-12 and n[0] > 0 and not nwhy:
         # k = 0 with one IOR: Lux's constant fresnel texture is that dielectric Fresnel (textures/constant.h)
         return Node("texture", "constant", {"value": Param("float", float(n[0]))}, extra={"datatype": "fresnel"})

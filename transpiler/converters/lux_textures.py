@@ -253,6 +253,66 @@ def representative(e: dict, scene: dict) -> tuple[Any, str]:
     return 0.5, "0.5"
 
 
+def _image_mean(e: dict) -> tuple[list[float] | None, str]:
+    """The mean decoded texel of a canonical bitmap (its gamma, or the file's own decoding, then its scale),
+    or None with the reason when the image cannot be read."""
+    from ..images import read_image
+    from .color import srgb_to_linear
+
+    p = e["params"]
+    path = (p.get("filename") or {}).get("file") if isinstance(p.get("filename"), dict) else p.get("filename")
+    try:
+        image = read_image(path)
+    except (ValueError, OSError, TypeError) as exc:
+        return None, f"its image could not be read ({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})"
+    px = np.asarray(image.pixels, dtype=np.float64)
+    px = px[..., :3] if px.shape[-1] >= 3 else np.repeat(px[..., :1], 3, axis=-1)
+    gamma = p.get("gamma")
+    if gamma == "srgb" or (gamma is None and image.encoding == "srgb"):
+        px = np.asarray(srgb_to_linear(np.clip(px, 0.0, 1.0)), dtype=np.float64)
+    elif isinstance(gamma, (int, float)) and not isinstance(gamma, bool):
+        px = np.maximum(px, 0.0) ** float(gamma)
+    scale = _color(p.get("scale", 1.0)) or [1.0] * 3
+    mean = px.reshape(-1, 3).mean(axis=0) * np.asarray(scale)
+    return [float(x) for x in mean], "the mean of its decoded texels"
+
+
+def texture_mean(value: Any, textures: dict, depth: int = 0) -> tuple[list[float] | None, str]:
+    """The mean colour a canonical value stands for, for a slot that cannot take a texture: a number or rgb as it is;
+    a texture reference by its type (constant: its value; scale: the product of its factors' means; mix: the
+    mix of its colours' means at the mean amount; checkerboard: the mean of its two colours; bitmap: the mean of
+    its decoded texels; band and procedurals: `representative`; other types 0.5), with what it is. A spectrum or
+    named value gives None (the caller reduces it)."""
+    if not (isinstance(value, dict) and "texture" in value):
+        return _color(value), "its value"
+    e = textures.get(value["texture"])
+    if e is None or depth > 8:
+        return [0.5] * 3, f"texture {value['texture']!r} is not in the scene: 0.5"
+    p, t = e["params"], e["type"]
+
+    def part(name: str, default: float) -> list[float]:
+        got, _ = texture_mean(p.get(name, default), textures, depth + 1)
+        return got if got is not None else [0.5] * 3
+
+    if t == "constant":
+        return part("value", 1.0), "its constant value"
+    if t == "scale":
+        return [a * b for a, b in zip(part("value", 1.0), part("scale", 1.0))], "the product of its factors' means"
+    if t == "mix":
+        a = float(np.mean(part("amount", 0.5)))
+        return [(1 - a) * x + a * y for x, y in zip(part("color0", 0.0), part("color1", 1.0))], \
+            "its colours mixed at its mean amount"
+    if t == "checkerboard":
+        return [(x + y) / 2 for x, y in zip(part("color0", 0.4), part("color1", 0.2))], "the mean of its two colours"
+    if t == "bitmap":
+        got, what = _image_mean(e)
+        return (got, what) if got is not None else ([0.5] * 3, f"{what}: 0.5")
+    if t in ("band", "fbm", "windy", "wrinkled", "marble", "dots", "brick"):
+        got, what = representative(e, {"textures": textures})
+        return (_color(got) or [0.5] * 3), what
+    return [0.5] * 3, f"a {t} texture is not evaluated: 0.5"
+
+
 @converter("fallback.texture_to_constant")
 def texture_to_constant(e: dict, scene: dict) -> tuple[dict, str]:
     """A band or procedural texture the target lacks -> a constant of its representative value.

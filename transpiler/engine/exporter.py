@@ -305,7 +305,9 @@ class Exporter:
             return from_literal(prule["export_value"], prule.get("type"))
         cname = prule.get("canonical")
         cnames = cname if isinstance(cname, list) else ([cname] if cname else [])
-        export_args = [params.get(a) for a in prule.get("export_args", [])]
+        # "@textures": the scene's canonical textures, for a converter that must reduce a texture to a value
+        export_args = [self.scene.get("textures", {}) if a == "@textures" else params.get(a)
+                       for a in prule.get("export_args", [])]
         consumed.update(cnames)
         consumed.update(prule.get("export_args", []))
         present = [c for c in cnames if c in params]
