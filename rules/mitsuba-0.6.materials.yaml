@@ -78,6 +78,9 @@ classes:
           specularReflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
           diffuseReflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5}
           nonlinear: {canonical: nonlinear, type: bool, default: false}
+          "@anisotropy": {canonical: [alpha_u, alpha_v], import: false, converter: roughness.isotropic_in,
+                          note: "Mitsuba's plastic is isotropic: unequal u/v alphas (pbrt-v4 coateddiffuse) are written as
+                                 the canonical alpha, their geometric mean, reported"}
         fixed:
           alpha: {value: 0}
         ignore: {distribution: "a smooth plastic has no microfacet distribution"}

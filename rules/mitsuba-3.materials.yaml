@@ -68,6 +68,9 @@ classes:
           specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
           diffuse_reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
           nonlinear: {canonical: nonlinear, type: bool, default: false}
+          "@anisotropy": {canonical: [alpha_u, alpha_v], import: false, converter: roughness.isotropic_in,
+                          note: "Mitsuba's plastic is isotropic: unequal u/v alphas (pbrt-v4 coateddiffuse) are written as
+                                 the canonical alpha, their geometric mean, reported"}
         fixed:
           alpha: {value: 0}
         ignore: {distribution: "a smooth plastic has no microfacet distribution"}

@@ -100,8 +100,12 @@ classes:
           remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt4_remap_ok, export_args: [alpha, alpha_u, alpha_v]}
           roughness: {canonical: alpha, type: float_texture, default: 0, converter: roughness.pbrt4_to_alpha, args: [remaproughness],
                       export_when: "not (has_alpha_u and has_alpha_v)", note: "v4 default 0 (pbrt-v3 plastic's was 0.1)"}
-          uroughness: {canonical: alpha_u, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
-          vroughness: {canonical: alpha_v, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
+          uroughness: {canonical: [alpha, alpha_u, alpha_v], type: float_texture, converter: roughness.pbrt4_u_to_alphas,
+                       args: [vroughness, roughness, remaproughness], export_when: "has_alpha_u and has_alpha_v",
+                       note: "u and v fall back to roughness (materials.cpp CoatedDiffuseMaterial::Create); the canonical
+                              plastic's alpha is their value, or their geometric mean with alpha_u/alpha_v kept"}
+          vroughness: {canonical: [alpha, alpha_u, alpha_v], type: float_texture, converter: roughness.pbrt4_v_to_alphas,
+                       args: [uroughness, roughness, remaproughness], export_when: "has_alpha_u and has_alpha_v"}
           thickness: {canonical: thickness, type: float_texture, note: "pbrt-v4 only (default 0.01); absent: pbrt-v4's default applies"}
           albedo: {canonical: albedo, type: spectrum, converter: value.pbrt4_albedo, note: "albedo of the medium inside the coat (default 0)"}
           g: {canonical: g, type: float_texture}

@@ -306,3 +306,69 @@ def test_textured_conductor_to_luxcore_and_luxrender(tmp_path):
     [e] = [e for e in report.entries if e.converter == "lux_fallback.conductor_to_preset"]
     assert (e.status, e.source) == ("approximated", f"{f}:6:1")
     assert "eta is the texture 'g', taken as its constant value; nearest preset gold" in e.reason
+
+
+# -- 6. pbrt-v4 coateddiffuse u/v roughness ------------------------------------------------------------
+def _coated(tmp_path: Path, params: str) -> Path:
+    f = tmp_path / "scene.pbrt"
+    f.write_text('LookAt 0 0 5 0 0 0 0 1 0\nCamera "perspective"\n'
+                 'Film "rgb" "integer xresolution" [32] "integer yresolution" [32]\nWorldBegin\n'
+                 f'Material "coateddiffuse" "rgb reflectance" [0.2 0.2 0.2] {params}\n'
+                 'Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2]\n')
+    return f
+
+
+def test_coateddiffuse_equal_uv_roughness_is_the_plastic_alpha(tmp_path):
+    """Bitterli's coffee: coateddiffuse uroughness = vroughness = 0.1 without remapping was alpha_u/alpha_v beside a
+    plastic alpha 0 (its `roughness` default), so Mitsuba 3 wrote a smooth plastic ("dropped: alpha_u") and LuxCore a
+    glossy2 of roughness 0. u and v (each falling back to `roughness`, materials.cpp CoatedDiffuseMaterial::Create)
+    are now the plastic's one alpha."""
+    f = _coated(tmp_path, '"float uroughness" 0.1 "float vroughness" 0.1 "bool remaproughness" false')
+    scene = transpiler.load(f)
+    params = scene.tree["materials"]["_mat1.1"]["params"]
+    assert params["alpha"] == 0.1 and "alpha_u" not in params and "alpha_v" not in params
+    [u] = entries(scene.report, "uroughness")
+    assert (u.status, u.converter, u.reason, u.source) == ("converted", "roughness.pbrt4_u_to_alphas", None,
+                                                           f"{f}:5:58")
+    path, report = transpiler.convert(f, tmp_path / "m3", "mitsuba-3")
+    text = path.read_text()
+    assert '<bsdf type="roughplastic"' in text and '<float name="alpha" value="0.1"/>' in text
+    assert not [e for e in report.entries if e.stage == "export" and e.status in ("dropped", "approximated")
+                and e.param and "alpha" in e.param]
+    path, report = transpiler.convert(f, tmp_path / "lc", "luxcore")
+    scn = path.with_suffix(".scn").read_text()
+    assert "scene.materials._mat1_1.uroughness = 0.1\nscene.materials._mat1_1.vroughness = 0.1\n" in scn
+    # remapped (pbrt-v4's default): alpha = sqrt(roughness) (scattering.h RoughnessToAlpha)
+    f = _coated(tmp_path, '"float uroughness" 0.04 "float vroughness" 0.04')
+    assert transpiler.load(f).tree["materials"]["_mat1.1"]["params"]["alpha"] == 0.2
+
+
+def test_coateddiffuse_unequal_uv_roughness(tmp_path):
+    """Unequal u/v: alpha_u/alpha_v are kept (pbrt-v4 writes them back) and alpha is their geometric mean, which a
+    single-alpha target (Mitsuba's roughplastic) writes, reported as approximated; only vroughness given takes u from
+    `roughness`."""
+    f = _coated(tmp_path, '"float uroughness" 0.01 "float vroughness" 0.09 "bool remaproughness" false')
+    scene = transpiler.load(f)
+    params = scene.tree["materials"]["_mat1.1"]["params"]
+    assert (params["alpha"], params["alpha_u"], params["alpha_v"]) == (pytest.approx(0.03, rel=1e-15), 0.01, 0.09)
+    [u] = entries(scene.report, "uroughness")
+    assert u.status == "converted" and u.reason == (
+        "u and v alphas 0.01 and 0.09 differ: both kept as alpha_u/alpha_v, and alpha is their geometric mean 0.03 "
+        "for a target with a single alpha")
+    path, report = transpiler.convert(f, tmp_path / "m3", "mitsuba-3")
+    assert '<float name="alpha" value="0.03"/>' in path.read_text()
+    [e] = entries(report, "alpha_u,alpha_v", stage="export")
+    assert (e.status, e.converter, e.source) == ("approximated", "roughness.isotropic_out", f"{f}:5:1")
+    assert e.reason == ("the target's plastic is isotropic: u and v alphas 0.01 and 0.09 are written as the single "
+                        "alpha (their geometric mean)")
+    path, report = transpiler.convert(f, tmp_path / "v4", "pbrt-v4")
+    # written remapped (alpha^2), as every constant pbrt-v4 roughness (roughness_v4.py)
+    assert '"bool remaproughness" true "float uroughness" [ 0.0001 ] "float vroughness" [ 0.0081 ]' in path.read_text()
+    path, report = transpiler.convert(f, tmp_path / "lc", "luxcore")
+    scn = path.with_suffix(".scn").read_text()
+    assert "scene.materials._mat1_1.uroughness = 0.01\nscene.materials._mat1_1.vroughness = 0.09\n" in scn
+
+    f = _coated(tmp_path, '"float roughness" 0.04 "float vroughness" 0.16')
+    params = transpiler.load(f).tree["materials"]["_mat1.1"]["params"]
+    assert (params["alpha_u"], params["alpha_v"]) == (0.2, 0.4)
+    assert params["alpha"] == pytest.approx(0.08 ** 0.5, rel=1e-15)

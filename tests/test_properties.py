@@ -111,6 +111,38 @@ def test_pbrt4_negative(v: float, remap) -> None:
         assert res.approx and res.value == 0
 
 
+@covers("roughness.pbrt4_u_to_alphas", "roughness.pbrt4_v_to_alphas", "roughness.alphas_to_pbrt4_u",
+        "roughness.alphas_to_pbrt4_v", "roughness.isotropic_in", "roughness.isotropic_out")
+@given(ROUGH, ROUGH, remaps)
+def test_pbrt4_uv_roughness_folds_into_alpha(u: float, v: float, remap) -> None:
+    """coateddiffuse u/v -> (alpha, alpha_u, alpha_v): equal ones one alpha (u/v unset), unequal ones their geometric
+    mean with both kept, stated; each axis written back within 1e-14 relative; a single-alpha target reports unequal
+    ones (isotropic_out) and writes nothing itself."""
+    for name, args in (("roughness.pbrt4_u_to_alphas", (u, v, 0.0, remap)),
+                       ("roughness.pbrt4_v_to_alphas", (v, u, 0.0, remap))):
+        res = run(name, *args)
+        alpha, au, av = res.value
+        assert not res.approx
+        a_u, a_v = run("roughness.pbrt4_to_alpha", u, remap).value, run("roughness.pbrt4_to_alpha", v, remap).value
+        if u == v:
+            assert (alpha, au, av) == (a_u, None, None) and not hasattr(res.raw, "note")
+        else:
+            assert (au, av) == (a_u, a_v) and close(alpha, math.sqrt(a_u * a_v), 1e-15, 1e-300)
+            assert "geometric mean" in res.raw.note
+        back_u = run("roughness.alphas_to_pbrt4_u", alpha, au, av, None, None, remap).value
+        back_v = run("roughness.alphas_to_pbrt4_v", alpha, au, av, None, None, remap).value
+        assert close(back_u, u, 1e-14, 1e-150) and close(back_v, v, 1e-14, 1e-150)
+        iso = run("roughness.isotropic_out", au, av)
+        assert iso.value is None and iso.approx == (u != v)
+    assert run("roughness.isotropic_in").value is None
+    assert run("roughness.pbrt4_u_to_alphas", u, None, v, remap).value == run("roughness.pbrt4_u_to_alphas", u, v,
+                                                                                 0.0, remap).value
+    t = run("roughness.pbrt4_u_to_alphas", {"texture": "r"}, "r", 0.0, False)
+    assert t.value == ({"texture": "r"}, None, None) and not t.approx
+    t = run("roughness.pbrt4_u_to_alphas", {"texture": "r"}, v, 0.0, False)
+    assert t.approx and t.value == ({"texture": "r"}, {"texture": "r"}, v)
+
+
 @covers("roughness.pbrt4_remap_ok")
 @given(st.lists(st.one_of(ALPHA, st.just({"texture": "t"}), st.none()), max_size=4))
 def test_pbrt4_remap_ok(alphas) -> None:

@@ -145,7 +145,8 @@ def _plastic_to_fresnelblend(e: dict, scene: dict, model: str) -> tuple[dict, st
             notes.append("nonlinear plastic over a texture: Kd scaled by the factor at rho 0.5")
     kd, kd_note = _fit_scale(rho, np.atleast_1d(factor), scene, e.get("id"), "kd")
     e["type"] = "substrate"
-    e["params"] = {"diffuse_reflectance": kd, "specular_reflectance": ks, "alpha_u": alpha, "alpha_v": alpha}
+    e["params"] = {"diffuse_reflectance": kd, "specular_reflectance": ks,
+                   "alpha_u": p.get("alpha_u", alpha), "alpha_v": p.get("alpha_v", alpha)}  # u/v of an anisotropic coat
     formula = "FresnelBlend 23/28" if model == "fresnelblend" else "Schlick coat 1-Q"
     f = np.atleast_1d(factor)
     shown = f"{f[0]:.4f}" if np.ptp(f) < 1e-12 else str(np.round(f, 4).tolist())

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from . import Approx, converter
+from . import Approx, Note, converter
 from ._common import Number, as_array, as_bool, out, wrap
 
 
@@ -93,3 +93,95 @@ def pbrt4_remap_ok(*alphas: Any) -> bool:
             if not np.all(np.isfinite(arr * arr)):
                 return False
     return True
+
+
+def _as_alpha(r: Any, remap: Any) -> tuple[Any, str | None]:
+    """One pbrt-v4 roughness (a number, a texture reference, or the texture's bare name a converter argument
+    gives) as an alpha, with the reason of any approximation."""
+    if isinstance(r, str):
+        r = {"texture": r}
+    res = pbrt4_to_alpha(r, remap)
+    return (res.value, res.reason) if isinstance(res, Approx) else (res, None)
+
+
+def _fold_uv(u: Any, v: Any, remap: Any) -> Any:
+    """pbrt-v4 coateddiffuse's u and v roughness (src/pbrt/materials.cpp CoatedDiffuseMaterial::Create: each
+    falls back to `roughness`) -> the canonical plastic's (alpha, alpha_u, alpha_v). The canonical plastic is
+    isotropic: equal alphas are its alpha (alpha_u/alpha_v not set); unequal ones give alpha their geometric mean
+    sqrt(au av) and stay in alpha_u/alpha_v for a target that has both (pbrt-v4), stated in a Note (a single-alpha
+    target reports the approximation: isotropic_out); a texture in either makes alpha that one (u first), reported."""
+    au, uwhy = _as_alpha(u, remap)
+    av, vwhy = _as_alpha(v, remap)
+    notes = [w for w in dict.fromkeys((uwhy, vwhy)) if w]
+    if _is_texture(au) or _is_texture(av):
+        if au == av:
+            return Approx((au, None, None), notes[0]) if notes else (au, None, None)
+        alpha = au if _is_texture(au) else av
+        notes.append(f"a textured u or v roughness: alpha is {'u' if alpha is au else 'v'}'s "
+                     f"({alpha['texture']!r}); both kept as alpha_u/alpha_v")
+        return Approx((alpha, au, av), "; ".join(notes))
+    au_f, av_f = float(np.asarray(au).reshape(-1)[0]), float(np.asarray(av).reshape(-1)[0])
+    if au_f == av_f:
+        return Approx((au_f, None, None), "; ".join(notes)) if notes else (au_f, None, None)
+    g = float(np.sqrt(au_f * av_f))
+    note = (f"u and v alphas {au_f:g} and {av_f:g} differ: both kept as alpha_u/alpha_v, and alpha is their "
+            f"geometric mean {g:g} for a target with a single alpha")
+    return Approx((g, au_f, av_f), "; ".join(notes + [note])) if notes else Note((g, au_f, av_f), note)
+
+
+@converter("roughness.pbrt4_u_to_alphas", inverse="roughness.alphas_to_pbrt4_u")
+def pbrt4_u_to_alphas(u: Any, v: Any = None, roughness: Any = 0.0, remap: bool | None = True) -> Any:
+    """pbrt-v4 coateddiffuse `uroughness` (with its `vroughness`, else `roughness`) -> (alpha, alpha_u, alpha_v).
+
+    Domain: roughness >= 0 numbers or textures (negative ones clamped to 0, reported): equal alphas give one alpha,
+    exact; unequal ones their geometric mean as alpha with alpha_u/alpha_v kept, reported (`_fold_uv`)."""
+    return _fold_uv(u, v if v is not None else roughness, remap)
+
+
+@converter("roughness.pbrt4_v_to_alphas", inverse="roughness.alphas_to_pbrt4_v")
+def pbrt4_v_to_alphas(v: Any, u: Any = None, roughness: Any = 0.0, remap: bool | None = True) -> Any:
+    """pbrt-v4 coateddiffuse `vroughness` (with its `uroughness`, else `roughness`) -> (alpha, alpha_u, alpha_v).
+
+    Domain: as roughness.pbrt4_u_to_alphas, with the axes' roles swapped."""
+    return _fold_uv(u if u is not None else roughness, v, remap)
+
+
+@converter("roughness.alphas_to_pbrt4_u", inverse="roughness.pbrt4_u_to_alphas")
+def alphas_to_pbrt4_u(alpha: Any, alpha_u: Any = None, alpha_v: Any = None, _other: Any = None,
+                      _roughness: Any = None, remap: bool | None = True, *_: Any) -> Any:
+    """(alpha, alpha_u, alpha_v) -> pbrt-v4 `uroughness`: alpha_u (alpha when absent) as roughness.alpha_to_pbrt4
+    with the written remaproughness (the rule's third native argument; the other two are the import's fallbacks).
+
+    Domain: as roughness.alpha_to_pbrt4; round trip with pbrt4_u_to_alphas 1e-14 relative."""
+    return alpha_to_pbrt4(alpha_u if alpha_u is not None else alpha, remap)
+
+
+@converter("roughness.alphas_to_pbrt4_v", inverse="roughness.pbrt4_v_to_alphas")
+def alphas_to_pbrt4_v(alpha: Any, alpha_u: Any = None, alpha_v: Any = None, _other: Any = None,
+                      _roughness: Any = None, remap: bool | None = True, *_: Any) -> Any:
+    """(alpha, alpha_u, alpha_v) -> pbrt-v4 `vroughness`: alpha_v (alpha when absent) as roughness.alpha_to_pbrt4
+    with the written remaproughness (the rule's third native argument).
+
+    Domain: as roughness.alpha_to_pbrt4; round trip with pbrt4_v_to_alphas 1e-14 relative."""
+    return alpha_to_pbrt4(alpha_v if alpha_v is not None else alpha, remap)
+
+
+@converter("roughness.isotropic_in", inverse="roughness.isotropic_out")
+def isotropic_in(*_: Any) -> Any:
+    """Import side of an export-only check (never read on import: the rule says `import: false`).
+
+    Domain: none: it has no value to convert and returns None."""
+    return None
+
+
+@converter("roughness.isotropic_out", inverse="roughness.isotropic_in")
+def isotropic_out(alpha_u: Any = None, alpha_v: Any = None, *_: Any) -> Any:
+    """A single-alpha target (Mitsuba's plastic and roughplastic) given a canonical plastic's alpha_u/alpha_v: nothing
+    is written (the rule writes `alpha`, their geometric mean); unequal ones are reported as approximated.
+
+    Domain: any values; returns None (an Approx of None when alpha_u and alpha_v differ)."""
+    if alpha_u is None or alpha_v is None or alpha_u == alpha_v:
+        return None
+    shown = [a["texture"] if _is_texture(a) else f"{float(np.asarray(a).reshape(-1)[0]):g}" for a in (alpha_u, alpha_v)]
+    return Approx(None, f"the target's plastic is isotropic: u and v alphas {shown[0]} and {shown[1]} are written as "
+                        "the single alpha (their geometric mean)")
