@@ -372,3 +372,115 @@ def test_coateddiffuse_unequal_uv_roughness(tmp_path):
     params = transpiler.load(f).tree["materials"]["_mat1.1"]["params"]
     assert (params["alpha_u"], params["alpha_v"]) == (0.2, 0.4)
     assert params["alpha"] == pytest.approx(0.08 ** 0.5, rel=1e-15)
+
+
+# -- 7. non-finite normals ---------------------------------------------------------------------------
+ROOF_PLY = """ply
+format ascii 1.0
+element vertex 6
+property float x
+property float y
+property float z
+property float nx
+property float ny
+property float nz
+element face 4
+property list uchar int vertex_indices
+end_header
+0 0 1 nan nan nan
+1 0 1 0 0 1
+0 -1 0 0 -0.7071068 0.7071068
+1 -1 0 0 -0.7071068 0.7071068
+0 1 0 0 0.7071068 0.7071068
+1 1 0 0 0.7071068 0.7071068
+3 0 2 3
+3 0 3 1
+3 0 1 5
+3 0 5 4
+"""
+
+
+def _normals_of(path: Path):
+    from transpiler.meshio import ply
+
+    return ply.read_ply(path).normals
+
+
+@pytest.mark.parametrize("target", ["mitsuba-3", "mitsuba-0.6", "pbrt-v4", "pbrt-v3", "luxcore", "luxrender"])
+def test_nan_normals_of_a_ply_are_recomputed(tmp_path, target):
+    """A vertex normal of NaN (LuxCore's glossycoating mesh-00000.ply has two) was copied to every target; it is
+    recomputed from the faces around the vertex (angle-weighted, Mitsuba 3 mesh.cpp compute_normals): on the
+    ridge of this roof, straight up. The mesh keeps its normals, hence its smooth shading everywhere."""
+    import numpy as np
+
+    (tmp_path / "roof.ply").write_text(ROOF_PLY)
+    f = tmp_path / "scene.scn"
+    f.write_text("scene.camera.lookat.orig = 0 -5 1\nscene.camera.lookat.target = 0 0 0\n"
+                 "scene.materials.m.type = matte\nscene.objects.roof.ply = roof.ply\nscene.objects.roof.material = m\n")
+    cfg = tmp_path / "render.cfg"
+    cfg.write_text('scene.file = "scene.scn"\nfilm.width = 16\nfilm.height = 16\n')
+    scene = transpiler.load(cfg)
+    [e] = [e for e in scene.report.entries if e.stage == "pass"]
+    assert (e.status, e.converter, e.param, e.source) == ("approximated", "pass.finite_normals", "normals", f"{f}:4:1")
+    assert e.reason == ("1 vertex normals with NaN or infinite components recomputed from the faces around them "
+                        "(angle-weighted, as Mitsuba 3 computes normals); roof.ply: rewritten")
+    path, report = transpiler.convert(cfg, tmp_path / "out", target)
+    plys = sorted((tmp_path / "out").rglob("*.ply"))
+    assert len(plys) == 1
+    n = _normals_of(plys[0])
+    assert np.isfinite(n).all()
+    np.testing.assert_allclose(n[0], [0.0, 0.0, 1.0], atol=1e-7)
+    np.testing.assert_array_equal(n[1:], _normals_of(tmp_path / "roof.ply")[1:])
+
+
+def test_nan_inline_normals_are_recomputed(tmp_path):
+    """Inline pbrt normals with a NaN row were refused ("parameter 'normals' is not finite after import")."""
+    import numpy as np
+
+    f = tmp_path / "scene.pbrt"
+    f.write_text('WorldBegin\nShape "trianglemesh" "point P" [0 0 1 1 0 1 0 -1 0 1 -1 0 0 1 0 1 1 0]\n'
+                 '  "integer indices" [0 2 3 0 3 1 0 1 5 0 5 4]\n'
+                 '  "normal N" [nan nan nan 0 0 1 0 -0.6 0.8 0 -0.6 0.8 0 0.6 0.8 0 0.6 0.8]\nWorldEnd\n')
+    scene = transpiler.load(f)
+    n = scene.tree["shapes"][0]["params"]["normals"]
+    np.testing.assert_allclose(n[0], [0.0, 0.0, 1.0], atol=1e-15)
+    assert n[1].tolist() == [0.0, 0.0, 1.0] and n[2].tolist() == [0.0, -0.6, 0.8]
+    [e] = [e for e in scene.report.entries if e.stage == "pass"]
+    assert (e.status, e.source) == ("approximated", f"{f}:2:1") and e.reason.endswith("; inline normals")
+
+
+def test_nan_normals_of_an_obj_converted_to_ply(tmp_path):
+    """An OBJ written as PLY for a target that cannot read OBJ (pbrt-v4) gets the same recomputation, and its
+    fallback entry says so (approximated, no longer exact)."""
+    import numpy as np
+
+    (tmp_path / "roof.obj").write_text(
+        "v 0 0 1\nv 1 0 1\nv 0 -1 0\nv 1 -1 0\nv 0 1 0\nv 1 1 0\n"
+        "vn nan nan nan\nvn 0 0 1\nvn 0 -0.6 0.8\nvn 0 -0.6 0.8\nvn 0 0.6 0.8\nvn 0 0.6 0.8\n"
+        "f 1//1 3//3 4//4\nf 1//1 4//4 2//2\nf 1//1 2//2 6//6\nf 1//1 6//6 5//5\n")
+    f = tmp_path / "scene.xml"
+    f.write_text('<scene version="3.0.0">\n<sensor type="perspective"><film type="hdrfilm">'
+                 '<integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>\n'
+                 '<shape type="obj"><string name="filename" value="roof.obj"/></shape>\n</scene>\n')
+    path, report = transpiler.convert(f, tmp_path / "out", "pbrt-v4")
+    [ply_file] = sorted((tmp_path / "out").rglob("*.ply"))
+    n = _normals_of(ply_file)
+    assert np.isfinite(n).all()
+    np.testing.assert_allclose(n[:, 2].min(), 0.8, atol=1e-6)
+    [e] = [e for e in report.entries if e.converter and e.converter.startswith("fallback.file_to_ply")]
+    assert e.status == "approximated" and "1 non-finite vertex normals recomputed" in e.reason
+
+
+def test_corpus_glossycoating_nan_normals(tmp_path):
+    need_corpus()
+    cfg = CORPUS / "LuxCoreRender__LuxCore/scenes/glossycoating/render.cfg"
+    if not cfg.exists():
+        pytest.skip("corpus scene absent")
+    import numpy as np
+
+    path, report = transpiler.convert(cfg, tmp_path / "out", "mitsuba-3", allow_outside_assets=True)
+    [e] = [e for e in report.entries if e.stage == "pass"]
+    assert e.reason.startswith("2 vertex normals with NaN") and e.source.endswith("scene.scn:111:1")
+    for f in (tmp_path / "out").rglob("*.ply"):
+        n = _normals_of(f)
+        assert n is None or np.isfinite(n).all()

@@ -8,7 +8,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import assets, canonical, formats
+from . import assets, canonical, formats, passes
 from .engine.exporter import Exporter
 from .engine.importer import Importer
 from .engine.tables import load_table
@@ -38,6 +38,7 @@ def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_as
     native = formats.get(fmt).read(path)
     report = Report(source=str(path), source_format=fmt)
     tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
+    passes.finite_normals(tree, report)
     canonical.validate(tree, "after import")
     return Scene(tree, report, fmt, path, list(native.files) or [path])
 

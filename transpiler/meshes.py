@@ -151,3 +151,46 @@ def shape_world_area(shape: dict) -> tuple[float | None, str | None]:
         except (OSError, ValueError, TypeError):
             return None, f"the mesh file {name!r} could not be read for its area"
     return None, f"the area of a {t} shape is not computed"
+
+
+# -- non-finite normals ------------------------------------------------------------------------------
+_FALLBACK_NORMAL = (1.0, 0.0, 0.0)  # Mitsuba 3's value for a vertex no valid face touches (mesh.cpp compute_normals)
+
+
+def repair_normals(positions, indices, normals) -> tuple[np.ndarray, int, int]:
+    """Normals with every non-finite row recomputed as Mitsuba 3 computes a vertex normal (src/render/mesh.cpp
+    Mesh::compute_normals, after Thuermer and Wuethrich 1998): the unit normals of the faces around the vertex,
+    each weighted by the face's interior angle at it; a vertex that no non-degenerate face touches gets Mitsuba's
+    fallback (1, 0, 0). Returns (normals in their dtype, rows recomputed, rows given the fallback)."""
+    n = np.array(normals, copy=True)
+    bad = ~np.isfinite(n).all(axis=1)
+    count = int(np.count_nonzero(bad))
+    if not count:
+        return n, 0, 0
+    p = np.asarray(positions, dtype=np.float64)
+    idx = np.asarray(indices, dtype=np.int64).reshape(-1, 3)
+    faces = idx[bad[idx].any(axis=1)]
+    acc = np.zeros((len(n), 3))
+    if len(faces):
+        v = p[faces]  # F x 3 corners x 3
+        fn = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+        length = np.linalg.norm(fn, axis=1)
+        valid = length > 0
+        fn = fn[valid] / length[valid, None]
+        v, faces = v[valid], faces[valid]
+        for k in range(3):
+            e1, e2 = v[:, (k + 1) % 3] - v[:, k], v[:, (k + 2) % 3] - v[:, k]
+            l1, l2 = np.linalg.norm(e1, axis=1), np.linalg.norm(e2, axis=1)
+            ok = (l1 > 0) & (l2 > 0)
+            cos = np.zeros(len(v))
+            cos[ok] = np.einsum("ij,ij->i", e1[ok], e2[ok]) / (l1[ok] * l2[ok])
+            angle = np.where(ok, np.arccos(np.clip(cos, -1.0, 1.0)), 0.0)
+            np.add.at(acc, faces[:, k], fn * angle[:, None])
+    rows = np.flatnonzero(bad)
+    got = acc[rows]
+    length = np.linalg.norm(got, axis=1)
+    fallback = ~(length > 0) | ~np.isfinite(length)
+    got[~fallback] /= length[~fallback, None]
+    got[fallback] = _FALLBACK_NORMAL
+    n[rows] = got.astype(n.dtype)
+    return n, count, int(np.count_nonzero(fallback))

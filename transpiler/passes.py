@@ -59,3 +59,45 @@ def flatten_instances(scene: dict, report: Report) -> dict:
     out["instances"] = []
     out["objects"] = []
     return out
+
+
+def finite_normals(scene: dict, report: Report) -> None:
+    """No NaN or infinite normal reaches any target: a mesh whose normals have non-finite rows (a PLY file, or
+    inline normals) gets those rows recomputed from the faces around each vertex (meshes.repair_normals), so it
+    keeps its smooth shading (converters/shading.py: a mesh with normals is smooth on every target); a file is
+    rewritten as a generated PLY. Reported per mesh at its source line."""
+    from pathlib import Path
+
+    from . import meshes
+    from .meshio import ply
+
+    for shape in scene["shapes"]:
+        p = shape["params"]
+        if shape["type"] == "trianglemesh" and p.get("normals") is not None and p.get("positions") is not None:
+            normals = np.asarray(p["normals"], dtype=np.float64)
+            if normals.ndim != 2 or np.isfinite(normals).all():
+                continue
+            fixed, count, fallback = meshes.repair_normals(p["positions"], p.get("indices", np.arange(len(normals))),
+                                                           normals)
+            p["normals"] = fixed
+            where = "inline normals"
+        elif shape["type"] == "plymesh" and isinstance(p.get("filename"), dict):
+            path = Path(str(p["filename"].get("file", "")))
+            try:
+                if not path.is_file() or not ply.nonfinite_normals(path):
+                    continue
+                mesh = ply.read_ply(path)
+            except (OSError, ValueError):
+                continue  # an unreadable mesh is reported where it is read
+            fixed, count, fallback = meshes.repair_normals(mesh.positions, mesh.indices, mesh.normals)
+            from dataclasses import replace
+
+            p["filename"] = {"file": str(meshes.write_generated(replace(mesh, normals=fixed), path.stem))}
+            where = f"{path.name}: rewritten"
+        else:
+            continue
+        more = f", {fallback} of them touched by no face (given Mitsuba's fallback (1, 0, 0))" if fallback else ""
+        report.add("pass", canonical.describe(shape), "approximated", param="normals", converter="pass.finite_normals",
+                   reason=f"{count} vertex normals with NaN or infinite components recomputed from the faces around "
+                          f"them (angle-weighted, as Mitsuba 3 computes normals){more}; {where}",
+                   source=shape.get("loc"))

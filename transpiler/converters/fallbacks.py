@@ -419,16 +419,27 @@ def _inline_mesh(p: dict):
 _FILE_KEYS = ("positions", "indices", "normals", "uvs", "tangents", "face_indices")
 
 
-def _to_ply(e: dict, mesh, origin_now: str, origin: str) -> tuple[dict, str]:
-    """Point e at a generated PLY of `mesh`, with uvs in the `origin` convention."""
+def _to_ply(e: dict, mesh, origin_now: str, origin: str) -> tuple:
+    """Point e at a generated PLY of `mesh`, with uvs in the `origin` convention; non-finite normals are
+    recomputed (meshes.repair_normals; said in the detail), so no NaN reaches the target."""
     if origin != origin_now:
         mesh = meshes.flip_v(mesh)
+    repaired = ""
+    if mesh.normals is not None and not np.isfinite(mesh.normals).all():
+        from dataclasses import replace
+
+        fixed, count, fallback = meshes.repair_normals(mesh.positions, mesh.indices, mesh.normals)
+        mesh = replace(mesh, normals=fixed)
+        repaired = (f"; {count} non-finite vertex normals recomputed from the faces around them"
+                    + (f" ({fallback} touched by no face: (1, 0, 0))" if fallback else ""))
     path = meshes.write_generated(mesh, e.get("id") or Path(str(e["params"].get("filename", {}).get("file", "mesh"))).stem)
     params = {k: v for k, v in e["params"].items() if k not in _FILE_KEYS}
     params["filename"] = {"file": str(path)}
     params["uv_origin"] = origin
     e["type"] = "plymesh"
     e["params"] = params
+    if repaired:  # no longer exact: the fallback is reported approximated (exporter: a third element)
+        return e, f"{mesh.n_triangles} triangles{repaired}", False
     return e, f"{mesh.n_triangles} triangles"
 
 

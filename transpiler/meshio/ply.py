@@ -41,7 +41,7 @@ import numpy as np
 
 from .mesh import Mesh
 
-__all__ = ["read_ply", "write_ply", "ply_header"]
+__all__ = ["read_ply", "write_ply", "ply_header", "nonfinite_normals"]
 
 # PLY scalar types (both the original names and the sized aliases) as numpy type codes.
 _TYPES = {
@@ -847,6 +847,30 @@ def _mesh_from_tables(tables: dict[str, _Table], path, ascii_: bool) -> Mesh:
                 raise _bad(path, f"face index {lo if lo < 0 else hi} out of range for {n} vertices")
         indices = tris.astype(idx_type, copy=False)
     return Mesh(positions=positions, indices=indices, normals=normals, uvs=uvs, colors=colors)
+
+
+def nonfinite_normals(path) -> int:
+    """How many vertices of a PLY file have a normal (nx, ny, nz) with a NaN or infinite component; 0 when it has
+    no normals. A binary file whose first element is the vertex list is checked in place (memory-mapped normal
+    columns only); other files are read whole."""
+    with open(path, "rb") as f:
+        h = _read_header(f, path)
+        vertex = next((e for e in h.elements if e.name == "vertex"), None)
+        if vertex is None or not {"nx", "ny", "nz"} <= {pr.name for pr in vertex.props}:
+            return 0
+        if h.format != "ascii" and h.elements[0] is vertex and not vertex.has_lists:
+            dt = _binary_row_dtype(vertex, _FORMATS[h.format])
+            buf = _map_file(f)
+            if vertex.count * dt.itemsize > len(buf) - h.size:
+                raise _bad(path, f"element 'vertex': truncated body ({vertex.count} rows of {dt.itemsize} bytes)")
+            rows = np.frombuffer(buf, dtype=dt, count=vertex.count, offset=h.size)
+            ok = np.ones(vertex.count, dtype=bool)
+            for i, pr in enumerate(vertex.props):
+                if pr.name in ("nx", "ny", "nz"):
+                    ok &= np.isfinite(rows[f"p{i}"])
+            return int(vertex.count - np.count_nonzero(ok))
+    mesh = read_ply(path)
+    return 0 if mesh.normals is None else int(np.count_nonzero(~np.isfinite(mesh.normals).all(axis=1)))
 
 
 def read_ply(path) -> Mesh:
