@@ -109,6 +109,8 @@ def accept(fmt: str, scene: str | os.PathLike, workdir: str | os.PathLike, *, pb
 
             problems = validate_file(scene)
             ok, msg = not problems, (problems[0] if problems else "")
+        elif fmt == "luxrender":
+            ok, msg = _accept_luxrender(scene, workdir, timeout)
         else:
             ok, msg = _accept_in_worker(fmt, scene, workdir, timeout)
     except subprocess.TimeoutExpired:
@@ -181,15 +183,38 @@ def patch_pbrt_v3_for_acceptance(text: str) -> tuple[str, tuple[int, int]]:
     return text, res
 
 
+def stage_files(folder: Path, stage: Path, texts: dict[str, str]) -> None:
+    """Mirror `folder` in `stage` with links to its entries, except that the files named in `texts` (paths
+    relative to `folder`) are written there with the given text: every folder on their way is a real folder
+    whose other entries are links, so nothing is ever written through a link into the original."""
+    stage = stage.resolve()
+    rels = [Path(r) for r in texts]
+    if any(r.is_absolute() or ".." in r.parts for r in rels):
+        raise ValueError("a staged file must lie inside the scene's folder")
+    dirs = {Path(*r.parts[:k]) for r in rels for k in range(len(r.parts))}  # includes Path(".")
+
+    def fill(rel: Path) -> None:
+        (stage / rel).mkdir(parents=True, exist_ok=True)
+        for entry in (folder / rel).iterdir():
+            sub = rel / entry.name
+            if sub in dirs and entry.is_dir():
+                fill(sub)
+            elif sub not in rels:
+                os.symlink(entry.resolve(), stage / sub)
+
+    fill(Path("."))
+    for rel, text in texts.items():
+        target = stage / rel
+        if target.is_symlink() or not target.parent.resolve().is_relative_to(stage):
+            raise ValueError(f"refusing to write {rel} through a link")
+        target.write_text(text, encoding="utf-8")
+
+
 def stage_main_file(scene: Path, stage: Path, text: str) -> Path:
     """Write `text` as the main file in `stage` beside links to every other entry of the scene's folder, so
     every relative name in it resolves as from the original."""
-    for entry in scene.parent.iterdir():
-        if entry.name != scene.name:
-            os.symlink(entry, stage / entry.name)
-    main = stage / scene.name
-    main.write_text(text, encoding="utf-8")
-    return main
+    stage_files(scene.parent, stage, {scene.name: text})
+    return stage / scene.name
 
 
 def _accept_pbrt_v3(scene: Path, workdir: Path, exe: str | None, timeout: float) -> tuple[bool, str]:
@@ -204,6 +229,104 @@ def _accept_pbrt_v3(scene: Path, workdir: Path, exe: str | None, timeout: float)
                               capture_output=True, text=True, timeout=timeout, errors="replace")
         why = _refusal(proc, out)
     return why is None, why or ""
+
+
+#: pyluxcore 2.11's ParseLXS loses the graphics state across AttributeBegin/AttributeEnd: after a
+#: `NamedMaterial`, the next shape in a later attribute block fails with this message (a minimal file that
+#: shows it: tests/test_acceptance.py PARSELXS_NAMED_MATERIAL_BUG). LuxRender 1.x reads such files.
+PARSELXS_GRAPHICS_STATE_BUG = "Undefined property in Properties::Get(): type"
+#: The only shapes ParseLXS reads (src/luxcore/luxparser/luxparse.y, SHAPE): it logs any other as ignored and
+#: then fails on the object without a shape ("Missing shape in object definition"); LuxRender 1.x reads them.
+PARSELXS_SHAPES = ("trianglemesh", "mesh", "plymesh")
+#: ParseLXS passes LuxRender 1.x's Preetham `sky` (and `sunsky`'s sky) to LuxCore as `sky`, a type LuxCore 2.x
+#: no longer has ("Unknown light type: sky"); LuxCore's sky2 stands in for it in the judged copy.
+PARSELXS_LIGHTS = {"sky": "sky2", "sunsky": "sunsky2"}
+
+
+def _accept_luxrender(scene: Path, workdir: Path, timeout: float) -> tuple[bool, str]:
+    """ParseLXS on the file as it is; where only ParseLXS's graphics-state bug stops it, again on a copy in
+    which every `NamedMaterial "x"` is the equivalent `Material` with x's parameters (LuxRender 1.x reads
+    both alike: core/context.cpp NamedMaterial copies the named material into the graphics state), so that
+    everything else in the file is still judged by LuxCore's importer."""
+    ok, msg = _accept_in_worker("luxrender", scene, workdir, timeout)
+    if ok:
+        return ok, msg
+    with tempfile.TemporaryDirectory(prefix="accept-lxs-", dir=workdir) as tmp:
+        main, inlined, removed = _stage_for_parselxs(scene, Path(tmp))
+        if not inlined and not removed:
+            return ok, msg
+        ok2, msg2 = _accept_in_worker("luxrender", main, workdir, timeout)
+    if not ok2:
+        return False, msg2
+    msg2 = f"; {msg2}" if msg2 else ""
+    done = [f"{inlined} NamedMaterial inlined"] if inlined else []
+    done += [f"{n} {kind} light{'s' if n > 1 else ''} replaced" if "->" in kind else
+             f"{n} {kind} shape{'s' if n > 1 else ''} removed" for kind, n in sorted(removed.items())]
+    return True, "ParseLXS accepted it with " + ", ".join(done) + " (ParseLXS's own limits: verify/accept.py)" + msg2
+
+
+_INCLUDE = re.compile(r'^[ \t]*Include\s+"([^"]+)"', re.M)
+_STRING_TYPE = re.compile(r'"string\s+type"\s*\[?\s*"([^"]*)"')
+
+
+def _lux_directives(text: str, file: str) -> list[tuple[str, int, int, list]]:
+    """(name, start, end, tokens) of every directive in LuxRender text: a capitalised bare word outside
+    brackets starts one, which runs up to the next."""
+    from ..readers.pbrt_tokens import LBRACKET, RBRACKET, WORD, Lexer
+
+    lexer = Lexer(text, file)
+    found: list[tuple[str, int, list]] = []
+    depth = 0
+    while (tok := lexer.next()) is not None:
+        if tok.kind == LBRACKET:
+            depth += 1
+        elif tok.kind == RBRACKET:
+            depth -= 1
+        elif depth == 0 and tok.kind == WORD and tok.value[:1].isupper():
+            found.append((tok.value, tok.pos, []))
+            continue
+        if found:
+            found[-1][2].append(tok)
+    return [(name, start, found[i + 1][1] if i + 1 < len(found) else len(text), toks)
+            for i, (name, start, toks) in enumerate(found)]
+
+
+def _stage_for_parselxs(scene: Path, stage: Path) -> tuple[Path, int, dict[str, int]]:
+    """A copy of the .lxs and the files it includes with named materials inlined, the shapes ParseLXS cannot
+    read removed and its unknown sky lights replaced, beside links to the rest of the scene's folder; with the
+    count of inlined materials and of each removed shape or replaced light kind."""
+    from ..readers.pbrt_tokens import STRING
+
+    texts: dict[str, str] = {scene.name: scene.read_text(encoding="utf-8", errors="replace")}
+    for name in _INCLUDE.findall(texts[scene.name]):
+        if (scene.parent / name).is_file():
+            texts[name] = (scene.parent / name).read_text(encoding="utf-8", errors="replace")
+    directives = {name: _lux_directives(text, name) for name, text in texts.items()}
+    materials: dict[str, str] = {}
+    for name, items in directives.items():
+        for word, start, end, toks in items:
+            if word == "MakeNamedMaterial" and toks and toks[0].kind == STRING:
+                materials[toks[0].value] = texts[name][toks[0].pos:end].split('"', 2)[2]
+    inlined, removed, replaced = 0, {}, {}
+    for name, items in directives.items():
+        text, out, last = texts[name], [], 0
+        for word, start, end, toks in items:
+            if word == "NamedMaterial" and toks and toks[0].kind == STRING and toks[0].value in materials:
+                params = materials[toks[0].value]
+                m = _STRING_TYPE.search(params)
+                out += [text[last:start], f'Material "{m.group(1) if m else "matte"}"', params.rstrip(), "\n"]
+                last, inlined = end, inlined + 1
+            elif word == "Shape" and toks and toks[0].kind == STRING and toks[0].value not in PARSELXS_SHAPES:
+                out.append(text[last:start])
+                last = end
+                removed[toks[0].value] = removed.get(toks[0].value, 0) + 1
+            elif word == "LightSource" and toks and toks[0].kind == STRING and toks[0].value in PARSELXS_LIGHTS:
+                out += [text[last:toks[0].pos], f'"{PARSELXS_LIGHTS[toks[0].value]}"']
+                last = toks[0].pos + len(toks[0].value) + 2
+                replaced[toks[0].value] = replaced.get(toks[0].value, 0) + 1
+        texts[name] = "".join(out) + text[last:]
+    stage_files(scene.parent, stage, texts)
+    return stage / scene.name, inlined, {**removed, **{f"{k}->{PARSELXS_LIGHTS[k]}": n for k, n in replaced.items()}}
 
 
 def _accept_in_worker(fmt: str, scene: Path, workdir: Path, timeout: float) -> tuple[bool, str]:
@@ -222,7 +345,8 @@ def _accept_in_worker(fmt: str, scene: Path, workdir: Path, timeout: float) -> t
     finally:
         os.unlink(spec_path)
     if proc.returncode == 0:
-        return True, ""
+        return True, "; ".join(ln.removeprefix("note:").strip() for ln in proc.stdout.splitlines()
+                               if ln.startswith("note:"))
     lines = [ln for ln in proc.stderr.splitlines() if ln.startswith("worker:")]
     if lines:
         return False, _one_line(lines[0].removeprefix("worker:"))

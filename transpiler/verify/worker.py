@@ -240,6 +240,11 @@ def accept_luxrender(spec: dict[str, Any]) -> None:
     os.chdir(os.path.dirname(lxs))
     config_props, scene_props = pyluxcore.Properties(), pyluxcore.Properties()
     pyluxcore.ParseLXS(lxs, config_props, scene_props)
+    if not scene_props.GetAllNames("scene.camera."):
+        # pyluxcore 2.11.2's ParseLXS gives no camera properties even for a plain LookAt + Camera (seen on
+        # every file; RenderConfig then refuses the scene), so LuxCore's default camera stands in for it
+        scene_props.Set(pyluxcore.Property("scene.camera.type", "perspective"))
+        print("note: ParseLXS gave no camera; LuxCore's default camera stood in", flush=True)
     scene = pyluxcore.Scene()
     scene.Parse(scene_props)
     _luxcore_session(pyluxcore, config_props, scene, spec)
