@@ -245,9 +245,10 @@ PARSELXS_LIGHTS = {"sky": "sky2", "sunsky": "sunsky2"}
 
 def _accept_luxrender(scene: Path, workdir: Path, timeout: float) -> tuple[bool, str]:
     """ParseLXS on the file as it is; where only ParseLXS's graphics-state bug stops it, again on a copy in
-    which every `NamedMaterial "x"` is the equivalent `Material` with x's parameters (LuxRender 1.x reads
-    both alike: core/context.cpp NamedMaterial copies the named material into the graphics state), so that
-    everything else in the file is still judged by LuxCore's importer."""
+    which every `NamedMaterial "x"` is the equivalent `Material` with x's parameters (in LuxRender 1.x both
+    set the graphics state's material to one MakeMaterial made from those parameters: LuxRender/Lux
+    core/context.cpp Context::MakeNamedMaterial, NamedMaterial, Material), so that everything else in the
+    file is still judged by LuxCore's importer."""
     ok, msg = _accept_in_worker("luxrender", scene, workdir, timeout)
     if ok:
         return ok, msg
