@@ -18,8 +18,9 @@ classes:
         canonical: perspective
         params:
           lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.lookat_to_world,
-                        args: [lookat.target, up, screenwindow],
-                        note: "no mirror between LuxCore and Mitsuba look-ats (VERIFIED.md); orig = target is the identity"}
+                        args: [lookat.target, up, screenwindow, fieldofview, "film:film.width", "film:film.height"],
+                        note: "no mirror between LuxCore and Mitsuba look-ats (VERIFIED.md); orig = target is the identity;
+                               LuxCore's one-pixel raster offset is folded in as a tilt (converters/luxcore.py)"}
           lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.camera_target}
           up: {canonical: to_world, type: vector, import: false, converter: luxcore.camera_up}
           screenwindow: {canonical: to_world, type: floats, import: false, converter: luxcore.screenwindow,

@@ -210,9 +210,32 @@ def test_legacy_spellings(tmp_path):
     (tmp_path / "r.cfg").write_text("scene.file = s.scn\npath.maxdepth = 3\n")
     tree = transpiler.load(tmp_path / "r.cfg").tree
     m = np.asarray(tree["camera"]["params"]["to_world"])
-    assert m[:3, 3].tolist() == [0.0, -5.0, 1.0] and np.allclose(m[:3, 1], [0, 0, 1])  # up +z, not the file's
+    # up +z, not the file's; turned by one pixel of LuxCore's default 640 x 480, 45 deg film (its raster offset)
+    assert m[:3, 3].tolist() == [0.0, -5.0, 1.0] and np.allclose(m[:3, 1], [0, 0, 1], atol=2e-3)
     types = sorted(l["type"] for l in tree["lights"])
     assert types == ["envmap", "point"]
     point = next(l for l in tree["lights"] if l["type"] == "point")
     assert point["params"]["intensity"]["rgb"] == pytest.approx([20 / (4 * math.pi)] * 3)  # P x efficacy / (4 pi Y)
     assert tree["integrator"]["params"]["max_bounces"] == 3
+
+
+def test_luxcore_one_pixel_raster_offset_is_folded_into_the_camera(tmp_path):
+    """LuxCore renders its default window one pixel low (src/slg/cameras/perspective.cpp InitRay): a native
+    camera is imported turned up by one pixel's angle, reported; the window this tool writes renders centred
+    and reads back exact."""
+    (tmp_path / "s.scn").write_text(
+        "scene.camera.lookat.orig = 0 0 5\nscene.camera.lookat.target = 0 0 0\nscene.camera.up = 0 1 0\n"
+        "scene.camera.fieldofview = 50\n")
+    (tmp_path / "r.cfg").write_text("scene.file = s.scn\nfilm.width = 64\nfilm.height = 40\n")
+    scene = transpiler.load(tmp_path / "r.cfg")
+    m = np.asarray(scene.tree["camera"]["params"]["to_world"])
+    # the rendered window's centre is one pixel (2 x 0.625 / 40 screen units) above the axis
+    phi = math.atan(0.625 * 2 / 40 * math.tan(math.radians(25)))
+    forward = m[:3, 2]
+    assert math.isclose(math.asin(forward[1]), phi, rel_tol=1e-9)  # turned up (towards +y)
+    entry = next(e for e in scene.report.entries if e.param == "lookat.orig")
+    assert entry.status == "approximated" and "+1 px off centre vertically" in entry.reason
+    out, _ = transpiler.convert(tmp_path / "r.cfg", tmp_path / "o", "luxcore")
+    again = transpiler.load(out)
+    assert np.allclose(np.asarray(again.tree["camera"]["params"]["to_world"]), m, atol=1e-12)
+    assert not any(e.param == "lookat.orig" and e.status == "approximated" for e in again.report.entries)

@@ -50,6 +50,7 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--tolerance", type=float, default=0.05, metavar="T",
                    help="largest relative difference of a tile mean that still passes (default 0.05)")
     v.add_argument("--pbrt", metavar="EXE", help="the pbrt-v4 executable (default: pbrt on PATH)")
+    v.add_argument("--pbrt3", metavar="EXE", help="the pbrt-v3 executable (default: pbrt3 on PATH)")
     v.add_argument("--jobs", type=int, default=1, metavar="N", help="scenes verified at once (folder input)")
     v.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
     v.add_argument("--allow-outside-assets", action="store_true",
@@ -184,7 +185,7 @@ def _verify(args: argparse.Namespace) -> int:
     settings = _accuracy_settings(args)
     if settings is None:
         return 2
-    options = dict(width=width, height=height, spp=args.spp, pbrt=args.pbrt, tolerance=args.tolerance,
+    options = dict(width=width, height=height, spp=args.spp, pbrt=args.pbrt, pbrt3=args.pbrt3, tolerance=args.tolerance,
                    show_progress=not args.quiet,
                    convert_options={"allow_outside_assets": args.allow_outside_assets, "accuracy": args.accuracy,
                                     "settings": settings})

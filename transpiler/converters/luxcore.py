@@ -32,14 +32,29 @@ def _mirrored(screenwindow: Any) -> bool:
     return sw.size == 4 and sw[0] > sw[1]
 
 
+def _default_window(w: float, h: float) -> list[float]:
+    """LuxCore's screen window: +-1 on the longer side (src/slg/cameras/projective.cpp Update)."""
+    return [-1.0, 1.0, -h / w, h / w] if w >= h else [-w / h, w / h, -1.0, 1.0]
+
+
 @converter("luxcore.lookat_to_world", inverse="luxcore.world_to_orig")
-def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow: Any = None) -> np.ndarray:
+def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow: Any = None, fov: Any = None,
+                    width: Any = None, height: Any = None) -> Any:
     """lookat.orig/target/up (defaults target 0 0 0, up 0 0 1; lux.md 6.4) -> canonical to_world;
     a screen window with swapped x bounds mirrors the image (to_world @ Scale(-1, 1, 1)).
 
+    LuxCore renders a perspective camera one pixel low: its raster y is height - filmY - 1
+    (src/slg/cameras/perspective.cpp InitRay), so the window it renders is the file's (or the default)
+    raised by one pixel. When that rendered window is off centre vertically (LuxCore's default window is,
+    by that pixel), and `fov` and the film size are given, the camera is turned up by the angle of the
+    offset, atan(offset x tan(fov/2)): exact at the image centre, within offset x tan^2(half the vertical
+    fov) pixels at the top and bottom edges, reported; the windows this tool writes are one pixel lower
+    than the default, so they render centred and import exact. A horizontal off-centre window is not
+    converted (reported).
+
     Domain: any finite points; only an orig equal to target is degenerate (LuxCore's camera then sits at the
     origin looking along +z). The test is exact: a relative tolerance would call a camera 1e8 from the origin
-    looking 1 unit ahead degenerate."""
+    looking 1 unit ahead degenerate. A film side <= 0 or a fov outside (0, 180) leaves the window as it is."""
     o = as_vec3(orig, "lookat.orig")
     t = as_vec3(target if target is not None else [0.0, 0.0, 0.0], "lookat.target")
     u = as_vec3(up if up is not None else [0.0, 0.0, 1.0], "up")
@@ -47,7 +62,32 @@ def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow:
         m = np.eye(4)  # LuxCore: camera at the origin looking along +z (lux.md 6.4)
     else:
         m = transforms.look_at_to_world(o, t, u)
-    return m @ _FLIP_X if _mirrored(screenwindow) else m
+    m = m @ _FLIP_X if _mirrored(screenwindow) else m
+    if fov is None or width is None or height is None:
+        return m
+    w, h, f = float(width), float(height), float(fov)
+    if not (w > 0 and h > 0 and 0 < f < 180 and math.isfinite(w * h * f)):
+        return m
+    sw = [float(v) for v in np.asarray(screenwindow, dtype=np.float64).reshape(-1)] \
+        if screenwindow is not None and np.size(screenwindow) == 4 else _default_window(w, h)
+    y0, y1 = sw[2] + (sw[3] - sw[2]) / h, sw[3] + (sw[3] - sw[2]) / h  # rendered one pixel higher
+    offset = (y0 + y1) / 2.0  # in screen units; the longer side spans [-1, 1] over tan(fov/2)
+    pixels = offset / ((y1 - y0) / h) if y1 != y0 else 0.0
+    notes = []
+    if abs(pixels) > 1e-6:
+        tan_half = math.tan(math.radians(f) / 2.0)
+        phi = math.atan(offset * tan_half)
+        c, s = math.cos(phi), math.sin(phi)
+        tilt = np.array([[1, 0, 0, 0], [0, c, s, 0], [0, -s, c, 0], [0, 0, 0, 1]], dtype=np.float64)
+        m = m @ tilt
+        edge = abs(pixels) * (tan_half * (y1 - y0) / 2.0) ** 2
+        notes.append(f"LuxCore renders this camera's image {pixels:+.3g} px off centre vertically (its raster y is "
+                     f"one pixel off, src/slg/cameras/perspective.cpp InitRay); the camera is turned by "
+                     f"{math.degrees(phi):.4g} deg instead: exact at the centre, within {edge:.2g} px at the edges")
+    x_offset = (sw[0] + sw[1]) / 2.0 if not _mirrored(screenwindow) else -(sw[0] + sw[1]) / 2.0
+    if abs(x_offset) > 1e-9 * max(abs(sw[0]), abs(sw[1]), 1.0):
+        notes.append(f"the screen window's horizontal centre {x_offset:+.4g} is not converted")
+    return Approx(m, "; ".join(notes)) if notes else m
 
 
 def _rigid(to_world: Any) -> tuple[np.ndarray, bool]:

@@ -93,7 +93,7 @@ def accept(fmt: str, scene: str | os.PathLike, workdir: str | os.PathLike, *, pb
            pbrt3: str | None = None, timeout: float = ACCEPT_TIMEOUT_S) -> Acceptance:
     """Ask the renderer of `fmt` to read `scene` and render a token image; see the module docstring."""
     scene = Path(scene).resolve()
-    workdir = Path(workdir)
+    workdir = Path(workdir).resolve()
     why = unavailable(fmt, pbrt=pbrt, pbrt3=pbrt3)
     if why:
         return Acceptance(fmt, str(scene), None, why)

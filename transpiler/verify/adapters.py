@@ -1,9 +1,10 @@
 """Renderer adapters behind one interface: which formats a renderer reads, whether it is here, and K renders.
 
 Mitsuba 3 (`mitsuba` package, CPU variant) and LuxCore (`pyluxcore`) render in a worker process
-(`verify/worker.py`); pbrt-v4 renders through a `pbrt` executable found on PATH or named by `--pbrt`.
-A format no available renderer reads is reported as not verifiable, never faked: Mitsuba 0.6 and
-LuxRender 1.x have no renderer here (LuxCore's own .lxs importer is broken on real files, lux.md 9).
+(`verify/worker.py`); pbrt-v4 and pbrt-v3 render through their executables, `pbrt` and `pbrt3` on PATH or
+named by `--pbrt` / `--pbrt3`. A format no available renderer reads is reported as not verifiable, never
+faked: Mitsuba 0.6 and LuxRender 1.x have no renderer here (LuxCore's own .lxs importer, `ParseLXS`, misreads
+ordinary LuxRender files: verify/accept.py).
 """
 from __future__ import annotations
 
@@ -36,6 +37,9 @@ class Renderer(ABC):
 
     name: str
     formats: tuple[str, ...]
+    #: True when the renderer transports spectra (RGB inputs upsampled, the image projected back), False when
+    #: it multiplies RGB triples; the two differ by design on coloured light meeting coloured surfaces.
+    spectral: bool = False
 
     @abstractmethod
     def unavailable(self) -> str | None:
@@ -102,12 +106,20 @@ class _WorkerRenderer(Renderer):
 
 
 class Mitsuba3(_WorkerRenderer):
-    """Mitsuba 3 through the `mitsuba` package, `scalar_rgb` (CPU, RGB like LuxCore)."""
+    """Mitsuba 3 through the `mitsuba` package: `scalar_rgb` (CPU, RGB like LuxCore and pbrt-v3), or
+    `scalar_spectral` when it is compared with a spectral renderer (pbrt-v4): both upsample sRGB inputs with
+    Jakob & Hanika's sigmoid spectra (2019), emitters times the colour space's D65 illuminant."""
 
     name = "Mitsuba 3"
     formats = ("mitsuba-3",)
     module = "mitsuba"
     variant = "scalar_rgb"
+
+    def __init__(self, spectral: bool = False):
+        self.spectral = spectral
+        self.variant = "scalar_spectral" if spectral else "scalar_rgb"
+        if spectral:
+            self.name = "Mitsuba 3 (spectral)"
 
 
 class LuxCore(_WorkerRenderer):
@@ -125,6 +137,7 @@ class PbrtV4(Renderer):
 
     name = "pbrt-v4"
     formats = ("pbrt-v4",)
+    spectral = True  # pbrt-v4 renders spectrally only (src/pbrt/util/spectrum.h SampledSpectrum)
 
     def __init__(self, executable: str | None = None):
         self.executable = executable
@@ -172,6 +185,63 @@ class PbrtV4(Renderer):
             shutil.rmtree(stage, ignore_errors=True)
 
 
+class PbrtV3(Renderer):
+    """pbrt-v3 through its executable (`pbrt3` on PATH or named by `--pbrt3`). pbrt-v3 has no `--spp` and no
+    seed: its samplers draw from a stream per 16 x 16 tile, seeded by the tile's index
+    (src/core/integrator.cpp SamplerIntegrator::Render, Sampler::Clone). So render k is made on a film k
+    pixels wider whose screen window extends to the left by k pixels (`screenwindow`, cameras/perspective.cpp
+    and orthographic.cpp), which moves every pixel of the image to another place in the tile grid, hence
+    to other random numbers, and the image is its last W columns. Sample count, film size, integrator and
+    a box pixel filter are set in a patched copy of the main file, as for pbrt-v4."""
+
+    name = "pbrt-v3"
+    formats = ("pbrt-v3",)
+
+    def __init__(self, executable: str | None = None):
+        self.executable = executable
+
+    def _exe(self) -> str | None:
+        if self.executable:
+            return self.executable if Path(self.executable).is_file() or shutil.which(self.executable) else None
+        return shutil.which("pbrt3")
+
+    def unavailable(self) -> str | None:
+        if self._exe() is None:
+            return (f"the pbrt-v3 executable {self.executable!r} was not found" if self.executable else
+                    "no pbrt3 executable on PATH (name one with --pbrt3)")
+        return None
+
+    def render(self, scene: Path, settings: RenderSettings, seeds: list[int], workdir: Path,
+               on_render: Callable[[], None] = lambda: None) -> np.ndarray:
+        from ..images import read_image
+        from .accept import stage_main_file
+
+        exe = self._exe()
+        if exe is None:
+            raise RenderError(self.unavailable() or "pbrt3 is not available")
+        scene = Path(scene).resolve()
+        text = scene.read_text(encoding="utf-8")
+        workdir.mkdir(parents=True, exist_ok=True)
+        images = []
+        for k, seed in enumerate(seeds):
+            stage = Path(tempfile.mkdtemp(prefix="pbrt3-", dir=workdir)).resolve()
+            try:
+                main = stage_main_file(scene, stage, patch_pbrt_v3(text, settings, shift=seed))
+                out = stage / f"verify-{seed}.pfm"
+                proc = subprocess.run([exe, "--quiet", "--outfile", str(out), main.name], cwd=stage,
+                                      capture_output=True, text=True, timeout=RENDER_TIMEOUT_S, errors="replace")
+                errors = [ln for ln in proc.stderr.splitlines() if "Error:" in ln]
+                if proc.returncode != 0 or errors or not out.is_file():
+                    msg = (errors or proc.stderr.strip().splitlines() or [f"exit status {proc.returncode}"])[-1]
+                    raise RenderError(f"pbrt3 failed on {scene}: {msg}")
+                img = np.asarray(read_image(out).pixels, dtype=np.float32)[..., :3]
+                images.append(img[:, img.shape[1] - settings.width:])
+                on_render()
+            finally:
+                shutil.rmtree(stage, ignore_errors=True)
+        return np.stack(images)
+
+
 _DIRECTIVE = re.compile(r"^[ \t]*([A-Z][A-Za-z]*)\b", re.M)
 _RES = re.compile(r'"integer\s+([xy]resolution)"\s*(?:\[\s*[-+\d.eE]+\s*\]|[-+\d.eE]+)')
 _CROP = re.compile(r'"float\s+cropwindow"\s*\[[^\]]*\]|"integer\s+pixelbounds"\s*\[[^\]]*\]')
@@ -211,17 +281,85 @@ def patch_pbrt_v4(text: str, s: RenderSettings) -> str:
     return text[:span[0]] + body + text[span[1]:]
 
 
-def renderer_for(fmt: str, *, pbrt: str | None = None) -> Renderer | None:
-    """The renderer that reads `fmt`, or None when no renderer reads it at all."""
-    table: dict[str, Callable[[], Renderer]] = {"mitsuba-3": Mitsuba3, "luxcore": LuxCore,
-                                                "pbrt-v4": lambda: PbrtV4(pbrt)}
+_FLOATS = r"\[([^\]]*)\]"
+
+
+def _floats_param(body: str, name: str) -> list[float] | None:
+    m = re.search(r'"float\s+' + name + r'"\s*' + _FLOATS, body)
+    if m is None:
+        m2 = re.search(r'"float\s+' + name + r'"\s*([-+\d.eE]+)', body)
+        return [float(m2.group(1))] if m2 else None
+    return [float(x) for x in m.group(1).split()]
+
+
+def patch_pbrt_v3(text: str, s: RenderSettings, shift: int = 0) -> str:
+    """The main pbrt-v3 file for render `shift` of a verification: film `s.width + shift` x `s.height` without
+    crop window, the camera's screen window widened to the left by `shift` pixels (the file's own window or
+    pbrt-v3's default from the file's aspect ratio, cameras/perspective.cpp CreatePerspectiveCamera), the
+    Integrator, a random Sampler with `s.spp` samples and a box PixelFilter of one pixel."""
+    from ..converters.depth import bounces_to_pbrt
+
+    depth = bounces_to_pbrt(s.max_bounces)
+    depth = getattr(depth, "value", depth)
+    film = _directive_span(text, "Film")
+    film_body = text[film[0]:film[1]] if film else ""
+    xres = int(m.group(1)) if (m := re.search(r'"integer\s+xresolution"\s*\[?\s*(\d+)', film_body)) else 1280
+    yres = int(m.group(1)) if (m := re.search(r'"integer\s+yresolution"\s*\[?\s*(\d+)', film_body)) else 720
+    cam = _directive_span(text, "Camera")
+    if cam is None:
+        raise RenderError("pbrt-v3 verification needs a Camera directive to place the renders")
+    cam_body = text[cam[0]:cam[1]]
+    kind = re.match(r'\s*Camera\s*"([^"]*)"', cam_body)
+    if kind is None or kind.group(1) not in ("perspective", "orthographic"):
+        raise RenderError("pbrt-v3 verification varies its renders through the screen window of a perspective or "
+                          "orthographic camera only")
+    window = _floats_param(cam_body, "screenwindow")
+    if window is None or len(window) != 4:
+        frame = (_floats_param(cam_body, "frameaspectratio") or [xres / yres])[0]
+        window = [-frame, frame, -1.0, 1.0] if frame > 1 else [-1.0, 1.0, -1.0 / frame, 1.0 / frame]
+    window[0] -= shift * (window[1] - window[0]) / s.width
+    cam_body = re.sub(r'"float\s+screenwindow"\s*' + _FLOATS, "", cam_body).rstrip()
+    cam_body += ' "float screenwindow" [ ' + " ".join(repr(float(w)) for w in window) + " ]\n"
+    text = text[:cam[0]] + cam_body + text[cam[1]:]
+    directives = {
+        "Integrator": f'Integrator "{s.integrator}" "integer maxdepth" [ {depth} ]\n',
+        "Sampler": f'Sampler "random" "integer pixelsamples" [ {s.spp} ]\n',
+        "PixelFilter": 'PixelFilter "box"\n',  # pbrt-v3's box: radius 0.5, one pixel
+    }
+    for name, line in directives.items():
+        span = _directive_span(text, name)
+        text = text[:span[0]] + line + text[span[1]:] if span else line + text
+    span = _directive_span(text, "Film")
+    size = f'"integer xresolution" [ {s.width + shift} ] "integer yresolution" [ {s.height} ]'
+    if span is None:
+        return f'Film "image" {size}\n' + text
+    body = _CROP.sub("", _RES.sub("", text[span[0]:span[1]]))
+    m = re.match(r'\s*Film\s*"[^"]*"', body)
+    if m is None:
+        raise RenderError("cannot read the Film directive to set the verification size")
+    body = body[:m.end()] + " " + size + body[m.end():]
+    return text[:span[0]] + body + text[span[1]:]
+
+
+#: Formats whose renderer here can only render spectrally, and those that can only render in RGB; Mitsuba 3
+#: does either.
+SPECTRAL_ONLY = frozenset({"pbrt-v4"})
+RGB_ONLY = frozenset({"pbrt-v3", "luxcore"})
+
+
+def renderer_for(fmt: str, *, pbrt: str | None = None, pbrt3: str | None = None,
+                 spectral: bool = False) -> Renderer | None:
+    """The renderer that reads `fmt`, or None when no renderer reads it at all; `spectral` picks Mitsuba 3's
+    spectral variant."""
+    table: dict[str, Callable[[], Renderer]] = {"mitsuba-3": lambda: Mitsuba3(spectral), "luxcore": LuxCore,
+                                                "pbrt-v4": lambda: PbrtV4(pbrt), "pbrt-v3": lambda: PbrtV3(pbrt3)}
     make = table.get(fmt)
     return make() if make else None
 
 
-def not_verifiable(fmt: str, *, pbrt: str | None = None) -> str | None:
+def not_verifiable(fmt: str, *, pbrt: str | None = None, pbrt3: str | None = None) -> str | None:
     """Why a scene of `fmt` cannot be rendered here, or None when it can."""
-    r = renderer_for(fmt, pbrt=pbrt)
+    r = renderer_for(fmt, pbrt=pbrt, pbrt3=pbrt3)
     if r is None:
         return f"no renderer available here reads {fmt} (give --reference with a version in another format)"
     return r.unavailable()

@@ -201,6 +201,7 @@ class Comparison:
     max_significant_fraction: float = MAX_SIGNIFICANT_FRACTION
     nonfinite_source: int = 0  # masked samples (pixel x render)
     nonfinite_converted: int = 0
+    channel_tolerance: float = math.nan  # the band of R, G, B (luminance: `tolerance`)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: plain lists and numbers, NaN and infinities as None."""
@@ -364,7 +365,8 @@ def _tile_stats(s: np.ndarray, c: np.ndarray, ref: np.ndarray) -> _TileStats:
     return _TileStats(sm, cm, vs, vc, ratio, denom, df)
 
 
-def _verdict_of(lo: np.ndarray, hi: np.ndarray, slo: np.ndarray, shi: np.ndarray, tol: float) -> tuple[str, np.ndarray]:
+def _verdict_of(lo: np.ndarray, hi: np.ndarray, slo: np.ndarray, shi: np.ndarray,
+                tol: float | np.ndarray) -> tuple[str, np.ndarray]:
     fails = (slo > tol) | (shi < -tol)
     if fails.any():
         return "fail", fails
@@ -375,8 +377,12 @@ def _verdict_of(lo: np.ndarray, hi: np.ndarray, slo: np.ndarray, shi: np.ndarray
 
 def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int] = (4, 4), tolerance: float = 0.05,
             alpha: float = 0.01, equivalence_alpha: float = EQUIVALENCE_ALPHA,
-            max_significant_fraction: float = MAX_SIGNIFICANT_FRACTION) -> Comparison:
-    """Compare K_s source renders with K_c converted renders, each (K, H, W, 3) linear RGB (module docstring)."""
+            max_significant_fraction: float = MAX_SIGNIFICANT_FRACTION,
+            channel_tolerance: float | None = None) -> Comparison:
+    """Compare K_s source renders with K_c converted renders, each (K, H, W, 3) linear RGB (module docstring).
+
+    `channel_tolerance` (default `tolerance`) is the band of the R, G, B quantities; luminance keeps
+    `tolerance`."""
     from scipy.stats import t as student
 
     src, conv = _check(source, "source"), _check(converted, "converted")
@@ -391,6 +397,10 @@ def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int]
             or not (0.0 <= max_significant_fraction <= 1.0):
         raise ValueError(f"need 0 < alpha < 1, tolerance >= 0, 0 <= max_significant_fraction <= 1; got alpha={alpha},"
                          f" tolerance={tolerance}, max_significant_fraction={max_significant_fraction}")
+    ctol = tolerance if channel_tolerance is None else float(channel_tolerance)
+    if not ctol >= 0.0:
+        raise ValueError(f"need channel_tolerance >= 0, got {channel_tolerance}")
+    tol_q = np.array([tolerance, ctol, ctol, ctol])
     s, c = _side(src, "source"), _side(conv, "converted")
     usable = (s.n > 0) & (c.n > 0)
     if not usable.any():
@@ -404,8 +414,13 @@ def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int]
 
     # Pixel test.
     testable = (s.n > 1) & (c.n > 1)
+    # A colour channel dimmer than the pixel's luminance is judged against that luminance (as in the tiles):
+    # its margin tol (mu + f) takes f up to the luminance, so the blue of a red wall is judged by what it adds
+    # to the pixel, not by its own few percent.
+    pixel_floor = np.broadcast_to(floor, s.mean.shape).copy()
+    pixel_floor[..., 1:] = np.maximum(pixel_floor[..., 1:], s.mean[..., :1] - s.mean[..., 1:])
     p = margin_pvalues(s.mean, s.var, np.maximum(s.n, 1)[..., None], c.mean, c.var, np.maximum(c.n, 1)[..., None],
-                       tolerance, floor)
+                       tol_q, pixel_floor)
     rejected = np.zeros(p.shape, dtype=bool)
     rejected[testable] = holm_reject(p[testable], alpha)
     sig_map = rejected.any(axis=-1)
@@ -436,7 +451,7 @@ def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int]
             rel = st.rel
             lo, hi = st.interval(student.ppf(1 - equivalence_alpha, st.df))
             slo, shi = st.interval(student.ppf(1 - alpha / (2 * m), st.df))
-            verdict, fails = _verdict_of(lo, hi, slo, shi, tolerance)
+            verdict, fails = _verdict_of(lo, hi, slo, shi, tol_q)
             pick = np.where(fails, np.abs(rel), -1.0) if fails.any() else np.abs(rel)
             quantity = QUANTITIES[int(np.argmax(pick))]
         else:
@@ -463,6 +478,7 @@ def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int]
 
     # Image verdict.
     pix = f"{significant}/{pixels} pixels significant (Holm, alpha {alpha:g})"
+    band = f"+-{tolerance:g}" if ctol == tolerance else f"+-{tolerance:g} (colour channels +-{ctol:g})"
     notes = []
     if s.nonfinite or c.nonfinite:
         notes.append(f"non-finite samples masked: {s.nonfinite} source, {c.nonfinite} converted")
@@ -472,19 +488,19 @@ def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int]
         head = f"fail: {frac_c:.1%} of the converted samples are NaN or infinite; worst {worst.describe()}"
     elif failing:
         verdict = "fail"
-        head = (f"fail: {len(failing)} of {len(out)} tiles differ beyond +-{tolerance:g}; worst {worst.describe()}; "
+        head = (f"fail: {len(failing)} of {len(out)} tiles differ beyond {band}; worst {worst.describe()}; "
                 f"{pix}")
     elif sig_frac > max_significant_fraction:
         verdict = "fail"
-        head = (f"fail: {pix}, more than {max_significant_fraction:.0%} of the pixels differ beyond +-{tolerance:g}; "
+        head = (f"fail: {pix}, more than {max_significant_fraction:.0%} of the pixels differ beyond {band}; "
                 f"most of them ({worst.significant_pixels}) in {worst.describe()}")
     elif passing == len(out) and frac_s <= max_significant_fraction:
         verdict = "pass"
-        head = f"pass: all {len(out)} tiles within +-{tolerance:g}; largest {worst.describe()}; {pix}"
+        head = f"pass: all {len(out)} tiles within {band}; largest {worst.describe()}; {pix}"
     else:
         verdict = "inconclusive"
         why = (f"{frac_s:.1%} of the source samples are NaN or infinite" if frac_s > max_significant_fraction
-               else f"{len(out) - passing} of {len(out)} tiles neither pass nor fail +-{tolerance:g}")
+               else f"{len(out) - passing} of {len(out)} tiles neither pass nor fail {band}")
         head = (f"inconclusive: too noisy to decide ({why}); render with more spp or seeds; largest "
                 f"{worst.describe()}; {pix}")
     return Comparison(
@@ -493,4 +509,4 @@ def compare(source: np.ndarray, converted: np.ndarray, *, tiles: tuple[int, int]
         pixels=pixels, significant_pixels=significant, pixel_alpha=float(alpha), tolerance=float(tolerance),
         tiles=out, worst_tile=worst, seeds=min(s.k, c.k), seeds_source=s.k, seeds_converted=c.k,
         max_significant_fraction=float(max_significant_fraction), nonfinite_source=s.nonfinite,
-        nonfinite_converted=c.nonfinite)
+        nonfinite_converted=c.nonfinite, channel_tolerance=ctol)

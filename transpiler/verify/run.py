@@ -15,9 +15,9 @@ from pathlib import Path
 from typing import Any
 
 from .. import formats
-from .adapters import RenderError, not_verifiable, renderer_for
+from .adapters import RGB_ONLY, SPECTRAL_ONLY, RenderError, not_verifiable, renderer_for
 from .progress import Progress
-from .settings import RenderSettings, choose
+from .settings import SPECTRAL_CHANNEL_TOLERANCE, SPECTRAL_LUMINANCE_TOLERANCE, RenderSettings, choose
 
 #: Exit status of `transpiler verify` per verdict (0 and 1 as for `convert`; 2 stays wrong usage).
 EXIT = {"pass": 0, "fail": 1, "error": 1, "inconclusive": 3, "not verifiable": 4}
@@ -41,6 +41,7 @@ class VerifyResult:
     picture: str | None = None
     times: dict[str, float] = field(default_factory=dict)
     renderers: dict[str, str] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)  # how the comparison was made, when it departs from the default
 
     @property
     def exit_code(self) -> int:
@@ -51,13 +52,14 @@ class VerifyResult:
                 "verdict": self.verdict, "reason": self.reason, "renderers": self.renderers,
                 "settings": self.settings.to_dict() if self.settings else None,
                 "comparison": self.comparison.to_dict() if self.comparison is not None else None,
-                "converted": self.converted, "picture": self.picture,
+                "converted": self.converted, "picture": self.picture, "notes": self.notes,
                 "times_s": {k: round(v, 3) for k, v in self.times.items()}}
 
 
 def verify(input: str | Path, to: str, outdir: str | Path, *, from_format: str | None = None,
            reference: str | Path | None = None, width: int | None = None, height: int | None = None,
-           spp: int | None = None, seeds: int | None = None, pbrt: str | None = None, tolerance: float = 0.05,
+           spp: int | None = None, seeds: int | None = None, pbrt: str | None = None, pbrt3: str | None = None,
+           tolerance: float = 0.05,
            tiles: tuple[int, int] = (4, 4), progress: Progress | None = None, show_progress: bool = True,
            convert_options: dict[str, Any] | None = None) -> VerifyResult:
     """Verify the conversion of INPUT to `to`; conversion errors propagate (TranspileError)."""
@@ -79,16 +81,30 @@ def verify(input: str | Path, to: str, outdir: str | Path, *, from_format: str |
     (outdir / "converted-report.json").write_text(scene.report.to_json() + "\n", encoding="utf-8")
     result.converted = str(converted)
     times["convert"] = time.monotonic() - t_start
-    ref_why, conv_why = not_verifiable(ref_format, pbrt=pbrt), not_verifiable(to, pbrt=pbrt)
+    exes = {"pbrt": pbrt, "pbrt3": pbrt3}
+    ref_why, conv_why = not_verifiable(ref_format, **exes), not_verifiable(to, **exes)
     if ref_why or conv_why:
         what = f"{'the reference' if reference else 'the source'} ({ref_format})" if ref_why else \
             f"the converted scene ({to})"
         result.verdict, result.reason = "not verifiable", f"{what}: {ref_why or conv_why}"
         _write_json(outdir, result, times, t_start)
         return result
-    ref_renderer, conv_renderer = renderer_for(ref_format, pbrt=pbrt), renderer_for(to, pbrt=pbrt)
+    # Mitsuba 3 renders spectrally against pbrt-v4, which renders no other way; a spectral renderer against an
+    # RGB-only one has its colour channels judged at SPECTRAL_CHANNEL_TOLERANCE (verify/settings.py).
+    kinds = {ref_format, to}
+    spectral = bool(kinds & SPECTRAL_ONLY)
+    ref_renderer = renderer_for(ref_format, **exes, spectral=spectral)
+    conv_renderer = renderer_for(to, **exes, spectral=spectral)
     assert ref_renderer is not None and conv_renderer is not None
     result.renderers = {"source": ref_renderer.name, "converted": conv_renderer.name}
+    mixed = spectral and bool(kinds & RGB_ONLY)
+    channel_tolerance = max(tolerance, SPECTRAL_CHANNEL_TOLERANCE) if mixed else tolerance
+    if mixed:
+        tolerance = max(tolerance, SPECTRAL_LUMINANCE_TOLERANCE)
+        spec, rgb = (ref_renderer, conv_renderer) if ref_format in SPECTRAL_ONLY else (conv_renderer, ref_renderer)
+        result.notes.append(f"{spec.name} renders spectrally and {rgb.name} in RGB: luminance judged at "
+                            f"+-{tolerance:g} and colour channels at +-{channel_tolerance:g} "
+                            "(verify/settings.py SPECTRAL_LUMINANCE_TOLERANCE)")
     own = progress is None
     bar = progress or Progress(2 * settings.seeds, f"renders of {input.name}", enabled=show_progress)
     work = outdir / ".work"
@@ -118,11 +134,13 @@ def verify(input: str | Path, to: str, outdir: str | Path, *, from_format: str |
     from .picture import write_comparison_png
 
     t = time.monotonic()
-    cmp = compare(src, conv, tiles=tiles, tolerance=tolerance)
+    cmp = compare(src, conv, tiles=tiles, tolerance=tolerance, channel_tolerance=channel_tolerance)
     png = outdir / "verify.png"
     write_comparison_png(png, _mean(src), _mean(conv))
     times["compare"] = time.monotonic() - t
     result.comparison, result.verdict, result.reason, result.picture = cmp, cmp.verdict, cmp.reason, str(png)
+    if result.notes:
+        result.reason += "; " + "; ".join(result.notes)
     _write_json(outdir, result, times, t_start)
     return result
 

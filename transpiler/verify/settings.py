@@ -32,6 +32,16 @@ DEFAULT_SEEDS = 8
 #: More samples where paths are noisy: light reaching diffuse surfaces through smooth glass (caustics) and
 #: scattering in media converge far slower than direct light, so their tiles would stay inconclusive.
 SPP_FACTOR = {"dielectric": 4, "media": 2}
+#: How far luminance and a colour channel (relative to the luminance where the channel is dimmer) may differ
+#: when one side renders spectrally (pbrt-v4: an RGB reflectance or emitter becomes a sigmoid spectrum, Jakob &
+#: Hanika 2019, src/pbrt/util/spectrum.h RGBAlbedoSpectrum / RGBIlluminantSpectrum) and the other multiplies RGB
+#: triples (pbrt-v3, LuxCore): coloured light on coloured surfaces differs by design. Measured between pbrt-v3
+#: and pbrt-v4 on the sample Cornell box (tests/test_verify_pairs.py): the red wall's tiles -6.7% in luminance,
+#: the green wall's red channel +10.5%; Mitsuba 3 shows the same between its scalar_rgb and scalar_spectral
+#: renders of one file. A colour swap (a mirrored camera exchanging red and green walls) or a light of twice the
+#: power still differs by far more.
+SPECTRAL_LUMINANCE_TOLERANCE = 0.10
+SPECTRAL_CHANNEL_TOLERANCE = 0.15
 #: Material types whose lobes are perfectly specular when their roughness is zero (canonical section 6.3).
 _SPECULAR_WHEN_SMOOTH = {"dielectric", "thindielectric", "conductor"}
 #: Wrappers whose inner BSDFs carry the appearance.
