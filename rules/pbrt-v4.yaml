@@ -31,9 +31,14 @@ classes:
                 args: ["film:xresolution", "film:yresolution"], note: "fov spans the shorter image side (cameras.cpp PerspectiveCamera::Create)"}
           lensradius: {canonical: lens_radius, type: float, default: 0}
           focaldistance: {canonical: focus_distance, type: float, default: 1000000}
-          shutteropen: {canonical: shutter_open, type: float, default: 0}
-          shutterclose: {canonical: shutter_close, type: float, default: 1,
-                         note: "the interval also scales the image brightness (film.cpp imagingRatio; see film iso)"}
+          shutteropen: &shutteropen
+            {canonical: shutter_open, type: float, default: 0, converter: camera.pbrt4_shutter_open,
+             export_args: [shutter_close],
+             note: "written ordered, and left out (pbrt-v4's 0..1) for a shutter that does not open, which pbrt-v4 refuses (scene.cpp BasicScene::SetOptions)"}
+          shutterclose: &shutterclose
+            {canonical: shutter_close, type: float, default: 1, converter: camera.pbrt4_shutter_close,
+             export_args: [shutter_open],
+             note: "the interval also scales the image brightness (film.cpp imagingRatio; see film iso)"}
           frameaspectratio: {drop: "the frame aspect ratio follows the film resolution"}
           screenwindow: {drop: "a custom screen window is not converted"}
       - native: orthographic
@@ -43,8 +48,8 @@ classes:
           "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world}
           lensradius: {canonical: lens_radius, type: float, default: 0}
           focaldistance: {canonical: focus_distance, type: float, default: 1000000}
-          shutteropen: {canonical: shutter_open, type: float, default: 0}
-          shutterclose: {canonical: shutter_close, type: float, default: 1}
+          shutteropen: *shutteropen
+          shutterclose: *shutterclose
           frameaspectratio: {drop: "the frame aspect ratio follows the film resolution"}
           screenwindow: {drop: "a custom screen window is not converted"}
       - native: realistic

@@ -70,7 +70,9 @@ def test_film_iso_and_shutter_interval_give_the_exposure_scale():
     assert to(100, 1, 0) == 1.0  # pbrt-v4 swaps reversed shutter times
     assert back(2.0, 0, 0.5) == 400.0
     assert back(1.0, None, None) == 100.0
-    assert isinstance(back(1.0, 0.5, 0.5), Approx)
+    # A shutter that does not open is written as pbrt-v4's default 0..1 (camera.shutter_open_to_pbrt4): iso 100 s.
+    assert back(1.0, 0.5, 0.5) == 100.0
+    assert back(2.0, 0.75, 0.25) == 400.0  # reversed times are written ordered
     neg = to(-1, 0, 1)  # a negative iso is clamped to 0 (black), reported
     assert isinstance(neg, Approx) and neg.value == 0.0
     neg = back(-1.0, 0, 1)

@@ -371,7 +371,8 @@ def test_pbrt4_iso(iso: float, t0: float, t1: float) -> None:
         # iso x interval below ~1e-290 underflows: the scale is 0 (black), as pbrt-v4 renders it
         assert not back.approx and close(back.value, iso, 1e-12, 1e-280 / abs(t1 - t0))
     else:
-        assert back.approx
+        # a shutter that does not open is written as pbrt-v4's default 0..1 (camera.shutter_open_to_pbrt4)
+        assert not back.approx and back.value == 100.0 * s.value
 
 
 @covers("lux.gain_to_scale", "lux.scale_to_gain")

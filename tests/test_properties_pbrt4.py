@@ -186,6 +186,22 @@ def test_pbrt4_iso_outside(iso: float, t0: float, t1: float) -> None:
         assert close(back.value, iso, 1e-12)
 
 
+
+@covers("camera.pbrt4_shutter_open", "camera.shutter_open_to_pbrt4", "camera.pbrt4_shutter_close",
+        "camera.shutter_close_to_pbrt4")
+@given(edges(-1e300, 1e300, 0.0, 0.5, 1.0, -1.0), edges(-1e300, 1e300, 0.0, 0.5, 1.0, -1.0))
+def test_pbrt4_shutter_always_opens(t0: float, t1: float) -> None:
+    """What is written is a shutter pbrt-v4 accepts (scene.cpp: close - open > 0) or nothing (its default 0..1):
+    ordered times exact, equal times None (reported unless both are 0); import keeps a time as it is."""
+    assert run("camera.pbrt4_shutter_open", t0).value == t0 and run("camera.pbrt4_shutter_close", t1).value == t1
+    o = run("camera.shutter_open_to_pbrt4", t0, t1)
+    c = run("camera.shutter_close_to_pbrt4", t1, t0)
+    if t0 == t1:
+        assert o.value is None and c.value is None and o.approx == c.approx == (t0 != 0.0)
+    else:
+        assert not o.approx and not c.approx
+        assert (o.value, c.value) == (min(t0, t1), max(t0, t1)) and c.value - o.value > 0
+
 # -- light positions and texture directions under singular and projective CTMs ----------------------
 
 @st.composite

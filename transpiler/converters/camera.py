@@ -150,3 +150,77 @@ def lookat_of(to_world: Any, tol: float = 1e-6) -> tuple[np.ndarray, np.ndarray,
     forward = r[:, 2] / np.linalg.norm(r[:, 2])
     up = r[:, 1] / np.linalg.norm(r[:, 1])
     return eye, eye + forward, up
+
+
+# -- pbrt-v4 shutter ------------------------------------------------------------------------------
+# pbrt-v4 refuses a camera whose shutter does not open: src/pbrt/scene.cpp BasicScene::SetOptions computes
+# exposureTime = shutterclose - shutteropen from the raw parameters (defaults 1 and 0) and exits when it is <= 0,
+# before src/pbrt/cameras.cpp CameraBaseParameters would swap reversed times. The canonical tree has no motion
+# (animated transforms keep their first keyframe), so the written interval only matters for the exposure, which
+# film.scale_to_pbrt4_iso computes over the same interval (pbrt4_shutter_interval).
+
+def _shutter_times(shutter_open: Any, shutter_close: Any) -> tuple[float, float]:
+    """The canonical shutter times as floats, pbrt-v4's defaults (0, 1) for absent ones; non-finite ones raise."""
+    o = 0.0 if shutter_open is None else float(np.asarray(shutter_open, dtype=np.float64).reshape(-1)[0])
+    c = 1.0 if shutter_close is None else float(np.asarray(shutter_close, dtype=np.float64).reshape(-1)[0])
+    if not (np.isfinite(o) and np.isfinite(c)):
+        raise ValueError("shutter times must be finite")
+    return o, c
+
+
+def pbrt4_shutter_interval(shutter_open: Any, shutter_close: Any) -> tuple[float, float] | None:
+    """The (open, close) pbrt-v4 is given for canonical shutter times: ordered, or None when they do not open
+    (pbrt-v4's default interval 0..1 is then written, by leaving both parameters out)."""
+    o, c = _shutter_times(shutter_open, shutter_close)
+    if o == c:
+        return None
+    return (min(o, c), max(o, c))
+
+
+def _degenerate(o: float) -> Approx | None:
+    """What an instant shutter at time `o` becomes in pbrt-v4: no parameter (pbrt-v4's 0..1); reported when o != 0."""
+    if o == 0.0:
+        return None
+    return Approx(None, f"pbrt-v4 refuses a shutter that does not open (src/pbrt/scene.cpp BasicScene::SetOptions: "
+                        f"shutterclose - shutteropen <= 0); the instant t = {o:g} is written as pbrt-v4's default "
+                        "interval 0..1, the same image for a scene without motion")
+
+
+@converter("camera.pbrt4_shutter_open", inverse="camera.shutter_open_to_pbrt4")
+def pbrt4_shutter_open(value: Any) -> float:
+    """pbrt-v4 `shutteropen` to the canonical shutter_open (the same time).
+
+    Domain: a finite number: exact; a non-finite one raises ValueError."""
+    return _shutter_times(value, None)[0]
+
+
+@converter("camera.shutter_open_to_pbrt4", inverse="camera.pbrt4_shutter_open")
+def shutter_open_to_pbrt4(shutter_open: Any, shutter_close: Any = None) -> float | Approx | None:
+    """Canonical shutter_open to pbrt-v4 `shutteropen`: the earlier of the two times, or nothing when the shutter
+    does not open (src/pbrt/scene.cpp refuses close <= open; pbrt-v4's default 0..1 stands in).
+
+    Domain: finite times (absent: pbrt-v4's 0 and 1): close > open exact; reversed times are written ordered, exact
+    (cameras.cpp CameraBaseParameters swaps them, but scene.cpp refuses them first); equal times give None, exact
+    at t = 0 (Mitsuba 3's default) and Approx otherwise. A non-finite time raises ValueError."""
+    o, c = _shutter_times(shutter_open, shutter_close)
+    ordered = pbrt4_shutter_interval(o, c)
+    return _degenerate(o) if ordered is None else ordered[0]
+
+
+@converter("camera.pbrt4_shutter_close", inverse="camera.shutter_close_to_pbrt4")
+def pbrt4_shutter_close(value: Any) -> float:
+    """pbrt-v4 `shutterclose` to the canonical shutter_close (the same time).
+
+    Domain: a finite number: exact; a non-finite one raises ValueError."""
+    return _shutter_times(None, value)[1]
+
+
+@converter("camera.shutter_close_to_pbrt4", inverse="camera.pbrt4_shutter_close")
+def shutter_close_to_pbrt4(shutter_close: Any, shutter_open: Any = None) -> float | Approx | None:
+    """Canonical shutter_close to pbrt-v4 `shutterclose`: the later of the two times, or nothing when the shutter
+    does not open (as shutter_open_to_pbrt4).
+
+    Domain: as shutter_open_to_pbrt4 (equal times: None, Approx unless both are 0)."""
+    o, c = _shutter_times(shutter_open, shutter_close)
+    ordered = pbrt4_shutter_interval(o, c)
+    return _degenerate(o) if ordered is None else ordered[1]

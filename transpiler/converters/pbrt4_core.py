@@ -32,6 +32,7 @@ from . import Approx, converter
 from ._common import as_array, as_matrix4, as_vec3, invert4_clamped
 from .color import CMF, LAMBDAS
 from .spectrum import T_MIN, _join, _peak, clamp_finite, clamp_temperature, planck
+from .camera import pbrt4_shutter_interval
 
 _YBAR = CMF[:, 1]
 _Y_SUM = float(_YBAR.sum())
@@ -344,19 +345,17 @@ def pbrt4_iso_to_scale(iso: Any, shutter_open: Any = None, shutter_close: Any = 
 def scale_to_pbrt4_iso(scale: Any, shutter_open: Any = None, shutter_close: Any = None) -> float | Approx:
     """Canonical exposure_scale to pbrt-v4 `iso` = 100 * scale / (shutterclose - shutteropen) (src/pbrt/film.cpp).
 
-    Domain: exposure_scale >= 0 and finite shutter times: iso = 100 s / interval, round trip 1e-12 relative. s < 0 is
-    clamped to 0; a zero interval (black in pbrt-v4 whatever the iso) gives 100 s; an overflow the largest finite
-    float: each Approx. A non-number raises ValueError."""
+    Domain: exposure_scale >= 0 and finite shutter times: iso = 100 s / interval, round trip 1e-12 relative. A zero
+    interval is written as pbrt-v4's default 0..1 (camera.shutter_open_to_pbrt4: pbrt-v4 refuses a shutter that does
+    not open), so iso = 100 s, exact. s < 0 is clamped to 0, an overflow to the largest finite float: each Approx. A
+    non-number raises ValueError."""
     a, _ = as_array(scale, "exposure scale")
     s = float(a.reshape(-1)[0])
     why = None
     if s < 0:
         s, why = 0.0, f"exposure scale {s:g} < 0 clamped to 0 (iso 0: a black image; pbrt-v4 has no negative exposure)"
-    dt = _interval(shutter_open, shutter_close)
-    if dt == 0:
-        iso, over = clamp_finite(100.0 * s, "the iso")
-        return Approx(float(iso), _join(why, "the shutter interval is 0, so pbrt-v4 renders black whatever the iso",
-                                        over))
+    written = pbrt4_shutter_interval(shutter_open, shutter_close)  # the interval the camera is written with
+    dt = 1.0 if written is None else written[1] - written[0]
     iso, over = clamp_finite(100.0 * s / dt, "the iso")
     reason = _join(why, over)
     return Approx(float(iso), reason) if reason else float(iso)
