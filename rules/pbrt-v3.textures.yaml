@@ -2,6 +2,9 @@
 format: pbrt-v3
 classes:
   texture:
+    # Float and spectrum textures are apart (src/core/api.cpp pbrtTexture makes a float or a spectrum texture; src/textures/scale.cpp CreateScaleFloatTexture reads float tex1/tex2): a float texture's
+    # `spectrum` operands are float textures and numbers (exporter._build).
+    typed: true
     rules:
       - native: imagemap
         canonical: bitmap

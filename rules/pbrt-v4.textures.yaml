@@ -14,6 +14,9 @@
 format: pbrt-v4
 classes:
   texture:
+    # Float and spectrum textures are apart (src/pbrt/scene.cpp BasicScene::AddFloatTexture/AddSpectrumTexture; textures.cpp FloatScaledTexture::Create reads a float `tex`): a float texture's
+    # `spectrum` operands are float textures and numbers (exporter._build).
+    typed: true
     rules:
       - native: imagemap
         canonical: bitmap

@@ -103,3 +103,92 @@ def test_corpus_cornell_anim_is_accepted_by_pbrt4(tmp_path):
     out, text, _ = convert_corpus(tmp_path, "LuxCoreRender__LuxCore/scenes/cornell/cornell-anim.cfg", "pbrt-v4")
     assert "shutterclose" not in text
     accepted("pbrt-v4", out, tmp_path)
+
+
+# -- 2-4. float and spectrum textures: every texture defined with the type its use needs -----------------------------
+
+LUX_TEXTURES = """LookAt 0 0 5  0 0 0  0 1 0
+Camera "perspective" "float fov" [45]
+Film "fleximage" "integer xresolution" [16] "integer yresolution" [16]
+WorldBegin
+LightSource "point" "color L" [10 10 10] "point from" [0 0 4]
+Texture "index-glass" "float" "constant" "float value" [1.5]
+Texture "bump-map" "float" "checkerboard" "integer dimension" [2] "float tex1" [1] "float tex2" [0]
+Texture "bump-scale" "float" "constant" "float value" [0.05]
+Texture "bump" "float" "scale" "texture tex1" ["bump-map"] "texture tex2" ["bump-scale"]
+Texture "cube gen" "float" "checkerboard" "integer dimension" [3] "float tex1" [0.85] "float tex2" [0.18]
+Material "matte" "color Kd" [0.5 0.5 0.5] "texture bumpmap" ["bump"]
+Shape "sphere" "float radius" [1]
+WorldEnd
+"""
+
+
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_lux_float_textures_stay_float(tmp_path, target):
+    """A Lux float constant nothing references (a glass index folded into the material) keeps its type: pbrt-v4
+    refuses `"rgb value" [1.5 1.5 1.5]` in a spectrum texture ("RGB parameter "value" has > 1 component"); a float
+    scale's operands are float textures and numbers (pbrt-v3 "Couldn't find float texture", pbrt-v4 `"tex": unused
+    parameter` for an "rgb tex")."""
+    text, _ = convert(tmp_path, "scene.lxs", LUX_TEXTURES, target, from_format="luxrender")
+    assert 'Texture "index-glass" "float" "constant" "float value" [ 1.5 ]' in text
+    assert 'Texture "bump-map" "float" "checkerboard"' in text
+    assert "rgb tex" not in text and '"spectrum" "constant" "rgb value" [ 1.5' not in text
+    if target == "pbrt-v4":
+        assert '"float tex1" [ 0.85 ] "float tex2" [ 0.18 ]' in text
+        assert 'Texture "bump" "float" "scale" "texture tex" "bump-map" "float scale" [ 0.05 ]' in text
+    else:
+        assert 'Texture "bump" "float" "scale" "texture tex1" "bump-map" "float tex2" [ 0.05 ]' in text
+    assert text.index('Texture "bump-map"') < text.index('Texture "bump"') < text.index('"texture bumpmap" "bump"'
+                                                                                       if target == "pbrt-v3" else
+                                                                                       '"texture displacement" "bump"')
+    accepted(target, tmp_path / f"out-{target}" / "scene.pbrt", tmp_path)
+
+
+LUXCORE_BUMP_CFG = 'scene.file = "scene.scn"\nfilm.width = 16\nfilm.height = 16\n'
+LUXCORE_BUMP_SCN = """scene.camera.lookat.orig = 0 -5 0
+scene.camera.lookat.target = 0 0 0
+scene.camera.up = 0 0 1
+scene.textures.bumpmap.type = checkerboard2d
+scene.textures.bumpmap.texture1 = 1
+scene.textures.bumpmap.texture2 = 0
+scene.textures.scaled_bumpmap.type = scale
+scene.textures.scaled_bumpmap.texture1 = 0.25 0.5 0.75
+scene.textures.scaled_bumpmap.texture2 = bumpmap
+scene.materials.red.type = matte
+scene.materials.red.kd = 0.8 0 0
+scene.materials.red.bumptex = scaled_bumpmap
+scene.objects.ball.material = red
+scene.objects.ball.ply = ball.ply
+scene.lights.l.type = point
+scene.lights.l.position = 0 -4 0
+"""
+
+
+def _ply_triangle() -> str:
+    return ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 0 1\n3 0 1 2\n")
+
+
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_luxcore_bump_scale_is_a_float_texture(tmp_path, target):
+    """LuxCore's untyped scale under a bump map is a float texture whose operands are float: the checkerboard it
+    scales is defined as float before it, and a coloured factor becomes its mean, reported."""
+    text, report = convert(tmp_path, "scene.cfg", LUXCORE_BUMP_CFG, target, scene__scn=LUXCORE_BUMP_SCN,
+                           ball__ply=_ply_triangle())
+    factor = "tex" if target == "pbrt-v4" else "tex1"
+    assert f'Texture "scaled_bumpmap" "float" "scale" "float {factor}" [ 0.5 ]' in text
+    assert text.index('Texture "bumpmap" "float" "checkerboard"') < text.index('Texture "scaled_bumpmap"')
+    hits = entries(report, stage="export", element="scaled_bumpmap", status="approximated")
+    assert hits and "mean 0.5" in hits[0]["reason"]
+    accepted(target, tmp_path / f"out-{target}" / "scene.pbrt", tmp_path)
+
+
+@pytest.mark.parametrize("rel", ["LuxRender__TestSuite/mandatory/fullcornell-path.lxs",
+                                 "LuxRender__TestSuite/dispersion/dispersion-erpt.lxs",
+                                 "LuxCoreRender__LuxCore/scenes/bump/bump-add.cfg",
+                                 "LuxCoreRender__LuxCore/scenes/twosided/twosided.cfg",
+                                 "LuxRender__TestSuite/allmaterials_08/allmaterials_08.lxs"])
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_corpus_textures_are_accepted(tmp_path, rel, target):
+    out, _, _ = convert_corpus(tmp_path, rel, target)
+    accepted(target, out, tmp_path)

@@ -50,19 +50,26 @@ _DIRECTIVE = {"camera": "Camera", "film": "Film", "sampler": "Sampler", "filter"
 
 
 @lru_cache(maxsize=1)
-def accepted() -> dict[tuple[str, str], dict[str, frozenset[str]]]:
-    """(node kind, native type) -> parameter name -> the pbrt-v4 types it may have, from the rule tables."""
+def accepted() -> dict[tuple, dict[str, frozenset[str]]]:
+    """(node kind, native type) -> parameter name -> the pbrt-v4 types it may have, from the rule tables; a float
+    texture of a `typed` texture table under ("texture", type, "float"), its `spectrum` operands being float."""
     table = load_table("pbrt-v4")
-    out: dict[tuple[str, str], dict[str, frozenset[str]]] = {}
+    out: dict[tuple, dict[str, frozenset[str]]] = {}
     for kind, cr in table.classes.items():
         for rule in cr.rules:
-            params = out.setdefault((kind, rule["native"]), {})
-            for pname, prule in (rule.get("params") or {}).items():
-                if pname.startswith("@"):
-                    continue
-                slot = prule.get("type")
-                types = _SLOT_TYPES.get(slot, _ANY) if slot else _ANY
-                params[pname] = params.get(pname, frozenset()) | types
+            keys = [((kind, rule["native"]), False)]
+            if kind == "texture" and cr.typed:
+                keys.append(((kind, rule["native"], "float"), True))
+            for key, float_operands in keys:
+                params = out.setdefault(key, {})
+                for pname, prule in (rule.get("params") or {}).items():
+                    if pname.startswith("@"):
+                        continue
+                    slot = prule.get("type")
+                    if float_operands and slot == "spectrum":
+                        slot = "float_texture"
+                    types = _SLOT_TYPES.get(slot, _ANY) if slot else _ANY
+                    params[pname] = params.get(pname, frozenset()) | types
     return out
 
 
@@ -76,7 +83,8 @@ def check_nodes(nodes: list[Node]) -> list[str]:
     problems: list[str] = []
 
     def check(node: Node, directive: str) -> None:
-        known = table.get((node.kind, node.type))
+        float_texture = node.kind == "texture" and node.extra.get("datatype") == "float"
+        known = table.get((node.kind, node.type, "float") if float_texture else (node.kind, node.type))
         if known is None:
             problems.append(f"{node.loc}: {directive} type '{node.type}' is not one the pbrt-v4 rules know")
             return

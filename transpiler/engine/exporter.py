@@ -81,9 +81,10 @@ class Exporter:
             if mid.startswith("_") and mid not in referenced and not _inner_of_any(mid, self.scene["materials"]):
                 self.report.add("export", canonical.describe(m), "dropped",
                                 reason="no shape or material references it", source=m.get("loc"))
-        for tid in self.scene["textures"]:
+        for tid, t in self.scene["textures"].items():
             if not tid.startswith("_") and not any(k[0] == tid for k in self._textures):
-                self.texture(tid)
+                # Unreferenced: written with the data type the source declared (a Lux float constant stays float).
+                self.texture(tid, (t.get("native") or {}).get("datatype") or "spectrum")
         self.out.extra["objects"] = list(self.scene.get("objects", []))
         self.report.steps.extend(self.steps.runs)
         return self.out
@@ -151,8 +152,8 @@ class Exporter:
         e = self.scene["textures"].get(tid)
         if e is None:
             raise ConversionError(f"reference to unknown texture {tid!r}")
-        e2, rule = self._rule(e, frozenset(), inline_constant=True)
-        node = self._build(e2, rule, frozenset()) if rule is not None else None
+        e2, rule = self._rule(e, frozenset(), inline_constant=True, datatype=datatype)
+        node = self._build(e2, rule, frozenset(), datatype) if rule is not None else None
         if rule is None and e2 is not e and e2["type"] == "constant" and "value" in e2["params"]:
             # A fallback made a constant and the target has no constant texture: its value is written in place.
             self._inlined[tid] = e2["params"]["value"]
@@ -198,13 +199,19 @@ class Exporter:
             return None
         return self._build(e, rule, frozenset())
 
-    def _rule(self, e: dict, marks: frozenset, inline_constant: bool = False) -> tuple[dict, LineDict | None]:
+    def _rule(self, e: dict, marks: frozenset, inline_constant: bool = False,
+              datatype: str | None = None) -> tuple[dict, LineDict | None]:
         """The export rule for e, applying the table's fallbacks until one matches. With `inline_constant`, a
-        constant texture the target cannot define is returned without a rule and without a report entry."""
+        constant texture the target cannot define is returned without a rule and without a report entry. Rule
+        conditions also see `datatype` (a texture's: float or spectrum) and `<param>_type`, the type of the
+        material a `{"ref"}` parameter names (pbrt-v4's mix cannot hold an interface)."""
         cls = e["class"]
         for _ in range(_MAX_FALLBACKS):
             names = dict(e["params"])
             names.update({f"wrapped_{m}": True for m in marks})
+            if datatype is not None:
+                names["datatype"] = datatype
+            names.update(self._ref_types(e))
             rule = self.table.export_rule(cls, e["type"], names)
             if rule is not None:
                 return e, rule
@@ -245,8 +252,18 @@ class Exporter:
                         source=e.get("loc"))
         return e, None
 
-    def _build(self, e: dict, rule: LineDict, marks: frozenset) -> Node:
+    def _ref_types(self, e: dict) -> dict[str, str]:
+        """`<param>_type` for each parameter of e that names a material: that material's canonical type."""
+        out = {}
+        for pname, v in e["params"].items():
+            if isinstance(v, dict) and "ref" in v and v["ref"] in self.scene["materials"]:
+                out[f"{pname}_type"] = self.scene["materials"][v["ref"]]["type"]
+        return out
+
+    def _build(self, e: dict, rule: LineDict, marks: frozenset, datatype: str | None = None) -> Node:
         what = canonical.describe(e)
+        # A float texture of a format with typed textures takes float operands (pbrt's float scale/mix/constant).
+        float_operands = datatype == "float" and e["class"] == "texture" and self.table.cls("texture").typed
         node = Node(kind=e["class"], type=rule["native"], id=e.get("id"))
         params = e["params"]
         consumed: set[str] = set()
@@ -274,7 +291,10 @@ class Exporter:
                 cn = prule.get("canonical")
                 consumed.update(cn if isinstance(cn, list) else [cn] if cn else [])
                 continue
-            value = self._param_value(e, node, pname, prule, consumed)
+            slot = prule.get("type")
+            if float_operands and slot == "spectrum":
+                slot = "float_texture"
+            value = self._param_value(e, node, pname, prule, consumed, slot)
             if value is None:
                 continue
             if isinstance(value, dict) and "native_params" in value:
@@ -287,7 +307,7 @@ class Exporter:
             elif pname.startswith("@") and pname[1:] in _EXTRA_KEYS:
                 node.extra[pname[1:]] = value
             else:
-                node.params[pname] = Param(_slot(prule, value), value)
+                node.params[pname] = Param(_slot(prule, value, slot), value)
         consumed.update(rule.get("ignore") or {})
         for cname in sorted(set(params) - consumed):
             if cname == "object":
@@ -297,8 +317,11 @@ class Exporter:
         self._structure(e, node)
         return node
 
-    def _param_value(self, e: dict, node: Node, pname: str, prule: LineDict, consumed: set) -> Any:
+    def _param_value(self, e: dict, node: Node, pname: str, prule: LineDict, consumed: set,
+                     slot: str | None = None) -> Any:
+        """The native value of one parameter (None: not written), reported; `slot` overrides the rule's type."""
         what = canonical.describe(e)
+        slot = slot or prule.get("type")
         params = e["params"]
         if "export_value" in prule:
             return from_literal(prule["export_value"], prule.get("type"))
@@ -334,6 +357,12 @@ class Exporter:
             status = "approximated" if reason else "converted"
         else:
             value = values[0]
+        if slot == "float_texture" and prule.get("type") == "spectrum" and isinstance(value, dict) and "rgb" in value:
+            # The operand of a float texture: a colour becomes its mean (pbrt reads "float tex", not "rgb tex").
+            rgb = [float(x) for x in value["rgb"]]
+            value = float(np.mean(rgb))
+            if not all(x == rgb[0] for x in rgb):
+                status, reason = "approximated", f"a float texture's operand takes the colour's mean {value:g}"
         if isinstance(value, Node) and value.kind == "texture":
             value = self._helper(value, e, pname)
         elif isinstance(value, dict):
@@ -344,9 +373,9 @@ class Exporter:
                     status, reason = "approximated", vreason
                 elif status == "exact":
                     status = "converted"
-            value = self._deps(value, prule.get("type"), inline=not pname.startswith("@") and e["type"] != "bumpmap")
+            value = self._deps(value, slot, inline=not pname.startswith("@") and e["type"] != "bumpmap")
         else:
-            value = self._deps(value, prule.get("type"))
+            value = self._deps(value, slot)
         if cnames:
             self.report.add("export", what, status, param=cnames[0] if len(cnames) == 1 else ",".join(cnames),
                             converter=conv_name, reason=reason, source=e.get("loc"))
@@ -438,10 +467,11 @@ class Exporter:
             node.extra["object"] = e["object"]
 
 
-def _slot(prule: LineDict, value: Any) -> str:
+def _slot(prule: LineDict, value: Any, slot: str | None = None) -> str:
+    """The native slot a value is written in: a value converter's own, else `slot` or the rule's type, else inferred."""
     if isinstance(value, dict) and "native" in value:
         return value["native"]
-    return prule.get("type") or _infer(value)
+    return slot or prule.get("type") or _infer(value)
 
 
 def _infer(value: Any) -> str:

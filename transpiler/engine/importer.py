@@ -118,7 +118,7 @@ class Importer:
                 self.report.add("import", what, "approximated", reason=unknown["reason"], source=_loc(node))
                 e = canonical.element(node.kind, unknown["canonical"],
                                       {k: from_literal(v, None) for k, v in (unknown.get("params") or {}).items()},
-                                      _loc(node), id=cid, native={"format": self.table.format, "type": node.type})
+                                      _loc(node), id=cid, native=_native_of(self.table.format, node))
                 self._structure(node, e)
                 return e
             reason = (unknown or {}).get("reason") or f"no {self.table.format} rule for {node.kind} type {node.type!r}"
@@ -127,8 +127,7 @@ class Importer:
         if "drop" in rule:
             self.report.add("import", what, "dropped", reason=rule["drop"], source=_loc(node))
             return None
-        e = canonical.element(node.kind, rule["canonical"], {}, _loc(node), id=cid,
-                              native={"format": self.table.format, "type": node.type})
+        e = canonical.element(node.kind, rule["canonical"], {}, _loc(node), id=cid, native=_native_of(self.table.format, node))
         if "approximate" in rule:
             self.report.add("import", what, "approximated", reason=rule["approximate"], source=_loc(node))
         else:
@@ -420,3 +419,17 @@ def _typed(kind: str | None, out: Any) -> Any:
 
 def _loc(node: Node) -> str | None:
     return str(node.loc) if node.loc else None
+
+
+#: A native texture's data type (pbrt `Texture "name" "float"|"spectrum"`, Lux "float"|"color") as the exporter names it.
+_DATATYPES = {"float": "float", "spectrum": "spectrum", "color": "spectrum"}
+
+
+def _native_of(fmt: str, node: Node) -> dict:
+    """Where a canonical element came from: the format and native type, and a texture's data type when the format
+    declares one, so that a texture nothing references is written back with the type it had (exporter.run)."""
+    native = {"format": fmt, "type": node.type}
+    datatype = _DATATYPES.get(str(node.extra.get("datatype"))) if node.kind == "texture" else None
+    if datatype:
+        native["datatype"] = datatype
+    return native

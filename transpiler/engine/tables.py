@@ -161,6 +161,7 @@ class ClassRules:
     rules: list[LineDict] = field(default_factory=list)
     fallbacks: dict[str, dict] = field(default_factory=dict)
     unknown: dict | None = None
+    typed: bool = False  # textures: `spectrum` operands take the texture's own data type (float or spectrum)
 
 
 @dataclass
@@ -224,4 +225,5 @@ def load_table(fmt: str) -> RuleTable:
             cr.fallbacks.update(section.get("fallbacks", {}))
             if "unknown" in section:
                 cr.unknown = section["unknown"]
+            cr.typed = cr.typed or bool(section.get("typed"))
     return table
