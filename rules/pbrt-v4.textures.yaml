@@ -10,7 +10,11 @@
 #   dimension 3): it is kept as canonical `to_world` for those only (a spherical/cylindrical/planar 2D mapping
 #   loses it: the canonical 2D textures carry no frame, as in pbrt-v3.textures.yaml).
 # - Float/spectrum: textures carry no data type; export derives it from the slot (exporter._deps). pbrt-v4 has
-#   fbm, wrinkled and windy as float textures only and marble as a spectrum texture only (textures.cpp).
+#   fbm, wrinkled and windy as float textures only and marble as a spectrum texture only (textures.cpp
+#   SpectrumTexture::Create: "fbm: spectrum texture type unknown"): a spectrum use of the first three is a
+#   spectrum scale of white by the float texture (fallback_v4.float_texture_as_spectrum).
+# - Every spectrum texture is made as an albedo first (scene.cpp CreateTextures), which refuses an RGB component
+#   > 1 (paramdict.cpp): value.texture_operand_to_pbrt4 writes a brighter operand as a helper scale texture.
 format: pbrt-v4
 classes:
   texture:
@@ -53,15 +57,15 @@ classes:
         params:
           "@datatype": {canonical: ~}
           "@transform": {canonical: to_world, type: matrix, note: "3D checks live in texture space (the CTM)"}
-          tex1: {canonical: color0, type: spectrum, default: 1}
-          tex2: {canonical: color1, type: spectrum, default: 0}
+          tex1: {canonical: color0, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
+          tex2: {canonical: color1, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
           dimension: {canonical: dimension, type: integer, default: 2}
       - native: checkerboard
         canonical: checkerboard
         params:
           "@datatype": {canonical: ~}
-          tex1: {canonical: color0, type: spectrum, default: 1}
-          tex2: {canonical: color1, type: spectrum, default: 0}
+          tex1: {canonical: color0, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
+          tex2: {canonical: color1, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
           dimension: {canonical: dimension, type: integer, default: 2}
           mapping: *mapping
           uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
@@ -76,20 +80,20 @@ classes:
         canonical: scale
         params:
           "@datatype": {canonical: ~}
-          tex: {canonical: value, type: spectrum, default: 1}
+          tex: {canonical: value, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
           scale: {canonical: scale, type: float_texture, default: 1, converter: value.pbrt4_gray,
                   note: "a float texture in pbrt-v4 (textures.cpp ScaledTexture); a coloured canonical scale becomes its mean"}
       - native: constant
         canonical: constant
         params:
           "@datatype": {canonical: ~}
-          value: {canonical: value, type: spectrum, default: 1}
+          value: {canonical: value, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
       - native: mix
         canonical: mix
         params:
           "@datatype": {canonical: ~}
-          tex1: {canonical: color0, type: spectrum, default: 0}
-          tex2: {canonical: color1, type: spectrum, default: 1}
+          tex1: {canonical: color0, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
+          tex2: {canonical: color1, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
           amount: {canonical: amount, type: float_texture, default: 0.5, note: "(1 - amount) tex1 + amount tex2 (textures.h MixTexture)"}
       # amt = |n . dir|; result amt tex1 + (1 - amt) tex2 (textures.h DirectionMixTexture): color1 = tex1, as for mix.
       - native: directionmix
@@ -97,18 +101,18 @@ classes:
         params:
           "@datatype": {canonical: ~}
           "@transform": {canonical: ~}
-          tex1: {canonical: color1, type: spectrum, default: 0}
-          tex2: {canonical: color0, type: spectrum, default: 1}
+          tex1: {canonical: color1, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
+          tex2: {canonical: color0, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
           dir: {canonical: direction, type: vector, default: [0, 1, 0], converter: texture.pbrt4_dir_to_world, args: ["@transform"],
                 note: "a unit world direction: pbrt-v4 transforms dir by the CTM (textures.cpp DirectionMixTexture Create)"}
       - native: bilerp
         canonical: bilerp
         params:
           "@datatype": {canonical: ~}
-          v00: {canonical: v00, type: spectrum, default: 0}
-          v01: {canonical: v01, type: spectrum, default: 1}
-          v10: {canonical: v10, type: spectrum, default: 0}
-          v11: {canonical: v11, type: spectrum, default: 1}
+          v00: {canonical: v00, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
+          v01: {canonical: v01, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
+          v10: {canonical: v10, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
+          v11: {canonical: v11, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
           mapping: *mapping
           uscale: *uscale
           vscale: *vscale
@@ -120,8 +124,8 @@ classes:
         canonical: dots
         params:
           "@datatype": {canonical: ~}
-          inside: {canonical: inside, type: spectrum, default: 1}
-          outside: {canonical: outside, type: spectrum, default: 0}
+          inside: {canonical: inside, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
+          outside: {canonical: outside, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
           mapping: *mapping
           uscale: *uscale
           vscale: *vscale
@@ -131,6 +135,7 @@ classes:
           v2: *v2
       - native: fbm
         canonical: fbm
+        export_when: "datatype == 'float'"
         params:
           "@datatype": {canonical: ~}
           "@transform": &texspace {canonical: to_world, type: matrix, note: "texture space of a 3D texture: the CTM at Texture"}
@@ -138,6 +143,7 @@ classes:
           roughness: {canonical: roughness, type: float, default: 0.5, note: "the noise's octave falloff, not a microfacet roughness"}
       - native: wrinkled
         canonical: wrinkled
+        export_when: "datatype == 'float'"
         params:
           "@datatype": {canonical: ~}
           "@transform": *texspace
@@ -145,6 +151,7 @@ classes:
           roughness: {canonical: roughness, type: float, default: 0.5}
       - native: windy
         canonical: windy
+        export_when: "datatype == 'float'"
         params:
           "@datatype": {canonical: ~}
           "@transform": *texspace
@@ -166,6 +173,10 @@ classes:
                      note: "default \"gamma 2.2\" (textures.cpp PtexTexture Create)"}
           scale: {canonical: scale, type: float, default: 1}
     fallbacks:
+      fbm: &float_only {converter: fallback_v4.float_texture_as_spectrum, exact: true,
+                        reason: "pbrt-v4's fbm, wrinkled and windy are float textures only (src/pbrt/textures.cpp SpectrumTexture::Create); a spectrum use is a spectrum scale of white by the float texture"}
+      wrinkled: *float_only
+      windy: *float_only
       band: {converter: fallback.texture_to_constant, reason: "pbrt-v4 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
       brick: {converter: fallback.texture_to_constant, reason: "pbrt-v4 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
     unknown:

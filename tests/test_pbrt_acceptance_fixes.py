@@ -192,3 +192,84 @@ def test_luxcore_bump_scale_is_a_float_texture(tmp_path, target):
 def test_corpus_textures_are_accepted(tmp_path, rel, target):
     out, _, _ = convert_corpus(tmp_path, rel, target)
     accepted(target, out, tmp_path)
+
+
+# -- 5. pbrt-v4's fbm, wrinkled and windy are float textures only ---------------------------------------------------
+
+LUXCORE_FBM_SCN = """scene.camera.lookat.orig = 0 -5 0
+scene.camera.lookat.target = 0 0 0
+scene.camera.up = 0 0 1
+scene.textures.noise.type = fbm
+scene.textures.noise.octaves = 4
+scene.textures.noise.omega = 0.5
+scene.textures.bright.type = scale
+scene.textures.bright.texture1 = 20
+scene.textures.bright.texture2 = noise
+scene.materials.red.type = matte
+scene.materials.red.kd = noise
+scene.materials.white.type = matte
+scene.materials.white.kd = bright
+scene.objects.ball.material = red
+scene.objects.ball.ply = ball.ply
+scene.objects.ball2.material = white
+scene.objects.ball2.ply = ball.ply
+scene.lights.l.type = point
+scene.lights.l.position = 0 -4 0
+"""
+
+
+def test_fbm_used_as_a_colour_is_a_spectrum_scale_of_the_float_fbm(tmp_path):
+    """pbrt-v4 refuses `Texture "x" "spectrum" "fbm"` ("fbm: spectrum texture type unknown"): the fbm is written as
+    float and a spectrum scale of white by it stands for the colour; the scale's factor 20 (> 1, which pbrt-v4
+    refuses in a spectrum texture) is a helper scale of white by 20; both exact."""
+    text, report = convert(tmp_path, "scene.cfg", LUXCORE_BUMP_CFG, "pbrt-v4", scene__scn=LUXCORE_FBM_SCN,
+                           ball__ply=_ply_triangle())
+    assert 'Texture "noise" "float" "fbm" "integer octaves" [ 4 ] "float roughness" [ 0.5 ]' in text
+    assert 'Texture "noise-spectrum" "spectrum" "scale" "rgb tex" [ 1.0 1.0 1.0 ] "texture scale" "noise"' in text
+    assert 'Texture "bright-tex" "spectrum" "scale" "rgb tex" [ 1.0 1.0 1.0 ] "float scale" [ 20 ]' in text
+    assert 'Texture "bright" "spectrum" "scale" "texture tex" "bright-tex" "texture scale" "noise"' in text
+    assert '"texture reflectance" "noise-spectrum"' in text
+    assert '"spectrum" "fbm"' not in text
+    assert entries(report, element="noise", status="converted", converter="fallback_v4.float_texture_as_spectrum")
+    assert entries(report, param="value", status="converted", converter="value.texture_operand_to_pbrt4")
+    accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
+
+
+@pytest.mark.parametrize("rel", ["LuxCoreRender__LuxCore/scenes/displacement/displacement.cfg",
+                                 "LuxCoreRender__LuxCore/scenes/media/vol-hetero.cfg"])
+def test_corpus_fbm_is_accepted_by_pbrt4(tmp_path, rel):
+    out, text, _ = convert_corpus(tmp_path, rel, "pbrt-v4")
+    assert '"spectrum" "fbm"' not in text
+    accepted("pbrt-v4", out, tmp_path)
+
+
+# -- 6. pbrt-v4's mix cannot hold an interface ----------------------------------------------------------------------
+
+MITSUBA3_NULL_BLEND = MITSUBA3_INSTANT.replace('<shape type="sphere"><bsdf type="diffuse"/></shape>', """
+  <bsdf type="null" id="hole"/>
+  <bsdf type="diffuse" id="red"><rgb name="reflectance" value="0.8, 0, 0"/></bsdf>
+  <bsdf type="blendbsdf" id="half"><float name="weight" value="0.25"/><ref id="hole"/><ref id="red"/></bsdf>
+  <bsdf type="blendbsdf" id="ghost"><float name="weight" value="0.5"/><ref id="hole"/><ref id="hole"/></bsdf>
+  <shape type="sphere"><ref id="half"/></shape>
+  <shape type="sphere"><point name="center" x="2" y="0" z="0"/><ref id="ghost"/></shape>""")
+
+
+def test_blend_with_a_null_is_a_mix_with_a_passthrough_dielectric(tmp_path):
+    """pbrt-v4: `an "interface" material cannot be used as an element of the "mix" material`. One null operand
+    becomes a smooth dielectric of eta 1; a blend of two nulls is an interface; each reported approximated."""
+    text, report = convert(tmp_path, "scene.xml", MITSUBA3_NULL_BLEND, "pbrt-v4")
+    assert 'MakeNamedMaterial "_half.passthrough" "string type" "dielectric" "float eta" [ 1 ]' in text
+    assert '"string materials" [ "_half.passthrough" "red" ] "float amount" [ 0.25 ]' in text
+    assert 'MakeNamedMaterial "ghost" "string type" "interface"' in text
+    hits = entries(report, element="half", status="approximated", converter="fallback_v4.blend_null_operand")
+    assert hits and "eta 1" in hits[0]["reason"]
+    assert entries(report, element="ghost", status="approximated", converter="fallback_v4.blend_null_operand")
+    accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
+
+
+@pytest.mark.parametrize("rel", ["LuxCoreRender__LuxCore/scenes/media/vol-test-mix.cfg",
+                                 "LuxCoreRender__LuxCore/scenes/simple-mat/simple-mat.cfg",
+                                 "LuxCoreRender__LuxCore/scenes/bigmonkey/bigmonkey-vol.cfg"])
+def test_corpus_null_mixes_are_accepted_by_pbrt4(tmp_path, rel):
+    out, _, _ = convert_corpus(tmp_path, rel, "pbrt-v4")
+    accepted("pbrt-v4", out, tmp_path)

@@ -202,6 +202,25 @@ def test_pbrt4_shutter_always_opens(t0: float, t1: float) -> None:
         assert not o.approx and not c.approx
         assert (o.value, c.value) == (min(t0, t1), max(t0, t1)) and c.value - o.value > 0
 
+
+@covers("value.texture_operand_to_pbrt4")
+@given(st.one_of(edges(0.0, 1e300, 1.0, 0.5), st.lists(edges(0.0, 1e300, 0.0, 1.0, 2.0), min_size=3, max_size=3)))
+def test_pbrt4_texture_operand_is_an_albedo(v) -> None:
+    """A spectrum texture operand pbrt-v4 reads as an albedo: components <= 1 pass; a brighter colour becomes a scale
+    texture of rgb / m (each <= 1) by the float m, whose product is the colour (1e-15 of its largest component)."""
+    value = v if isinstance(v, float) else {"rgb": v}
+    r = run("value.texture_operand_to_pbrt4", value)
+    rgb = [v] * 3 if isinstance(v, float) else v
+    assert not r.approx
+    if max(rgb) <= 1.0:
+        assert r.value == value
+        return
+    node = r.value
+    assert node.kind == "texture" and node.type == "scale" and node.extra["datatype"] == "spectrum"
+    inner, m = node.params["tex"].value["rgb"], node.params["scale"].value
+    assert all(0.0 <= c <= 1.0 for c in inner) and max(inner) == 1.0
+    assert all(close(c * m, want, 1e-15, 1e-15 * m) for c, want in zip(inner, rgb))  # of the largest component
+
 # -- light positions and texture directions under singular and projective CTMs ----------------------
 
 @st.composite

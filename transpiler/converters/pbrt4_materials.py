@@ -584,3 +584,41 @@ def albedo_to_pbrt4_scaled(v: Any, scale: Any = None) -> Any:
     if reason or creason:
         return Approx(clamped, "; ".join(r for r in (reason, creason) if r))
     return clamped
+
+
+# pbrt-v4 makes every spectrum texture as an albedo first (src/pbrt/scene.cpp BasicScene::AddSpectrumTexture and
+# CreateTextures: SpectrumType::Albedo), and an albedo RGB refuses a component > 1 (src/pbrt/paramdict.cpp
+# extractSpectrumArray: "RGB parameter ... has > 1 component"). A brighter operand is written as a helper spectrum
+# `scale` texture: the colour divided by its largest component, times that component as a float.
+
+@converter("value.pbrt4_texture_operand", inverse="value.texture_operand_to_pbrt4")
+def pbrt4_texture_operand(v: Any, *_: Any) -> Any:
+    """A pbrt-v4 spectrum texture's operand (constant value, scale tex, mix tex1/tex2...): unchanged on import.
+
+    Domain: any value: passed unchanged (exact)."""
+    return v
+
+
+@converter("value.texture_operand_to_pbrt4", inverse="value.pbrt4_texture_operand")
+def texture_operand_to_pbrt4(v: Any, *_: Any) -> Any:
+    """A canonical spectrum texture operand for pbrt-v4: an RGB (or gray number) with a component > 1, which pbrt-v4
+    refuses in a spectrum texture (an albedo), becomes a helper `scale` texture of rgb / m by the float m = its
+    largest component; anything else passes.
+
+    Domain: numbers and rgb with components <= 1, textures and spectra: unchanged, exact; a larger rgb or number: the
+    helper texture node, exact (the product is the colour)."""
+    from ..native import Node, Param
+
+    if isinstance(v, bool):
+        return v
+    if isinstance(v, (int, float)):
+        rgb = [float(v)] * 3
+    elif isinstance(v, dict) and "rgb" in v:
+        rgb = [float(c) for c in v["rgb"]]
+    else:
+        return v
+    m = max(rgb)
+    if not m > 1.0:
+        return v
+    return Node("texture", "scale", {"tex": Param("spectrum", {"rgb": [c / m for c in rgb]}),
+                                     "scale": Param("float", m)}, extra={"datatype": "spectrum"})

@@ -341,7 +341,9 @@ class Exporter:
                 return None  # e.g. an isotropic native parameter for anisotropic values
             values = values[:1]
         status, conv_name, reason = "exact", None, None
-        if "converter" in prule:
+        # A float texture's operand is written as a float; the rule's converter is the spectrum slot's.
+        operand_as_float = slot == "float_texture" and prule.get("type") == "spectrum"
+        if "converter" in prule and not operand_as_float:
             conv = converters.get(prule["converter"])
             inv_name = conv.inverse if cnames else conv.name
             if inv_name is None:
@@ -357,7 +359,7 @@ class Exporter:
             status = "approximated" if reason else "converted"
         else:
             value = values[0]
-        if slot == "float_texture" and prule.get("type") == "spectrum" and isinstance(value, dict) and "rgb" in value:
+        if operand_as_float and isinstance(value, dict) and "rgb" in value:
             # The operand of a float texture: a colour becomes its mean (pbrt reads "float tex", not "rgb tex").
             rgb = [float(x) for x in value["rgb"]]
             value = float(np.mean(rgb))
