@@ -111,8 +111,8 @@ classes:
       - native: SOBOL
         canonical: sobol
         params: &sampler
-          batch.haltspp: {canonical: sample_count, type: integer,
-                          note: "samples per pixel: LuxCore stops there (lux.md 6.9); 0 = no limit"}
+          batch.haltspp: {canonical: sample_count, type: integer, converter: luxcore.haltspp,
+                          note: "samples per pixel: LuxCore stops there (lux.md 6.9); 0 = no limit; two values are eye- and light-path limits (filmparse.cpp)"}
           batch.halttime: {drop: "a time limit has no canonical counterpart"}
           sampler.sobol.adaptive.strength: {drop: "adaptive sampling is not converted"}
           sampler.random.adaptive.strength: {drop: "adaptive sampling is not converted"}

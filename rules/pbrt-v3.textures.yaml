@@ -16,7 +16,7 @@ classes:
           gamma: {canonical: gamma, type: bool, default: ~, converter: texture.pbrt3_gamma, args: [filename]}
           trilinear: {canonical: filter, type: bool, default: false, converter: texture.pbrt3_filter}
           maxanisotropy: {canonical: max_anisotropy, type: float, default: 8}
-          mapping: {canonical: mapping, type: string, default: uv}
+          mapping: {canonical: mapping, type: string, default: uv, converter: texture.pbrt_mapping2d}
           uscale: {canonical: uscale, type: float, default: 1}
           vscale: {canonical: vscale, type: float, default: 1}
           udelta: {canonical: uoffset, type: float, default: 0}
@@ -30,7 +30,7 @@ classes:
           tex2: {canonical: color1, type: spectrum, default: 0}
           dimension: {canonical: dimension, type: integer, default: 2}
           aamode: {canonical: ~, type: string}
-          mapping: {canonical: mapping, type: string, default: uv}
+          mapping: {canonical: mapping, type: string, default: uv, converter: texture.pbrt_mapping2d}
           uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
                    note: "Mitsuba's checks are 0.5 uv wide, pbrt's 1 uv (mitsuba.md 8)"}
           vscale: {canonical: vscale, type: float, default: 1, converter: value.half}

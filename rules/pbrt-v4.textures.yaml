@@ -34,7 +34,7 @@ classes:
           encoding: {canonical: gamma, type: string, default: ~, converter: texture.pbrt4_encoding, args: [filename]}
           filter: {canonical: filter, type: string, default: bilinear, converter: texture.pbrt4_filter}
           maxanisotropy: {canonical: max_anisotropy, type: float, default: 8}
-          mapping: &mapping {canonical: mapping, type: string, default: uv}
+          mapping: &mapping {canonical: mapping, type: string, default: uv, converter: texture.pbrt_mapping2d}
           uscale: &uscale {canonical: uscale, type: float, default: 1}
           vscale: &vscale {canonical: vscale, type: float, default: 1}
           udelta: &udelta {canonical: uoffset, type: float, default: 0}

@@ -273,3 +273,68 @@ def test_blend_with_a_null_is_a_mix_with_a_passthrough_dielectric(tmp_path):
 def test_corpus_null_mixes_are_accepted_by_pbrt4(tmp_path, rel):
     out, _, _ = convert_corpus(tmp_path, rel, "pbrt-v4")
     accepted("pbrt-v4", out, tmp_path)
+
+
+# -- 7. a sample count is one number ---------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("haltspp,want,why", [("0 0", 1, "outside the domain of sample_count"), ("16 0", 16, None),
+                                              ("16 64", 16, "light-path limit of 64")])
+def test_luxcore_two_value_haltspp_is_one_sample_count(tmp_path, haltspp, want, why):
+    """LuxCore's `batch.haltspp = a b` (eye- and light-path limits, filmparse.cpp) is one canonical sample count, the
+    eye-path one (pbrt-v4: `Expected 1 values for parameter "pixelsamples"` when a list got through); a lost
+    light-path limit is reported, and so is 0 (no limit) clamped to one sample (canonical.domains.yaml)."""
+    cfg = LUXCORE_BUMP_CFG + f"batch.haltspp = {haltspp}\nsampler.type = SOBOL\n"
+    text, report = convert(tmp_path, "scene.cfg", cfg, "pbrt-v4", scene__scn=LUXCORE_FBM_SCN, ball__ply=_ply_triangle())
+    assert f'Sampler "sobol" "integer pixelsamples" [ {want} ]' in text
+    hits = entries(report, param="batch.haltspp", status="approximated", converter="luxcore.haltspp")
+    assert (hits[0]["reason"] if hits else None) is None if why is None else why in hits[0]["reason"]
+    accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
+
+
+def test_a_list_where_one_number_belongs_is_a_located_error(tmp_path):
+    """Every scalar slot gets its count checked on import: three numbers for a pbrt integer are refused, located."""
+    scene = 'Sampler "halton" "integer pixelsamples" [ 4 4 4 ]\nCamera "perspective"\nWorldBegin\nWorldEnd\n'
+    with pytest.raises(transpiler.TranspileError, match=r"scene.pbrt:1:.*pixelsamples.*expected 1 integer value, got 3"):
+        convert(tmp_path, "scene.pbrt", scene, "pbrt-v4", from_format="pbrt-v3")
+
+
+@pytest.mark.parametrize("rel", ["LuxCoreRender__LuxCore/scenes/randomizedmapping/cube.cfg",
+                                 "LuxCoreRender__LuxCore/scenes/resizepolicy/render.cfg"])
+def test_corpus_haltspp_pairs_are_accepted_by_pbrt4(tmp_path, rel):
+    out, text, _ = convert_corpus(tmp_path, rel, "pbrt-v4")
+    assert '"integer pixelsamples" [ 1 ]' in text
+    accepted("pbrt-v4", out, tmp_path)
+
+
+# -- 8. a 2D mapping pbrt lacks is plain uv ---------------------------------------------------------------------------
+
+LUXCORE_RANDMAP_SCN = LUXCORE_FBM_SCN.replace("""scene.textures.noise.type = fbm
+scene.textures.noise.octaves = 4
+scene.textures.noise.omega = 0.5
+""", """scene.textures.noise.type = checkerboard2d
+scene.textures.noise.texture1 = 0.2
+scene.textures.noise.texture2 = 0.8
+scene.textures.noise.mapping.type = uvrandommapping2d
+scene.textures.noise.mapping.uvscale = 2 2
+scene.textures.noise.mapping.uvdelta = 0 0.2
+""")
+
+
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_luxcore_random_mapping_is_plain_uv(tmp_path, target):
+    """pbrt-v3 `2D texture mapping "uvrandommapping2d" unknown`, pbrt-v4 then `"vdelta": unused parameter`: the
+    mapping is written as uv, reported, and uv reads every parameter written."""
+    text, report = convert(tmp_path, "scene.cfg", LUXCORE_BUMP_CFG, target, scene__scn=LUXCORE_RANDMAP_SCN,
+                           ball__ply=_ply_triangle())
+    assert '"string mapping" "uv" "float uscale" [ 2 ] "float vscale" [ 2 ] "float udelta" [ 0 ] "float vdelta" [ 0.4 ]' \
+        in text  # LuxCore's checks and pbrt's are both one uv unit wide (luxcore.checker_scale, value.half)
+    assert "uvrandommapping2d" not in text
+    hits = entries(report, stage="export", param="mapping", status="approximated", converter="texture.mapping2d_to_pbrt")
+    assert hits and "uvrandommapping2d" in hits[0]["reason"]
+    accepted(target, tmp_path / f"out-{target}" / "scene.pbrt", tmp_path)
+
+
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_corpus_randmap_is_accepted(tmp_path, target):
+    out, _, _ = convert_corpus(tmp_path, "LuxCoreRender__LuxCore/scenes/randomizedtiling/randmap.cfg", target)
+    accepted(target, out, tmp_path)

@@ -328,3 +328,21 @@ def test_blackbody_clamps(t: float, s: float) -> None:
     assert rgb.approx and all(0 <= x <= sys.float_info.max for x in rgb.value["rgb"])
     if t <= 0:
         assert rgb.value["rgb"] == [0.0, 0.0, 0.0]
+
+
+@covers("luxcore.haltspp", "luxcore.count_to_haltspp")
+@given(st.lists(st.integers(0, 2**31), min_size=1, max_size=2))
+def test_luxcore_haltspp_is_one_count(v: list) -> None:
+    """batch.haltspp: one count (samples per pixel, 0 = no limit) or eye- and light-path counts (filmparse.cpp); the
+    canonical sample count is one integer, the eye-path one, approximated only when a light-path limit is lost; it
+    is written back as one value."""
+    r = run("luxcore.haltspp", v)
+    assert isinstance(r.value, int) and r.value == v[0]
+    assert r.approx == (len(v) == 2 and v[1] != 0)
+    assert run("luxcore.count_to_haltspp", r.value).value == v[0]
+
+
+@pytest.mark.parametrize("bad", [[1, 2, 3], [-1], [0.5], []])
+def test_luxcore_haltspp_refuses_other_counts(bad: list) -> None:
+    with pytest.raises(ValueError):
+        run("luxcore.haltspp", bad)

@@ -67,6 +67,7 @@ _GROUPS: dict[str, tuple[str, ...]] = {
         "texture.mitsuba_gamma", "texture.mitsuba_wrap", "texture.pbrt3_filter", "texture.pbrt3_gamma",
         "texture.pbrt4_encoding", "texture.pbrt4_filter", "texture.pbrt4_ptex_encoding", "texture.pbrt4_wrap",
         "texture.pbrt_wrap", "texture.wrap_to_mitsuba", "texture.wrap_to_pbrt", "texture.wrap_to_pbrt4",
+        "texture.pbrt_mapping2d", "texture.mapping2d_to_pbrt",
     ),
     _ARRAYS: (
         "array.flat", "array.rows2", "array.rows3", "lux.mesh_indices", "luxcore.flat", "luxcore.rows3",

@@ -1133,3 +1133,34 @@ def gray_value(v: Any, *_: Any) -> Any:
     its mean); a texture passes through. Round trip with float_value exact."""
     g = _gray(v)
     return float(g) if isinstance(g, (int, float)) else v
+
+
+@converter("luxcore.haltspp", inverse="luxcore.count_to_haltspp")
+def haltspp(v: Any) -> int | Approx:
+    """LuxCore `batch.haltspp` to the canonical sample_count (samples per pixel; 0 = no limit). One value is the
+    samples per pixel; two are the eye-path and the light-path samples per pixel, each 0 for no limit
+    (src/slg/film/filmparse.cpp Film::ParseHaltConditions haltSPP_PixelNormalized, haltSPP_ScreenNormalized;
+    film.cpp Film::CheckHaltConditions): the eye-path count is the canonical one.
+
+    Domain: one or two non-negative integers: one exact; two exact when the light-path count is 0, else the
+    eye-path count, Approx (the light-path limit has no counterpart). Another count or a negative or non-integer
+    value raises ValueError."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    if a.size not in (1, 2) or not np.all(np.isfinite(a)) or np.any(a < 0) or np.any(a != np.round(a)):
+        raise ValueError(f"batch.haltspp takes one or two non-negative integers, got {v!r}")
+    eye = int(a[0])
+    if a.size == 2 and a[1] != 0:
+        return Approx(eye, f"the light-path limit of {int(a[1])} samples per pixel has no counterpart (the "
+                           f"eye-path limit {eye} is kept; film.cpp Film::CheckHaltConditions)")
+    return eye
+
+
+@converter("luxcore.count_to_haltspp", inverse="luxcore.haltspp")
+def count_to_haltspp(v: Any) -> int:
+    """Canonical sample_count to LuxCore `batch.haltspp` (one value: samples per pixel, 0 = no limit).
+
+    Domain: a non-negative integer: exact; a negative or non-integer value raises ValueError."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    if a.size != 1 or not np.isfinite(a[0]) or a[0] < 0 or a[0] != round(a[0]):
+        raise ValueError(f"a sample count is one non-negative integer, got {v!r}")
+    return int(a[0])

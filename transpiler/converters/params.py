@@ -789,6 +789,33 @@ def wrap_to_pbrt(v: Any) -> Any:
     return Approx("repeat" if v == "mirror" else "clamp", f"pbrt-v3 has no {v!r} wrap mode")
 
 
+# The 2D texture mappings pbrt reads: pbrt-v3 src/textures/imagemap.cpp (and checkerboard.cpp, dots.cpp, ...)
+# TextureMapping2D from "mapping"; pbrt-v4 src/pbrt/textures.cpp TextureMapping2D::Create. Both know these four, and
+# both answer any other name with `Error: 2D texture mapping "x" unknown` and a plain uv mapping.
+PBRT_MAPPINGS_2D = ("uv", "spherical", "cylindrical", "planar")
+
+
+@converter("texture.pbrt_mapping2d", inverse="texture.mapping2d_to_pbrt")
+def pbrt_mapping2d(v: Any) -> str:
+    """A pbrt 2D texture mapping name is canonical as it is.
+
+    Domain: pbrt's mapping names uv, spherical, cylindrical, planar (passed as text; exact)."""
+    return str(v)
+
+
+@converter("texture.mapping2d_to_pbrt", inverse="texture.pbrt_mapping2d")
+def mapping2d_to_pbrt(v: Any) -> Any:
+    """A canonical 2D mapping as pbrt's: one pbrt lacks (LuxCore's uvrandommapping2d) becomes plain uv.
+
+    Domain: uv, spherical, cylindrical, planar exact; any other name uv, reported (its random offsets, rotations and
+    scales are not converted; uscale, vscale, udelta, vdelta are written as uv's)."""
+    v = str(v)
+    if v in PBRT_MAPPINGS_2D:
+        return v
+    return Approx("uv", f"pbrt has no {v!r} 2D texture mapping (pbrt-v4 textures.cpp TextureMapping2D::Create, pbrt-v3 "
+                        "src/textures: \"2D texture mapping unknown\"); a plain uv mapping")
+
+
 @converter("texture.pbrt3_filter", inverse="texture.filter_to_pbrt3")
 def pbrt3_filter(trilinear: Any) -> str:
     """pbrt-v3 imagemap `trilinear` (false = EWA) as a canonical filter name.

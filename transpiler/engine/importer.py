@@ -182,6 +182,8 @@ class Importer:
                 return
             if vconv:
                 status, conv_name, reason = ("approximated" if vreason else "converted"), vconv, vreason
+            if "converter" not in prule:
+                value = _one_value(value, prule.get("type"), f"{what} parameter {pname!r}", p.loc or node.loc)
         if "wrap" in prule:
             wraps.append((prule["wrap"], cname, value))
             if explicit:
@@ -433,3 +435,18 @@ def _native_of(fmt: str, node: Node) -> dict:
     if datatype:
         native["datatype"] = datatype
     return native
+
+
+#: Rule slot types that hold one value; a list there is structurally wrong input (docs/canonical.md section 3).
+_SCALAR_SLOTS = {"integer", "float", "bool", "string"}
+
+
+def _one_value(value: Any, slot: str | None, what: str, loc: Any) -> Any:
+    """The one value a scalar slot holds (a list of one is its item), so that no writer meets a list where a number
+    belongs (LuxCore's untyped `batch.haltspp = 0 0` read as a sample count); a longer list is a one-line error."""
+    if slot not in _SCALAR_SLOTS or not isinstance(value, (list, tuple, np.ndarray)):
+        return value
+    items = list(np.asarray(value).reshape(-1)) if isinstance(value, np.ndarray) else list(value)
+    if len(items) != 1:
+        raise ConversionError(f"{what}: expected 1 {slot} value, got {len(items)}", loc)
+    return plain(items[0]) if isinstance(items[0], np.generic) else items[0]
