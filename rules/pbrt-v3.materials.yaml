@@ -111,6 +111,8 @@ classes:
           bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
       - native: mix
         canonical: blend
+        export_when: "not (bsdf_a_type == 'null' or bsdf_b_type == 'null')"
+        note: "a none material in a mix crashes pbrt-v3 (mixmat.cpp calls the null material): fallback.blend_null_operand"
         params:
           amount: {canonical: weight, type: spectrum, default: 0.5, converter: value.to_gray,
                    note: "v3 mix = amount*m1 + (1-amount)*m2 (src/materials/mixmat.cpp): m1 is the blend's second"}
@@ -166,4 +168,5 @@ classes:
       ward: {converter: fallback.ward_to_plastic, reason: "pbrt-v3 has no Ward BRDF"}
       difftrans: {converter: fallback.difftrans_to_translucent, reason: "diffuse transmission as translucent with Ks = 0, reflect = 0, transmit = 1"}
       mask: {converter: fallback.mask_to_uber, reason: "pbrt-v3 has no opacity wrapper; uber carries the opacity over a diffuse base (as Bitterli's pbrt exports do), any other base loses it"}
+      blend: {converter: fallback.blend_null_operand, reason: "pbrt-v3's mix crashes on a none material (src/core/api.cpp MakeMaterial makes it a null pointer, src/materials/mixmat.cpp calls it); two nulls are none, one becomes a smooth glass of eta 1"}
       mixture: {converter: fallback.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixes"}

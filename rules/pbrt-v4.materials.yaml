@@ -226,7 +226,7 @@ classes:
       - native: mix
         canonical: blend
         export_when: "not (bsdf_a_type == 'null' or bsdf_b_type == 'null')"
-        note: "an interface cannot be an element of a mix (materials.cpp MixMaterial::Create): fallback_v4.blend_null_operand"
+        note: "an interface cannot be an element of a mix (materials.cpp MixMaterial::Create): fallback.blend_null_operand"
         params:
           materials: {canonical: [bsdf_a, bsdf_b], type: material, converter: material.pbrt4_mix_pair,
                       note: "materials[1] is chosen with probability amount (materials.h MixMaterial::ChooseMaterial)"}
@@ -312,7 +312,7 @@ classes:
       translucent: {converter: fallback_v4.translucent_to_difftrans, reason: "pbrt-v4 has no translucent material; diffusetransmission keeps its two Lambertian lobes"}
       coating: {converter: fallback_v4.coating_to_coated, reason: "pbrt-v4 has no coating wrapper; coateddiffuse or coatedconductor carry the coat over a diffuse or conductor base"}
       mask: {converter: fallback_v4.mask_to_base, reason: "pbrt-v4 materials have no opacity (a shape's alpha would carry it)"}
-      blend: {converter: fallback_v4.blend_null_operand, reason: "pbrt-v4's mix cannot hold an interface material (src/pbrt/materials.cpp MixMaterial::Create); two interfaces are an interface, one becomes a smooth dielectric of eta 1"}
+      blend: {converter: fallback.blend_null_operand, reason: "pbrt-v4's mix cannot hold an interface material (src/pbrt/materials.cpp MixMaterial::Create); two interfaces are an interface, one becomes a smooth dielectric of eta 1"}
       mixture: {converter: fallback.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixes"}
       phong: {converter: fallback.phong_to_plastic, reason: "pbrt-v4 has no Phong BRDF; coateddiffuse with alpha = sqrt(2/(n+2))"}
       ward: {converter: fallback.ward_to_plastic, reason: "pbrt-v4 has no Ward BRDF; coateddiffuse with the geometric-mean alpha"}

@@ -261,9 +261,9 @@ def test_blend_with_a_null_is_a_mix_with_a_passthrough_dielectric(tmp_path):
     assert 'MakeNamedMaterial "_half.passthrough" "string type" "dielectric" "float eta" [ 1 ]' in text
     assert '"string materials" [ "_half.passthrough" "red" ] "float amount" [ 0.25 ]' in text
     assert 'MakeNamedMaterial "ghost" "string type" "interface"' in text
-    hits = entries(report, element="half", status="approximated", converter="fallback_v4.blend_null_operand")
+    hits = entries(report, element="half", status="approximated", converter="fallback.blend_null_operand")
     assert hits and "eta 1" in hits[0]["reason"]
-    assert entries(report, element="ghost", status="approximated", converter="fallback_v4.blend_null_operand")
+    assert entries(report, element="ghost", status="approximated", converter="fallback.blend_null_operand")
     accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
 
 
@@ -338,3 +338,40 @@ def test_luxcore_random_mapping_is_plain_uv(tmp_path, target):
 def test_corpus_randmap_is_accepted(tmp_path, target):
     out, _, _ = convert_corpus(tmp_path, "LuxCoreRender__LuxCore/scenes/randomizedtiling/randmap.cfg", target)
     accepted(target, out, tmp_path)
+
+
+# -- 9. pbrt-v3 crashes on a mix with a none material ----------------------------------------------------------------
+
+PBRT3_NONE_MIX = """LookAt 0 0 5  0 0 0  0 1 0
+Camera "perspective" "float fov" [ 45 ]
+Film "image" "integer xresolution" [ 16 ] "integer yresolution" [ 16 ]
+WorldBegin
+LightSource "point" "rgb I" [ 10 10 10 ] "point from" [ 0 0 4 ]
+MakeNamedMaterial "hole" "string type" "none"
+MakeNamedMaterial "red" "string type" "matte" "rgb Kd" [ 0.8 0 0 ]
+MakeNamedMaterial "cutout" "string type" "mix" "string namedmaterial1" "red" "string namedmaterial2" "hole" "rgb amount" [ 0.75 0.75 0.75 ]
+NamedMaterial "cutout"
+Shape "sphere" "float radius" 1
+WorldEnd
+"""
+
+
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_pbrt3_mix_with_none_is_written_with_a_passthrough_glass(tmp_path, target):
+    """pbrt-v3 is killed by signal 11 on `mix` of a `none` material (mixmat.cpp calls the null material api.cpp made
+    of it; bisected from LuxCore simple-mat.cfg), pbrt-v4 refuses it: the none becomes a smooth eta-1 glass."""
+    text, report = convert(tmp_path, "scene.pbrt", PBRT3_NONE_MIX, target, from_format="pbrt-v3")
+    glass = "glass" if target == "pbrt-v3" else "dielectric"
+    assert f'MakeNamedMaterial "_cutout.passthrough" "string type" "{glass}" "float eta" [ 1 ]' in text
+    if target == "pbrt-v3":
+        assert '"string namedmaterial1" "red" "string namedmaterial2" "_cutout.passthrough"' in text
+    else:
+        assert '"string materials" [ "_cutout.passthrough" "red" ] "float amount" [ 0.75 ]' in text
+    hits = entries(report, element="cutout", status="approximated", converter="fallback.blend_null_operand")
+    assert hits and "eta 1" in hits[0]["reason"]
+    accepted(target, tmp_path / f"out-{target}" / "scene.pbrt", tmp_path)
+
+
+def test_corpus_simple_mat_is_accepted_by_pbrt3(tmp_path):
+    out, _, _ = convert_corpus(tmp_path, "LuxCoreRender__LuxCore/scenes/simple-mat/simple-mat.cfg", "pbrt-v3")
+    accepted("pbrt-v3", out, tmp_path)

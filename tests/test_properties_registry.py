@@ -45,7 +45,7 @@ _GROUPS: dict[str, tuple[str, ...]] = {
         "fallback.thin_to_dielectric", "fallback.translucent_to_difftrans", "fallback.uber_to_plastic",
         "fallback.ward_to_plastic", "fallback_v4.coatedconductor_to_coating",
         "fallback_v4.coatedconductor_to_conductor", "fallback_v4.coating_to_coated", "fallback_v4.mask_to_base",
-        "fallback_v4.measured_to_diffuse", "fallback_v4.float_texture_as_spectrum", "fallback_v4.blend_null_operand", "fallback_v4.plastic_additive_to_coateddiffuse",
+        "fallback_v4.measured_to_diffuse", "fallback_v4.float_texture_as_spectrum", "fallback.blend_null_operand", "fallback_v4.plastic_additive_to_coateddiffuse",
         "fallback_v4.substrate_to_coateddiffuse", "fallback_v4.translucent_to_difftrans",
         "fallback_v4.uber_to_coateddiffuse", "lux_fallback.conductor_to_preset", "lux_fallback.mask_to_base",
         "lux_fallback.to_diffuse", "lux_fallback.unwrap_bsdf", "luxcore.fallback_integrator",

@@ -574,3 +574,39 @@ def tessellate_shape(e: dict, scene: dict):
     e["params"] = params
     return e, (f"{mesh.n_triangles} triangles, max deviation {deviation:.3g} "
                f"({deviation / size:.2%} of its size), {resolution or 64} segments per circle")
+
+
+@converter("fallback.blend_null_operand")
+def blend_null_operand(e: dict, scene: dict) -> tuple[dict, str]:
+    """A blend with a null (interface) operand -> what pbrt's mix can hold: pbrt-v4 refuses an "interface" element
+    (src/pbrt/materials.cpp MixMaterial::Create) and pbrt-v3 crashes on one (its "none" material is a null pointer,
+    src/core/api.cpp MakeMaterial, that src/materials/mixmat.cpp MixMaterial::ComputeScatteringFunctions calls). Two
+    nulls are a null; one null becomes a smooth dielectric of eta 1 (no reflection, full transmission, the ray goes
+    on unbent: pbrt-v4 bxdfs.h DielectricBxDF, pbrt-v3 FresnelSpecular), which the integrators count as a specular
+    bounce toward maxdepth.
+
+    Domain: a blend whose bsdf_a or bsdf_b names a null material: the null, or the blend with the dielectric helper
+    `_<id>.passthrough` added to the scene's materials."""
+    p = e["params"]
+    mats = scene["materials"]
+
+    def is_null(v: Any) -> bool:
+        return isinstance(v, dict) and mats.get(v.get("ref", ""), {}).get("type") == "null"
+
+    nulls = [k for k in ("bsdf_a", "bsdf_b") if is_null(p.get(k))]
+    if len(nulls) == 2:
+        out = {"class": "material", "type": "null", "params": {}, "id": e.get("id")}
+        if e.get("loc"):
+            out["loc"] = e["loc"]
+        w = p.get("weight", 0.5)
+        return out, f"a mix of two interfaces is an interface (weight {w if not isinstance(w, dict) else 'texture'} dropped)"
+    helper_id = f"_{str(e.get('id') or 'mix').lstrip('_')}.passthrough"
+    mats[helper_id] = {"class": "material", "type": "dielectric", "id": helper_id,
+                       "params": {"int_ior": 1.0, "ext_ior": 1.0, "alpha_u": 0.0, "alpha_v": 0.0}}
+    if e.get("loc"):
+        mats[helper_id]["loc"] = e["loc"]
+    out = dict(e, params=dict(p))
+    for k in nulls:
+        out["params"][k] = {"ref": helper_id}
+    return out, ("the interface operand became a smooth dielectric of eta 1 (light passes unbent; it counts as a "
+                 "specular bounce toward maxdepth)")

@@ -276,35 +276,3 @@ def float_texture_as_spectrum(e: dict, scene: dict) -> tuple[dict, str]:
         out["loc"] = e["loc"]
     return out, f"a gray spectrum of the float {e['type']} texture"
 
-
-@converter("fallback_v4.blend_null_operand")
-def blend_null_operand(e: dict, scene: dict) -> tuple[dict, str]:
-    """A blend with an interface (null) operand -> what pbrt-v4's mix can hold (src/pbrt/materials.cpp
-    MixMaterial::Create refuses an "interface" material as an element): a blend of two nulls is a null; a single
-    null becomes a smooth dielectric of eta 1 (materials.h DielectricMaterial; bxdfs.h DielectricBxDF: reflectance 0,
-    transmittance 1, the ray goes on unbent), which pbrt-v4's integrators count as a specular bounce toward maxdepth.
-
-    Domain: a blend whose bsdf_a or bsdf_b names a null material: the null or a blend with the dielectric helper
-    `_<id>.passthrough` added to the scene's materials."""
-    p = e["params"]
-    mats = scene["materials"]
-
-    def is_null(v: Any) -> bool:
-        return isinstance(v, dict) and mats.get(v.get("ref", ""), {}).get("type") == "null"
-
-    nulls = [k for k in ("bsdf_a", "bsdf_b") if is_null(p.get(k))]
-    if len(nulls) == 2:
-        out = {"class": "material", "type": "null", "params": {}, "id": e.get("id")}
-        if e.get("loc"):
-            out["loc"] = e["loc"]
-        return out, f"a mix of two interfaces is an interface (weight {_fmt(p.get('weight', 0.5))} dropped)"
-    helper_id = f"_{str(e.get('id') or 'mix').lstrip('_')}.passthrough"
-    mats[helper_id] = {"class": "material", "type": "dielectric", "id": helper_id,
-                       "params": {"int_ior": 1.0, "ext_ior": 1.0, "alpha_u": 0.0, "alpha_v": 0.0}}
-    if e.get("loc"):
-        mats[helper_id]["loc"] = e["loc"]
-    out = dict(e, params=dict(p))
-    for k in nulls:
-        out["params"][k] = {"ref": helper_id}
-    return out, ("the interface operand became a smooth dielectric of eta 1 (light passes unbent; pbrt-v4 counts it "
-                 "as a specular bounce toward maxdepth)")
