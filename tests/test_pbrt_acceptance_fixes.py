@@ -375,3 +375,40 @@ def test_pbrt3_mix_with_none_is_written_with_a_passthrough_glass(tmp_path, targe
 def test_corpus_simple_mat_is_accepted_by_pbrt3(tmp_path):
     out, _, _ = convert_corpus(tmp_path, "LuxCoreRender__LuxCore/scenes/simple-mat/simple-mat.cfg", "pbrt-v3")
     accepted("pbrt-v3", out, tmp_path)
+
+
+# -- 10a. the camera's medium is defined before WorldBegin -----------------------------------------------------------
+
+PBRT4_CAMERA_IN_FOG = """LookAt 0 0 5  0 0 0  0 1 0
+MakeNamedMedium "fog" "string type" "homogeneous" "rgb sigma_a" [ 0.01 0.01 0.01 ] "rgb sigma_s" [ 0.05 0.05 0.05 ]
+MediumInterface "" "fog"
+Camera "perspective" "float fov" [ 45 ]
+Film "rgb" "integer xresolution" [ 16 ] "integer yresolution" [ 16 ]
+WorldBegin
+LightSource "point" "rgb I" [ 10 10 10 ] "point3 from" [ 0 0 4 ]
+AttributeBegin
+Translate 1 2 3
+MakeNamedMedium "smoke" "string type" "homogeneous" "rgb sigma_a" [ 0.5 0.5 0.5 ] "rgb sigma_s" [ 0.1 0.1 0.1 ]
+AttributeEnd
+Material "diffuse"
+MediumInterface "smoke" "fog"
+Shape "sphere" "float radius" 1
+"""
+
+
+def test_pbrt4_camera_medium_is_written_before_world_begin(tmp_path):
+    """pbrt-v4 looks the camera's medium up at WorldBegin (scene.cpp SetOptions: `fog: medium is not defined` when
+    it is defined in the world block): it is written after the Camera, from an identity CTM; other media stay in
+    the world block; the round trip reads back the same media."""
+    text, _ = convert(tmp_path, "scene.pbrt", PBRT4_CAMERA_IN_FOG, "pbrt-v4", from_format="pbrt-v4")
+    head, world = text.split("WorldBegin")
+    assert 'MediumInterface "fog" "fog"\nCamera "perspective"' in head
+    assert head.index("Camera") < head.index('Identity\nMakeNamedMedium "fog" "string type" "homogeneous"')
+    assert 'MakeNamedMedium "fog"' not in world and 'MakeNamedMedium "smoke"' in world
+    out = tmp_path / "out-pbrt-v4" / "scene.pbrt"
+    accepted("pbrt-v4", out, tmp_path)
+    again = transpiler.load(out)
+    first = transpiler.load(tmp_path / "src" / "scene.pbrt")
+    assert again.tree["camera"]["exterior"] == "fog"
+    for mid in ("fog", "smoke"):
+        assert again.tree["media"][mid]["params"] == first.tree["media"][mid]["params"]

@@ -126,11 +126,19 @@ def layout(native: NativeScene) -> dict:
     for s in shapes:
         if "object" in s.extra:
             objects.setdefault(s.extra["object"], []).append(s)
+    media = by_kind.get("medium", [])
+    camera = first.get("camera")
+    # pbrt-v4 looks the camera's medium up when WorldBegin starts the scene (src/pbrt/scene.cpp BasicScene::SetOptions
+    # -> GetMedium: "medium is not defined"), so a medium the camera sits in is defined before WorldBegin.
+    used = {camera.children.get(r) for r in ("interior", "exterior")} if camera is not None else set()
+    camera_media = [m for m in media if m.id in used]
     return {
         **first,
         "textures": by_kind.get("texture", []),
         "materials": by_kind.get("material", []),
-        "media": by_kind.get("medium", []),
+        "media": media,
+        "camera_media": camera_media,
+        "world_media": [m for m in media if m not in camera_media],
         "lights": by_kind.get("light", []),
         "shapes": [s for s in shapes if "object" not in s.extra],
         "objects": objects,
