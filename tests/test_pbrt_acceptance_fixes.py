@@ -412,3 +412,28 @@ def test_pbrt4_camera_medium_is_written_before_world_begin(tmp_path):
     assert again.tree["camera"]["exterior"] == "fog"
     for mid in ("fog", "smoke"):
         assert again.tree["media"][mid]["params"] == first.tree["media"][mid]["params"]
+
+
+# -- 10b. no instance of an object that is not written ---------------------------------------------------------------
+
+MITSUBA3_SDF_GROUP = MITSUBA3_INSTANT.replace('<shape type="sphere"><bsdf type="diffuse"/></shape>', """
+  <shape type="shapegroup" id="sdfgrid_group">
+    <shape type="sdfgrid"><string name="filename" value="grid.vol"/></shape>
+  </shape>
+  <shape type="shapegroup" id="balls"><shape type="sphere"><float name="radius" value="0.5"/></shape></shape>
+  <shape type="instance"><ref id="sdfgrid_group"/></shape>
+  <shape type="instance"><ref id="balls"/><transform name="to_world"><translate x="1"/></transform></shape>
+  <shape type="sphere"/>""")
+
+
+@pytest.mark.parametrize("target", ["pbrt-v3", "pbrt-v4"])
+def test_instance_of_a_group_of_dropped_shapes_is_left_out(tmp_path, target):
+    """A Mitsuba 3 shapegroup whose only shape (an sdfgrid) is dropped is no object in the output, so its instance
+    is left out (pbrt-v3 `Unable to find instance named "sdfgrid_group"`, pbrt-v4 `object instance not defined`),
+    reported; the other group and its instance stay."""
+    text, report = convert(tmp_path, "scene.xml", MITSUBA3_SDF_GROUP, target)
+    assert "sdfgrid_group" not in text
+    assert 'ObjectBegin "balls"' in text and 'ObjectInstance "balls"' in text
+    hits = entries(report, stage="export", element="instance", status="dropped")
+    assert len(hits) == 1 and "'sdfgrid_group' has no shape" in hits[0]["reason"]
+    accepted(target, tmp_path / f"out-{target}" / "scene.pbrt", tmp_path)

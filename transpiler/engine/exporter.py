@@ -67,7 +67,17 @@ class Exporter:
             node = self.element(shape)
             if node is not None:
                 self.out.nodes.append(node)
+        # An object none of whose shapes could be written (a Mitsuba 3 shapegroup of an sdfgrid) is not in the
+        # output, so no instance may name it (pbrt-v3 "Unable to find instance named", pbrt-v4 "object instance
+        # not defined"): such an instance is left out, reported.
+        written = {n.extra["object"] for n in self.out.nodes if n.kind == "shape" and n.extra.get("object")}
         for inst in self.scene["instances"]:
+            obj = inst["params"].get("object")
+            if obj is not None and obj not in written:
+                self.report.add("export", canonical.describe(inst), "dropped",
+                                reason=f"its object {obj!r} has no shape the {self.table.format} output holds, so it "
+                                       "is not defined there", source=inst.get("loc"))
+                continue
             node = self.element(inst)
             if node is not None:
                 self.out.nodes.append(node)
