@@ -182,6 +182,7 @@ classes:
           xradius: {canonical: radius_x, type: float, default: 2}
           yradius: {canonical: radius_y, type: float, default: 2}
   integrator:
+    absent: {native: volpath, reason: "the file has no Integrator: pbrt-v4 renders with volpath (src/pbrt/scene.cpp BasicSceneBuilder::BasicSceneBuilder) and its maxdepth 5 (src/pbrt/cpu/integrators.cpp VolPathIntegrator::Create)"}
     rules:
       - &path
         native: volpath

@@ -437,3 +437,34 @@ def test_instance_of_a_group_of_dropped_shapes_is_left_out(tmp_path, target):
     hits = entries(report, stage="export", element="instance", status="dropped")
     assert len(hits) == 1 and "'sdfgrid_group' has no shape" in hits[0]["reason"]
     accepted(target, tmp_path / f"out-{target}" / "scene.pbrt", tmp_path)
+
+
+# -- 10c. a pbrt-v4 file without an Integrator renders with volpath, maxdepth 5 --------------------------------------
+
+PBRT4_NO_INTEGRATOR = """LookAt 0 0 5  0 0 0  0 1 0
+Camera "perspective" "float fov" [ 45 ]
+Film "rgb" "integer xresolution" [ 16 ] "integer yresolution" [ 16 ]
+WorldBegin
+LightSource "point" "rgb I" [ 10 10 10 ] "point3 from" [ 0 0 4 ]
+Material "diffuse"
+Shape "sphere" "float radius" 1
+"""
+
+
+def test_pbrt4_default_integrator_is_stated_on_import(tmp_path):
+    """pbrt-v4's default integrator (scene.cpp: volpath; integrators.cpp: maxdepth 5) is imported, reported, so that
+    a target gets one: Mitsuba 3 refuses a scene without (`No integrator specified!`), and gets volpath with
+    max_depth 6 (its depth counts path vertices)."""
+    src = tmp_path / "scene.pbrt"
+    src.write_text(PBRT4_NO_INTEGRATOR)
+    scene = transpiler.load(src, "pbrt-v4")
+    assert scene.tree["integrator"]["type"] == "volpath"
+    assert scene.tree["integrator"]["params"]["max_bounces"] == 5
+    hits = [e for e in scene.report.entries if e.element.startswith("integrator") and e.reason]
+    assert hits and "VolPathIntegrator::Create" in hits[0].reason
+    text, _ = convert(tmp_path, "scene.pbrt", PBRT4_NO_INTEGRATOR, "mitsuba-3", from_format="pbrt-v4")
+    assert '<integrator type="volpath">\n\t\t<integer name="max_depth" value="6"/>' in text
+    text4, _ = convert(tmp_path, "scene.pbrt", PBRT4_NO_INTEGRATOR, "pbrt-v4", from_format="pbrt-v4")
+    assert 'Integrator "volpath" "integer maxdepth" [ 5 ]' in text4
+    accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
+    accepted("mitsuba-3", tmp_path / "out-mitsuba-3" / "scene.xml", tmp_path)

@@ -68,10 +68,24 @@ class Importer:
                 self.report.add("import", f"{kind} ({node.type})", "dropped",
                                 reason=f"{self.table.format} {kind} elements have no canonical counterpart",
                                 source=_loc(node))
+        self._absent_singletons(seen_single)
         self._reader_warnings()
         objects = sorted({s["object"] for s in self.scene["shapes"] if "object" in s})
         self.scene["objects"] = objects
         return self.scene
+
+    def _absent_singletons(self, seen: set[str]) -> None:
+        """A singleton the file does not give is the renderer's own default when the table states one (`absent`:
+        pbrt-v4's volpath integrator), imported with the rule's defaults so that every target is told of it."""
+        for kind in canonical.SINGLE:
+            absent = self.table.cls(kind).absent
+            if not absent or kind in seen:
+                continue
+            e = self.element(Node(kind, absent["native"], {}))
+            if e is not None:
+                self.scene[kind] = e
+                self.report.add("import", canonical.describe(e), "exact", reason=absent["reason"],
+                                source=str(self.native.source))
 
     def _reader_warnings(self) -> None:
         """What a reader skipped or simplified (a misplaced directive, a motion key) goes into the report."""

@@ -162,6 +162,7 @@ class ClassRules:
     fallbacks: dict[str, dict] = field(default_factory=dict)
     unknown: dict | None = None
     typed: bool = False  # textures: `spectrum` operands take the texture's own data type (float or spectrum)
+    absent: dict | None = None  # singletons: the native element the renderer uses when the file has none
 
 
 @dataclass
@@ -226,4 +227,6 @@ def load_table(fmt: str) -> RuleTable:
             if "unknown" in section:
                 cr.unknown = section["unknown"]
             cr.typed = cr.typed or bool(section.get("typed"))
+            if "absent" in section:
+                cr.absent = section["absent"]
     return table
