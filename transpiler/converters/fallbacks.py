@@ -599,7 +599,9 @@ def blend_null_operand(e: dict, scene: dict) -> tuple[dict, str]:
         if e.get("loc"):
             out["loc"] = e["loc"]
         w = p.get("weight", 0.5)
-        return out, f"a mix of two interfaces is an interface (weight {w if not isinstance(w, dict) else 'texture'} dropped)"
+        shown = f"{w:g}" if isinstance(w, (int, float)) else ("a texture" if isinstance(w, dict) and "texture" in w
+                                                              else "a colour")
+        return out, f"a mix of two interfaces is an interface (weight {shown} dropped)"
     helper_id = f"_{str(e.get('id') or 'mix').lstrip('_')}.passthrough"
     mats[helper_id] = {"class": "material", "type": "dielectric", "id": helper_id,
                        "params": {"int_ior": 1.0, "ext_ior": 1.0, "alpha_u": 0.0, "alpha_v": 0.0}}
