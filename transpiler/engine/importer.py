@@ -68,10 +68,24 @@ class Importer:
                 self.report.add("import", f"{kind} ({node.type})", "dropped",
                                 reason=f"{self.table.format} {kind} elements have no canonical counterpart",
                                 source=_loc(node))
+        self._absent_singletons(seen_single)
         self._reader_warnings()
         objects = sorted({s["object"] for s in self.scene["shapes"] if "object" in s})
         self.scene["objects"] = objects
         return self.scene
+
+    def _absent_singletons(self, seen: set[str]) -> None:
+        """A singleton the file does not give is the renderer's own default when the table states one (`absent`:
+        pbrt-v4's volpath integrator), imported with the rule's defaults so that every target is told of it."""
+        for kind in canonical.SINGLE:
+            absent = self.table.cls(kind).absent
+            if not absent or kind in seen:
+                continue
+            e = self.element(Node(kind, absent["native"], {}))
+            if e is not None:
+                self.scene[kind] = e
+                self.report.add("import", canonical.describe(e), "exact", reason=absent["reason"],
+                                source=str(self.native.source))
 
     def _reader_warnings(self) -> None:
         """What a reader skipped or simplified (a misplaced directive, a motion key) goes into the report."""
@@ -118,7 +132,7 @@ class Importer:
                 self.report.add("import", what, "approximated", reason=unknown["reason"], source=_loc(node))
                 e = canonical.element(node.kind, unknown["canonical"],
                                       {k: from_literal(v, None) for k, v in (unknown.get("params") or {}).items()},
-                                      _loc(node), id=cid, native={"format": self.table.format, "type": node.type})
+                                      _loc(node), id=cid, native=_native_of(self.table.format, node))
                 self._structure(node, e)
                 return e
             reason = (unknown or {}).get("reason") or f"no {self.table.format} rule for {node.kind} type {node.type!r}"
@@ -127,8 +141,7 @@ class Importer:
         if "drop" in rule:
             self.report.add("import", what, "dropped", reason=rule["drop"], source=_loc(node))
             return None
-        e = canonical.element(node.kind, rule["canonical"], {}, _loc(node), id=cid,
-                              native={"format": self.table.format, "type": node.type})
+        e = canonical.element(node.kind, rule["canonical"], {}, _loc(node), id=cid, native=_native_of(self.table.format, node))
         if "approximate" in rule:
             self.report.add("import", what, "approximated", reason=rule["approximate"], source=_loc(node))
         else:
@@ -183,6 +196,8 @@ class Importer:
                 return
             if vconv:
                 status, conv_name, reason = ("approximated" if vreason else "converted"), vconv, vreason
+            if "converter" not in prule:
+                value = _one_value(value, prule.get("type"), f"{what} parameter {pname!r}", p.loc or node.loc)
         if "wrap" in prule:
             wraps.append((prule["wrap"], cname, value))
             if explicit:
@@ -420,3 +435,32 @@ def _typed(kind: str | None, out: Any) -> Any:
 
 def _loc(node: Node) -> str | None:
     return str(node.loc) if node.loc else None
+
+
+#: A native texture's data type (pbrt `Texture "name" "float"|"spectrum"`, Lux "float"|"color") as the exporter names it.
+_DATATYPES = {"float": "float", "spectrum": "spectrum", "color": "spectrum"}
+
+
+def _native_of(fmt: str, node: Node) -> dict:
+    """Where a canonical element came from: the format and native type, and a texture's data type when the format
+    declares one, so that a texture nothing references is written back with the type it had (exporter.run)."""
+    native = {"format": fmt, "type": node.type}
+    datatype = _DATATYPES.get(str(node.extra.get("datatype"))) if node.kind == "texture" else None
+    if datatype:
+        native["datatype"] = datatype
+    return native
+
+
+#: Rule slot types that hold one value; a list there is structurally wrong input (docs/canonical.md section 3).
+_SCALAR_SLOTS = {"integer", "float", "bool", "string"}
+
+
+def _one_value(value: Any, slot: str | None, what: str, loc: Any) -> Any:
+    """The one value a scalar slot holds (a list of one is its item), so that no writer meets a list where a number
+    belongs (LuxCore's untyped `batch.haltspp = 0 0` read as a sample count); a longer list is a one-line error."""
+    if slot not in _SCALAR_SLOTS or not isinstance(value, (list, tuple, np.ndarray)):
+        return value
+    items = list(np.asarray(value).reshape(-1)) if isinstance(value, np.ndarray) else list(value)
+    if len(items) != 1:
+        raise ConversionError(f"{what}: expected 1 {slot} value, got {len(items)}", loc)
+    return plain(items[0]) if isinstance(items[0], np.generic) else items[0]
