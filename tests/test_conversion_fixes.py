@@ -36,33 +36,6 @@ def _luxcore_cfg(tmp_path: Path, haltspp: str) -> Path:
     return cfg
 
 
-def test_luxcore_haltspp_two_counts_is_the_eye_path_limit(tmp_path):
-    """LuxCore's two-count batch.haltspp (eye-path, light-path limits: src/slg/film/filmparse.cpp) was passed
-    on as a list and ended in a TypeError in the Mitsuba writer."""
-    cfg = _luxcore_cfg(tmp_path, "32 0")
-    scene = transpiler.load(cfg)
-    assert scene.tree["sampler"]["params"]["sample_count"] == 32
-    [e] = entries(scene.report, "batch.haltspp")
-    assert (e.status, e.converter, e.source) == ("converted", "luxcore.haltspp_to_count", f"{cfg}:3:17")
-    assert e.reason == "'32 0': the eye-path limit is the samples per pixel (0 = no limit)"
-
-    cfg = _luxcore_cfg(tmp_path, "32 8")
-    scene = transpiler.load(cfg)
-    assert scene.tree["sampler"]["params"]["sample_count"] == 32
-    [e] = entries(scene.report, "batch.haltspp")
-    assert e.status == "approximated"
-    assert e.reason == ("the eye-path limit 32 is the samples per pixel; the light-path limit 8 has no canonical "
-                        "counterpart")
-
-    cfg = _luxcore_cfg(tmp_path, "0 0")  # the corpus scenes' "no limit": at least one sample per pixel
-    scene = transpiler.load(cfg)
-    assert scene.tree["sampler"]["params"]["sample_count"] == 1
-    [e] = entries(scene.report, "batch.haltspp")
-    assert e.status == "approximated" and e.source == f"{cfg}:3:17"
-    assert e.reason.startswith("'0 0': the eye-path limit is the samples per pixel (0 = no limit); 0 outside the "
-                               "domain of sample_count ([1, inf]), clamped")
-
-
 def test_luxcore_haltspp_written_as_one_count(tmp_path):
     """The whole conversion to Mitsuba 0.6 writes one integer sampleCount."""
     (tmp_path / "box.ply").write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
@@ -74,29 +47,16 @@ def test_luxcore_haltspp_written_as_one_count(tmp_path):
     assert '<integer name="sampleCount" value="1"/>' in path.read_text()
 
 
-def test_luxcore_haltspp_three_counts_is_a_located_error(tmp_path):
-    cfg = _luxcore_cfg(tmp_path, "1 2 3")
-    with pytest.raises(ConversionError) as ei:
-        transpiler.load(cfg)
-    assert str(ei.value) == (f"{cfg}:3:17: sampler (sobol) parameter 'batch.haltspp': "
-                             "batch.haltspp takes one or two counts, found 3")
-
-
 def test_scalar_slot_with_several_values_is_a_located_error(tmp_path):
-    """The importer's count check: a rule slot that takes one value (integer, float, bool) refuses several,
-    as pbrt-v4 does ("Expected 1 values", src/pbrt/paramdict.cpp lookupSingle), so no writer gets a list."""
-    f = tmp_path / "scene.pbrt"
-    f.write_text('Sampler "zsobol" "integer pixelsamples" [16 16]\nWorldBegin\n')
-    with pytest.raises(ConversionError) as ei:
-        transpiler.load(f, "pbrt-v4")
-    assert str(ei.value) == f"{f}:1:18: sampler (sobol) parameter 'pixelsamples': expects one integer, found 2 values"
+    """The importer's count check (engine/importer.py _one_value, merged from the pbrt fixes) refuses several values
+    in a one-value slot with the parameter's line, as pbrt-v4 (paramdict.cpp lookupSingle) and LuxCore
+    (Property::Get: "Wrong number of values") do."""
     (tmp_path / "scene.scn").write_text(LUXCORE_SCN)
     cfg = tmp_path / "render.cfg"
     cfg.write_text('scene.file = "scene.scn"\nfilm.width = 64 64\n')
     with pytest.raises(ConversionError) as ei:
         transpiler.load(cfg)
-    assert "parameter 'film.width': expects one integer, found 2 values" in str(ei.value)
-    assert str(ei.value).startswith(f"{cfg}:2:")
+    assert str(ei.value) == f"{cfg}:2:14: film (image) parameter 'film.width': expected 1 integer value, got 2"
 
 
 def test_corpus_luxcore_bokeh_and_haltspp(tmp_path):

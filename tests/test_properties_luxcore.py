@@ -330,19 +330,19 @@ def test_blackbody_clamps(t: float, s: float) -> None:
         assert rgb.value["rgb"] == [0.0, 0.0, 0.0]
 
 
-@covers("luxcore.haltspp_to_count", "luxcore.count_to_haltspp")
-@given(st.lists(st.integers(0, 2**31), min_size=1, max_size=2), st.integers(-2**31, -1), st.integers(3, 16))
-def test_haltspp_counts(counts: list[int], negative: int, many: int) -> None:
-    """One or two counts >= 0 (LuxCore's eye-path and light-path limits, src/slg/film/filmparse.cpp): the eye-path
-    one is the samples per pixel, a light-path limit is reported; a negative count or more than two raise."""
-    r = run("luxcore.haltspp_to_count", counts if len(counts) == 2 else counts[0])
-    eye, light = (counts + [0])[:2]
-    assert r.value == (light if eye == 0 and light > 0 else eye)
-    assert r.approx == (len(counts) == 2 and light > 0)
-    assert run("luxcore.count_to_haltspp", r.value).value == r.value
+@covers("luxcore.haltspp", "luxcore.count_to_haltspp")
+@given(st.lists(st.integers(0, 2**31), min_size=1, max_size=2))
+def test_luxcore_haltspp_is_one_count(v: list) -> None:
+    """batch.haltspp: one count (samples per pixel, 0 = no limit) or eye- and light-path counts (filmparse.cpp); the
+    canonical sample count is one integer, the eye-path one, approximated only when a light-path limit is lost; it
+    is written back as one value."""
+    r = run("luxcore.haltspp", v)
+    assert isinstance(r.value, int) and r.value == v[0]
+    assert r.approx == (len(v) == 2 and v[1] != 0)
+    assert run("luxcore.count_to_haltspp", r.value).value == v[0]
+
+
+@pytest.mark.parametrize("bad", [[1, 2, 3], [-1], [0.5], []])
+def test_luxcore_haltspp_refuses_other_counts(bad: list) -> None:
     with pytest.raises(ValueError):
-        run("luxcore.haltspp_to_count", [negative, 0])
-    with pytest.raises(ValueError):
-        run("luxcore.haltspp_to_count", list(range(many)))
-    with pytest.raises(ValueError):
-        run("luxcore.haltspp_to_count", [1.5])
+        run("luxcore.haltspp", bad)

@@ -261,3 +261,18 @@ def coatedconductor_to_coating(e: dict, scene: dict) -> tuple[dict, str]:
                       "alpha": alpha, "distribution": "ggx", "specular_reflectance": 1.0}}
     lost = [k for k in ("thickness", "albedo", "g") if k in p and not (k != "thickness" and _is_zero(p[k]))]
     return out, ("layer " + ", ".join(lost) + " not carried over") if lost else "coating over the conductor"
+
+
+@converter("fallback_v4.float_texture_as_spectrum")
+def float_texture_as_spectrum(e: dict, scene: dict) -> tuple[dict, str]:
+    """A float-only pbrt-v4 texture (fbm, wrinkled, windy: src/pbrt/textures.cpp has no spectrum version, "fbm:
+    spectrum texture type unknown") used as a spectrum -> a spectrum `scale` of white by the float texture itself,
+    which the exporter writes as float under the texture's name (the spectrum wrapper is `<name>-spectrum`).
+
+    Domain: any canonical texture with an id: exact (a gray spectrum equal to the float value at every point)."""
+    tid = e.get("id")
+    out = {"class": "texture", "type": "scale", "params": {"value": 1.0, "scale": {"texture": tid}}, "id": tid}
+    if e.get("loc"):
+        out["loc"] = e["loc"]
+    return out, f"a gray spectrum of the float {e['type']} texture"
+

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 
 from .. import meshes, transforms
-from . import Approx, Note, converter, unwrap
-from ._common import MAX_CONDITION, as_array, as_float, as_int, as_matrix4, as_vec3, condition_clamped, wrap
+from . import Approx, converter, unwrap
+from ._common import MAX_CONDITION, as_array, as_float, as_matrix4, as_vec3, condition_clamped, wrap
 from .spectrum import clamp_finite, clamp_temperature
 
 _FLIP_X = np.diag([-1.0, 1.0, 1.0, 1.0])
@@ -32,14 +32,29 @@ def _mirrored(screenwindow: Any) -> bool:
     return sw.size == 4 and sw[0] > sw[1]
 
 
+def _default_window(w: float, h: float) -> list[float]:
+    """LuxCore's screen window: +-1 on the longer side (src/slg/cameras/projective.cpp Update)."""
+    return [-1.0, 1.0, -h / w, h / w] if w >= h else [-w / h, w / h, -1.0, 1.0]
+
+
 @converter("luxcore.lookat_to_world", inverse="luxcore.world_to_orig")
-def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow: Any = None) -> np.ndarray:
+def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow: Any = None, fov: Any = None,
+                    width: Any = None, height: Any = None) -> Any:
     """lookat.orig/target/up (defaults target 0 0 0, up 0 0 1; lux.md 6.4) -> canonical to_world;
     a screen window with swapped x bounds mirrors the image (to_world @ Scale(-1, 1, 1)).
 
+    LuxCore renders a perspective camera one pixel low: its raster y is height - filmY - 1
+    (src/slg/cameras/perspective.cpp InitRay), so the window it renders is the file's (or the default)
+    raised by one pixel. When that rendered window is off centre vertically (LuxCore's default window is,
+    by that pixel), and `fov` and the film size are given, the camera is turned up by the angle of the
+    offset, atan(offset x tan(fov/2)): exact at the image centre, within offset x tan^2(half the vertical
+    fov) pixels at the top and bottom edges, reported; the windows this tool writes are one pixel lower
+    than the default, so they render centred and import exact. A horizontal off-centre window is not
+    converted (reported).
+
     Domain: any finite points; only an orig equal to target is degenerate (LuxCore's camera then sits at the
     origin looking along +z). The test is exact: a relative tolerance would call a camera 1e8 from the origin
-    looking 1 unit ahead degenerate."""
+    looking 1 unit ahead degenerate. A film side <= 0 or a fov outside (0, 180) leaves the window as it is."""
     o = as_vec3(orig, "lookat.orig")
     t = as_vec3(target if target is not None else [0.0, 0.0, 0.0], "lookat.target")
     u = as_vec3(up if up is not None else [0.0, 0.0, 1.0], "up")
@@ -47,7 +62,32 @@ def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow:
         m = np.eye(4)  # LuxCore: camera at the origin looking along +z (lux.md 6.4)
     else:
         m = transforms.look_at_to_world(o, t, u)
-    return m @ _FLIP_X if _mirrored(screenwindow) else m
+    m = m @ _FLIP_X if _mirrored(screenwindow) else m
+    if fov is None or width is None or height is None:
+        return m
+    w, h, f = float(width), float(height), float(fov)
+    if not (w > 0 and h > 0 and 0 < f < 180 and math.isfinite(w * h * f)):
+        return m
+    sw = [float(v) for v in np.asarray(screenwindow, dtype=np.float64).reshape(-1)] \
+        if screenwindow is not None and np.size(screenwindow) == 4 else _default_window(w, h)
+    y0, y1 = sw[2] + (sw[3] - sw[2]) / h, sw[3] + (sw[3] - sw[2]) / h  # rendered one pixel higher
+    offset = (y0 + y1) / 2.0  # in screen units; the longer side spans [-1, 1] over tan(fov/2)
+    pixels = offset / ((y1 - y0) / h) if y1 != y0 else 0.0
+    notes = []
+    if abs(pixels) > 1e-6:
+        tan_half = math.tan(math.radians(f) / 2.0)
+        phi = math.atan(offset * tan_half)
+        c, s = math.cos(phi), math.sin(phi)
+        tilt = np.array([[1, 0, 0, 0], [0, c, s, 0], [0, -s, c, 0], [0, 0, 0, 1]], dtype=np.float64)
+        m = m @ tilt
+        edge = abs(pixels) * (tan_half * (y1 - y0) / 2.0) ** 2
+        notes.append(f"LuxCore renders this camera's image {pixels:+.3g} px off centre vertically (its raster y is "
+                     f"one pixel off, src/slg/cameras/perspective.cpp InitRay); the camera is turned by "
+                     f"{math.degrees(phi):.4g} deg instead: exact at the centre, within {edge:.2g} px at the edges")
+    x_offset = (sw[0] + sw[1]) / 2.0 if not _mirrored(screenwindow) else -(sw[0] + sw[1]) / 2.0
+    if abs(x_offset) > 1e-9 * max(abs(sw[0]), abs(sw[1]), 1.0):
+        notes.append(f"the screen window's horizontal centre {x_offset:+.4g} is not converted")
+    return Approx(m, "; ".join(notes)) if notes else m
 
 
 def _rigid(to_world: Any) -> tuple[np.ndarray, bool]:
@@ -244,41 +284,6 @@ def bounces_to_lobe_depth(bounces: Any, *_: Any) -> int:
     the path (exact in effect, not reported)."""
     b = int(bounces)
     return 64 if b < 0 else max(b, 1)
-
-
-@converter("luxcore.haltspp_to_count", inverse="luxcore.count_to_haltspp")
-def haltspp_to_count(haltspp: Any) -> Any:
-    """`batch.haltspp` -> samples per pixel. LuxCore takes one count, or two: the limits of the eye-path and
-    of the light-path samples per pixel (src/slg/film/filmparse.cpp, Film::RunTests in src/slg/film/film.cpp);
-    the eye-path limit is the camera's samples per pixel.
-
-    Domain: one or two integers >= 0 (0 = no limit); a second count > 0 (a light-tracing limit) is not kept
-    (approximated), and a light-tracing limit alone becomes the samples per pixel (approximated). Negative,
-    non-integral or more than two counts raise ValueError, as LuxCore refuses them ("Wrong number of arguments in
-    batch.haltspp property")."""
-    values = list(np.asarray(haltspp, dtype=object).reshape(-1))
-    if len(values) not in (1, 2):
-        raise ValueError(f"batch.haltspp takes one or two counts, found {len(values)}")
-    counts = [as_int(v, "batch.haltspp") for v in values]
-    if any(c < 0 for c in counts):
-        raise ValueError(f"batch.haltspp counts must be >= 0, got {' '.join(map(str, counts))}")
-    if len(counts) == 1:
-        return counts[0]
-    eye, light = counts
-    if eye > 0 and light > 0:
-        return Approx(eye, f"the eye-path limit {eye} is the samples per pixel; the light-path limit {light} "
-                           "has no canonical counterpart")
-    if light > 0:
-        return Approx(light, f"only a light-path limit ({light} samples per pixel): taken as the samples per pixel")
-    return Note(eye, f"'{eye} {light}': the eye-path limit is the samples per pixel (0 = no limit)")
-
-
-@converter("luxcore.count_to_haltspp", inverse="luxcore.haltspp_to_count")
-def count_to_haltspp(count: Any) -> Any:
-    """Samples per pixel -> `batch.haltspp`, the one-count form (src/slg/film/filmparse.cpp).
-
-    Domain: any value, written as it is (the canonical count was checked on import)."""
-    return count
 
 
 @converter("luxcore.fallback_sampler")
@@ -1168,3 +1173,34 @@ def gray_value(v: Any, *_: Any) -> Any:
     its mean); a texture passes through. Round trip with float_value exact."""
     g = _gray(v)
     return float(g) if isinstance(g, (int, float)) else v
+
+
+@converter("luxcore.haltspp", inverse="luxcore.count_to_haltspp")
+def haltspp(v: Any) -> int | Approx:
+    """LuxCore `batch.haltspp` to the canonical sample_count (samples per pixel; 0 = no limit). One value is the
+    samples per pixel; two are the eye-path and the light-path samples per pixel, each 0 for no limit
+    (src/slg/film/filmparse.cpp Film::ParseHaltConditions haltSPP_PixelNormalized, haltSPP_ScreenNormalized;
+    film.cpp Film::CheckHaltConditions): the eye-path count is the canonical one.
+
+    Domain: one or two non-negative integers: one exact; two exact when the light-path count is 0, else the
+    eye-path count, Approx (the light-path limit has no counterpart). Another count or a negative or non-integer
+    value raises ValueError."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    if a.size not in (1, 2) or not np.all(np.isfinite(a)) or np.any(a < 0) or np.any(a != np.round(a)):
+        raise ValueError(f"batch.haltspp takes one or two non-negative integers, got {v!r}")
+    eye = int(a[0])
+    if a.size == 2 and a[1] != 0:
+        return Approx(eye, f"the light-path limit of {int(a[1])} samples per pixel has no counterpart (the "
+                           f"eye-path limit {eye} is kept; film.cpp Film::CheckHaltConditions)")
+    return eye
+
+
+@converter("luxcore.count_to_haltspp", inverse="luxcore.haltspp")
+def count_to_haltspp(v: Any) -> int:
+    """Canonical sample_count to LuxCore `batch.haltspp` (one value: samples per pixel, 0 = no limit).
+
+    Domain: a non-negative integer: exact; a negative or non-integer value raises ValueError."""
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    if a.size != 1 or not np.isfinite(a[0]) or a[0] < 0 or a[0] != round(a[0]):
+        raise ValueError(f"a sample count is one non-negative integer, got {v!r}")
+    return int(a[0])

@@ -69,6 +69,7 @@ class Importer:
                 self.report.add("import", f"{kind} ({node.type})", "dropped",
                                 reason=f"{self.table.format} {kind} elements have no canonical counterpart",
                                 source=_loc(node))
+        self._absent_singletons(seen_single)
         self._reader_warnings()
         objects = sorted({s["object"] for s in self.scene["shapes"] if "object" in s})
         self.scene["objects"] = objects
@@ -86,6 +87,19 @@ class Importer:
             if not Path(path).resolve().is_relative_to(top):
                 raise ConversionError(f"included file {str(path)!r} lies outside the scene's folder {top} "
                                       "(use --allow-outside-assets to accept it)", loc)
+
+    def _absent_singletons(self, seen: set[str]) -> None:
+        """A singleton the file does not give is the renderer's own default when the table states one (`absent`:
+        pbrt-v4's volpath integrator), imported with the rule's defaults so that every target is told of it."""
+        for kind in canonical.SINGLE:
+            absent = self.table.cls(kind).absent
+            if not absent or kind in seen:
+                continue
+            e = self.element(Node(kind, absent["native"], {}))
+            if e is not None:
+                self.scene[kind] = e
+                self.report.add("import", canonical.describe(e), "exact", reason=absent["reason"],
+                                source=str(self.native.source))
 
     def _reader_warnings(self) -> None:
         """What a reader skipped or simplified (a misplaced directive, a motion key) goes into the report."""
@@ -132,7 +146,7 @@ class Importer:
                 self.report.add("import", what, "approximated", reason=unknown["reason"], source=_loc(node))
                 e = canonical.element(node.kind, unknown["canonical"],
                                       {k: from_literal(v, None) for k, v in (unknown.get("params") or {}).items()},
-                                      _loc(node), id=cid, native={"format": self.table.format, "type": node.type})
+                                      _loc(node), id=cid, native=_native_of(self.table.format, node))
                 self._structure(node, e)
                 return e
             reason = (unknown or {}).get("reason") or f"no {self.table.format} rule for {node.kind} type {node.type!r}"
@@ -141,8 +155,7 @@ class Importer:
         if "drop" in rule:
             self.report.add("import", what, "dropped", reason=rule["drop"], source=_loc(node))
             return None
-        e = canonical.element(node.kind, rule["canonical"], {}, _loc(node), id=cid,
-                              native={"format": self.table.format, "type": node.type})
+        e = canonical.element(node.kind, rule["canonical"], {}, _loc(node), id=cid, native=_native_of(self.table.format, node))
         if "approximate" in rule:
             self.report.add("import", what, "approximated", reason=rule["approximate"], source=_loc(node))
         else:
@@ -200,8 +213,6 @@ class Importer:
             value = from_literal(prule["default"], prule.get("type"))
             status, reason = "approximated", f"{lost}; the default {_show(value)} instead"
         elif explicit:
-            if "converter" not in prule:  # a converter takes the value as written and checks it itself
-                _check_count(p, prule.get("type"), f"{what} parameter {pname!r}", node)
             value, vconv, vreason = self.value(p, prule.get("type"), node)
             if value is None:  # it referenced an element this table dropped (reported there)
                 self.report.add("import", what, "dropped", param=pname,
@@ -209,6 +220,8 @@ class Importer:
                 return
             if vconv:
                 status, conv_name, reason = ("approximated" if vreason else "converted"), vconv, vreason
+            if "converter" not in prule:
+                value = _one_value(value, prule.get("type"), f"{what} parameter {pname!r}", p.loc or node.loc)
         if "wrap" in prule:
             wraps.append((prule["wrap"], cname, value))
             if explicit:
@@ -452,23 +465,6 @@ class Importer:
         return names
 
 
-# Rule slots that hold exactly one value: pbrt-v4 (src/pbrt/paramdict.cpp lookupSingle, "Expected %d values")
-# and LuxCore (src/luxrays/utils/properties.cpp Property::Get, "Wrong number of values") refuse any other count.
-_ONE_VALUE_SLOTS = ("integer", "float", "bool")
-
-
-def _check_count(p: Param, slot: str | None, what: str, node: Node) -> None:
-    """Refuse, with the parameter's location, several numbers where the rule's slot takes one, so that
-    no writer receives a list for a scalar (every target benefits)."""
-    if slot not in _ONE_VALUE_SLOTS or p.type in ("node", "ref", "texture"):
-        return
-    v = p.value
-    n = np.size(v) if isinstance(v, (np.ndarray, list, tuple)) else 1
-    if n != 1:
-        found = "no value" if n == 0 else f"{n} values"
-        raise ConversionError(f"{what}: expects one {slot}, found {found}", p.loc or node.loc)
-
-
 def _value_kind(p: Param) -> str:
     if p.type == "spectrum":
         if p.extra.get("file"):
@@ -493,3 +489,32 @@ def _show(value: Any) -> str:
 
 def _loc(node: Node) -> str | None:
     return str(node.loc) if node.loc else None
+
+
+#: A native texture's data type (pbrt `Texture "name" "float"|"spectrum"`, Lux "float"|"color") as the exporter names it.
+_DATATYPES = {"float": "float", "spectrum": "spectrum", "color": "spectrum"}
+
+
+def _native_of(fmt: str, node: Node) -> dict:
+    """Where a canonical element came from: the format and native type, and a texture's data type when the format
+    declares one, so that a texture nothing references is written back with the type it had (exporter.run)."""
+    native = {"format": fmt, "type": node.type}
+    datatype = _DATATYPES.get(str(node.extra.get("datatype"))) if node.kind == "texture" else None
+    if datatype:
+        native["datatype"] = datatype
+    return native
+
+
+#: Rule slot types that hold one value; a list there is structurally wrong input (docs/canonical.md section 3).
+_SCALAR_SLOTS = {"integer", "float", "bool", "string"}
+
+
+def _one_value(value: Any, slot: str | None, what: str, loc: Any) -> Any:
+    """The one value a scalar slot holds (a list of one is its item), so that no writer meets a list where a number
+    belongs (LuxCore's untyped `batch.haltspp = 0 0` read as a sample count); a longer list is a one-line error."""
+    if slot not in _SCALAR_SLOTS or not isinstance(value, (list, tuple, np.ndarray)):
+        return value
+    items = list(np.asarray(value).reshape(-1)) if isinstance(value, np.ndarray) else list(value)
+    if len(items) != 1:
+        raise ConversionError(f"{what}: expected 1 {slot} value, got {len(items)}", loc)
+    return plain(items[0]) if isinstance(items[0], np.generic) else items[0]
