@@ -56,7 +56,8 @@ def test_scalar_slot_with_several_values_is_a_located_error(tmp_path):
     cfg.write_text('scene.file = "scene.scn"\nfilm.width = 64 64\n')
     with pytest.raises(ConversionError) as ei:
         transpiler.load(cfg)
-    assert str(ei.value) == f"{cfg}:2:14: film (image) parameter 'film.width': expected 1 integer value, got 2"
+    # read first as an argument of the camera's field of view: the native film names it
+    assert str(ei.value) == f"{cfg}:2:14: film (film) parameter 'film.width': expected 1 integer value, got 2"
 
 
 def test_corpus_luxcore_bokeh_and_haltspp(tmp_path):

@@ -429,15 +429,23 @@ class Importer:
         if p is not None:
             if p.type == "matrix":
                 return np.asarray(p.value, dtype=np.float64)
-            if isinstance(p.value, str) and self._slot_of(node, name) in ("file", "image"):
+            prule = self._prule_of(node, name)
+            if isinstance(p.value, str) and prule.get("type") in ("file", "image"):
                 return {"file": self._resolve(p.value, node, p.loc)}
+            if "converter" not in prule:
+                # An argument gets the count check its own parameter gets (a film width read by the camera).
+                return _one_value(plain(p.value), prule.get("type"), f"{node.kind} ({node.type}) parameter {name!r}",
+                                  p.loc or node.loc)
             return plain(p.value)
         return self._default_of(node.kind, node, name)
 
-    def _slot_of(self, node: Node, pname: str) -> str | None:
+    def _prule_of(self, node: Node, pname: str) -> LineDict | dict:
+        """The import rule of one native parameter of `node` ({} when there is none)."""
         rule = self.table.import_rule(node.kind, node.type, self._names(node))
-        prule = ((rule or {}).get("params") or {}).get(pname) or {}
-        return prule.get("type")
+        return ((rule or {}).get("params") or {}).get(pname) or {}
+
+    def _slot_of(self, node: Node, pname: str) -> str | None:
+        return self._prule_of(node, pname).get("type")
 
     def _default_of(self, kind: str, node: Node | None, pname: str) -> Any:
         names = self._names(node) if node else {}
