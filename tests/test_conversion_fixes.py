@@ -445,3 +445,38 @@ def test_corpus_glossycoating_nan_normals(tmp_path):
     for f in (tmp_path / "out").rglob("*.ply"):
         n = _normals_of(f)
         assert n is None or np.isfinite(n).all()
+
+
+def test_corpus_coffee_plastics(tmp_path):
+    """Bitterli's coffee (pbrt-v4): Plastic_Black (coateddiffuse u = v = 0.1, not remapped) is a rough plastic of
+    alpha 0.1 for Mitsuba 3 and a glossy2 of roughness 0.1 for LuxCore."""
+    need_corpus()
+    f = CORPUS / "gonsolo__bitterli/coffee/pbrt/scene-v4.pbrt"
+    if not f.exists():
+        pytest.skip("corpus scene absent")
+    path, report = transpiler.convert(f, tmp_path / "m3", "mitsuba-3")
+    text = path.read_text()
+    black = text[text.index('id="_Plastic_Black.1"'):]
+    assert black.startswith('id="_Plastic_Black.1">') and '<float name="alpha" value="0.1"/>' in black[:400]
+    assert '<bsdf type="roughplastic" id="_Plastic_Black.1">' in text
+    path, report = transpiler.convert(f, tmp_path / "lc", "luxcore")
+    scn = path.with_suffix(".scn").read_text()
+    assert "scene.materials.Plastic_Black.uroughness = 0.1\nscene.materials.Plastic_Black.vroughness = 0.1\n" in scn
+
+
+# -- 8. Mitsuba 3 accepts our Mitsuba 3 output of these corpus scenes ---------------------------------
+@pytest.mark.parametrize("rel", [
+    "lahagemann__pbr_scene_converter/test_files/lux/TestGlass2-LuxRenderScene/LuxRender-Materials.lxm",
+    *[f"mitsuba-renderer__mitsuba/data/tests/test_{n}.xml" for n in
+      ("bidir_0", "bidir_1", "bidir_2", "bsdf", "emitter", "phase")]])
+def test_corpus_scenes_mitsuba3_accepts(tmp_path, rel):
+    need_corpus()
+    src = CORPUS / rel
+    if not src.exists():
+        pytest.skip("corpus scene absent")
+    from transpiler.verify.accept import accept
+
+    path, _ = transpiler.convert(src, tmp_path / "out", "mitsuba-3", from_format="luxrender" if rel.endswith(".lxm")
+                                 else None, allow_outside_assets=True)
+    verdict = accept("mitsuba-3", path, tmp_path / "judge")
+    assert verdict.accepted, verdict.message
