@@ -51,7 +51,11 @@ def run(scenes: list[str], jobs: int, seeds: int | None = None) -> list[dict]:
     def one(task):
         scene, a, b, path = task
         t = time.monotonic()
-        r = verify(path, b, work / "v" / f"{scene}-{a}-{b}", from_format=a, show_progress=False, seeds=seeds)
+        try:
+            r = verify(path, b, work / "v" / f"{scene}-{a}-{b}", from_format=a, show_progress=False, seeds=seeds)
+        except Exception as exc:  # noqa: BLE001 - a row of its own, not the end of the run
+            return {"scene": scene, "from": a, "to": b, "verdict": "error", "worst": "-", "pixels": "-",
+                    "seconds": time.monotonic() - t, "reason": f"{type(exc).__name__}: {exc}"}
         c = r.comparison
         worst = "-"
         if c is not None:
