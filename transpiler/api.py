@@ -8,7 +8,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import assets, canonical, formats
+from . import assets, canonical, formats, inputs
 from .engine.exporter import Exporter
 from .engine.importer import Importer
 from .engine.tables import load_table
@@ -25,21 +25,28 @@ class Scene:
     format: str
     source: Path
     files: list[Path] = field(default_factory=list)
+    #: what the scene may read (outside files, sizes), kept for the files export reads (meshes)
+    policy: inputs.Policy = field(default_factory=inputs.Policy)
 
 
-def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_assets: bool = False) -> Scene:
+def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_assets: bool = False,
+         max_input_size: int = inputs.DEFAULT_MAX_INPUT_SIZE) -> Scene:
     """Read a scene file into the canonical tree (validated against the schema).
 
-    Referenced files must lie in the scene's folder unless allow_outside_assets is true."""
+    Referenced and included files must lie in the scene's folder unless allow_outside_assets is true;
+    no scene file, and no compressed stream once inflated, may hold more than max_input_size bytes
+    (transpiler/inputs.py)."""
     path = Path(path)
     if not path.is_file():
         raise ParseError("input file not found" if not path.exists() else "input is not a file", None) from None
-    fmt = format or formats.detect(path)
-    native = formats.get(fmt).read(path)
-    report = Report(source=str(path), source_format=fmt)
-    tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
+    policy = inputs.Policy(allow_outside=allow_outside_assets, max_input_size=max_input_size)
+    with inputs.using(policy):
+        fmt = format or formats.detect(path)
+        native = formats.get(fmt).read(path)
+        report = Report(source=str(path), source_format=fmt)
+        tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
     canonical.validate(tree, "after import")
-    return Scene(tree, report, fmt, path, list(native.files) or [path])
+    return Scene(tree, report, fmt, path, list(native.files) or [path], policy)
 
 
 def export_options(missing_assets: str = "error", accuracy: str = "default", settings: dict | None = None,

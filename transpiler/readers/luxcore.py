@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import Loc, ParseError
+from ..inputs import check_inside, excerpt, read_bytes
 from ..native import NativeScene, Node, Param
 
 __all__ = ["read_luxcore", "parse_properties"]
@@ -86,11 +87,12 @@ def _split_values(text: str, file: str, line: int, col0: int) -> tuple[list[str]
     return tokens, quoted
 
 
-def parse_properties(path: Path, display: str | None = None) -> dict[str, _Prop]:
-    """All properties of one file, key -> last definition, in first-definition order."""
+def parse_properties(path: Path, display: str | None = None, at: Loc | None = None) -> dict[str, _Prop]:
+    """All properties of one file, key -> last definition, in first-definition order; `at`: where the
+    file is named (scene.file), for an error about the file as a whole."""
     display = display or str(path)
     try:
-        raw = path.read_bytes()
+        raw = read_bytes(path, at)
     except OSError as exc:
         raise ParseError(f"cannot read {path}: {exc.strerror or exc}", Loc(display)) from None
     try:
@@ -106,12 +108,12 @@ def parse_properties(path: Path, display: str | None = None) -> dict[str, _Prop]
         col = len(line) - len(line.lstrip()) + 1
         eq = line.find("=")
         if eq < 0:
-            raise ParseError(f"expected 'name = value', found {stripped[:40]!r}", Loc(display, lineno, col))
+            raise ParseError(f"expected 'name = value', found '{excerpt(stripped)}'", Loc(display, lineno, col))
         key = line[:eq].strip()
         if not key:
             raise ParseError("property without a name before '='", Loc(display, lineno, col))
         if any(c.isspace() for c in key) or key.startswith(".") or key.endswith(".") or ".." in key:
-            raise ParseError(f"malformed property name {key!r}", Loc(display, lineno, col))
+            raise ParseError(f"malformed property name '{excerpt(key)}'", Loc(display, lineno, col))
         value = line[eq + 1:]
         vcol = eq + 2 + (len(value) - len(value.lstrip()))
         tokens, quoted = _split_values(value, display, lineno, eq + 2)
@@ -191,9 +193,10 @@ def read_luxcore(path: str | Path) -> NativeScene:
             if len(sf.tokens) != 1:
                 raise ParseError("scene.file names one file", sf.vloc)
             scn = _find_scene_file(sf.tokens[0], path, sf.vloc)
+            check_inside(scn, path.parent, sf.vloc, "scene.file")  # the assets' folder rule, before it is read
             native.files.append(scn)
             native.extra["scene_file"] = str(scn)
-            scene.update(parse_properties(scn))
+            scene.update(parse_properties(scn, at=sf.vloc))
         for k, p in cfg.items():
             if k.startswith("scene.") and k != "scene.file" and not k.startswith("scene.epsilon."):
                 scene[k] = p

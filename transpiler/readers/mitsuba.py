@@ -19,6 +19,7 @@ from lxml import etree
 
 from .. import transforms
 from ..errors import Loc, ParseError
+from ..inputs import check_inside, excerpt, read_bytes
 from ..native import NativeScene, Node, Param
 
 __all__ = ["read_mitsuba", "OBJECT_KINDS", "PROPERTY_TAGS", "MAX_INCLUDE_DEPTH"]
@@ -172,8 +173,12 @@ class _Reader:
     def _load(self, path: Path, at: Loc | None) -> tuple[Any, _File]:
         """Parse one file; check that its root is <scene version="X.Y.Z">."""
         display = str(path)
+        if at is None:
+            self._top = path.parent
+        else:  # an included file follows the assets' folder rule, checked before it is read
+            check_inside(path, self._top, at)
         try:
-            data = path.read_bytes()
+            data = read_bytes(path, at)
         except OSError as exc:
             raise ParseError(f"cannot read {path}: {exc.strerror or exc}", at or Loc(display)) from None
         try:
@@ -185,7 +190,7 @@ class _Reader:
             raise ParseError(f"malformed XML: {msg}", Loc(display, line or 0, col or 0)) from None
         rloc = Loc(display, root.sourceline or 0, 0)
         if root.tag != "scene":
-            raise ParseError(f"root element must be <scene>, found <{root.tag}>", rloc)
+            raise ParseError(f"root element must be <scene>, found <{excerpt(str(root.tag))}>", rloc)
         version = root.get("version")
         if version is None:
             raise ParseError("<scene> needs a version attribute (e.g. version=\"0.6.0\")", rloc)

@@ -19,6 +19,7 @@ import numpy as np
 
 from .. import transforms
 from ..errors import Loc, ParseError
+from ..inputs import check_inside, excerpt
 from ..native import NativeScene, Node, Param
 from .pbrt_tokens import (
     BODY, LBRACKET, RBRACKET, STRING, WORD, Lexer, Token,
@@ -133,11 +134,12 @@ class _Frame:
 
 
 def _describe(tok: Token) -> str:
+    """A token for an error message, quoting at most a short token of the file (inputs.excerpt)."""
     if tok.kind == STRING:
-        return f'string "{tok.value}"'
+        return f'string "{excerpt(tok.value)}"'
     if tok.kind in (BODY, LBRACKET):
         return "'['"
-    return f"'{tok.value}'"
+    return f"'{excerpt(tok.value)}'"
 
 
 def _same_value(a: Any, b: Any) -> bool:
@@ -240,7 +242,7 @@ class _PbrtV3Reader:
             handler = handlers.get(tok.value)
             if handler is None:
                 hint = _FOREIGN.get(tok.value)
-                msg = f"unknown directive '{tok.value}'"
+                msg = f"unknown directive '{excerpt(tok.value)}'"
                 raise lex.error(msg + (f" (a {hint} directive)" if hint else ""), tok)
             self.dtok = tok
             if self.after_world_end:
@@ -264,8 +266,10 @@ class _PbrtV3Reader:
         if resolved in chain:
             names = " -> ".join(str(lx.file) for lx, _ in self.lexers) + f" -> {path}"
             raise ParseError(f"include cycle: {names}", at)
+        if at is not None:  # an included file follows the assets' folder rule, checked before it is read
+            check_inside(path, self.main_dir, at)
         try:
-            text = read_text(path)
+            text = read_text(path, at)
         except OSError:
             if at is None:
                 raise ParseError(f"cannot open scene file '{path}'", Loc.of(path)) from None

@@ -13,7 +13,6 @@ and turned into 1-based line/column on demand from a newline index (bisect).
 """
 from __future__ import annotations
 
-import gzip
 import re
 from bisect import bisect_right
 from pathlib import Path
@@ -61,18 +60,25 @@ _ESCAPE_RE = re.compile(r'\\(.)')
 _OCTAL_ESCAPE_RE = re.compile(r'\\([0-7]{1,3}|.)')
 
 
-def read_text(path: str | Path) -> str:
+def read_text(path: str | Path, loc: Loc | None = None) -> str:
     """The text of a scene file: UTF-8 (a BOM is dropped), latin-1 as a
-    fallback, gzip-compressed when the name ends in `.gz`."""
-    data = Path(path).read_bytes()
+    fallback, gzip-compressed when the name ends in `.gz`; bounded by
+    --max-input-size (transpiler/inputs.py), refused at `loc` beyond it."""
+    from ..inputs import gunzip, read_bytes
+
+    data = read_bytes(Path(path), loc)
     if str(path).endswith(".gz"):
-        data = gzip.decompress(data)
+        data = gunzip(data, path, loc)
     if data[:2] in (b"\xff\xfe", b"\xfe\xff"):
         raise ParseError("UTF-16 input is not supported", Loc.of(path))
     try:
-        return data.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        return data.decode("latin-1")
+        try:
+            return data.decode("utf-8-sig")
+        except UnicodeDecodeError:
+            return data.decode("latin-1")
+    except MemoryError:
+        raise ParseError(f"not enough memory to read {path} ({len(data)} bytes; a smaller --max-input-size "
+                         "refuses it sooner)", loc or Loc.of(path)) from None
 
 
 class Lexer:
