@@ -104,3 +104,104 @@ def test_the_main_file_is_quoted_by_a_short_token_only(tmp_path):
     src.write_text('WorldBegin\n"' + "a very long string that goes on " * 10 + '"\n')
     res = run("convert", str(src), "--from", "pbrt-v3", "--to", "pbrt-v4", "-o", str(tmp_path / "o"))
     assert one_line(res) == f'transpiler: error: {src}:2:1: expected a directive, got string "a..."'
+
+
+# -- item 8: decompression bombs ------------------------------------------------------------------------------
+
+def _peak_while(fn) -> tuple[object, int]:
+    """fn()'s result (or the exception it raised) and the peak of Python memory allocated meanwhile."""
+    import tracemalloc
+
+    tracemalloc.start()
+    try:
+        try:
+            result = fn()
+        except Exception as exc:  # noqa: BLE001 - returned for the test to judge
+            result = exc
+        return result, tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+
+
+def test_a_gzip_include_is_inflated_under_the_bound_and_refused_beyond_it(tmp_path):
+    src = tmp_path / "s.pbrt"
+    src.write_text('WorldBegin\nInclude "b.pbrt.gz"\nWorldEnd\n')
+    bomb = tmp_path / "b.pbrt.gz"
+    bomb.write_bytes(gzip.compress(b"\0" * (64 << 20)))  # 64 KB expanding to 64 MiB
+    assert bomb.stat().st_size < 100_000
+    res = run("convert", str(src), "--to", "pbrt-v4", "-o", str(tmp_path / "o"), "--max-input-size", "1M")
+    assert one_line(res) == (f"transpiler: error: {src}:2:1: {bomb} inflates to more than --max-input-size 1 MiB "
+                             "(a larger --max-input-size accepts it)")
+    assert not (tmp_path / "o").exists()
+    err, peak = _peak_while(lambda: transpiler.load(src, max_input_size=1 << 20))
+    assert isinstance(err, ParseError) and "inflates to more than" in str(err)
+    assert peak < 16 << 20, peak  # the bound and one chunk, never the 64 MiB
+    # under the bound the same file is read (and fails on its content, quoted by a short token)
+    bomb.write_bytes(gzip.compress(b'Shape "sphere"\n' * 1000))
+    scene = transpiler.load(src, max_input_size=1 << 20)
+    assert len(scene.tree["shapes"]) == 1000
+
+
+def test_a_scene_file_larger_than_the_bound_is_refused_before_it_is_read(tmp_path):
+    src = tmp_path / "s.pbrt"
+    src.write_text("WorldBegin\n" + "# padding\n" * 300 + "WorldEnd\n")
+    res = run("convert", str(src), "--to", "pbrt-v4", "-o", str(tmp_path / "o"), "--max-input-size", "1K")
+    assert one_line(res) == (f"transpiler: error: {src}: the file holds 2.9 KiB, more than --max-input-size 1 KiB "
+                             "(a larger --max-input-size accepts it)")
+    res = run("convert", str(src), "--to", "pbrt-v4", "-o", str(tmp_path / "o"), "--max-input-size", "lots")
+    assert res.returncode == 2 and "--max-input-size takes a size such as 8G" in res.stderr
+
+
+def _serialized(nv: int, nf: int, data: bytes) -> bytes:
+    """A version-4 .serialized block (reference/mitsuba.md 7.1) whose header declares nv vertices and nf
+    triangles, single precision, no normals or uvs, followed in its zlib stream by `data`."""
+    body = struct.pack("<I", 0x1000) + b"m\0" + struct.pack("<QQ", nv, nf) + data
+    return struct.pack("<HH", 0x041C, 4) + zlib.compress(body, 9)
+
+
+SQUARE = (struct.pack("<12f", 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0) + struct.pack("<6I", 0, 1, 2, 0, 2, 3))
+
+
+def _serialized_scene(tmp_path: Path, data: bytes) -> Path:
+    (tmp_path / "mesh.serialized").write_bytes(data)
+    src = tmp_path / "s.xml"
+    src.write_text('<scene version="0.6.0">\n<shape type="serialized">\n'
+                   '  <string name="filename" value="mesh.serialized"/>\n</shape>\n</scene>\n')
+    return src
+
+
+def test_a_serialized_header_declaring_more_than_the_bound_is_refused_before_inflating(tmp_path):
+    src = _serialized_scene(tmp_path, _serialized(10**9, 10**9, b""))
+    res = run("convert", str(src), "--to", "pbrt-v4", "-o", str(tmp_path / "o"))
+    assert one_line(res) == (f"transpiler: error: {src}:2:1: {tmp_path / 'mesh.serialized'}: mesh at offset 0: its "
+                             "header declares 1000000000 vertices and 1000000000 triangles (22.4 GiB), more than "
+                             "--max-input-size 8 GiB")
+    assert not (tmp_path / "o").exists()
+    # a header declaring 2 MiB, refused through the API's smaller bound
+    src = _serialized_scene(tmp_path, _serialized(174763, 0, b"\0" * (174763 * 12)))
+    with pytest.raises(ConversionError, match=r"\(2\.0 MiB\), more than --max-input-size 1 MiB"):
+        transpiler.convert(src, tmp_path / "o", "pbrt-v4", max_input_size=1 << 20)
+    assert not (tmp_path / "o").exists()
+    transpiler.convert(src, tmp_path / "o", "pbrt-v4", max_input_size=4 << 20)
+    assert (tmp_path / "o" / "s.pbrt").is_file()
+
+
+def test_a_serialized_stream_is_inflated_only_as_far_as_its_header_declares(tmp_path):
+    from transpiler.meshio.serialized import count_serialized, read_serialized
+
+    path = tmp_path / "m.serialized"
+    path.write_bytes(_serialized(4, 2, SQUARE + b"\0" * (64 << 20)))  # 64 MiB more than the header declares
+    mesh, peak = _peak_while(lambda: read_serialized(path))
+    assert mesh.positions.tolist() == [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
+    assert mesh.indices.tolist() == [[0, 1, 2], [0, 2, 3]]
+    assert peak < 8 << 20, peak
+    # walking blocks (a file without dictionary) runs a stream to its end without keeping it, and refuses one
+    # that holds more than its header declares
+    path.write_bytes(path.read_bytes() + _serialized(4, 2, SQUARE))
+    err, peak = _peak_while(lambda: count_serialized(path))
+    assert isinstance(err, ValueError)
+    assert str(err) == (f"{path}: the zlib stream at offset 4 holds more than the 72 bytes of mesh data its "
+                        "header declares")
+    assert peak < 8 << 20, peak
+    path.write_bytes(_serialized(4, 2, SQUARE) + _serialized(4, 2, SQUARE))
+    assert count_serialized(path) == 2

@@ -87,7 +87,7 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     table = load_table(format)
     from . import accuracy
 
-    with accuracy.using(knobs):
+    with accuracy.using(knobs), inputs.using(scene.policy):  # the meshes export reads are bounded as the scene's files
         native = Exporter(table, scene.tree, report, options).run()
     plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     stem = name or scene.source.stem
@@ -97,9 +97,9 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     files = [(stem + fmt.extension, written)] if isinstance(written, str) else \
         [(stem + suffix, text) for suffix, text in written]
     scene_name = files[0][0]
-    inputs = {p.resolve() for p in scene.files}
+    input_files = {p.resolve() for p in scene.files}
     for rel in [*(f for f, _ in files), *plan.values()]:
-        if (outdir / rel).resolve() in inputs:
+        if (outdir / rel).resolve() in input_files:
             raise ConversionError(f"refusing to overwrite the input file {outdir / rel}")
     outdir.parent.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=".transpiler-", dir=outdir.parent if not outdir.exists() else outdir))
@@ -126,9 +126,11 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
             strict: bool = False, missing_assets: str = "error", allow_outside_assets: bool = False,
             tessellation: int | None = None, envmap_resolution: int | None = None,
             envmap_supersample: int | None = None, accuracy: str = "default",
-            settings: dict | None = None) -> tuple[Path, Report]:
-    """Read INPUT, write it as format `to` into OUTDIR; with strict, any loss is an error."""
-    scene = load(input, from_format, allow_outside_assets=allow_outside_assets)
+            settings: dict | None = None,
+            max_input_size: int = inputs.DEFAULT_MAX_INPUT_SIZE) -> tuple[Path, Report]:
+    """Read INPUT, write it as format `to` into OUTDIR; with strict, any loss is an error.
+    max_input_size bounds every scene file and inflated stream read (transpiler/inputs.py)."""
+    scene = load(input, from_format, allow_outside_assets=allow_outside_assets, max_input_size=max_input_size)
     knob_args = dict(tessellation=tessellation, envmap_resolution=envmap_resolution,
                      envmap_supersample=envmap_supersample, accuracy=accuracy, settings=settings)
     if strict:
@@ -138,7 +140,7 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
         from . import accuracy
 
         probe_options, probe_knobs = export_options(missing_assets, **knob_args)
-        with accuracy.using(probe_knobs):
+        with accuracy.using(probe_knobs), inputs.using(scene.policy):
             Exporter(load_table(to), scene.tree, probe, probe_options).run()
         lossy = probe.lossy()
         if lossy:

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from . import __version__, formats
+from .inputs import DEFAULT_MAX_INPUT_SIZE
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -27,7 +28,10 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--missing-assets", choices=("error", "warn"), default="error",
                    help="a referenced file that does not exist: fail (default) or report it")
     c.add_argument("--allow-outside-assets", action="store_true",
-                   help="accept referenced files outside the input scene's folder")
+                   help="accept referenced and included files outside the input scene's folder")
+    c.add_argument("--max-input-size", type=_size, default=DEFAULT_MAX_INPUT_SIZE, metavar="SIZE",
+                   help="refuse a scene file, or a compressed stream once inflated, larger than SIZE "
+                        "(bytes, or with K, M, G; default 8G)")
     c.add_argument("--tessellation", type=int, metavar="N",
                    help="segments around a full circle when a shape the target lacks is tessellated (default 64)")
     c.add_argument("--envmap-resolution", type=int, metavar="N",
@@ -64,6 +68,16 @@ def _parser() -> argparse.ArgumentParser:
     cv = sub.add_parser("converters", help="list the value converters rules can name, with their domains")
     cv.add_argument("names", nargs="*", metavar="NAME", help="converter names or prefixes (e.g. camera. or ior.named)")
     return p
+
+
+def _size(text: str) -> int:
+    """--max-input-size: a byte count with an optional K, M, G or T suffix (wrong usage otherwise)."""
+    from .inputs import parse_size
+
+    try:
+        return parse_size(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _converters(names: list[str]) -> int:
@@ -155,7 +169,7 @@ def _convert(args: argparse.Namespace) -> int:
                                missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
                                tessellation=args.tessellation, envmap_resolution=args.envmap_resolution,
                                envmap_supersample=args.envmap_supersample, accuracy=args.accuracy,
-                               settings=settings)
+                               settings=settings, max_input_size=args.max_input_size)
     except Exception as exc:  # noqa: BLE001 - every failure is one line (_error_line)
         return _error_line(exc, args.input, "converting")
     if args.report:

@@ -159,7 +159,8 @@ def detect(path: Path) -> str:
     suffix = path.suffix.lower()
     if suffix == ".pbrt" or path.name.lower().endswith(".pbrt.gz"):
         try:
-            data = path.read_bytes()
+            with open(path, "rb") as f:  # the head only: the reader bounds the whole (inputs.read_bytes)
+                data = f.read(1 << 20 if path.name.lower().endswith(".gz") else 65537)
         except OSError as exc:
             raise ParseError(f"cannot read input: {exc.strerror}", None) from None
         if path.name.lower().endswith(".gz"):
@@ -167,13 +168,14 @@ def detect(path: Path) -> str:
             import zlib
 
             try:
-                data = gzip.GzipFile(fileobj=__import__("io").BytesIO(data)).read(65536)
+                data = gzip.GzipFile(fileobj=__import__("io").BytesIO(data)).read(65537)
             except (OSError, EOFError, zlib.error):
                 return "pbrt-v3"
         return _pbrt_dialect(data[:65536].decode("utf-8", "replace"), complete=len(data) <= 65536)
     if suffix == ".xml":
         try:
-            head = path.read_bytes()[:4096].decode("utf-8", "replace")
+            with open(path, "rb") as f:
+                head = f.read(4096).decode("utf-8", "replace")
         except OSError as exc:
             raise ParseError(f"cannot read input: {exc.strerror}", None) from None
         import re

@@ -90,10 +90,11 @@ def parse_size(text: str) -> int:
     return n
 
 
-def _too_big(path: Path | str, size: str, loc: Loc | None) -> ParseError:
-    limit = current().max_input_size
-    return ParseError(f"{path} {size}, more than --max-input-size {size_text(limit)} "
-                      "(give a larger --max-input-size to read it)", loc or Loc.of(path))
+def _too_big(path: Path | str, what: str, loc: Loc | None) -> ParseError:
+    """The refusal of a file beyond the bound, located where it is named (else at the file itself);
+    `what` says how big it is."""
+    text = f"{path} {what}" if loc else f"the file {what}"
+    return ParseError(f"{text} (a larger --max-input-size accepts it)", loc or Loc.of(path))
 
 
 def read_bytes(path: Path, loc: Loc | None = None) -> bytes:
@@ -103,10 +104,10 @@ def read_bytes(path: Path, loc: Loc | None = None) -> bytes:
     with open(path, "rb") as f:
         size = os.fstat(f.fileno()).st_size
         if size > limit:
-            raise _too_big(path, f"holds {size_text(size)}", loc)
+            raise _too_big(path, f"holds {size_text(size)}, more than --max-input-size {size_text(limit)}", loc)
         data = f.read(limit + 1)  # a file that grows while it is read is bounded too
     if len(data) > limit:
-        raise _too_big(path, f"holds more than {size_text(limit)}", loc)
+        raise _too_big(path, f"holds more than --max-input-size {size_text(limit)}", loc)
     return data
 
 
@@ -127,7 +128,7 @@ def gunzip(data: bytes, path: Path | str, loc: Loc | None = None) -> bytes:
                 pending = d.unconsumed_tail
                 out += chunk
                 if len(out) > limit:
-                    raise _too_big(path, f"inflates to more than {size_text(limit)}", loc)
+                    raise _too_big(path, f"inflates to more than --max-input-size {size_text(limit)}", loc)
             rest = d.unused_data.lstrip(b"\0")  # gzip pads members with zeros (gzip.py _GzipReader)
             if not rest:
                 return bytes(out)
@@ -139,15 +140,20 @@ def gunzip(data: bytes, path: Path | str, loc: Loc | None = None) -> bytes:
 
 
 class BoundedInflater:
-    """One zlib stream in a buffer, inflated on demand in bounded chunks (Mitsuba `.serialized` meshes).
+    """One zlib stream in a buffer, inflated on demand in bounded chunks (Mitsuba `.serialized` meshes):
+    a reader takes what a header declares and no more, so a stream that inflates to gigabytes costs only
+    what was asked for.
 
-    `read(n)` returns up to n more bytes; `skip_to_end(limit)` runs the stream to its end discarding the
-    output, refusing when more than `limit` bytes come out; `end` is the offset just after the stream."""
+    `read(n)` returns up to n more bytes, `read_until(sep, limit)` the bytes before `sep`;
+    `skip_to_end(limit)` runs the stream to its end discarding the output, refusing when more than `limit`
+    bytes came out in all; `end` is the offset just after the stream. EOFError: the buffer ends before the
+    stream; zlib.error: the data is corrupt."""
 
     def __init__(self, buf, start: int) -> None:
-        self.buf, self.start, self.pos = buf, start, start
+        self.buf, self.pos = buf, start
         self.d = zlib.decompressobj()
-        self.pending = b""
+        self.pending = b""  # input not yet given to zlib
+        self.out = bytearray()  # output not yet read
         self.produced = 0
 
     def _more(self, n: int) -> bytes:
@@ -164,26 +170,39 @@ class BoundedInflater:
         return out
 
     def read(self, n: int) -> bytearray:
-        """Up to n more bytes of output (fewer only at the end of the stream); EOFError when the buffer
-        ends before the stream does, zlib.error when the data is corrupt."""
-        out = bytearray()
-        while len(out) < n and not self.d.eof:
-            out += self._more(min(n - len(out), _CHUNK))
-        return out
+        """Up to n more bytes of output (fewer only at the end of the stream)."""
+        got = self.out[:n]
+        del self.out[:n]
+        while len(got) < n and not self.d.eof:
+            got += self._more(min(n - len(got), _CHUNK))
+        return got
 
-    def skip_to_end(self, limit: int) -> int:
-        """Run the stream to its end without keeping the output; the total output, or OverflowError as
-        soon as it passes `limit`."""
+    def read_until(self, sep: bytes, limit: int) -> bytearray | None:
+        """The output up to `sep` (which is consumed too); None when it is not within `limit` bytes."""
+        while True:
+            i = self.out.find(sep)
+            if 0 <= i <= limit:
+                got = self.out[:i]
+                del self.out[:i + len(sep)]
+                return got
+            if len(self.out) > limit or self.d.eof:
+                return None
+            self.out += self._more(256)
+
+    def skip_to_end(self, limit: int) -> None:
+        """Run the stream to its end without keeping the output; OverflowError as soon as the stream's
+        whole output passes `limit` bytes."""
+        self.out.clear()
         while not self.d.eof:
-            self._more(_CHUNK)
+            self._more(max(1, min(_CHUNK, limit + 1 - self.produced)))
             if self.produced > limit:
                 raise OverflowError(self.produced)
-        return self.produced
 
     @property
     def end(self) -> int:
-        """The offset just after the stream (valid once it reached its end)."""
-        return self.pos - len(self.pending) - len(self.d.unused_data)
+        """The offset just after the stream (once it reached its end)."""
+        # The last input given to zlib ends at pos; what it left after the stream's end is unused_data.
+        return self.pos - len(self.d.unused_data)
 
 
 _NAME_PREFIX = re.compile(r"[A-Za-z_][A-Za-z0-9_.+-]*")

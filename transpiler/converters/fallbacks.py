@@ -438,11 +438,17 @@ def _read(e: dict):
     if not Path(f).is_file():
         raise MissingAsset(f"referenced mesh file not found: {f}")
     from ..meshio import obj, ply, serialized
-    if e["type"] == "objmesh":
-        return meshes.merge(obj.read_obj(f))
-    if e["type"] == "serialized":
-        return serialized.read_serialized(f, int(e["params"].get("shape_index", 0)))
-    return ply.read_ply(f)
+    try:
+        if e["type"] == "objmesh":
+            return meshes.merge(obj.read_obj(f))
+        if e["type"] == "serialized":
+            return serialized.read_serialized(f, int(e["params"].get("shape_index", 0)))
+        return ply.read_ply(f)
+    except ValueError as exc:  # a malformed mesh file, or one beyond --max-input-size: located at its shape
+        from ..engine.exporter import _loc
+        from ..errors import ConversionError
+
+        raise ConversionError(str(exc), _loc(e)) from None
 
 
 def _register_mesh_fallbacks() -> None:

@@ -19,9 +19,11 @@ import os
 import struct
 import zlib
 from contextlib import contextmanager
+from typing import NamedTuple
 
 import numpy as np
 
+from ..inputs import BoundedInflater, current, size_text
 from .mesh import Mesh
 
 __all__ = ["read_serialized", "count_serialized", "write_serialized"]
@@ -34,9 +36,6 @@ HAS_COLORS = 0x0008
 FACE_NORMALS = 0x0010
 SINGLE_PRECISION = 0x1000
 DOUBLE_PRECISION = 0x2000
-
-_CHUNK = 1 << 22
-
 
 def read_serialized(path, shape_index: int = 0) -> Mesh:
     """Mesh number `shape_index` of a `.serialized` file.
@@ -147,57 +146,91 @@ def _offsets(buf, version: int, path) -> list[int]:
 
 
 def _walk(buf, path) -> list[int]:
-    """The offsets of consecutive blocks from the start of the file (a file without dictionary)."""
+    """The offsets of consecutive blocks from the start of the file (a file without dictionary). Each stream
+    is run to its end to find the next block, without keeping its output, and refused when it holds more
+    than its header declares (Mitsuba's writer, trimesh.cpp TriMesh::serialize, writes exactly that)."""
     offs, pos = [], 0
     while pos + 4 <= len(buf) and buf[pos:pos + 2] == b"\x1c\x04":
-        _header(buf, pos, path)
+        version = _header(buf, pos, path)
         offs.append(pos)
-        _, pos = _inflate(buf, pos + 4, path)
+        h = _block_header(buf, pos, version, path)
+        with _stream_errors(path, pos):
+            try:
+                h.z.skip_to_end(h.z.produced - len(h.z.out) + h.need + _SLACK)
+            except OverflowError:
+                raise ValueError(f"{path}: the zlib stream at offset {pos + 4} holds more than the "
+                                 f"{size_text(h.need)} of mesh data its header declares") from None
+        pos = h.z.end
     return offs
 
 
-def _inflate(buf, start: int, path) -> tuple[bytearray, int]:
-    """The zlib stream that starts at `start`, and the offset just after it."""
-    d = zlib.decompressobj()
-    out = bytearray()
-    pos = start
+_SLACK = 1 << 16  # bytes a stream may hold past its declared data (a walk refuses more)
+_MAX_NAME = 1 << 16  # the longest mesh name read
+
+
+class _BlockHeader(NamedTuple):
+    z: BoundedInflater  # positioned at the mesh data
+    flags: int
+    name: str
+    nv: int
+    nf: int
+    need: int  # bytes of mesh data the header declares
+
+
+@contextmanager
+def _stream_errors(path, offset: int):
+    """A truncated or corrupt zlib stream of the block at `offset` as a ValueError naming it."""
     try:
-        while not d.eof:
-            if pos >= len(buf):
-                raise ValueError(f"{path}: the zlib stream at offset {start} is truncated")
-            chunk = buf[pos:pos + _CHUNK]
-            out += d.decompress(chunk)
-            pos += len(chunk)
+        yield
+    except EOFError:
+        raise ValueError(f"{path}: the zlib stream at offset {offset + 4} is truncated") from None
     except zlib.error as e:
-        raise ValueError(f"{path}: corrupt zlib stream at offset {start}: {e}") from None
-    return out, pos - len(d.unused_data)
+        raise ValueError(f"{path}: corrupt zlib stream at offset {offset + 4}: {e}") from None
+
+
+def _block_header(buf, offset: int, version: int, path) -> _BlockHeader:
+    """Start inflating the block at `offset` and read its header (flags, name, counts). The mesh data it
+    declares is checked against --max-input-size (transpiler/inputs.py) before any of it is inflated."""
+    where = f"{path}: mesh at offset {offset}"
+    z = BoundedInflater(buf, offset + 4)
+    with _stream_errors(path, offset):
+        head = z.read(4)
+        if len(head) < 4:
+            raise ValueError(f"{where}: truncated")
+        (flags,) = struct.unpack_from("<I", head, 0)
+        name = ""
+        if version == 4:
+            raw = z.read_until(b"\0", _MAX_NAME)
+            if raw is None:
+                raise ValueError(f"{where}: the name is not NUL-terminated")
+            name = raw.decode("utf-8", "replace")
+        counts = z.read(16)
+    if len(counts) < 16:
+        raise ValueError(f"{where}: truncated")
+    nv, nf = struct.unpack_from("<QQ", counts, 0)
+    per_vertex = 3 + sum(k for bit, k in ((HAS_NORMALS, 3), (HAS_UVS, 2), (HAS_COLORS, 3)) if flags & bit)
+    need = per_vertex * nv * (8 if flags & DOUBLE_PRECISION else 4) + 12 * nf
+    limit = current().max_input_size
+    if need > limit:
+        raise ValueError(f"{where}: its header declares {nv} vertices and {nf} triangles ({size_text(need)}), "
+                         f"more than --max-input-size {size_text(limit)}")
+    return _BlockHeader(z, flags, name, nv, nf, need)
 
 
 def _read_block(buf, offset: int, path) -> Mesh:
+    """The mesh of the block at `offset`: its stream is inflated in bounded chunks up to the size its header
+    declares and no further (Mitsuba reads just that much, trimesh.cpp TriMesh(Stream *))."""
     version = _header(buf, offset, path)
-    raw, _ = _inflate(buf, offset + 4, path)
     where = f"{path}: mesh at offset {offset}"
-    if len(raw) < 4:
-        raise ValueError(f"{where}: truncated")
-    (flags,) = struct.unpack_from("<I", raw, 0)
-    p = 4
-    name = ""
-    if version == 4:
-        end = raw.find(b"\0", p)
-        if end < 0:
-            raise ValueError(f"{where}: the name is not NUL-terminated")
-        name = raw[p:end].decode("utf-8", "replace")
-        p = end + 1
-    if len(raw) < p + 16:
-        raise ValueError(f"{where}: truncated")
-    nv, nf = struct.unpack_from("<QQ", raw, p)
-    p += 16
+    z, flags, name, nv, nf, need = _block_header(buf, offset, version, path)
+    with _stream_errors(path, offset):
+        raw = z.read(need)
+    if len(raw) < need:
+        raise ValueError(f"{where}: holds {len(raw)} bytes of mesh data, "
+                         f"{nv} vertices and {nf} triangles need {need}")
+    p = 0
     real = np.dtype("<f8" if flags & DOUBLE_PRECISION else "<f4")
     groups = [(True, 3)] + [(bool(flags & bit), k) for bit, k in ((HAS_NORMALS, 3), (HAS_UVS, 2), (HAS_COLORS, 3))]
-    need = sum(k for present, k in groups if present) * nv * real.itemsize + 12 * nf
-    if len(raw) - p < need:
-        raise ValueError(f"{where}: holds {len(raw) - p} bytes of mesh data, "
-                         f"{nv} vertices and {nf} triangles need {need}")
     native = real.newbyteorder("=")
     arrays = []
     for present, k in groups:
