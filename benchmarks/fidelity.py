@@ -123,7 +123,7 @@ def upgrade_row(path: str, work: Path) -> dict:
     t = time.monotonic()
     scene = api.load(src, "pbrt-v3", allow_outside_assets=True)
     settings = choose(scene.tree)
-    ours = api.save(scene, work / "upgrade" / "ours", "pbrt-v4")
+    ours = api.save(scene, work / "upgrade" / "ours", "pbrt-v4", overwrite=True)  # one scratch folder for every row
     proc = subprocess.run(["pbrt", "--upgrade", src.name], cwd=src.parent, capture_output=True, text=True)
     stage = work / "upgrade" / "pbrt-upgrade"
     stage.mkdir(parents=True, exist_ok=True)

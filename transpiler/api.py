@@ -3,12 +3,11 @@ or convert in one call. The CLI is a thin layer over these three functions."""
 from __future__ import annotations
 
 import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import assets, canonical, formats, inputs
+from . import outdir as output
 from .engine.exporter import Exporter
 from .engine.importer import Importer
 from .engine.tables import load_table
@@ -67,17 +66,21 @@ def export_options(missing_assets: str = "error", accuracy: str = "default", set
 
 def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets: str = "error",
          name: str | None = None, tessellation: int | None = None, envmap_resolution: int | None = None,
-         envmap_supersample: int | None = None, accuracy: str = "default", settings: dict | None = None) -> Path:
+         envmap_supersample: int | None = None, accuracy: str = "default", settings: dict | None = None,
+         overwrite: bool = False) -> Path:
     """Write the scene and every file it references into OUTDIR; return the scene file's path.
 
-    Everything is written into a staging folder first and moved into place at
-    the end, so a failure leaves no half-written output; input files are never
-    overwritten. `accuracy` and `settings` choose the approximate steps' knobs (transpiler/accuracy.py).
+    A file already in OUTDIR is replaced only with `overwrite`; without it the save refuses, naming the
+    file, before anything is written. Everything is written into a staging folder first and moved into
+    place at the end, the scene file last, so a failure leaves no half-written output (transpiler/outdir.py);
+    input files are never overwritten. `accuracy` and `settings` choose the approximate steps' knobs
+    (transpiler/accuracy.py).
     """
     outdir = Path(outdir)
     fmt = formats.get(format)
     if fmt.write is None:
         raise ConversionError(f"writing {format} is not supported yet")
+    output.check(outdir, [], overwrite)  # an OUTDIR that is a file is refused before the work
     options, knobs = export_options(missing_assets, accuracy, settings, tessellation, envmap_resolution,
                                     envmap_supersample)
     report = scene.report
@@ -101,23 +104,11 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     for rel in [*(f for f, _ in files), *plan.values()]:
         if (outdir / rel).resolve() in input_files:
             raise ConversionError(f"refusing to overwrite the input file {outdir / rel}")
-    outdir.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=".transpiler-", dir=outdir.parent if not outdir.exists() else outdir))
-    try:
-        for rel, text in files:
-            (stage / rel).write_text(text, encoding="utf-8")
-        assets.copy_into(plan, stage)
-        if not outdir.exists():
-            stage.rename(outdir)
-        else:
-            for src in sorted(p for p in stage.rglob("*") if p.is_file()):
-                dest = outdir / src.relative_to(stage)
-                dest.parent.mkdir(parents=True, exist_ok=True)
-                os.replace(src, dest)
-            shutil.rmtree(stage, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise
+    # An asset already where the output puts it (OUTDIR is the scene's folder) is neither copied nor replaced.
+    copies = {src: rel for src, rel in plan.items() if not _same_file(src, outdir / rel)}
+    output.clean_leftovers(outdir)
+    output.check(outdir, [*(f for f, _ in files), *copies.values()], overwrite)
+    output.write(outdir, files, lambda stage: assets.copy_into(copies, stage), overwrite)
     report.outputs = [f for f, _ in files] + sorted(plan.values())
     return outdir / scene_name
 
@@ -126,10 +117,12 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
             strict: bool = False, missing_assets: str = "error", allow_outside_assets: bool = False,
             tessellation: int | None = None, envmap_resolution: int | None = None,
             envmap_supersample: int | None = None, accuracy: str = "default",
-            settings: dict | None = None,
-            max_input_size: int = inputs.DEFAULT_MAX_INPUT_SIZE) -> tuple[Path, Report]:
+            settings: dict | None = None, max_input_size: int = inputs.DEFAULT_MAX_INPUT_SIZE,
+            overwrite: bool = False) -> tuple[Path, Report]:
     """Read INPUT, write it as format `to` into OUTDIR; with strict, any loss is an error.
-    max_input_size bounds every scene file and inflated stream read (transpiler/inputs.py)."""
+    max_input_size bounds every scene file and inflated stream read (transpiler/inputs.py); a file
+    already in OUTDIR is replaced only with overwrite (`save`)."""
+    output.check(Path(outdir), [], overwrite)  # an OUTDIR that is a file: refused before any work
     scene = load(input, from_format, allow_outside_assets=allow_outside_assets, max_input_size=max_input_size)
     knob_args = dict(tessellation=tessellation, envmap_resolution=envmap_resolution,
                      envmap_supersample=envmap_supersample, accuracy=accuracy, settings=settings)
@@ -150,8 +143,16 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
                                   + (f": {first.reason}" if first.reason else "")
                                   + (f" ({len(lossy) - 1} more)" if len(lossy) > 1 else ""),
                                   _loc_of(first.source))
-    path = save(scene, outdir, to, missing_assets=missing_assets, **knob_args)
+    path = save(scene, outdir, to, missing_assets=missing_assets, overwrite=overwrite, **knob_args)
     return path, scene.report
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether b exists and is the file a (the same inode, whatever the path)."""
+    try:
+        return b.exists() and os.path.samefile(a, b)
+    except OSError:
+        return False
 
 
 def _loc_of(source: str | None):

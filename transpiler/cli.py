@@ -24,6 +24,9 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT")
     c.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
     c.add_argument("--report", type=Path, metavar="FILE", help="write the full conversion report as JSON")
+    c.add_argument("--overwrite", action="store_true",
+                   help="replace files that already exist in OUTDIR (without it the conversion refuses, "
+                        "writing nothing)")
     c.add_argument("--strict", action="store_true", help="fail on any approximation or drop")
     c.add_argument("--missing-assets", choices=("error", "warn"), default="error",
                    help="a referenced file that does not exist: fail (default) or report it")
@@ -164,21 +167,42 @@ def _convert(args: argparse.Namespace) -> int:
     settings = _accuracy_settings(args)
     if settings is None:
         return 2
+    problem = _report_problem(args.report) if args.report else None
+    if problem:  # checked before anything is written: a report that cannot be written fails the whole run
+        print(f"transpiler: error: {problem}", file=sys.stderr)
+        return 1
+    existed = args.output.is_dir()
     try:
         path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
                                missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
                                tessellation=args.tessellation, envmap_resolution=args.envmap_resolution,
                                envmap_supersample=args.envmap_supersample, accuracy=args.accuracy,
-                               settings=settings, max_input_size=args.max_input_size)
+                               settings=settings, max_input_size=args.max_input_size, overwrite=args.overwrite)
     except Exception as exc:  # noqa: BLE001 - every failure is one line (_error_line)
         return _error_line(exc, args.input, "converting")
     if args.report:
-        args.report.parent.mkdir(parents=True, exist_ok=True)
-        args.report.write_text(report.to_json() + "\n", encoding="utf-8")
+        try:
+            args.report.parent.mkdir(parents=True, exist_ok=True)
+            args.report.write_text(report.to_json() + "\n", encoding="utf-8")
+        except OSError as exc:
+            print(f"transpiler: error: {args.report}: {exc.strerror or exc} (the scene was written: {path})",
+                  file=sys.stderr)
+            return 1
     if not args.quiet:
         print(report.summary(), file=sys.stderr)
-        print(f"wrote {path}", file=sys.stderr)
+        print(f"wrote {path}" + (f" (added to the existing folder {args.output})" if existed else ""),
+              file=sys.stderr)
     return 0
+
+
+def _report_problem(report: Path) -> str | None:
+    """Why --report FILE cannot be written (a folder, or below a file), or None."""
+    if report.is_dir():
+        return f"--report {report}: is a folder, not a file"
+    for anc in report.parents:
+        if anc.exists():
+            return None if anc.is_dir() else f"--report {report}: {anc} is not a folder"
+    return None
 
 
 def _verify(args: argparse.Namespace) -> int:

@@ -19,7 +19,11 @@ def generated_dir() -> Path:
     conversions running side by side (`verify --jobs`) never write or read each other's files."""
     path = getattr(_GENERATED, "path", None)
     if path is None:
-        path = _GENERATED.path = Path(tempfile.mkdtemp(prefix="transpiler-generated-"))
+        from .outdir import GENERATED_PREFIX, make_dir, remove_leftovers
+
+        tmp = Path(tempfile.gettempdir())
+        remove_leftovers(tmp)  # the folders of runs killed before their atexit ran
+        path = _GENERATED.path = make_dir(tmp, GENERATED_PREFIX, 0o700)  # its pid tells a later run it is live
         atexit.register(shutil.rmtree, path, True)
     return path
 

@@ -77,7 +77,8 @@ def verify(input: str | Path, to: str, outdir: str | Path, *, from_format: str |
                           settings=settings, times=times)
     opts = {k: v for k, v in (convert_options or {}).items() if k != "allow_outside_assets"}
     outdir.mkdir(parents=True, exist_ok=True)
-    converted = api.save(scene, outdir / "converted", to, **opts)
+    # OUTDIR/converted is verify's own, rewritten by each run like verify.png (README, transpiler verify)
+    converted = api.save(scene, outdir / "converted", to, overwrite=True, **opts)
     (outdir / "converted-report.json").write_text(scene.report.to_json() + "\n", encoding="utf-8")
     result.converted = str(converted)
     times["convert"] = time.monotonic() - t_start
