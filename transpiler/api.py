@@ -11,7 +11,7 @@ from . import outdir as output
 from .engine.exporter import Exporter
 from .engine.importer import Importer
 from .engine.tables import load_table
-from .errors import ConversionError, ParseError, TranspileError
+from .errors import ConversionError, MissingAsset, ParseError, TranspileError
 from .report import Report
 
 
@@ -41,7 +41,14 @@ def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_as
     policy = inputs.Policy(allow_outside=allow_outside_assets, max_input_size=max_input_size)
     with inputs.using(policy):
         fmt = format or formats.detect(path)
-        native = formats.get(fmt).read(path)
+        try:
+            native = formats.get(fmt).read(path)
+        except ParseError as exc:
+            if exc.loc is None or exc.loc.file == str(path):  # the main file itself does not parse as fmt
+                hint = formats.mismatch_hint(path, fmt)
+                if hint:
+                    exc.message += f" ({hint})"
+            raise
         report = Report(source=str(path), source_format=fmt)
         tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
     canonical.validate(tree, "after import")
@@ -90,9 +97,12 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     table = load_table(format)
     from . import accuracy
 
-    with accuracy.using(knobs), inputs.using(scene.policy):  # the meshes export reads are bounded as the scene's files
-        native = Exporter(table, scene.tree, report, options).run()
-    plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
+    try:
+        with accuracy.using(knobs), inputs.using(scene.policy):  # export's mesh reads are bounded as the scene's
+            native = Exporter(table, scene.tree, report, options).run()
+        plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
+    except MissingAsset as exc:  # the first one stops the run: say how many there are
+        raise assets.missing_summary(exc, scene.tree, scene.source.parent) from None
     stem = name or scene.source.stem
     written = fmt.write(native, scene.source.name, stem)
     # A writer returns the scene text, or (suffix, text) pairs when the format splits a scene over

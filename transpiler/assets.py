@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from .errors import ConversionError
+from .errors import ConversionError, MissingAsset
 from .native import NativeScene, Node
 from .report import Report
 
@@ -30,7 +30,7 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
                         report.add("export", where, "dropped", reason=f"referenced file {src} is missing; path kept")
                         p.value = _relative(src, source_dir) if key == "file" else {key: _relative(src, source_dir)}
                         continue
-                    raise ConversionError(f"{where}: referenced file not found: {src}")
+                    raise MissingAsset(f"{where}: referenced file not found: {src}")
                 wanted = _relative(src, source_dir)
                 if p.type == "image" and readable_images is not None:
                     src, wanted = _readable_image(src, wanted, readable_images, node, name, report)
@@ -52,6 +52,47 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
     for node in native.nodes:
         visit(node)
     return plan
+
+
+def missing_files(tree: dict) -> list[Path]:
+    """Every referenced file of a canonical tree that does not exist, once each, in the tree's order."""
+    seen: dict[str, None] = {}
+
+    def walk(v) -> None:
+        if isinstance(v, dict):
+            for k, x in v.items():
+                if k in ("file", "spectrum_file") and isinstance(x, str):
+                    if x not in seen and not Path(x).is_file():
+                        seen[x] = None
+                else:
+                    walk(x)
+        elif isinstance(v, list):
+            for x in v:
+                walk(x)
+
+    walk({k: v for k, v in tree.items() if k != "source"})
+    return [Path(f) for f in seen]
+
+
+def missing_summary(exc: MissingAsset, tree: dict, source_dir: Path, shown: int = 3) -> MissingAsset:
+    """The first missing file's error, told how many are missing in all (Bitterli's bathroom references
+    865 absent files) with the first few, and how to convert without them."""
+    missing = missing_files(tree)
+    missing.sort(key=lambda p: str(p) not in exc.message)  # the one the error names first
+    if len(missing) <= 1:
+        exc.message += " (--missing-assets warn converts without it)"
+        return exc
+    names = [_shown(p, source_dir) for p in missing[:shown]]
+    exc.message += (f"; {len(missing)} referenced files are missing ({', '.join(names)}"
+                    f"{', ...' if len(missing) > shown else ''}): --missing-assets warn converts without them")
+    return exc
+
+
+def _shown(path: Path, source_dir: Path) -> str:
+    try:
+        return path.relative_to(source_dir).as_posix()
+    except ValueError:
+        return str(path)
 
 
 def _relative(src: Path, source_dir: Path) -> str:

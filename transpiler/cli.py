@@ -122,6 +122,23 @@ def _accuracy_args(p: argparse.ArgumentParser) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; its exit status."""
+    try:
+        code = _main(argv)
+        sys.stdout.flush()  # inside the try: a closed pipe is found here, not in the interpreter's exit
+        return code
+    except BrokenPipeError:
+        # The reader of stdout has gone (`transpiler formats | head -1`): it had what it wanted, so exit
+        # quietly. stdout goes to devnull so the interpreter's own flush at exit does not fail again (Python
+        # docs, signal module, "Note on SIGPIPE").
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command == "formats":

@@ -187,3 +187,56 @@ def detect(path: Path) -> str:
     if suffix in (".cfg", ".scn"):
         return "luxcore"  # LuxCoreRender SDL: render configuration or scene (lux.md 6.2)
     raise ParseError(f"cannot tell the format of {path.name}; give --from ({', '.join(FORMATS)})")
+
+
+# The first word of a pbrt-like file (pbrt-v3 api.cpp, pbrt-v4 parser.cpp, LuxRender 1.x): a directive.
+_PBRT_WORDS = frozenset((
+    "Accelerator ActiveTransform AreaLightSource AttributeBegin AttributeEnd Attribute Camera ColorSpace "
+    "ConcatTransform CoordinateSystem CoordSysTransform Film Identity Import Include Integrator LightSource "
+    "LookAt MakeNamedMaterial MakeNamedMedium Material MediumInterface NamedMaterial ObjectBegin ObjectEnd "
+    "ObjectInstance Option PixelFilter ReverseOrientation Rotate Sampler Scale Shape Texture Transform "
+    "TransformBegin TransformEnd TransformTimes Translate WorldBegin WorldEnd").split())
+_LUX_WORDS = frozenset(("SurfaceIntegrator VolumeIntegrator Renderer LightGroup MakeNamedVolume Interior Exterior "
+                        "PortalShape PortalInstance MotionBegin MotionEnd MotionInstance Volume").split())
+_FAMILY = {"pbrt-v3": "pbrt", "pbrt-v4": "pbrt", "luxrender": "pbrt", "mitsuba-0.6": "xml", "mitsuba-3": "xml",
+           "luxcore": "luxcore"}
+_LOOKS = {"xml": "Mitsuba XML", "pbrt": "pbrt text", "luxcore": "LuxCore properties (name = value lines)"}
+
+
+def sniff(path: Path) -> str | None:
+    """The format a file's first 4 KB look like, whatever its name: Mitsuba XML (`<`), LuxCore properties
+    (`name = value` lines), or pbrt-like text (a pbrt or LuxRender directive first); None when it looks like
+    none of them (or cannot be read)."""
+    import re
+
+    try:
+        with open(path, "rb") as f:
+            head = f.read(4096)
+    except OSError:
+        return None
+    if head[:2] == b"\x1f\x8b":
+        return None  # gzip: only pbrt reads it, and only by its name
+    text = head.decode("utf-8", "replace").lstrip("\ufeff \t\r\n")
+    if text.startswith("<"):
+        m = re.search(r'<scene[^>]*version\s*=\s*["\'](\d+)\.', text)
+        return "mitsuba-3" if m and int(m.group(1)) >= 2 else "mitsuba-0.6"
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines:
+        return None
+    m = re.match(r"[A-Za-z]+", lines[0])
+    first = m.group(0) if m else ""
+    if first in _LUX_WORDS:
+        return "luxrender"
+    if first in _PBRT_WORDS:
+        return _pbrt_dialect(text)
+    if all(re.match(r"[A-Za-z_][\w.-]*\s*=", ln) for ln in lines[:5]):
+        return "luxcore"
+    return None
+
+
+def mismatch_hint(path: Path, fmt: str) -> str | None:
+    """When the file read as `fmt` looks like another kind of file: a hint naming that format, else None."""
+    guess = sniff(path)
+    if guess is None or _FAMILY[guess] == _FAMILY.get(fmt):
+        return None
+    return f"{path.name} looks like {_LOOKS[_FAMILY[guess]]}, not {fmt}: give --from {guess}, or no --from"
