@@ -61,7 +61,7 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--jobs", type=int, default=1, metavar="N", help="scenes verified at once (folder input)")
     v.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
     v.add_argument("--allow-outside-assets", action="store_true",
-                   help="accept referenced files outside the input scene's folder")
+                   help="accept referenced and included files outside the input scene's folder")
     _accuracy_args(v)
     v.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
     v.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
