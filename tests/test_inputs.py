@@ -4,6 +4,7 @@ inflated under a bound and refused with a located error beyond it."""
 from __future__ import annotations
 
 import gzip
+import os
 import struct
 import subprocess
 import sys
@@ -205,3 +206,14 @@ def test_a_serialized_stream_is_inflated_only_as_far_as_its_header_declares(tmp_
     assert peak < 8 << 20, peak
     path.write_bytes(_serialized(4, 2, SQUARE) + _serialized(4, 2, SQUARE))
     assert count_serialized(path) == 2
+
+
+def test_a_fifo_where_a_scene_file_is_expected_is_refused_not_waited_on(tmp_path):
+    """The readers' own entry points (no is_file check before them) open without blocking: a FIFO put where a
+    checked regular file was, or handed to a reader, is refused at once."""
+    fifo = tmp_path / "s.pbrt"
+    os.mkfifo(fifo)
+    code = ("import sys\nfrom transpiler.readers.pbrt import read_pbrt\n"
+            "try:\n    read_pbrt(sys.argv[1])\nexcept Exception as e:\n    print(e)\n")
+    res = subprocess.run([sys.executable, "-c", code, str(fifo)], capture_output=True, text=True, timeout=60)
+    assert res.stdout == f"{fifo}: not a regular file\n"

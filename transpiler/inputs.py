@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 import zlib
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -101,11 +102,18 @@ def read_bytes(path: Path, loc: Loc | None = None) -> bytes:
     """The bytes of a scene file, refused beyond `max_input_size` before it is read (OSError as
     Path.read_bytes raises it)."""
     limit = current().max_input_size
-    with open(path, "rb") as f:
-        size = os.fstat(f.fileno()).st_size
+    # O_NONBLOCK: a FIFO put where a checked regular file was is refused instead of blocking the open.
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    with open(fd, "rb") as f:
+        st = os.fstat(f.fileno())
+        if not stat.S_ISREG(st.st_mode):
+            raise ParseError(f"{path} is not a regular file" if loc else "not a regular file", loc or Loc.of(path))
+        size = st.st_size
         if size > limit:
             raise _too_big(path, f"holds {size_text(size)}, more than --max-input-size {size_text(limit)}", loc)
-        data = f.read(limit + 1)  # a file that grows while it is read is bounded too
+        data = f.read(size + 1)  # not read(limit): CPython allocates the size asked for up front
+        if len(data) > size:  # a file that grows while it is read is bounded too
+            data += f.read(limit + 1 - len(data))
     if len(data) > limit:
         raise _too_big(path, f"holds more than --max-input-size {size_text(limit)}", loc)
     return data
