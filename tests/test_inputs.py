@@ -104,7 +104,8 @@ def test_the_main_file_is_quoted_by_a_short_token_only(tmp_path):
     assert one_line(res) == f"transpiler: error: {src}:1:1: unknown directive 'root...'"
     src.write_text('WorldBegin\n"' + "a very long string that goes on " * 10 + '"\n')
     res = run("convert", str(src), "--from", "pbrt-v3", "--to", "pbrt-v4", "-o", str(tmp_path / "o"))
-    assert one_line(res) == f'transpiler: error: {src}:2:1: expected a directive, got string "a..."'
+    assert one_line(res) == (f'transpiler: error: {src}:2:1: expected a directive, got string '
+                             '"a very long string that goes on ..."')
 
 
 # -- item 8: decompression bombs ------------------------------------------------------------------------------

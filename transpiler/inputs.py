@@ -213,13 +213,14 @@ class BoundedInflater:
         return self.pos - len(self.d.unused_data)
 
 
-_NAME_PREFIX = re.compile(r"[A-Za-z_][A-Za-z0-9_.+-]*")
+_NAME_PREFIX = re.compile(r"[A-Za-z_][A-Za-z0-9_.+ -]*")
 
 
 def excerpt(text: str, limit: int = 32) -> str:
     """At most a short token of a file's content, for an error message (a file that is not a scene must
-    never be echoed): a name-like text whole up to `limit` characters; otherwise its name-like start, or
-    its first 8 characters when it has none, with '...' marking the cut."""
+    never be echoed): a name-like text (letters, digits, spaces, `_.+-`: a directive, a parameter's
+    `"float radius"`) whole up to `limit` characters; otherwise its name-like start, or its first 8
+    characters when it has none, with '...' marking the cut (`root:x:0:0:...` is quoted as 'root...')."""
     m = _NAME_PREFIX.match(text)
     if m and m.end() == len(text) and len(text) <= limit:
         return text
