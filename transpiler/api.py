@@ -118,7 +118,7 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     copies = {src: rel for src, rel in plan.items() if not _same_file(src, outdir / rel)}
     output.clean_leftovers(outdir)
     output.check(outdir, [*(f for f, _ in files), *copies.values()], overwrite)
-    output.write(outdir, files, lambda stage: assets.copy_into(copies, stage), overwrite)
+    output.write(outdir, files, lambda stage: assets.copy_into(copies, stage))
     report.outputs = [f for f, _ in files] + sorted(plan.values())
     return outdir / scene_name
 

@@ -121,9 +121,10 @@ def check(outdir: Path, rels: list[str], overwrite: bool) -> None:
                                       Loc.of(dest))
 
 
-def write(outdir: Path, files: list[tuple[str, str]], copy: Callable[[Path], None], overwrite: bool) -> None:
+def write(outdir: Path, files: list[tuple[str, str]], copy: Callable[[Path], None]) -> None:
     """Write the scene files (`files`: name and text, the scene to open first) and the assets (`copy(stage)`
-    copies them into a folder) into OUTDIR, all or nothing (module docstring)."""
+    copies them into a folder) into OUTDIR, all or nothing (module docstring); `check` was passed first, so a
+    file this replaces is one the user asked to replace."""
     fresh = not outdir.exists()
     created = _make_parents(outdir.parent) if fresh else []
     stage: Path | None = None
