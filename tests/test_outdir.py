@@ -216,3 +216,14 @@ def test_outdir_follows_the_umask(tmp_path):
     res = run("convert", str(SCENES / "cornell-box.pbrt"), "--to", "mitsuba-3", "-o", str(out), "-q", umask=0o027)
     assert res.returncode == 0, res.stderr
     assert (out.stat().st_mode & 0o777, (out / "meshes").stat().st_mode & 0o777) == (0o750, 0o750)
+
+
+def test_a_symlinked_folder_in_outdir_leading_out_of_it_is_not_written_through(tmp_path):
+    out, elsewhere = tmp_path / "out", tmp_path / "elsewhere"
+    out.mkdir()
+    elsewhere.mkdir()
+    (out / "meshes").symlink_to(elsewhere)
+    res = run("convert", str(SCENES / "cornell-box.pbrt"), "--to", "mitsuba-3", "-o", str(out), "--overwrite")
+    assert (res.returncode, res.stderr) == (1, f"transpiler: error: {out / 'meshes'}: is a symlink that leads out "
+                                               "of OUTDIR; the output needs a folder there\n")
+    assert list(elsewhere.iterdir()) == [] and sorted(p.name for p in out.iterdir()) == ["meshes"]
