@@ -428,9 +428,6 @@ def test_include_relative_to_including_file_in_mitsuba3(tmp_path):
     assert s.nodes[1].loc == Loc(str(tmp_path / "parts" / "mats.xml"), 2, 0)
     assert s.nodes[2].loc == Loc(str(tmp_path / "parts" / "deep" / "more.xml"), 2, 0)
     assert s.nodes[3].children == {"bsdf": "metal"}
-    assert s.extra["includes"] == [(tmp_path / "parts" / "mats.xml", Loc(str(main), 4, 0)),
-                                   (tmp_path / "parts" / "deep" / "more.xml",
-                                    Loc(str(tmp_path / "parts" / "mats.xml"), 3, 0))]
 
 
 def test_nested_include_resolved_from_the_main_scene_folder(tmp_path):

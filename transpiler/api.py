@@ -3,16 +3,15 @@ or convert in one call. The CLI is a thin layer over these three functions."""
 from __future__ import annotations
 
 import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import assets, canonical, formats, passes
+from . import assets, canonical, formats, inputs, passes
+from . import outdir as output
 from .engine.exporter import Exporter
 from .engine.importer import Importer
 from .engine.tables import load_table
-from .errors import ConversionError, ParseError, TranspileError
+from .errors import ConversionError, MissingAsset, ParseError, TranspileError
 from .report import Report
 
 
@@ -25,22 +24,36 @@ class Scene:
     format: str
     source: Path
     files: list[Path] = field(default_factory=list)
+    #: what the scene may read (outside files, sizes), kept for the files export reads (meshes)
+    policy: inputs.Policy = field(default_factory=inputs.Policy)
 
 
-def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_assets: bool = False) -> Scene:
+def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_assets: bool = False,
+         max_input_size: int = inputs.DEFAULT_MAX_INPUT_SIZE) -> Scene:
     """Read a scene file into the canonical tree (validated against the schema).
 
-    Referenced files must lie in the scene's folder unless allow_outside_assets is true."""
+    Referenced and included files must lie in the scene's folder unless allow_outside_assets is true;
+    no scene file, and no compressed stream once inflated, may hold more than max_input_size bytes
+    (transpiler/inputs.py)."""
     path = Path(path)
     if not path.is_file():
         raise ParseError("input file not found" if not path.exists() else "input is not a file", None) from None
-    fmt = format or formats.detect(path)
-    native = formats.get(fmt).read(path)
-    report = Report(source=str(path), source_format=fmt)
-    tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
-    passes.finite_normals(tree, report)
+    policy = inputs.Policy(allow_outside=allow_outside_assets, max_input_size=max_input_size)
+    with inputs.using(policy):
+        fmt = format or formats.detect(path)
+        try:
+            native = formats.get(fmt).read(path)
+        except ParseError as exc:
+            if exc.loc is None or exc.loc.file == str(path):  # the main file itself does not parse as fmt
+                hint = formats.mismatch_hint(path, fmt)
+                if hint:
+                    exc.message += f" ({hint})"
+            raise
+        report = Report(source=str(path), source_format=fmt)
+        tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
+        passes.finite_normals(tree, report)
     canonical.validate(tree, "after import")
-    return Scene(tree, report, fmt, path, list(native.files) or [path])
+    return Scene(tree, report, fmt, path, list(native.files) or [path], policy)
 
 
 def export_options(missing_assets: str = "error", accuracy: str = "default", settings: dict | None = None,
@@ -61,17 +74,21 @@ def export_options(missing_assets: str = "error", accuracy: str = "default", set
 
 def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets: str = "error",
          name: str | None = None, tessellation: int | None = None, envmap_resolution: int | None = None,
-         envmap_supersample: int | None = None, accuracy: str = "default", settings: dict | None = None) -> Path:
+         envmap_supersample: int | None = None, accuracy: str = "default", settings: dict | None = None,
+         overwrite: bool = False) -> Path:
     """Write the scene and every file it references into OUTDIR; return the scene file's path.
 
-    Everything is written into a staging folder first and moved into place at
-    the end, so a failure leaves no half-written output; input files are never
-    overwritten. `accuracy` and `settings` choose the approximate steps' knobs (transpiler/accuracy.py).
+    A file already in OUTDIR is replaced only with `overwrite`; without it the save refuses, naming the
+    file, before anything is written. Everything is written into a staging folder first and moved into
+    place at the end, the scene file last, so a failure leaves no half-written output (transpiler/outdir.py);
+    input files are never overwritten. `accuracy` and `settings` choose the approximate steps' knobs
+    (transpiler/accuracy.py).
     """
     outdir = Path(outdir)
     fmt = formats.get(format)
     if fmt.write is None:
         raise ConversionError(f"writing {format} is not supported yet")
+    output.check(outdir, [], overwrite)  # an OUTDIR that is a file is refused before the work
     options, knobs = export_options(missing_assets, accuracy, settings, tessellation, envmap_resolution,
                                     envmap_supersample)
     report = scene.report
@@ -81,9 +98,12 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     table = load_table(format)
     from . import accuracy
 
-    with accuracy.using(knobs):
-        native = Exporter(table, scene.tree, report, options).run()
-    plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
+    try:
+        with accuracy.using(knobs), inputs.using(scene.policy):  # export's mesh reads are bounded as the scene's
+            native = Exporter(table, scene.tree, report, options).run()
+        plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
+    except MissingAsset as exc:  # the first one stops the run: say how many there are
+        raise assets.missing_summary(exc, scene.tree, scene.source.parent) from None
     stem = name or scene.source.stem
     written = fmt.write(native, scene.source.name, stem)
     # A writer returns the scene text, or (suffix, text) pairs when the format splits a scene over
@@ -91,27 +111,15 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     files = [(stem + fmt.extension, written)] if isinstance(written, str) else \
         [(stem + suffix, text) for suffix, text in written]
     scene_name = files[0][0]
-    inputs = {p.resolve() for p in scene.files}
+    input_files = {p.resolve() for p in scene.files}
     for rel in [*(f for f, _ in files), *plan.values()]:
-        if (outdir / rel).resolve() in inputs:
+        if (outdir / rel).resolve() in input_files:
             raise ConversionError(f"refusing to overwrite the input file {outdir / rel}")
-    outdir.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=".transpiler-", dir=outdir.parent if not outdir.exists() else outdir))
-    try:
-        for rel, text in files:
-            (stage / rel).write_text(text, encoding="utf-8")
-        assets.copy_into(plan, stage)
-        if not outdir.exists():
-            stage.rename(outdir)
-        else:
-            for src in sorted(p for p in stage.rglob("*") if p.is_file()):
-                dest = outdir / src.relative_to(stage)
-                dest.parent.mkdir(parents=True, exist_ok=True)
-                os.replace(src, dest)
-            shutil.rmtree(stage, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise
+    # An asset already where the output puts it (OUTDIR is the scene's folder) is neither copied nor replaced.
+    copies = {src: rel for src, rel in plan.items() if not _same_file(src, outdir / rel)}
+    output.clean_leftovers(outdir)
+    output.check(outdir, [*(f for f, _ in files), *copies.values()], overwrite)
+    output.write(outdir, files, lambda stage: assets.copy_into(copies, stage))
     report.outputs = [f for f, _ in files] + sorted(plan.values())
     return outdir / scene_name
 
@@ -120,9 +128,13 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
             strict: bool = False, missing_assets: str = "error", allow_outside_assets: bool = False,
             tessellation: int | None = None, envmap_resolution: int | None = None,
             envmap_supersample: int | None = None, accuracy: str = "default",
-            settings: dict | None = None) -> tuple[Path, Report]:
-    """Read INPUT, write it as format `to` into OUTDIR; with strict, any loss is an error."""
-    scene = load(input, from_format, allow_outside_assets=allow_outside_assets)
+            settings: dict | None = None, max_input_size: int = inputs.DEFAULT_MAX_INPUT_SIZE,
+            overwrite: bool = False) -> tuple[Path, Report]:
+    """Read INPUT, write it as format `to` into OUTDIR; with strict, any loss is an error.
+    max_input_size bounds every scene file and inflated stream read (transpiler/inputs.py); a file
+    already in OUTDIR is replaced only with overwrite (`save`)."""
+    output.check(Path(outdir), [], overwrite)  # an OUTDIR that is a file: refused before any work
+    scene = load(input, from_format, allow_outside_assets=allow_outside_assets, max_input_size=max_input_size)
     knob_args = dict(tessellation=tessellation, envmap_resolution=envmap_resolution,
                      envmap_supersample=envmap_supersample, accuracy=accuracy, settings=settings)
     if strict:
@@ -132,7 +144,7 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
         from . import accuracy
 
         probe_options, probe_knobs = export_options(missing_assets, **knob_args)
-        with accuracy.using(probe_knobs):
+        with accuracy.using(probe_knobs), inputs.using(scene.policy):
             Exporter(load_table(to), scene.tree, probe, probe_options).run()
         lossy = probe.lossy()
         if lossy:
@@ -142,8 +154,16 @@ def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, fro
                                   + (f": {first.reason}" if first.reason else "")
                                   + (f" ({len(lossy) - 1} more)" if len(lossy) > 1 else ""),
                                   _loc_of(first.source))
-    path = save(scene, outdir, to, missing_assets=missing_assets, **knob_args)
+    path = save(scene, outdir, to, missing_assets=missing_assets, overwrite=overwrite, **knob_args)
     return path, scene.report
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether b exists and is the file a (the same inode, whatever the path)."""
+    try:
+        return b.exists() and os.path.samefile(a, b)
+    except OSError:
+        return False
 
 
 def _loc_of(source: str | None):

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from . import __version__, formats
+from .inputs import DEFAULT_MAX_INPUT_SIZE
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -23,11 +24,17 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT")
     c.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
     c.add_argument("--report", type=Path, metavar="FILE", help="write the full conversion report as JSON")
+    c.add_argument("--overwrite", action="store_true",
+                   help="replace files that already exist in OUTDIR (without it the conversion refuses, "
+                        "writing nothing)")
     c.add_argument("--strict", action="store_true", help="fail on any approximation or drop")
     c.add_argument("--missing-assets", choices=("error", "warn"), default="error",
                    help="a referenced file that does not exist: fail (default) or report it")
     c.add_argument("--allow-outside-assets", action="store_true",
-                   help="accept referenced files outside the input scene's folder")
+                   help="accept referenced and included files outside the input scene's folder")
+    c.add_argument("--max-input-size", type=_size, default=DEFAULT_MAX_INPUT_SIZE, metavar="SIZE",
+                   help="refuse a scene file, or a compressed stream once inflated, larger than SIZE "
+                        "(bytes, or with K, M, G; default 8G)")
     c.add_argument("--tessellation", type=int, metavar="N",
                    help="segments around a full circle when a shape the target lacks is tessellated (default 64)")
     c.add_argument("--envmap-resolution", type=int, metavar="N",
@@ -54,7 +61,7 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--jobs", type=int, default=1, metavar="N", help="scenes verified at once (folder input)")
     v.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
     v.add_argument("--allow-outside-assets", action="store_true",
-                   help="accept referenced files outside the input scene's folder")
+                   help="accept referenced and included files outside the input scene's folder")
     _accuracy_args(v)
     v.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
     v.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
@@ -64,6 +71,16 @@ def _parser() -> argparse.ArgumentParser:
     cv = sub.add_parser("converters", help="list the value converters rules can name, with their domains")
     cv.add_argument("names", nargs="*", metavar="NAME", help="converter names or prefixes (e.g. camera. or ior.named)")
     return p
+
+
+def _size(text: str) -> int:
+    """--max-input-size: a byte count with an optional K, M, G or T suffix (wrong usage otherwise)."""
+    from .inputs import parse_size
+
+    try:
+        return parse_size(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _converters(names: list[str]) -> int:
@@ -105,6 +122,23 @@ def _accuracy_args(p: argparse.ArgumentParser) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; its exit status."""
+    try:
+        code = _main(argv)
+        sys.stdout.flush()  # inside the try: a closed pipe is found here, not in the interpreter's exit
+        return code
+    except BrokenPipeError:
+        # The reader of stdout has gone (`transpiler formats | head -1`): it had what it wanted, so exit
+        # quietly. stdout goes to devnull so the interpreter's own flush at exit does not fail again (Python
+        # docs, signal module, "Note on SIGPIPE").
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command == "formats":
@@ -150,21 +184,42 @@ def _convert(args: argparse.Namespace) -> int:
     settings = _accuracy_settings(args)
     if settings is None:
         return 2
+    problem = _report_problem(args.report) if args.report else None
+    if problem:  # checked before anything is written: a report that cannot be written fails the whole run
+        print(f"transpiler: error: {problem}", file=sys.stderr)
+        return 1
+    existed = args.output.is_dir()
     try:
         path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
                                missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
                                tessellation=args.tessellation, envmap_resolution=args.envmap_resolution,
                                envmap_supersample=args.envmap_supersample, accuracy=args.accuracy,
-                               settings=settings)
+                               settings=settings, max_input_size=args.max_input_size, overwrite=args.overwrite)
     except Exception as exc:  # noqa: BLE001 - every failure is one line (_error_line)
         return _error_line(exc, args.input, "converting")
     if args.report:
-        args.report.parent.mkdir(parents=True, exist_ok=True)
-        args.report.write_text(report.to_json() + "\n", encoding="utf-8")
+        try:
+            args.report.parent.mkdir(parents=True, exist_ok=True)
+            args.report.write_text(report.to_json() + "\n", encoding="utf-8")
+        except OSError as exc:
+            print(f"transpiler: error: {args.report}: {exc.strerror or exc} (the scene was written: {path})",
+                  file=sys.stderr)
+            return 1
     if not args.quiet:
         print(report.summary(), file=sys.stderr)
-        print(f"wrote {path}", file=sys.stderr)
+        print(f"wrote {path}" + (f" (added to the existing folder {args.output})" if existed else ""),
+              file=sys.stderr)
     return 0
+
+
+def _report_problem(report: Path) -> str | None:
+    """Why --report FILE cannot be written (a folder, or below a file), or None."""
+    if report.is_dir():
+        return f"--report {report}: is a folder, not a file"
+    for anc in report.parents:
+        if anc.exists():
+            return None if anc.is_dir() else f"--report {report}: {anc} is not a folder"
+    return None
 
 
 def _verify(args: argparse.Namespace) -> int:

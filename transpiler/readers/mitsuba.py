@@ -19,6 +19,7 @@ from lxml import etree
 
 from .. import transforms
 from ..errors import Loc, ParseError
+from ..inputs import check_inside, excerpt, read_bytes
 from ..native import NativeScene, Node, Param
 
 __all__ = ["read_mitsuba", "OBJECT_KINDS", "PROPERTY_TAGS", "MAX_INCLUDE_DEPTH"]
@@ -139,7 +140,6 @@ class _Reader:
         self._path_dirs: list[Path] = []  # the folders <path> added, latest first (a file resolver's order)
         self._chain: list[Path] = []  # the files being read, the main scene first, the innermost include last
         self._main_v3 = False  # the main file's version decides how includes are resolved
-        self.includes: list[tuple[Path, Loc]] = []
         self._anon_groups = 0
         self._ancestors: list[str] = []
 
@@ -173,15 +173,17 @@ class _Reader:
             scene.extra["params"] = self.scene_params
         if self.paths:
             scene.extra["paths"] = self.paths
-        if self.includes:
-            scene.extra["includes"] = self.includes
         return scene
 
     def _load(self, path: Path, at: Loc | None) -> tuple[Any, _File]:
         """Parse one file; check that its root is <scene version="X.Y.Z">."""
         display = str(path)
+        if at is None:
+            self._top = path.parent
+        else:  # an included file follows the assets' folder rule, checked before it is read
+            check_inside(path, self._top, at)
         try:
-            data = path.read_bytes()
+            data = read_bytes(path, at)
         except OSError as exc:
             raise ParseError(f"cannot read {path}: {exc.strerror or exc}", at or Loc(display)) from None
         try:
@@ -193,7 +195,7 @@ class _Reader:
             raise ParseError(f"malformed XML: {msg}", Loc(display, line or 0, col or 0)) from None
         rloc = Loc(display, root.sourceline or 0, 0)
         if root.tag != "scene":
-            raise ParseError(f"root element must be <scene>, found <{root.tag}>", rloc)
+            raise ParseError(f"root element must be <scene>, found <{excerpt(str(root.tag))}>", rloc)
         version = root.get("version")
         if version is None:
             raise ParseError("<scene> needs a version attribute (e.g. version=\"0.6.0\")", rloc)
@@ -216,7 +218,6 @@ class _Reader:
         if rp in stack:
             raise ParseError(f"include cycle: {fn} is already being read", loc)
         root, sub = self._load(p, loc)
-        self.includes.append((p, loc))
         self._chain.append(p)
         try:
             return self._collect(root, sub, stack + (rp,), parent)
