@@ -170,6 +170,13 @@ TRI = 'Shape "trianglemesh" "integer indices" [0 1 2] "point P" [-1 0 1 1 0 1 1 
 PARSELXS_NAMED_MATERIAL_BUG = HEAD + ('AttributeBegin\nNamedMaterial "white"\n' + TRI + 'AttributeEnd\n') * 2 + "WorldEnd\n"
 PARSELXS_SPHERE = HEAD + 'AttributeBegin\nNamedMaterial "white"\nShape "sphere" "float radius" [0.5]\nAttributeEnd\nWorldEnd\n'
 PARSELXS_SKY = HEAD + 'LightSource "sky" "float turbidity" [2.2]\n' + TRI + "WorldEnd\n"
+PARSELXS_DOTS = HEAD.replace("WorldBegin\n", 'WorldBegin\nTexture "d" "color" "dots" "string mapping" ["uv"]\n') \
+    + 'AttributeBegin\nMaterial "matte" "texture Kd" ["d"]\n' + TRI + "AttributeEnd\nWorldEnd\n"
+#: Valid LuxRender 1.x, a medium inside one shape and none in another, which ParseLXS refuses.
+PARSELXS_VOLUME_BUG = HEAD + ('MakeNamedVolume "fog" "homogeneous" "color sigma_a" [0.1 0.1 0.1] '
+                              '"color sigma_s" [0.1 0.1 0.1]\n'
+                              'AttributeBegin\nInterior "fog"\nMaterial "matte"\n' + TRI + 'AttributeEnd\n'
+                              'AttributeBegin\nMaterial "matte"\n' + TRI + 'AttributeEnd\nWorldEnd\n')
 
 PARSE_ONLY = textwrap.dedent("""
     import os, sys, pyluxcore
@@ -216,13 +223,26 @@ def test_parselxs_gives_no_camera_for_a_plain_lookat_and_camera(tmp_path):
 @needs_luxcore
 @pytest.mark.parametrize("text, refusal, note", [
     (PARSELXS_SPHERE, "Missing shape in object definition", "1 sphere shape removed"),
-    (PARSELXS_SKY, "Unknown light type: sky", "1 sky->sky2 light replaced")])
+    (PARSELXS_SKY, "Unknown light type: sky", "1 sky->sky2 replaced"),
+    (PARSELXS_DOTS, "Unknown 2D texture coordinate mapping type: uvmapping3d", "1 dots->constant replaced")])
 def test_parselxs_limits_on_shapes_and_lights_the_judge_works_around(text, refusal, note, tmp_path):
     path = tmp_path / "s.lxs"
     path.write_text(text)
+    (tmp_path / "w").mkdir()
+    as_is = acc._accept_in_worker("luxrender", path, tmp_path / "w", 120)  # ParseLXS on the file as it is
+    assert as_is[0] is False and refusal in as_is[1]
     got = acc.accept("luxrender", path, tmp_path / "j")
     assert got.accepted is True and note in got.message
-    assert refusal  # the message ParseLXS + RenderConfig give for the file as it is (accept.py)
+
+
+@needs_luxcore
+def test_parselxs_loses_volumes_across_attribute_blocks(tmp_path):
+    path = tmp_path / "v.lxs"
+    path.write_text(PARSELXS_VOLUME_BUG)
+    assert _parselxs(path).startswith("refused: Exception during parsing") and \
+        _parselxs(path).endswith(acc.PARSELXS_VOLUME_BUG)
+    got = acc.accept("luxrender", path, tmp_path / "j")
+    assert got.accepted is False and acc.PARSELXS_VOLUME_BUG in got.message
 
 
 @needs_luxcore

@@ -13,12 +13,42 @@ import pytest
 
 from acceptance_matrix import TARGETS, Source, convert_and_judge, run, sources
 
-from transpiler.verify.accept import unavailable
+from transpiler.verify.accept import PARSELXS_VOLUME_BUG, unavailable
 
 SOURCES = sources()
 
+#: Scenes with media whose LuxRender 1.x output pyluxcore's ParseLXS refuses: it loses a named volume's
+#: properties once the graphics state is copied (shown on a minimal valid file by
+#: tests/test_accept_judges.py::test_parselxs_loses_volumes_across_attribute_blocks); LuxRender 1.x reads
+#: the same Interior/Exterior in attribute blocks (core/context.cpp), and no other LuxRender syntax states a
+#: shape's media, so nothing on our side avoids it.
+PARSELXS_VOLUME_SCENES = (
+    "LuxCoreRender__LuxCore/scenes/bigmonkey/bigmonkey-vol-emis.cfg",
+    "LuxCoreRender__LuxCore/scenes/bigmonkey/bigmonkey-vol-null.cfg",
+    "LuxCoreRender__LuxCore/scenes/bigmonkey/bigmonkey-vol.cfg",
+    "LuxCoreRender__LuxCore/scenes/cornell/cornell-glass.cfg",
+    "LuxCoreRender__LuxCore/scenes/cornell/cornell-vol-caustic-laser.cfg",
+    "LuxCoreRender__LuxCore/scenes/cornell/cornell-vol-caustic.cfg",
+    "LuxCoreRender__LuxCore/scenes/cornell/cornell-vol.cfg",
+    "LuxCoreRender__LuxCore/scenes/juice/test.cfg",
+    "LuxCoreRender__LuxCore/scenes/media/media.cfg",
+    "LuxCoreRender__LuxCore/scenes/media/vol-h-vs-h.cfg",
+    "LuxCoreRender__LuxCore/scenes/media/vol-hetero-homo.cfg",
+    "LuxCoreRender__LuxCore/scenes/media/vol-pri-test-glass.cfg",
+    "LuxCoreRender__LuxCore/scenes/media/vol-pri-test.cfg",
+    "LuxCoreRender__LuxCore/scenes/media/vol-pri-trick.cfg",
+    "LuxCoreRender__LuxCore/scenes/pool/render.cfg",
+    "LuxRender__TestSuite/allmaterials_08/allmaterials_08.lxs",
+    "gonsolo__bitterli/volumetric-caustic/pbrt/scene-v4.pbrt",
+    "lahagemann__pbr_scene_converter/test_files/mitsuba/volumetric-caustic.xml",
+    "lahagemann__pbr_scene_converter/test_files/pbrt/volumetric-caustic.pbrt",
+    "mitsuba-renderer__mitsuba/data/tests/test_bidir_2.xml",
+)
+
 #: (source label, target) -> (text of the renderer's own message, why it cannot be fixed on our side).
-KNOWN_REFUSALS: dict[tuple[str, str], tuple[str, str]] = {}
+KNOWN_REFUSALS: dict[tuple[str, str], tuple[str, str]] = {
+    (label, "luxrender"): (PARSELXS_VOLUME_BUG, "pyluxcore's ParseLXS loses named volumes across attribute blocks")
+    for label in PARSELXS_VOLUME_SCENES}
 
 
 @pytest.fixture(scope="session")

@@ -173,3 +173,11 @@ def test_the_pbrt_adapter_runs_the_executable_with_the_settings(tmp_path):
     assert (scene_dir / "s.pbrt").read_text() == text and sorted(p.name for p in scene_dir.iterdir()) == ["mesh.ply", "s.pbrt"]
     assert not any((tmp_path / "work").iterdir())  # the patched copy is gone
     assert np.isfinite(images).all()
+
+
+def test_pbrt_v4_patch_removes_the_samplers_own_seed():
+    """A sampler's `seed` wins over pbrt-v4's --seed (src/pbrt/samplers.cpp GetOneInt("seed", Options->seed)), so a
+    file that states one would render every verification seed alike."""
+    out = patch_pbrt_v4('Sampler "independent" "integer pixelsamples" [ 64 ] "integer seed" [ 0 ]\n'
+                        'Camera "perspective"\nWorldBegin\n', RenderSettings(32, 32, 16, 2, "path", 5))
+    assert '"integer seed"' not in out and 'Sampler "independent" "integer pixelsamples" [ 64 ]' in out

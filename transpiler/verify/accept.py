@@ -241,6 +241,14 @@ PARSELXS_SHAPES = ("trianglemesh", "mesh", "plymesh")
 #: ParseLXS passes LuxRender 1.x's Preetham `sky` (and `sunsky`'s sky) to LuxCore as `sky`, a type LuxCore 2.x
 #: no longer has ("Unknown light type: sky"); LuxCore's sky2 stands in for it in the judged copy.
 PARSELXS_LIGHTS = {"sky": "sky2", "sunsky": "sunsky2"}
+#: ParseLXS gives LuxRender's 2D `dots` texture a 3D mapping (luxparse.y, Texture "dots":
+#: GetTextureMapping3D), which LuxCore's dots refuses ("Unknown 2D texture coordinate mapping type:
+#: uvmapping3d"); a constant stands in for it in the judged copy.
+PARSELXS_REPLACED = {**PARSELXS_LIGHTS, "dots": "constant"}
+#: ParseLXS loses a named volume's properties once the graphics state is copied (an attribute block, another
+#: volume defined): the next shape using it fails with this message. No rewrite of the file avoids it, so such
+#: a refusal is ParseLXS's, shown on a minimal file in tests/test_accept_judges.py PARSELXS_VOLUME_BUG.
+PARSELXS_VOLUME_BUG = "Undefined property in Properties::Get(): sigma_a"
 
 
 def _accept_luxrender(scene: Path, workdir: Path, timeout: float) -> tuple[bool, str]:
@@ -261,8 +269,8 @@ def _accept_luxrender(scene: Path, workdir: Path, timeout: float) -> tuple[bool,
         return False, msg2
     msg2 = f"; {msg2}" if msg2 else ""
     done = [f"{inlined} NamedMaterial inlined"] if inlined else []
-    done += [f"{n} {kind} light{'s' if n > 1 else ''} replaced" if "->" in kind else
-             f"{n} {kind} shape{'s' if n > 1 else ''} removed" for kind, n in sorted(removed.items())]
+    done += [f"{n} {kind} replaced" if "->" in kind else f"{n} {kind} shape{'s' if n > 1 else ''} removed"
+             for kind, n in sorted(removed.items())]
     return True, "ParseLXS accepted it with " + ", ".join(done) + " (ParseLXS's own limits: verify/accept.py)" + msg2
 
 
@@ -321,13 +329,18 @@ def _stage_for_parselxs(scene: Path, stage: Path) -> tuple[Path, int, dict[str, 
                 out.append(text[last:start])
                 last = end
                 removed[toks[0].value] = removed.get(toks[0].value, 0) + 1
+            elif word == "Texture" and len(toks) > 2 and toks[2].kind == STRING and toks[2].value == "dots":
+                out += [text[last:toks[2].pos], '"constant"']
+                last = toks[2].pos + len("dots") + 2
+                replaced["dots"] = replaced.get("dots", 0) + 1
             elif word == "LightSource" and toks and toks[0].kind == STRING and toks[0].value in PARSELXS_LIGHTS:
                 out += [text[last:toks[0].pos], f'"{PARSELXS_LIGHTS[toks[0].value]}"']
                 last = toks[0].pos + len(toks[0].value) + 2
                 replaced[toks[0].value] = replaced.get(toks[0].value, 0) + 1
         texts[name] = "".join(out) + text[last:]
     stage_files(scene.parent, stage, texts)
-    return stage / scene.name, inlined, {**removed, **{f"{k}->{PARSELXS_LIGHTS[k]}": n for k, n in replaced.items()}}
+    kinds = {**removed, **{f"{k}->{PARSELXS_REPLACED[k]}": n for k, n in replaced.items()}}
+    return stage / scene.name, inlined, kinds
 
 
 def _accept_in_worker(fmt: str, scene: Path, workdir: Path, timeout: float) -> tuple[bool, str]:

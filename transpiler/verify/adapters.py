@@ -244,6 +244,7 @@ class PbrtV3(Renderer):
 
 _DIRECTIVE = re.compile(r"^[ \t]*([A-Z][A-Za-z]*)\b", re.M)
 _RES = re.compile(r'"integer\s+([xy]resolution)"\s*(?:\[\s*[-+\d.eE]+\s*\]|[-+\d.eE]+)')
+_SEED = re.compile(r'"integer\s+seed"\s*(?:\[\s*[-+\d]+\s*\]|[-+\d]+)')
 _CROP = re.compile(r'"float\s+cropwindow"\s*\[[^\]]*\]|"integer\s+pixelbounds"\s*\[[^\]]*\]')
 
 
@@ -257,8 +258,8 @@ def _directive_span(text: str, name: str) -> tuple[int, int] | None:
 
 
 def patch_pbrt_v4(text: str, s: RenderSettings) -> str:
-    """The main pbrt-v4 file with the Film's size set (crop removed), the Integrator replaced and a box
-    PixelFilter."""
+    """The main pbrt-v4 file with the Film's size set (crop removed), the Integrator replaced, a box PixelFilter and
+    the Sampler's own seed removed, so that `--seed` varies the renders."""
     from ..converters.depth import bounces_to_pbrt
 
     depth = bounces_to_pbrt(s.max_bounces)
@@ -269,6 +270,9 @@ def patch_pbrt_v4(text: str, s: RenderSettings) -> str:
     span = _directive_span(text, "PixelFilter")
     box = 'PixelFilter "box"\n'  # pbrt-v4's box: radius 0.5, one pixel (as on the other side)
     text = text[:span[0]] + box + text[span[1]:] if span else box + text
+    span = _directive_span(text, "Sampler")
+    if span is not None:  # a sampler's own seed wins over --seed (src/pbrt/samplers.cpp: GetOneInt("seed", Options->seed))
+        text = text[:span[0]] + _SEED.sub("", text[span[0]:span[1]]) + text[span[1]:]
     span = _directive_span(text, "Film")
     size = f'"integer xresolution" [ {s.width} ] "integer yresolution" [ {s.height} ]'
     if span is None:
