@@ -131,9 +131,10 @@ classes:
       - native: glossy2
         canonical: substrate
         wrap: [twosided]
-        approximate: "LuxCore's glossy2 is a Schlick coat over a Lambert base (glossy2.cpp): its diffuse Kd/pi (1 - Schlick(ks, wi.h)) is not FresnelBlend's Ashikhmin-Shirley lobe (albedo 0.996 vs 23/28 of Kd (1-Ks); canonical.md 6.4), and its Schlick distribution and extras differ; kd and ks are copied"
+        approximate: "LuxCore's glossy2 is a Schlick coat over a Lambert base (glossy2.cpp): its diffuse Kd/pi (1 - Schlick(ks, wi.h)) is not FresnelBlend's Ashikhmin-Shirley lobe (albedo 0.996 vs 23/28 of Kd (1-Ks); canonical.md 6.4), and its Schlick distribution and extras differ; kd is scaled to keep the diffuse albedo, ks copied"
         params:
-          kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.5}
+          kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: value.schlick_kd,
+               note: "the canonical substrate's Kd is FresnelBlend's: x (1 - Q)/(23/28) keeps the diffuse albedo (canonical.md 6.4)"}
           bumptex: {wrap: bumpmap, canonical: map, type: float_texture}
           ks: {canonical: specular_reflectance, type: spectrum, default: 0.5, converter: luxcore.glossy_ks, args: [index]}
           index: {canonical: ~, type: float, export_value: 0}

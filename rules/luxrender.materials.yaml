@@ -33,7 +33,8 @@ classes:
         note: "Lux 1.x 'glossy' is the Glossy2 class: a diffuse base under a Schlick-Fresnel glossy coat, pbrt's FresnelBlend family (materials/glossy2.cpp)"
         params: &glossy
           index: {canonical: ~, type: float, default: 0, export_value: 0}
-          Kd: {canonical: diffuse_reflectance, type: spectrum, default: 1}
+          Kd: {canonical: diffuse_reflectance, type: spectrum, default: 1, converter: value.schlick_kd,
+               note: "the canonical substrate's Kd is FresnelBlend's: x (1 - Q)/(23/28) keeps the diffuse albedo (canonical.md 6.4)"}
           Ks: {canonical: specular_reflectance, type: spectrum, default: 1, converter: lux.glossy_ks, args: [index],
                note: "index > 0 scales Ks by ((n-1)/(n+1))^2 (glossy2.cpp)"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}

@@ -89,6 +89,10 @@ def test_smooth_plastic_albedo_by_scipy(eta, nonlinear):
             smooth_albedo(rho, eta, nonlinear), rel=1e-9, abs=1e-12)
 
 
+#: A glossy2 Kd is a canonical (FresnelBlend) Kd of K times it with the same diffuse albedo.
+K = (1 - plastic_fit.schlick_q()) / (23 / 28)
+
+
 def test_kd_for_the_sample_plastic_is_exact():
     """rho (0.1, 0.2, 0.5), eta 1.49/1.000277, smooth: Kd = A(rho) / (c (1 - F0)), c = 23/28 or 1 - Q."""
     f0 = ((ETA - 1.0) / (ETA + 1.0)) ** 2
@@ -98,10 +102,11 @@ def test_kd_for_the_sample_plastic_is_exact():
     assert out["params"]["diffuse_reflectance"]["rgb"] == pytest.approx(a / (as_factor() * (1 - f0)), rel=1e-9)
     assert "diffuse albedo matched" in detail and "23/28" in detail
     out, detail = fb("plastic_to_glossy2")(plastic(), {})
-    assert out["params"]["diffuse_reflectance"]["rgb"] == pytest.approx(
-        a / ((1 - schlick_q_midpoint()) * (1 - f0)), rel=3e-6)
+    # the canonical substrate's Kd is FresnelBlend's: glossy2's fitted Kd times K, written back divided by K
+    glossy_kd = np.asarray(out["params"]["diffuse_reflectance"]["rgb"]) / K
+    assert glossy_kd == pytest.approx(a / ((1 - schlick_q_midpoint()) * (1 - f0)), rel=3e-6)
     # the figures: Kd/rho = 1.1521 for pbrt-v3 (its lobe reflects 23/28 of Kd (1 - Ks)), 0.9499 for LuxCore
-    assert out["params"]["diffuse_reflectance"]["rgb"][0] / 0.1 == pytest.approx(0.9499, abs=1e-4)
+    assert glossy_kd[0] / 0.1 == pytest.approx(0.9499, abs=1e-4)
     out, _ = fb("plastic_to_substrate")(plastic(), {})
     assert out["params"]["diffuse_reflectance"]["rgb"][0] / 0.1 == pytest.approx(1.1521, abs=1e-4)
 
@@ -188,7 +193,7 @@ def test_edges_rho_0_and_1():
     out, _ = fb("plastic_to_glossy2")(plastic(diffuse_reflectance=0.0), {})
     assert out["params"]["diffuse_reflectance"] == 0.0
     out, detail = fb("plastic_to_glossy2")(plastic(diffuse_reflectance=1.0), {})
-    assert out["params"]["diffuse_reflectance"] == pytest.approx(
+    assert out["params"]["diffuse_reflectance"] / K == pytest.approx(
         smooth_albedo(1.0, ETA) / ((1 - schlick_q_midpoint()) * (1 - f0)), rel=3e-6)
     assert "clamped" not in detail
     # FresnelBlend's lobe reflects 23/28 of Kd (1 - Ks): a white plastic needs Kd > 1, clamped and said so
@@ -205,7 +210,7 @@ def test_eta_1_is_no_coat():
         out, _ = fb("plastic_to_glossy2")(plastic(int_ior=1.0, ext_ior=1.0, alpha=alpha, diffuse_reflectance=0.5), {})
         assert out["params"]["specular_reflectance"] == 0.0
         if alpha == 0.0:
-            assert out["params"]["diffuse_reflectance"] == pytest.approx(0.5 / (1 - schlick_q_midpoint()), rel=3e-6)
+            assert out["params"]["diffuse_reflectance"] / K == pytest.approx(0.5 / (1 - schlick_q_midpoint()), rel=3e-6)
     out, _ = fb("plastic_to_substrate")(plastic(int_ior=1.0, ext_ior=1.0, diffuse_reflectance=0.5), {})
     assert out["params"]["diffuse_reflectance"] == pytest.approx(0.5 * 28 / 23, rel=1e-9)
 
@@ -230,7 +235,7 @@ def test_a_texture_is_wrapped_in_a_scale_texture():
     tex = scene["textures"][ref]
     f0 = ((ETA - 1.0) / (ETA + 1.0)) ** 2
     assert tex["type"] == "scale" and tex["params"]["value"] == {"texture": "t"}
-    assert tex["params"]["scale"] == pytest.approx(
+    assert tex["params"]["scale"] / K == pytest.approx(
         float(plastic_fit.plastic_albedo(1.0, ETA, 0.1, "ggx")) / (plastic_fit.lobe_factor("schlick") * (1 - f0)))
     assert "scale texture" in detail
 
@@ -295,3 +300,22 @@ def test_plastic_sphere_renders_alike_in_luxcore_and_mitsuba3(rho, alpha, nonlin
           f"{np.round(after * 100, 2).tolist()}%")
     assert np.all(np.abs(after) < 0.02)
     assert np.all(np.abs(before) > 0.02)
+
+
+def test_a_substrate_and_glossy2_keep_the_diffuse_albedo_both_ways(tmp_path):
+    """pbrt-v3 substrate Kd written as LuxCore glossy2 and back: glossy2's diffuse albedo (1 - Q) Kd (1 - Ks) is
+    1.21290 x FresnelBlend's 23/28 Kd (1 - Ks) for the same Kd, so Kd x 23/28/(1 - Q) keeps it (they were copied,
+    a 21% difference in the diffuse light of every such material)."""
+    import transpiler
+
+    (tmp_path / "s.pbrt").write_text(
+        'LookAt 0 0 5 0 0 0 0 1 0\nCamera "perspective"\nWorldBegin\n'
+        'Material "substrate" "rgb Kd" [ 0.5 0.25 0.1 ] "rgb Ks" [ 0.04 0.04 0.04 ]\nShape "sphere"\nWorldEnd\n')
+    out, report = transpiler.convert(tmp_path / "s.pbrt", tmp_path / "lc", "luxcore")
+    scn = (tmp_path / "lc" / "s.scn").read_text()
+    kd = [float(x) for x in next(ln for ln in scn.splitlines() if ln.endswith(tuple("0123456789")) and ".kd = " in ln)
+          .split("=")[1].split()]
+    assert kd == pytest.approx([0.5 / K, 0.25 / K, 0.1 / K], rel=1e-12)
+    back, _ = transpiler.convert(out, tmp_path / "v3", "pbrt-v3")
+    assert '"rgb Kd" [ 0.5 0.25 0.1 ]' in back.read_text() or all(
+        f"{v:.6g}" in back.read_text() for v in (0.5, 0.25, 0.1))

@@ -264,3 +264,28 @@ def test_luminance_over_the_whole_range(rgb) -> None:
     with np.errstate(over="ignore"):
         overflows = not math.isfinite(float(np.asarray(rgb) @ luma))
     assert r.approx == overflows
+
+
+# -- FresnelBlend / Schlick-coat Kd -------------------------------------------------------------------------
+
+K_SCHLICK = (1.0 - 0.00368450) / (23.0 / 28.0)
+
+
+@covers("value.schlick_kd", "value.kd_to_schlick")
+@given(st.one_of(edges(0.0, 1.0, 0.0, 1.0, 1e-300, 0.5),
+                 st.tuples(*[st.floats(0.0, 1.0)] * 3).map(lambda t: {"rgb": list(t)})))
+def test_schlick_kd_keeps_the_diffuse_albedo(kd) -> None:
+    """glossy2 Kd -> canonical FresnelBlend Kd x (1 - Q)/(23/28) and back, exact to 1e-12 for Kd in [0, 1]; a
+    canonical Kd above K written to glossy2 is clamped to 1, reported; textures pass, reported."""
+    fwd = run("value.schlick_kd", kd)
+    assert not fwd.approx
+    vals = fwd.value["rgb"] if isinstance(fwd.value, dict) else [fwd.value]
+    src = kd["rgb"] if isinstance(kd, dict) else [kd]
+    assert all(close(v, s * K_SCHLICK, 1e-6) or v == s == 0.0 for v, s in zip(vals, src))
+    back = run("value.kd_to_schlick", fwd.value)
+    got = back.value["rgb"] if isinstance(back.value, dict) else [back.value]
+    assert all(abs(g - s) <= 1e-12 * max(1.0, s) for g, s in zip(got, src))
+    over = run("value.kd_to_schlick", 2.0 * K_SCHLICK)
+    assert over.approx and over.value == 1.0 and "clamped" in over.reason
+    tex = run("value.schlick_kd", {"texture": "t"})
+    assert tex.approx and tex.value == {"texture": "t"}

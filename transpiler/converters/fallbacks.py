@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from .. import meshes
-from . import converter, plastic_fit
+from . import Approx, converter, plastic_fit
 
 
 def _spec_scale(v, s: float):
@@ -176,6 +176,55 @@ def _fresnelblend_to_plastic(e: dict, scene: dict, model: str) -> tuple[dict, st
     return out, f"rho = plastic_rho(c (1-Ks) Kd, 1.5, alpha), c = {c:.5f}: diffuse albedo matched{note}{snote}"
 
 
+def schlick_to_fresnelblend() -> float:
+    """K = (1 - Q) / (23/28): a Schlick-coat (glossy2) Kd is a canonical FresnelBlend Kd of K times it with the
+    same diffuse albedo for the same Ks (docs/canonical.md 6.4)."""
+    return plastic_fit.lobe_factor("schlick") / plastic_fit.lobe_factor("fresnelblend")
+
+
+def _scale_kd(kd: Any, factor: float, what: str) -> Any:
+    """A constant Kd times `factor`, clamped to [0, 1] (reported); a texture kept, reported (a converter makes
+    no textures)."""
+    c = _channels(kd)
+    if c is None:
+        if isinstance(kd, dict) and "texture" in kd:
+            return Approx(kd, f"a textured Kd is kept as it is: {what} (x {factor:.5f}) is not applied to it")
+        return kd
+    out = c * factor
+    clipped = np.clip(out, 0.0, None)
+    if np.any(clipped != out):
+        return Approx(_constant(clipped, kd), f"{what}: negative Kd clamped to 0")
+    return _constant(clipped, kd)
+
+
+@converter("value.schlick_kd", inverse="value.kd_to_schlick")
+def schlick_kd(kd: Any, *_: Any) -> Any:
+    """LuxCore glossy2 / Lux glossy Kd -> the canonical substrate's FresnelBlend Kd with the same diffuse albedo:
+    x K = (1 - Q)/(23/28) = 1.21290 (glossy2's diffuse Kd/pi (1 - Schlick(Ks, wi.h)), albedo (1 - Q) Kd (1 - Ks);
+    FresnelBlend's 23/28 Kd (1 - Ks): slg/materials/glossy2.cpp, pbrt-v3 src/core/reflection.cpp).
+
+    Domain: a number or RGB >= 0: exact (the albedo; the angular shape of the lobe differs, which the rule's
+    approximate entry says); negative parts clamped to 0, reported; a texture kept, reported; spectra pass.
+    Round trip with kd_to_schlick 1e-12 relative."""
+    return _scale_kd(kd, schlick_to_fresnelblend(), "glossy2's diffuse albedo is 1.21290 x FresnelBlend's")
+
+
+@converter("value.kd_to_schlick", inverse="value.schlick_kd")
+def kd_to_schlick(kd: Any, *_: Any) -> Any:
+    """The canonical substrate's FresnelBlend Kd -> a glossy2 / Lux glossy Kd with the same diffuse albedo:
+    x 1/K = 0.82447, clamped to 1 (reported).
+
+    Domain: a number or RGB: exact inside [0, K]; above, clamped to 1 (glossy2 refuses nothing but a Kd above 1
+    reflects more than it receives), reported; a texture kept, reported. Round trip with schlick_kd 1e-12."""
+    out = _scale_kd(kd, 1.0 / schlick_to_fresnelblend(), "glossy2's diffuse albedo is 1.21290 x FresnelBlend's")
+    value, reason = (out.value, out.reason) if isinstance(out, Approx) else (out, "")
+    c = _channels(value)
+    if c is not None and np.any(c > 1.0 + 1e-12):
+        return Approx(_constant(np.minimum(c, 1.0), value), "; ".join(
+            r for r in (reason, f"Kd {np.round(c, 4).tolist()} clamped to 1") if r))
+    return out
+
+
 @converter("fallback.plastic_to_substrate")
 def plastic_to_substrate(e: dict, scene: dict) -> tuple[dict, str]:
     """Layered plastic -> pbrt-v3 substrate (FresnelBlend): Ks = F0(eta) x specular, alpha kept,
@@ -194,20 +243,31 @@ def plastic_to_glossy2(e: dict, scene: dict) -> tuple[dict, str]:
     specular, alpha kept, Kd = A_plastic / ((1 - Q)(1 - Ks)) (`_plastic_to_fresnelblend`).
 
     Domain: a canonical layered plastic, as fallback.plastic_to_substrate with the Schlick coat's c = 1 - Q: becomes
-    substrate (Kd, Ks, alpha_u/v), Kd and Ks clamped to [0, 1]; other parameters dropped."""
-    return _plastic_to_fresnelblend(e, scene, "schlick")
+    substrate (Kd, Ks, alpha_u/v), Kd and Ks clamped to [0, 1] in glossy2's terms; other parameters dropped.
+    The canonical substrate's Kd is FresnelBlend's, so the fitted glossy2 Kd is stored x K (`schlick_kd`) and
+    the glossy2 rule writes it back x 1/K."""
+    out, why = _plastic_to_fresnelblend(e, scene, "schlick")
+    kd = out["params"]["diffuse_reflectance"]
+    if isinstance(kd, dict) and "texture" in kd:
+        tex = scene.get("textures", {}).get(kd["texture"], {})
+        if tex.get("type") == "scale" and isinstance(tex.get("params", {}).get("scale"), (int, float, dict)):
+            sc = tex["params"]["scale"]
+            k = schlick_to_fresnelblend()
+            tex["params"]["scale"] = sc * k if isinstance(sc, (int, float)) else {"rgb": [x * k for x in sc["rgb"]]}
+    else:
+        out["params"]["diffuse_reflectance"] = schlick_kd(kd)
+    return out, why
 
 
 @converter("fallback.substrate_to_plastic")
 def substrate_to_plastic(e: dict, scene: dict) -> tuple[dict, str]:
     """A substrate -> layered plastic with IOR 1.5, the mean alpha and the diffuse albedo kept: the inverse of
-    plastic_to_glossy2 for a substrate read from LuxCore or Lux, else of plastic_to_substrate.
+    plastic_to_substrate (a LuxCore or Lux glossy is read into the canonical FresnelBlend Kd, `schlick_kd`).
 
     Domain: a canonical substrate (diffuse_reflectance, specular_reflectance, alpha_u/alpha_v, constants or textures):
     becomes plastic of IOR 1.5, GGX, linear, the geometric-mean alpha (anisotropy lost), Kd and the specular factor
     clamped to [0, 1]; other parameters dropped."""
-    fmt = (e.get("native") or {}).get("format")
-    return _fresnelblend_to_plastic(e, scene, "schlick" if fmt in ("luxcore", "luxrender") else "fresnelblend")
+    return _fresnelblend_to_plastic(e, scene, "fresnelblend")
 
 
 def _clamp1(v):
