@@ -107,8 +107,8 @@ class _WorkerRenderer(Renderer):
 
 class Mitsuba3(_WorkerRenderer):
     """Mitsuba 3 through the `mitsuba` package: `scalar_rgb` (CPU, RGB like LuxCore and pbrt-v3), or
-    `scalar_spectral` when it is compared with a spectral renderer (pbrt-v4): both upsample sRGB inputs with
-    Jakob & Hanika's sigmoid spectra (2019), emitters times the colour space's D65 illuminant."""
+    `scalar_spectral` when asked (`spectral=True`): it upsamples sRGB inputs with Jakob & Hanika's sigmoid
+    spectra (2019) as pbrt-v4 does, emitters times the colour space's D65 illuminant."""
 
     name = "Mitsuba 3"
     formats = ("mitsuba-3",)
@@ -345,16 +345,10 @@ def patch_pbrt_v3(text: str, s: RenderSettings, shift: int = 0) -> str:
     return text[:span[0]] + body + text[span[1]:]
 
 
-#: Formats whose renderer here can only render spectrally, and those that can only render in RGB; Mitsuba 3
-#: does either.
-SPECTRAL_ONLY = frozenset({"pbrt-v4"})
-RGB_ONLY = frozenset({"pbrt-v3", "luxcore"})
-
-
 def renderer_for(fmt: str, *, pbrt: str | None = None, pbrt3: str | None = None,
                  spectral: bool = False) -> Renderer | None:
     """The renderer that reads `fmt`, or None when no renderer reads it at all; `spectral` picks Mitsuba 3's
-    spectral variant."""
+    spectral variant (verify renders it in RGB: verify/run.py)."""
     table: dict[str, Callable[[], Renderer]] = {"mitsuba-3": lambda: Mitsuba3(spectral), "luxcore": LuxCore,
                                                 "pbrt-v4": lambda: PbrtV4(pbrt), "pbrt-v3": lambda: PbrtV3(pbrt3)}
     make = table.get(fmt)

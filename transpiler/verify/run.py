@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import formats
-from .adapters import RGB_ONLY, SPECTRAL_ONLY, RenderError, not_verifiable, renderer_for
+from .adapters import RenderError, not_verifiable, renderer_for
 from .progress import Progress
 from .settings import SPECTRAL_CHANNEL_TOLERANCE, SPECTRAL_LUMINANCE_TOLERANCE, RenderSettings, choose
 
@@ -90,19 +90,19 @@ def verify(input: str | Path, to: str, outdir: str | Path, *, from_format: str |
         result.verdict, result.reason = "not verifiable", f"{what}: {ref_why or conv_why}"
         _write_json(outdir, result, times, t_start)
         return result
-    # Mitsuba 3 renders spectrally against pbrt-v4, which renders no other way; a spectral renderer against an
-    # RGB-only one has its colour channels judged at SPECTRAL_CHANNEL_TOLERANCE (verify/settings.py).
-    kinds = {ref_format, to}
-    spectral = bool(kinds & SPECTRAL_ONLY)
-    ref_renderer = renderer_for(ref_format, **exes, spectral=spectral)
-    conv_renderer = renderer_for(to, **exes, spectral=spectral)
+    # Mitsuba 3 renders in RGB, as the RGB-authored scenes of the other formats mean their colours (its spectral
+    # variants upsample an RGB conductor eta/k into a smooth curve: the sample box's gold differs by 14% from
+    # pbrt-v4's measured Au); a spectral renderer (pbrt-v4) against an RGB one is judged at the
+    # SPECTRAL_*_TOLERANCE bands (verify/settings.py).
+    ref_renderer = renderer_for(ref_format, **exes)
+    conv_renderer = renderer_for(to, **exes)
     assert ref_renderer is not None and conv_renderer is not None
     result.renderers = {"source": ref_renderer.name, "converted": conv_renderer.name}
-    mixed = spectral and bool(kinds & RGB_ONLY)
+    mixed = ref_renderer.spectral != conv_renderer.spectral
     channel_tolerance = max(tolerance, SPECTRAL_CHANNEL_TOLERANCE) if mixed else tolerance
     if mixed:
         tolerance = max(tolerance, SPECTRAL_LUMINANCE_TOLERANCE)
-        spec, rgb = (ref_renderer, conv_renderer) if ref_format in SPECTRAL_ONLY else (conv_renderer, ref_renderer)
+        spec, rgb = (ref_renderer, conv_renderer) if ref_renderer.spectral else (conv_renderer, ref_renderer)
         result.notes.append(f"{spec.name} renders spectrally and {rgb.name} in RGB: luminance judged at "
                             f"+-{tolerance:g} and colour channels at +-{channel_tolerance:g} "
                             "(verify/settings.py SPECTRAL_LUMINANCE_TOLERANCE)")

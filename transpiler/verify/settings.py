@@ -36,7 +36,7 @@ SPP_FACTOR = {"dielectric": 4, "media": 2}
 #: when one side renders spectrally (pbrt-v4: an RGB reflectance or emitter becomes a sigmoid spectrum, Jakob &
 #: Hanika 2019, src/pbrt/util/spectrum.h RGBAlbedoSpectrum / RGBIlluminantSpectrum) and the other multiplies RGB
 #: triples (pbrt-v3, LuxCore): coloured light on coloured surfaces differs by design. Measured between pbrt-v3
-#: and pbrt-v4 on the sample Cornell box (tests/test_verify_pairs.py): the red wall's tiles -6.7% in luminance,
+#: and pbrt-v4 on the sample Cornell box (benchmarks/verify_pairs.md): the red wall's tiles -6.7% in luminance,
 #: the green wall's red channel +10.5%; Mitsuba 3 shows the same between its scalar_rgb and scalar_spectral
 #: renders of one file. A colour swap (a mirrored camera exchanging red and green walls) or a light of twice the
 #: power still differs by far more.
