@@ -19,10 +19,16 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"transpiler {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("convert", help="convert a scene to another format")
-    c.add_argument("input", type=Path)
-    c.add_argument("--to", required=True, choices=formats.writable(), metavar="FORMAT")
-    c.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT")
-    c.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
+    c.add_argument("input", type=Path,
+                   help="the scene file to convert (its main file: .pbrt, .xml, .lxs, .cfg), or a folder: every "
+                        "scene below it is converted, into one folder of OUTDIR each")
+    c.add_argument("--to", required=True, choices=formats.writable(), metavar="FORMAT",
+                   help="the format to write: " + ", ".join(formats.writable()))
+    c.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT",
+                   help="the input's format (default: detected from the file's name and first bytes; "
+                        "pbrt-v3 and pbrt-v4 by the directives they use)")
+    c.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR",
+                   help="the folder to write the scene and every file it references into")
     c.add_argument("--report", type=Path, metavar="FILE", help="write the full conversion report as JSON")
     c.add_argument("--overwrite", action="store_true",
                    help="replace files that already exist in OUTDIR (without it the conversion refuses, "
@@ -43,7 +49,10 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--envmap-supersample", type=int, metavar="S",
                    help="S x S samples per texel when an environment map is resampled (default 4)")
     _accuracy_args(c)
-    c.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
+    loud = c.add_mutually_exclusive_group()
+    loud.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
+    loud.add_argument("-v", "--verbose", action="store_true",
+                      help="after the summary, every report entry on stderr, one line each (what --report holds)")
     c.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
     v = sub.add_parser("verify", help="convert, render both sides with their own renderers, and compare")
     v.add_argument("input", type=Path, help="a scene file, or a folder of scenes")
@@ -207,6 +216,8 @@ def _convert(args: argparse.Namespace) -> int:
             return 1
     if not args.quiet:
         print(report.summary(), file=sys.stderr)
+        if args.verbose:
+            print("\n".join(report.entry_lines()), file=sys.stderr)
         print(f"wrote {path}" + (f" (added to the existing folder {args.output})" if existed else ""),
               file=sys.stderr)
     return 0
