@@ -1,4 +1,4 @@
-"""Copy the top-level rules/ and templates/ into the package when building a
+"""Copy the top-level rules/, templates/ and docs/ into the package when building a
 wheel, so that a non-editable install finds them at run time
 (transpiler/resources.py looks in the source tree first, then in the package)."""
 import shutil
@@ -13,7 +13,7 @@ class BuildWithData(build_py):
         super().run()
         root = Path(__file__).parent
         dest = Path(self.build_lib) / "transpiler" / "data"
-        for name in ("rules", "templates", "schemas"):
+        for name in ("rules", "templates", "schemas", "docs"):
             src = root / name if name != "schemas" else root / "transpiler" / "schemas"
             if src.is_dir():
                 target = dest / name

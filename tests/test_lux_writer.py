@@ -147,8 +147,9 @@ def _export(tree_materials, tmp_path, shapes_material):
                                                                 "flip_normals": False}, None))
     tree["shapes"][0]["material"] = shapes_material
     report = Report(str(tmp_path / "x.xml"), "mitsuba-3")
-    out = save(Scene(tree, report, "mitsuba-3", tmp_path / "x.xml"), tmp_path / "out", "luxrender")
-    return out, transpiler.load(out).tree, report
+    scene = Scene(tree, report, "mitsuba-3", tmp_path / "x.xml")
+    out = save(scene, tmp_path / "out", "luxrender")
+    return out, transpiler.load(out).tree, scene.report  # the save's own report
 
 
 def test_fallbacks_for_types_lux_lacks(tmp_path):

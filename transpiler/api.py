@@ -1,5 +1,11 @@
-"""The Python API: load a scene into the canonical tree, save it in a format,
-or convert in one call. The CLI is a thin layer over these three functions."""
+"""The Python API: load a scene into the canonical tree, save it in a format, convert in one call, or convert
+many on any `concurrent.futures.Executor`. The CLI is a thin layer over these functions. Every failure is a
+`TranspileError` (ParseError, ConversionError, StrictError, UnknownFormat, RuleError, ...) whose str() is one
+located line; nothing is printed.
+
+The canonical tree (`Scene.tree`) is checked by `transpiler/schemas/canonical.schema.json`; its conventions
+(units, frames, matrix layout, colour values) are in `docs/canonical.md`, shipped in the package too
+(`transpiler.resources.docs_dir() / "canonical.md"`)."""
 from __future__ import annotations
 
 import os
@@ -11,13 +17,19 @@ from . import outdir as output
 from .engine.exporter import Exporter
 from .engine.importer import Importer
 from .engine.tables import load_table
-from .errors import ConversionError, MissingAsset, ParseError, TranspileError
+from .errors import ConversionError, Loc, MissingAsset, ParseError, RuleError, StrictError, TranspileError
 from .report import Report
+from .resources import using_rules
+
+PathLike = str | os.PathLike
 
 
 @dataclass
 class Scene:
-    """A canonical scene tree with the report of how it was read."""
+    """A canonical scene tree (conventions: docs/canonical.md, `resources.docs_dir()`) with its report.
+
+    `report` is the load's report until the scene is saved, then the last save's: each save starts again from
+    the load's entries (`imported`), so saving one scene twice gives two reports, not one that grows."""
 
     tree: dict
     report: Report
@@ -26,18 +38,56 @@ class Scene:
     files: list[Path] = field(default_factory=list)
     #: what the scene may read (outside files, sizes), kept for the files export reads (meshes)
     policy: inputs.Policy = field(default_factory=inputs.Policy)
+    #: the rules folder it was read with (None: the bundled tables or $TRANSPILER_RULES); save uses it too
+    rules: Path | None = None
+    #: the load's own entries, which every save's report starts from
+    imported: list = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if not self.imported:
+            self.imported = list(self.report.entries)
 
 
-def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_assets: bool = False,
-         max_input_size: int = inputs.DEFAULT_MAX_INPUT_SIZE) -> Scene:
+def _rules_folder(rules: PathLike | None) -> Path | None:
+    """`rules` as a folder of rule tables (None stays None); a RuleError when it is not a folder."""
+    if rules is None:
+        return None
+    folder = Path(rules)
+    if not folder.is_dir():
+        raise RuleError("rules: not a folder of rule tables", Loc(str(folder)))
+    return folder.resolve()
+
+
+def _located(exc: TranspileError, path: Path) -> TranspileError:
+    """exc located at `path` when it knows no place of its own, so that str() names the file."""
+    if exc.loc is None:
+        exc.loc = Loc(str(path))
+    return exc
+
+
+def load(path: PathLike, format: str | None = None, *, allow_outside_assets: bool = False,
+         max_input_size: int = inputs.DEFAULT_MAX_INPUT_SIZE, rules: PathLike | None = None) -> Scene:
     """Read a scene file into the canonical tree (validated against the schema).
 
-    Referenced and included files must lie in the scene's folder unless allow_outside_assets is true;
-    no scene file, and no compressed stream once inflated, may hold more than max_input_size bytes
-    (transpiler/inputs.py)."""
+    `format` is detected when None (formats.detect). Referenced and included files must lie in the scene's
+    folder unless allow_outside_assets is true; no scene file, and no compressed stream once inflated, may
+    hold more than max_input_size bytes (transpiler/inputs.py). `rules` names a folder of rule tables to use
+    instead of the bundled ones (the CLI's `--rules DIR`). Errors name the file: str(error) is `path: what`."""
     path = Path(path)
+    if format is not None:
+        formats.get(format)  # an unknown format: UnknownFormat, before the file is read
+    folder = _rules_folder(rules)
+    try:
+        with using_rules(folder):
+            return _load(path, format, allow_outside_assets, max_input_size, folder)
+    except TranspileError as exc:
+        raise _located(exc, path) from None
+
+
+def _load(path: Path, format: str | None, allow_outside_assets: bool, max_input_size: int,
+          rules: Path | None) -> Scene:
     if not path.is_file():
-        raise ParseError("input file not found" if not path.exists() else "input is not a file", None) from None
+        raise ParseError("input file not found" if not path.exists() else "input is not a file", Loc(str(path)))
     policy = inputs.Policy(allow_outside=allow_outside_assets, max_input_size=max_input_size)
     with inputs.using(policy):
         fmt = format or formats.detect(path)
@@ -53,7 +103,7 @@ def load(path: str | os.PathLike, format: str | None = None, *, allow_outside_as
         tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
         passes.finite_normals(tree, report)
     canonical.validate(tree, "after import")
-    return Scene(tree, report, fmt, path, list(native.files) or [path], policy)
+    return Scene(tree, report, fmt, path, list(native.files) or [path], policy, rules)
 
 
 def export_options(missing_assets: str = "error", accuracy: str = "default", settings: dict | None = None,
@@ -72,28 +122,38 @@ def export_options(missing_assets: str = "error", accuracy: str = "default", set
     return {"missing_assets": missing_assets, **acc.options(knobs), "accuracy_knobs": knobs}, knobs
 
 
-def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets: str = "error",
+def save(scene: Scene, outdir: PathLike, format: str, *, missing_assets: str = "error",
          name: str | None = None, tessellation: int | None = None, envmap_resolution: int | None = None,
          envmap_supersample: int | None = None, accuracy: str = "default", settings: dict | None = None,
-         overwrite: bool = False) -> Path:
+         overwrite: bool = False, rules: PathLike | None = None) -> Path:
     """Write the scene and every file it references into OUTDIR; return the scene file's path.
 
     A file already in OUTDIR is replaced only with `overwrite`; without it the save refuses, naming the
     file, before anything is written. Everything is written into a staging folder first and moved into
     place at the end, the scene file last, so a failure leaves no half-written output (transpiler/outdir.py);
     input files are never overwritten. `accuracy` and `settings` choose the approximate steps' knobs
-    (transpiler/accuracy.py).
+    (transpiler/accuracy.py). `rules`: a folder of rule tables (default: the one the scene was loaded with).
+    The save's report (the load's entries, then this export's) becomes `scene.report`.
     """
     outdir = Path(outdir)
     fmt = formats.get(format)
     if fmt.write is None:
         raise ConversionError(f"writing {format} is not supported yet")
+    folder = _rules_folder(rules) or scene.rules
+    with using_rules(folder):
+        return _save(scene, outdir, fmt, missing_assets, name, overwrite,
+                     export_options(missing_assets, accuracy, settings, tessellation, envmap_resolution,
+                                    envmap_supersample), accuracy)
+
+
+def _save(scene: Scene, outdir: Path, fmt: formats.Format, missing_assets: str, name: str | None, overwrite: bool,
+          options_knobs: tuple[dict, dict], level: str) -> Path:
+    format = fmt.id
     output.check(outdir, [], overwrite)  # an OUTDIR that is a file is refused before the work
-    options, knobs = export_options(missing_assets, accuracy, settings, tessellation, envmap_resolution,
-                                    envmap_supersample)
-    report = scene.report
-    report.target_format = format
-    report.accuracy = {"level": accuracy, "knobs": knobs}
+    options, knobs = options_knobs
+    report = Report(str(scene.source), scene.format, format, entries=list(scene.imported))
+    report.accuracy = {"level": level, "knobs": knobs}
+    scene.report = report
     canonical.validate(scene.tree, "before export")
     table = load_table(format)
     from . import accuracy
@@ -124,36 +184,40 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
     return outdir / scene_name
 
 
-def convert(input: str | os.PathLike, outdir: str | os.PathLike, to: str, *, from_format: str | None = None,
+def convert(input: PathLike, outdir: PathLike, to: str, *, from_format: str | None = None,
             strict: bool = False, missing_assets: str = "error", allow_outside_assets: bool = False,
             tessellation: int | None = None, envmap_resolution: int | None = None,
             envmap_supersample: int | None = None, accuracy: str = "default",
             settings: dict | None = None, max_input_size: int = inputs.DEFAULT_MAX_INPUT_SIZE,
-            overwrite: bool = False) -> tuple[Path, Report]:
-    """Read INPUT, write it as format `to` into OUTDIR; with strict, any loss is an error.
-    max_input_size bounds every scene file and inflated stream read (transpiler/inputs.py); a file
-    already in OUTDIR is replaced only with overwrite (`save`)."""
+            overwrite: bool = False, rules: PathLike | None = None) -> tuple[Path, Report]:
+    """Read INPUT, write it as format `to` into OUTDIR; return the scene file's path and the report.
+
+    With strict, any approximation or drop is a StrictError and nothing is written. max_input_size bounds
+    every scene file and inflated stream read (transpiler/inputs.py); a file already in OUTDIR is replaced
+    only with overwrite (`save`); `rules` names a folder of rule tables (`load`)."""
+    if formats.get(to).write is None:  # an unknown target: UnknownFormat before any work
+        raise ConversionError(f"writing {to} is not supported yet")
     output.check(Path(outdir), [], overwrite)  # an OUTDIR that is a file: refused before any work
-    scene = load(input, from_format, allow_outside_assets=allow_outside_assets, max_input_size=max_input_size)
+    scene = load(input, from_format, allow_outside_assets=allow_outside_assets, max_input_size=max_input_size,
+                 rules=rules)
     knob_args = dict(tessellation=tessellation, envmap_resolution=envmap_resolution,
                      envmap_supersample=envmap_supersample, accuracy=accuracy, settings=settings)
     if strict:
-        # Run the export into a throwaway folder first so a lossy conversion writes nothing.
-        probe = Report(str(scene.source), scene.format, to)
-        probe.entries = list(scene.report.entries)
+        # Run the export into a throwaway report first so a lossy conversion writes nothing.
+        probe = Report(str(scene.source), scene.format, to, entries=list(scene.imported))
         from . import accuracy
 
         probe_options, probe_knobs = export_options(missing_assets, **knob_args)
-        with accuracy.using(probe_knobs), inputs.using(scene.policy):
+        with using_rules(scene.rules), accuracy.using(probe_knobs), inputs.using(scene.policy):
             Exporter(load_table(to), scene.tree, probe, probe_options).run()
         lossy = probe.lossy()
         if lossy:
             first = lossy[0]
-            raise ConversionError(f"--strict: {first.status} {first.element}"
-                                  + (f" parameter {first.param!r}" if first.param else "")
-                                  + (f": {first.reason}" if first.reason else "")
-                                  + (f" ({len(lossy) - 1} more)" if len(lossy) > 1 else ""),
-                                  _loc_of(first.source))
+            raise StrictError(f"strict: {first.status} {first.element}"
+                              + (f" parameter {first.param!r}" if first.param else "")
+                              + (f": {first.reason}" if first.reason else "")
+                              + (f" ({len(lossy) - 1} more)" if len(lossy) > 1 else ""),
+                              _loc_of(first.source), lossy)
     path = save(scene, outdir, to, missing_assets=missing_assets, overwrite=overwrite, **knob_args)
     return path, scene.report
 

@@ -203,7 +203,8 @@ def _convert(args: argparse.Namespace) -> int:
                                missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
                                tessellation=args.tessellation, envmap_resolution=args.envmap_resolution,
                                envmap_supersample=args.envmap_supersample, accuracy=args.accuracy,
-                               settings=settings, max_input_size=args.max_input_size, overwrite=args.overwrite)
+                               settings=settings, max_input_size=args.max_input_size, overwrite=args.overwrite,
+                               rules=args.rules)
     except Exception as exc:  # noqa: BLE001 - every failure is one line (_error_line)
         return _error_line(exc, args.input, "converting")
     if args.report:
@@ -286,8 +287,10 @@ def _rgb(v) -> str:
 
 def _error_line(exc: Exception, input: Path, doing: str) -> int:
     """Report a failed command as one line on stderr (located where the error knows where); exit 1."""
-    from .errors import TranspileError
+    from .errors import StrictError, TranspileError
 
+    if isinstance(exc, StrictError) and exc.message.startswith("strict:"):
+        exc.message = "--" + exc.message  # the API's "strict:" is the command line's flag
     if isinstance(exc, TranspileError):
         if exc.loc is None:
             exc.loc = _default_loc(input)

@@ -43,6 +43,21 @@ class ConversionError(TranspileError):
     """The input parsed but cannot be converted (unknown reference, --strict violation)."""
 
 
+class StrictError(ConversionError):
+    """A strict conversion met an approximation or a drop; `entries` holds every one (the report's Entry)."""
+
+    def __init__(self, message: str, loc: Loc | None = None, entries: list | None = None):
+        super().__init__(message, loc)
+        self.entries = entries or []
+
+
+class UnknownFormat(TranspileError, KeyError):
+    """A format id that transpiler does not know; the message lists the known ones. A KeyError too, as
+    `formats.get` raised before."""
+
+    __str__ = TranspileError.__str__
+
+
 class RuleError(TranspileError):
     """A rule table is invalid (schema violation, unknown converter)."""
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from .errors import ParseError
+from .errors import ParseError, UnknownFormat
 from .native import NativeScene
 
 
@@ -104,10 +104,11 @@ def writable() -> list[str]:
 
 
 def get(fmt: str) -> Format:
+    """The format `fmt`; an UnknownFormat (a TranspileError) listing the known ones otherwise."""
     try:
         return FORMATS[fmt]
-    except KeyError:
-        raise KeyError(f"unknown format {fmt!r} (known: {', '.join(FORMATS)})") from None
+    except (KeyError, TypeError):
+        raise UnknownFormat(f"unknown format {fmt!r} (known: {', '.join(FORMATS)})") from None
 
 
 # Signals that tell pbrt-v4 from pbrt-v3 text (pbrt.md 0, 1): each is one kind of evidence, counted once.

@@ -202,12 +202,17 @@ def table_files(fmt: str, directory: Path | None = None) -> list[Path]:
     return sorted(p for p in d.glob(f"{fmt}*.yaml") if p.stem == fmt or p.stem.startswith(fmt + "."))
 
 
-@lru_cache(maxsize=None)
 def load_table(fmt: str) -> RuleTable:
-    """Merge and validate every `rules/<fmt>*.yaml`; a broken table is a RuleError."""
-    files = table_files(fmt)
+    """Merge and validate every `rules/<fmt>*.yaml` of the rules folder in use (resources.rules_dir); a broken
+    table is a RuleError."""
+    return _load_table(fmt, rules_dir())
+
+
+@lru_cache(maxsize=None)
+def _load_table(fmt: str, directory: Path) -> RuleTable:
+    files = table_files(fmt, directory)
     if not files:
-        raise RuleError(f"no rule table for format {fmt!r} in {rules_dir()}")
+        raise RuleError(f"no rule table for format {fmt!r} in {directory}")
     table = RuleTable(fmt, files)
     for path in files:
         doc = load_yaml(path)
