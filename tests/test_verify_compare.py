@@ -12,7 +12,8 @@ import pytest
 pytest.importorskip("scipy")
 
 from transpiler.verify.compare import LUMA, compare, holm_reject, margin_pvalues  # noqa: E402
-from transpiler.verify.picture import BAR_HEIGHT, GAP, comparison_image, write_comparison_png, write_png  # noqa: E402
+from transpiler.verify.picture import (BAR_HEIGHT, BACKGROUND, FONT, GAP, TEXT, comparison_image, layout,  # noqa: E402
+                                       text_mask, write_comparison_png, write_png)
 
 H, W = 64, 64
 
@@ -234,14 +235,49 @@ def test_comparison_png_layout_and_colours(tmp_path):
     scale = 3
     write_comparison_png(tmp_path / "c.png", img, img * 1.2, scale=scale)
     pic = _decode_png((tmp_path / "c.png").read_bytes())
-    assert pic.shape == (10 * scale + GAP + BAR_HEIGHT, 3 * 12 * scale + 2 * GAP, 3)
-    pw = 12 * scale
-    src, conv, diff = pic[:30, :pw], pic[:30, pw + GAP:2 * pw + GAP], pic[:30, 2 * (pw + GAP):]
+    at = layout(10, 12, scale)
+    # a title band (GAP, 7 font pixels, GAP), the panels, GAP, the bar, GAP / 2, the scale's 7 font pixels, GAP
+    assert at["text_scale"] == 1 and at["panel_top"] == GAP + 7 + GAP
+    assert pic.shape == (GAP + 7 + GAP + 10 * scale + GAP + BAR_HEIGHT + GAP // 2 + 7 + GAP, 3 * 12 * scale + 4 * GAP, 3)
+    pw, top = 12 * scale, at["panel_top"]
+    assert at["left"] == [GAP, GAP + pw + GAP, GAP + 2 * (pw + GAP)]
+    src, conv, diff = (pic[top:top + 30, GAP:GAP + pw], pic[top:top + 30, GAP + pw + GAP:GAP + 2 * pw + GAP],
+                       pic[top:top + 30, GAP + 2 * (pw + GAP):GAP + 2 * (pw + GAP) + pw])
     assert (conv.astype(int) >= src).all() and (conv.astype(int) > src).any()  # same exposure: brighter shows
     np.testing.assert_array_equal(src[::scale, ::scale], src[1::scale, 1::scale])  # nearest-neighbour blocks
     assert (diff[..., 0].astype(int) > diff[..., 2] + 50).all()  # +20%: red
     same = comparison_image(img, img, scale=1)
-    assert (same[:10, 2 * (12 + GAP):] == 247).all()  # equal: white
-    np.testing.assert_array_equal(same[:10, :12], same[:10, 12 + GAP:2 * 12 + GAP])
-    bar = pic[30 + GAP:, 2 * (pw + GAP):]
+    t1 = layout(10, 12, 1)["panel_top"]
+    l1 = layout(10, 12, 1)["left"]
+    assert (same[t1:t1 + 10, l1[2]:l1[2] + 12] == 247).all()  # equal: white
+    np.testing.assert_array_equal(same[t1:t1 + 10, l1[0]:l1[0] + 12], same[t1:t1 + 10, l1[1]:l1[1] + 12])
+    bar = pic[at["bar_top"]:at["bar_top"] + BAR_HEIGHT, at["left"][2]:at["left"][2] + pw]
     assert bar[0, 0, 2] > bar[0, 0, 0] and bar[0, -1, 0] > bar[0, -1, 2]  # blue (darker) left, red right
+
+
+def _text_at(pic, mask, y, x):
+    """Whether pic holds exactly `mask` in TEXT on the background at (y, x)."""
+    region = pic[y:y + mask.shape[0], x:x + mask.shape[1]]
+    want = np.where(mask[..., None], np.array(TEXT, np.uint8), np.array(BACKGROUND, np.uint8))
+    return region.shape == want.shape and (region == want).all()
+
+
+def test_the_picture_titles_its_panels_and_numbers_its_colour_bar():
+    img = scene(16, 64)  # verify's 64 pixels wide, at the default scale 4
+    pic = comparison_image(img, img, scale=4, titles=("source: Mitsuba 3", "converted: LuxCore", "difference"))
+    at = layout(16, 64, 4)
+    pw, ts = at["panel_width"], at["text_scale"]
+    assert (pw, ts) == (256, 2)
+    # each title at its panel's left edge, GAP from the top, in the 5 x 7 capitals at twice their size
+    assert _text_at(pic, text_mask("SOURCE: MITSUBA 3", 2), GAP, GAP)
+    assert _text_at(pic, text_mask("converted: LuxCore", 2), GAP, GAP + pw + GAP)
+    assert _text_at(pic, text_mask("DIFFERENCE", 2), GAP, GAP + 2 * (pw + GAP))
+    # the scale: -50% at the bar's left end, +50% at its right end, 0 centred on the tick
+    x0, y = at["left"][2], at["labels_top"]
+    minus, zero, plus = text_mask("-50%", 2), text_mask("0", 2), text_mask("+50%", 2)
+    assert _text_at(pic, minus, y, x0) and _text_at(pic, plus, y, x0 + pw - plus.shape[1])
+    assert _text_at(pic, zero, y, x0 + round(0.5 * (pw - 1)) - zero.shape[1] // 2)
+    assert FONT["0"].shape == (7, 5) and text_mask("-50%", 1).shape == (7, 4 * 5 + 3)
+    # a title wider than its panel is cut, ending in "."
+    narrow = comparison_image(scene(4, 18), scene(4, 18), scale=1, titles=("source: Mitsuba 3", "b", "c"))
+    assert _text_at(narrow, text_mask("SO.", 1), GAP, GAP)

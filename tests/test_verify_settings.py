@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import SCENES
+from conftest import ROOT, SCENES
 from snippets import mitsuba, v3
 from transpiler.verify.adapters import PbrtV4, not_verifiable, patch_pbrt_v4
 from transpiler.verify.run import find_scenes
@@ -181,3 +181,18 @@ def test_pbrt_v4_patch_removes_the_samplers_own_seed():
     out = patch_pbrt_v4('Sampler "independent" "integer pixelsamples" [ 64 ] "integer seed" [ 0 ]\n'
                         'Camera "perspective"\nWorldBegin\n', RenderSettings(32, 32, 16, 2, "path", 5))
     assert '"integer seed"' not in out and 'Sampler "independent" "integer pixelsamples" [ 64 ]' in out
+
+
+def test_verify_help_states_the_defaults_the_code_uses():
+    """`verify --help` said spp 64 and seeds 4 where settings.py uses 32 (x4 with glass, x2 with media) and 8."""
+    import subprocess
+    import sys
+
+    from transpiler.verify.settings import DEFAULT_SEEDS, DEFAULT_SPP
+
+    res = subprocess.run([sys.executable, "-m", "transpiler", "verify", "--help"], capture_output=True, text=True,
+                         env={"PYTHONPATH": str(ROOT), "COLUMNS": "200"})
+    text = " ".join(res.stdout.split())
+    assert (DEFAULT_SPP, DEFAULT_SEEDS) == (32, 8)
+    assert "--spp N samples per pixel of each render (default 32, x4 with smooth glass, x2 with media)" in text
+    assert "--seeds K renders per side, with seeds 0..K-1 (default 8, at least 2)" in text

@@ -15,6 +15,8 @@ from .inputs import DEFAULT_MAX_INPUT_SIZE
 
 
 def _parser() -> argparse.ArgumentParser:
+    from .verify.settings import DEFAULT_SEEDS, DEFAULT_SPP, SPP_FACTOR
+
     p = argparse.ArgumentParser(prog="transpiler", description="Convert scenes between physically based renderers.")
     p.add_argument("--version", action="version", version=f"transpiler {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
@@ -61,8 +63,12 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--reference", type=Path, metavar="FILE",
                    help="render this version of the scene (any format) instead of the source")
     v.add_argument("--size", default=None, metavar="W[xH]", help="render size (default 64 wide, the film's aspect)")
-    v.add_argument("--spp", type=int, metavar="N", help="samples per pixel of each render (default 64)")
-    v.add_argument("--seeds", type=int, metavar="K", help="renders per side, with seeds 0..K-1 (default 4, at least 2)")
+    v.add_argument("--spp", type=int, metavar="N",
+                   help=f"samples per pixel of each render (default {DEFAULT_SPP}, "
+                        + ", ".join(f"x{f} with {'smooth glass' if k == 'dielectric' else k}"
+                                    for k, f in SPP_FACTOR.items()) + ")")
+    v.add_argument("--seeds", type=int, metavar="K",
+                   help=f"renders per side, with seeds 0..K-1 (default {DEFAULT_SEEDS}, at least 2)")
     v.add_argument("--tolerance", type=float, default=0.05, metavar="T",
                    help="largest relative difference of a tile mean that still passes (default 0.05)")
     v.add_argument("--pbrt", metavar="EXE", help="the pbrt-v4 executable (default: pbrt on PATH)")

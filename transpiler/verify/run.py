@@ -137,7 +137,9 @@ def verify(input: str | Path, to: str, outdir: str | Path, *, from_format: str |
     t = time.monotonic()
     cmp = compare(src, conv, tiles=tiles, tolerance=tolerance, channel_tolerance=channel_tolerance)
     png = outdir / "verify.png"
-    write_comparison_png(png, _mean(src), _mean(conv))
+    write_comparison_png(png, _mean(src), _mean(conv),
+                         titles=(f"source: {ref_renderer.name}", f"converted: {conv_renderer.name}",
+                                 "luminance difference"))
     times["compare"] = time.monotonic() - t
     result.comparison, result.verdict, result.reason, result.picture = cmp, cmp.verdict, cmp.reason, str(png)
     if result.notes:
