@@ -1,4 +1,4 @@
-"""Command line: `transpiler convert | verify | lint | formats` (contracts in DESIGN.md).
+"""Command line: `transpiler convert | verify | support | lint | formats | converters` (contracts in DESIGN.md).
 
 Exit status: 0 done, 1 the input or the conversion failed (one located line
 on stderr, never a traceback), 2 wrong usage. `verify` adds 1 fail, 3 inconclusive,
@@ -83,6 +83,11 @@ def _parser() -> argparse.ArgumentParser:
     lint = sub.add_parser("lint", help="validate rule tables")
     lint.add_argument("rules_dir", nargs="?", type=Path)
     sub.add_parser("formats", help="list the supported formats")
+    from .support import add_arguments as support_arguments
+
+    sp = sub.add_parser("support", help="what maps exactly, is converted, approximated or dropped between formats, "
+                                        "from the rule tables (docs/support.md)")
+    support_arguments(sp)
     cv = sub.add_parser("converters", help="list the value converters rules can name, with their domains")
     cv.add_argument("names", nargs="*", metavar="NAME", help="converter names or prefixes (e.g. camera. or ior.named)")
     return p
@@ -162,6 +167,14 @@ def _main(argv: list[str] | None) -> int:
             return 0
         if args.command == "converters":
             return _converters(args.names)
+        if args.command == "support":
+            from . import support
+
+            if args.markdown:
+                sys.stdout.write(support.markdown())
+            else:
+                print(support.text(args.from_format, args.to))
+            return 0
         if args.command == "lint":
             from .lint import lint
             from .resources import rules_dir
