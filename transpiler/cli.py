@@ -50,6 +50,8 @@ def _parser() -> argparse.ArgumentParser:
                         "lat-long map (default: the source's texel count)")
     c.add_argument("--envmap-supersample", type=int, metavar="S",
                    help="S x S samples per texel when an environment map is resampled (default 4)")
+    c.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="scenes converted at once, in N processes (folder input; default 1)")
     _accuracy_args(c)
     loud = c.add_mutually_exclusive_group()
     loud.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
@@ -216,6 +218,11 @@ def _convert(args: argparse.Namespace) -> int:
     if problem:  # checked before anything is written: a report that cannot be written fails the whole run
         print(f"transpiler: error: {problem}", file=sys.stderr)
         return 1
+    if args.jobs < 1:
+        print("transpiler: error: --jobs must be positive", file=sys.stderr)
+        return 2
+    if args.input.is_dir():
+        return _convert_folder(args, settings)
     existed = args.output.is_dir()
     try:
         path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
@@ -241,6 +248,45 @@ def _convert(args: argparse.Namespace) -> int:
         print(f"wrote {path}" + (f" (added to the existing folder {args.output})" if existed else ""),
               file=sys.stderr)
     return 0
+
+
+def _convert_folder(args: argparse.Namespace, settings: dict) -> int:
+    """`convert DIR`: every scene under DIR into a folder of OUTDIR each, `--jobs` processes at once; a table of
+    one row a scene and the count on stdout; exit 1 when one failed."""
+    import json
+
+    from .batch import convert_many, plan, table
+
+    if not plan(args.input, args.output):
+        print(f"transpiler: error: {args.input}: no scene found in this folder (.pbrt, .lxs with WorldBegin, "
+              ".xml with <scene, .cfg with scene.file)", file=sys.stderr)
+        return 1
+    options = dict(from_format=args.from_format, strict=args.strict, missing_assets=args.missing_assets,
+                   allow_outside_assets=args.allow_outside_assets, tessellation=args.tessellation,
+                   envmap_resolution=args.envmap_resolution, envmap_supersample=args.envmap_supersample,
+                   accuracy=args.accuracy, settings=settings, max_input_size=args.max_input_size,
+                   overwrite=args.overwrite, rules=args.rules)
+    if args.jobs > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+            rows = convert_many(args.input, args.to, args.output, executor=pool, **options)
+    else:
+        rows = convert_many(args.input, args.to, args.output, **options)
+    print(table(rows))
+    if args.verbose:
+        for r in rows:
+            if r.report is not None:
+                print(r.report.summary(), file=sys.stderr)
+    if args.report:
+        try:
+            args.report.parent.mkdir(parents=True, exist_ok=True)
+            args.report.write_text(json.dumps({"scenes": [r.to_dict() for r in rows]}, indent=1) + "\n",
+                                   encoding="utf-8")
+        except OSError as exc:
+            print(f"transpiler: error: {args.report}: {exc.strerror or exc}", file=sys.stderr)
+            return 1
+    return 1 if any(not r.ok for r in rows) else 0
 
 
 def _report_problem(report: Path) -> str | None:

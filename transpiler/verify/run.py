@@ -22,7 +22,7 @@ from .settings import SPECTRAL_CHANNEL_TOLERANCE, SPECTRAL_LUMINANCE_TOLERANCE, 
 #: Exit status of `transpiler verify` per verdict (0 and 1 as for `convert`; 2 stays wrong usage).
 EXIT = {"pass": 0, "fail": 1, "error": 1, "inconclusive": 3, "not verifiable": 4}
 #: Scene files a folder verification picks up, with the text that marks a whole scene (not an include).
-_SCENE_MARKS = {".pbrt": "WorldBegin", ".xml": "<scene", ".lxs": "WorldBegin", ".cfg": "scene.file"}
+from ..batch import find_scenes  # noqa: E402,F401 - the scenes of a folder, shared with `convert DIR`
 
 
 @dataclass
@@ -169,26 +169,13 @@ def _write_json(outdir: Path, result: VerifyResult, times: dict[str, float], t_s
                                         encoding="utf-8")
 
 
-def find_scenes(folder: Path) -> list[Path]:
-    """Every whole scene file under `folder` (includes and side files skipped), sorted."""
-    found = []
-    for path in sorted(p for p in folder.rglob("*") if p.is_file() and p.suffix.lower() in _SCENE_MARKS):
-        try:
-            head = path.read_text(encoding="utf-8", errors="replace")[:1 << 20]
-        except OSError:
-            continue
-        if _SCENE_MARKS[path.suffix.lower()] in head:
-            found.append(path)
-    return found
-
-
 def verify_folder(folder: str | Path, to: str, outdir: str | Path, *, jobs: int = 1, seeds: int | None = None,
                   show_progress: bool = True, **options: Any) -> list[VerifyResult]:
     """Verify every scene in `folder`, `jobs` at a time; a scene's error is its row, not the end of the run."""
     from ..errors import TranspileError
 
     folder, outdir = Path(folder), Path(outdir)
-    scenes = find_scenes(folder)
+    scenes = find_scenes(folder, exclude=outdir)
     k = seeds or choose({}).seeds
     bar = Progress(2 * k * max(len(scenes), 1), f"renders of {len(scenes)} scenes", enabled=show_progress)
 
