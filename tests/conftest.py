@@ -36,3 +36,12 @@ def corpus_rows(formats: set[str]) -> list[dict]:
 def need_corpus() -> None:
     if not CORPUS.exists():
         pytest.skip("../shared/corpus is absent")
+
+
+def write_png8(path: Path, codes) -> None:
+    """An 8-bit PNG of the given uint8 code values (H, W, C), written by transpiler.images."""
+    import numpy as np
+
+    from transpiler.images import Image, write_image
+
+    write_image(Image(np.asarray(codes, dtype=np.float64) / 255.0, "srgb", 8, "png"), path)

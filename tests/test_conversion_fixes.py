@@ -79,9 +79,10 @@ def test_corpus_luxcore_bokeh_and_haltspp(tmp_path):
 def _png(path: Path) -> None:
     """A 2x2 8-bit RGB PNG."""
     import numpy as np
-    from PIL import Image
 
-    Image.fromarray(np.array([[[200, 100, 50]] * 2] * 2, dtype=np.uint8)).save(path)
+    from conftest import write_png8
+
+    write_png8(path, np.array([[[200, 100, 50]] * 2] * 2, dtype=np.uint8))
 
 
 @pytest.mark.parametrize("version", ["3.0.0", "0.6.0"])

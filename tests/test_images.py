@@ -9,16 +9,9 @@ import pytest
 from transpiler import images
 from transpiler.images import Image, convert_image, pick_target_format, read_image, readable_by, write_image
 
-# Which library each format needs; a test of that format skips when it is missing.
-NEEDS = {
-    "png": "PIL",
-    "jpeg": "PIL",
-    "tga": "PIL",
-    "bmp": "PIL",
-    "exr": "OpenEXR",
-    "hdr": "cv2",
-    "pfm": "cv2",
-}
+# Which library each format needs (issue 17: OpenImageIO, and OpenEXR for EXR); a test of that format skips when
+# it is missing.
+NEEDS = {**{fmt: "OpenImageIO" for fmt in ("png", "jpeg", "tga", "bmp", "hdr", "pfm")}, "exr": "OpenEXR"}
 EXT = {"png": "png", "jpeg": "jpg", "tga": "tga", "bmp": "bmp", "exr": "exr", "hdr": "hdr", "pfm": "pfm"}
 LOSSLESS_8BIT = ["png", "tga", "bmp"]
 ALL = ["png", "jpeg", "tga", "bmp", "exr", "hdr", "pfm"]
@@ -79,8 +72,6 @@ def test_alpha_kept_8bit(tmp_path, fmt):
 @pytest.mark.parametrize("c", [1, 3, 4])
 def test_png_16bit_round_trip_exact(tmp_path, c):
     need("png")
-    if c > 1:
-        pytest.importorskip("cv2")  # Pillow has no 16-bit colour mode
     q = codes(5, 4, c, seed=c, top=65535)
     path = tmp_path / "a.png"
     write_image(Image(q / 65535.0, "srgb", 16, "png"), path)
@@ -112,12 +103,28 @@ def test_exr_round_trip_exact(tmp_path, c, depth):
     np.testing.assert_array_equal(back.pixels, px)
 
 
+def _oiio_write(path, channels: dict[str, np.ndarray]) -> None:
+    """An EXR of the named float32 (H, W) channels, written with OpenImageIO directly."""
+    oiio = pytest.importorskip("OpenImageIO")
+    planes = list(channels.values())
+    spec = oiio.ImageSpec(planes[0].shape[1], planes[0].shape[0], len(planes), "float")
+    spec.channelnames = tuple(channels)
+    out = oiio.ImageOutput.create(str(path))
+    assert out.open(str(path), spec) and out.write_image(np.stack(planes, -1).astype(np.float32)), out.geterror()
+    out.close()
+
+
 def test_exr_half_written_as_half(tmp_path):
-    OpenEXR = pytest.importorskip("OpenEXR")
+    oiio = pytest.importorskip("OpenImageIO")
     path = tmp_path / "h.exr"
     write_image(Image(np.full((2, 2, 3), 0.1, np.float32), "linear", "16-half", "exr"), path)
-    with OpenEXR.File(str(path), separate_channels=True) as f:
-        assert {ch.pixels.dtype for ch in f.parts[0].channels.values()} == {np.dtype(np.float16)}
+    spec = oiio.ImageInput.open(str(path)).spec()
+    assert tuple(spec.channelnames) == ("R", "G", "B")
+    assert {str(f) for f in spec.channelformats} | {str(spec.format)} == {"half"}
+    # the file itself says half: the channel list's pixel type 1 (OpenEXR ImfPixelType HALF) for R, G and B
+    data = path.read_bytes()
+    chlist = data[data.index(b"channels\x00chlist\x00"):]
+    assert [chlist[chlist.index(n + b"\x00") + 2] for n in (b"R", b"G", b"B")] == [1, 1, 1]
 
 
 @pytest.mark.parametrize("c", [1, 3])
@@ -181,6 +188,15 @@ def test_pfm_bottom_to_top_and_big_endian(tmp_path):
     grey = tmp_path / "g.pfm"
     grey.write_bytes(b"Pf\n2 2\n1\n" + np.array([[3.0, 4.0], [1.0, 2.0]], ">f4").tobytes())
     np.testing.assert_array_equal(read_image(grey).pixels[:, :, 0], [[1.0, 2.0], [3.0, 4.0]])
+
+
+def test_pfm_written_bottom_to_top_little_endian(tmp_path):
+    """pbrt-v3's WritePFM layout: PF or Pf, the size, -1 (little-endian, scale 1), the rows bottom first."""
+    px = red_top(3, 2)
+    write_image(Image(px), tmp_path / "c.pfm")
+    assert (tmp_path / "c.pfm").read_bytes() == b"PF\n2 3\n-1\n" + px[::-1].astype("<f4").tobytes()
+    write_image(Image(px[:, :, :1]), tmp_path / "g.pfm")
+    assert (tmp_path / "g.pfm").read_bytes() == b"Pf\n2 3\n-1\n" + px[::-1, :, 0].astype("<f4").tobytes()
 
 
 def test_pfm_scale_multiplies_as_the_renderers_do(tmp_path):
@@ -282,28 +298,51 @@ def test_exr_alpha_and_grey_channels(tmp_path):
 
 
 def test_exr_layered_and_data_window(tmp_path):
-    OpenEXR = pytest.importorskip("OpenEXR")
     r = np.full((2, 3), 0.5, np.float32)
-    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
-    with OpenEXR.File(header, {"diffuse.R": r, "diffuse.G": r * 0, "diffuse.B": r * 2}) as f:
-        f.write(str(tmp_path / "layer.exr"))
+    _oiio_write(tmp_path / "layer.exr", {"diffuse.R": r, "diffuse.G": r * 0, "diffuse.B": r * 2})
     back = read_image(tmp_path / "layer.exr")
     np.testing.assert_array_equal(back.pixels[0, 0], [0.5, 0, 1])
-    with OpenEXR.File(header, {"Z": r}) as f:
-        f.write(str(tmp_path / "z.exr"))
+    _oiio_write(tmp_path / "z.exr", {"Z": r})
     assert read_image(tmp_path / "z.exr").channels == 1
 
 
+def test_exr_data_window_inside_the_display_window(tmp_path):
+    """A data window smaller than the display window: the pixels outside the data are 0."""
+    oiio = pytest.importorskip("OpenImageIO")
+    spec = oiio.ImageSpec(2, 1, 3, "float")
+    spec.x, spec.y, spec.full_x, spec.full_y, spec.full_width, spec.full_height = 1, 1, 0, 0, 4, 3
+    path = tmp_path / "w.exr"
+    out = oiio.ImageOutput.create(str(path))
+    assert out.open(str(path), spec) and out.write_image(np.ones((1, 2, 3), np.float32))
+    out.close()
+    px = read_image(path).pixels
+    assert px.shape == (3, 4, 3)
+    np.testing.assert_array_equal(px[..., 0], [[0, 0, 0, 0], [0, 1, 1, 0], [0, 0, 0, 0]])
+
+
+def _png(kind: int, width: int, height: int, rows: bytes, extra: bytes = b"") -> bytes:
+    """A PNG laid out by hand (PNG spec, RFC 2083): 8-bit samples of colour type `kind`, rows with filter 0."""
+    import zlib
+
+    def chunk(name: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + name + data + struct.pack(">I", zlib.crc32(name + data))
+
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, kind, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + extra + chunk(b"IDAT", zlib.compress(rows))
+            + chunk(b"IEND", b""))
+
+
 def test_png_grey_alpha_and_palette(tmp_path):
-    PIL = pytest.importorskip("PIL.Image")
-    la = np.stack([np.full((2, 2), 10, np.uint8), np.full((2, 2), 200, np.uint8)], -1)
-    PIL.fromarray(la, "LA").save(tmp_path / "la.png")
+    need("png")
+    import zlib
+
+    la = b"".join(b"\x00" + bytes([10, 200] * 2) for _ in range(2))  # colour type 4: grey + alpha
+    (tmp_path / "la.png").write_bytes(_png(4, 2, 2, la))
     back = read_image(tmp_path / "la.png")
     np.testing.assert_array_equal(np.rint(back.pixels[0, 0] * 255), [10, 10, 10, 200])
-    p = PIL.new("P", (2, 1))
-    p.putpalette([255, 0, 0, 0, 0, 255])
-    p.putpixel((1, 0), 1)
-    p.save(tmp_path / "p.png")
+    plte = struct.pack(">I", 6) + b"PLTE" + bytes([255, 0, 0, 0, 0, 255])
+    plte += struct.pack(">I", zlib.crc32(b"PLTE" + bytes([255, 0, 0, 0, 0, 255])))
+    (tmp_path / "p.png").write_bytes(_png(3, 2, 1, b"\x00\x00\x01", plte))  # colour type 3: palette
     np.testing.assert_array_equal(read_image(tmp_path / "p.png").pixels[0], [[1, 0, 0], [0, 0, 1]])
 
 
@@ -433,6 +472,37 @@ def test_corrupt_file(tmp_path, name, data):
     assert "\n" not in msg and name in msg
 
 
+def test_a_corrupt_png_is_one_line_and_nothing_else_on_stderr(tmp_path):
+    """libpng prints `libpng error: ...` on stderr itself; read_image captures it, the error says it once."""
+    import subprocess
+    import sys
+
+    need("png")
+    bad = tmp_path / "bad.png"
+    bad.write_bytes(b"\x89PNG\r\n\x1a\n" + b"\x00" * 20)
+    code = ("import sys\nfrom transpiler.images import read_image\ntry:\n    read_image(sys.argv[1])\n"
+            "except ValueError as e:\n    print(e)\n")
+    from conftest import ROOT
+
+    res = subprocess.run([sys.executable, "-c", code, str(bad)], capture_output=True, text=True,
+                         env={"PYTHONPATH": str(ROOT)})
+    assert res.stderr == ""
+    assert res.stdout == f"{bad}: cannot read PNG image: PNG read error: [00][00][00][00]: bad header (invalid type)\n"
+
+
+def test_written_files_carry_no_colour_tag_and_no_time_stamp(tmp_path):
+    """As Pillow wrote them: an 8-bit PNG has no sRGB, gAMA or cHRM chunk (a renderer reading one could treat
+    linear values as sRGB), and an EXR has no capDate, so that the same input gives the same bytes."""
+    need("png")
+    write_image(Image(codes(3, 3, 3) / 255.0, "srgb", 8, "png"), tmp_path / "a.png")
+    data = (tmp_path / "a.png").read_bytes()
+    assert not any(tag in data for tag in (b"sRGB", b"gAMA", b"cHRM", b"iCCP"))
+    write_image(Image(np.ones((2, 2, 3))), tmp_path / "a.exr")
+    write_image(Image(np.ones((2, 2, 3))), tmp_path / "b.exr")
+    assert b"capDate" not in (tmp_path / "a.exr").read_bytes()
+    assert (tmp_path / "a.exr").read_bytes() == (tmp_path / "b.exr").read_bytes()
+
+
 def test_unknown_extension(tmp_path):
     with pytest.raises(ValueError, match="unsupported image extension"):
         write_image(Image(np.zeros((1, 1, 3))), tmp_path / "a.webp")
@@ -449,10 +519,10 @@ def test_bad_image_shape():
 def test_missing_library_is_one_line(monkeypatch, tmp_path):
     import sys
 
-    monkeypatch.setitem(sys.modules, "cv2", None)  # makes `import cv2` raise ImportError
+    monkeypatch.setitem(sys.modules, "OpenImageIO", None)  # makes `import OpenImageIO` raise ImportError
     path = tmp_path / "x.pfm"
     path.write_bytes(b"PF\n1 1\n-1\n" + b"\x00" * 12)
-    with pytest.raises(ValueError, match="opencv-python-headless") as e:
+    with pytest.raises(ValueError, match="pip install OpenImageIO") as e:
         read_image(path)
     assert "\n" not in str(e.value)
 

@@ -94,8 +94,8 @@ def scene_dir(tmp_path):
     (tmp_path / "render.cfg").write_text(CFG)
     write_ply(Mesh(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float), np.array([[0, 1, 2]]), None, None),
               tmp_path / "box.ply")
-    from PIL import Image
-    Image.fromarray(np.full((2, 2, 3), 200, np.uint8)).save(tmp_path / "tex.png")
+    from conftest import write_png8
+    write_png8(tmp_path / "tex.png", np.full((2, 2, 3), 200, np.uint8))
     return tmp_path
 
 

@@ -67,8 +67,8 @@ def test_linear_exr_is_written_with_gamma_1(tmp_path):
     mi = pytest.importorskip("mitsuba")
     mi.set_variant("scalar_rgb")
     mi.Bitmap(np.full((4, 4, 3), 0.5, np.float32)).write(str(tmp_path / "lin.exr"))
-    from PIL import Image
-    Image.fromarray(np.full((4, 4, 3), 128, np.uint8)).save(tmp_path / "srgb.png")
+    from conftest import write_png8
+    write_png8(tmp_path / "srgb.png", np.full((4, 4, 3), 128, np.uint8))
     (tmp_path / "t.xml").write_text("""<scene version="3.0.0">
   <texture type="bitmap" id="lin"><string name="filename" value="lin.exr"/></texture>
   <texture type="bitmap" id="png"><string name="filename" value="srgb.png"/></texture>

@@ -66,10 +66,10 @@ REMOVED = """<?xml version="1.0"?>
 @pytest.fixture(scope="module")
 def removed(tmp_path_factory):
     """The scene above converted to Mitsuba 3: (parsed output, report entries, output path)."""
-    from PIL import Image
+    from conftest import write_png8
 
     d = tmp_path_factory.mktemp("removed")
-    Image.fromarray(np.full((4, 8, 3), 128, np.uint8)).save(d / "tex.png")
+    write_png8(d / "tex.png", np.full((4, 8, 3), 128, np.uint8))
     (d / "removed.xml").write_text(REMOVED)
     out, report = transpiler.convert(d / "removed.xml", d / "out", "mitsuba-3")
     return etree.parse(str(out)).getroot(), report.entries, out
@@ -298,9 +298,9 @@ def test_pbrt_v4_hair_becomes_mitsuba3_hair_with_one_absorption(tmp_path):
 def test_a_scale_texture_becomes_its_texture_with_the_factor_reported(tmp_path):
     """Mitsuba 3 has no scale texture: a bump map scaled by 0.05 keeps its bitmap, and the lost
     factor is in the report (Mitsuba 3's bitmap has no value multiplier either)."""
-    from PIL import Image
+    from conftest import write_png8
 
-    Image.fromarray(np.full((4, 4, 3), 100, np.uint8)).save(tmp_path / "bump.png")
+    write_png8(tmp_path / "bump.png", np.full((4, 4, 3), 100, np.uint8))
     (tmp_path / "s.pbrt").write_text(
         'Camera "perspective"\nFilm "image" "integer xresolution" [ 8 ] "integer yresolution" [ 8 ]\nWorldBegin\n'
         'Texture "img" "float" "imagemap" "string filename" "bump.png"\n'

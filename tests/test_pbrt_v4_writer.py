@@ -225,9 +225,9 @@ def test_big_meshes_go_to_ply_and_small_ones_stay_inline(tmp_path):
 
 def test_envmap_is_resampled_to_equal_area_with_the_v3_light_transform(tmp_path):
     pytest.importorskip("transpiler.converters.envmap_mapping")
-    from PIL import Image
+    from conftest import write_png8
 
-    Image.fromarray((np.random.default_rng(0).random((8, 16, 3)) * 255).astype("uint8")).save(tmp_path / "sky.png")
+    write_png8(tmp_path / "sky.png", (np.random.default_rng(0).random((8, 16, 3)) * 255).astype("uint8"))
     src = tmp_path / "env.pbrt"
     src.write_text('WorldBegin\nAttributeBegin\nRotate -90 1 0 0\n'
                    'LightSource "infinite" "string mapname" "sky.png" "rgb L" [ 2 2 2 ]\nAttributeEnd\nWorldEnd\n')
@@ -247,9 +247,9 @@ def test_envmap_is_resampled_to_equal_area_with_the_v3_light_transform(tmp_path)
 
 
 def test_v4_envmap_keeps_its_image_and_light_transform(tmp_path):
-    from PIL import Image
+    from conftest import write_png8
 
-    Image.fromarray(np.zeros((8, 8, 3), dtype="uint8")).save(tmp_path / "sky.png")
+    write_png8(tmp_path / "sky.png", np.zeros((8, 8, 3), dtype="uint8"))
     src = tmp_path / "env4.pbrt"
     src.write_text('WorldBegin\nAttributeBegin\nConcatTransform [ 0 0 -1 0  1 0 0 0  0 1 0 0  0 0 0 1 ]\n'
                    'LightSource "infinite" "string filename" "sky.png" "float scale" 1.5\nAttributeEnd\n')

@@ -1,17 +1,27 @@
 """Image files (textures, environment maps): reading, writing, and converting
 between the formats the renderers read.
 
-Nothing is decoded here by hand; each format goes through a maintained library:
+Nothing is decoded here by hand; two libraries do the work (issue 17, item 4: before, Pillow, OpenCV and the
+OpenEXR bindings, OpenCV alone 173 MB of a 321 MB install, there for HDR, PFM and 16-bit PNG):
 
-- PNG (8-bit), JPEG, TGA, BMP: Pillow.
-- PNG with 16-bit colour (Pillow reduces 16-bit RGB/RGBA to 8 bits), Radiance
-  HDR (RGBE, flat or run-length encoded) and PFM (either byte order, stored
-  bottom-to-top): OpenCV (``opencv-python-headless``), which ships its codecs
-  inside the wheel and downloads nothing at run time.
-- OpenEXR: the official ``OpenEXR`` Python bindings (3.x).
+- OpenImageIO (the ``OpenImageIO`` wheel, the image library of the VFX and rendering world, and LuxCore's own:
+  src/slg/imagemap/imagemap.cpp) reads PNG 8 and 16-bit, JPEG, TGA, BMP, Radiance HDR (RGBE, flat or run-length
+  encoded) and PFM (either byte order, stored bottom-to-top, its |scale| multiplied in as pbrt and Mitsuba do),
+  and writes all of them but PFM.
+- OpenEXR stays on the official ``OpenEXR`` bindings (3.x): OpenImageIO 3.2 reads a float EXR in 1.8 times
+  their time and writes it in 1.2 times (benchmarks/images.py, 2048 x 1024), for the same pixels.
+- PFM is written here with numpy (a two-line header and the rows bottom to top, pbrt-v3's WritePFM layout):
+  OpenImageIO's PNM writer took twice OpenCV's time.
 
-Every library is imported on first use, so a scene without images needs none of
-them; a missing one is reported as one line naming the package to install.
+What is ours: integer values are read as stored and divided here (the exact float32 of code / 255), and
+quantised here on write; alpha stays unassociated both ways (``oiio:UnassociatedAlpha``: OpenImageIO would
+otherwise multiply a PNG's or TGA's colour by its alpha on reading, and divide on writing); files are written
+without colour metadata (``oiio:ColorSpace`` "Raw": no sRGB, gAMA or cHRM chunk in a PNG, as before) or time
+stamps, so that the same input gives the same bytes. libpng prints its own errors on the process's stderr, so
+a PNG is read with that output captured, and a corrupt file is still one line.
+
+Each library is imported on first use, so a scene without images needs neither; a missing one is reported as
+one line naming the package to install.
 
 Pixel convention (:class:`Image`): float32 array (H, W, C), C in {1, 3, 4}, row 0
 is the top row of the picture as displayed, whatever the file's storage order.
@@ -21,8 +31,12 @@ linearised (``encoding == "srgb"``); float formats hold the stored values
 """
 from __future__ import annotations
 
+import os
 import shutil
-from contextlib import contextmanager
+import sys
+import tempfile
+import threading
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator, Union
@@ -69,7 +83,7 @@ _CHANNELS = {
     "tga": {1, 3, 4},
     "exr": {1, 3, 4},
     "jpeg": {1, 3},
-    "bmp": {1, 3},  # 32-bit BI_RGB BMP alpha is "reserved": Pillow reads it back as RGB
+    "bmp": {1, 3},  # a 32-bit BI_RGB BMP's fourth byte is "reserved", not alpha (read back as RGB)
     "pfm": {1, 3},
     "hdr": {3},
 }
@@ -180,7 +194,7 @@ def _kind(bit_depth: BitDepth) -> str:
     return "int" if bit_depth in (8, 16) else "float"
 
 
-# --------------------------------------------------------------------------- libraries
+# --------------------------------------------------------------------------- the library
 
 
 def _need(module: str, package: str, purpose: str):
@@ -192,43 +206,71 @@ def _need(module: str, package: str, purpose: str):
         raise ImageError(f"{purpose} needs the Python package {package!r} (pip install {package})") from None
 
 
-def _pil(purpose: str):
-    _need("PIL", "Pillow", purpose)
-    from PIL import Image as PILImage
-
-    return PILImage
-
-
-def _cv2(purpose: str):
-    return _need("cv2", "opencv-python-headless", purpose)
+_OIIO_READY = False
 
 
 def _exr(purpose: str):
     return _need("OpenEXR", "OpenEXR", purpose)
 
 
+def _oiio(purpose: str):
+    """The OpenImageIO module, set to keep its errors for us (never printed when an object is destroyed)."""
+    global _OIIO_READY
+    oiio = _need("OpenImageIO", "OpenImageIO", purpose)
+    if not _OIIO_READY:
+        oiio.attribute("oiio:print_uncaught_errors", 0)
+        _OIIO_READY = True
+    return oiio
+
+
+_STDERR_LOCK = threading.Lock()
+
+
 @contextmanager
-def _cv2_quiet(cv2) -> Iterator[None]:
-    """OpenCV logs decode failures to stderr; we report them ourselves as one line."""
-    logging = getattr(getattr(cv2, "utils", None), "logging", None)
-    if logging is None or not hasattr(logging, "setLogLevel"):
-        yield
-        return
-    old = logging.getLogLevel()
-    logging.setLogLevel(logging.LOG_LEVEL_SILENT)
-    try:
-        yield
-    finally:
-        logging.setLogLevel(old)
+def _libpng_quiet() -> Iterator[None]:
+    """Capture what the C libraries print on file descriptor 2 inside the block (libpng's `libpng error: ...`,
+    which OpenImageIO returns as its error too); anything else captured is written back to stderr after."""
+    with _STDERR_LOCK:
+        try:
+            sys.stderr.flush()
+            saved = os.dup(2)
+        except (OSError, ValueError):  # no file descriptor 2 (an embedding): nothing to capture
+            yield
+            return
+        with tempfile.TemporaryFile() as sink:
+            os.dup2(sink.fileno(), 2)
+            try:
+                yield
+            finally:
+                os.dup2(saved, 2)
+                os.close(saved)
+                sink.seek(0)
+                other = [ln for ln in sink.read().decode("utf-8", "replace").splitlines(True)
+                         if not ln.startswith("libpng ")]
+                if other:
+                    sys.stderr.write("".join(other))
 
 
-def _bgr_swap(a: np.ndarray) -> np.ndarray:
-    """OpenCV orders colour channels B, G, R(, A); swap to or from R, G, B(, A)."""
-    if a.ndim == 3 and a.shape[2] == 3:
-        return a[:, :, ::-1]
-    if a.ndim == 3 and a.shape[2] == 4:
-        return a[:, :, [2, 1, 0, 3]]
-    return a
+def _read_pixels(path: Path, fmt: str) -> tuple[np.ndarray, object]:
+    """(the stored pixels: uint8 or uint16 when the file holds those, else float32, as (H, W, C); the ImageSpec)."""
+    oiio = _oiio(f"reading {fmt.upper()} images")
+    config = oiio.ImageSpec()
+    config.attribute("oiio:UnassociatedAlpha", 1)  # colour as stored, not multiplied by alpha (PNG, TGA)
+    with _libpng_quiet() if fmt == "png" else nullcontext():
+        inp = oiio.ImageInput.open(str(path), config)
+        if not inp:
+            raise ImageError(f"{path}: cannot read {fmt.upper()} image: {_one_line(oiio.geterror() or 'unreadable')}")
+        try:
+            spec = inp.spec()
+            native = str(spec.format)
+            a = inp.read_image(0, 0, 0, spec.nchannels, native if native in ("uint8", "uint16") else "float")
+            if a is None:
+                raise ImageError(f"{path}: cannot read {fmt.upper()} image: "
+                                 f"{_one_line(inp.geterror() or 'corrupt or truncated')}")
+        finally:
+            inp.close()
+    a = np.asarray(a)
+    return (a[:, :, None] if a.ndim == 2 else a), spec
 
 
 # --------------------------------------------------------------------------- reading
@@ -238,66 +280,24 @@ def read_image(path: str | Path) -> Image:
     """Read an image file; raise ImageError (a ValueError) with one line if it cannot be read."""
     path = Path(path)
     fmt = _detect(path)
-    reader = {
-        "png": _read_pillow,
-        "jpeg": _read_pillow,
-        "tga": _read_pillow,
-        "bmp": _read_pillow,
-        "exr": _read_exr,
-        "hdr": _read_hdr,
-        "pfm": _read_pfm,
-    }[fmt]
+    reader = {"exr": _read_exr, "hdr": _read_hdr, "pfm": _read_pfm}.get(fmt, _read_integer)
     return reader(path, fmt)
 
 
-_PIL_FORMAT = {"png": "PNG", "jpeg": "JPEG", "tga": "TGA", "bmp": "BMP"}
-
-
-def _read_pillow(path: Path, fmt: str) -> Image:
-    PILImage = _pil(f"reading {fmt.upper()} images")
-    try:
-        with PILImage.open(path, formats=[_PIL_FORMAT[fmt]]) as im:
-            if fmt == "png" and _png_is_16bit_colour(im):
-                return _read_png16(path)
-            im.load()
-            mode = im.mode
-            if mode.startswith("I"):  # 16-bit greyscale PNG ("I;16", "I;16B", or "I")
-                a = np.asarray(im).astype(np.float32)
-                return Image(a / np.float32(65535), "srgb", 16, fmt)
-            if mode == "1":
-                im = im.convert("L")
-            elif mode == "LA":
-                la = np.asarray(im)
-                a = np.stack([la[..., 0], la[..., 0], la[..., 0], la[..., 1]], axis=-1)
-                return Image(a.astype(np.float32) / np.float32(255), "srgb", 8, fmt)
-            elif mode in ("P", "PA"):
-                im = im.convert("RGBA" if mode == "PA" or "transparency" in im.info else "RGB")
-            elif mode not in ("L", "RGB", "RGBA"):  # CMYK or YCbCr JPEG, RGBX, ...
-                im = im.convert("RGBA" if "A" in mode or "a" in mode else "RGB")
-            a = np.asarray(im)
-    except ImageError:
-        raise
-    except Exception as e:  # PIL.UnidentifiedImageError, OSError (truncated), SyntaxError, ...
-        raise ImageError(f"{path}: cannot read {fmt.upper()} image: {_one_line(e)}") from None
-    return Image(a.astype(np.float32) / np.float32(255), "srgb", 8, fmt)
-
-
-def _png_is_16bit_colour(im) -> bool:
-    """Pillow has no 16-bit colour modes: it would reduce RGB/RGBA/LA at 16 bits to 8."""
-    if im.mode.startswith("I") or not getattr(im, "tile", None):
-        return False
-    args = im.tile[0][3]
-    rawmode = args if isinstance(args, str) else (args[0] if args else "")
-    return ";16" in str(rawmode)
-
-
-def _read_png16(path: Path) -> Image:
-    cv2 = _cv2("reading 16-bit colour PNG images")
-    with _cv2_quiet(cv2):
-        a = cv2.imdecode(np.fromfile(path, dtype=np.uint8), cv2.IMREAD_UNCHANGED)
-    if a is None or a.dtype != np.uint16:
-        raise ImageError(f"{path}: cannot read 16-bit PNG image")
-    return Image(_bgr_swap(a).astype(np.float32) / np.float32(65535), "srgb", 16, "png")
+def _read_integer(path: Path, fmt: str) -> Image:
+    """PNG, JPEG, TGA, BMP: the stored code values / 255 or / 65535 (sRGB-encoded, not linearised)."""
+    a, spec = _read_pixels(path, fmt)
+    if a.dtype not in (np.uint8, np.uint16):
+        raise ImageError(f"{path}: {fmt.upper()} image of {spec.format} samples; only 8 and 16-bit are read")
+    c = a.shape[2]
+    if c == 2:  # grey + alpha (a PNG's LA): the grey into R, G and B
+        a = a[:, :, [0, 0, 0, 1]]
+    elif fmt == "bmp" and c == 4:  # a 32-bit BI_RGB BMP's fourth byte is "reserved", not alpha (as Pillow read it)
+        a = a[:, :, :3]
+    elif c > 4:
+        a = a[:, :, :4]
+    top = 65535 if a.dtype == np.uint16 else 255
+    return Image(a.astype(np.float32) / np.float32(top), "srgb", 16 if top == 65535 else 8, fmt)
 
 
 def _read_exr(path: Path, fmt: str = "exr") -> Image:
@@ -305,7 +305,9 @@ def _read_exr(path: Path, fmt: str = "exr") -> Image:
     try:
         with OpenEXR.File(str(path), separate_channels=True) as f:
             part = f.parts[0]
-            header = part.header
+            # the windows copied while the file is open: the bindings' header is empty once it is closed, which
+            # had placed every data window at the origin
+            header = {k: part.header[k] for k in ("dataWindow", "displayWindow") if k in part.header}
             channels = {name: ch for name, ch in part.channels.items()}
             names = _exr_pick_channels(path, list(channels))
             for n in names:
@@ -324,6 +326,7 @@ def _read_exr(path: Path, fmt: str = "exr") -> Image:
     a = np.stack([p.astype(np.float32) for p in planes], axis=-1)
     a = _exr_display_window(a, header)
     return Image(a, "linear", bit_depth, "exr")
+
 
 
 def _exr_pick_channels(path: Path, names: list[str]) -> list[str]:
@@ -372,45 +375,30 @@ def _hdr_header(path: Path) -> list[str]:
     return lines
 
 
+
 def _read_hdr(path: Path, fmt: str = "hdr") -> Image:
-    cv2 = _cv2("reading Radiance HDR images")
     try:
         header = _hdr_header(path)
     except OSError as e:
         raise ImageError(f"{path}: cannot read: {_one_line(e)}") from None
     if any(line.startswith("FORMAT=") and "xyze" in line.lower() for line in header):
         raise ImageError(f"{path}: Radiance HDR in XYZE is not supported (only RGBE)")
-    with _cv2_quiet(cv2):
-        a = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
-    if a is None or a.dtype != np.float32 or a.ndim != 3:
+    try:
+        a, _ = _read_pixels(path, "hdr")
+    except ImageError:
         res = header[-1] if header and header[-1][:2] in ("-Y", "+Y", "-X", "+X") else ""
         hint = f" (resolution line {res!r}; only '-Y H +X W' is read)" if res and not res.startswith("-Y") else ""
-        raise ImageError(f"{path}: cannot read Radiance HDR image: corrupt or unsupported{hint}")
-    return Image(_bgr_swap(a), "linear", 32, "hdr")
+        raise ImageError(f"{path}: cannot read Radiance HDR image: corrupt or unsupported{hint}") from None
+    if a.shape[2] != 3:
+        raise ImageError(f"{path}: cannot read Radiance HDR image: {a.shape[2]} channels")
+    return Image(a, "linear", 32, "hdr")
 
 
 def _read_pfm(path: Path, fmt: str = "pfm") -> Image:
-    cv2 = _cv2("reading PFM images")
-    try:
-        data = np.fromfile(path, dtype=np.uint8)
-    except OSError as e:
-        raise ImageError(f"{path}: cannot read: {_one_line(e)}") from None
-    tokens = bytes(data[:256]).split(None, 4)
-    try:
-        scale = float(tokens[3])
-    except (IndexError, ValueError):
-        raise ImageError(f"{path}: cannot read PFM image: bad header") from None
-    with _cv2_quiet(cv2):
-        a = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
-    if a is None or a.dtype != np.float32:
-        raise ImageError(f"{path}: cannot read PFM image: corrupt or truncated")
-    s = abs(scale)
-    if s not in (0.0, 1.0):
-        # The header's |scale| multiplies the stored values in pbrt-v3, pbrt-v4, Mitsuba 0.6 and 3
-        # (their PFM readers); OpenCV's decoder multiplies by 1/|scale| instead, so undo that and
-        # apply it as they do (computed in float64: within one float32 ulp of stored * |scale|).
-        a = (a.astype(np.float64) * (s * s)).astype(np.float32)
-    return Image(_bgr_swap(a), "linear", 32, "pfm")
+    """PFM: OpenImageIO turns the rows top-first, reads either byte order and multiplies by the header's |scale|,
+    as pbrt-v3, pbrt-v4, Mitsuba 0.6 and 3 do in their PFM readers (src/pnm.imageio/pnminput.cpp)."""
+    a, _ = _read_pixels(path, "pfm")
+    return Image(a, "linear", 32, "pfm")
 
 
 # --------------------------------------------------------------------------- writing
@@ -447,6 +435,7 @@ def _out_depth(image: Image, fmt: str) -> BitDepth:
     return 32  # hdr, pfm
 
 
+
 def write_image(image: Image, path: str | Path) -> None:
     """Write image to path in the format its extension names.
 
@@ -458,42 +447,23 @@ def write_image(image: Image, path: str | Path) -> None:
     fmt = image_format(path)
     px, _ = _fit_channels(image.pixels, fmt)
     depth = _out_depth(image, fmt)
+    if fmt in INTEGER_FORMATS:
+        data = _quantise(px, 16 if depth == 16 else 8)
+    elif fmt == "hdr":  # RGBE holds no negative or non-finite values
+        data = np.clip(np.nan_to_num(px, nan=0.0, posinf=np.finfo(np.float32).max, neginf=0.0), 0.0, None)
+    else:
+        data = px.astype(np.float16 if depth == "16-half" else np.float32)
     try:
-        if fmt in INTEGER_FORMATS:
-            q = _quantise(px, 16 if depth == 16 else 8)
-            if depth == 16:
-                _write_png16(q, path)
-            else:
-                _write_pillow(q, path, fmt)
-        elif fmt == "exr":
-            _write_exr(px, path, half=depth == "16-half")
+        if fmt == "exr":
+            _write_exr(data, path, half=depth == "16-half")
+        elif fmt == "pfm":
+            _write_pfm(data, path)
         else:
-            _write_cv2_float(px, path, fmt)
+            _write_pixels(np.ascontiguousarray(data), path, fmt)
     except ImageError:
         raise
     except Exception as e:
         raise ImageError(f"{path}: cannot write {fmt.upper()} image: {_one_line(e)}") from None
-
-
-def _write_pillow(q: np.ndarray, path: Path, fmt: str) -> None:
-    PILImage = _pil(f"writing {fmt.upper()} images")
-    # uint8 (H, W) / (H, W, 3) / (H, W, 4) become modes L / RGB / RGBA
-    im = PILImage.fromarray(np.ascontiguousarray(q[:, :, 0] if q.shape[2] == 1 else q))
-    options = {"quality": 95, "subsampling": 0} if fmt == "jpeg" else {}
-    im.save(path, format=_PIL_FORMAT[fmt], **options)
-
-
-def _write_png16(q: np.ndarray, path: Path) -> None:
-    if q.shape[2] == 1:  # Pillow writes 16-bit greyscale ("I;16"), but not 16-bit colour
-        PILImage = _pil("writing 16-bit PNG images")
-        PILImage.fromarray(np.ascontiguousarray(q[:, :, 0])).save(path, format="PNG")
-        return
-    cv2 = _cv2("writing 16-bit colour PNG images")
-    with _cv2_quiet(cv2):
-        ok, buf = cv2.imencode(".png", np.ascontiguousarray(_bgr_swap(q)))
-    if not ok:
-        raise ImageError(f"{path}: OpenCV could not encode a 16-bit PNG")
-    path.write_bytes(buf.tobytes())
 
 
 def _write_exr(px: np.ndarray, path: Path, half: bool) -> None:
@@ -506,20 +476,46 @@ def _write_exr(px: np.ndarray, path: Path, half: bool) -> None:
         f.write(str(path))
 
 
-def _write_cv2_float(px: np.ndarray, path: Path, fmt: str) -> None:
-    cv2 = _cv2(f"writing {'Radiance HDR' if fmt == 'hdr' else 'PFM'} images")
-    a = px.astype(np.float32)
-    if fmt == "hdr":  # RGBE holds no negative or non-finite values
-        a = np.clip(np.nan_to_num(a, nan=0.0, posinf=np.finfo(np.float32).max, neginf=0.0), 0.0, None)
-        params = [cv2.IMWRITE_HDR_COMPRESSION, cv2.IMWRITE_HDR_COMPRESSION_RLE]
-    else:
-        params = []
-    a = a[:, :, 0] if a.shape[2] == 1 else np.ascontiguousarray(_bgr_swap(a))
-    with _cv2_quiet(cv2):
-        ok, buf = cv2.imencode("." + fmt, a, params)
-    if not ok:
-        raise ImageError(f"{path}: OpenCV could not encode {fmt.upper()}")
-    path.write_bytes(buf.tobytes())
+
+def _write_pfm(px: np.ndarray, path: Path) -> None:
+    """PFM (Paul Debevec's format as pbrt-v3 writes it, src/core/imageio.cpp WritePFM): `PF` (RGB) or `Pf` (grey),
+    the size, -1 (little-endian floats, scale 1), then the rows bottom to top."""
+    c = px.shape[2]
+    with open(path, "wb") as f:
+        f.write(b"%s\n%d %d\n-1\n" % (b"PF" if c == 3 else b"Pf", px.shape[1], px.shape[0]))
+        np.ascontiguousarray(px[::-1], dtype="<f4").tofile(f)
+
+
+#: What each format is written with (OpenImageIO's attribute names): JPEG at quality 95 without chroma subsampling, TGA uncompressed (as Pillow wrote it). A PNG's rows are filtered with
+#: libpng's Sub filter (0x10) alone: its default tries all five filters on every row, which made an 8-bit PNG
+#: slower to write than Pillow did and a 16-bit one 2.5 times slower than OpenCV (benchmarks/images.py), for
+#: files 1-3% smaller; 16-bit PNGs at zlib level 1 as OpenCV wrote them (its IMWRITE_PNG_COMPRESSION default).
+_WRITE_ATTRIBUTES = {"jpeg": {"Compression": "jpeg:95", "jpeg:subsampling": "4:4:4"},
+                     "tga": {"compression": "none"}, "png": {"png:filter": 0x10, "png:compressionLevel": 6},
+                     "png16": {"png:filter": 0x10, "png:compressionLevel": 1}}
+_TYPES = {np.dtype(np.uint8): "uint8", np.dtype(np.uint16): "uint16", np.dtype(np.float16): "half",
+          np.dtype(np.float32): "float"}
+
+
+def _write_pixels(data: np.ndarray, path: Path, fmt: str) -> None:
+    oiio = _oiio(f"writing {fmt.upper()} images")
+    h, w, c = data.shape
+    spec = oiio.ImageSpec(w, h, c, _TYPES[data.dtype])
+    spec.channelnames = {1: ("Y",), 3: ("R", "G", "B"), 4: ("R", "G", "B", "A")}[c] if fmt == "exr" else \
+        spec.channelnames
+    spec.attribute("oiio:ColorSpace", "Raw")  # the values as given: no colour chunk or tag in the file
+    spec.attribute("DateTime", "")  # no time stamp (EXR capDate): the same input, the same bytes
+    spec.attribute("oiio:UnassociatedAlpha", 1)  # colour as given, not divided by alpha (PNG, TGA)
+    for k, v in _WRITE_ATTRIBUTES.get(fmt + ("16" if data.dtype == np.uint16 else ""), {}).items():
+        spec.attribute(k, v)
+    out = oiio.ImageOutput.create(str(path))
+    if not out:
+        raise ImageError(f"{path}: cannot write {fmt.upper()} image: {_one_line(oiio.geterror() or 'no writer')}")
+    try:
+        if not out.open(str(path), spec) or not out.write_image(data):
+            raise ImageError(f"{path}: cannot write {fmt.upper()} image: {_one_line(out.geterror() or 'failed')}")
+    finally:
+        out.close()
 
 
 # --------------------------------------------------------------------------- converting
