@@ -45,3 +45,11 @@ def write_png8(path: Path, codes) -> None:
     from transpiler.images import Image, write_image
 
     write_image(Image(np.asarray(codes, dtype=np.float64) / 255.0, "srgb", 8, "png"), path)
+
+
+def or_skip(params: list, arity: int = 1, why: str = "../shared/corpus is absent") -> list:
+    """`params` for a parametrize, or one parameter set that skips saying why when there are none, so that a clean
+    clone without ../shared shows the reason (`-rs`) instead of pytest's "got empty parameter set"."""
+    if params:
+        return params
+    return [pytest.param(*([None] * arity), marks=pytest.mark.skip(reason=why), id="no-corpus")]

@@ -15,6 +15,9 @@ from acceptance_matrix import TARGETS, Source, convert_and_judge, run, sources
 
 from transpiler.verify.accept import PARSELXS_VOLUME_BUG, unavailable
 
+# Renders every scene with the real renderers: left out of the quick run (CONTRIBUTING.md).
+pytestmark = pytest.mark.slow
+
 SOURCES = sources()
 
 #: Scenes with media whose LuxRender 1.x output pyluxcore's ParseLXS refuses: it loses a named volume's

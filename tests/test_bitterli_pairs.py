@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import CORPUS
+from conftest import CORPUS, or_skip
 from snippets import camera, inner_type
 
 import transpiler
@@ -43,7 +43,7 @@ def emissions(tree):
     return np.array(sorted(out))
 
 
-@pytest.mark.parametrize("name", PAIRS)
+@pytest.mark.parametrize("name", or_skip(PAIRS))
 def test_mitsuba_to_pbrt_matches_the_reference(name, tmp_path):
     if not BASE.exists():
         pytest.skip("../shared/corpus is absent")

@@ -466,6 +466,7 @@ def test_corpus_coffee_plastics(tmp_path):
 
 
 # -- 8. Mitsuba 3 accepts our Mitsuba 3 output of these corpus scenes ---------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("rel", [
     "lahagemann__pbr_scene_converter/test_files/lux/TestGlass2-LuxRenderScene/LuxRender-Materials.lxm",
     *[f"mitsuba-renderer__mitsuba/data/tests/test_{n}.xml" for n in

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import CORPUS, SCENES, corpus_rows, need_corpus
+from conftest import CORPUS, SCENES, corpus_rows, need_corpus, or_skip
 
 import transpiler
 
@@ -29,7 +29,8 @@ def test_corpus_has_scenes_of_both_formats():
     assert len(ROWS) >= 12
 
 
-@pytest.mark.parametrize("row", ROWS, ids=[r["path"] for r in ROWS])
+@pytest.mark.slow
+@pytest.mark.parametrize("row", or_skip([pytest.param(r, id=r["path"]) for r in ROWS]))
 def test_corpus_scene_converts(row, tmp_path):
     src = CORPUS / row["path"]
     before = hashlib.sha256(src.read_bytes()).hexdigest()

@@ -31,6 +31,7 @@ def _load(path):
     return transpiler.load(CORPUS / path, "luxrender")
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not ROWS, reason="../shared/corpus is absent or has no lux-1 scene with its files")
 @pytest.mark.parametrize("path", IDS)
 def test_corpus_scene_reads(path):
@@ -43,6 +44,7 @@ def test_corpus_scene_reads(path):
     assert tree["camera"]["type"] in ("perspective", "orthographic")
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not ROWS, reason="../shared/corpus is absent or has no lux-1 scene with its files")
 @pytest.mark.parametrize("target", ["pbrt-v4", "mitsuba-3", "luxrender"])
 @pytest.mark.parametrize("path", IDS)
@@ -74,6 +76,7 @@ OTHER = [r for r in corpus_rows({"pbrt-v3", "pbrt-v4", "mitsuba-0.5/0.6", "mitsu
 _FROM = {"pbrt-v3": None, "pbrt-v4": None, "mitsuba-0.5/0.6": "mitsuba-0.6", "mitsuba-3": "mitsuba-3"}
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not OTHER, reason="../shared/corpus is absent")
 @pytest.mark.parametrize("row", OTHER, ids=[r["path"] for r in OTHER])
 def test_other_corpus_scenes_write_as_lux(row, tmp_path):

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import CORPUS, corpus_rows
+from conftest import CORPUS, corpus_rows, or_skip
 
 import transpiler
 
@@ -29,7 +29,7 @@ def test_there_are_such_scenes():
     assert len(ROWS) >= 3
 
 
-@pytest.mark.parametrize("row", ROWS, ids=[r["path"] for r in ROWS])
+@pytest.mark.parametrize("row", or_skip([pytest.param(r, id=r["path"]) for r in ROWS]))
 def test_meshes_become_ply_with_the_same_triangles(row, tmp_path):
     from transpiler.meshio.ply import read_ply
 

@@ -15,6 +15,9 @@ from conftest import CORPUS, need_corpus
 
 import transpiler
 
+# Renders every scene with the real renderers: left out of the quick run (CONTRIBUTING.md).
+pytestmark = pytest.mark.slow
+
 mi = pytest.importorskip("mitsuba")
 
 SIZE, SPP = 64, 256  # 256 = 4^4: Mitsuba 3's ldsampler (our sobol replacement) keeps it unrounded

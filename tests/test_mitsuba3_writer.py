@@ -210,6 +210,7 @@ def _inputs():
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("src", _inputs())
 def test_mitsuba3_loads_our_output(src, tmp_path):
     out, report = transpiler.convert(src, tmp_path / "out", "mitsuba-3", missing_assets="error")

@@ -20,7 +20,7 @@ import csv
 import numpy as np
 import pytest
 
-from conftest import CORPUS, ROOT, SCENES, corpus_rows
+from conftest import CORPUS, ROOT, SCENES, corpus_rows, or_skip
 from snippets import camera, inner_type
 
 import transpiler
@@ -30,6 +30,7 @@ ROWS = corpus_rows({"pbrt-v3"})
 SOURCES = [SCENES / "cornell-box.pbrt"] + [CORPUS / r["path"] for r in ROWS]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("src", SOURCES, ids=[p.name if p.parent == SCENES else str(p.relative_to(CORPUS)) for p in SOURCES])
 def test_v3_scene_converts_to_v4_that_pbrt_v4_accepts(src, tmp_path):
     scene = transpiler.load(src)
@@ -85,7 +86,7 @@ def test_the_three_pairs_are_present():
     assert set(ACCEPTED) == {p[0] for p in PAIRS}
 
 
-@pytest.mark.parametrize("name,v3,v4", PAIRS, ids=[p[0] for p in PAIRS])
+@pytest.mark.parametrize("name,v3,v4", or_skip([pytest.param(*p, id=p[0]) for p in PAIRS], 3))
 def test_v3_to_v4_matches_the_reference_v4_file(name, v3, v4, tmp_path):
     out = transpiler.save(transpiler.load(CORPUS / v3), tmp_path, "pbrt-v4")
     assert check_file(out) == []

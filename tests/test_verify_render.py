@@ -20,9 +20,10 @@ from conftest import CORPUS, ROOT, SCENES
 
 import transpiler
 
-pytestmark = pytest.mark.skipif(
+# Renders with Mitsuba 3 and LuxCore: slow, left out of the quick run (CONTRIBUTING.md).
+pytestmark = [pytest.mark.slow, pytest.mark.skipif(
     any(importlib.util.find_spec(m) is None for m in ("mitsuba", "pyluxcore", "scipy")),
-    reason="verify needs mitsuba, pyluxcore and scipy (pip install '.[verify]')")
+    reason="verify needs mitsuba, pyluxcore and scipy (pip install '.[verify]')")]
 
 
 def verify(*args: str | Path) -> tuple[int, str, dict]:
