@@ -86,3 +86,16 @@ def test_every_type_of_every_table_gets_one_status(source):
         rs = support.rows(source, target)
         assert rs and all(r.status in ("exact", "converted", "approximated", "dropped") for r in rs)
         assert all(r.reason for r in rs if r.status in ("approximated", "dropped"))
+
+
+def test_the_readme_shows_the_current_summary_and_links_the_table():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert "[docs/support.md](docs/support.md)" in readme
+    formats = list(transpiler.formats.FORMATS)
+    for s in formats:
+        cells = " | ".join(" / ".join(str(support.counts(support.rows(s, t)).get(k, 0))
+                                      for k in ("exact", "converted", "approximated", "dropped")) for t in formats)
+        assert f"| {s} | {cells} |" in readme, s
+    # and the other things issue 17 puts there: the quick test run beside the full one, batch and Dask
+    assert 'python -m pytest tests -m "not slow"' in readme and "pip install '.[test]' && python -m pytest tests" in readme
+    assert "transpiler convert DIR --to FORMAT -o OUTDIR --jobs N" in readme and "client.get_executor()" in readme
