@@ -13,6 +13,12 @@ OpenEXR bindings, OpenCV alone 173 MB of a 321 MB install, there for HDR, PFM an
 - PFM is written here with numpy (a two-line header and the rows bottom to top, pbrt-v3's WritePFM layout):
   OpenImageIO's PNM writer took twice OpenCV's time.
 
+What the move cost (benchmarks/images.py, 2048 x 1024, best of 5, ms, against Pillow and OpenCV): TGA and BMP
+reading (99 and 39 against 14 and 13: OpenImageIO's readers convert pixel by pixel) and 16-bit PNG writing (615
+against 393: OpenCV compresses with zlib's RLE strategy, which OpenImageIO does not expose); everything else is
+as fast or faster (8-bit PNG writing 438 against 701, HDR 111 against 170, PFM 36 against 126). In all, writes
+2565 -> 2498 ms and reads 797 -> 970 ms.
+
 What is ours: integer values are read as stored and divided here (the exact float32 of code / 255), and
 quantised here on write; alpha stays unassociated both ways (``oiio:UnassociatedAlpha``: OpenImageIO would
 otherwise multiply a PNG's or TGA's colour by its alpha on reading, and divide on writing); files are written
