@@ -16,6 +16,9 @@ from lxml import etree
 from transpiler.verify import accept as acc
 from transpiler.verify.mitsuba06_schema import validate_file, validate_tree
 
+# Runs the real renderers on each judge's files: left out of the quick run (CONTRIBUTING.md).
+pytestmark = pytest.mark.slow
+
 HAVE_PBRT = shutil.which("pbrt") is not None
 HAVE_PBRT3 = shutil.which("pbrt3") is not None
 NO_PBRT = "pbrt-v4 (`pbrt`) is not on PATH: bash ../shared/renderers/install.sh"

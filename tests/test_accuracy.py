@@ -103,6 +103,7 @@ def test_the_spectrum_step_reaches_the_reduction(tmp_path):
     assert accuracy.value("spectrum.step_nm") == 1.0  # outside a conversion: the default level
 
 
+@pytest.mark.slow
 def test_the_fit_quadrature_knob_converges_and_is_reported():
     """fit.quadrature scales the plastic albedo fit's node counts: the rough interface's transmittance
     converges as it rises, and the fallback's report entry names the value used."""

@@ -85,6 +85,7 @@ def test_convert_many_on_an_executor_gives_what_one_by_one_does(tmp_path):
         convert_many(src, "pbrt-v4", tmp_path / "c", strictly=True)
 
 
+@pytest.mark.slow
 def test_convert_many_on_a_dask_cluster(tmp_path):
     """Users who outgrow one machine hand convert_many a distributed engine's executor (Dask's
     Client.get_executor()); here a LocalCluster of worker processes, so every task and row is pickled."""

@@ -17,6 +17,7 @@ def _rows(stdout: str) -> list[list[str]]:
             if line.startswith("| ") and not line.startswith("| step ")]
 
 
+@pytest.mark.slow
 def test_quick_run_has_a_row_per_step_and_errors_fall(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "transpiler.bench", "accuracy", "--quick", "--out", str(tmp_path)],
                           capture_output=True, text=True, cwd=ROOT, timeout=300)

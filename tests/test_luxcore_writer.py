@@ -129,6 +129,7 @@ def _centroids(img: np.ndarray, ratio: dict | None = None) -> dict:
     return out
 
 
+@pytest.mark.slow
 @needs_luxcore
 def test_probe_luxcore_matches_mitsuba3(tmp_path):
     mi = pytest.importorskip("mitsuba")
@@ -184,6 +185,7 @@ def test_light_units_are_written(tmp_path):
     assert any(".type = sharpdistant" in ln for ln in scn) and any(".type = spot" in ln for ln in scn)
 
 
+@pytest.mark.slow
 @needs_luxcore
 def test_light_units_render_as_in_mitsuba3(tmp_path):
     mi = pytest.importorskip("mitsuba")
@@ -197,6 +199,7 @@ def test_light_units_render_as_in_mitsuba3(tmp_path):
     assert np.all(np.abs(ratio - 1) < 0.05)
 
 
+@pytest.mark.slow
 @needs_luxcore
 @pytest.mark.parametrize("sample", ["cornell-box.xml", "cornell-box.pbrt"])
 def test_sample_cornell_box_renders_alike_in_luxcore_and_mitsuba3(sample, tmp_path):

@@ -235,6 +235,7 @@ def test_fbm_used_as_a_colour_is_a_spectrum_scale_of_the_float_fbm(tmp_path):
     accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rel", ["LuxCoreRender__LuxCore/scenes/displacement/displacement.cfg",
                                  "LuxCoreRender__LuxCore/scenes/media/vol-hetero.cfg"])
 def test_corpus_fbm_is_accepted_by_pbrt4(tmp_path, rel):

@@ -262,6 +262,7 @@ SPHERE = """<scene version="3.0.0">
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rho, alpha, nonlinear", [("0.1, 0.2, 0.5", 0.05, "false"), ("0.3, 0.5, 0.7", 0.1, "true")])
 def test_plastic_sphere_renders_alike_in_luxcore_and_mitsuba3(rho, alpha, nonlinear, tmp_path):
     """The sample's rough plastic (and a nonlinear one) on a sphere under a constant white sky: the mean of

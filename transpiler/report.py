@@ -216,7 +216,8 @@ def _base_of(source: str) -> tuple[str, ...]:
 
 
 def _relative(text: str, base: tuple[str, ...]) -> str:
-    """text with every path inside the input's folder (absolute or as given) made relative to it."""
+    """text with every path inside the input's folder (absolute or as given) made relative to it: the folder is
+    taken off where a path starts (not inside another path: `src/scenes/x` keeps its `scenes/`)."""
     for b in base:
-        text = text.replace(b, "")
+        text = re.sub(r"(?<![\w./-])" + re.escape(b), "", text)
     return text
