@@ -79,9 +79,10 @@ def test_corpus_luxcore_bokeh_and_haltspp(tmp_path):
 def _png(path: Path) -> None:
     """A 2x2 8-bit RGB PNG."""
     import numpy as np
-    from PIL import Image
 
-    Image.fromarray(np.array([[[200, 100, 50]] * 2] * 2, dtype=np.uint8)).save(path)
+    from conftest import write_png8
+
+    write_png8(path, np.array([[[200, 100, 50]] * 2] * 2, dtype=np.uint8))
 
 
 @pytest.mark.parametrize("version", ["3.0.0", "0.6.0"])
@@ -465,6 +466,7 @@ def test_corpus_coffee_plastics(tmp_path):
 
 
 # -- 8. Mitsuba 3 accepts our Mitsuba 3 output of these corpus scenes ---------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("rel", [
     "lahagemann__pbr_scene_converter/test_files/lux/TestGlass2-LuxRenderScene/LuxRender-Materials.lxm",
     *[f"mitsuba-renderer__mitsuba/data/tests/test_{n}.xml" for n in

@@ -1,4 +1,4 @@
-"""Command line: `transpiler convert | verify | lint | formats` (contracts in DESIGN.md).
+"""Command line: `transpiler convert | verify | support | lint | formats | converters` (contracts in DESIGN.md).
 
 Exit status: 0 done, 1 the input or the conversion failed (one located line
 on stderr, never a traceback), 2 wrong usage. `verify` adds 1 fail, 3 inconclusive,
@@ -15,14 +15,22 @@ from .inputs import DEFAULT_MAX_INPUT_SIZE
 
 
 def _parser() -> argparse.ArgumentParser:
+    from .verify.settings import DEFAULT_SEEDS, DEFAULT_SPP, SPP_FACTOR
+
     p = argparse.ArgumentParser(prog="transpiler", description="Convert scenes between physically based renderers.")
     p.add_argument("--version", action="version", version=f"transpiler {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("convert", help="convert a scene to another format")
-    c.add_argument("input", type=Path)
-    c.add_argument("--to", required=True, choices=formats.writable(), metavar="FORMAT")
-    c.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT")
-    c.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
+    c.add_argument("input", type=Path,
+                   help="the scene file to convert (its main file: .pbrt, .xml, .lxs, .cfg), or a folder: every "
+                        "scene below it is converted, into one folder of OUTDIR each")
+    c.add_argument("--to", required=True, choices=formats.writable(), metavar="FORMAT",
+                   help="the format to write: " + ", ".join(formats.writable()))
+    c.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT",
+                   help="the input's format (default: detected from the file's name and first bytes; "
+                        "pbrt-v3 and pbrt-v4 by the directives they use)")
+    c.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR",
+                   help="the folder to write the scene and every file it references into")
     c.add_argument("--report", type=Path, metavar="FILE", help="write the full conversion report as JSON")
     c.add_argument("--overwrite", action="store_true",
                    help="replace files that already exist in OUTDIR (without it the conversion refuses, "
@@ -42,8 +50,13 @@ def _parser() -> argparse.ArgumentParser:
                         "lat-long map (default: the source's texel count)")
     c.add_argument("--envmap-supersample", type=int, metavar="S",
                    help="S x S samples per texel when an environment map is resampled (default 4)")
+    c.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="scenes converted at once, in N processes (folder input; default 1)")
     _accuracy_args(c)
-    c.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
+    loud = c.add_mutually_exclusive_group()
+    loud.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
+    loud.add_argument("-v", "--verbose", action="store_true",
+                      help="after the summary, every report entry on stderr, one line each (what --report holds)")
     c.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
     v = sub.add_parser("verify", help="convert, render both sides with their own renderers, and compare")
     v.add_argument("input", type=Path, help="a scene file, or a folder of scenes")
@@ -52,8 +65,12 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--reference", type=Path, metavar="FILE",
                    help="render this version of the scene (any format) instead of the source")
     v.add_argument("--size", default=None, metavar="W[xH]", help="render size (default 64 wide, the film's aspect)")
-    v.add_argument("--spp", type=int, metavar="N", help="samples per pixel of each render (default 64)")
-    v.add_argument("--seeds", type=int, metavar="K", help="renders per side, with seeds 0..K-1 (default 4, at least 2)")
+    v.add_argument("--spp", type=int, metavar="N",
+                   help=f"samples per pixel of each render (default {DEFAULT_SPP}, "
+                        + ", ".join(f"x{f} with {'smooth glass' if k == 'dielectric' else k}"
+                                    for k, f in SPP_FACTOR.items()) + ")")
+    v.add_argument("--seeds", type=int, metavar="K",
+                   help=f"renders per side, with seeds 0..K-1 (default {DEFAULT_SEEDS}, at least 2)")
     v.add_argument("--tolerance", type=float, default=0.05, metavar="T",
                    help="largest relative difference of a tile mean that still passes (default 0.05)")
     v.add_argument("--pbrt", metavar="EXE", help="the pbrt-v4 executable (default: pbrt on PATH)")
@@ -68,6 +85,11 @@ def _parser() -> argparse.ArgumentParser:
     lint = sub.add_parser("lint", help="validate rule tables")
     lint.add_argument("rules_dir", nargs="?", type=Path)
     sub.add_parser("formats", help="list the supported formats")
+    from .support import add_arguments as support_arguments
+
+    sp = sub.add_parser("support", help="what maps exactly, is converted, approximated or dropped between formats, "
+                                        "from the rule tables (docs/support.md)")
+    support_arguments(sp)
     cv = sub.add_parser("converters", help="list the value converters rules can name, with their domains")
     cv.add_argument("names", nargs="*", metavar="NAME", help="converter names or prefixes (e.g. camera. or ior.named)")
     return p
@@ -147,6 +169,14 @@ def _main(argv: list[str] | None) -> int:
             return 0
         if args.command == "converters":
             return _converters(args.names)
+        if args.command == "support":
+            from . import support
+
+            if args.markdown:
+                sys.stdout.write(support.markdown())
+            else:
+                print(support.text(args.from_format, args.to))
+            return 0
         if args.command == "lint":
             from .lint import lint
             from .resources import rules_dir
@@ -188,13 +218,19 @@ def _convert(args: argparse.Namespace) -> int:
     if problem:  # checked before anything is written: a report that cannot be written fails the whole run
         print(f"transpiler: error: {problem}", file=sys.stderr)
         return 1
+    if args.jobs < 1:
+        print("transpiler: error: --jobs must be positive", file=sys.stderr)
+        return 2
+    if args.input.is_dir():
+        return _convert_folder(args, settings)
     existed = args.output.is_dir()
     try:
         path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
                                missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
                                tessellation=args.tessellation, envmap_resolution=args.envmap_resolution,
                                envmap_supersample=args.envmap_supersample, accuracy=args.accuracy,
-                               settings=settings, max_input_size=args.max_input_size, overwrite=args.overwrite)
+                               settings=settings, max_input_size=args.max_input_size, overwrite=args.overwrite,
+                               rules=args.rules)
     except Exception as exc:  # noqa: BLE001 - every failure is one line (_error_line)
         return _error_line(exc, args.input, "converting")
     if args.report:
@@ -207,9 +243,50 @@ def _convert(args: argparse.Namespace) -> int:
             return 1
     if not args.quiet:
         print(report.summary(), file=sys.stderr)
+        if args.verbose:
+            print("\n".join(report.entry_lines()), file=sys.stderr)
         print(f"wrote {path}" + (f" (added to the existing folder {args.output})" if existed else ""),
               file=sys.stderr)
     return 0
+
+
+def _convert_folder(args: argparse.Namespace, settings: dict) -> int:
+    """`convert DIR`: every scene under DIR into a folder of OUTDIR each, `--jobs` processes at once; a table of
+    one row a scene and the count on stdout; exit 1 when one failed."""
+    import json
+
+    from .batch import convert_many, plan, table
+
+    if not plan(args.input, args.output):
+        print(f"transpiler: error: {args.input}: no scene found in this folder (.pbrt, .lxs with WorldBegin, "
+              ".xml with <scene, .cfg with scene.file)", file=sys.stderr)
+        return 1
+    options = dict(from_format=args.from_format, strict=args.strict, missing_assets=args.missing_assets,
+                   allow_outside_assets=args.allow_outside_assets, tessellation=args.tessellation,
+                   envmap_resolution=args.envmap_resolution, envmap_supersample=args.envmap_supersample,
+                   accuracy=args.accuracy, settings=settings, max_input_size=args.max_input_size,
+                   overwrite=args.overwrite, rules=args.rules)
+    if args.jobs > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+            rows = convert_many(args.input, args.to, args.output, executor=pool, **options)
+    else:
+        rows = convert_many(args.input, args.to, args.output, **options)
+    print(table(rows))
+    if args.verbose:
+        for r in rows:
+            if r.report is not None:
+                print(r.report.summary(), file=sys.stderr)
+    if args.report:
+        try:
+            args.report.parent.mkdir(parents=True, exist_ok=True)
+            args.report.write_text(json.dumps({"scenes": [r.to_dict() for r in rows]}, indent=1) + "\n",
+                                   encoding="utf-8")
+        except OSError as exc:
+            print(f"transpiler: error: {args.report}: {exc.strerror or exc}", file=sys.stderr)
+            return 1
+    return 1 if any(not r.ok for r in rows) else 0
 
 
 def _report_problem(report: Path) -> str | None:
@@ -275,8 +352,10 @@ def _rgb(v) -> str:
 
 def _error_line(exc: Exception, input: Path, doing: str) -> int:
     """Report a failed command as one line on stderr (located where the error knows where); exit 1."""
-    from .errors import TranspileError
+    from .errors import StrictError, TranspileError
 
+    if isinstance(exc, StrictError) and exc.message.startswith("strict:"):
+        exc.message = "--" + exc.message  # the API's "strict:" is the command line's flag
     if isinstance(exc, TranspileError):
         if exc.loc is None:
             exc.loc = _default_loc(input)
