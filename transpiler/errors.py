@@ -22,6 +22,19 @@ class Loc:
     def of(cls, path: str | Path, line: int = 0, col: int = 0) -> "Loc":
         return cls(str(path), line, col)
 
+    @classmethod
+    def parse(cls, text: "str | Loc | None") -> "Loc | None":
+        """A Loc from its printed form `file:line:col` (a canonical element's `loc`); None for None."""
+        if text is None or isinstance(text, Loc):
+            return text
+        parts = str(text).rsplit(":", 2)
+        if len(parts) == 3 and parts[1].isdigit():
+            return cls(parts[0], int(parts[1]), int(parts[2]) if parts[2].isdigit() else 0)
+        if len(parts) >= 2 and parts[-1].isdigit():
+            head = str(text).rsplit(":", 1)
+            return cls(head[0], int(head[1]))
+        return cls(str(text))
+
 
 class TranspileError(Exception):
     """Any failure the user should see as one line: `file:line:col: message`."""
@@ -32,7 +45,18 @@ class TranspileError(Exception):
         self.loc = loc
 
     def __str__(self) -> str:
-        return f"{self.loc}: {self.message}" if self.loc else self.message
+        return one_line(f"{self.loc}: {self.message}" if self.loc else self.message)
+
+
+_MAX_MESSAGE = 400
+
+
+def one_line(text: str) -> str:
+    """`text` as one printable line: control characters (a newline in a quoted name) escaped, and cut to
+    400 characters, so that an error is always the one line the CLI promises (README, Command line)."""
+    if not text.isprintable():
+        text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+    return text if len(text) <= _MAX_MESSAGE else text[:_MAX_MESSAGE - 3] + "..."
 
 
 class ParseError(TranspileError):

@@ -19,6 +19,7 @@ word naming a texture, material or volume becomes a reference. Mesh and image fi
 """
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -139,14 +140,37 @@ def _value(p: _Prop) -> Param:
                      {"untyped": True, "colorspace": toks[:-3]})
     if toks and not any(quoted):
         if all(_INT.match(t) for t in toks):
+            for t in toks:
+                if len(t.lstrip("+-0")) > 19 or not -2**63 <= int(t) < 2**63:
+                    # LuxCore reads integers as 64-bit at most (Property::Get<long long>, properties.cpp)
+                    raise ParseError(f"{p.key}: integer '{_short(t)}' is out of range", p.vloc)
             v: Any = int(toks[0]) if len(toks) == 1 else np.array([int(t) for t in toks], dtype=np.int64)
             return Param("integer", v, p.vloc, {"untyped": True})
         if all(_INT.match(t) or _FLOAT.match(t) for t in toks):
-            v = float(toks[0]) if len(toks) == 1 else np.array([float(t) for t in toks], dtype=np.float64)
+            floats = [float(t) for t in toks]
+            bad = next((t for t, x in zip(toks, floats) if not math.isfinite(x)), None)
+            if bad is not None:
+                raise ParseError(f"{p.key}: number '{_short(bad)}' is not finite", p.vloc)
+            v = floats[0] if len(toks) == 1 else np.array(floats, dtype=np.float64)
             return Param("float", v, p.vloc, {"untyped": True})
     if len(toks) == 1:
         return Param("string", toks[0], p.vloc, {"untyped": True})
     return Param("string", list(toks), p.vloc, {"untyped": True})
+
+
+def _type_of(tp: "_Prop | None", default: str | None = None) -> str | None:
+    """The plugin type a `.type` property names; `default` when there is none; an empty value is a located error
+    (LuxCore's Property::Get<string> of a property without values throws)."""
+    if tp is None:
+        return default
+    if not tp.tokens or not tp.tokens[0].strip():
+        raise ParseError(f"{tp.key} has no value", tp.vloc)
+    return tp.tokens[0]
+
+
+def _short(text: str) -> str:
+    """A value as an error message quotes it: at most 40 characters."""
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _matrix(p: _Prop) -> np.ndarray:
@@ -229,17 +253,17 @@ def _cfg_nodes(native: NativeScene, cfg: dict[str, _Prop], warnings: list[str]) 
         if node is None:
             tkey, default = types[kind]
             tp = cfg.get(tkey) if tkey else None
-            ntype = tp.tokens[0] if tp is not None and tp.tokens else default
+            ntype = _type_of(tp, default)
             node = nodes[kind] = Node(kind, ntype, loc=(tp.loc if tp is not None else p.loc))
         node.params[key] = _value(p)
     for kind, (tkey, default) in types.items():
         if kind not in nodes and default is not None and kind != "film":
             tp = cfg.get(tkey)
-            nodes[kind] = Node(kind, tp.tokens[0] if tp is not None and tp.tokens else default,
+            nodes[kind] = Node(kind, _type_of(tp, default),
                                loc=tp.loc if tp is not None else Loc(str(native.source)))
         elif kind == "filter" and kind not in nodes and cfg.get(tkey) is not None:
             tp = cfg[tkey]
-            nodes[kind] = Node(kind, tp.tokens[0], loc=tp.loc)
+            nodes[kind] = Node(kind, _type_of(tp), loc=tp.loc)
     if "film" not in nodes:
         nodes["film"] = Node("film", "film", loc=Loc(str(native.source)))
     integ = nodes.get("integrator")
@@ -378,7 +402,7 @@ class _Builder:
             default = _LEGACY_LIGHTS[name]
         if cat == "lights" and name in _LEGACY_LIGHTS and tp is None:
             default = _LEGACY_LIGHTS[name]
-        ntype = tp.tokens[0] if tp is not None and tp.tokens else default
+        ntype = _type_of(tp, default)
         node = Node(kind, ntype, loc=tp.loc if tp is not None else loc, id=self.ids.get(cat, {}).get(name, name))
         for key, p in ps.items():
             if key == "type":
@@ -399,7 +423,7 @@ class _Builder:
             return
         tp = self.camera.get("type")
         loc = tp.loc if tp is not None else next(iter(self.camera.values())).loc
-        node = Node("camera", tp.tokens[0] if tp is not None and tp.tokens else "perspective", loc=loc)
+        node = Node("camera", _type_of(tp, "perspective"), loc=loc)
         for key, p in self.camera.items():
             if key != "type":
                 node.params[key] = _value(p)
@@ -439,7 +463,7 @@ class _Builder:
                 if sname in seen:
                     raise ParseError(f"shape {sname!r}: its source chain loops", sp.vloc)
                 seen.add(sname)
-                stype = shape["type"].tokens[0] if "type" in shape and shape["type"].tokens else "mesh"
+                stype = _type_of(shape.get("type"), "mesh")
                 if "transformation" in shape:
                     transform = transform @ _matrix(shape["transformation"])
                 if "source" in shape and stype not in ("mesh", "inlinedmesh"):

@@ -65,6 +65,22 @@ _FOREIGN = {
 }
 
 
+_INT64_MAX = int(np.iinfo(np.int64).max)
+
+
+def _beyond_int64(word: str) -> bool:
+    """An integer literal outside int64, decided without int() of a 5000-digit word (Python refuses those)."""
+    digits = word.lstrip("+-").lstrip("0")
+    if len(digits) != 19:
+        return len(digits) > 19
+    return not -_INT64_MAX - 1 <= int(word) <= _INT64_MAX
+
+
+def _short(text: str) -> str:
+    """A token as an error message quotes it: at most 40 characters."""
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def _frozen(m: np.ndarray) -> np.ndarray:
     m.flags.writeable = False
     return m
@@ -330,6 +346,7 @@ class _PbrtV3Reader:
                 raise self.lex.error(
                     f"'{self.dtok.value}' needs {n} numbers, got {_describe(tok)}", tok)
             out.append(float(tok.value))
+            self._check_range(np.array(out[-1:]), lambda: [tok])
         return out
 
     def _params(self) -> dict[str, Param]:
@@ -402,23 +419,45 @@ class _PbrtV3Reader:
                                 else "malformed number list", bad or vtok) from None
             if integer and arr.dtype != np.int64:
                 arr = self._truncate(arr, self._words(vtok, items))
+            self._check_range(arr, lambda: self._words(vtok, items))
             return arr
         if vtok.kind != WORD:
             raise lex.error(f"expected a number, got {_describe(vtok)}", vtok)
         w = vtok.value
         if integer and is_integer(w):
-            return np.array([int(w)], dtype=np.int64)
+            arr = np.array([-_INT64_MAX - 1 if w.startswith("-") else _INT64_MAX], dtype=np.int64) \
+                if _beyond_int64(w) else np.array([int(w)], dtype=np.int64)
+            self._check_range(arr, lambda: [vtok])
+            return arr
         if not is_number(w):
             raise lex.error(f"expected a number, got '{w}'", vtok)
         arr = np.array([float(w)])
+        self._check_range(arr, lambda: [vtok])
         return self._truncate(arr, [vtok]) if integer else arr
+
+    def _check_range(self, arr: np.ndarray, words: Callable[[], list[Token]]) -> None:
+        """Refuse a number that is not finite (nan, inf, or beyond the float range, 1e309) or an integer beyond
+        64 bits (numpy saturates those): no renderer reads them, and no NaN may reach an output (README)."""
+        if arr.dtype == np.int64:
+            if arr.size and (arr.max() == _INT64_MAX or arr.min() == -_INT64_MAX - 1):
+                bad = next((t for t in words() if is_integer(t.value) and _beyond_int64(t.value)), None)
+                if bad is not None:
+                    raise self.lex.error(f"integer '{_short(bad.value)}' is out of range", bad)
+            return
+        if not np.isfinite(arr).all():
+            bad = next((t for t in words() if is_number(t.value) and not np.isfinite(float(t.value))), None)
+            where = bad or (words() or [self.dtok])[0]
+            raise self.lex.error(f"number '{_short(where.value)}' is not finite", where)
 
     def _truncate(self, arr: np.ndarray, words: list[Token]) -> np.ndarray:
         """A non-integer value for an `integer` parameter: pbrt-v3 truncates it."""
         if not self.truncate_integers or not np.all(np.isfinite(arr)):
             bad = find_bad_number(words, integer=True)
-            raise self.lex.error(f"expected an integer, got '{bad.value if bad else '?'}'",
+            raise self.lex.error(f"expected an integer, got '{_short(bad.value) if bad else '?'}'",
                                  bad or words[0])
+        if np.any(np.abs(arr) >= 2.0**63):
+            bad = next((t for t in words if is_number(t.value) and abs(float(t.value)) >= 2.0**63), words[0])
+            raise self.lex.error(f"integer '{_short(bad.value)}' is out of range", bad)
         return np.trunc(arr).astype(np.int64)
 
     def _convert(self, ptype: str, name: str, vtok: Token, items: list[Token] | None,
