@@ -151,3 +151,74 @@ def shape_world_area(shape: dict) -> tuple[float | None, str | None]:
         except (OSError, ValueError, TypeError):
             return None, f"the mesh file {name!r} could not be read for its area"
     return None, f"the area of a {t} shape is not computed"
+
+
+# -- mesh files a scene references: read once on import, so that no malformed mesh is converted and no non-finite
+# -- vertex is copied into an output (README: no NaN or inf reaches an output file) --
+_CHECKED: dict[tuple, object] = {}
+
+
+def read_file(kind: str, path: str | Path, shape_index: int = 0) -> "Mesh":
+    """The mesh of a `plymesh`, `objmesh` (its groups merged) or `serialized` (mesh `shape_index`) file; meshio's
+    MeshError when it is malformed or holds no faces (an OBJ)."""
+    from .meshio import obj, ply, serialized
+    from .meshio.mesh import MeshError
+
+    if kind == "objmesh":
+        parts = obj.read_obj(path)
+        if not parts:
+            raise MeshError(f"{path}: the file holds no faces", path)
+        return merge(parts)
+    if kind == "serialized":
+        return serialized.read_serialized(path, int(shape_index))
+    return ply.read_ply(path)
+
+
+def check_file(kind: str, path: str | Path, shape_index: int = 0) -> str | None:
+    """Read the mesh file a shape references: raise meshio's MeshError when it is malformed; return what in its
+    vertex data is not finite (`vertex 7 has a non-finite normal`), or None. Each file is read once per process while
+    it is unchanged."""
+    from .meshio.mesh import MeshError, non_finite
+
+    p = Path(path)
+    st = p.stat()
+    key = (str(p.resolve()), st.st_mtime_ns, st.st_size, kind, int(shape_index))
+    if key not in _CHECKED:
+        if len(_CHECKED) > 4096:
+            _CHECKED.clear()
+        try:
+            mesh = read_file(kind, p, shape_index)
+        except MeshError as exc:
+            _CHECKED[key] = exc
+        except (OSError, IndexError, OverflowError, MemoryError) as exc:
+            _CHECKED[key] = MeshError(f"{p}: cannot be read ({type(exc).__name__}: {exc})", p)
+        else:
+            problem = non_finite(mesh)
+            if problem is None and mesh.colors is not None and not np.isfinite(mesh.colors).all():
+                problem = "a vertex colour is not finite"
+            _CHECKED[key] = problem
+    found = _CHECKED[key]
+    if isinstance(found, MeshError):
+        raise found
+    return found
+
+
+def finite_part(mesh: "Mesh") -> tuple["Mesh", int, int]:
+    """The mesh without its vertices whose position, normal, uv or colour is not finite and without the triangles
+    that use them; and how many triangles and vertices went."""
+    from dataclasses import replace
+
+    bad = np.zeros(mesh.n_vertices, dtype=bool)
+    for a in (mesh.positions, mesh.normals, mesh.uvs, mesh.colors):
+        if a is not None and a.dtype.kind == "f":
+            bad |= ~np.isfinite(a).all(axis=1)
+    drop = bad[mesh.indices].any(axis=1) if mesh.n_triangles else np.zeros(0, dtype=bool)
+    keep = ~bad
+    remap = np.cumsum(keep) - 1
+    indices = remap[mesh.indices[~drop]].astype(mesh.indices.dtype, copy=False)
+
+    def part(a):
+        return None if a is None else np.ascontiguousarray(a[keep])
+
+    return (replace(mesh, positions=part(mesh.positions), indices=indices, normals=part(mesh.normals),
+                    uvs=part(mesh.uvs), colors=part(mesh.colors)), int(drop.sum()), int(bad.sum()))

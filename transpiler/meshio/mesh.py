@@ -6,6 +6,29 @@ from dataclasses import dataclass
 import numpy as np
 
 
+class MeshError(ValueError):
+    """A malformed mesh file. The message names the file; `path` is that file and `line` its line when the
+    error has one (a PLY header or ascii body, an OBJ line; 0 for binary data)."""
+
+    def __init__(self, message: str, path=None, line: int = 0):
+        super().__init__(message)
+        self.path = None if path is None else str(path)
+        self.line = int(line)
+
+
+def non_finite(mesh: "Mesh") -> str | None:
+    """What is not finite in a mesh's vertex data (`vertex 7 has a non-finite position`), or None."""
+    for name, what in (("positions", "position"), ("normals", "normal"), ("uvs", "uv")):
+        a = getattr(mesh, name)
+        if a is None or a.dtype.kind != "f" or not a.size:
+            continue
+        ok = np.isfinite(a)
+        if not ok.all():
+            i = int(np.flatnonzero(~ok.all(axis=1))[0])
+            return f"vertex {i} has a non-finite {what}"
+    return None
+
+
 @dataclass
 class Mesh:
     """A triangle mesh. One index addresses position, normal, uv and colour together.

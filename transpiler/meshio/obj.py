@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .mesh import Mesh
+from .mesh import Mesh, MeshError
 
 __all__ = ["read_obj", "write_obj"]
 
@@ -130,8 +130,9 @@ class _Parser:
     def lineno(self, line: int) -> int:
         return self.physical.count(b"\n", 0, int(self.starts[line])) + 1
 
-    def error(self, line: int, what: str) -> ValueError:
-        return ValueError(f"{self.source}: line {self.lineno(line)}: {what}")
+    def error(self, line: int, what: str) -> MeshError:
+        n = self.lineno(line)
+        return MeshError(f"{self.source}: line {n}: {what}", self.source, n)
 
     def text(self, line: int) -> str:
         s = int(self.starts[line])
@@ -183,7 +184,7 @@ class _Parser:
             vals = None
         if vals is None or len(vals) != int(counts.sum()):
             on_error()
-            raise ValueError(f"{self.source}: numbers could not be read")
+            raise MeshError(f"{self.source}: numbers could not be read", self.source)
         return vals
 
     def _bad_number(self, buf: bytes, sel, counts) -> None:

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .mesh import Mesh
+from .mesh import Mesh, MeshError
 
 __all__ = ["read_ply", "write_ply", "ply_header"]
 
@@ -101,8 +101,12 @@ class _Header:
     lines: int   # header lines (to report ascii body line numbers)
 
 
-def _bad(path, msg: str) -> ValueError:
-    return ValueError(f"{path}: {msg}")
+_LINE_OF = re.compile(r"(?:header )?line (\d+): ")
+
+
+def _bad(path, msg: str) -> MeshError:
+    m = _LINE_OF.match(msg)
+    return MeshError(f"{path}: {msg}", path, int(m.group(1)) if m else 0)
 
 
 def _read_header(f, path) -> _Header:
@@ -697,7 +701,7 @@ def _tokenize(body: bytes, path):
 
 
 def _integral(values: np.ndarray, what: str, path) -> np.ndarray:
-    if values.size and not np.all(np.isfinite(values) & (values == np.round(values))):
+    if values.size and not np.all(np.isfinite(values) & (values == np.round(values)) & (np.abs(values) < 2.0**63)):
         raise _bad(path, f"{what} is not an integer")
     return values.astype(np.int64)
 
@@ -737,7 +741,7 @@ def _read_ascii(f, h: _Header, path, wanted: set[str]) -> dict[str, _Table]:
                 if p.is_list:
                     c = values[idx]
                     c = np.where(pos <= last, c, 0)
-                    bad = ~(np.isfinite(c) & (c >= 0) & (c == np.round(c)))
+                    bad = ~(np.isfinite(c) & (c >= 0) & (c == np.round(c)) & (c < 2.0**31))
                     if bad.any():
                         i = r + int(np.flatnonzero(bad)[0])
                         raise _bad(path, f"line {line(i)}: bad list count in element {elem.name!r}")
@@ -851,7 +855,9 @@ def _mesh_from_tables(tables: dict[str, _Table], path, ascii_: bool) -> Mesh:
 
 def read_ply(path) -> Mesh:
     """Read a PLY file (ascii or binary) as a triangle mesh; polygons become triangle fans."""
-    with open(path, "rb") as f:
+    # A value beyond the float32 range of its property (1e39 in an ascii `float x`) becomes inf, as a C reader's
+    # cast does, without numpy's overflow warning; what is not finite is for the caller to judge (Mesh docs).
+    with open(path, "rb") as f, np.errstate(over="ignore"):
         h = _read_header(f, path)
         wanted = {"vertex", "face"}
         try:

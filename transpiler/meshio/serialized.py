@@ -22,7 +22,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from .mesh import Mesh
+from .mesh import Mesh, MeshError
 
 __all__ = ["read_serialized", "count_serialized", "write_serialized"]
 
@@ -48,13 +48,13 @@ def read_serialized(path, shape_index: int = 0) -> Mesh:
     with _mapped(path) as buf:
         version = _header(buf, 0, path)
         if shape_index < 0:
-            raise ValueError(f"{path}: shape_index {shape_index} is negative")
+            raise MeshError(f"{path}: shape_index {shape_index} is negative", path)
         offset = 0
         if shape_index > 0:
             offsets = _offsets(buf, version, path)
             if shape_index >= len(offsets):
-                raise ValueError(f"{path}: shape_index {shape_index} is out of range "
-                                 f"(the file holds {len(offsets)} mesh{'es' if len(offsets) != 1 else ''})")
+                raise MeshError(f"{path}: shape_index {shape_index} is out of range "
+                                f"(the file holds {len(offsets)} mesh{'es' if len(offsets) != 1 else ''})", path)
             offset = offsets[shape_index]
         return _read_block(buf, offset, path)
 
@@ -120,14 +120,14 @@ def _mapped(path):
 def _header(buf, offset: int, path) -> int:
     """The version of the block at `offset`; ValueError unless it is a v3/v4 block."""
     if len(buf) < offset + 4:
-        raise ValueError(f"{path}: no .serialized mesh header at offset {offset}")
+        raise MeshError(f"{path}: no .serialized mesh header at offset {offset}", path)
     magic, version = struct.unpack_from("<HH", buf, offset)
     if magic == 0x1C04:
-        raise ValueError(f"{path}: a .serialized file of an old Mitsuba version (byte-swapped magic 0x1C04)")
+        raise MeshError(f"{path}: a .serialized file of an old Mitsuba version (byte-swapped magic 0x1C04)", path)
     if magic != MAGIC:
-        raise ValueError(f"{path}: not a Mitsuba .serialized mesh (bad magic 0x{magic:04X} at offset {offset})")
+        raise MeshError(f"{path}: not a Mitsuba .serialized mesh (bad magic 0x{magic:04X} at offset {offset})", path)
     if version not in (3, 4):
-        raise ValueError(f"{path}: unsupported .serialized version {version} at offset {offset}")
+        raise MeshError(f"{path}: unsupported .serialized version {version} at offset {offset}", path)
     return version
 
 
@@ -164,12 +164,12 @@ def _inflate(buf, start: int, path) -> tuple[bytearray, int]:
     try:
         while not d.eof:
             if pos >= len(buf):
-                raise ValueError(f"{path}: the zlib stream at offset {start} is truncated")
+                raise MeshError(f"{path}: the zlib stream at offset {start} is truncated", path)
             chunk = buf[pos:pos + _CHUNK]
             out += d.decompress(chunk)
             pos += len(chunk)
     except zlib.error as e:
-        raise ValueError(f"{path}: corrupt zlib stream at offset {start}: {e}") from None
+        raise MeshError(f"{path}: corrupt zlib stream at offset {start}: {e}", path) from None
     return out, pos - len(d.unused_data)
 
 
@@ -178,26 +178,26 @@ def _read_block(buf, offset: int, path) -> Mesh:
     raw, _ = _inflate(buf, offset + 4, path)
     where = f"{path}: mesh at offset {offset}"
     if len(raw) < 4:
-        raise ValueError(f"{where}: truncated")
+        raise MeshError(f"{where}: truncated", path)
     (flags,) = struct.unpack_from("<I", raw, 0)
     p = 4
     name = ""
     if version == 4:
         end = raw.find(b"\0", p)
         if end < 0:
-            raise ValueError(f"{where}: the name is not NUL-terminated")
+            raise MeshError(f"{where}: the name is not NUL-terminated", path)
         name = raw[p:end].decode("utf-8", "replace")
         p = end + 1
     if len(raw) < p + 16:
-        raise ValueError(f"{where}: truncated")
+        raise MeshError(f"{where}: truncated", path)
     nv, nf = struct.unpack_from("<QQ", raw, p)
     p += 16
     real = np.dtype("<f8" if flags & DOUBLE_PRECISION else "<f4")
     groups = [(True, 3)] + [(bool(flags & bit), k) for bit, k in ((HAS_NORMALS, 3), (HAS_UVS, 2), (HAS_COLORS, 3))]
     need = sum(k for present, k in groups if present) * nv * real.itemsize + 12 * nf
     if len(raw) - p < need:
-        raise ValueError(f"{where}: holds {len(raw) - p} bytes of mesh data, "
-                         f"{nv} vertices and {nf} triangles need {need}")
+        raise MeshError(f"{where}: holds {len(raw) - p} bytes of mesh data, "
+                        f"{nv} vertices and {nf} triangles need {need}", path)
     native = real.newbyteorder("=")
     arrays = []
     for present, k in groups:
@@ -209,7 +209,7 @@ def _read_block(buf, offset: int, path) -> Mesh:
         p += nv * k * real.itemsize
     idx = np.frombuffer(raw, dtype="<u4", count=3 * nf, offset=p).reshape(nf, 3)
     if nf and int(idx.max()) >= nv:
-        raise ValueError(f"{where}: a triangle index is out of range ({nv} vertices)")
+        raise MeshError(f"{where}: a triangle index is out of range ({nv} vertices)", path)
     idx = idx.astype(np.uint32, copy=False).view(np.int32) if nv < 2**31 else idx.astype(np.int64)
     positions, normals, uvs, colors = arrays
     return Mesh(positions=positions, indices=idx, normals=normals, uvs=uvs,
