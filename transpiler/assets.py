@@ -30,7 +30,7 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
                         report.add("export", where, "dropped", reason=f"referenced file {src} is missing; path kept")
                         p.value = _relative(src, source_dir) if key == "file" else {key: _relative(src, source_dir)}
                         continue
-                    raise ConversionError(f"{where}: referenced file not found: {src}")
+                    raise ConversionError(f"{where}: referenced file not found: {src}", node.loc)
                 wanted = _relative(src, source_dir)
                 if p.type == "image" and readable_images is not None:
                     src, wanted = _readable_image(src, wanted, readable_images, node, name, report)

@@ -15,7 +15,7 @@ from typing import Any, Iterator
 import jsonschema
 import numpy as np
 
-from .errors import ConversionError
+from .errors import ConversionError, Loc
 from .resources import schemas_dir
 
 SINGLE = ("camera", "film", "sampler", "filter", "integrator", "accelerator")
@@ -126,22 +126,100 @@ def validate(scene: dict, stage: str) -> None:
     if err is not None:
         # Locate the problem in the full tree (slow, but only on failure).
         err = jsonschema.exceptions.best_match(_validator().iter_errors(scene)) or err
-        where = "/".join(map(str, err.absolute_path))
-        raise ConversionError(f"canonical tree invalid {stage} at {where}: {err.message[:200]}")
+        path = list(err.absolute_path)
+        where = "/".join(map(str, path))
+        e, rest = _element_at(scene, path)
+        what = f"{describe(e)} parameter {rest[1]!r}" if e is not None and len(rest) > 1 and rest[0] == "params" \
+            else (describe(e) if e is not None else f"canonical tree at {where}")
+        raise ConversionError(f"{what}: invalid value {stage} ({err.message[:200]})",
+                              Loc.parse(e.get("loc")) if e is not None else None)
     for e in iter_elements(scene):
+        if e["class"] == "shape":
+            _check_shape(e, stage)
         for name, value in e["params"].items():
             if not _finite(value):
-                raise ConversionError(f"{describe(e)} parameter {name!r} is not finite {stage}")
+                raise ConversionError(f"{describe(e)} parameter {name!r} is not finite (or beyond 64 bits) {stage}",
+                                      Loc.parse(e.get("loc")))
         for role, key in (("material", "materials"), ("interior", "media"), ("exterior", "media")):
             ref = e.get(role)
             if ref is not None and ref not in scene[key]:
-                raise ConversionError(f"{describe(e)} references unknown {role} {ref!r} {stage}")
+                raise ConversionError(f"{describe(e)} references unknown {role} {ref!r} {stage}", Loc.parse(e.get("loc")))
+
+
+_INLINE_MESHES = ("trianglemesh", "loopsubdiv")
+_MESH_FILES = ("plymesh", "objmesh", "serialized")
+
+
+def _check_shape(e: dict, stage: str) -> None:
+    """A mesh shape's data as docs/canonical.md section 8.1 states it: `positions` N x 3 numbers, `indices` F x 3
+    integers in [0, N) (omitted only for a single triangle), `normals`/`tangents` N x 3 and `uvs` N x 2; a mesh file
+    shape names its file. Anything else is a located error here rather than a crash of a writer."""
+    p = e["params"]
+    loc = Loc.parse(e.get("loc"))
+    what = describe(e)
+    if e["type"] in _MESH_FILES:
+        f = p.get("filename")
+        if not (isinstance(f, dict) and isinstance(f.get("file"), str)):
+            raise ConversionError(f"{what} names no mesh file {stage}", loc)
+        return
+    if e["type"] not in _INLINE_MESHES:
+        return
+    pos = _array(p.get("positions"))
+    if pos is None or pos.ndim != 2 or pos.shape[1] != 3 or not len(pos):
+        raise ConversionError(f"{what} has no vertex positions (N x 3 numbers) {stage}", loc)
+    n = len(pos)
+    idx = _array(p.get("indices"))
+    if idx is None:
+        if p.get("indices") is not None or n != 3:
+            raise ConversionError(f"{what} has no triangle indices (F x 3 integers) {stage}", loc)
+    else:
+        if idx.dtype.kind not in "iu" or idx.ndim != 2 or idx.shape[1] != 3:
+            raise ConversionError(f"{what}: triangle indices are not F x 3 integers {stage}", loc)
+        if idx.size and (idx.min() < 0 or idx.max() >= n):
+            bad = int(idx.min()) if idx.min() < 0 else int(idx.max())
+            raise ConversionError(f"{what}: vertex index {bad} is out of range for {n} vertices {stage}", loc)
+    for name, k in (("normals", 3), ("tangents", 3), ("uvs", 2)):
+        if p.get(name) is None:
+            continue
+        a = _array(p[name])
+        if a is None or a.shape != (n, k):
+            count = "not numbers" if a is None else f"{a.size // k if a.ndim == 2 and a.shape[1] == k else a.size} " \
+                f"{'rows' if a.ndim == 2 and a.shape[1] == k else 'values'}"
+            raise ConversionError(f"{what}: {name} must be one per vertex ({n} x {k}), got {count} {stage}", loc)
+
+
+def _array(v: Any) -> np.ndarray | None:
+    """A numeric value as an array (None when it is not numbers)."""
+    if v is None or isinstance(v, (str, dict, bool)):
+        return None
+    try:
+        a = np.asarray(v)
+    except (ValueError, TypeError):
+        return None
+    return a if a.dtype.kind in "iuf" else None
+
+
+def _element_at(scene: dict, path: list) -> tuple[dict | None, list]:
+    """The innermost element a schema error's path points into (`materials/<id>/...`, `shapes/<n>/emitter/...`)
+    and the rest of the path inside it."""
+    node: Any = scene
+    found, rest = None, list(path)
+    for i, step in enumerate(path):
+        try:
+            node = node[step]
+        except (KeyError, IndexError, TypeError):
+            break
+        if isinstance(node, dict) and "class" in node and "params" in node:
+            found, rest = node, list(path[i + 1:])
+    return found, rest
 
 
 def _finite(value: Any) -> bool:
     if isinstance(value, bool) or value is None or isinstance(value, str):
         return True
-    if isinstance(value, (int, float, np.number)):
+    if isinstance(value, int):
+        return -2**63 <= value < 2**63  # an integer beyond 64 bits no writer can write
+    if isinstance(value, (float, np.number)):
         return bool(np.isfinite(value))
     if isinstance(value, np.ndarray):
         return value.dtype.kind not in "fc" or bool(np.isfinite(value).all())

@@ -17,6 +17,8 @@ import numpy as np
 
 from .. import canonical, converters
 from ..errors import ConversionError, Loc, MissingAsset
+from ..limits import MAX_NESTING
+from ..meshio.mesh import MeshError
 from ..native import NativeScene, Node, Param
 from ..report import Report
 from . import expr
@@ -45,6 +47,8 @@ class Exporter:
         self._media: dict[str, str | None] = {}
         self._names: set[str] = set()
         self._inlined: dict[str, Any] = {}  # texture id -> the constant written in its place
+        self._building: list[dict] = []  # the elements being exported, outermost first (references nest)
+        self._depth = 0  # references being followed (material inside material, texture inside texture)
         self.steps = Steps()  # expensive fallbacks: timed, run once per distinct element
 
     def run(self) -> NativeScene:
@@ -100,6 +104,14 @@ class Exporter:
         return self.out
 
     # -- references ----------------------------------------------------------
+    def _deeper(self, e: dict) -> None:
+        """One more reference followed; refused beyond transpiler.limits.MAX_NESTING (Python's recursion limit
+        would be met otherwise)."""
+        if self._depth >= MAX_NESTING:
+            raise ConversionError(f"{canonical.describe(e)}: materials, textures and media refer to each other more "
+                                  f"than {MAX_NESTING} deep (transpiler/limits.py)", _loc(e) or self._where())
+        self._depth += 1
+
     def material(self, mid: str, marks: frozenset = frozenset(), merges: tuple = (), name: str | None = None) -> str | None:
         key = (mid, marks, merges, name)
         if key in self._materials:
@@ -107,7 +119,15 @@ class Exporter:
         self._materials[key] = None  # guards against reference cycles
         e = self.scene["materials"].get(mid)
         if e is None:
-            raise ConversionError(f"reference to unknown material {mid!r}")
+            raise ConversionError(f"reference to unknown material {mid!r}", self._where())
+        self._deeper(e)
+        try:
+            return self._material(mid, e, key, marks, merges, name)
+        finally:
+            self._depth -= 1
+
+    def _material(self, mid: str, e: dict, key: tuple, marks: frozenset, merges: tuple, name: str | None) -> str | None:
+        """`material`'s body, for an element `e` found and not yet exported under `key`."""
         e, rule = self._rule(e, marks)
         if rule is None:
             return None
@@ -161,9 +181,13 @@ class Exporter:
         self._textures[key] = None
         e = self.scene["textures"].get(tid)
         if e is None:
-            raise ConversionError(f"reference to unknown texture {tid!r}")
+            raise ConversionError(f"reference to unknown texture {tid!r}", self._where())
         e2, rule = self._rule(e, frozenset(), inline_constant=True, datatype=datatype)
-        node = self._build(e2, rule, frozenset(), datatype) if rule is not None else None
+        self._deeper(e)
+        try:
+            node = self._build(e2, rule, frozenset(), datatype) if rule is not None else None
+        finally:
+            self._depth -= 1
         if rule is None and e2 is not e and e2["type"] == "constant" and "value" in e2["params"]:
             # A fallback made a constant and the target has no constant texture: its value is written in place.
             self._inlined[tid] = e2["params"]["value"]
@@ -186,8 +210,12 @@ class Exporter:
         self._media[mid] = None
         e = self.scene["media"].get(mid)
         if e is None:
-            raise ConversionError(f"reference to unknown medium {mid!r}")
-        node = self.element(e)
+            raise ConversionError(f"reference to unknown medium {mid!r}", self._where())
+        self._deeper(e)
+        try:
+            node = self.element(e)
+        finally:
+            self._depth -= 1
         if node is not None:
             node.id = self._unique(e.get("id") or mid)
             self.out.nodes.append(node)
@@ -232,6 +260,10 @@ class Exporter:
             before = canonical.describe(e)
             try:
                 result = self.steps.run(conv.name, conv.func, e, self.scene, before)
+            except MeshError as exc:  # a mesh file import did not read (transpiler.meshes.check_file reads the rest)
+                raise ConversionError(f"{before}: {exc}", _loc(e)) from None
+            except (ValueError, ArithmeticError) as exc:  # outside the fallback's domain (a sphere of radius 0)
+                raise ConversionError(f"{before}: {conv.name}: {exc}", _loc(e)) from None
             except MissingAsset as exc:
                 if self.scene["options"].get("missing_assets") != "warn":
                     exc.loc = exc.loc or _loc(e)
@@ -274,7 +306,19 @@ class Exporter:
         what = canonical.describe(e)
         # A float texture of a format with typed textures takes float operands (pbrt's float scale/mix/constant).
         float_operands = datatype == "float" and e["class"] == "texture" and self.table.cls("texture").typed
-        node = Node(kind=e["class"], type=rule["native"], id=e.get("id"))
+        node = Node(kind=e["class"], type=rule["native"], id=e.get("id"), loc=_loc(e))
+        self._building.append(e)
+        try:
+            return self._fill(e, rule, marks, node, what, float_operands)
+        finally:
+            self._building.pop()
+
+    def _where(self) -> Loc | None:
+        """The source location of the element being exported (where a reference it holds was written)."""
+        return next((_loc(e) for e in reversed(self._building) if e.get("loc")), None)
+
+    def _fill(self, e: dict, rule: LineDict, marks: frozenset, node: Node, what: str, float_operands: bool) -> Node:
+        """`_build`'s body: the parameters and structure of `node` from element `e` and its rule."""
         params = e["params"]
         consumed: set[str] = set()
         names = dict(params)
@@ -363,7 +407,7 @@ class Exporter:
             try:
                 result = inv.func(*values, *args, *export_args)
             except (ValueError, ArithmeticError) as exc:
-                raise ConversionError(f"{what} parameter {pname!r}: {exc}") from None
+                raise ConversionError(f"{what} parameter {pname!r}: {exc}", _loc(e)) from None
             value, reason = converters.unwrap(result)
             conv_name = inv.name
             status = "approximated" if reason else "converted"

@@ -15,6 +15,7 @@ import numpy as np
 
 from .. import canonical, converters
 from ..errors import ConversionError
+from ..limits import MAX_NESTING
 from ..native import NativeScene, Node, Param
 from ..report import Report
 from . import domains, expr
@@ -42,6 +43,7 @@ class Importer:
         for n in native.nodes:
             self.first.setdefault(n.kind, n)
         self._counter = 0
+        self._depth = 0  # references being followed (register inside register)
         self._imported: dict[int, str] = {}  # id(Node) -> canonical id of nested nodes
 
     # -- entry point -------------------------------------------------------
@@ -69,6 +71,7 @@ class Importer:
                                 reason=f"{self.table.format} {kind} elements have no canonical counterpart",
                                 source=_loc(node))
         self._absent_singletons(seen_single)
+        self._check_mesh_files()
         self._reader_warnings()
         objects = sorted({s["object"] for s in self.scene["shapes"] if "object" in s})
         self.scene["objects"] = objects
@@ -86,6 +89,56 @@ class Importer:
                 self.scene[kind] = e
                 self.report.add("import", canonical.describe(e), "exact", reason=absent["reason"],
                                 source=str(self.native.source))
+
+    def _check_mesh_files(self) -> None:
+        """Every mesh file a shape references is read once (transpiler.meshes.check_file): a malformed one is a
+        located error, at the mesh file's line when it has one (a PLY header, an ascii body, an OBJ line), else at
+        the shape. A vertex whose position, normal or uv is not finite is dropped with the triangles that use it,
+        into a rewritten PLY, reported (no NaN or inf reaches an output); a shape left with no triangle is dropped.
+        A missing file is left to the asset rules (--missing-assets)."""
+        from pathlib import Path
+
+        from .. import meshes
+        from ..errors import Loc
+        from ..meshio.mesh import MeshError
+
+        kept = []
+        for e in self.scene["shapes"]:
+            kept.append(e)
+            f = e["params"].get("filename")
+            if e["type"] not in ("plymesh", "objmesh", "serialized") or not isinstance(f, dict) \
+                    or not isinstance(f.get("file"), str) or not Path(f["file"]).is_file():
+                continue
+            index = e["params"].get("shape_index", 0)
+            index = index if isinstance(index, int) else 0
+            name = Path(f["file"]).name
+            try:
+                problem = meshes.check_file(e["type"], f["file"], index)
+                if problem is None:
+                    continue
+                mesh, triangles, vertices = meshes.finite_part(meshes.read_file(e["type"], f["file"], index))
+            except MeshError as exc:
+                detail = str(exc)
+                if exc.path and detail.startswith(exc.path + ": "):
+                    detail = detail[len(exc.path) + 2:]
+                if exc.line:
+                    detail = re.sub(r"^(?:header )?line \d+: ", "", detail)
+                    raise ConversionError(f"mesh file: {detail}", Loc(exc.path, exc.line)) from None
+                raise ConversionError(f"{canonical.describe(e)}: mesh file {name!r}: {detail}",
+                                      Loc.parse(e.get("loc"))) from None
+            why = (f"mesh file {name!r}: {problem}: the {vertices} vertices with a non-finite position, normal or uv "
+                   f"and the {triangles} triangles that use them are left out")
+            if not mesh.n_triangles:
+                kept.pop()
+                self.report.add("import", canonical.describe(e), "dropped", reason=why + ", which leaves no triangle",
+                                source=e.get("loc"))
+                continue
+            e["type"] = "plymesh"
+            e["params"].pop("shape_index", None)
+            e["params"]["filename"] = {"file": str(meshes.write_generated(mesh, Path(name).stem))}
+            self.report.add("import", canonical.describe(e), "approximated", param="filename",
+                            reason=why + " (a rewritten PLY)", source=e.get("loc"))
+        self.scene["shapes"][:] = kept
 
     def _reader_warnings(self) -> None:
         """What a reader skipped or simplified (a misplaced directive, a motion key) goes into the report."""
@@ -109,7 +162,14 @@ class Importer:
             return self._imported[key]
         cid = node.id or self._new_id(node.kind)
         self._imported[key] = cid
-        e = self.element(node, cid)
+        if self._depth >= MAX_NESTING:
+            raise ConversionError(f"{node.kind} {node.id or node.type!r}: materials, textures and media refer to each "
+                                  f"other more than {MAX_NESTING} deep (transpiler/limits.py)", node.loc)
+        self._depth += 1
+        try:
+            e = self.element(node, cid)
+        finally:
+            self._depth -= 1
         if e is None:
             self._imported[key] = None
             return None
@@ -150,6 +210,11 @@ class Importer:
             if "value" in fixed:
                 e["params"][cname] = from_literal(fixed["value"], None)
         wraps: list[tuple[str, str | None, Any]] = [(w, None, None) for w in rule.get("wrap", [])]
+        for pname, prule in (rule.get("params") or {}).items():
+            # Every value's count first, so that no converter (nor one that reads it as an argument) meets a
+            # list where one number belongs.
+            if pname in node.params and "drop" not in prule:
+                node.params[pname] = _check_count(node.params[pname], prule, f"{what} parameter {pname!r}", node.loc)
         covered = set()
         for pname, prule in (rule.get("params") or {}).items():
             covered.add(pname)
@@ -189,7 +254,7 @@ class Importer:
             return  # consumed as an argument of another parameter's converter
         status, conv_name, reason = "exact", None, None
         if explicit:
-            value, vconv, vreason = self.value(p, prule.get("type"), node)
+            value, vconv, vreason = self.value(p, prule.get("type"), node, pname)
             if value is None:  # it referenced an element this table dropped (reported there)
                 self.report.add("import", what, "dropped", param=pname,
                                 reason="it references an element that was dropped", source=source)
@@ -211,6 +276,12 @@ class Importer:
                 result = conv.func(value, *args)
             except (ValueError, ArithmeticError) as exc:
                 raise ConversionError(f"{what} parameter {pname!r}: {exc}", p.loc if p else node.loc) from None
+            except (TypeError, KeyError, IndexError, AttributeError) as exc:
+                # A value of a shape the converter does not take (its domain, stated in its docstring): bad input
+                # reaching past the count checks above, still one located line rather than an internal error.
+                raise ConversionError(f"{what} parameter {pname!r}: {_describe_value(value)} is not a value "
+                                      f"{conv.name} converts ({type(exc).__name__}: {exc})",
+                                      p.loc if p else node.loc) from None
             value, areason = converters.unwrap(result)
             conv_name = conv.name
             if areason:
@@ -261,7 +332,7 @@ class Importer:
     def _structure(self, node: Node, e: dict) -> None:
         for role, child in node.children.items():
             if role == "bsdf":
-                mid = self._ref_id(child, "material")
+                mid = self._ref_id(child, "material", node)
                 if mid:
                     e["material"] = mid
             elif role == "emitter" and isinstance(child, Node):
@@ -269,7 +340,7 @@ class Importer:
                 if light is not None:
                     e["emitter"] = light
             elif role in ("interior", "exterior"):
-                mid = self._ref_id(child, "medium")
+                mid = self._ref_id(child, "medium", node)
                 if mid:
                     e[role] = mid
             elif role == "object" and isinstance(child, str):
@@ -281,16 +352,16 @@ class Importer:
         if "object" in node.extra:
             e["object"] = str(node.extra["object"])
 
-    def _ref_id(self, child: Node | str, kind: str) -> str | None:
+    def _ref_id(self, child: Node | str, kind: str, node: Node | None = None) -> str | None:
         if isinstance(child, Node):
             return self.register(child)
         target = self.by_id.get(child)
         if target is None:
-            raise ConversionError(f"reference to unknown {kind} {child!r}")
+            raise ConversionError(f"reference to unknown {kind} {child!r}", node.loc if node is not None else None)
         return self.register(target)
 
     # -- values ------------------------------------------------------------------
-    def value(self, p: Param, slot: str | None, node: Node) -> tuple[Any, str | None, str | None]:
+    def value(self, p: Param, slot: str | None, node: Node, pname: str = "") -> tuple[Any, str | None, str | None]:
         """Native Param -> (canonical value, converter name or None, approximation reason)."""
         t, v = p.type, p.value
         if t == "node":
@@ -320,7 +391,11 @@ class Importer:
             if slot == "spectrum" and np.size(v) == 3:
                 return {"rgb": [float(x) for x in np.asarray(v, dtype=float).reshape(-1)]}, None, None
             if slot in ("float", "float_texture", "spectrum") and np.size(v) == 1:
-                return float(v), None, None
+                try:
+                    return float(v), None, None
+                except (TypeError, ValueError):  # one word that names no texture (they are references by now)
+                    raise ConversionError(f"{node.kind} {node.id or node.type!r} parameter {pname!r}: expected a number or "
+                                          f"a texture's name, got {_describe_value(v)}", p.loc or node.loc) from None
             if slot == "bool" and np.size(v) == 1:
                 return (str(v).strip().lower() in ("1", "true")) if isinstance(v, str) else bool(v), None, None
         vrule = self.table.values.get(_value_kind(p))
@@ -351,6 +426,8 @@ class Importer:
         A file outside the scene's folder is refused unless outside assets are allowed."""
         from pathlib import Path
 
+        if "\x00" in name or not name.strip():
+            raise ConversionError(f"file name {name!r} is empty or holds a NUL character", loc or node.loc)
         p = Path(name)
         top = Path(self.native.source).resolve().parent
         bases = [] if p.is_absolute() else [Path(node.loc.file).parent] if node.loc is not None and node.loc.file else []
@@ -382,15 +459,26 @@ class Importer:
         if p is not None:
             if p.type == "matrix":
                 return np.asarray(p.value, dtype=np.float64)
-            if isinstance(p.value, str) and self._slot_of(node, name) in ("file", "image"):
+            prule = self._prule_of(node, name)
+            slot = prule.get("type")
+            if prule and "drop" not in prule:
+                # An argument read from another element (the film's size for a camera's fov) is checked as that
+                # element's own rule checks it, before any converter meets it.
+                what = f"{node.kind} ({node.type}) parameter {name!r}"
+                p = _check_count(p, prule, what, node.loc)
+            if isinstance(p.value, str) and slot in ("file", "image"):
                 return {"file": self._resolve(p.value, node, p.loc)}
+            if prule and "drop" not in prule and "converter" not in prule:
+                return plain(_one_value(plain(p.value), slot, what, p.loc or node.loc))
             return plain(p.value)
         return self._default_of(node.kind, node, name)
 
-    def _slot_of(self, node: Node, pname: str) -> str | None:
+    def _prule_of(self, node: Node, pname: str) -> LineDict | dict:
         rule = self.table.import_rule(node.kind, node.type, self._names(node))
-        prule = ((rule or {}).get("params") or {}).get(pname) or {}
-        return prule.get("type")
+        return ((rule or {}).get("params") or {}).get(pname) or {}
+
+    def _slot_of(self, node: Node, pname: str) -> str | None:
+        return self._prule_of(node, pname).get("type")
 
     def _default_of(self, kind: str, node: Node | None, pname: str) -> Any:
         names = self._names(node) if node else {}
@@ -458,9 +546,109 @@ _SCALAR_SLOTS = {"integer", "float", "bool", "string"}
 def _one_value(value: Any, slot: str | None, what: str, loc: Any) -> Any:
     """The one value a scalar slot holds (a list of one is its item), so that no writer meets a list where a number
     belongs (LuxCore's untyped `batch.haltspp = 0 0` read as a sample count); a longer list is a one-line error."""
+    if slot == "integer" and isinstance(value, float):
+        # An integer slot given a float (LuxCore `film.width = 3.5e38`, untyped): an integral value in 64 bits is
+        # that integer; anything else is refused, as LuxCore's Property::Get<int> and pbrt-v4 refuse it.
+        if not (value.is_integer() and -2.0**63 <= value < 2.0**63):
+            raise ConversionError(f"{what}: expected an integer, got {value!r}", loc)
+        return int(value)
     if slot not in _SCALAR_SLOTS or not isinstance(value, (list, tuple, np.ndarray)):
         return value
     items = list(np.asarray(value).reshape(-1)) if isinstance(value, np.ndarray) else list(value)
     if len(items) != 1:
         raise ConversionError(f"{what}: expected 1 {slot} value, got {len(items)}", loc)
     return plain(items[0]) if isinstance(items[0], np.generic) else items[0]
+
+
+#: Values per item of a vector slot. A slot whose converter reads rows (array.rows3, array.rows2: mesh arrays) takes
+#: any whole, nonzero number of items; any other takes one.
+_VECTOR_SLOTS = {"point": 3, "vector": 3, "normal": 3, "point2": 2}
+_ROWS = {"array.rows3", "array.rows2"}
+_NUMBER_SLOTS = {"integer", "float", "point", "vector", "normal", "point2", "rgb", "matrix", "floats", "integers"}
+_NUMERIC_TYPES = {"integer", "float", "rgb", "srgb", "xyz", "point", "vector", "normal", "point2", "vector2",
+                  "blackbody"}
+#: Slots that name one thing: a file, a material, an object.
+_ONE_NAME_SLOTS = {"file", "image", "material", "object"}
+
+
+def _size(v: Any) -> int:
+    """How many values a native parameter holds."""
+    if isinstance(v, np.ndarray):
+        return int(v.size)
+    if isinstance(v, (list, tuple)):
+        return len(v)
+    return 1
+
+
+def _describe_value(v: Any) -> str:
+    """A value as an error message names it: short."""
+    if isinstance(v, np.ndarray) or isinstance(v, (list, tuple)) and len(v) > 4:
+        return f"a list of {_size(v)} values"
+    text = repr(v)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _check_count(p: Param, prule: LineDict, what: str, loc: Any) -> Param:
+    """The native parameter `p` checked against the value count its rule slot takes (docs/canonical.md section 3:
+    a point is 3 numbers, a colour 3, a transform 16, a spectrum value 1 or 3 numbers or wavelength pairs), so that
+    no writer meets a list of 10^6 numbers where a colour belongs; a wrong count is a located one-line error, as in
+    pbrt-v4 (paramdict.cpp lookupSingle "More than one value provided") and LuxCore (Property::Get). A one-item list
+    where one name belongs is its item."""
+    slot = prule.get("type")
+    t, v = p.type, p.value
+    if slot is None or t in ("node", "ref", "texture", "extra", "matrix") or isinstance(v, (Node, dict)):
+        return p
+    where = p.loc or loc
+    n = _size(v)
+    strings = isinstance(v, str) or isinstance(v, (list, tuple)) and (not v or any(isinstance(x, str) for x in v))
+    untyped = bool(p.extra.get("untyped"))
+    if untyped and strings and (slot in _NUMBER_SLOTS or slot in ("spectrum", "float_texture", "bool")
+                                and not isinstance(v, str)):
+        # LuxCore text where numbers belong (`index =`, `depth == 12`, `absorption = 0 0\x00 0`); one word in a
+        # texture slot may be a texture's name and is left to the texture rules.
+        shown = " ".join(map(str, v)) if isinstance(v, (list, tuple)) else v
+        raise ConversionError(f"{what}: no value" if not shown.strip() else
+                              f"{what}: expected {'a number' if slot in _SCALAR_SLOTS else 'numbers'}, got "
+                              f"{_describe_value(shown)}", where)
+    if slot in _ONE_NAME_SLOTS | {"string"} and "converter" not in prule:
+        if isinstance(v, (list, tuple)):
+            if len(v) != 1:
+                raise ConversionError(f"{what}: expected one name, got {len(v)}", where)
+            return Param(t, v[0], p.loc, p.extra)
+        return p
+    if t not in _NUMERIC_TYPES and not (t == "spectrum" and not p.extra.get("file")):
+        return p
+    if n == 0 and slot not in ("floats", "integers"):
+        raise ConversionError(f"{what}: no value", where)
+    if slot in _VECTOR_SLOTS:
+        k = _VECTOR_SLOTS[slot]
+        if prule.get("converter") in _ROWS:
+            if n == 0 or n % k:
+                raise ConversionError(f"{what}: expected a whole number of {slot}s ({k} values each), got {n} values",
+                                      where)
+        elif n != k:
+            raise ConversionError(f"{what}: expected one {slot} ({k} values), got {n} values", where)
+    elif slot == "rgb":
+        if n == 0 or n % 3:
+            raise ConversionError(f"{what}: expected colours (3 values each), got {n} values", where)
+    elif slot == "matrix":
+        if n != 16:
+            raise ConversionError(f"{what}: expected a 4x4 transform (16 values), got {n} values", where)
+    elif slot in ("spectrum", "float_texture"):
+        if t == "spectrum":
+            ok = n >= 2 if isinstance(v, np.ndarray) and v.ndim == 2 else n >= 1
+            need = "at least one wavelength:value pair"
+        elif t == "blackbody":
+            ok, need = n in (1, 2), "a temperature (and a scale)"
+        elif t in ("rgb", "srgb", "xyz"):
+            ok, need = n == 3, "3 values"
+        elif untyped and slot == "spectrum":
+            ok, need = n in (1, 3), "1 or 3 numbers"  # LuxCore: a grey or an RGB (lux.md 6.1)
+        else:
+            # One number (pbrt-v3 paramset.cpp LookupOne matches a single value only; pbrt-v4 refuses more); a
+            # converter of a LuxCore slot may take more (gains of 3 numbers, luxcore.mean).
+            ok = n == 1 or untyped and "converter" in prule
+            need = "1 number" if slot == "float_texture" else "1 number or a colour"
+        if not ok:
+            raise ConversionError(f"{what}: expected {need}, got {n} values", where)
+    return p

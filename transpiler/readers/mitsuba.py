@@ -10,6 +10,7 @@ It never opens mesh, image, volume or spectrum files: names stay strings.
 from __future__ import annotations
 
 import gc
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -19,6 +20,7 @@ from lxml import etree
 
 from .. import transforms
 from ..errors import Loc, ParseError
+from ..limits import MAX_NESTING
 from ..native import NativeScene, Node, Param
 
 __all__ = ["read_mitsuba", "OBJECT_KINDS", "PROPERTY_TAGS", "MAX_INCLUDE_DEPTH"]
@@ -137,6 +139,7 @@ class _Reader:
         self.scene_params: dict[str, Param] = {}
         self.paths: list[str] = []
         self._anon_groups = 0
+        self._nesting = 0  # object elements open (an object inside an object)
         self._ancestors: list[str] = []
 
     # ------------------------------------------------------------------ files
@@ -321,6 +324,17 @@ class _Reader:
         """Build one object element; return its node and the nodes hoisted after it."""
         tag = el.tag
         loc = self._loc(el, ctx)
+        if self._nesting >= MAX_NESTING:
+            raise ParseError(f"<{tag}>: objects nest more than {MAX_NESTING} deep (transpiler/limits.py)", loc)
+        self._nesting += 1
+        try:
+            return self._object_body(el, ctx, stack, parent, tag, loc)
+        finally:
+            self._nesting -= 1
+
+    def _object_body(self, el: Any, ctx: _File, stack: tuple[Path, ...], parent: str, tag: str,
+                     loc: Loc) -> tuple[Node | None, list[Node]]:
+        """`_object` for an element within the nesting bound."""
         typ = self._req(el, "type", ctx, loc)
         oid = self._attr(el, "id", ctx)
         if tag == "shape" and typ == "shapegroup":
@@ -503,7 +517,10 @@ class _Reader:
         if tag == "integer":
             v = self._req(el, "value", ctx, loc).strip()
             if not _INT.fullmatch(v):
-                raise ParseError(f"<integer>: '{v}' is not an integer", loc)
+                raise ParseError(f"<integer>: '{_short(v)}' is not an integer", loc)
+            if len(v.lstrip("+-0")) > 19 or not -2**63 <= int(v) < 2**63:
+                # Mitsuba stores integers in 64 bits (Mitsuba 3 src/core/properties.cpp, int64_t)
+                raise ParseError(f"<integer>: '{_short(v)}' is out of range", loc)
             return Param("integer", int(v), loc)
         if tag == "boolean":
             v = self._req(el, "value", ctx, loc).strip().lower()
@@ -688,25 +705,38 @@ class _Reader:
 
 
 def _num(s: str, loc: Loc, what: str) -> float:
-    """One number as Mitsuba's strtod reads it (no Python-only forms such as 1_0)."""
+    """One finite number as Mitsuba's strtod reads it (no Python-only forms such as 1_0); nan, inf and numbers
+    beyond the float range (1e309) are refused, since no NaN or inf may reach an output (README)."""
     try:
         if "_" in s:
             raise ValueError(s)
-        return float(s)
+        v = float(s)
     except ValueError:
-        raise ParseError(f"{what}: '{s.strip()}' is not a number", loc) from None
+        raise ParseError(f"{what}: '{_short(s.strip())}' is not a number", loc) from None
+    if not math.isfinite(v):
+        raise ParseError(f"{what}: '{_short(s.strip())}' is not finite", loc)
+    return v
 
 
 def _nums(s: str, loc: Loc, what: str) -> list[float]:
-    """Numbers separated by commas and/or whitespace."""
+    """Finite numbers separated by commas and/or whitespace."""
     toks = s.replace(",", " ").split()
     try:
         if "_" in s:
             raise ValueError(s)
-        return [float(t) for t in toks]
+        out = [float(t) for t in toks]
     except ValueError:
         bad = next((t for t in toks if not _is_num(t)), s)
-        raise ParseError(f"{what}: '{bad}' is not a number", loc) from None
+        raise ParseError(f"{what}: '{_short(bad)}' is not a number", loc) from None
+    if not all(map(math.isfinite, out)):
+        bad = next(t for t, v in zip(toks, out) if not math.isfinite(v))
+        raise ParseError(f"{what}: '{_short(bad)}' is not finite", loc)
+    return out
+
+
+def _short(text: str) -> str:
+    """A value as an error message quotes it: at most 40 characters."""
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _is_num(t: str) -> bool:

@@ -109,7 +109,10 @@ def _as_look_at(camera_from_world: np.ndarray) -> str | None:
     eye, d, up = world[:3, 3], r[:, 2], r[:, 1]
     # Two inversions leave ~1e-16 noise; 15 significant digits keep every real digit.
     tidy = [np.array([float(f"{x:.15g}") for x in v]) for v in (eye, eye + d, up)]
-    rebuilt = transforms.inverse(transforms.look_at_to_world(*tidy))
+    try:
+        rebuilt = transforms.inverse(transforms.look_at_to_world(*tidy))
+    except ValueError:  # an eye so far out that eye + dir rounds to eye (1e20): the matrix form says it
+        return None
     if not np.allclose(rebuilt, camera_from_world, rtol=1e-9, atol=1e-9):
         return None
     return "LookAt " + "  ".join(nums(v) for v in tidy)
