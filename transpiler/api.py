@@ -84,6 +84,7 @@ def save(scene: Scene, outdir: str | os.PathLike, format: str, *, missing_assets
         native = Exporter(table, scene.tree, report, options).run()
     plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     stem = name or scene.source.stem
+    stem = fmt.file_stem(stem) if fmt.file_stem else stem
     written = fmt.write(native, scene.source.name, stem)
     # A writer returns the scene text, or (suffix, text) pairs when the format splits a scene over
     # several files (LuxCore .cfg + .scn, Lux .lxs + .lxm + .lxo); the first is the one to open.

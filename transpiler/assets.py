@@ -31,7 +31,7 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
                         p.value = _relative(src, source_dir) if key == "file" else {key: _relative(src, source_dir)}
                         continue
                     raise ConversionError(f"{where}: referenced file not found: {src}", node.loc)
-                wanted = _relative(src, source_dir)
+                wanted = _printable_name(_relative(src, source_dir))
                 if p.type == "image" and readable_images is not None:
                     src, wanted = _readable_image(src, wanted, readable_images, node, name, report)
                 rel = plan.get(src)
@@ -52,6 +52,15 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
     for node in native.nodes:
         visit(node)
     return plan
+
+
+def _printable_name(rel: str) -> str:
+    """An asset's name in OUTDIR as every target's strings can hold it: a control character (a newline in a file
+    name; no LuxCore property or XML attribute keeps one) or a `$` (Mitsuba substitutes `$name`, and 0.6 has no
+    escape for it) is `_`."""
+    if "$" not in rel and rel.isprintable():
+        return rel
+    return "".join("_" if c == "$" or (c < " " or c == "\x7f") else c for c in rel)
 
 
 def _relative(src: Path, source_dir: Path) -> str:

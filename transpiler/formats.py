@@ -21,6 +21,8 @@ class Format:
     read: Callable[[Path], NativeScene]
     # The scene text, or (suffix, text) pairs for a scene split over several files (main first).
     write: Callable[[NativeScene, str, str], "str | list[tuple[str, str]]"] | None  # (native, source name, output stem); None: read only
+    # The output files' stem as the format can name them (a Lux Include, a LuxCore scene.file); None: as given.
+    file_stem: Callable[[str], str] | None = None
 
 
 def _read_pbrt_v3(path: Path) -> NativeScene:
@@ -77,6 +79,18 @@ def _write_luxrender(native: NativeScene, source: str, stem: str):
     return lux.write(native, source, stem)
 
 
+def _lux_stem(stem: str) -> str:
+    from .writers import lux
+
+    return lux.file_stem(stem)
+
+
+def _luxcore_stem(stem: str) -> str:
+    from .writers.common import controls_replaced
+
+    return controls_replaced(stem)  # scene.file names the .scn on one line (a newline ends a LuxCore property)
+
+
 def _read_luxcore(path: Path) -> NativeScene:
     from .readers.luxcore import read_luxcore
 
@@ -94,8 +108,9 @@ FORMATS: dict[str, Format] = {
     "pbrt-v4": Format("pbrt-v4", "pbrt-v4 .pbrt", ".pbrt", _read_pbrt_v4, _write_pbrt_v4),
     "mitsuba-0.6": Format("mitsuba-0.6", "Mitsuba 0.5/0.6 XML", ".xml", _read_mitsuba, _write_mitsuba_06),
     "mitsuba-3": Format("mitsuba-3", "Mitsuba 3 XML", ".xml", _read_mitsuba, _write_mitsuba_3),
-    "luxrender": Format("luxrender", "LuxRender 1.x .lxs (+ .lxm/.lxo)", ".lxs", _read_luxrender, _write_luxrender),
-    "luxcore": Format("luxcore", "LuxCoreRender 2.x SDL .cfg + .scn", ".cfg", _read_luxcore, _write_luxcore),
+    "luxrender": Format("luxrender", "LuxRender 1.x .lxs (+ .lxm/.lxo)", ".lxs", _read_luxrender, _write_luxrender,
+                        _lux_stem),
+    "luxcore": Format("luxcore", "LuxCoreRender 2.x SDL .cfg + .scn", ".cfg", _read_luxcore, _write_luxcore, _luxcore_stem),
 }
 
 

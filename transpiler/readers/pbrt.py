@@ -188,6 +188,7 @@ class _PbrtV3Reader:
     truncate_integers = True
     spectrum_texture_names: tuple[str, ...] = ("spectrum", "color")
     texture_names_hint = "float, spectrum or color"
+    lux_escapes = False  # the string escapes of LuxRender's lexer (pbrt_tokens._LUX_ESCAPE_RE)
 
     def __init__(self, path: Path, dialect: str):
         self.path = path
@@ -288,7 +289,7 @@ class _PbrtV3Reader:
             raise ParseError(f"cannot open included file '{path}'", at) from None
         if path not in self.scene.files:
             self.scene.files.append(path)
-        self.lex = Lexer(text, path)
+        self.lex = Lexer(text, path, lux_escapes=self.lux_escapes)
         self.lexers.append((self.lex, resolved))
 
     def _warn(self, message: str, loc: Loc | None = None, key: Any = None) -> None:
@@ -1275,6 +1276,7 @@ class _LuxReader(_PbrtV3Reader):
     truncate_integers = True  # Lux reads every number as a float; integers are truncated (lux.md 1.1)
     spectrum_texture_names = ("color",)
     texture_names_hint = "float, color or fresnel"
+    lux_escapes = True
 
     def __init__(self, path: Path, dialect: str):
         super().__init__(path, dialect)

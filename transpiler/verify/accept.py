@@ -292,6 +292,14 @@ def _lux_directives(text: str, file: str) -> list[tuple[str, int, int, list]]:
             for i, (name, start, toks) in enumerate(found)]
 
 
+def _string_end(text: str, pos: int) -> int:
+    """The offset just after the quoted string that opens at `pos` (a backslash escapes the next character)."""
+    i = pos + 1
+    while i < len(text) and text[i] != '"':
+        i += 2 if text[i] == "\\" else 1
+    return i + 1
+
+
 def _stage_for_parselxs(scene: Path, stage: Path) -> tuple[Path, int, dict[str, int]]:
     """A copy of the .lxs and the files it includes with named materials inlined, the shapes ParseLXS cannot
     read removed and its unknown sky lights replaced, beside links to the rest of the scene's folder; with the
@@ -307,7 +315,7 @@ def _stage_for_parselxs(scene: Path, stage: Path) -> tuple[Path, int, dict[str, 
     for name, items in directives.items():
         for word, start, end, toks in items:
             if word == "MakeNamedMaterial" and toks and toks[0].kind == STRING:
-                materials[toks[0].value] = texts[name][toks[0].pos:end].split('"', 2)[2]
+                materials[toks[0].value] = texts[name][_string_end(texts[name], toks[0].pos):end]
     inlined, removed, replaced = 0, {}, {}
     for name, items in directives.items():
         text, out, last = texts[name], [], 0

@@ -25,6 +25,23 @@ def environment(autoescape: bool) -> jinja2.Environment:
     return env
 
 
+_C0 = frozenset(map(chr, range(32)))
+
+
+def controls_replaced(text: str, keep: str = "", by: str = "_") -> str:
+    """`text` with its C0 control characters (U+0000-U+001F: a newline, a NUL), except those in `keep`, as `by`:
+    for syntax that has no way to write them (README, "Names")."""
+    if not _C0.intersection(text):
+        return text
+    return "".join(by if c in _C0 and c not in keep else c for c in text)
+
+
+def comment_text(text: str) -> str:
+    """Text for a one-line comment (the source's name in an output's first line): control characters as `?`, and
+    no `--`, which an XML comment may not hold."""
+    return controls_replaced(str(text), by="?").replace("--", "-?")
+
+
 def num(v: Any) -> str:
     """One number, shortest text that reads back to the same double."""
     if isinstance(v, (bool, np.bool_)):

@@ -5,6 +5,7 @@ instances). Syntax lives in templates/luxrender.lxs.j2 and in `param()`: Lux's `
 texture references, no rgb/spectrum/blackbody types (lux.md 1.1)."""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -13,9 +14,30 @@ import numpy as np
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
 from . import pbrt as _pbrt
-from .common import environment, num, nums, value_kind
+from .common import _C0, comment_text, environment, num, nums, value_kind
 
-_string = _pbrt._string
+# The string escapes of LuxRender 1.x (LuxRender/Lux core/luxlex.l) and of LuxCore's .lxs parser
+# (LuxCoreRender/LuxCore src/luxcore/luxparser/luxlex.l): \n \t \r \b \f \" \\ and \ddd, three decimal digits.
+_ESCAPES = {"\\": "\\\\", '"': '\\"', "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b", "\f": "\\f"}
+# Include takes its file name raw, of these characters only (LuxRender/Lux core/pbrtlex.l and core/luxlex.l,
+# INCL_FILE; the later lexer adds ' \ and :).
+_INCLUDE_NAME = re.compile(r"[^-a-zA-Z_.0-9/ ]")
+
+
+def _string(s: str) -> str:
+    """A quoted Lux string: backslash, quote and the C escapes escaped, another control character as `\\ddd`."""
+    s = str(s)
+    if "\\" not in s and '"' not in s and not _C0.intersection(s):
+        return '"' + s + '"'
+    return '"' + "".join(_ESCAPES.get(c) or (f"\\{ord(c):03d}" if c in _C0 else c) for c in s) + '"'
+
+
+def file_stem(stem: str) -> str:
+    """The stem of the three output files: an `Include` names two of them, so every character Lux 1.x cannot read
+    in an Include file name is `_`."""
+    return _INCLUDE_NAME.sub("_", stem) or "scene"
+
+
 MATERIALS_SUFFIX = "-Materials.lxm"
 GEOMETRY_SUFFIX = "-Geometry.lxo"
 
@@ -97,7 +119,7 @@ def write(native: NativeScene, source: str, stem: str | None = None) -> list[tup
     stem = stem or Path(source).stem
     env = environment(False)
     scene = _pbrt.layout(native)
-    ctx = dict(scene=scene, source=source, params=params, matrix=_pbrt.matrix, string=_string,
+    ctx = dict(scene=scene, source=comment_text(source), params=params, matrix=_pbrt.matrix, string=_string,
                camera_transform=camera_transform, num=num,
                is_identity=lambda m: m is None or np.allclose(m, np.eye(4), rtol=0, atol=0),
                materials_file=stem + MATERIALS_SUFFIX, geometry_file=stem + GEOMETRY_SUFFIX)

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
-from .common import environment, num, nums, value_kind
+from .common import comment_text, controls_replaced, environment, num, nums, value_kind
 
 _SAFE = re.compile(r"[^A-Za-z0-9_\-]")
 # The engine picks what renders on a CPU (PATHOCL would need a device: lux.md 9.3).
@@ -25,7 +25,9 @@ _ENGINES = {"integrator"}
 
 
 def _quote(s: str) -> str:
-    return '"' + str(s).replace("\\", "\\\\").replace('"', '\\"') + '"'
+    """A quoted LuxCore value: backslash and quote escaped (as transpiler/readers/luxcore.py reads them); a control
+    character, which a one-line property cannot hold, as `_`."""
+    return '"' + controls_replaced(str(s)).replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
 class _Names:
@@ -215,8 +217,8 @@ def write(native: NativeScene, source: str, stem: str | None = None) -> list[tup
     sections = w.scene()
     stem = stem or Path(source).stem
     env = environment(False)
-    scn = env.get_template("luxcore.scn.j2").render(source=source, sections=sections)
-    cfg = env.get_template("luxcore.cfg.j2").render(source=source, scene_file=_quote(stem + ".scn"),
+    scn = env.get_template("luxcore.scn.j2").render(source=comment_text(source), sections=sections)
+    cfg = env.get_template("luxcore.cfg.j2").render(source=comment_text(source), scene_file=_quote(stem + ".scn"),
                                                     props=w.config(), output=_quote(stem + ".exr"),
                                                     output_raw=_quote(stem + "-raw.exr"))
     return [(".cfg", cfg), (".scn", scn)]

@@ -7,6 +7,7 @@ the only syntax that differs is the name of an object's transform and the blackb
 tag (0.6 `<blackbody>`, 3 a `<spectrum type="blackbody">` plugin; mitsuba.md 1.3)."""
 from __future__ import annotations
 
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Any
 
@@ -15,14 +16,31 @@ from markupsafe import Markup, escape
 
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
-from .common import environment, num, nums, value_kind
+from .common import _C0, comment_text, environment, num, nums, value_kind
 
 _TAGS = {"camera": "sensor", "film": "film", "sampler": "sampler", "filter": "rfilter", "integrator": "integrator",
          "material": "bsdf", "texture": "texture", "medium": "medium", "light": "emitter", "shape": "shape"}
 
 
+# How `$` is written in an attribute: Mitsuba substitutes `$name` in every attribute value; Mitsuba 3 reads `\$` as
+# a plain `$` (src/core/xml.cpp), Mitsuba 0.6 has no escape and refuses any `$` left after substitution
+# (src/librender/scenehandler.cpp), so there a `$` is written as `_`.
+_DOLLAR: ContextVar[str] = ContextVar("dollar", default="_")
+# XML 1.0 holds no C0 control character but tab, newline and return, and an attribute's newline, return or tab is
+# read back as a space unless written as a character reference (XML 1.0 section 3.3.3, attribute-value
+# normalisation).
+_XML_CONTROLS = {"\t": "&#9;", "\n": "&#10;", "\r": "&#13;"}
+
+
 def _attr(s: Any) -> Markup:
-    return escape(str(s))
+    """An attribute value: XML-escaped, `$` as the version reads it, a tab, newline or return as a character reference,
+    another control character (none is XML) as `_`."""
+    text = escape(str(s))
+    if "$" in text:
+        text = Markup(text.replace("$", _DOLLAR.get()))
+    if _C0.intersection(text):
+        text = Markup("".join(_XML_CONTROLS.get(c) or ("_" if c in _C0 else c) for c in text))
+    return text
 
 
 def _name(name: str) -> str:
@@ -179,5 +197,9 @@ def write(native: NativeScene, source: str, version: str = "0.6.0") -> str:
 
     def element_in(node: Node, indent: str = "\t", nested: dict | None = None, with_id: bool = True) -> Markup:
         return element(node, indent, nested, with_id, syntax)
-    return template.render(scene=scene, source=source, version=version, element=element_in, nested=sensor_nested,
-                           Markup=Markup)
+    token = _DOLLAR.set("\\$" if syntax is _SYNTAX["3"] else "_")
+    try:
+        return template.render(scene=scene, source=comment_text(source), version=version, element=element_in,
+                               nested=sensor_nested, Markup=Markup, attr=_attr)
+    finally:
+        _DOLLAR.reset(token)

@@ -10,13 +10,22 @@ import numpy as np
 from .. import transforms
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
-from .common import environment, num, nums, value_kind
+from .common import _C0, comment_text, environment, num, nums, value_kind
 
 _INT_SLOTS = {"integer", "integers"}
 
 
+# pbrt's escapes: pbrt-v3 src/core/parser.cpp decodeEscaped, pbrt-v4 src/pbrt/parser.cpp (the same set).
+_ESCAPES = {"\\": "\\\\", '"': '\\"', "\n": "\\n", "\r": "\\r", "\t": "\\t", "\b": "\\b", "\f": "\\f"}
+
+
 def _string(s: str) -> str:
-    return '"' + str(s).replace("\\", "\\\\").replace('"', '\\"') + '"'
+    """A quoted pbrt string: a backslash, quote, newline, return, tab, backspace or form feed escaped as pbrt's
+    parsers decode them; another control character, which pbrt cannot read in a string, as `_`."""
+    s = str(s)
+    if "\\" not in s and '"' not in s and not _C0.intersection(s):
+        return '"' + s + '"'
+    return '"' + "".join(_ESCAPES.get(c) or ("_" if c in _C0 else c) for c in s) + '"'
 
 
 # pbrt syntax for each canonical typed value (blackbody and named spectra are converted by rules first).
@@ -153,7 +162,7 @@ def write(native: NativeScene, source: str, dialect: str = "pbrt-v3") -> str:
     env = environment(False)
     template = env.get_template(f"{dialect}.pbrt.j2")
     return template.render(
-        scene=layout(native), source=source,
+        scene=layout(native), source=comment_text(source),
         params=lambda n: params(n, dialect), matrix=matrix, string=_string, camera_transform=camera_transform,
         is_identity=lambda m: m is None or np.allclose(m, np.eye(4), rtol=0, atol=0),
     )
