@@ -62,7 +62,10 @@ def read_obj(path, *, dtype=np.float32) -> list[Mesh]:
     uvs are the file's: v is not flipped (Mitsuba's obj plugin flips it by default).
     """
     path = Path(path)
-    return _Parser(path.read_bytes(), str(path), np.dtype(dtype)).meshes()
+    # A number beyond the float32 range becomes inf, as a C reader's cast does, without numpy's overflow warning;
+    # what is not finite is for the caller to judge (meshio.mesh.non_finite).
+    with np.errstate(over="ignore"):
+        return _Parser(path.read_bytes(), str(path), np.dtype(dtype)).meshes()
 
 
 class _Parser:
