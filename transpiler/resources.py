@@ -7,6 +7,7 @@ when it is there.
 """
 from __future__ import annotations
 
+import functools
 import os
 from pathlib import Path
 
@@ -16,7 +17,9 @@ RULES_ENV = "TRANSPILER_RULES"
 _PKG = Path(__file__).resolve().parent
 
 
+@functools.lru_cache(maxsize=None)
 def _find(name: str) -> Path:
+    """The bundled `name/` folder (found once per process: the domain table asks for the rules folder per value)."""
     for candidate in (_PKG.parent / name, _PKG / "data" / name):
         if candidate.is_dir():
             return candidate

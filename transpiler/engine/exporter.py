@@ -44,8 +44,12 @@ class Exporter:
         self.out = NativeScene(format=table.format, source=Path(scene.get("source", {}).get("file", "")))
         self._materials: dict[tuple, str | None] = {}
         self._textures: dict[str, str | None] = {}
+        # tid -> the data types it was written as (a native id given); every tid asked for is a key. Indexes of
+        # _textures, so that no lookup scans it (it holds an entry per texture: a scan per texture is quadratic).
+        self._texture_types: dict[str, set[str]] = {}
         self._media: dict[str, str | None] = {}
         self._names: set[str] = set()
+        self._next_suffix: dict[str, int] = {}
         self._inlined: dict[str, Any] = {}  # texture id -> the constant written in its place
         self._building: list[dict] = []  # the elements being exported, outermost first (references nest)
         self._depth = 0  # references being followed (material inside material, texture inside texture)
@@ -91,12 +95,13 @@ class Exporter:
             if not mid.startswith("_"):
                 self.material(mid)
         referenced = {k[0] for k, v in self._materials.items() if v}
+        inner = _inner_materials(self.scene["materials"])
         for mid, m in list(self.scene["materials"].items()):
-            if mid.startswith("_") and mid not in referenced and not _inner_of_any(mid, self.scene["materials"]):
+            if mid.startswith("_") and mid not in referenced and mid not in inner:
                 self.report.add("export", canonical.describe(m), "dropped",
                                 reason="no shape or material references it", source=m.get("loc"))
         for tid, t in self.scene["textures"].items():
-            if not tid.startswith("_") and not any(k[0] == tid for k in self._textures):
+            if not tid.startswith("_") and tid not in self._texture_types:
                 # Unreferenced: written with the data type the source declared (a Lux float constant stays float).
                 self.texture(tid, (t.get("native") or {}).get("datatype") or "spectrum")
         self.out.extra["objects"] = list(self.scene.get("objects", []))
@@ -179,6 +184,7 @@ class Exporter:
         if key in self._textures:
             return self._textures[key]
         self._textures[key] = None
+        written = self._texture_types.setdefault(tid, set())
         e = self.scene["textures"].get(tid)
         if e is None:
             raise ConversionError(f"reference to unknown texture {tid!r}", self._where())
@@ -196,12 +202,13 @@ class Exporter:
                             source=e.get("loc"))
         if node is not None:
             name = e.get("id") or tid
-            if any(k[0] == tid and k != key and v for k, v in self._textures.items()):
+            if written - {datatype}:  # written as another data type already (pbrt's float and spectrum)
                 name = f"{name}-{datatype}"
             node.id = self._unique(name)
             node.extra["datatype"] = datatype
             self.out.nodes.append(node)
             self._textures[key] = node.id
+            written.add(datatype)
         return self._textures[key]
 
     def medium(self, mid: str) -> str | None:
@@ -223,10 +230,15 @@ class Exporter:
         return self._media[mid]
 
     def _unique(self, name: str) -> str:
-        base, k = name, 1
+        """`name`, or `name-2`, `name-3`... when taken; the search for a base starts where its last one ended
+        (names are never freed, so no lower suffix is free), keeping many equal names linear."""
+        base, k = name, self._next_suffix.get(name, 1)
+        if k > 1:
+            name = f"{base}-{k}"
         while name in self._names:
             k += 1
             name = f"{base}-{k}"
+        self._next_suffix[base] = k
         self._names.add(name)
         return name
 
@@ -573,13 +585,9 @@ def _public(name: str | None) -> str | None:
     return name if name and not name.startswith("_") else None
 
 
-def _inner_of_any(mid: str, materials: dict) -> bool:
-    """True when some material refers to `mid` (so it was written through that material)."""
-    for m in materials.values():
-        for v in m["params"].values():
-            if isinstance(v, dict) and v.get("ref") == mid:
-                return True
-    return False
+def _inner_materials(materials: dict) -> set[str]:
+    """The materials some material refers to (so they were written through that material), in one pass."""
+    return {v["ref"] for m in materials.values() for v in m["params"].values() if isinstance(v, dict) and "ref" in v}
 
 
 def _loc(e: dict) -> Loc | None:

@@ -2,6 +2,7 @@
 formatting done by numpy in one call per array, and atomic file output."""
 from __future__ import annotations
 
+import re
 from functools import lru_cache
 from typing import Any
 
@@ -26,12 +27,14 @@ def environment(autoescape: bool) -> jinja2.Environment:
 
 
 _C0 = frozenset(map(chr, range(32)))
+#: Finds a C0 control character (U+0000-U+001F: a newline, a NUL); the writers' test before they escape.
+has_controls = re.compile("[\x00-\x1f]").search
 
 
 def controls_replaced(text: str, keep: str = "", by: str = "_") -> str:
-    """`text` with its C0 control characters (U+0000-U+001F: a newline, a NUL), except those in `keep`, as `by`:
-    for syntax that has no way to write them (README, "Names")."""
-    if not _C0.intersection(text):
+    """`text` with its C0 control characters, except those in `keep`, as `by`: for syntax that has no way to write
+    them (README, "Names")."""
+    if not has_controls(text):
         return text
     return "".join(by if c in _C0 and c not in keep else c for c in text)
 

@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
 from . import pbrt as _pbrt
-from .common import _C0, comment_text, environment, num, nums, value_kind
+from .common import _C0, comment_text, environment, has_controls, num, nums, value_kind
 
 # The string escapes of LuxRender 1.x (LuxRender/Lux core/luxlex.l) and of LuxCore's .lxs parser
 # (LuxCoreRender/LuxCore src/luxcore/luxparser/luxlex.l): \n \t \r \b \f \" \\ and \ddd, three decimal digits.
@@ -27,7 +27,7 @@ _INCLUDE_NAME = re.compile(r"[^-a-zA-Z_.0-9/ ]")
 def _string(s: str) -> str:
     """A quoted Lux string: backslash, quote and the C escapes escaped, another control character as `\\ddd`."""
     s = str(s)
-    if "\\" not in s and '"' not in s and not _C0.intersection(s):
+    if "\\" not in s and '"' not in s and not has_controls(s):
         return '"' + s + '"'
     return '"' + "".join(_ESCAPES.get(c) or (f"\\{ord(c):03d}" if c in _C0 else c) for c in s) + '"'
 

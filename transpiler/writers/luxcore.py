@@ -36,6 +36,9 @@ class _Names:
     def __init__(self) -> None:
         self.map: dict[tuple[str, str], str] = {}
         self.used: dict[str, set[str]] = {}
+        # (cat, base) -> the suffix the last search for a free `base_k` ended at: names are never freed, so the
+        # next free one is not below it (a search from 2 for each of 100,000 unnamed lights was quadratic).
+        self.next: dict[tuple[str, str], int] = {}
 
     def __call__(self, cat: str, name: str | None) -> str:
         key = (cat, name or "")
@@ -43,10 +46,13 @@ class _Names:
             return self.map[key]
         base = _SAFE.sub("_", name or cat.rstrip("s")) or cat.rstrip("s")
         used = self.used.setdefault(cat, set())
-        out, k = base, 1
+        out, k = base, self.next.get((cat, base), 1)
+        if k > 1:
+            out = f"{base}_{k}"
         while out in used:
             k += 1
             out = f"{base}_{k}"
+        self.next[(cat, base)] = k
         used.add(out)
         if name is not None:
             self.map[key] = out

@@ -16,7 +16,7 @@ from markupsafe import Markup, escape
 
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
-from .common import _C0, comment_text, environment, num, nums, value_kind
+from .common import _C0, comment_text, environment, has_controls, num, nums, value_kind
 
 _TAGS = {"camera": "sensor", "film": "film", "sampler": "sampler", "filter": "rfilter", "integrator": "integrator",
          "material": "bsdf", "texture": "texture", "medium": "medium", "light": "emitter", "shape": "shape"}
@@ -38,7 +38,7 @@ def _attr(s: Any) -> Markup:
     text = escape(str(s))
     if "$" in text:
         text = Markup(text.replace("$", _DOLLAR.get()))
-    if _C0.intersection(text):
+    if has_controls(text):
         text = Markup("".join(_XML_CONTROLS.get(c) or ("_" if c in _C0 else c) for c in text))
     return text
 

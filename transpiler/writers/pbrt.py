@@ -10,7 +10,7 @@ import numpy as np
 from .. import transforms
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
-from .common import _C0, comment_text, environment, num, nums, value_kind
+from .common import _C0, comment_text, environment, has_controls, num, nums, value_kind
 
 _INT_SLOTS = {"integer", "integers"}
 
@@ -23,7 +23,7 @@ def _string(s: str) -> str:
     """A quoted pbrt string: a backslash, quote, newline, return, tab, backspace or form feed escaped as pbrt's
     parsers decode them; another control character, which pbrt cannot read in a string, as `_`."""
     s = str(s)
-    if "\\" not in s and '"' not in s and not _C0.intersection(s):
+    if "\\" not in s and '"' not in s and not has_controls(s):
         return '"' + s + '"'
     return '"' + "".join(_ESCAPES.get(c) or ("_" if c in _C0 else c) for c in s) + '"'
 
