@@ -9,8 +9,9 @@ tabulated, with the growth of the whole conversion's time per element from the s
 linear stage keeps it near 1 (the target is at most 1.5). Nested materials and texture chains are chains of
 25 (below transpiler.limits.MAX_NESTING), as many chains as N needs; Mitsuba's nested materials are anonymous,
 nested inline in their shapes (where the exporter once searched every material for each one).
-Each conversion runs in a fresh process, so one size's memory and caches do not count against the next; the best
-of --repeat runs is kept. This is a measurement, not a test: it asserts nothing about speed.
+Each conversion runs in a fresh process, so one size's memory and caches do not count against the next; times are
+that process's CPU time (time.process_time), so that other jobs on the machine do not count; the best of --repeat
+runs is kept. This is a measurement, not a test: it asserts nothing about speed.
 """
 from __future__ import annotations
 
@@ -171,8 +172,11 @@ def scene_text(fmt: str, kind: str, n: int) -> str:
 
 
 # -- measuring ------------------------------------------------------------------------------------------------------
-def _measure(fmt: str, kind: str, n: int, queue) -> None:
-    """In a child process: generate, read + import, export + write; put the stage times on `queue`."""
+def _measure(fmt: str, src: Path, warm: Path, queue) -> None:
+    """In a child process: read + import, export + write `src` (after `warm`, a small scene that fills the rule
+    tables' and converters' caches); put the stage times on `queue`."""
+    import gc
+
     import transpiler
     from transpiler import api, canonical, formats
     from transpiler.engine.exporter import Exporter
@@ -181,44 +185,48 @@ def _measure(fmt: str, kind: str, n: int, queue) -> None:
     from transpiler.report import Report
 
     with tempfile.TemporaryDirectory() as tmp:
-        src = Path(tmp) / ("scene" + EXT[fmt])
-        src.write_text(scene_text(fmt, kind, n))
-        # warm the rule tables and the converters' caches on a small scene first
-        warm = Path(tmp) / ("warm" + EXT[fmt])
-        warm.write_text(scene_text(fmt, kind, 50))
         transpiler.save(transpiler.load(warm, fmt), Path(tmp) / "warm-out", fmt)
+        # What the process holds so far (modules, tables, the warm-up's leftovers) is not the scene's: out of the
+        # garbage collector's scans, so that they do not count against the small sizes more than the large.
+        gc.collect()
+        gc.freeze()
         times = {}
-        t = time.perf_counter()
+        t = time.process_time()
         native = formats.get(fmt).read(src)
-        times["read"] = time.perf_counter() - t
-        t = time.perf_counter()
+        times["read"] = time.process_time() - t
+        t = time.process_time()
         report = Report(source=str(src), source_format=fmt)
         tree = Importer(load_table(fmt), native, report, {}).run()
         canonical.validate(tree, "after import")
-        times["import"] = time.perf_counter() - t
-        t = time.perf_counter()
+        times["import"] = time.process_time() - t
+        t = time.process_time()
         canonical.validate(tree, "before export")
         options, _ = api.export_options()
         out_native = Exporter(load_table(fmt), tree, report, options).run()
-        times["export"] = time.perf_counter() - t
-        t = time.perf_counter()
+        times["export"] = time.process_time() - t
+        t = time.process_time()
         formats.get(fmt).write(out_native, src.name, "scene")
-        times["write"] = time.perf_counter() - t
+        times["write"] = time.process_time() - t
     queue.put(times)
 
 
 def measure(fmt: str, kind: str, n: int, repeat: int = 1) -> dict[str, float]:
-    """The best stage times of `repeat` runs, each in a fresh process."""
+    """The best stage times of `repeat` runs, each in a fresh process (the scene is written before, so that the
+    child holds none of the generator's text)."""
     best: dict[str, float] = {}
-    ctx = mp.get_context("fork")
-    for _ in range(repeat):
-        q = ctx.Queue()
-        p = ctx.Process(target=_measure, args=(fmt, kind, n, q))
-        p.start()
-        times = q.get()
-        p.join()
-        for k, v in times.items():
-            best[k] = min(best.get(k, v), v)
+    ctx = mp.get_context("spawn")
+    with tempfile.TemporaryDirectory() as tmp:
+        src, warm = Path(tmp) / ("scene" + EXT[fmt]), Path(tmp) / ("warm" + EXT[fmt])
+        src.write_text(scene_text(fmt, kind, n))
+        warm.write_text(scene_text(fmt, kind, 50))
+        for _ in range(repeat):
+            q = ctx.Queue()
+            p = ctx.Process(target=_measure, args=(fmt, src, warm, q))
+            p.start()
+            times = q.get()
+            p.join()
+            for k, v in times.items():
+                best[k] = min(best.get(k, v), v)
     return best
 
 
@@ -268,7 +276,7 @@ def main(argv: list[str] | None = None) -> int:
     text = table(results, sizes)
     args.out.write_text(
         "# Scaling: time per element from " + f"{sizes[0]:,} to {sizes[-1]:,} elements\n\n"
-        "`python benchmarks/scaling.py` (this machine: 2 cores, shared). Each row reads and imports a generated scene "
+        "`python benchmarks/scaling.py` (CPU time on this machine: 2 cores, shared). Each row reads and imports a generated scene "
         "of that many elements in that format and exports and writes it back in the same format; the cells are the "
         "whole conversion's microseconds per element, the growth is the ratio of the largest size's to the "
         "smallest's (1 is linear; the target is at most 1.5), and the last column names the stage whose time per "

@@ -21,7 +21,7 @@ from ..limits import MAX_NESTING
 from ..meshio.mesh import MeshError
 from ..native import NativeScene, Node, Param
 from ..report import Report
-from . import expr
+from . import expr, gc_paused
 from .steps import Steps
 from .tables import LineDict, RuleTable
 from .values import equal, from_literal
@@ -56,6 +56,11 @@ class Exporter:
         self.steps = Steps()  # expensive fallbacks: timed, run once per distinct element
 
     def run(self) -> NativeScene:
+        """The target's native tree of the canonical scene (the cyclic GC paused: engine.gc_paused)."""
+        with gc_paused():
+            return self._run()
+
+    def _run(self) -> NativeScene:
         if self.scene["instances"] and not self.table.cls("instance").rules:
             from ..passes import flatten_instances
 

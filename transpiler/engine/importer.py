@@ -18,7 +18,7 @@ from ..errors import ConversionError
 from ..limits import MAX_NESTING
 from ..native import NativeScene, Node, Param
 from ..report import Report
-from . import domains, expr
+from . import domains, expr, gc_paused
 from .tables import LineDict, RuleTable
 from .values import from_literal, plain
 
@@ -48,6 +48,11 @@ class Importer:
 
     # -- entry point -------------------------------------------------------
     def run(self) -> dict:
+        """The canonical tree of the native scene (the cyclic GC paused: engine.gc_paused)."""
+        with gc_paused():
+            return self._run()
+
+    def _run(self) -> dict:
         seen_single: set[str] = set()
         for node in self.native.nodes:
             kind = node.kind
@@ -643,10 +648,10 @@ def _check_count(p: Param, prule: LineDict, what: str, loc: Any) -> Param:
         elif t in ("rgb", "srgb", "xyz"):
             ok, need = n == 3, "3 values"
         elif untyped and slot == "spectrum":
-            ok, need = n in (1, 3), "1 or 3 numbers"  # LuxCore: a grey or an RGB (lux.md 6.1)
+            ok, need = n in (1, 3), "1 or 3 numbers"  # LuxCore: a grey or an RGB
         else:
-            # One number (pbrt-v3 paramset.cpp LookupOne matches a single value only; pbrt-v4 refuses more); a
-            # converter of a LuxCore slot may take more (gains of 3 numbers, luxcore.mean).
+            # One number (pbrt-v3 src/core/paramset.cpp FindOneFloat matches a single value only; pbrt-v4 refuses
+            # more); a converter of a LuxCore slot may take more (gains of 3 numbers, luxcore.mean).
             ok = n == 1 or untyped and "converter" in prule
             need = "1 number" if slot == "float_texture" else "1 number or a colour"
         if not ok:

@@ -198,8 +198,16 @@ def _find_scene_file(name: str, cfg: Path, loc: Loc) -> Path:
 
 
 def read_luxcore(path: str | Path) -> NativeScene:
-    """Read a LuxCore .cfg (with the .scn it names) or a .scn alone into a NativeScene."""
-    path = Path(path)
+    """Read a LuxCore .cfg (with the .scn it names) or a .scn alone into a NativeScene (the cyclic GC paused, as the
+    other readers pause it: many small objects, no cycles)."""
+    from ..engine import gc_paused
+
+    with gc_paused():
+        return _read_luxcore(Path(path))
+
+
+def _read_luxcore(path: Path) -> NativeScene:
+    """`read_luxcore`'s body."""
     if not path.is_file():
         raise ParseError(f"cannot read scene file: {path} does not exist", Loc(str(path)))
     native = NativeScene(format="luxcore", source=path, files=[path])
