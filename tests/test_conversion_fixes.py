@@ -395,25 +395,21 @@ def test_nan_normals_of_a_ply_are_recomputed(tmp_path, target):
     np.testing.assert_array_equal(n[1:], _normals_of(tmp_path / "roof.ply")[1:])
 
 
-def test_nan_inline_normals_are_recomputed(tmp_path):
-    """Inline pbrt normals with a NaN row were refused ("parameter 'normals' is not finite after import")."""
-    import numpy as np
-
+def test_nan_inline_normals_are_refused_at_their_token(tmp_path):
+    """Inline pbrt normals holding `nan` are refused where the number is (neither pbrt parses it), one located
+    line instead of "parameter 'normals' is not finite after import"."""
     f = tmp_path / "scene.pbrt"
     f.write_text('WorldBegin\nShape "trianglemesh" "point P" [0 0 1 1 0 1 0 -1 0 1 -1 0 0 1 0 1 1 0]\n'
                  '  "integer indices" [0 2 3 0 3 1 0 1 5 0 5 4]\n'
                  '  "normal N" [nan nan nan 0 0 1 0 -0.6 0.8 0 -0.6 0.8 0 0.6 0.8 0 0.6 0.8]\nWorldEnd\n')
-    scene = transpiler.load(f)
-    n = scene.tree["shapes"][0]["params"]["normals"]
-    np.testing.assert_allclose(n[0], [0.0, 0.0, 1.0], atol=1e-15)
-    assert n[1].tolist() == [0.0, 0.0, 1.0] and n[2].tolist() == [0.0, -0.6, 0.8]
-    [e] = [e for e in scene.report.entries if e.stage == "pass"]
-    assert (e.status, e.source) == ("approximated", f"{f}:2:1") and e.reason.endswith("; inline normals")
+    with pytest.raises(transpiler.errors.ParseError) as exc:
+        transpiler.load(f)
+    assert str(exc.value) == f"{f}:4:15: number 'nan' is not finite"
 
 
 def test_nan_normals_of_an_obj_converted_to_ply(tmp_path):
-    """An OBJ written as PLY for a target that cannot read OBJ (pbrt-v4) gets the same recomputation, and its
-    fallback entry says so (approximated, no longer exact)."""
+    """An OBJ with a non-finite normal gets the same recomputation, rewritten as a PLY for every target (pbrt-v4
+    reads no OBJ; Mitsuba 3 would read the NaN)."""
     import numpy as np
 
     (tmp_path / "roof.obj").write_text(
@@ -429,8 +425,12 @@ def test_nan_normals_of_an_obj_converted_to_ply(tmp_path):
     n = _normals_of(ply_file)
     assert np.isfinite(n).all()
     np.testing.assert_allclose(n[:, 2].min(), 0.8, atol=1e-6)
-    [e] = [e for e in report.entries if e.converter and e.converter.startswith("fallback.file_to_ply")]
-    assert e.status == "approximated" and "1 non-finite vertex normals recomputed" in e.reason
+    [e] = [e for e in report.entries if e.stage == "pass"]
+    assert e.status == "approximated" and e.reason.startswith("1 vertex normals with NaN")
+    assert e.reason.endswith("; roof.obj: rewritten as a PLY")
+    path, report = transpiler.convert(f, tmp_path / "out3", "mitsuba-3")
+    [ply_file] = sorted((tmp_path / "out3").rglob("*.ply"))
+    assert np.isfinite(_normals_of(ply_file)).all()
 
 
 def test_corpus_glossycoating_nan_normals(tmp_path):

@@ -175,7 +175,7 @@ def _serialized_scene(tmp_path: Path, data: bytes) -> Path:
 def test_a_serialized_header_declaring_more_than_the_bound_is_refused_before_inflating(tmp_path):
     src = _serialized_scene(tmp_path, _serialized(10**9, 10**9, b""))
     res = run("convert", str(src), "--to", "pbrt-v4", "-o", str(tmp_path / "o"))
-    assert one_line(res) == (f"transpiler: error: {src}:2:1: {tmp_path / 'mesh.serialized'}: mesh at offset 0: its "
+    assert one_line(res) == (f"transpiler: error: {src}:2:1: shape (serialized): mesh file 'mesh.serialized': mesh at offset 0: its "
                              "header declares 1000000000 vertices and 1000000000 triangles (22.4 GiB), more than "
                              "--max-input-size 8 GiB")
     assert not (tmp_path / "o").exists()

@@ -165,6 +165,7 @@ def _save(scene: Scene, outdir: Path, fmt: formats.Format, missing_assets: str, 
     except MissingAsset as exc:  # the first one stops the run: say how many there are
         raise assets.missing_summary(exc, scene.tree, scene.source.parent) from None
     stem = name or scene.source.stem
+    stem = fmt.file_stem(stem) if fmt.file_stem else stem
     written = fmt.write(native, scene.source.name, stem)
     # A writer returns the scene text, or (suffix, text) pairs when the format splits a scene over
     # several files (LuxCore .cfg + .scn, Lux .lxs + .lxm + .lxo); the first is the one to open.

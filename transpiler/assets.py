@@ -30,8 +30,8 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
                         report.add("export", where, "dropped", reason=f"referenced file {src} is missing; path kept")
                         p.value = _relative(src, source_dir) if key == "file" else {key: _relative(src, source_dir)}
                         continue
-                    raise MissingAsset(f"{where}: referenced file not found: {src}")
-                wanted = _relative(src, source_dir)
+                    raise MissingAsset(f"{where}: referenced file not found: {src}", node.loc)
+                wanted = _printable_name(_relative(src, source_dir))
                 if p.type == "image" and readable_images is not None:
                     src, wanted = _readable_image(src, wanted, readable_images, node, name, report)
                 rel = plan.get(src)
@@ -93,6 +93,15 @@ def _shown(path: Path, source_dir: Path) -> str:
         return path.relative_to(source_dir).as_posix()
     except ValueError:
         return str(path)
+
+
+def _printable_name(rel: str) -> str:
+    """An asset's name in OUTDIR as every target's strings can hold it: a control character (a newline in a file
+    name; no LuxCore property or XML attribute keeps one) or a `$` (Mitsuba substitutes `$name`, and 0.6 has no
+    escape for it) is `_`."""
+    if "$" not in rel and rel.isprintable():
+        return rel
+    return "".join("_" if c == "$" or (c < " " or c == "\x7f") else c for c in rel)
 
 
 def _relative(src: Path, source_dir: Path) -> str:

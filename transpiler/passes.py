@@ -63,13 +63,12 @@ def flatten_instances(scene: dict, report: Report) -> dict:
 
 def finite_normals(scene: dict, report: Report) -> None:
     """No NaN or infinite normal reaches any target: a mesh whose normals have non-finite rows (a PLY file, or
-    inline normals) gets those rows recomputed from the faces around each vertex (meshes.repair_normals), so it
+    inline normals, an OBJ or serialized file) gets those rows recomputed from the faces around each vertex (meshes.repair_normals), so it
     keeps its smooth shading (converters/shading.py: a mesh with normals is smooth on every target); a file is
     rewritten as a generated PLY. Reported per mesh at its source line."""
     from pathlib import Path
 
     from . import meshes
-    from .meshio import ply
 
     for shape in scene["shapes"]:
         p = shape["params"]
@@ -81,19 +80,24 @@ def finite_normals(scene: dict, report: Report) -> None:
                                                            normals)
             p["normals"] = fixed
             where = "inline normals"
-        elif shape["type"] == "plymesh" and isinstance(p.get("filename"), dict):
+        elif shape["type"] in ("plymesh", "objmesh", "serialized") and isinstance(p.get("filename"), dict):
             path = Path(str(p["filename"].get("file", "")))
+            index = p.get("shape_index", 0) if isinstance(p.get("shape_index", 0), int) else 0
             try:
-                if not path.is_file() or not ply.nonfinite_normals(path):
+                if not path.is_file() or not meshes.nonfinite_normals(shape["type"], path, index):
                     continue
-                mesh = ply.read_ply(path)
+                mesh = meshes.read_file(shape["type"], path, index)
             except (OSError, ValueError):
                 continue  # an unreadable mesh is reported where it is read
             fixed, count, fallback = meshes.repair_normals(mesh.positions, mesh.indices, mesh.normals)
             from dataclasses import replace
 
+            # The rewritten file keeps the data as stored (uv_origin stays), so an OBJ or a serialized mesh
+            # becomes a PLY of the same vertices.
             p["filename"] = {"file": str(meshes.write_generated(replace(mesh, normals=fixed), path.stem))}
-            where = f"{path.name}: rewritten"
+            p.pop("shape_index", None)
+            where = f"{path.name}: rewritten" + ("" if shape["type"] == "plymesh" else " as a PLY")
+            shape["type"] = "plymesh"
         else:
             continue
         more = f", {fallback} of them touched by no face (given Mitsuba's fallback (1, 0, 0))" if fallback else ""

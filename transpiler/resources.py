@@ -7,6 +7,7 @@ when it is there.
 """
 from __future__ import annotations
 
+import functools
 import os
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -21,7 +22,9 @@ _PKG = Path(__file__).resolve().parent
 _RULES: ContextVar[Path | None] = ContextVar("transpiler_rules", default=None)
 
 
+@functools.lru_cache(maxsize=None)
 def _find(name: str) -> Path:
+    """The bundled `name/` folder (found once per process: the domain table asks for the rules folder per value)."""
     for candidate in (_PKG.parent / name, _PKG / "data" / name):
         if candidate.is_dir():
             return candidate

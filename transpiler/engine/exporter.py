@@ -17,9 +17,11 @@ import numpy as np
 
 from .. import canonical, converters
 from ..errors import ConversionError, Loc, MissingAsset
+from ..limits import MAX_NESTING
+from ..meshio.mesh import MeshError
 from ..native import NativeScene, Node, Param
 from ..report import Report
-from . import expr
+from . import expr, gc_paused
 from .steps import Steps
 from .tables import LineDict, RuleTable
 from .values import equal, from_literal
@@ -42,12 +44,23 @@ class Exporter:
         self.out = NativeScene(format=table.format, source=Path(scene.get("source", {}).get("file", "")))
         self._materials: dict[tuple, str | None] = {}
         self._textures: dict[str, str | None] = {}
+        # tid -> the data types it was written as (a native id given); every tid asked for is a key. Indexes of
+        # _textures, so that no lookup scans it (it holds an entry per texture: a scan per texture is quadratic).
+        self._texture_types: dict[str, set[str]] = {}
         self._media: dict[str, str | None] = {}
         self._names: set[str] = set()
+        self._next_suffix: dict[str, int] = {}
         self._inlined: dict[str, Any] = {}  # texture id -> the constant written in its place
+        self._building: list[dict] = []  # the elements being exported, outermost first (references nest)
+        self._depth = 0  # references being followed (material inside material, texture inside texture)
         self.steps = Steps()  # expensive fallbacks: timed, run once per distinct element
 
     def run(self) -> NativeScene:
+        """The target's native tree of the canonical scene (the cyclic GC paused: engine.gc_paused)."""
+        with gc_paused():
+            return self._run()
+
+    def _run(self) -> NativeScene:
         if self.scene["instances"] and not self.table.cls("instance").rules:
             from ..passes import flatten_instances
 
@@ -87,12 +100,13 @@ class Exporter:
             if not mid.startswith("_"):
                 self.material(mid)
         referenced = {k[0] for k, v in self._materials.items() if v}
+        inner = _inner_materials(self.scene["materials"])
         for mid, m in list(self.scene["materials"].items()):
-            if mid.startswith("_") and mid not in referenced and not _inner_of_any(mid, self.scene["materials"]):
+            if mid.startswith("_") and mid not in referenced and mid not in inner:
                 self.report.add("export", canonical.describe(m), "dropped",
                                 reason="no shape or material references it", source=m.get("loc"))
         for tid, t in self.scene["textures"].items():
-            if not tid.startswith("_") and not any(k[0] == tid for k in self._textures):
+            if not tid.startswith("_") and tid not in self._texture_types:
                 # Unreferenced: written with the data type the source declared (a Lux float constant stays float).
                 self.texture(tid, (t.get("native") or {}).get("datatype") or "spectrum")
         self.out.extra["objects"] = list(self.scene.get("objects", []))
@@ -100,6 +114,14 @@ class Exporter:
         return self.out
 
     # -- references ----------------------------------------------------------
+    def _deeper(self, e: dict) -> None:
+        """One more reference followed; refused beyond transpiler.limits.MAX_NESTING (Python's recursion limit
+        would be met otherwise)."""
+        if self._depth >= MAX_NESTING:
+            raise ConversionError(f"{canonical.describe(e)}: materials, textures and media refer to each other more "
+                                  f"than {MAX_NESTING} deep (transpiler/limits.py)", _loc(e) or self._where())
+        self._depth += 1
+
     def material(self, mid: str, marks: frozenset = frozenset(), merges: tuple = (), name: str | None = None) -> str | None:
         key = (mid, marks, merges, name)
         if key in self._materials:
@@ -107,7 +129,15 @@ class Exporter:
         self._materials[key] = None  # guards against reference cycles
         e = self.scene["materials"].get(mid)
         if e is None:
-            raise ConversionError(f"reference to unknown material {mid!r}")
+            raise ConversionError(f"reference to unknown material {mid!r}", self._where())
+        self._deeper(e)
+        try:
+            return self._material(mid, e, key, marks, merges, name)
+        finally:
+            self._depth -= 1
+
+    def _material(self, mid: str, e: dict, key: tuple, marks: frozenset, merges: tuple, name: str | None) -> str | None:
+        """`material`'s body, for an element `e` found and not yet exported under `key`."""
         e, rule = self._rule(e, marks)
         if rule is None:
             return None
@@ -159,11 +189,16 @@ class Exporter:
         if key in self._textures:
             return self._textures[key]
         self._textures[key] = None
+        written = self._texture_types.setdefault(tid, set())
         e = self.scene["textures"].get(tid)
         if e is None:
-            raise ConversionError(f"reference to unknown texture {tid!r}")
+            raise ConversionError(f"reference to unknown texture {tid!r}", self._where())
         e2, rule = self._rule(e, frozenset(), inline_constant=True, datatype=datatype)
-        node = self._build(e2, rule, frozenset(), datatype) if rule is not None else None
+        self._deeper(e)
+        try:
+            node = self._build(e2, rule, frozenset(), datatype) if rule is not None else None
+        finally:
+            self._depth -= 1
         if rule is None and e2["type"] == "constant" and "value" in e2["params"]:
             # A constant (the source's or a fallback's) and the target has no constant texture: its value is
             # written in place.
@@ -173,12 +208,13 @@ class Exporter:
                             source=e.get("loc"))
         if node is not None:
             name = e.get("id") or tid
-            if any(k[0] == tid and k != key and v for k, v in self._textures.items()):
+            if written - {datatype}:  # written as another data type already (pbrt's float and spectrum)
                 name = f"{name}-{datatype}"
             node.id = self._unique(name)
             node.extra["datatype"] = datatype
             self.out.nodes.append(node)
             self._textures[key] = node.id
+            written.add(datatype)
         return self._textures[key]
 
     def medium(self, mid: str) -> str | None:
@@ -187,8 +223,12 @@ class Exporter:
         self._media[mid] = None
         e = self.scene["media"].get(mid)
         if e is None:
-            raise ConversionError(f"reference to unknown medium {mid!r}")
-        node = self.element(e)
+            raise ConversionError(f"reference to unknown medium {mid!r}", self._where())
+        self._deeper(e)
+        try:
+            node = self.element(e)
+        finally:
+            self._depth -= 1
         if node is not None:
             node.id = self._unique(e.get("id") or mid)
             self.out.nodes.append(node)
@@ -196,10 +236,15 @@ class Exporter:
         return self._media[mid]
 
     def _unique(self, name: str) -> str:
-        base, k = name, 1
+        """`name`, or `name-2`, `name-3`... when taken; the search for a base starts where its last one ended
+        (names are never freed, so no lower suffix is free), keeping many equal names linear."""
+        base, k = name, self._next_suffix.get(name, 1)
+        if k > 1:
+            name = f"{base}-{k}"
         while name in self._names:
             k += 1
             name = f"{base}-{k}"
+        self._next_suffix[base] = k
         self._names.add(name)
         return name
 
@@ -233,6 +278,10 @@ class Exporter:
             before = canonical.describe(e)
             try:
                 result = self.steps.run(conv.name, conv.func, e, self.scene, before)
+            except MeshError as exc:  # a mesh file import did not read (transpiler.meshes.check_file reads the rest)
+                raise ConversionError(f"{before}: {exc}", _loc(e)) from None
+            except (ValueError, ArithmeticError) as exc:  # outside the fallback's domain (a sphere of radius 0)
+                raise ConversionError(f"{before}: {conv.name}: {exc}", _loc(e)) from None
             except MissingAsset as exc:
                 if self.scene["options"].get("missing_assets") != "warn":
                     exc.loc = exc.loc or _loc(e)
@@ -275,7 +324,19 @@ class Exporter:
         what = canonical.describe(e)
         # A float texture of a format with typed textures takes float operands (pbrt's float scale/mix/constant).
         float_operands = datatype == "float" and e["class"] == "texture" and self.table.cls("texture").typed
-        node = Node(kind=e["class"], type=rule["native"], id=e.get("id"))
+        node = Node(kind=e["class"], type=rule["native"], id=e.get("id"), loc=_loc(e))
+        self._building.append(e)
+        try:
+            return self._fill(e, rule, marks, node, what, float_operands)
+        finally:
+            self._building.pop()
+
+    def _where(self) -> Loc | None:
+        """The source location of the element being exported (where a reference it holds was written)."""
+        return next((_loc(e) for e in reversed(self._building) if e.get("loc")), None)
+
+    def _fill(self, e: dict, rule: LineDict, marks: frozenset, node: Node, what: str, float_operands: bool) -> Node:
+        """`_build`'s body: the parameters and structure of `node` from element `e` and its rule."""
         params = e["params"]
         consumed: set[str] = set()
         names = dict(params)
@@ -366,7 +427,7 @@ class Exporter:
             try:
                 result = inv.func(*values, *args, *export_args)
             except (ValueError, ArithmeticError) as exc:
-                raise ConversionError(f"{what} parameter {pname!r}: {exc}") from None
+                raise ConversionError(f"{what} parameter {pname!r}: {exc}", _loc(e)) from None
             value, reason = converters.unwrap(result)
             conv_name = inv.name
             status = "approximated" if reason else "converted"
@@ -532,13 +593,9 @@ def _public(name: str | None) -> str | None:
     return name if name and not name.startswith("_") else None
 
 
-def _inner_of_any(mid: str, materials: dict) -> bool:
-    """True when some material refers to `mid` (so it was written through that material)."""
-    for m in materials.values():
-        for v in m["params"].values():
-            if isinstance(v, dict) and v.get("ref") == mid:
-                return True
-    return False
+def _inner_materials(materials: dict) -> set[str]:
+    """The materials some material refers to (so they were written through that material), in one pass."""
+    return {v["ref"] for m in materials.values() for v in m["params"].values() if isinstance(v, dict) and "ref" in v}
 
 
 def _loc(e: dict) -> Loc | None:

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .mesh import Mesh
+from .mesh import Mesh, MeshError
 
 __all__ = ["read_obj", "write_obj"]
 
@@ -62,7 +62,10 @@ def read_obj(path, *, dtype=np.float32) -> list[Mesh]:
     uvs are the file's: v is not flipped (Mitsuba's obj plugin flips it by default).
     """
     path = Path(path)
-    return _Parser(path.read_bytes(), str(path), np.dtype(dtype)).meshes()
+    # A number beyond the float32 range becomes inf, as a C reader's cast does, without numpy's overflow warning;
+    # what is not finite is for the caller to judge (meshio.mesh.non_finite).
+    with np.errstate(over="ignore"):
+        return _Parser(path.read_bytes(), str(path), np.dtype(dtype)).meshes()
 
 
 class _Parser:
@@ -130,8 +133,9 @@ class _Parser:
     def lineno(self, line: int) -> int:
         return self.physical.count(b"\n", 0, int(self.starts[line])) + 1
 
-    def error(self, line: int, what: str) -> ValueError:
-        return ValueError(f"{self.source}: line {self.lineno(line)}: {what}")
+    def error(self, line: int, what: str) -> MeshError:
+        n = self.lineno(line)
+        return MeshError(f"{self.source}: line {n}: {what}", self.source, n)
 
     def text(self, line: int) -> str:
         s = int(self.starts[line])
@@ -183,7 +187,7 @@ class _Parser:
             vals = None
         if vals is None or len(vals) != int(counts.sum()):
             on_error()
-            raise ValueError(f"{self.source}: numbers could not be read")
+            raise MeshError(f"{self.source}: numbers could not be read", self.source)
         return vals
 
     def _bad_number(self, buf: bytes, sel, counts) -> None:

@@ -24,7 +24,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..inputs import BoundedInflater, current, size_text
-from .mesh import Mesh
+from .mesh import Mesh, MeshError
 
 __all__ = ["read_serialized", "count_serialized", "write_serialized"]
 
@@ -47,13 +47,13 @@ def read_serialized(path, shape_index: int = 0) -> Mesh:
     with _mapped(path) as buf:
         version = _header(buf, 0, path)
         if shape_index < 0:
-            raise ValueError(f"{path}: shape_index {shape_index} is negative")
+            raise MeshError(f"{path}: shape_index {shape_index} is negative", path)
         offset = 0
         if shape_index > 0:
             offsets = _offsets(buf, version, path)
             if shape_index >= len(offsets):
-                raise ValueError(f"{path}: shape_index {shape_index} is out of range "
-                                 f"(the file holds {len(offsets)} mesh{'es' if len(offsets) != 1 else ''})")
+                raise MeshError(f"{path}: shape_index {shape_index} is out of range "
+                                f"(the file holds {len(offsets)} mesh{'es' if len(offsets) != 1 else ''})", path)
             offset = offsets[shape_index]
         return _read_block(buf, offset, path)
 
@@ -119,14 +119,14 @@ def _mapped(path):
 def _header(buf, offset: int, path) -> int:
     """The version of the block at `offset`; ValueError unless it is a v3/v4 block."""
     if len(buf) < offset + 4:
-        raise ValueError(f"{path}: no .serialized mesh header at offset {offset}")
+        raise MeshError(f"{path}: no .serialized mesh header at offset {offset}", path)
     magic, version = struct.unpack_from("<HH", buf, offset)
     if magic == 0x1C04:
-        raise ValueError(f"{path}: a .serialized file of an old Mitsuba version (byte-swapped magic 0x1C04)")
+        raise MeshError(f"{path}: a .serialized file of an old Mitsuba version (byte-swapped magic 0x1C04)", path)
     if magic != MAGIC:
-        raise ValueError(f"{path}: not a Mitsuba .serialized mesh (bad magic 0x{magic:04X} at offset {offset})")
+        raise MeshError(f"{path}: not a Mitsuba .serialized mesh (bad magic 0x{magic:04X} at offset {offset})", path)
     if version not in (3, 4):
-        raise ValueError(f"{path}: unsupported .serialized version {version} at offset {offset}")
+        raise MeshError(f"{path}: unsupported .serialized version {version} at offset {offset}", path)
     return version
 
 
@@ -158,8 +158,8 @@ def _walk(buf, path) -> list[int]:
             try:
                 h.z.skip_to_end(h.z.produced - len(h.z.out) + h.need + _SLACK)
             except OverflowError:
-                raise ValueError(f"{path}: the zlib stream at offset {pos + 4} holds more than the "
-                                 f"{size_text(h.need)} of mesh data its header declares") from None
+                raise MeshError(f"{path}: the zlib stream at offset {pos + 4} holds more than the "
+                                 f"{size_text(h.need)} of mesh data its header declares", path) from None
         pos = h.z.end
     return offs
 
@@ -179,13 +179,13 @@ class _BlockHeader(NamedTuple):
 
 @contextmanager
 def _stream_errors(path, offset: int):
-    """A truncated or corrupt zlib stream of the block at `offset` as a ValueError naming it."""
+    """A truncated or corrupt zlib stream of the block at `offset` as a MeshError naming it."""
     try:
         yield
     except EOFError:
-        raise ValueError(f"{path}: the zlib stream at offset {offset + 4} is truncated") from None
+        raise MeshError(f"{path}: the zlib stream at offset {offset + 4} is truncated", path) from None
     except zlib.error as e:
-        raise ValueError(f"{path}: corrupt zlib stream at offset {offset + 4}: {e}") from None
+        raise MeshError(f"{path}: corrupt zlib stream at offset {offset + 4}: {e}", path) from None
 
 
 def _block_header(buf, offset: int, version: int, path) -> _BlockHeader:
@@ -196,24 +196,24 @@ def _block_header(buf, offset: int, version: int, path) -> _BlockHeader:
     with _stream_errors(path, offset):
         head = z.read(4)
         if len(head) < 4:
-            raise ValueError(f"{where}: truncated")
+            raise MeshError(f"{where}: truncated", path)
         (flags,) = struct.unpack_from("<I", head, 0)
         name = ""
         if version == 4:
             raw = z.read_until(b"\0", _MAX_NAME)
             if raw is None:
-                raise ValueError(f"{where}: the name is not NUL-terminated")
+                raise MeshError(f"{where}: the name is not NUL-terminated", path)
             name = raw.decode("utf-8", "replace")
         counts = z.read(16)
     if len(counts) < 16:
-        raise ValueError(f"{where}: truncated")
+        raise MeshError(f"{where}: truncated", path)
     nv, nf = struct.unpack_from("<QQ", counts, 0)
     per_vertex = 3 + sum(k for bit, k in ((HAS_NORMALS, 3), (HAS_UVS, 2), (HAS_COLORS, 3)) if flags & bit)
     need = per_vertex * nv * (8 if flags & DOUBLE_PRECISION else 4) + 12 * nf
     limit = current().max_input_size
     if need > limit:
-        raise ValueError(f"{where}: its header declares {nv} vertices and {nf} triangles ({size_text(need)}), "
-                         f"more than --max-input-size {size_text(limit)}")
+        raise MeshError(f"{where}: its header declares {nv} vertices and {nf} triangles ({size_text(need)}), "
+                         f"more than --max-input-size {size_text(limit)}", path)
     return _BlockHeader(z, flags, name, nv, nf, need)
 
 
@@ -226,8 +226,8 @@ def _read_block(buf, offset: int, path) -> Mesh:
     with _stream_errors(path, offset):
         raw = z.read(need)
     if len(raw) < need:
-        raise ValueError(f"{where}: holds {len(raw)} bytes of mesh data, "
-                         f"{nv} vertices and {nf} triangles need {need}")
+        raise MeshError(f"{where}: holds {len(raw)} bytes of mesh data, "
+                         f"{nv} vertices and {nf} triangles need {need}", path)
     p = 0
     real = np.dtype("<f8" if flags & DOUBLE_PRECISION else "<f4")
     groups = [(True, 3)] + [(bool(flags & bit), k) for bit, k in ((HAS_NORMALS, 3), (HAS_UVS, 2), (HAS_COLORS, 3))]
@@ -242,7 +242,7 @@ def _read_block(buf, offset: int, path) -> Mesh:
         p += nv * k * real.itemsize
     idx = np.frombuffer(raw, dtype="<u4", count=3 * nf, offset=p).reshape(nf, 3)
     if nf and int(idx.max()) >= nv:
-        raise ValueError(f"{where}: a triangle index is out of range ({nv} vertices)")
+        raise MeshError(f"{where}: a triangle index is out of range ({nv} vertices)", path)
     idx = idx.astype(np.uint32, copy=False).view(np.int32) if nv < 2**31 else idx.astype(np.int64)
     positions, normals, uvs, colors = arrays
     return Mesh(positions=positions, indices=idx, normals=normals, uvs=uvs,
