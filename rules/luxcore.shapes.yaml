@@ -242,11 +242,32 @@ classes:
         ignore: {scale: "folded into the coefficients"}
       - native: homogeneous
         canonical: homogeneous
+        when: "has_multiscattering and multiscattering in (1, 'true', '1', true)"
+        note: "multiscattering is written on: without it LuxCore lets a path scatter only once in the volume
+               (LuxCoreRender/LuxCore src/slg/volumes/homogenous.cpp HomogeneousVolume::Scatter, scatterAllowed),
+               where pbrt and Mitsuba scatter at every order"
         params:
           absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma, export_args: [scale]}
           scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.scaled_sigma, export_args: [scale]}
           asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.mean}
-          multiscattering: {drop: "no counterpart"}
+          multiscattering: {canonical: ~, type: bool, export_value: true}
+          ior: {drop: "a volume's IOR is given to the glass materials that use it (reader)"}
+          priority: {drop: "volume priorities are not converted"}
+          emission: {drop: "volume emission is not converted"}
+          id: {drop: "no counterpart"}
+        ignore: {scale: "folded into absorption and scattering", emission: "volume emission is not converted",
+                 preset: "no counterpart"}
+      - native: homogeneous
+        canonical: homogeneous
+        export: false
+        approximate: "LuxCore lets a path scatter only once in a volume whose multiscattering is off, its default
+                      (src/slg/scene/parsevolumes.cpp; src/slg/volumes/homogenous.cpp HomogeneousVolume::Scatter);
+                      the medium scatters at every order, so multiply scattered light is added"
+        params:
+          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
+          scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
+          asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.mean}
+          multiscattering: {drop: "single scattering, stated on the volume"}
           ior: {drop: "a volume's IOR is given to the glass materials that use it (reader)"}
           priority: {drop: "volume priorities are not converted"}
           emission: {drop: "volume emission is not converted"}
@@ -256,7 +277,9 @@ classes:
       - native: heterogeneous
         canonical: homogeneous
         export: false
-        approximate: "the density texture is not converted; the volume's coefficients as a homogeneous medium"
+        approximate: "the density texture is not converted; the volume's coefficients as a homogeneous medium (which
+                      scatters at every order, where LuxCore lets a path scatter once unless multiscattering is on:
+                      src/slg/volumes/heterogenous.cpp HeterogeneousVolume::Scatter)"
         params:
           absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
           scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.scaled_sigma}

@@ -482,3 +482,35 @@ def test_corpus_scenes_mitsuba3_accepts(tmp_path, rel):
                                  else None, allow_outside_assets=True)
     verdict = accept("mitsuba-3", path, tmp_path / "judge")
     assert verdict.accepted, verdict.message
+
+
+def _luxcore_volumes(tmp_path, volumes: str) -> Path:
+    (tmp_path / "s.scn").write_text("scene.camera.lookat.orig = 0 -5 1\nscene.camera.lookat.target = 0 0 0\n" + volumes)
+    cfg = tmp_path / "render.cfg"
+    cfg.write_text('scene.file = "s.scn"\nfilm.width = 8\nfilm.height = 8\n')
+    return cfg
+
+
+def test_luxcore_volumes_are_written_with_multiple_scattering(tmp_path):
+    """LuxCore scatters a path once in a volume unless multiscattering is on (its default is off:
+    src/slg/scene/parsevolumes.cpp, src/slg/volumes/homogenous.cpp HomogeneousVolume::Scatter); pbrt and Mitsuba
+    media scatter at every order, so the LuxCore output of a fog-filled box came out 85% darker than pbrt-v3."""
+    src = tmp_path / "fog.pbrt"
+    src.write_text('Camera "perspective"\nWorldBegin\nMakeNamedMedium "gas" "string type" "homogeneous" '
+                   '"rgb sigma_s" [1 1 1] "rgb sigma_a" [0 0 0]\nMediumInterface "gas" ""\n'
+                   'Shape "sphere" "float radius" 1\nWorldEnd\n')
+    path, report = transpiler.convert(src, tmp_path / "out", "luxcore")
+    scn = (tmp_path / "out" / "fog.scn").read_text()
+    assert "scene.volumes.gas.multiscattering = 1\n" in scn
+
+
+def test_a_luxcore_single_scattering_volume_is_reported(tmp_path):
+    cfg = _luxcore_volumes(tmp_path, "scene.volumes.once.type = homogeneous\nscene.volumes.once.scattering = 1 1 1\n"
+                                     "scene.volumes.all.type = homogeneous\nscene.volumes.all.scattering = 1 1 1\n"
+                                     "scene.volumes.all.multiscattering = 1\n")
+    report = transpiler.load(cfg).report
+    approximated = [e for e in report.entries if e.status == "approximated" and e.element.startswith("medium")]
+    [once] = approximated
+    assert once.element == "medium 'once' (homogeneous)"
+    assert once.reason.startswith("LuxCore lets a path scatter only once in a volume whose multiscattering is off")
+    assert once.source == f"{tmp_path / 's.scn'}:3:1"
