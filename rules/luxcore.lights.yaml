@@ -1,5 +1,5 @@
-# LuxCore lights (lux.md 6.7; src/slg/scene/parselights.cpp, src/slg/lights/*.cpp) and material emission
-# (lux.md 6.5; src/slg/materials/material.cpp UpdateEmittedFactor), which the reader turns into an `area`
+# LuxCore lights (LuxCoreRender/LuxCore src/slg/scene/parselights.cpp, src/slg/lights/*.cpp) and material emission
+# (src/slg/materials/material.cpp UpdateEmittedFactor), which the reader turns into an `area`
 # emitter of each object using the material. `transformation` is light to world (@transform).
 format: luxcore
 classes:
@@ -13,7 +13,7 @@ classes:
                      args: ["@transform"]}
           color: {canonical: intensity, type: spectrum, default: 1, converter: luxcore.point_intensity,
                   args: [gain, power, efficiency],
-                  note: "I = color x gain / (4 pi) W/sr (src/slg/lights/pointlight.cpp; lux.md pitfall 3, measured)"}
+                  note: "I = color x gain / (4 pi) W/sr (src/slg/lights/pointlight.cpp)"}
           gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
           power: {canonical: ~, type: float}
           efficiency: {canonical: ~, type: float}
@@ -40,14 +40,14 @@ classes:
           id: {drop: "light groups are not converted"}
       - native: spot
         canonical: spot
-        approximate: "LuxCore's spot falls off as pbrt-v3's (lux.md 3), not linearly as Mitsuba's"
+        approximate: "LuxCore's spot falls off as pbrt-v3's (src/slg/lights/spotlight.cpp), not linearly as Mitsuba's"
         params:
           "@transform": {canonical: to_world, import: false}
           position: {canonical: to_world, type: point, default: [0, 0, 0], converter: light.pbrt_spot_to_world,
                      args: [target, "@transform"], export_value: [0, 0, 0]}
           target: {canonical: ~, type: point, default: [0, 0, 1], export_value: [0, 0, 1]}
           color: {canonical: intensity, type: spectrum, default: 1, converter: luxcore.gained, args: [gain, power, efficiency],
-                  note: "I(axis) = color x gain, no 4 pi (src/slg/lights/spotlight.cpp; lux.md pitfall 3)"}
+                  note: "I(axis) = color x gain, no 4 pi (src/slg/lights/spotlight.cpp)"}
           gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
           power: {canonical: ~, type: float}
           efficiency: {canonical: ~, type: float}
@@ -60,9 +60,9 @@ classes:
         params: &distant
           "@transform": {canonical: ~}
           direction: {canonical: direction, type: vector, default: [0, 0, 1], converter: luxcore.transformed_direction,
-                      args: ["@transform"], note: "the direction the light travels (lux.md pitfall 11)"}
+                      args: ["@transform"], note: "the direction the light travels (src/slg/lights/sharpdistantlight.cpp)"}
           color: {canonical: irradiance, type: spectrum, default: 1, converter: luxcore.gained, args: [gain, power, efficiency],
-                  note: "irradiance across the beam = color x gain (lux.md 6.7, measured)"}
+                  note: "irradiance across the beam = color x gain (src/slg/lights/sharpdistantlight.cpp)"}
           gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
           power: {canonical: ~, type: float}
           efficiency: {canonical: ~, type: float}
@@ -81,14 +81,14 @@ classes:
         ignore: {mapping: "LuxCore reads lat-long maps only (export_when); others are resampled by the envmap fallback"}
         params:
           file: {canonical: [filename, gamma], type: image, converter: envmap.file_gamma_in, args: [gamma],
-                 note: "radiance = gain x texel^gamma on every format (src/slg/imagemap/imagemap.h; lux.md pitfall 5)"}
+                 note: "radiance = gain x texel^gamma on every format (include/slg/imagemap/imagemap.h)"}
           gamma: {canonical: filename, type: float, default: 2.2, import: false, converter: envmap.gamma_consumed,
                   export_args: [gamma],
-                  note: "LuxCore applies gamma 2.2 by default, also to HDR maps (lux.md pitfall 5): written always"}
+                  note: "LuxCore applies gamma 2.2 by default, also to HDR maps (src/slg/core/colorspace.cpp): written always"}
           gain: {canonical: scale, type: float, default: 1, converter: luxcore.mean}
           "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical,
                          default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                         note: "LuxCore's lat-long is pbrt-v3's (u = atan2(y, x)/2pi, v = acos(z)/pi; lux.md 8): the same frame change"}
+                         note: "LuxCore's lat-long is pbrt-v3's (u = atan2(y, x)/2pi, v = acos(z)/pi; src/slg/lights/light.cpp ToLatLongMapping): the same frame change"}
           sampleupperhemisphereonly: {drop: "no counterpart"}
           storage: {drop: "an image storage option"}
           importance: {drop: "a sampling hint"}
@@ -110,7 +110,7 @@ classes:
                          default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                          note: "LuxCore's sky and sun are Z-up in light space, the canonical sky Y-up (converters/luxcore_sky.py)"}
           dir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxcore.sky_dir_in,
-                args: ["@transform"], export_args: [to_world], note: "towards the sun (lux.md pitfall 11)"}
+                args: ["@transform"], export_args: [to_world], note: "towards the sun (src/slg/lights/sunlight.cpp)"}
           turbidity: {canonical: turbidity, type: float, default: 2.2}
           relsize: {canonical: sun_radius_scale, type: float, default: 1}
           gain: {canonical: scale, type: float, default: 1, converter: luxcore.mean}
@@ -146,7 +146,7 @@ classes:
                             emission.gain.normalizebycolor, emission.theta, "@parent"],
                      note: "Le = emission x gain, and with power x efficiency > 0 x P x efficiency / (pi A Y(emission)),
                             A the world area of the object's whole mesh (src/slg/materials/material.cpp
-                            UpdateEmittedFactor, src/slg/lights/trianglelight.cpp Preprocess; lux.md 6.5)"}
+                            UpdateEmittedFactor, src/slg/lights/trianglelight.cpp Preprocess)"}
           emission.gain: {canonical: ~, type: spectrum, default: 1, export_value: [1, 1, 1]}
           emission.power: {canonical: ~, type: float, default: 0, export_value: 0}
           emission.efficiency: {canonical: ~, type: float, default: 0, export_value: 0,
@@ -164,7 +164,7 @@ classes:
           emission.iesfile: {drop: "IES profiles are not converted"}
           emission.directlightsampling.type: {drop: "a sampling option"}
         fixed:
-          twosided: {value: false, reason: "LuxCore emission is one-sided (the front face; lux.md 6.5)"}
+          twosided: {value: false, reason: "LuxCore emission is one-sided (the front face; src/slg/lights/trianglelight.cpp Illuminate)"}
     fallbacks:
       envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "LuxCore reads lat-long environment maps only; the map is resampled, same frame"}
       sunsky: {converter: fallback.sky_to_constant, reason: "a combined sun and sky is not converted; a constant environment"}

@@ -1,7 +1,8 @@
-# LuxCore materials (lux.md 6.5; LuxCore src/slg/scene/parsematerials.cpp, src/slg/materials/*.cpp).
+# LuxCore materials (LuxCoreRender/LuxCore src/slg/scene/parsematerials.cpp, src/slg/materials/*.cpp).
 # LuxCore's BSDFs shade both faces of a surface (the shading normal is turned towards the ray), so import wraps
 # the reflective ones in a canonical `twosided` and export unwraps it (as for pbrt-v3). Roughness uroughness /
-# vroughness drives a Schlick distribution equal to GGX with alpha^2 = u v: it is the GGX alpha (lux.md 2, 7).
+# vroughness drives a Schlick distribution equal to GGX with alpha^2 = u v: it is the GGX alpha
+# (src/slg/materials/material.cpp SchlickDistribution_D).
 # Emission (`emission*`) and volumes (`volume.interior/exterior`) are moved by the reader onto the objects that
 # use the material (an area emitter and the shape's media).
 format: luxcore
@@ -24,7 +25,7 @@ classes:
         params:
           kd: {canonical: reflectance, type: spectrum, default: 0.75}
           sigma: {canonical: sigma, type: float, default: 0, converter: luxcore.sigma_to_degrees,
-                  note: "used as radians by LuxCore (lux.md 6.5, pitfall 8); canonical sigma is in degrees"}
+                  note: "used as radians by LuxCore (src/slg/materials/roughmatte.cpp); canonical sigma is in degrees"}
         ignore: {fast_approx: "no counterpart"}
       - native: mirror
         canonical: conductor
@@ -45,7 +46,7 @@ classes:
         export: false
         params:
           preset: {canonical: [eta, k], type: string, converter: luxcore.metal_preset,
-                   note: "LuxCore's spectral presets reduced to RGB as pyluxcore prints them (lux.md 7)"}
+                   note: "LuxCore's spectral presets reduced to RGB as pyluxcore 2.11.2 prints them (src/slg/textures/fresnel/fresnelpreset.cpp)"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
           fresnel: {drop: "LuxCore uses the preset when both are given (parsematerials.cpp); the fresnel texture is not read"}
@@ -80,7 +81,7 @@ classes:
           n: {drop: "LuxCore uses the fresnel texture when both are given (parsematerials.cpp)"}
           k: {drop: "LuxCore uses the fresnel texture when both are given (parsematerials.cpp)"}
         fixed:
-          distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (lux.md 7)"}
+          distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (src/slg/materials/material.cpp SchlickDistribution_D)"}
         ignore: {specular_reflectance: "metal2 has no reflectance scale", ext_ior: "metal2 has no exterior IOR"}
       - native: metal2
         canonical: conductor
@@ -92,7 +93,7 @@ classes:
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
         fixed:
-          distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (lux.md 7)"}
+          distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (src/slg/materials/material.cpp SchlickDistribution_D)"}
         ignore: {specular_reflectance: "metal2 has no reflectance scale", ext_ior: "metal2 has no exterior IOR"}
       - native: glass
         canonical: dielectric
@@ -101,7 +102,7 @@ classes:
           kr: {canonical: specular_reflectance, type: spectrum, default: 1}
           kt: {canonical: specular_transmittance, type: spectrum, default: 1}
           interiorior: {canonical: int_ior, type: float, default: 1.0,
-                        note: "absent: the interior volume's ior (the reader copies it), else 1 (lux.md pitfall 10)"}
+                        note: "absent: the interior volume's ior (the reader copies it), else 1 (src/slg/materials/material.cpp ExtractInteriorIors)"}
           exteriorior: {canonical: ext_ior, type: float, default: 1.0}
           cauchyb: {drop: "dispersion is not converted"}
           filmthickness: {drop: "thin films are not converted"}
@@ -117,14 +118,14 @@ classes:
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
         fixed:
-          distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (lux.md 7)"}
+          distribution: {value: ggx, reason: "LuxCore's Schlick distribution is GGX-like (src/slg/materials/material.cpp SchlickDistribution_D)"}
       - native: archglass
         canonical: thindielectric
         params:
           kr: {canonical: specular_reflectance, type: spectrum, default: 1}
           kt: {canonical: specular_transmittance, type: spectrum, default: 1}
           interiorior: {canonical: int_ior, type: float, default: 1.5,
-                        note: "absent in the file and no volume: LuxCore uses 1 (lux.md pitfall 10); written always"}
+                        note: "absent in the file and no volume: LuxCore uses 1 (src/slg/materials/material.cpp ExtractInteriorIors); written always"}
           exteriorior: {canonical: ext_ior, type: float, default: 1.0}
           filmthickness: {drop: "thin films are not converted"}
           filmior: {drop: "thin films are not converted"}
@@ -208,7 +209,7 @@ classes:
         params:
           material1: {canonical: bsdf_a, type: material}
           material2: {canonical: bsdf_b, type: material}
-          amount: {canonical: weight, type: float_texture, default: 0.5, note: "the weight of material2 (lux.md 6.5, pitfall 9)"}
+          amount: {canonical: weight, type: float_texture, default: 0.5, note: "the weight of material2 (src/slg/materials/mixmat.cpp)"}
       - native: "null"
         canonical: "null"
       - native: twosided

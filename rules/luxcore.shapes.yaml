@@ -1,5 +1,5 @@
-# LuxCore shapes/objects (lux.md 6.3; src/slg/scene/parseshapes.cpp, parseobjects.cpp), textures (6.6;
-# parsetextures.cpp) and volumes (6.8; parsevolumes.cpp). An object is one shape node (the reader joins the
+# LuxCore shapes/objects (LuxCoreRender/LuxCore src/slg/scene/parseshapes.cpp, parseobjects.cpp), textures
+# (parsetextures.cpp) and volumes (parsevolumes.cpp). An object is one shape node (the reader joins the
 # object with its shape definition; @transform = object x shape transformation, local to world).
 format: luxcore
 classes:
@@ -19,7 +19,7 @@ classes:
           id: {drop: "object ids are not converted"}
           camerainvisible: {drop: "camera visibility is not converted"}
         fixed:
-          uv_origin: {value: top, reason: "LuxCore's uv (0, 0) is the image's top-left (lux.md 6.6)"}
+          uv_origin: {value: top, reason: "LuxCore's uv (0, 0) is the image's top-left (src/slg/imagemap/imagemap.cpp GetTexel)"}
           flip_normals: {value: false, reason: "LuxCore has no normal flip; the mesh is written as it is"}
         ignore: {st_uvs: "set by the mesh fallback"}
       - native: inlinedmesh
@@ -57,7 +57,7 @@ classes:
         params:
           file: {canonical: filename, type: image}
           gamma: {canonical: gamma, type: float, default: 2.2, converter: luxcore.gamma,
-                  note: "a pure power law on every image, EXR and HDR too (lux.md 6.6, pitfall 5): written always"}
+                  note: "a pure power law on every image, EXR and HDR too (include/slg/imagemap/imagemap.h; default 2.2, src/slg/core/colorspace.cpp): written always"}
           gain: {canonical: scale, type: float, default: 1}
           wrap: {canonical: wrap, type: string, default: repeat, converter: luxcore.wrap}
           filter: {canonical: filter, type: string, default: linear, converter: luxcore.filter}

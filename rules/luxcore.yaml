@@ -1,6 +1,7 @@
-# LuxCoreRender 2.x SDL: camera (.scn) and render settings (.cfg). Facts: /work/shared/reference/lux.md 6.4, 6.9,
-# VERIFIED.md "Camera: LuxCore lookat versus Mitsuba 3 lookat"; LuxCore src/slg/scene/parsecamera.cpp,
-# src/slg/cameras/projective.cpp, src/slg/engines/*. Native parameter names are the keys after `scene.camera.`
+# LuxCoreRender 2.x SDL: camera (.scn) and render settings (.cfg). Facts: LuxCoreRender/LuxCore
+# src/slg/scene/parsecamera.cpp, src/slg/cameras/projective.cpp, src/slg/film/filmparse.cpp, src/slg/engines/*;
+# the camera frame checked by rendering (docs/canonical.md section 4;
+# tests/test_luxcore_writer.py::test_probe_luxcore_matches_mitsuba3). Native parameter names are the keys after `scene.camera.`
 # for the camera and the whole cfg key for film, filter, sampler and integrator (transpiler/readers/luxcore.py).
 format: luxcore
 assets:
@@ -19,7 +20,7 @@ classes:
         params:
           lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.lookat_to_world,
                         args: [lookat.target, up, screenwindow, fieldofview, "film:film.width", "film:film.height"],
-                        note: "no mirror between LuxCore and Mitsuba look-ats (VERIFIED.md); orig = target is the identity;
+                        note: "no mirror between LuxCore and Mitsuba look-ats (docs/canonical.md section 4); orig = target is the identity;
                                LuxCore's one-pixel raster offset is folded in as a tilt (converters/luxcore.py)"}
           lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.camera_target}
           up: {canonical: to_world, type: vector, import: false, converter: luxcore.camera_up}
@@ -28,7 +29,7 @@ classes:
                          note: "always written: one pixel lower than LuxCore's default (its raster y is one pixel off,
                                 src/slg/cameras/perspective.cpp InitRay), x bounds swapped for a mirrored camera (measured)"}
           fieldofview: {canonical: fov, type: float, default: 45, converter: luxcore.fov_to_x,
-                        args: ["film:film.width", "film:film.height"], note: "spans the longer image side (lux.md 6.4)"}
+                        args: ["film:film.width", "film:film.height"], note: "spans the longer image side (src/slg/cameras/projective.cpp ProjectiveCamera::Update)"}
           lensradius: {canonical: lens_radius, type: float, default: 0}
           focaldistance: {canonical: focus_distance, type: float, default: 10}
           cliphither: {canonical: near_clip, type: float}
@@ -117,7 +118,7 @@ classes:
         canonical: sobol
         params: &sampler
           batch.haltspp: {canonical: sample_count, type: integer, converter: luxcore.haltspp,
-                          note: "samples per pixel: LuxCore stops there (lux.md 6.9); 0 = no limit; two values are eye- and light-path limits (filmparse.cpp)"}
+                          note: "samples per pixel: LuxCore stops there (filmparse.cpp); 0 = no limit; two values are eye- and light-path limits (filmparse.cpp)"}
           batch.halttime: {drop: "a time limit has no canonical counterpart"}
           sampler.sobol.adaptive.strength: {drop: "adaptive sampling is not converted"}
           sampler.random.adaptive.strength: {drop: "adaptive sampling is not converted"}

@@ -1,4 +1,4 @@
-# LuxRender 1.x lights (lux.md 3, 8; Lux lights/*.cpp). Directions and positions are transformed by the
+# LuxRender 1.x lights (LuxRender/Lux lights/*.cpp). Directions and positions are transformed by the
 # CTM at the LightSource directive. Area lights are power-normalised by default (100 W at 17 lm/W):
 # Le = L * gain * P * efficacy / (pi * A * Y(L)) unless power or efficacy is 0 (lights/area.cpp); export
 # writes power 0 and gain 1, so L is the canonical radiance itself.
@@ -13,7 +13,7 @@ classes:
           power: {canonical: ~, type: float, default: 100, export_value: 0}
           efficacy: {canonical: ~, type: float, default: 17, export_value: 17}
           L: {canonical: radiance, type: spectrum, default: 1, converter: lux.area_radiance,
-              args: [gain, power, efficacy, "@shape", "@textures"], note: "lux.md 3; the area is the whole shape's, world space"}
+              args: [gain, power, efficacy, "@shape", "@textures"], note: "Lux lights/area.cpp; the area is the whole shape's, world space"}
           nsamples: {drop: "a sampling hint with no counterpart"}
           importance: {drop: "a light sampling weight with no counterpart"}
           iesname: {drop: "IES profiles are not converted"}
@@ -28,7 +28,7 @@ classes:
           power: {canonical: ~, type: float, default: 0, export_value: 0}
           efficacy: {canonical: ~, type: float, default: 0, export_value: 0}
           L: {canonical: intensity, type: spectrum, default: 1, converter: lux.point_intensity, args: [gain, power, efficacy, "@textures"],
-              note: "I = L * gain (lux.md 3, 10)"}
+              note: "I = L * gain (Lux lights/pointlight.cpp, lights/spot.cpp)"}
           "@transform": {canonical: ~}
           from: {canonical: position, type: point, default: [0, 0, 0], converter: light.pbrt3_point_position,
                  args: ["@transform"], note: "light-to-world = CTM * Translate(from), as pbrt"}
@@ -57,14 +57,14 @@ classes:
           L: {canonical: irradiance, type: spectrum, default: 1, converter: lux.gain, args: [gain]}
           "@transform": {canonical: ~}
           from: {canonical: direction, type: point, default: [0, 0, 0], converter: light.pbrt_distant_direction,
-                 args: [to, "@transform"], export_value: [0, 0, 0], note: "the light travels from -> to (lux.md 3)"}
+                 args: [to, "@transform"], export_value: [0, 0, 0], note: "the light travels from -> to (Lux lights/distant.cpp)"}
           to: {canonical: direction, type: point, default: [0, 0, 1], import: false}
           theta: {drop: "a soft distant light's cone (theta) is not converted"}
       - native: infinite
         canonical: envmap
         when: "has_mapname"
         export_when: "mapping == 'latlong' or not has_mapping"
-        note: "u = atan2(y, x) / 2pi, v = acos(z) / pi in light space, top row +Z: pbrt-v3's lat-long (lux.md 8)"
+        note: "u = atan2(y, x) / 2pi, v = acos(z) / pi in light space, top row +Z: pbrt-v3's lat-long (Lux core/texture.cpp LatLongMapping, lights/infinite.cpp)"
         ignore: {mapping: "written only for lat-long maps (export_when)"}
         params: &infinite_map
           gain: {canonical: ~, type: float, default: 1, export_value: 1}
@@ -96,7 +96,7 @@ classes:
         params: &sky
           gain: {canonical: scale, type: float, default: 1}
           "@transform": {canonical: to_world, type: matrix, converter: lux.sky_to_world, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                         note: "Lux sky zenith = local +Z (lux.md 8); canonical (Mitsuba 0.6) zenith = +Y"}
+                         note: "Lux sky zenith = local +Z (Lux lights/sky.cpp); canonical (Mitsuba 0.6) zenith = +Y"}
           sundir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: lux.sun_direction, args: ["@transform"],
                    note: "towards the sun, world space after the CTM"}
           turbidity: {canonical: turbidity, type: float, default: 2}
@@ -122,7 +122,7 @@ classes:
         params:
           <<: *sky
           sundir: {canonical: sun_direction, type: vector, default: [0, 0, -1], converter: lux.sun_direction, args: ["@transform"],
-                   note: "default (0, 0, -1) as lux.md 3 reads lights/sun.cpp"}
+                   note: "default (0, 0, -1) (Lux lights/sun.cpp)"}
       - native: goniometric
         drop: "goniometric lights are not converted yet"
       - native: projection

@@ -1,7 +1,7 @@
-# LuxRender 1.x materials (lux.md 2, 7; Lux materials/*.cpp). Lux BSDFs reflect on both sides like pbrt's,
+# LuxRender 1.x materials (LuxRender/Lux materials/*.cpp). Lux BSDFs reflect on both sides like pbrt's,
 # so reflective materials import wrapped in `twosided` and export unwraps it. Roughness (`uroughness`,
 # `vroughness`) drives a Schlick distribution equal to GGX with alpha^2 = u*v: it is the GGX alpha already
-# (lux.md 2 "Roughness convention", 7; core/reflection/microfacetdistribution/schlickdistribution.h).
+# (core/reflection/microfacetdistribution/schlickdistribution.h).
 format: luxrender
 classes:
   material:
@@ -46,19 +46,19 @@ classes:
           sigma: {drop: "the base's Oren-Nayar roughness is not converted"}
           bumpmap: {wrap: bumpmap, canonical: map, type: float_texture}
       - {native: glossy2, canonical: substrate, wrap: [twosided], export: false, params: *glossy,
-         note: "not a Lux 1.x name (lux.md 2) but LuxCore's; read as glossy"}
+         note: "not a Lux 1.x name (Lux materials/glossy2.cpp registers it as glossy) but LuxCore's; read as glossy"}
       - {native: glossy_lossy, canonical: substrate, wrap: [twosided], export: false, params: *glossy}
       - native: substrate
         canonical: substrate
         wrap: [twosided]
         export: false
-        note: "an alias of glossy_lossy (lux.md 2)"
+        note: "an alias of glossy_lossy (Lux materials/glossy.cpp)"
         params: *glossy
       - native: plastic
         canonical: substrate
         wrap: [twosided]
         export: false
-        note: "an alias of glossy_lossy (lux.md 2); pbrt's `roughness` is not a Lux parameter"
+        note: "an alias of glossy_lossy (Lux materials/glossy.cpp); pbrt's `roughness` is not a Lux parameter"
         params:
           <<: *glossy
           roughness: {drop: "not a Lux 1.x parameter: Lux's plastic (glossy_lossy) ignores it and uses uroughness/vroughness"}
@@ -98,7 +98,7 @@ classes:
         canonical: dielectric
         export_when: "(has_alpha_u and alpha_u != 0) or (has_alpha_v and alpha_v != 0)"
         fixed:
-          distribution: {value: ggx, reason: "Lux's Schlick distribution is GGX-like (lux.md 2); a Beckmann alpha is used as the GGX alpha"}
+          distribution: {value: ggx, reason: "Lux's Schlick distribution is GGX-like (core/reflection/microfacetdistribution/schlickdistribution.h); a Beckmann alpha is used as the GGX alpha"}
         params:
           Kr: {canonical: specular_reflectance, type: spectrum, default: 1}
           Kt: {canonical: specular_transmittance, type: spectrum, default: 1}
@@ -118,7 +118,7 @@ classes:
       - native: glass2
         canonical: dielectric
         export: false
-        approximate: "glass2 takes its IOR from the Interior/Exterior volumes' fresnel (lux.md 2); Lux's default 1.5 is assumed"
+        approximate: "glass2 takes its IOR from the Interior/Exterior volumes' fresnel (Lux materials/glass2.cpp, volumes/*.cpp); Lux's default 1.5 is assumed"
         fixed:
           int_ior: {value: 1.5}
           ext_ior: {value: 1.0}
@@ -147,7 +147,7 @@ classes:
         export_when: "named(eta, 'metal-Al-') or named(eta, 'metal-Ag-') or named(eta, 'metal-Au-') or named(eta, 'metal-Cu-')"
         note: "`name` is a SOPRA .nk / LuxPop file or a preset (materials/metal.cpp); default aluminium"
         fixed:
-          distribution: {value: ggx, reason: "Lux's Schlick distribution is GGX-like (lux.md 2)"}
+          distribution: {value: ggx, reason: "Lux's Schlick distribution is GGX-like (core/reflection/microfacetdistribution/schlickdistribution.h)"}
           specular_reflectance: {value: 1, reason: "Lux metal has no reflectance factor"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "Lux conductors sit in vacuum"}
         params:
@@ -167,7 +167,7 @@ classes:
                fresnelname files as sampled spectra); export writes `preset` for Al/Ag/Au/Cu named spectra (after the
                `metal` rule), else fresnelcolor with the Kr that keeps the normal reflectance (Lux 1.x has no n, k constant)"
         fixed:
-          distribution: {value: ggx, reason: "Lux's Schlick distribution is GGX-like (lux.md 2)"}
+          distribution: {value: ggx, reason: "Lux's Schlick distribution is GGX-like (core/reflection/microfacetdistribution/schlickdistribution.h)"}
           specular_reflectance: {value: 1, reason: "Lux metal2 has no reflectance factor"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "Lux conductors sit in vacuum"}
         params:

@@ -1,5 +1,5 @@
-# LuxRender 1.x shapes and instances (lux.md 4; Lux shapes/*.cpp). Quadrics are pbrt's; meshes take
-# `triindices` (or `indices`) and `quadindices`; uv (0,0) is the image's top-left (lux.md 5, 12.6), so
+# LuxRender 1.x shapes and instances (LuxRender/Lux shapes/*.cpp). Quadrics are pbrt's; meshes take
+# `triindices` (or `indices`) and `quadindices`; uv (0,0) is the image's top-left (textures/imagemap.cpp), so
 # inline uvs are flipped into the canonical bottom-left origin and PLY files keep uv_origin top.
 format: luxrender
 classes:
@@ -96,7 +96,7 @@ classes:
         canonical: plymesh
         export_when: "uv_origin == 'top'"
         fixed:
-          uv_origin: {value: top, note: "Lux puts uv (0,0) at the image's top-left (lux.md 5)"}
+          uv_origin: {value: top, note: "Lux puts uv (0,0) at the image's top-left (Lux textures/imagemap.cpp)"}
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           filename: {canonical: filename, type: file}

@@ -1,4 +1,4 @@
-# LuxRender 1.x textures and volumes (lux.md 5; Lux textures/*.cpp, volumes/*.cpp).
+# LuxRender 1.x textures and volumes (LuxRender/Lux textures/*.cpp, volumes/*.cpp).
 format: luxrender
 classes:
   texture:
@@ -60,7 +60,7 @@ classes:
           amount: {canonical: amount, type: float_texture, default: 0.5}
       - native: band
         canonical: band
-        note: "a colour ramp over amount (textures/band.h): `offsets` and tex1..texN (not tex0, as lux.md 5 has it); linear only"
+        note: "a colour ramp over amount (textures/band.h): `offsets` and tex1..texN (not tex0); linear only"
         fixed:
           interpolation: {value: linear, reason: "Lux 1.x bands interpolate linearly (textures/band.h)"}
         params:
@@ -92,7 +92,7 @@ classes:
           octaves: {canonical: octaves, type: integer, default: 8}
           roughness: {canonical: roughness, type: float, default: 0.5}
           coordinates: &lux_coords {canonical: mapping, type: string, default: global,
-                                    note: "3D coordinates global (default), local, uv, globalnormal, localnormal (lux.md 5)"}
+                                    note: "3D coordinates global (default), local, uv, globalnormal, localnormal (Lux core/texture.cpp)"}
           scale: &lux_place {drop: "3D texture placement (scale, rotate, translate) is not converted; the CTM is"}
           rotate: *lux_place
           translate: *lux_place

@@ -1,15 +1,15 @@
 # LuxRender 1.x (.lxs + .lxm/.lxo): camera, film, sampler, filter, integrator, accelerator.
-# Facts: ../shared/reference/lux.md (sections named per rule), read from LuxRender/Lux @3550ad33;
+# Facts: LuxRender/Lux @3550ad33 (files named per rule);
 # the Lux -> LuxCore translator LuxCoreRender/LuxCore src/luxcore/luxparser/luxparse.y was checked for names.
 format: luxrender
 assets:
   images: [png, exr, tga, hdr, pfm, jpeg, bmp]
-  note: "Lux 1.x reads images through FreeImage/OpenImageIO (lux.md 5, textures/imagemap.cpp)"
+  note: "Lux 1.x reads images through FreeImage/OpenImageIO (Lux textures/imagemap.cpp)"
 values:
   blackbody_color:
     canonical: blackbody
     converter: lux.color_to_blackbody
-    note: "export only: Lux 1.x has no blackbody parameter type (lux.md 1.1); blackbodies are written as colours"
+    note: "export only: Lux 1.x has no blackbody parameter type (Lux core/paramset.cpp); blackbodies are written as colours"
   spectrum_color:
     canonical: spectrum
     converter: lux.color_to_spectrum
@@ -20,15 +20,15 @@ classes:
       - native: perspective
         canonical: perspective
         note: >-
-          The reader builds Lux's LookAt (camera x = cross(dir, up), lux.md 1.4) into the CTM; camera space
-          itself is pbrt's (x = image right, raster (0,0) top-left, lux.md 1.3), so to_world is pbrt's formula.
+          The reader builds Lux's LookAt (camera x = cross(dir, up), Lux core/context.cpp Context::LookAt) into the CTM; camera space
+          itself is pbrt's (x = image right, raster (0,0) top-left, Lux cameras/perspective.cpp), so to_world is pbrt's formula.
         params:
           "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world,
-                         note: "CTM at Camera is world-to-camera (lux.md 1.2); +x = image right"}
+                         note: "CTM at Camera is world-to-camera (Lux core/context.cpp); +x = image right"}
           screenwindow: {canonical: ~, type: floats}
           fov: {canonical: fov, type: float, default: 90, converter: lux.fov_to_x,
                 args: [screenwindow, "film:xresolution", "film:yresolution"],
-                note: "+-1 of the screen window maps to tan(fov/2); default window: shorter side (lux.md 1.3)"}
+                note: "+-1 of the screen window maps to tan(fov/2); default window: shorter side (Lux cameras/perspective.cpp)"}
           hither: {canonical: near_clip, type: float, default: 0.001}
           yon: {canonical: far_clip, type: float, default: 1.0e+30}
           lensradius: {canonical: lens_radius, type: float, default: 0}

@@ -1,4 +1,4 @@
-# Mitsuba 0.5/0.6 emitters (mitsuba.md 6).
+# Mitsuba 0.5/0.6 emitters (mitsuba-renderer/mitsuba src/emitters/*.cpp).
 format: mitsuba-0.6
 classes:
   light:

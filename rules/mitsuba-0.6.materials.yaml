@@ -1,4 +1,4 @@
-# Mitsuba 0.5/0.6 BSDFs (mitsuba.md 5). Reflective BSDFs are one-sided here;
+# Mitsuba 0.5/0.6 BSDFs (mitsuba-renderer/mitsuba src/bsdfs/*.cpp). Reflective BSDFs are one-sided here;
 # Mitsuba scenes wrap them in `twosided`, which maps to the canonical wrapper.
 format: mitsuba-0.6
 classes:
@@ -18,7 +18,7 @@ classes:
           reflectance: {canonical: reflectance, type: spectrum, default: 0.5}
           diffuseReflectance: {canonical: reflectance, type: spectrum, export: false}
           alpha: {canonical: sigma, type: float_texture, default: 0.2, converter: roughness.mitsuba_alpha_to_oren_nayar_sigma,
-                  note: "Oren-Nayar sigma = alpha / sqrt(2) radians (mitsuba.md 5.4)"}
+                  note: "Oren-Nayar sigma = alpha / sqrt(2) radians (src/bsdfs/roughdiffuse.cpp)"}
           useFastApprox: {canonical: fast_approx, type: bool, default: false}
       - native: conductor
         canonical: conductor
@@ -26,7 +26,7 @@ classes:
         params: &conductor
           material: {canonical: [eta, k], type: string, default: Cu, converter: conductor.mitsuba_material,
                      export_when: "named(eta, 'metal-') or (eta == 0 and k == 1) or near_named(eta, k)",
-                     note: "0.6 default copper; Mitsuba 3 defaults to a perfect mirror (mitsuba.md 5.2); an RGB eta/k that is a preset's own RGB reduction is written as the preset (spectrum.py picks_named)"}
+                     note: "0.6 default copper; Mitsuba 3 defaults to a perfect mirror (src/bsdfs/conductor.cpp in both); an RGB eta/k that is a preset's own RGB reduction is written as the preset (spectrum.py picks_named)"}
           eta: {canonical: eta, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
           k: {canonical: k, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
           extEta: {canonical: ext_ior, type: float, default: 1.000277, converter: value.mitsuba_ior, export: false}
@@ -148,7 +148,7 @@ classes:
       - native: blendbsdf
         canonical: blend
         params:
-          weight: {canonical: weight, type: float_texture, default: 0.5, note: "weight of the second BSDF (mitsuba.md 5.4)"}
+          weight: {canonical: weight, type: float_texture, default: 0.5, note: "weight of the second BSDF (src/bsdfs/blendbsdf.cpp)"}
           "@bsdf0": {canonical: bsdf_a, type: material}
           "@bsdf1": {canonical: bsdf_b, type: material}
       - native: mixturebsdf

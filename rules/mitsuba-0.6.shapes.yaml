@@ -1,4 +1,4 @@
-# Mitsuba 0.5/0.6 shapes (mitsuba.md 7), textures (8) and media (9).
+# Mitsuba 0.5/0.6 shapes, textures and media (mitsuba-renderer/mitsuba src/shapes, src/textures, src/medium).
 format: mitsuba-0.6
 classes:
   shape:
@@ -47,7 +47,7 @@ classes:
         canonical: plymesh
         export_when: "uv_origin == 'top' or not has_uv_origin"
         fixed: &top
-          uv_origin: {value: top, note: "Mitsuba's ply keeps v, and Mitsuba images put v = 0 on the top row (mitsuba.md 8)"}
+          uv_origin: {value: top, note: "Mitsuba's ply keeps v, and Mitsuba images put v = 0 on the top row (src/textures/bitmap.cpp)"}
         params:
           <<: *common
           filename: {canonical: filename, type: file}

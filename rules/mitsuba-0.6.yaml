@@ -1,11 +1,11 @@
 # Mitsuba 0.5/0.6: values, sensor, film, sampler, rfilter, integrator.
-# Facts: ../shared/reference/mitsuba.md (sections named per rule), read from mitsuba-renderer/mitsuba 0.6.
+# Facts: mitsuba-renderer/mitsuba 0.6 (files named per rule).
 format: mitsuba-0.6
 assets:
   images: [png, jpeg, exr, hdr, pfm, tga, bmp]
   note: "mitsuba src/libcore/bitmap.cpp"
 values:
-  srgb: {canonical: rgb, converter: value.srgb, note: "sRGB-encoded, linearised (mitsuba.md 1.3)"}
+  srgb: {canonical: rgb, converter: value.srgb, note: "sRGB-encoded, linearised (src/librender/scenehandler.cpp)"}
   blackbody: {canonical: blackbody, converter: value.mitsuba_blackbody}
   spectrum_raw: {canonical: rgb, converter: value.raw_rgb}
 classes:
@@ -16,7 +16,7 @@ classes:
         export_when: "lens_radius == 0 or not has_lens_radius"
         params: &sensor
           toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                    note: "local +x is the image's left (mitsuba.md 2)"}
+                    note: "local +x is the image's left (src/sensors/perspective.cpp)"}
           fovAxis: {canonical: ~, type: string, default: x, export_value: x}
           fov: {canonical: fov, type: float, default: 90, converter: view.mitsuba_fov_to_x,
                 args: [fovAxis, "film:width", "film:height"]}
@@ -159,7 +159,7 @@ classes:
         canonical: path
         params: &path
           maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces,
-                     note: "Mitsuba counts path vertices: max_depth = bounces + 1 (mitsuba.md 4)"}
+                     note: "Mitsuba counts path vertices: max_depth = bounces + 1 (src/integrators/path/path.cpp)"}
           rrDepth: {canonical: rr_depth, type: integer, default: 5}
           hideEmitters: {canonical: hide_emitters, type: bool, default: false}
           strictNormals: {drop: "no counterpart (and Mitsuba 3 rejects it)"}

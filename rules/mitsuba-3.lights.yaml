@@ -1,4 +1,4 @@
-# Mitsuba 3 emitters (mitsuba.md 6).
+# Mitsuba 3 emitters (mitsuba-renderer/mitsuba3 src/emitters/*.cpp).
 format: mitsuba-3
 classes:
   light:
@@ -53,7 +53,7 @@ classes:
         params:
           turbidity: {canonical: turbidity, type: float, default: 3}
           albedo: {canonical: albedo, type: spectrum, default: 0.3, converter: value.mitsuba3_reflectance,
-                   note: "Mitsuba 3's default is 0.3, 0.6's 0.15 (mitsuba.md pitfall 8): always written"}
+                   note: "Mitsuba 3's default is 0.3 (src/emitters/sunsky.cpp), 0.6's 0.15: always written"}
           year: {canonical: year, type: integer, default: 2010, export_when: "not has_sun_direction"}
           month: {canonical: month, type: integer, default: 7, export_when: "not has_sun_direction"}
           day: {canonical: day, type: integer, default: 10, export_when: "not has_sun_direction"}
@@ -76,7 +76,7 @@ classes:
                  sun_radius_scale: "the sun's apparent size is not converted", scale: "folded into sun_scale and sky_scale"}
     fallbacks:
       envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Mitsuba 3 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}
-      sky: {converter: fallback.sky_to_sunsky, reason: "Mitsuba 3 has no sky emitter; a sunsky, with the sun of a matching sun emitter or none (mitsuba.md 1.8)"}
-      sun: {converter: fallback.sun_to_sunsky, reason: "Mitsuba 3 has no sun emitter; a sunsky, with the sky of a matching sky emitter or none (mitsuba.md 1.8)"}
+      sky: {converter: fallback.sky_to_sunsky, reason: "Mitsuba 3 has no sky emitter; a sunsky, with the sun of a matching sun emitter or none (src/emitters/sunsky.cpp)"}
+      sun: {converter: fallback.sun_to_sunsky, reason: "Mitsuba 3 has no sun emitter; a sunsky, with the sky of a matching sky emitter or none (src/emitters/sunsky.cpp)"}
     unknown:
       reason: "this Mitsuba 3 emitter is not converted yet"

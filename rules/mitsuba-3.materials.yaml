@@ -1,4 +1,4 @@
-# Mitsuba 3 BSDFs (mitsuba.md 5; mitsuba3 v3.9.1 src/bsdfs). One-sided like 0.6; `twosided` maps to the wrapper.
+# Mitsuba 3 BSDFs (mitsuba-renderer/mitsuba3 v3.9.1 src/bsdfs). One-sided like 0.6; `twosided` maps to the wrapper.
 format: mitsuba-3
 classes:
   material:
@@ -15,7 +15,7 @@ classes:
         params: &conductor
           material: {canonical: [eta, k], type: string, default: none, converter: conductor.mitsuba_material,
                      export_when: "named(eta, 'metal-') or (eta == 0 and k == 1) or near_named(eta, k)",
-                     note: "Mitsuba 3 defaults to a perfect mirror, 0.6 to copper (mitsuba.md 5.2, pitfall 4); an RGB eta/k that is a preset's own RGB reduction is written as the preset (spectrum.py picks_named)"}
+                     note: "Mitsuba 3 defaults to a perfect mirror, 0.6 to copper (src/bsdfs/conductor.cpp in both); an RGB eta/k that is a preset's own RGB reduction is written as the preset (spectrum.py picks_named)"}
           eta: {canonical: eta, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
           k: {canonical: k, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
           specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
@@ -79,7 +79,7 @@ classes:
         params:
           <<: *plastic
           distribution: {canonical: distribution, type: string, default: beckmann}
-          alpha: {canonical: alpha, type: float, default: 0.1, note: "a scalar only (mitsuba.md 5.3)"}
+          alpha: {canonical: alpha, type: float, default: 0.1, note: "a scalar only (src/bsdfs/roughplastic.cpp)"}
           sample_visible: {canonical: ~, type: bool}
       - native: twosided
         canonical: twosided
@@ -127,7 +127,7 @@ classes:
       - native: principledthin
         canonical: difftrans
         import: false
-        approximate: "Mitsuba 3 has no diffuse transmitter (mitsuba.md 1.8); principledthin with diff_trans 2 sends all its diffuse light through, and adds a dielectric (IOR 1.5) specular reflection"
+        approximate: "Mitsuba 3 has no diffuse transmitter (none in src/bsdfs); principledthin with diff_trans 2 sends all its diffuse light through, and adds a dielectric (IOR 1.5) specular reflection"
         params:
           base_color: {canonical: transmittance, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
           diff_trans: {canonical: ~, type: float, export_value: 2}
@@ -142,10 +142,10 @@ classes:
       measured: {converter: fallback_v4.measured_to_diffuse, reason: "pbrt-v4's measured BSDFs are not converted; a gray diffuse keeps the geometry visible"}
       subsurface: {converter: fallback.subsurface_to_diffuse, reason: "Mitsuba 3's subsurface scattering needs a medium inside every shape; a diffuse surface of the material's albedo"}
       hair: {exact: true, converter: fallback.hair_to_mitsuba3, reason: "Mitsuba 3's hair takes exactly one absorption description; pbrt-v4's choice among them made explicit"}
-      phong: {converter: fallback.phong_to_plastic, reason: "Mitsuba 3 has no phong; rough plastic with alpha = sqrt(2/(n+2)) matches the lobe width (mitsuba.md 1.8)"}
-      ward: {converter: fallback.ward_to_plastic, reason: "Mitsuba 3 has no ward; rough plastic with the geometric-mean alpha (anisotropy lost; mitsuba.md 1.8)"}
-      coating: {converter: fallback.coating_to_base, reason: "Mitsuba 3 has no coating; over a diffuse base it is plastic, over any other base the base is kept uncoated (mitsuba.md 1.8)"}
-      mixture: {converter: fallback.mixture_to_blend, reason: "Mitsuba 3 has no mixturebsdf; nested blendbsdfs whose weights multiply out to the mixture's (mitsuba.md 1.8)"}
+      phong: {converter: fallback.phong_to_plastic, reason: "Mitsuba 3 has no phong; rough plastic with alpha = sqrt(2/(n+2)) matches the lobe width (none in src/bsdfs)"}
+      ward: {converter: fallback.ward_to_plastic, reason: "Mitsuba 3 has no ward; rough plastic with the geometric-mean alpha (anisotropy lost; none in src/bsdfs)"}
+      coating: {converter: fallback.coating_to_base, reason: "Mitsuba 3 has no coating; over a diffuse base it is plastic, over any other base the base is kept uncoated (none in src/bsdfs)"}
+      mixture: {converter: fallback.mixture_to_blend, reason: "Mitsuba 3 has no mixturebsdf; nested blendbsdfs whose weights multiply out to the mixture's (none in src/bsdfs)"}
       plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
       substrate: {converter: fallback.substrate_to_plastic, reason: "Mitsuba 3 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (converters/plastic_fit.py)"}
       translucent: {converter: fallback.translucent_to_difftrans, reason: "Mitsuba 3 has no translucent material; its reflection lobes are lost"}

@@ -1,4 +1,4 @@
-# Mitsuba 3 shapes (mitsuba.md 7), textures (8) and media (9).
+# Mitsuba 3 shapes, textures and media (mitsuba-renderer/mitsuba3 src/shapes, src/textures, src/media).
 format: mitsuba-3
 classes:
   shape:
@@ -52,7 +52,7 @@ classes:
                      note: "Mitsuba 3 reads triangle PLYs only; polygon files are triangulated on export"}
           face_normals: {canonical: face_normals, type: bool, default: false}
           flip_tex_coords: {canonical: uv_origin, type: bool, default: false, converter: mesh.flip_to_uv_origin,
-                            note: "Mitsuba 3's ply does not flip v by default (mitsuba.md 7)"}
+                            note: "Mitsuba 3's ply does not flip v by default (src/shapes/ply.cpp)"}
       - native: obj
         canonical: objmesh
         params:
@@ -110,7 +110,7 @@ classes:
           filename: {canonical: filename, type: image}
           wrap_mode: {canonical: wrap, type: string, default: repeat}
           raw: {canonical: gamma, type: bool, default: false, converter: texture.mitsuba3_raw_to_gamma, args: [filename],
-                note: "no gamma in Mitsuba 3: raw=false decodes sRGB for 8-bit images (mitsuba.md 8)"}
+                note: "no gamma in Mitsuba 3: raw=false decodes sRGB for 8-bit images (src/textures/bitmap.cpp)"}
           filter_type: {canonical: filter, type: string, default: bilinear, converter: texture.mitsuba3_filter}
           to_uv: {canonical: [uscale, vscale, uoffset, voffset], type: matrix, converter: texture.to_uv_params}
         fixed:
@@ -126,7 +126,7 @@ classes:
           dimension: {value: 2}
           mapping: {value: uv, reason: "Mitsuba textures use the uv mapping"}
     fallbacks:
-      scale: {converter: fallback.scale_texture_to_inner, reason: "Mitsuba 3 has no scale texture (mitsuba.md 1.8); the scaled texture with the factor in its own scale"}
+      scale: {converter: fallback.scale_texture_to_inner, reason: "Mitsuba 3 has no scale texture (none in src/textures); the scaled texture with the factor in its own scale"}
       band: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
       fbm: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no fbm texture; a constant of its representative value (fallback.texture_to_constant states it)"}
       wrinkled: {converter: fallback.texture_to_constant, reason: "Mitsuba 3 has no wrinkled texture; a constant of its representative value (fallback.texture_to_constant states it)"}
@@ -143,7 +143,7 @@ classes:
         params:
           sigma_t: {canonical: [sigma_a, sigma_s, scale], type: spectrum, default: 1, converter: medium.mitsuba3_sigma,
                     args: [albedo, scale],
-                    note: "sigma_t = sigma_a + sigma_s, over its largest component when above 1 (RGB above 1 is refused; mitsuba.md pitfall 6)"}
+                    note: "sigma_t = sigma_a + sigma_s, over its largest component when above 1 (RGB above 1 is refused: src/spectra/srgb.cpp)"}
           albedo: {canonical: [sigma_a, sigma_s], type: spectrum, import: false, converter: medium.mitsuba3_albedo}
           scale: {canonical: [sigma_a, sigma_s, scale], type: float, import: false, converter: medium.mitsuba3_scale}
           "@phase0": {canonical: g, type: float, default: 0, converter: phase.g_of}

@@ -1,6 +1,6 @@
 # Mitsuba 3 (scene versions 2.x and 3.x): values, sensor, film, sampler, rfilter, integrator.
-# Facts: ../shared/reference/mitsuba.md, read from mitsuba-renderer/mitsuba3 v3.9.1. Names are the snake_case
-# forms of 0.6's (mitsuba.md 1.7). Plugins 3 removed get the fallbacks of mitsuba.md 1.8
+# Facts: mitsuba-renderer/mitsuba3 v3.9.1 (files named per rule). Names are the snake_case
+# forms of 0.6's (src/core/parser.cpp upgrade_from_v1). Plugins 3 removed (no longer under src/) get fallbacks
 # (transpiler/converters/fallbacks_mitsuba3.py), each reported.
 format: mitsuba-3
 assets:
@@ -9,7 +9,7 @@ assets:
 values:
   spectrum_raw: {canonical: rgb, converter: value.raw_rgb}
   blackbody: {canonical: blackbody, converter: value.mitsuba3_blackbody,
-              note: "<spectrum type=\"blackbody\"> has no scale and renders in spectral variants only (mitsuba.md 10)"}
+              note: "<spectrum type=\"blackbody\"> has no scale and renders in spectral variants only (src/spectra/blackbody.cpp)"}
 classes:
   camera:
     rules:
@@ -18,7 +18,7 @@ classes:
         export_when: "lens_radius == 0 or not has_lens_radius"
         params: &sensor
           to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                     note: "local +x is the image's left (mitsuba.md 2)"}
+                     note: "local +x is the image's left (include/mitsuba/core/transform.h look_at)"}
           fov_axis: {canonical: ~, type: string, default: x, export_value: x}
           fov: {canonical: fov, type: float, default: 90, converter: view.mitsuba_fov_to_x,
                 args: [fov_axis, "film:width", "film:height"]}
@@ -94,9 +94,9 @@ classes:
           seed: {canonical: seed, type: integer, default: 0}
           strength: {canonical: strength, type: integer, default: 2}
     fallbacks:
-      halton: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Halton sampler (mitsuba.md 1.8)"}
-      hammersley: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Hammersley sampler (mitsuba.md 1.8)"}
-      sobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Sobol sampler (mitsuba.md 1.8)"}
+      halton: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Halton sampler (none in src/samplers)"}
+      hammersley: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Hammersley sampler (none in src/samplers)"}
+      sobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Sobol sampler (none in src/samplers)"}
       zsobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Z-Sobol sampler"}
       paddedsobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no padded Sobol sampler"}
       pmj02bn: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no pmj02bn sampler"}
@@ -145,7 +145,7 @@ classes:
         canonical: path
         params: &path
           max_depth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces,
-                      note: "Mitsuba counts path vertices: max_depth = bounces + 1 (mitsuba.md 4)"}
+                      note: "Mitsuba counts path vertices: max_depth = bounces + 1 (src/integrators/path.cpp)"}
           rr_depth: {canonical: rr_depth, type: integer, default: 5}
           hide_emitters: {canonical: hide_emitters, type: bool, default: false}
       - {native: volpath, canonical: volpath, params: *path}
@@ -167,15 +167,15 @@ classes:
           hide_emitters: {canonical: hide_emitters, type: bool, default: false}
           samples_per_pass: {drop: "a scheduling option"}
     fallbacks:
-      bdpt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no bidirectional path tracer (mitsuba.md 1.8)"}
-      mlt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Metropolis light transport (mitsuba.md 1.8)"}
-      pssmlt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no primary-sample-space MLT (mitsuba.md 1.8)"}
-      erpt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no energy redistribution path tracer (mitsuba.md 1.8)"}
-      sppm: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (mitsuba.md 1.8)"}
-      ppm: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (mitsuba.md 1.8)"}
-      photonmapper: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (mitsuba.md 1.8)"}
+      bdpt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no bidirectional path tracer (none in src/integrators)"}
+      mlt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Metropolis light transport (none in src/integrators)"}
+      pssmlt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no primary-sample-space MLT (none in src/integrators)"}
+      erpt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no energy redistribution path tracer (none in src/integrators)"}
+      sppm: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (none in src/integrators)"}
+      ppm: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (none in src/integrators)"}
+      photonmapper: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (none in src/integrators)"}
       whitted: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Whitted integrator"}
-      ao: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no ambient occlusion integrator (mitsuba.md 1.8)"}
+      ao: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no ambient occlusion integrator (none in src/integrators)"}
       simplepath: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3's path tracer stands in for pbrt-v4's simple one"}
       lightpath: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3's light tracer differs; path tracing instead"}
       randomwalk: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3's path tracer stands in for a random walk"}

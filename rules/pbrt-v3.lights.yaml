@@ -1,4 +1,4 @@
-# pbrt-v3 lights (pbrt.md 7.1, 7.4; src/lights/*.cpp). Every v3 light multiplies its
+# pbrt-v3 lights (mmp/pbrt-v3 src/lights/*.cpp). Every v3 light multiplies its
 # value by a `scale` spectrum; canonical emission is the product, written back with scale 1.
 format: pbrt-v3
 classes:
@@ -23,7 +23,7 @@ classes:
           to: {canonical: ~, type: point, default: [0, 0, 1], export_value: [0, 0, 1]}
           coneangle: {canonical: cutoff_angle, type: float, default: 30}
           conedeltaangle: {canonical: beam_width, type: float, default: 5, converter: spot.pbrt_delta_to_beam, args: [coneangle]}
-        approximate: "pbrt's spot falloff is smoothstep-like, Mitsuba's linear in angle (VERIFIED.md: equal means)"
+        approximate: "pbrt's spot falloff is smoothstep-like, Mitsuba's linear in angle (equal means by rendering: docs/canonical.md section 9)"
       - native: distant
         canonical: directional
         params:
@@ -43,7 +43,7 @@ classes:
           L: {canonical: scale, type: spectrum, default: 1, converter: emission.scaled, args: [scale]}
           mapname: {canonical: filename, type: image}
           "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                         note: "lat-long z-up to Mitsuba's y-up frame, det -1 (pbrt.md 7.4, VERIFIED.md)"}
+                         note: "lat-long z-up to Mitsuba's y-up frame, det -1 (src/lights/infinite.cpp; docs/canonical.md section 9)"}
           samples: {drop: "a sampling hint with no counterpart"}
           nsamples: {drop: "a sampling hint with no counterpart"}
       - native: infinite

@@ -1,4 +1,4 @@
-# pbrt-v3 materials (pbrt.md 5.1-5.2, read from mmp/pbrt-v3 src/materials/*.cpp).
+# pbrt-v3 materials (mmp/pbrt-v3 src/materials/*.cpp).
 # Every pbrt-v3 material reflects on both sides, so import wraps reflective ones
 # in a canonical `twosided` and export unwraps it. Roughness goes through the
 # v3 polynomial (src/core/microfacet.h RoughnessToAlpha) unless remaproughness is

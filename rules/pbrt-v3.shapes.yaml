@@ -1,4 +1,4 @@
-# pbrt-v3 shapes and instances (pbrt.md 8; src/shapes/*.cpp).
+# pbrt-v3 shapes and instances (mmp/pbrt-v3 src/shapes/*.cpp).
 format: pbrt-v3
 classes:
   shape:
@@ -54,7 +54,7 @@ classes:
         canonical: plymesh
         export_when: "uv_origin == 'bottom' or not has_uv_origin"
         fixed:
-          uv_origin: {value: bottom, note: "pbrt puts uv (0,0) at the image's bottom-left (pbrt.md 9.1)"}
+          uv_origin: {value: bottom, note: "pbrt puts uv (0,0) at the image's bottom-left (src/textures/imagemap.cpp flips the image in y)"}
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           filename: {canonical: filename, type: file}

@@ -1,4 +1,4 @@
-# pbrt-v3 textures and media (pbrt.md 9, 10; src/textures/*.cpp, src/media/*.cpp).
+# pbrt-v3 textures and media (mmp/pbrt-v3 src/textures/*.cpp, src/media/*.cpp).
 format: pbrt-v3
 classes:
   texture:
@@ -32,7 +32,7 @@ classes:
           aamode: {canonical: ~, type: string}
           mapping: {canonical: mapping, type: string, default: uv, converter: texture.pbrt_mapping2d}
           uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
-                   note: "Mitsuba's checks are 0.5 uv wide, pbrt's 1 uv (mitsuba.md 8)"}
+                   note: "Mitsuba's checks are 0.5 uv wide (Mitsuba src/textures/checkerboard.cpp), pbrt's 1 uv (src/textures/checkerboard.h)"}
           vscale: {canonical: vscale, type: float, default: 1, converter: value.half}
           udelta: {canonical: uoffset, type: float, default: 0, converter: value.half}
           vdelta: {canonical: voffset, type: float, default: 0, converter: value.half}

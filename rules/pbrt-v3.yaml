@@ -1,9 +1,9 @@
 # pbrt-v3: values, camera, film, sampler, filter, integrator.
-# Facts: ../shared/reference/pbrt.md (sections named per rule), read from mmp/pbrt-v3.
+# Facts: mmp/pbrt-v3 (files named per rule).
 format: pbrt-v3
 assets:
   images: [exr, tga, png, pfm]
-  note: "pbrt-v3 src/core/imageio.cpp ReadImage (pbrt.md 7.1)"
+  note: "pbrt-v3 src/core/imageio.cpp ReadImage"
 values:
   xyz: {canonical: rgb, converter: value.xyz_to_rgb}
   blackbody:
@@ -20,9 +20,9 @@ classes:
           far_clip: {value: 10000, tolerance: 0.5, reason: "pbrt-v3 cameras have no far clipping plane"}
         params:
           "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world,
-                         note: "CTM at Camera is world-to-camera; camera space is left-handed (pbrt.md 2)"}
+                         note: "CTM at Camera is world-to-camera; camera space is left-handed (src/core/transform.cpp LookAt)"}
           fov: {canonical: fov, type: float, default: 90, converter: view.smaller_fov_to_x,
-                args: ["film:xresolution", "film:yresolution"], note: "fov spans the shorter image side (pbrt.md 3)"}
+                args: ["film:xresolution", "film:yresolution"], note: "fov spans the shorter image side (src/cameras/perspective.cpp CreatePerspectiveCamera)"}
           lensradius: {canonical: lens_radius, type: float, default: 0}
           focaldistance: {canonical: focus_distance, type: float, default: 1000000}
           shutteropen: {canonical: shutter_open, type: float, default: 0}
@@ -198,7 +198,7 @@ classes:
         canonical: kdtree
         params:
           intersectcost: {canonical: intersect_cost, type: integer, default: 80,
-                          note: "80 in pbrt-v3 src/accelerators/kdtreeaccel.cpp CreateKdTreeAccelerator (pbrt.md 4.5 says 5)"}
+                          note: "80 in pbrt-v3 src/accelerators/kdtreeaccel.cpp CreateKdTreeAccelerator"}
           traversalcost: {canonical: traversal_cost, type: integer, default: 1}
           emptybonus: {canonical: empty_bonus, type: float, default: 0.5}
           maxprims: {canonical: max_prims, type: integer, default: 1}

@@ -1,4 +1,4 @@
-# pbrt-v4 lights (pbrt.md 7.2-7.4; src/pbrt/lights.cpp). Every v4 light takes a float `scale`;
+# pbrt-v4 lights (mmp/pbrt-v4 src/pbrt/lights.cpp). Every v4 light takes a float `scale`;
 # a blackbody or sampled spectrum is normalised to luminance 1 before it (emission.pbrt4_normalized),
 # an rgb value is not (only its illuminant is divided out), so rgb values read as in pbrt-v3.
 # On export the spectrum's shape goes to I/L and its luminance to `scale` (emission.pbrt4_light_scale).
@@ -30,7 +30,7 @@ classes:
           coneangle: {canonical: cutoff_angle, type: float, default: 30}
           conedeltaangle: {canonical: beam_width, type: float, default: 5, converter: spot.pbrt_delta_to_beam, args: [coneangle]}
           power: {canonical: ~, type: float, note: "folded into the intensity (emission.pbrt4_spot_power); never written"}
-        approximate: "pbrt's spot falloff is smoothstep in cos, the canonical (Mitsuba) one linear in angle (VERIFIED.md: equal means)"
+        approximate: "pbrt's spot falloff is smoothstep in cos, the canonical (Mitsuba) one linear in angle (equal means by rendering: docs/canonical.md section 9)"
       - native: distant
         canonical: directional
         params:
@@ -45,16 +45,16 @@ classes:
         canonical: envmap
         when: "has_filename"
         export_when: "mapping == 'equal_area' and not has_gamma"
-        note: "pbrt-v4 reads only square equal-area octahedral maps (lights.cpp ImageInfiniteLight; pbrt.md 7.4)"
+        note: "pbrt-v4 reads only square equal-area octahedral maps (lights.cpp ImageInfiniteLight)"
         fixed:
           mapping: {value: equal_area, reason: "pbrt-v4 environment maps are equal-area octahedral images"}
         params:
           scale: {canonical: scale, type: float, default: 1, converter: emission.float_scale,
-                  note: "image lights divide by the image colour space's illuminant only: pixel values pass through (pbrt.md 7.3)"}
+                  note: "image lights divide by the image colour space's illuminant only: pixel values pass through (lights.cpp ImageInfiniteLight)"}
           filename: {canonical: filename, type: image}
           "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                         note: "the light frame of pbrt-v3's lat-long, which imgtool makeequiarea keeps (pbrt.md 7.4, VERIFIED.md Environment map)"}
-          illuminance: {drop: "a target illuminance is not converted (pbrt.md 7.3)"}
+                         note: "the light frame of pbrt-v3's lat-long, which imgtool makeequiarea keeps (src/pbrt/cmd/imgtool.cpp makeequiarea; docs/canonical.md section 9)"}
+          illuminance: {drop: "a target illuminance is not converted (lights.cpp)"}
           portal: {drop: "portals are a sampling aid with no counterpart"}
       - native: infinite
         canonical: constant
@@ -71,7 +71,7 @@ classes:
           L: {canonical: radiance, type: spectrum, default: 1, converter: emission.pbrt4_normalized, args: [scale]}
           twosided: {canonical: twosided, type: bool, default: false}
           filename: {drop: "image-textured area lights are not converted"}
-          power: {drop: "a target power is not converted (it needs the shape's area, pbrt.md 7.3)"}
+          power: {drop: "a target power is not converted (it needs the shape's area, lights.cpp DiffuseAreaLight::Create)"}
       - native: goniometric
         drop: "goniometric lights are not converted yet"
         note: "parameters pbrt-v4 reads (lights.cpp GoniometricLight::Create), listed for pbrt4_check"
@@ -90,7 +90,7 @@ classes:
           filename: {drop: "not converted", type: string}
     fallbacks:
       envmap: {converter: fallback.envmap_to_equal_area, accuracy: [envmap.resolution, envmap.supersample],
-               reason: "pbrt-v4 reads square equal-area maps with no gamma only; a lat-long map is resampled as imgtool makeequiarea does, a gamma applied (texel^gamma) into a float EXR, same light transform (pbrt.md 7.4, VERIFIED.md)"}
+               reason: "pbrt-v4 reads square equal-area maps with no gamma only; a lat-long map is resampled as imgtool makeequiarea does, a gamma applied (texel^gamma) into a float EXR, same light transform (src/pbrt/cmd/imgtool.cpp makeequiarea; docs/canonical.md section 9)"}
       sky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sky; a constant environment of the sky's scale"}
       sunsky: {converter: fallback.sky_to_constant, reason: "pbrt-v4 has no analytic sun and sky; a constant environment (the sun is lost)"}
       sun: {converter: fallback.sun_to_directional, reason: "pbrt-v4 has no sun model; a distant light along the sun direction"}

@@ -1,4 +1,4 @@
-# pbrt-v4 materials (pbrt.md 5.1, 5.3, 5.4, 6; settled against mmp/pbrt-v4 src/pbrt/materials.cpp,
+# pbrt-v4 materials (settled against mmp/pbrt-v4 src/pbrt/materials.cpp,
 # materials.h, bxdfs.h, util/scattering.h, util/spectrum.cpp and parser.cpp upgradeMaterial).
 #
 # Sidedness: every reflective pbrt-v4 BxDF works from both sides (DiffuseBxDF::f tests SameHemisphere only,
@@ -8,12 +8,12 @@
 # transmission, subsurface, hair, mix and interface are not wrapped (as pbrt-v3's glass and mix).
 #
 # Roughness: pbrt-v4 is Trowbridge-Reitz (GGX) only; alpha = sqrt(roughness) with remaproughness true (the
-# default), alpha = roughness with it false (util/scattering.h RoughnessToAlpha; VERIFIED.md "Conductor
-# roughness"). EXPORT CONVENTION: remaproughness true with roughness = alpha^2 when every roughness slot of the
+# default), alpha = roughness with it false (util/scattering.h RoughnessToAlpha; checked by
+# rendering: docs/canonical.md section 6.2). EXPORT CONVENTION: remaproughness true with roughness = alpha^2 when every roughness slot of the
 # material is a number; remaproughness false with roughness = alpha when one is a texture
 # (roughness.pbrt4_remap_ok, converters/roughness_v4.py). pbrt-v3's polynomial remap is never applied to v4
 # values: a v3 plastic's default roughness 0.1 is canonical alpha 0.4621 and is written as v4 roughness
-# 0.2135 (pbrt-v4 --upgrade writes nothing and so renders roughness 0; pbrt.md 5.4, 12.7).
+# 0.2135 (pbrt-v4 --upgrade writes nothing and so renders roughness 0; parser.cpp upgradeMaterial).
 #
 # Other conventions: `displacement` (bump mapping, materials.h BumpMap, as v3's bumpmap) becomes the canonical
 # `bumpmap` wrapper; `normalmap` (an image file, tangent space, read as linear: scene.cpp) a canonical

@@ -1,9 +1,9 @@
-# pbrt-v4 media (pbrt.md 10; settled against mmp/pbrt-v4 src/pbrt/media.cpp, media.h).
+# pbrt-v4 media (settled against mmp/pbrt-v4 src/pbrt/media.cpp, media.h).
 # Canonical medium conventions: docs/canonical.md section 10.
 # - sigma_a, sigma_s per scene length unit, `scale` multiplies both, `g` Henyey-Greenstein.
 #   pbrt-v4's defaults are sigma_a = sigma_s = 1 (media.cpp HomogeneousMedium::Create, GridMedium::Create,
 #   CloudMedium::Create), not pbrt-v3's (.0011, .0024, .014) / (2.55, 3.21, 3.77): canonical values from pbrt-v3
-#   carry v3's defaults explicitly and are written as such (pbrt.md 12.15).
+#   carry v3's defaults explicitly and are written as such (pbrt-v3 src/core/api.cpp MakeMedium).
 # - Emission `Le` (homogeneous, uniformgrid): pbrt-v4 divides Lescale by SpectrumToPhotometric(Le), as for lights,
 #   so canonical `emission` is the radiance per unit length read the way rules/pbrt-v4.lights.yaml reads L
 #   (emission.pbrt4_normalized: rgb x Lescale; a blackbody or spectrum rescaled to luminance Lescale).

@@ -1,4 +1,4 @@
-# pbrt-v4 shapes and instances (pbrt.md 8; src/pbrt/shapes.cpp). v4 has no cone, paraboloid,
+# pbrt-v4 shapes and instances (mmp/pbrt-v4 src/pbrt/shapes.cpp). v4 has no cone, paraboloid,
 # hyperboloid, heightfield or nurbs; `alpha` (float or float texture, stochastic) works on any shape.
 format: pbrt-v4
 classes:
@@ -50,7 +50,7 @@ classes:
                             args: [N], export_args: [normals],
                             note: "pbrt shades a mesh without N flat; Mitsuba would smooth it (converters/shading.py)"}
           "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_mesh_orientation,
-                                   args: ["@transform", N], note: "after N: a mirrored mesh without N faces the other way (pbrt.md 2)"}
+                                   args: ["@transform", N], note: "after N: a mirrored mesh without N faces the other way (util/mesh.cpp TriangleMesh transformSwapsHandedness)"}
         ignore: *noshadowalpha
       - native: bilinearmesh
         canonical: trianglemesh
@@ -72,7 +72,7 @@ classes:
         canonical: plymesh
         export_when: "uv_origin == 'bottom' or not has_uv_origin"
         fixed:
-          uv_origin: {value: bottom, note: "pbrt puts uv (0,0) at the image's bottom-left (pbrt.md 9.1)"}
+          uv_origin: {value: bottom, note: "pbrt puts uv (0,0) at the image's bottom-left (src/pbrt/textures.h ImageTexture Evaluate: st[1] = 1 - st[1])"}
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           filename: {canonical: filename, type: file}

@@ -1,9 +1,9 @@
-# pbrt-v4 textures (pbrt.md 9; settled against mmp/pbrt-v4 src/pbrt/textures.cpp, textures.h,
+# pbrt-v4 textures (settled against mmp/pbrt-v4 src/pbrt/textures.cpp, textures.h,
 # util/mipmap.cpp, util/image.cpp). Canonical texture conventions: docs/canonical.md section 7.
 # - 2D mapping (textures.cpp TextureMapping2D::Create): `mapping` uv (default), spherical, cylindrical, planar;
 #   uv: s = uscale u + udelta, t = vscale v + vdelta, the canonical u' = u uscale + uoffset; planar adds v1, v2.
 # - imagemap: `encoding` "sRGB" | "linear" | "gamma g" (pbrt-v4's replacement of v3's `gamma` bool), default sRGB
-#   for .png, else linear, and only PNG honours it (pbrt.md 9.3): canonical `gamma` "srgb" or a number.
+#   for .png, else linear, and only PNG honours it (util/image.cpp Image::Read): canonical `gamma` "srgb" or a number.
 #   `filter` point | bilinear (default) | trilinear | ewa (canonical nearest bilinear trilinear ewa); `wrap` repeat |
 #   black | clamp | octahedralsphere; `invert` (pbrt-v4 only: max(0, 1 - scale v)).
 # - The CTM at `Texture` is texture space for 3D textures (fbm, wrinkled, windy, marble, checkerboard of
@@ -69,7 +69,7 @@ classes:
           dimension: {canonical: dimension, type: integer, default: 2}
           mapping: *mapping
           uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
-                   note: "Mitsuba's checks are 0.5 uv wide, pbrt's 1 uv (mitsuba.md 8; textures.cpp Checkerboard)"}
+                   note: "Mitsuba's checks are 0.5 uv wide, pbrt's 1 uv (Mitsuba src/textures/checkerboard.cpp; textures.cpp Checkerboard)"}
           vscale: {canonical: vscale, type: float, default: 1, converter: value.half}
           udelta: {canonical: uoffset, type: float, default: 0, converter: value.half}
           vdelta: {canonical: voffset, type: float, default: 0, converter: value.half}

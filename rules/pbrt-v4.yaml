@@ -1,5 +1,5 @@
 # pbrt-v4: values, camera, film, sampler, filter, integrator, accelerator.
-# Facts: ../shared/reference/pbrt.md (sections named per rule), settled against mmp/pbrt-v4
+# Facts: settled against mmp/pbrt-v4
 # src/pbrt/{cameras,film,samplers,filters,scene}.cpp and src/pbrt/cpu/integrators.cpp.
 # pbrt-v4 refuses any parameter it does not use, so every parameter it reads is listed here
 # (transpiler/pbrt4_check.py derives the accepted set from these tables).
@@ -26,7 +26,7 @@ classes:
           far_clip: {value: 10000, tolerance: 0.5, reason: "pbrt-v4 cameras have no far clipping plane"}
         params:
           "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world,
-                         note: "CTM at Camera is world-to-camera; camera space is left-handed (pbrt.md 2, VERIFIED.md Camera)"}
+                         note: "CTM at Camera is world-to-camera; camera space is left-handed (src/pbrt/util/transform.cpp LookAt; docs/canonical.md section 4)"}
           fov: {canonical: fov, type: float, default: 90, converter: view.smaller_fov_to_x,
                 args: ["film:xresolution", "film:yresolution"], note: "fov spans the shorter image side (cameras.cpp PerspectiveCamera::Create)"}
           lensradius: {canonical: lens_radius, type: float, default: 0}
@@ -81,7 +81,7 @@ classes:
           filename: {canonical: file_format, type: string, default: pbrt.exr, converter: film.pbrt4_filename_to_format}
           iso: {canonical: exposure_scale, type: float, default: 100, converter: film.pbrt4_iso_to_scale,
                 args: ["camera:shutteropen", "camera:shutterclose"],
-                note: "brightness x (shutterclose - shutteropen) x iso/100 (film.cpp PixelSensor::Create imagingRatio, pbrt.md 4.1)"}
+                note: "brightness x (shutterclose - shutteropen) x iso/100 (film.cpp PixelSensor::Create imagingRatio)"}
           diagonal: {canonical: diagonal_mm, type: float, default: 35}
           maxcomponentvalue: {canonical: max_sample_luminance, type: float,
                               note: "pbrt-v4 clamps each RGB component, pbrt-v3 the sample luminance (--upgrade maps one to the other)"}
@@ -257,7 +257,7 @@ classes:
           radius: {canonical: initial_radius, type: float, default: 1}
           seed: {canonical: seed, type: integer}
         ignore: {rr_depth: "pbrt-v4 sppm has no Russian roulette depth",
-                 iterations: "pbrt-v4 takes the SPPM iteration count from the sampler's pixelsamples (pbrt.md 4.2)"}
+                 iterations: "pbrt-v4 takes the SPPM iteration count from the sampler's pixelsamples (cpu/integrators.cpp SPPMIntegrator)"}
       - native: ambientocclusion
         canonical: ao
         params:
