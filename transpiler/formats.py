@@ -70,7 +70,7 @@ def _write_mitsuba_3(native: NativeScene, source: str, stem: str) -> str:
 def _read_luxrender(path: Path) -> NativeScene:
     from .readers.pbrt import read_pbrt
 
-    return read_pbrt(path, dialect="luxrender")  # the shared pbrt-style tokenizer (DESIGN.md)
+    return read_pbrt(path, dialect="luxrender")  # the shared pbrt-style tokenizer (readers/pbrt.py)
 
 
 def _write_luxrender(native: NativeScene, source: str, stem: str):
@@ -126,7 +126,7 @@ def get(fmt: str) -> Format:
         raise UnknownFormat(f"unknown format {fmt!r} (known: {', '.join(FORMATS)})") from None
 
 
-# Signals that tell pbrt-v4 from pbrt-v3 text (pbrt.md 0, 1): each is one kind of evidence, counted once.
+# Signals that tell pbrt-v4 from pbrt-v3 text (pbrt-v4 src/pbrt/parser.cpp, pbrt-v3 src/core/parser.cpp): each is one kind of evidence, counted once.
 # v4: its own directives, bare bools, its film/sampler/material names and filter radii.
 _PBRT_V4_SIGNS = (
     r'^[ \t]*(?:ColorSpace|Option|Import|Attribute)[ \t]+"',
@@ -199,9 +199,9 @@ def detect(path: Path) -> str:
         m = re.search(r'<scene[^>]*version\s*=\s*["\'](\d+)\.', head)
         return "mitsuba-3" if m and int(m.group(1)) >= 2 else "mitsuba-0.6"
     if suffix in (".lxs", ".lxm", ".lxo"):
-        return "luxrender"  # LuxRender 1.x scene and its include fragments (lux.md 1.1)
+        return "luxrender"  # LuxRender 1.x scene and its include fragments (Lux core/luxparse.y)
     if suffix in (".cfg", ".scn"):
-        return "luxcore"  # LuxCoreRender SDL: render configuration or scene (lux.md 6.2)
+        return "luxcore"  # LuxCoreRender SDL: render configuration or scene (LuxCore src/slg/renderconfig.cpp)
     raise ParseError(f"cannot tell the format of {path.name}; give --from ({', '.join(FORMATS)})")
 
 

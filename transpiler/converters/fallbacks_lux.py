@@ -9,7 +9,7 @@ import numpy as np
 from . import converter
 from .spectrum import conductor_rgb
 
-# Lux 1.x metal presets (lux.md 2) and the canonical named spectra they are.
+# Lux 1.x metal presets (LuxRender/Lux materials/metal.cpp) and the canonical named spectra they are.
 _PRESETS = {"Al": "aluminium", "Ag": "silver", "Au": "gold", "Cu": "copper"}
 
 

@@ -1,4 +1,4 @@
-"""LuxRender 1.x value conversions (lux.md; Lux 1.x sources named per function).
+"""LuxRender 1.x value conversions (LuxRender/Lux sources named per function).
 
 The ones with physics in them: the area light's power normalisation
 (Le = L * gain * P * efficacy / (pi * A * Y(L)) unless power or efficacy is 0,
@@ -22,7 +22,7 @@ from .camera import fov_from_x as _cam_fov_from_x, fov_to_x as _cam_fov_to_x
 from ._common import as_array as _as_array, as_float as _as_float, as_matrix4, as_vec3, condition_clamped, invert4_clamped
 from .color import rgb_luminance
 
-# Lux 1.x area light defaults (lux.md 3; lights/area.cpp): 100 W at 17 lm/W.
+# Lux 1.x area light defaults (lights/area.cpp): 100 W at 17 lm/W.
 AREA_POWER_DEFAULT = 100.0
 AREA_EFFICACY_DEFAULT = 17.0
 
@@ -163,7 +163,7 @@ def shape_area(shape: Any) -> tuple[float | None, str | None]:
 @converter("lux.area_radiance", inverse="lux.radiance_to_area_L")
 def area_radiance(L: Any, gain: Any = 1.0, power: Any = AREA_POWER_DEFAULT, efficacy: Any = AREA_EFFICACY_DEFAULT,
                   shape: Any = None, textures: Any = None) -> Any:
-    """Lux area light L -> canonical radiance Le = L * gain * P * efficacy / (pi * A * Y(L)) (lux.md 3; Lux
+    """Lux area light L -> canonical radiance Le = L * gain * P * efficacy / (pi * A * Y(L)) (Lux
     lights/area.cpp), Le = L * gain when P * efficacy is 0. A = world area of the whole shape, Y = Rec.709
     luminance of L. A blackbody texture L (textures/blackbody.cpp) becomes a canonical blackbody whose
     luminance is the normalised one.
@@ -298,7 +298,7 @@ def _power_terms(L: Any, gain: Any, power: Any, efficacy: Any) -> tuple[float, f
 @converter("lux.point_intensity", inverse="lux.intensity_to_point_L")
 def point_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.0, textures: Any = None) -> Any:
     """Lux point light: I = L * gain, times P * efficacy / (4 pi Y(L)) when that product is > 0
-    (lux.md 3; Lux lights/pointlight.cpp). A blackbody texture L becomes a blackbody value of luminance 1.
+    (Lux lights/pointlight.cpp). A blackbody texture L becomes a blackbody value of luminance 1.
 
     Domain: L a number or colour (or a blackbody texture: luminance 1, reported), any finite gain, power, efficacy:
     exact. With P x efficacy > 0 but L of unknown or non-positive luminance the normalisation is not applied (L x
@@ -327,7 +327,7 @@ def intensity_to_point_L(intensity: Any, gain: Any = 1.0, power: Any = 0.0, effi
 def spot_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.0,
                    cone: Any = 30.0, delta: Any = 5.0, textures: Any = None) -> Any:
     """Lux spot light: I = L * gain, times P * efficacy / (2 pi Y (1 - (cos start + cos cone) / 2)) when
-    P * efficacy > 0 (lux.md 3; Lux lights/spot.cpp).
+    P * efficacy > 0 (Lux lights/spot.cpp).
 
     Domain: cone and delta in [0, 180] degrees. A cone of zero solid angle (cone 0) emits nothing in Lux
     (its normalisation divides by 0): the power is not applied and that is reported."""
@@ -349,7 +349,7 @@ def spot_intensity(L: Any, gain: Any = 1.0, power: Any = 0.0, efficacy: Any = 0.
 
 @converter("lux.gain", inverse="lux.ungain")
 def gain(L: Any, g: Any = 1.0) -> Any:
-    """L * gain (Lux distant, infinite and sky lights, lux.md 3).
+    """L * gain (Lux lights/distant.cpp, infinite.cpp, sky.cpp).
 
     Domain: any canonical emission value (number, rgb, blackbody, spectrum; a texture reference passes unchanged)
     and finite gain: exact product (a negative gain is kept, as Lux multiplies by it). Round trip with ungain: exact
@@ -372,7 +372,7 @@ def ungain(value: Any, g: Any = 1.0) -> Any:
 def fov_to_x(fov: Any, screenwindow: Any = None, width: Any = None, height: Any = None) -> Any:
     """Lux perspective fov -> canonical fov spanning image x. The screen extent +-1 maps to tan(fov/2), so
     tan(fx/2) = tan(fov/2) * |sw[1] - sw[0]| / 2; the default window puts +-1 on the shorter side, as pbrt
-    (lux.md 1.3; Lux cameras/perspective.cpp, core/camera.cpp).
+    (Lux cameras/perspective.cpp, core/camera.cpp).
 
     Domain: fov in [1e-9, 179.999] degrees, any 4-number screen window, image sizes > 0; exact for the default or
     a centred window of the image's aspect (round trip with x_to_fov 1e-9 relative). Outside: fov and the result
@@ -433,7 +433,8 @@ def x_to_fov(fov_x: Any, screenwindow: Any = None, width: Any = None, height: An
 # -- materials --------------------------------------------------------------------------
 
 _METAL_PRESETS = {"aluminium": "Al", "aluminum": "Al", "silver": "Ag", "gold": "Au", "copper": "Cu"}
-# LuxCore's reduction of the amorphous carbon preset to RGB (lux.md 7, pyluxcore 2.11.2).
+# LuxCore's reduction of the amorphous carbon preset to RGB (src/slg/textures/fresnel/fresnelpreset.cpp, as
+# pyluxcore 2.11.2 prints it).
 _CARBON = ([2.4502, 2.3509, 2.1683], [0.7292, 0.8435, 0.8963])
 
 
@@ -442,7 +443,7 @@ def _metal(name: Any, which: int) -> Any:
     if key in _METAL_PRESETS:
         return {"named": f"metal-{_METAL_PRESETS[key]}-{'eta' if which == 0 else 'k'}"}
     if key == "amorphous carbon":
-        return Approx({"rgb": _CARBON[which]}, "amorphous carbon as LuxCore's RGB reduction of the preset (lux.md 7)")
+        return Approx({"rgb": _CARBON[which]}, "amorphous carbon as LuxCore's RGB reduction of the preset (fresnelpreset.cpp)")
     return Approx({"named": f"metal-Al-{'eta' if which == 0 else 'k'}"},
                   f"metal data {name!r} (an .nk file or unknown preset) is not read; aluminium, Lux's default, instead")
 
@@ -450,7 +451,7 @@ def _metal(name: Any, which: int) -> Any:
 @converter("lux.metal_eta", inverse="lux.eta_to_metal")
 def metal_eta(name: Any) -> Any:
     """Lux metal `name` preset (amorphous carbon, silver, gold, copper, aluminium; default aluminium) -> eta
-    (lux.md 2; Lux materials/metal.cpp).
+    (Lux materials/metal.cpp).
 
     Domain: the preset names aluminium/aluminum, silver, gold, copper (exact: named spectra metal-Al/Ag/Au/Cu-eta)
     and amorphous carbon (LuxCore's RGB reduction, reported); any other name (an .nk file) is aluminium, Lux's
@@ -487,8 +488,8 @@ def _f0(index: float) -> float:
 
 @converter("lux.glossy_ks", inverse="lux.ks_unscaled")
 def glossy_ks(Ks: Any, index: Any = 0.0) -> Any:
-    """Lux glossy Ks: when `index` > 0 the specular colour is Ks * ((index - 1) / (index + 1))^2 (lux.md 2;
-    Lux materials/glossy2.cpp).
+    """Lux glossy Ks: when `index` > 0 the specular colour is Ks * ((index - 1) / (index + 1))^2
+    (Lux materials/glossy2.cpp).
 
     Domain: Ks a number or colour, any finite index: index <= 0 keeps Ks, index > 0 multiplies it by ((index - 1) /
     (index + 1))^2 (exact; a negative Ks is kept). A textured Ks with index > 0 is kept without the factor,
@@ -537,7 +538,7 @@ def ior_to_index(ior: Any, *_: Any) -> Any:
 @converter("lux.approx_eta", inverse="lux.unsupported")
 def approx_eta(Ks: Any) -> Any:
     """shinymetal's colour -> an eta of that normal reflectance with the k below (LuxCore fresnelapproxn,
-    lux.md 6.6: n = (1 + sqrt R) / (1 - sqrt R)).
+    src/slg/textures/fresnel/fresneltexture.cpp ApproxN: n = (1 + sqrt R) / (1 - sqrt R)).
 
     Domain: shinymetal's Ks, a number or colour: R clamped to [0, 0.999] as LuxCore does, eta = (1 + sqrt R) / (1 -
     sqrt R) in [1, 4.0e3]; always approximated (a textured Ks gives 0.2); finite for any finite input."""
@@ -546,7 +547,7 @@ def approx_eta(Ks: Any) -> Any:
 
 @converter("lux.approx_k", inverse="lux.unsupported")
 def approx_k(Ks: Any) -> Any:
-    """shinymetal's colour -> k = 2 sqrt(R / (1 - R)) (LuxCore fresnelapproxk, lux.md 6.6).
+    """shinymetal's colour -> k = 2 sqrt(R / (1 - R)) (LuxCore src/slg/textures/fresnel/fresneltexture.cpp ApproxK).
 
     Domain: as approx_eta: k = 2 sqrt(R / (1 - R)) in [0, 63.2] of R clamped to [0, 0.999]; always approximated (a
     textured Ks gives 3)."""
@@ -578,7 +579,7 @@ def unsupported(*_: Any) -> Any:
 @converter("lux.gamma", inverse="lux.gamma_out")
 def gamma(g: Any) -> float:
     """imagemap gamma -> canonical gamma: Lux 1.x decodes every texel by the pure power law (gain * texel)^gamma
-    (lux.md 5; core/mipmap.h), default 1.
+    (core/mipmap.h), default 1.
 
     Domain: any number (exact, a float); a non-number raises ValueError. Round trip with gamma_out exact."""
     return _as_float(g, "imagemap gamma")
@@ -597,7 +598,7 @@ def gamma_out(g: Any, *_: Any) -> Any:
 
 @converter("lux.gain_to_scale", inverse="lux.scale_to_gain")
 def gain_to_scale(g: Any, gamma: Any = 1.0) -> Any:
-    """Lux imagemap value = (gain * texel)^gamma (lux.md 5; core/mipmap.h), so canonical scale = gain^gamma.
+    """Lux imagemap value = (gain * texel)^gamma (core/mipmap.h), so canonical scale = gain^gamma.
 
     Domain: gain >= 0, gamma >= 0 (exact). A negative gain (a negative power of it is not real) is clamped
     to 0 and a negative gamma to 0 (Lux's gamma 0 makes every texel 1), both reported."""
@@ -646,7 +647,7 @@ _FILTERS = {"bilinear": "bilinear", "mipmap_trilinear": "trilinear", "mipmap_ewa
 
 @converter("lux.filtertype", inverse="lux.filter_to_type")
 def filtertype(v: Any) -> Any:
-    """Lux imagemap filtertype -> canonical filter (lux.md 5).
+    """Lux imagemap filtertype -> canonical filter (Lux textures/imagemap.cpp).
 
     Domain: the names bilinear (default), mipmap_trilinear, mipmap_ewa, nearest, exact; any other name is bilinear,
     reported."""
@@ -689,7 +690,7 @@ def wrap_to_lux(v: Any) -> Any:
 
 @converter("lux.uv_flip", inverse="lux.uv_flip")
 def uv_flip(uv: Any) -> Any:
-    """Lux inline uvs (t = 0 at the image's top row, lux.md 5) <-> canonical uvs (v = 0 at the bottom):
+    """Lux inline uvs (t = 0 at the image's top row, Lux textures/imagemap.cpp) <-> canonical uvs (v = 0 at the bottom):
     (u, v) -> (u, 1 - v), as N x 2 rows.
 
     Domain: any even count of finite numbers (N x 2 rows): (u, v) -> (u, 1 - v), exact to rounding (round trip with
@@ -711,7 +712,7 @@ def uv_unflip(uv: Any) -> Any:
 @converter("lux.mesh_indices", inverse="array.flat")
 def mesh_indices(tri: Any, indices: Any = None, quads: Any = None) -> np.ndarray:
     """Lux mesh `triindices` (or `indices`) plus `quadindices` split in two -> canonical F x 3 indices
-    (lux.md 4; Lux shapes/mesh.cpp).
+    (Lux shapes/mesh.cpp).
 
     Domain: integer triindices/indices (a multiple of 3) and quadindices (a multiple of 4, each split into two
     triangles): exact; a mesh with no indices at all, or a count not a multiple, raises ValueError."""
@@ -762,7 +763,7 @@ def sigma_scaled(v: Any, scale: Any = 1.0) -> Any:
 
 @converter("lux.sky_to_world", inverse="lux.world_to_sky")
 def sky_to_world(ctm: Any) -> np.ndarray:
-    """Lux sky lights have local +Z as zenith (lux.md 8); the canonical sky frame is Mitsuba 0.6's, +Y up:
+    """Lux sky lights have local +Z as zenith (Lux lights/sky.cpp); the canonical sky frame is Mitsuba 0.6's, +Y up:
     to_world = CTM @ Rx(90) (y -> z).
 
     Domain: any 4x4 matrix: CTM x Rx(90), exact to rounding; mirrors and singular CTMs pass through unchanged in
@@ -845,7 +846,7 @@ def direction_to_sundir(direction: Any, ctm: Any = None) -> list | Approx:
 
 @converter("lux.exr_to_format", inverse="lux.format_to_exr")
 def exr_to_format(write_exr: Any) -> str:
-    """fleximage writes a PNG by default and an EXR with `write_exr` true (lux.md 1.2).
+    """fleximage writes a PNG by default and an EXR with `write_exr` true (Lux film/fleximage.cpp).
 
     Domain: write_exr true (a bool or the string true, any case) gives exr; anything else png. Exact."""
     return "exr" if write_exr is True or str(write_exr).lower() == "true" else "png"
@@ -902,7 +903,7 @@ def haltspp(count: Any = None, *_: Any) -> Any:
 @converter("lux.shinymetal_nk", inverse="lux.unsupported")
 def shinymetal_nk(Ks: Any) -> Any:
     """shinymetal's glossy colour Ks -> (eta, k) of a conductor with that normal reflectance (the
-    approximation LuxCore's fresnelapproxn/k make, lux.md 6.6).
+    approximation LuxCore's fresnelapproxn/k make, src/slg/textures/fresnel/fresneltexture.cpp).
 
     Domain: as approx_eta and approx_k together: (eta, k) of R = Ks clamped to [0, 0.999]; always approximated;
     finite for any finite Ks."""
@@ -951,7 +952,8 @@ def color_to_blackbody(v: Any) -> Any:
 @converter("lux.blackbody_to_color", inverse="lux.color_to_blackbody")
 def blackbody_to_color(v: Any) -> Any:
     """A canonical blackbody (scale x Planck radiance) -> a Lux colour (linear sRGB of the emission,
-    CIE 1931 fit): Lux 1.x has no blackbody parameter type, only a blackbody texture (lux.md 1.1, 5).
+    CIE 1931 fit): Lux 1.x has no blackbody parameter type, only a blackbody texture (Lux core/paramset.cpp,
+    textures/blackbody.cpp).
 
     Domain: a canonical blackbody {blackbody: T, scale: s}, any finite T and s: the linear sRGB of s x Planck(T)
     (CIE 1931 fit), always approximated. T <= 0 or s = 0 is black; T clamped into [1, 1e7] K

@@ -1,7 +1,7 @@
 """Fresnel (complex IOR) textures of LuxRender 1.x and LuxCore as a canonical conductor's eta and k.
 
-Both renderers give metal2 its Fresnel term through a `fresnel` texture (lux.md 2, 5, 6.5, 6.6). The
-reader hands the texture's definition (a native Node) to these converters as the value of metal2's
+Both renderers give metal2 its Fresnel term through a `fresnel` texture (Lux materials/metal2.cpp, LuxCore
+src/slg/materials/metal2.cpp). The reader hands the texture's definition (a native Node) to these converters as the value of metal2's
 `fresnel` parameter; they return (eta, k):
 
 * fresnelcolor (LuxCore `kr`, Lux `Kr`, default 0.5): LuxCore's and Lux's own approximation of a complex IOR
@@ -15,10 +15,10 @@ reader hands the texture's definition (a native Node) to these converters as the
 * Lux 1.x `preset` (`name`): aluminium, silver, gold, copper -> the canonical named spectra metal-Al/Ag/Au/Cu
   (Lux renders spectrally from SOPRA tables of these metals, textures/tabulatedfresnel.cpp; the canonical spectra
   are Mitsuba's data/ior files of the same metals, as for Lux's `metal` presets); amorphous carbon, which the
-  canonical tree does not name, as LuxCore's RGB reduction (lux.md 7). LuxCore `fresnelpreset` (`preset` or
+  canonical tree does not name, as LuxCore's RGB reduction (below). LuxCore `fresnelpreset` (`preset` or
   `name`): LuxCore renders in RGB and reduces the same tables to RGB n, k with its own colour system
-  (src/slg/textures/fresnel/fresnelpreset.cpp), so the import takes those RGB values (lux.md 7, as metal2's
-  `preset`): exact, and they differ from the RGB of the named spectra by up to 10% in normal reflectance.
+  (src/slg/textures/fresnel/fresnelpreset.cpp), so the import takes those RGB values (as pyluxcore 2.11.2
+  prints them, as for metal2's `preset`): exact, and they differ from the RGB of the named spectra by up to 10% in normal reflectance.
 * fresnelsopra / fresnelluxpop (LuxCore `file`), Lux sopra / luxpop / fresnelname (`filename`): the nk data file
   read into sampled spectra (SOPRA: a header `unit first last count` then count+1 lines of n k on an even grid of
   eV, um, 1/cm or nm; LuxPop: lines `wavelength_angstrom n k`, `;` comments; fresnelsopra.cpp,
@@ -43,7 +43,7 @@ from ..native import Node, Param
 
 _PRESETS = {"aluminium": "Al", "aluminum": "Al", "silver": "Ag", "gold": "Au", "copper": "Cu"}
 _PRESET_NAMES = {"Al": "aluminium", "Ag": "silver", "Au": "gold", "Cu": "copper"}
-# LuxCore's RGB reduction of its amorphous carbon table (lux.md 7, pyluxcore 2.11.2).
+# LuxCore's RGB reduction of its amorphous carbon table (fresnelpreset.cpp, as pyluxcore 2.11.2 prints it).
 _CARBON = ([2.4502, 2.3509, 2.1683], [0.7292, 0.8435, 0.8963])
 _NUM = r"(\d*\.?\d+(?:[eE][-+]?\d+)?)"
 _SOPRA_HEADER = re.compile(r"(\d+)[^.\d]+" + _NUM + r"[^.\d]+" + _NUM + r"[^.\d]+(\d+)")
@@ -152,7 +152,7 @@ def _preset(name: Any, lux1: bool) -> Any:
         return {"named": f"metal-{sym}-eta"}, {"named": f"metal-{sym}-k"}
     if key == "amorphous carbon":
         return Approx(({"rgb": list(_CARBON[0])}, {"rgb": list(_CARBON[1])}),
-                      "amorphous carbon has no canonical named spectrum; LuxCore's RGB reduction of it (lux.md 7)")
+                      "amorphous carbon has no canonical named spectrum; LuxCore's RGB reduction of it (fresnelpreset.cpp)")
     if lux1:  # Lux 1.x warns and uses aluminium (textures/tabulatedfresnel.cpp FresnelPreset)
         return Approx(({"named": "metal-Al-eta"}, {"named": "metal-Al-k"}),
                       f"unknown fresnel preset {name!r}: aluminium, as Lux uses")
@@ -258,13 +258,13 @@ def luxcore_nk(fresnel: Any) -> Any:
         return Approx(({"rgb": n}, {"rgb": k}), _NEG_ETA) if neg else ({"rgb": n}, {"rgb": k})
     if t == "fresnelpreset":
         # LuxCore renders in RGB: it reduces its SOPRA table to RGB n, k with its own colour system
-        # (fresnelpreset.cpp); those values, as pyluxcore prints them (lux.md 7), are what it renders.
+        # (fresnelpreset.cpp); those values, as pyluxcore 2.11.2 prints them, are what it renders.
         from .luxcore import metal_preset
 
         p = _value(fresnel, "preset", "name")
         name = str(p.value if p is not None else "aluminium")
         return Note(metal_preset(name), f"LuxCore's {name} preset: its SOPRA table as the RGB n, k LuxCore renders "
-                                        "(lux.md 7)")
+                                        "(fresnelpreset.cpp)")
     if t in ("fresnelsopra", "fresnelluxpop"):
         p = _value(fresnel, "file")
         default = "sopra.nk" if t == "fresnelsopra" else "luxpop.nk"

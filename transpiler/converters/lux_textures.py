@@ -4,8 +4,8 @@ move their parameters in and out of the canonical tree, and the export fallbacks
 Band (LuxCore src/slg/textures/band.cpp, parsetextures.cpp; Lux textures/band.h): a colour ramp over a float
 `amount` clamped to [0, 1]: below the first offset the first value, above the last the last value, between them
 linear (LuxCore also `cubic` and `none` = step). LuxCore writes it as `offsetN`/`valueN` keys (N from 0), Lux 1.x as
-`float offsets [...]` and textures `tex1`..`texN` (band.h CreateSWCSpectrumTexture; lux.md 5 says tex0, but the
-loop reads tex1..texN). Canonical `band`: `amount`, `offsets` (list), `values` (list of [r, g, b]),
+`float offsets [...]` and textures `tex1`..`texN` (band.h CreateSWCSpectrumTexture: the
+loop reads tex1..texN, not tex0). Canonical `band`: `amount`, `offsets` (list), `values` (list of [r, g, b]),
 `interpolation`. A target without it gets a constant: the band's mean over amount uniform in [0, 1].
 
 Procedurals (fbm, wrinkled, windy, marble, dots, brick; src/slg/textures/<name>.cpp, Lux textures/<name>.cpp)
@@ -147,7 +147,8 @@ def _invert(m: Any, what: str) -> tuple[np.ndarray, str | None]:
 
 @converter("luxtex.texture_to_world", inverse="luxtex.world_to_texture")
 def texture_to_world(v: Any) -> np.ndarray | Approx:
-    """LuxCore 3D mapping.transformation (16 numbers, column-major, lux.md 6.3) is world to texture space
+    """LuxCore 3D mapping.transformation (16 numbers, column-major: src/luxrays/utils/properties.cpp
+    Property::Get<Matrix4x4>) is world to texture space
     (src/slg/textures/mapping/mapping.cpp GlobalMapping3D::Map: worldToLocal * p) -> canonical to_world, its
     inverse (texture space to world, as pbrt-v4's texture CTM).
 

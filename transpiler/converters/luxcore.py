@@ -1,11 +1,12 @@
-"""Converters for LuxCoreRender 2.x SDL (rules/luxcore*.yaml); facts from /work/shared/reference/lux.md
-and the LuxCore source (LuxCoreRender/LuxCore src/slg/...), cited per function.
+"""Converters for LuxCoreRender 2.x SDL (rules/luxcore*.yaml); facts from the LuxCore source
+(LuxCoreRender/LuxCore src/slg/...), cited per function.
 
-Camera: LuxCore's lookat frame renders like Mitsuba's (VERIFIED.md "LuxCore lookat versus Mitsuba 3"),
+Camera: LuxCore's lookat frame renders like Mitsuba's (checked by rendering: docs/canonical.md section 12,
+tests/test_luxcore_writer.py::test_probe_luxcore_matches_mitsuba3),
 so canonical to_world = transforms.look_at_to_world(orig, target, up); a mirrored canonical camera
 (determinant -1, e.g. from a pbrt LookAt) is written as the unmirrored look-at plus a screen window
 with its x bounds swapped, which LuxCore renders mirrored (measured: a +x quad moves from column 55 to 8
-of 64). fieldofview spans the longer image side (lux.md 6.4).
+of 64). fieldofview spans the longer image side (src/slg/cameras/projective.cpp ProjectiveCamera::Update).
 """
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ def _default_window(w: float, h: float) -> list[float]:
 @converter("luxcore.lookat_to_world", inverse="luxcore.world_to_orig")
 def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow: Any = None, fov: Any = None,
                     width: Any = None, height: Any = None) -> Any:
-    """lookat.orig/target/up (defaults target 0 0 0, up 0 0 1; lux.md 6.4) -> canonical to_world;
+    """lookat.orig/target/up (defaults target 0 0 0, up 0 0 1; src/slg/scene/parsecamera.cpp) -> canonical to_world;
     a screen window with swapped x bounds mirrors the image (to_world @ Scale(-1, 1, 1)).
 
     LuxCore renders a perspective camera one pixel low: its raster y is height - filmY - 1
@@ -59,7 +60,7 @@ def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow:
     t = as_vec3(target if target is not None else [0.0, 0.0, 0.0], "lookat.target")
     u = as_vec3(up if up is not None else [0.0, 0.0, 1.0], "up")
     if not np.any(t - o):
-        m = np.eye(4)  # LuxCore: camera at the origin looking along +z (lux.md 6.4)
+        m = np.eye(4)  # LuxCore: camera at the origin looking along +z (src/slg/scene/parsecamera.cpp)
     else:
         m = transforms.look_at_to_world(o, t, u)
     m = m @ _FLIP_X if _mirrored(screenwindow) else m
@@ -215,7 +216,8 @@ def world_to_screenwindow(to_world: Any, width: Any = None, height: Any = None) 
 
 @converter("luxcore.fov_to_x", inverse="luxcore.x_to_fov")
 def fov_to_x(fov: Any, width: Any = None, height: Any = None) -> Any:
-    """fieldofview (degrees, spans the longer image side; lux.md 6.4, VERIFIED.md) -> canonical fov along x.
+    """fieldofview (degrees, spans the longer image side; projective.cpp ProjectiveCamera::Update, checked by
+    rendering: docs/canonical.md section 12) -> canonical fov along x.
 
     Domain: as camera.fov_to_x (fov in [1e-9, 179.999] degrees, exact; outside clamped and reported; sizes > 0,
     None or 0 meaning 640 x 480, a negative size raises ValueError); round trip with x_to_fov 1e-9 relative."""
@@ -240,7 +242,7 @@ def x_to_fov(fov_x: Any, width: Any = None, height: Any = None) -> Any:
 def depth_to_bounces(total: Any, diffuse: Any = None, glossy: Any = None, specular: Any = None) -> Any:
     """path.pathdepth.total (6) -> max_bounces: LuxCore counts scattering events as pbrt's maxdepth does
     (depth 1 = direct light; src/slg/engines/pathtracer.cpp PathDepthInfo). The per-lobe limits
-    (diffuse 4, glossy 4, specular 6; lux.md 6.9) have no canonical counterpart.
+    (diffuse 4, glossy 4, specular 6; PathDepthInfo) have no canonical counterpart.
 
     Domain: integers (a float with an integral value): the total, exact when every given per-lobe limit is at
     least the total, else the total with the lobes dropped, reported; a negative total is 0 as LuxCore reads it
@@ -382,7 +384,7 @@ def _times(v: Any, s: Any) -> Any:
 
 @converter("luxcore.gained", inverse="luxcore.ungained")
 def gained(color: Any, gain: Any = None, power: Any = None, efficiency: Any = None) -> Any:
-    """color x gain (LuxCore's emission, constantinfinite, spot, sharpdistant; lux.md 6.5, 6.7). A power
+    """color x gain (LuxCore's emission, constantinfinite, spot, sharpdistant; src/slg/scene/parselights.cpp, parsematerials.cpp). A power
     normalisation (power x efficiency > 0) needs the emitter's area and is not applied.
 
     Domain: a colour (number or RGB) times a gain (None, a number, an RGB or 1 or 3 numbers): the exact product
@@ -498,15 +500,14 @@ def radiance_to_emission(v: Any, *_: Any) -> Any:
 
 @converter("luxcore.point_intensity", inverse="luxcore.intensity_to_point")
 def point_intensity(color: Any, gain: Any = None, power: Any = None, efficiency: Any = None) -> Any:
-    """LuxCore point/sphere light: intensity I = color x gain / (4 pi) W/sr (src/slg/lights/pointlight.cpp;
-    lux.md 6.7, pitfall 3).
+    """LuxCore point/sphere light: intensity I = color x gain / (4 pi) W/sr (src/slg/lights/pointlight.cpp).
 
     Domain: a colour (number or RGB) and gain as luxcore.gained: I = colour x gain / (4 pi), exact to round-off
     (round trip with intensity_to_point 1e-12 relative); with P x efficiency > 0, I = c x P x eff / (4 pi Y(c)),
     a black colour giving 0; products beyond the largest float clamped to it and a textured colour not
     normalised, reported."""
     if power is not None and efficiency is not None and float(power) * float(efficiency) > 0:
-        # With power: I = color x gain x P x efficacy / (4 pi Y(color x gain)) (lux.md 6.7; pointlight.cpp).
+        # With power: I = color x gain x P x efficacy / (4 pi Y(color x gain)) (pointlight.cpp).
         c = _times(color, gain)
         over = c.reason if isinstance(c, Approx) else None
         c = c.value if isinstance(c, Approx) else c
@@ -635,7 +636,7 @@ def untransformed_direction(direction: Any, *_: Any) -> Any:
 
 @converter("luxcore.sigma_to_degrees", inverse="luxcore.degrees_to_sigma")
 def sigma_to_degrees(sigma: Any) -> Any:
-    """roughmatte sigma is used as radians (lux.md 6.5, pitfall 8) -> canonical Oren-Nayar degrees, at most 90.
+    """roughmatte sigma is used as radians (src/slg/materials/roughmatte.cpp) -> canonical Oren-Nayar degrees, at most 90.
 
     Domain: sigma in [0, pi/2] radians. Above, clamped to 90 degrees; a negative sigma is taken by its
     magnitude (the Oren-Nayar terms depend on sigma^2); both reported."""
@@ -658,7 +659,7 @@ def degrees_to_sigma(deg: Any) -> Any:
 
 @converter("luxcore.glossy_ks", inverse="luxcore.ks_to_glossy")
 def glossy_ks(ks: Any, index: Any = None) -> Any:
-    """glossy2/glossycoating ks; with index > 0 LuxCore uses ks x ((n-1)/(n+1))^2 (lux.md 6.5).
+    """glossy2/glossycoating ks; with index > 0 LuxCore uses ks x ((n-1)/(n+1))^2 (src/slg/materials/glossy2.cpp).
 
     Domain: ks (number, RGB or texture) and index (None, a number or a gray RGB): index > 0 gives ks x
     ((n-1)/(n+1))^2 (IOR 1 gives 0), exact to round-off; index <= 0 or None keeps ks (exact, as LuxCore); a
@@ -722,8 +723,8 @@ def ior_to_ks(ior: Any, *_: Any) -> float:
     return ((n - 1.0) / (n + 1.0)) ** 2
 
 
-# metal2 presets: LuxCore's spectral tables reduced to RGB, as pyluxcore 2.11.2 prints them (lux.md 7;
-# src/slg/textures/fresnel/fresnelpreset.cpp).
+# metal2 presets: LuxCore's spectral tables reduced to RGB, as pyluxcore 2.11.2 prints them
+# (src/slg/textures/fresnel/fresnelpreset.cpp).
 _PRESETS = {
     "aluminium": ((1.4116, 0.9283, 0.5787), (7.7377, 6.6217, 5.3420)),
     "silver": ((0.1295, 0.1223, 0.1516), (4.0647, 3.3002, 2.3772)),
@@ -735,7 +736,7 @@ _PRESETS = {
 
 @converter("luxcore.metal_preset", inverse="luxcore.preset_of")
 def metal_preset(name: Any) -> tuple:
-    """metal2 `preset` -> (eta, k) as RGB (lux.md 7); an unknown name is an error in LuxCore too.
+    """metal2 `preset` -> (eta, k) as RGB (fresnelpreset.cpp); an unknown name is an error in LuxCore too.
 
     Domain: the five names of LuxCore's metal2 presets (aluminium, silver, gold, copper, amorphous carbon; case
     and surrounding spaces ignored) -> their RGB n and k, exact; an unknown name raises ValueError."""
@@ -811,7 +812,7 @@ def conductor_rgb_k(v: Any, *_: Any) -> Any:
 
 @converter("luxcore.gamma", inverse="luxcore.gamma_out")
 def gamma(g: Any) -> Any:
-    """imagemap gamma (default 2.2, a pure power law on every format, EXR and HDR too; lux.md 6.6) -> canonical gamma.
+    """imagemap gamma (default 2.2, a pure power law on every format, EXR and HDR too; include/slg/imagemap/imagemap.h, src/slg/core/colorspace.cpp) -> canonical gamma.
 
     Domain: any number (exact, a float); a non-number raises ValueError. Round trip with gamma_out exact."""
     return as_float(g, "imagemap gamma")
@@ -967,7 +968,7 @@ def _ply_uv_names(path: Path) -> set[str]:
 
 @converter("luxcore.mesh_to_ply")
 def mesh_to_ply(e: dict, scene: dict):
-    """Any mesh -> a PLY LuxCore reads: uvs as `s t` with v = 0 at the image's top row (lux.md 6.3,
+    """Any mesh -> a PLY LuxCore reads: uvs as `s t` with v = 0 at the image's top row (src/slg/imagemap/imagemap.cpp GetTexel,
     src/luxrays/core/exttrianglemeshfile.cpp reads only s/t). A PLY that already has that form is kept.
 
     Domain: element fallback: a plymesh (kept when its uvs are already s/t with v = 0 at the top, or absent), a
@@ -1043,7 +1044,7 @@ def flat(v: Any) -> np.ndarray:
 
 @converter("luxcore.uvs_top", inverse="luxcore.uvs_bottom")
 def uvs_top(v: Any) -> np.ndarray:
-    """inlinedmesh uvs (v = 0 at the image top, lux.md 6.6) -> canonical inline uvs (v = 0 at the bottom).
+    """inlinedmesh uvs (v = 0 at the image top, src/slg/imagemap/imagemap.cpp GetTexel) -> canonical inline uvs (v = 0 at the bottom).
 
     Domain: 2n finite numbers (u, v pairs): v -> 1 - v, exact to round-off (1e-9 absolute round trip with
     uvs_bottom at |v| <= 1e6); an odd count raises ValueError."""
@@ -1104,7 +1105,7 @@ def sigma_times_scale(v: Any, scale: Any = None) -> Any:
 
 @converter("luxcore.spectrum_in", inverse="luxcore.spectrum_to_rgb")
 def spectrum_in(v: Any) -> Any:
-    """LuxCore SDL has no sampled-spectrum values (its values are RGB; lux.md 6.1): never read.
+    """LuxCore SDL has no sampled-spectrum values (its values are RGB; src/luxrays/utils/properties.cpp): never read.
 
     Domain: any value, passed through unchanged (never read: LuxCore SDL values are RGB)."""
     return v

@@ -426,7 +426,7 @@ class Importer:
             target = self.by_id.get(v)
             return {"ref": self.register(target) if target else v}, None, None
         if p.extra.get("untyped"):
-            # LuxCore SDL values carry no type (lux.md 6.1): the rule's slot says what the numbers are.
+            # LuxCore SDL values carry no type (LuxCore src/luxrays/utils/properties.cpp): the rule's slot says what the numbers are.
             if slot == "spectrum" and np.size(v) == 3:
                 return {"rgb": [float(x) for x in np.asarray(v, dtype=float).reshape(-1)]}, None, None
             if slot in ("float", "float_texture", "spectrum") and np.size(v) == 1:

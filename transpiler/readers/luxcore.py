@@ -1,11 +1,11 @@
 """LuxCoreRender 2.x SDL reader (.cfg + .scn property files) -> native tree.
 
-Syntax (lux.md 6.1; LuxCore src/luxrays/utils/properties.cpp): one `a.b.c = v1 v2 "str"` property per
+Syntax (LuxCoreRender/LuxCore src/luxrays/utils/properties.cpp): one `a.b.c = v1 v2 "str"` property per
 line, split at the first `=`; a line whose first non-blank character is `#` is a comment; there are no
 trailing comments and no line continuations; values are whitespace-separated, strings may be quoted with
 `"` or `'`; a later definition of a key replaces the earlier one, keeping the first one's position.
 
-Structure (lux.md 6.2, 6.3): a `.cfg` holds the render settings and names the scene with `scene.file`
+Structure (src/slg/renderconfig.cpp, src/slg/scene/scene.cpp, parseshapes.cpp, parseobjects.cpp): a `.cfg` holds the render settings and names the scene with `scene.file`
 (relative to the cfg's folder or, as LuxCore's own scenes assume, to the folder LuxCore runs in: an
 ancestor of the cfg); its other `scene.*` keys are added to the scene's. A `.scn` may be read alone.
 The reader gives one Node per camera, texture, volume, material, light and object; an object is a
@@ -37,9 +37,9 @@ _FLOAT = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\Z")
 _LEGACY_LIGHTS = {"skylight": "sky2", "infinitelight": "infinite", "sunlight": "sun"}
 _CATEGORIES = {"textures": "texture", "volumes": "medium", "materials": "material", "lights": "light",
                "shapes": "_shape", "objects": "_object"}
-# Material keys that name another material / texture slots that may name a texture (lux.md 6.5).
+# Material keys that name another material / texture slots that may name a texture (src/slg/scene/parsematerials.cpp).
 _MATERIAL_REFS = ("material1", "material2", "base", "frontmaterial", "backmaterial")
-# cfg key prefixes -> the native node they belong to (lux.md 6.9).
+# cfg key prefixes -> the native node they belong to (src/slg/renderconfig.cpp, src/slg/film/filmparse.cpp).
 _CFG_NODES = (("film.filter.", "filter"), ("film.", "film"), ("sampler.", "sampler"), ("batch.", "sampler"),
               ("renderengine.", "integrator"), ("path.", "integrator"), ("light.", "integrator"))
 # cfg keys that are display, device or output settings with no scene meaning (reported once per prefix).
@@ -176,7 +176,7 @@ def _short(text: str) -> str:
 
 
 def _matrix(p: _Prop) -> np.ndarray:
-    """16 numbers, column-major (translation at 12, 13, 14; lux.md 6.3) -> a 4x4 with column vectors."""
+    """16 numbers, column-major (translation at 12, 13, 14; src/luxrays/utils/properties.cpp Property::Get<Matrix4x4>) -> a 4x4 with column vectors."""
     try:
         vals = [float(t) for t in p.tokens]
     except ValueError:
@@ -363,12 +363,12 @@ class _Builder:
                                          vp.loc)
             self.material_volumes[name] = vols
             for legacy, key in (("iorinside", "interiorior"), ("ioroutside", "exteriorior")):
-                if legacy in node.params and key not in node.params:  # LuxCore's legacy names (lux.md 6.5)
+                if legacy in node.params and key not in node.params:  # LuxCore's legacy names (parsematerials.cpp)
                     node.params[key] = node.params.pop(legacy)
             vol = self.groups["volumes"].get(next((v for v, i in self.ids["volumes"].items()
                                                    if i == vols.get("interior")), ""), {})
             if node.type in ("glass", "roughglass", "archglass") and "interiorior" not in node.params and "ior" in vol:
-                # LuxCore takes a glass's IOR from its interior volume when the material has none (lux.md pitfall 10).
+                # LuxCore takes a glass's IOR from its interior volume when the material has none (src/slg/materials/material.cpp ExtractInteriorIors).
                 node.params["interiorior"] = _value(vol["ior"])
             self.material_nodes[name] = node
             self.native.nodes.append(node)
@@ -396,7 +396,7 @@ class _Builder:
                                           extra=dict(tex.extra)), param.loc)
             const = self.constants.get(v)
             if const is not None:
-                # A constant texture where LuxCore also takes an inline constant (lux.md 6.1): its value.
+                # A constant texture where LuxCore also takes an inline constant (parsetextures.cpp): its value.
                 return Param(const.type, const.value, param.loc, dict(const.extra))
             if v in self.textures and cat in ("materials", "textures", "lights", "volumes"):
                 return Param("texture", self.ids["textures"][v], param.loc, {"untyped": True})
@@ -420,7 +420,7 @@ class _Builder:
                 continue
             if key.endswith("efficency") and key[:-len("efficency")] + "efficiency" not in ps:
                 # The legacy spelling, read only when the right one is absent (Properties::Get with an
-                # alternative name, src/luxrays/utils/properties.cpp; lux.md 6.5).
+                # alternative name, src/luxrays/utils/properties.cpp).
                 key = key[:-len("efficency")] + "efficiency"
             if key == "transformation" and kind in ("light", "texture"):
                 node.transform = _matrix(p)

@@ -3,7 +3,7 @@
 Run as `python -m transpiler.verify.worker SPEC.json`; SPEC names the renderer, the scene, the settings, the
 seeds and the .npy file that receives the (K, H, W, 3) float32 linear RGB images, top row first. Each render
 runs in a child process because pyluxcore 2.11 aborts the interpreter at exit when mitsuba was imported
-first (lux.md 9.3) and because it lets `verify --jobs` render scenes side by side. The worker prints
+first (and, in 2.11.2, after any render) and because it lets `verify --jobs` render scenes side by side. The worker prints
 `done <seed>` after each render so the parent can move its progress bar; an error is one line on stderr
 beginning with `worker:` and exit status 1.
 """
@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 #: Longest time one LuxCore render may take before it is stopped (halt conditions are only checked
-#: when the session's stats are updated, lux.md 9.2, so the loop below checks both).
+#: when the session's stats are updated, RenderSession::UpdateStats, so the loop below checks both).
 LUXCORE_TIMEOUT_S = 600.0
 
 
@@ -141,7 +141,7 @@ def render_luxcore(spec: dict[str, Any]) -> list[np.ndarray]:
                 raise RuntimeError(f"LuxCore did not reach {spec['spp']} spp in {LUXCORE_TIMEOUT_S:.0f} s")
         session.Stop()
         buf = np.zeros(w * h * 3, dtype=np.float32)
-        # GetOutputFloat(RGB) is the linear radiance before the image pipeline, bottom row first (VERIFIED.md)
+        # GetOutputFloat(RGB) is the linear radiance before the image pipeline, bottom row first (as measured with pyluxcore 2.11.2: tests/luxcore_render.py flips it too)
         session.GetFilm().GetOutputFloat(pyluxcore.FilmOutputType.RGB, buf)
         out.append(buf.reshape(h, w, 3)[::-1].copy())
         print(f"done {seed}", flush=True)
@@ -274,4 +274,4 @@ if __name__ == "__main__":
         os._exit(1)
     sys.stdout.flush()
     sys.stderr.flush()
-    os._exit(code)  # pyluxcore may abort in its atexit handlers (lux.md 9.3)
+    os._exit(code)  # pyluxcore 2.11.2 may abort in its atexit handlers

@@ -1,8 +1,8 @@
 """LuxRender 1.x writer: the exported native tree as three files, the way Lux exporters lay a scene out
-(lux.md 1.1): `<stem>.lxs` (camera, film, sampler, integrators, lights, with `Include` lines inside the world
+(LuxRender/Lux core/luxparse.y): `<stem>.lxs` (camera, film, sampler, integrators, lights, with `Include` lines inside the world
 block), `<stem>-Materials.lxm` (textures, materials, volumes) and `<stem>-Geometry.lxo` (shapes, objects,
 instances). Syntax lives in templates/luxrender.lxs.j2 and in `param()`: Lux's `color` type, quoted bools,
-texture references, no rgb/spectrum/blackbody types (lux.md 1.1)."""
+texture references, no rgb/spectrum/blackbody types (core/paramset.cpp)."""
 from __future__ import annotations
 
 import re
@@ -92,7 +92,7 @@ def params(node: Node, skip: tuple[str, ...] = ()) -> str:
 
 def _float_of(p: Param) -> Param:
     """A colour slot of a float texture (band tex1.., mix tex1/tex2) in Lux's float syntax: the colour's mean
-    (Lux reads a float texture's operands as floats, lux.md 5)."""
+    (Lux reads a float texture's operands as floats, core/context.cpp Context::Texture)."""
     v = p.value
     if p.type == "spectrum" and isinstance(v, dict) and "rgb" in v:
         return Param("float", float(np.mean(v["rgb"])), p.loc)
@@ -103,7 +103,7 @@ def _float_of(p: Param) -> Param:
 
 def camera_transform(ctm: Any) -> str:
     """The camera CTM (world-to-camera) as Lux's `LookAt` (camera x = cross(dir, up): CTM = Scale(-1,1,1) x
-    pbrt's look-at matrix, lux.md 1.4), or `Scale -1 1 1` + `LookAt` for a mirrored (pbrt-style) frame,
+    pbrt's look-at matrix, core/context.cpp Context::LookAt), or `Scale -1 1 1` + `LookAt` for a mirrored (pbrt-style) frame,
     else as a `Transform` matrix."""
     ctm = np.asarray(ctm, dtype=np.float64)
     flip = np.diag([-1.0, 1.0, 1.0, 1.0])

@@ -4,9 +4,9 @@ templates/luxcore.cfg.j2 and templates/luxcore.scn.j2.
 
 What it arranges is LuxCore's structure, not semantics (the rule tables decided those): in LuxCore
 emission and volumes belong to materials, so an object with an area emitter or media gets its own copy
-of its material carrying them (lux.md 6.5); each object gets a shape definition (`mesh` + `ply`) and an
-object (`shape`, `material`, `transformation` column-major); names are made LuxCore-safe (no `.`,
-no spaces; lux.md 6.1). Numbers are formatted by numpy (writers/common.py): never NaN or inf."""
+of its material carrying them (LuxCoreRender/LuxCore src/slg/scene/parsematerials.cpp); each object gets
+a shape definition (`mesh` + `ply`) and an object (`shape`, `material`, `transformation` column-major); names
+are made LuxCore-safe (no `.`, no spaces; src/luxrays/utils/properties.cpp). Numbers are formatted by numpy (writers/common.py): never NaN or inf."""
 from __future__ import annotations
 
 import re
@@ -20,7 +20,7 @@ from ..native import NativeScene, Node, Param
 from .common import comment_text, controls_replaced, environment, num, nums, value_kind
 
 _SAFE = re.compile(r"[^A-Za-z0-9_\-]")
-# The engine picks what renders on a CPU (PATHOCL would need a device: lux.md 9.3).
+# The engine picks what renders on a CPU (PATHOCL would need an OpenCL device: "No hardware device selected or available").
 _ENGINES = {"integrator"}
 
 
@@ -114,14 +114,14 @@ class _Writer:
 
     @staticmethod
     def matrix(m: np.ndarray) -> str:
-        return nums(np.asarray(m, dtype=np.float64).reshape(4, 4).T.reshape(16))  # column-major (lux.md 6.3)
+        return nums(np.asarray(m, dtype=np.float64).reshape(4, 4).T.reshape(16))  # column-major (properties.cpp Property::Get<Matrix4x4>)
 
     def scene(self) -> list[tuple[str, list[tuple[str, str]]]]:
         by_kind: dict[str, list[Node]] = {}
         for n in self.native.nodes:
             by_kind.setdefault(n.kind, []).append(n)
-        # LuxCore refuses a scene without a camera (lux.md 6.2): with none in the source, the default view
-        # of Mitsuba and LuxCore alike (at the origin, looking along +z; lux.md 6.4).
+        # LuxCore refuses a scene without a camera (src/slg/renderconfig.cpp): with none in the source, the default view
+        # of Mitsuba and LuxCore alike (at the origin, looking along +z; src/slg/scene/parsecamera.cpp).
         camera: list[tuple[str, str]] = [("scene.camera.type", "perspective"), ("scene.camera.lookat.orig", "0 0 0"),
                                          ("scene.camera.lookat.target", "0 0 1"), ("scene.camera.up", "0 1 0")]
         for n in by_kind.get("camera", [])[:1]:
@@ -208,7 +208,7 @@ class _Writer:
         if sampler is not None:
             out += self.props("", sampler)
         if not any(k == "batch.haltspp" for k, _ in out):
-            out.append(("batch.haltspp", "16"))  # a batch render must end (lux.md 6.9)
+            out.append(("batch.haltspp", "16"))  # a batch render must end (src/slg/film/filmparse.cpp)
         integ = nodes.get("integrator")
         out.append(("renderengine.type", integ.type if integ is not None else "PATHCPU"))
         if integ is not None:
