@@ -1,4 +1,4 @@
-"""Command line: `transpiler convert | verify | support | lint | formats | converters` (contracts in DESIGN.md).
+"""Command line: `transpiler convert | verify | support | lint | formats | converters` (contracts in README.md, "Command line").
 
 Exit status: 0 done, 1 the input or the conversion failed (one located line
 on stderr, never a traceback), 2 wrong usage. `verify` adds 1 fail, 3 inconclusive,

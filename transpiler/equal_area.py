@@ -28,7 +28,8 @@ equal-area (pbrt-v4 `infinite`, src/pbrt/lights.h `ImageInfiniteLight::Le`):
 
 pbrt-v3 and pbrt-v4 therefore use the same light transform for the same scene: a
 lat-long map converted here is what `imgtool makeequiarea` would produce
-(VERIFIED.md "Environment map" rendered that pair against Mitsuba 3).
+(checked by rendering that pair against Mitsuba 3: docs/canonical.md section 9,
+tests/test_mitsuba3_render.py::test_an_envmap_through_pbrt_v4_equal_area_renders_the_same_in_mitsuba3).
 
 Differences from pbrt's code, on purpose:
 - sphere_to_square uses the exact arctangent where pbrt-v4 uses a 6th-degree

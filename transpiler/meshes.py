@@ -33,7 +33,7 @@ def generated_dir() -> Path:
 
 
 def rectangle() -> dict:
-    """Mitsuba `rectangle`: [-1,1]^2 in z=0, normal +z, uv = ((x+1)/2, (y+1)/2) (mitsuba.md 7).
+    """Mitsuba `rectangle`: [-1,1]^2 in z=0, normal +z, uv = ((x+1)/2, (y+1)/2) (Mitsuba src/shapes/rectangle.cpp).
 
     Mitsuba's v = 0 is the image's top row; canonical uvs put v = 0 at the bottom (pbrt's
     convention), so v is returned as 1 - (y+1)/2."""

@@ -1,4 +1,4 @@
-"""Passes over the canonical tree that a target's rule table calls for (DESIGN.md "Passes").
+"""Passes over the canonical tree that a target's rule table calls for.
 
 A pass runs only when the scene contains what it works on and the target needs it.
 """

@@ -2,7 +2,7 @@
 
 pbrt-v4 stops with `"x": unused parameter.` for any parameter a directive does not
 read, and with an error for a parameter of the wrong type (src/pbrt/paramdict.cpp
-ReportUnused, checkParameterTypes; pbrt.md 0, 11). The set of parameters each
+ReportUnused, checkParameterTypes). The set of parameters each
 directive type reads is not written down twice: it is derived from the pbrt-v4
 rule tables (every `rules/pbrt-v4*.yaml`), whose rules list each parameter pbrt-v4
 reads, mapped, dropped or ignored on import. A parameter pbrt-v4 really reads but

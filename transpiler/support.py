@@ -1,8 +1,8 @@
 """What maps between two formats, read from the rule tables alone (`transpiler support`, docs/support.md).
 
 For a source format F and a target T, each native type of F (per element class) is followed through F's import
-rule to its canonical type, then to T's export rule for that type (rules/<format>*.yaml; DESIGN.md, Rule
-tables), and given one status, the report's four:
+rule to its canonical type, then to T's export rule for that type (rules/<format>*.yaml), and given one status,
+the report's four:
 
 - `exact`: both rules map the type and its parameters one to one (the names may differ: Kd -> reflectance).
 - `converted`: nothing is lost, but some parameter goes through a named converter (a roughness remap, an IOR

@@ -3,8 +3,8 @@
 Every function returns ``(Mesh, max_deviation)``. ``max_deviation`` is an upper bound, in
 closed form, of the largest distance from any point of the exact surface to the mesh (the
 one-sided Hausdorff distance surface -> mesh). Shapes live in pbrt's object space with pbrt's
-(u, v) parameterisation (pbrt.md 8; pbrt-v3 src/shapes/*.cpp); angles are in degrees.
-Mitsuba's ``rectangle`` and ``cube`` (mitsuba.md 7) are exact (deviation 0).
+(u, v) parameterisation (pbrt-v3 src/shapes/*.cpp); angles are in degrees.
+Mitsuba's ``rectangle`` and ``cube`` (Mitsuba src/shapes/rectangle.cpp, cube.cpp) are exact (deviation 0).
 
 Conventions of every mesh
 - positions float64 (N, 3), indices int64 (F, 3), counter-clockwise: the right-hand winding

@@ -21,7 +21,7 @@ _FLIP_X = transforms.scale(-1.0, 1.0, 1.0)
 
 
 def _axis(axis: str | None) -> str:
-    """The axis name, lowercased; None (not given) is Mitsuba's default "x" (mitsuba.md 2)."""
+    """The axis name, lowercased; None (not given) is Mitsuba's default "x" (Mitsuba 0.6 src/librender/sensor.cpp)."""
     if axis is None:
         return "x"
     if not isinstance(axis, str) or axis.strip().lower() not in AXES:
@@ -30,7 +30,7 @@ def _axis(axis: str | None) -> str:
 
 
 def _axis_length(axis: str, w: np.ndarray, h: np.ndarray) -> np.ndarray:
-    """Image extent along `axis` in the same units as the width (Mitsuba parse_fov, mitsuba.md 2)."""
+    """Image extent along `axis` in the same units as the width (Mitsuba 3 src/render/sensor.cpp parse_fov)."""
     if axis == "x":
         return w
     if axis == "y":
@@ -81,7 +81,7 @@ def _ratio(axis: str | None, width: Any, height: Any, notes: list[str]) -> np.nd
 
 @converter("camera.fov_to_x", inverse="camera.fov_from_x")
 def fov_to_x(fov_deg: Number, axis: str | None, width: Number | None = None, height: Number | None = None) -> Number | Approx:
-    """Fov spanning `axis` to fov spanning image x: tan(fx/2) = tan(f/2)*w/L_axis (Mitsuba parse_fov, mitsuba.md 2; pbrt.md 3).
+    """Fov spanning `axis` to fov spanning image x: tan(fx/2) = tan(f/2)*w/L_axis (Mitsuba 3 src/render/sensor.cpp parse_fov).
 
     Domain: fov in [1e-9, 179.999] degrees, width and height > 0 (aspect 1:1000 either way included): exact.
     A fov outside it (0, negative, 180 and above), or a result outside it, is clamped into it and reported;
@@ -93,7 +93,8 @@ def fov_to_x(fov_deg: Number, axis: str | None, width: Number | None = None, hei
 
 @converter("camera.fov_from_x", inverse="camera.fov_to_x")
 def fov_from_x(fov_x_deg: Number, axis: str | None, width: Number | None = None, height: Number | None = None) -> Number | Approx:
-    """Fov spanning image x to fov spanning `axis`: tan(f/2) = tan(fx/2)*L_axis/w (mitsuba.md 2; pbrt.md 3: pbrt's fov spans the smaller axis).
+    """Fov spanning image x to fov spanning `axis`: tan(f/2) = tan(fx/2)*L_axis/w (parse_fov; pbrt's fov spans the
+    smaller axis: pbrt-v4 src/pbrt/cameras.cpp PerspectiveCamera::Create).
 
     Domain: as fov_to_x; round trip 1e-9 relative when neither step clamps."""
     notes: list[str] = []
@@ -102,7 +103,7 @@ def fov_from_x(fov_x_deg: Number, axis: str | None, width: Number | None = None,
 
 @converter("camera.pbrt_fov_to_x", inverse="camera.x_to_pbrt_fov")
 def pbrt_fov_to_x(fov_deg: Number, width: Number, height: Number) -> Number | Approx:
-    """pbrt perspective fov (spans the shorter image axis, pbrt.md 3 and 12.4) to fov spanning image x.
+    """pbrt perspective fov (spans the shorter image axis: pbrt-v3 src/cameras/perspective.cpp, pbrt-v4 src/pbrt/cameras.cpp) to fov spanning image x.
 
     Domain: as fov_to_x (the "smaller" axis); round trip 1e-9 relative when no step clamps."""
     return fov_to_x(fov_deg, "smaller", width, height)
@@ -110,7 +111,7 @@ def pbrt_fov_to_x(fov_deg: Number, width: Number, height: Number) -> Number | Ap
 
 @converter("camera.x_to_pbrt_fov", inverse="camera.pbrt_fov_to_x")
 def x_to_pbrt_fov(fov_x_deg: Number, width: Number, height: Number) -> Number | Approx:
-    """Fov spanning image x to pbrt's perspective fov, which spans the shorter image axis (pbrt.md 3, VERIFIED.md).
+    """Fov spanning image x to pbrt's perspective fov, which spans the shorter image axis (pbrt-v4 src/pbrt/cameras.cpp; docs/canonical.md section 4).
 
     Domain: as fov_to_x (the "smaller" axis); round trip 1e-9 relative when no step clamps."""
     return fov_from_x(fov_x_deg, "smaller", width, height)
@@ -118,7 +119,8 @@ def x_to_pbrt_fov(fov_x_deg: Number, width: Number, height: Number) -> Number | 
 
 @converter("camera.pbrt_to_world", inverse="camera.world_to_pbrt")
 def pbrt_to_world(ctm: Any) -> np.ndarray | Approx:
-    """pbrt CTM at Camera (world-to-camera) to canonical to_world = inverse(CTM) @ Scale(-1,1,1) (pbrt.md 2, VERIFIED.md).
+    """pbrt CTM at Camera (world-to-camera) to canonical to_world = inverse(CTM) @ Scale(-1,1,1) (pbrt-v4
+    src/pbrt/util/transform.cpp LookAt; checked by rendering: docs/canonical.md section 4).
 
     Domain: a 4x4 of condition number <= 1e12 (mirrors, translations of 1e8 and scales of 1e-8 included):
     exact to 1e-13 x condition number, round trip the same. A singular or worse-conditioned CTM (a camera
@@ -129,7 +131,7 @@ def pbrt_to_world(ctm: Any) -> np.ndarray | Approx:
 
 @converter("camera.world_to_pbrt", inverse="camera.pbrt_to_world")
 def world_to_pbrt(to_world: Any) -> np.ndarray | Approx:
-    """Canonical camera to_world to the pbrt CTM at Camera = Scale(-1,1,1) @ inverse(to_world) (pbrt.md 2, VERIFIED.md).
+    """Canonical camera to_world to the pbrt CTM at Camera = Scale(-1,1,1) @ inverse(to_world) (checked by rendering: docs/canonical.md section 4).
 
     Domain: as pbrt_to_world (a singular to_world is clamped to condition 1e12 and reported)."""
     inv, reason = invert4_clamped(to_world, "camera to_world")

@@ -20,7 +20,7 @@ _ENC_MAX = 1e128
 
 @converter("color.srgb_to_linear", inverse="color.linear_to_srgb")
 def srgb_to_linear(c: Number) -> Number | Approx:
-    """sRGB-encoded to linear, IEC 61966-2-1 piecewise curve (as Mitsuba 0.6 <srgb>, mitsuba.md 1.3); negatives clamp to 0.
+    """sRGB-encoded to linear, IEC 61966-2-1 piecewise curve (as Mitsuba 0.6 <srgb>, src/librender/scenehandler.cpp); negatives clamp to 0.
 
     Domain: finite values in [0, 1e128] (scalars or arrays): the IEC 61966-2-1 curve, exact; round trip with
     linear_to_srgb 1e-12 relative (1e-15 absolute); negatives clamped to 0 and values above 1e128 (whose decoded
@@ -37,7 +37,7 @@ def srgb_to_linear(c: Number) -> Number | Approx:
 
 @converter("color.linear_to_srgb", inverse="color.srgb_to_linear")
 def linear_to_srgb(c: Number) -> Number | Approx:
-    """Linear to sRGB-encoded, IEC 61966-2-1 piecewise curve (inverse of Mitsuba 0.6 <srgb> decoding, mitsuba.md 1.3); negatives clamp to 0.
+    """Linear to sRGB-encoded, IEC 61966-2-1 piecewise curve (inverse of Mitsuba 0.6 <srgb> decoding); negatives clamp to 0.
 
     Domain: finite values >= 0 (scalars or arrays): the IEC 61966-2-1 curve, exact; round trip 1e-12 relative (1e-15
     absolute); negatives clamped to 0, reported; non-finite or non-numeric input raises ValueError."""
@@ -49,7 +49,7 @@ def linear_to_srgb(c: Number) -> Number | Approx:
     return wrap(out(res, scalar), neg, "negative linear component clamped to 0")
 
 
-# Rec.709 luminance weights (the Y row of the RGB->XYZ matrix; pbrt.md 9.3 uses y()).
+# Rec.709 luminance weights (the Y row of the RGB->XYZ matrix; pbrt-v3 src/core/spectrum.h RGBSpectrum::y).
 LUMA = np.array([0.2126, 0.7152, 0.0722])
 
 
@@ -93,7 +93,7 @@ XYZ_TO_RGB = np.array(
 # spectrum_list_to_srgb, with d65 = !emitter):
 # - emission (`illuminant=True`; eta and k with spectrum.py's white="E"): XYZ = int(S cmf) / int(y-bar), no white
 #   weighting, so a flat spectrum of 1 has Y = 1 and is the equal-energy white E, which the sRGB matrix maps to
-#   (1.2048, 0.9483, 0.9089) (Mitsuba 3 RGB variants' emitters and conductor data, mitsuba.md 10; pbrt-v3
+#   (1.2048, 0.9483, 0.9089) (Mitsuba 3 RGB variants' emitters and conductor data, src/core/properties.cpp; pbrt-v3
 #   RGBSpectrum::FromSampled; pbrt-v4 SpectrumToXYZ divides by CIE_Y_integral the same way).
 # - reflectance (`illuminant=False`): S is weighted by D65, XYZ = int(S D65 cmf) / int(D65 y-bar) (Mitsuba 3's
 #   d65=true reduction; pbrt-v4's RGBAlbedo/UnboundedSpectrum also have flat <-> grey under its D65 colour space;
@@ -228,7 +228,7 @@ def spectrum_to_rgb(samples: Any, illuminant: bool = False, extrapolate: bool = 
 
     - illuminant=True (emission): XYZ = int(S cmf) / int(y-bar), straight through the XYZ->sRGB
       matrix, so flat 1 gives (1.2048, 0.9483, 0.9089): Mitsuba 3's emitter and conductor convention
-      (src/core/properties.cpp, include/mitsuba/render/ior.h; mitsuba.md 10), and what pbrt-v3
+      (src/core/properties.cpp, include/mitsuba/render/ior.h), and what pbrt-v3
       (RGBSpectrum::FromSampled) and Mitsuba 0.6 RGB builds do with every spectrum.
     - illuminant=False (reflectance): weighted by D65 and normalised so flat 1 gives rgb (1, 1, 1)
       (Mitsuba 3's d65 reduction of non-emitter spectra).

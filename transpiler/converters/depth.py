@@ -27,7 +27,7 @@ def _below(what: str, d: int) -> str:
 
 @converter("depth.mitsuba_to_bounces", inverse="depth.bounces_to_mitsuba")
 def mitsuba_to_bounces(m: Any) -> int | Approx:
-    """Mitsuba max_depth to bounces: max_depth - 1, -1 unlimited, 0 renders black (mitsuba.md 4 and pitfall 12).
+    """Mitsuba max_depth to bounces: max_depth - 1, -1 unlimited, 0 renders black (Mitsuba 0.6 src/integrators/path/path.cpp, Mitsuba 3 src/integrators/path.cpp).
 
     Domain: integers >= -1, exact (round trip with bounces_to_mitsuba exact); 0 gives 0 bounces, reported;
     below -1 clamped to -1 (unlimited) and reported; a non-integer raises ValueError."""
@@ -43,7 +43,7 @@ def mitsuba_to_bounces(m: Any) -> int | Approx:
 
 @converter("depth.bounces_to_mitsuba", inverse="depth.mitsuba_to_bounces")
 def bounces_to_mitsuba(b: Any) -> int | Approx:
-    """Bounces to Mitsuba max_depth = bounces + 1, -1 unlimited (mitsuba.md 4, pbrt.md 4.4).
+    """Bounces to Mitsuba max_depth = bounces + 1, -1 unlimited (Mitsuba 3 src/integrators/path.cpp: `depth + 1 < max_depth`).
 
     Domain: integers >= -1, exact (round trip exact); below -1 clamped to -1 (unlimited) and reported;
     a non-integer raises ValueError."""
@@ -57,7 +57,7 @@ def bounces_to_mitsuba(b: Any) -> int | Approx:
 
 @converter("depth.pbrt_to_bounces", inverse="depth.bounces_to_pbrt")
 def pbrt_to_bounces(d: Any) -> int:
-    """pbrt-v3 maxdepth to bounces: identity (pbrt.md 4.4); a negative maxdepth renders like 0 (pbrt-v3
+    """pbrt-v3 maxdepth to bounces: identity; a negative maxdepth renders like 0 (pbrt-v3
     src/integrators/path.cpp breaks at `bounces >= maxDepth` after the first hit's emission).
 
     Domain: any integer (exact; round trip with bounces_to_pbrt exact for maxdepth >= 0); a non-integer
@@ -82,7 +82,7 @@ def pbrt4_to_bounces(d: Any) -> int | Note:
 
 @converter("depth.bounces_to_pbrt", inverse="depth.pbrt_to_bounces")
 def bounces_to_pbrt(b: Any) -> int | Approx:
-    """Bounces to pbrt maxdepth: identity; unlimited (-1) becomes 100 since pbrt has no unlimited depth (pbrt.md 4.4).
+    """Bounces to pbrt maxdepth: identity; unlimited (-1) becomes 100 since pbrt has no unlimited depth (pbrt-v3 src/integrators/path.cpp, pbrt-v4 src/pbrt/cpu/integrators.cpp).
 
     Domain: integers >= 0, exact (round trip exact); -1 gives 100, reported; below -1 is clamped to -1
     (unlimited), so 100, reported; a non-integer raises ValueError."""

@@ -1,9 +1,10 @@
 """Environment map frames. The canonical envmap frame is Mitsuba's lat-long
 convention: local d = (sin(phi) sin(theta), cos(theta), -cos(phi) sin(theta)),
-(u, v) = (phi/2pi, theta/pi), +Y at the top row (mitsuba.md 6). pbrt-v3's
+(u, v) = (phi/2pi, theta/pi), +Y at the top row (Mitsuba 3 src/emitters/envmap.cpp). pbrt-v3's
 lat-long is w = (sin(theta) cos(phi), sin(theta) sin(phi), cos(theta)) with +Z
-at the top row (pbrt.md 7.4). The same image matches when d_pbrt = R d_mi
-with R rows (0,0,-1), (1,0,0), (0,1,0), det -1 (VERIFIED.md)."""
+at the top row (pbrt-v3 src/lights/infinite.cpp InfiniteAreaLight::Le). The same image matches when
+d_pbrt = R d_mi with R rows (0,0,-1), (1,0,0), (0,1,0), det -1 (checked by rendering: docs/canonical.md
+section 9)."""
 from __future__ import annotations
 
 from typing import Any
@@ -24,7 +25,7 @@ R_MITSUBA_FROM_PBRT = R_PBRT_FROM_MITSUBA.T.copy()  # orthogonal: inverse = tran
 
 @converter("envmap.pbrt_to_canonical", inverse="envmap.canonical_to_pbrt")
 def pbrt_to_canonical(light_to_world: Any) -> np.ndarray:
-    """pbrt lat-long infinite light-to-world to canonical envmap to_world = L @ R, R rows (0,0,-1),(1,0,0),(0,1,0) (pbrt.md 7.4, mitsuba.md 6, VERIFIED.md).
+    """pbrt lat-long infinite light-to-world to canonical envmap to_world = L @ R, R rows (0,0,-1),(1,0,0),(0,1,0) (docs/canonical.md section 9).
 
     Domain: any finite 4x4 (16 values) light-to-world: L @ R, a signed permutation, so exact (mirrors, 1e8
     translations and singular matrices included); round trip with canonical_to_pbrt exact; a wrong count or non-
@@ -34,7 +35,7 @@ def pbrt_to_canonical(light_to_world: Any) -> np.ndarray:
 
 @converter("envmap.canonical_to_pbrt", inverse="envmap.pbrt_to_canonical")
 def canonical_to_pbrt(to_world: Any) -> np.ndarray:
-    """Canonical envmap to_world to pbrt lat-long light-to-world = T @ R^-1 (pbrt.md 7.4, mitsuba.md 6, VERIFIED.md).
+    """Canonical envmap to_world to pbrt lat-long light-to-world = T @ R^-1 (docs/canonical.md section 9).
 
     Domain: as envmap.pbrt_to_canonical (T @ R^-1, exact both ways)."""
     return as_matrix4(to_world, "environment to_world") @ R_MITSUBA_FROM_PBRT
@@ -42,7 +43,7 @@ def canonical_to_pbrt(to_world: Any) -> np.ndarray:
 
 # -- the map's gamma (docs/canonical.md 9) --------------------------------------------------
 # LuxCore's infinite light reads the map as gain x texel^gamma, default gamma 2.2, on every format
-# (src/slg/imagemap/imagemap.h, lux.md pitfall 5); LuxRender 1.x's as texel^gamma, default 1
+# (LuxCore include/slg/imagemap/imagemap.h, src/slg/core/colorspace.cpp); LuxRender 1.x's as texel^gamma, default 1
 # (lights/infinite.cpp: createMIPMap(..., gamma)). Canonical `gamma` g says the same: radiance =
 # scale x t^g, t the stored texel (integer formats as code value / max). It is absent when the
 # renderer's ordinary decoding gives the same: a float image at gamma 1.

@@ -7,8 +7,9 @@ says which in the param `mapping` ("latlong", the default when absent, or
 "equal_area"; docs/canonical.md). A rule table exports only the mapping its format
 reads (`export_when`) and names one of these fallbacks for the others. The light
 transform is not touched: pbrt-v3's lat-long and pbrt-v4's equal-area map use the
-same light space (transpiler/equal_area.py; pbrt.md 7.4; VERIFIED.md
-"Environment map"), and the canonical frame relates to both by the same matrix.
+same light space (transpiler/equal_area.py; pbrt-v4 src/pbrt/cmd/imgtool.cpp
+makeequiarea; checked by rendering: docs/canonical.md section 9), and the
+canonical frame relates to both by the same matrix.
 
 A map with a canonical `gamma` (LuxCore's and LuxRender 1.x's power law, radiance = texel^gamma) goes
 through the same fallbacks for targets that cannot state a gamma (export_when `not has_gamma`): its

@@ -343,7 +343,7 @@ def base_in_place(e: dict, base: dict | None) -> dict:
 
 @converter("fallback.phong_to_plastic")
 def phong_to_plastic(e: dict, scene: dict) -> dict:
-    """Mitsuba 0.6 phong -> rough plastic with alpha = sqrt(2/(n+2)) (mitsuba.md 1.8).
+    """Mitsuba 0.6 phong -> rough plastic with alpha = sqrt(2/(n+2)) (Mitsuba 0.6 src/bsdfs/microfacet.h; Mitsuba 3 has no phong).
 
     Domain: a Mitsuba 0.6 phong (exponent n, default 30; diffuse/specular_reflectance): plastic with alpha =
     sqrt(2/(n+2)), Beckmann, IOR 1.5; the specular factor clamped to <= 1; other parameters dropped."""

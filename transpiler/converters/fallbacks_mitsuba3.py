@@ -1,4 +1,4 @@
-"""Export fallbacks for the plugins Mitsuba 3 removed (mitsuba.md 1.8): canonical -> canonical,
+"""Export fallbacks for the plugins Mitsuba 3 removed (no longer in mitsuba-renderer/mitsuba3 src/): canonical -> canonical,
 named in rules/mitsuba-3*.yaml `fallbacks:`. Each returns the replacement element, or
 (element, detail) where the detail gives the figures the report should carry."""
 from __future__ import annotations
@@ -25,7 +25,7 @@ def _power_of_four(n: int) -> bool:
 def sampler_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
     """A quasi-random sampler Mitsuba 3 lacks (halton, hammersley, sobol, ...) -> its ldsampler
     when the sample count is a power of four, which ldsampler keeps (it rounds any other count
-    up to one: 8 -> 16; src/samplers/ldsampler.cpp, mitsuba.md 3); else the independent sampler,
+    up to one: 8 -> 16; src/samplers/ldsampler.cpp); else the independent sampler,
     which keeps the count.
 
     Domain: any sampler element (sample_count; a non-number read as 4, a fraction truncated, below 1 raised to
@@ -40,7 +40,7 @@ def sampler_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
 def integrator_to_mitsuba3(e: dict, scene: dict) -> tuple[dict, str]:
     """An integrator Mitsuba 3 lacks (bdpt, mlt, pssmlt, erpt, sppm, photon mapping, ...) -> the
     unidirectional path tracer, `volpath` when the scene has participating media (only volpath
-    renders them; mitsuba.md 4), with the same depth. Converged images agree; noise does not.
+    renders them; src/integrators/volpath.cpp), with the same depth. Converged images agree; noise does not.
 
     Domain: any integrator element: path (volpath when the scene has media) with max_bounces, rr_depth, hide_emitters
     kept; every other parameter dropped."""
@@ -119,7 +119,7 @@ def _sky_or_sun(e: dict, scene: dict, kind: str) -> tuple[dict | None, str]:
 
 @converter("fallback.sky_to_sunsky")
 def sky_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
-    """0.6 `sky` -> Mitsuba 3 `sunsky` with the sky's scale as sky_scale (mitsuba.md 1.8, pitfall 8),
+    """0.6 `sky` -> Mitsuba 3 `sunsky` with the sky's scale as sky_scale (src/emitters/sunsky.cpp),
     and the sun of a 0.6 `sun` with the same position and turbidity merged in (Mitsuba 3 takes one
     environment emitter), else switched off (sun_scale 0). Both are Hosek-Wilkie skies; the
     stretch below the horizon and the resolution have no counterpart.
@@ -133,7 +133,7 @@ def sky_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
 @converter("fallback.sun_to_sunsky")
 def sun_to_sunsky(e: dict, scene: dict) -> tuple[dict | None, str]:
     """0.6 `sun` -> Mitsuba 3 `sunsky` with the sun's scale as sun_scale and, unless a sky with the
-    same sun position is merged in, the sky off (sky_scale 0) (mitsuba.md 1.8); the sun radius
+    same sun position is merged in, the sky off (sky_scale 0) (src/emitters/sunsky.cpp); the sun radius
     scale has no counterpart.
 
     Domain: a Mitsuba 0.6 sun (scale, sun_scale, turbidity, date/time/place, sun_direction, to_world): one sunsky with
@@ -190,7 +190,7 @@ def subsurface_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
     """A subsurface-scattering material (pbrt-v4 `subsurface`) -> a diffuse surface of its
     `reflectance` (the multiple-scattering albedo pbrt inverts to get the medium), else 0.5: for
     targets whose subsurface needs an interior medium on every shape (Mitsuba: a dielectric boundary
-    plus a homogeneous medium and volpath; mitsuba.md 1.8). Light no longer travels under the surface.
+    plus a homogeneous medium and volpath). Light no longer travels under the surface.
 
     Domain: a subsurface material: diffuse of its reflectance (else 0.5); every other parameter (mfp, sigma_a/s, eta,
     roughness) dropped."""
@@ -215,7 +215,7 @@ def hair_to_diffuse(e: dict, scene: dict) -> tuple[dict, str]:
 def scale_texture_to_inner(e: dict, scene: dict) -> tuple[dict, str]:
     """A `scale` texture (value x scale, either of them a texture) -> the texture operand, with the
     other operand, when it is a number, folded into that texture's own `scale` (a bitmap's value
-    multiplier), for targets without a scale texture (Mitsuba 3; mitsuba.md 1.8). Whether the
+    multiplier), for targets without a scale texture (Mitsuba 3: none in src/textures). Whether the
     target applies that multiplier is its rule's to say; a product of two textures keeps the first.
 
     Domain: a scale texture (value, scale: numbers, gray rgb or texture refs): two numbers give a constant texture of

@@ -6,9 +6,8 @@ and rules/pbrt-v4.media.yaml name them in `fallbacks`, with the reason; each
 returns (element, detail) where the detail states in figures what was lost,
 and the report records the use as approximated.
 
-Unlike pbrt-v4's own `--upgrade` (src/pbrt/parser.cpp upgradeMaterial, pbrt.md
-5.4), the canonical values already carry pbrt-v3's defaults made explicit and
-its roughness as an alpha, so Kd 0.25 and alpha(0.1) = 0.462 survive.
+Unlike pbrt-v4's own `--upgrade` (src/pbrt/parser.cpp upgradeMaterial), the
+canonical values already carry pbrt-v3's defaults made explicit and its roughness as an alpha, so Kd 0.25 and alpha(0.1) = 0.462 survive.
 """
 from __future__ import annotations
 

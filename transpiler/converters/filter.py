@@ -8,15 +8,16 @@ from ._common import Number, as_array, out, wrap
 
 # A Gaussian needs alpha > 0 (stddev > 0): with alpha <= 0 pbrt-v3's exp(-alpha x^2) - exp(-alpha r^2) is zero
 # or negative everywhere (src/filters/gaussian.h), so there is no filter to convert. Such a value becomes
-# the renderers' shared default, pbrt-v3 alpha 2 = pbrt-v4 sigma 0.5 = Mitsuba stddev 0.5 (pbrt.md 4.3,
-# mitsuba.md 3), reported; a smaller clamp (alpha 1e-300) would give a filter millions of pixels wide.
+# the renderers' shared default, pbrt-v3 alpha 2 = pbrt-v4 sigma 0.5 = Mitsuba stddev 0.5 (pbrt-v3
+# src/filters/gaussian.cpp, pbrt-v4 src/pbrt/filters.cpp, Mitsuba src/rfilters/gaussian.cpp), reported; a smaller
+# clamp (alpha 1e-300) would give a filter millions of pixels wide.
 DEFAULT_ALPHA = 2.0
 DEFAULT_STDDEV = 0.5
 
 
 @converter("filter.pbrt3_gaussian_alpha_to_stddev", inverse="filter.stddev_to_pbrt3_gaussian_alpha")
 def pbrt3_gaussian_alpha_to_stddev(alpha: Number) -> Number | Approx:
-    """pbrt-v3 gaussian `alpha` (falloff exp(-alpha x^2)) to standard deviation 1/sqrt(2 alpha), as pbrt-v4 --upgrade does (pbrt.md 4.3).
+    """pbrt-v3 gaussian `alpha` (falloff exp(-alpha x^2)) to standard deviation 1/sqrt(2 alpha), as pbrt-v4 --upgrade does (src/pbrt/parser.cpp).
 
     Domain: alpha in [1e-300, 1e300] (exact; round trip 1e-12 relative). alpha <= 0 has no Gaussian: the
     default alpha 2 (stddev 0.5) is used, reported."""
@@ -31,7 +32,7 @@ def pbrt3_gaussian_alpha_to_stddev(alpha: Number) -> Number | Approx:
 
 @converter("filter.stddev_to_pbrt3_gaussian_alpha", inverse="filter.pbrt3_gaussian_alpha_to_stddev")
 def stddev_to_pbrt3_gaussian_alpha(stddev: Number) -> Number | Approx:
-    """Gaussian standard deviation (pbrt-v4 sigma, Mitsuba stddev) to pbrt-v3 alpha = 1/(2 sigma^2) (pbrt.md 4.3, mitsuba.md 3).
+    """Gaussian standard deviation (pbrt-v4 sigma, Mitsuba stddev) to pbrt-v3 alpha = 1/(2 sigma^2) (pbrt-v3 src/filters/gaussian.cpp).
 
     Domain: stddev in [1e-150, 1e150] (exact; round trip 1e-12 relative). stddev <= 0 has no Gaussian: the
     default stddev 0.5 (alpha 2) is used, reported."""

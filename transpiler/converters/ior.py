@@ -8,7 +8,7 @@ import numpy as np
 from . import Approx, converter
 from ._common import Number, as_array, out, wrap
 
-# Mitsuba 0.6 src/bsdfs/ior.h and Mitsuba 3 include/mitsuba/render/ior.h (mitsuba.md 5.1);
+# Mitsuba 0.6 src/bsdfs/ior.h and Mitsuba 3 include/mitsuba/render/ior.h;
 # the lookup lowercases the name.
 NAMED_IOR: dict[str, float] = {
     "vacuum": 1.0,
@@ -39,7 +39,7 @@ NAMED_IOR: dict[str, float] = {
 
 @converter("ior.named")
 def named(name: Any) -> float | Approx:
-    """Mitsuba IOR name (case-insensitive, e.g. "bk7" 1.5046, "diamond" 2.419) or a number to a float IOR (mitsuba.md 5.1, Mitsuba 3 include/mitsuba/render/ior.h).
+    """Mitsuba IOR name (case-insensitive, e.g. "bk7" 1.5046, "diamond" 2.419) or a number to a float IOR (Mitsuba 3 include/mitsuba/render/ior.h).
 
     Domain: the names of NAMED_IOR and positive finite numbers (as numbers or strings): exact. An IOR <= 0
     is taken as 1 (no interface; pbrt-v4 does the same with a zero eta, materials.h DielectricMaterial),

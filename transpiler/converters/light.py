@@ -1,6 +1,6 @@
 """Point, spot and distant light placement from pbrt's `from`/`to` and CTM.
 
-Facts from pbrt-v3 src/lights/{point,spot,distant}.cpp (pbrt.md 7.1):
+Facts from pbrt-v3 src/lights/{point,spot,distant}.cpp:
 - point: light-to-world = Translate(from) * CTM, so `from` is a world-space offset.
 - spot: light-to-world = CTM * Translate(from) * Inverse(dirToZ), dirToZ the
   frame whose rows are (du, dv, dir), dir = normalize(to - from) and du, dv
@@ -60,7 +60,7 @@ def _coordinate_system(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 @converter("light.pbrt3_point_position", inverse="light.position_to_pbrt3")
 def pbrt3_point_position(from_xyz: Any, ctm: Any = None) -> np.ndarray:
-    """pbrt-v3 point light world position = CTM(origin) + from, light-to-world Translate(from)*CTM (pbrt-v3 src/lights/point.cpp, pbrt.md 7.1).
+    """pbrt-v3 point light world position = CTM(origin) + from, light-to-world Translate(from)*CTM (pbrt-v3 src/lights/point.cpp).
 
     Domain: finite `from` and an affine CTM (mirrors, 1e8 translations, 1e-8 scales); round trip 1e-13 of the magnitudes."""
     f = as_vec3(from_xyz, "from")
@@ -70,7 +70,7 @@ def pbrt3_point_position(from_xyz: Any, ctm: Any = None) -> np.ndarray:
 
 @converter("light.position_to_pbrt3", inverse="light.pbrt3_point_position")
 def position_to_pbrt3(position: Any, ctm: Any = None) -> np.ndarray:
-    """World position to pbrt-v3 point light `from` = position - CTM(origin); with no CTM (identity written) from = position (pbrt.md 7.1).
+    """World position to pbrt-v3 point light `from` = position - CTM(origin); with no CTM (identity written) from = position (pbrt-v3 src/lights/point.cpp).
 
     Domain: as pbrt3_point_position."""
     p = as_vec3(position, "position")
@@ -121,7 +121,7 @@ def spot_to_world_to_pbrt(to_world: Any, to_xyz: Any = None, ctm: Any = None) ->
 
 @converter("light.pbrt_distant_direction", inverse="light.direction_to_pbrt_distant")
 def pbrt_distant_direction(from_xyz: Any, to_xyz: Any, ctm: Any = None) -> np.ndarray | Approx:
-    """pbrt distant light from/to/CTM to the world direction the light travels, normalize(CTM * (to - from)) (pbrt-v3 src/lights/distant.cpp, pbrt.md 7.1).
+    """pbrt distant light from/to/CTM to the world direction the light travels, normalize(CTM * (to - from)) (pbrt-v3 src/lights/distant.cpp).
 
     Domain: finite from, to and CTM with CTM * (to - from) nonzero: exact (round trip 1e-9 x condition number).
     A zero CTM * (to - from) (from == to, or a CTM that flattens it) gets the direction (0, 0, 1), reported."""

@@ -1,4 +1,5 @@
-"""Converters for what Mitsuba 3 reads differently from 0.6 (mitsuba.md 1.7, 1.8, 3, 6, 9, 10, 11).
+"""Converters for what Mitsuba 3 reads differently from 0.6 (mitsuba-renderer/mitsuba3 src/core/parser.cpp
+upgrade_from_v1 and the plugins under src/, files named per function).
 
 Each pair is named in rules/mitsuba-3*.yaml: the forward one runs on import (Mitsuba 3 ->
 canonical), its inverse on export. Mitsuba 3 refuses what it does not understand (an RGB
@@ -68,7 +69,7 @@ def mitsuba3_reflectance(v: Any) -> Any:
 @converter("value.to_mitsuba3_reflectance", inverse="value.mitsuba3_reflectance")
 def to_mitsuba3_reflectance(v: Any, *_: Any) -> Any:
     """A reflectance for Mitsuba 3, which refuses RGB values outside [0, 1] for non-emitters
-    ("Invalid RGB reflectance value", src/spectra/srgb.cpp; mitsuba.md pitfall 6): clamped.
+    ("Invalid RGB reflectance value", src/spectra/srgb.cpp): clamped.
 
     Domain: a number, an rgb value or a list of 1 or 3 numbers: components clamped to [0, 1] (Mitsuba 3 refuses
     others), reported when a component changed; textures and spectra pass unchanged. Round trip exact inside [0, 1]."""
@@ -154,7 +155,7 @@ def _normaliser(t: np.ndarray) -> float:
 @converter("medium.to_mitsuba3_sigma_t", inverse="medium.mitsuba3_sigma")
 def to_mitsuba3_sigma_t(sigma_a: Any, sigma_s: Any = None, scale: Any = None, *_: Any) -> Any:
     """Canonical sigma_a + sigma_s as Mitsuba 3 sigma_t, divided by its largest component when
-    that is above 1 (Mitsuba 3 refuses RGB sigma_t above 1; mitsuba.md pitfall 6); `scale` takes
+    that is above 1 (Mitsuba 3 refuses RGB sigma_t above 1: src/spectra/srgb.cpp); `scale` takes
     the factor (medium.to_mitsuba3_scale).
 
     Domain: sigma_a and sigma_s as numbers, rgb values or 1/3-number lists (None is 0): sigma_t = sigma_a + sigma_s,
@@ -244,7 +245,7 @@ _BB_NM = np.arange(360.0, 830.0 + 1e-9, 5.0)  # Mitsuba 3's blackbody range (wav
 @converter("value.mitsuba3_blackbody", inverse="value.blackbody_to_mitsuba3")
 def mitsuba3_blackbody(v: Any) -> dict:
     """Mitsuba 3 `<spectrum type="blackbody">` temperature: absolute Planck radiance in
-    W m^-2 sr^-1 nm^-1, no scale (src/spectra/blackbody.cpp; mitsuba.md 10): canonical as is.
+    W m^-2 sr^-1 nm^-1, no scale (src/spectra/blackbody.cpp): canonical as is.
 
     Domain: a temperature in [1, 1e7] K (a number, or the first of several): {blackbody: T, scale: 1}, exact.
     Mitsuba 3 does not check T (src/spectra/blackbody.cpp): T <= 0 renders black or negative, so it becomes

@@ -27,7 +27,7 @@ def identity(v: Any, *_: Any) -> Any:
 
 @converter("value.mitsuba_blackbody", inverse="value.blackbody_to_mitsuba")
 def mitsuba_blackbody(v: Any) -> dict:
-    """Mitsuba 0.6 <blackbody temperature scale>: absolute Planck radiance x scale, already canonical (mitsuba.md 10).
+    """Mitsuba 0.6 <blackbody temperature scale>: absolute Planck radiance x scale, already canonical (Mitsuba 0.6 src/libcore/spectrum.cpp BlackBodySpectrum).
 
     Domain: one or two numbers [temperature K in [1, 1e7], scale (default 1)]: exact; round trip with
     value.blackbody_to_mitsuba exact. A temperature <= 0 (black: Planck's law gives 0 or, below 0, negative radiance)
@@ -56,7 +56,7 @@ def blackbody_to_mitsuba(v: dict) -> dict:
 
 @converter("value.srgb")
 def srgb(v: Any) -> Any:
-    """Mitsuba 0.6 <srgb>: sRGB-encoded values, linearised (IEC 61966-2-1), mitsuba.md 1.3.
+    """Mitsuba 0.6 <srgb>: sRGB-encoded values, linearised (IEC 61966-2-1), Mitsuba 0.6 src/librender/scenehandler.cpp.
 
     Domain: a list of sRGB-encoded numbers, decoded as color.srgb_to_linear: exact to the IEC curve, negatives
     clamped to 0 and values above 1e128 to 1e128, reported; non-finite raises ValueError."""
@@ -100,7 +100,7 @@ def numbers_text(v: Any) -> str:
 
 @converter("value.half", inverse="value.double")
 def half(v: Any) -> Any:
-    """x / 2 (pbrt's checkerboard has 1-uv checks, Mitsuba's 0.5-uv checks; mitsuba.md 8).
+    """x / 2 (pbrt's checkerboard has 1-uv checks, Mitsuba's 0.5-uv checks; Mitsuba src/textures/checkerboard.cpp).
 
     Domain: any finite x: exact for |x| >= 4.5e-308 (a subnormal loses its last bit); round trip with value.double
     exact there; a non-number raises ValueError."""
@@ -160,7 +160,7 @@ def eta_over_ext(int_ior: Any, ext_ior: Any = 1.0) -> Any:
 
 @converter("value.mitsuba_ior", inverse="value.identity")
 def mitsuba_ior(v: Any) -> float:
-    """Mitsuba intIOR/extIOR: a number or a named material (`bk7`, `air`; mitsuba.md 5.1).
+    """Mitsuba intIOR/extIOR: a number or a named material (`bk7`, `air`; Mitsuba 0.6 src/bsdfs/ior.h).
 
     Domain: a positive finite number (or its text), or a name ior.named knows (bk7, air, water ...): exact; an IOR
     <= 0 is clamped to 1 (index matched), reported; an unknown name or a non-finite number raises ValueError."""
@@ -180,7 +180,7 @@ def mitsuba_ior(v: Any) -> float:
 
 @converter("value.mitsuba_conductor", inverse="value.conductor_to_mitsuba")
 def mitsuba_conductor(name: Any) -> tuple:
-    """Mitsuba conductor `material` preset -> canonical (eta, k): named spectra, `none` = (0, 1) (mitsuba.md 5.2).
+    """Mitsuba conductor `material` preset -> canonical (eta, k): named spectra, `none` = (0, 1) (Mitsuba src/bsdfs/conductor.cpp).
 
     Domain: a Mitsuba conductor preset name: `none` is (eta 0, k 1), any other name the named spectra
     metal-<name>-eta/-k (checked where those are reduced); exact."""
@@ -268,7 +268,7 @@ def _times(v: Any, s: Any) -> Any:
 
 @converter("emission.scaled", inverse="emission.unscaled")
 def scaled(v: Any, scale: Any = None) -> Any:
-    """pbrt light value x its `scale` spectrum (pbrt.md 7.1): the canonical emission is the product.
+    """pbrt light value x its `scale` spectrum (pbrt-v3 src/lights/*.cpp): the canonical emission is the product.
 
     Domain: an emission (number, {rgb}, {blackbody, scale}, {spectrum}) times a scale (number, {rgb} or list; None
     is 1): the product, exact to rounding (round trip with emission.unscaled 1e-12 relative); a coloured scale on a
@@ -320,7 +320,7 @@ def identity_scale(v: Any) -> Any:
 
 @converter("view.smaller_fov_to_x", inverse="view.x_fov_to_smaller")
 def smaller_fov_to_x(fov: Any, width: Any, height: Any) -> Any:
-    """pbrt `fov` spans the shorter image side (pbrt.md 3); canonical fov spans x.
+    """pbrt `fov` spans the shorter image side (pbrt-v3 src/cameras/perspective.cpp); canonical fov spans x.
 
     Domain: as camera.fov_to_x on the "smaller" axis: fov in [1e-9, 179.999] degrees, image sides > 0, clamped into
     it and reported outside; round trip with view.x_fov_to_smaller 1e-9 relative."""
@@ -337,7 +337,7 @@ def x_fov_to_smaller(fov_x: Any, width: Any, height: Any) -> Any:
 
 @converter("view.mitsuba_fov_to_x", inverse="view.x_fov_to_mitsuba")
 def mitsuba_fov_to_x(fov: Any, axis: Any, width: Any, height: Any) -> Any:
-    """Mitsuba `fov` along `fovAxis` (default x) to canonical x fov (mitsuba.md 2).
+    """Mitsuba `fov` along `fovAxis` (default x) to canonical x fov (Mitsuba 0.6 src/librender/sensor.cpp).
 
     Domain: as camera.fov_to_x on Mitsuba's fovAxis (None is x; x, y, diagonal, smaller, larger), fov clamped into
     [1e-9, 179.999] degrees and reported; an unknown axis raises ValueError; round trip 1e-9 relative."""
@@ -358,7 +358,7 @@ _EXT = {".exr": "exr", ".png": "png", ".tga": "tga", ".pfm": "pfm", ".jpg": "jpe
 
 @converter("film.filename_to_format", inverse="film.format_to_filename")
 def filename_to_format(name: Any) -> str:
-    """pbrt picks the image format from the film filename's extension (pbrt.md 4.1).
+    """pbrt picks the image format from the film filename's extension (pbrt-v3 src/core/imageio.cpp WriteImage, pbrt-v4 src/pbrt/util/image.cpp Image::Write).
 
     Domain: any file name: the extensions .exr .png .tga .pfm .jpg/.jpeg .hdr (any case) name their format; any
     other or no extension is exr."""
@@ -400,7 +400,7 @@ _STOPS_MAX = 1000.0
 
 @converter("film.stops_to_scale", inverse="film.scale_to_stops")
 def stops_to_scale(e: Any) -> float:
-    """Mitsuba ldrfilm `exposure` in stops -> a linear multiplier 2^e (mitsuba.md 3).
+    """Mitsuba ldrfilm `exposure` in stops -> a linear multiplier 2^e (Mitsuba 0.6 src/films/ldrfilm.cpp).
 
     Domain: |e| <= 1000 stops, exact (round trip with film.scale_to_stops 1e-12 absolute); beyond (+-inf included;
     2^1024 overflows a double), clamped to +-1000 and reported; NaN or a non-number raises ValueError."""
@@ -502,7 +502,7 @@ def crop_height(window: Any, *args: Any) -> int:
 
 @converter("sampler.stratified_count", inverse="sampler.count_to_xsamples")
 def stratified_count(xs: Any, ys: Any = 4) -> int:
-    """pbrt stratified xsamples x ysamples -> samples per pixel (pbrt.md 4.2).
+    """pbrt stratified xsamples x ysamples -> samples per pixel (pbrt-v3 src/samplers/stratified.cpp CreateStratifiedSampler).
 
     Domain: xsamples, ysamples (None: 4) truncated to integers >= 1: their product, exact; a count below 1 is
     clamped to 1, reported (pbrt would allocate a negative sample array); text that is not a number raises
@@ -544,7 +544,7 @@ def _mat(m: Any) -> np.ndarray:
 
 @converter("shape.mitsuba_sphere_to_world", inverse="shape.world_to_mitsuba_sphere")
 def mitsuba_sphere_to_world(to_world: Any, center: Any = None) -> np.ndarray:
-    """Mitsuba sphere `center` folded into the transform: to_world . Translate(center) (mitsuba.md 7).
+    """Mitsuba sphere `center` folded into the transform: to_world . Translate(center) (Mitsuba src/shapes/sphere.cpp).
 
     Domain: a 4x4 toWorld (None is the identity) and a centre 3-vector (None is the origin): exact composition
     to_world . T(centre) (1e-13 of the magnitudes); a wrong count raises ValueError."""
@@ -562,7 +562,7 @@ def world_to_mitsuba_sphere(to_world: Any, *_: Any) -> np.ndarray:
 
 @converter("shape.mitsuba_disk", inverse="shape.disk_to_mitsuba")
 def mitsuba_disk(to_world: Any) -> tuple:
-    """Mitsuba's unit disk at z = 0: canonical (to_world, radius 1, height 0) (mitsuba.md 7).
+    """Mitsuba's unit disk at z = 0: canonical (to_world, radius 1, height 0) (Mitsuba src/shapes/disk.cpp).
 
     Domain: a 4x4 toWorld (None is the identity): (to_world, 1, 0), exact; round trip exact."""
     return (_mat(to_world), 1.0, 0.0)
@@ -639,7 +639,7 @@ def cylinder_p1(z_max: Any, *_: Any) -> list:
 
 @converter("shape.mitsuba_point_position", inverse="shape.position_to_mitsuba")
 def mitsuba_point_position(position: Any, to_world: Any = None) -> list:
-    """Mitsuba point light: `position`, or toWorld applied to the origin (mitsuba.md 6).
+    """Mitsuba point light: `position`, or toWorld applied to the origin (Mitsuba src/emitters/point.cpp).
 
     Domain: a position 3-vector (None: origin) and toWorld (None: identity): the transformed point, exact to
     rounding; a projective toWorld sending it to infinity (w = 0) uses its affine part, reported."""
@@ -661,7 +661,7 @@ def position_to_mitsuba(position: Any, *_: Any) -> list:
 
 @converter("shape.mitsuba_direction", inverse="shape.direction_to_mitsuba")
 def mitsuba_direction(direction: Any, to_world: Any = None) -> list:
-    """Mitsuba directional `direction`, or toWorld's +z (mitsuba.md 6): the direction light travels.
+    """Mitsuba directional `direction`, or toWorld's +z (Mitsuba src/emitters/directional.cpp): the direction light travels.
 
     Domain: a direction 3-vector (None: toWorld's +z) through toWorld's 3x3, normalised to 1e-15; a zero result
     (which Mitsuba normalises to NaN) becomes the default +z, reported; a wrong count raises ValueError."""
@@ -693,7 +693,7 @@ def direction_to_mitsuba(direction: Any, *_: Any) -> list:
 
 @converter("spot.mitsuba_beam", inverse="value.identity")
 def mitsuba_beam(beam: Any, cutoff: Any) -> float:
-    """Mitsuba spot beamWidth; absent, it is 3/4 of cutoffAngle (mitsuba.md 6).
+    """Mitsuba spot beamWidth; absent, it is 3/4 of cutoffAngle (Mitsuba src/emitters/spot.cpp).
 
     Domain: beamWidth and cutoffAngle in degrees (None: 3/4 of the cutoff, default cutoff 20): exact, passed
     unchecked (the spot converters clamp the cone)."""
@@ -709,7 +709,7 @@ _SRGB_EXT = {".png", ".tga", ".jpg", ".jpeg", ".bmp"}
 
 @converter("texture.pbrt3_gamma", inverse="texture.gamma_to_pbrt3")
 def pbrt3_gamma(flag: Any, filename: Any = None) -> Any:
-    """pbrt-v3 imagemap `gamma` bool (default true for .png/.tga): canonical gamma "srgb" or 1.0 (pbrt.md 9.3).
+    """pbrt-v3 imagemap `gamma` bool (default true for .png/.tga): canonical gamma "srgb" or 1.0 (pbrt-v3 src/textures/imagemap.cpp CreateImageTexture).
 
     Domain: pbrt-v3's gamma bool (None: true for .png/.tga file names): "srgb" or 1.0; exact."""
     if flag is None:
@@ -734,7 +734,7 @@ def gamma_to_pbrt3(gamma: Any, *_: Any) -> Any:
 
 @converter("texture.mitsuba_gamma", inverse="texture.gamma_to_mitsuba")
 def mitsuba_gamma(g: Any, filename: Any = None) -> Any:
-    """Mitsuba bitmap `gamma`: absent = sRGB for 8-bit formats and linear for EXR/HDR, -1 = sRGB (mitsuba.md 8).
+    """Mitsuba bitmap `gamma`: absent = sRGB for 8-bit formats and linear for EXR/HDR, -1 = sRGB (Mitsuba 0.6 src/textures/bitmap.cpp).
 
     Domain: Mitsuba bitmap gamma: None follows the file extension (sRGB for 8-bit formats, else 1), -1 is "srgb",
     any other number passes; exact."""
@@ -987,7 +987,7 @@ def xyz_to_rgb(v: Any) -> Any:
 
 @converter("value.raw_rgb")
 def raw_rgb(v: Any) -> Any:
-    """Mitsuba 0.6 `<spectrum>` with bare numbers: in RGB builds three numbers are raw RGB (mitsuba.md 1.3).
+    """Mitsuba 0.6 `<spectrum>` with bare numbers: in RGB builds three numbers are raw RGB (Mitsuba 0.6 src/librender/scenehandler.cpp).
 
     Domain: 3 numbers: raw RGB, exact; any other count of spectral bins is averaged to a gray, reported; no values
     raises ValueError."""
@@ -1003,7 +1003,7 @@ def raw_rgb(v: Any) -> Any:
 def pbrt_mesh_orientation(reverse: Any, ctm: Any = None, normals: Any = None) -> bool:
     """pbrt-v3 flips a triangle's winding normal when ReverseOrientation XOR the transform mirrors,
     unless the mesh has N (then N decides); Mitsuba and the canonical tree use the world winding
-    (pbrt-v3 src/shapes/triangle.cpp Triangle::Intersect, pbrt.md 2). Its own inverse.
+    (pbrt-v3 src/shapes/triangle.cpp Triangle::Intersect). Its own inverse.
 
     Domain: ReverseOrientation (bool), the CTM (4x4 or None) and the mesh's N (array or None): a bool, exact; its
     own inverse."""
@@ -1035,7 +1035,7 @@ def pbrt_ply_orientation(reverse: Any, ctm: Any = None, filename: Any = None) ->
 
 @converter("mesh.flip_to_uv_origin", inverse="mesh.uv_origin_to_flip")
 def flip_to_uv_origin(flip: Any) -> str:
-    """Mitsuba obj `flipTexCoords` (default true: v -> 1 - v, mitsuba.md 7) as the image origin the file's
+    """Mitsuba obj `flipTexCoords` (default true: v -> 1 - v, Mitsuba src/shapes/obj.cpp) as the image origin the file's
     v refers to: flipping means the file's v = 0 is the image bottom (OBJ's convention).
 
     Domain: a bool (flipTexCoords): true -> "bottom", false -> "top"; exact."""
@@ -1053,7 +1053,7 @@ def uv_origin_to_flip(origin: Any) -> bool:
 @converter("texture.mitsuba3_raw_to_gamma", inverse="texture.gamma_to_mitsuba3_raw")
 def mitsuba3_raw_to_gamma(raw: Any, filename: Any = None) -> Any:
     """Mitsuba 3 bitmap `raw`: true reads values as stored (linear); false decodes sRGB for 8-bit formats
-    and reads EXR/HDR as linear (mitsuba.md 8).
+    and reads EXR/HDR as linear (Mitsuba 3 src/textures/bitmap.cpp).
 
     Domain: Mitsuba 3's raw bool: true is 1.0, false the file's default decoding ("srgb" for 8-bit formats, else
     1.0); exact."""
@@ -1097,7 +1097,7 @@ def to_uv_params(m: Any) -> tuple:
 @converter("texture.params_to_uv", inverse="texture.to_uv_params")
 def params_to_uv(us: Any, vs: Any, uo: Any, vo: Any, *_: Any) -> np.ndarray:
     """(uscale, vscale, uoffset, voffset) as a Mitsuba 3 to_uv matrix: uv * s + o (not Mitsuba's own upgrade,
-    which computes (uv + o) * s; mitsuba.md pitfall 3).
+    which computes (uv + o) * s: src/core/parser.cpp upgrade_from_v1).
 
     Domain: finite uscale, vscale (None: 1), uoffset, voffset (None: 0): a to_uv matrix, exact; round trip exact."""
     m = np.eye(4)

@@ -15,7 +15,7 @@ no division by CIE_Y_integral, so:
   kept, its level discarded. Canonical values render with Y = sum(ybar L) / sum(ybar)
   (pbrt-v3 and Mitsuba: a flat spectrum of 1 has Y 1), so
   canonical L = S * s * sum(ybar) / sum(ybar S), i.e. for a blackbody
-  {"blackbody": T, "scale": s * sum(ybar) / sum(ybar B_abs(T))} (pbrt.md 7.3).
+  {"blackbody": T, "scale": s * sum(ybar) / sum(ybar B_abs(T))} (pbrt-v4 src/pbrt/lights.cpp, util/spectrum.cpp SpectrumToPhotometric).
 Both sums use the CIE 1931 fit of converters/color.py on its 1 nm grid 360..830 nm,
 so the ratio does not depend on the fit's absolute level.
 
@@ -128,7 +128,7 @@ def _times(v: Any, s: float) -> Any:
 @converter("emission.pbrt4_normalized", inverse="emission.pbrt4_unnormalized")
 def pbrt4_normalized(v: Any, scale: Any = None) -> Any:
     """pbrt-v4 light spectrum and float `scale` to canonical emission: rgb and numbers times scale; a blackbody or
-    sampled spectrum rescaled to luminance `scale` (pbrt-v4 lights.cpp `scale /= SpectrumToPhotometric`, pbrt.md 7.3).
+    sampled spectrum rescaled to luminance `scale` (pbrt-v4 lights.cpp `scale /= SpectrumToPhotometric`).
 
     Domain: rgb, numbers, blackbodies and sampled spectra with any finite float scale: rgb and numbers exactly x
     scale; a blackbody or spectrum keeps its shape exactly and is rescaled to luminance `scale` (round trip with
@@ -216,7 +216,7 @@ def pbrt4_uniform_illuminance(v: Any, scale: Any = None, illuminance: Any = None
 @converter("emission.pbrt4_unnormalized", inverse="emission.pbrt4_normalized")
 def pbrt4_unnormalized(v: Any, *_: Any) -> Any:
     """Canonical emission to the pbrt-v4 light spectrum written next to `emission.pbrt4_light_scale`: rgb and numbers
-    as they are, a blackbody as `blackbody [T]`, a sampled spectrum as its samples (pbrt.md 7.3).
+    as they are, a blackbody as `blackbody [T]`, a sampled spectrum as its samples (pbrt-v4 lights.cpp).
 
     Domain: any canonical emission: rgb, numbers, sampled spectra and names pass exactly; a blackbody becomes
     `blackbody [T]` (its level is written by emission.pbrt4_light_scale), T outside [1, 1e7] K clamped, Approx; a
@@ -243,7 +243,7 @@ def _black_spectrum(v: Any) -> bool:
 @converter("emission.pbrt4_light_scale")
 def pbrt4_light_scale(v: Any) -> float:
     """The pbrt-v4 float light `scale` that reproduces a canonical emission written by `emission.pbrt4_unnormalized`:
-    1 for rgb and numbers, the luminance of a blackbody or sampled spectrum (pbrt-v4 lights.cpp, pbrt.md 7.3).
+    1 for rgb and numbers, the luminance of a blackbody or sampled spectrum (pbrt-v4 lights.cpp).
 
     Domain: any canonical emission: 1 for rgb, numbers, named spectra and zero-luminance spectra (which
     emission.pbrt4_unnormalized writes as rgb 0); for a blackbody or sampled spectrum its luminance sum(ybar S) /
@@ -325,7 +325,7 @@ def _interval(shutter_open: Any, shutter_close: Any) -> float:
 @converter("film.pbrt4_iso_to_scale", inverse="film.scale_to_pbrt4_iso")
 def pbrt4_iso_to_scale(iso: Any, shutter_open: Any = None, shutter_close: Any = None) -> float:
     """pbrt-v4 film `iso` to the canonical linear exposure_scale = iso / 100 * (shutterclose - shutteropen)
-    (src/pbrt/film.cpp PixelSensor::Create imagingRatio; pbrt.md 4.1).
+    (src/pbrt/film.cpp PixelSensor::Create imagingRatio).
 
     Domain: iso >= 0 and finite shutter times (default 0 and 1; reversed ones swapped, as pbrt-v4 does): exact, round
     trip 1e-12 relative when the interval is > 0. iso < 0 is clamped to 0 (black) and an overflowing product to the
@@ -364,7 +364,7 @@ def scale_to_pbrt4_iso(scale: Any, shutter_open: Any = None, shutter_close: Any 
 @converter("light.pbrt4_point_position", inverse="light.position_to_pbrt4")
 def pbrt4_point_position(from_xyz: Any, ctm: Any = None) -> np.ndarray:
     """pbrt-v4 point light world position = CTM * from: light-to-world is CTM * Translate(from), the offset is in
-    light space (src/pbrt/lights.cpp PointLight::Create; pbrt.md 7.2; pbrt-v3 applied it in world space).
+    light space (src/pbrt/lights.cpp PointLight::Create; pbrt-v3 applied it in world space).
 
     Domain: a finite 3-vector `from` and any finite 4x4 CTM: exact to round-off (CTM x from). A projective CTM sending
     the point to infinity (w = 0) or an overflow gives coordinates clamped to the largest finite float, Approx. A
@@ -439,7 +439,7 @@ def light_sampler_to_pbrt4(name: Any) -> str | Approx:
 
 @converter("mesh.pbrt4_bilinear_indices")
 def pbrt4_bilinear_indices(indices: Any) -> np.ndarray:
-    """pbrt-v4 bilinearmesh indices (p00 p10 p01 p11 per patch, pbrt.md 8) to canonical triangles (2 per patch,
+    """pbrt-v4 bilinearmesh indices (p00 p10 p01 p11 per patch, src/pbrt/shapes.cpp BilinearPatch::CreateMesh) to canonical triangles (2 per patch,
     meshio/bilinear.py): the patch's two triangles span the same four corners (a non-planar patch is approximated
     by its diagonal split).
 

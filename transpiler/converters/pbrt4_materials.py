@@ -14,7 +14,7 @@ import numpy as np
 from . import Approx, converter, get, unwrap
 from ._common import as_vec3, condition_clamped, invert4_clamped
 
-# src/pbrt/util/spectrum.cpp GetNamedSpectrum (pbrt.md 6).
+# src/pbrt/util/spectrum.cpp GetNamedSpectrum.
 V4_GLASSES = ("glass-BK7", "glass-BAF10", "glass-FK51A", "glass-LASF9", "glass-F5", "glass-F10", "glass-F11")
 V4_METALS = ("Ag", "Al", "Au", "Cu", "CuZn", "MgO", "TiO2")
 V4_ILLUMINANTS = ("stdillum-A", "stdillum-D50", "stdillum-D65") + tuple(f"stdillum-F{i}" for i in range(1, 13)) + (
@@ -258,7 +258,7 @@ def _ext(filename: Any) -> str:
     return PurePosixPath(str(f)).suffix.lower()
 
 
-# 8-bit formats pbrt-v4 reads through stb_image: always sRGB, whatever `encoding` says (pbrt.md 9.3).
+# 8-bit formats pbrt-v4 reads through stb_image: always sRGB, whatever `encoding` says (src/pbrt/util/image.cpp Image::Read).
 _STB_8BIT = {".jpg", ".jpeg", ".tga", ".bmp"}
 _LINEAR_FLOAT = {".exr", ".pfm", ".hdr"}
 
@@ -283,7 +283,7 @@ def encoding_to_gamma(enc: Any) -> Any:
 def pbrt4_encoding(enc: Any, filename: Any = None) -> Any:
     """pbrt-v4 imagemap `encoding` as canonical gamma. Absent: sRGB for .png, linear otherwise
     (src/pbrt/textures.cpp ImageTexture Create). Only PNG honours it: 8-bit JPEG/TGA/BMP are always sRGB,
-    EXR/PFM/HDR always linear (pbrt.md 9.3), so those files give their real decoding.
+    EXR/PFM/HDR always linear (src/pbrt/util/image.cpp ReadEXR, ReadPFM, ReadHDR), so those files give their real decoding.
 
     Domain: the encodings "sRGB", "linear", "gamma g" (g > 0 finite) or None: exact (absent: sRGB for .png, linear
     otherwise); on 8-bit JPEG/TGA/BMP (always sRGB) or EXR/PFM/HDR (always linear) files a different encoding gives

@@ -45,7 +45,7 @@ ALPHA_MAX_REMAP = float(_poly(np.float64(_X_MAX)))
 
 @converter("roughness.pbrt3_to_alpha", inverse="roughness.alpha_to_pbrt3")
 def pbrt3_to_alpha(r: Number, remap: bool | None = True) -> Number | Approx:
-    """pbrt-v3 roughness to alpha: polynomial in ln(max(r, 1e-3)) when remapping (pbrt-v3 src/core/microfacet.h RoughnessToAlpha, pbrt.md 5.1), else identity.
+    """pbrt-v3 roughness to alpha: polynomial in ln(max(r, 1e-3)) when remapping (pbrt-v3 src/core/microfacet.h RoughnessToAlpha), else identity.
 
     Domain: any finite r. Remapping, r below 1e-3 (0 and negatives included) is what pbrt renders as 1e-3: exact;
     not remapping, a negative r is clamped to 0 and reported. Round trip with alpha_to_pbrt3: max(r, 1e-3) to 1e-9."""
@@ -126,7 +126,7 @@ def pbrt3_remap_ok(alpha_u: Number, alpha_v: Number | None = None) -> bool:
 
 @converter("roughness.oren_nayar_sigma_to_mitsuba_alpha", inverse="roughness.mitsuba_alpha_to_oren_nayar_sigma")
 def oren_nayar_sigma_to_mitsuba_alpha(sigma_deg: Number) -> Number | Approx:
-    """Oren-Nayar sigma in degrees (pbrt matte) to Mitsuba 0.6 roughdiffuse alpha = sqrt(2)*radians(sigma) (mitsuba.md 5.4).
+    """Oren-Nayar sigma in degrees (pbrt matte) to Mitsuba 0.6 roughdiffuse alpha = sqrt(2)*radians(sigma) (Mitsuba 0.6 src/bsdfs/roughdiffuse.cpp).
 
     Domain: sigma >= 0 (exact, round trip 1e-12); a negative sigma is taken by its magnitude, reported."""
     if _is_texture(sigma_deg):
@@ -139,7 +139,7 @@ def oren_nayar_sigma_to_mitsuba_alpha(sigma_deg: Number) -> Number | Approx:
 
 @converter("roughness.mitsuba_alpha_to_oren_nayar_sigma", inverse="roughness.oren_nayar_sigma_to_mitsuba_alpha")
 def mitsuba_alpha_to_oren_nayar_sigma(alpha: Number) -> Number | Approx:
-    """Mitsuba 0.6 roughdiffuse alpha to Oren-Nayar sigma in degrees, sigma = alpha/sqrt(2) radians (mitsuba.md 5.4).
+    """Mitsuba 0.6 roughdiffuse alpha to Oren-Nayar sigma in degrees, sigma = alpha/sqrt(2) radians (Mitsuba 0.6 src/bsdfs/roughdiffuse.cpp).
 
     Domain: alpha >= 0 (exact); a negative alpha is taken by its magnitude, reported."""
     if _is_texture(alpha):
@@ -151,13 +151,13 @@ def mitsuba_alpha_to_oren_nayar_sigma(alpha: Number) -> Number | Approx:
     return wrap(out(res, scalar), neg, "negative alpha taken by magnitude (the model depends on alpha^2)")
 
 
-# Mitsuba clamps microfacet alpha to >= 1e-4 (mitsuba.md 5.3).
+# Mitsuba clamps microfacet alpha to >= 1e-4 (0.6 src/bsdfs/microfacet.h, 3 include/mitsuba/render/microfacet.h).
 _MITSUBA_ALPHA_MIN = 1e-4
 
 
 @converter("roughness.phong_exponent_to_alpha", inverse="roughness.alpha_to_phong_exponent")
 def phong_exponent_to_alpha(n: Number) -> Number | Approx:
-    """Phong exponent to microfacet alpha = sqrt(2/(n+2)) (mitsuba.md 1.8, 5.3; Mitsuba 0.6 src/bsdfs/microfacet.h).
+    """Phong exponent to microfacet alpha = sqrt(2/(n+2)) (Mitsuba 0.6 src/bsdfs/microfacet.h).
 
     Domain: n >= 0 (alpha in (0, 1]); a negative n is clamped to 0 (alpha 1), reported."""
     a, scalar = as_array(n, "phong exponent")
@@ -168,7 +168,7 @@ def phong_exponent_to_alpha(n: Number) -> Number | Approx:
 
 @converter("roughness.alpha_to_phong_exponent", inverse="roughness.phong_exponent_to_alpha")
 def alpha_to_phong_exponent(alpha: Number) -> Number | Approx:
-    """Microfacet alpha to Phong exponent n = 2/alpha^2 - 2, alpha in [1e-4, 1] (mitsuba.md 1.8, 5.3).
+    """Microfacet alpha to Phong exponent n = 2/alpha^2 - 2, alpha in [1e-4, 1] (Mitsuba 0.6 src/bsdfs/microfacet.h).
 
     Domain: alpha in [1e-4, 1] (n in [0, 2e8 - 2]); outside, alpha is clamped into it and reported."""
     a, scalar = as_array(alpha, "alpha")

@@ -4,9 +4,10 @@ pbrt-v4 has one microfacet model, Trowbridge-Reitz (GGX). With
 `remaproughness` true (its default) a material's roughness r gives
 alpha = sqrt(r) (pbrt-v4 src/pbrt/util/scattering.h
 TrowbridgeReitzDistribution::RoughnessToAlpha); with it false, r is the alpha.
-VERIFIED.md ("Conductor roughness") confirmed both by rendering against
-Mitsuba 3. pbrt-v3's polynomial remap (roughness.py) does not apply to v4,
-which is exactly what pbrt-v4's `--upgrade` gets wrong (pbrt.md 5.1, 12.6).
+Both were checked by rendering against Mitsuba 3 (docs/canonical.md section
+6.2). pbrt-v3's polynomial remap (roughness.py) does not apply to v4,
+which is exactly what pbrt-v4's `--upgrade` gets wrong (src/pbrt/parser.cpp
+upgradeMaterial keeps the number).
 
 Export convention (chosen once, stated in rules/pbrt-v4.materials.yaml):
 `remaproughness true` with roughness = alpha^2 for constant values, so the

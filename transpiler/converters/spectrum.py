@@ -2,7 +2,7 @@
 
 Canonical blackbody: {"blackbody": T_kelvin, "scale": s}, meaning s times the
 absolute Planck spectral radiance in W m^-2 sr^-1 nm^-1 (Mitsuba's units,
-mitsuba.md 10, Mitsuba 0.6 src/libcore/spectrum.cpp, Mitsuba 3
+Mitsuba 0.6 src/libcore/spectrum.cpp, Mitsuba 3
 src/spectra/blackbody.cpp).
 
 STEP_NM, the accuracy knob: the trapezoid step over 360-830 nm. Error against a 0.1 nm reference, the max over
@@ -31,7 +31,7 @@ import numpy as np
 from . import Approx, color, converter
 from ._common import Number, as_array, out
 
-# Constants of Mitsuba's blackbody (mitsuba.md 10). pbrt-v3 (src/core/spectrum.cpp
+# Constants of Mitsuba's blackbody (0.6 src/libcore/spectrum.cpp, 3 src/spectra/blackbody.cpp). pbrt-v3 (src/core/spectrum.cpp
 # Blackbody) uses h = 6.62606957e-34, k = 1.3806488e-23; the peak-normalised
 # spectra of the two differ by under 1e-6 relative, far below any rendering noise.
 H = 6.62607004e-34
@@ -91,7 +91,7 @@ def _join(*reasons: str | None) -> str | None:
 
 
 def planck(lambda_nm: Any, T: Any) -> Number:
-    """Planck spectral radiance B(lambda, T) in W m^-2 sr^-1 nm^-1: 2hc^2/lambda^5/(exp(hc/(lambda k T)) - 1) * 1e-9 (mitsuba.md 10).
+    """Planck spectral radiance B(lambda, T) in W m^-2 sr^-1 nm^-1: 2hc^2/lambda^5/(exp(hc/(lambda k T)) - 1) * 1e-9 (Mitsuba 3 src/spectra/blackbody.cpp).
 
     Written as 2hc^2/lambda^5 * exp(-x)/(1 - exp(-x)) with x = hc/(lambda k T),
     which neither overflows for large x (it underflows to 0) nor loses digits
@@ -123,7 +123,7 @@ def _pairs(values: Any) -> np.ndarray:
 
 @converter("spectrum.pbrt3_blackbody_to_planck", inverse="spectrum.planck_to_pbrt3_blackbody")
 def pbrt3_blackbody_to_planck(values: Any) -> dict | Approx:
-    """pbrt-v3 "blackbody [T s]" (Planck normalised to 1 at Wien's peak, times s) to canonical {"blackbody": T, "scale": s / B_nm(lambda_max, T)} (pbrt.md 1.2, pbrt-v3 src/core/spectrum.cpp BlackbodyNormalized).
+    """pbrt-v3 "blackbody [T s]" (Planck normalised to 1 at Wien's peak, times s) to canonical {"blackbody": T, "scale": s / B_nm(lambda_max, T)} (pbrt-v3 src/core/paramset.cpp AddBlackbodySpectrum, src/core/spectrum.cpp BlackbodyNormalized).
 
     Domain: T in [T_MIN, T_MAX] = [1, 1e7] K, any finite s: exact (round trip 1e-12 relative, 100 K..1e5 K). T <= 0
     becomes black ({"blackbody": 1, "scale": 0}), other T outside the range are clamped to it, a scale that overflows
@@ -179,7 +179,7 @@ def planck_to_pbrt3_blackbody(value: Any) -> list[float] | Approx:
 #
 # data/named_spectra.json holds the measured tables (wavelength nm, value), each entry naming the file it was read
 # from: every conductor preset of Mitsuba (mitsuba-renderer/mitsuba data/ior/<X>.{eta,k}.spd, the same files as
-# Mitsuba 3.9.1's resources/data/ior, mitsuba.md 5.2: luxpop.com / Palik 1985-1991 optical constants), pbrt-v4's
+# Mitsuba 3.9.1's resources/data/ior: luxpop.com / Palik 1985-1991 optical constants), pbrt-v4's
 # brass (src/pbrt/util/spectrum.cpp CuZn_eta/k; its Ag, Al, Au, Cu, MgO, TiO2 are Mitsuba's values) and pbrt-v4's
 # seven glasses (GlassBK7_eta ... GlassSF11_eta, refractiveindex.info, CC0). Canonical names: metal-<X>-eta,
 # metal-<X>-k, glass-<G> (pbrt-v4's names; X a Mitsuba file stem, e.g. Cu, Cu_palik, TiO2-e, a-C).
@@ -223,7 +223,7 @@ PBRT4_ONLY = ("CuZn",)
 # canonical names they were before).
 _ALIASES = {"Na": "Na_palik", "Ni": "Ni_palik", "V": "V_palik"}
 CONDUCTOR_NAMES = tuple(sorted([k for k in _STEMS if k not in PBRT4_ONLY] + list(_ALIASES)))
-# Mitsuba `material` preset holding each conductor (mitsuba.md 5.2).
+# Mitsuba `material` preset holding each conductor (data/ior/*.spd, src/bsdfs/conductor.cpp).
 MITSUBA_MATERIAL = {name: _ALIASES.get(name, name) for name in CONDUCTOR_NAMES}
 
 
@@ -334,7 +334,7 @@ def glass_ior(name: str, nm: float = 587.56) -> float:
 def blackbody_rgb(value: Any, step_nm: float | None = None) -> Approx:
     """Canonical blackbody {"blackbody": T, "scale": s} (or T, or (T, s)) to the linear sRGB of s x B(lambda, T),
     emission convention: XYZ = int(B cmf) / int(y-bar) over 360-830 nm, Planck evaluated on the integration grid
-    (trapezoid of `step_nm`), as Mitsuba 3's RGB variants reduce an emitter spectrum (d65=false; mitsuba.md 10).
+    (trapezoid of `step_nm`), as Mitsuba 3's RGB variants reduce an emitter spectrum (d65=false; Mitsuba 3 src/core/properties.cpp).
     Its Y is then the canonical luminance (blackbody 6500 K, scale 1: Y = 4.21e4).
 
     Domain: T in [1, 1e7] K, any finite s: always Approx (the spectrum reduced to RGB, error per STEP_NM's table);
@@ -450,7 +450,7 @@ def picks_named(eta: Any, k: Any, names: Any = None, tolerance: float = MITSUBA_
 
 @converter("conductor.mitsuba_material", inverse="conductor.material_to_mitsuba")
 def mitsuba_material(name: Any) -> Any:
-    """Mitsuba conductor `material` preset -> canonical (eta, k): named spectra, `none` = (0, 1) (mitsuba.md 5.2).
+    """Mitsuba conductor `material` preset -> canonical (eta, k): named spectra, `none` = (0, 1) (Mitsuba src/bsdfs/conductor.cpp).
 
     Domain: any preset name: a conductor_key spelling gives its named eta/k spectra exactly, `none` (0, 1); an unknown
     name is kept by name as written. Raises nothing."""

@@ -22,7 +22,7 @@ def _cone(value: Number | None, what: str, notes: list[str]) -> tuple[np.ndarray
 
 @converter("spot.pbrt_delta_to_beam", inverse="spot.beam_to_pbrt_delta")
 def pbrt_delta_to_beam(conedelta: Number, coneangle: Number | None, *more: Number | None) -> Number | Approx:
-    """pbrt conedeltaangle to beam_width = coneangle - conedelta, clamped to [0, coneangle] (pbrt-v3 src/lights/spot.cpp, pbrt.md 7.1).
+    """pbrt conedeltaangle to beam_width = coneangle - conedelta, clamped to [0, coneangle] (pbrt-v3 src/lights/spot.cpp).
 
     Domain: coneangle in [0, 180] (0 and 180 included), conedelta in [0, coneangle]: exact, round trip
     1e-12 absolute. A coneangle outside [0, 180] and a conedelta outside [0, coneangle] are clamped into them
@@ -39,7 +39,7 @@ def pbrt_delta_to_beam(conedelta: Number, coneangle: Number | None, *more: Numbe
 
 @converter("spot.beam_to_pbrt_delta", inverse="spot.pbrt_delta_to_beam")
 def beam_to_pbrt_delta(beam_width: Number, cutoff: Number | None, *more: Number | None) -> Number | Approx:
-    """beam_width to pbrt conedeltaangle = cutoff - beam_width, clamped to [0, cutoff] (pbrt-v3 src/lights/spot.cpp, pbrt.md 7.1).
+    """beam_width to pbrt conedeltaangle = cutoff - beam_width, clamped to [0, cutoff] (pbrt-v3 src/lights/spot.cpp).
 
     On export the engine passes the rule's native `args` (coneangle, possibly
     not written yet: None) before its `export_args` (cutoff); the first value
@@ -57,7 +57,7 @@ def beam_to_pbrt_delta(beam_width: Number, cutoff: Number | None, *more: Number 
 
 @converter("spot.mitsuba_default_beam")
 def mitsuba_default_beam(cutoff: Number) -> Number | Approx:
-    """Mitsuba's default spot beamWidth/beam_width = 0.75 * cutoff angle (mitsuba.md 6).
+    """Mitsuba's default spot beamWidth/beam_width = 0.75 * cutoff angle (Mitsuba src/emitters/spot.cpp).
 
     Domain: cutoff in [0, 180] degrees (exact); outside, clamped into it and reported."""
     notes: list[str] = []

@@ -1,4 +1,4 @@
-"""pbrt-v4 `bilinearmesh` patches as triangles (pbrt.md 8: indices p00, p10, p01, p11 per patch)."""
+"""pbrt-v4 `bilinearmesh` patches as triangles (indices p00, p10, p01, p11 per patch: pbrt-v4 src/pbrt/shapes.cpp BilinearPatch::CreateMesh)."""
 from __future__ import annotations
 
 import numpy as np

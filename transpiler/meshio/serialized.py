@@ -1,6 +1,6 @@
 """Mitsuba `.serialized` meshes (versions 3 and 4) read and written with numpy.
 
-Layout (reference/mitsuba.md 7.1; Mitsuba 0.6 `src/librender/trimesh.cpp`), all
+Layout (Mitsuba 0.6 `src/librender/trimesh.cpp`; Mitsuba 3 `src/shapes/serialized.cpp`), all
 little-endian. Each mesh is a block: uint16 magic 0x041C, uint16 version (3 or
 4), then a zlib stream holding uint32 flags, the NUL-terminated UTF-8 name
 (version 4 only), uint64 vertex and triangle counts, positions, normals (flag

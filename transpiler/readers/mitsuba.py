@@ -297,7 +297,7 @@ class _Reader:
                 continue
             if tag == "spectrum" and child.get("type") == "blackbody":
                 # Mitsuba 3's blackbody is a spectrum plugin with one temperature: read it as the
-                # typed value it stands for, like 0.6's <blackbody> tag (mitsuba.md 1.3)
+                # typed value it stands for, like 0.6's <blackbody> tag (src/librender/scenehandler.cpp)
                 loc = self._loc(child, ctx)
                 name = self._req(child, "name", ctx, loc)
                 out.append(_Entry("prop", name, "blackbody", self._blackbody_plugin(child, ctx, loc), loc))
@@ -652,7 +652,7 @@ class _Reader:
                 if len(nums) == 1 and ctx.v3:
                     # Mitsuba 3's one-number spectrum is equal-energy (uniform over all wavelengths),
                     # not 0.6's D65-times-v white: on an emitter it renders v (1.2048, 0.9483, 0.9089)
-                    # in RGB (src/core/properties.cpp; mitsuba.md 10, pitfall 5). As a flat sampled
+                    # in RGB (src/core/properties.cpp). As a flat sampled
                     # spectrum it keeps that meaning in every target.
                     p = Param("spectrum", np.array([[360.0, nums[0]], [830.0, nums[0]]]), loc, {"uniform": True})
                 elif len(nums) == 1:

@@ -1053,7 +1053,7 @@ class _ImportLexer(Lexer):
 
 
 class _PbrtV4Reader(_PbrtV3Reader):
-    """pbrt-v4 syntax on top of the v3 graphics state (pbrt.md 0, 1; src/pbrt/parser.cpp, scene.cpp).
+    """pbrt-v4 syntax on top of the v3 graphics state (mmp/pbrt-v4 src/pbrt/parser.cpp, scene.cpp).
 
     Differences from v3: bare `true`/`false` bools (a quoted one is fatal in v4), the v4 type
     names, one-value `blackbody`, named spectra, `integer` values that must be integer
@@ -1195,7 +1195,7 @@ class _PbrtV4Reader(_PbrtV3Reader):
     # -- v4 directives -------------------------------------------------------------
     def _import(self, tok: Token) -> None:
         """Import: the file starts from a copy of the graphics state and its changes do not come back
-        (like Include inside AttributeBegin/End); names it defines are global (pbrt.md 1.4)."""
+        (like Include inside AttributeBegin/End); names it defines are global (src/pbrt/scene.cpp BasicSceneBuilder)."""
         self._allowed(tok)
         self._push(tok, "Import", True)
         self._include(tok)
@@ -1251,21 +1251,21 @@ class _PbrtV4Reader(_PbrtV3Reader):
 
 
 # ------------------------------------------------------------------ LuxRender 1.x
-# Declared type -> normalised Param.type: Lux 1.x accepts exactly these (lux.md 1.1; Lux core/paramset.cpp).
+# Declared type -> normalised Param.type: Lux 1.x accepts exactly these (LuxRender/Lux core/paramset.cpp).
 # `color` is read as the rgb Param type; there is no rgb, spectrum, blackbody or point2/point3.
 _TYPES_LUX = {
     "integer": "integer", "float": "float", "point": "point", "vector": "vector", "normal": "normal",
     "bool": "bool", "string": "string", "texture": "texture", "color": "rgb",
 }
 _GROUP_LUX = {"point": 3, "vector": 3, "normal": 3, "rgb": 3}
-# Lux material parameters naming other materials (lux.md 2: mix, layered, glossycoating, doubleside).
+# Lux material parameters naming other materials (Lux materials/: mix, layered, glossycoating, doubleside).
 _LUX_MATERIAL_REFS = ("namedmaterial1", "namedmaterial2", "namedmaterial3", "namedmaterial4",
                       "basematerial", "frontnamedmaterial", "backnamedmaterial")
 _LUX_FRAGMENTS = (".lxm", ".lxo", ".lxv")  # include fragments: no header, world-block content
 
 
 class _LuxReader(_PbrtV3Reader):
-    """LuxRender 1.x syntax on the shared tokenizer and the pbrt-v3 graphics state (lux.md 1.1-1.2;
+    """LuxRender 1.x syntax on the shared tokenizer and the pbrt-v3 graphics state (Lux core/luxparse.y, core/context.cpp;
     Lux core/luxparse.y, core/context.cpp).
 
     Differences from pbrt-v3: the `color` type only; the "texture helper" (a single unbracketed string
@@ -1273,11 +1273,11 @@ class _LuxReader(_PbrtV3Reader):
     textures; `MakeNamedVolume` + `Interior`/`Exterior` in place of media; `LightGroup`; `PortalShape`
     (recorded, not converted); `Renderer`, `SurfaceIntegrator`, `VolumeIntegrator` (merged into the
     integrator node as its `volumeintegrator` parameter); pbrt-v1 `MotionBegin`/`MotionEnd` (the first
-    transform kept, reported); and LookAt with Lux's handedness (camera x = cross(dir, up), lux.md 1.4)."""
+    transform kept, reported); and LookAt with Lux's handedness (camera x = cross(dir, up), core/context.cpp Context::LookAt)."""
 
     types = _TYPES_LUX
     groups = _GROUP_LUX
-    truncate_integers = True  # Lux reads every number as a float; integers are truncated (lux.md 1.1)
+    truncate_integers = True  # Lux reads every number as a float; integers are truncated (core/luxparse.y)
     spectrum_texture_names = ("color",)
     texture_names_hint = "float, color or fresnel"
     lux_escapes = True
@@ -1302,7 +1302,7 @@ class _LuxReader(_PbrtV3Reader):
         for name in ("Integrator", "MakeNamedMedium", "MediumInterface", "ActiveTransform", "TransformTimes"):
             self.handlers.pop(name, None)
         if path.suffix.lower() in _LUX_FRAGMENTS:
-            # A .lxm/.lxo read on its own is a fragment of the world block (lux.md 1.1).
+            # A .lxm/.lxo read on its own is a fragment of the world block (core/luxparse.y).
             self.in_world = self.world_begin = True
 
     def _finish_camera(self) -> None:
@@ -1345,7 +1345,7 @@ class _LuxReader(_PbrtV3Reader):
         return params
 
     def _include(self, tok: Token) -> None:
-        # luxconsole chdirs to the .lxs folder, so includes are relative to it first (lux.md 1.1).
+        # luxconsole chdirs to the .lxs folder, so includes are relative to it first (Lux console/luxconsole.cpp).
         ftok = self._string_arg()
         name = Path(ftok.value)
         here = Path(self.lex.file).parent
@@ -1371,7 +1371,7 @@ class _LuxReader(_PbrtV3Reader):
                 target = self._by_id.get(p.value) if p.type == "texture" and isinstance(p.value, str) else None
                 if target is not None and target.kind == "fresnel":
                     # A fresnel texture is a complex IOR, not a colour: the material takes its definition
-                    # inline (metal2 `fresnel`, lux.md 5), and it leaves the list of textures.
+                    # inline (metal2 `fresnel`, Lux materials/metal2.cpp), and it leaves the list of textures.
                     params[pname] = Param("node", target, p.loc, {"fresnel_texture": target.id})
                     self._inlined.add(id(target))
 
@@ -1403,7 +1403,7 @@ class _LuxReader(_PbrtV3Reader):
 
     def _look_at(self, tok: Token) -> None:
         """Lux's LookAt (LuxRays transform.cpp): camera x = cross(dir, up), pbrt's is cross(up, dir);
-        the world-to-camera matrix is therefore Scale(-1, 1, 1) times pbrt's (lux.md 1.4)."""
+        the world-to-camera matrix is therefore Scale(-1, 1, 1) times pbrt's (core/context.cpp Context::LookAt)."""
         v = self._number_args(9)
         eye, target, up = np.array(v[0:3]), np.array(v[3:6]), np.array(v[6:9])
         d, un, dn = target - eye, np.linalg.norm(up), np.linalg.norm(target - eye)
@@ -1490,7 +1490,7 @@ class _LuxReader(_PbrtV3Reader):
         ttok = self._string_arg()
         params = self._params()
         if self._allowed(tok):
-            # Recorded so that the report says it was not converted (a sampling portal, lux.md 1.2).
+            # Recorded so that the report says it was not converted (a sampling portal, core/context.cpp).
             self.nodes.append(Node("portal", ttok.value, params, self._loc(tok), transform=self.ctm[0]))
 
     def _make_named_volume(self, tok: Token) -> None:
@@ -1555,7 +1555,7 @@ class _LuxReader(_PbrtV3Reader):
         node = self.nodes[-1]
         em = node.children.get("emitter")
         if isinstance(em, Node):
-            # The area light's radiance depends on the area of the shape it is attached to (lux.md 3).
+            # The area light's radiance depends on the area of the shape it is attached to (Lux lights/area.cpp).
             em.extra["shape"] = node
             self._light_extras(em)
 

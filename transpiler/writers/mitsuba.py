@@ -4,7 +4,7 @@ shapes) and renders templates/mitsuba-0.6.xml.j2 with XML autoescaping.
 
 One writer serves 0.6 and 3: what to write was decided by each version's rule table;
 the only syntax that differs is the name of an object's transform and the blackbody
-tag (0.6 `<blackbody>`, 3 a `<spectrum type="blackbody">` plugin; mitsuba.md 1.3)."""
+tag (0.6 `<blackbody>`, 3 a `<spectrum type="blackbody">` plugin; 0.6 src/librender/scenehandler.cpp, 3 src/spectra/blackbody.cpp)."""
 from __future__ import annotations
 
 from contextvars import ContextVar
@@ -60,7 +60,7 @@ def _spectrum_pairs(v: dict) -> str:
 
 
 def _blackbody_plugin(n: str, v: dict) -> str:
-    """Mitsuba 3's blackbody: a spectrum plugin with a temperature and no scale (mitsuba.md 1.3, 10).
+    """Mitsuba 3's blackbody: a spectrum plugin with a temperature and no scale (src/spectra/blackbody.cpp).
     A scaled blackbody was sampled into a spectrum by the rule table's value converter."""
     if float(v.get("scale", 1.0)) != 1.0:
         raise ConversionError("Mitsuba 3's blackbody has no scale; the rule table must sample it")

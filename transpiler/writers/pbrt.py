@@ -96,8 +96,8 @@ def matrix(m: Any) -> str:
 
 
 def camera_transform(ctm: Any) -> str:
-    """The camera's CTM as `LookAt`, or `Scale -1 1 1` + `LookAt` (the form VERIFIED.md checked against
-    Mitsuba), when it is one of those; otherwise as a `Transform` matrix."""
+    """The camera's CTM as `LookAt`, or `Scale -1 1 1` + `LookAt` (the form checked by rendering against
+    Mitsuba, docs/canonical.md section 4), when it is one of those; otherwise as a `Transform` matrix."""
     ctm = np.asarray(ctm, dtype=np.float64)
     flip = np.diag([-1.0, 1.0, 1.0, 1.0])
     for prefix, pre in (("", np.eye(4)), ("Scale -1 1 1\n", flip)):
