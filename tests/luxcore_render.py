@@ -1,8 +1,8 @@
 """Render a LuxCore .cfg with pyluxcore in this process and save the linear RGB film as .npy.
 
 Run as a script in a subprocess (`python tests/luxcore_render.py CFG OUT.npy [W H SPP]`): pyluxcore
-2.11.2 aborts at interpreter exit (lux.md 9.3), so the script ends with os._exit. The film is read
-with GetOutputFloat(RGB), which fills the buffer bottom row first (VERIFIED.md), and flipped to run
+2.11.2 aborts at interpreter exit after a render, so the script ends with os._exit. The film is read
+with GetOutputFloat(RGB), which fills the buffer bottom row first (measured with pyluxcore 2.11.2), and flipped to run
 top to bottom like Mitsuba's images. Relative names in the cfg are resolved from its folder."""
 from __future__ import annotations
 

@@ -121,7 +121,7 @@ def test_scalar_converters_never_return_non_finite(name, x):
 # ---------------------------------------------------------------- roughness
 
 PBRT_V3_TABLE = [(0.001, 0.047), (0.01, 0.139), (0.05, 0.313), (0.1, 0.462), (0.2, 0.684),
-                 (0.3, 0.857), (0.5, 1.131), (1.0, 1.621)]  # pbrt.md 5.1
+                 (0.3, 0.857), (0.5, 1.131), (1.0, 1.621)]  # pbrt-v3 src/core/microfacet.h RoughnessToAlpha
 
 
 @pytest.mark.parametrize("r,alpha", PBRT_V3_TABLE)
@@ -327,9 +327,9 @@ def test_fov_known_values():
     assert camera.fov_from_x(90.0, "y", 2, 1) == pytest.approx(math.degrees(2 * math.atan(0.5)), abs=1e-9)
     assert camera.fov_from_x(90.0, "y", 2, 1) == pytest.approx(53.13, abs=1e-2)
     assert camera.fov_to_x(53.13010235415598, "y", 2, 1) == pytest.approx(90.0, abs=1e-9)
-    # VERIFIED.md: Mitsuba fov 45 on x at 160x80 equals pbrt fov 23.4018 (smaller axis)
+    # checked by rendering (docs/canonical.md section 4): Mitsuba fov 45 on x at 160x80 equals pbrt fov 23.4018
     assert camera.fov_from_x(45.0, "smaller", 160, 80) == pytest.approx(23.4018, abs=1e-4)
-    # mitsuba.md 2: 50 mm = 46.79 deg diagonal = x_fov 38.18 at 768x576
+    # Mitsuba 0.6 src/librender/sensor.cpp: 50 mm = 46.79 deg diagonal = x_fov 38.18 at 768x576
     assert camera.fov_to_x(46.79, "diagonal", 768, 576) == pytest.approx(38.18, abs=1e-2)
     assert camera.fov_to_x(60.0, "x", 640, 480) == pytest.approx(60.0, abs=1e-12)
 
@@ -426,7 +426,7 @@ def random_rotation(rng) -> np.ndarray:
 
 
 def test_pbrt_camera_with_flip_before_lookat_is_plain_lookat():
-    # pbrt file: Scale -1 1 1, LookAt ... => CTM = S @ inverse(L); Mitsuba lookat unchanged (pbrt.md 2)
+    # pbrt file: Scale -1 1 1, LookAt ... => CTM = S @ inverse(L); Mitsuba lookat unchanged (docs/canonical.md section 4)
     L = transforms.look_at_to_world((5, 3.5, 6), (0, 0.6, 0), (0, 1, 0))
     ctm = S @ np.linalg.inv(L)
     np.testing.assert_allclose(camera.pbrt_to_world(ctm), L, atol=1e-12)
@@ -511,7 +511,7 @@ def test_lookat_of_refuses_mirror_and_scale():
 # ---------------------------------------------------------------- spot
 
 def test_spot_known():
-    # VERIFIED.md: pbrt coneangle 20, conedeltaangle 5 == Mitsuba cutoff 20, beam 15
+    # checked by rendering (docs/canonical.md section 9): pbrt coneangle 20, conedeltaangle 5 == Mitsuba cutoff 20, beam 15
     assert spot.pbrt_delta_to_beam(5.0, 20.0) == 15.0
     assert spot.beam_to_pbrt_delta(15.0, 20.0) == 5.0
     assert spot.mitsuba_default_beam(20.0) == 15.0
@@ -630,13 +630,13 @@ def pbrt_uv(w):
 
 
 def mitsuba_uv(d):
-    """Mitsuba envmap direction_to_uv (mitsuba.md 6): u = atan2(x, -z)/2pi in [0,1), v = acos(y)/pi."""
+    """Mitsuba envmap direction_to_uv (Mitsuba 3 src/emitters/envmap.cpp): u = atan2(x, -z)/2pi in [0,1), v = acos(y)/pi."""
     d = d / np.linalg.norm(d)
     return (math.atan2(d[0], -d[2]) / (2 * math.pi)) % 1.0, math.acos(np.clip(d[1], -1, 1)) / math.pi
 
 
 def test_envmap_matrix_matches_verified_file():
-    # VERIFIED.md: Mitsuba envmap with no transform == pbrt ConcatTransform [0 0 -1 0 1 0 0 0 0 1 0 0 0 0 0 1]
+    # checked by rendering (docs/canonical.md section 9): Mitsuba envmap with no transform == pbrt ConcatTransform [0 0 -1 0 1 0 0 0 0 1 0 0 0 0 0 1]
     written = transforms.from_column_major([0, 0, -1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1])
     np.testing.assert_allclose(envmap.canonical_to_pbrt(np.eye(4)), written)
     np.testing.assert_allclose(envmap.pbrt_to_canonical(written), np.eye(4))
@@ -717,7 +717,7 @@ def test_spectrum_flat():
     assert color.spectrum_to_xyz(flat)[1] == pytest.approx(1.0, abs=1e-12)
     emit = color.spectrum_to_rgb(flat, True)
     assert is_approx(emit) and emit.reason == "spectrum reduced to RGB (CIE 1931 table, 1 nm)"
-    # mitsuba.md 10: a flat spectrum of 1 in Mitsuba RGB builds is (1.2048, 0.9483, 0.9089)
+    # Mitsuba 3 src/core/properties.cpp: a flat spectrum of 1 in Mitsuba RGB builds is (1.2048, 0.9483, 0.9089)
     np.testing.assert_allclose(emit.value, (1.2048, 0.9483, 0.9089), rtol=0.01)
     refl = color.spectrum_to_rgb(flat)
     np.testing.assert_allclose(refl.value, (1, 1, 1), rtol=1e-6)
@@ -760,7 +760,7 @@ def test_planck_known():
 
 
 def test_planck_luminance_matches_mitsuba():
-    # mitsuba.md 10: blackbody 6500 K has Y = int(B ybar)/int(ybar) ~ 4.21e4
+    # Mitsuba 3 src/spectra/blackbody.cpp: blackbody 6500 K has Y = int(B ybar)/int(ybar) ~ 4.21e4
     lam = color.LAMBDAS
     samples = np.stack([lam, spectrum.planck(lam, 6500.0)], axis=1)
     assert color.spectrum_to_xyz(samples)[1] == pytest.approx(4.21e4, rel=0.01)
@@ -769,7 +769,7 @@ def test_planck_luminance_matches_mitsuba():
 @pytest.mark.parametrize("T,Y", [(1800, 0.021), (2700, 0.276), (3000, 0.416), (4000, 0.826),
                                  (5000, 0.983), (6500, 0.886), (10000, 0.444)])
 def test_pbrt3_blackbody_luminance_table(T, Y):
-    # pbrt.md 7.3: luminance of pbrt-v3 "blackbody [T 1]" (peak-normalised)
+    # pbrt-v3 src/core/spectrum.cpp BlackbodyNormalized: luminance of pbrt-v3 "blackbody [T 1]" (peak-normalised)
     c = spectrum.pbrt3_blackbody_to_planck([T, 1.0])
     lam = color.LAMBDAS
     samples = np.stack([lam, c["scale"] * spectrum.planck(lam, c["blackbody"])], axis=1)
@@ -882,7 +882,7 @@ def test_fresnel_round_trip(eta):
 
 
 def test_gaussian_filter():
-    # mitsuba.md 3: Mitsuba's default gaussian stddev 0.5 equals pbrt-v3's alpha 2
+    # Mitsuba src/rfilters/gaussian.cpp: Mitsuba's default gaussian stddev 0.5 equals pbrt-v3's alpha 2
     assert filt.pbrt3_gaussian_alpha_to_stddev(2.0) == pytest.approx(0.5)
     assert filt.stddev_to_pbrt3_gaussian_alpha(0.5) == pytest.approx(2.0)
     for bad in (0.0, -1.0):  # no Gaussian: the shared default, reported

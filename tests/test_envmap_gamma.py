@@ -1,5 +1,5 @@
 """An environment map's gamma (docs/canonical.md 9): LuxCore's infinite light reads its map as
-gain x texel^gamma with gamma 2.2 by default on every format (lux.md pitfall 5), LuxRender 1.x's as
+gain x texel^gamma with gamma 2.2 by default on every format (LuxCore src/slg/core/colorspace.cpp, include/slg/imagemap/imagemap.h), LuxRender 1.x's as
 texel^gamma with gamma 1 by default (lights/infinite.cpp). The canonical envmap keeps that power as
 `gamma` (absent for a float image at gamma 1); LuxCore and Lux write it, and Mitsuba and pbrt, which
 cannot state one, get a float EXR copy with the gamma applied. Checked at exact pixel values."""

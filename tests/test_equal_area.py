@@ -55,7 +55,7 @@ def neighbours(rc, res=R):
 
 
 def test_axes_land_where_pbrt_v4_puts_them():
-    """pbrt.md 7.4: centre +z, corners -z, columns toward +x, rows (down the file) toward +y."""
+    """pbrt-v4 src/pbrt/util/math.cpp EqualAreaSphereToSquare: centre +z, corners -z, columns toward +x, rows (down the file) toward +y."""
     uv = ea.sphere_to_square([[0, 0, 1], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, -1]])
     assert np.allclose(uv[:5], [[0.5, 0.5], [1, 0.5], [0, 0.5], [0.5, 1], [0.5, 0]])
     assert np.allclose(np.abs(uv[5] - 0.5), 0.5)  # a corner

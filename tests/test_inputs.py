@@ -155,7 +155,7 @@ def test_a_scene_file_larger_than_the_bound_is_refused_before_it_is_read(tmp_pat
 
 
 def _serialized(nv: int, nf: int, data: bytes) -> bytes:
-    """A version-4 .serialized block (reference/mitsuba.md 7.1) whose header declares nv vertices and nf
+    """A version-4 .serialized block (Mitsuba 0.6 src/librender/trimesh.cpp) whose header declares nv vertices and nf
     triangles, single precision, no normals or uvs, followed in its zlib stream by `data`."""
     body = struct.pack("<I", 0x1000) + b"m\0" + struct.pack("<QQ", nv, nf) + data
     return struct.pack("<HH", 0x041C, 4) + zlib.compress(body, 9)

@@ -195,7 +195,7 @@ def test_area_light_converter_exact_values():
 
 
 def test_camera_mirror_lux_against_pbrt(tmp_path):
-    """The same LookAt in Lux and in pbrt gives left-right mirrored images (lux.md 1.4): Lux's camera x is
+    """The same LookAt in Lux and in pbrt gives left-right mirrored images (Lux core/context.cpp Context::LookAt): Lux's camera x is
     cross(dir, up), pbrt's cross(up, dir). Canonical local +x is image left, so the Lux camera is Mitsuba's
     look-at (det +1) and pbrt's is that times Scale(-1, 1, 1) (det -1)."""
     look = "LookAt 1 2 5  0 0 0  0 1 0\n"
@@ -269,7 +269,7 @@ def test_fragment_read_alone(tmp_path):
 
 
 def test_light_converters_exact_values():
-    # Spot with power: gain *= P eff / (2 pi Y (1 - (cos(cone - delta) + cos cone) / 2)) (lux.md 3).
+    # Spot with power: gain *= P eff / (2 pi Y (1 - (cos(cone - delta) + cos cone) / 2)) (Lux lights/spot.cpp).
     c, d = math.radians(30), math.radians(5)
     want = 2.0 * 50 * 3 / (2 * math.pi * 1.0 * (1 - 0.5 * (math.cos(c - d) + math.cos(c))))
     assert lux.spot_intensity(1.0, 2.0, 50.0, 3.0, 30.0, 5.0) == pytest.approx(want, rel=1e-14)

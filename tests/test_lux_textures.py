@@ -66,7 +66,7 @@ def test_luxcore_fresnelconst_and_preset_round_trip(tmp_path):
                           "scene.materials.b.type = metal2\nscene.materials.b.fresnel = fp\n", {"oa": "a", "ob": "b"})
     assert inner(s.tree, "a")["params"]["eta"] == {"rgb": [0.2, 0.9, 1.1]}
     assert inner(s.tree, "a")["params"]["k"] == {"rgb": [3.9, 2.4, 2.1]}
-    # LuxCore's gold preset as the RGB n, k it renders with (lux.md 7, pyluxcore 2.11.2)
+    # LuxCore's gold preset as the RGB n, k it renders with (fresnelpreset.cpp, as pyluxcore 2.11.2 prints it)
     assert inner(s.tree, "b")["params"]["eta"] == {"rgb": [0.0981, 0.3737, 1.5706]}
     assert inner(s.tree, "b")["params"]["k"] == {"rgb": [3.3536, 2.5260, 1.7678]}
     spare = [e for e in s.report.entries if e.element.startswith("texture 'spare'")]

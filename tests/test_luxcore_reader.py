@@ -123,7 +123,7 @@ def test_native_tree(scene_dir):
     assert mat["lamp"].params["kd"].value.tolist() == [0.1, 0.1, 0.1]  # the later definition wins
     assert "emission" not in mat["lamp"].params
     assert mat["rough"].params["kd"].value.tolist() == [0.25, 0.5, 0.75]
-    assert mat["water"].params["interiorior"].value == 1.33  # the interior volume's IOR (lux.md pitfall 10)
+    assert mat["water"].params["interiorior"].value == 1.33  # the interior volume's IOR (LuxCore material.cpp ExtractInteriorIors)
     assert by["pool"].children["interior"] == "inside"
     assert mat["blend"].params["material1"].type == "ref"
     assert mat["floor"].params["kd"].type == "texture"

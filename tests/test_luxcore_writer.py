@@ -5,7 +5,7 @@ lands every colour within 2 pixels and every image tile within 5%.
 
 pyluxcore is run in a subprocess (tests/luxcore_render.py): importing it into the test process
 before Mitsuba makes the interpreter abort at exit (free(): invalid pointer), and pyluxcore 2.11.2
-aborts at exit after a render anyway (lux.md 9.3). So availability is checked with find_spec, the
+aborts at exit after a render anyway. So availability is checked with find_spec, the
 equivalent of pytest.importorskip without the import."""
 from __future__ import annotations
 
@@ -57,7 +57,7 @@ def test_cfg_names_the_scn_and_renders_on_cpu(tmp_path):
 def test_pbrt_camera_is_mirrored_with_the_screen_window(tmp_path):
     out, _ = transpiler.convert(SCENES / "cornell-box.pbrt", tmp_path / "o", "luxcore")
     scn = out.with_suffix(".scn").read_text()
-    assert "scene.camera.screenwindow = 1.0 -1.0 -1.005 0.995" in scn  # pbrt's LookAt is mirrored (VERIFIED.md)
+    assert "scene.camera.screenwindow = 1.0 -1.0 -1.005 0.995" in scn  # pbrt's LookAt is mirrored (docs/canonical.md section 4)
     back = transpiler.load(out).tree["camera"]["params"]["to_world"]
     orig = transpiler.load(SCENES / "cornell-box.pbrt").tree["camera"]["params"]["to_world"]
     assert np.allclose(back, orig, atol=1e-9)

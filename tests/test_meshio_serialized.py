@@ -1,6 +1,6 @@
 """Mitsuba .serialized reading and writing (transpiler.meshio.serialized).
 
-The files are built here byte by byte from the layout in reference/mitsuba.md 7.1,
+The files are built here byte by byte from the layout of Mitsuba 0.6 src/librender/trimesh.cpp,
 independently of the writer."""
 from __future__ import annotations
 

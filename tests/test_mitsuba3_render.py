@@ -81,8 +81,8 @@ VIEWS = [("1,0,0", "0,1,0"), ("0,0,-1", "0,1,0"), ("0,1,0", "0,0,1")]
 def test_an_envmap_through_pbrt_v4_equal_area_renders_the_same_in_mitsuba3(target, up, tmp_path):
     """A lat-long envmap (with one bright patch) as a Mitsuba 3 envmap, converted to pbrt-v4 (square
     equal-area map, pbrt light transform) and back to Mitsuba 3 (lat-long again): Mitsuba 3 renders
-    the same view of it, mean within 1% and per pixel within the resampling's blur. (VERIFIED.md
-    checked the same frame against pbrt-v4 itself.)"""
+    the same view of it, mean within 1% and per pixel within the resampling's blur. (docs/canonical.md
+    section 9 states the same frame checked against pbrt-v4 itself.)"""
     from transpiler import images
 
     mi.set_variant("scalar_rgb")

@@ -17,7 +17,7 @@ import transpiler
 mi = pytest.importorskip("mitsuba")
 mi.set_variant("scalar_rgb")
 
-# Mitsuba 0.6 plugins and options that Mitsuba 3 removed (mitsuba.md 1.8), one of each.
+# Mitsuba 0.6 plugins and options that Mitsuba 3 removed (no longer under mitsuba3 src/), one of each.
 REMOVED = """<?xml version="1.0"?>
 <scene version="0.6.0">
 	<integrator type="bdpt"><integer name="maxDepth" value="8"/><boolean name="strictNormals" value="true"/></integrator>
@@ -242,7 +242,7 @@ _CONSTANT = ('<scene version="{v}"><integrator type="path"/><emitter type="const
 @pytest.mark.parametrize("version", ["0.6.0", "3.0.0"])
 def test_a_one_number_emitter_spectrum_keeps_its_colour(version, tmp_path):
     """0.6: `<spectrum value="5">` on an emitter is D65 x 5, white (5, 5, 5) in RGB builds; 3: it is
-    equal-energy, (6.02, 4.74, 4.54) in RGB (mitsuba.md pitfall 5). Mitsuba 3 renders our output of
+    equal-energy, (6.02, 4.74, 4.54) in RGB (Mitsuba 3 src/core/properties.cpp). Mitsuba 3 renders our output of
     each with the colour its source version gives it."""
     src = tmp_path / "c.xml"
     src.write_text(_CONSTANT.format(v=version))

@@ -1,7 +1,7 @@
 """Tests of the Mitsuba XML reader (transpiler/readers/mitsuba.py).
 
 Inputs are written into tmp_path; the real corpus files are read when
-/work/shared is present.
+../shared/corpus is present.
 """
 from __future__ import annotations
 
@@ -764,7 +764,7 @@ def corpus_files() -> list[Path]:
 @pytest.mark.parametrize("path", corpus_files() or [None], ids=lambda p: p.name if p else "absent")
 def test_corpus_files_read(path):
     if path is None:
-        pytest.skip("corpus not present (/work/shared absent)")
+        pytest.skip("../shared/corpus is absent")
     s = read_mitsuba(path)
     assert s.format == "mitsuba-0.6" and s.extra["version"] == "0.5.0"
     assert s.files == [path]

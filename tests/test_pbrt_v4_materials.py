@@ -1,6 +1,6 @@
 """pbrt-v4 materials (rules/pbrt-v4.materials.yaml): import from small pbrt-v4 snippets and export to pbrt-v4
-from canonical trees built from pbrt-v3 and Mitsuba 0.6 snippets, with exact values. Facts: pbrt.md 5, 6;
-VERIFIED.md "Conductor roughness"; mmp/pbrt-v4 src/pbrt/materials.{h,cpp}."""
+from canonical trees built from pbrt-v3 and Mitsuba 0.6 snippets, with exact values. Facts: mmp/pbrt-v4
+src/pbrt/materials.{h,cpp}, util/scattering.h, util/spectrum.cpp; docs/canonical.md section 6.2."""
 from __future__ import annotations
 
 import math
@@ -41,7 +41,7 @@ def pv(node, name):
     return node.params[name].value
 
 
-# -- roughness converters: alpha = sqrt(r) (util/scattering.h; VERIFIED.md) -----------------------------------
+# -- roughness converters: alpha = sqrt(r) (util/scattering.h; docs/canonical.md 6.2) --------------------------------
 
 @pytest.mark.parametrize("r,alpha", [(0.0, 0.0), (1.0, 1.0), (0.09, 0.3), (0.01, 0.1), (0.25, 0.5)])
 def test_pbrt4_roughness_is_the_square_of_alpha(r, alpha):
@@ -194,7 +194,7 @@ def test_measured_becomes_a_reported_gray_diffuse_in_pbrt_v3(tmp_path):
 def test_v3_plastic_defaults_become_explicit_v4_values(tmp_path):
     s = v3(tmp_path, 'MakeNamedMaterial "p" "string type" "plastic"')
     alpha = inner(s.tree, "p")["params"]["alpha"]
-    assert alpha == pytest.approx(0.4621, abs=1e-3)  # v3 roughness 0.1 through the polynomial (pbrt.md 5.1)
+    assert alpha == pytest.approx(0.4621, abs=1e-3)  # v3 roughness 0.1 through the polynomial (pbrt-v3 microfacet.h)
     nodes, report = export(s)
     n = nodes["p"]
     assert n.type == "coateddiffuse"
@@ -207,7 +207,7 @@ def test_v3_plastic_defaults_become_explicit_v4_values(tmp_path):
 def test_v3_metal_default_roughness_and_mirror(tmp_path):
     s = v3(tmp_path, 'MakeNamedMaterial "m" "string type" "metal"\nMakeNamedMaterial "r" "string type" "mirror"')
     alpha = inner(s.tree, "m")["params"]["alpha_u"]
-    assert alpha == pytest.approx(0.1389, abs=1e-3)  # v3 roughness 0.01 (pbrt.md 5.1 table)
+    assert alpha == pytest.approx(0.1389, abs=1e-3)  # v3 roughness 0.01 (pbrt-v3 microfacet.h)
     nodes, _ = export(s)
     assert pv(nodes["m"], "roughness") == pytest.approx(alpha ** 2, rel=1e-14)
     assert pv(nodes["m"], "eta") == {"native": "named", "value": "metal-Cu-eta"}

@@ -1,6 +1,6 @@
 """pbrt-v4 textures and media (rules/pbrt-v4.textures.yaml, rules/pbrt-v4.media.yaml): import from small
 pbrt-v4 snippets, export to pbrt-v4 from pbrt-v3 and Mitsuba 0.6 canonical trees, exact values.
-Facts: pbrt.md 9, 10; mmp/pbrt-v4 src/pbrt/textures.cpp, media.cpp."""
+Facts: mmp/pbrt-v4 src/pbrt/textures.cpp, media.cpp."""
 from __future__ import annotations
 
 import numpy as np

@@ -23,7 +23,7 @@ def conv(name):
 
 # -- converters ------------------------------------------------------------------------------
 
-# pbrt.md 7.3: luminance of pbrt-v3 `blackbody [T 1]`, Yv3(T), computed there from pbrt's 1 nm CIE table.
+# Luminance of pbrt-v3 `blackbody [T 1]`, Yv3(T) (src/core/spectrum.cpp BlackbodyNormalized), from pbrt's 1 nm CIE table.
 YV3 = {1800: 0.021, 2700: 0.276, 3000: 0.416, 4000: 0.826, 5000: 0.983, 5500: 0.980, 6500: 0.886, 10000: 0.444}
 
 
@@ -206,7 +206,7 @@ def test_camera_is_written_exactly_as_the_v3_writer_writes_it(tmp_path):
     mitsuba = transpiler.load(SCENES / "cornell-box.xml")
     a = transpiler.save(mitsuba, tmp_path / "m3", "pbrt-v3").read_text().splitlines()
     b = transpiler.save(transpiler.load(SCENES / "cornell-box.xml"), tmp_path / "m4", "pbrt-v4").read_text().splitlines()
-    assert a[1:3] == b[1:3] and a[1] == "Scale -1 1 1"  # VERIFIED.md "Camera"
+    assert a[1:3] == b[1:3] and a[1] == "Scale -1 1 1"  # docs/canonical.md section 4
     assert check_file(tmp_path / "m4" / "cornell-box.pbrt") == []
 
 

@@ -78,7 +78,7 @@ def test_pbrt_roughness_survives_the_polynomial_and_its_inverse(tmp_path):
     a, c = trip(src, "mitsuba-0.6", "pbrt-v3", tmp_path)
     alpha_a = resolve(a, a["shapes"][0]["material"])[1]["alpha_u"]
     alpha_c = resolve(c, c["shapes"][0]["material"])[1]["alpha_u"]
-    assert abs(alpha_a - 0.3130) < 1e-3  # pbrt.md 5.1 table: r = 0.05 -> alpha 0.313
+    assert abs(alpha_a - 0.3130) < 1e-3  # pbrt-v3 RoughnessToAlpha: r = 0.05 -> alpha 0.313
     assert abs(alpha_c - alpha_a) <= 1e-6 * alpha_a
 
 

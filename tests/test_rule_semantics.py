@@ -49,7 +49,7 @@ def test_smooth_pbrt_glass_stays_specular(tmp_path):
 def test_pbrt_metal_roughness_becomes_the_v3_alpha(tmp_path):
     s = pbrt_scene(tmp_path, 'Material "metal" "float roughness" [ 0.1 ]\nShape "sphere"')
     m = inner(s.tree, s.tree["shapes"][0]["material"])
-    assert m["params"]["alpha_u"] == pytest.approx(0.4621, abs=1e-3)  # pbrt.md 5.1 table
+    assert m["params"]["alpha_u"] == pytest.approx(0.4621, abs=1e-3)  # pbrt-v3 RoughnessToAlpha
     root = to_mitsuba(s, tmp_path)
     rough = [b for b in root.iter("bsdf") if b.get("type") == "roughconductor"][0]
     vals = {c.get("name"): c.get("value") for c in rough}
@@ -90,7 +90,7 @@ def test_pbrt_mix_amount_weights_the_first_material(tmp_path):
                              'MakeNamedMaterial "m" "string type" "mix" "rgb amount" [ 0.3 0.3 0.3 ] '
                              '"string namedmaterial1" "a" "string namedmaterial2" "b"\nNamedMaterial "m"\nShape "sphere"')
     blend = s.tree["materials"]["m"]
-    # v3: 0.3 a + 0.7 b; canonical blend weight is the weight of bsdf_b (pbrt.md 5.2, mitsuba.md 5.4).
+    # v3: 0.3 a + 0.7 b; canonical blend weight is the weight of bsdf_b (pbrt-v3 src/materials/mixmat.cpp, Mitsuba src/bsdfs/blendbsdf.cpp).
     assert blend["params"]["weight"] == pytest.approx(0.3)
     assert blend["params"]["bsdf_b"] == {"ref": "a"} and blend["params"]["bsdf_a"] == {"ref": "b"}
     root = to_mitsuba(s, tmp_path)
@@ -113,8 +113,8 @@ def test_field_of_view_spans_the_shorter_side_in_pbrt(tmp_path):
                                 '<integer name="height" value="80"/></film></sensor>')
     text = to_pbrt(s, tmp_path)
     fov = float(text.split('"float fov" [ ')[1].split()[0])
-    assert fov == pytest.approx(23.4018, abs=1e-4)  # VERIFIED.md: 2 atan(tan(22.5 deg) * 80/160)
-    # The flip goes before the LookAt (VERIFIED.md), and reading it back gives the same camera.
+    assert fov == pytest.approx(23.4018, abs=1e-4)  # docs/canonical.md section 4: 2 atan(tan(22.5 deg) * 80/160)
+    # The flip goes before the LookAt (docs/canonical.md section 4), and reading it back gives the same camera.
     assert "Scale -1 1 1\nLookAt 5.0 3.5 6.0  " in text
     back = transpiler.load(tmp_path / "pbrt" / "in.pbrt").tree["camera"]["params"]["to_world"]
     assert np.allclose(back, s.tree["camera"]["params"]["to_world"], atol=1e-12)

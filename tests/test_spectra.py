@@ -119,7 +119,7 @@ def test_blackbody_rgb_exact_values_and_chromaticity():
     for T, xy in ((6500.0, (0.3135, 0.3236)), (2700.0, (0.4599, 0.4106))):
         xyz = np.linalg.solve(M, spectrum.blackbody_rgb(T).value)
         assert xyz[:2] / xyz.sum() == pytest.approx(xy, abs=5e-4)
-    # Y of blackbody 6500 K, scale 1, is int(B ybar) / int(ybar) = 4.21e4 (mitsuba.md 10)
+    # Y of blackbody 6500 K, scale 1, is int(B ybar) / int(ybar) = 4.21e4 (Mitsuba 3 src/spectra/blackbody.cpp)
     assert float(color.LUMA @ spectrum.blackbody_rgb(6500.0).value) == pytest.approx(4.21e4, rel=0.01)
     # the extremes of the domain stay finite
     for T in (100.0, 1e5):
@@ -131,7 +131,7 @@ def test_flat_white(step):
     flat = [[300.0, 1.0], [900.0, 1.0]]
     np.testing.assert_allclose(color.spectrum_to_rgb(flat, step_nm=step).value, (1, 1, 1), atol=1e-4)
     np.testing.assert_allclose(color.reduce_rgb(flat, step_nm=step), (1, 1, 1), atol=1e-12)
-    # emission: equal-energy white, Y = 1 (Mitsuba 3 RGB variants; mitsuba.md 10)
+    # emission: equal-energy white, Y = 1 (Mitsuba 3 RGB variants; src/core/properties.cpp)
     e = color.reduce_rgb(flat, illuminant=True, step_nm=step)
     assert float(color.LUMA @ e) == pytest.approx(1.0, abs=2e-4)
     np.testing.assert_allclose(e, (1.2048, 0.9483, 0.9089), atol=5e-4 if step <= 5 else 2e-3)
@@ -163,7 +163,7 @@ def test_every_named_spectrum_is_sane():
         # the table at the d line is the catalogue n_d pbrt4_materials writes for a one-number IOR
         assert spectrum.glass_ior(g) == pytest.approx(GLASS_ND[g], abs=2e-3), g
     assert set(spectrum.GLASS_NAMES) == set(GLASS_ND)
-    # every Mitsuba preset of mitsuba.md 5.2 is a canonical named conductor
+    # every Mitsuba preset (data/ior/*.spd) is a canonical named conductor
     for preset in ("a-C", "Ag", "AlAs_palik", "Cu2O", "d-C", "Na_palik", "Se-e", "TiO2-e_palik", "V_palik", "W"):
         assert spectrum.conductor_key(preset) in spectrum.MITSUBA_MATERIAL
     assert spectrum.MITSUBA_MATERIAL["Na"] == "Na_palik"
