@@ -28,7 +28,7 @@ classes:
           power: {canonical: ~, type: float, default: 0, export_value: 0}
           efficacy: {canonical: ~, type: float, default: 0, export_value: 0}
           L: {canonical: intensity, type: spectrum, default: 1, converter: lux.point_intensity, args: [gain, power, efficacy, "@textures"],
-              note: "I = L * gain (Lux lights/pointlight.cpp, lights/spot.cpp)"}
+              note: "I = L * gain (Lux lights/pointlight.cpp)"}
           "@transform": {canonical: ~}
           from: {canonical: position, type: point, default: [0, 0, 0], converter: light.pbrt3_point_position,
                  args: ["@transform"], note: "light-to-world = CTM * Translate(from), as pbrt"}
