@@ -1,6 +1,6 @@
 # LuxCoreRender 2.x SDL: camera (.scn) and render settings (.cfg). Facts: LuxCoreRender/LuxCore
 # src/slg/scene/parsecamera.cpp, src/slg/cameras/projective.cpp, src/slg/film/filmparse.cpp, src/slg/engines/*;
-# the camera frame checked by rendering (docs/canonical.md section 4;
+# the camera frame checked by rendering (docs/canonical.md section 12;
 # tests/test_luxcore_writer.py::test_probe_luxcore_matches_mitsuba3). Native parameter names are the keys after `scene.camera.`
 # for the camera and the whole cfg key for film, filter, sampler and integrator (transpiler/readers/luxcore.py).
 format: luxcore
@@ -20,7 +20,7 @@ classes:
         params:
           lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.lookat_to_world,
                         args: [lookat.target, up, screenwindow, fieldofview, "film:film.width", "film:film.height"],
-                        note: "no mirror between LuxCore and Mitsuba look-ats (docs/canonical.md section 4); orig = target is the identity;
+                        note: "no mirror between LuxCore and Mitsuba look-ats (checked by rendering: docs/canonical.md section 12); orig = target is the identity;
                                LuxCore's one-pixel raster offset is folded in as a tilt (converters/luxcore.py)"}
           lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.camera_target}
           up: {canonical: to_world, type: vector, import: false, converter: luxcore.camera_up}
