@@ -182,8 +182,7 @@ classes:
         ignore: {reflect: "glossytranslucent reflects kd"}
       - native: mattetranslucent
         canonical: translucent
-        import: true
-        export_when: "not has_specular or specular == 0"
+        export: false
         approximate: "LuxCore's matte translucent as pbrt-v3's translucent without its glossy lobe"
         params:
           kr: {canonical: diffuse, type: spectrum, default: 0.5}

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Any, Callable
 
 from . import __version__, formats
 from .inputs import DEFAULT_MAX_INPUT_SIZE
@@ -82,7 +83,9 @@ def _parser() -> argparse.ArgumentParser:
     _accuracy_args(v)
     v.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
     v.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
-    lint = sub.add_parser("lint", help="validate rule tables")
+    lint = sub.add_parser("lint", help="validate rule tables: the schema, converter names, canonical names, "
+                                       "expression names, format lines, parameter order, rules that never match "
+                                       "(docs/rules.md)")
     lint.add_argument("rules_dir", nargs="?", type=Path)
     sub.add_parser("formats", help="list the supported formats")
     from .support import add_arguments as support_arguments
@@ -90,7 +93,7 @@ def _parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("support", help="what maps exactly, is converted, approximated or dropped between formats, "
                                         "from the rule tables (docs/support.md)")
     support_arguments(sp)
-    cv = sub.add_parser("converters", help="list the value converters rules can name, with their domains")
+    cv = sub.add_parser("converters", help="list the value converters rules can name, with their source file:line and domains")
     cv.add_argument("names", nargs="*", metavar="NAME", help="converter names or prefixes (e.g. camera. or ior.named)")
     return p
 
@@ -117,8 +120,21 @@ def _converters(names: list[str]) -> int:
               file=sys.stderr)
         return 2
     for c in chosen:
-        print(f"{c.name}{'  (inverse ' + c.inverse + ')' if c.inverse else ''}\n    {c.doc}\n    Domain: {c.domain}")
+        print(f"{c.name}{'  (inverse ' + c.inverse + ')' if c.inverse else ''}\n    {_source_of(c.func)}\n"
+              f"    {c.doc}\n    Domain: {c.domain}")
     return 0
+
+
+def _source_of(func: Callable[..., Any]) -> str:
+    """`file:line` of a converter's registration (its `@converter` line), the file relative to the folder that
+    holds the package (`transpiler/converters/ior.py:12`), so that a rule's converter name leads to its code."""
+    import inspect
+
+    code = inspect.unwrap(func).__code__
+    path = Path(code.co_filename).resolve()
+    root = Path(__file__).resolve().parent.parent
+    shown = path.relative_to(root) if path.is_relative_to(root) else path
+    return f"{shown.as_posix()}:{code.co_firstlineno}"
 
 
 def _accuracy_settings(args: argparse.Namespace) -> dict | None:

@@ -463,13 +463,16 @@ def _wh(args: tuple) -> tuple[int, int]:
 
 
 @converter("film.crop_offset_x", inverse="film.mitsuba_crop_window")
-def crop_offset_x(window: Any, *args: Any) -> int:
+def crop_offset_x(window: Any, *_offsets_then_size: Any) -> int:
     """Crop window -> Mitsuba cropOffsetX (pixels).
+
+    Of its arguments it reads only the last two, the film size; the Mitsuba offsets and crop size before them are
+    the import's (the leading underscore tells `transpiler lint` that their order on export does not matter).
 
     Domain: a crop window [x0, x1, y0, y1] (fractions) and the film width, height (last two arguments): ceil(width x
     x0) as pbrt's pixel bounds (1e-6 pixel slack), exact; round trip with film.mitsuba_crop_window exact up to
     1:1000."""
-    width, height = _wh(args)
+    width, height = _wh(_offsets_then_size)
     return _px(window, 0, width)
 
 
