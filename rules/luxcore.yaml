@@ -137,9 +137,6 @@ classes:
       maxmindist: {converter: luxcore.fallback_sampler, reason: "LuxCore has no max-min-distance sampler; SOBOL"}
       multijitter: {converter: luxcore.fallback_sampler, reason: "LuxCore has no multi-jitter sampler; SOBOL"}
       orthogonal: {converter: luxcore.fallback_sampler, reason: "LuxCore has no orthogonal-array sampler; SOBOL"}
-      zsobol: {converter: luxcore.fallback_sampler, reason: "LuxCore's SOBOL stands in for Z-Sobol"}
-      paddedsobol: {converter: luxcore.fallback_sampler, reason: "LuxCore's SOBOL stands in for padded Sobol"}
-      pmj02bn: {converter: luxcore.fallback_sampler, reason: "LuxCore has no pmj02bn sampler; SOBOL"}
     unknown:
       canonical: sobol
       reason: "this LuxCore sampler has no canonical counterpart; Sobol"
@@ -196,9 +193,6 @@ classes:
       photonmapper: {converter: luxcore.fallback_integrator, reason: "no photon mapper in LuxCore; a path tracer"}
       whitted: {converter: luxcore.fallback_integrator, reason: "no Whitted integrator in LuxCore; a path tracer"}
       ao: {converter: luxcore.fallback_integrator, reason: "no ambient occlusion integrator in LuxCore; a path tracer"}
-      simplepath: {converter: luxcore.fallback_integrator, reason: "LuxCore's path tracer"}
-      lightpath: {converter: luxcore.fallback_integrator, reason: "LuxCore's path tracer"}
-      randomwalk: {converter: luxcore.fallback_integrator, reason: "LuxCore's path tracer"}
     unknown:
       canonical: path
       reason: "this LuxCore render engine has no canonical counterpart; path tracing"

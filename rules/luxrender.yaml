@@ -255,8 +255,6 @@ classes:
       whitted: {converter: fallback.integrator_to_path, reason: "Lux 1.x has no Whitted integrator; path tracing"}
       ao: {converter: fallback.integrator_to_path, reason: "Lux 1.x has no ambient occlusion integrator; path tracing"}
       ppm: {converter: fallback.integrator_to_sppm, reason: "Lux 1.x has SPPM, the stochastic variant of PPM"}
-      vpl: {converter: fallback.integrator_to_path, reason: "Lux 1.x's IGI is not written; path tracing"}
-      irrcache: {converter: fallback.integrator_to_path, reason: "Lux 1.x has no irradiance cache; path tracing"}
   accelerator:
     rules:
       - {native: qbvh, canonical: bvh, ignore: {max_node_prims: "qbvh sets its own leaf size", split_method: "qbvh splits by SAH"}}

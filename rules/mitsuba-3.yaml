@@ -97,9 +97,6 @@ classes:
       halton: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Halton sampler (mitsuba.md 1.8)"}
       hammersley: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Hammersley sampler (mitsuba.md 1.8)"}
       sobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Sobol sampler (mitsuba.md 1.8)"}
-      zsobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Z-Sobol sampler"}
-      paddedsobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no padded Sobol sampler"}
-      pmj02bn: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no pmj02bn sampler"}
       maxmindist: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no max-min-distance sampler"}
   filter:
     rules:
@@ -176,9 +173,6 @@ classes:
       photonmapper: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (mitsuba.md 1.8)"}
       whitted: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Whitted integrator"}
       ao: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no ambient occlusion integrator (mitsuba.md 1.8)"}
-      simplepath: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3's path tracer stands in for pbrt-v4's simple one"}
-      lightpath: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3's light tracer differs; path tracing instead"}
-      randomwalk: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3's path tracer stands in for a random walk"}
     unknown:
       canonical: path
       reason: "this Mitsuba 3 integrator has no counterpart; path tracing instead"

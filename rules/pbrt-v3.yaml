@@ -185,8 +185,6 @@ classes:
       ptracer: {converter: fallback.integrator_to_path, reason: "pbrt-v3 has no light tracer; path tracing converges to the same image"}
       photonmapper: {converter: fallback.integrator_to_sppm, reason: "pbrt-v3 has no plain photon mapper; sppm is the progressive variant"}
       ppm: {converter: fallback.integrator_to_sppm, reason: "pbrt-v3 has no PPM; sppm is its stochastic variant"}
-      vpl: {converter: fallback.integrator_to_path, reason: "pbrt-v3 has no virtual point lights; path tracing instead"}
-      irrcache: {converter: fallback.integrator_to_path, reason: "pbrt-v3 has no irradiance cache; path tracing instead"}
   accelerator:
     rules:
       - native: bvh

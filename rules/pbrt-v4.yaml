@@ -273,8 +273,6 @@ classes:
       erpt: {converter: fallback.integrator_to_mlt, reason: "pbrt-v4 has no ERPT; mlt is the nearest Markov-chain integrator"}
       photonmapper: {converter: fallback.integrator_to_sppm, reason: "pbrt-v4 has no plain photon mapper; sppm is the progressive variant"}
       ppm: {converter: fallback.integrator_to_sppm, reason: "pbrt-v4 has no PPM; sppm is its stochastic variant"}
-      vpl: {converter: fallback.integrator_to_path, reason: "pbrt-v4 has no virtual point lights; path tracing instead"}
-      irrcache: {converter: fallback.integrator_to_path, reason: "pbrt-v4 has no irradiance cache; path tracing instead"}
   accelerator:
     rules:
       - native: bvh

@@ -177,3 +177,11 @@ def test_converters_names_their_source(name: str) -> None:
     source = (ROOT / path).read_text(encoding="utf-8").split("\n")
     assert path == "transpiler/converters/roughness_v4.py" and f'@converter("{name}"' in source[int(line) - 1]
     assert lines[2].strip().startswith("pbrt-v4 roughness to alpha")
+
+
+def test_fallback_for_a_type_no_import_makes(tmp_path: Path) -> None:
+    d = _copy(tmp_path, "pbrt-v4")
+    p = d / "pbrt-v4.yaml"
+    n = _edit(p, "      photonmapper: {converter:", "      photonmaper: {converter:")
+    assert lint(d) == [f"{p}:{n}:1: fallback for 'photonmaper', which is no canonical integrator type ({VOCAB}): no "
+                       "import makes one, so it is never used; did you mean 'photonmapper'?"]

@@ -60,6 +60,7 @@ class Use:
     type: str
     param: str | None
     loc: Loc
+    fallback: bool = False  # the key of a `fallbacks` table: used only for an element of that type
 
 
 def canonical_uses(doc: LineDict) -> Iterator[Use]:
@@ -95,7 +96,7 @@ def canonical_uses(doc: LineDict) -> Iterator[Use]:
                     if not name.startswith("@"):
                         yield Use(cls, ctype, name, prule.loc("export_args"))
         for ftype in section.get("fallbacks") or {}:
-            yield Use(cls, ftype, None, section["fallbacks"].loc(ftype))
+            yield Use(cls, ftype, None, section["fallbacks"].loc(ftype), fallback=True)
         unknown = section.get("unknown") or {}
         if unknown.get("canonical"):
             yield Use(cls, unknown["canonical"], None, unknown.loc("canonical"))
@@ -156,7 +157,10 @@ def check_canonical_names(uses: Iterator[Use]) -> list[Problem]:
                 problems.append((u.loc, f"{u.param!r} is no canonical {u.cls} parameter ({where}){_hint(u.param, known)}"))
             continue
         if u.type not in types:
-            if u.param is None:
+            if u.fallback:
+                problems.append((u.loc, f"fallback for {u.type!r}, which is no canonical {u.cls} type ({where}): no "
+                                        f"import makes one, so it is never used{_hint(u.type, types)}"))
+            elif u.param is None:
                 problems.append((u.loc, f"{u.type!r} is no canonical {u.cls} type ({where}){_hint(u.type, types)}"))
             continue
         if u.param is not None and u.param not in types[u.type]:
