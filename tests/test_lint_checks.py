@@ -185,3 +185,16 @@ def test_fallback_for_a_type_no_import_makes(tmp_path: Path) -> None:
     n = _edit(p, "      photonmapper: {converter:", "      photonmaper: {converter:")
     assert lint(d) == [f"{p}:{n}:1: fallback for 'photonmaper', which is no canonical integrator type ({VOCAB}): no "
                        "import makes one, so it is never used; did you mean 'photonmapper'?"]
+
+
+def test_every_vocabulary_name_is_documented() -> None:
+    """docs/canonical.md explains each type and parameter of transpiler/schemas/canonical.names.json (as a
+    back-quoted name)."""
+    import json
+    import re
+
+    doc = (ROOT / "docs" / "canonical.md").read_text(encoding="utf-8")
+    quoted = {w for m in re.findall(r"`([^`]+)`", doc) for w in re.split(r"[\s,/()=]+", m)}
+    vocab = json.loads((ROOT / "transpiler" / "schemas" / "canonical.names.json").read_text(encoding="utf-8"))
+    names = {n for types in vocab["classes"].values() for t, ps in types.items() for n in [t, *ps]}
+    assert sorted(names - quoted) == []
