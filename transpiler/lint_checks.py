@@ -342,7 +342,8 @@ def impossible(text: str) -> str | None:
         return None
     if not expression_names(text) and not any(isinstance(n, ast.Name) and n.id.startswith("has_")
                                               for n in ast.walk(tree)):
-        if not expr._truthy(expr.evaluate(text, {})):
+        value = expr.evaluate(text, {})
+        if value is expr.MISSING or not value:
             return "it is false whatever the element holds"
         return None
     has, has_not, equals = set(), set(), {}
