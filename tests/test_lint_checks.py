@@ -198,3 +198,20 @@ def test_every_vocabulary_name_is_documented() -> None:
     vocab = json.loads((ROOT / "transpiler" / "schemas" / "canonical.names.json").read_text(encoding="utf-8"))
     names = {n for types in vocab["classes"].values() for t, ps in types.items() for n in [t, *ps]}
     assert sorted(names - quoted) == []
+
+
+def test_every_converter_is_located_at_its_registration() -> None:
+    """`transpiler converters` (all of them) names, for each, the file:line of its `@converter("name"` line, or of
+    the function's `def` for one registered in a loop (fallback.file_to_ply_bottom and _top)."""
+    res = subprocess.run([sys.executable, "-m", "transpiler", "converters"], capture_output=True, text=True, cwd=ROOT)
+    assert res.returncode == 0, res.stderr
+    lines = res.stdout.splitlines()
+    heads = [i for i, ln in enumerate(lines) if ln and not ln.startswith(" ")]
+    assert len(heads) > 100
+    files: dict[str, list[str]] = {}
+    for i in heads:
+        name = lines[i].split()[0]
+        path, line = lines[i + 1].strip().rsplit(":", 1)
+        source = files.setdefault(path, (ROOT / path).read_text(encoding="utf-8").split("\n"))
+        at = source[int(line) - 1]
+        assert f'@converter("{name}"' in at or at.lstrip().startswith("def "), (name, lines[i + 1])

@@ -133,15 +133,15 @@ def validate_doc(doc: Any, path: Path) -> list[tuple[Loc | None, str]]:
 def _param_rules(doc: Any):
     for section in (doc.get("classes") or {}).values():
         for rule in section.get("rules", []):
-            if rule.get("export") is False:
-                continue
+            if rule.get("export") is False or "drop" in rule or rule.get("canonical") is None:
+                continue  # never an export rule (RuleTable.export_rule)
             yield from (rule.get("params") or {}).values()
 
 
 def _exported_through(prule: LineDict) -> bool:
     """A parameter rule whose canonical value is written back through the converter's inverse."""
     return (prule.get("canonical") is not None and prule.get("export") is not False
-            and "drop" not in prule and "export_value" not in prule)
+            and "drop" not in prule and "export_value" not in prule and "wrap" not in prule)
 
 
 def _walk(node: Any):
