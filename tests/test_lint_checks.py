@@ -215,3 +215,11 @@ def test_every_converter_is_located_at_its_registration() -> None:
         source = files.setdefault(path, (ROOT / path).read_text(encoding="utf-8").split("\n"))
         at = source[int(line) - 1]
         assert f'@converter("{name}"' in at or at.lstrip().startswith("def "), (name, lines[i + 1])
+
+
+def test_condition_of_a_direction_the_rule_is_not_used_in(tmp_path: Path) -> None:
+    p = tmp_path / "pbrt-v3.yaml"
+    p.write_text("format: pbrt-v3\nclasses:\n  material:\n    rules:\n      - native: matte\n        canonical: diffuse\n"
+                 "        export: false\n        export_when: \"has_reflectance\"\n", encoding="utf-8")
+    assert lint(tmp_path) == [f"{p}:8:1: export_when is never evaluated: the rule is not used for export "
+                              "(`export: false`, `drop` or no canonical type)"]

@@ -13,8 +13,9 @@ every mapping key: engine.tables.LineDict):
 - parameter order on export: the exporter fills a native node in rule order and a converter's `args` read native
   values already written, so an argument written by a later parameter is read as nothing;
 - rules that can never match: an element rule after an earlier one of the same native (import) or canonical
-  (export) type with no condition, or with the same condition; a condition no value can satisfy; a fallback for
-  a type an unconditional export rule already takes.
+  (export) type with no condition, or with the same condition; a condition no value can satisfy, or one of a
+  direction the rule is not used in; `children`, which no code reads; a fallback for a type an unconditional
+  export rule already takes.
 """
 from __future__ import annotations
 
@@ -369,7 +370,8 @@ def check_unreachable(fmt_docs: list[LineDict]) -> list[Problem]:
     """Rules that can never match. Import takes the first rule of the node's native type whose `when` holds, export
     the first of the element's canonical type whose `export_when` holds (engine.tables.RuleTable); a later rule is
     shadowed by an earlier one with no condition or the same condition. A condition no value satisfies never
-    holds, and a fallback for a canonical type that an unconditional export rule takes is never used."""
+    holds, a condition of a direction the rule is not used in is never evaluated, `children` is read by no code,
+    and a fallback for a canonical type that an unconditional export rule takes is never used."""
     problems: list[Problem] = []
     for cls, rules in _rules_of(fmt_docs).items():
         for r in rules:
@@ -388,6 +390,14 @@ def check_unreachable(fmt_docs: list[LineDict]) -> list[Problem]:
                     problems.append((rule.loc(key), f"{cls} rule for {key} {value!r} is never used for {direction}: "
                                      f"the rule at {Path(other.file).name}:{other.line} takes every {value!r} first "
                                      f"({why}; the first matching rule wins){fix}"))
+            if "when" in rule and not _imports(rule):
+                problems.append((rule.loc("when"), "when is never evaluated: the rule says `import: false`"))
+            if "export_when" in rule and not _exports(rule):
+                problems.append((rule.loc("export_when"), "export_when is never evaluated: the rule is not used for "
+                                 "export (`export: false`, `drop` or no canonical type)"))
+            if "children" in rule:
+                problems.append((rule.loc("children"), "children has no effect: the child roles (bsdf, emitter, "
+                                 "interior, exterior, object) are the same for every format (importer._structure)"))
             for cond in ("when", "export_when"):
                 why = impossible(rule[cond]) if cond in rule else None
                 if why:
