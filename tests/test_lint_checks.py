@@ -98,8 +98,7 @@ def test_argument_written_by_a_later_parameter(tmp_path: Path) -> None:
     expected = (f"{p}:{remap + 2}:1: parameter 'roughness' reads 'remaproughness' on export, which parameter "
                 f"'remaproughness' (line {remap + 3}) writes after it: the exporter fills native parameters in rule "
                 "order, so list 'remaproughness' before 'roughness'")
-    problems = lint(d)
-    assert expected in problems and set(problems) == {expected}
+    assert lint(d) == [expected]
 
 
 def test_exported_converter_without_inverse(tmp_path: Path) -> None:

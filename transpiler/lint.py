@@ -38,7 +38,8 @@ def lint(directory: Path) -> list[str]:
         found.extend((loc, msg, path) for loc, msg in problems)
     found.extend((loc, msg, Path(loc.file)) for loc, msg in _semantic(valid))
     found.sort(key=lambda f: (str(f[2]), f[0].line if f[0] is not None and f[0].line else 0))
-    return [msg if loc is None else f"{loc or path}: {msg}" for loc, msg, path in found]
+    # A YAML alias shares its anchor's mappings, so a mistake there is found once per rule using it: shown once.
+    return list(dict.fromkeys(msg if loc is None else f"{loc or path}: {msg}" for loc, msg, path in found))
 
 
 def _semantic(valid: list[tuple[Path, LineDict]]) -> list[tuple[Loc, str]]:

@@ -186,7 +186,8 @@ def expression_names(text: str) -> set[str]:
 
 @dataclass
 class _Rule:
-    """An element rule with its class, its position in the merged table and its file."""
+    """An element rule with its class, its position among the class's rules of the merged table, and the native
+    parameter names it lists."""
 
     cls: str
     rule: LineDict
