@@ -222,3 +222,21 @@ def test_condition_of_a_direction_the_rule_is_not_used_in(tmp_path: Path) -> Non
                  "        export: false\n        export_when: \"has_reflectance\"\n", encoding="utf-8")
     assert lint(tmp_path) == [f"{p}:8:1: export_when is never evaluated: the rule is not used for export "
                               "(`export: false`, `drop` or no canonical type)"]
+
+
+def test_converter_argument_that_names_no_parameter(tmp_path: Path) -> None:
+    d = _copy(tmp_path, "pbrt-v3")
+    p = d / "pbrt-v3.materials.yaml"
+    n = _edit(p, "converter: roughness.pbrt3_to_alpha, args: [remaproughness]}",
+              "converter: roughness.pbrt3_to_alpha, args: [remaproughnes]}")
+    assert lint(d) == [f"{p}:{n}:1: parameter 'roughness' reads 'remaproughnes', which this rule lists no parameter "
+                       "for: the converter always gets nothing there (list it, with `canonical: ~` when it maps to "
+                       "nothing); did you mean 'remaproughness'?"]
+
+
+def test_converter_argument_of_another_class_that_names_no_parameter(tmp_path: Path) -> None:
+    d = _copy(tmp_path, "pbrt-v3")
+    p = d / "pbrt-v3.yaml"
+    n = _edit(p, '"film:xresolution"', '"film:xresolutoin"')
+    assert lint(d) == [f"{p}:{n}:1: parameter 'fov' reads 'film:xresolutoin', but no film rule lists a parameter "
+                       "'xresolutoin': the converter always gets nothing there; did you mean 'xresolution'?"]

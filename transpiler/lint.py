@@ -1,8 +1,8 @@
 """`transpiler lint`: validate every rule table against the rule schema and check that each converter a rule
 names exists (with its inverse where export needs one); the canonical domain table
 (rules/canonical.domains.yaml) against its own schema; then the mistakes that load without error
-(transpiler/lint_checks.py): canonical names outside the vocabulary, expression names nothing provides, a
-`format:` line that contradicts the file name, parameter order on export and rules that can never match."""
+(transpiler/lint_checks.py): canonical names outside the vocabulary, expression and argument names nothing
+provides, a `format:` line that contradicts the file name, parameter order on export and rules that can never match."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -54,6 +54,7 @@ def _semantic(valid: list[tuple[Path, LineDict]]) -> list[tuple[Loc, str]]:
         by_format.setdefault(doc["format"], []).append(doc)
     for docs in by_format.values():
         problems += lint_checks.check_expression_names(docs)
+        problems += lint_checks.check_argument_names(docs)
         problems += lint_checks.check_parameter_order(docs)
         problems += lint_checks.check_unreachable(docs)
     return problems

@@ -10,6 +10,7 @@ every mapping key: engine.tables.LineDict):
 - names in `when`, `export_when` and `fixed.expr` expressions that no parameter provides: the name is always
   missing, so the condition never holds (or always does, negated);
 - a `format:` line that does not match the file's name (the loader picks files by name and then refuses it);
+- converter arguments (`args`) that name no parameter: the converter silently gets nothing;
 - parameter order on export: the exporter fills a native node in rule order and a converter's `args` read native
   values already written, so an argument written by a later parameter is read as nothing;
 - rules that can never match: an element rule after an earlier one of the same native (import) or canonical
@@ -248,6 +249,34 @@ def check_expression_names(fmt_docs: list[LineDict]) -> list[Problem]:
                 if "expr" in fixed:
                     problems += _unknown_names(fixed["expr"], canon | wrapped, fixed.loc("expr"), "expr",
                                                f"canonical {cls} {ctype!r} parameter")
+    return problems
+
+
+def check_argument_names(fmt_docs: list[LineDict]) -> list[Problem]:
+    """Every converter argument a rule names exists: `name` is a parameter the same rule lists (the importer reads
+    the file's value or that parameter's default; the exporter the value written), `kind:name` a parameter some
+    rule of that class lists (the first such element's value: the film's size for a camera's fov). A misspelt
+    argument is no error anywhere else: the converter just gets nothing. `@...` names are structure the readers
+    and the engine give (`@transform`, `@parent`, `@textures`, ...) and are not checked."""
+    problems: list[Problem] = []
+    by_class = _rules_of(fmt_docs)
+    listed = {cls: {p for r in rules for p in r.params} for cls, rules in by_class.items()}
+    for rules in by_class.values():
+        for r in rules:
+            for pname, prule in (r.rule.get("params") or {}).items():
+                for arg in prule.get("args") or []:
+                    if arg.startswith("@"):
+                        continue
+                    if ":" in arg:
+                        kind, name = arg.split(":", 1)
+                        if name not in listed.get(kind, ()):
+                            problems.append((prule.loc("args"), f"parameter {pname!r} reads {arg!r}, but no {kind} "
+                                             f"rule lists a parameter {name!r}: the converter always gets nothing "
+                                             f"there{_hint(name, listed.get(kind, ()))}"))
+                    elif arg not in r.params:
+                        problems.append((prule.loc("args"), f"parameter {pname!r} reads {arg!r}, which this rule "
+                                         f"lists no parameter for: the converter always gets nothing there (list it, "
+                                         f"with `canonical: ~` when it maps to nothing){_hint(arg, r.params)}"))
     return problems
 
 
