@@ -236,7 +236,7 @@ def _convert(args: argparse.Namespace) -> int:
     if args.report:
         try:
             args.report.parent.mkdir(parents=True, exist_ok=True)
-            args.report.write_text(report.to_json() + "\n", encoding="utf-8")
+            report.write_json(args.report)
         except OSError as exc:
             print(f"transpiler: error: {args.report}: {exc.strerror or exc} (the scene was written: {path})",
                   file=sys.stderr)

@@ -10,10 +10,20 @@ import json
 import os
 import re
 from collections import Counter
-from dataclasses import asdict, dataclass, field
-from typing import Any
+from dataclasses import dataclass, field
+from functools import lru_cache
+from json.encoder import encode_basestring_ascii as _json_str
+from pathlib import Path
+from typing import IO, Any, Iterator
 
 STATUSES = ("exact", "converted", "approximated", "dropped")
+
+
+#: The fields of an entry, in the order the JSON report writes them.
+ENTRY_FIELDS = ("stage", "element", "status", "param", "converter", "reason", "source")
+#: Entries written to the JSON report per `write` call: large enough to amortise the call, small enough that the
+#: text in flight stays a few megabytes.
+_CHUNK = 4096
 
 
 @dataclass
@@ -25,6 +35,14 @@ class Entry:
     converter: str | None = None
     reason: str | None = None
     source: str | None = None
+
+    def json(self) -> str:
+        """The entry as one compact JSON object (the keys of ENTRY_FIELDS, in that order), as `json.dumps` of its
+        dict writes it; a large report writes a million of these, so no dict is built."""
+        return '{"stage": %s, "element": %s, "status": %s, "param": %s, "converter": %s, "reason": %s, ' \
+            '"source": %s}' % (_json_str(self.stage), _json_str(self.element), _json_str(self.status),
+                               _json_or_null(self.param), _json_or_null(self.converter), _json_or_null(self.reason),
+                               _json_or_null(self.source))
 
     def line(self) -> str:
         what = self.element + (f" parameter {self.param!r}" if self.param else "")
@@ -58,13 +76,22 @@ class Report:
         return [e for e in self.entries if e.status in ("approximated", "dropped")]
 
     def to_dict(self) -> dict[str, Any]:
+        """The report as plain data (what the JSON report holds)."""
+        d = self._head()
+        d["entries"] = [dict(zip(ENTRY_FIELDS, (e.stage, e.element, e.status, e.param, e.converter, e.reason,
+                                                 e.source))) for e in self.entries]
+        return d
+
+    def _head(self) -> dict[str, Any]:
+        """`to_dict` with its entries as an empty list: the part a streamed JSON report writes in one go."""
+        counts = self.counts()
         return {
             "source": self.source,
             "from": self.source_format,
             "to": self.target_format,
             "outputs": self.outputs,
-            "summary": {s: self.counts().get(s, 0) for s in STATUSES},
-            "entries": [asdict(e) for e in self.entries],
+            "summary": {s: counts.get(s, 0) for s in STATUSES},
+            "entries": [],
             "accuracy": self.accuracy,
             "step_totals": self.step_totals(),
             "steps": [dict(r, seconds=round(r["seconds"], 6)) for r in self.steps],
@@ -77,7 +104,34 @@ class Report:
         return {k: dict(v, seconds=round(v["seconds"], 6)) for k, v in totals(self.steps).items()}
 
     def to_json(self) -> str:
-        return json.dumps(self.to_dict(), indent=1)
+        """The report as JSON text (what `write_json` writes, without its final newline)."""
+        return "".join(self._json_chunks())[:-1]
+
+    def write_json(self, path: str | os.PathLike[str] | IO[str]) -> None:
+        """Write the report as JSON to `path` (a file name or an open text file), streamed: the entries go out in
+        chunks, so a report of a million entries never exists as one string."""
+        if isinstance(path, (str, os.PathLike)):
+            with Path(path).open("w", encoding="utf-8") as fp:
+                self.write_json(fp)
+            return
+        for chunk in self._json_chunks():
+            path.write(chunk)
+
+    def _json_chunks(self) -> Iterator[str]:
+        """The JSON text in pieces, ending with a newline: the document of `to_dict` laid out by
+        `json.dumps(indent=1)`, except that each entry is one compact line (a large report is mostly entries;
+        one line each keeps it greppable and its writing a string format per entry)."""
+        text = json.dumps(self._head(), indent=1)
+        before, after = text.split('\n "entries": [],\n', 1)
+        if not self.entries:
+            yield before + '\n "entries": [],\n' + after + "\n"
+            return
+        yield before + '\n "entries": [\n'
+        entries = self.entries
+        for i in range(0, len(entries), _CHUNK):
+            yield ",\n".join(["  " + e.json() for e in entries[i:i + _CHUNK]]) \
+                + (",\n" if i + _CHUNK < len(entries) else "\n")
+        yield " ],\n" + after + "\n"
 
     def summary(self, max_groups: int = 20) -> str:
         """A short human summary for stderr: the counts, the expensive steps, then the approximated and dropped
@@ -185,15 +239,22 @@ _VARIABLE = re.compile(r"(?:/|\.{1,2}/)?(?:[\w.+-]+/)+[\w.+-]+|\b[\w+-]+\.(?:[A-
                        r"|(?<![\w.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?(?!\w)")
 
 
-def _split_variable(reason: str) -> tuple[str, list[str]]:
-    """A reason as a template (`{}` for each path or number) and the values taken out."""
+def _json_or_null(value: str | None) -> str:
+    """A JSON string, or null for None."""
+    return "null" if value is None else _json_str(value)
+
+
+@lru_cache(maxsize=1 << 16)
+def _split_variable(reason: str) -> tuple[str, tuple[str, ...]]:
+    """A reason as a template (`{}` for each path or number) and the values taken out; cached, since a large
+    scene repeats a few reasons many thousand times and the pattern is slow on long reasons."""
     values: list[str] = []
 
     def take(m: re.Match) -> str:
         values.append(m.group(0))
         return "{}"
 
-    return _VARIABLE.sub(take, reason.replace("{", "{{").replace("}", "}}")), values
+    return _VARIABLE.sub(take, reason.replace("{", "{{").replace("}", "}}")), tuple(values)
 
 
 def _common(values: list) -> Any:
@@ -219,5 +280,11 @@ def _relative(text: str, base: tuple[str, ...]) -> str:
     """text with every path inside the input's folder (absolute or as given) made relative to it: the folder is
     taken off where a path starts (not inside another path: `src/scenes/x` keeps its `scenes/`)."""
     for b in base:
-        text = re.sub(r"(?<![\w./-])" + re.escape(b), "", text)
+        text = _folder_pattern(b).sub("", text)
     return text
+
+
+@lru_cache(maxsize=64)
+def _folder_pattern(folder: str) -> re.Pattern[str]:
+    """The pattern `_relative` takes off for one folder, compiled once (`-v` applies it to every entry)."""
+    return re.compile(r"(?<![\w./-])" + re.escape(folder))

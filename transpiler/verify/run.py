@@ -79,7 +79,7 @@ def verify(input: str | Path, to: str, outdir: str | Path, *, from_format: str |
     outdir.mkdir(parents=True, exist_ok=True)
     # OUTDIR/converted is verify's own, rewritten by each run like verify.png (README, transpiler verify)
     converted = api.save(scene, outdir / "converted", to, overwrite=True, **opts)
-    (outdir / "converted-report.json").write_text(scene.report.to_json() + "\n", encoding="utf-8")
+    scene.report.write_json(outdir / "converted-report.json")
     result.converted = str(converted)
     times["convert"] = time.monotonic() - t_start
     exes = {"pbrt": pbrt, "pbrt3": pbrt3}
