@@ -108,7 +108,42 @@ def write_generated(mesh: "Mesh", stem: str) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     if not path.exists():
         write(mesh, path)
+    _remember(path, mesh)
     return path
+
+
+#: How many of the meshes last written by `write_generated` stay in memory (per thread): the converter that
+#: looks at a generated file runs right after it is written, so a few suffice and a large scene's meshes are
+#: not all held.
+_KEPT_MESHES = 4
+
+
+def _remember(path: Path, mesh: "Mesh") -> None:
+    """Keep `mesh` as the content of the generated file `path` (see `generated_mesh`)."""
+    kept = getattr(_GENERATED, "meshes", None)
+    if kept is None:
+        kept = _GENERATED.meshes = {}
+    kept.pop(str(path), None)
+    kept[str(path)] = mesh
+    while len(kept) > _KEPT_MESHES:
+        del kept[next(iter(kept))]
+    written = getattr(_GENERATED, "written", None)
+    if written is None:
+        written = _GENERATED.written = set()
+    written.add(str(path))
+
+
+def is_generated_triangles(path: str | Path) -> bool:
+    """Whether `path` is a PLY that `write_generated` wrote in this thread: triangles only, so a reader of the
+    file need not open it to learn that."""
+    return str(path) in getattr(_GENERATED, "written", ())
+
+
+def generated_mesh(path: str | Path) -> "Mesh | None":
+    """The mesh `write_generated` wrote to `path` when it is one of the last few, else None (read the file).
+    Its arrays are as given to `write_generated`: a caller that needs the values as stored checks the dtypes
+    (the file holds float32 for anything but float64)."""
+    return getattr(_GENERATED, "meshes", {}).get(str(path))
 
 
 # -- areas (the power normalisation of Lux and LuxCore area lights divides by the emitter's world area) --
@@ -136,7 +171,9 @@ def mesh_file_area(path, to_world=None) -> float:
     """World area of the triangles of a PLY file (polygons as fans: the area of a planar polygon)."""
     from .meshio import ply
 
-    mesh = ply.read_ply(Path(path))
+    mesh = generated_mesh(path)
+    if mesh is None or np.asarray(mesh.positions).dtype not in (np.float32, np.float64):
+        mesh = ply.read_ply(Path(path))
     return world_area(mesh.positions, mesh.indices, to_world)
 
 

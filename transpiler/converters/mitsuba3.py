@@ -305,12 +305,12 @@ def to_mitsuba3_ply(v: Any, *_: Any) -> Any:
     kept unchanged (Mitsuba 3 gives its own error)."""
     from pathlib import Path
 
-    from ..meshes import write_generated
+    from ..meshes import is_generated_triangles, write_generated
     from ..meshio.ply import ply_header, read_ply
 
     path = Path(v["file"]) if isinstance(v, dict) and "file" in v else None
-    if path is None or path.suffix.lower() != ".ply" or not path.is_file():
-        return v
+    if path is None or path.suffix.lower() != ".ply" or is_generated_triangles(path) or not path.is_file():
+        return v  # a file write_generated wrote holds triangles only: nothing to rewrite, no need to read it
     try:
         faces = next((e["count"] for e in ply_header(path)["elements"] if e["name"] == "face"), 0)
         mesh = read_ply(path)
