@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import json
 from functools import lru_cache
-from typing import Any, Iterator
+from typing import TYPE_CHECKING, Any, Iterator
 
-import jsonschema
 import numpy as np
 
 from .errors import ConversionError, Loc
@@ -77,8 +76,14 @@ def _is_number(_checker: Any, instance: Any) -> bool:
     return isinstance(instance, (int, float, np.integer, np.floating)) and not isinstance(instance, (bool, np.bool_))
 
 
+if TYPE_CHECKING:
+    import jsonschema
+
+
 @lru_cache(maxsize=1)
 def _validator() -> jsonschema.protocols.Validator:
+    import jsonschema
+
     schema = json.loads((schemas_dir() / "canonical.schema.json").read_text(encoding="utf-8"))
     base = jsonschema.Draft202012Validator
     checker = base.TYPE_CHECKER.redefine_many({"ndarray": _is_ndarray, "array": _is_array, "number": _is_number})
@@ -122,6 +127,8 @@ def _representatives(scene: dict) -> dict:
 
 def validate(scene: dict, stage: str) -> None:
     """Check the tree against the schema and the conventions no schema can state."""
+    import jsonschema
+
     err = jsonschema.exceptions.best_match(_validator().iter_errors(_representatives(scene)))
     if err is not None:
         # Locate the problem in the full tree (slow, but only on failure).

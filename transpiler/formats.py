@@ -7,10 +7,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 from .errors import ParseError, UnknownFormat
-from .native import NativeScene
+
+if TYPE_CHECKING:
+    from .native import NativeScene
 
 
 @dataclass(frozen=True)

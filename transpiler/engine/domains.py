@@ -18,7 +18,11 @@ DOMAINS_FILE = "canonical.domains.yaml"
 def _table(directory: str) -> dict:
     """The domain table of a rules folder (`--rules DIR` may name another); none there is no domains."""
     path = Path(directory) / DOMAINS_FILE
-    return (load_yaml(path) or {}) if path.is_file() else {}
+    if not path.is_file():
+        return {}
+    from ..cache import cached, source_files
+
+    return cached("domains", [path, *source_files("engine/tables.py")], lambda: load_yaml(path) or {})
 
 
 def bounds(cls: str, ctype: str, param: str) -> dict | None:

@@ -9,10 +9,7 @@ import json
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
-
-import jsonschema
-import yaml
+from typing import TYPE_CHECKING, Any
 
 from .. import converters
 from ..errors import Loc, RuleError
@@ -32,11 +29,17 @@ class LineDict(dict):
         return Loc(self.file, line, 1)
 
 
-_BASE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml composes in C when available
+if TYPE_CHECKING:
+    import jsonschema
+    import yaml
 
 
 def _make_loader(file: str) -> type:
-    class Loader(_BASE_LOADER):  # type: ignore[misc, valid-type]
+    import yaml
+
+    base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml composes in C when available
+
+    class Loader(base):  # type: ignore[misc, valid-type]
         pass
 
     def construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> LineDict:
@@ -57,6 +60,9 @@ def _make_loader(file: str) -> type:
 
 
 def load_yaml(path: Path) -> Any:
+    """A YAML file as LineDicts and lists; a syntax error is a located RuleError."""
+    import yaml
+
     text = path.read_text(encoding="utf-8")
     try:
         return yaml.load(text, Loader=_make_loader(str(path)))  # noqa: S506 - SafeLoader subclass
@@ -72,6 +78,8 @@ def rule_schema() -> dict:
 
 @lru_cache(maxsize=1)
 def _validator() -> jsonschema.protocols.Validator:
+    import jsonschema
+
     return jsonschema.Draft202012Validator(rule_schema())
 
 
@@ -208,11 +216,22 @@ def load_table(fmt: str) -> RuleTable:
     return _load_table(fmt, rules_dir())
 
 
+#: What a validated rule table depends on besides its YAML files (the disk cache's key).
+_TABLE_SOURCES = ("engine/tables.py", "engine/expr.py", "accuracy.py", "converters", "schemas/rules.schema.json")
+
+
 @lru_cache(maxsize=None)
 def _load_table(fmt: str, directory: Path) -> RuleTable:
     files = table_files(fmt, directory)
     if not files:
         raise RuleError(f"no rule table for format {fmt!r} in {directory}")
+    from ..cache import cached, source_files
+
+    return cached(f"rules-{fmt}", [*files, *source_files(*_TABLE_SOURCES)], lambda: _build_table(fmt, files))
+
+
+def _build_table(fmt: str, files: list[Path]) -> RuleTable:
+    """Merge and validate the rule files of one format (what `load_table` caches in memory and on disk)."""
     table = RuleTable(fmt, files)
     for path in files:
         doc = load_yaml(path)

@@ -15,6 +15,20 @@ from ..resources import templates_dir
 
 @lru_cache(maxsize=None)
 def environment(autoescape: bool) -> jinja2.Environment:
+    """The Jinja environment over templates/; compiled templates are kept in the user's cache folder
+    (transpiler.cache), which saves compiling them in every run (Jinja checks each template's modification
+    time, so an edited template is compiled again)."""
+    from ..cache import cache_dir
+
+    folder = cache_dir()
+    bytecode = None
+    if folder is not None:  # one folder per environment: autoescaping is compiled into the code
+        sub = folder / f"jinja-{jinja2.__version__}-{'escaped' if autoescape else 'plain'}"
+        try:
+            sub.mkdir(exist_ok=True)
+            bytecode = jinja2.FileSystemBytecodeCache(str(sub))
+        except OSError:
+            bytecode = None
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_dir())),
         autoescape=autoescape,
@@ -22,6 +36,7 @@ def environment(autoescape: bool) -> jinja2.Environment:
         trim_blocks=True,
         lstrip_blocks=True,
         keep_trailing_newline=True,
+        bytecode_cache=bytecode,
     )
     return env
 
