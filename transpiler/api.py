@@ -12,7 +12,7 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import assets, canonical, formats, inputs, passes
+from . import assets, canonical, formats, inputs, passes, progress
 from . import outdir as output
 from .engine.exporter import Exporter
 from .engine.importer import Importer
@@ -91,6 +91,7 @@ def _load(path: Path, format: str | None, allow_outside_assets: bool, max_input_
     policy = inputs.Policy(allow_outside=allow_outside_assets, max_input_size=max_input_size)
     with inputs.using(policy):
         fmt = format or formats.detect(path)
+        progress.stage(f"reading {path.name}")
         try:
             native = formats.get(fmt).read(path)
         except ParseError as exc:
@@ -100,8 +101,11 @@ def _load(path: Path, format: str | None, allow_outside_assets: bool, max_input_
                     exc.message += f" ({hint})"
             raise
         report = Report(source=str(path), source_format=fmt)
+        progress.stage("import")
         tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
+        progress.stage("checking meshes")
         passes.finite_normals(tree, report)
+    progress.stage("validating")
     canonical.validate(tree, "after import")
     return Scene(tree, report, fmt, path, list(native.files) or [path], policy, rules)
 
@@ -161,11 +165,13 @@ def _save(scene: Scene, outdir: Path, fmt: formats.Format, missing_assets: str, 
     try:
         with accuracy.using(knobs), inputs.using(scene.policy):  # export's mesh reads are bounded as the scene's
             native = Exporter(table, scene.tree, report, options).run()
+        progress.stage("finding assets")
         plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     except MissingAsset as exc:  # the first one stops the run: say how many there are
         raise assets.missing_summary(exc, scene.tree, scene.source.parent) from None
     stem = name or scene.source.stem
     stem = fmt.file_stem(stem) if fmt.file_stem else stem
+    progress.stage(f"writing {fmt.id}")
     written = fmt.write(native, scene.source.name, stem)
     # A writer returns the scene text, or (suffix, text) pairs when the format splits a scene over
     # several files (LuxCore .cfg + .scn, Lux .lxs + .lxm + .lxo); the first is the one to open.
@@ -180,6 +186,7 @@ def _save(scene: Scene, outdir: Path, fmt: formats.Format, missing_assets: str, 
     copies = {src: rel for src, rel in plan.items() if not _same_file(src, outdir / rel)}
     output.clean_leftovers(outdir)
     output.check(outdir, [*(f for f, _ in files), *copies.values()], overwrite)
+    progress.stage(f"copying {len(copies)} files" if copies else "writing files")
     output.write(outdir, files, lambda stage: assets.copy_into(copies, stage))
     report.outputs = [f for f, _ in files] + sorted(plan.values())
     return outdir / scene_name

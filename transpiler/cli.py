@@ -54,7 +54,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="scenes converted at once, in N processes (folder input; default 1)")
     _accuracy_args(c)
     loud = c.add_mutually_exclusive_group()
-    loud.add_argument("-q", "--quiet", action="store_true", help="no summary on stderr")
+    loud.add_argument("-q", "--quiet", action="store_true",
+                      help="no summary on stderr, and no progress bar (shown on a terminal after a second)")
     loud.add_argument("-v", "--verbose", action="store_true",
                       help="after the summary, every report entry on stderr, one line each (what --report holds)")
     c.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
@@ -224,13 +225,17 @@ def _convert(args: argparse.Namespace) -> int:
     if args.input.is_dir():
         return _convert_folder(args, settings)
     existed = args.output.is_dir()
+    from .progress import Bar, showing
+
     try:
-        path, report = convert(args.input, args.output, args.to, from_format=args.from_format, strict=args.strict,
-                               missing_assets=args.missing_assets, allow_outside_assets=args.allow_outside_assets,
-                               tessellation=args.tessellation, envmap_resolution=args.envmap_resolution,
-                               envmap_supersample=args.envmap_supersample, accuracy=args.accuracy,
-                               settings=settings, max_input_size=args.max_input_size, overwrite=args.overwrite,
-                               rules=args.rules)
+        with showing(Bar(enabled=not args.quiet)):
+            path, report = convert(args.input, args.output, args.to, from_format=args.from_format,
+                                   strict=args.strict, missing_assets=args.missing_assets,
+                                   allow_outside_assets=args.allow_outside_assets, tessellation=args.tessellation,
+                                   envmap_resolution=args.envmap_resolution,
+                                   envmap_supersample=args.envmap_supersample, accuracy=args.accuracy,
+                                   settings=settings, max_input_size=args.max_input_size,
+                                   overwrite=args.overwrite, rules=args.rules)
     except Exception as exc:  # noqa: BLE001 - every failure is one line (_error_line)
         return _error_line(exc, args.input, "converting")
     if args.report:

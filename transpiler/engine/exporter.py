@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import canonical, converters
+from .. import canonical, converters, progress
 from ..errors import ConversionError, Loc, MissingAsset
 from ..limits import MAX_NESTING
 from ..meshio.mesh import MeshError
@@ -72,14 +72,20 @@ class Exporter:
                     self.out.nodes.append(node)
         for mid in self.scene["media"]:
             self.medium(mid)
-        for light in self.scene["lights"]:
+        total = len(self.scene["lights"]) + len(self.scene["shapes"])
+        for i, light in enumerate(self.scene["lights"]):
+            if not i & 255:
+                progress.advance("export", i, total)
             node = self.element(light)
             if node is not None:
                 self.out.nodes.append(node)
-        for shape in self.scene["shapes"]:
+        for i, shape in enumerate(self.scene["shapes"], len(self.scene["lights"])):
+            if not i & 63:  # a shape may write a mesh file: counted more often
+                progress.advance("export", i, total)
             node = self.element(shape)
             if node is not None:
                 self.out.nodes.append(node)
+        progress.stage("export: materials and textures")
         # An object none of whose shapes could be written (a Mitsuba 3 shapegroup of an sdfgrid) is not in the
         # output, so no instance may name it (pbrt-v3 "Unable to find instance named", pbrt-v4 "object instance
         # not defined"): such an instance is left out, reported.

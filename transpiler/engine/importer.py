@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import canonical, converters
+from .. import canonical, converters, progress
 from ..errors import ConversionError
 from ..limits import MAX_NESTING
 from ..native import NativeScene, Node, Param
@@ -54,7 +54,10 @@ class Importer:
 
     def _run(self) -> dict:
         seen_single: set[str] = set()
-        for node in self.native.nodes:
+        total = len(self.native.nodes)
+        for i, node in enumerate(self.native.nodes):
+            if not i & 255:
+                progress.advance("import", i, total)
             kind = node.kind
             if kind in canonical.SINGLE:
                 if kind in seen_single:
