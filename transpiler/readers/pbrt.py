@@ -11,6 +11,7 @@ and every reference is rewritten to the id visible where it is made.
 from __future__ import annotations
 
 import gc
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -67,6 +68,8 @@ _FOREIGN = {
 
 
 _INT64_MAX = int(np.iinfo(np.int64).max)
+#: Arrays up to this size are range-checked in Python (a Translate, an rgb), larger ones by numpy.
+_SMALL = 16
 
 
 def _beyond_int64(word: str) -> bool:
@@ -350,8 +353,10 @@ class _PbrtV3Reader:
             if tok.kind != WORD or not is_number(tok.value):
                 raise self.lex.error(
                     f"'{self.dtok.value}' needs {n} numbers, got {_describe(tok)}", tok)
-            out.append(float(tok.value))
-            self._check_range(np.array(out[-1:]), lambda: [tok])
+            v = float(tok.value)
+            if not math.isfinite(v):
+                raise self.lex.error(f"number '{_short(tok.value)}' is not finite", tok)
+            out.append(v)
         return out
 
     def _params(self) -> dict[str, Param]:
@@ -443,13 +448,21 @@ class _PbrtV3Reader:
     def _check_range(self, arr: np.ndarray, words: Callable[[], list[Token]]) -> None:
         """Refuse a number that is not finite (nan, inf, or beyond the float range, 1e309) or an integer beyond
         64 bits (numpy saturates those): no renderer reads them, and no NaN may reach an output (README)."""
+        small = arr.size <= _SMALL  # a few numbers: Python's own comparisons cost less than numpy's calls
         if arr.dtype == np.int64:
-            if arr.size and (arr.max() == _INT64_MAX or arr.min() == -_INT64_MAX - 1):
+            if not arr.size:
+                return
+            if small:
+                values = arr.tolist()
+                hi, lo = max(values), min(values)
+            else:
+                hi, lo = arr.max(), arr.min()
+            if hi == _INT64_MAX or lo == -_INT64_MAX - 1:
                 bad = next((t for t in words() if is_integer(t.value) and _beyond_int64(t.value)), None)
                 if bad is not None:
                     raise self.lex.error(f"integer '{_short(bad.value)}' is out of range", bad)
             return
-        if not np.isfinite(arr).all():
+        if not (all(map(math.isfinite, arr.tolist())) if small else np.isfinite(arr).all()):
             bad = next((t for t in words() if is_number(t.value) and not np.isfinite(float(t.value))), None)
             where = bad or (words() or [self.dtok])[0]
             raise self.lex.error(f"number '{_short(where.value)}' is not finite", where)

@@ -178,11 +178,21 @@ class Lexer:
                 for m in _WORD_IN_BODY_RE.finditer(tok.value)]
 
 
+#: Characters of an ASCII text searched for newlines at once: the copies `_newline_offsets` makes stay this small.
+_NEWLINE_CHUNK = 1 << 23
+
+
 def _newline_offsets(text: str) -> list[int]:
-    if text.isascii():
-        buf = np.frombuffer(text.encode("ascii"), dtype=np.uint8)
-        return np.flatnonzero(buf == 10).tolist()
-    return [m.start() for m in re.finditer("\n", text)]
+    """The offsets of every newline of `text`, for `Lexer.loc`. An ASCII text is scanned by numpy a chunk at a
+    time, so a 500 MB file is not copied whole (with a mask of the same size) for its first error location."""
+    if not text.isascii():
+        return [m.start() for m in re.finditer("\n", text)]
+    out: list[int] = []
+    for start in range(0, len(text), _NEWLINE_CHUNK):
+        buf = np.frombuffer(text[start:start + _NEWLINE_CHUNK].encode("ascii"), dtype=np.uint8)
+        hits = np.flatnonzero(buf == 10)
+        out += (hits + start).tolist() if start else hits.tolist()
+    return out
 
 
 # -- numbers --------------------------------------------------------------
