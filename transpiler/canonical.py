@@ -9,6 +9,7 @@ tree can be validated, diffed and dumped as JSON; bulk numeric data (meshes,
 from __future__ import annotations
 
 import json
+import math
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any, Iterator
 
@@ -91,8 +92,17 @@ def _validator() -> jsonschema.protocols.Validator:
     return cls(schema)
 
 
+#: `_kind` of the exact types most values have, found by one dict look-up (bool is not among them: it is "b").
+_PLAIN_KINDS = {float: "n", int: "n", str: "s"}
+
+
 def _kind(v: Any) -> Any:
     """A value's structural signature: what the schema can tell apart (not the numbers)."""
+    plain = _PLAIN_KINDS.get(type(v))
+    if plain is not None:
+        return plain
+    if type(v) is dict:
+        return ("d", tuple(sorted((k, _kind(x)) for k, x in v.items())))
     if isinstance(v, bool):
         return "b"
     if isinstance(v, (int, float, np.number)):
@@ -222,6 +232,12 @@ def _element_at(scene: dict, path: list) -> tuple[dict | None, list]:
 
 
 def _finite(value: Any) -> bool:
+    """Whether a parameter value holds no NaN, no infinity and no integer beyond 64 bits."""
+    t = type(value)
+    if t is float:
+        return math.isfinite(value)
+    if t is dict:
+        return all(_finite(v) for v in value.values())
     if isinstance(value, bool) or value is None or isinstance(value, str):
         return True
     if isinstance(value, int):
