@@ -1,7 +1,7 @@
 # LuxCoreRender 2.x SDL: camera (.scn) and render settings (.cfg). Facts: LuxCoreRender/LuxCore
 # src/slg/scene/parsecamera.cpp, src/slg/cameras/projective.cpp, src/slg/film/filmparse.cpp, src/slg/engines/*;
 # the camera frame checked by rendering (docs/canonical.md section 12;
-# tests/test_luxcore_writer.py::test_probe_luxcore_matches_mitsuba3). Native parameter names are the keys after `scene.camera.`
+# tests/formats/luxcore/test_luxcore_writer.py::test_probe_luxcore_matches_mitsuba3). Native parameter names are the keys after `scene.camera.`
 # for the camera and the whole cfg key for film, filter, sampler and integrator (transpiler/readers/luxcore.py).
 format: luxcore
 assets:
@@ -78,7 +78,7 @@ classes:
   # draw samples inside the film only and splat them with the filter (src/render/integrator.cpp,
   # imageblock.cpp), so a border pixel is weighted towards the inside. No parameter of either renderer
   # changes this: it is a renderer difference, not converted. Measured on the sample Cornell box at 48x48,
-  # 1024 spp, gaussian width 2 (tests/test_luxcore_writer.py): the one-pixel ring is 16-17% darker in
+  # 1024 spp, gaussian width 2 (tests/formats/luxcore/test_luxcore_writer.py): the one-pixel ring is 16-17% darker in
   # LuxCore (the frame's black surroundings enter it), every inner tile within 3.2%; with a box filter of
   # width 0.5 the ring agrees within 0.8%.
   filter:

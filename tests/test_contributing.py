@@ -11,7 +11,7 @@ import tomllib
 
 from conftest import ROOT
 
-SLOW_MODULES = ("test_acceptance.py", "test_verify_render.py", "test_mitsuba3_render.py")
+SLOW_MODULES = ("verify/test_acceptance.py", "verify/test_verify_render.py", "formats/mitsuba-3/test_mitsuba3_render.py")
 
 
 def _pytest(*args: str, cwd=ROOT) -> subprocess.CompletedProcess:
@@ -38,17 +38,18 @@ def test_the_render_modules_are_slow_and_left_out_of_the_quick_run():
 
 def test_no_test_asserts_a_wall_clock_time():
     clock = re.compile(r"assert\b.*\b(perf_counter|monotonic|time\.time|process_time)\b")
-    offenders = [f"{p.name}:{i}" for p in sorted((ROOT / "tests").glob("test_*.py")) if p.name != "test_contributing.py"
+    offenders = [f"{p.name}:{i}" for p in sorted((ROOT / "tests").rglob("test_*.py")) if p.name != "test_contributing.py"
                  for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1) if clock.search(line)]
     assert offenders == []
 
 
 def test_a_clean_clone_without_shared_says_why_corpus_tests_skip(tmp_path):
     clone = tmp_path / "clone"  # no ../shared beside it
-    (clone / "tests").mkdir(parents=True)
+    (clone / "tests" / "conversions").mkdir(parents=True)
     shutil.copy(ROOT / "pyproject.toml", clone)
-    for name in ("conftest.py", "snippets.py", "test_meshes_corpus.py", "test_bitterli_pairs.py"):
-        shutil.copy(ROOT / "tests" / name, clone / "tests")
+    shutil.copytree(ROOT / "tests" / "support", clone / "tests" / "support")
+    for name in ("conftest.py", "conversions/test_meshes_corpus.py", "conversions/test_bitterli_pairs.py"):
+        shutil.copy(ROOT / "tests" / name, clone / "tests" / name)
     res = _pytest("-p", "no:cacheprovider", "tests", cwd=clone)
     assert res.returncode == 0, res.stdout[-2000:]
     skipped = [ln for ln in res.stdout.splitlines() if ln.startswith("SKIPPED")]

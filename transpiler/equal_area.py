@@ -29,7 +29,7 @@ equal-area (pbrt-v4 `infinite`, src/pbrt/lights.h `ImageInfiniteLight::Le`):
 pbrt-v3 and pbrt-v4 therefore use the same light transform for the same scene: a
 lat-long map converted here is what `imgtool makeequiarea` would produce
 (checked by rendering that pair against Mitsuba 3: docs/canonical.md section 9,
-tests/test_mitsuba3_render.py::test_an_envmap_through_pbrt_v4_equal_area_renders_the_same_in_mitsuba3).
+tests/formats/mitsuba-3/test_mitsuba3_render.py::test_an_envmap_through_pbrt_v4_equal_area_renders_the_same_in_mitsuba3).
 
 Differences from pbrt's code, on purpose:
 - sphere_to_square uses the exact arctangent where pbrt-v4 uses a 6th-degree
@@ -41,7 +41,7 @@ Differences from pbrt's code, on purpose:
   `RemapPixelCoords` maps it onto pixel 1: `p[0] = -p[0]`); pbrt only ever looks up
   in-range texels for an infinite light, so this only affects our bilinear reads.
 
-Resampling (figures from tests/test_equal_area.py, 64x32 maps, 4x4 supersampling):
+Resampling (figures from tests/converters/test_equal_area.py, 64x32 maps, 4x4 supersampling):
 - lat-long -> equal-area is a normalised splat: each source texel is cut into pieces
   of equal solid angle, each spread bilinearly over the output texels around it,
   each output texel the mean of what reached it. Point-sampling the source instead

@@ -3,8 +3,8 @@
 Materials, textures and media refer to each other (a mix of a mix, a scale of a scale, a twosided around a bump
 map); importing and exporting one follows those references depth first. A chain longer than MAX_NESTING, or
 elements nested deeper than that in a Mitsuba file, is refused with a located one-line error
-(tests/test_hardening.py, test_a_chain_of_1000_is_refused_where_it_passes_the_bound). Real scenes stay far below
-it: among the published scenes tests/test_acceptance.py converts, the deepest chain the importer follows is 3
+(tests/api/test_hardening.py, test_a_chain_of_1000_is_refused_where_it_passes_the_bound). Real scenes stay far below
+it: among the published scenes tests/verify/test_acceptance.py converts, the deepest chain the importer follows is 3
 (mitsuba-renderer/mitsuba data/tests/test_bsdf.xml)."""
 from __future__ import annotations
 

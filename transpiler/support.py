@@ -250,11 +250,11 @@ def _native(name: str) -> str:
 
 def markdown() -> str:
     """docs/support.md: the summary matrix; per source format what its import keeps, then one table per target
-    (generated; tests/test_support.py)."""
+    (generated; tests/engine/test_support.py)."""
     formats = list(FORMATS)
     out = ["# What maps between formats", "",
            "Generated from the rule tables by `transpiler support --markdown > docs/support.md` (transpiler/support.py);",
-           "`tests/test_support.py` fails when this file is stale. A row follows one native type of the source through",
+           "`tests/engine/test_support.py` fails when this file is stale. A row follows one native type of the source through",
            "its import rule to the canonical type, then the target's export rule: **exact** (one to one), **converted**",
            "(through named converters, nothing lost; `transpiler support --from F --to T` names them), **approximated**",
            "(with the reason) or **dropped** (with the reason). *if* names the approximations that depend on a value,",

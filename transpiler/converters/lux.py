@@ -623,7 +623,7 @@ def scale_to_gain(scale: Any, gamma: Any = 1.0) -> Any:
     """Canonical scale -> Lux gain = scale^(1/gamma).
 
     Domain: scale >= 0, gamma > 0: exact (round trip with gain_to_scale 1e-9 relative for gamma >= 0.05,
-    tests/test_properties.py). A negative scale, which no gain gives (Lux computes (gain * texel)^gamma), is
+    tests/properties/test_properties.py). A negative scale, which no gain gives (Lux computes (gain * texel)^gamma), is
     clamped to 0 (gain 0: black); a gamma of 0 or less has no inverse and the scale is written as the gain (for
     gamma 1); a gain above 1e300 is clamped to 1e300; all reported."""
     gm = _num(gamma, 1.0)
@@ -757,7 +757,7 @@ def sigma_scaled(v: Any, scale: Any = 1.0) -> Any:
     """Canonical sigma times the medium's scale: Lux volumes have no scale parameter.
 
     Domain: any coefficient value (number, rgb, spectrum) and finite scale: the product, exact (round trip 1e-12
-    relative, tests/test_properties.py)."""
+    relative, tests/properties/test_properties.py)."""
     return _times(v, _num(scale, 1.0))
 
 
@@ -830,7 +830,7 @@ def direction_to_sundir(direction: Any, ctm: Any = None) -> list | Approx:
     Domain: any finite 3-vector and 4x4 CTM; exact (unit length) for a CTM of condition number <= 1e12. A singular
     or ill-conditioned CTM is inverted through _common.invert4_clamped, a zero direction is written as Lux's sky
     default sundir (0, 0, 1), both reported; not 3 numbers or a CTM not 16 raises ValueError. Round trip with
-    sun_direction: 1e-9 x condition number (tests/test_properties_frames.py)."""
+    sun_direction: 1e-9 x condition number (tests/properties/test_properties_frames.py)."""
     d = as_vec3(direction, "sun direction")
     if _unit(d) is None:
         return Approx(list(SUNDIR_DEFAULT), _ZERO_SUNDIR)

@@ -155,7 +155,7 @@ def texture_to_world(v: Any) -> np.ndarray | Approx:
     Domain: any 16 finite numbers; exact (an inverse) for condition number <= 1e12 (+0.1% for rounding). A
     singular or ill-conditioned one is inverted through _common.invert4_clamped (smallest singular values raised
     to 1e-12 of the largest), reported; not 16 numbers or non-finite raises ValueError. Round trip with
-    world_to_texture: 1e-13 x condition number (tests/test_properties_frames.py)."""
+    world_to_texture: 1e-13 x condition number (tests/properties/test_properties_frames.py)."""
     a = np.asarray(v, dtype=np.float64).reshape(-1)
     if a.size != 16:
         raise ValueError(f"a transformation is 16 numbers, got {a.size}")

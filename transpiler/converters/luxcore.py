@@ -2,7 +2,7 @@
 (LuxCoreRender/LuxCore src/slg/...), cited per function.
 
 Camera: LuxCore's lookat frame renders like Mitsuba's (checked by rendering: docs/canonical.md section 12,
-tests/test_luxcore_writer.py::test_probe_luxcore_matches_mitsuba3),
+tests/formats/luxcore/test_luxcore_writer.py::test_probe_luxcore_matches_mitsuba3),
 so canonical to_world = transforms.look_at_to_world(orig, target, up); a mirrored canonical camera
 (determinant -1, e.g. from a pbrt LookAt) is written as the unmirrored look-at plus a screen window
 with its x bounds swapped, which LuxCore renders mirrored (measured: a +x quad moves from column 55 to 8
@@ -516,7 +516,7 @@ def point_intensity(color: Any, gain: Any = None, power: Any = None, efficiency:
             return Approx(c, "a textured point light colour: its power normalisation is not applied")
         y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
         # x / y first: each channel over the luminance is at most 1/0.0722, so a subnormal colour cannot
-        # overflow (x * (P e / (4 pi y)) made inf and 0 * inf = nan; found by tests/test_properties_values.py)
+        # overflow (x * (P e / (4 pi y)) made inf and 0 * inf = nan; found by tests/properties/test_properties_values.py)
         k, big = clamp_finite(float(power) * float(efficiency) / _FOUR_PI, "the point light's power x efficiency")
         with np.errstate(over="ignore"):
             out, big2 = clamp_finite(np.array([x / y * k if y > 0 else 0.0 for x in rgb]),

@@ -82,7 +82,7 @@ def sky_dir_out(world_dir: Any, *args: Any) -> Any:
 
 
 #: LuxCore sky2 radiance over Mitsuba 3 sunsky radiance (sky only) for the same sun and turbidity, measured by
-#: rendering both (tests/test_luxcore_sky.py re-measures it): 48,600 to 65,800 over sun elevations 15, 45 and
+#: rendering both (tests/formats/luxcore/test_luxcore_sky.py re-measures it): 48,600 to 65,800 over sun elevations 15, 45 and
 #: 75 degrees and views to the zenith, away from the sun and to the side (turbidity 2.2). Both are the
 #: Hosek-Wilkie model; LuxCore evaluates its RGB dataset unscaled. The median is used: within +-15%.
 SKY2_PER_SUNSKY = 55000.0

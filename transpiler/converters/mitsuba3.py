@@ -137,7 +137,7 @@ def mitsuba3_sigma(sigma_t: Any, albedo: Any = None, scale: Any = None) -> tuple
     Domain: sigma_t and albedo as numbers, rgb values or 1/3-number lists (albedo default 0.75, scale default 1),
     any finite values: sigma_s = albedo x sigma_t, sigma_a = sigma_t - sigma_s, exact to rounding (an albedo outside
     [0, 1] is kept: Mitsuba 3 computes the same). A textured or spectral coefficient raises ValueError. Round trip
-    with the to_mitsuba3 side: sigma x scale to 1e-9 of the largest coefficient (tests/test_properties_values.py)."""
+    with the to_mitsuba3 side: sigma x scale to 1e-9 of the largest coefficient (tests/properties/test_properties_values.py)."""
     t = _rgb(sigma_t)
     al = _rgb(0.75 if albedo is None else albedo)
     sc = 1.0 if scale is None else float(scale)

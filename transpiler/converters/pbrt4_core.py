@@ -384,7 +384,7 @@ def position_to_pbrt4(position: Any, ctm: Any = None) -> np.ndarray:
     """World position to pbrt-v4 point light `from` = CTM^-1 * position (identity when no CTM is written).
 
     Domain: a finite position and CTM: CTM^-1 x position, round trip 1e-13 x the CTM's condition number (relative to
-    the magnitudes involved; tests/test_properties_frames.py). A singular or ill-conditioned CTM (condition > 1e12) is
+    the magnitudes involved; tests/properties/test_properties_frames.py). A singular or ill-conditioned CTM (condition > 1e12) is
     inverted through _common.invert4_clamped, Approx. A wrong count of values raises ValueError."""
 
 

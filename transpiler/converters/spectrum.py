@@ -6,7 +6,7 @@ Mitsuba 0.6 src/libcore/spectrum.cpp, Mitsuba 3
 src/spectra/blackbody.cpp).
 
 STEP_NM, the accuracy knob: the trapezoid step over 360-830 nm. Error against a 0.1 nm reference, the max over
-the three channels of |rgb(h) - rgb(0.1 nm)| / max(rgb(0.1 nm)) (tests/test_spectra.py measures it again):
+the three channels of |rgb(h) - rgb(0.1 nm)| / max(rgb(0.1 nm)) (tests/converters/test_spectra.py measures it again):
 
   step nm        0.5      1        2        5        10       20
   Cu eta         4.6e-06  2.1e-05  2.5e-05  3.0e-04  1.1e-03  5.5e-03

@@ -233,7 +233,7 @@ def _accept_pbrt_v3(scene: Path, workdir: Path, exe: str | None, timeout: float)
 
 #: pyluxcore 2.11's ParseLXS loses the graphics state across AttributeBegin/AttributeEnd: after a
 #: `NamedMaterial`, the next shape in a later attribute block fails with this message (a minimal file that
-#: shows it: tests/test_acceptance.py PARSELXS_NAMED_MATERIAL_BUG). LuxRender 1.x reads such files.
+#: shows it: tests/verify/test_acceptance.py PARSELXS_NAMED_MATERIAL_BUG). LuxRender 1.x reads such files.
 PARSELXS_GRAPHICS_STATE_BUG = "Undefined property in Properties::Get(): type"
 #: The only shapes ParseLXS reads (src/luxcore/luxparser/luxparse.y, SHAPE): it logs any other as ignored and
 #: then fails on the object without a shape ("Missing shape in object definition"); LuxRender 1.x reads them.
@@ -247,7 +247,7 @@ PARSELXS_LIGHTS = {"sky": "sky2", "sunsky": "sunsky2"}
 PARSELXS_REPLACED = {**PARSELXS_LIGHTS, "dots": "constant"}
 #: ParseLXS loses a named volume's properties once the graphics state is copied (an attribute block, another
 #: volume defined): the next shape using it fails with this message. No rewrite of the file avoids it, so such
-#: a refusal is ParseLXS's, shown on a minimal file in tests/test_accept_judges.py PARSELXS_VOLUME_BUG.
+#: a refusal is ParseLXS's, shown on a minimal file in tests/verify/test_accept_judges.py PARSELXS_VOLUME_BUG.
 PARSELXS_VOLUME_BUG = "Undefined property in Properties::Get(): sigma_a"
 
 

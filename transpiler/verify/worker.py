@@ -141,7 +141,7 @@ def render_luxcore(spec: dict[str, Any]) -> list[np.ndarray]:
                 raise RuntimeError(f"LuxCore did not reach {spec['spp']} spp in {LUXCORE_TIMEOUT_S:.0f} s")
         session.Stop()
         buf = np.zeros(w * h * 3, dtype=np.float32)
-        # GetOutputFloat(RGB) is the linear radiance before the image pipeline, bottom row first (as measured with pyluxcore 2.11.2: tests/luxcore_render.py flips it too)
+        # GetOutputFloat(RGB) is the linear radiance before the image pipeline, bottom row first (as measured with pyluxcore 2.11.2: tests/support/luxcore_render.py flips it too)
         session.GetFilm().GetOutputFloat(pyluxcore.FilmOutputType.RGB, buf)
         out.append(buf.reshape(h, w, 3)[::-1].copy())
         print(f"done {seed}", flush=True)

@@ -1,0 +1,42 @@
+"""Mutation fuzzing (issue 14): every mutant of the sample and test scenes in every format (tests/support/fuzz_scenes.py:
+byte flips, truncation, huge and non-finite numbers, empty values, unbalanced brackets, deep nesting, wrong value
+counts, mangled strings and meshes) ends in exit 0 with no NaN or inf in the output, or in exit 1 with one located
+line; never an internal error, a traceback or a printed warning. Seeded and deterministic: 2,000 mutants here,
+TRANSPILER_FUZZ=50000 for more (TRANSPILER_FUZZ_SEED picks another sequence)."""
+from __future__ import annotations
+
+import os
+
+import pytest
+
+import fuzz_scenes
+
+COUNT = int(os.environ.get("TRANSPILER_FUZZ", "2000"))
+SEED = int(os.environ.get("TRANSPILER_FUZZ_SEED", "0"))
+
+
+@pytest.mark.parametrize("seed", fuzz_scenes.seeds(), ids=lambda s: s.name)
+def test_every_seed_scene_converts_to_every_target(seed, tmp_path):
+    """The fuzzer's starting points are valid: a mutant's refusal is the mutation's doing."""
+    for to in fuzz_scenes.TARGETS:
+        o = fuzz_scenes.run_one(seed.files, seed.main, seed.fmt, to, tmp_path)
+        assert o.kind == "ok", f"{seed.name} -> {to}: {o.why or o.stderr}"
+
+
+def test_mutants_end_in_success_or_one_located_line(tmp_path):
+    result = fuzz_scenes.run(COUNT, SEED, work=tmp_path / "work")
+    failures = result["failures"]
+    if failures:
+        lines = [f"{len(failures)} of {COUNT} mutants failed ({result['counts']}); the first ones, written under "
+                 f"{tmp_path}:"]
+        for k, s, files, what, to, o in failures[:10]:
+            d = tmp_path / f"mutant{k}"
+            for rel, data in files.items():
+                (d / rel).parent.mkdir(parents=True, exist_ok=True)
+                (d / rel).write_bytes(data)
+            lines.append(f"  #{k} {s.name} -> {to} ({d / s.main}): {what}\n      {o.why or o.stderr.strip()[:300]}")
+        pytest.fail("\n".join(lines))
+    counts = result["counts"]
+    assert counts["ok"] + counts["located"] == COUNT
+    # Both outcomes occur: the mutations are neither all harmless nor all fatal.
+    assert counts["ok"] > COUNT // 10 and counts["located"] > COUNT // 10, counts
