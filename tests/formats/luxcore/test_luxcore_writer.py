@@ -9,11 +9,6 @@ aborts at exit after a render anyway. So availability is checked with find_spec,
 equivalent of pytest.importorskip without the import."""
 from __future__ import annotations
 
-import importlib.util
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -21,7 +16,7 @@ from conftest import SCENES
 
 import transpiler
 
-from luxcore_render import HAVE_LUXCORE, needs_luxcore, render_luxcore  # noqa: E402,F401
+from luxcore_render import needs_luxcore, render_luxcore
 
 
 def test_cfg_names_the_scn_and_renders_on_cpu(tmp_path):
