@@ -37,5 +37,5 @@ def test_every_listed_rule_exists():
 
 
 def test_list_lines_read_back():
-    for e in rc.entries()[:50]:
-        assert rc.parse(e.text()) == e.key
+    for e in rc.entries():
+        assert rc.parse(e.text()) == e.key, e.text()

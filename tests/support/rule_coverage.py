@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import subprocess
 import sys
 import tempfile
@@ -68,12 +69,14 @@ class Entry:
 
     def text(self) -> str:
         rank = f" #{self.rank}" if self.rank > 1 else ""
-        return f"{self.file}:{self.line} {self.direction} {self.cls} {self.native} -> {self.canonical}{rank}"
+        native = self.native or '""'  # pbrt's `Material ""`
+        return f"{self.file}:{self.line} {self.direction} {self.cls} {native} -> {self.canonical}{rank}"
 
 
 def parse(line: str) -> tuple:
     """The key of a list line written by Entry.text (its line number is not part of it)."""
     where, direction, cls, native, _arrow, canonical, *rank = line.split()
+    native = "" if native == '""' else native
     return (where.rsplit(":", 1)[0], direction, cls, native, canonical, int(rank[0][1:]) if rank else 1)
 
 
@@ -162,9 +165,9 @@ def split(recorded: Path) -> tuple[list[Entry], list[Entry]]:
 
 
 HEADER = {
-    UNEXERCISED: "# Element rules (and directions) no test exercised in the recorded run of `{args}`:\n"
+    UNEXERCISED: "# Element rules (and directions) no test exercised in {args} (subprocess conversions are not seen):\n"
                  "# written by `python tests/support/rule_coverage.py --write`; checked by tests/engine/test_rule_coverage.py.\n",
-    EXERCISED: "# Element rules (and directions) some test exercised in the recorded run of `{args}`:\n"
+    EXERCISED: "# Element rules (and directions) some test exercised in {args} (subprocess conversions are not seen):\n"
                "# written by `python tests/support/rule_coverage.py --write`; checked by tests/engine/test_rule_coverage.py.\n",
 }
 
@@ -194,7 +197,7 @@ def main(argv: list[str]) -> int:
     for e in todo:
         print("  " + e.text())
     if args.write:
-        shown = "recording " + str(recorded) if args.recorded else "pytest " + " ".join(pytest_args)
+        shown = f"the run recorded in {recorded}" if args.recorded else "the recorded run of `pytest " + shlex.join(pytest_args) + "`"
         for path, items in ((UNEXERCISED, todo), (EXERCISED, done)):
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(HEADER[path].format(args=shown) + "".join(e.text() + "\n" for e in items), encoding="utf-8")
