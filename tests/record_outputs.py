@@ -37,7 +37,7 @@ sys.path.insert(0, str(HERE))
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from conftest import CORPUS, SCENES  # noqa: E402
+from conftest import CORPUS  # noqa: E402
 
 TARGETS = ("pbrt-v3", "pbrt-v4", "mitsuba-0.6", "mitsuba-3", "luxrender", "luxcore")
 #: gzip-compressed JSON: the report entries repeat across targets and make the plain text about 5 MB.
