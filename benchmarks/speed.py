@@ -558,6 +558,8 @@ def find_peers(args: argparse.Namespace, workdir: Path) -> tuple[dict[str, Any],
         mini = build_minipbrt(Path(src), workdir)
     if mini:
         peers["minipbrt"] = str(mini)
+        notes.append(f"minipbrt: benchmarks/minipbrt_driver.cpp built with g++ -O2 against {src}." if src and
+                     not args.minipbrt else f"minipbrt: the driver {mini}.")
     else:
         notes.append("minipbrt is not built (give --minipbrt-src with a checkout of "
                      "https://github.com/vilya/minipbrt): its rows are missing.")
