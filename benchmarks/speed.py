@@ -595,10 +595,10 @@ def build_minipbrt(src: Path, workdir: Path) -> str | None:
 
 
 def schedule(ms: list[Measurement], workdir: Path, repeat: int, long_s: float, give_up_s: float,
-             log: Callable[[str], None]) -> None:
+             log: Callable[[str], None], after_run: Callable[[], None] = lambda: None) -> None:
     """Interleaved runs: repetition 1 of every measurement, then repetition 2, ...; a run longer than `long_s` is
     not repeated, and once a run of a series (kind, what) took more than `give_up_s` its larger inputs are
-    skipped."""
+    skipped. `after_run` is called after every run (to save what is measured so far)."""
     given_up: dict[tuple[str, str], str] = {}
     for rep in range(repeat):
         for m in ms:
@@ -619,6 +619,7 @@ def schedule(ms: list[Measurement], workdir: Path, repeat: int, long_s: float, g
                 f"rss {r.rss_mb:7.0f} MB" + (f"  FAILED {r.error}" if r.error else ""))
             if rep == 0 and r.wall > give_up_s:
                 given_up[series] = f"{m.input} took {r.wall:.0f} s"
+            after_run()
 
 
 # -- the report -----------------------------------------------------------------------------------------------------
@@ -810,7 +811,8 @@ def write_markdown(path: Path, ms: list[Measurement], inputs: dict[str, Generate
         "of everything, then 2, ...). *Process* CPU is the child's user + system time, start-up and imports "
         "included; *region* CPU is the stage alone (read: the reader; load: read, import and validate; convert: "
         "load, export and writing every file), and for pbrt the whole process; for minipbrt, its `load()`. "
-        "The CLI goals compare process CPU, the reader goals region CPU. MB is 10^6 bytes.", "",
+        "The CLI goals compare process CPU, the reader goals region CPU. Peak RSS is the child's own "
+        "(about 10 MB is the floor: the small launcher it is started from). MB is 10^6 bytes.", "",
         "## Goals", "", *goals(ms, inputs), "",
         "Not measured here: the report's size and time for 1M elements, the progress bar.", "",
         "## Every measurement", "", *measurement_table(ms, inputs), ""]
@@ -902,18 +904,24 @@ def main(argv: list[str] | None = None) -> int:
             inputs[g.name] = g
             ms += measurements_for(g, convert, peers)
         ms += fixed_cost_measurements(workdir)
-        schedule(ms, workdir, repeat, args.long, args.give_up, log)
+
+        def save(machine: dict[str, str] | None = None) -> None:
+            """The runs so far as --json (after every run, so that a run cut short keeps what it measured;
+            --from-json writes the report from it)."""
+            if args.json:
+                args.json.write_text(json.dumps(
+                    {"inputs": {k: asdict(v) for k, v in inputs.items()}, "measurements": [asdict(m) for m in ms],
+                     "notes": notes, "command": command, "seconds": time.time() - t0,
+                     "machine": machine or _machine(), "repeat": repeat,
+                     "date": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M")}, indent=1))
+
+        schedule(ms, workdir, repeat, args.long, args.give_up, log, save)
         png = plot(ms, inputs, args.out.with_suffix(".png"))
         if png is None:
             notes.append("matplotlib is absent (the `bench` extra): no plot.")
-        seconds, machine = time.time() - t0, _machine()
-        write_markdown(args.out, ms, inputs, notes, command, seconds, machine, png, repeat)
-        if args.json:
-            args.json.write_text(json.dumps({"inputs": {k: asdict(v) for k, v in inputs.items()},
-                                             "measurements": [asdict(m) for m in ms], "notes": notes,
-                                             "command": command, "seconds": seconds, "machine": machine,
-                                             "repeat": repeat, "date": _dt.datetime.now(_dt.timezone.utc)
-                                             .strftime("%Y-%m-%d %H:%M")}, indent=1))
+        machine = _machine()
+        write_markdown(args.out, ms, inputs, notes, command, time.time() - t0, machine, png, repeat)
+        save(machine)
         log(f"wrote {args.out}" + (f" and {png}" if png else ""))
     finally:
         if own_tmp is not None:
@@ -930,8 +938,9 @@ def rewrite(source: Path, out: Path) -> int:
         runs = [Run(**r) for r in m.pop("runs")]
         ms.append(Measurement(**m, runs=runs))
     png = plot(ms, inputs, out.with_suffix(".png"))
-    write_markdown(out, ms, inputs, data["notes"], data["command"], data["seconds"], data["machine"], png,
-                   data["repeat"], data.get("date"))
+    write_markdown(out, ms, inputs, data.get("notes", []), data.get("command", "python benchmarks/speed.py"),
+                   data.get("seconds", 0.0), data.get("machine") or _machine(), png, data.get("repeat", 3),
+                   data.get("date"))
     return 0
 
 
