@@ -105,13 +105,16 @@ def _printable_name(rel: str) -> str:
 
 
 def _relative(src: Path, source_dir: Path) -> str:
-    """Keep the folder layout below the scene's folder; flatten anything outside it."""
+    """Keep the folder layout below the scene's folder (or below the generated files' folder); flatten anything
+    outside it."""
     from .meshes import generated_dir
 
     try:
-        return src.resolve().relative_to(generated_dir().resolve()).as_posix()
+        rel = src.resolve().relative_to(generated_dir().resolve())
     except ValueError:
         pass
+    else:  # a generator's own folder for one key (`@<hash>`, converters/envmap_mapping.py) is not part of the name
+        return Path(*(part for part in rel.parts if not part.startswith("@"))).as_posix()
     try:
         rel = src.resolve().relative_to(source_dir.resolve())
         return rel.as_posix()

@@ -43,7 +43,6 @@ def envmap(path, **params):
 @pytest.fixture(autouse=True)
 def fresh_cache():
     envmap_mapping._DONE.clear()
-    envmap_mapping._NAMES.clear()
     yield
 
 
@@ -84,7 +83,6 @@ def test_output_is_deterministic(tmp_path):
     e1, d1, _ = fb("envmap_to_equal_area")(envmap(src), {"options": {}})
     first = open(e1["params"]["filename"]["file"], "rb").read()
     envmap_mapping._DONE.clear()
-    envmap_mapping._NAMES.clear()
     os.remove(e1["params"]["filename"]["file"])
     e2, d2, _ = fb("envmap_to_equal_area")(envmap(src), {"options": {}})
     assert e2["params"]["filename"] == e1["params"]["filename"] and d1 == d2
@@ -100,6 +98,26 @@ def test_two_sources_with_the_same_name_get_two_files(tmp_path):
     fb_ = fb("envmap_to_equal_area")(envmap(b), {"options": {}})[0]["params"]["filename"]["file"]
     assert fa != fb_
     assert fb("envmap_to_equal_area")(envmap(a), {"options": {}})[0]["params"]["filename"]["file"] == fa
+
+
+def _sky_scene(folder, scale):
+    folder.mkdir()
+    write(folder / "sky.exr", scale * sky())
+    (folder / "s.pbrt").write_text('Film "image" "integer xresolution" 8 "integer yresolution" 8\n'
+                                  'Camera "perspective"\nWorldBegin\n'
+                                  'LightSource "infinite" "string mapname" "sky.exr"\nWorldEnd\n')
+    return folder / "s.pbrt"
+
+
+def test_the_names_a_conversion_writes_do_not_depend_on_earlier_conversions(tmp_path):
+    """Each map of a scene is named by that scene alone: an earlier conversion in the same process that resampled
+    another `sky.exr` once gave this one a hashed name (sky-98e5b566-equal_area-363.exr), so outputs depended on
+    the order of a batch. Two maps of one scene sharing a name get a suffix from the asset plan."""
+    a, b = _sky_scene(tmp_path / "a", 1), _sky_scene(tmp_path / "b", 2)
+    for src in (a, b):
+        transpiler.convert(src, src.parent / "out", "pbrt-v4")
+        names = sorted(p.name for p in (src.parent / "out").rglob("*.exr"))
+        assert names == [f"sky-equal_area-{ea.default_equal_area_resolution(H, W)}.exr"], names
 
 
 def test_missing_and_unreadable_images_are_located_errors(tmp_path):

@@ -36,8 +36,6 @@ _LABEL = {"latlong": "lat-long", "equal_area": "equal-area"}
 
 # (source, its mtime and size, target mapping, resolution option, supersample) -> (path, detail)
 _DONE: dict[tuple, tuple[Path, str]] = {}
-# generated file name -> the key that produced it (two sources with the same name get distinct files)
-_NAMES: dict[str, tuple] = {}
 
 
 def _loc(e: dict) -> Loc | None:
@@ -67,14 +65,14 @@ def _rgb(px: np.ndarray) -> tuple[np.ndarray, list[str]]:
     return px, []
 
 
-def _name(src: Path, target: str, size: str, key: tuple) -> str:
+def _path(src: Path, target: str, size: str, key: tuple) -> Path:
+    """Where the resampled map of `key` is generated: a folder of its own (named by the key's hash, which
+    assets._relative leaves out of the name in OUTDIR), so the name a conversion writes depends on its own scene
+    only, never on what an earlier conversion in the same process generated; two maps of one scene that share a
+    name are told apart by the asset plan (a `-2` suffix)."""
     safe = "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in src.stem) or "envmap"
-    name = f"{safe}-{target}-{size}.exr"
-    owner = _NAMES.setdefault(name, key)
-    if owner != key:
-        name = f"{safe}-{hashlib.sha1(repr(key).encode()).hexdigest()[:8]}-{target}-{size}.exr"
-        _NAMES.setdefault(name, key)
-    return name
+    folder = "@" + hashlib.sha1(repr(key).encode()).hexdigest()[:12]
+    return meshes.generated_dir() / "envmaps" / folder / f"{safe}-{target}-{size}.exr"
 
 
 def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str, bool]:
@@ -137,7 +135,7 @@ def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str, bool]:
         except ValueError as exc:
             raise ConversionError(f"environment map {src}: {exc}", _loc(e)) from None
         label = target if gamma is None else (f"{target}-g{float(gamma):g}" if resample else f"linear-g{float(gamma):g}")
-        out = meshes.generated_dir() / "envmaps" / _name(src, label, size, key)
+        out = _path(src, label, size, key)
         out.parent.mkdir(parents=True, exist_ok=True)
         images.write_image(images.Image(np.asarray(out_px, dtype=np.float32), "linear", 32, "exr"), out)
         detail = ", ".join(steps)
