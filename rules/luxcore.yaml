@@ -3,6 +3,16 @@
 # src/slg/cameras/projective.cpp, src/slg/engines/*. Native parameter names are the keys after `scene.camera.`
 # for the camera and the whole cfg key for film, filter, sampler and integrator (transpiler/readers/luxcore.py).
 format: luxcore
+declare:
+  order: 6
+  description: "LuxCoreRender 2.x SDL .cfg + .scn"
+  extensions: [.cfg, .scn]
+  family: luxcore
+  read: {python: transpiler.readers.luxcore.read_luxcore}
+  write: {python: transpiler.writers.luxcore.write, args: ["@stem"]}
+  file_stem: transpiler.writers.common.controls_replaced
+  templates: [luxcore.cfg.j2, luxcore.scn.j2]
+  meshes: [ply]
 assets:
   images: [png, jpeg, exr, hdr, tga, bmp]
   note: "LuxCore reads images through OpenImageIO (src/slg/imagemap/imagemapcache.cpp)"

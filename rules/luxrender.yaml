@@ -2,6 +2,16 @@
 # Facts: ../shared/reference/lux.md (sections named per rule), read from LuxRender/Lux @3550ad33;
 # the Lux -> LuxCore translator LuxCoreRender/LuxCore src/luxcore/luxparser/luxparse.y was checked for names.
 format: luxrender
+declare:
+  order: 5
+  description: "LuxRender 1.x .lxs (+ .lxm/.lxo)"
+  extensions: [.lxs, .lxm, .lxo]
+  family: pbrt
+  read: {python: transpiler.readers.pbrt.read_pbrt, kwargs: {dialect: luxrender}}
+  write: {python: transpiler.writers.lux.write, args: ["@stem"]}
+  file_stem: transpiler.writers.lux.file_stem
+  templates: [luxrender.lxs.j2]
+  meshes: [ply]
 assets:
   images: [png, exr, tga, hdr, pfm, jpeg, bmp]
   note: "Lux 1.x reads images through FreeImage/OpenImageIO (lux.md 5, textures/imagemap.cpp)"

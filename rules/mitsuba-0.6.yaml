@@ -1,6 +1,16 @@
 # Mitsuba 0.5/0.6: values, sensor, film, sampler, rfilter, integrator.
 # Facts: ../shared/reference/mitsuba.md (sections named per rule), read from mitsuba-renderer/mitsuba 0.6.
 format: mitsuba-0.6
+declare:
+  order: 3
+  description: "Mitsuba 0.5/0.6 XML"
+  extensions: [.xml]
+  family: xml
+  detect: {default: true}
+  read: {python: transpiler.readers.mitsuba.read_mitsuba}
+  write: {python: transpiler.writers.mitsuba.write, args: ["0.6.0"]}
+  templates: [mitsuba-0.6.xml.j2]
+  meshes: [ply, obj, serialized]
 assets:
   images: [png, jpeg, exr, hdr, pfm, tga, bmp]
   note: "mitsuba src/libcore/bitmap.cpp"

@@ -3,6 +3,16 @@
 # forms of 0.6's (mitsuba.md 1.7). Plugins 3 removed get the fallbacks of mitsuba.md 1.8
 # (transpiler/converters/fallbacks_mitsuba3.py), each reported.
 format: mitsuba-3
+declare:
+  order: 4
+  description: "Mitsuba 3 XML"
+  extensions: [.xml]
+  family: xml
+  detect: {head_regex: "<scene[^>]*version\\s*=\\s*[\"'](?:[2-9]|[1-9][0-9]+)\\."}
+  read: {python: transpiler.readers.mitsuba.read_mitsuba}
+  write: {python: transpiler.writers.mitsuba.write, args: ["3.0.0"]}
+  templates: [mitsuba-0.6.xml.j2]
+  meshes: [ply, obj, serialized]
 assets:
   images: [png, jpeg, exr, hdr, pfm, tga, bmp]
   note: "mitsuba3 src/core/bitmap.cpp"

@@ -1,6 +1,16 @@
 # pbrt-v3: values, camera, film, sampler, filter, integrator.
 # Facts: ../shared/reference/pbrt.md (sections named per rule), read from mmp/pbrt-v3.
 format: pbrt-v3
+declare:
+  order: 1
+  description: "pbrt-v3 .pbrt"
+  extensions: [.pbrt, .pbrt.gz]
+  family: pbrt
+  detect: {python: transpiler.formats.pbrt_dialect_of}
+  read: {python: transpiler.readers.pbrt.read_pbrt, kwargs: {dialect: pbrt-v3}}
+  write: {python: transpiler.writers.pbrt.write, args: [pbrt-v3]}
+  templates: [pbrt-v3.pbrt.j2]
+  meshes: [ply]
 assets:
   images: [exr, tga, png, pfm]
   note: "pbrt-v3 src/core/imageio.cpp ReadImage (pbrt.md 7.1)"

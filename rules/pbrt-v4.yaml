@@ -4,6 +4,16 @@
 # pbrt-v4 refuses any parameter it does not use, so every parameter it reads is listed here
 # (transpiler/pbrt4_check.py derives the accepted set from these tables).
 format: pbrt-v4
+declare:
+  order: 2
+  description: "pbrt-v4 .pbrt"
+  extensions: [.pbrt, .pbrt.gz]
+  family: pbrt
+  detect: {python: transpiler.formats.pbrt_dialect_of}
+  read: {python: transpiler.readers.pbrt.read_pbrt, kwargs: {dialect: pbrt-v4}}
+  write: {python: transpiler.writers.pbrt.write, args: [pbrt-v4]}
+  templates: [pbrt-v4.pbrt.j2]
+  meshes: [ply]
 assets:
   images: [exr, png, pfm, hdr, tga, bmp, jpeg]
   note: "pbrt-v4 src/pbrt/util/image.cpp Image::Read: EXR, PNG, PFM, HDR, and stb's TGA/BMP/JPEG"

@@ -26,7 +26,7 @@ def _parser() -> argparse.ArgumentParser:
                         "scene below it is converted, into one folder of OUTDIR each")
     c.add_argument("--to", required=True, choices=formats.writable(), metavar="FORMAT",
                    help="the format to write: " + ", ".join(formats.writable()))
-    c.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT",
+    c.add_argument("--from", dest="from_format", choices=formats.readable(), metavar="FORMAT",
                    help="the input's format (default: detected from the file's name and first bytes; "
                         "pbrt-v3 and pbrt-v4 by the directives they use)")
     c.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR",
@@ -61,7 +61,7 @@ def _parser() -> argparse.ArgumentParser:
     v = sub.add_parser("verify", help="convert, render both sides with their own renderers, and compare")
     v.add_argument("input", type=Path, help="a scene file, or a folder of scenes")
     v.add_argument("--to", required=True, choices=formats.writable(), metavar="FORMAT")
-    v.add_argument("--from", dest="from_format", choices=sorted(formats.FORMATS), metavar="FORMAT")
+    v.add_argument("--from", dest="from_format", choices=formats.readable(), metavar="FORMAT")
     v.add_argument("--reference", type=Path, metavar="FILE",
                    help="render this version of the scene (any format) instead of the source")
     v.add_argument("--size", default=None, metavar="W[xH]", help="render size (default 64 wide, the film's aspect)")
@@ -165,7 +165,8 @@ def _main(argv: list[str] | None) -> int:
     try:
         if args.command == "formats":
             for f in formats.FORMATS.values():
-                print(f"{f.id}\t{f.description}")
+                ways = "/".join(w for w, fn in (("read", f.read), ("write", f.write)) if fn is not None)
+                print(f"{f.id}\t{ways}\t{f.description}")
             return 0
         if args.command == "converters":
             return _converters(args.names)

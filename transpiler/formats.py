@@ -1,121 +1,114 @@
-"""The formats transpiler reads and writes: id -> reader, writer, file name.
+"""The formats transpiler reads and writes, built from the `declare` header of each format's main rule file
+(rules/<id>.yaml): id, description, file extensions, how a file is detected, the reader and writer (a Python module
+named by path, or the generic syntax reader and template writer), the mesh files the renderer reads.
 
-Adding a format means a reader (or a dialect of one), rule tables in rules/,
-a template in templates/ and one entry here.
+Adding a format means rule tables in rules/ with such a header and a template in templates/; no entry here.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import importlib
+import re
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import Any, Callable
 
 from .errors import ParseError, UnknownFormat
 from .native import NativeScene
+from .resources import rules_dir
 
 
 @dataclass(frozen=True)
 class Format:
+    """One format as its rule table's `declare` header states it (rules/<id>.yaml)."""
+
     id: str
     description: str
     extension: str
-    read: Callable[[Path], NativeScene]
+    read: Callable[[Path], NativeScene] | None  # None: write only
     # The scene text, or (suffix, text) pairs for a scene split over several files (main first).
     write: Callable[[NativeScene, str, str], "str | list[tuple[str, str]]"] | None  # (native, source name, output stem); None: read only
     # The output files' stem as the format can name them (a Lux Include, a LuxCore scene.file); None: as given.
     file_stem: Callable[[str], str] | None = None
+    extensions: tuple[str, ...] = ()
+    family: str = ""  # the syntax a file of it looks like (sniff): pbrt, xml, luxcore, json
+    detect: dict = field(default_factory=dict)
+    meshes: tuple[str, ...] = ()  # the mesh file formats the renderer reads
+    templates: tuple[str, ...] = ()
+    declaration: dict = field(default_factory=dict)  # the whole header, for the generic reader and writer
 
 
-def _read_pbrt_v3(path: Path) -> NativeScene:
-    from .readers.pbrt import read_pbrt
-
-    return read_pbrt(path, dialect="pbrt-v3")
-
-
-def _write_pbrt_v3(native: NativeScene, source: str, stem: str) -> str:
-    from .writers import pbrt
-
-    return pbrt.write(native, source, "pbrt-v3")
+def _python(dotted: str) -> Callable[..., Any]:
+    """The function a header names by module path (`transpiler.readers.pbrt.read_pbrt`)."""
+    module, _, name = dotted.rpartition(".")
+    return getattr(importlib.import_module(module), name)
 
 
-def _read_pbrt_v4(path: Path) -> NativeScene:
-    from .readers.pbrt import read_pbrt
+def _reader(decl: dict, fid: str) -> Callable[[Path], NativeScene] | None:
+    """The read function of a header's `read` entry: a Python reader named by module path (with fixed keyword
+    arguments), or a generic syntax reader (`syntax: json`) configured by the rest of the entry."""
+    spec = decl.get("read")
+    if not spec:
+        return None
+    if "python" in spec:
+        kwargs = dict(spec.get("kwargs") or {})
+        return lambda path: _python(spec["python"])(path, **kwargs)
+    from .readers import syntax
 
-    return read_pbrt(path, dialect="pbrt-v4")
-
-
-def _write_pbrt_v4(native: NativeScene, source: str, stem: str) -> str:
-    from .writers import pbrt
-
-    return pbrt.write(native, source, "pbrt-v4")
-
-
-def _read_mitsuba(path: Path) -> NativeScene:
-    from .readers.mitsuba import read_mitsuba
-
-    return read_mitsuba(path)
+    return lambda path: syntax.read(path, fid, spec)
 
 
-def _write_mitsuba_06(native: NativeScene, source: str, stem: str) -> str:
-    from .writers import mitsuba
+def _writer(decl: dict, fid: str) -> Callable[[NativeScene, str, str], Any] | None:
+    """The write function of a header's `write` entry: a Python writer named by module path, called with the
+    native tree, the source's name and the entry's `args` (`@stem`: the output's stem), or the generic template
+    writer (`template:` plus the header's `syntax` table)."""
+    spec = decl.get("write")
+    if not spec:
+        return None
+    if "python" in spec:
+        args = list(spec.get("args") or [])
 
-    return mitsuba.write(native, source, "0.6.0")
+        def write(native: NativeScene, source: str, stem: str) -> Any:
+            return _python(spec["python"])(native, source, *(stem if a == "@stem" else a for a in args))
 
+        return write
+    from .writers import template
 
-def _write_mitsuba_3(native: NativeScene, source: str, stem: str) -> str:
-    from .writers import mitsuba
-
-    return mitsuba.write(native, source, "3.0.0")
-
-
-def _read_luxrender(path: Path) -> NativeScene:
-    from .readers.pbrt import read_pbrt
-
-    return read_pbrt(path, dialect="luxrender")  # the shared pbrt-style tokenizer (DESIGN.md)
-
-
-def _write_luxrender(native: NativeScene, source: str, stem: str):
-    from .writers import lux
-
-    return lux.write(native, source, stem)
+    return lambda native, source, stem: template.write(native, source, stem, spec["template"], decl.get("syntax") or {})
 
 
-def _lux_stem(stem: str) -> str:
-    from .writers import lux
-
-    return lux.file_stem(stem)
-
-
-def _luxcore_stem(stem: str) -> str:
-    from .writers.common import controls_replaced
-
-    return controls_replaced(stem)  # scene.file names the .scn on one line (a newline ends a LuxCore property)
+def _format(fid: str, decl: dict) -> Format:
+    exts = tuple(decl.get("extensions") or ())
+    stem = decl.get("file_stem")
+    write = decl.get("write") or {}
+    return Format(fid, decl.get("description", fid), exts[0] if exts else "", _reader(decl, fid), _writer(decl, fid),
+                  (lambda s: _python(stem)(s)) if stem else None, exts, decl.get("family", ""),
+                  dict(decl.get("detect") or {}), tuple(decl.get("meshes") or ()),
+                  tuple([write["template"]] if "template" in write else decl.get("templates") or ()), decl)
 
 
-def _read_luxcore(path: Path) -> NativeScene:
-    from .readers.luxcore import read_luxcore
+def _declared() -> dict[str, Format]:
+    """Every format whose main rule file (`rules/<id>.yaml`) has a `declare` header, in the headers' `order`."""
+    from .engine.tables import load_yaml
 
-    return read_luxcore(path)
+    found: list[tuple[int, str, Format]] = []
+    for path in sorted(rules_dir().glob("*.yaml")):
+        doc = load_yaml(path)
+        # Only the main file, rules/<id>.yaml, holds a header; rules/<id>.<part>.yaml hold rules.
+        if isinstance(doc, dict) and doc.get("format") == path.stem and isinstance(doc.get("declare"), dict):
+            fid = str(doc["format"])
+            found.append((int(doc["declare"].get("order", 1000)), fid, _format(fid, doc["declare"])))
+    return {fid: f for _, fid, f in sorted(found)}
 
 
-def _write_luxcore(native: NativeScene, source: str, stem: str):
-    from .writers import luxcore
-
-    return luxcore.write(native, source, stem)
-
-
-FORMATS: dict[str, Format] = {
-    "pbrt-v3": Format("pbrt-v3", "pbrt-v3 .pbrt", ".pbrt", _read_pbrt_v3, _write_pbrt_v3),
-    "pbrt-v4": Format("pbrt-v4", "pbrt-v4 .pbrt", ".pbrt", _read_pbrt_v4, _write_pbrt_v4),
-    "mitsuba-0.6": Format("mitsuba-0.6", "Mitsuba 0.5/0.6 XML", ".xml", _read_mitsuba, _write_mitsuba_06),
-    "mitsuba-3": Format("mitsuba-3", "Mitsuba 3 XML", ".xml", _read_mitsuba, _write_mitsuba_3),
-    "luxrender": Format("luxrender", "LuxRender 1.x .lxs (+ .lxm/.lxo)", ".lxs", _read_luxrender, _write_luxrender,
-                        _lux_stem),
-    "luxcore": Format("luxcore", "LuxCoreRender 2.x SDL .cfg + .scn", ".cfg", _read_luxcore, _write_luxcore, _luxcore_stem),
-}
+FORMATS: dict[str, Format] = _declared()
 
 
 def writable() -> list[str]:
     return [f.id for f in FORMATS.values() if f.write is not None]
+
+
+def readable() -> list[str]:
+    return [f.id for f in FORMATS.values() if f.read is not None]
 
 
 def get(fmt: str) -> Format:
@@ -157,8 +150,6 @@ def _pbrt_dialect(head: str, complete: bool = False) -> str:
     """pbrt-v4 when more kinds of v4-only evidence than v3-only evidence appear in the text (comments removed);
     pbrt-v3 otherwise, and for a file with no evidence either way (the v3 reader is the lenient default).
     `complete`: `head` is the whole file, so a missing WorldEnd counts too."""
-    import re
-
     text = re.sub(r"#[^\n]*", "", head)
     v4 = sum(1 for p in _PBRT_V4_SIGNS if re.search(p, text, re.M))
     if complete and re.search(r"^[ \t]*WorldBegin\b", text, re.M) and not re.search(r"^[ \t]*WorldEnd\b", text, re.M):
@@ -167,42 +158,66 @@ def _pbrt_dialect(head: str, complete: bool = False) -> str:
     return "pbrt-v4" if v4 > v3 else "pbrt-v3"
 
 
+def pbrt_dialect_of(path: Path) -> str:
+    """pbrt-v4 or pbrt-v3 for a `.pbrt` (or `.pbrt.gz`) file, by a scan of its first 64 KB (`_PBRT_V4_SIGNS`
+    against `_PBRT_V3_SIGNS`; a tie, e.g. a file of shapes only, stays pbrt-v3): the pbrt headers' `detect`."""
+    gz = path.name.lower().endswith(".gz")
+    try:
+        with open(path, "rb") as f:  # the head only: the reader bounds the whole (inputs.read_bytes)
+            data = f.read(1 << 20 if gz else 65537)
+    except OSError as exc:
+        raise ParseError(f"cannot read input: {exc.strerror}", None) from None
+    if gz:
+        import gzip
+        import io
+        import zlib
+
+        try:
+            data = gzip.GzipFile(fileobj=io.BytesIO(data)).read(65537)
+        except (OSError, EOFError, zlib.error):
+            return "pbrt-v3"
+    return _pbrt_dialect(data[:65536].decode("utf-8", "replace"), complete=len(data) <= 65536)
+
+
+def _head(path: Path) -> str:
+    try:
+        with open(path, "rb") as f:
+            return f.read(4096).decode("utf-8", "replace")
+    except OSError as exc:
+        raise ParseError(f"cannot read input: {exc.strerror}", None) from None
+
+
+def _detects(f: Format, path: Path, head: str | None = None) -> bool:
+    """Whether the header's `detect` entry claims the file: `python` (a function of the path returning the id it
+    detects), `head_regex` (a regular expression found in the first 4 KB)."""
+    d = f.detect
+    if "python" in d:
+        return _python(d["python"])(path) == f.id
+    if "head_regex" in d:
+        return re.search(d["head_regex"], _head(path) if head is None else head, re.M) is not None
+    return False
+
+
+def _pick(candidates: list[Format], path: Path, head: str | None = None) -> Format | None:
+    """The candidate whose `detect` claims the file, else the one marked `default`, else the only one."""
+    for f in candidates:
+        if _detects(f, path, head):
+            return f
+    defaults = [f for f in candidates if f.detect.get("default")]
+    if defaults:
+        return defaults[0]
+    return candidates[0] if len(candidates) == 1 else None
+
+
 def detect(path: Path) -> str:
-    """Guess a file's format from its name and first bytes.
-
-    A `.pbrt` file is pbrt-v4 or pbrt-v3 by a scan of its first 64 KB (`_PBRT_V4_SIGNS` against
-    `_PBRT_V3_SIGNS`; a tie, e.g. a file of shapes only, stays pbrt-v3)."""
-    suffix = path.suffix.lower()
-    if suffix == ".pbrt" or path.name.lower().endswith(".pbrt.gz"):
-        try:
-            with open(path, "rb") as f:  # the head only: the reader bounds the whole (inputs.read_bytes)
-                data = f.read(1 << 20 if path.name.lower().endswith(".gz") else 65537)
-        except OSError as exc:
-            raise ParseError(f"cannot read input: {exc.strerror}", None) from None
-        if path.name.lower().endswith(".gz"):
-            import gzip
-            import zlib
-
-            try:
-                data = gzip.GzipFile(fileobj=__import__("io").BytesIO(data)).read(65537)
-            except (OSError, EOFError, zlib.error):
-                return "pbrt-v3"
-        return _pbrt_dialect(data[:65536].decode("utf-8", "replace"), complete=len(data) <= 65536)
-    if suffix == ".xml":
-        try:
-            with open(path, "rb") as f:
-                head = f.read(4096).decode("utf-8", "replace")
-        except OSError as exc:
-            raise ParseError(f"cannot read input: {exc.strerror}", None) from None
-        import re
-
-        m = re.search(r'<scene[^>]*version\s*=\s*["\'](\d+)\.', head)
-        return "mitsuba-3" if m and int(m.group(1)) >= 2 else "mitsuba-0.6"
-    if suffix in (".lxs", ".lxm", ".lxo"):
-        return "luxrender"  # LuxRender 1.x scene and its include fragments (lux.md 1.1)
-    if suffix in (".cfg", ".scn"):
-        return "luxcore"  # LuxCoreRender SDL: render configuration or scene (lux.md 6.2)
-    raise ParseError(f"cannot tell the format of {path.name}; give --from ({', '.join(FORMATS)})")
+    """Guess a file's format from its name (the headers' `extensions`) and, where formats share an extension,
+    their `detect` entries (`.pbrt`: pbrt_dialect_of; `.xml`: the scene version)."""
+    name = path.name.lower()
+    candidates = [f for f in FORMATS.values() if f.read is not None and any(name.endswith(e) for e in f.extensions)]
+    found = _pick(candidates, path) if candidates else None
+    if found is None:
+        raise ParseError(f"cannot tell the format of {path.name}; give --from ({', '.join(FORMATS)})")
+    return found.id
 
 
 # The first word of a pbrt-like file (pbrt-v3 api.cpp, pbrt-v4 parser.cpp, LuxRender 1.x): a directive.
@@ -214,17 +229,14 @@ _PBRT_WORDS = frozenset((
     "TransformBegin TransformEnd TransformTimes Translate WorldBegin WorldEnd").split())
 _LUX_WORDS = frozenset(("SurfaceIntegrator VolumeIntegrator Renderer LightGroup MakeNamedVolume Interior Exterior "
                         "PortalShape PortalInstance MotionBegin MotionEnd MotionInstance Volume").split())
-_FAMILY = {"pbrt-v3": "pbrt", "pbrt-v4": "pbrt", "luxrender": "pbrt", "mitsuba-0.6": "xml", "mitsuba-3": "xml",
-           "luxcore": "luxcore"}
-_LOOKS = {"xml": "Mitsuba XML", "pbrt": "pbrt text", "luxcore": "LuxCore properties (name = value lines)"}
+_LOOKS = {"xml": "Mitsuba XML", "pbrt": "pbrt text", "luxcore": "LuxCore properties (name = value lines)",
+          "json": "JSON"}
 
 
 def sniff(path: Path) -> str | None:
     """The format a file's first 4 KB look like, whatever its name: Mitsuba XML (`<`), LuxCore properties
     (`name = value` lines), or pbrt-like text (a pbrt or LuxRender directive first); None when it looks like
     none of them (or cannot be read)."""
-    import re
-
     try:
         with open(path, "rb") as f:
             head = f.read(4096)
@@ -233,9 +245,10 @@ def sniff(path: Path) -> str | None:
     if head[:2] == b"\x1f\x8b":
         return None  # gzip: only pbrt reads it, and only by its name
     text = head.decode("utf-8", "replace").lstrip("\ufeff \t\r\n")
-    if text.startswith("<"):
-        m = re.search(r'<scene[^>]*version\s*=\s*["\'](\d+)\.', text)
-        return "mitsuba-3" if m and int(m.group(1)) >= 2 else "mitsuba-0.6"
+    for family, first in (("xml", "<"), ("json", "{")):
+        if text.startswith(first):
+            found = _pick([f for f in FORMATS.values() if f.family == family and f.read is not None], path, text)
+            return found.id if found else None
     lines = [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
         return None
@@ -253,6 +266,7 @@ def sniff(path: Path) -> str | None:
 def mismatch_hint(path: Path, fmt: str) -> str | None:
     """When the file read as `fmt` looks like another kind of file: a hint naming that format, else None."""
     guess = sniff(path)
-    if guess is None or _FAMILY[guess] == _FAMILY.get(fmt):
+    family = FORMATS[fmt].family if fmt in FORMATS else None
+    if guess is None or FORMATS[guess].family == family:
         return None
-    return f"{path.name} looks like {_LOOKS[_FAMILY[guess]]}, not {fmt}: give --from {guess}, or no --from"
+    return f"{path.name} looks like {_LOOKS.get(FORMATS[guess].family, guess)}, not {fmt}: give --from {guess}, or no --from"
