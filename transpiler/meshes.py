@@ -95,16 +95,20 @@ def flip_v(mesh: "Mesh") -> "Mesh":
     return replace(mesh, uvs=uv.astype(mesh.uvs.dtype, copy=False))
 
 
-def write_generated(mesh: "Mesh", stem: str) -> Path:
-    """Write a Mesh as binary PLY into the generated folder, named by its content (deterministic)."""
-    from .meshio.ply import write_ply as write
+def write_generated(mesh: "Mesh", stem: str, suffix: str = "ply") -> Path:
+    """Write a Mesh as binary PLY (or, `suffix` "obj", as OBJ) into the generated folder, named by its content
+    (deterministic)."""
+    from .meshio.obj import write_obj
+    from .meshio.ply import write_ply
+
+    write = write_obj if suffix == "obj" else write_ply
 
     h = hashlib.sha1()
     for arr in (mesh.positions, mesh.indices, mesh.normals, mesh.uvs, mesh.colors):
         if arr is not None:
             h.update(np.ascontiguousarray(arr).tobytes())
     safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in stem) or "mesh"
-    path = generated_dir() / "meshes" / f"{safe}-{h.hexdigest()[:8]}.ply"
+    path = generated_dir() / "meshes" / f"{safe}-{h.hexdigest()[:8]}.{suffix}"
     path.parent.mkdir(parents=True, exist_ok=True)
     if not path.exists():
         write(mesh, path)

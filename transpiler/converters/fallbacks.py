@@ -545,6 +545,38 @@ def _register_mesh_fallbacks() -> None:
 _register_mesh_fallbacks()
 
 
+def _to_obj(e: dict, mesh) -> tuple:
+    """Point e at a generated OBJ of `mesh` (uvs with v = 0 at the image bottom, as OBJ keeps them)."""
+    path = meshes.write_generated(mesh, e.get("id") or "mesh", "obj")
+    params = {k: v for k, v in e["params"].items() if k not in _FILE_KEYS}
+    params["filename"] = {"file": str(path)}
+    params["uv_origin"] = "bottom"
+    e["type"] = "objmesh"
+    e["params"] = params
+    return e, f"{mesh.n_triangles} triangles"
+
+
+@converter("fallback.mesh_to_obj")
+def mesh_to_obj(e: dict, scene: dict) -> tuple:
+    """Inline triangle mesh -> an OBJ file next to the scene (exact), for a renderer that reads OBJ meshes only.
+
+    Domain: a trianglemesh (positions, indices; normals and uvs kept when one per vertex): an objmesh, exact;
+    other parameters kept."""
+    return _to_obj(e, _inline_mesh(e["params"]))
+
+
+@converter("fallback.file_to_obj")
+def file_to_obj(e: dict, scene: dict) -> tuple:
+    """A mesh file (PLY, serialized) -> an OBJ file (exact; uvs moved to v = 0 at the image bottom).
+
+    Domain: plymesh or serialized elements whose file exists: an objmesh, exact; other parameters kept; a
+    missing file raises MissingAsset."""
+    mesh = _read(e)
+    if e["params"].get("uv_origin", "bottom") != "bottom":
+        mesh = meshes.flip_v(mesh)
+    return _to_obj(e, mesh)
+
+
 @converter("fallback.sky_to_constant")
 def sky_to_constant(e: dict, scene: dict) -> dict:
     """A physical sky -> a constant environment of its scale (the sky's gradient and colour are lost).

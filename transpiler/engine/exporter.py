@@ -397,6 +397,8 @@ class Exporter:
         params = e["params"]
         if "export_value" in prule:
             return from_literal(prule["export_value"], prule.get("type"))
+        if "export_expr" in prule or ("expr" in prule and isinstance(prule.get("canonical"), str)):
+            return self._expr_value(e, pname, prule, consumed)
         cname = prule.get("canonical")
         cnames = cname if isinstance(cname, list) else ([cname] if cname else [])
         # "@textures": the scene's canonical textures, for a converter that must reduce a texture to a value
@@ -456,6 +458,33 @@ class Exporter:
             self.report.add("export", what, status, param=cnames[0] if len(cnames) == 1 else ",".join(cnames),
                             converter=conv_name, reason=reason, source=e.get("loc"))
         return value
+
+    def _expr_value(self, e: dict, pname: str, prule: LineDict, consumed: set) -> Any:
+        """A native value computed by the rule: `export_expr` from the canonical values, else the import `expr`
+        solved for `pname` (expr.solve: a product of invertible factors). None when its canonical value is unset."""
+        params, cname = e["params"], prule.get("canonical")
+        if cname:
+            consumed.add(cname)
+        try:
+            if "export_expr" in prule:
+                consumed.update(expr.names_in(prule["export_expr"]) & set(params))
+                value = expr.evaluate(prule["export_expr"], params)
+                how = prule["export_expr"]
+            elif cname not in params:
+                return None
+            else:
+                value = expr.solve(prule["expr"], pname, params[cname], params)
+                how = f"inverse of {prule['expr']}"
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            raise ConversionError(f"{canonical.describe(e)} parameter {pname!r}: {exc}", _loc(e)) from None
+        if value is expr.MISSING:
+            return None
+        if cname:
+            self.report.add("export", canonical.describe(e), "converted", param=cname, converter="expr", reason=how,
+                            source=e.get("loc"))
+        if isinstance(value, np.ndarray) and value.shape != (4, 4):
+            value = value.tolist()
+        return self._deps(value, prule.get("type"))
 
     def _helper(self, helper: Node, e: dict, pname: str) -> dict:
         """A native node a converter made for one parameter (metal2's fresnel texture): defined in the output

@@ -1,6 +1,15 @@
 """A tiny, safe expression language for rule conditions (`when`, `export_when`,
-`fixed.expr`): names, literals, arithmetic, comparisons, and/or/not, and a few
-named predicates. Rule tables are data; this keeps them free of Python."""
+`fixed.expr`) and values (a parameter's `expr`): names (`a.b` reads key b of an
+object value a), literals, arithmetic (element-wise on vectors), comparisons,
+and/or/not (`x or d`: x when set, else d), `@` (matrix product), and named
+functions: predicates, and the vectors and 4x4 matrices of `_MATRIX_FUNCS`
+(column-vector convention, p' = M @ p). Rule tables are data; this keeps them
+free of Python.
+
+A parameter's `expr` gives the canonical value from native names on import;
+`solve` derives the export direction when the expression is a product of
+invertible factors of which one names the native parameter, so a fixed frame
+change (`transform @ scale(2)`) needs no converter pair."""
 from __future__ import annotations
 
 import ast
@@ -9,7 +18,9 @@ import operator
 from functools import lru_cache
 from typing import Any, Mapping
 
-from ..errors import RuleError
+import numpy as np
+
+from ..errors import ConversionError, RuleError
 
 
 def _is_texture(v: Any) -> bool:
@@ -38,7 +49,84 @@ def _near_named(eta: Any, k: Any) -> bool:
     return picks_named(eta, k)
 
 
+def _vec(v: Any, n: int = 3) -> np.ndarray:
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    if a.size == 1:
+        a = np.repeat(a, n)
+    if a.size != n:
+        raise ValueError(f"expected {n} numbers, got {a.size}")
+    return a
+
+
+def _matrix(v: Any) -> np.ndarray:
+    """A 4x4 from 16 numbers in rows (or a 4x4 array as it is)."""
+    return np.asarray(v, dtype=np.float64).reshape(4, 4).copy()
+
+
+def _translate(v: Any) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, 3] = _vec(v)
+    return m
+
+
+def _scale(v: Any) -> np.ndarray:
+    return np.diag([*_vec(v), 1.0])
+
+
+def _axis_rotation(axis: str, deg: float) -> np.ndarray:
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    i, j = {"x": (1, 2), "y": (2, 0), "z": (0, 1)}[axis]
+    m = np.eye(4)
+    m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c
+    return m
+
+
+def _euler(deg: Any, order: str) -> np.ndarray:
+    """Rotations by angles (degrees, given as x, y, z) about the axes in `order`, the first leftmost:
+    euler(r, "yxz") = Ry(r.y) @ Rx(r.x) @ Rz(r.z)."""
+    r = dict(zip("xyz", _vec(deg)))
+    m = np.eye(4)
+    for axis in order:
+        m = m @ _axis_rotation(axis, r[axis])
+    return m
+
+
+def _frame(direction: Any, up: Any) -> np.ndarray:
+    """The rotation whose columns are (normalize(cross(up, d)), the up orthogonalised, d normalized): local +z
+    along `direction`, +y towards `up` (the frame of transforms.look_at_to_world)."""
+    d = _vec(direction)
+    d = d / np.linalg.norm(d)
+    x = np.cross(_vec(up), d)
+    x = x / np.linalg.norm(x)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2] = x, np.cross(d, x), d
+    return m
+
+
+def _column(m: Any, i: int) -> list:
+    return [float(x) for x in np.asarray(m, dtype=np.float64).reshape(4, 4)[:3, int(i)]]
+
+
+def _is_list(v: Any) -> bool:
+    return isinstance(v, (list, tuple, np.ndarray))
+
+
+_MATRIX_FUNCS = {
+    "matrix": _matrix,
+    "translate": _translate,
+    "scale": _scale,
+    "euler": _euler,
+    "frame": _frame,
+    "inverse": lambda m: np.linalg.inv(_matrix(m)),
+    "det": lambda m: float(np.linalg.det(_matrix(m)[:3, :3])),
+    "column": _column,
+    "is_list": _is_list,
+    "item": lambda v, i: v[int(i)],
+    "mean": lambda v: float(np.mean(np.asarray(v, dtype=np.float64))),
+}
+
 FUNCS = {
+    **_MATRIX_FUNCS,
     "is_texture": _is_texture,
     "named": _named,
     "near_named": _near_named,
@@ -54,7 +142,7 @@ _ALLOWED = (
     ast.Expression, ast.BoolOp, ast.And, ast.Or, ast.UnaryOp, ast.Not, ast.USub,
     ast.BinOp, ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow, ast.Compare, ast.Eq,
     ast.NotEq, ast.Lt, ast.LtE, ast.Gt, ast.GtE, ast.In, ast.NotIn, ast.Is, ast.IsNot,
-    ast.Name, ast.Load, ast.Constant, ast.Call, ast.Tuple, ast.List, ast.IfExp,
+    ast.Name, ast.Load, ast.Constant, ast.Call, ast.Tuple, ast.List, ast.IfExp, ast.MatMult, ast.Attribute,
 )
 
 
@@ -101,10 +189,18 @@ def _eval(node: ast.AST, names: Mapping[str, Any]) -> Any:
         if node.id.startswith("has_"):
             return node.id[4:] in names
         return names.get(node.id, MISSING)
+    if isinstance(node, ast.Attribute):
+        owner = _eval(node.value, names)
+        return owner.get(node.attr, MISSING) if isinstance(owner, Mapping) else MISSING
     if isinstance(node, ast.BoolOp):
         if isinstance(node.op, ast.And):
             return all(_truthy(_eval(v, names)) for v in node.values)
-        return any(_truthy(_eval(v, names)) for v in node.values)
+        last: Any = MISSING
+        for v in node.values:  # `x or d`: the first value that is set and true (a default for a missing x)
+            last = _eval(v, names)
+            if _truthy(last):
+                return last
+        return last
     if isinstance(node, ast.UnaryOp):
         v = _eval(node.operand, names)
         return (not _truthy(v)) if isinstance(node.op, ast.Not) else -v
@@ -115,7 +211,12 @@ def _eval(node: ast.AST, names: Mapping[str, Any]) -> Any:
         if a is MISSING or b is MISSING:
             return MISSING
         ops = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
-               ast.Pow: operator.pow}
+               ast.Pow: operator.pow, ast.MatMult: operator.matmul}
+        if isinstance(node.op, ast.MatMult) or _is_list(a) or _is_list(b):
+            try:  # vectors element-wise, matrices by product
+                return ops[type(node.op)](np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64))
+            except (TypeError, ValueError):
+                return MISSING
         try:
             return ops[type(node.op)](_comparable(a), _comparable(b))
         except (TypeError, ZeroDivisionError):
@@ -139,7 +240,56 @@ def _eval(node: ast.AST, names: Mapping[str, Any]) -> Any:
 
 
 def _truthy(v: Any) -> bool:
+    if isinstance(v, np.ndarray):
+        return True
     return v is not MISSING and bool(v)
+
+
+def _factors(node: ast.AST) -> list[ast.AST]:
+    """The operands of a chain of `@`, left to right."""
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.MatMult):
+        return _factors(node.left) + _factors(node.right)
+    return [node]
+
+
+def _names_in(node: ast.AST) -> set[str]:
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+
+
+def names_in(text: str) -> set[str]:
+    """The names an expression reads (`has_x` as x)."""
+    return {n[4:] if n.startswith("has_") else n for n in _names_in(compile_expr(text))}
+
+
+def solve(text: str, unknown: str, target: Any, names: Mapping[str, Any]) -> np.ndarray:
+    """The matrix the native name `unknown` must hold for `text` (a parameter's import `expr`) to give `target`.
+
+    `text` must be a product A1 @ ... @ X @ B1 @ ... where exactly one factor X names `unknown` and reads it as a
+    matrix (`matrix(unknown)`, so a matrix written there reads back as itself) and every other factor is
+    evaluated from `names` and must be invertible: X = inv(A1 @ ...) @ target @ inv(B1 @ ...)."""
+    factors = _factors(compile_expr(text).body)
+    at = [i for i, f in enumerate(factors) if unknown in _names_in(f)]
+    if len(at) != 1:
+        raise RuleError(f"expression {text!r}: {unknown!r} must be in exactly one factor of a product to solve for it")
+    reads = any(isinstance(n, ast.Call) and n.func.id == "matrix" and n.args and isinstance(n.args[0], ast.Name)
+                and n.args[0].id == unknown for n in ast.walk(factors[at[0]]))
+    if not reads and not (isinstance(factors[at[0]], ast.Name) and factors[at[0]].id == unknown):
+        raise RuleError(f"expression {text!r}: the factor naming {unknown!r} does not read it as matrix({unknown})")
+    left, right = np.eye(4), np.eye(4)
+    for i, f in enumerate(factors):
+        if i == at[0]:
+            continue
+        m = _eval(f, names)
+        if m is MISSING:
+            raise ConversionError(f"expression {text!r}: a factor cannot be evaluated on export")
+        m = _matrix(m)
+        if abs(np.linalg.det(m)) < 1e-300:
+            raise ConversionError(f"expression {text!r}: a factor is singular, so {unknown!r} cannot be derived")
+        if i < at[0]:
+            left = left @ m
+        else:
+            right = right @ m
+    return np.linalg.inv(left) @ _matrix(target) @ np.linalg.inv(right)
 
 
 def _compare(op: ast.cmpop, a: Any, b: Any) -> bool:

@@ -245,6 +245,9 @@ class Importer:
     def _param(self, node: Node, e: dict, pname: str, prule: LineDict, wraps: list, parent: dict | None = None) -> None:
         p = self._native_param(node, pname)
         what = canonical.describe(e)
+        if "expr" in prule and prule.get("canonical") is not None:
+            self._expr_param(node, e, pname, prule, p)
+            return
         if p is None:
             if "default" not in prule or prule.get("canonical") is None:
                 return
@@ -327,6 +330,25 @@ class Importer:
             status, reason = "approximated", "; ".join(([reason] if reason else []) + clamped)
         if explicit:
             self.report.add("import", what, status, param=pname, converter=conv_name, reason=reason, source=source)
+
+    def _expr_param(self, node: Node, e: dict, pname: str, prule: LineDict, p: Param | None) -> None:
+        """A canonical value the rule computes from the node's native values (`expr`; engine/expr.py), evaluated
+        whether or not the node sets `pname` (a missing name is for the expression's `or` defaults)."""
+        names = {k: _expr_value(q) for k, q in node.params.items()}
+        try:
+            value = expr.evaluate(prule["expr"], names)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            raise ConversionError(f"{canonical.describe(e)} parameter {pname!r}: {exc}",
+                                  (p.loc if p else None) or node.loc) from None
+        if value is expr.MISSING:
+            if "default" not in prule:
+                return
+            value = from_literal(prule["default"], prule.get("type"))
+        e["params"][prule["canonical"]] = plain(np.asarray(value, dtype=np.float64)
+                                                if isinstance(value, list) and prule.get("type") == "matrix" else value)
+        if p is not None:
+            self.report.add("import", canonical.describe(e), "converted", param=pname, converter="expr",
+                            reason=prule["expr"], source=str(p.loc) if p.loc else _loc(node))
 
     def _lost_texture(self, p: Param) -> str | None:
         """Why a parameter's texture reference has no canonical texture (a name no texture has, or a texture
@@ -544,6 +566,14 @@ class Importer:
             # A texture reference is {"texture": name} (so `is_texture(x)` holds in `when`), not its bare name.
             names[k] = {"texture": v} if p.type == "texture" else (v if isinstance(v, (int, float, str, bool)) else True)
         return names
+
+
+def _expr_value(p: Param) -> Any:
+    """A native value as an expression name sees it: numbers, lists, and objects as dicts of those."""
+    v = p.value
+    if isinstance(v, np.ndarray):
+        return v.tolist() if v.shape != (4, 4) else v
+    return v
 
 
 def _value_kind(p: Param) -> str:

@@ -113,7 +113,7 @@ def validate_doc(doc: Any, path: Path) -> list[tuple[Loc | None, str]]:
             problems.append((owner.loc(key), f"unknown converter {value!r}"))
         elif key in ("converter",) and converters.REGISTRY[value].inverse and converters.REGISTRY[value].inverse not in converters.REGISTRY:
             problems.append((owner.loc(key), f"converter {value!r} names an unknown inverse"))
-        elif key in ("when", "export_when", "expr"):
+        elif key in ("when", "export_when", "expr", "export_expr"):
             try:
                 expr.compile_expr(value)
             except RuleError as exc:
