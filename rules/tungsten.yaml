@@ -1,0 +1,292 @@
+# Tungsten (tunabrain/tungsten, commit 88ea020): JSON scenes. Facts from its own source, cited per rule:
+# src/core/io/Scene.cpp (the top-level keys), src/core/io/JsonPtr.cpp JsonPtr::get(Mat4f &) (a transform is 16
+# numbers in rows, or an object: position, rotation (degrees, Mat4f::rotYXZ), scale, look_at, up),
+# src/core/primitives/*.cpp (unit primitives), src/core/bsdfs/*.cpp, src/core/cameras/*.cpp.
+# Written by the generic template writer (templates/tungsten.json.j2 and the syntax table below), read by the
+# generic JSON reader (transpiler/readers/syntax.py, shaped by declare.read).
+format: tungsten
+declare:
+  order: 7
+  description: "Tungsten JSON scene"
+  extensions: [.json]
+  family: json
+  detect: {head_regex: '"(?:primitives|bsdfs)"\s*:'}
+  read:
+    syntax: json
+    type_key: type
+    id_key: name
+    note: "Scene::fromJson reads media, bsdfs, primitives, camera, integrator, renderer (src/core/io/Scene.cpp)"
+    sections:
+      media: {kind: medium}
+      bsdfs: {kind: material}
+      primitives: {kind: shape, kinds: {infinite_sphere: light, infinite_sphere_cap: light, skydome: light}}
+      camera:
+        - {kind: camera}
+        - {kind: film, type: film, keys: [resolution, tonemap]}
+        - {kind: filter, type: filter, keys: [reconstruction_filter]}
+      integrator: {kind: integrator}
+      renderer: {kind: sampler, type: renderer}
+    emitter: {keys: [emission, power], type: area, note: "Primitive::fromJson: emission (radiance) or power on a primitive"}
+    children:
+      bsdf: {role: bsdf, kind: material}
+      int_medium: {role: interior, kind: medium}
+      ext_medium: {role: exterior, kind: medium}
+    params: {bsdf0: material, bsdf1: material}
+    textures: [albedo, roughness, bump, ratio, emission]
+    image_texture: bitmap
+    image_key: file
+  write: {template: tungsten.json.j2}
+  meshes: [obj, wo3]
+  note: "TriangleMesh::fromJson reads OBJ and .wo3 files (src/core/io/MeshIO.cpp load)"
+syntax:
+  bool: ["false", "true"]
+  string: {quote: '"', escape: json}
+  array: {open: "[", sep: ", ", close: "]"}
+  rgb: gray_or_array
+  spectrum: refuse
+  matrix: {layout: row-major, note: "JsonPtr::get(Mat4f &): dst[i] = the i-th of 16 numbers; Mat4f stores rows"}
+  reference: string
+  file: string
+  texture: inline
+assets:
+  images: [png, jpeg, hdr, pfm, tga, bmp]
+  note: "src/core/io/ImageIO.cpp loadLdr (stb_image) and loadHdr (HDR, PFM; EXR only when built with OpenEXR)"
+classes:
+  camera:
+    rules:
+      - native: pinhole
+        canonical: perspective
+        export_when: "lens_radius == 0 or not has_lens_radius"
+        params:
+          transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                      expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1))",
+                      note: "Camera::fromJson: local +z looks along look_at - position, x = cross(up, z), then setRight(-x): +x is the image's left, as the canonical frame"}
+          fov: {canonical: fov, type: float, default: 60, note: "PinholeCamera: _planeDist = 1/tan(fov/2) spans image x (sampleDirection)"}
+        fixed:
+          lens_radius: {value: 0}
+  film:
+    rules:
+      - native: film
+        canonical: image
+        params:
+          resolution: {canonical: width, type: integer, expr: "item(resolution, 0)", export_expr: "[width, height]",
+                       note: "Camera::fromJson: resolution [x, y]; the default is 1000 x 563 (Camera::Camera)"}
+          "@height": {canonical: height, type: integer, expr: "item(resolution, 1)", export: false}
+          tonemap: {drop: "Tungsten's tonemap applies to its LDR output only"}
+  filter:
+    rules:
+      - native: filter
+        canonical: tent
+        when: "reconstruction_filter == 'tent'"
+        params:
+          reconstruction_filter: {canonical: ~, type: string, export_value: tent}
+        fixed:
+          radius_x: {value: 1, reason: "ReconstructionFilter: the tent filter spans one pixel each way"}
+          radius_y: {value: 1, reason: "ReconstructionFilter: the tent filter spans one pixel each way"}
+      - native: filter
+        canonical: box
+        params:
+          reconstruction_filter: {canonical: ~, type: string, export_value: box}
+        fixed:
+          radius_x: {value: 0.5, reason: "ReconstructionFilter: the box filter covers its pixel"}
+          radius_y: {value: 0.5, reason: "ReconstructionFilter: the box filter covers its pixel"}
+  sampler:
+    rules:
+      - native: renderer
+        canonical: independent
+        params:
+          spp: {canonical: sample_count, type: integer, default: 32, note: "RendererSettings: spp"}
+          output_file: {drop: "an output setting"}
+          hdr_output_file: {drop: "an output setting"}
+          resume_render_file: {drop: "an output setting"}
+          overwrite_output_files: {drop: "an output setting"}
+          adaptive_sampling: {drop: "Tungsten's adaptive sampling has no counterpart"}
+          enable_resume_render: {drop: "an output setting"}
+          stratified_sampler: {drop: "Tungsten's sampler choice is not converted"}
+          scene_bvh: {drop: "an acceleration setting"}
+          spp_step: {drop: "a progressive rendering setting"}
+          checkpoint_interval: {drop: "an output setting"}
+          timeout: {drop: "a time limit"}
+  integrator:
+    rules:
+      - native: path_tracer
+        canonical: path
+        params:
+          max_bounces: {canonical: max_bounces, type: integer, default: 64, note: "TraceSettings: maxBounces 64, the bounces of a path"}
+          min_bounces: {canonical: ~, type: integer, note: "TraceSettings: bounces before Russian roulette"}
+          enable_two_sided_shading: {canonical: ~, type: bool, export_value: true,
+                                     note: "TraceSettings: on by default, every surface shades both sides (so lambert imports as twosided)"}
+          enable_consistency_checks: {drop: "a debugging option"}
+          enable_light_sampling: {drop: "a sampling option"}
+          enable_volume_light_sampling: {drop: "a sampling option"}
+  material:
+    rules:
+      - native: lambert
+        canonical: diffuse
+        wrap: [twosided]
+        params:
+          albedo: {canonical: reflectance, type: spectrum, default: 1, note: "Bsdf::_defaultAlbedo is 1"}
+      - native: "null"
+        canonical: "null"
+        params:
+          albedo: {canonical: ~, type: spectrum, note: "NullBsdf passes light through; its albedo is unused"}
+      - native: mirror
+        canonical: conductor
+        wrap: [twosided]
+        export_when: "eta == 0 and k == 1 and alpha_u == 0 and alpha_v == 0"
+        params:
+          albedo: {canonical: specular_reflectance, type: spectrum, default: 1}
+        fixed:
+          eta: {value: 0}
+          k: {value: 1}
+          alpha_u: {value: 0}
+          alpha_v: {value: 0}
+      - native: conductor
+        canonical: conductor
+        wrap: [twosided]
+        export_when: "(alpha_u == 0 or not has_alpha_u) and (alpha_v == 0 or not has_alpha_v)"
+        params:
+          eta: {canonical: eta, type: spectrum, default: [0.200438, 0.924033, 1.10221], note: "ConductorBsdf: Cu by default"}
+          k: {canonical: k, type: spectrum, default: [3.91295, 2.45285, 2.14219]}
+          albedo: {canonical: specular_reflectance, type: spectrum, default: 1}
+          material: {drop: "named conductors are not converted; give eta and k"}
+        fixed:
+          alpha_u: {value: 0}
+          alpha_v: {value: 0}
+      - native: rough_conductor
+        canonical: conductor
+        wrap: [twosided]
+        params:
+          eta: {canonical: eta, type: spectrum, default: [0.200438, 0.924033, 1.10221]}
+          k: {canonical: k, type: spectrum, default: [3.91295, 2.45285, 2.14219]}
+          albedo: {canonical: specular_reflectance, type: spectrum, default: 1}
+          distribution: {canonical: distribution, type: string, default: ggx}
+          roughness: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0.1,
+                      note: "Microfacet::roughnessToAlpha: alpha = roughness for ggx and beckmann"}
+          material: {drop: "named conductors are not converted; give eta and k"}
+      - native: dielectric
+        canonical: dielectric
+        export_when: "(alpha_u == 0 or not has_alpha_u) and (alpha_v == 0 or not has_alpha_v)"
+        params:
+          ior: {canonical: int_ior, type: float, default: 1.5}
+          albedo: {canonical: specular_reflectance, type: spectrum, default: 1}
+          enable_refraction: {canonical: ~, type: bool}
+        fixed:
+          ext_ior: {value: 1, tolerance: 0.001}
+      - native: rough_dielectric
+        canonical: dielectric
+        params:
+          ior: {canonical: int_ior, type: float, default: 1.5}
+          albedo: {canonical: specular_reflectance, type: spectrum, default: 1}
+          distribution: {canonical: distribution, type: string, default: ggx}
+          roughness: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0.1}
+          enable_refraction: {canonical: ~, type: bool}
+        fixed:
+          ext_ior: {value: 1, tolerance: 0.001}
+      - native: plastic
+        canonical: plastic
+        wrap: [twosided]
+        export_when: "alpha == 0 or not has_alpha"
+        params:
+          ior: {canonical: int_ior, type: float, default: 1.5}
+          albedo: {canonical: diffuse_reflectance, type: spectrum, default: 1}
+          thickness: {canonical: ~, type: float, note: "PlasticBsdf: the coat's thickness, for sigma_a"}
+          sigma_a: {canonical: ~, type: spectrum, note: "PlasticBsdf: no coat absorption by default"}
+        fixed:
+          ext_ior: {value: 1, tolerance: 0.001}
+      - native: rough_plastic
+        canonical: plastic
+        wrap: [twosided]
+        params:
+          ior: {canonical: int_ior, type: float, default: 1.5}
+          albedo: {canonical: diffuse_reflectance, type: spectrum, default: 1}
+          distribution: {canonical: distribution, type: string, default: ggx}
+          roughness: {canonical: alpha, type: float, default: 0.02, note: "RoughPlasticBsdf: roughness 0.02 by default"}
+          thickness: {canonical: ~, type: float}
+          sigma_a: {canonical: ~, type: spectrum}
+        fixed:
+          ext_ior: {value: 1, tolerance: 0.001}
+      - native: mixed
+        canonical: blend
+        params:
+          ratio: {canonical: weight, type: float, expr: "1 - ratio if has_ratio else 0.5", export_expr: "1 - weight",
+                  note: "MixedBsdf: ratio weighs bsdf0 (0.5 by default); the canonical weight weighs bsdf_b"}
+          bsdf0: {canonical: bsdf_a, type: material}
+          bsdf1: {canonical: bsdf_b, type: material}
+      - native: __twosided
+        canonical: twosided
+        import: false
+        unwrap: bsdf
+    unknown:
+      reason: "this Tungsten bsdf has no counterpart"
+  texture:
+    rules:
+      - native: bitmap
+        canonical: bitmap
+        params:
+          file: {canonical: filename, type: image}
+          gamma_correct: {canonical: ~, type: bool, note: "BitmapTexture: 8-bit images are sRGB-decoded by default"}
+          interpolate: {canonical: ~, type: bool}
+          clamp: {canonical: ~, type: bool}
+  light:
+    rules:
+      - native: area
+        canonical: area
+        params:
+          emission: {canonical: radiance, type: spectrum, default: 1, note: "Primitive::fromJson: emission is radiance"}
+          power: {drop: "emitted power is not converted; give emission"}
+        fixed:
+          twosided: {value: false, reason: "Tungsten's emitters emit on the normal side only (Quad::evalDirect)"}
+      - native: infinite_sphere
+        canonical: constant
+        params:
+          emission: {canonical: radiance, type: spectrum, default: 1}
+          transform: {canonical: ~, type: matrix}
+    unknown:
+      reason: "this Tungsten emitter has no counterpart"
+  shape:
+    rules:
+      - native: quad
+        canonical: rectangle
+        params:
+          transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                      expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1)) @ matrix([0.5, 0, 0, 0, 0, 0, 1, 0, 0, -0.5, 0, 0, 0, 0, 0, 1])",
+                      note: "Quad::prepareForRender: the unit square [-0.5, 0.5] in local x and z, normal cross(z, x) = +y"}
+      - native: cube
+        canonical: cube
+        params:
+          transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                      expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1)) @ scale(0.5)",
+                      note: "Cube::prepareForRender: half extents = scale / 2, the unit cube [-0.5, 0.5]^3"}
+      - native: sphere
+        canonical: sphere
+        export_when: "(not has_phi_max or phi_max >= 360) and (not has_z_min or z_min <= 0 - radius) and (not has_z_max or z_max >= radius)"
+        params:
+          transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                      expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1))", export_expr: "to_world @ scale(radius or 1)",
+                      note: "Sphere::prepareForRender: radius 1 at the origin, scaled by the transform"}
+          "@radius": {canonical: radius, type: float, default: 1, export: false}
+      - native: disk
+        canonical: disk
+        export_when: "(not has_inner_radius or inner_radius == 0) and (not has_phi_max or phi_max >= 360) and (not has_height or height == 0)"
+        params:
+          transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                      expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1)) @ matrix([1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1])", export_expr: "to_world @ scale(radius or 1) @ matrix([1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1])",
+                      note: "Disk::prepareForRender: radius 1 in local x and z, normal +y"}
+          "@radius": {canonical: radius, type: float, default: 1, export: false}
+      - native: mesh
+        canonical: objmesh
+        params:
+          transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1))"}
+          file: {canonical: filename, type: file}
+          smooth: {canonical: ~, type: bool, note: "TriangleMesh: smooth shading from the file's normals"}
+          backface_culling: {canonical: ~, type: bool}
+          recompute_normals: {canonical: ~, type: bool}
+        fixed:
+          uv_origin: {value: bottom, reason: "OBJ uvs keep v = 0 at the image bottom"}
+    fallbacks:
+      trianglemesh: {exact: true, converter: fallback.mesh_to_obj, reason: "Tungsten reads meshes from OBJ or .wo3 files; written as OBJ"}
+      plymesh: {exact: true, converter: fallback.file_to_obj, reason: "Tungsten reads no PLY; written as OBJ"}
+      serialized: {exact: true, converter: fallback.file_to_obj, reason: "Tungsten reads no .serialized; written as OBJ"}
+    unknown:
+      reason: "this Tungsten primitive has no counterpart"
