@@ -38,6 +38,7 @@ classes:
       trianglemesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files; written as binary PLY with s/t uvs, v = 0 at the top"}
       plymesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "the PLY is rewritten with LuxCore's s/t uvs and top-row v origin"}
       objmesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
+      wo3mesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
       serialized: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
       rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "LuxCore has no analytic shapes; the rectangle's two triangles"}
       cube: {exact: true, converter: fallback.cube_to_mesh, reason: "LuxCore has no analytic shapes; the cube's twelve triangles"}

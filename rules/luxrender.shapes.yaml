@@ -124,6 +124,7 @@ classes:
       trianglemesh: {exact: true, converter: fallback.mesh_to_ply_top, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
       plymesh: {exact: true, converter: fallback.file_to_ply_top, reason: "the PLY's uvs count v from the image bottom; rewritten with Lux's top-left origin"}
       objmesh: {exact: true, converter: fallback.file_to_ply_top, reason: "Lux 1.x reads no OBJ; written as one binary PLY"}
+      wo3mesh: {exact: true, converter: fallback.file_to_ply_top, reason: "Lux 1.x reads no .wo3; written as a binary PLY"}
       serialized: {exact: true, converter: fallback.file_to_ply_top, reason: "Lux 1.x reads no Mitsuba .serialized; written as a binary PLY"}
       rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "Lux 1.x has no rectangle; two triangles (exact)"}
       cube: {exact: true, converter: fallback.cube_to_mesh, reason: "Lux 1.x has no cube; twelve triangles (exact)"}

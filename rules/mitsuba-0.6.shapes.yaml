@@ -89,6 +89,7 @@ classes:
       hyperboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba has no hyperboloid; tessellated"}
       trianglemesh: {exact: true, converter: fallback.mesh_to_ply_top, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
       plymesh: {exact: true, converter: fallback.file_to_ply_top, reason: "the PLY's uvs count v from the image bottom; rewritten with Mitsuba's top-row origin"}
+      wo3mesh: {exact: true, converter: fallback.file_to_ply_top, reason: "Mitsuba reads no .wo3; written as a binary PLY"}
       loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}
   instance:
     rules:

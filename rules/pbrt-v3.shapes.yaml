@@ -106,6 +106,7 @@ classes:
       trianglemesh: {exact: true, converter: fallback.mesh_to_ply_bottom, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
       plymesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "the PLY's uvs count v from the image top; rewritten with pbrt's bottom-left origin"}
       objmesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no OBJ; its groups written as one binary PLY"}
+      wo3mesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no .wo3; written as a binary PLY"}
       serialized: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no Mitsuba .serialized; written as a binary PLY"}
       rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "pbrt-v3 has no rectangle; two triangles (exact)"}
       cube: {exact: true, converter: fallback.cube_to_mesh, reason: "pbrt-v3 has no cube; twelve triangles (exact)"}

@@ -275,15 +275,20 @@ classes:
                       note: "Disk::prepareForRender: radius 1 in local x and z, normal +y"}
           "@radius": {canonical: radius, type: float, default: 1, export: false}
       - native: mesh
-        canonical: objmesh
-        params:
+        canonical: wo3mesh
+        when: "suffix(file) == '.wo3'"
+        params: &mesh
           transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1))"}
-          file: {canonical: filename, type: file}
+          file: {canonical: filename, type: file, note: "MeshIO::load: .wo3 or .obj by the file's extension"}
           smooth: {canonical: ~, type: bool, note: "TriangleMesh: smooth shading from the file's normals"}
           backface_culling: {canonical: ~, type: bool}
           recompute_normals: {canonical: ~, type: bool}
-        fixed:
-          uv_origin: {value: bottom, reason: "OBJ uvs keep v = 0 at the image bottom"}
+        fixed: &uv
+          uv_origin: {value: bottom, reason: "BitmapTexture::operator[]: row (1 - v) * height, v = 0 at the image bottom"}
+      - native: mesh
+        canonical: objmesh
+        params: *mesh
+        fixed: *uv
     fallbacks:
       trianglemesh: {exact: true, converter: fallback.mesh_to_obj, reason: "Tungsten reads meshes from OBJ or .wo3 files; written as OBJ"}
       plymesh: {exact: true, converter: fallback.file_to_obj, reason: "Tungsten reads no PLY; written as OBJ"}

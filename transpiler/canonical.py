@@ -147,7 +147,7 @@ def validate(scene: dict, stage: str) -> None:
 
 
 _INLINE_MESHES = ("trianglemesh", "loopsubdiv")
-_MESH_FILES = ("plymesh", "objmesh", "serialized")
+_MESH_FILES = ("plymesh", "objmesh", "serialized", "wo3mesh")
 
 
 def _check_shape(e: dict, stage: str) -> None:

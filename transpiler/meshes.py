@@ -214,11 +214,13 @@ _CHECKED: dict[tuple, object] = {}
 
 
 def read_file(kind: str, path: str | Path, shape_index: int = 0) -> "Mesh":
-    """The mesh of a `plymesh`, `objmesh` (its groups merged) or `serialized` (mesh `shape_index`) file; meshio's
+    """The mesh of a `plymesh`, `objmesh` (its groups merged), `wo3mesh` or `serialized` (mesh `shape_index`) file; meshio's
     MeshError when it is malformed or holds no faces (an OBJ)."""
-    from .meshio import obj, ply, serialized
+    from .meshio import obj, ply, serialized, wo3
     from .meshio.mesh import MeshError
 
+    if kind == "wo3mesh":
+        return wo3.read_wo3(path)
     if kind == "objmesh":
         parts = obj.read_obj(path)
         if not parts:

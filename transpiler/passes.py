@@ -80,7 +80,7 @@ def finite_normals(scene: dict, report: Report) -> None:
                                                            normals)
             p["normals"] = fixed
             where = "inline normals"
-        elif shape["type"] in ("plymesh", "objmesh", "serialized") and isinstance(p.get("filename"), dict):
+        elif shape["type"] in ("plymesh", "objmesh", "serialized", "wo3mesh") and isinstance(p.get("filename"), dict):
             path = Path(str(p["filename"].get("file", "")))
             index = p.get("shape_index", 0) if isinstance(p.get("shape_index", 0), int) else 0
             try:

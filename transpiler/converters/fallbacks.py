@@ -509,8 +509,10 @@ def _read(e: dict):
     f = e["params"]["filename"]["file"]
     if not Path(f).is_file():
         raise MissingAsset(f"referenced mesh file not found: {f}")
-    from ..meshio import obj, ply, serialized
+    from ..meshio import obj, ply, serialized, wo3
     try:
+        if e["type"] == "wo3mesh":
+            return wo3.read_wo3(f)
         if e["type"] == "objmesh":
             return meshes.merge(obj.read_obj(f))
         if e["type"] == "serialized":

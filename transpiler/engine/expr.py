@@ -122,6 +122,7 @@ _MATRIX_FUNCS = {
     "column": _column,
     "is_list": _is_list,
     "item": lambda v, i: v[int(i)],
+    "suffix": lambda path: ("." + str(path).rsplit(".", 1)[-1].lower()) if "." in str(path) else "",
     "mean": lambda v: float(np.mean(np.asarray(v, dtype=np.float64))),
 }
 

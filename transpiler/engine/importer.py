@@ -112,7 +112,7 @@ class Importer:
         for e in self.scene["shapes"]:
             kept.append(e)
             f = e["params"].get("filename")
-            if e["type"] not in ("plymesh", "objmesh", "serialized") or not isinstance(f, dict) \
+            if e["type"] not in ("plymesh", "objmesh", "serialized", "wo3mesh") or not isinstance(f, dict) \
                     or not isinstance(f.get("file"), str) or not Path(f["file"]).is_file():
                 continue
             index = e["params"].get("shape_index", 0)

@@ -81,13 +81,15 @@ class _Builder:
             for item in items:
                 if not isinstance(item, dict):
                     raise ParseError(f"{key}: expected objects, got {type(item).__name__}", self.lines.find(key))
+                loc = self.lines.find(next(iter(item))) if item else Loc(self.lines.file)
                 for target in targets if isinstance(targets, list) else [targets]:
-                    self.native.nodes.append(self.node(item, target, key, targets))
+                    self.native.nodes.append(self.node(item, target, targets, loc))
 
-    def node(self, obj: dict, target: dict, section: str = "", siblings: Any = None) -> Node:
-        """One node of `target["kind"]` from a JSON object (its `keys` only, or every key its siblings leave)."""
-        first = next(iter(obj), self.type_key)
-        loc = self.lines.find(first) if obj else Loc(self.lines.file)
+    def node(self, obj: dict, target: dict, siblings: Any = None, loc: Loc | None = None) -> Node:
+        """One node of `target["kind"]` from a JSON object (its `keys` only, or every key its siblings leave),
+        located at `loc` (else at the object's first key, found after the last one located)."""
+        if loc is None:
+            loc = self.lines.find(next(iter(obj))) if obj else Loc(self.lines.file)
         kind = target["kind"]
         typ = target.get("type") or str(obj.get(self.type_key, target.get("default_type", "")))
         kind = (target.get("kinds") or {}).get(typ, kind)
