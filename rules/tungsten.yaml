@@ -146,10 +146,12 @@ classes:
         wrap: [twosided]
         export_when: "(alpha_u == 0 or not has_alpha_u) and (alpha_v == 0 or not has_alpha_v)"
         params:
-          eta: {canonical: eta, type: spectrum, default: [0.200438, 0.924033, 1.10221], note: "ConductorBsdf: Cu by default"}
-          k: {canonical: k, type: spectrum, default: [3.91295, 2.45285, 2.14219]}
+          eta: {canonical: eta, type: spectrum, default: [0.200438, 0.924033, 1.10221], export_when: "not named(eta, 'metal-')",
+                note: "ConductorBsdf: Cu by default"}
+          k: {canonical: k, type: spectrum, default: [3.91295, 2.45285, 2.14219], export_when: "not named(eta, 'metal-')"}
           albedo: {canonical: specular_reflectance, type: spectrum, default: 1}
-          material: {drop: "named conductors are not converted; give eta and k"}
+          material: {canonical: [eta, k], type: string, converter: conductor.mitsuba_material, export_when: "named(eta, 'metal-')",
+                     note: "ConductorBsdf::lookupMaterial: Mitsuba's preset names (ComplexIorData.hpp), as RGB eta and k"}
         fixed:
           alpha_u: {value: 0}
           alpha_v: {value: 0}
@@ -157,13 +159,14 @@ classes:
         canonical: conductor
         wrap: [twosided]
         params:
-          eta: {canonical: eta, type: spectrum, default: [0.200438, 0.924033, 1.10221]}
-          k: {canonical: k, type: spectrum, default: [3.91295, 2.45285, 2.14219]}
+          eta: {canonical: eta, type: spectrum, default: [0.200438, 0.924033, 1.10221], export_when: "not named(eta, 'metal-')"}
+          k: {canonical: k, type: spectrum, default: [3.91295, 2.45285, 2.14219], export_when: "not named(eta, 'metal-')"}
           albedo: {canonical: specular_reflectance, type: spectrum, default: 1}
           distribution: {canonical: distribution, type: string, default: ggx}
           roughness: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0.1,
                       note: "Microfacet::roughnessToAlpha: alpha = roughness for ggx and beckmann"}
-          material: {drop: "named conductors are not converted; give eta and k"}
+          material: {canonical: [eta, k], type: string, converter: conductor.mitsuba_material, export_when: "named(eta, 'metal-')",
+                     note: "ConductorBsdf::lookupMaterial: Mitsuba's preset names (ComplexIorData.hpp), as RGB eta and k"}
       - native: dielectric
         canonical: dielectric
         export_when: "(alpha_u == 0 or not has_alpha_u) and (alpha_v == 0 or not has_alpha_v)"

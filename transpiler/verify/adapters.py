@@ -2,7 +2,7 @@
 
 Mitsuba 3 (`mitsuba` package, CPU variant) and LuxCore (`pyluxcore`) render in a worker process
 (`verify/worker.py`); pbrt-v4 and pbrt-v3 render through their executables, `pbrt` and `pbrt3` on PATH or
-named by `--pbrt` / `--pbrt3`. A format no available renderer reads is reported as not verifiable, never
+named by `--pbrt` / `--pbrt3`, Tungsten through `tungsten` on PATH. A format no available renderer reads is reported as not verifiable, never
 faked: Mitsuba 0.6 and LuxRender 1.x have no renderer here (LuxCore's own .lxs importer, `ParseLXS`, misreads
 ordinary LuxRender files: verify/accept.py).
 """
@@ -242,6 +242,83 @@ class PbrtV3(Renderer):
         return np.stack(images)
 
 
+class Tungsten(Renderer):
+    """Tungsten through its executable (`tungsten` on PATH): `--spp`, `--seed`, `--threads`, `--output-directory`
+    and `--hdr-output-file` from its command line (tunabrain/tungsten src/standalone/main.cpp, its --help); the
+    resolution, a box reconstruction filter, the path tracer's bounces and fixed (non-adaptive) sampling are set in
+    a patched copy of the JSON scene (`patch_tungsten`), placed beside links to the scene folder's entries so every
+    relative name still resolves. The image lands as the PFM named by --hdr-output-file in the output directory."""
+
+    name = "tungsten"
+    formats = ("tungsten",)
+
+    def __init__(self, executable: str | None = None):
+        self.executable = executable
+
+    def _exe(self) -> str | None:
+        if self.executable:
+            return self.executable if Path(self.executable).is_file() or shutil.which(self.executable) else None
+        return shutil.which("tungsten")
+
+    def unavailable(self) -> str | None:
+        if self._exe() is None:
+            return (f"the tungsten executable {self.executable!r} was not found" if self.executable else
+                    "no tungsten executable on PATH")
+        return None
+
+    def render(self, scene: Path, settings: RenderSettings, seeds: list[int], workdir: Path,
+               on_render: Callable[[], None] = lambda: None) -> np.ndarray:
+        from ..images import read_image
+
+        exe = self._exe()
+        if exe is None:
+            raise RenderError(self.unavailable() or "tungsten is not available")
+        scene = Path(scene).resolve()
+        workdir.mkdir(parents=True, exist_ok=True)
+        stage = Path(tempfile.mkdtemp(prefix="tungsten-", dir=workdir)).resolve()
+        try:
+            for entry in scene.parent.iterdir():
+                if entry.name != scene.name:
+                    os.symlink(entry, stage / entry.name)
+            main = stage / scene.name
+            main.write_text(patch_tungsten(scene.read_text(encoding="utf-8"), settings), encoding="utf-8")
+            images = []
+            for seed in seeds:
+                out = f"verify-{seed}.pfm"
+                proc = subprocess.run([exe, "--threads", str(max(1, (os.cpu_count() or 2))), "--restart",
+                                       "--spp", str(settings.spp), "--seed", str(seed), "--output-directory",
+                                       str(stage), "--hdr-output-file", out, str(main)],
+                                      capture_output=True, text=True, timeout=RENDER_TIMEOUT_S, cwd=stage)
+                if proc.returncode != 0 or not (stage / out).is_file():
+                    lines = (proc.stderr.strip() or proc.stdout.strip()).splitlines()
+                    raise RenderError(f"tungsten failed on {scene}: {(lines or [f'exit status {proc.returncode}'])[-1]}")
+                images.append(np.asarray(read_image(stage / out).pixels, dtype=np.float32)[..., :3])
+                on_render()
+            return np.stack(images)
+        finally:
+            shutil.rmtree(stage, ignore_errors=True)
+
+
+def patch_tungsten(text: str, s: RenderSettings) -> str:
+    """The JSON scene with the camera's resolution set, a box reconstruction filter (one pixel, as on the other
+    side), the path tracer with `s.max_bounces` bounces (TraceSettings max_bounces) and non-adaptive sampling."""
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise RenderError(f"the Tungsten scene is not JSON: {exc.msg} at line {exc.lineno}") from None
+    camera = doc.get("camera")
+    if not isinstance(camera, dict):
+        raise RenderError("Tungsten verification needs a camera to place the renders")
+    camera["resolution"] = [s.width, s.height]
+    camera["reconstruction_filter"] = "box"
+    integrator = doc.get("integrator") if isinstance(doc.get("integrator"), dict) else {}
+    doc["integrator"] = {**integrator, "type": "path_tracer", "max_bounces": int(s.max_bounces)}
+    renderer = doc.get("renderer") if isinstance(doc.get("renderer"), dict) else {}
+    doc["renderer"] = {**renderer, "spp": s.spp, "adaptive_sampling": False, "enable_resume_render": False,
+                       "overwrite_output_files": True, "output_file": "verify.png"}
+    return json.dumps(doc, indent=1)
+
+
 _DIRECTIVE = re.compile(r"^[ \t]*([A-Z][A-Za-z]*)\b", re.M)
 _RES = re.compile(r'"integer\s+([xy]resolution)"\s*(?:\[\s*[-+\d.eE]+\s*\]|[-+\d.eE]+)')
 _SEED = re.compile(r'"integer\s+seed"\s*(?:\[\s*[-+\d]+\s*\]|[-+\d]+)')
@@ -350,7 +427,8 @@ def renderer_for(fmt: str, *, pbrt: str | None = None, pbrt3: str | None = None,
     """The renderer that reads `fmt`, or None when no renderer reads it at all; `spectral` picks Mitsuba 3's
     spectral variant (verify renders it in RGB: verify/run.py)."""
     table: dict[str, Callable[[], Renderer]] = {"mitsuba-3": lambda: Mitsuba3(spectral), "luxcore": LuxCore,
-                                                "pbrt-v4": lambda: PbrtV4(pbrt), "pbrt-v3": lambda: PbrtV3(pbrt3)}
+                                                "pbrt-v4": lambda: PbrtV4(pbrt), "pbrt-v3": lambda: PbrtV3(pbrt3),
+                                                "tungsten": Tungsten}
     make = table.get(fmt)
     return make() if make else None
 
