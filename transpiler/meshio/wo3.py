@@ -1,7 +1,7 @@
 """The .wo3 binary mesh format: a little-endian uint64 vertex count, that many vertices of 8 float32 (position,
 normal, uv), a uint64 triangle count, that many triangles of three uint32 vertex indices and an int32 material
-index (tunabrain/tungsten src/core/io/MeshIO.cpp loadWo3/saveWo3, src/core/primitives/Vertex.hpp,
-src/core/primitives/Triangle.hpp TriangleI)."""
+index, as its renderer reads and writes it (src/core/io/MeshIO.cpp loadWo3/saveWo3, src/core/primitives/Vertex.hpp,
+src/core/primitives/Triangle.hpp TriangleI; the repository is named in the rule table that declares wo3)."""
 from __future__ import annotations
 
 from pathlib import Path

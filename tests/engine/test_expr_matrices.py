@@ -1,0 +1,35 @@
+"""Declarative values: rule expressions compose vectors and matrices, and `expr.solve` derives the export direction
+of a product of invertible factors."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from transpiler.engine import expr
+from transpiler.errors import RuleError
+
+
+def test_matrix_functions_and_defaults():
+    m = expr.evaluate("translate(t.position or 0) @ scale(t.scale or 1)", {"t": {"scale": [1, 2, 3]}})
+    assert np.allclose(m, np.diag([1, 2, 3, 1]))
+    assert expr.evaluate("t.missing or [0, 0, 0]", {"t": {}}) == [0, 0, 0]
+    assert np.allclose(expr.evaluate("a - b", {"a": [1, 2, 3], "b": [1, 1, 1]}), [0, 1, 2])
+    f = expr.evaluate("frame([0, 0, -1], [0, 1, 0])", {})
+    assert np.allclose(f[:3, :3], [[-1, 0, 0], [0, 1, 0], [0, 0, -1]])  # columns: cross(up, d), up, d
+    r = expr.evaluate("euler([0, 90, 0], 'yxz')", {})
+    assert np.allclose(r[:3, :3] @ [0, 0, 1], [1, 0, 0])
+    assert expr.evaluate("suffix(f) == '.wo3'", {"f": "models/A.WO3"})
+
+
+def test_solve_a_product_for_its_native_factor():
+    text = "(matrix(x) if is_list(x) else translate(x.p or 0)) @ matrix([0.5, 0, 0, 0, 0, 0, 1, 0, 0, -0.5, 0, 0, 0, 0, 0, 1])"
+    to_world = expr.evaluate("translate([1, 2, 3]) @ euler([10, 20, 30], 'yxz') @ scale([2, 3, 4])", {})
+    native = expr.solve(text, "x", to_world, {})
+    assert np.allclose(expr.evaluate(text, {"x": native.reshape(-1).tolist()}), to_world)
+
+
+def test_solve_refuses_what_it_cannot_invert():
+    with pytest.raises(RuleError):
+        expr.solve("x @ x", "x", np.eye(4), {})
+    with pytest.raises(RuleError):
+        expr.solve("translate(x) @ scale(2)", "x", np.eye(4), {})  # x is not read as a matrix
