@@ -64,6 +64,12 @@ classes:
           fov: {canonical: fov, type: float, default: 60, note: "PinholeCamera: _planeDist = 1/tan(fov/2) spans image x (sampleDirection)"}
         fixed:
           lens_radius: {value: 0}
+        ignore: &camera_ignore
+          near_clip: "Tungsten's cameras have no clipping planes"
+          far_clip: "Tungsten's cameras have no clipping planes"
+          shutter_open: "Tungsten renders an instant"
+          shutter_close: "Tungsten renders an instant"
+          focus_distance: "a pinhole camera has no focus"
   film:
     rules:
       - native: film
@@ -73,6 +79,12 @@ classes:
                        note: "Camera::fromJson: resolution [x, y]; the default is 1000 x 563 (Camera::Camera)"}
           "@height": {canonical: height, type: integer, expr: "item(resolution, 1)", export: false}
           tonemap: {drop: "Tungsten's tonemap applies to its LDR output only"}
+        ignore:
+          file_format: "the renderer block names the output files (the template writes .png and .pfm)"
+          pixel_format: "Tungsten writes RGB"
+          crop_window: "Tungsten renders the whole image"
+          exposure_scale: "Tungsten's output is not scaled"
+          diagonal_mm: "no physical film"
   filter:
     rules:
       - native: filter
@@ -107,6 +119,22 @@ classes:
           spp_step: {drop: "a progressive rendering setting"}
           checkpoint_interval: {drop: "an output setting"}
           timeout: {drop: "a time limit"}
+        ignore: &sampler_ignore
+          seed: "the seed is a command-line option (--seed)"
+      - native: renderer
+        canonical: stratified
+        import: false
+        approximate: "Tungsten samples with its own (stratified or uniform) sampler; the sample count is kept"
+        params: &spp
+          spp: {canonical: sample_count, type: integer, default: 32}
+        ignore: {seed: "the seed is a command-line option (--seed)", jitter: "Tungsten's own sampler",
+                 dimension: "Tungsten's own sampler", scramble: "Tungsten's own sampler"}
+      - {native: renderer, canonical: halton, import: false, params: *spp, ignore: *sampler_ignore,
+         approximate: "Tungsten samples with its own (stratified or uniform) sampler; the sample count is kept"}
+      - {native: renderer, canonical: sobol, import: false, params: *spp, ignore: *sampler_ignore,
+         approximate: "Tungsten samples with its own (stratified or uniform) sampler; the sample count is kept"}
+      - {native: renderer, canonical: lowdiscrepancy, import: false, params: *spp, ignore: *sampler_ignore,
+         approximate: "Tungsten samples with its own (stratified or uniform) sampler; the sample count is kept"}
   integrator:
     rules:
       - native: path_tracer
@@ -119,6 +147,11 @@ classes:
           enable_consistency_checks: {drop: "a debugging option"}
           enable_light_sampling: {drop: "a sampling option"}
           enable_volume_light_sampling: {drop: "a sampling option"}
+        ignore:
+          rr_depth: "TraceSettings: Russian roulette starts after min_bounces"
+          hide_emitters: "Tungsten always shows emitters"
+          rr_threshold: "TraceSettings: Russian roulette starts after min_bounces"
+          light_sample_strategy: "a sampling option"
   material:
     rules:
       - native: lambert
@@ -126,6 +159,8 @@ classes:
         wrap: [twosided]
         params:
           albedo: {canonical: reflectance, type: spectrum, default: 1, note: "Bsdf::_defaultAlbedo is 1"}
+        fixed:
+          sigma: {value: 0, reason: "LambertBsdf is Lambertian (Oren-Nayar is Tungsten's oren_nayar bsdf)"}
       - native: "null"
         canonical: "null"
         params:
@@ -152,7 +187,9 @@ classes:
           albedo: {canonical: specular_reflectance, type: spectrum, default: 1}
           material: {canonical: [eta, k], type: string, converter: conductor.mitsuba_material, export_when: "named(eta, 'metal-')",
                      note: "ConductorBsdf::lookupMaterial: Mitsuba's preset names (ComplexIorData.hpp), as RGB eta and k"}
+        ignore: {distribution: "a smooth conductor (export_when)"}
         fixed:
+          ext_ior: {value: 1, tolerance: 0.001, reason: "ConductorBsdf: the outside is air"}
           alpha_u: {value: 0}
           alpha_v: {value: 0}
       - native: rough_conductor
@@ -167,6 +204,8 @@ classes:
                       note: "Microfacet::roughnessToAlpha: alpha = roughness for ggx and beckmann"}
           material: {canonical: [eta, k], type: string, converter: conductor.mitsuba_material, export_when: "named(eta, 'metal-')",
                      note: "ConductorBsdf::lookupMaterial: Mitsuba's preset names (ComplexIorData.hpp), as RGB eta and k"}
+        fixed:
+          ext_ior: {value: 1, tolerance: 0.001, reason: "RoughConductorBsdf: the outside is air"}
       - native: dielectric
         canonical: dielectric
         export_when: "(alpha_u == 0 or not has_alpha_u) and (alpha_v == 0 or not has_alpha_v)"
@@ -176,6 +215,8 @@ classes:
           enable_refraction: {canonical: ~, type: bool}
         fixed:
           ext_ior: {value: 1, tolerance: 0.001}
+        ignore: {alpha_u: "a smooth dielectric (export_when)", alpha_v: "a smooth dielectric (export_when)",
+                 distribution: "a smooth dielectric (export_when)"}
       - native: rough_dielectric
         canonical: dielectric
         params:
@@ -251,18 +292,24 @@ classes:
     rules:
       - native: quad
         canonical: rectangle
+        fixed: &unflipped
+          flip_normals: {value: false, reason: "a Tungsten primitive's normals cannot be flipped"}
         params:
           transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                       expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1)) @ matrix([0.5, 0, 0, 0, 0, 0, 1, 0, 0, -0.5, 0, 0, 0, 0, 0, 1])",
                       note: "Quad::prepareForRender: the unit square [-0.5, 0.5] in local x and z, normal cross(z, x) = +y"}
       - native: cube
         canonical: cube
+        fixed: *unflipped
         params:
           transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                       expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1)) @ scale(0.5)",
                       note: "Cube::prepareForRender: half extents = scale / 2, the unit cube [-0.5, 0.5]^3"}
       - native: sphere
         canonical: sphere
+        fixed: *unflipped
+        ignore: {phi_max: "whole spheres only (export_when)", z_min: "whole spheres only (export_when)",
+                 z_max: "whole spheres only (export_when)"}
         export_when: "(not has_phi_max or phi_max >= 360) and (not has_z_min or z_min <= 0 - radius) and (not has_z_max or z_max >= radius)"
         params:
           transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
@@ -271,6 +318,7 @@ classes:
           "@radius": {canonical: radius, type: float, default: 1, export: false}
       - native: disk
         canonical: disk
+        fixed: *unflipped
         export_when: "(not has_inner_radius or inner_radius == 0) and (not has_phi_max or phi_max >= 360) and (not has_height or height == 0)"
         params:
           transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
@@ -283,11 +331,13 @@ classes:
         params: &mesh
           transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1))"}
           file: {canonical: filename, type: file, note: "MeshIO::load: .wo3 or .obj by the file's extension"}
-          smooth: {canonical: ~, type: bool, note: "TriangleMesh: smooth shading from the file's normals"}
+          smooth: {canonical: face_normals, type: bool, expr: "not smooth if has_smooth else true", export_expr: "not face_normals",
+                   note: "TriangleMesh: smooth (false by default) shades with the file's normals, else with the faces'"}
           backface_culling: {canonical: ~, type: bool}
           recompute_normals: {canonical: ~, type: bool}
         fixed: &uv
           uv_origin: {value: bottom, reason: "BitmapTexture::operator[]: row (1 - v) * height, v = 0 at the image bottom"}
+          flip_normals: {value: false, reason: "a Tungsten primitive's normals cannot be flipped"}
       - native: mesh
         canonical: objmesh
         params: *mesh
