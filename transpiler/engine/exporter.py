@@ -475,8 +475,9 @@ class Exporter:
             else:
                 value = expr.solve(prule["expr"], pname, params[cname], params)
                 how = f"inverse of {prule['expr']}"
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            raise ConversionError(f"{canonical.describe(e)} parameter {pname!r}: {exc}", _loc(e)) from None
+        except (ValueError, ArithmeticError, TypeError, KeyError, IndexError, np.linalg.LinAlgError) as exc:
+            raise ConversionError(f"{canonical.describe(e)} parameter {pname!r}: {type(exc).__name__}: {exc}",
+                                  _loc(e)) from None
         if value is expr.MISSING:
             return None
         if cname:

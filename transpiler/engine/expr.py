@@ -121,7 +121,7 @@ _MATRIX_FUNCS = {
     "det": lambda m: float(np.linalg.det(_matrix(m)[:3, :3])),
     "column": _column,
     "is_list": _is_list,
-    "item": lambda v, i: v[int(i)],
+    "item": lambda v, i: v[int(i)] if _is_list(v) else v,  # a number stands for every item (a square size)
     "suffix": lambda path: ("." + str(path).rsplit(".", 1)[-1].lower()) if "." in str(path) else "",
     "mean": lambda v: float(np.mean(np.asarray(v, dtype=np.float64))),
 }

@@ -337,8 +337,9 @@ class Importer:
         names = {k: _expr_value(q) for k, q in node.params.items()}
         try:
             value = expr.evaluate(prule["expr"], names)
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-            raise ConversionError(f"{canonical.describe(e)} parameter {pname!r}: {exc}",
+        except (ValueError, ArithmeticError, TypeError, KeyError, IndexError, np.linalg.LinAlgError) as exc:
+            raise ConversionError(f"{canonical.describe(e)} parameter {pname!r}: {prule['expr']!r} does not "
+                                  f"evaluate ({type(exc).__name__}: {exc})",
                                   (p.loc if p else None) or node.loc) from None
         if value is expr.MISSING:
             if "default" not in prule:

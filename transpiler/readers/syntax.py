@@ -4,7 +4,7 @@ reader of its own.
 
 The header says which top-level keys hold which node kinds (`sections`: a list makes one node per item, an
 object one node; one key may give several nodes, each taking its `keys`, the first the rest), which key holds
-an object's type (`type_key`) and name (`id_key`), which types of a section are another kind (`kinds`), which
+an object's type (`type_key`) and name (`id_key`; the id of the kinds listed in `named`), which types of a section are another kind (`kinds`), which
 keys of an object move into an emitter child (`emitter`), which keys name or hold another node (`children`: a
 string is a reference by name, an object an inline node; `params`: the same, kept as a parameter), and which
 keys may hold a texture (`textures`: a string is an image file, an object a texture of its type). Every other
@@ -103,8 +103,13 @@ class _Builder:
         if target.get("type") is None:
             keys = [k for k in keys if k != self.type_key]
         if self.id_key in obj and target.get("type") is None and isinstance(obj[self.id_key], str):
-            node.id = obj[self.id_key]
-        keys = [k for k in keys if not (k == self.id_key and node.id is not None)]
+            # Only what other objects refer to by name (`named`) takes it as its id, so that a primitive named as
+            # its bsdf is no second target of that name; another object's name is kept in `extra`.
+            if kind in self.spec.get("named", ("material", "medium", "texture")):
+                node.id = obj[self.id_key]
+            else:
+                node.extra["name"] = obj[self.id_key]
+        keys = [k for k in keys if k != self.id_key or target.get("type") is not None]
         emitter = self.spec.get("emitter") or {}
         children = self.spec.get("children") or {}
         lit = {k: obj[k] for k in keys if k in emitter.get("keys", ()) and k in obj}
