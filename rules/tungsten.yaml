@@ -48,6 +48,11 @@ syntax:
   reference: string
   file: string
   texture: inline
+values:
+  spectrum: {canonical: spectrum, converter: luxcore.spectrum_in, accuracy: [spectrum.step_nm],
+             note: "Tungsten's values are RGB (Vec3f): spectra are reduced on export"}
+  blackbody: {canonical: blackbody, converter: luxcore.blackbody_in, accuracy: [spectrum.step_nm],
+              note: "a blackbody value is reduced to RGB on export"}
 assets:
   images: [png, jpeg, hdr, pfm, tga, bmp]
   note: "src/core/io/ImageIO.cpp loadLdr (stb_image) and loadHdr (HDR, PFM; EXR only when built with OpenEXR)"
@@ -70,6 +75,22 @@ classes:
           shutter_open: "Tungsten renders an instant"
           shutter_close: "Tungsten renders an instant"
           focus_distance: "a pinhole camera has no focus"
+      - native: thinlens
+        canonical: perspective
+        params:
+          transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1))"}
+          fov: {canonical: fov, type: float, default: 60}
+          aperture_size: {canonical: lens_radius, type: float, default: 0.001,
+                          note: "ThinlensCamera::samplePosition: lens points (2 xi - 1) * aperture_size on a disk: a radius"}
+          focus_distance: {canonical: focus_distance, type: float, default: 1}
+          cateye: {drop: "cat's-eye vignetting is not converted"}
+          focus_pivot: {drop: "a focus pivot is not converted"}
+          aperture: {drop: "aperture shapes are not converted (a disk is)"}
+        ignore:
+          near_clip: "Tungsten's cameras have no clipping planes"
+          far_clip: "Tungsten's cameras have no clipping planes"
+          shutter_open: "Tungsten renders an instant"
+          shutter_close: "Tungsten renders an instant"
   film:
     rules:
       - native: film
@@ -261,8 +282,22 @@ classes:
         canonical: twosided
         import: false
         unwrap: bsdf
+      - native: __bumpmap
+        canonical: bumpmap
+        import: false
+        unwrap: bsdf
+        merge: {param: bump, from: map, type: float_texture}
+        note: "Bsdf::fromJson: bump, a height texture of any bsdf"
     unknown:
       reason: "this Tungsten bsdf has no counterpart"
+    fallbacks:
+      thindielectric: {converter: fallback.thin_to_dielectric, reason: "Tungsten has no thin dielectric; a solid dielectric refracts where the sheet would not"}
+      coating: {converter: fallback.coating_to_base, reason: "Tungsten has no coating layer over any bsdf"}
+      phong: {converter: fallback.phong_to_plastic, reason: "Tungsten's phong is not converted; a rough plastic with alpha = sqrt(2/(n+2))"}
+      ward: {converter: fallback.ward_to_plastic, reason: "Tungsten has no Ward BRDF"}
+      mixture: {converter: fallback.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixed bsdfs"}
+      plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Tungsten's plastic couples them through a dielectric layer"}
+      substrate: {converter: fallback.substrate_to_plastic, reason: "Tungsten has no FresnelBlend; rough plastic with the mean alpha and the substrate's diffuse albedo"}
   texture:
     rules:
       - native: bitmap

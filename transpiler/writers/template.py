@@ -85,7 +85,9 @@ class Syntax:
         return self.obj([(self.table["object"]["type_key"], self.string(n.type)), *self.params(n)])
 
     def params(self, n: Node) -> list[tuple[str, str]]:
-        return [(k, self.value(p)) for k, p in n.params.items()]
+        """The written parameters of `n`; one with no value (a reference the exporter could not write, reported
+        there) is left out."""
+        return [(k, self.value(p)) for k, p in n.params.items() if p.value is not None]
 
     def value(self, p: Any) -> str:
         """One parameter (a Param or a bare value) in the format's syntax."""
