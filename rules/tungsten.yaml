@@ -161,7 +161,9 @@ classes:
       - native: path_tracer
         canonical: path
         params:
-          max_bounces: {canonical: max_bounces, type: integer, default: 64, note: "TraceSettings: maxBounces 64, the bounces of a path"}
+          max_bounces: {canonical: max_bounces, type: integer, expr: "max_bounces - 1 if has_max_bounces else 63",
+                        export_expr: "max_bounces + 1 if max_bounces >= 0 else 1024",
+                        note: "PathTracer::traceSample stops at bounce max_bounces and TraceBase::handleSurface samples lights only below max_bounces - 1: max_bounces counts path segments, one more than the scattering events (TraceSettings: 64 by default; no unlimited value)"}
           min_bounces: {canonical: ~, type: integer, note: "TraceSettings: bounces before Russian roulette"}
           enable_two_sided_shading: {canonical: ~, type: bool, export_value: true,
                                      note: "TraceSettings: on by default, every surface shades both sides (so lambert imports as twosided)"}

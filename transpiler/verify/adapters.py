@@ -301,7 +301,7 @@ class Tungsten(Renderer):
 
 def patch_tungsten(text: str, s: RenderSettings) -> str:
     """The JSON scene with the camera's resolution set, a box reconstruction filter (one pixel, as on the other
-    side), the path tracer with `s.max_bounces` bounces (TraceSettings max_bounces) and non-adaptive sampling."""
+    side), the path tracer with `s.max_bounces` scattering events and non-adaptive sampling."""
     try:
         doc = json.loads(text)
     except json.JSONDecodeError as exc:
@@ -312,7 +312,8 @@ def patch_tungsten(text: str, s: RenderSettings) -> str:
     camera["resolution"] = [s.width, s.height]
     camera["reconstruction_filter"] = "box"
     integrator = doc.get("integrator") if isinstance(doc.get("integrator"), dict) else {}
-    doc["integrator"] = {**integrator, "type": "path_tracer", "max_bounces": int(s.max_bounces)}
+    # max_bounces counts path segments, one more than the scattering events (TraceBase::handleSurface)
+    doc["integrator"] = {**integrator, "type": "path_tracer", "max_bounces": int(s.max_bounces) + 1}
     renderer = doc.get("renderer") if isinstance(doc.get("renderer"), dict) else {}
     doc["renderer"] = {**renderer, "spp": s.spp, "adaptive_sampling": False, "enable_resume_render": False,
                        "overwrite_output_files": True, "output_file": "verify.png"}

@@ -119,5 +119,7 @@ def test_camera(pair):
     assert a["reconstruction_filter"] == b["reconstruction_filter"]
     ma, mb = tungsten_matrix(a["transform"]), tungsten_matrix(b["transform"])
     assert np.allclose(ma, mb, atol=1e-6)  # position, image left (x), up and view direction
-    assert ours["integrator"]["max_bounces"] == real["integrator"]["max_bounces"]
+    # Bitterli's Mitsuba file has max_depth 65, his Tungsten file max_bounces 64; Tungsten's max_bounces counts path
+    # segments as Mitsuba's max_depth does (PathTracer::traceSample, TraceBase::handleSurface), so 65 is written.
+    assert ours["integrator"]["max_bounces"] == real["integrator"]["max_bounces"] + 1
     assert ours["renderer"]["spp"] == real["renderer"]["spp"]
