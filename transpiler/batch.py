@@ -10,6 +10,7 @@ never the end of the run.
 from __future__ import annotations
 
 import os
+import re
 import time
 from concurrent.futures import Executor
 from dataclasses import dataclass, field
@@ -26,9 +27,20 @@ _HEAD = 1 << 20
 def find_scenes(folder: Path, exclude: Path | None = None) -> list[Path]:
     """Every whole scene file under `folder` (includes and side files skipped), sorted; none under `exclude`
     (the output folder, when it lies inside)."""
+    from . import formats  # local, as the module's other uses: importing formats reads the rule headers
+
+    # Formats declared with an extension of their own and a `head_regex` (a JSON format): a file is one of their
+    # scenes when that expression is found in its head, as formats.detect tells it.
+    declared: dict[str, list[str]] = {}
+    for f in formats.FORMATS.values():
+        if f.read is not None and "head_regex" in f.detect:
+            for ext in f.extensions:
+                if ext not in SCENE_MARKS:
+                    declared.setdefault(ext, []).append(f.detect["head_regex"])
     found = []
     skip = exclude.resolve() if exclude is not None else None
-    for path in sorted(p for p in folder.rglob("*") if p.is_file() and p.suffix.lower() in SCENE_MARKS):
+    suffixes = set(SCENE_MARKS) | set(declared)
+    for path in sorted(p for p in folder.rglob("*") if p.is_file() and p.suffix.lower() in suffixes):
         if skip is not None and (path.resolve() == skip or skip in path.resolve().parents):
             continue
         try:
@@ -36,7 +48,9 @@ def find_scenes(folder: Path, exclude: Path | None = None) -> list[Path]:
                 head = f.read(_HEAD).decode("utf-8", errors="replace")
         except OSError:
             continue
-        if SCENE_MARKS[path.suffix.lower()] in head:
+        suffix = path.suffix.lower()
+        if suffix in SCENE_MARKS and SCENE_MARKS[suffix] in head or \
+                any(re.search(rx, head[:4096], re.M) for rx in declared.get(suffix, ())):
             found.append(path)
     return found
 

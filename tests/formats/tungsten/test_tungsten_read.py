@@ -56,3 +56,11 @@ def test_cornell_box_round_trip(tmp_path):
     for m in a["bsdfs"]:
         if m["name"] in albedo:
             assert np.allclose(m["albedo"], albedo[m["name"]])
+
+
+def test_a_folder_finds_tungsten_scenes_and_no_other_json(tmp_path):
+    from transpiler.batch import find_scenes
+
+    (tmp_path / "scene.json").write_text('{"bsdfs": [], "primitives": []}')
+    (tmp_path / "package.json").write_text('{"name": "x"}')
+    assert find_scenes(tmp_path) == [tmp_path / "scene.json"]
