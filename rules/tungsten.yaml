@@ -259,8 +259,10 @@ classes:
           albedo: {canonical: diffuse_reflectance, type: spectrum, default: 1}
           thickness: {canonical: ~, type: float, note: "PlasticBsdf: the coat's thickness, for sigma_a"}
           sigma_a: {canonical: ~, type: spectrum, note: "PlasticBsdf: no coat absorption by default"}
-        fixed:
+        fixed: &plastic_fixed
           ext_ior: {value: 1, tolerance: 0.001}
+          nonlinear: {value: true, reason: "PlasticBsdf::eval and RoughPlasticBsdf::eval: albedo / (1 - albedo * diffuseFresnel), Mitsuba's nonlinear plastic"}
+          specular_reflectance: {value: 1, reason: "Tungsten's plastic coat has no specular tint"}
       - native: rough_plastic
         canonical: plastic
         wrap: [twosided]
@@ -271,8 +273,7 @@ classes:
           roughness: {canonical: alpha, type: float, default: 0.02, note: "RoughPlasticBsdf: roughness 0.02 by default"}
           thickness: {canonical: ~, type: float}
           sigma_a: {canonical: ~, type: spectrum}
-        fixed:
-          ext_ior: {value: 1, tolerance: 0.001}
+        fixed: *plastic_fixed
       - native: mixed
         canonical: blend
         params:
