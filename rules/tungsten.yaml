@@ -256,19 +256,26 @@ classes:
         export_when: "alpha == 0 or not has_alpha"
         params:
           ior: {canonical: int_ior, type: float, default: 1.5}
-          albedo: {canonical: diffuse_reflectance, type: spectrum, default: 1}
+          albedo: &plastic_albedo
+            canonical: diffuse_reflectance
+            type: spectrum
+            default: 1
+            export_expr: "diffuse_reflectance if nonlinear or rgb(diffuse_reflectance) is missing else rgb(diffuse_reflectance) / (1 - diffuse_fresnel(int_ior or 1.5)) / (1 + rgb(diffuse_reflectance) / (1 - diffuse_fresnel(int_ior or 1.5)) * diffuse_fresnel(int_ior or 1.5))"
+            note: "a linear plastic's albedo rho becomes the nonlinear one with the same diffuse lobe: x / (1 + x F), x = rho / (1 - F), F the internal diffuse Fresnel reflectance (Tungsten's computeDiffuseFresnel)"
+          "@nonlinear": {canonical: nonlinear, type: bool, default: true, export: false,
+                         note: "PlasticBsdf::eval and RoughPlasticBsdf::eval: albedo / (1 - albedo * diffuseFresnel), Mitsuba's nonlinear plastic"}
           thickness: {canonical: ~, type: float, note: "PlasticBsdf: the coat's thickness, for sigma_a"}
           sigma_a: {canonical: ~, type: spectrum, note: "PlasticBsdf: no coat absorption by default"}
         fixed: &plastic_fixed
           ext_ior: {value: 1, tolerance: 0.001}
-          nonlinear: {value: true, reason: "PlasticBsdf::eval and RoughPlasticBsdf::eval: albedo / (1 - albedo * diffuseFresnel), Mitsuba's nonlinear plastic"}
           specular_reflectance: {value: 1, reason: "Tungsten's plastic coat has no specular tint"}
       - native: rough_plastic
         canonical: plastic
         wrap: [twosided]
         params:
           ior: {canonical: int_ior, type: float, default: 1.5}
-          albedo: {canonical: diffuse_reflectance, type: spectrum, default: 1}
+          albedo: *plastic_albedo
+          "@nonlinear": {canonical: nonlinear, type: bool, default: true, export: false}
           distribution: {canonical: distribution, type: string, default: ggx}
           roughness: {canonical: alpha, type: float, default: 0.02, note: "RoughPlasticBsdf: roughness 0.02 by default"}
           thickness: {canonical: ~, type: float}

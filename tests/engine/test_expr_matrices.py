@@ -33,3 +33,11 @@ def test_solve_refuses_what_it_cannot_invert():
         expr.solve("x @ x", "x", np.eye(4), {})
     with pytest.raises(RuleError):
         expr.solve("translate(x) @ scale(2)", "x", np.eye(4), {})  # x is not read as a matrix
+
+
+def test_diffuse_fresnel_and_rgb():
+    from transpiler.converters import plastic_fit
+
+    assert expr.evaluate("diffuse_fresnel(1.5)", {}) == pytest.approx(1 - plastic_fit.interface(1.5)[1], abs=1e-5)
+    assert expr.evaluate("rgb(c)", {"c": {"rgb": [0.1, 0.2, 0.3]}}) == [0.1, 0.2, 0.3]
+    assert expr.evaluate("rgb(c) is missing", {"c": {"texture": "t"}})

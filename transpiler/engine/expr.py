@@ -111,6 +111,31 @@ def _is_list(v: Any) -> bool:
     return isinstance(v, (list, tuple, np.ndarray))
 
 
+def _rgb(v: Any) -> Any:
+    """A colour as a list of three numbers (an {"rgb"} value or a number); anything else as missing."""
+    if isinstance(v, dict) and "rgb" in v:
+        return [float(x) for x in v["rgb"]]
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return [float(v)] * 3
+    return MISSING
+
+
+def _diffuse_fresnel(eta: float) -> float:
+    """The internal diffuse Fresnel reflectance of a smooth dielectric interface of relative IOR `eta`:
+    2 int_0^1 F(mu) mu dmu for light inside the denser side, total internal reflection included (the F_int of a
+    layered plastic, docs/canonical.md section 6)."""
+    eta = float(eta)
+    if eta == 1.0:
+        return 0.0
+    mu = (np.arange(4096) + 0.5) / 4096  # the cosine inside
+    sin_t2 = eta * eta * (1.0 - mu * mu)
+    cos_t = np.sqrt(np.clip(1.0 - sin_t2, 0.0, 1.0))
+    rs = (eta * mu - cos_t) / (eta * mu + cos_t)
+    rp = (mu - eta * cos_t) / (mu + eta * cos_t)
+    f = np.where(sin_t2 >= 1.0, 1.0, 0.5 * (rs * rs + rp * rp))
+    return float(2.0 * np.mean(f * mu))
+
+
 _MATRIX_FUNCS = {
     "matrix": _matrix,
     "translate": _translate,
@@ -124,6 +149,8 @@ _MATRIX_FUNCS = {
     "item": lambda v, i: v[int(i)] if _is_list(v) else v,  # a number stands for every item (a square size)
     "suffix": lambda path: ("." + str(path).rsplit(".", 1)[-1].lower()) if "." in str(path) else "",
     "mean": lambda v: float(np.mean(np.asarray(v, dtype=np.float64))),
+    "rgb": _rgb,
+    "diffuse_fresnel": _diffuse_fresnel,
 }
 
 FUNCS = {
