@@ -194,7 +194,7 @@ def planck_to_pbrt3_blackbody(value: Any) -> list[float] | Approx:
 # clamped to 0.
 # The other convention, white="E" (no white weighting: Mitsuba 3 RGB variants loading a preset, include/mitsuba/
 # render/ior.h ior_from_file -> spectrum_list_to_srgb(d65=false); pbrt-v3 RGBSpectrum::FromSampled; Mitsuba 0.6 RGB;
-# tunabrain/tungsten ComplexIorData.hpp, which it reproduces to 1e-4), tints a flat spectrum (flat 1.5 -> (1.81,
+# the conductor table of docs/canonical.md section 3, which it reproduces to 1e-4), tints a flat spectrum (flat 1.5 -> (1.81,
 # 1.42, 1.36)). Measured against the truth, the normal-incidence reflectance R0 = ((n-1)^2+k^2)/((n+1)^2+k^2)
 # computed per wavelength and then reduced, the R0 of the RGB eta, k is off by (max over channels):
 #   D65: Cu 0.010, Au 0.047, Ag 0.001, Al 0.001, Cr 0.003, CuZn 0.018
@@ -376,8 +376,8 @@ def step_error(which: str, step_nm: float, reference_nm: float = 0.1) -> float:
 # PICK_TOLERANCE, else the RGB is kept (the target upsamples it to a smooth spectrum, pbrt-v4 RGBUnboundedSpectrum).
 # Distance: relative RMS over the six components, ||rgb_named - rgb|| / ||rgb|| of the vectors (eta_r, eta_g, eta_b,
 # k_r, k_g, k_b), the smaller of the distances to the D65 and to the E reduction of each named conductor, so the
-# RGB tables in circulation (Mitsuba RGB, pbrt-v3, tungsten: the E reduction) are recognised too. 2% takes back what this module reduced (distance < 1e-4 at any step of 5 nm or less) and other
-# reductions of the same tables (tungsten's ComplexIorData: 1e-4; the Wyman-Sloan-Shirley CMF fit this module used
+# RGB tables in circulation (Mitsuba RGB, pbrt-v3, docs/canonical.md section 3: the E reduction) are recognised too. 2% takes back what this module reduced (distance < 1e-4 at any step of 5 nm or less) and other
+# reductions of the same tables (the shipped table of docs/canonical.md section 3: 1e-4; the Wyman-Sloan-Shirley CMF fit this module used
 # before: under 1.5%). The nearest two metals of pbrt-v4's set (Au, CuZn) lie 12.5% apart; among Mitsuba's presets
 # the *_palik tables mostly equal their plain ones in the visible (a tie goes to the plain name), Cu and Cu_palik
 # differ by 0.3%, and the next nearest pair (SiC, TiO2-e, both near-dielectrics) by 2.6%.
