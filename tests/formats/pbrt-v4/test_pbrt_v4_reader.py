@@ -1,4 +1,4 @@
-"""The pbrt-v4 reader dialect (readers/pbrt.py _PbrtV4Reader) and v3/v4 detection (formats.detect):
+"""The pbrt-v4 reader dialect (readers/pbrt_v4.py PbrtV4Reader) and v3/v4 detection (formats.detect):
 v4 syntax read to exact values, every bad input a located one-line ParseError, and the v4
 block structure (Attribute, Import, Option, ColorSpace, no WorldEnd, global names)."""
 from __future__ import annotations
