@@ -11,9 +11,9 @@ and pbrt-v3's parser (mmp/pbrt-v3 src/core/parser.cpp) is pbrt-v4's predecessor.
 
 What differs per dialect is data, read from class attributes the dialect sets: `types` (declared type ->
 normalised Param.type), `groups` (values per item), `truncate_integers`, `luxrender_escapes` (the string
-escapes of LuxRender's lexer), and `_convert` overrides where a dialect reads a value type differently (pbrt-v4's
-bare bools, one-value blackbody and named spectra). The defaults of `_convert` are pbrt-v3's (src/core/api.cpp,
-src/core/paramset.cpp), which LuxRender shares.
+escapes of LuxRender's lexer), `_bools` (how a bool is written), and `_convert` overrides where a dialect reads a
+value type differently (pbrt-v4's one-value blackbody and named spectra). What `_convert` does itself is common to
+all three: numbers into one numpy array, spectra as (wavelength, value) pairs or file names, strings.
 
 The loop is the reader's hot path (a scene of 10k shapes calls it some 100k times): it does a dict lookup and a
 call per directive and nothing else; the tokens themselves come from readers/pbrt_tokens.py.
@@ -318,6 +318,10 @@ class PbrtGrammar:
             raise self.lex.error(f"integer '{_short(bad.value)}' is out of range", bad)
         return np.trunc(arr).astype(np.int64)
 
+    def _bools(self, name: str, vtok: Token, words: list[Token]) -> Any:
+        """The value of a `bool` parameter: the dialect decides what a bool may be written as."""
+        raise NotImplementedError
+
     def _convert(self, ptype: str, name: str, vtok: Token, items: list[Token] | None,
                  loc: Loc, extra: dict[str, Any]) -> Any:
         lex = self.lex
@@ -344,17 +348,7 @@ class PbrtGrammar:
             return arr.reshape(-1, 2)
         words = self._words(vtok, items)
         if ptype == "bool":
-            out = []
-            for t in words:
-                if t.value == "true":
-                    out.append(True)
-                elif t.value == "false":
-                    out.append(False)
-                else:
-                    self._warn(f"value '{t.value}' unknown for bool parameter '{name}'; "
-                               "using false", lex.loc(t))
-                    out.append(False)
-            return out[0] if len(out) == 1 else np.array(out, dtype=bool)
+            return self._bools(name, vtok, words)
         # string, texture
         for t in words:
             if t.kind != STRING:

@@ -12,6 +12,7 @@ readers/pbrt_grammar.py, the graphics state readers/pbrt_state.py.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -91,6 +92,21 @@ class PbrtV3Reader(PbrtSceneBuilder):
                        self._loc(tok))
             return False
         return True
+
+    def _bools(self, name: str, vtok: Token, words: list[Token]) -> Any:
+        """pbrt-v3 bools: "true" or "false", quoted or not; any other value is false, with a warning
+        (src/core/parser.cpp). The LuxRender reader inherits this reading."""
+        out = []
+        for t in words:
+            if t.value == "true":
+                out.append(True)
+            elif t.value == "false":
+                out.append(False)
+            else:
+                self._warn(f"value '{t.value}' unknown for bool parameter '{name}'; "
+                           "using false", self.lex.loc(t))
+                out.append(False)
+        return out[0] if len(out) == 1 else np.array(out, dtype=bool)
 
     def _look_at(self, tok: Token) -> None:
         v = self._number_args(9)

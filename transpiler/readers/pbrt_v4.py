@@ -147,21 +147,24 @@ class PbrtV4Reader(PbrtV3Reader):
             return merged
         return params
 
+    def _bools(self, name: str, vtok: Token, words: list[Token]) -> Any:
+        """pbrt-v4 bools: bare true or false; a quoted one, or any other word, is fatal (parser.cpp)."""
+        lex = self.lex
+        out = []
+        for t in words:
+            if t.kind != WORD or t.value not in ("true", "false"):
+                raise lex.error(f"bool parameter '{name}' takes bare true or false in pbrt-v4, "
+                                f"got {describe(t)}", t)
+            out.append(t.value == "true")
+        if not out:
+            raise lex.error(f"bool parameter '{name}' has no value", vtok)
+        return out[0] if len(out) == 1 else np.array(out, dtype=bool)
+
     def _convert(self, ptype: str, name: str, vtok: Token, items: list[Token] | None,
                  loc: Loc, extra: dict[str, Any]) -> Any:
         lex = self.lex
         if ptype == "normal3":
             ptype = "normal"
-        if ptype == "bool":
-            out = []
-            for t in self._words(vtok, items):
-                if t.kind != WORD or t.value not in ("true", "false"):
-                    raise lex.error(f"bool parameter '{name}' takes bare true or false in pbrt-v4, "
-                                    f"got {describe(t)}", t)
-                out.append(t.value == "true")
-            if not out:
-                raise lex.error(f"bool parameter '{name}' has no value", vtok)
-            return out[0] if len(out) == 1 else np.array(out, dtype=bool)
         if ptype == "blackbody":
             arr = self._numeric(vtok, items, False)
             if arr.size != 1:
