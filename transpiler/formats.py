@@ -62,20 +62,30 @@ def _reader(decl: dict, fid: str) -> Callable[[Path], NativeScene] | None:
 def _writer(decl: dict, fid: str) -> Callable[[NativeScene, str, str], Any] | None:
     """The write function of a header's `write` entry: a Python writer named by module path, called with the
     native tree, the source's name and the entry's `args` (`@stem`: the output's stem), or the generic template
-    writer (`template:` plus the header's `syntax` table)."""
+    writer (`template:` plus the header's `syntax` table). Either runs with the cyclic GC paused
+    (engine.gc_paused): a writer builds strings and lists, no cycles, and the collector's scans of a 100,000-element
+    tree made LuxCore's write stage 1.8x slower per element than at 10,000 (benchmarks/scaling.py)."""
     spec = decl.get("write")
     if not spec:
         return None
+    from .engine import gc_paused
+
     if "python" in spec:
         args = list(spec.get("args") or [])
 
         def write(native: NativeScene, source: str, stem: str) -> Any:
-            return _python(spec["python"])(native, source, *(stem if a == "@stem" else a for a in args))
+            with gc_paused():
+                return _python(spec["python"])(native, source, *(stem if a == "@stem" else a for a in args))
 
         return write
-    from .writers import template
 
-    return lambda native, source, stem: template.write(native, source, stem, spec["template"], decl.get("syntax") or {})
+    def write_template(native: NativeScene, source: str, stem: str) -> Any:
+        from .writers import template
+
+        with gc_paused():
+            return template.write(native, source, stem, spec["template"], decl.get("syntax") or {})
+
+    return write_template
 
 
 def _format(fid: str, decl: dict) -> Format:
