@@ -104,7 +104,7 @@ def _load(path: Path, format: str | None, allow_outside_assets: bool, max_input_
         progress.stage("import")
         tree = Importer(load_table(fmt), native, report, {"allow_outside_assets": allow_outside_assets}).run()
         progress.stage("checking meshes")
-        passes.finite_normals(tree, report)
+        tree = passes.run(tree, None, report)  # the target-independent passes: finite values before validation
     progress.stage("validating")
     canonical.validate(tree, "after import")
     return Scene(tree, report, fmt, path, list(native.files) or [path], policy, rules)
@@ -164,7 +164,8 @@ def _save(scene: Scene, outdir: Path, fmt: formats.Format, missing_assets: str, 
 
     try:
         with accuracy.using(knobs), inputs.using(scene.policy):  # export's mesh reads are bounded as the scene's
-            native = Exporter(table, scene.tree, report, options).run()
+            tree = passes.run(scene.tree, format, report, options)
+            native = Exporter(table, tree, report, options).run()
         progress.stage("finding assets")
         plan = assets.collect(native, scene.source.parent, missing_assets, report, table.images)
     except MissingAsset as exc:  # the first one stops the run: say how many there are
@@ -217,7 +218,7 @@ def convert(input: PathLike, outdir: PathLike, to: str, *, from_format: str | No
 
         probe_options, probe_knobs = export_options(missing_assets, **knob_args)
         with using_rules(scene.rules), accuracy.using(probe_knobs), inputs.using(scene.policy):
-            Exporter(load_table(to), scene.tree, probe, probe_options).run()
+            Exporter(load_table(to), passes.run(scene.tree, to, probe, probe_options), probe, probe_options).run()
         lossy = probe.lossy()
         if lossy:
             first = lossy[0]

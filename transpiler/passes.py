@@ -1,13 +1,41 @@
-"""Passes over the canonical tree that a target's rule table calls for.
+"""Passes: named canonical -> canonical steps between import and export (docs/architecture.md, "passes").
 
-A pass runs only when the scene contains what it works on and the target needs it.
+`PIPELINE` is the ordered registry. Each `Pass` says what it needs in the tree and what it produces, and when it
+applies: a target-independent pass (`target=False`) completes the import, since the canonical tree holds finite
+values only and is validated right after import (canonical.validate); a target pass applies when the target's
+rule table calls for it (`applies(table)`: "has no instancing" is a table with no `instance` rule). `run` runs
+the passes of one stage in order; the API calls it once when a scene is loaded (`run(tree, None, ...)`) and once
+per save, between the validated tree and the exporter (`run(tree, format, ...)`); the exporter runs no pass.
+
+A pass reports what it did under stage `pass`, converter `pass.<name>`, at the element's source line.
 """
 from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
 from . import canonical
+from .engine.tables import RuleTable, load_table
 from .report import Report
+
+
+@dataclass(frozen=True)
+class Pass:
+    """One named pass of the pipeline.
+
+    `needs`: what it works on in the canonical tree; `produces`: what the tree holds after it; `target`: whether it
+    depends on the target (False: it runs after every import); `applies`: for a target pass, whether the target's
+    rule table calls for it; `func(tree, report, options)`: the pass, returning the tree (a new one when it
+    changes the tree's structure; the caller's tree is never modified by a target pass)."""
+
+    name: str
+    needs: str
+    produces: str
+    func: Callable[[dict, Report, dict], dict]
+    target: bool = True
+    applies: Callable[[RuleTable], bool] = lambda table: True
 
 
 def triangle_count(shape: dict) -> int | None:
@@ -61,7 +89,7 @@ def flatten_instances(scene: dict, report: Report) -> dict:
     return out
 
 
-def finite_normals(scene: dict, report: Report) -> None:
+def finite_normals(scene: dict, report: Report) -> dict:
     """No NaN or infinite normal reaches any target: a mesh whose normals have non-finite rows (a PLY file, or
     inline normals, an OBJ or serialized file) gets those rows recomputed from the faces around each vertex (meshes.repair_normals), so it
     keeps its smooth shading (converters/shading.py: a mesh with normals is smooth on every target); a file is
@@ -105,3 +133,48 @@ def finite_normals(scene: dict, report: Report) -> None:
                    reason=f"{count} vertex normals with NaN or infinite components recomputed from the faces around "
                           f"them (angle-weighted, as Mitsuba 3 computes normals){more}; {where}",
                    source=shape.get("loc"))
+    return scene
+
+
+def has_no_instancing(table: RuleTable) -> bool:
+    """Whether the target's rule table writes no instance (no rule of class `instance`)."""
+    return not table.cls("instance").rules
+
+
+#: The passes in the order they run (target-independent ones run at load, the others per save, in this order).
+PIPELINE: tuple[Pass, ...] = (
+    Pass("finite_normals", needs="meshes whose vertex normals may hold NaN or infinite components (inline or in "
+                                 "a mesh file)",
+         produces="the same meshes with those normals recomputed from the faces; a file with them rewritten as a "
+                  "generated PLY (plymesh)",
+         func=lambda tree, report, options: finite_normals(tree, report), target=False),
+    Pass("flatten_instances", needs="instances of objects (shapes with `object`)",
+         produces="no instance and no object: each instance's shapes copied with composed to_world",
+         func=lambda tree, report, options: flatten_instances(tree, report), applies=has_no_instancing),
+)
+
+
+def by_name(name: str) -> Pass:
+    """The pass of PIPELINE called `name` (KeyError when there is none)."""
+    for p in PIPELINE:
+        if p.name == name:
+            return p
+    raise KeyError(name)
+
+
+def planned(target: str | None) -> list[str]:
+    """The names of the passes `run` would run for `target` (None: the target-independent ones), in order."""
+    table = load_table(target) if target is not None else None
+    return [p.name for p in PIPELINE if (p.target is (table is not None)) and (table is None or p.applies(table))]
+
+
+def run(tree: dict, target: str | None, report: Report, options: dict | None = None) -> dict:
+    """Run the pipeline's passes for `target` on `tree`, in PIPELINE order, and return the resulting tree.
+
+    `target` None runs the target-independent passes (completing an import); a format id runs the passes its rule
+    table calls for (rules/<target>*.yaml, loaded with the rules folder in use). `options` are the export options
+    (api.export_options), for passes with knobs."""
+    opts = options or {}
+    for name in planned(target):
+        tree = by_name(name).func(tree, report, opts)
+    return tree

@@ -61,10 +61,6 @@ class Exporter:
             return self._run()
 
     def _run(self) -> NativeScene:
-        if self.scene["instances"] and not self.table.cls("instance").rules:
-            from ..passes import flatten_instances
-
-            self.scene = flatten_instances(self.scene, self.report)
         for key in canonical.SINGLE:
             if self.scene.get(key):
                 node = self.element(self.scene[key])
