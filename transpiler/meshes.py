@@ -95,20 +95,26 @@ def flip_v(mesh: "Mesh") -> "Mesh":
     return replace(mesh, uvs=uv.astype(mesh.uvs.dtype, copy=False))
 
 
-def write_generated(mesh: "Mesh", stem: str, suffix: str = "ply") -> Path:
-    """Write a Mesh as binary PLY (or, `suffix` "obj", as OBJ) into the generated folder, named by its content
-    (deterministic)."""
-    from .meshio.obj import write_obj
-    from .meshio.ply import write_ply
-
-    write = write_obj if suffix == "obj" else write_ply
-
+def generated_path(mesh: "Mesh", stem: str, suffix: str = "ply") -> Path:
+    """Where `write_generated` writes `mesh`: the generated folder's `meshes/<stem>-<content hash>.<suffix>`
+    (deterministic: the same mesh and stem give the same name)."""
     h = hashlib.sha1()
     for arr in (mesh.positions, mesh.indices, mesh.normals, mesh.uvs, mesh.colors):
         if arr is not None:
             h.update(np.ascontiguousarray(arr).tobytes())
     safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in stem) or "mesh"
-    path = generated_dir() / "meshes" / f"{safe}-{h.hexdigest()[:8]}.{suffix}"
+    return generated_dir() / "meshes" / f"{safe}-{h.hexdigest()[:8]}.{suffix}"
+
+
+def write_generated(mesh: "Mesh", stem: str, suffix: str = "ply") -> Path:
+    """Write a Mesh as binary PLY (or, `suffix` "obj", as OBJ) into the generated folder, named by its content
+    (generated_path); for the importer, the passes and generated.MeshFile (converters ask for files, they write
+    none)."""
+    from .meshio.obj import write_obj
+    from .meshio.ply import write_ply
+
+    write = write_obj if suffix == "obj" else write_ply
+    path = generated_path(mesh, stem, suffix)
     path.parent.mkdir(parents=True, exist_ok=True)
     if not path.exists():
         write(mesh, path)

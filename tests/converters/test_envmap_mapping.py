@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import transpiler
-from transpiler import converters, equal_area as ea, images
+from transpiler import converters, equal_area as ea, generated, images
 from transpiler.cli import main
 from transpiler.converters import envmap_mapping
 from transpiler.errors import ConversionError, MissingAsset
@@ -19,7 +19,14 @@ H, W = 16, 32
 
 
 def fb(name):
-    return converters.get(f"fallback.{name}").func
+    """The fallback, its requested image written as the exporter writes it (generated.fulfil_element)."""
+    func = converters.get(f"fallback.{name}").func
+
+    def run(e, scene):
+        new, *rest = func(e, scene)
+        return (generated.fulfil_element(new), *rest)
+
+    return run
 
 
 def sky(h=H, w=W):

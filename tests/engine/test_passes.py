@@ -1,12 +1,115 @@
-"""Passes: instance flattening and tessellation, with the figures they report."""
+"""Passes: the named pipeline (order, what each pass needs and produces, when it applies), instance flattening
+and tessellation with the figures they report, and that no converter writes a file (transpiler/generated.py)."""
 from __future__ import annotations
+
+import ast
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import transpiler
+from transpiler import converters, generated, meshes, passes
 from transpiler.passes import flatten_instances
 from transpiler.report import Report
+
+CONVERTERS = Path(transpiler.__file__).parent / "converters"
+
+
+def test_the_pipeline_is_named_ordered_and_says_what_each_pass_needs_and_produces():
+    assert [p.name for p in passes.PIPELINE] == ["finite_normals", "flatten_instances"]
+    for p in passes.PIPELINE:
+        assert p.needs and p.produces and passes.by_name(p.name) is p
+    # finite values complete the import (canonical.validate runs right after it); the rest depend on the target
+    assert passes.planned(None) == ["finite_normals"]
+
+
+@pytest.mark.parametrize("target,expected", [("pbrt-v4", []), ("mitsuba-3", []),
+                                             ("luxcore", ["flatten_instances"]), ("tungsten", ["flatten_instances"])])
+def test_a_target_pass_applies_when_the_targets_rules_call_for_it(target, expected):
+    """flatten_instances applies to a target whose rule table has no `instance` rule (has_no_instancing)."""
+    assert passes.planned(target) == expected
+
+
+def test_run_flattens_for_a_target_without_instancing_and_leaves_the_tree_alone(tmp_path):
+    s = scene_with_instances(tmp_path)
+    report = Report()
+    assert passes.run(s.tree, "mitsuba-3", report) is s.tree and not report.entries
+    flat = passes.run(s.tree, "luxcore", report)
+    assert flat["instances"] == [] and len(flat["shapes"]) == 2 and len(s.tree["instances"]) == 2
+    assert {e.converter for e in report.entries} == {"pass.flatten_instances"}
+
+
+def test_the_exporter_runs_no_pass(tmp_path):
+    """Called with instances for a target without instancing, the exporter itself flattens nothing: passes.run
+    (called by the API before it) does."""
+    from transpiler.engine.exporter import Exporter
+    from transpiler.engine.tables import load_table
+
+    s = scene_with_instances(tmp_path)
+    report = Report()
+    Exporter(load_table("luxcore"), s.tree, report).run()
+    assert not [e for e in report.entries if e.converter == "pass.flatten_instances"]
+
+
+#: Calls that write a file or make a folder: none may appear in a converter (they ask generated.py for files).
+_WRITERS = {"write_generated", "write_image", "write_bytes", "write_text", "write_ply", "write_obj", "write_wo3",
+            "tofile", "mkdir", "makedirs", "unlink", "rmtree", "touch", "symlink_to", "hardlink_to"}
+#: Names that write a file only as functions of these modules (`shutil.copy`; a dict's copy writes nothing).
+_MODULE_WRITERS = {"shutil": {"copy", "copy2", "copyfile", "copytree", "move"}, "os": {"rename", "replace", "remove"}}
+
+
+def _file_writes(path: Path) -> list[str]:
+    """`file:line call` for each call in `path` that writes a file (an open() for writing included)."""
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if not isinstance(node, ast.Call):
+            continue
+        func = node.func
+        name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", "")
+        owner = func.value.id if isinstance(func, ast.Attribute) and isinstance(func.value, ast.Name) else None
+        if name == "open":
+            modes = [a.value for a in node.args[1:2] if isinstance(a, ast.Constant)]
+            modes += [k.value.value for k in node.keywords if k.arg == "mode" and isinstance(k.value, ast.Constant)]
+            if any(isinstance(m, str) and set(m) & set("wax+") for m in modes):
+                found.append(f"{path.name}:{node.lineno} open")
+        elif name in _WRITERS or name in _MODULE_WRITERS.get(owner or "", ()):
+            found.append(f"{path.name}:{node.lineno} {name}")
+    return found
+
+
+def test_no_converter_writes_a_file():
+    """Converters are functions of values; a file they need is a generated.FileRequest the exporter writes."""
+    found = [w for f in sorted(CONVERTERS.glob("*.py")) for w in _file_writes(f)]
+    assert found == []
+
+
+def test_the_lint_sees_a_file_write(tmp_path):
+    bad = tmp_path / "bad.py"
+    bad.write_text("def f(p, m):\n    p.write_bytes(b'')\n    open(p, 'wb')\n    meshes.write_generated(m, 's')\n"
+                   "    shutil.copy(p, p)\n    open(p).read()\n    dict(m).copy()\n")
+    assert _file_writes(bad) == ["bad.py:2 write_bytes", "bad.py:3 open", "bad.py:4 write_generated",
+                                 "bad.py:5 copy"]
+
+
+def _mesh_element() -> dict:
+    return {"class": "shape", "type": "trianglemesh", "id": "tri", "loc": "s.pbrt:2:1",
+            "params": {"positions": np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]]),
+                       "indices": np.array([[0, 1, 2]])}}
+
+
+@pytest.mark.parametrize("name,suffix", [("fallback.mesh_to_ply_top", ".ply"), ("fallback.mesh_to_ply_bottom", ".ply"),
+                                         ("fallback.mesh_to_obj", ".obj"), ("luxcore.mesh_to_ply", "-st.ply")])
+def test_a_mesh_fallback_asks_for_its_file_and_fulfil_writes_it(name, suffix):
+    converters.load_all()
+    before = set((meshes.generated_dir()).rglob("*"))
+    new, detail, *_ = converters.get(name).func(_mesh_element(), {"options": {}})
+    request = new["params"]["filename"]["file"]
+    assert isinstance(request, generated.MeshFile) and detail.startswith("1 triangles")
+    assert set(meshes.generated_dir().rglob("*")) == before  # nothing written by the converter
+    generated.fulfil_element(new)
+    path = Path(new["params"]["filename"]["file"])
+    assert path.is_file() and path.name.endswith(suffix) and path == request.path()
 
 
 def scene_with_instances(tmp_path):

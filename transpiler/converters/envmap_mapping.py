@@ -15,10 +15,10 @@ A map with a canonical `gamma` (LuxCore's and LuxRender 1.x's power law, radianc
 through the same fallbacks for targets that cannot state a gamma (export_when `not has_gamma`): its
 texels are raised to the gamma, before any resampling, and the result has no gamma.
 
-The resampled map is written as a float32 RGB EXR into the generated-assets folder
-(meshes.generated_dir(), copied into OUTDIR by assets.collect), named by the
-source's name, the new mapping and resolution; the conversion is deterministic, so
-the same input gives the same bytes.
+The resampled map is asked for as a float32 RGB EXR in the generated-assets folder (a generated.ImageFile
+request, which the exporter writes: generated.fulfil; meshes.generated_dir(), copied into OUTDIR by
+assets.collect), named by the source's name, the new mapping and resolution; the conversion is deterministic,
+so the same input gives the same bytes.
 """
 from __future__ import annotations
 
@@ -29,12 +29,14 @@ import numpy as np
 
 from .. import equal_area, images, meshes
 from ..errors import ConversionError, Loc, MissingAsset
+from ..generated import ImageFile
 from . import converter
 
 MAPPINGS = ("latlong", "equal_area")
 _LABEL = {"latlong": "lat-long", "equal_area": "equal-area"}
 
-# (source, its mtime and size, target mapping, resolution option, supersample) -> (path, detail)
+# (source, its mtime and size, target mapping, resolution option, supersample) -> (path, detail), once the file
+# is written
 _DONE: dict[tuple, tuple[Path, str]] = {}
 
 
@@ -99,7 +101,10 @@ def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str, bool]:
     key = (str(src.resolve()), st.st_mtime_ns, st.st_size, target, resolution if resample else None,
            supersample if resample else None, gamma)
     done = _DONE.get(key)
-    if done is None or not done[0].is_file():
+    file: Path | ImageFile
+    if done is not None and done[0].is_file():
+        file, detail = done
+    else:
         try:
             image = images.read_image(src)
         except images.ImageError as exc:
@@ -136,8 +141,7 @@ def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str, bool]:
             raise ConversionError(f"environment map {src}: {exc}", _loc(e)) from None
         label = target if gamma is None else (f"{target}-g{float(gamma):g}" if resample else f"linear-g{float(gamma):g}")
         out = _path(src, label, size, key)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        images.write_image(images.Image(np.asarray(out_px, dtype=np.float32), "linear", 32, "exr"), out)
+        file = ImageFile(np.asarray(out_px, dtype=np.float32), out)
         detail = ", ".join(steps)
         if resample:
             factors = ", ".join(f"{x:.6g}" for x in r.factor)
@@ -146,12 +150,10 @@ def _remap(e: dict, scene: dict, target: str) -> tuple[dict, str, bool]:
         detail += f"; written as float EXR {out.name}"
         if notes:
             detail += "; " + "; ".join(notes)
-        done = (out, detail)
-        _DONE[key] = done
-    out, detail = done
+        _DONE[key] = (out, detail)
     new_params = dict(params)
     new_params.pop("gamma", None)
-    new_params["filename"] = {"file": str(out)}
+    new_params["filename"] = {"file": str(file) if isinstance(file, Path) else file}
     new_params["mapping"] = target
     e = dict(e)
     e["params"] = new_params

@@ -3,7 +3,8 @@ becomes the nearest type it has. Rule tables name them in `fallbacks`, with the
 reason, and the report records each use as approximated.
 
 Each takes (element, scene) and returns the replacement element; it may add
-helper elements (inner materials, generated meshes) to the scene.
+helper elements (inner materials) to the scene. A fallback that needs a new file (a mesh as PLY or OBJ) asks
+for it with a generated.MeshFile request in the file's value; it writes none (transpiler/generated.py).
 """
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from .. import meshes
+from ..generated import MeshFile
 from . import Approx, converter, plastic_fit
 
 
@@ -480,8 +482,8 @@ _FILE_KEYS = ("positions", "indices", "normals", "uvs", "tangents", "face_indice
 
 
 def _to_ply(e: dict, mesh, origin_now: str, origin: str) -> tuple:
-    """Point e at a generated PLY of `mesh`, with uvs in the `origin` convention; non-finite normals are
-    recomputed (meshes.repair_normals; said in the detail), so no NaN reaches the target."""
+    """Point e at a generated PLY of `mesh` (a generated.MeshFile request), with uvs in the `origin` convention;
+    non-finite normals are recomputed (meshes.repair_normals; said in the detail), so no NaN reaches the target."""
     if origin != origin_now:
         mesh = meshes.flip_v(mesh)
     repaired = ""
@@ -492,9 +494,9 @@ def _to_ply(e: dict, mesh, origin_now: str, origin: str) -> tuple:
         mesh = replace(mesh, normals=fixed)
         repaired = (f"; {count} non-finite vertex normals recomputed from the faces around them"
                     + (f" ({fallback} touched by no face: (1, 0, 0))" if fallback else ""))
-    path = meshes.write_generated(mesh, e.get("id") or Path(str(e["params"].get("filename", {}).get("file", "mesh"))).stem)
+    stem = e.get("id") or Path(str(e["params"].get("filename", {}).get("file", "mesh"))).stem
     params = {k: v for k, v in e["params"].items() if k not in _FILE_KEYS}
-    params["filename"] = {"file": str(path)}
+    params["filename"] = {"file": MeshFile(mesh, stem)}  # written by the exporter (generated.fulfil)
     params["uv_origin"] = origin
     e["type"] = "plymesh"
     e["params"] = params
@@ -548,10 +550,10 @@ _register_mesh_fallbacks()
 
 
 def _to_obj(e: dict, mesh) -> tuple:
-    """Point e at a generated OBJ of `mesh` (uvs with v = 0 at the image bottom, as OBJ keeps them)."""
-    path = meshes.write_generated(mesh, e.get("id") or "mesh", "obj")
+    """Point e at a generated OBJ of `mesh` (a generated.MeshFile request; uvs with v = 0 at the image bottom, as
+    OBJ keeps them)."""
     params = {k: v for k, v in e["params"].items() if k not in _FILE_KEYS}
-    params["filename"] = {"file": str(path)}
+    params["filename"] = {"file": MeshFile(mesh, e.get("id") or "mesh", "obj")}
     params["uv_origin"] = "bottom"
     e["type"] = "objmesh"
     e["params"] = params

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from .. import meshes, transforms
+from ..generated import MeshFile
 from . import Approx, converter, unwrap
 from ._common import MAX_CONDITION, as_array, as_float, as_matrix4, as_vec3, condition_clamped, wrap
 from .spectrum import clamp_finite, clamp_temperature
@@ -992,14 +993,11 @@ def mesh_to_ply(e: dict, scene: dict):
         new, detail = fallbacks._to_ply(e, fallbacks._inline_mesh(p), "bottom", "top")
     else:
         new, detail = fallbacks._to_ply(e, fallbacks._read(e), p.get("uv_origin", "bottom"), "top")
-    src = Path(new["params"]["filename"]["file"])
-    data = bytearray(src.read_bytes())
-    end = data.find(b"end_header")
-    data[:end] = bytes(data[:end]).replace(b" u\n", b" s\n").replace(b" v\n", b" t\n")  # same length
-    path = src.with_name(src.stem + "-st.ply")  # the shared generated PLY stays as other writers want it
-    if not path.exists():
-        path.write_bytes(bytes(data))
-    new["params"]["filename"] = {"file": str(path)}
+    base = new["params"]["filename"]["file"]
+    # The shared generated PLY stays as other writers want it; LuxCore's is a variant of it beside it, its uv
+    # properties renamed u -> s and v -> t (the same length, so the header stays valid).
+    new["params"]["filename"] = {"file": MeshFile(base.mesh, base.stem, base.suffix, variant="-st",
+                                                  renamed=((b" u\n", b" s\n"), (b" v\n", b" t\n")))}
     new["params"]["st_uvs"] = True
     return new, detail
 

@@ -299,14 +299,15 @@ def mitsuba3_ply(v: Any) -> Any:
 def to_mitsuba3_ply(v: Any, *_: Any) -> Any:
     """A PLY file for Mitsuba 3, whose loader takes triangles only (src/shapes/ply.cpp): a file
     with quads or polygons (pbrt, Lux and LuxCore read them) is rewritten as triangle fans, exactly
-    (same vertices; `transpiler.meshio.ply`), into the generated folder; a triangle file is kept.
+    (same vertices; `transpiler.meshio.ply`), asked for as a generated.MeshFile; a triangle file is kept.
 
     Domain: a {file: path} value: a readable PLY with quads or polygons is rewritten as triangle fans (same
     vertices, exact) into the generated folder; a triangle PLY, another file type, a missing or unreadable file is
     kept unchanged (Mitsuba 3 gives its own error)."""
     from pathlib import Path
 
-    from ..meshes import is_generated_triangles, write_generated
+    from ..generated import MeshFile
+    from ..meshes import is_generated_triangles
     from ..meshio.ply import ply_header, read_ply
 
     path = Path(v["file"]) if isinstance(v, dict) and "file" in v else None
@@ -319,4 +320,4 @@ def to_mitsuba3_ply(v: Any, *_: Any) -> Any:
         return v  # an unreadable file stays as it is: Mitsuba 3 gives its own error
     if mesh.n_triangles == faces:
         return v
-    return {"file": str(write_generated(mesh, path.stem))}
+    return {"file": MeshFile(mesh, path.stem)}  # written by the exporter (generated.fulfil)

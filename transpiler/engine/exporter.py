@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import canonical, converters, progress
+from .. import canonical, converters, generated, progress
 from ..errors import ConversionError, Loc, MissingAsset
 from ..limits import MAX_NESTING
 from ..meshio.mesh import MeshError
@@ -294,6 +294,7 @@ class Exporter:
             # A fallback may say what it did in figures (a tessellation's deviation): (element, detail), and
             # whether this time it was exact: (element, detail, exact) (an environment map only linearised).
             new, detail = result[:2] if isinstance(result, tuple) else (result, None)
+            new = generated.fulfil_element(new)  # the files it asked for, written before any rule reads them
             exact = result[2] if isinstance(result, tuple) and len(result) > 2 else fb.get("exact")
             extra = f"; {detail}" if detail else ""
             knobs = self.scene["options"].get("accuracy_knobs") or {}
@@ -433,6 +434,7 @@ class Exporter:
             except (ValueError, ArithmeticError) as exc:
                 raise ConversionError(f"{what} parameter {pname!r}: {exc}", _loc(e)) from None
             value, reason = converters.unwrap(result)
+            value = generated.fulfil(value)  # a file the converter asked for, written into the generated folder
             conv_name = inv.name
             status = "approximated" if reason else "converted"
         else:
