@@ -178,7 +178,7 @@ def _measure(fmt: str, src: Path, warm: Path, queue) -> None:
     import gc
 
     import transpiler
-    from transpiler import api, canonical, formats
+    from transpiler import api, canonical, formats, passes
     from transpiler.engine.exporter import Exporter
     from transpiler.engine.importer import Importer
     from transpiler.engine.tables import load_table
@@ -196,13 +196,13 @@ def _measure(fmt: str, src: Path, warm: Path, queue) -> None:
         times["read"] = time.process_time() - t
         t = time.process_time()
         report = Report(source=str(src), source_format=fmt)
-        tree = Importer(load_table(fmt), native, report, {}).run()
+        tree = passes.run(Importer(load_table(fmt), native, report, {}).run(), None, report)
         canonical.validate(tree, "after import")
         times["import"] = time.process_time() - t
         t = time.process_time()
         canonical.validate(tree, "before export")
         options, _ = api.export_options()
-        out_native = Exporter(load_table(fmt), tree, report, options).run()
+        out_native = Exporter(load_table(fmt), passes.run(tree, fmt, report, options), report, options).run()
         times["export"] = time.process_time() - t
         t = time.process_time()
         formats.get(fmt).write(out_native, src.name, "scene")
