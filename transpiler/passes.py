@@ -164,8 +164,10 @@ def by_name(name: str) -> Pass:
 
 def planned(target: str | None) -> list[str]:
     """The names of the passes `run` would run for `target` (None: the target-independent ones), in order."""
-    table = load_table(target) if target is not None else None
-    return [p.name for p in PIPELINE if (p.target is (table is not None)) and (table is None or p.applies(table))]
+    if target is None:
+        return [p.name for p in PIPELINE if not p.target]
+    table = load_table(target)
+    return [p.name for p in PIPELINE if p.target and p.applies(table)]
 
 
 def run(tree: dict, target: str | None, report: Report, options: dict | None = None) -> dict:

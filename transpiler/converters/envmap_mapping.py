@@ -35,8 +35,8 @@ from . import converter
 MAPPINGS = ("latlong", "equal_area")
 _LABEL = {"latlong": "lat-long", "equal_area": "equal-area"}
 
-# (source, its mtime and size, target mapping, resolution option, supersample) -> (path, detail), once the file
-# is written
+# (source, its mtime and size, target mapping, resolution option, supersample) -> (path, detail) of the map
+# requested; reused while that file exists (the exporter wrote the request)
 _DONE: dict[tuple, tuple[Path, str]] = {}
 
 
