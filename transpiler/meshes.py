@@ -1,5 +1,6 @@
 """Mesh data the converters generate: Mitsuba's rectangle and cube as triangle meshes,
-merged OBJ groups, v-flipped uvs, and generated PLY files (written by meshio.ply), all numpy."""
+merged OBJ groups, v-flipped uvs, all numpy; and the generated files (PLY and OBJ written by meshio, for the
+importer, the passes and the requests of transpiler/generated.py)."""
 from __future__ import annotations
 
 import atexit
@@ -19,7 +20,7 @@ _GENERATED = threading.local()
 
 
 def generated_dir() -> Path:
-    """A folder for files that converters create (moved into OUTDIR by assets), one per thread so that
+    """A folder for the files a conversion generates (moved into OUTDIR by assets), one per thread so that
     conversions running side by side (`verify --jobs`) never write or read each other's files."""
     path = getattr(_GENERATED, "path", None)
     if path is None:

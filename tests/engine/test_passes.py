@@ -182,3 +182,24 @@ def test_big_inline_meshes_go_to_ply_for_pbrt(tmp_path):
     assert text.count('Shape "trianglemesh"') == 1 and text.count('Shape "plymesh"') == 1
     mesh = read_ply(next((tmp_path / "o" / "meshes").glob("*.ply")))
     assert mesh.n_triangles == len(idx) // 3 and np.array_equal(mesh.indices.ravel(), idx)
+
+
+@pytest.mark.parametrize("target", ["mitsuba-3", "mitsuba-0.6", "luxcore"])
+def test_a_conversion_writes_its_generated_meshes_outside_the_converters(tmp_path, monkeypatch, target):
+    """Watching every generated-file write of a conversion (a tessellated disk, then a mesh file): each is made
+    by generated.py for the exporter, none from inside a converter module."""
+    import inspect
+
+    writers = []
+    real = meshes.write_generated
+
+    def watched(*args, **kwargs):
+        writers.append([Path(f.filename).parent.name for f in inspect.stack()[1:4]])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(meshes, "write_generated", watched)
+    p = tmp_path / "d.pbrt"
+    p.write_text('WorldBegin\nShape "disk" "float innerradius" [ 0.5 ]\nWorldEnd\n')
+    out, _ = transpiler.convert(p, tmp_path / "o", target)
+    assert writers and all("converters" not in stack for stack in writers)
+    assert list((tmp_path / "o").rglob("*.ply")) or list((tmp_path / "o").rglob("*.obj"))
