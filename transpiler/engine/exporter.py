@@ -7,6 +7,10 @@ reason, reported as approximated). Wrapper materials the target expresses
 differently are `unwrap`ped (pbrt's materials are two-sided, so a canonical
 `twosided` disappears) or `merge`d into their inner material (a bump map
 becomes pbrt's `bumpmap` parameter).
+
+The tree it is given has been through the target's passes (transpiler/passes.py, run by the API); the exporter
+runs none. A file a converter or fallback asks for (transpiler/generated.py) is written by `generated.fulfil` as
+soon as the result comes back, before any rule reads it.
 """
 from __future__ import annotations
 
