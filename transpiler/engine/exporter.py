@@ -7,6 +7,10 @@ reason, reported as approximated). Wrapper materials the target expresses
 differently are `unwrap`ped (pbrt's materials are two-sided, so a canonical
 `twosided` disappears) or `merge`d into their inner material (a bump map
 becomes pbrt's `bumpmap` parameter).
+
+The tree it is given has been through the target's passes (transpiler/passes.py, run by the API); the exporter
+runs none. A file a converter or fallback asks for (transpiler/generated.py) is written by `generated.fulfil` as
+soon as the result comes back, before any rule reads it.
 """
 from __future__ import annotations
 
@@ -15,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import canonical, converters, progress
+from .. import canonical, converters, generated, progress
 from ..errors import ConversionError, Loc, MissingAsset
 from ..limits import MAX_NESTING
 from ..meshio.mesh import MeshError
@@ -61,10 +65,6 @@ class Exporter:
             return self._run()
 
     def _run(self) -> NativeScene:
-        if self.scene["instances"] and not self.table.cls("instance").rules:
-            from ..passes import flatten_instances
-
-            self.scene = flatten_instances(self.scene, self.report)
         for key in canonical.SINGLE:
             if self.scene.get(key):
                 node = self.element(self.scene[key])
@@ -298,6 +298,7 @@ class Exporter:
             # A fallback may say what it did in figures (a tessellation's deviation): (element, detail), and
             # whether this time it was exact: (element, detail, exact) (an environment map only linearised).
             new, detail = result[:2] if isinstance(result, tuple) else (result, None)
+            new = generated.fulfil_element(new)  # the files it asked for, written before any rule reads them
             exact = result[2] if isinstance(result, tuple) and len(result) > 2 else fb.get("exact")
             extra = f"; {detail}" if detail else ""
             knobs = self.scene["options"].get("accuracy_knobs") or {}
@@ -437,6 +438,7 @@ class Exporter:
             except (ValueError, ArithmeticError) as exc:
                 raise ConversionError(f"{what} parameter {pname!r}: {exc}", _loc(e)) from None
             value, reason = converters.unwrap(result)
+            value = generated.fulfil(value)  # a file the converter asked for, written into the generated folder
             conv_name = inv.name
             status = "approximated" if reason else "converted"
         else:
