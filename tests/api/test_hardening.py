@@ -329,3 +329,15 @@ def test_an_obj_without_faces_is_located(tmp_path):
 def test_a_pbrt_roughness_of_many_numbers_is_refused(tmp_path):
     text = CAMERA_V3 + 'Material "plastic" "float roughness" [ 0.1 0.1 0.1 ]\nShape "sphere"\nWorldEnd\n'
     located(tmp_path, {"s.pbrt": text}, "s.pbrt", "mitsuba-3", 3, says="expected 1 number, got 3 values")
+
+
+def test_a_luxrender_shape_before_any_element_is_skipped_not_a_crash(tmp_path):
+    """A `Shape` before WorldBegin as a LuxRender file's first directive (a line swap of the fuzzer, seed 3 #466)
+    ended in IndexError: the LuxRender reader looked at the last element read for the shape's emitter, and there
+    was none. The shape is skipped with a warning, as pbrt-v3 skips it."""
+    scene = ('Shape "trianglemesh" "point P" [0 0 0 1 0 0 1 1 0] "integer indices" [0 1 2]\n'
+             'Film "fleximage" "integer xresolution" [8] "integer yresolution" [8]\n'
+             'Camera "perspective" "float fov" [40]\nWorldBegin\nWorldEnd\n')
+    rc, err, out = run(tmp_path, {"s.lxs": scene}, "s.lxs", "pbrt-v4")
+    assert rc == 0, err
+    assert "Shape" not in (out / "s.pbrt").read_text()

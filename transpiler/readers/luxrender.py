@@ -323,7 +323,10 @@ class LuxRenderReader(PbrtV3Reader):
             self._light_extras(node)
 
     def _shape(self, tok: Token) -> None:
+        count = len(self.nodes)
         super()._shape(tok)
+        if len(self.nodes) == count:
+            return  # not a shape here (before WorldBegin: skipped with a warning)
         node = self.nodes[-1]
         em = node.children.get("emitter")
         if isinstance(em, Node):
