@@ -22,7 +22,9 @@ ROWS = [r["path"] for r in corpus_rows({"mitsuba-3", "mitsuba-0.6", "pbrt-v3", "
 @pytest.mark.parametrize("rel", or_skip(ROWS))
 def test_corpus_output_renders_in_tungsten(rel, tmp_path):
     try:
-        out, _ = api.convert(CORPUS / rel, tmp_path / "out", "tungsten")
+        # LuxCore's scenes name files of their neighbours' folders (scenes/simple-mat/sky.exr): accepted, as the
+        # acceptance matrix accepts them (tests/support/acceptance_matrix.py)
+        out, _ = api.convert(CORPUS / rel, tmp_path / "out", "tungsten", allow_outside_assets=True)
     except TranspileError as exc:  # a scene the transpiler refuses for every target is not this test's concern
         pytest.skip(f"not converted: {exc}")
     images = Tungsten().render(out, RenderSettings(16, 16, 1, 1, "path", 4), [0], tmp_path / "work")
