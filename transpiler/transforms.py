@@ -98,13 +98,22 @@ def from_row_major(values) -> np.ndarray:
     return a.reshape(4, 4).copy()
 
 
+def det(m: np.ndarray) -> float:
+    """The determinant, without numpy's floating-point warnings: LAPACK's LU of a matrix of subnormal entries (a
+    scale of 1e-320) divides by a zero pivot and warns; the value it returns (0, or a non-finite one) is what a
+    caller tests for singularity anyway."""
+    with np.errstate(all="ignore"):
+        return float(np.linalg.det(np.asarray(m, dtype=np.float64)))
+
+
 def inverse(m: np.ndarray) -> np.ndarray:
     """Inverse that refuses singular matrices instead of returning inf/NaN."""
     m = np.asarray(m, dtype=np.float64)
-    det = np.linalg.det(m)
-    if not np.isfinite(det) or det == 0.0:
+    d = det(m)
+    if not np.isfinite(d) or d == 0.0:
         raise ValueError("transform is singular and has no inverse")
-    inv = np.linalg.inv(m)
+    with np.errstate(all="ignore"):
+        inv = np.linalg.inv(m)
     if not np.all(np.isfinite(inv)):
         raise ValueError("transform is too close to singular to invert")
     return inv

@@ -341,3 +341,17 @@ def test_a_luxrender_shape_before_any_element_is_skipped_not_a_crash(tmp_path):
     rc, err, out = run(tmp_path, {"s.lxs": scene}, "s.lxs", "pbrt-v4")
     assert rc == 0, err
     assert "Shape" not in (out / "s.pbrt").read_text()
+
+
+@pytest.mark.parametrize("to", ["pbrt-v3", "pbrt-v4", "mitsuba-0.6", "mitsuba-3", "luxrender", "luxcore", "tungsten"])
+def test_a_subnormal_scale_converts_without_a_warning(to, tmp_path):
+    """A light's `<scale value="1e-320"/>` (a number flip of the fuzzer, seed 21 #853) made LAPACK's determinant
+    divide by a zero pivot and print `RuntimeWarning: divide by zero encountered in det`; every determinant now goes
+    through transforms.det, which takes the value without numpy's floating-point warnings."""
+    text = (SCENES / "cornell-box.xml").read_text()
+    assert '<scale value="0.25"/><rotate x="1" angle="90"/>' in text
+    text = text.replace('<scale value="0.25"/><rotate x="1" angle="90"/>', '<scale value="1e-320"/><rotate x="1" angle="90"/>')
+    files = {"s.xml": text, **{f"meshes/{p.name}": p.read_bytes() for p in (SCENES / "meshes").glob("*")}}
+    rc, err, out = run(tmp_path, files, "s.xml", to)
+    assert rc in (0, 1) and "internal error" not in err, err
+    assert rc == 0 or len(err.strip().split("\n")) == 1, err

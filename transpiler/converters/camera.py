@@ -146,7 +146,7 @@ def lookat_of(to_world: Any, tol: float = 1e-6) -> tuple[np.ndarray, np.ndarray,
     if not np.array_equal(m[3], [0.0, 0.0, 0.0, 1.0]):
         raise ValueError("to_world is projective; a look-at cannot express it")
     r = m[:3, :3]
-    if not np.allclose(r @ r.T, np.eye(3), atol=tol) or np.linalg.det(r) <= 0:
+    if not np.allclose(r @ r.T, np.eye(3), atol=tol) or transforms.det(r) <= 0:
         raise ValueError("to_world is not a rotation plus translation; a look-at cannot express it")
     eye = m[:3, 3].copy()
     forward = r[:, 2] / np.linalg.norm(r[:, 2])

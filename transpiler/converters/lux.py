@@ -104,7 +104,7 @@ def _similarity_scale(m: np.ndarray) -> tuple[float, bool]:
     """The linear scale of a 4x4 transform and whether it is a similarity (uniform scale)."""
     r = np.asarray(m, dtype=np.float64)[:3, :3]
     s = np.linalg.svd(r, compute_uv=False)
-    return float(np.cbrt(abs(np.linalg.det(r)))), bool(np.allclose(s, s[0], rtol=1e-6))
+    return float(np.cbrt(abs(transforms.det(r)))), bool(np.allclose(s, s[0], rtol=1e-6))
 
 
 def lux_mesh_triangles(tri: Any, quads: Any) -> np.ndarray:

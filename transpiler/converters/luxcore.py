@@ -94,7 +94,7 @@ def lookat_to_world(orig: Any, target: Any = None, up: Any = None, screenwindow:
 
 def _rigid(to_world: Any) -> tuple[np.ndarray, bool]:
     m = as_matrix4(to_world, "camera to_world")
-    mirrored = bool(np.linalg.det(m[:3, :3]) < 0)
+    mirrored = bool(transforms.det(m[:3, :3]) < 0)
     return (m @ _FLIP_X if mirrored else m), mirrored
 
 
@@ -113,7 +113,7 @@ def _frame(to_world: Any) -> tuple[np.ndarray, str | None]:
             raise
     u, sv, vt = np.linalg.svd(m[:3, :3])
     r = u @ vt
-    if np.linalg.det(r) < 0:  # a singular part, which _rigid could not unmirror: turn its null axis
+    if transforms.det(r) < 0:  # a singular part, which _rigid could not unmirror: turn its null axis
         u[:, 2] = -u[:, 2]
         r = u @ vt
     fixed = m.copy()

@@ -1010,7 +1010,7 @@ def pbrt_mesh_orientation(reverse: Any, ctm: Any = None, normals: Any = None) ->
 
     Domain: ReverseOrientation (bool), the CTM (4x4 or None) and the mesh's N (array or None): a bool, exact; its
     own inverse."""
-    mirrored = ctm is not None and float(np.linalg.det(np.asarray(ctm, dtype=np.float64)[:3, :3])) < 0
+    mirrored = ctm is not None and transforms.det(np.asarray(ctm, dtype=np.float64)[:3, :3]) < 0
     has_n = normals is not None and np.size(normals) > 0
     return bool(reverse) ^ (mirrored and not has_n)
 

@@ -20,6 +20,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from .. import transforms
 from ..errors import ConversionError, RuleError
 
 
@@ -143,7 +144,7 @@ _MATRIX_FUNCS = {
     "euler": _euler,
     "frame": _frame,
     "inverse": lambda m: np.linalg.inv(_matrix(m)),
-    "det": lambda m: float(np.linalg.det(_matrix(m)[:3, :3])),
+    "det": lambda m: transforms.det(_matrix(m)[:3, :3]),
     "column": _column,
     "is_list": _is_list,
     "item": lambda v, i: v[int(i)] if _is_list(v) else v,  # a number stands for every item (a square size)
@@ -311,7 +312,7 @@ def solve(text: str, unknown: str, target: Any, names: Mapping[str, Any]) -> np.
         if m is MISSING:
             raise ConversionError(f"expression {text!r}: a factor cannot be evaluated on export")
         m = _matrix(m)
-        if abs(np.linalg.det(m)) < 1e-300:
+        if abs(transforms.det(m)) < 1e-300:
             raise ConversionError(f"expression {text!r}: a factor is singular, so {unknown!r} cannot be derived")
         if i < at[0]:
             left = left @ m

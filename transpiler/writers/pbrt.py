@@ -113,7 +113,7 @@ def _as_look_at(camera_from_world: np.ndarray) -> str | None:
     except ValueError:
         return None
     r = world[:3, :3]
-    if not (transforms.is_rigid(world, 1e-9) and np.linalg.det(r) > 0 and np.allclose(world[3], [0, 0, 0, 1])):
+    if not (transforms.is_rigid(world, 1e-9) and transforms.det(r) > 0 and np.allclose(world[3], [0, 0, 0, 1])):
         return None
     eye, d, up = world[:3, 3], r[:, 2], r[:, 1]
     # Two inversions leave ~1e-16 noise; 15 significant digits keep every real digit.
