@@ -355,3 +355,16 @@ def test_a_subnormal_scale_converts_without_a_warning(to, tmp_path):
     rc, err, out = run(tmp_path, files, "s.xml", to)
     assert rc in (0, 1) and "internal error" not in err, err
     assert rc == 0 or len(err.strip().split("\n")) == 1, err
+
+
+@pytest.mark.parametrize("name,text,line", [
+    ("s.pbrt", 'Film "rgb" "integer xresolution" 8 "integer yresolution" 8\n'
+               'Camera "perspective" "float fov" [ 40 40 40 ]\nWorldBegin\n', 2),
+    ("s.lxs", 'Camera "perspective" "float fov" [40 40 40 40 40 40]\n'
+              'Film "fleximage" "integer xresolution" [32] "integer yresolution" [24]\nWorldBegin\nWorldEnd\n', 1),
+])
+def test_a_scalar_given_many_numbers_is_one_located_line(name, text, line, tmp_path):
+    """A repeated number (the fuzzer, seed 22 #1534 and #2139) gave the camera's fov converter an array, and Mitsuba's
+    writer an internal TypeError; a float or integer slot takes one number, as pbrt-v4 requires."""
+    assert located(tmp_path, {name: text}, name, "mitsuba-0.6", line=line) == \
+        "camera (perspective) parameter 'fov': expected 1 float value, got " + ("3" if name == "s.pbrt" else "6")

@@ -732,4 +732,10 @@ def _check_count(p: Param, prule: LineDict, what: str, loc: Any) -> Param:
             need = "1 number" if slot == "float_texture" else "1 number or a colour"
         if not ok:
             raise ConversionError(f"{what}: expected {need}, got {n} values", where)
+    elif slot in ("integer", "float") and t in ("integer", "float") and n != 1 and "converter" in prule \
+            and not untyped:
+        # One number before a converter meets it, as pbrt-v4 requires (src/pbrt/paramdict.cpp lookupSingle: "More
+        # than one value provided"; pbrt-v3 falls back to the default, src/core/paramset.cpp FindOneFloat); a slot
+        # without a converter is checked where its value is taken (_one_value), in the same words.
+        raise ConversionError(f"{what}: expected 1 {slot} value, got {n}", where)
     return p
