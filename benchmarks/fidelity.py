@@ -14,7 +14,9 @@ Mitsuba 3 tutorial scenes, the LuxCore corpus scenes whose files are present (th
 A scene that fails or is inconclusive is *explained* when the conversion report has an approximated or dropped
 entry that can change the image (`visual_entries`: materials, lights, shapes, textures, media and the camera;
 not the film, sampler, integrator or filter, which verify overrides, nor reader settings); otherwise it is
-failed-with-a-clean-report, which is a bug of the converter (goal: none).
+failed-with-a-clean-report, which is a bug of the converter (goal: none). An inconclusive row (the default
+renders too noisy for the test to decide either way) is verified again at ESCALATE times the samples per pixel,
+and the table shows both verdicts.
 """
 from __future__ import annotations
 
@@ -81,21 +83,26 @@ def visual_entries(report: dict) -> list[dict]:
     return out
 
 
-def verify_row(path: str, fmt: str, target: str, work: Path) -> dict:
+#: How many times the default samples per pixel an inconclusive row is verified again with.
+ESCALATE = 4
+
+
+def verify_row(path: str, fmt: str, target: str, work: Path, spp_factor: int = 1, spp: int | None = None) -> dict:
+    """One verification; `spp` (the default settings' samples times `spp_factor`) re-runs an inconclusive row."""
     from transpiler.errors import TranspileError
     from transpiler.verify.run import verify
 
-    out = work / "v" / (path.replace("/", "__") + "--" + target)
+    out = work / "v" / (path.replace("/", "__") + "--" + target + (f"--x{spp_factor}" if spp_factor > 1 else ""))
     t = time.monotonic()
     row = {"scene": path, "from": fmt, "to": target}
     try:
-        r = verify(CORPUS / path, target, out, from_format=fmt, show_progress=False,
+        r = verify(CORPUS / path, target, out, from_format=fmt, show_progress=False, spp=spp,
                    convert_options={"allow_outside_assets": True})
     except (TranspileError, OSError, ValueError) as exc:
         row.update(verdict="error", reason=f"conversion: {exc}", seconds=time.monotonic() - t, visual=[])
         return row
     c = r.comparison
-    row.update(verdict=r.verdict, reason=r.reason, seconds=time.monotonic() - t)
+    row.update(verdict=r.verdict, reason=r.reason, seconds=time.monotonic() - t, spp=r.settings.spp)
     if c is not None:
         d = c.worst_tile.diff(c.worst_tile.quantity)[0]
         row["worst"] = f"({c.worst_tile.row},{c.worst_tile.col}) {c.worst_tile.quantity} {d:+.1%}"
@@ -155,11 +162,29 @@ def upgrade_row(path: str, work: Path) -> dict:
     return row
 
 
+def escalate(row: dict, work: Path) -> dict:
+    """Re-verify an inconclusive row with ESCALATE times the samples: an inconclusive verdict says the default
+    renders are too noisy to decide (compare.py), not that the images differ. The default run is kept in
+    `default`; the row's verdict becomes the escalated one."""
+    first = {k: row.get(k) for k in ("verdict", "reason", "worst", "pixels", "seconds", "spp")}
+    if not first["spp"]:  # a row kept from a run that did not record its samples
+        from transpiler import api
+        from transpiler.verify.settings import choose
+
+        first["spp"] = choose(api.load(CORPUS / row["scene"], row["from"], allow_outside_assets=True).tree).spp
+    again = verify_row(row["scene"], row["from"], row["to"], work, ESCALATE, first["spp"] * ESCALATE)
+    again["default"] = first
+    again["seconds"] = (first["seconds"] or 0) + again["seconds"]
+    return again
+
+
 def classify(row: dict) -> str:
     if row["verdict"] == "pass":
         return "passed"
     if row["verdict"] == "error":
         return "error"
+    if row["verdict"] == "inconclusive":
+        return "inconclusive, cause reported" if row.get("visual") else "inconclusive, clean report"
     return "failed, cause reported" if row.get("visual") else "failed, clean report"
 
 
@@ -169,18 +194,21 @@ def markdown(rows: list[dict], upgrades: list[dict], command: str) -> str:
         counts[classify(r)] = counts.get(classify(r), 0) + 1
     lines = ["# Render agreement on real scenes", "",
              f"`{command}`, {datetime.date.today().isoformat()}, {platform.machine()}; `transpiler verify` with its "
-             "default settings (transpiler/verify/settings.py), 2 jobs. Each row: a corpus scene verified against "
+             "default settings (transpiler/verify/settings.py), {jobs} jobs. Each row: a corpus scene verified against "
              "one other renderer; *explained* means the conversion report has an approximated or dropped entry "
              "that can change the image (listed).", "",
              "| | verifications |", "|---|---|", f"| verified | {len(rows)} |"]
-    for k in ("passed", "failed, cause reported", "failed, clean report", "error"):
+    for k in ("passed", "failed, cause reported", "failed, clean report", "inconclusive, cause reported",
+              "inconclusive, clean report", "error"):
         lines.append(f"| {k} | {counts.get(k, 0)} |")
     lines += ["", "| scene | from -> to | verdict | largest tile difference | pixels | report: image-changing "
               "approximations and drops | time s |", "|---|---|---|---|---|---|---|"]
     for r in rows:
         vis = "; ".join(r.get("visual", [])[:3]) + (f" (+{len(r['visual']) - 3} more)" if len(r.get("visual", [])) > 3 else "")
         vis = vis.replace("|", "/") or ("-" if r["verdict"] != "error" else r.get("reason", "")[:160].replace("|", "/"))
-        lines.append(f"| {r['scene']} | {r['from']} -> {r['to']} | {r['verdict']} | {r.get('worst', '-')} | "
+        verdict = r["verdict"] if "default" not in r else \
+            f"{r['default']['verdict']} at {r['default']['spp']} spp, {r['verdict']} at {r.get('spp')} spp"
+        lines.append(f"| {r['scene']} | {r['from']} -> {r['to']} | {verdict} | {r.get('worst', '-')} | "
                      f"{r.get('pixels', '-')} | {vis} | {r.get('seconds', 0):.0f} |")
     if upgrades:
         lines += ["", "## pbrt-v3 -> pbrt-v4: ours against `pbrt --upgrade`", "",
@@ -202,6 +230,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", default="", help="only scenes whose path contains this text")
     ap.add_argument("--resume", action="store_true", help="keep the rows already in the JSON file")
     ap.add_argument("--no-upgrade", action="store_true")
+    ap.add_argument("--no-escalate", action="store_true",
+                    help=f"keep inconclusive rows as they are (default: verify them again at {ESCALATE}x spp)")
+    ap.add_argument("--only-upgrade", action="store_true", help="only the pbrt --upgrade comparison")
     ap.add_argument("--json", default=str(ROOT / "benchmarks" / "fidelity.json"))
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "fidelity.md"))
     args = ap.parse_args(argv)
@@ -210,11 +241,13 @@ def main(argv: list[str] | None = None) -> int:
     done = json.loads(store.read_text()) if args.resume and store.is_file() else {"rows": [], "upgrades": []}
     have = {(r["scene"], r["to"]) for r in done["rows"]}
     tasks = [(p, f, t) for p, f in scenes(args.luxcore) if args.only in p for t in RENDERABLE
-             if t != f and (p, t) not in have]
+             if t != f and (p, t) not in have and not args.only_upgrade]
     lock = __import__("threading").Lock()
 
     def one(task):
         row = verify_row(*task, work)
+        if row["verdict"] == "inconclusive" and not args.no_escalate:
+            row = escalate(row, work)
         with lock:
             done["rows"].append(row)
             store.write_text(json.dumps(done, indent=1), encoding="utf-8")
@@ -222,8 +255,19 @@ def main(argv: list[str] | None = None) -> int:
               flush=True)
         return row
 
+    def again(row):
+        new = escalate(row, work)
+        with lock:
+            done["rows"][done["rows"].index(row)] = new
+            store.write_text(json.dumps(done, indent=1), encoding="utf-8")
+        print(f"{new['scene']} -> {new['to']}: {row['verdict']} -> {new['verdict']} at {new.get('spp')} spp "
+              f"{new.get('worst', '')} ({new['seconds']:.0f} s)", flush=True)
+
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         list(pool.map(one, tasks))
+        if not args.no_escalate:  # rows kept by --resume from a run that did not escalate
+            list(pool.map(again, [r for r in list(done["rows"]) if r["verdict"] == "inconclusive"
+                                  and "default" not in r and args.only in r["scene"]]))
     if not args.no_upgrade:
         have_up = {u["scene"] for u in done["upgrades"]}
         for path, fmt in scenes(args.luxcore):

@@ -357,16 +357,20 @@ def test_depth_pbrt(b: int, negative: int, below: int) -> None:
         "luxcore.bounces_to_lobe_depth")
 @given(DEPTH, st.lists(st.one_of(st.none(), st.integers(0, 100)), min_size=3, max_size=3))
 def test_depth_luxcore(b: int, lobes) -> None:
-    """max_bounces -> LuxCore total depth (>= 1; unlimited 64) -> max_bounces: exact for b >= 1."""
+    """max_bounces -> LuxCore total depth b + 1 (unlimited 64) -> max_bounces: exact for b >= 1; the per-lobe
+    limits equal the total's."""
     t = run("luxcore.bounces_to_depth", b)
     lobe = run("luxcore.bounces_to_lobe_depth", b).value
-    assert t.value >= 1 and lobe >= 1 and t.approx == (b < 1)
+    assert t.value >= 1 and lobe == t.value and t.approx == (b < 1)
+    if b >= 1:
+        assert t.value == b + 1
     back = run("luxcore.depth_to_bounces", t.value, lobe, lobe, lobe)
     if b >= 1:
         assert back.value == b and not back.approx
     assert run("luxcore.lobe_depth", lobe).value == lobe
     r = run("luxcore.depth_to_bounces", t.value, *lobes)
-    assert r.value == t.value
+    given = [4 if x is None else x for x in lobes[:2]]
+    assert r.value == max(min(t.value, *given), 2) - 1
 
 
 # -- film ------------------------------------------------------------------------------------------

@@ -286,9 +286,28 @@ def test_overflowing_products_are_clamped(c: float, g: float, sign: float) -> No
 @covers("luxcore.depth_to_bounces")
 @given(st.integers(-10**6, -1), st.lists(st.integers(-100, 100), min_size=3, max_size=3))
 def test_negative_luxcore_depth_is_zero(total: int, lobes) -> None:
-    """A negative path.pathdepth.total is 0, as LuxCore reads it (pathtracer.cpp: Max(0, total)), reported."""
+    """A negative path.pathdepth.total is 0, as LuxCore reads it (pathtracer.cpp: Max(0, total)), which still
+    samples direct light at the first vertex: one bounce, reported."""
     r = run("luxcore.depth_to_bounces", total, *lobes)
-    assert r.approx and r.value == 0 and "Max(0" in r.reason
+    assert r.approx and r.value == 1 and "Max(0" in r.reason
+
+
+@covers("luxcore.depth_to_bounces")
+@given(st.integers(2, 200))
+def test_luxcore_depth_counts_one_more_than_the_bounces(total: int) -> None:
+    """A LuxCore depth limit n >= 2 lets n - 1 bounces through: PathTracer::RenderSample skips direct light
+    sampling at the last vertex (measured: total 6 renders Bitterli's box as Mitsuba 3's max_depth 6, 5 bounces).
+    The per-lobe defaults (diffuse and glossy 4: PathTracer::GetDefaultProps) bound it when the file sets none."""
+    r = run("luxcore.depth_to_bounces", total, total, total, total)
+    assert r.value == total - 1 and not r.approx
+    d = run("luxcore.depth_to_bounces", total)
+    assert d.value == min(total, 4) - 1 and d.approx == (total > 4)
+    if total > 4:
+        assert "diffuse 4 (LuxCore's default)" in d.reason
+    one = run("luxcore.depth_to_bounces", 1, 1, 1, 1)
+    assert one.value == 1 and not one.approx
+    spec = run("luxcore.depth_to_bounces", total + 1, total + 1, total + 1, 2)
+    assert spec.value == total and spec.approx == (total > 1) and (not spec.approx or "specular" in spec.reason)
 
 
 @covers("luxcore.ks_to_ior", "luxcore.ior_to_ks")

@@ -239,36 +239,69 @@ def x_to_fov(fov_x: Any, width: Any = None, height: Any = None) -> Any:
 
 
 # -- render settings ----------------------------------------------------------------------------
+#: LuxCore's path tracer's depth limits when the configuration sets none (src/slg/engines/pathtracer.cpp
+#: PathTracer::GetDefaultProps).
+LUXCORE_DEFAULT_DEPTHS = {"total": 6, "diffuse": 4, "glossy": 4, "specular": 6}
+
+
+def _bounces_of_depth(n: int) -> int:
+    """Scattering events a LuxCore path depth limit `n` lets through.
+
+    PathTracer::RenderSample (src/slg/engines/pathtracer.cpp) ends a path at the vertex where
+    PathDepthInfo::IsLastPathVertex holds (depth + 1 >= limit, src/slg/utils/pathdepthinfo.cpp) and skips direct
+    light sampling there unless that vertex is also the first: a limit n >= 2 gives n - 1 bounces (the last
+    vertex only adds the MIS-weighted emission its BSDF-sampled ray hits, which completes bounce n - 1), and 0
+    or 1 give one bounce (direct light at the first vertex, without MIS). Measured on Bitterli's Cornell box
+    against Mitsuba 3: total 6 renders within noise of max_depth 6 (5 bounces), total 5 2.9% darker."""
+    return max(n, 2) - 1
+
+
 @converter("luxcore.depth_to_bounces", inverse="luxcore.bounces_to_depth")
 def depth_to_bounces(total: Any, diffuse: Any = None, glossy: Any = None, specular: Any = None) -> Any:
-    """path.pathdepth.total (6) -> max_bounces: LuxCore counts scattering events as pbrt's maxdepth does
-    (depth 1 = direct light; src/slg/engines/pathtracer.cpp PathDepthInfo). The per-lobe limits
-    (diffuse 4, glossy 4, specular 6; PathDepthInfo) have no canonical counterpart.
+    """path.pathdepth.total (6) -> max_bounces: a LuxCore depth limit n lets n - 1 scattering events through
+    (n >= 2; 0 and 1 give direct light: `_bounces_of_depth`). The per-lobe limits (diffuse 4, glossy 4, specular 6
+    when unset: PathTracer::GetDefaultProps) have no canonical counterpart: below the total, the diffuse and
+    glossy ones bound the canonical max_bounces, as they bound the diffuse and glossy transport that carries most
+    of an image's light.
 
-    Domain: integers (a float with an integral value): the total, exact when every given per-lobe limit is at
-    least the total, else the total with the lobes dropped, reported; a negative total is 0 as LuxCore reads it
+    Domain: integers (a float with an integral value): total n >= 2 with every per-lobe limit (given or LuxCore's
+    default) at least n gives n - 1, exact; 0 and 1 give 1, exact (LuxCore samples direct light at the first
+    vertex whatever the limit); a diffuse or glossy limit below the total gives that limit's bounces, and a
+    specular one below the total is not kept, both reported; a negative total is 0 as LuxCore reads it
     (pathtracer.cpp Max(0, total)), reported. Round trip with bounces_to_depth exact for max_bounces >= 1. A
     non-number raises ValueError."""
     t = int(total)
-    lobes = [max(0, int(x)) for x in (diffuse, glossy, specular) if x is not None]
     if t < 0:  # LuxCore: maxPathDepth.depth = Max(0, path.pathdepth.total) (src/slg/engines/pathtracer.cpp)
-        return Approx(0, f"a negative path.pathdepth.total ({t}) is 0 in LuxCore (pathtracer.cpp: Max(0, total))")
-    if lobes and min(lobes) < t:
-        return Approx(t, f"LuxCore's per-lobe depth limits (diffuse {diffuse}, glossy {glossy}, specular {specular}) "
-                         f"below the total {t} are not kept")
-    return t
+        return Approx(1, f"a negative path.pathdepth.total ({t}) is 0 in LuxCore (pathtracer.cpp: Max(0, total)), "
+                         "which renders direct light only: 1 bounce")
+    given = {"diffuse": diffuse, "glossy": glossy, "specular": specular}
+    lobes = {k: max(0, int(v)) if v is not None else LUXCORE_DEFAULT_DEPTHS[k] for k, v in given.items()}
+    bounces = _bounces_of_depth(t)
+    low = {k: n for k, n in lobes.items() if _bounces_of_depth(n) < bounces}
+    if not low:
+        return bounces
+    limits = ", ".join(f"{k} {n}" + ("" if given[k] is not None else " (LuxCore's default)") for k, n in low.items())
+    shading = [n for k, n in low.items() if k != "specular"]
+    kept = _bounces_of_depth(min(shading)) if shading else bounces
+    return Approx(kept, f"LuxCore's per-lobe depth limits below the total {t} ({limits}) have no canonical "
+                        f"counterpart: max_bounces {kept}" + (", the diffuse and glossy limit" if shading else "") +
+                        (f"; specular paths there go on to {bounces} bounces" if shading else
+                         "; the specular limit is not kept"))
 
 
 @converter("luxcore.bounces_to_depth", inverse="luxcore.depth_to_bounces")
 def bounces_to_depth(bounces: Any, *_: Any) -> Any:
-    """max_bounces -> a LuxCore path depth; unlimited (-1) becomes 64.
+    """max_bounces -> a LuxCore path depth limit: bounces + 1 (`_bounces_of_depth`); unlimited (-1) becomes 64.
 
-    Domain: any integer max_bounces: >= 1 exact; 0 becomes 1 (LuxCore's smallest depth) and unlimited (-1 or any
-    negative) 64, both reported. Round trip with depth_to_bounces exact for >= 1."""
+    Domain: any integer max_bounces: >= 1 exact (b + 1); 0 becomes 1, which still samples direct light at the
+    first vertex (LuxCore cannot render emission alone), and unlimited (-1 or any negative) 64, both reported.
+    Round trip with depth_to_bounces exact for >= 1."""
     b = int(bounces)
     if b < 0:
-        return Approx(64, "LuxCore has no unlimited path depth; 64")
-    return max(b, 1) if b else Approx(1, "LuxCore's smallest path depth is 1 (direct light)")
+        return Approx(64, "LuxCore has no unlimited path depth; 64 (63 bounces)")
+    if b == 0:
+        return Approx(1, "LuxCore cannot render emission alone: its smallest path depth samples direct light (1 bounce)")
+    return b + 1
 
 
 @converter("luxcore.lobe_depth", inverse="luxcore.bounces_to_lobe_depth")
@@ -281,12 +314,13 @@ def lobe_depth(v: Any, *_: Any) -> Any:
 
 @converter("luxcore.bounces_to_lobe_depth", inverse="luxcore.lobe_depth")
 def bounces_to_lobe_depth(bounces: Any, *_: Any) -> int:
-    """max_bounces -> each per-lobe depth, so that the total alone limits the path.
+    """max_bounces -> each per-lobe depth limit, equal to the total's (bounces + 1), so that only the total
+    limits the path.
 
-    Domain: any integer: >= 1 as it is, 0 becomes 1 and negative (unlimited) 64, so that only the total limits
-    the path (exact in effect, not reported)."""
+    Domain: any integer: >= 0 gives bounces + 1 and negative (unlimited) 64, as bounces_to_depth (exact in
+    effect, not reported)."""
     b = int(bounces)
-    return 64 if b < 0 else max(b, 1)
+    return 64 if b < 0 else max(b, 0) + 1
 
 
 @converter("luxcore.fallback_sampler")

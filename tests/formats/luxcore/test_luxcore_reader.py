@@ -139,7 +139,8 @@ def test_canonical_values(scene_dir):
     assert cam["fov"] == pytest.approx(expect, abs=1e-9)
     assert tree["film"]["params"]["width"] == 40 and tree["film"]["params"]["height"] == 80
     assert tree["sampler"]["type"] == "sobol" and tree["sampler"]["params"]["sample_count"] == 32
-    assert tree["integrator"]["type"] == "path" and tree["integrator"]["params"]["max_bounces"] == 7
+    # a depth limit of 7 lets 6 bounces through (pathtracer.cpp skips direct light at the last vertex)
+    assert tree["integrator"]["type"] == "path" and tree["integrator"]["params"]["max_bounces"] == 6
     m = tree["materials"]
     assert m["floor"]["type"] == "twosided"
     assert m[m["floor"]["params"]["bsdf"]["ref"]]["params"]["reflectance"] == {"texture": "checks"}
@@ -216,7 +217,8 @@ def test_legacy_spellings(tmp_path):
     assert types == ["envmap", "point"]
     point = next(l for l in tree["lights"] if l["type"] == "point")
     assert point["params"]["intensity"]["rgb"] == pytest.approx([20 / (4 * math.pi)] * 3)  # P x efficacy / (4 pi Y)
-    assert tree["integrator"]["params"]["max_bounces"] == 3
+    # the legacy path.maxdepth 3 sets every depth limit to 3 (PathTracer::ToProperties): 2 bounces
+    assert tree["integrator"]["params"]["max_bounces"] == 2
 
 
 def test_luxcore_one_pixel_raster_offset_is_folded_into_the_camera(tmp_path):
