@@ -188,13 +188,13 @@ def classify(row: dict) -> str:
     return "failed, cause reported" if row.get("visual") else "failed, clean report"
 
 
-def markdown(rows: list[dict], upgrades: list[dict], command: str) -> str:
+def markdown(rows: list[dict], upgrades: list[dict], command: str, jobs: int = 2) -> str:
     counts: dict[str, int] = {}
     for r in rows:
         counts[classify(r)] = counts.get(classify(r), 0) + 1
     lines = ["# Render agreement on real scenes", "",
              f"`{command}`, {datetime.date.today().isoformat()}, {platform.machine()}; `transpiler verify` with its "
-             "default settings (transpiler/verify/settings.py), {jobs} jobs. Each row: a corpus scene verified against "
+             f"default settings (transpiler/verify/settings.py), {jobs} jobs. Each row: a corpus scene verified against "
              "one other renderer; *explained* means the conversion report has an approximated or dropped entry "
              "that can change the image (listed).", "",
              "| | verifications |", "|---|---|", f"| verified | {len(rows)} |"]
@@ -277,7 +277,7 @@ def main(argv: list[str] | None = None) -> int:
     order = {(p, t): i for i, (p, t) in enumerate((p, t) for p, _ in scenes(args.luxcore) for t in RENDERABLE)}
     done["rows"].sort(key=lambda r: order.get((r["scene"], r["to"]), 1 << 30))
     store.write_text(json.dumps(done, indent=1), encoding="utf-8")
-    text = markdown(done["rows"], done["upgrades"], "python benchmarks/fidelity.py " + " ".join(argv or sys.argv[1:]))
+    text = markdown(done["rows"], done["upgrades"], "python benchmarks/fidelity.py " + " ".join(argv or sys.argv[1:]), args.jobs)
     Path(args.out).write_text(text, encoding="utf-8")
     print(text)
     shutil.rmtree(work, ignore_errors=True)
