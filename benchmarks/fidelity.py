@@ -233,6 +233,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-escalate", action="store_true",
                     help=f"keep inconclusive rows as they are (default: verify them again at {ESCALATE}x spp)")
     ap.add_argument("--only-upgrade", action="store_true", help="only the pbrt --upgrade comparison")
+    ap.add_argument("--defer", default="volumetric",
+                    help="verify scenes whose path contains this text last (default: the slow volumetric caustics)")
     ap.add_argument("--json", default=str(ROOT / "benchmarks" / "fidelity.json"))
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "fidelity.md"))
     args = ap.parse_args(argv)
@@ -242,6 +244,7 @@ def main(argv: list[str] | None = None) -> int:
     have = {(r["scene"], r["to"]) for r in done["rows"]}
     tasks = [(p, f, t) for p, f in scenes(args.luxcore) if args.only in p for t in RENDERABLE
              if t != f and (p, t) not in have and not args.only_upgrade]
+    tasks.sort(key=lambda task: bool(args.defer) and args.defer in task[0])  # stable: INDEX order otherwise
     lock = __import__("threading").Lock()
 
     def one(task):

@@ -162,7 +162,11 @@ classes:
           emission.temperature: {drop: "white-balance temperatures are not converted"}
           emission.mapfile: {drop: "emission maps are not converted"}
           emission.iesfile: {drop: "IES profiles are not converted"}
-          emission.directlightsampling.type: {drop: "a sampling option"}
+          emission.directlightsampling.type: {canonical: ~, type: string, default: AUTO, export_value: ENABLED,
+                                              note: "written ENABLED: LuxCore's AUTO turns direct light sampling off for an emitting mesh of more
+                                                     than 256 triangles (src/slg/lights/trianglelight.cpp TriangleLight::IsDirectLightSamplingEnabled),
+                                                     so a tessellated sphere light reaches surfaces by BSDF-sampled rays alone (fireflies), where every
+                                                     other renderer samples it; a sampling choice, the same image in expectation"}
         fixed:
           twosided: {value: false, reason: "LuxCore emission is one-sided (the front face; src/slg/lights/trianglelight.cpp Illuminate)"}
     fallbacks:

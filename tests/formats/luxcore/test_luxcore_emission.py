@@ -178,3 +178,36 @@ def test_normalised_lamp_renders_alike_in_luxcore_and_mitsuba3(tmp_path):
     ratio = img.mean(axis=(0, 1)) / ref.mean(axis=(0, 1))
     print(f"\nnormalised lamp: mean RGB LuxCore (source) / Mitsuba 3 (converted) = {np.round(ratio, 4).tolist()}")
     assert np.all(np.abs(ratio - 1) < 0.03)
+
+
+SPHERE_LAMP_PBRT = """LookAt 0 -6 3  0 0 0  0 0 1
+Camera "perspective" "float fov" [ 40 ]
+Film "image" "integer xresolution" [ 16 ] "integer yresolution" [ 16 ]
+Integrator "path" "integer maxdepth" [ 1 ]
+WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [ 20 20 20 ]
+  Material "matte" "rgb Kd" [ 0 0 0 ]
+  Translate 0 0 1.5
+  Shape "sphere" "float radius" [ 0.3 ]
+AttributeEnd
+Material "matte" "rgb Kd" [ 0.5 0.5 0.5 ]
+Shape "trianglemesh" "point P" [ -4 -4 0  4 -4 0  4 4 0  -4 4 0 ] "integer indices" [ 0 1 2  0 2 3 ]
+WorldEnd
+"""
+
+
+@needs_luxcore
+def test_a_tessellated_sphere_light_is_sampled_directly(tmp_path):
+    """A sphere light becomes a mesh of thousands of triangles in LuxCore, whose default
+    `emission.directlightsampling.type = AUTO` turns direct light sampling off above 256 triangles
+    (src/slg/lights/trianglelight.cpp TriangleLight::IsDirectLightSamplingEnabled): rendered with one bounce, the
+    floor was black. The writer enables it, and the floor under the lamp is lit, as pbrt lights it."""
+    src = tmp_path / "lamp.pbrt"
+    src.write_text(SPHERE_LAMP_PBRT)
+    out = transpiler.save(transpiler.load(src), tmp_path / "lux", "luxcore")
+    scn = (tmp_path / "lux" / "lamp.scn").read_text()
+    assert 'emission.directlightsampling.type = "ENABLED"' in scn
+    img = render_luxcore(out, tmp_path / "img.npy", 16, 16, 16)
+    floor = img[11:16, 4:12]  # the floor below and in front of the lamp
+    assert floor.mean() > 0.05 and (floor > 0).mean() > 0.9
