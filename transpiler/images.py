@@ -1,8 +1,8 @@
 """Image files (textures, environment maps): reading, writing, and converting
 between the formats the renderers read.
 
-Nothing is decoded here by hand; two libraries do the work (issue 17, item 4: before, Pillow, OpenCV and the
-OpenEXR bindings, OpenCV alone 173 MB of a 321 MB install, there for HDR, PFM and 16-bit PNG):
+Two libraries do the work (issue 17, item 4: before, Pillow, OpenCV and the OpenEXR bindings, OpenCV alone 173 MB
+of a 321 MB install, there for HDR, PFM and 16-bit PNG), with two exceptions in numpy:
 
 - OpenImageIO (the ``OpenImageIO`` wheel, the image library of the VFX and rendering world, and LuxCore's own:
   src/slg/imagemap/imagemap.cpp) reads PNG 8 and 16-bit, JPEG, TGA, BMP, Radiance HDR (RGBE, flat or run-length
@@ -12,12 +12,23 @@ OpenEXR bindings, OpenCV alone 173 MB of a 321 MB install, there for HDR, PFM an
   their time and writes it in 1.2 times (benchmarks/images.py, 2048 x 1024), for the same pixels.
 - PFM is written here with numpy (a two-line header and the rows bottom to top, pbrt-v3's WritePFM layout):
   OpenImageIO's PNM writer took twice OpenCV's time.
+- TGA and BMP in their plain layouts (uncompressed true colour or grey TGA; 24 or 32-bit BI_RGB BMP without a
+  colour table) are read here with numpy (_read_plain: a header, then the rows as stored), giving exactly the
+  pixels OpenImageIO gives; every other layout (RLE, palettes, 16-bit, other headers, a truncated file) is read,
+  or refused, by OpenImageIO.
 
-What the move cost (benchmarks/images.py, 2048 x 1024, best of 5, ms, against Pillow and OpenCV): TGA and BMP
-reading (99 and 39 against 14 and 13: OpenImageIO's readers convert pixel by pixel) and 16-bit PNG writing (615
-against 393: OpenCV compresses with zlib's RLE strategy, which OpenImageIO does not expose); everything else is
-as fast or faster (8-bit PNG writing 438 against 701, HDR 111 against 170, PFM 36 against 126). In all, writes
-2565 -> 2498 ms and reads 797 -> 970 ms.
+What the move cost, and what was done about it (benchmarks/images.py's cases, 2048 x 1024, ms, best of 5 rounds
+of 3, Pillow/OpenCV, OpenImageIO as first moved and now interleaved in one run on a loaded two-core machine).
+OpenImageIO's TGA and BMP readers convert pixel by pixel: 73.8 and 36.6 against Pillow's 9.4 and 9.5, now 6.7
+and 6.3 with the numpy reader. 16-bit PNG writing took 457.5 against OpenCV's 244.5 because zlib ran its default
+strategy; with Z_RLE, as OpenCV compressed (OpenImageIO's "compression" "rle"), 256.0, and the file is OpenCV's
+11.30 MB, not 11.40. Reading an 8-bit PNG stays slower, 48.5 against 42.3: OpenImageIO reads Pillow's file
+faster than Pillow did (38 against 41 ms), but the file it writes with the Sub filter alone (4.17 MB against
+Pillow's 3.88) takes longer to inflate, and that filter is what made writing it 255 ms against Pillow's 466.
+Everything else is as fast or faster (HDR writing 89 against 120, PFM 32 against 102). In all, writes 1676
+(Pillow/OpenCV) -> 1577 (OpenImageIO as moved) -> 1427 ms now, reads 523 -> 592 -> 492 ms. (As first measured,
+under another load: TGA and BMP reading 99 and 39 against 14 and 13, 16-bit PNG writing 615 against 393, writes
+2565 -> 2498 ms, reads 797 -> 970 ms.)
 
 What is ours: integer values are read as stored and divided here (the exact float32 of code / 255), and
 quantised here on write; alpha stays unassociated both ways (``oiio:UnassociatedAlpha``: OpenImageIO would
@@ -26,8 +37,8 @@ without colour metadata (``oiio:ColorSpace`` "Raw": no sRGB, gAMA or cHRM chunk 
 stamps, so that the same input gives the same bytes. libpng prints its own errors on the process's stderr, so
 a PNG is read with that output captured, and a corrupt file is still one line.
 
-Each library is imported on first use, so a scene without images needs neither; a missing one is reported as
-one line naming the package to install.
+Each library is imported on first use, so a scene without images needs neither (nor does a plain TGA or BMP);
+a missing one is reported as one line naming the package to install.
 
 Pixel convention (:class:`Image`): float32 array (H, W, C), C in {1, 3, 4}, row 0
 is the top row of the picture as displayed, whatever the file's storage order.
@@ -39,6 +50,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import struct
 import sys
 import tempfile
 import threading
@@ -279,6 +291,100 @@ def _read_pixels(path: Path, fmt: str) -> tuple[np.ndarray, object]:
     return (a[:, :, None] if a.ndim == 2 else a), spec
 
 
+# --------------------------------------------------------------------------- plain TGA and BMP
+#
+# OpenImageIO's TGA and BMP readers decode pixel by pixel (src/targa.imageio/targainput.cpp, readimg();
+# src/bmp.imageio/bmpinput.cpp, read_native_scanline()), eight and four times Pillow's time (the module docstring).
+# The layouts almost every file uses are a header and then the rows as stored, which numpy takes in one piece
+# (the channels put in R, G, B order in one copy, then one division); anything else (RLE, palettes, 15/16-bit,
+# right-to-left, OS/2 or V4/V5 BMP headers, a size or offset that does not fit the file) is left to OpenImageIO,
+# so it is read, or refused, as before.
+
+
+def _read_plain(path: Path, fmt: str) -> np.ndarray | None:
+    """The stored pixels of an uncompressed TGA or BMP in a common layout: uint8 (H, W, C), top row first, in R, G,
+    B(, A) order, exactly what OpenImageIO returns for it (a 32-bit BMP's fourth byte dropped, as _read_integer
+    drops it); None for any other file, which OpenImageIO then reads (or reports)."""
+    try:
+        with open(path, "rb") as f:
+            return _plain_bmp(f) if fmt == "bmp" else _plain_tga(f)
+    except OSError:
+        return None  # OpenImageIO says why
+
+
+def _plain_bmp(f) -> np.ndarray | None:
+    """BMP (Microsoft, "BITMAPFILEHEADER" and "BITMAPINFOHEADER", learn.microsoft.com/windows/win32/api/wingdi):
+    the 14-byte file header ("BM", file size, two reserved words, offset of the pixels), the 40-byte info header
+    (size 40, width, height: bottom-up rows when positive, top-down when negative, planes 1, bits per pixel,
+    compression, image size, resolution, colours used, colours important), then the rows, each padded to a multiple
+    of 4 bytes, pixels as B, G, R (24-bit) or B, G, R and a reserved byte (32-bit BI_RGB). Only 24 and 32-bit
+    BI_RGB with no colour table (colours used 0) are read here: OpenImageIO refuses a colour count on a 24-bit file,
+    and reads BI_BITFIELDS and the V4/V5 headers its own way."""
+    head = f.read(54)
+    if len(head) < 54:
+        return None
+    magic, _, _, _, offset, size, width, height, planes, bits, compression, _, _, _, used, _ = \
+        struct.unpack("<2sIHHIIiiHHIIiiII", head)
+    if (magic, size, planes, compression, used) != (b"BM", 40, 1, 0, 0) or bits not in (24, 32) or offset < 54:
+        return None
+    rows = abs(height)
+    if not (0 < width <= 65536 and 0 < rows <= 65536):  # OpenImageIO's limits for a BMP
+        return None
+    c = bits // 8
+    stride = (width * c + 3) & ~3
+    f.seek(offset)
+    data = f.read(stride * rows)
+    if len(data) < stride * rows:  # truncated: OpenImageIO's error
+        return None
+    a = np.frombuffer(data, np.uint8).reshape(rows, stride)[:, : width * c].reshape(rows, width, c)
+    if height > 0:
+        a = a[::-1]
+    return a[:, :, [2, 1, 0]]
+
+
+def _plain_tga(f) -> np.ndarray | None:
+    """TGA (Truevision, "Truevision TGA File Format Specification", version 2.0, 1989): an 18-byte header (ID
+    length, colour map type, image type, the colour map's first entry, length and entry size, x and y origin,
+    width, height, bits per pixel, descriptor: bits 0-3 alpha bits, bit 4 right-to-left, bit 5 top-to-bottom,
+    bits 6-7 interleaving), the image ID, the colour map, then the pixels: B, G, R(, A) for image type 2
+    (uncompressed true colour, 24 or 32 bits), one byte for type 3 (uncompressed black and white, 8 bits); rows
+    bottom to top unless bit 5 is set. A TGA 2.0 file ends in a 26-byte footer (extension area offset, developer
+    area offset, "TRUEVISION-XFILE.", NUL) whose 495-byte extension area OpenImageIO reads and refuses when its
+    attributes type (byte 494) is past 4 or its postage stamp offset (bytes 486-489) lies outside the file: such a
+    file is left to it. Alpha is returned as stored (unassociated, as OpenImageIO with oiio:UnassociatedAlpha)."""
+    head = f.read(18)
+    if len(head) < 18:
+        return None
+    idlen, cmap_type, kind, _, _, _, _, _, width, height, bits, descriptor = struct.unpack("<BBBHHBHHHHBB", head)
+    if cmap_type != 0 or (kind, bits) not in ((2, 24), (2, 32), (3, 8)) or descriptor & 0xD0 or not width * height:
+        return None
+    c = bits // 8
+    n = width * height * c
+    f.seek(18 + idlen)
+    data = f.read(n)
+    if len(data) < n:  # truncated: OpenImageIO's error
+        return None
+    end = f.seek(0, os.SEEK_END)
+    if end > 18 + 26:  # where OpenImageIO looks for a TGA 2.0 footer
+        f.seek(end - 26)
+        foot = f.read(26)
+        if foot[8:25] == b"TRUEVISION-XFILE.":
+            f.seek(struct.unpack("<I", foot[:4])[0])
+            area = f.read(495)
+            if len(area) < 2:
+                return None
+            if struct.unpack("<H", area[:2])[0] >= 495:  # a smaller extension area is ignored
+                if len(area) < 495 or area[494] > 4:
+                    return None
+                stamp = struct.unpack("<I", area[486:490])[0]
+                if stamp and stamp + 2 > end:
+                    return None
+    a = np.frombuffer(data, np.uint8).reshape(height, width, c)
+    if not descriptor & 0x20:
+        a = a[::-1]
+    return a if c == 1 else a[:, :, [2, 1, 0, 3][:c]]
+
+
 # --------------------------------------------------------------------------- reading
 
 
@@ -292,9 +398,11 @@ def read_image(path: str | Path) -> Image:
 
 def _read_integer(path: Path, fmt: str) -> Image:
     """PNG, JPEG, TGA, BMP: the stored code values / 255 or / 65535 (sRGB-encoded, not linearised)."""
-    a, spec = _read_pixels(path, fmt)
-    if a.dtype not in (np.uint8, np.uint16):
-        raise ImageError(f"{path}: {fmt.upper()} image of {spec.format} samples; only 8 and 16-bit are read")
+    a = _read_plain(path, fmt) if fmt in ("tga", "bmp") else None
+    if a is None:
+        a, spec = _read_pixels(path, fmt)
+        if a.dtype not in (np.uint8, np.uint16):
+            raise ImageError(f"{path}: {fmt.upper()} image of {spec.format} samples; only 8 and 16-bit are read")
     c = a.shape[2]
     if c == 2:  # grey + alpha (a PNG's LA): the grey into R, G and B
         a = a[:, :, [0, 0, 0, 1]]
@@ -303,7 +411,8 @@ def _read_integer(path: Path, fmt: str) -> Image:
     elif c > 4:
         a = a[:, :, :4]
     top = 65535 if a.dtype == np.uint16 else 255
-    return Image(a.astype(np.float32) / np.float32(top), "srgb", 16 if top == 65535 else 8, fmt)
+    # one pass (uint8 or uint16 to float32, then the float32 division: the same values as astype, then /)
+    return Image(np.divide(a, np.float32(top), dtype=np.float32), "srgb", 16 if top == 65535 else 8, fmt)
 
 
 def _read_exr(path: Path, fmt: str = "exr") -> Image:
@@ -495,10 +604,13 @@ def _write_pfm(px: np.ndarray, path: Path) -> None:
 #: What each format is written with (OpenImageIO's attribute names): JPEG at quality 95 without chroma subsampling, TGA uncompressed (as Pillow wrote it). A PNG's rows are filtered with
 #: libpng's Sub filter (0x10) alone: its default tries all five filters on every row, which made an 8-bit PNG
 #: slower to write than Pillow did and a 16-bit one 2.5 times slower than OpenCV (benchmarks/images.py), for
-#: files 1-3% smaller; 16-bit PNGs at zlib level 1 as OpenCV wrote them (its IMWRITE_PNG_COMPRESSION default).
+#: files 1-3% smaller. 16-bit PNGs are compressed as OpenCV compressed them, zlib level 1 (its
+#: IMWRITE_PNG_COMPRESSION default) with zlib's Z_RLE strategy (its default for 16-bit; OpenImageIO's
+#: "compression" "rle", src/png.imageio/pngoutput.cpp): with the default strategy zlib searched for matches that
+#: noisy 16-bit samples hardly have, 615 ms against OpenCV's 393 for 2048 x 1024, and the file came out 1% larger.
 _WRITE_ATTRIBUTES = {"jpeg": {"Compression": "jpeg:95", "jpeg:subsampling": "4:4:4"},
                      "tga": {"compression": "none"}, "png": {"png:filter": 0x10, "png:compressionLevel": 6},
-                     "png16": {"png:filter": 0x10, "png:compressionLevel": 1}}
+                     "png16": {"png:filter": 0x10, "png:compressionLevel": 1, "compression": "rle"}}
 _TYPES = {np.dtype(np.uint8): "uint8", np.dtype(np.uint16): "uint16", np.dtype(np.float16): "half",
           np.dtype(np.float32): "float"}
 
