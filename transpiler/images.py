@@ -2,7 +2,7 @@
 between the formats the renderers read.
 
 Two libraries do the work (issue 17, item 4: before, Pillow, OpenCV and the OpenEXR bindings, OpenCV alone 173 MB
-of a 321 MB install, there for HDR, PFM and 16-bit PNG), with two exceptions in numpy:
+of a 321 MB install, there for HDR, PFM and 16-bit PNG), with exceptions in numpy where it was slow:
 
 - OpenImageIO (the ``OpenImageIO`` wheel, the image library of the VFX and rendering world, and LuxCore's own:
   src/slg/imagemap/imagemap.cpp) reads PNG 8 and 16-bit, JPEG, TGA, BMP, Radiance HDR (RGBE, flat or run-length
@@ -12,10 +12,10 @@ of a 321 MB install, there for HDR, PFM and 16-bit PNG), with two exceptions in 
   their time and writes it in 1.2 times (benchmarks/images.py, 2048 x 1024), for the same pixels.
 - PFM is written here with numpy (a two-line header and the rows bottom to top, pbrt-v3's WritePFM layout):
   OpenImageIO's PNM writer took twice OpenCV's time.
-- TGA and BMP in their plain layouts (uncompressed true colour or grey TGA; 24 or 32-bit BI_RGB BMP without a
-  colour table) are read here with numpy (_read_plain: a header, then the rows as stored), giving exactly the
-  pixels OpenImageIO gives; every other layout (RLE, palettes, 16-bit, other headers, a truncated file) is read,
-  or refused, by OpenImageIO.
+- TGA, BMP and PFM in their plain layouts (uncompressed true colour or grey TGA; 24 or 32-bit BI_RGB BMP without
+  a colour table; PFM with a header of plain numbers) are read here with numpy (_read_plain, _plain_pfm: a
+  header, then the rows as stored), giving exactly the pixels OpenImageIO gives; every other layout (RLE,
+  palettes, 16-bit, other headers, comments, a truncated file) is read, or refused, by OpenImageIO.
 
 What the move cost, and what was done about it (benchmarks/images.py's cases, 2048 x 1024, ms, best of 5 rounds
 of 3, Pillow/OpenCV, OpenImageIO as first moved and now interleaved in one run on a loaded two-core machine).
@@ -37,8 +37,8 @@ without colour metadata (``oiio:ColorSpace`` "Raw": no sRGB, gAMA or cHRM chunk 
 stamps, so that the same input gives the same bytes. libpng prints its own errors on the process's stderr, so
 a PNG is read with that output captured, and a corrupt file is still one line.
 
-Each library is imported on first use, so a scene without images needs neither (nor does a plain TGA or BMP);
-a missing one is reported as one line naming the package to install.
+Each library is imported on first use, so a scene without images needs neither (nor does a plain TGA, BMP or
+PFM); a missing one is reported as one line naming the package to install.
 
 Pixel convention (:class:`Image`): float32 array (H, W, C), C in {1, 3, 4}, row 0
 is the top row of the picture as displayed, whatever the file's storage order.
@@ -49,6 +49,7 @@ linearised (``encoding == "srgb"``); float formats hold the stored values
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import struct
 import sys
@@ -510,10 +511,45 @@ def _read_hdr(path: Path, fmt: str = "hdr") -> Image:
 
 
 def _read_pfm(path: Path, fmt: str = "pfm") -> Image:
-    """PFM: OpenImageIO turns the rows top-first, reads either byte order and multiplies by the header's |scale|,
-    as pbrt-v3, pbrt-v4, Mitsuba 0.6 and 3 do in their PFM readers (src/pnm.imageio/pnminput.cpp)."""
-    a, _ = _read_pixels(path, "pfm")
+    """PFM: the rows turned top-first, either byte order, the header's |scale| multiplied in, as pbrt-v3, pbrt-v4,
+    Mitsuba 0.6 and 3 do in their PFM readers; a plain header is read here (_plain_pfm), any other by OpenImageIO
+    (src/pnm.imageio/pnminput.cpp), which does the same."""
+    a = _plain_pfm(path)
+    if a is None:
+        a, _ = _read_pixels(path, "pfm")
     return Image(a, "linear", 32, "pfm")
+
+
+#: A PFM header with nothing unusual: "PF" (RGB) or "Pf" (grey), width, height and scale separated by white space,
+#: one white space character, then the floats. Comments, signs on the size, "inf" or "nan" as the scale are left
+#: to OpenImageIO.
+_PFM_HEADER = re.compile(rb"P([Ff])\s+(\d{1,9})\s+(\d{1,9})\s+([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d{1,3})?)\s")
+
+
+def _plain_pfm(path: Path) -> np.ndarray | None:
+    """The pixels of a PFM with a plain header (Paul Debevec's format: the scale's sign gives the byte order,
+    negative little-endian, its magnitude multiplies the values; rows bottom to top), float32 (H, W, C) top row
+    first: exactly OpenImageIO's result, the float32 product |scale| * value, in a fifth of its time (it converts
+    row by row). None when the header is not plain, the scale is 0 or not a finite float32, or the file is short or past
+    the 1 GB OpenImageIO reads of a PNM file: OpenImageIO then reads or refuses it."""
+    try:
+        with open(path, "rb") as f:
+            m = _PFM_HEADER.match(f.read(128))
+            if m is None:
+                return None
+            width, height, scale = int(m[2]), int(m[3]), float(m[4])
+            c = 3 if m[1] == b"F" else 1
+            n = width * height * c
+            if not n or not 0 < abs(scale) <= 3.4e38 or float(np.float32(scale)) != scale or m.end() + 4 * n > 1 << 30:
+                return None
+            f.seek(m.end())
+            data = f.read(4 * n)
+    except OSError:
+        return None  # OpenImageIO says why
+    if len(data) < 4 * n:
+        return None
+    a = np.frombuffer(data, "<f4" if scale < 0 else ">f4").reshape(height, width, c)[::-1]
+    return np.multiply(a, np.float32(abs(scale)), dtype=np.float32)
 
 
 # --------------------------------------------------------------------------- writing
@@ -535,9 +571,16 @@ def _fit_channels(px: np.ndarray, fmt: str) -> tuple[np.ndarray, list[str]]:
 
 
 def _quantise(px: np.ndarray, bits: int) -> np.ndarray:
+    """Round value * top to the nearest integer code and clamp to [0, top]: NaN and -inf give 0, +inf gives top.
+    One array, worked in place (nan_to_num, *, rint and clip each made a copy: a third of an 8-bit BMP's writing
+    time went here)."""
     top = 255 if bits == 8 else 65535
-    q = np.rint(np.nan_to_num(px, nan=0.0, posinf=top, neginf=0.0) * np.float32(top))
-    return np.clip(q, 0, top).astype(np.uint8 if bits == 8 else np.uint16)
+    with np.errstate(over="ignore"):  # a value past float32's range clamps to top, as +inf does
+        q = np.multiply(px, np.float32(top), dtype=np.float32)
+    np.rint(q, out=q)
+    np.fmax(q, 0, out=q)  # fmax takes the number over a NaN: NaN and -inf become 0
+    np.fmin(q, top, out=q)
+    return q.astype(np.uint8 if bits == 8 else np.uint16)
 
 
 def _out_depth(image: Image, fmt: str) -> BitDepth:

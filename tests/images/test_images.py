@@ -89,6 +89,22 @@ def test_quantisation_rounds_and_clamps(tmp_path):
     np.testing.assert_array_equal(got, [[[0, 1, 255], [0, 254, 255]]])
 
 
+@pytest.mark.parametrize("bits", [8, 16])
+def test_quantise_matches_round_then_clamp(bits):
+    """The in-place quantisation gives the codes of the plain formula (NaN and -inf to 0, +inf and values past
+    float32's range to the top code), every rounding boundary included."""
+    top = 255 if bits == 8 else 65535
+    k = np.arange(-3, top + 4, dtype=np.float64)
+    px = np.concatenate([np.random.default_rng(5).normal(0.5, 1, 5000), (k + 0.5) / top,
+                         np.nextafter((k + 0.5) / top, 0), [np.nan, np.inf, -np.inf, -0.0, 3.4e38, -3.4e38, 1e-45]])
+    px = px.astype(np.float32).reshape(-1, 1, 1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        want = np.clip(np.rint(np.nan_to_num(px, nan=0.0, posinf=top, neginf=0.0) * np.float32(top)), 0, top)
+    got = images._quantise(px, bits)
+    assert got.dtype == (np.uint8 if bits == 8 else np.uint16)
+    np.testing.assert_array_equal(got, want.astype(got.dtype))
+
+
 @pytest.mark.parametrize("c", [1, 3, 4])
 @pytest.mark.parametrize("depth", [32, "16-half"])
 def test_exr_round_trip_exact(tmp_path, c, depth):
@@ -521,7 +537,7 @@ def test_missing_library_is_one_line(monkeypatch, tmp_path):
 
     monkeypatch.setitem(sys.modules, "OpenImageIO", None)  # makes `import OpenImageIO` raise ImportError
     path = tmp_path / "x.pfm"
-    path.write_bytes(b"PF\n1 1\n-1\n" + b"\x00" * 12)
+    path.write_bytes(b"PF\n# a comment: OpenImageIO's to read\n1 1\n-1\n" + b"\x00" * 12)
     with pytest.raises(ValueError, match="pip install OpenImageIO") as e:
         read_image(path)
     assert "\n" not in str(e.value)

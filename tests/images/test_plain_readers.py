@@ -1,8 +1,9 @@
-"""The numpy reader of plain TGA and BMP files (transpiler/images.py, _read_plain): it must return exactly what
-OpenImageIO returns for the layouts it takes (24 and 32-bit BI_RGB BMP, top-down and bottom-up, every row padding;
-TGA image types 2 and 3, either origin, with and without an image ID and a TGA 2.0 footer), on files made here
-from the specifications' layouts, written by OpenImageIO and, when it is installed, by Pillow; and leave every
-other layout to OpenImageIO, which reads it (or refuses it) as before."""
+"""The numpy readers of plain TGA, BMP and PFM files (transpiler/images.py, _read_plain and _plain_pfm): they must
+return exactly what OpenImageIO returns for the layouts they take (24 and 32-bit BI_RGB BMP, top-down and
+bottom-up, every row padding; TGA image types 2 and 3, either origin, with and without an image ID and a TGA 2.0
+footer; PFM in either byte order, any float32 scale), on files made here from the formats' layouts, written by
+OpenImageIO and, when it is installed, by Pillow; and leave every other layout to OpenImageIO, which reads it (or
+refuses it) as before."""
 from __future__ import annotations
 
 import struct
@@ -216,3 +217,100 @@ def test_truncated_tga_is_one_line(tmp_path, cut):
     with pytest.raises(ImageError) as e:
         read_image(path)
     assert "\n" not in str(e.value) and "t.tga" in str(e.value)
+
+
+# --------------------------------------------------------------------------- PFM
+
+
+def pfm_bytes(a: np.ndarray, scale: str = "-1", sep: bytes = b"\n") -> bytes:
+    """A PFM of float32 values a (H, W, 1 or 3), rows bottom to top, byte order from the scale's sign."""
+    h, w, c = a.shape
+    order = "<f4" if scale.startswith("-") else ">f4"
+    head = b"P" + (b"F" if c == 3 else b"f") + sep + b"%d %d" % (w, h) + sep + scale.encode() + b"\n"
+    return head + np.ascontiguousarray(a[::-1], dtype=order).tobytes()
+
+
+def check_fast_pfm(path) -> np.ndarray:
+    fast = images._plain_pfm(path)
+    assert fast is not None, "left to OpenImageIO"
+    ref, _ = images._read_pixels(path, "pfm")
+    assert fast.dtype == np.float32 and fast.shape == ref.shape and fast.flags.c_contiguous
+    np.testing.assert_array_equal(fast.view(np.uint32), ref.view(np.uint32))  # the same bits, NaNs included
+    np.testing.assert_array_equal(read_image(path).pixels.view(np.uint32), ref.view(np.uint32))
+    return fast
+
+
+def floats(h: int, w: int, c: int, seed: int = 0) -> np.ndarray:
+    a = (np.random.default_rng(seed).normal(0, 100, (h, w, c))).astype(np.float32)
+    a.flat[:5] = [np.inf, -np.inf, np.nan, -0.0, 1e-42][: a.size]
+    return a
+
+
+@pytest.mark.parametrize("c", [1, 3])
+@pytest.mark.parametrize("scale", ["-1", "1", "-1.0", "-2.5", "0.5", "-3e2", "+4"])
+def test_pfm_hand_made(tmp_path, c, scale):
+    a = floats(4, 5, c, seed=c)
+    path = tmp_path / "a.pfm"
+    path.write_bytes(pfm_bytes(a, scale))
+    fast = check_fast_pfm(path)
+    np.testing.assert_array_equal(fast, a * np.float32(abs(float(scale))))
+
+
+def test_pfm_white_space_between_the_fields(tmp_path):
+    a = floats(2, 3, 3)
+    path = tmp_path / "s.pfm"
+    path.write_bytes(pfm_bytes(a, sep=b" \r\n\t "))
+    np.testing.assert_array_equal(check_fast_pfm(path), a)
+
+
+@pytest.mark.parametrize("c", [1, 3])
+def test_pfm_written_here(tmp_path, c):
+    a = floats(6, 7, c, seed=3)
+    path = tmp_path / "w.pfm"
+    write_image(Image(a, "linear", 32, "pfm"), path)
+    np.testing.assert_array_equal(check_fast_pfm(path), a)
+
+
+@pytest.mark.parametrize("head", [b"PF\n# a comment\n2 1\n-1\n", b"PF\n2 1\n-1.00000001\n", b"PF\n2 1\n0\n",
+                                  b"PF\n2 1\n1e999\n", b"PF\n2 1\n-inf\n", b"PF\n+2 1\n-1\n"])
+def test_pfm_left_to_openimageio(tmp_path, head):
+    path = tmp_path / "o.pfm"
+    path.write_bytes(head + np.arange(6, dtype="<f4").tobytes())
+    assert images._plain_pfm(path) is None
+    try:
+        read_image(path)
+    except ImageError as e:
+        assert "\n" not in str(e)
+
+
+@pytest.mark.parametrize("cut", [2, 9, 12, -1])
+def test_truncated_pfm_is_one_line(tmp_path, cut):
+    path = tmp_path / "t.pfm"
+    path.write_bytes(pfm_bytes(floats(3, 4, 3))[:cut])
+    assert images._plain_pfm(path) is None
+    with pytest.raises(ImageError) as e:
+        read_image(path)
+    assert "\n" not in str(e.value) and "t.pfm" in str(e.value)
+
+
+# --------------------------------------------------------------------------- without OpenImageIO
+
+
+def test_plain_files_read_without_openimageio(tmp_path, monkeypatch):
+    """The plain layouts need no library; another layout still says which package to install."""
+    import sys
+
+    paths = {"a.bmp": bmp_bytes(codes(2, 3, 3)), "a.tga": tga_bytes(codes(2, 3, 4), footer=True),
+             "a.pfm": pfm_bytes(floats(2, 3, 3))}
+    want = {}
+    for name, data in paths.items():
+        (tmp_path / name).write_bytes(data)
+        want[name] = read_image(tmp_path / name).pixels
+    monkeypatch.setitem(sys.modules, "OpenImageIO", None)  # makes `import OpenImageIO` raise ImportError
+    for name in paths:
+        np.testing.assert_array_equal(read_image(tmp_path / name).pixels.view(np.uint32), want[name].view(np.uint32))
+    rle = bytearray(tga_bytes(codes(2, 3, 3)))
+    rle[2] = 10  # run-length encoded: OpenImageIO's
+    (tmp_path / "rle.tga").write_bytes(bytes(rle))
+    with pytest.raises(ImageError, match="pip install OpenImageIO"):
+        read_image(tmp_path / "rle.tga")
