@@ -17,18 +17,20 @@ of a 321 MB install, there for HDR, PFM and 16-bit PNG), with exceptions in nump
   header, then the rows as stored), giving exactly the pixels OpenImageIO gives; every other layout (RLE,
   palettes, 16-bit, other headers, comments, a truncated file) is read, or refused, by OpenImageIO.
 
-What the move cost, and what was done about it (benchmarks/images.py's cases, 2048 x 1024, ms, best of 5 rounds
-of 3, Pillow/OpenCV, OpenImageIO as first moved and now interleaved in one run on a loaded two-core machine).
-OpenImageIO's TGA and BMP readers convert pixel by pixel: 73.8 and 36.6 against Pillow's 9.4 and 9.5, now 6.7
-and 6.3 with the numpy reader. 16-bit PNG writing took 457.5 against OpenCV's 244.5 because zlib ran its default
-strategy; with Z_RLE, as OpenCV compressed (OpenImageIO's "compression" "rle"), 256.0, and the file is OpenCV's
-11.30 MB, not 11.40. Reading an 8-bit PNG stays slower, 48.5 against 42.3: OpenImageIO reads Pillow's file
-faster than Pillow did (38 against 41 ms), but the file it writes with the Sub filter alone (4.17 MB against
-Pillow's 3.88) takes longer to inflate, and that filter is what made writing it 255 ms against Pillow's 466.
-Everything else is as fast or faster (HDR writing 89 against 120, PFM 32 against 102). In all, writes 1676
-(Pillow/OpenCV) -> 1577 (OpenImageIO as moved) -> 1427 ms now, reads 523 -> 592 -> 492 ms. (As first measured,
-under another load: TGA and BMP reading 99 and 39 against 14 and 13, 16-bit PNG writing 615 against 393, writes
-2565 -> 2498 ms, reads 797 -> 970 ms.)
+What the move cost, and what was done about it (benchmarks/images.py's cases, 2048 x 1024, ms: Pillow/OpenCV ->
+OpenImageIO as first moved -> now, the three interleaved case by case in one run, best of 8 rounds of 3, on a
+two-core machine under a render load). OpenImageIO's TGA and BMP readers convert pixel by pixel: 10.2 -> 89.3 ->
+7.2 and 13.8 -> 31.1 -> 7.8, now with the numpy reader; its PFM reader row by row: 91.6 -> 91.1 -> 23.9. Its
+16-bit PNG writer ran zlib's default strategy: 259.3 -> 442.8, now 231.1 with Z_RLE as OpenCV compressed
+(OpenImageIO's "compression" "rle"), and the file is OpenCV's 11.30 MB, not 11.40. Quantising in place made
+every integer write faster (JPEG 67.6 -> 65.1 -> 37.3, BMP 62.5 -> 78.6 -> 45.9). An 8-bit PNG reads in the same
+time here (49.6 -> 48.0 -> 49.6) but was 6-8 ms slower than Pillow in lighter-loaded runs (42 against 48):
+OpenImageIO reads Pillow's file faster than Pillow did (38 against 41), but the file it writes with the Sub filter
+alone (4.17 MB against 3.88) inflates slower, and that filter is what makes writing it 222 ms against Pillow's
+465. EXR is on the same bindings throughout (its rows move with the load only). In all, writes 1768 -> 1666 ->
+1349 ms, reads 555 -> 672 -> 454 ms. (As first measured, by benchmarks/images.py alone under another load: TGA
+and BMP reading 99 and 39 against 14 and 13, 16-bit PNG writing 615 against 393, writes 2565 -> 2498 ms, reads
+797 -> 970 ms.)
 
 What is ours: integer values are read as stored and divided here (the exact float32 of code / 255), and
 quantised here on write; alpha stays unassociated both ways (``oiio:UnassociatedAlpha``: OpenImageIO would
@@ -295,7 +297,7 @@ def _read_pixels(path: Path, fmt: str) -> tuple[np.ndarray, object]:
 # --------------------------------------------------------------------------- plain TGA and BMP
 #
 # OpenImageIO's TGA and BMP readers decode pixel by pixel (src/targa.imageio/targainput.cpp, readimg();
-# src/bmp.imageio/bmpinput.cpp, read_native_scanline()), eight and four times Pillow's time (the module docstring).
+# src/bmp.imageio/bmpinput.cpp, read_native_scanline()), several times Pillow's time (the module docstring).
 # The layouts almost every file uses are a header and then the rows as stored, which numpy takes in one piece
 # (the channels put in R, G, B order in one copy, then one division); anything else (RLE, palettes, 15/16-bit,
 # right-to-left, OS/2 or V4/V5 BMP headers, a size or offset that does not fit the file) is left to OpenImageIO,
@@ -529,7 +531,7 @@ _PFM_HEADER = re.compile(rb"P([Ff])\s+(\d{1,9})\s+(\d{1,9})\s+([-+]?(?:\d+\.?\d*
 def _plain_pfm(path: Path) -> np.ndarray | None:
     """The pixels of a PFM with a plain header (Paul Debevec's format: the scale's sign gives the byte order,
     negative little-endian, its magnitude multiplies the values; rows bottom to top), float32 (H, W, C) top row
-    first: exactly OpenImageIO's result, the float32 product |scale| * value, in a fifth of its time (it converts
+    first: exactly OpenImageIO's result, the float32 product |scale| * value, in a quarter of its time (it converts
     row by row). None when the header is not plain, the scale is 0 or not a finite float32, or the file is short or past
     the 1 GB OpenImageIO reads of a PNM file: OpenImageIO then reads or refuses it."""
     try:
@@ -572,8 +574,8 @@ def _fit_channels(px: np.ndarray, fmt: str) -> tuple[np.ndarray, list[str]]:
 
 def _quantise(px: np.ndarray, bits: int) -> np.ndarray:
     """Round value * top to the nearest integer code and clamp to [0, top]: NaN and -inf give 0, +inf gives top.
-    One array, worked in place (nan_to_num, *, rint and clip each made a copy: a third of an 8-bit BMP's writing
-    time went here)."""
+    One array, worked in place (nan_to_num, *, rint and clip each made a copy: over half of an 8-bit BMP's
+    writing time went here)."""
     top = 255 if bits == 8 else 65535
     with np.errstate(over="ignore"):  # a value past float32's range clamps to top, as +inf does
         q = np.multiply(px, np.float32(top), dtype=np.float32)
@@ -648,9 +650,10 @@ def _write_pfm(px: np.ndarray, path: Path) -> None:
 #: libpng's Sub filter (0x10) alone: its default tries all five filters on every row, which made an 8-bit PNG
 #: slower to write than Pillow did and a 16-bit one 2.5 times slower than OpenCV (benchmarks/images.py), for
 #: files 1-3% smaller. 16-bit PNGs are compressed as OpenCV compressed them, zlib level 1 (its
-#: IMWRITE_PNG_COMPRESSION default) with zlib's Z_RLE strategy (its default for 16-bit; OpenImageIO's
+#: IMWRITE_PNG_COMPRESSION default) with zlib's Z_RLE strategy (its IMWRITE_PNG_STRATEGY default; OpenImageIO's
 #: "compression" "rle", src/png.imageio/pngoutput.cpp): with the default strategy zlib searched for matches that
-#: noisy 16-bit samples hardly have, 615 ms against OpenCV's 393 for 2048 x 1024, and the file came out 1% larger.
+#: noisy 16-bit samples hardly have (615 ms against OpenCV's 393 for 2048 x 1024 as first measured), and the file
+#: came out 1% larger.
 _WRITE_ATTRIBUTES = {"jpeg": {"Compression": "jpeg:95", "jpeg:subsampling": "4:4:4"},
                      "tga": {"compression": "none"}, "png": {"png:filter": 0x10, "png:compressionLevel": 6},
                      "png16": {"png:filter": 0x10, "png:compressionLevel": 1, "compression": "rle"}}
