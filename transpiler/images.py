@@ -23,14 +23,15 @@ two-core machine under a render load). OpenImageIO's TGA and BMP readers convert
 7.2 and 13.8 -> 31.1 -> 7.8, now with the numpy reader; its PFM reader row by row: 91.6 -> 91.1 -> 23.9. Its
 16-bit PNG writer ran zlib's default strategy: 259.3 -> 442.8, now 231.1 with Z_RLE as OpenCV compressed
 (OpenImageIO's "compression" "rle"), and the file is OpenCV's 11.30 MB, not 11.40. Quantising in place made
-every integer write faster (JPEG 67.6 -> 65.1 -> 37.3, BMP 62.5 -> 78.6 -> 45.9). An 8-bit PNG reads in the same
-time here (49.6 -> 48.0 -> 49.6) but was 6-8 ms slower than Pillow in lighter-loaded runs (42 against 48):
-OpenImageIO reads Pillow's file faster than Pillow did (38 against 41), but the file it writes with the Sub filter
-alone (4.17 MB against 3.88) inflates slower, and that filter is what makes writing it 222 ms against Pillow's
-465. EXR is on the same bindings throughout (its rows move with the load only). In all, writes 1768 -> 1666 ->
-1349 ms, reads 555 -> 672 -> 454 ms. (As first measured, by benchmarks/images.py alone under another load: TGA
-and BMP reading 99 and 39 against 14 and 13, 16-bit PNG writing 615 against 393, writes 2565 -> 2498 ms, reads
-797 -> 970 ms.)
+every integer write faster (JPEG 67.6 -> 65.1 -> 37.3, BMP 62.5 -> 78.6 -> 45.9). The one row still behind is
+reading an 8-bit PNG: even in this run (49.6 -> 48.0 -> 49.6), 6 to 19 ms slower in five others. OpenImageIO
+reads Pillow's file faster than Pillow did (38 against 41), but the file it writes with the Sub filter alone
+(4.17 MB against 3.88) inflates slower; that filter is what makes writing it 222 ms against Pillow's 465, and
+another would change the bytes of every PNG written. EXR is on the same bindings throughout (its rows move with
+the load only). In all, writes 1768 -> 1666 -> 1349 ms, reads 555 -> 672 -> 454 ms; in a second such run under a
+heavier load, writes 2699 -> 2559 -> 2048, reads 885 -> 899 -> 664. (As first measured, by benchmarks/images.py
+alone under another load: TGA and BMP reading 99 and 39 against 14 and 13, 16-bit PNG writing 615 against 393,
+writes 2565 -> 2498 ms, reads 797 -> 970 ms.)
 
 What is ours: integer values are read as stored and divided here (the exact float32 of code / 255), and
 quantised here on write; alpha stays unassociated both ways (``oiio:UnassociatedAlpha``: OpenImageIO would
