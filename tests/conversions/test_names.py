@@ -94,7 +94,7 @@ def test_a_lux_string_writes_other_controls_as_three_decimal_digits():
 
     text = _string('a"\x01\x1fb\n')
     assert text == '"a\\"\\001\\031b\\n"'
-    assert Lexer(text, "x.lxs", lux_escapes=True).next().value == 'a"\x01\x1fb\n'
+    assert Lexer(text, "x.lxs", luxrender_escapes=True).next().value == 'a"\x01\x1fb\n'
     assert file_stem('my "scene" (1)') == "my _scene_ _1_"
 
 

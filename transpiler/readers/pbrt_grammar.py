@@ -149,7 +149,7 @@ class PbrtGrammar:
             raise ParseError(f"cannot open included file '{path}'", at) from None
         if path not in self.scene.files:
             self.scene.files.append(path)
-        self.lex = Lexer(text, path, lux_escapes=self.luxrender_escapes)
+        self.lex = Lexer(text, path, luxrender_escapes=self.luxrender_escapes)
         self.lexers.append((self.lex, resolved))
 
     def _warn(self, message: str, loc: Loc | None = None, key: Any = None) -> None:

@@ -61,7 +61,7 @@ _OCTAL_ESCAPE_RE = re.compile(r'\\([0-7]{1,3}|.)')
 # LuxRender 1.x and LuxCore's .lxs lexers (LuxRender/Lux core/luxlex.l, LuxCoreRender/LuxCore
 # src/luxcore/luxparser/luxlex.l): `\ddd` is three *decimal* digits (atoi, & 0xff), any other escaped character
 # stands for itself.
-_LUX_ESCAPE_RE = re.compile(r'\\([0-9]{3}|.)')
+_LUXRENDER_ESCAPE_RE = re.compile(r'\\([0-9]{3}|.)')
 
 
 def read_text(path: str | Path, loc: Loc | None = None) -> str:
@@ -88,14 +88,14 @@ def read_text(path: str | Path, loc: Loc | None = None) -> str:
 class Lexer:
     """Tokens of one file, read on demand with one token of look-ahead."""
 
-    def __init__(self, text: str, file: str | Path, octal_escapes: bool = False, lux_escapes: bool = False) -> None:
+    def __init__(self, text: str, file: str | Path, octal_escapes: bool = False, luxrender_escapes: bool = False) -> None:
         self.text = text
         self.file = str(file)
         self.pos = 0
         self._peeked: Token | None = None
         self._lines: list[int] | None = None
-        self._lux = lux_escapes
-        self._escape_re = _LUX_ESCAPE_RE if lux_escapes else _OCTAL_ESCAPE_RE if octal_escapes else _ESCAPE_RE
+        self._luxrender = luxrender_escapes
+        self._escape_re = _LUXRENDER_ESCAPE_RE if luxrender_escapes else _OCTAL_ESCAPE_RE if octal_escapes else _ESCAPE_RE
 
     # -- locations -------------------------------------------------------
     def loc(self, where: int | Token) -> Loc:
@@ -164,7 +164,7 @@ class Lexer:
             c = m.group(1)
             if c in _ESCAPES:
                 return _ESCAPES[c]
-            if self._lux:
+            if self._luxrender:
                 return chr(int(c) & 0xFF) if len(c) == 3 else c
             if c[0] in "01234567":
                 return chr(int(c, 8))

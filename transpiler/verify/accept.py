@@ -278,7 +278,7 @@ _INCLUDE = re.compile(r'^[ \t]*Include\s+"([^"]+)"', re.M)
 _STRING_TYPE = re.compile(r'"string\s+type"\s*\[?\s*"([^"]*)"')
 
 
-def _lux_directives(text: str, file: str) -> list[tuple[str, int, int, list]]:
+def _luxrender_directives(text: str, file: str) -> list[tuple[str, int, int, list]]:
     """(name, start, end, tokens) of every directive in LuxRender text: a capitalised bare word outside
     brackets starts one, which runs up to the next."""
     from ..readers.pbrt_tokens import LBRACKET, RBRACKET, WORD, Lexer
@@ -318,7 +318,7 @@ def _stage_for_parselxs(scene: Path, stage: Path) -> tuple[Path, int, dict[str, 
     for name in _INCLUDE.findall(texts[scene.name]):
         if (scene.parent / name).is_file():
             texts[name] = (scene.parent / name).read_text(encoding="utf-8", errors="replace")
-    directives = {name: _lux_directives(text, name) for name, text in texts.items()}
+    directives = {name: _luxrender_directives(text, name) for name, text in texts.items()}
     materials: dict[str, str] = {}
     for name, items in directives.items():
         for word, start, end, toks in items:
