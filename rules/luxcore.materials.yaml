@@ -42,6 +42,7 @@ classes:
       - native: metal2
         canonical: conductor
         wrap: [twosided]
+        approximate: &luxcore_conductor_fresnel "LuxCore's conductor Fresnel (src/slg/textures/fresnel/fresneltexture.cpp FresnelTexture::GeneralEvaluate, Lux's approximation, with sin^2 t = sin^2 i / eta^2 clamped at 0 only) is exact at normal incidence and brighter at oblique angles where eta < 1.5: copper's green 0.714 against 0.626 at 60 degrees and 0.825 against 0.683 at 75 (pyluxcore 2.11.2, rendered: a near-mirror plane under a white constant light)"
         when: "has_preset"
         export: false
         params:
@@ -56,6 +57,7 @@ classes:
       - native: metal2
         canonical: conductor
         wrap: [twosided]
+        approximate: *luxcore_conductor_fresnel
         when: "has_name"
         export: false
         note: "`name` is the legacy spelling of `preset` (src/slg/scene/parsematerials.cpp)"
@@ -69,6 +71,7 @@ classes:
       - native: metal2
         canonical: conductor
         wrap: [twosided]
+        approximate: *luxcore_conductor_fresnel
         when: "has_fresnel"
         export_when: "not is_texture(eta) and not is_texture(k)"
         note: "the fresnel texture's complex IOR becomes eta and k (converters/lux_fresnel.py: fresnelcolor by LuxCore's
@@ -86,6 +89,7 @@ classes:
       - native: metal2
         canonical: conductor
         wrap: [twosided]
+        approximate: *luxcore_conductor_fresnel
         params:
           n: {canonical: eta, type: spectrum, default: 0.5, converter: luxcore.conductor_n,
               note: "named and sampled spectra are reduced to RGB on export (spectrum.conductor_rgb)"}

@@ -248,3 +248,18 @@ def test_a_renamed_output_names_its_own_side_files(fmt, side_files, tmp_path):
     for f in side_files:
         assert (tmp_path / "o" / f).is_file() and f'"{f}"' in text
     assert "cornell-box" not in text.replace("cornell-box.xml", "")
+
+
+def test_a_conductor_to_luxcore_reports_its_approximate_fresnel(tmp_path):
+    """LuxCore evaluates a conductor's Fresnel with Lux's approximation (fresneltexture.cpp GeneralEvaluate):
+    copper's green renders 0.714 at 60 degrees where the exact Fresnel is 0.626. Every metal2 conversion says so."""
+    import transpiler
+
+    src = tmp_path / "m.pbrt"
+    src.write_text('LookAt 0 -5 2  0 0 0  0 0 1\nCamera "perspective"\nWorldBegin\n'
+                   'Material "metal" "rgb eta" [ 0.200438 0.924033 1.102212 ] "rgb k" [ 3.912949 2.452848 2.142188 ]\n'
+                   'Shape "trianglemesh" "point P" [ -1 -1 0  1 -1 0  1 1 0 ] "integer indices" [ 0 1 2 ]\nWorldEnd\n')
+    scene = transpiler.load(src)
+    transpiler.save(scene, tmp_path / "lux", "luxcore")
+    hits = [e for e in scene.report.entries if e.status == "approximated" and "GeneralEvaluate" in (e.reason or "")]
+    assert hits and hits[0].element.startswith("material")
