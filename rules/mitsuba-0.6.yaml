@@ -28,13 +28,15 @@ classes:
           toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                     note: "local +x is the image's left (src/sensors/perspective.cpp)"}
           fovAxis: {canonical: ~, type: string, default: x, export_value: x}
-          fov: {canonical: fov, type: float, default: 90, converter: view.mitsuba_fov_to_x,
+          focalLength: {canonical: fov, type: string, default: "50mm", export: false, converter: view.mitsuba_focal_length_to_x,
+                        args: ["film:width", "film:height"],
+                        note: "without a fov, Mitsuba takes the 50mm focal length along the diagonal of 35 mm film; a given fov overrides it (Mitsuba refuses both)"}
+          fov: {canonical: fov, type: float, converter: view.mitsuba_fov_to_x,
                 args: [fovAxis, "film:width", "film:height"]}
           shutterOpen: {canonical: shutter_open, type: float, default: 0}
           shutterOpenTime: {drop: "motion blur is not converted"}
           nearClip: {canonical: near_clip, type: float, default: 0.01}
           farClip: {canonical: far_clip, type: float, default: 10000}
-          focalLength: {drop: "focal lengths are not converted; give fov"}
         fixed:
           lens_radius: {value: 0}
         ignore: {focus_distance: "a pinhole camera has no focus", shutter_close: "motion blur is not converted"}

@@ -30,14 +30,16 @@ classes:
           to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                      note: "local +x is the image's left (include/mitsuba/core/transform.h look_at)"}
           fov_axis: {canonical: ~, type: string, default: x, export_value: x}
-          fov: {canonical: fov, type: float, default: 90, converter: view.mitsuba_fov_to_x,
+          focal_length: {canonical: fov, type: string, default: "50mm", export: false, converter: view.mitsuba_focal_length_to_x,
+                         args: ["film:width", "film:height"],
+                         note: "without a fov, Mitsuba takes the 50mm focal length along the diagonal of 35 mm film; a given fov overrides it (Mitsuba refuses both)"}
+          fov: {canonical: fov, type: float, converter: view.mitsuba_fov_to_x,
                 args: [fov_axis, "film:width", "film:height"]}
           shutter_open: {canonical: shutter_open, type: float, default: 0}
           shutter_close: {canonical: shutter_close, type: float, default: 0}
           near_clip: {canonical: near_clip, type: float, default: 0.01}
           far_clip: {canonical: far_clip, type: float, default: 10000}
           focus_distance: {canonical: focus_distance, type: float}
-          focal_length: {drop: "focal lengths are not converted; give fov"}
           principal_point_offset_x: {drop: "principal point offsets are not converted"}
           principal_point_offset_y: {drop: "principal point offsets are not converted"}
         fixed:

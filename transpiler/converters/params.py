@@ -353,6 +353,31 @@ def x_fov_to_mitsuba(fov_x: Any, axis: Any, width: Any, height: Any) -> Any:
     return get("camera.fov_from_x").func(fov_x, str(axis or "x"), width, height)
 
 
+#: The diagonal of 35 mm film, in mm: Mitsuba's focal lengths are 35 mm equivalents.
+_FILM_35MM_DIAGONAL = math.sqrt(36.0 * 36.0 + 24.0 * 24.0)
+
+
+@converter("view.mitsuba_focal_length_to_x")
+def mitsuba_focal_length_to_x(focal: Any, width: Any, height: Any) -> Any:
+    """Mitsuba's focal length ("50mm", its default when no fov is given) to canonical x fov: the fov along the
+    film's diagonal is 2 atan(43.27 / 2f) for 35 mm film (Mitsuba 0.6 src/sensors/perspective.cpp
+    PerspectiveCamera::configure; Mitsuba 3 src/render/sensor.cpp parse_fov: its default renders a square film at
+    an x fov of 34.02 degrees, measured with mitsuba 3.x).
+
+    Domain: a positive number of millimetres, with or without the "mm" suffix; the result as camera.fov_to_x on
+    the diagonal (exact). Anything else raises ValueError. Import only: export writes `fov`."""
+    text = str(focal).strip()
+    number = text[:-2] if text.endswith("mm") else text
+    try:
+        f = float(number)
+    except ValueError:
+        raise ValueError(f"a focal length is a number of millimetres (\"50mm\"), got {text!r}") from None
+    if not math.isfinite(f) or f <= 0:
+        raise ValueError(f"a focal length must be positive and finite, got {text!r}")
+    diagonal = math.degrees(2.0 * math.atan(_FILM_35MM_DIAGONAL / (2.0 * f)))
+    return get("camera.fov_to_x").func(diagonal, "diagonal", width, height)
+
+
 _EXT = {".exr": "exr", ".png": "png", ".tga": "tga", ".pfm": "pfm", ".jpg": "jpeg", ".jpeg": "jpeg", ".hdr": "hdr"}
 
 
