@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -527,26 +527,38 @@ def _read(e: dict):
         raise ConversionError(str(exc), _loc(e)) from None
 
 
-def _register_mesh_fallbacks() -> None:
-    for origin in ("bottom", "top"):
-        def inline(e: dict, scene: dict, origin=origin):
-            # Canonical inline uvs use the bottom-left image origin.
-            return _to_ply(e, _inline_mesh(e["params"]), "bottom", origin)
+def _inline_to_ply(origin: str) -> Callable[[dict, dict], tuple]:
+    """The fallback that writes an inline triangle mesh as a binary PLY with uvs at the image `origin`."""
+    def inline(e: dict, scene: dict) -> tuple:
+        # Canonical inline uvs use the bottom-left image origin.
+        return _to_ply(e, _inline_mesh(e["params"]), "bottom", origin)
 
-        def from_file(e: dict, scene: dict, origin=origin):
-            return _to_ply(e, _read(e), e["params"].get("uv_origin", "bottom"), origin)
-
-        inline.__doc__ = (f"Inline triangle mesh -> a binary PLY next to the scene, uvs with v = 0 at the image {origin} "
-                          "(exact).\n\nDomain: a trianglemesh (positions, indices; normals and uvs kept when one per "
-                          "vertex, else dropped): a plymesh, exact; other parameters kept.")
-        from_file.__doc__ = (f"A mesh file (OBJ, serialized, PLY) -> a binary PLY, uvs with v = 0 at the image {origin} "
-                             "(exact).\n\nDomain: objmesh, serialized (shape_index) or plymesh elements whose file "
-                             "exists: a plymesh, exact; other parameters kept; a missing file raises MissingAsset.")
-        converter(f"fallback.mesh_to_ply_{origin}")(inline)
-        converter(f"fallback.file_to_ply_{origin}")(from_file)
+    inline.__name__ = inline.__qualname__ = f"mesh_to_ply_{origin}"
+    inline.__doc__ = (f"Inline triangle mesh -> a binary PLY next to the scene, uvs with v = 0 at the image {origin} "
+                      "(exact).\n\nDomain: a trianglemesh (positions, indices; normals and uvs kept when one per "
+                      "vertex, else dropped): a plymesh, exact; other parameters kept.")
+    return inline
 
 
-_register_mesh_fallbacks()
+def _file_to_ply(origin: str) -> Callable[[dict, dict], tuple]:
+    """The fallback that rewrites a mesh file as a binary PLY with uvs at the image `origin`."""
+    def from_file(e: dict, scene: dict) -> tuple:
+        return _to_ply(e, _read(e), e["params"].get("uv_origin", "bottom"), origin)
+
+    from_file.__name__ = from_file.__qualname__ = f"file_to_ply_{origin}"
+    from_file.__doc__ = (f"A mesh file (OBJ, serialized, PLY) -> a binary PLY, uvs with v = 0 at the image {origin} "
+                         "(exact).\n\nDomain: objmesh, serialized (shape_index) or plymesh elements whose file "
+                         "exists: a plymesh, exact; other parameters kept; a missing file raises MissingAsset.")
+    return from_file
+
+
+mesh_to_ply_bottom = converter("fallback.mesh_to_ply_bottom")(_inline_to_ply("bottom"))
+
+mesh_to_ply_top = converter("fallback.mesh_to_ply_top")(_inline_to_ply("top"))
+
+file_to_ply_bottom = converter("fallback.file_to_ply_bottom")(_file_to_ply("bottom"))
+
+file_to_ply_top = converter("fallback.file_to_ply_top")(_file_to_ply("top"))
 
 
 def _to_obj(e: dict, mesh) -> tuple:
@@ -608,31 +620,40 @@ def sun_to_directional(e: dict, scene: dict) -> dict:
             "loc": e.get("loc")}
 
 
-def _retype(new_type: str, keep: tuple[str, ...]):
+SAMPLER_KEEP = ("sample_count",)
+INTEGRATOR_KEEP = ("max_bounces", "rr_depth", "hide_emitters")
+
+
+def _retype(name: str, new_type: str, keep: tuple[str, ...]) -> Callable[[dict, dict], dict]:
+    """The fallback `name` that turns an element into `new_type`, keeping the parameters `keep`."""
     def fn(e: dict, scene: dict) -> dict:
         e["type"] = new_type
         e["params"] = {k: v for k, v in e["params"].items() if k in keep}
         return e
+    fn.__name__ = fn.__qualname__ = name
     fn.__doc__ = (f"An element of a type the target lacks -> `{new_type}`, keeping {', '.join(keep)}.\n\n"
-                  f"Domain: any {'sampler' if keep == _SAMPLER_KEEP else 'integrator'} element: becomes {new_type} "
+                  f"Domain: any {'sampler' if keep == SAMPLER_KEEP else 'integrator'} element: becomes {new_type} "
                   f"with {', '.join(keep)} kept as they are; every other parameter is dropped.")
     return fn
 
 
-_SAMPLER_KEEP = ("sample_count",)
-_INTEGRATOR_KEEP = ("max_bounces", "rr_depth", "hide_emitters")
-for _name, _type, _keep in [
-    ("sampler_to_halton", "halton", _SAMPLER_KEEP),
-    ("sampler_to_lowdiscrepancy", "lowdiscrepancy", _SAMPLER_KEEP),
-    ("sampler_to_independent", "independent", _SAMPLER_KEEP),
-    ("integrator_to_path", "path", _INTEGRATOR_KEEP),
-    ("integrator_to_volpath", "volpath", _INTEGRATOR_KEEP),
-    ("integrator_to_direct", "direct", ("hide_emitters",)),
-    ("integrator_to_mlt", "mlt", ("max_bounces",)),
-    ("integrator_to_sppm", "sppm", ("max_bounces",)),
-    ("integrator_to_bdpt", "bdpt", ("max_bounces", "rr_depth")),
-]:
-    converter(f"fallback.{_name}")(_retype(_type, _keep))
+sampler_to_halton = converter("fallback.sampler_to_halton")(_retype("sampler_to_halton", "halton", SAMPLER_KEEP))
+
+sampler_to_lowdiscrepancy = converter("fallback.sampler_to_lowdiscrepancy")(_retype("sampler_to_lowdiscrepancy", "lowdiscrepancy", SAMPLER_KEEP))
+
+sampler_to_independent = converter("fallback.sampler_to_independent")(_retype("sampler_to_independent", "independent", SAMPLER_KEEP))
+
+integrator_to_path = converter("fallback.integrator_to_path")(_retype("integrator_to_path", "path", INTEGRATOR_KEEP))
+
+integrator_to_volpath = converter("fallback.integrator_to_volpath")(_retype("integrator_to_volpath", "volpath", INTEGRATOR_KEEP))
+
+integrator_to_direct = converter("fallback.integrator_to_direct")(_retype("integrator_to_direct", "direct", ("hide_emitters",)))
+
+integrator_to_mlt = converter("fallback.integrator_to_mlt")(_retype("integrator_to_mlt", "mlt", ("max_bounces",)))
+
+integrator_to_sppm = converter("fallback.integrator_to_sppm")(_retype("integrator_to_sppm", "sppm", ("max_bounces",)))
+
+integrator_to_bdpt = converter("fallback.integrator_to_bdpt")(_retype("integrator_to_bdpt", "bdpt", ("max_bounces", "rr_depth")))
 
 
 @converter("fallback.mask_to_uber")
