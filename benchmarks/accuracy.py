@@ -19,7 +19,7 @@ Steps and metrics
   is the same, so the sample finds the same maximum).
   That is the mesh -> surface distance, measured here independently; the module's own figure is its proven
   bound on the surface -> mesh distance, reported beside it. Time: the six tessellate() calls.
-- envmap resampling (equal_area.py, converters/envmap_mapping.py; envmap.supersample, envmap.resolution) of
+- envmap resampling (equal_area.py, converters/common/envmap_mapping.py; envmap.supersample, envmap.resolution) of
   an analytic environment: a smooth sky gradient plus a sun disc of 2 degrees radius, ~400x brighter than the
   sky. A source map is that environment's exact mean over each source texel (stratified, 16 x 16 points per
   texel, uniform in solid angle: uniform in phi and cos theta for lat-long, uniform in the square for
@@ -33,11 +33,11 @@ Steps and metrics
   supersample): relative radiance error per solid angle of the map as pbrt-v4 reads it (nearest texel)
   against the environment itself, int |map - L| dw / int L dw (L1 over the sphere, channels summed), at the
   1024^2 texel centres of an equal-area grid (equal solid angles).
-- spectrum integration (converters/color.py, spectrum.py; a `step_nm` argument, when it exists): every named
+- spectrum integration (converters/common/color.py, spectrum.py; a `step_nm` argument, when it exists): every named
   spectrum shipped (conductor eta and k, glass IOR) and blackbodies of 1000, 2700, 6500 and 20000 K reduced to
   RGB; error: the largest over spectra of max_channel |rgb - ref| / max(max |ref|, 0.01), ref at 0.05 nm (the
   floor keeps a k of 1e-11 from dominating; a k or IOR error of 0.01 is optically nil). Time: the set.
-- the plastic albedo fit (converters/plastic_fit.py; fit.quadrature, the multiplier of its Gauss-Legendre node
+- the plastic albedo fit (converters/common/plastic_fit.py; fit.quadrature, the multiplier of its Gauss-Legendre node
   counts, 64 x 96 x 48 at 1) of the plastic fallbacks (plastic -> LuxCore glossy2, Lux glossy, pbrt substrate):
   coats of IOR 1.33, 1.5 and 2, smooth and of alpha 0.02 to 1, GGX and Beckmann, linear and nonlinear, rho 0.5.
   Error: the largest relative error of the diffuse lobe's albedo (what the fit matches) against the same fit at
@@ -303,13 +303,14 @@ def bench_envmap(supersamples: list[int], resolutions: list[int], h: int, m: int
 def bench_spectrum(steps: list[float]) -> tuple[list[Row], str | None]:
     """The CIE integration step of named spectra and blackbodies, when color/spectrum take `step_nm`."""
     try:
-        from transpiler.converters import color, spectrum
+        from transpiler.converters.common import color
+        from transpiler.converters.common import spectrum
     except Exception as exc:  # another engineer's module in flux
         return [], f"spectrum integration skipped: converters cannot be imported ({exc})"
     if not all(hasattr(m, n) for m, n in ((color, "reduce_rgb"), (spectrum, "blackbody_rgb"),
                                            (spectrum, "named_samples"), (spectrum, "NAMED_SPECTRA"))) \
             or "step_nm" not in inspect.signature(color.reduce_rgb).parameters:
-        return [], "spectrum integration skipped: no step_nm knob in converters/color.py, spectrum.py"
+        return [], "spectrum integration skipped: no step_nm knob in converters/common/color.py, spectrum.py"
     names = list(spectrum.NAMED_SPECTRA)
     temps = (1000.0, 2700.0, 6500.0, 20000.0)
 
@@ -336,9 +337,9 @@ def bench_spectrum(steps: list[float]) -> tuple[list[Row], str | None]:
 def bench_plastic(quadratures: list[float], ref_q: float) -> tuple[list[Row], str | None]:
     """The Gauss-Legendre node multiplier (fit.quadrature) of the plastic albedo fit, on a set of coats."""
     try:
-        from transpiler.converters import plastic_fit
+        from transpiler.converters.common import plastic_fit
     except Exception as exc:  # another engineer's module in flux
-        return [], f"plastic fit skipped: converters/plastic_fit.py cannot be imported ({exc})"
+        return [], f"plastic fit skipped: converters/common/plastic_fit.py cannot be imported ({exc})"
     coats = [(eta, alpha, dist) for eta in (1.33, 1.5, 2.0) for alpha in (0.0, 0.02, 0.1, 0.3, 0.6, 1.0)
              for dist in ("ggx", "beckmann")]
     coats = [c for c in coats if c[1] > 0 or c[2] == "ggx"]  # a smooth coat has no distribution

@@ -24,7 +24,7 @@ classes:
         wrap: [twosided]
         params:
           kd: {canonical: reflectance, type: spectrum, default: 0.75}
-          sigma: {canonical: sigma, type: float, default: 0, converter: luxcore.sigma_to_degrees,
+          sigma: {canonical: sigma, type: float, default: 0, converter: luxcore.values.sigma_to_degrees,
                   note: "used as radians by LuxCore (src/slg/materials/roughmatte.cpp); canonical sigma is in degrees"}
         ignore: {fast_approx: "no counterpart"}
       - native: mirror
@@ -45,7 +45,7 @@ classes:
         when: "has_preset"
         export: false
         params:
-          preset: {canonical: [eta, k], type: string, converter: luxcore.metal_preset,
+          preset: {canonical: [eta, k], type: string, converter: luxcore.values.metal_preset,
                    note: "LuxCore's spectral presets reduced to RGB as pyluxcore 2.11.2 prints them (src/slg/textures/fresnel/fresnelpreset.cpp)"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
@@ -60,7 +60,7 @@ classes:
         export: false
         note: "`name` is the legacy spelling of `preset` (src/slg/scene/parsematerials.cpp)"
         params:
-          name: {canonical: [eta, k], type: string, converter: luxcore.metal_preset}
+          name: {canonical: [eta, k], type: string, converter: luxcore.values.metal_preset}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
           fresnel: {drop: "LuxCore uses the preset when both are given (parsematerials.cpp); the fresnel texture is not read"}
@@ -75,7 +75,7 @@ classes:
                n, k approximation of its kr, fresnelconst n k, fresnelpreset as the RGB n, k LuxCore renders it with,
                fresnelsopra / fresnelluxpop files as sampled spectra); export writes fresnelconst (RGB n, k)"
         params:
-          fresnel: {canonical: [eta, k], type: texture, converter: fresnel.luxcore_nk, export_args: ["@textures"]}
+          fresnel: {canonical: [eta, k], type: texture, converter: luxcore.fresnel.luxcore_nk, export_args: ["@textures"]}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
           n: {drop: "LuxCore uses the fresnel texture when both are given (parsematerials.cpp)"}
@@ -87,9 +87,9 @@ classes:
         canonical: conductor
         wrap: [twosided]
         params:
-          n: {canonical: eta, type: spectrum, default: 0.5, converter: luxcore.conductor_n,
-              note: "named and sampled spectra are reduced to RGB on export (spectrum.conductor_rgb)"}
-          k: {canonical: k, type: spectrum, default: 0.5, converter: luxcore.conductor_k}
+          n: {canonical: eta, type: spectrum, default: 0.5, converter: luxcore.values.conductor_n,
+              note: "named and sampled spectra are reduced to RGB on export (common.spectrum.conductor_rgb)"}
+          k: {canonical: k, type: spectrum, default: 0.5, converter: luxcore.values.conductor_k}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
         fixed:
@@ -134,10 +134,10 @@ classes:
         wrap: [twosided]
         approximate: "LuxCore's glossy2 is a Schlick coat over a Lambert base (glossy2.cpp): its diffuse Kd/pi (1 - Schlick(ks, wi.h)) is not FresnelBlend's Ashikhmin-Shirley lobe (albedo 0.996 vs 23/28 of Kd (1-Ks); canonical.md 6.4), and its Schlick distribution and extras differ; kd is scaled to keep the diffuse albedo, ks copied"
         params:
-          kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: value.schlick_kd,
+          kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: common.plastic_fit.schlick_kd,
                note: "the canonical substrate's Kd is FresnelBlend's: x (1 - Q)/(23/28) keeps the diffuse albedo (canonical.md 6.4)"}
           bumptex: {wrap: bumpmap, canonical: map, type: float_texture}
-          ks: {canonical: specular_reflectance, type: spectrum, default: 0.5, converter: luxcore.glossy_ks, args: [index]}
+          ks: {canonical: specular_reflectance, type: spectrum, default: 0.5, converter: luxcore.values.glossy_ks, args: [index]}
           index: {canonical: ~, type: float, export_value: 0}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
@@ -151,7 +151,7 @@ classes:
         approximate: "LuxCore's glossy coating (Schlick) as a dielectric coat of the IOR with the same normal reflectance"
         params:
           base: {canonical: bsdf, type: material}
-          ks: {canonical: int_ior, type: spectrum, default: 0.5, converter: luxcore.ks_to_ior, args: [index]}
+          ks: {canonical: int_ior, type: spectrum, default: 0.5, converter: luxcore.values.ks_to_ior, args: [index]}
           index: {canonical: ~, type: float, export_value: 0}
           uroughness: {canonical: alpha, type: float_texture, default: 0.1}
           vroughness: {canonical: ~, type: float_texture, default: 0.1}
@@ -291,17 +291,17 @@ classes:
       params: {reflectance: 0.5}
       reason: "this LuxCore material has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
-      layered: {converter: fallback.layered_to_blend, reason: "LuxCore has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
-      plastic: {converter: fallback.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "LuxCore has no layered plastic; glossy2 with Ks = F0(IOR) x specular (Bitterli's mapping) and Kd matching the plastic's diffuse albedo under glossy2's Kd/pi (1 - Schlick(Ks, wi.h)) lobe (converters/plastic_fit.py)"}
-      plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's additive plastic via a layered plastic to glossy2"}
-      uber: {converter: fallback.uber_to_plastic, reason: "LuxCore has no uber material; its Kd, Ks and eta as glossy2"}
-      phong: {converter: fallback.phong_to_plastic, reason: "LuxCore has no phong; glossy2 with alpha = sqrt(2/(n+2))"}
-      ward: {converter: fallback.ward_to_plastic, reason: "LuxCore has no ward; glossy2 with the geometric-mean alpha"}
-      mixture: {converter: fallback.mixture_to_blend, reason: "LuxCore mixes two materials at a time; nested mix materials whose weights multiply out"}
-      difftrans: {converter: fallback.difftrans_to_translucent, reason: "LuxCore's matte translucent stands in for a diffuse transmitter"}
-      coatedconductor: {converter: fallback_v4.coatedconductor_to_conductor, reason: "no coated conductor here; the conductor alone (the clear coat is lost)"}
-      measured: {converter: fallback_v4.measured_to_diffuse, reason: "measured BSDFs are not converted; a gray diffuse"}
-      subsurface: {converter: fallback.subsurface_to_diffuse, reason: "subsurface scattering needs volumes; a diffuse of the material's albedo"}
-      hair: {converter: fallback_v4.measured_to_diffuse, reason: "LuxCore's hair is a strands shape; a gray diffuse"}
-      mask: {converter: luxcore.wrapper_to_base, reason: "opacity masks are not converted (LuxCore's transparency differs); the base material"}
-      normalmap: {converter: luxcore.wrapper_to_base, reason: "normal map files are not converted; the base material"}
+      layered: {converter: fallbacks.materials.layered_to_blend, reason: "LuxCore has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
+      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "LuxCore has no layered plastic; glossy2 with Ks = F0(IOR) x specular (Bitterli's mapping) and Kd matching the plastic's diffuse albedo under glossy2's Kd/pi (1 - Schlick(Ks, wi.h)) lobe (converters/plastic_fit.py)"}
+      plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "pbrt-v3's additive plastic via a layered plastic to glossy2"}
+      uber: {converter: fallbacks.materials.uber_to_plastic, reason: "LuxCore has no uber material; its Kd, Ks and eta as glossy2"}
+      phong: {converter: fallbacks.materials.phong_to_plastic, reason: "LuxCore has no phong; glossy2 with alpha = sqrt(2/(n+2))"}
+      ward: {converter: fallbacks.materials.ward_to_plastic, reason: "LuxCore has no ward; glossy2 with the geometric-mean alpha"}
+      mixture: {converter: fallbacks.materials.mixture_to_blend, reason: "LuxCore mixes two materials at a time; nested mix materials whose weights multiply out"}
+      difftrans: {converter: fallbacks.materials.difftrans_to_translucent, reason: "LuxCore's matte translucent stands in for a diffuse transmitter"}
+      coatedconductor: {converter: fallbacks.materials.coatedconductor_to_conductor, reason: "no coated conductor here; the conductor alone (the clear coat is lost)"}
+      measured: {converter: fallbacks.materials.measured_to_diffuse, reason: "measured BSDFs are not converted; a gray diffuse"}
+      subsurface: {converter: fallbacks.materials.subsurface_to_diffuse, reason: "subsurface scattering needs volumes; a diffuse of the material's albedo"}
+      hair: {converter: fallbacks.materials.measured_to_diffuse, reason: "LuxCore's hair is a strands shape; a gray diffuse"}
+      mask: {converter: fallbacks.materials.wrapper_to_base, reason: "opacity masks are not converted (LuxCore's transparency differs); the base material"}
+      normalmap: {converter: fallbacks.materials.wrapper_to_base, reason: "normal map files are not converted; the base material"}

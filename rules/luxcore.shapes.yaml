@@ -12,7 +12,7 @@ classes:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           ply: {canonical: filename, type: file,
                 note: "uvs are read from s/t properties only (src/luxrays/core/exttrianglemeshfile.cpp)"}
-          "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: shape.ply_flat_shading,
+          "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: luxcore.values.ply_flat_shading,
                             args: [ply], export_args: [filename],
                             note: "LuxCore shades a PLY without normals flat; Mitsuba would smooth it (converters/shading.py)"}
           appliedtransformation: {drop: "a record of a baked transformation"}
@@ -27,28 +27,28 @@ classes:
         export: false
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
-          vertices: {canonical: positions, type: floats, converter: luxcore.rows3}
-          faces: {canonical: indices, type: integers, converter: luxcore.rows3_int}
-          normals: {canonical: normals, type: floats, converter: luxcore.rows3}
-          uvs: {canonical: uvs, type: floats, converter: luxcore.uvs_top}
+          vertices: {canonical: positions, type: floats, converter: luxcore.values.rows3}
+          faces: {canonical: indices, type: integers, converter: luxcore.values.rows3_int}
+          normals: {canonical: normals, type: floats, converter: luxcore.values.rows3}
+          uvs: {canonical: uvs, type: floats, converter: luxcore.values.uvs_top}
           id: {drop: "object ids are not converted"}
         fixed:
           flip_normals: {value: false}
     fallbacks:
-      trianglemesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files; written as binary PLY with s/t uvs, v = 0 at the top"}
-      plymesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "the PLY is rewritten with LuxCore's s/t uvs and top-row v origin"}
-      objmesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
-      wo3mesh: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
-      serialized: {exact: true, converter: luxcore.mesh_to_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
-      rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "LuxCore has no analytic shapes; the rectangle's two triangles"}
-      cube: {exact: true, converter: fallback.cube_to_mesh, reason: "LuxCore has no analytic shapes; the cube's twelve triangles"}
-      sphere: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
-      cylinder: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
-      disk: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
-      cone: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
-      paraboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
-      hyperboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
-      loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "subdivision is not converted; the control mesh"}
+      trianglemesh: {exact: true, converter: fallbacks.shapes.mesh_to_luxcore_ply, reason: "LuxCore reads meshes from PLY files; written as binary PLY with s/t uvs, v = 0 at the top"}
+      plymesh: {exact: true, converter: fallbacks.shapes.mesh_to_luxcore_ply, reason: "the PLY is rewritten with LuxCore's s/t uvs and top-row v origin"}
+      objmesh: {exact: true, converter: fallbacks.shapes.mesh_to_luxcore_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
+      wo3mesh: {exact: true, converter: fallbacks.shapes.mesh_to_luxcore_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
+      serialized: {exact: true, converter: fallbacks.shapes.mesh_to_luxcore_ply, reason: "LuxCore reads meshes from PLY files only; written as binary PLY"}
+      rectangle: {exact: true, converter: fallbacks.shapes.rectangle_to_mesh, reason: "LuxCore has no analytic shapes; the rectangle's two triangles"}
+      cube: {exact: true, converter: fallbacks.shapes.cube_to_mesh, reason: "LuxCore has no analytic shapes; the cube's twelve triangles"}
+      sphere: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      cylinder: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      disk: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      cone: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      paraboloid: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      hyperboloid: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "LuxCore has no analytic shapes; tessellated"}
+      loopsubdiv: {converter: fallbacks.shapes.loopsubdiv_to_mesh, reason: "subdivision is not converted; the control mesh"}
     unknown:
       reason: "this LuxCore shape is not converted"
   texture:
@@ -57,14 +57,14 @@ classes:
         canonical: bitmap
         params:
           file: {canonical: filename, type: image}
-          gamma: {canonical: gamma, type: float, default: 2.2, converter: luxcore.gamma,
+          gamma: {canonical: gamma, type: float, default: 2.2, converter: luxcore.values.gamma,
                   note: "a pure power law on every image, EXR and HDR too (include/slg/imagemap/imagemap.h; default 2.2, src/slg/core/colorspace.cpp): written always"}
           gain: {canonical: scale, type: float, default: 1}
-          wrap: {canonical: wrap, type: string, default: repeat, converter: luxcore.wrap}
-          filter: {canonical: filter, type: string, default: linear, converter: luxcore.filter}
-          mapping.type: {canonical: mapping, type: string, default: uvmapping2d, converter: luxcore.mapping}
-          mapping.uvscale: {canonical: [uscale, vscale], type: floats, default: [1, 1], converter: luxcore.pair}
-          mapping.uvdelta: {canonical: [uoffset, voffset], type: floats, default: [0, 0], converter: luxcore.pair_delta_in}
+          wrap: {canonical: wrap, type: string, default: repeat, converter: luxcore.values.wrap_mode}
+          filter: {canonical: filter, type: string, default: linear, converter: luxcore.values.filter_mode}
+          mapping.type: {canonical: mapping, type: string, default: uvmapping2d, converter: luxcore.values.mapping}
+          mapping.uvscale: {canonical: [uscale, vscale], type: floats, default: [1, 1], converter: luxcore.values.pair}
+          mapping.uvdelta: {canonical: [uoffset, voffset], type: floats, default: [0, 0], converter: luxcore.values.pair_delta_in}
           mapping.rotation: {drop: "uv rotation is not converted"}
           mapping.uvindex: {drop: "extra uv sets are not converted"}
           storage: {drop: "an image storage option"}
@@ -76,7 +76,7 @@ classes:
         canonical: constant
         export_when: "value == gray(value)"
         params:
-          value: {canonical: value, type: float, default: 1, converter: luxcore.float_value}
+          value: {canonical: value, type: float, default: 1, converter: luxcore.values.float_value}
       - native: constfloat3
         canonical: constant
         params:
@@ -87,10 +87,10 @@ classes:
         params:
           texture1: {canonical: color0, type: spectrum, default: 1}
           texture2: {canonical: color1, type: spectrum, default: 0}
-          mapping.type: {canonical: mapping, type: string, default: uvmapping2d, converter: luxcore.mapping}
-          mapping.uvscale: {canonical: [uscale, vscale], type: floats, default: [1, 1], converter: luxcore.checker_scale,
+          mapping.type: {canonical: mapping, type: string, default: uvmapping2d, converter: luxcore.values.mapping}
+          mapping.uvscale: {canonical: [uscale, vscale], type: floats, default: [1, 1], converter: luxcore.values.checker_scale,
                             note: "LuxCore's checks are 1 uv wide, canonical ones 0.5"}
-          mapping.uvdelta: {canonical: [uoffset, voffset], type: floats, default: [0, 0], converter: luxcore.pair_delta_in}
+          mapping.uvdelta: {canonical: [uoffset, voffset], type: floats, default: [0, 0], converter: luxcore.values.pair_delta_in}
           mapping.rotation: {drop: "uv rotation is not converted"}
         fixed:
           dimension: {value: 2}
@@ -121,14 +121,14 @@ classes:
         export: false
         approximate: "LuxCore's blackbody texture is scaled by its own normalisation, not the canonical Planck radiance"
         params:
-          temperature: {canonical: value, type: float, default: 6500, converter: luxcore.blackbody}
+          temperature: {canonical: value, type: float, default: 6500, converter: luxcore.values.blackbody}
           normalize: {drop: "the normalisation flag is not converted"}
       - native: band
         canonical: band
         note: "a colour ramp over amount in [0, 1] (src/slg/textures/band.cpp); up to 16 offsetN/valueN pairs are read"
         params:
           amount: {canonical: amount, type: float_texture, default: 0.5}
-          interpolation: {canonical: [interpolation, offsets, values], type: string, default: linear, converter: luxtex.band_in,
+          interpolation: {canonical: [interpolation, offsets, values], type: string, default: linear, converter: luxcore.textures.band_in,
                           args: [offset0, value0, offset1, value1, offset2, value2, offset3, value3, offset4, value4, offset5, value5, offset6, value6, offset7, value7, offset8, value8, offset9, value9, offset10, value10, offset11, value11, offset12, value12, offset13, value13, offset14, value14, offset15, value15],
                           note: "offsetN/valueN from N = 0 until an offset is missing (parsetextures.cpp); export writes them back"}
           offset0: {canonical: ~, type: float}
@@ -168,9 +168,9 @@ classes:
         params: &noise
           octaves: {canonical: octaves, type: integer, default: 8}
           roughness: {canonical: roughness, type: float, default: 0.5}
-          mapping.type: &map3 {canonical: mapping, type: string, default: uvmapping3d, converter: luxtex.mapping3d,
+          mapping.type: &map3 {canonical: mapping, type: string, default: uvmapping3d, converter: luxcore.textures.mapping3d,
                                 note: "3D mappings (parsetextures.cpp CreateTextureMapping3D)"}
-          mapping.transformation: &map3t {canonical: to_world, type: floats, converter: luxtex.texture_to_world,
+          mapping.transformation: &map3t {canonical: to_world, type: floats, converter: luxcore.textures.texture_to_world,
                                           note: "world (or uv / local) to texture space; canonical to_world is its inverse"}
           mapping.uvindex: &uvindex {drop: "extra uv sets are not converted"}
       - {native: wrinkled, canonical: wrinkled, params: *noise}
@@ -195,9 +195,9 @@ classes:
         params:
           inside: {canonical: inside, type: spectrum, default: 1}
           outside: {canonical: outside, type: spectrum, default: 0}
-          mapping.type: {canonical: mapping, type: string, default: uvmapping2d, converter: luxcore.mapping}
-          mapping.uvscale: {canonical: [uscale, vscale], type: floats, default: [1, 1], converter: luxcore.pair}
-          mapping.uvdelta: {canonical: [uoffset, voffset], type: floats, default: [0, 0], converter: luxcore.pair_delta_in}
+          mapping.type: {canonical: mapping, type: string, default: uvmapping2d, converter: luxcore.values.mapping}
+          mapping.uvscale: {canonical: [uscale, vscale], type: floats, default: [1, 1], converter: luxcore.values.pair}
+          mapping.uvdelta: {canonical: [uoffset, voffset], type: floats, default: [0, 0], converter: luxcore.values.pair_delta_in}
           mapping.rotation: {drop: "uv rotation is not converted"}
           mapping.uvindex: *uvindex
       - native: brick
@@ -232,7 +232,7 @@ classes:
         canonical: homogeneous
         export_when: "sigma_s == 0"
         params:
-          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
+          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.values.scaled_sigma}
           ior: {drop: "a volume's IOR is given to the glass materials that use it (reader)"}
           priority: {drop: "volume priorities are not converted"}
           emission: {drop: "volume emission is not converted"}
@@ -248,9 +248,9 @@ classes:
                (LuxCoreRender/LuxCore src/slg/volumes/homogenous.cpp HomogeneousVolume::Scatter, scatterAllowed),
                where pbrt and Mitsuba scatter at every order"
         params:
-          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma, export_args: [scale]}
-          scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.scaled_sigma, export_args: [scale]}
-          asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.mean}
+          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.values.scaled_sigma, export_args: [scale]}
+          scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.values.scaled_sigma, export_args: [scale]}
+          asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.values.mean}
           multiscattering: {canonical: ~, type: bool, export_value: true}
           ior: {drop: "a volume's IOR is given to the glass materials that use it (reader)"}
           priority: {drop: "volume priorities are not converted"}
@@ -265,9 +265,9 @@ classes:
                       (src/slg/scene/parsevolumes.cpp; src/slg/volumes/homogenous.cpp HomogeneousVolume::Scatter);
                       the medium scatters at every order, so multiply scattered light is added"
         params:
-          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
-          scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
-          asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.mean}
+          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.values.scaled_sigma}
+          scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.values.scaled_sigma}
+          asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.values.mean}
           multiscattering: {drop: "single scattering, stated on the volume"}
           ior: {drop: "a volume's IOR is given to the glass materials that use it (reader)"}
           priority: {drop: "volume priorities are not converted"}
@@ -282,9 +282,9 @@ classes:
                       scatters at every order, where LuxCore lets a path scatter once unless multiscattering is on:
                       src/slg/volumes/heterogenous.cpp HeterogeneousVolume::Scatter)"
         params:
-          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
-          scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.scaled_sigma}
-          asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.mean}
+          absorption: {canonical: sigma_a, type: spectrum, default: 0, converter: luxcore.values.scaled_sigma}
+          scattering: {canonical: sigma_s, type: spectrum, default: 0, converter: luxcore.values.scaled_sigma}
+          asymmetry: {canonical: g, type: spectrum, default: 0, converter: luxcore.values.mean}
           steps.size: {drop: "ray marching steps are not converted"}
           steps.maxcount: {drop: "ray marching steps are not converted"}
           multiscattering: {drop: "no counterpart"}

@@ -18,9 +18,9 @@ assets:
   images: [png, jpeg, exr, hdr, tga, bmp]
   note: "LuxCore reads images through OpenImageIO (src/slg/imagemap/imagemapcache.cpp)"
 values:
-  spectrum: {canonical: spectrum, converter: luxcore.spectrum_in, accuracy: [spectrum.step_nm],
+  spectrum: {canonical: spectrum, converter: common.spectrum.spectrum_in, accuracy: [spectrum.step_nm],
              note: "LuxCore values are RGB: spectra are reduced on export"}
-  blackbody: {canonical: blackbody, converter: luxcore.blackbody_in, accuracy: [spectrum.step_nm],
+  blackbody: {canonical: blackbody, converter: common.spectrum.blackbody_in, accuracy: [spectrum.step_nm],
               note: "a blackbody value is reduced to RGB on export"}
 classes:
   camera:
@@ -28,17 +28,17 @@ classes:
       - native: perspective
         canonical: perspective
         params:
-          lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.lookat_to_world,
+          lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.values.lookat_to_world,
                         args: [lookat.target, up, screenwindow, fieldofview, "film:film.width", "film:film.height"],
                         note: "no mirror between LuxCore and Mitsuba look-ats (checked by rendering: docs/canonical.md section 12); orig = target is the identity;
                                LuxCore's one-pixel raster offset is folded in as a tilt (converters/luxcore.py)"}
-          lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.camera_target}
-          up: {canonical: to_world, type: vector, import: false, converter: luxcore.camera_up}
-          screenwindow: {canonical: to_world, type: floats, import: false, converter: luxcore.screenwindow,
+          lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.values.camera_target}
+          up: {canonical: to_world, type: vector, import: false, converter: luxcore.values.camera_up}
+          screenwindow: {canonical: to_world, type: floats, import: false, converter: luxcore.values.screenwindow,
                          args: ["film:film.width", "film:film.height"],
                          note: "always written: one pixel lower than LuxCore's default (its raster y is one pixel off,
                                 src/slg/cameras/perspective.cpp InitRay), x bounds swapped for a mirrored camera (measured)"}
-          fieldofview: {canonical: fov, type: float, default: 45, converter: luxcore.fov_to_x,
+          fieldofview: {canonical: fov, type: float, default: 45, converter: luxcore.values.fov_to_x,
                         args: ["film:film.width", "film:film.height"], note: "spans the longer image side (src/slg/cameras/projective.cpp ProjectiveCamera::Update)"}
           lensradius: {canonical: lens_radius, type: float, default: 0}
           focaldistance: {canonical: focus_distance, type: float, default: 10}
@@ -63,10 +63,10 @@ classes:
         canonical: orthographic
         approximate: "orthographic extents are not converted (docs/canonical.md open question 4)"
         params:
-          lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.lookat_to_world,
+          lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.values.lookat_to_world,
                         args: [lookat.target, up]}
-          lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.camera_target}
-          up: {canonical: to_world, type: vector, import: false, converter: luxcore.camera_up}
+          lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.values.camera_target}
+          up: {canonical: to_world, type: vector, import: false, converter: luxcore.values.camera_up}
           cliphither: {canonical: near_clip, type: float}
           clipyon: {canonical: far_clip, type: float}
           screenwindow: {drop: "orthographic extents are not converted"}
@@ -127,7 +127,7 @@ classes:
       - native: SOBOL
         canonical: sobol
         params: &sampler
-          batch.haltspp: {canonical: sample_count, type: integer, converter: luxcore.haltspp,
+          batch.haltspp: {canonical: sample_count, type: integer, converter: luxcore.values.haltspp,
                           note: "samples per pixel: LuxCore stops there (filmparse.cpp); 0 = no limit; two values are eye- and light-path limits (filmparse.cpp)"}
           batch.halttime: {drop: "a time limit has no canonical counterpart"}
           sampler.sobol.adaptive.strength: {drop: "adaptive sampling is not converted"}
@@ -141,13 +141,13 @@ classes:
         approximate: "Metropolis sampling has no canonical counterpart; independent samples"
         params: *sampler
     fallbacks:
-      stratified: {converter: luxcore.fallback_sampler, reason: "LuxCore samples with SOBOL or RANDOM; SOBOL with the same samples per pixel"}
-      lowdiscrepancy: {converter: luxcore.fallback_sampler, reason: "LuxCore samples with SOBOL or RANDOM; SOBOL with the same samples per pixel"}
-      halton: {converter: luxcore.fallback_sampler, reason: "LuxCore has no Halton sampler; SOBOL with the same samples per pixel"}
-      hammersley: {converter: luxcore.fallback_sampler, reason: "LuxCore has no Hammersley sampler; SOBOL"}
-      maxmindist: {converter: luxcore.fallback_sampler, reason: "LuxCore has no max-min-distance sampler; SOBOL"}
-      multijitter: {converter: luxcore.fallback_sampler, reason: "LuxCore has no multi-jitter sampler; SOBOL"}
-      orthogonal: {converter: luxcore.fallback_sampler, reason: "LuxCore has no orthogonal-array sampler; SOBOL"}
+      stratified: {converter: fallbacks.settings.sampler_to_luxcore, reason: "LuxCore samples with SOBOL or RANDOM; SOBOL with the same samples per pixel"}
+      lowdiscrepancy: {converter: fallbacks.settings.sampler_to_luxcore, reason: "LuxCore samples with SOBOL or RANDOM; SOBOL with the same samples per pixel"}
+      halton: {converter: fallbacks.settings.sampler_to_luxcore, reason: "LuxCore has no Halton sampler; SOBOL with the same samples per pixel"}
+      hammersley: {converter: fallbacks.settings.sampler_to_luxcore, reason: "LuxCore has no Hammersley sampler; SOBOL"}
+      maxmindist: {converter: fallbacks.settings.sampler_to_luxcore, reason: "LuxCore has no max-min-distance sampler; SOBOL"}
+      multijitter: {converter: fallbacks.settings.sampler_to_luxcore, reason: "LuxCore has no multi-jitter sampler; SOBOL"}
+      orthogonal: {converter: fallbacks.settings.sampler_to_luxcore, reason: "LuxCore has no orthogonal-array sampler; SOBOL"}
     unknown:
       canonical: sobol
       reason: "this LuxCore sampler has no canonical counterpart; Sobol"
@@ -156,11 +156,11 @@ classes:
       - native: PATHCPU
         canonical: path
         params: &path
-          path.pathdepth.total: {canonical: max_bounces, type: integer, default: 6, converter: luxcore.depth_to_bounces,
+          path.pathdepth.total: {canonical: max_bounces, type: integer, default: 6, converter: luxcore.values.depth_to_bounces,
                                  args: [path.pathdepth.diffuse, path.pathdepth.glossy, path.pathdepth.specular]}
-          path.pathdepth.diffuse: {canonical: max_bounces, type: integer, import: false, converter: luxcore.lobe_depth}
-          path.pathdepth.glossy: {canonical: max_bounces, type: integer, import: false, converter: luxcore.lobe_depth}
-          path.pathdepth.specular: {canonical: max_bounces, type: integer, import: false, converter: luxcore.lobe_depth}
+          path.pathdepth.diffuse: {canonical: max_bounces, type: integer, import: false, converter: luxcore.values.lobe_depth}
+          path.pathdepth.glossy: {canonical: max_bounces, type: integer, import: false, converter: luxcore.values.lobe_depth}
+          path.pathdepth.specular: {canonical: max_bounces, type: integer, import: false, converter: luxcore.values.lobe_depth}
           path.russianroulette.depth: {canonical: rr_depth, type: integer, default: 3}
           path.russianroulette.cap: {drop: "the Russian roulette cap has no canonical counterpart"}
           path.clamping.variance.maxvalue: {drop: "variance clamping is not converted"}
@@ -194,16 +194,16 @@ classes:
         params:
           light.maxdepth: {canonical: max_bounces, type: integer, default: 5}
     fallbacks:
-      volpath: {exact: true, converter: luxcore.fallback_integrator, reason: "LuxCore's path tracer renders volumes itself"}
-      direct: {converter: luxcore.fallback_integrator, reason: "LuxCore has no direct-lighting integrator; a path tracer"}
-      mlt: {converter: luxcore.fallback_integrator, reason: "LuxCore's Metropolis is a sampler; a path tracer"}
-      pssmlt: {converter: luxcore.fallback_integrator, reason: "LuxCore's Metropolis is a sampler; a path tracer"}
-      erpt: {converter: luxcore.fallback_integrator, reason: "no ERPT in LuxCore; a path tracer"}
-      sppm: {converter: luxcore.fallback_integrator, reason: "no SPPM in LuxCore 2.x; a path tracer"}
-      ppm: {converter: luxcore.fallback_integrator, reason: "no photon mapper in LuxCore; a path tracer"}
-      photonmapper: {converter: luxcore.fallback_integrator, reason: "no photon mapper in LuxCore; a path tracer"}
-      whitted: {converter: luxcore.fallback_integrator, reason: "no Whitted integrator in LuxCore; a path tracer"}
-      ao: {converter: luxcore.fallback_integrator, reason: "no ambient occlusion integrator in LuxCore; a path tracer"}
+      volpath: {exact: true, converter: fallbacks.settings.integrator_to_luxcore, reason: "LuxCore's path tracer renders volumes itself"}
+      direct: {converter: fallbacks.settings.integrator_to_luxcore, reason: "LuxCore has no direct-lighting integrator; a path tracer"}
+      mlt: {converter: fallbacks.settings.integrator_to_luxcore, reason: "LuxCore's Metropolis is a sampler; a path tracer"}
+      pssmlt: {converter: fallbacks.settings.integrator_to_luxcore, reason: "LuxCore's Metropolis is a sampler; a path tracer"}
+      erpt: {converter: fallbacks.settings.integrator_to_luxcore, reason: "no ERPT in LuxCore; a path tracer"}
+      sppm: {converter: fallbacks.settings.integrator_to_luxcore, reason: "no SPPM in LuxCore 2.x; a path tracer"}
+      ppm: {converter: fallbacks.settings.integrator_to_luxcore, reason: "no photon mapper in LuxCore; a path tracer"}
+      photonmapper: {converter: fallbacks.settings.integrator_to_luxcore, reason: "no photon mapper in LuxCore; a path tracer"}
+      whitted: {converter: fallbacks.settings.integrator_to_luxcore, reason: "no Whitted integrator in LuxCore; a path tracer"}
+      ao: {converter: fallbacks.settings.integrator_to_luxcore, reason: "no ambient occlusion integrator in LuxCore; a path tracer"}
     unknown:
       canonical: path
       reason: "this LuxCore render engine has no canonical counterpart; path tracing"

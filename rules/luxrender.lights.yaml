@@ -12,7 +12,7 @@ classes:
           gain: {canonical: ~, type: float, default: 1, export_value: 1}
           power: {canonical: ~, type: float, default: 100, export_value: 0}
           efficacy: {canonical: ~, type: float, default: 17, export_value: 17}
-          L: {canonical: radiance, type: spectrum, default: 1, converter: lux.area_radiance,
+          L: {canonical: radiance, type: spectrum, default: 1, converter: luxrender.values.area_radiance,
               args: [gain, power, efficacy, "@shape", "@textures"], note: "Lux lights/area.cpp; the area is the whole shape's, world space"}
           nsamples: {drop: "a sampling hint with no counterpart"}
           importance: {drop: "a light sampling weight with no counterpart"}
@@ -27,10 +27,10 @@ classes:
           gain: {canonical: ~, type: float, default: 1, export_value: 1}
           power: {canonical: ~, type: float, default: 0, export_value: 0}
           efficacy: {canonical: ~, type: float, default: 0, export_value: 0}
-          L: {canonical: intensity, type: spectrum, default: 1, converter: lux.point_intensity, args: [gain, power, efficacy, "@textures"],
+          L: {canonical: intensity, type: spectrum, default: 1, converter: luxrender.values.point_intensity, args: [gain, power, efficacy, "@textures"],
               note: "I = L * gain (Lux lights/pointlight.cpp)"}
           "@transform": {canonical: ~}
-          from: {canonical: position, type: point, default: [0, 0, 0], converter: light.pbrt3_point_position,
+          from: {canonical: position, type: point, default: [0, 0, 0], converter: common.light.pbrt3_point_position,
                  args: ["@transform"], note: "light-to-world = CTM * Translate(from), as pbrt"}
           iesname: {drop: "IES profiles are not converted"}
           mapname: {drop: "goniometric maps are not converted"}
@@ -43,20 +43,20 @@ classes:
           power: {canonical: ~, type: float, default: 0, export_value: 0}
           efficacy: {canonical: ~, type: float, default: 0, export_value: 0}
           coneangle: {canonical: cutoff_angle, type: float, default: 30}
-          conedeltaangle: {canonical: beam_width, type: float, default: 5, converter: spot.pbrt_delta_to_beam, args: [coneangle]}
-          L: {canonical: intensity, type: spectrum, default: 1, converter: lux.spot_intensity,
+          conedeltaangle: {canonical: beam_width, type: float, default: 5, converter: common.spot.pbrt_delta_to_beam, args: [coneangle]}
+          L: {canonical: intensity, type: spectrum, default: 1, converter: luxrender.values.spot_intensity,
               args: [gain, power, efficacy, coneangle, conedeltaangle, "@textures"]}
           "@transform": {canonical: to_world, import: false}
-          from: {canonical: to_world, type: point, default: [0, 0, 0], converter: light.pbrt_spot_to_world,
+          from: {canonical: to_world, type: point, default: [0, 0, 0], converter: common.light.pbrt_spot_to_world,
                  args: [to, "@transform"], export_value: [0, 0, 0]}
           to: {canonical: ~, type: point, default: [0, 0, 1], export_value: [0, 0, 1]}
       - native: distant
         canonical: directional
         params:
           gain: {canonical: ~, type: float, default: 1, export_value: 1}
-          L: {canonical: irradiance, type: spectrum, default: 1, converter: lux.gain, args: [gain]}
+          L: {canonical: irradiance, type: spectrum, default: 1, converter: luxrender.values.gain, args: [gain]}
           "@transform": {canonical: ~}
-          from: {canonical: direction, type: point, default: [0, 0, 0], converter: light.pbrt_distant_direction,
+          from: {canonical: direction, type: point, default: [0, 0, 0], converter: common.light.pbrt_distant_direction,
                  args: [to, "@transform"], export_value: [0, 0, 0], note: "the light travels from -> to (Lux lights/distant.cpp)"}
           to: {canonical: direction, type: point, default: [0, 0, 1], import: false}
           theta: {drop: "a soft distant light's cone (theta) is not converted"}
@@ -68,13 +68,13 @@ classes:
         ignore: {mapping: "written only for lat-long maps (export_when)"}
         params: &infinite_map
           gain: {canonical: ~, type: float, default: 1, export_value: 1}
-          L: {canonical: scale, type: spectrum, default: 1, converter: lux.gain, args: [gain]}
-          mapname: {canonical: [filename, gamma], type: image, converter: envmap.file_gamma_in, args: [gamma],
+          L: {canonical: scale, type: spectrum, default: 1, converter: luxrender.values.gain, args: [gain]}
+          mapname: {canonical: [filename, gamma], type: image, converter: common.envmap.file_gamma_in, args: [gamma],
                     note: "the map is read as texel^gamma, the gain applied to the light (lights/infinite.cpp)"}
-          gamma: {canonical: filename, type: float, default: 1, import: false, converter: envmap.gamma_consumed,
+          gamma: {canonical: filename, type: float, default: 1, import: false, converter: common.envmap.gamma_consumed,
                   export_args: [gamma], note: "Lux's default is 1, also for 8-bit maps: written always"}
           mapping: {drop: "angular and vcross environment maps are not converted; read as lat-long"}
-          "@transform": {canonical: to_world, type: matrix, converter: envmap.pbrt_to_canonical, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
+          "@transform": {canonical: to_world, type: matrix, converter: common.envmap.pbrt_to_canonical, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           nsamples: {drop: "a sampling hint with no counterpart"}
           imapmaxresolution: {drop: "importance map resolution is a sampling hint"}
       - native: infinitesample
@@ -86,7 +86,7 @@ classes:
         canonical: constant
         params:
           gain: {canonical: ~, type: float, default: 1, export_value: 1}
-          L: {canonical: radiance, type: spectrum, default: 1, converter: lux.gain, args: [gain]}
+          L: {canonical: radiance, type: spectrum, default: 1, converter: luxrender.values.gain, args: [gain]}
           "@transform": {canonical: ~}
           nsamples: {drop: "a sampling hint with no counterpart"}
           gamma: {drop: "no image to apply gamma to"}
@@ -95,9 +95,9 @@ classes:
         approximate: "Lux's Preetham sun and sky in Lux's units become the canonical sun and sky model; absolute brightness differs between renderers"
         params: &sky
           gain: {canonical: scale, type: float, default: 1}
-          "@transform": {canonical: to_world, type: matrix, converter: lux.sky_to_world, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+          "@transform": {canonical: to_world, type: matrix, converter: luxrender.values.sky_to_world, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                          note: "Lux sky zenith = local +Z (Lux lights/sky.cpp); canonical (Mitsuba 0.6) zenith = +Y"}
-          sundir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: lux.sun_direction, args: ["@transform"],
+          sundir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxrender.values.sun_direction, args: ["@transform"],
                    note: "towards the sun, world space after the CTM"}
           turbidity: {canonical: turbidity, type: float, default: 2}
           relsize: {canonical: sun_radius_scale, type: float, default: 1}
@@ -121,11 +121,11 @@ classes:
         approximate: "Lux's sun in Lux's units; absolute brightness differs between renderers"
         params:
           <<: *sky
-          sundir: {canonical: sun_direction, type: vector, default: [0, 0, -1], converter: lux.sun_direction, args: ["@transform"],
+          sundir: {canonical: sun_direction, type: vector, default: [0, 0, -1], converter: luxrender.values.sun_direction, args: ["@transform"],
                    note: "default (0, 0, -1) (Lux lights/sun.cpp)"}
       - native: goniometric
         drop: "goniometric lights are not converted yet"
       - native: projection
         drop: "projection lights are not converted yet"
     fallbacks:
-      envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Lux 1.x reads lat-long environment maps; the map is resampled, same light transform"}
+      envmap: {converter: fallbacks.lights.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Lux 1.x reads lat-long environment maps; the map is resampled, same light transform"}

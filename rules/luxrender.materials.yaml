@@ -33,9 +33,9 @@ classes:
         note: "Lux 1.x 'glossy' is the Glossy2 class: a diffuse base under a Schlick-Fresnel glossy coat, pbrt's FresnelBlend family (materials/glossy2.cpp)"
         params: &glossy
           index: {canonical: ~, type: float, default: 0, export_value: 0}
-          Kd: {canonical: diffuse_reflectance, type: spectrum, default: 1, converter: value.schlick_kd,
+          Kd: {canonical: diffuse_reflectance, type: spectrum, default: 1, converter: common.plastic_fit.schlick_kd,
                note: "the canonical substrate's Kd is FresnelBlend's: x (1 - Q)/(23/28) keeps the diffuse albedo (canonical.md 6.4)"}
-          Ks: {canonical: specular_reflectance, type: spectrum, default: 1, converter: lux.glossy_ks, args: [index],
+          Ks: {canonical: specular_reflectance, type: spectrum, default: 1, converter: luxrender.values.glossy_ks, args: [index],
                note: "index > 0 scales Ks by ((n-1)/(n+1))^2 (glossy2.cpp)"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
@@ -72,7 +72,7 @@ classes:
         params:
           basematerial: {canonical: bsdf, type: material}
           Ks: {canonical: ~, type: spectrum, default: 1, export_value: 1}
-          index: {canonical: int_ior, type: float, default: 0, converter: lux.coating_ior, args: [Ks]}
+          index: {canonical: int_ior, type: float, default: 0, converter: luxrender.values.coating_ior, args: [Ks]}
           uroughness: {canonical: alpha, type: float_texture, default: 0.1}
           vroughness: {canonical: ~, type: float_texture, default: 0.1}
           Ka: {drop: "coating absorption is not converted"}
@@ -88,7 +88,7 @@ classes:
           Kr: {canonical: specular_reflectance, type: spectrum, default: 1}
           Kt: {canonical: specular_transmittance, type: spectrum, default: 1}
           "@ext_ior": {canonical: ext_ior, default: 1.0, export: false, note: "Lux glass sits in vacuum (the exterior volume is not read)"}
-          index: {canonical: int_ior, type: float_texture, default: 1.5, converter: lux.index, export_args: [ext_ior]}
+          index: {canonical: int_ior, type: float_texture, default: 1.5, converter: luxrender.values.index, export_args: [ext_ior]}
           architectural: {canonical: ~, type: bool, default: false, export_value: true}
           cauchyb: {drop: "dispersion (Cauchy B) is not converted"}
           film: {drop: "thin-film interference is not converted"}
@@ -103,7 +103,7 @@ classes:
           Kr: {canonical: specular_reflectance, type: spectrum, default: 1}
           Kt: {canonical: specular_transmittance, type: spectrum, default: 1}
           "@ext_ior": {canonical: ext_ior, default: 1.0, export: false}
-          index: {canonical: int_ior, type: float_texture, default: 1.5, converter: lux.index, export_args: [ext_ior]}
+          index: {canonical: int_ior, type: float_texture, default: 1.5, converter: luxrender.values.index, export_args: [ext_ior]}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.001}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.001}
           cauchyb: {drop: "dispersion (Cauchy B) is not converted"}
@@ -151,8 +151,8 @@ classes:
           specular_reflectance: {value: 1, reason: "Lux metal has no reflectance factor"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "Lux conductors sit in vacuum"}
         params:
-          name: {canonical: eta, type: string, default: aluminium, converter: lux.metal_eta}
-          "@k": {canonical: k, default: ~, converter: lux.metal_k, args: [name], export: false}
+          name: {canonical: eta, type: string, default: aluminium, converter: luxrender.values.metal_eta}
+          "@k": {canonical: k, default: ~, converter: luxrender.values.metal_k, args: [name], export: false}
           filename: {drop: "metal data files (SOPRA .nk, LuxPop) are not read; the `name` preset (aluminium by default) is used"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
@@ -171,7 +171,7 @@ classes:
           specular_reflectance: {value: 1, reason: "Lux metal2 has no reflectance factor"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "Lux conductors sit in vacuum"}
         params:
-          fresnel: {canonical: [eta, k], type: texture, default: 5, converter: fresnel.lux_nk, export_args: ["@textures"],
+          fresnel: {canonical: [eta, k], type: texture, default: 5, converter: luxrender.fresnel.lux_nk, export_args: ["@textures"],
                     note: "default: a constant fresnel 5, i.e. eta 5, k 0 (materials/metal2.cpp, textures/constant.h)"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
@@ -184,7 +184,7 @@ classes:
         fixed:
           distribution: {value: ggx}
         params:
-          Ks: {canonical: [eta, k], type: spectrum, default: 1, converter: lux.shinymetal_nk}
+          Ks: {canonical: [eta, k], type: spectrum, default: 1, converter: luxrender.values.shinymetal_nk}
           Kr: {canonical: specular_reflectance, type: spectrum, default: 1}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
@@ -271,7 +271,7 @@ classes:
       - native: mix
         canonical: blend
         params:
-          amount: {canonical: weight, type: float_texture, default: 0.5, converter: value.to_gray,
+          amount: {canonical: weight, type: float_texture, default: 0.5, converter: common.values.to_gray,
                    note: "(1 - amount) m1 + amount m2 (materials/mixmaterial.cpp): m2 is the blend's second"}
           namedmaterial1: {canonical: bsdf_a, type: material}
           namedmaterial2: {canonical: bsdf_b, type: material}
@@ -287,7 +287,7 @@ classes:
         canonical: layered
         note: "up to four materials stacked front (namedmaterial1) to back, each mixed with a null by its opacity
                (materials/layeredmaterial.cpp, core/reflection/bsdf/layeredbsdf.cpp); targets without it get nested
-               blends (fallback.layered_to_blend)"
+               blends (fallbacks.materials.layered_to_blend)"
         params:
           namedmaterial1: {canonical: bsdf_0, type: material}
           namedmaterial2: {canonical: bsdf_1, type: material}
@@ -314,17 +314,17 @@ classes:
       params: {reflectance: 0.9}
       reason: "an unknown Lux material type: a matte of Lux's default colour instead"
     fallbacks:
-      plastic: {converter: fallback.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "Lux glossy is a Schlick coat over a Lambert base (schlickbsdf.cpp); Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo (converters/plastic_fit.py)"}
-      plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "the additive plastic becomes a layered plastic, then Lux glossy"}
-      uber: {converter: fallback.uber_to_plastic, reason: "Lux 1.x has no uber material; a plastic of its diffuse and specular colours"}
-      phong: {converter: fallback.phong_to_plastic, reason: "Lux 1.x has no Phong BRDF; alpha = sqrt(2/(n+2))"}
-      ward: {converter: fallback.ward_to_plastic, reason: "Lux 1.x has no Ward BRDF"}
-      conductor: {converter: lux_fallback.conductor_to_preset, reason: "a textured eta or k has no Lux fresnel texture; the metal preset of nearest normal reflectance (aluminium, silver, gold, copper)"}
-      coatedconductor: {converter: fallback_v4.coatedconductor_to_conductor, reason: "Lux 1.x has no coated conductor; the conductor alone"}
-      measured: {converter: fallback_v4.measured_to_diffuse, reason: "Lux cannot read measured BSDFs; a gray diffuse"}
-      subsurface: {converter: fallback.subsurface_to_diffuse, reason: "Lux 1.x subsurface is a volume; a diffuse surface of the material's albedo"}
-      difftrans: {converter: fallback.difftrans_to_translucent, reason: "diffuse transmission as mattetranslucent with Kr = 0"}
-      mask: {converter: lux_fallback.mask_to_base, reason: "Lux 1.x has no opacity wrapper (only null + mix); the base material, opacity lost"}
-      mixture: {converter: fallback.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixes"}
-      hair: {converter: lux_fallback.to_diffuse, reason: "Lux 1.x has no hair BSDF; a gray diffuse"}
-      normalmap: {converter: lux_fallback.unwrap_bsdf, reason: "Lux 1.x normal maps are float textures used as bumpmap; the map is lost"}
+      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "Lux glossy is a Schlick coat over a Lambert base (schlickbsdf.cpp); Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo (converters/plastic_fit.py)"}
+      plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "the additive plastic becomes a layered plastic, then Lux glossy"}
+      uber: {converter: fallbacks.materials.uber_to_plastic, reason: "Lux 1.x has no uber material; a plastic of its diffuse and specular colours"}
+      phong: {converter: fallbacks.materials.phong_to_plastic, reason: "Lux 1.x has no Phong BRDF; alpha = sqrt(2/(n+2))"}
+      ward: {converter: fallbacks.materials.ward_to_plastic, reason: "Lux 1.x has no Ward BRDF"}
+      conductor: {converter: fallbacks.materials.conductor_to_preset, reason: "a textured eta or k has no Lux fresnel texture; the metal preset of nearest normal reflectance (aluminium, silver, gold, copper)"}
+      coatedconductor: {converter: fallbacks.materials.coatedconductor_to_conductor, reason: "Lux 1.x has no coated conductor; the conductor alone"}
+      measured: {converter: fallbacks.materials.measured_to_diffuse, reason: "Lux cannot read measured BSDFs; a gray diffuse"}
+      subsurface: {converter: fallbacks.materials.subsurface_to_diffuse, reason: "Lux 1.x subsurface is a volume; a diffuse surface of the material's albedo"}
+      difftrans: {converter: fallbacks.materials.difftrans_to_translucent, reason: "diffuse transmission as mattetranslucent with Kr = 0"}
+      mask: {converter: fallbacks.materials.mask_to_lux_base, reason: "Lux 1.x has no opacity wrapper (only null + mix); the base material, opacity lost"}
+      mixture: {converter: fallbacks.materials.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixes"}
+      hair: {converter: fallbacks.materials.to_diffuse, reason: "Lux 1.x has no hair BSDF; a gray diffuse"}
+      normalmap: {converter: fallbacks.materials.unwrap_bsdf, reason: "Lux 1.x normal maps are float textures used as bumpmap; the map is lost"}

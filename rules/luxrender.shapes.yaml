@@ -63,15 +63,15 @@ classes:
         note: "bigger meshes go to PLY files (500 or more indices), as for pbrt"
         params: &mesh
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
-          indices: {canonical: indices, type: integers, converter: array.rows3, import: false}
-          triindices: {canonical: indices, type: integers, default: [], converter: lux.mesh_indices, args: [indices, quadindices],
+          indices: {canonical: indices, type: integers, converter: common.values.rows3, import: false}
+          triindices: {canonical: indices, type: integers, default: [], converter: luxrender.values.mesh_indices, args: [indices, quadindices],
                        export: false, note: "triindices (or indices) plus quadindices split in two"}
           quadindices: {canonical: ~, type: integers}
-          P: {canonical: positions, type: point, converter: array.rows3}
-          N: {canonical: normals, type: normal, converter: array.rows3}
-          uv: {canonical: uvs, type: floats, converter: lux.uv_flip, note: "Lux t = 0 is the image's top row"}
-          st: {canonical: uvs, type: floats, converter: lux.uv_flip, export: false}
-          "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_mesh_orientation,
+          P: {canonical: positions, type: point, converter: common.values.rows3}
+          N: {canonical: normals, type: normal, converter: common.values.rows3}
+          uv: {canonical: uvs, type: floats, converter: luxrender.values.uv_flip, note: "Lux t = 0 is the image's top row"}
+          st: {canonical: uvs, type: floats, converter: luxrender.values.uv_flip, export: false}
+          "@reverse_orientation": {canonical: flip_normals, default: false, converter: common.shape.pbrt_mesh_orientation,
                                    args: ["@transform", N], note: "Lux keeps pbrt's orientation rules (shapes/mesh.cpp)"}
           C: {drop: "vertex colours are not converted"}
           A: {drop: "vertex alpha is not converted"}
@@ -100,7 +100,7 @@ classes:
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           filename: {canonical: filename, type: file}
-          "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_ply_orientation,
+          "@reverse_orientation": {canonical: flip_normals, default: false, converter: common.shape.pbrt_ply_orientation,
                                    args: ["@transform", filename]}
           smooth: {drop: "normal smoothing of PLY meshes is not converted"}
           subdivscheme: {drop: "subdivision is not converted"}
@@ -121,14 +121,14 @@ classes:
       - native: hairfile
         drop: "hair files are not converted yet"
     fallbacks:
-      trianglemesh: {exact: true, converter: fallback.mesh_to_ply_top, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
-      plymesh: {exact: true, converter: fallback.file_to_ply_top, reason: "the PLY's uvs count v from the image bottom; rewritten with Lux's top-left origin"}
-      objmesh: {exact: true, converter: fallback.file_to_ply_top, reason: "Lux 1.x reads no OBJ; written as one binary PLY"}
-      wo3mesh: {exact: true, converter: fallback.file_to_ply_top, reason: "Lux 1.x reads no .wo3; written as a binary PLY"}
-      serialized: {exact: true, converter: fallback.file_to_ply_top, reason: "Lux 1.x reads no Mitsuba .serialized; written as a binary PLY"}
-      rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "Lux 1.x has no rectangle; two triangles (exact)"}
-      cube: {exact: true, converter: fallback.cube_to_mesh, reason: "Lux 1.x has no cube; twelve triangles (exact)"}
-      loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "the control mesh is subdivided before writing"}
+      trianglemesh: {exact: true, converter: fallbacks.shapes.mesh_to_ply_top, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
+      plymesh: {exact: true, converter: fallbacks.shapes.file_to_ply_top, reason: "the PLY's uvs count v from the image bottom; rewritten with Lux's top-left origin"}
+      objmesh: {exact: true, converter: fallbacks.shapes.file_to_ply_top, reason: "Lux 1.x reads no OBJ; written as one binary PLY"}
+      wo3mesh: {exact: true, converter: fallbacks.shapes.file_to_ply_top, reason: "Lux 1.x reads no .wo3; written as a binary PLY"}
+      serialized: {exact: true, converter: fallbacks.shapes.file_to_ply_top, reason: "Lux 1.x reads no Mitsuba .serialized; written as a binary PLY"}
+      rectangle: {exact: true, converter: fallbacks.shapes.rectangle_to_mesh, reason: "Lux 1.x has no rectangle; two triangles (exact)"}
+      cube: {exact: true, converter: fallbacks.shapes.cube_to_mesh, reason: "Lux 1.x has no cube; twelve triangles (exact)"}
+      loopsubdiv: {converter: fallbacks.shapes.loopsubdiv_to_mesh, reason: "the control mesh is subdivided before writing"}
   instance:
     rules:
       - native: instance

@@ -8,12 +8,12 @@ classes:
         params:
           "@datatype": {canonical: ~}
           filename: {canonical: filename, type: image}
-          gamma: {canonical: gamma, type: float, default: 1, converter: lux.gamma,
+          gamma: {canonical: gamma, type: float, default: 1, converter: luxrender.values.gamma,
                   note: "value = (gain * texel)^gamma; default 1 = linear (core/mipmap.h)"}
-          gain: {canonical: scale, type: float, default: 1, converter: lux.gain_to_scale, args: [gamma],
+          gain: {canonical: scale, type: float, default: 1, converter: luxrender.values.gain_to_scale, args: [gamma],
                  note: "(gain t)^gamma = gain^gamma t^gamma"}
-          wrap: {canonical: wrap, type: string, default: repeat, converter: lux.wrap}
-          filtertype: {canonical: filter, type: string, default: bilinear, converter: lux.filtertype}
+          wrap: {canonical: wrap, type: string, default: repeat, converter: luxrender.values.wrap}
+          filtertype: {canonical: filter, type: string, default: bilinear, converter: luxrender.values.filtertype}
           maxanisotropy: {canonical: max_anisotropy, type: float, default: 8}
           mapping: {canonical: mapping, type: string, default: uv}
           uscale: {canonical: uscale, type: float, default: 1}
@@ -31,11 +31,11 @@ classes:
           dimension: {canonical: dimension, type: integer, default: 2}
           aamode: {drop: "the antialiasing mode is not converted"}
           mapping: {canonical: mapping, type: string, default: uv}
-          uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
+          uscale: {canonical: uscale, type: float, default: 1, converter: common.values.half,
                    note: "Lux's checks are 1 uv wide (pbrt's), Mitsuba's 0.5"}
-          vscale: {canonical: vscale, type: float, default: 1, converter: value.half}
-          udelta: {canonical: uoffset, type: float, default: 0, converter: value.half}
-          vdelta: {canonical: voffset, type: float, default: 0, converter: value.half}
+          vscale: {canonical: vscale, type: float, default: 1, converter: common.values.half}
+          udelta: {canonical: uoffset, type: float, default: 0, converter: common.values.half}
+          vdelta: {canonical: voffset, type: float, default: 0, converter: common.values.half}
           coordinates: {drop: "3D texture coordinates are not converted"}
           scale: {drop: "3D texture mapping is not converted"}
           rotate: {drop: "3D texture mapping is not converted"}
@@ -66,7 +66,7 @@ classes:
         params:
           "@datatype": {canonical: ~}
           amount: {canonical: amount, type: float_texture, default: 0}
-          offsets: {canonical: [offsets, values], type: floats, converter: luxtex.lux_band_in, args: [tex1, tex2, tex3, tex4, tex5, tex6, tex7, tex8, tex9, tex10, tex11, tex12, tex13, tex14, tex15, tex16],
+          offsets: {canonical: [offsets, values], type: floats, converter: luxrender.textures.lux_band_in, args: [tex1, tex2, tex3, tex4, tex5, tex6, tex7, tex8, tex9, tex10, tex11, tex12, tex13, tex14, tex15, tex16],
                     note: "up to 16 entries are read; a texture entry is not evaluated"}
           tex1: {canonical: ~, type: spectrum}
           tex2: {canonical: ~, type: spectrum}
@@ -171,9 +171,9 @@ classes:
           scale: {value: 1}
         params:
           "@transform": {canonical: ~}
-          sigma_a: {canonical: sigma_a, type: spectrum, default: 0, converter: lux.sigma, export_args: [scale]}
-          sigma_s: {canonical: sigma_s, type: spectrum, default: 0, converter: lux.sigma, export_args: [scale]}
-          g: {canonical: g, type: spectrum, default: 0, converter: lux.mean, note: "Lux's g is a colour; its mean"}
+          sigma_a: {canonical: sigma_a, type: spectrum, default: 0, converter: luxrender.values.sigma, export_args: [scale]}
+          sigma_s: {canonical: sigma_s, type: spectrum, default: 0, converter: luxrender.values.sigma, export_args: [scale]}
+          g: {canonical: g, type: spectrum, default: 0, converter: luxrender.values.mean, note: "Lux's g is a colour; its mean"}
           fresnel: {drop: "a volume's IOR (fresnel) is read by glass2 in Lux; not converted"}
         ignore: {emission: "Lux 1.x homogeneous volumes do not emit", preset: "no counterpart"}
       - native: clear

@@ -18,11 +18,11 @@ assets:
 values:
   blackbody_color:
     canonical: blackbody
-    converter: lux.color_to_blackbody
+    converter: luxrender.values.color_to_blackbody
     note: "export only: Lux 1.x has no blackbody parameter type (Lux core/paramset.cpp); blackbodies are written as colours"
   spectrum_color:
     canonical: spectrum
-    converter: lux.color_to_spectrum
+    converter: luxrender.values.color_to_spectrum
     note: "export only: Lux 1.x has no spectrum parameter type; sampled spectra are written as colours"
 classes:
   camera:
@@ -33,10 +33,10 @@ classes:
           The reader builds Lux's LookAt (camera x = cross(dir, up), Lux core/context.cpp Context::LookAt) into the CTM; camera space
           itself is pbrt's (x = image right, raster (0,0) top-left, Lux cameras/perspective.cpp), so to_world is pbrt's formula.
         params:
-          "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world,
+          "@transform": {canonical: to_world, type: matrix, converter: common.camera.pbrt_to_world,
                          note: "CTM at Camera is world-to-camera (Lux core/context.cpp); +x = image right"}
           screenwindow: {canonical: ~, type: floats}
-          fov: {canonical: fov, type: float, default: 90, converter: lux.fov_to_x,
+          fov: {canonical: fov, type: float, default: 90, converter: luxrender.values.fov_to_x,
                 args: [screenwindow, "film:xresolution", "film:yresolution"],
                 note: "+-1 of the screen window maps to tan(fov/2); default window: shorter side (Lux cameras/perspective.cpp)"}
           hither: {canonical: near_clip, type: float, default: 0.001}
@@ -55,7 +55,7 @@ classes:
       - native: orthographic
         canonical: orthographic
         params:
-          "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world}
+          "@transform": {canonical: to_world, type: matrix, converter: common.camera.pbrt_to_world}
           hither: {canonical: near_clip, type: float, default: 0.001}
           yon: {canonical: far_clip, type: float, default: 1.0e+30}
           lensradius: {canonical: lens_radius, type: float, default: 0}
@@ -75,8 +75,8 @@ classes:
           xresolution: {canonical: width, type: integer, default: 800}
           yresolution: {canonical: height, type: integer, default: 600}
           cropwindow: {canonical: crop_window, type: floats, default: [0, 1, 0, 1]}
-          write_exr: {canonical: file_format, type: bool, default: false, converter: lux.exr_to_format}
-          haltspp: {canonical: ~, type: integer, converter: lux.haltspp, args: ["sampler:pixelsamples"],
+          write_exr: {canonical: file_format, type: bool, default: false, converter: luxrender.values.exr_to_format}
+          haltspp: {canonical: ~, type: integer, converter: luxrender.values.haltspp, args: ["sampler:pixelsamples"],
                     note: "read by the sampler rule as the samples per pixel; written from it"}
           gamma: {drop: "the display gamma of fleximage's tone-mapped output is not converted"}
           tonemapkernel: {drop: "Lux's tone mapping (autolinear, linear, reinhard...) is not converted"}
@@ -99,7 +99,7 @@ classes:
       - native: lowdiscrepancy
         canonical: lowdiscrepancy
         params: &pixelsamples
-          pixelsamples: {canonical: sample_count, type: integer, default: 4, converter: lux.sample_count, args: ["film:haltspp"]}
+          pixelsamples: {canonical: sample_count, type: integer, default: 4, converter: luxrender.values.sample_count, args: ["film:haltspp"]}
           pixelsampler: {drop: "the pixel sampling pattern (hilbert, linear, vegas...) is not converted"}
       - native: sobol
         canonical: sobol
@@ -128,10 +128,10 @@ classes:
           <<: *pixelsamples
           chainlength: {drop: "ERPT settings are not converted"}
     fallbacks:
-      stratified: {converter: fallback.sampler_to_lowdiscrepancy, reason: "Lux 1.x has no stratified sampler; a low-discrepancy one"}
-      halton: {converter: fallback.sampler_to_lowdiscrepancy, reason: "Lux 1.x has no Halton sampler; its (0,2)-sequence low-discrepancy sampler"}
-      hammersley: {converter: fallback.sampler_to_lowdiscrepancy, reason: "Lux 1.x has no Hammersley sampler; its low-discrepancy sampler"}
-      maxmindist: {converter: fallback.sampler_to_lowdiscrepancy, reason: "Lux 1.x has no max-min-distance sampler; its low-discrepancy sampler"}
+      stratified: {converter: fallbacks.settings.sampler_to_lowdiscrepancy, reason: "Lux 1.x has no stratified sampler; a low-discrepancy one"}
+      halton: {converter: fallbacks.settings.sampler_to_lowdiscrepancy, reason: "Lux 1.x has no Halton sampler; its (0,2)-sequence low-discrepancy sampler"}
+      hammersley: {converter: fallbacks.settings.sampler_to_lowdiscrepancy, reason: "Lux 1.x has no Hammersley sampler; its low-discrepancy sampler"}
+      maxmindist: {converter: fallbacks.settings.sampler_to_lowdiscrepancy, reason: "Lux 1.x has no max-min-distance sampler; its low-discrepancy sampler"}
   filter:
     rules:
       - native: box
@@ -144,7 +144,7 @@ classes:
         params:
           xwidth: {canonical: radius_x, type: float, default: 2}
           ywidth: {canonical: radius_y, type: float, default: 2}
-          alpha: {canonical: stddev, type: float, default: 2, converter: filter.pbrt3_gaussian_alpha_to_stddev,
+          alpha: {canonical: stddev, type: float, default: 2, converter: common.filter.pbrt3_gaussian_alpha_to_stddev,
                   note: "pbrt's gaussian, exp(-alpha x^2) - exp(-alpha w^2) (Lux filters/gaussian.cpp)"}
       - native: mitchell
         canonical: mitchell
@@ -189,7 +189,7 @@ classes:
         canonical: volpath
         when: "has_volumeintegrator and volumeintegrator != 'none' and volumeintegrator != 'emission'"
         params: &lux_path
-          maxdepth: {canonical: max_bounces, type: integer, default: 16, converter: depth.pbrt_to_bounces,
+          maxdepth: {canonical: max_bounces, type: integer, default: 16, converter: common.depth.pbrt_to_bounces,
                      note: "Lux path maxdepth counts bounces like pbrt's (integrators/path.cpp)"}
           volumeintegrator: {canonical: ~, type: string, export_value: multi}
           rrstrategy: {drop: "Russian roulette strategy is not converted"}
@@ -209,7 +209,7 @@ classes:
       - native: bidirectional
         canonical: bdpt
         params:
-          eyedepth: {canonical: max_bounces, type: integer, default: 8, converter: depth.pbrt_to_bounces}
+          eyedepth: {canonical: max_bounces, type: integer, default: 8, converter: common.depth.pbrt_to_bounces}
           lightdepth: {canonical: ~, type: integer, default: 8, export_value: 8}
           volumeintegrator: {canonical: ~, type: string}
           lightstrategy: {drop: "the light sampling strategy is not converted"}
@@ -227,7 +227,7 @@ classes:
       - native: sppm
         canonical: sppm
         params:
-          maxeyedepth: {canonical: max_bounces, type: integer, default: 48, converter: depth.pbrt_to_bounces}
+          maxeyedepth: {canonical: max_bounces, type: integer, default: 48, converter: common.depth.pbrt_to_bounces}
           photonperpass: {canonical: photons_per_iteration, type: integer, default: 1000000}
           startradius: {canonical: initial_radius, type: float, default: 2}
           volumeintegrator: {canonical: ~, type: string}
@@ -235,13 +235,13 @@ classes:
       - native: exphotonmap
         canonical: photonmapper
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           volumeintegrator: {canonical: ~, type: string}
         ignore: {rr_depth: "no counterpart"}
       - native: particletracing
         canonical: ptracer
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           volumeintegrator: {canonical: ~, type: string}
         ignore: {rr_depth: "no counterpart", sample_direct: "no counterpart", hide_emitters: "no counterpart"}
       - native: distributedpath
@@ -249,22 +249,22 @@ classes:
         export: false
         approximate: "Lux's distributed path tracer (per-lobe sample counts) becomes a path tracer"
         params:
-          diffusereflectdepth: {canonical: max_bounces, type: integer, default: 3, converter: depth.pbrt_to_bounces}
+          diffusereflectdepth: {canonical: max_bounces, type: integer, default: 3, converter: common.depth.pbrt_to_bounces}
           volumeintegrator: {canonical: ~, type: string}
       - native: igi
         canonical: path
         export: false
         approximate: "Lux's instant global illumination becomes a path tracer"
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           volumeintegrator: {canonical: ~, type: string}
     fallbacks:
-      mlt: {converter: fallback.integrator_to_bdpt, reason: "Lux 1.x does Metropolis in its sampler; bidirectional path tracing is the integrator under it"}
-      pssmlt: {converter: fallback.integrator_to_bdpt, reason: "Lux 1.x does Metropolis in its sampler; bidirectional path tracing is the integrator under it"}
-      erpt: {converter: fallback.integrator_to_path, reason: "Lux 1.x's ERPT is a sampler; path tracing instead"}
-      whitted: {converter: fallback.integrator_to_path, reason: "Lux 1.x has no Whitted integrator; path tracing"}
-      ao: {converter: fallback.integrator_to_path, reason: "Lux 1.x has no ambient occlusion integrator; path tracing"}
-      ppm: {converter: fallback.integrator_to_sppm, reason: "Lux 1.x has SPPM, the stochastic variant of PPM"}
+      mlt: {converter: fallbacks.settings.integrator_to_bdpt, reason: "Lux 1.x does Metropolis in its sampler; bidirectional path tracing is the integrator under it"}
+      pssmlt: {converter: fallbacks.settings.integrator_to_bdpt, reason: "Lux 1.x does Metropolis in its sampler; bidirectional path tracing is the integrator under it"}
+      erpt: {converter: fallbacks.settings.integrator_to_path, reason: "Lux 1.x's ERPT is a sampler; path tracing instead"}
+      whitted: {converter: fallbacks.settings.integrator_to_path, reason: "Lux 1.x has no Whitted integrator; path tracing"}
+      ao: {converter: fallbacks.settings.integrator_to_path, reason: "Lux 1.x has no ambient occlusion integrator; path tracing"}
+      ppm: {converter: fallbacks.settings.integrator_to_sppm, reason: "Lux 1.x has SPPM, the stochastic variant of PPM"}
   accelerator:
     rules:
       - {native: qbvh, canonical: bvh, ignore: {max_node_prims: "qbvh sets its own leaf size", split_method: "qbvh splits by SAH"}}

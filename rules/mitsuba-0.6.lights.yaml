@@ -7,7 +7,7 @@ classes:
         canonical: point
         params:
           toWorld: {canonical: ~, type: matrix}
-          position: {canonical: position, type: point, default: [0, 0, 0], converter: shape.mitsuba_point_position, args: [toWorld]}
+          position: {canonical: position, type: point, default: [0, 0, 0], converter: common.shape.mitsuba_point_position, args: [toWorld]}
           intensity: {canonical: intensity, type: spectrum, default: 1}
           samplingWeight: {drop: "a sampling hint with no counterpart"}
       - native: spot
@@ -16,14 +16,14 @@ classes:
           toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           intensity: {canonical: intensity, type: spectrum, default: 1}
           cutoffAngle: {canonical: cutoff_angle, type: float, default: 20}
-          beamWidth: {canonical: beam_width, type: float, default: ~, converter: spot.mitsuba_beam, args: [cutoffAngle]}
+          beamWidth: {canonical: beam_width, type: float, default: ~, converter: common.spot.mitsuba_beam, args: [cutoffAngle]}
           texture: {drop: "projected spot textures are not converted"}
           samplingWeight: {drop: "a sampling hint with no counterpart"}
       - native: directional
         canonical: directional
         params:
           toWorld: {canonical: ~, type: matrix}
-          direction: {canonical: direction, type: vector, default: ~, converter: shape.mitsuba_direction, args: [toWorld]}
+          direction: {canonical: direction, type: vector, default: ~, converter: common.shape.mitsuba_direction, args: [toWorld]}
           irradiance: {canonical: irradiance, type: spectrum, default: 1}
           samplingWeight: {drop: "a sampling hint with no counterpart"}
       - native: envmap
@@ -32,7 +32,7 @@ classes:
         ignore: {mapping: "Mitsuba 0.6 reads lat-long maps only (export_when); others are resampled by the envmap fallback"}
         params:
           filename: {canonical: filename, type: image}
-          scale: {canonical: scale, type: float, default: 1, converter: emission.float_scale}
+          scale: {canonical: scale, type: float, default: 1, converter: common.light.float_scale}
           toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           gamma: {drop: "the environment map's gamma override is not converted"}
           cache: {drop: "a loader option"}
@@ -77,4 +77,4 @@ classes:
       - native: collimated
         drop: "collimated beams have no counterpart"
     fallbacks:
-      envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Mitsuba 0.6 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}
+      envmap: {converter: fallbacks.lights.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Mitsuba 0.6 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}

@@ -17,19 +17,19 @@ classes:
         params:
           reflectance: {canonical: reflectance, type: spectrum, default: 0.5}
           diffuseReflectance: {canonical: reflectance, type: spectrum, export: false}
-          alpha: {canonical: sigma, type: float_texture, default: 0.2, converter: roughness.mitsuba_alpha_to_oren_nayar_sigma,
+          alpha: {canonical: sigma, type: float_texture, default: 0.2, converter: common.roughness.mitsuba_alpha_to_oren_nayar_sigma,
                   note: "Oren-Nayar sigma = alpha / sqrt(2) radians (src/bsdfs/roughdiffuse.cpp)"}
           useFastApprox: {canonical: fast_approx, type: bool, default: false}
       - native: conductor
         canonical: conductor
         export_when: "alpha_u == 0 and alpha_v == 0"
         params: &conductor
-          material: {canonical: [eta, k], type: string, default: Cu, converter: conductor.mitsuba_material,
+          material: {canonical: [eta, k], type: string, default: Cu, converter: common.spectrum.mitsuba_material,
                      export_when: "named(eta, 'metal-') or (eta == 0 and k == 1) or near_named(eta, k)",
                      note: "0.6 default copper; Mitsuba 3 defaults to a perfect mirror (src/bsdfs/conductor.cpp in both); an RGB eta/k that is a preset's own RGB reduction is written as the preset (spectrum.py picks_named)"}
           eta: {canonical: eta, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
           k: {canonical: k, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
-          extEta: {canonical: ext_ior, type: float, default: 1.000277, converter: value.mitsuba_ior, export: false}
+          extEta: {canonical: ext_ior, type: float, default: 1.000277, converter: common.values.mitsuba_ior, export: false}
           specularReflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
         fixed:
           alpha_u: {value: 0}
@@ -49,8 +49,8 @@ classes:
         canonical: dielectric
         export_when: "alpha_u == 0 and alpha_v == 0"
         params: &dielectric
-          intIOR: {canonical: int_ior, type: float, default: bk7, converter: value.mitsuba_ior}
-          extIOR: {canonical: ext_ior, type: float, default: air, converter: value.mitsuba_ior}
+          intIOR: {canonical: int_ior, type: float, default: bk7, converter: common.values.mitsuba_ior}
+          extIOR: {canonical: ext_ior, type: float, default: air, converter: common.values.mitsuba_ior}
           specularReflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
           specularTransmittance: {canonical: specular_transmittance, type: spectrum, default: 1}
         fixed:
@@ -73,12 +73,12 @@ classes:
         canonical: plastic
         export_when: "alpha == 0"
         params: &plastic
-          intIOR: {canonical: int_ior, type: float, default: polypropylene, converter: value.mitsuba_ior}
-          extIOR: {canonical: ext_ior, type: float, default: air, converter: value.mitsuba_ior}
+          intIOR: {canonical: int_ior, type: float, default: polypropylene, converter: common.values.mitsuba_ior}
+          extIOR: {canonical: ext_ior, type: float, default: air, converter: common.values.mitsuba_ior}
           specularReflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
           diffuseReflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5}
           nonlinear: {canonical: nonlinear, type: bool, default: false}
-          "@anisotropy": {canonical: [alpha_u, alpha_v], import: false, converter: roughness.isotropic_in,
+          "@anisotropy": {canonical: [alpha_u, alpha_v], import: false, converter: common.roughness.isotropic_in,
                           note: "Mitsuba's plastic is isotropic: unequal u/v alphas (pbrt-v4 coateddiffuse) are written as
                                  the canonical alpha, their geometric mean, reported"}
         fixed:
@@ -95,8 +95,8 @@ classes:
         canonical: coating
         export_when: "alpha == 0"
         params: &coating
-          intIOR: {canonical: int_ior, type: float, default: bk7, converter: value.mitsuba_ior}
-          extIOR: {canonical: ext_ior, type: float, default: air, converter: value.mitsuba_ior}
+          intIOR: {canonical: int_ior, type: float, default: bk7, converter: common.values.mitsuba_ior}
+          extIOR: {canonical: ext_ior, type: float, default: air, converter: common.values.mitsuba_ior}
           thickness: {canonical: thickness, type: float, default: 1}
           sigmaA: {canonical: sigma_a, type: spectrum, default: 0}
           specularReflectance: {canonical: specular_reflectance, type: spectrum, default: 1}
@@ -154,7 +154,7 @@ classes:
       - native: mixturebsdf
         canonical: mixture
         params:
-          weights: {canonical: weights, type: string, converter: value.numbers}
+          weights: {canonical: weights, type: string, converter: mitsuba_0_6.numbers}
           "@bsdf0": {canonical: bsdf_0, type: material}
           "@bsdf1": {canonical: bsdf_1, type: material}
           "@bsdf2": {canonical: bsdf_2, type: material}
@@ -170,12 +170,12 @@ classes:
       params: {reflectance: 0.5}
       reason: "this Mitsuba BSDF has no counterpart; a gray diffuse keeps the geometry visible"
     fallbacks:
-      layered: {converter: fallback.layered_to_blend, reason: "Mitsuba 0.6 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
-      coatedconductor: {converter: fallback_v4.coatedconductor_to_coating, reason: "Mitsuba 0.6 has no coated conductor; a dielectric coating over the conductor"}
-      measured: {converter: fallback_v4.measured_to_diffuse, reason: "pbrt-v4's measured BSDFs are not converted; a gray diffuse keeps the geometry visible"}
-      subsurface: {converter: fallback.subsurface_to_diffuse, reason: "subsurface scattering is not converted to Mitsuba 0.6's dipole; a diffuse surface of the material's albedo"}
-      hair: {converter: fallback.hair_to_diffuse, reason: "Mitsuba 0.6 has no hair BSDF; a diffuse surface of the hair's colour"}
-      plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
-      substrate: {converter: fallback.substrate_to_plastic, reason: "Mitsuba 0.6 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (converters/plastic_fit.py)"}
-      translucent: {converter: fallback.translucent_to_difftrans, reason: "Mitsuba 0.6 has no translucent material; its reflection lobes are lost"}
-      uber: {converter: fallback.uber_to_plastic, reason: "Mitsuba 0.6 has no uber material; rough plastic with its Kd, Ks and eta"}
+      layered: {converter: fallbacks.materials.layered_to_blend, reason: "Mitsuba 0.6 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
+      coatedconductor: {converter: fallbacks.materials.coatedconductor_to_coating, reason: "Mitsuba 0.6 has no coated conductor; a dielectric coating over the conductor"}
+      measured: {converter: fallbacks.materials.measured_to_diffuse, reason: "pbrt-v4's measured BSDFs are not converted; a gray diffuse keeps the geometry visible"}
+      subsurface: {converter: fallbacks.materials.subsurface_to_diffuse, reason: "subsurface scattering is not converted to Mitsuba 0.6's dipole; a diffuse surface of the material's albedo"}
+      hair: {converter: fallbacks.materials.hair_to_diffuse, reason: "Mitsuba 0.6 has no hair BSDF; a diffuse surface of the hair's colour"}
+      plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
+      substrate: {converter: fallbacks.materials.substrate_to_plastic, reason: "Mitsuba 0.6 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (converters/plastic_fit.py)"}
+      translucent: {converter: fallbacks.materials.translucent_to_difftrans, reason: "Mitsuba 0.6 has no translucent material; its reflection lobes are lost"}
+      uber: {converter: fallbacks.materials.uber_to_plastic, reason: "Mitsuba 0.6 has no uber material; rough plastic with its Kd, Ks and eta"}

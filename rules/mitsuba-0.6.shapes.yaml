@@ -9,7 +9,7 @@ classes:
         params:
           center: {canonical: ~, type: point, export_value: [0, 0, 0]}
           toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                    converter: shape.mitsuba_sphere_to_world, args: [center]}
+                    converter: common.shape.mitsuba_sphere_to_world, args: [center]}
           radius: {canonical: radius, type: float, default: 1}
           flipNormals: {canonical: flip_normals, type: bool, default: false}
         fixed:
@@ -21,8 +21,8 @@ classes:
         export_when: "not has_phi_max or phi_max >= 360"
         params:
           toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], import: false}
-          p0: {canonical: [to_world, z_min, z_max], type: point, default: [0, 0, 0], converter: shape.mitsuba_cylinder, args: [p1, toWorld]}
-          p1: {canonical: z_max, type: point, import: false, converter: shape.cylinder_p1}
+          p0: {canonical: [to_world, z_min, z_max], type: point, default: [0, 0, 0], converter: common.shape.mitsuba_cylinder, args: [p1, toWorld]}
+          p1: {canonical: z_max, type: point, import: false, converter: common.shape.cylinder_p1}
           radius: {canonical: radius, type: float, default: 1}
           flipNormals: {canonical: flip_normals, type: bool, default: false}
         fixed:
@@ -32,7 +32,7 @@ classes:
         export_when: "(not has_phi_max or phi_max >= 360) and (not has_inner_radius or inner_radius == 0)"
         params:
           toWorld: {canonical: [to_world, radius, height], type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                    converter: shape.mitsuba_disk}
+                    converter: common.shape.mitsuba_disk}
           flipNormals: {canonical: flip_normals, type: bool, default: false}
         fixed:
           inner_radius: {value: 0, reason: "Mitsuba disks have no hole"}
@@ -61,7 +61,7 @@ classes:
           <<: *common
           filename: {canonical: filename, type: file}
           faceNormals: {canonical: face_normals, type: bool, default: false}
-          flipTexCoords: {canonical: uv_origin, type: bool, default: true, converter: mesh.flip_to_uv_origin}
+          flipTexCoords: {canonical: uv_origin, type: bool, default: true, converter: common.shape.flip_to_uv_origin}
           maxSmoothAngle: {drop: "normal re-smoothing is not converted"}
           shapeIndex: {drop: "OBJ sub-mesh selection is not converted"}
           collapse: {drop: "a loader option"}
@@ -81,16 +81,16 @@ classes:
       - native: heightfield
         drop: "height fields are not converted yet"
     fallbacks:
-      sphere: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba spheres are whole; the partial sphere is tessellated"}
-      cylinder: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba cylinders are whole; the partial cylinder is tessellated"}
-      disk: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba disks have no hole and are whole; the disk is tessellated"}
-      cone: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba has no cone; tessellated"}
-      paraboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba has no paraboloid; tessellated"}
-      hyperboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "Mitsuba has no hyperboloid; tessellated"}
-      trianglemesh: {exact: true, converter: fallback.mesh_to_ply_top, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
-      plymesh: {exact: true, converter: fallback.file_to_ply_top, reason: "the PLY's uvs count v from the image bottom; rewritten with Mitsuba's top-row origin"}
-      wo3mesh: {exact: true, converter: fallback.file_to_ply_top, reason: "Mitsuba reads no .wo3; written as a binary PLY"}
-      loopsubdiv: {converter: fallback.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}
+      sphere: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Mitsuba spheres are whole; the partial sphere is tessellated"}
+      cylinder: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Mitsuba cylinders are whole; the partial cylinder is tessellated"}
+      disk: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Mitsuba disks have no hole and are whole; the disk is tessellated"}
+      cone: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Mitsuba has no cone; tessellated"}
+      paraboloid: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Mitsuba has no paraboloid; tessellated"}
+      hyperboloid: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Mitsuba has no hyperboloid; tessellated"}
+      trianglemesh: {exact: true, converter: fallbacks.shapes.mesh_to_ply_top, reason: "Mitsuba has no inline meshes; written as a binary PLY file (exact, tangents dropped)"}
+      plymesh: {exact: true, converter: fallbacks.shapes.file_to_ply_top, reason: "the PLY's uvs count v from the image bottom; rewritten with Mitsuba's top-row origin"}
+      wo3mesh: {exact: true, converter: fallbacks.shapes.file_to_ply_top, reason: "Mitsuba reads no .wo3; written as a binary PLY"}
+      loopsubdiv: {converter: fallbacks.shapes.loopsubdiv_to_mesh, reason: "Mitsuba has no subdivision surfaces; the control mesh is used"}
   instance:
     rules:
       - native: instance
@@ -104,10 +104,10 @@ classes:
         canonical: bitmap
         params:
           filename: {canonical: filename, type: image}
-          wrapMode: {canonical: wrap, type: string, default: repeat, converter: texture.mitsuba_wrap}
-          wrapModeU: {canonical: wrap, type: string, export: false, converter: texture.mitsuba_wrap}
-          wrapModeV: {canonical: wrap_v, type: string, export: false, converter: texture.mitsuba_wrap}
-          gamma: {canonical: gamma, type: float, default: ~, converter: texture.mitsuba_gamma, args: [filename]}
+          wrapMode: {canonical: wrap, type: string, default: repeat, converter: mitsuba_0_6.mitsuba_wrap}
+          wrapModeU: {canonical: wrap, type: string, export: false, converter: mitsuba_0_6.mitsuba_wrap}
+          wrapModeV: {canonical: wrap_v, type: string, export: false, converter: mitsuba_0_6.mitsuba_wrap}
+          gamma: {canonical: gamma, type: float, default: ~, converter: mitsuba_0_6.mitsuba_gamma, args: [filename]}
           filterType: {canonical: filter, type: string, default: ewa}
           maxAnisotropy: {canonical: max_anisotropy, type: float, default: 20}
           uscale: {canonical: uscale, type: float, default: 1}
@@ -146,13 +146,13 @@ classes:
       - native: curvature
         drop: "the curvature texture is not converted yet"
     fallbacks:
-      band: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
-      fbm: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no fbm texture; a constant of its representative value (fallback.texture_to_constant states it)"}
-      wrinkled: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no wrinkled texture; a constant of its representative value (fallback.texture_to_constant states it)"}
-      windy: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no windy texture; a constant of its representative value (fallback.texture_to_constant states it)"}
-      marble: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no marble texture; a constant of its representative value (fallback.texture_to_constant states it)"}
-      dots: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no dots texture; a constant of its representative value (fallback.texture_to_constant states it)"}
-      brick: {converter: fallback.texture_to_constant, reason: "Mitsuba 0.6 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      band: {converter: fallbacks.textures.texture_to_constant, reason: "Mitsuba 0.6 has no band (colour ramp) texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      fbm: {converter: fallbacks.textures.texture_to_constant, reason: "Mitsuba 0.6 has no fbm texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      wrinkled: {converter: fallbacks.textures.texture_to_constant, reason: "Mitsuba 0.6 has no wrinkled texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      windy: {converter: fallbacks.textures.texture_to_constant, reason: "Mitsuba 0.6 has no windy texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      marble: {converter: fallbacks.textures.texture_to_constant, reason: "Mitsuba 0.6 has no marble texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      dots: {converter: fallbacks.textures.texture_to_constant, reason: "Mitsuba 0.6 has no dots texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      brick: {converter: fallbacks.textures.texture_to_constant, reason: "Mitsuba 0.6 has no brick texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
     unknown:
       reason: "this Mitsuba texture has no counterpart; parameters using it take their default (reported)"
   medium:
@@ -162,10 +162,10 @@ classes:
         params:
           sigmaA: {canonical: sigma_a, type: spectrum}
           sigmaS: {canonical: sigma_s, type: spectrum}
-          sigmaT: {canonical: sigma_a, type: spectrum, export: false, converter: medium.sigma_a_of, args: [albedo]}
-          albedo: {canonical: sigma_s, type: spectrum, export: false, converter: medium.sigma_t_albedo, args: [sigmaT]}
+          sigmaT: {canonical: sigma_a, type: spectrum, export: false, converter: mitsuba_0_6.sigma_a_of, args: [albedo]}
+          albedo: {canonical: sigma_s, type: spectrum, export: false, converter: mitsuba_0_6.sigma_t_albedo, args: [sigmaT]}
           scale: {canonical: scale, type: float, default: 1}
-          "@phase0": {canonical: g, type: float, default: 0, converter: phase.g_of}
+          "@phase0": {canonical: g, type: float, default: 0, converter: common.medium.g_of}
           material: {drop: "medium presets are not converted yet"}
           strategy: {drop: "a sampling strategy with no counterpart"}
           densityMultiplier: {drop: "refused by Mitsuba 0.6 itself"}

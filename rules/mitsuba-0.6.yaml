@@ -15,9 +15,9 @@ assets:
   images: [png, jpeg, exr, hdr, pfm, tga, bmp]
   note: "mitsuba src/libcore/bitmap.cpp"
 values:
-  srgb: {canonical: rgb, converter: value.srgb, note: "sRGB-encoded, linearised (src/librender/scenehandler.cpp)"}
-  blackbody: {canonical: blackbody, converter: value.mitsuba_blackbody}
-  spectrum_raw: {canonical: rgb, converter: value.raw_rgb}
+  srgb: {canonical: rgb, converter: mitsuba_0_6.srgb, note: "sRGB-encoded, linearised (src/librender/scenehandler.cpp)"}
+  blackbody: {canonical: blackbody, converter: mitsuba_0_6.mitsuba_blackbody}
+  spectrum_raw: {canonical: rgb, converter: common.values.raw_rgb}
 classes:
   camera:
     rules:
@@ -28,7 +28,7 @@ classes:
           toWorld: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                     note: "local +x is the image's left (src/sensors/perspective.cpp)"}
           fovAxis: {canonical: ~, type: string, default: x, export_value: x}
-          fov: {canonical: fov, type: float, default: 90, converter: view.mitsuba_fov_to_x,
+          fov: {canonical: fov, type: float, default: 90, converter: common.camera.mitsuba_fov_to_x,
                 args: [fovAxis, "film:width", "film:height"]}
           shutterOpen: {canonical: shutter_open, type: float, default: 0}
           shutterOpenTime: {drop: "motion blur is not converted"}
@@ -62,14 +62,14 @@ classes:
         params: &film
           width: {canonical: width, type: integer, default: 768}
           height: {canonical: height, type: integer, default: 576}
-          cropOffsetX: {canonical: crop_window, type: integer, default: 0, converter: film.mitsuba_crop_window,
+          cropOffsetX: {canonical: crop_window, type: integer, default: 0, converter: common.film.mitsuba_crop_window,
                         args: [cropOffsetY, cropWidth, cropHeight, width, height]}
-          cropOffsetY: {canonical: crop_window, type: integer, import: false, converter: film.crop_offset_y, args: [width, height]}
-          cropWidth: {canonical: crop_window, type: integer, import: false, converter: film.crop_width, args: [width, height]}
-          cropHeight: {canonical: crop_window, type: integer, import: false, converter: film.crop_height, args: [width, height]}
-          fileFormat: {canonical: file_format, type: string, default: png, converter: film.mitsuba_format}
+          cropOffsetY: {canonical: crop_window, type: integer, import: false, converter: common.film.crop_offset_y, args: [width, height]}
+          cropWidth: {canonical: crop_window, type: integer, import: false, converter: common.film.crop_width, args: [width, height]}
+          cropHeight: {canonical: crop_window, type: integer, import: false, converter: common.film.crop_height, args: [width, height]}
+          fileFormat: {canonical: file_format, type: string, default: png, converter: mitsuba_0_6.mitsuba_format}
           pixelFormat: {canonical: pixel_format, type: string, default: rgb}
-          exposure: {canonical: exposure_scale, type: float, default: 0, converter: film.stops_to_scale}
+          exposure: {canonical: exposure_scale, type: float, default: 0, converter: mitsuba_0_6.stops_to_scale}
           gamma: {drop: "the output gamma is a display choice; pbrt writes sRGB PNGs"}
           tonemapMethod: {drop: "tone mapping is a display choice"}
           banner: {drop: "the banner is a display choice"}
@@ -81,8 +81,8 @@ classes:
         canonical: image
         params:
           <<: *film
-          fileFormat: {canonical: file_format, type: string, default: openexr, converter: film.mitsuba_format}
-          exposure: {canonical: exposure_scale, type: float, export: false, converter: film.stops_to_scale}
+          fileFormat: {canonical: file_format, type: string, default: openexr, converter: mitsuba_0_6.mitsuba_format}
+          exposure: {canonical: exposure_scale, type: float, export: false, converter: mitsuba_0_6.stops_to_scale}
         fixed:
           exposure_scale: {value: 1, reason: "hdrfilm has no exposure; the scale is not applied"}
       - native: tiledhdrfilm
@@ -123,7 +123,7 @@ classes:
           sampleCount: {canonical: sample_count, type: integer, default: 4}
           scramble: {drop: "scrambling has no counterpart"}
     fallbacks:
-      maxmindist: {converter: fallback.sampler_to_lowdiscrepancy, reason: "Mitsuba 0.6 has no max-min-distance sampler; ldsampler is the nearest"}
+      maxmindist: {converter: fallbacks.settings.sampler_to_lowdiscrepancy, reason: "Mitsuba 0.6 has no max-min-distance sampler; ldsampler is the nearest"}
   filter:
     rules:
       - native: box
@@ -168,7 +168,7 @@ classes:
       - native: path
         canonical: path
         params: &path
-          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces,
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces,
                      note: "Mitsuba counts path vertices: max_depth = bounces + 1 (src/integrators/path/path.cpp)"}
           rrDepth: {canonical: rr_depth, type: integer, default: 5}
           hideEmitters: {canonical: hide_emitters, type: bool, default: false}
@@ -188,7 +188,7 @@ classes:
       - native: bdpt
         canonical: bdpt
         params:
-          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces}
           rrDepth: {canonical: rr_depth, type: integer, default: 5}
           lightImage: {canonical: light_image, type: bool, default: true}
           sampleDirect: {canonical: sample_direct, type: bool, default: true}
@@ -196,7 +196,7 @@ classes:
       - native: pssmlt
         canonical: pssmlt
         params:
-          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces}
           rrDepth: {canonical: rr_depth, type: integer, default: 5}
           bidirectional: {canonical: bidirectional, type: bool, default: true}
           directSamples: {canonical: direct_samples, type: integer, default: 16}
@@ -206,33 +206,33 @@ classes:
       - native: mlt
         canonical: mlt
         params:
-          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces}
           luminanceSamples: {canonical: bootstrap_samples, type: integer, default: 100000}
         approximate: "Mitsuba's mlt is Veach-style path-space MLT, pbrt's is primary-sample-space MLT"
       - native: erpt
         canonical: erpt
         params:
-          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces}
       - native: ptracer
         canonical: ptracer
         params:
-          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces}
           rrDepth: {canonical: rr_depth, type: integer, default: 5}
       - native: photonmapper
         canonical: photonmapper
         params:
-          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces}
       - native: sppm
         canonical: sppm
         params:
-          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces}
           photonCount: {canonical: photons_per_iteration, type: integer, default: 250000}
           initialRadius: {canonical: initial_radius, type: float, default: 0}
           maxPasses: {canonical: iterations, type: integer, default: -1}
       - native: ppm
         canonical: ppm
         params:
-          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          maxDepth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces}
       - native: ao
         canonical: ao
         params:
@@ -240,7 +240,7 @@ classes:
           rayLength: {canonical: ray_length, type: float, default: -1}
         ignore: {cosine_sampling: "Mitsuba's ao always samples the cosine"}
     fallbacks:
-      whitted: {converter: fallback.integrator_to_direct, reason: "Mitsuba 0.6 has no Whitted integrator; direct illumination instead"}
+      whitted: {converter: fallbacks.settings.integrator_to_direct, reason: "Mitsuba 0.6 has no Whitted integrator; direct illumination instead"}
     unknown:
       canonical: path
       reason: "this Mitsuba integrator has no counterpart; path tracing instead"

@@ -7,7 +7,7 @@ classes:
         canonical: point
         params:
           to_world: {canonical: ~, type: matrix}
-          position: {canonical: position, type: point, default: [0, 0, 0], converter: shape.mitsuba_point_position, args: [to_world]}
+          position: {canonical: position, type: point, default: [0, 0, 0], converter: common.shape.mitsuba_point_position, args: [to_world]}
           intensity: {canonical: intensity, type: spectrum, default: 1}
           sampling_weight: {drop: "a sampling hint with no counterpart"}
       - native: spot
@@ -16,14 +16,14 @@ classes:
           to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           intensity: {canonical: intensity, type: spectrum, default: 1}
           cutoff_angle: {canonical: cutoff_angle, type: float, default: 20}
-          beam_width: {canonical: beam_width, type: float, default: ~, converter: spot.mitsuba_beam, args: [cutoff_angle]}
+          beam_width: {canonical: beam_width, type: float, default: ~, converter: common.spot.mitsuba_beam, args: [cutoff_angle]}
           texture: {drop: "projected spot textures are not converted"}
           sampling_weight: {drop: "a sampling hint with no counterpart"}
       - native: directional
         canonical: directional
         params:
           to_world: {canonical: ~, type: matrix}
-          direction: {canonical: direction, type: vector, default: ~, converter: shape.mitsuba_direction, args: [to_world]}
+          direction: {canonical: direction, type: vector, default: ~, converter: common.shape.mitsuba_direction, args: [to_world]}
           irradiance: {canonical: irradiance, type: spectrum, default: 1}
           sampling_weight: {drop: "a sampling hint with no counterpart"}
       - native: envmap
@@ -32,7 +32,7 @@ classes:
         ignore: {mapping: "Mitsuba 3 reads lat-long maps only (export_when); others are resampled by the envmap fallback"}
         params:
           filename: {canonical: filename, type: image}
-          scale: {canonical: scale, type: float, default: 1, converter: emission.float_scale}
+          scale: {canonical: scale, type: float, default: 1, converter: common.light.float_scale}
           to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           mis_compensation: {drop: "a sampling option"}
           sampling_weight: {drop: "a sampling hint with no counterpart"}
@@ -52,7 +52,7 @@ classes:
         canonical: sunsky
         params:
           turbidity: {canonical: turbidity, type: float, default: 3}
-          albedo: {canonical: albedo, type: spectrum, default: 0.3, converter: value.mitsuba3_reflectance,
+          albedo: {canonical: albedo, type: spectrum, default: 0.3, converter: mitsuba_3.mitsuba3_reflectance,
                    note: "Mitsuba 3's default is 0.3 (src/emitters/sunsky.cpp), 0.6's 0.15: always written"}
           year: {canonical: year, type: integer, default: 2010, export_when: "not has_sun_direction"}
           month: {canonical: month, type: integer, default: 7, export_when: "not has_sun_direction"}
@@ -68,15 +68,15 @@ classes:
           sun_scale: {canonical: sun_scale, type: float, default: 1}
           sky_scale: {canonical: sky_scale, type: float, default: 1}
           to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                     converter: light.mitsuba3_sky_to_world,
+                     converter: mitsuba_3.mitsuba3_sky_to_world,
                      note: "Mitsuba 3's sky is Z-up with X north, 0.6's (canonical) Y-up (src/emitters/sunsky.cpp)"}
           sun_aperture: {drop: "the sun's apparent size is not converted"}
           complex_sun: {drop: "the sun model option is not converted"}
         ignore: {stretch: "Mitsuba 3's sky ends at the horizon", resolution: "Mitsuba 3 evaluates the sky analytically",
                  sun_radius_scale: "the sun's apparent size is not converted", scale: "folded into sun_scale and sky_scale"}
     fallbacks:
-      envmap: {converter: fallback.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Mitsuba 3 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}
-      sky: {converter: fallback.sky_to_sunsky, reason: "Mitsuba 3 has no sky emitter; a sunsky, with the sun of a matching sun emitter or none (src/emitters/sunsky.cpp)"}
-      sun: {converter: fallback.sun_to_sunsky, reason: "Mitsuba 3 has no sun emitter; a sunsky, with the sky of a matching sky emitter or none (src/emitters/sunsky.cpp)"}
+      envmap: {converter: fallbacks.lights.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Mitsuba 3 reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}
+      sky: {converter: fallbacks.lights.sky_to_sunsky, reason: "Mitsuba 3 has no sky emitter; a sunsky, with the sun of a matching sun emitter or none (src/emitters/sunsky.cpp)"}
+      sun: {converter: fallbacks.lights.sun_to_sunsky, reason: "Mitsuba 3 has no sun emitter; a sunsky, with the sky of a matching sky emitter or none (src/emitters/sunsky.cpp)"}
     unknown:
       reason: "this Mitsuba 3 emitter is not converted yet"

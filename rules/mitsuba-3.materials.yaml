@@ -6,19 +6,19 @@ classes:
       - native: diffuse
         canonical: diffuse
         params:
-          reflectance: {canonical: reflectance, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.5, converter: mitsuba_3.mitsuba3_reflectance}
         fixed:
           sigma: {value: 0, reason: "Mitsuba 3's diffuse is Lambertian (roughdiffuse was removed)"}
       - native: conductor
         canonical: conductor
         export_when: "alpha_u == 0 and alpha_v == 0"
         params: &conductor
-          material: {canonical: [eta, k], type: string, default: none, converter: conductor.mitsuba_material,
+          material: {canonical: [eta, k], type: string, default: none, converter: common.spectrum.mitsuba_material,
                      export_when: "named(eta, 'metal-') or (eta == 0 and k == 1) or near_named(eta, k)",
                      note: "Mitsuba 3 defaults to a perfect mirror, 0.6 to copper (src/bsdfs/conductor.cpp in both); an RGB eta/k that is a preset's own RGB reduction is written as the preset (spectrum.py picks_named)"}
           eta: {canonical: eta, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
           k: {canonical: k, type: spectrum, export_when: "not named(eta, 'metal-') and not (eta == 0 and k == 1) and not near_named(eta, k)"}
-          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
+          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: mitsuba_3.mitsuba3_reflectance}
         fixed:
           alpha_u: {value: 0}
           alpha_v: {value: 0}
@@ -39,10 +39,10 @@ classes:
         canonical: dielectric
         export_when: "alpha_u == 0 and alpha_v == 0"
         params: &dielectric
-          int_ior: {canonical: int_ior, type: float, default: bk7, converter: value.mitsuba_ior}
-          ext_ior: {canonical: ext_ior, type: float, default: air, converter: value.mitsuba_ior}
-          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
-          specular_transmittance: {canonical: specular_transmittance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
+          int_ior: {canonical: int_ior, type: float, default: bk7, converter: common.values.mitsuba_ior}
+          ext_ior: {canonical: ext_ior, type: float, default: air, converter: common.values.mitsuba_ior}
+          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: mitsuba_3.mitsuba3_reflectance}
+          specular_transmittance: {canonical: specular_transmittance, type: spectrum, default: 1, converter: mitsuba_3.mitsuba3_reflectance}
         fixed:
           alpha_u: {value: 0}
           alpha_v: {value: 0}
@@ -63,12 +63,12 @@ classes:
         canonical: plastic
         export_when: "alpha == 0"
         params: &plastic
-          int_ior: {canonical: int_ior, type: float, default: polypropylene, converter: value.mitsuba_ior}
-          ext_ior: {canonical: ext_ior, type: float, default: air, converter: value.mitsuba_ior}
-          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: value.mitsuba3_reflectance}
-          diffuse_reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
+          int_ior: {canonical: int_ior, type: float, default: polypropylene, converter: common.values.mitsuba_ior}
+          ext_ior: {canonical: ext_ior, type: float, default: air, converter: common.values.mitsuba_ior}
+          specular_reflectance: {canonical: specular_reflectance, type: spectrum, default: 1, converter: mitsuba_3.mitsuba3_reflectance}
+          diffuse_reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: mitsuba_3.mitsuba3_reflectance}
           nonlinear: {canonical: nonlinear, type: bool, default: false}
-          "@anisotropy": {canonical: [alpha_u, alpha_v], import: false, converter: roughness.isotropic_in,
+          "@anisotropy": {canonical: [alpha_u, alpha_v], import: false, converter: common.roughness.isotropic_in,
                           note: "Mitsuba's plastic is isotropic: unequal u/v alphas (pbrt-v4 coateddiffuse) are written as
                                  the canonical alpha, their geometric mean, reported"}
         fixed:
@@ -100,7 +100,7 @@ classes:
       - native: mask
         canonical: mask
         params:
-          opacity: {canonical: opacity, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
+          opacity: {canonical: opacity, type: spectrum, default: 0.5, converter: mitsuba_3.mitsuba3_reflectance}
           "@bsdf0": {canonical: bsdf, type: material}
       - native: blendbsdf
         canonical: blend
@@ -118,7 +118,7 @@ classes:
           sigma_a: {canonical: sigma_a, type: spectrum}
           eumelanin: {canonical: eumelanin, type: float}
           pheomelanin: {canonical: pheomelanin, type: float}
-          int_ior: {canonical: eta, type: float, default: amber, converter: value.mitsuba_ior}
+          int_ior: {canonical: eta, type: float, default: amber, converter: common.values.mitsuba_ior}
           ext_ior: {canonical: ~, type: float, export_value: 1.0,
                     note: "pbrt's eta is relative to vacuum; Mitsuba 3 divides int_ior by ext_ior (default air)"}
           longitudinal_roughness: {canonical: beta_m, type: float, default: 0.3}
@@ -129,7 +129,7 @@ classes:
         import: false
         approximate: "Mitsuba 3 has no diffuse transmitter (none in src/bsdfs); principledthin with diff_trans 2 sends all its diffuse light through, and adds a dielectric (IOR 1.5) specular reflection"
         params:
-          base_color: {canonical: transmittance, type: spectrum, default: 0.5, converter: value.mitsuba3_reflectance}
+          base_color: {canonical: transmittance, type: spectrum, default: 0.5, converter: mitsuba_3.mitsuba3_reflectance}
           diff_trans: {canonical: ~, type: float, export_value: 2}
           roughness: {canonical: ~, type: float, export_value: 1}
     unknown:
@@ -137,16 +137,16 @@ classes:
       params: {reflectance: 0.5}
       reason: "this Mitsuba 3 BSDF has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
-      layered: {converter: fallback.layered_to_blend, reason: "Mitsuba 3 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
-      coatedconductor: {converter: fallback_v4.coatedconductor_to_conductor, reason: "Mitsuba 3 has no coated conductor; the conductor alone (the clear coat is lost)"}
-      measured: {converter: fallback_v4.measured_to_diffuse, reason: "pbrt-v4's measured BSDFs are not converted; a gray diffuse keeps the geometry visible"}
-      subsurface: {converter: fallback.subsurface_to_diffuse, reason: "Mitsuba 3's subsurface scattering needs a medium inside every shape; a diffuse surface of the material's albedo"}
-      hair: {exact: true, converter: fallback.hair_to_mitsuba3, reason: "Mitsuba 3's hair takes exactly one absorption description; pbrt-v4's choice among them made explicit"}
-      phong: {converter: fallback.phong_to_plastic, reason: "Mitsuba 3 has no phong; rough plastic with alpha = sqrt(2/(n+2)) matches the lobe width (none in src/bsdfs)"}
-      ward: {converter: fallback.ward_to_plastic, reason: "Mitsuba 3 has no ward; rough plastic with the geometric-mean alpha (anisotropy lost; none in src/bsdfs)"}
-      coating: {converter: fallback.coating_to_base, reason: "Mitsuba 3 has no coating; over a diffuse base it is plastic, over any other base the base is kept uncoated (none in src/bsdfs)"}
-      mixture: {converter: fallback.mixture_to_blend, reason: "Mitsuba 3 has no mixturebsdf; nested blendbsdfs whose weights multiply out to the mixture's (none in src/bsdfs)"}
-      plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
-      substrate: {converter: fallback.substrate_to_plastic, reason: "Mitsuba 3 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (converters/plastic_fit.py)"}
-      translucent: {converter: fallback.translucent_to_difftrans, reason: "Mitsuba 3 has no translucent material; its reflection lobes are lost"}
-      uber: {converter: fallback.uber_to_plastic, reason: "Mitsuba 3 has no uber material; rough plastic with its Kd, Ks and eta"}
+      layered: {converter: fallbacks.materials.layered_to_blend, reason: "Mitsuba 3 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
+      coatedconductor: {converter: fallbacks.materials.coatedconductor_to_conductor, reason: "Mitsuba 3 has no coated conductor; the conductor alone (the clear coat is lost)"}
+      measured: {converter: fallbacks.materials.measured_to_diffuse, reason: "pbrt-v4's measured BSDFs are not converted; a gray diffuse keeps the geometry visible"}
+      subsurface: {converter: fallbacks.materials.subsurface_to_diffuse, reason: "Mitsuba 3's subsurface scattering needs a medium inside every shape; a diffuse surface of the material's albedo"}
+      hair: {exact: true, converter: fallbacks.materials.hair_to_mitsuba3, reason: "Mitsuba 3's hair takes exactly one absorption description; pbrt-v4's choice among them made explicit"}
+      phong: {converter: fallbacks.materials.phong_to_plastic, reason: "Mitsuba 3 has no phong; rough plastic with alpha = sqrt(2/(n+2)) matches the lobe width (none in src/bsdfs)"}
+      ward: {converter: fallbacks.materials.ward_to_plastic, reason: "Mitsuba 3 has no ward; rough plastic with the geometric-mean alpha (anisotropy lost; none in src/bsdfs)"}
+      coating: {converter: fallbacks.materials.coating_to_base, reason: "Mitsuba 3 has no coating; over a diffuse base it is plastic, over any other base the base is kept uncoated (none in src/bsdfs)"}
+      mixture: {converter: fallbacks.materials.mixture_to_blend, reason: "Mitsuba 3 has no mixturebsdf; nested blendbsdfs whose weights multiply out to the mixture's (none in src/bsdfs)"}
+      plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
+      substrate: {converter: fallbacks.materials.substrate_to_plastic, reason: "Mitsuba 3 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (converters/plastic_fit.py)"}
+      translucent: {converter: fallbacks.materials.translucent_to_difftrans, reason: "Mitsuba 3 has no translucent material; its reflection lobes are lost"}
+      uber: {converter: fallbacks.materials.uber_to_plastic, reason: "Mitsuba 3 has no uber material; rough plastic with its Kd, Ks and eta"}

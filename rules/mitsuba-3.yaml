@@ -1,7 +1,7 @@
 # Mitsuba 3 (scene versions 2.x and 3.x): values, sensor, film, sampler, rfilter, integrator.
 # Facts: mitsuba-renderer/mitsuba3 v3.9.1 (files named per rule). Names are the snake_case
 # forms of 0.6's (src/core/parser.cpp upgrade_from_v1). Plugins 3 removed (no longer under src/) get fallbacks
-# (transpiler/converters/fallbacks_mitsuba3.py), each reported.
+# (transpiler/converters/fallbacks/), each reported.
 format: mitsuba-3
 declare:
   order: 4
@@ -17,8 +17,8 @@ assets:
   images: [png, jpeg, exr, hdr, pfm, tga, bmp]
   note: "mitsuba3 src/core/bitmap.cpp"
 values:
-  spectrum_raw: {canonical: rgb, converter: value.raw_rgb}
-  blackbody: {canonical: blackbody, converter: value.mitsuba3_blackbody,
+  spectrum_raw: {canonical: rgb, converter: common.values.raw_rgb}
+  blackbody: {canonical: blackbody, converter: mitsuba_3.mitsuba3_blackbody,
               note: "<spectrum type=\"blackbody\"> has no scale and renders in spectral variants only (src/spectra/blackbody.cpp)"}
 classes:
   camera:
@@ -30,7 +30,7 @@ classes:
           to_world: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                      note: "local +x is the image's left (include/mitsuba/core/transform.h look_at)"}
           fov_axis: {canonical: ~, type: string, default: x, export_value: x}
-          fov: {canonical: fov, type: float, default: 90, converter: view.mitsuba_fov_to_x,
+          fov: {canonical: fov, type: float, default: 90, converter: common.camera.mitsuba_fov_to_x,
                 args: [fov_axis, "film:width", "film:height"]}
           shutter_open: {canonical: shutter_open, type: float, default: 0}
           shutter_close: {canonical: shutter_close, type: float, default: 0}
@@ -63,12 +63,12 @@ classes:
         params:
           width: {canonical: width, type: integer, default: 768}
           height: {canonical: height, type: integer, default: 576}
-          crop_offset_x: {canonical: crop_window, type: integer, default: 0, converter: film.mitsuba_crop_window,
+          crop_offset_x: {canonical: crop_window, type: integer, default: 0, converter: common.film.mitsuba_crop_window,
                           args: [crop_offset_y, crop_width, crop_height, width, height]}
-          crop_offset_y: {canonical: crop_window, type: integer, import: false, converter: film.crop_offset_y, args: [width, height]}
-          crop_width: {canonical: crop_window, type: integer, import: false, converter: film.crop_width, args: [width, height]}
-          crop_height: {canonical: crop_window, type: integer, import: false, converter: film.crop_height, args: [width, height]}
-          file_format: {canonical: file_format, type: string, default: openexr, converter: film.mitsuba3_format,
+          crop_offset_y: {canonical: crop_window, type: integer, import: false, converter: common.film.crop_offset_y, args: [width, height]}
+          crop_width: {canonical: crop_window, type: integer, import: false, converter: common.film.crop_width, args: [width, height]}
+          crop_height: {canonical: crop_window, type: integer, import: false, converter: common.film.crop_height, args: [width, height]}
+          file_format: {canonical: file_format, type: string, default: openexr, converter: mitsuba_3.mitsuba3_format,
                         note: "hdrfilm writes only openexr, rgbe and pfm (src/films/hdrfilm.cpp)"}
           pixel_format: {canonical: pixel_format, type: string, default: rgb}
           component_format: {drop: "the output precision is a file choice"}
@@ -104,10 +104,10 @@ classes:
           seed: {canonical: seed, type: integer, default: 0}
           strength: {canonical: strength, type: integer, default: 2}
     fallbacks:
-      halton: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Halton sampler (none in src/samplers)"}
-      hammersley: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Hammersley sampler (none in src/samplers)"}
-      sobol: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Sobol sampler (none in src/samplers)"}
-      maxmindist: {converter: fallback.sampler_to_mitsuba3, reason: "Mitsuba 3 has no max-min-distance sampler"}
+      halton: {converter: fallbacks.settings.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Halton sampler (none in src/samplers)"}
+      hammersley: {converter: fallbacks.settings.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Hammersley sampler (none in src/samplers)"}
+      sobol: {converter: fallbacks.settings.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Sobol sampler (none in src/samplers)"}
+      maxmindist: {converter: fallbacks.settings.sampler_to_mitsuba3, reason: "Mitsuba 3 has no max-min-distance sampler"}
   filter:
     rules:
       - native: box
@@ -151,7 +151,7 @@ classes:
       - native: path
         canonical: path
         params: &path
-          max_depth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces,
+          max_depth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces,
                       note: "Mitsuba counts path vertices: max_depth = bounces + 1 (src/integrators/path.cpp)"}
           rr_depth: {canonical: rr_depth, type: integer, default: 5}
           hide_emitters: {canonical: hide_emitters, type: bool, default: false}
@@ -169,20 +169,20 @@ classes:
       - native: ptracer
         canonical: ptracer
         params:
-          max_depth: {canonical: max_bounces, type: integer, default: -1, converter: depth.mitsuba_to_bounces}
+          max_depth: {canonical: max_bounces, type: integer, default: -1, converter: common.depth.mitsuba_to_bounces}
           rr_depth: {canonical: rr_depth, type: integer, default: 5}
           hide_emitters: {canonical: hide_emitters, type: bool, default: false}
           samples_per_pass: {drop: "a scheduling option"}
     fallbacks:
-      bdpt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no bidirectional path tracer (none in src/integrators)"}
-      mlt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Metropolis light transport (none in src/integrators)"}
-      pssmlt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no primary-sample-space MLT (none in src/integrators)"}
-      erpt: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no energy redistribution path tracer (none in src/integrators)"}
-      sppm: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (none in src/integrators)"}
-      ppm: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (none in src/integrators)"}
-      photonmapper: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (none in src/integrators)"}
-      whitted: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Whitted integrator"}
-      ao: {converter: fallback.integrator_to_mitsuba3, reason: "Mitsuba 3 has no ambient occlusion integrator (none in src/integrators)"}
+      bdpt: {converter: fallbacks.settings.integrator_to_mitsuba3, reason: "Mitsuba 3 has no bidirectional path tracer (none in src/integrators)"}
+      mlt: {converter: fallbacks.settings.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Metropolis light transport (none in src/integrators)"}
+      pssmlt: {converter: fallbacks.settings.integrator_to_mitsuba3, reason: "Mitsuba 3 has no primary-sample-space MLT (none in src/integrators)"}
+      erpt: {converter: fallbacks.settings.integrator_to_mitsuba3, reason: "Mitsuba 3 has no energy redistribution path tracer (none in src/integrators)"}
+      sppm: {converter: fallbacks.settings.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (none in src/integrators)"}
+      ppm: {converter: fallbacks.settings.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (none in src/integrators)"}
+      photonmapper: {converter: fallbacks.settings.integrator_to_mitsuba3, reason: "Mitsuba 3 has no photon mapper (none in src/integrators)"}
+      whitted: {converter: fallbacks.settings.integrator_to_mitsuba3, reason: "Mitsuba 3 has no Whitted integrator"}
+      ao: {converter: fallbacks.settings.integrator_to_mitsuba3, reason: "Mitsuba 3 has no ambient occlusion integrator (none in src/integrators)"}
     unknown:
       canonical: path
       reason: "this Mitsuba 3 integrator has no counterpart; path tracing instead"

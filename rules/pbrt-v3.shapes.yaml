@@ -35,20 +35,20 @@ classes:
         note: "bigger meshes go to PLY files, as pbrt-v4's --toply does (500 or more indices)"
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
-          indices: {canonical: indices, type: integers, converter: array.rows3, note: "canonical meshes are N x 3 / N x 2 arrays"}
-          P: {canonical: positions, type: point, converter: array.rows3}
-          N: {canonical: normals, type: normal, converter: array.rows3}
-          S: {canonical: tangents, type: vector, converter: array.rows3}
-          uv: {canonical: uvs, type: floats, converter: array.rows2}
-          st: {canonical: uvs, type: floats, export: false, converter: array.rows2}
+          indices: {canonical: indices, type: integers, converter: common.values.rows3, note: "canonical meshes are N x 3 / N x 2 arrays"}
+          P: {canonical: positions, type: point, converter: common.values.rows3}
+          N: {canonical: normals, type: normal, converter: common.values.rows3}
+          S: {canonical: tangents, type: vector, converter: common.values.rows3}
+          uv: {canonical: uvs, type: floats, converter: common.values.rows2}
+          st: {canonical: uvs, type: floats, export: false, converter: common.values.rows2}
           faceIndices: {canonical: face_indices, type: integers}
           alpha: {canonical: alpha, type: float_texture}
           shadowalpha: {canonical: shadow_alpha, type: float_texture}
           discarddegenerateUVs: {drop: "a v3 loader option with no counterpart"}
-          "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: shape.pbrt_flat_shading,
+          "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: common.shading.pbrt_flat_shading,
                             args: [N], export_args: [normals],
                             note: "pbrt shades a mesh without N flat; Mitsuba would smooth it (converters/shading.py)"}
-          "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_mesh_orientation,
+          "@reverse_orientation": {canonical: flip_normals, default: false, converter: common.shape.pbrt_mesh_orientation,
                                    args: ["@transform", N], note: "after N: a mirrored mesh without N faces the other way"}
       - native: plymesh
         canonical: plymesh
@@ -58,7 +58,7 @@ classes:
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           filename: {canonical: filename, type: file}
-          "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_ply_orientation,
+          "@reverse_orientation": {canonical: flip_normals, default: false, converter: common.shape.pbrt_ply_orientation,
                                    args: ["@transform", filename]}
           alpha: {canonical: alpha, type: float_texture}
           shadowalpha: {canonical: shadow_alpha, type: float_texture}
@@ -69,8 +69,8 @@ classes:
           "@reverse_orientation": {canonical: flip_normals, default: false}
           levels: {canonical: levels, type: integer, default: 3}
           nlevels: {canonical: levels, type: integer, export: false}
-          indices: {canonical: indices, type: integers, converter: array.rows3}
-          P: {canonical: positions, type: point, converter: array.rows3}
+          indices: {canonical: indices, type: integers, converter: common.values.rows3}
+          P: {canonical: positions, type: point, converter: common.values.rows3}
       - native: cone
         canonical: cone
         params:
@@ -103,13 +103,13 @@ classes:
       - native: curve
         drop: "curves are not converted yet"
     fallbacks:
-      trianglemesh: {exact: true, converter: fallback.mesh_to_ply_bottom, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
-      plymesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "the PLY's uvs count v from the image top; rewritten with pbrt's bottom-left origin"}
-      objmesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no OBJ; its groups written as one binary PLY"}
-      wo3mesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no .wo3; written as a binary PLY"}
-      serialized: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v3 reads no Mitsuba .serialized; written as a binary PLY"}
-      rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "pbrt-v3 has no rectangle; two triangles (exact)"}
-      cube: {exact: true, converter: fallback.cube_to_mesh, reason: "pbrt-v3 has no cube; twelve triangles (exact)"}
+      trianglemesh: {exact: true, converter: fallbacks.shapes.mesh_to_ply_bottom, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
+      plymesh: {exact: true, converter: fallbacks.shapes.file_to_ply_bottom, reason: "the PLY's uvs count v from the image top; rewritten with pbrt's bottom-left origin"}
+      objmesh: {exact: true, converter: fallbacks.shapes.file_to_ply_bottom, reason: "pbrt-v3 reads no OBJ; its groups written as one binary PLY"}
+      wo3mesh: {exact: true, converter: fallbacks.shapes.file_to_ply_bottom, reason: "pbrt-v3 reads no .wo3; written as a binary PLY"}
+      serialized: {exact: true, converter: fallbacks.shapes.file_to_ply_bottom, reason: "pbrt-v3 reads no Mitsuba .serialized; written as a binary PLY"}
+      rectangle: {exact: true, converter: fallbacks.shapes.rectangle_to_mesh, reason: "pbrt-v3 has no rectangle; two triangles (exact)"}
+      cube: {exact: true, converter: fallbacks.shapes.cube_to_mesh, reason: "pbrt-v3 has no cube; twelve triangles (exact)"}
   instance:
     rules:
       - native: instance

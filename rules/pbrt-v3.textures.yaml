@@ -11,12 +11,12 @@ classes:
         params: &mapping2d
           "@datatype": {canonical: ~}
           filename: {canonical: filename, type: image}
-          wrap: {canonical: wrap, type: string, default: repeat, converter: texture.pbrt_wrap}
+          wrap: {canonical: wrap, type: string, default: repeat, converter: pbrt_v3.pbrt_wrap}
           scale: {canonical: scale, type: float, default: 1}
-          gamma: {canonical: gamma, type: bool, default: ~, converter: texture.pbrt3_gamma, args: [filename]}
-          trilinear: {canonical: filter, type: bool, default: false, converter: texture.pbrt3_filter}
+          gamma: {canonical: gamma, type: bool, default: ~, converter: pbrt_v3.pbrt3_gamma, args: [filename]}
+          trilinear: {canonical: filter, type: bool, default: false, converter: pbrt_v3.pbrt3_filter}
           maxanisotropy: {canonical: max_anisotropy, type: float, default: 8}
-          mapping: {canonical: mapping, type: string, default: uv, converter: texture.pbrt_mapping2d}
+          mapping: {canonical: mapping, type: string, default: uv, converter: common.texture.pbrt_mapping2d}
           uscale: {canonical: uscale, type: float, default: 1}
           vscale: {canonical: vscale, type: float, default: 1}
           udelta: {canonical: uoffset, type: float, default: 0}
@@ -30,12 +30,12 @@ classes:
           tex2: {canonical: color1, type: spectrum, default: 0}
           dimension: {canonical: dimension, type: integer, default: 2}
           aamode: {canonical: ~, type: string}
-          mapping: {canonical: mapping, type: string, default: uv, converter: texture.pbrt_mapping2d}
-          uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
+          mapping: {canonical: mapping, type: string, default: uv, converter: common.texture.pbrt_mapping2d}
+          uscale: {canonical: uscale, type: float, default: 1, converter: common.values.half,
                    note: "Mitsuba's checks are 0.5 uv wide (Mitsuba src/textures/checkerboard.cpp), pbrt's 1 uv (src/textures/checkerboard.h)"}
-          vscale: {canonical: vscale, type: float, default: 1, converter: value.half}
-          udelta: {canonical: uoffset, type: float, default: 0, converter: value.half}
-          vdelta: {canonical: voffset, type: float, default: 0, converter: value.half}
+          vscale: {canonical: vscale, type: float, default: 1, converter: common.values.half}
+          udelta: {canonical: uoffset, type: float, default: 0, converter: common.values.half}
+          vdelta: {canonical: voffset, type: float, default: 0, converter: common.values.half}
       - native: scale
         canonical: scale
         params:
@@ -55,13 +55,13 @@ classes:
           tex2: {canonical: color1, type: spectrum, default: 1}
           amount: {canonical: amount, type: float_texture, default: 0.5}
     fallbacks:
-      band: {converter: fallback.texture_to_constant, reason: "pbrt-v3 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
-      fbm: {converter: fallback.texture_to_constant, reason: "pbrt-v3's fbm texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
-      wrinkled: {converter: fallback.texture_to_constant, reason: "pbrt-v3's wrinkled texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
-      windy: {converter: fallback.texture_to_constant, reason: "pbrt-v3's windy texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
-      marble: {converter: fallback.texture_to_constant, reason: "pbrt-v3's marble texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
-      dots: {converter: fallback.texture_to_constant, reason: "pbrt-v3's dots texture has no rule in this table yet; a constant of its representative value (fallback.texture_to_constant states it)"}
-      brick: {converter: fallback.texture_to_constant, reason: "pbrt-v3 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      band: {converter: fallbacks.textures.texture_to_constant, reason: "pbrt-v3 has no band (colour ramp) texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      fbm: {converter: fallbacks.textures.texture_to_constant, reason: "pbrt-v3's fbm texture has no rule in this table yet; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      wrinkled: {converter: fallbacks.textures.texture_to_constant, reason: "pbrt-v3's wrinkled texture has no rule in this table yet; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      windy: {converter: fallbacks.textures.texture_to_constant, reason: "pbrt-v3's windy texture has no rule in this table yet; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      marble: {converter: fallbacks.textures.texture_to_constant, reason: "pbrt-v3's marble texture has no rule in this table yet; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      dots: {converter: fallbacks.textures.texture_to_constant, reason: "pbrt-v3's dots texture has no rule in this table yet; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      brick: {converter: fallbacks.textures.texture_to_constant, reason: "pbrt-v3 has no brick texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
     unknown:
       reason: "this pbrt-v3 texture type is not converted yet; parameters using it take their default (reported)"
   medium:

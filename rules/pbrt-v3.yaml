@@ -15,10 +15,10 @@ assets:
   images: [exr, tga, png, pfm]
   note: "pbrt-v3 src/core/imageio.cpp ReadImage"
 values:
-  xyz: {canonical: rgb, converter: value.xyz_to_rgb}
+  xyz: {canonical: rgb, converter: pbrt_v3.xyz_to_rgb}
   blackbody:
     canonical: blackbody
-    converter: spectrum.pbrt3_blackbody_to_planck
+    converter: pbrt_v3.pbrt3_blackbody_to_planck
     note: "v3 blackbody [T s] is peak-normalised (src/core/spectrum.cpp BlackbodyNormalized)"
 classes:
   camera:
@@ -29,9 +29,9 @@ classes:
           near_clip: {value: 0.01, tolerance: 0.5, reason: "pbrt-v3 cameras have no near clipping plane"}
           far_clip: {value: 10000, tolerance: 0.5, reason: "pbrt-v3 cameras have no far clipping plane"}
         params:
-          "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world,
+          "@transform": {canonical: to_world, type: matrix, converter: common.camera.pbrt_to_world,
                          note: "CTM at Camera is world-to-camera; camera space is left-handed (src/core/transform.cpp LookAt)"}
-          fov: {canonical: fov, type: float, default: 90, converter: view.smaller_fov_to_x,
+          fov: {canonical: fov, type: float, default: 90, converter: common.camera.smaller_fov_to_x,
                 args: ["film:xresolution", "film:yresolution"], note: "fov spans the shorter image side (src/cameras/perspective.cpp CreatePerspectiveCamera)"}
           lensradius: {canonical: lens_radius, type: float, default: 0}
           focaldistance: {canonical: focus_distance, type: float, default: 1000000}
@@ -44,7 +44,7 @@ classes:
         canonical: orthographic
         fixed: *noclip
         params:
-          "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world}
+          "@transform": {canonical: to_world, type: matrix, converter: common.camera.pbrt_to_world}
           lensradius: {canonical: lens_radius, type: float, default: 0}
           focaldistance: {canonical: focus_distance, type: float, default: 1000000}
           shutteropen: {canonical: shutter_open, type: float, default: 0}
@@ -59,7 +59,7 @@ classes:
           xresolution: {canonical: width, type: integer, default: 1280}
           yresolution: {canonical: height, type: integer, default: 720}
           cropwindow: {canonical: crop_window, type: floats, default: [0, 1, 0, 1]}
-          filename: {canonical: file_format, type: string, default: pbrt.exr, converter: film.filename_to_format}
+          filename: {canonical: file_format, type: string, default: pbrt.exr, converter: common.film.filename_to_format}
           scale: {canonical: exposure_scale, type: float, default: 1}
           diagonal: {canonical: diagonal_mm, type: float, default: 35}
           maxsampleluminance: {canonical: max_sample_luminance, type: float}
@@ -90,12 +90,12 @@ classes:
       - native: stratified
         canonical: stratified
         params:
-          xsamples: {canonical: sample_count, type: integer, default: 4, converter: sampler.stratified_count, args: [ysamples]}
-          ysamples: {canonical: ~, type: integer, default: 4, converter: sampler.count_to_ysamples, export_args: [sample_count]}
+          xsamples: {canonical: sample_count, type: integer, default: 4, converter: common.sampler.stratified_count, args: [ysamples]}
+          ysamples: {canonical: ~, type: integer, default: 4, converter: common.sampler.count_to_ysamples, export_args: [sample_count]}
           jitter: {canonical: jitter, type: bool, default: true}
           dimensions: {drop: "the number of precomputed dimensions has no counterpart"}
     fallbacks:
-      hammersley: {converter: fallback.sampler_to_halton, reason: "pbrt-v3 has no Hammersley sampler; Halton is the closest low-discrepancy sequence"}
+      hammersley: {converter: fallbacks.settings.sampler_to_halton, reason: "pbrt-v3 has no Hammersley sampler; Halton is the closest low-discrepancy sequence"}
   filter:
     rules:
       - native: box
@@ -108,7 +108,7 @@ classes:
         params:
           xwidth: {canonical: radius_x, type: float, default: 2}
           ywidth: {canonical: radius_y, type: float, default: 2}
-          alpha: {canonical: stddev, type: float, default: 2, converter: filter.pbrt3_gaussian_alpha_to_stddev}
+          alpha: {canonical: stddev, type: float, default: 2, converter: common.filter.pbrt3_gaussian_alpha_to_stddev}
       - native: mitchell
         canonical: mitchell
         params:
@@ -133,7 +133,7 @@ classes:
         native: path
         canonical: path
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           rrthreshold: {canonical: rr_threshold, type: float, default: 1}
           lightsamplestrategy: {canonical: light_sample_strategy, type: string, default: spatial}
           pixelbounds: {drop: "pixel bounds are not converted"}
@@ -144,7 +144,7 @@ classes:
       - native: bdpt
         canonical: bdpt
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           lightsamplestrategy: {canonical: light_sample_strategy, type: string, default: power}
           visualizestrategies: {canonical: visualize_strategies, type: bool, default: false}
           visualizeweights: {canonical: visualize_weights, type: bool, default: false}
@@ -153,7 +153,7 @@ classes:
       - native: mlt
         canonical: mlt
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           bootstrapsamples: {canonical: bootstrap_samples, type: integer, default: 100000}
           chains: {canonical: chains, type: integer, default: 1000}
           mutationsperpixel: {canonical: mutations_per_pixel, type: integer, default: 100}
@@ -163,7 +163,7 @@ classes:
       - native: sppm
         canonical: sppm
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           numiterations: {canonical: iterations, type: integer, default: 64}
           iterations: {canonical: iterations, type: integer, export: false}
           photonsperiteration: {canonical: photons_per_iteration, type: integer, default: -1}
@@ -173,7 +173,7 @@ classes:
       - native: whitted
         canonical: whitted
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           pixelbounds: {drop: "pixel bounds are not converted"}
       - native: directlighting
         canonical: direct
@@ -190,11 +190,11 @@ classes:
           nsamples: {canonical: shading_samples, type: integer, default: 64}
           pixelbounds: {drop: "pixel bounds are not converted"}
     fallbacks:
-      pssmlt: {converter: fallback.integrator_to_mlt, reason: "pbrt-v3 has no PSSMLT; its mlt is primary-sample-space MLT over bdpt"}
-      erpt: {converter: fallback.integrator_to_mlt, reason: "pbrt-v3 has no ERPT; mlt is the nearest Markov-chain integrator"}
-      ptracer: {converter: fallback.integrator_to_path, reason: "pbrt-v3 has no light tracer; path tracing converges to the same image"}
-      photonmapper: {converter: fallback.integrator_to_sppm, reason: "pbrt-v3 has no plain photon mapper; sppm is the progressive variant"}
-      ppm: {converter: fallback.integrator_to_sppm, reason: "pbrt-v3 has no PPM; sppm is its stochastic variant"}
+      pssmlt: {converter: fallbacks.settings.integrator_to_mlt, reason: "pbrt-v3 has no PSSMLT; its mlt is primary-sample-space MLT over bdpt"}
+      erpt: {converter: fallbacks.settings.integrator_to_mlt, reason: "pbrt-v3 has no ERPT; mlt is the nearest Markov-chain integrator"}
+      ptracer: {converter: fallbacks.settings.integrator_to_path, reason: "pbrt-v3 has no light tracer; path tracing converges to the same image"}
+      photonmapper: {converter: fallbacks.settings.integrator_to_sppm, reason: "pbrt-v3 has no plain photon mapper; sppm is the progressive variant"}
+      ppm: {converter: fallbacks.settings.integrator_to_sppm, reason: "pbrt-v3 has no PPM; sppm is its stochastic variant"}
   accelerator:
     rules:
       - native: bvh

@@ -11,7 +11,7 @@
 # default), alpha = roughness with it false (util/scattering.h RoughnessToAlpha; checked by
 # rendering: docs/canonical.md section 6.2). EXPORT CONVENTION: remaproughness true with roughness = alpha^2 when every roughness slot of the
 # material is a number; remaproughness false with roughness = alpha when one is a texture
-# (roughness.pbrt4_remap_ok, converters/roughness_v4.py). pbrt-v3's polynomial remap is never applied to v4
+# (pbrt_v4.roughness.pbrt4_remap_ok, converters/pbrt_v4/roughness.py). pbrt-v3's polynomial remap is never applied to v4
 # values: a v3 plastic's default roughness 0.1 is canonical alpha 0.4621 and is written as v4 roughness
 # 0.2135 (pbrt-v4 --upgrade writes nothing and so renders roughness 0; parser.cpp upgradeMaterial).
 #
@@ -32,7 +32,7 @@ classes:
         fixed:
           sigma: {value: 0, reason: "pbrt-v4 diffuse is Lambertian: DiffuseMaterial::Create reads no Oren-Nayar sigma (materials.cpp); --upgrade drops it silently"}
         params:
-          reflectance: {canonical: reflectance, type: spectrum, default: 0.5, converter: value.pbrt4_albedo}
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.5, converter: pbrt_v4.materials.pbrt4_albedo}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
         ignore: {fast_approx: "Mitsuba's Oren-Nayar speed switch; pbrt-v4 diffuse is Lambertian"}
@@ -52,13 +52,13 @@ classes:
           distribution: {value: ggx, reason: "pbrt-v4 conductors are Trowbridge-Reitz (GGX) only; the Beckmann alpha is used as the GGX alpha"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "pbrt-v4 conductors sit in vacuum"}
         params: &conductor_roughness_after_reflectance
-          reflectance: {canonical: specular_reflectance, type: spectrum, converter: value.pbrt4_albedo}
-          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt4_remap_ok, export_args: [alpha_u, alpha_v]}
+          reflectance: {canonical: specular_reflectance, type: spectrum, converter: pbrt_v4.materials.pbrt4_albedo}
+          remaproughness: {canonical: ~, type: bool, default: true, converter: pbrt_v4.roughness.pbrt4_remap_ok, export_args: [alpha_u, alpha_v]}
           roughness: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0,
-                      converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
-          uroughness: {canonical: alpha_u, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness],
+                      converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness]}
+          uroughness: {canonical: alpha_u, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness],
                        export_when: "alpha_u != alpha_v"}
-          vroughness: {canonical: alpha_v, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness],
+          vroughness: {canonical: alpha_v, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness],
                        export_when: "alpha_u != alpha_v"}
       - native: conductor
         canonical: conductor
@@ -68,19 +68,19 @@ classes:
           specular_reflectance: {value: 1, reason: "pbrt-v4 conductor eta/k have no reflectance factor (materials.cpp ConductorMaterial::Create)"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "pbrt-v4 conductors sit in vacuum"}
         params:
-          eta: {canonical: eta, type: spectrum, default: {named: metal-Cu-eta}, converter: value.pbrt4_conductor_eta, export_args: [k],
+          eta: {canonical: eta, type: spectrum, default: {named: metal-Cu-eta}, converter: pbrt_v4.materials.pbrt4_conductor_eta, export_args: [k],
                 note: "default copper, metal-Cu-eta / metal-Cu-k (materials.cpp ConductorMaterial::Create); an RGB eta/k within 2% of one of
                        pbrt-v4's named metals is written as that metal's spectrum (converters/spectrum.py conductor_to_named)"}
-          k: {canonical: k, type: spectrum, default: {named: metal-Cu-k}, converter: value.pbrt4_conductor_k, export_args: [eta]}
-          reflectance: {canonical: [eta, k, specular_reflectance], type: spectrum, converter: conductor.pbrt4_reflectance,
+          k: {canonical: k, type: spectrum, default: {named: metal-Cu-k}, converter: pbrt_v4.materials.pbrt4_conductor_k, export_args: [eta]}
+          reflectance: {canonical: [eta, k, specular_reflectance], type: spectrum, converter: pbrt_v4.materials.pbrt4_reflectance,
                         export: false, note: "eta 1, k = 2 sqrt(r)/sqrt(1-r), r <= 0.9999 (materials.h); given with eta/k it is fatal in pbrt-v4"}
-          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt4_remap_ok, export_args: [alpha_u, alpha_v]}
+          remaproughness: {canonical: ~, type: bool, default: true, converter: pbrt_v4.roughness.pbrt4_remap_ok, export_args: [alpha_u, alpha_v]}
           roughness: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0,
-                      converter: roughness.pbrt4_to_alpha, args: [remaproughness],
+                      converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness],
                       note: "v4 default 0 (pbrt-v3 metal's was 0.01, which canonical carries as alpha 0.139)"}
-          uroughness: {canonical: alpha_u, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness],
+          uroughness: {canonical: alpha_u, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness],
                        export_when: "alpha_u != alpha_v"}
-          vroughness: {canonical: alpha_v, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness],
+          vroughness: {canonical: alpha_v, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness],
                        export_when: "alpha_u != alpha_v"}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
@@ -95,19 +95,19 @@ classes:
           distribution: {value: ggx, reason: "pbrt-v4's coat is Trowbridge-Reitz (GGX) only; the Beckmann alpha is used as the GGX alpha"}
           nonlinear: {value: true, reason: "pbrt-v4 simulates the bounces inside the coat (LayeredBxDF random walk, bxdfs.h): the colour shift that Mitsuba's nonlinear=false removes stays"}
         params:
-          reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: value.pbrt4_albedo}
-          eta: {canonical: int_ior, type: float, default: 1.5, converter: value.pbrt4_eta, export_args: [ext_ior]}
-          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt4_remap_ok, export_args: [alpha, alpha_u, alpha_v]}
-          roughness: {canonical: alpha, type: float_texture, default: 0, converter: roughness.pbrt4_to_alpha, args: [remaproughness],
+          reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: pbrt_v4.materials.pbrt4_albedo}
+          eta: {canonical: int_ior, type: float, default: 1.5, converter: pbrt_v4.materials.pbrt4_eta, export_args: [ext_ior]}
+          remaproughness: {canonical: ~, type: bool, default: true, converter: pbrt_v4.roughness.pbrt4_remap_ok, export_args: [alpha, alpha_u, alpha_v]}
+          roughness: {canonical: alpha, type: float_texture, default: 0, converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness],
                       export_when: "not (has_alpha_u and has_alpha_v)", note: "v4 default 0 (pbrt-v3 plastic's was 0.1)"}
-          uroughness: {canonical: [alpha, alpha_u, alpha_v], type: float_texture, converter: roughness.pbrt4_u_to_alphas,
+          uroughness: {canonical: [alpha, alpha_u, alpha_v], type: float_texture, converter: pbrt_v4.roughness.pbrt4_u_to_alphas,
                        args: [vroughness, roughness, remaproughness], export_when: "has_alpha_u and has_alpha_v",
                        note: "u and v fall back to roughness (materials.cpp CoatedDiffuseMaterial::Create); the canonical
                               plastic's alpha is their value, or their geometric mean with alpha_u/alpha_v kept"}
-          vroughness: {canonical: [alpha, alpha_u, alpha_v], type: float_texture, converter: roughness.pbrt4_v_to_alphas,
+          vroughness: {canonical: [alpha, alpha_u, alpha_v], type: float_texture, converter: pbrt_v4.roughness.pbrt4_v_to_alphas,
                        args: [uroughness, roughness, remaproughness], export_when: "has_alpha_u and has_alpha_v"}
           thickness: {canonical: thickness, type: float_texture, note: "pbrt-v4 only (default 0.01); absent: pbrt-v4's default applies"}
-          albedo: {canonical: albedo, type: spectrum, converter: value.pbrt4_albedo, note: "albedo of the medium inside the coat (default 0)"}
+          albedo: {canonical: albedo, type: spectrum, converter: pbrt_v4.materials.pbrt4_albedo, note: "albedo of the medium inside the coat (default 0)"}
           g: {canonical: g, type: float_texture}
           maxdepth: {canonical: max_depth, type: integer}
           nsamples: {canonical: nsamples, type: integer}
@@ -120,28 +120,28 @@ classes:
         fixed:
           distribution: {value: ggx, reason: "pbrt-v4 is Trowbridge-Reitz (GGX) only"}
         params:
-          interface.eta: {canonical: interface_eta, type: float, default: 1.5, converter: value.pbrt4_eta}
+          interface.eta: {canonical: interface_eta, type: float, default: 1.5, converter: pbrt_v4.materials.pbrt4_eta}
           thickness: {canonical: thickness, type: float_texture, default: 0.01}
-          remaproughness: {canonical: ~, type: bool, default: true, converter: roughness.pbrt4_remap_ok,
+          remaproughness: {canonical: ~, type: bool, default: true, converter: pbrt_v4.roughness.pbrt4_remap_ok,
                            export_args: [interface_alpha_u, interface_alpha_v, conductor_alpha_u, conductor_alpha_v]}
           interface.roughness: {canonical: [interface_alpha_u, interface_alpha_v], broadcast: true, type: float_texture, default: 0,
-                                converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
-          interface.uroughness: {canonical: interface_alpha_u, type: float_texture, converter: roughness.pbrt4_to_alpha,
+                                converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness]}
+          interface.uroughness: {canonical: interface_alpha_u, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha,
                                  args: [remaproughness], export_when: "interface_alpha_u != interface_alpha_v"}
-          interface.vroughness: {canonical: interface_alpha_v, type: float_texture, converter: roughness.pbrt4_to_alpha,
+          interface.vroughness: {canonical: interface_alpha_v, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha,
                                  args: [remaproughness], export_when: "interface_alpha_u != interface_alpha_v"}
-          conductor.eta: {canonical: conductor_eta, type: spectrum, default: {named: metal-Cu-eta}, converter: value.pbrt4_conductor_eta,
+          conductor.eta: {canonical: conductor_eta, type: spectrum, default: {named: metal-Cu-eta}, converter: pbrt_v4.materials.pbrt4_conductor_eta,
                           export_args: [conductor_k], export_when: "not has_reflectance", note: "divided by interface.eta inside pbrt-v4 (materials.cpp)"}
-          conductor.k: {canonical: conductor_k, type: spectrum, default: {named: metal-Cu-k}, converter: value.pbrt4_conductor_k,
+          conductor.k: {canonical: conductor_k, type: spectrum, default: {named: metal-Cu-k}, converter: pbrt_v4.materials.pbrt4_conductor_k,
                         export_args: [conductor_eta], export_when: "not has_reflectance"}
-          reflectance: {canonical: reflectance, type: spectrum, converter: value.pbrt4_albedo, note: "instead of conductor.eta/k; both are fatal"}
+          reflectance: {canonical: reflectance, type: spectrum, converter: pbrt_v4.materials.pbrt4_albedo, note: "instead of conductor.eta/k; both are fatal"}
           conductor.roughness: {canonical: [conductor_alpha_u, conductor_alpha_v], broadcast: true, type: float_texture, default: 0,
-                                converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
-          conductor.uroughness: {canonical: conductor_alpha_u, type: float_texture, converter: roughness.pbrt4_to_alpha,
+                                converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness]}
+          conductor.uroughness: {canonical: conductor_alpha_u, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha,
                                  args: [remaproughness], export_when: "conductor_alpha_u != conductor_alpha_v"}
-          conductor.vroughness: {canonical: conductor_alpha_v, type: float_texture, converter: roughness.pbrt4_to_alpha,
+          conductor.vroughness: {canonical: conductor_alpha_v, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha,
                                  args: [remaproughness], export_when: "conductor_alpha_u != conductor_alpha_v"}
-          albedo: {canonical: albedo, type: spectrum, converter: value.pbrt4_albedo}
+          albedo: {canonical: albedo, type: spectrum, converter: pbrt_v4.materials.pbrt4_albedo}
           g: {canonical: g, type: float_texture}
           maxdepth: {canonical: max_depth, type: integer}
           nsamples: {canonical: nsamples, type: integer}
@@ -159,14 +159,14 @@ classes:
           specular_transmittance: &dielectric_t {value: 1, reason: "pbrt-v4 dielectric has no transmittance factor"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "a named glass is written relative to vacuum"}
         params:
-          eta: {canonical: [int_ior, int_ior_spectrum], type: spectrum, converter: value.pbrt4_glass_eta,
+          eta: {canonical: [int_ior, int_ior_spectrum], type: spectrum, converter: pbrt_v4.materials.pbrt4_glass_eta,
                 note: "named glasses of src/pbrt/util/spectrum.cpp; int_ior = catalogue n_d"}
-          remaproughness: &rough_remap {canonical: ~, type: bool, default: true, converter: roughness.pbrt4_remap_ok, export_args: [alpha_u, alpha_v]}
+          remaproughness: &rough_remap {canonical: ~, type: bool, default: true, converter: pbrt_v4.roughness.pbrt4_remap_ok, export_args: [alpha_u, alpha_v]}
           roughness: &rough_iso {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0,
-                                 converter: roughness.pbrt4_to_alpha, args: [remaproughness]}
-          uroughness: &rough_u {canonical: alpha_u, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness],
+                                 converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness]}
+          uroughness: &rough_u {canonical: alpha_u, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness],
                                 export_when: "alpha_u != alpha_v"}
-          vroughness: &rough_v {canonical: alpha_v, type: float_texture, converter: roughness.pbrt4_to_alpha, args: [remaproughness],
+          vroughness: &rough_v {canonical: alpha_v, type: float_texture, converter: pbrt_v4.roughness.pbrt4_to_alpha, args: [remaproughness],
                                 export_when: "alpha_u != alpha_v"}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
@@ -178,7 +178,7 @@ classes:
           specular_transmittance: *dielectric_t
         params:
           "@ext_ior": {canonical: ext_ior, default: 1.0, export: false, note: "pbrt-v4's dielectrics sit in vacuum"}
-          eta: {canonical: int_ior, type: float, default: 1.5, converter: value.pbrt4_eta, export_args: [ext_ior],
+          eta: {canonical: int_ior, type: float, default: 1.5, converter: pbrt_v4.materials.pbrt4_eta, export_args: [ext_ior],
                 note: "relative IOR; eta 1 is an index-matched (invisible) boundary"}
           remaproughness: *rough_remap
           roughness: *rough_iso
@@ -194,7 +194,7 @@ classes:
           specular_transmittance: {value: 1, reason: "pbrt-v4 thindielectric has no transmittance factor"}
         params:
           "@ext_ior": {canonical: ext_ior, default: 1.0, export: false}
-          eta: {canonical: int_ior, type: float, default: 1.5, converter: value.pbrt4_eta, export_args: [ext_ior]}
+          eta: {canonical: int_ior, type: float, default: 1.5, converter: pbrt_v4.materials.pbrt4_eta, export_args: [ext_ior]}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
 
@@ -206,8 +206,8 @@ classes:
         export_when: "has_scale"
         params:
           scale: {canonical: scale, type: float, default: 1}
-          reflectance: {canonical: reflectance, type: spectrum, default: 0.25, converter: value.pbrt4_albedo}
-          transmittance: {canonical: transmittance, type: spectrum, default: 0.25, converter: value.pbrt4_albedo}
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.25, converter: pbrt_v4.materials.pbrt4_albedo}
+          transmittance: {canonical: transmittance, type: spectrum, default: 0.25, converter: pbrt_v4.materials.pbrt4_albedo}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
       - native: diffusetransmission
@@ -215,8 +215,8 @@ classes:
         export_when: "has_reflectance"
         params:
           scale: {canonical: ~, type: float, default: 1, export_value: 1}
-          reflectance: {canonical: reflectance, type: spectrum, default: 0.25, converter: value.pbrt4_scaled_albedo, args: [scale]}
-          transmittance: {canonical: transmittance, type: spectrum, default: 0.25, converter: value.pbrt4_scaled_albedo, args: [scale]}
+          reflectance: {canonical: reflectance, type: spectrum, default: 0.25, converter: pbrt_v4.materials.pbrt4_scaled_albedo, args: [scale]}
+          transmittance: {canonical: transmittance, type: spectrum, default: 0.25, converter: pbrt_v4.materials.pbrt4_scaled_albedo, args: [scale]}
           displacement: {wrap: bumpmap, canonical: map, type: float_texture}
           normalmap: {wrap: normalmap, canonical: filename, type: image}
       - native: diffusetransmission
@@ -225,16 +225,16 @@ classes:
         note: "Mitsuba's difftrans only transmits: reflectance 0 must be written (pbrt-v4's default is 0.25)"
         params:
           reflectance: {canonical: ~, type: spectrum, export_value: 0}
-          transmittance: {canonical: transmittance, type: spectrum, converter: value.pbrt4_albedo}
+          transmittance: {canonical: transmittance, type: spectrum, converter: pbrt_v4.materials.pbrt4_albedo}
 
       - native: mix
         canonical: blend
         export_when: "not (bsdf_a_type == 'null' or bsdf_b_type == 'null')"
-        note: "an interface cannot be an element of a mix (materials.cpp MixMaterial::Create): fallback.blend_null_operand"
+        note: "an interface cannot be an element of a mix (materials.cpp MixMaterial::Create): fallbacks.materials.blend_null_operand"
         params:
-          materials: {canonical: [bsdf_a, bsdf_b], type: material, converter: material.pbrt4_mix_pair,
+          materials: {canonical: [bsdf_a, bsdf_b], type: material, converter: pbrt_v4.materials.pbrt4_mix_pair,
                       note: "materials[1] is chosen with probability amount (materials.h MixMaterial::ChooseMaterial)"}
-          amount: {canonical: weight, type: float_texture, default: 0.5, converter: value.pbrt4_gray,
+          amount: {canonical: weight, type: float_texture, default: 0.5, converter: pbrt_v4.materials.pbrt4_gray,
                    note: "a float texture in pbrt-v4; a coloured canonical weight becomes its mean"}
 
       - native: measured
@@ -250,7 +250,7 @@ classes:
         note: "pbrt-v4 uses one of sigma_a, reflectance (alias color) or eumelanin/pheomelanin (default eumelanin 1.3, materials.cpp HairMaterial::Create); none is defaulted here so the choice stays pbrt-v4's"
         params:
           sigma_a: {canonical: sigma_a, type: spectrum}
-          reflectance: {canonical: reflectance, type: spectrum, converter: value.pbrt4_albedo}
+          reflectance: {canonical: reflectance, type: spectrum, converter: pbrt_v4.materials.pbrt4_albedo}
           color: {canonical: reflectance, type: spectrum, export: false}
           eumelanin: {canonical: eumelanin, type: float_texture}
           pheomelanin: {canonical: pheomelanin, type: float_texture}
@@ -268,7 +268,7 @@ classes:
           name: {canonical: preset, type: string}
           sigma_a: {canonical: sigma_a, type: spectrum}
           sigma_s: {canonical: sigma_s, type: spectrum}
-          reflectance: {canonical: reflectance, type: spectrum, converter: value.pbrt4_albedo}
+          reflectance: {canonical: reflectance, type: spectrum, converter: pbrt_v4.materials.pbrt4_albedo}
           mfp: {canonical: mfp, type: spectrum}
           scale: {canonical: scale, type: float, default: 1}
           eta: {canonical: eta, type: float, default: 1.33}
@@ -309,14 +309,14 @@ classes:
     unknown:
       reason: "pbrt-v4 refuses an unknown material type (materials.cpp Material::Create: fatal); it is dropped"
     fallbacks:
-      layered: {converter: fallback.layered_to_blend, reason: "pbrt-v4 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
-      plastic_additive: {converter: fallback_v4.plastic_additive_to_coateddiffuse, reason: "pbrt-v4 has no additive plastic; coateddiffuse with Kd, IOR 1.5 and the same alpha (Ks has no counterpart)"}
-      substrate: {converter: fallback_v4.substrate_to_coateddiffuse, reason: "pbrt-v4 has no FresnelBlend; coateddiffuse whose coat F0 equals Ks"}
-      uber: {converter: fallback_v4.uber_to_coateddiffuse, reason: "pbrt-v4 has no uber material; coateddiffuse with its Kd, eta and alpha"}
-      translucent: {converter: fallback_v4.translucent_to_difftrans, reason: "pbrt-v4 has no translucent material; diffusetransmission keeps its two Lambertian lobes"}
-      coating: {converter: fallback_v4.coating_to_coated, reason: "pbrt-v4 has no coating wrapper; coateddiffuse or coatedconductor carry the coat over a diffuse or conductor base"}
-      mask: {converter: fallback_v4.mask_to_base, reason: "pbrt-v4 materials have no opacity (a shape's alpha would carry it)"}
-      blend: {converter: fallback.blend_null_operand, reason: "pbrt-v4's mix cannot hold an interface material (src/pbrt/materials.cpp MixMaterial::Create); two interfaces are an interface, one becomes a smooth dielectric of eta 1"}
-      mixture: {converter: fallback.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixes"}
-      phong: {converter: fallback.phong_to_plastic, reason: "pbrt-v4 has no Phong BRDF; coateddiffuse with alpha = sqrt(2/(n+2))"}
-      ward: {converter: fallback.ward_to_plastic, reason: "pbrt-v4 has no Ward BRDF; coateddiffuse with the geometric-mean alpha"}
+      layered: {converter: fallbacks.materials.layered_to_blend, reason: "pbrt-v4 has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
+      plastic_additive: {converter: fallbacks.materials.plastic_additive_to_coateddiffuse, reason: "pbrt-v4 has no additive plastic; coateddiffuse with Kd, IOR 1.5 and the same alpha (Ks has no counterpart)"}
+      substrate: {converter: fallbacks.materials.substrate_to_coateddiffuse, reason: "pbrt-v4 has no FresnelBlend; coateddiffuse whose coat F0 equals Ks"}
+      uber: {converter: fallbacks.materials.uber_to_coateddiffuse, reason: "pbrt-v4 has no uber material; coateddiffuse with its Kd, eta and alpha"}
+      translucent: {converter: fallbacks.materials.translucent_to_pbrt4_difftrans, reason: "pbrt-v4 has no translucent material; diffusetransmission keeps its two Lambertian lobes"}
+      coating: {converter: fallbacks.materials.coating_to_coated, reason: "pbrt-v4 has no coating wrapper; coateddiffuse or coatedconductor carry the coat over a diffuse or conductor base"}
+      mask: {converter: fallbacks.materials.mask_to_base, reason: "pbrt-v4 materials have no opacity (a shape's alpha would carry it)"}
+      blend: {converter: fallbacks.materials.blend_null_operand, reason: "pbrt-v4's mix cannot hold an interface material (src/pbrt/materials.cpp MixMaterial::Create); two interfaces are an interface, one becomes a smooth dielectric of eta 1"}
+      mixture: {converter: fallbacks.materials.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixes"}
+      phong: {converter: fallbacks.materials.phong_to_plastic, reason: "pbrt-v4 has no Phong BRDF; coateddiffuse with alpha = sqrt(2/(n+2))"}
+      ward: {converter: fallbacks.materials.ward_to_plastic, reason: "pbrt-v4 has no Ward BRDF; coateddiffuse with the geometric-mean alpha"}

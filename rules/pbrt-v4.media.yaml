@@ -6,7 +6,7 @@
 #   carry v3's defaults explicitly and are written as such (pbrt-v3 src/core/api.cpp MakeMedium).
 # - Emission `Le` (homogeneous, uniformgrid): pbrt-v4 divides Lescale by SpectrumToPhotometric(Le), as for lights,
 #   so canonical `emission` is the radiance per unit length read the way rules/pbrt-v4.lights.yaml reads L
-#   (emission.pbrt4_normalized: rgb x Lescale; a blackbody or spectrum rescaled to luminance Lescale).
+#   (pbrt_v4.core.pbrt4_normalized: rgb x Lescale; a blackbody or spectrum rescaled to luminance Lescale).
 # - `preset` names a measured medium (mm^-1, media.cpp GetMediumScatteringProperties); sigma_a/sigma_s given next
 #   to a known preset are ignored by pbrt-v4. The preset table is not in this repository, so canonical keeps the name.
 # - Grids (uniformgrid = canonical `heterogeneous`, pbrt-v3's heterogeneous): density nx*ny*nz floats, x fastest
@@ -28,8 +28,8 @@ classes:
           sigma_s: {drop: "pbrt-v4 ignores sigma_s when the preset is found (media.cpp HomogeneousMedium::Create)"}
           scale: {canonical: scale, type: float, default: 1}
           g: {canonical: g, type: float, default: 0}
-          Lescale: &lescale {canonical: ~, type: float, default: 1, converter: emission.pbrt4_light_scale, export_args: [emission]}
-          Le: &le {canonical: emission, type: spectrum, converter: emission.pbrt4_normalized, args: [Lescale],
+          Lescale: &lescale {canonical: ~, type: float, default: 1, converter: pbrt_v4.core.pbrt4_light_scale, export_args: [emission]}
+          Le: &le {canonical: emission, type: spectrum, converter: pbrt_v4.core.pbrt4_normalized, args: [Lescale],
                    note: "Lescale /= SpectrumToPhotometric(Le) (media.cpp), as for lights"}
         ignore: {sigma_a: "given by the preset", sigma_s: "given by the preset"}
       - native: homogeneous
@@ -57,7 +57,7 @@ classes:
           sigma_s: {canonical: sigma_s, type: spectrum, default: 1}
           scale: {canonical: scale, type: float, default: 1}
           g: {canonical: g, type: float, default: 0}
-          Le: {canonical: emission, type: spectrum, converter: emission.pbrt4_normalized,
+          Le: {canonical: emission, type: spectrum, converter: pbrt_v4.core.pbrt4_normalized,
                note: "normalised to luminance 1 (media.cpp LeNorm); Lescale is kept apart, it may be a grid"}
           Lescale: {canonical: emission_scale, type: floats, note: "one value or nx*ny*nz values"}
           temperatureoffset: {canonical: temperature_offset, type: float}

@@ -39,17 +39,17 @@ classes:
         note: "bigger meshes go to PLY files, as pbrt-v4's --toply does (500 or more indices)"
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
-          indices: {canonical: indices, type: integers, converter: array.rows3, note: "may be omitted for one triangle"}
-          P: {canonical: positions, type: point, converter: array.rows3}
-          N: {canonical: normals, type: normal, converter: array.rows3}
-          S: {canonical: tangents, type: vector, converter: array.rows3}
-          uv: {canonical: uvs, type: point2, converter: array.rows2, note: "v4 takes only point2 uv (shapes.cpp TriangleMesh)"}
+          indices: {canonical: indices, type: integers, converter: common.values.rows3, note: "may be omitted for one triangle"}
+          P: {canonical: positions, type: point, converter: common.values.rows3}
+          N: {canonical: normals, type: normal, converter: common.values.rows3}
+          S: {canonical: tangents, type: vector, converter: common.values.rows3}
+          uv: {canonical: uvs, type: point2, converter: common.values.rows2, note: "v4 takes only point2 uv (shapes.cpp TriangleMesh)"}
           faceIndices: {canonical: face_indices, type: integers}
           alpha: {canonical: alpha, type: float_texture}
-          "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: shape.pbrt_flat_shading,
+          "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: common.shading.pbrt_flat_shading,
                             args: [N], export_args: [normals],
                             note: "pbrt shades a mesh without N flat; Mitsuba would smooth it (converters/shading.py)"}
-          "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_mesh_orientation,
+          "@reverse_orientation": {canonical: flip_normals, default: false, converter: common.shape.pbrt_mesh_orientation,
                                    args: ["@transform", N], note: "after N: a mirrored mesh without N faces the other way (util/mesh.cpp TriangleMesh transformSwapsHandedness)"}
         ignore: *noshadowalpha
       - native: bilinearmesh
@@ -59,14 +59,14 @@ classes:
         approximate: "bilinear patches are split into two triangles each (exact for planar patches)"
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
-          indices: {canonical: indices, type: integers, default: [0, 1, 2, 3], converter: mesh.pbrt4_bilinear_indices}
-          P: {canonical: positions, type: point, converter: array.rows3}
-          N: {canonical: normals, type: normal, converter: array.rows3}
-          uv: {canonical: uvs, type: point2, converter: array.rows2}
+          indices: {canonical: indices, type: integers, default: [0, 1, 2, 3], converter: pbrt_v4.core.pbrt4_bilinear_indices}
+          P: {canonical: positions, type: point, converter: common.values.rows3}
+          N: {canonical: normals, type: normal, converter: common.values.rows3}
+          uv: {canonical: uvs, type: point2, converter: common.values.rows2}
           faceIndices: {drop: "per-patch face indices are not kept when patches become triangles"}
           emissionfilename: {drop: "image-textured emission is not converted"}
           alpha: {canonical: alpha, type: float_texture}
-          "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_mesh_orientation,
+          "@reverse_orientation": {canonical: flip_normals, default: false, converter: common.shape.pbrt_mesh_orientation,
                                    args: ["@transform", N]}
       - native: plymesh
         canonical: plymesh
@@ -76,7 +76,7 @@ classes:
         params:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           filename: {canonical: filename, type: file}
-          "@reverse_orientation": {canonical: flip_normals, default: false, converter: shape.pbrt_ply_orientation,
+          "@reverse_orientation": {canonical: flip_normals, default: false, converter: common.shape.pbrt_ply_orientation,
                                    args: ["@transform", filename]}
           alpha: {canonical: alpha, type: float_texture}
           displacement: {drop: "true displacement is not converted"}
@@ -88,8 +88,8 @@ classes:
           "@transform": {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}
           "@reverse_orientation": {canonical: flip_normals, default: false}
           levels: {canonical: levels, type: integer, default: 3}
-          indices: {canonical: indices, type: integers, converter: array.rows3}
-          P: {canonical: positions, type: point, converter: array.rows3}
+          indices: {canonical: indices, type: integers, converter: common.values.rows3}
+          P: {canonical: positions, type: point, converter: common.values.rows3}
           scheme: {drop: "pbrt-v4 reads the subdivision scheme but only implements Loop"}
       - native: curve
         drop: "curves are not converted yet"
@@ -106,16 +106,16 @@ classes:
           splitdepth: {drop: "not converted", type: integer}
           alpha: {drop: "not converted", type: float_texture}
     fallbacks:
-      trianglemesh: {exact: true, converter: fallback.mesh_to_ply_bottom, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
-      plymesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "the PLY's uvs count v from the image top; rewritten with pbrt's bottom-left origin"}
-      objmesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v4 reads no OBJ; its groups written as one binary PLY"}
-      wo3mesh: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v4 reads no .wo3; written as a binary PLY"}
-      serialized: {exact: true, converter: fallback.file_to_ply_bottom, reason: "pbrt-v4 reads no Mitsuba .serialized; written as a binary PLY"}
-      rectangle: {exact: true, converter: fallback.rectangle_to_mesh, reason: "pbrt-v4 has no rectangle; two triangles (exact)"}
-      cube: {exact: true, converter: fallback.cube_to_mesh, reason: "pbrt-v4 has no cube; twelve triangles (exact)"}
-      cone: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "pbrt-v4 has no cone; tessellated"}
-      paraboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "pbrt-v4 has no paraboloid; tessellated"}
-      hyperboloid: {converter: fallback.tessellate, accuracy: [tessellation.segments], reason: "pbrt-v4 has no hyperboloid; tessellated"}
+      trianglemesh: {exact: true, converter: fallbacks.shapes.mesh_to_ply_bottom, reason: "an inline mesh of 500 or more indices is written as a binary PLY file"}
+      plymesh: {exact: true, converter: fallbacks.shapes.file_to_ply_bottom, reason: "the PLY's uvs count v from the image top; rewritten with pbrt's bottom-left origin"}
+      objmesh: {exact: true, converter: fallbacks.shapes.file_to_ply_bottom, reason: "pbrt-v4 reads no OBJ; its groups written as one binary PLY"}
+      wo3mesh: {exact: true, converter: fallbacks.shapes.file_to_ply_bottom, reason: "pbrt-v4 reads no .wo3; written as a binary PLY"}
+      serialized: {exact: true, converter: fallbacks.shapes.file_to_ply_bottom, reason: "pbrt-v4 reads no Mitsuba .serialized; written as a binary PLY"}
+      rectangle: {exact: true, converter: fallbacks.shapes.rectangle_to_mesh, reason: "pbrt-v4 has no rectangle; two triangles (exact)"}
+      cube: {exact: true, converter: fallbacks.shapes.cube_to_mesh, reason: "pbrt-v4 has no cube; twelve triangles (exact)"}
+      cone: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "pbrt-v4 has no cone; tessellated"}
+      paraboloid: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "pbrt-v4 has no paraboloid; tessellated"}
+      hyperboloid: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "pbrt-v4 has no hyperboloid; tessellated"}
   instance:
     rules:
       - native: instance

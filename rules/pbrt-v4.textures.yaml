@@ -12,9 +12,9 @@
 # - Float/spectrum: textures carry no data type; export derives it from the slot (exporter._deps). pbrt-v4 has
 #   fbm, wrinkled and windy as float textures only and marble as a spectrum texture only (textures.cpp
 #   SpectrumTexture::Create: "fbm: spectrum texture type unknown"): a spectrum use of the first three is a
-#   spectrum scale of white by the float texture (fallback_v4.float_texture_as_spectrum).
+#   spectrum scale of white by the float texture (fallbacks.textures.float_texture_as_spectrum).
 # - Every spectrum texture is made as an albedo first (scene.cpp CreateTextures), which refuses an RGB component
-#   > 1 (paramdict.cpp): value.texture_operand_to_pbrt4 writes a brighter operand as a helper scale texture.
+#   > 1 (paramdict.cpp): pbrt_v4.materials.texture_operand_to_pbrt4 writes a brighter operand as a helper scale texture.
 format: pbrt-v4
 classes:
   texture:
@@ -28,13 +28,13 @@ classes:
         params: &imagemap
           "@datatype": {canonical: ~}
           filename: {canonical: filename, type: image}
-          wrap: {canonical: wrap, type: string, default: repeat, converter: texture.pbrt4_wrap}
+          wrap: {canonical: wrap, type: string, default: repeat, converter: pbrt_v4.materials.pbrt4_wrap}
           scale: {canonical: scale, type: float, default: 1}
           invert: {canonical: invert, type: bool, note: "pbrt-v4 only; not defaulted so other targets see it only when given"}
-          encoding: {canonical: gamma, type: string, default: ~, converter: texture.pbrt4_encoding, args: [filename]}
-          filter: {canonical: filter, type: string, default: bilinear, converter: texture.pbrt4_filter}
+          encoding: {canonical: gamma, type: string, default: ~, converter: pbrt_v4.materials.pbrt4_encoding, args: [filename]}
+          filter: {canonical: filter, type: string, default: bilinear, converter: pbrt_v4.materials.pbrt4_filter}
           maxanisotropy: {canonical: max_anisotropy, type: float, default: 8}
-          mapping: &mapping {canonical: mapping, type: string, default: uv, converter: texture.pbrt_mapping2d}
+          mapping: &mapping {canonical: mapping, type: string, default: uv, converter: common.texture.pbrt_mapping2d}
           uscale: &uscale {canonical: uscale, type: float, default: 1}
           vscale: &vscale {canonical: vscale, type: float, default: 1}
           udelta: &udelta {canonical: uoffset, type: float, default: 0}
@@ -57,22 +57,22 @@ classes:
         params:
           "@datatype": {canonical: ~}
           "@transform": {canonical: to_world, type: matrix, note: "3D checks live in texture space (the CTM)"}
-          tex1: {canonical: color0, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
-          tex2: {canonical: color1, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
+          tex1: {canonical: color0, type: spectrum, default: 1, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          tex2: {canonical: color1, type: spectrum, default: 0, converter: pbrt_v4.materials.pbrt4_texture_operand}
           dimension: {canonical: dimension, type: integer, default: 2}
       - native: checkerboard
         canonical: checkerboard
         params:
           "@datatype": {canonical: ~}
-          tex1: {canonical: color0, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
-          tex2: {canonical: color1, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
+          tex1: {canonical: color0, type: spectrum, default: 1, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          tex2: {canonical: color1, type: spectrum, default: 0, converter: pbrt_v4.materials.pbrt4_texture_operand}
           dimension: {canonical: dimension, type: integer, default: 2}
           mapping: *mapping
-          uscale: {canonical: uscale, type: float, default: 1, converter: value.half,
+          uscale: {canonical: uscale, type: float, default: 1, converter: common.values.half,
                    note: "Mitsuba's checks are 0.5 uv wide, pbrt's 1 uv (Mitsuba src/textures/checkerboard.cpp; textures.cpp Checkerboard)"}
-          vscale: {canonical: vscale, type: float, default: 1, converter: value.half}
-          udelta: {canonical: uoffset, type: float, default: 0, converter: value.half}
-          vdelta: {canonical: voffset, type: float, default: 0, converter: value.half}
+          vscale: {canonical: vscale, type: float, default: 1, converter: common.values.half}
+          udelta: {canonical: uoffset, type: float, default: 0, converter: common.values.half}
+          vdelta: {canonical: voffset, type: float, default: 0, converter: common.values.half}
           v1: *v1
           v2: *v2
           aamode: {drop: "pbrt-v3's antialiasing mode; pbrt-v4 refuses it as unused"}
@@ -80,20 +80,20 @@ classes:
         canonical: scale
         params:
           "@datatype": {canonical: ~}
-          tex: {canonical: value, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
-          scale: {canonical: scale, type: float_texture, default: 1, converter: value.pbrt4_gray,
+          tex: {canonical: value, type: spectrum, default: 1, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          scale: {canonical: scale, type: float_texture, default: 1, converter: pbrt_v4.materials.pbrt4_gray,
                   note: "a float texture in pbrt-v4 (textures.cpp ScaledTexture); a coloured canonical scale becomes its mean"}
       - native: constant
         canonical: constant
         params:
           "@datatype": {canonical: ~}
-          value: {canonical: value, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
+          value: {canonical: value, type: spectrum, default: 1, converter: pbrt_v4.materials.pbrt4_texture_operand}
       - native: mix
         canonical: mix
         params:
           "@datatype": {canonical: ~}
-          tex1: {canonical: color0, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
-          tex2: {canonical: color1, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
+          tex1: {canonical: color0, type: spectrum, default: 0, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          tex2: {canonical: color1, type: spectrum, default: 1, converter: pbrt_v4.materials.pbrt4_texture_operand}
           amount: {canonical: amount, type: float_texture, default: 0.5, note: "(1 - amount) tex1 + amount tex2 (textures.h MixTexture)"}
       # amt = |n . dir|; result amt tex1 + (1 - amt) tex2 (textures.h DirectionMixTexture): color1 = tex1, as for mix.
       - native: directionmix
@@ -101,18 +101,18 @@ classes:
         params:
           "@datatype": {canonical: ~}
           "@transform": {canonical: ~}
-          tex1: {canonical: color1, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
-          tex2: {canonical: color0, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
-          dir: {canonical: direction, type: vector, default: [0, 1, 0], converter: texture.pbrt4_dir_to_world, args: ["@transform"],
+          tex1: {canonical: color1, type: spectrum, default: 0, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          tex2: {canonical: color0, type: spectrum, default: 1, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          dir: {canonical: direction, type: vector, default: [0, 1, 0], converter: pbrt_v4.materials.pbrt4_dir_to_world, args: ["@transform"],
                 note: "a unit world direction: pbrt-v4 transforms dir by the CTM (textures.cpp DirectionMixTexture Create)"}
       - native: bilerp
         canonical: bilerp
         params:
           "@datatype": {canonical: ~}
-          v00: {canonical: v00, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
-          v01: {canonical: v01, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
-          v10: {canonical: v10, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
-          v11: {canonical: v11, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
+          v00: {canonical: v00, type: spectrum, default: 0, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          v01: {canonical: v01, type: spectrum, default: 1, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          v10: {canonical: v10, type: spectrum, default: 0, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          v11: {canonical: v11, type: spectrum, default: 1, converter: pbrt_v4.materials.pbrt4_texture_operand}
           mapping: *mapping
           uscale: *uscale
           vscale: *vscale
@@ -124,8 +124,8 @@ classes:
         canonical: dots
         params:
           "@datatype": {canonical: ~}
-          inside: {canonical: inside, type: spectrum, default: 1, converter: value.pbrt4_texture_operand}
-          outside: {canonical: outside, type: spectrum, default: 0, converter: value.pbrt4_texture_operand}
+          inside: {canonical: inside, type: spectrum, default: 1, converter: pbrt_v4.materials.pbrt4_texture_operand}
+          outside: {canonical: outside, type: spectrum, default: 0, converter: pbrt_v4.materials.pbrt4_texture_operand}
           mapping: *mapping
           uscale: *uscale
           vscale: *vscale
@@ -169,15 +169,15 @@ classes:
         params:
           "@datatype": {canonical: ~}
           filename: {canonical: filename, type: file}
-          encoding: {canonical: gamma, type: string, default: ~, converter: texture.pbrt4_ptex_encoding,
+          encoding: {canonical: gamma, type: string, default: ~, converter: pbrt_v4.materials.pbrt4_ptex_encoding,
                      note: "default \"gamma 2.2\" (textures.cpp PtexTexture Create)"}
           scale: {canonical: scale, type: float, default: 1}
     fallbacks:
-      fbm: &float_only {converter: fallback_v4.float_texture_as_spectrum, exact: true,
+      fbm: &float_only {converter: fallbacks.textures.float_texture_as_spectrum, exact: true,
                         reason: "pbrt-v4's fbm, wrinkled and windy are float textures only (src/pbrt/textures.cpp SpectrumTexture::Create); a spectrum use is a spectrum scale of white by the float texture"}
       wrinkled: *float_only
       windy: *float_only
-      band: {converter: fallback.texture_to_constant, reason: "pbrt-v4 has no band (colour ramp) texture; a constant of its representative value (fallback.texture_to_constant states it)"}
-      brick: {converter: fallback.texture_to_constant, reason: "pbrt-v4 has no brick texture; a constant of its representative value (fallback.texture_to_constant states it)"}
+      band: {converter: fallbacks.textures.texture_to_constant, reason: "pbrt-v4 has no band (colour ramp) texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
+      brick: {converter: fallbacks.textures.texture_to_constant, reason: "pbrt-v4 has no brick texture; a constant of its representative value (fallbacks.textures.texture_to_constant states it)"}
     unknown:
       reason: "pbrt-v4 refuses an unknown texture type (textures.cpp: fatal); parameters using it take their default (reported)"

@@ -20,11 +20,11 @@ assets:
 values:
   blackbody:
     canonical: blackbody
-    converter: spectrum.pbrt4_blackbody
+    converter: pbrt_v4.core.pbrt4_blackbody
     note: "v4 blackbody [T] is peak-normalised (src/pbrt/util/spectrum.h BlackbodySpectrum); lights renormalise it"
   named:
     canonical: named
-    converter: spectrum.pbrt4_named
+    converter: pbrt_v4.core.pbrt4_named
     note: "a spectrum given by name (src/pbrt/util/spectrum.cpp GetNamedSpectrum); the reader types it `named`"
 classes:
   camera:
@@ -35,18 +35,18 @@ classes:
           near_clip: {value: 0.01, tolerance: 0.5, reason: "pbrt-v4 cameras have no near clipping plane"}
           far_clip: {value: 10000, tolerance: 0.5, reason: "pbrt-v4 cameras have no far clipping plane"}
         params:
-          "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world,
+          "@transform": {canonical: to_world, type: matrix, converter: common.camera.pbrt_to_world,
                          note: "CTM at Camera is world-to-camera; camera space is left-handed (src/pbrt/util/transform.cpp LookAt; docs/canonical.md section 4)"}
-          fov: {canonical: fov, type: float, default: 90, converter: view.smaller_fov_to_x,
+          fov: {canonical: fov, type: float, default: 90, converter: common.camera.smaller_fov_to_x,
                 args: ["film:xresolution", "film:yresolution"], note: "fov spans the shorter image side (cameras.cpp PerspectiveCamera::Create)"}
           lensradius: {canonical: lens_radius, type: float, default: 0}
           focaldistance: {canonical: focus_distance, type: float, default: 1000000}
           shutteropen: &shutteropen
-            {canonical: shutter_open, type: float, default: 0, converter: camera.pbrt4_shutter_open,
+            {canonical: shutter_open, type: float, default: 0, converter: pbrt_v4.core.pbrt4_shutter_open,
              export_args: [shutter_close],
              note: "written ordered, and left out (pbrt-v4's 0..1) for a shutter that does not open, which pbrt-v4 refuses (scene.cpp BasicScene::SetOptions)"}
           shutterclose: &shutterclose
-            {canonical: shutter_close, type: float, default: 1, converter: camera.pbrt4_shutter_close,
+            {canonical: shutter_close, type: float, default: 1, converter: pbrt_v4.core.pbrt4_shutter_close,
              export_args: [shutter_open],
              note: "the interval also scales the image brightness (film.cpp imagingRatio; see film iso)"}
           frameaspectratio: {drop: "the frame aspect ratio follows the film resolution"}
@@ -55,7 +55,7 @@ classes:
         canonical: orthographic
         fixed: *noclip
         params:
-          "@transform": {canonical: to_world, type: matrix, converter: camera.pbrt_to_world}
+          "@transform": {canonical: to_world, type: matrix, converter: common.camera.pbrt_to_world}
           lensradius: {canonical: lens_radius, type: float, default: 0}
           focaldistance: {canonical: focus_distance, type: float, default: 1000000}
           shutteropen: *shutteropen
@@ -88,8 +88,8 @@ classes:
           xresolution: {canonical: width, type: integer, default: 1280}
           yresolution: {canonical: height, type: integer, default: 720}
           cropwindow: {canonical: crop_window, type: floats, default: [0, 1, 0, 1]}
-          filename: {canonical: file_format, type: string, default: pbrt.exr, converter: film.pbrt4_filename_to_format}
-          iso: {canonical: exposure_scale, type: float, default: 100, converter: film.pbrt4_iso_to_scale,
+          filename: {canonical: file_format, type: string, default: pbrt.exr, converter: pbrt_v4.core.pbrt4_filename_to_format}
+          iso: {canonical: exposure_scale, type: float, default: 100, converter: pbrt_v4.core.pbrt4_iso_to_scale,
                 args: ["camera:shutteropen", "camera:shutterclose"],
                 note: "brightness x (shutterclose - shutteropen) x iso/100 (film.cpp PixelSensor::Create imagingRatio)"}
           diagonal: {canonical: diagonal_mm, type: float, default: 35}
@@ -154,12 +154,12 @@ classes:
       - native: stratified
         canonical: stratified
         params:
-          xsamples: {canonical: sample_count, type: integer, default: 4, converter: sampler.stratified_count, args: [ysamples]}
-          ysamples: {canonical: ~, type: integer, default: 4, converter: sampler.count_to_ysamples, export_args: [sample_count]}
+          xsamples: {canonical: sample_count, type: integer, default: 4, converter: common.sampler.stratified_count, args: [ysamples]}
+          ysamples: {canonical: ~, type: integer, default: 4, converter: common.sampler.count_to_ysamples, export_args: [sample_count]}
           jitter: {canonical: jitter, type: bool, default: true}
           seed: {canonical: seed, type: integer}
     fallbacks:
-      hammersley: {converter: fallback.sampler_to_halton, reason: "pbrt-v4 has no Hammersley sampler; Halton is the closest low-discrepancy sequence"}
+      hammersley: {converter: fallbacks.settings.sampler_to_halton, reason: "pbrt-v4 has no Hammersley sampler; Halton is the closest low-discrepancy sequence"}
   filter:
     rules:
       - native: box
@@ -199,8 +199,8 @@ classes:
         canonical: volpath
         params: &path_params
           # volpath ends a path at `depth++ >= maxDepth` (src/pbrt/cpu/integrators.cpp): a negative maxdepth is 0
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
-          lightsampler: {canonical: light_sample_strategy, type: string, default: bvh, converter: integrator.pbrt4_light_sampler,
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
+          lightsampler: {canonical: light_sample_strategy, type: string, default: bvh, converter: pbrt_v4.core.pbrt4_light_sampler,
                          note: "bvh, power, uniform or exhaustive (cpu/integrators.cpp); v3 spatial = v4 bvh"}
           regularize: {canonical: regularize, type: bool, default: false}
         fixed:
@@ -212,19 +212,19 @@ classes:
         params:
           <<: *path_params
           # path ends a path at `depth++ == maxDepth` (src/pbrt/cpu/integrators.cpp): a negative maxdepth is unlimited
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt4_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: pbrt_v4.core.pbrt4_to_bounces}
       - native: simplevolpath
         canonical: volpath
         export: false
         approximate: "simplevolpath is a reference volumetric path tracer without MIS; volpath converges to the same image"
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
       - native: simplepath
         canonical: path
         export: false
         approximate: "simplepath is a reference path tracer; path converges to the same image"
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt4_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: pbrt_v4.core.pbrt4_to_bounces}
           samplelights: {drop: "a light-sampling switch of the reference integrator"}
           samplebsdf: {drop: "a BSDF-sampling switch of the reference integrator"}
       - native: randomwalk
@@ -232,17 +232,17 @@ classes:
         export: false
         approximate: "randomwalk samples directions uniformly without light sampling; path converges to the same image"
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
       - native: lightpath
         canonical: ptracer
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt4_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: pbrt_v4.core.pbrt4_to_bounces}
         ignore: {rr_depth: "pbrt-v4 lightpath sets its own Russian roulette", hide_emitters: "pbrt-v4 lightpath has no such switch",
                  sample_direct: "no counterpart", samples: "no counterpart"}
       - native: bdpt
         canonical: bdpt
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           visualizestrategies: {canonical: visualize_strategies, type: bool, default: false}
           visualizeweights: {canonical: visualize_weights, type: bool, default: false}
           regularize: {canonical: regularize, type: bool, default: false}
@@ -251,7 +251,7 @@ classes:
       - native: mlt
         canonical: mlt
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           bootstrapsamples: {canonical: bootstrap_samples, type: integer, default: 100000}
           chains: {canonical: chains, type: integer, default: 1000}
           mutationsperpixel: {canonical: mutations_per_pixel, type: integer, default: 100}
@@ -262,7 +262,7 @@ classes:
       - native: sppm
         canonical: sppm
         params:
-          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: depth.pbrt_to_bounces}
+          maxdepth: {canonical: max_bounces, type: integer, default: 5, converter: common.depth.pbrt_to_bounces}
           photonsperiteration: {canonical: photons_per_iteration, type: integer, default: -1}
           radius: {canonical: initial_radius, type: float, default: 1}
           seed: {canonical: seed, type: integer}
@@ -277,12 +277,12 @@ classes:
       - native: function
         drop: "the function integrator integrates a test function, not a scene"
     fallbacks:
-      whitted: {converter: fallback.integrator_to_path, reason: "pbrt-v4 has no Whitted integrator; path tracing converges to the reference image"}
-      direct: {converter: fallback.direct_to_path_depth1, reason: "pbrt-v4 has no direct-lighting integrator; a path tracer with maxdepth 1, as --upgrade does"}
-      pssmlt: {converter: fallback.integrator_to_mlt, reason: "pbrt-v4 mlt is primary-sample-space MLT over bdpt"}
-      erpt: {converter: fallback.integrator_to_mlt, reason: "pbrt-v4 has no ERPT; mlt is the nearest Markov-chain integrator"}
-      photonmapper: {converter: fallback.integrator_to_sppm, reason: "pbrt-v4 has no plain photon mapper; sppm is the progressive variant"}
-      ppm: {converter: fallback.integrator_to_sppm, reason: "pbrt-v4 has no PPM; sppm is its stochastic variant"}
+      whitted: {converter: fallbacks.settings.integrator_to_path, reason: "pbrt-v4 has no Whitted integrator; path tracing converges to the reference image"}
+      direct: {converter: fallbacks.settings.direct_to_path_depth1, reason: "pbrt-v4 has no direct-lighting integrator; a path tracer with maxdepth 1, as --upgrade does"}
+      pssmlt: {converter: fallbacks.settings.integrator_to_mlt, reason: "pbrt-v4 mlt is primary-sample-space MLT over bdpt"}
+      erpt: {converter: fallbacks.settings.integrator_to_mlt, reason: "pbrt-v4 has no ERPT; mlt is the nearest Markov-chain integrator"}
+      photonmapper: {converter: fallbacks.settings.integrator_to_sppm, reason: "pbrt-v4 has no plain photon mapper; sppm is the progressive variant"}
+      ppm: {converter: fallbacks.settings.integrator_to_sppm, reason: "pbrt-v4 has no PPM; sppm is its stochastic variant"}
   accelerator:
     rules:
       - native: bvh

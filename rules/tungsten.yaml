@@ -49,9 +49,9 @@ syntax:
   file: string
   texture: inline
 values:
-  spectrum: {canonical: spectrum, converter: luxcore.spectrum_in, accuracy: [spectrum.step_nm],
+  spectrum: {canonical: spectrum, converter: common.spectrum.spectrum_in, accuracy: [spectrum.step_nm],
              note: "Tungsten's values are RGB (Vec3f): spectra are reduced on export"}
-  blackbody: {canonical: blackbody, converter: luxcore.blackbody_in, accuracy: [spectrum.step_nm],
+  blackbody: {canonical: blackbody, converter: common.spectrum.blackbody_in, accuracy: [spectrum.step_nm],
               note: "a blackbody value is reduced to RGB on export"}
 assets:
   images: [png, jpeg, hdr, pfm, tga, bmp]
@@ -207,7 +207,7 @@ classes:
                 note: "ConductorBsdf: Cu by default"}
           k: {canonical: k, type: spectrum, default: [3.91295, 2.45285, 2.14219], export_when: "not named(eta, 'metal-')"}
           albedo: {canonical: specular_reflectance, type: spectrum, default: 1}
-          material: {canonical: [eta, k], type: string, converter: conductor.mitsuba_material, export_when: "named(eta, 'metal-')",
+          material: {canonical: [eta, k], type: string, converter: common.spectrum.mitsuba_material, export_when: "named(eta, 'metal-')",
                      note: "ConductorBsdf::lookupMaterial: Mitsuba's preset names (ComplexIorData.hpp), as RGB eta and k"}
         ignore: {distribution: "a smooth conductor (export_when)"}
         fixed:
@@ -224,7 +224,7 @@ classes:
           distribution: {canonical: distribution, type: string, default: ggx}
           roughness: {canonical: [alpha_u, alpha_v], broadcast: true, type: float_texture, default: 0.1,
                       note: "Microfacet::roughnessToAlpha: alpha = roughness for ggx and beckmann"}
-          material: {canonical: [eta, k], type: string, converter: conductor.mitsuba_material, export_when: "named(eta, 'metal-')",
+          material: {canonical: [eta, k], type: string, converter: common.spectrum.mitsuba_material, export_when: "named(eta, 'metal-')",
                      note: "ConductorBsdf::lookupMaterial: Mitsuba's preset names (ComplexIorData.hpp), as RGB eta and k"}
         fixed:
           ext_ior: {value: 1, tolerance: 0.001, reason: "RoughConductorBsdf: the outside is air"}
@@ -300,13 +300,13 @@ classes:
     unknown:
       reason: "this Tungsten bsdf has no counterpart"
     fallbacks:
-      thindielectric: {converter: fallback.thin_to_dielectric, reason: "Tungsten has no thin dielectric; a solid dielectric refracts where the sheet would not"}
-      coating: {converter: fallback.coating_to_base, reason: "Tungsten has no coating layer over any bsdf"}
-      phong: {converter: fallback.phong_to_plastic, reason: "Tungsten's phong is not converted; a rough plastic with alpha = sqrt(2/(n+2))"}
-      ward: {converter: fallback.ward_to_plastic, reason: "Tungsten has no Ward BRDF"}
-      mixture: {converter: fallback.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixed bsdfs"}
-      plastic_additive: {converter: fallback.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Tungsten's plastic couples them through a dielectric layer"}
-      substrate: {converter: fallback.substrate_to_plastic, reason: "Tungsten has no FresnelBlend; rough plastic with the mean alpha and the substrate's diffuse albedo"}
+      thindielectric: {converter: fallbacks.materials.thin_to_dielectric, reason: "Tungsten has no thin dielectric; a solid dielectric refracts where the sheet would not"}
+      coating: {converter: fallbacks.materials.coating_to_base, reason: "Tungsten has no coating layer over any bsdf"}
+      phong: {converter: fallbacks.materials.phong_to_plastic, reason: "Tungsten's phong is not converted; a rough plastic with alpha = sqrt(2/(n+2))"}
+      ward: {converter: fallbacks.materials.ward_to_plastic, reason: "Tungsten has no Ward BRDF"}
+      mixture: {converter: fallbacks.materials.mixture_to_blend, reason: "an N-way mixture becomes nested two-way mixed bsdfs"}
+      plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Tungsten's plastic couples them through a dielectric layer"}
+      substrate: {converter: fallbacks.materials.substrate_to_plastic, reason: "Tungsten has no FresnelBlend; rough plastic with the mean alpha and the substrate's diffuse albedo"}
   texture:
     rules:
       - native: bitmap
@@ -387,8 +387,8 @@ classes:
         params: *mesh
         fixed: *uv
     fallbacks:
-      trianglemesh: {exact: true, converter: fallback.mesh_to_obj, reason: "Tungsten reads meshes from OBJ or .wo3 files; written as OBJ"}
-      plymesh: {exact: true, converter: fallback.file_to_obj, reason: "Tungsten reads no PLY; written as OBJ"}
-      serialized: {exact: true, converter: fallback.file_to_obj, reason: "Tungsten reads no .serialized; written as OBJ"}
+      trianglemesh: {exact: true, converter: fallbacks.shapes.mesh_to_obj, reason: "Tungsten reads meshes from OBJ or .wo3 files; written as OBJ"}
+      plymesh: {exact: true, converter: fallbacks.shapes.file_to_obj, reason: "Tungsten reads no PLY; written as OBJ"}
+      serialized: {exact: true, converter: fallbacks.shapes.file_to_obj, reason: "Tungsten reads no .serialized; written as OBJ"}
     unknown:
       reason: "this Tungsten primitive has no counterpart"

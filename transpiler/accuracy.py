@@ -49,10 +49,10 @@ KNOBS: dict[str, Knob] = {k.name: k for k in (
     Knob("envmap.resolution", "size of a resampled environment map (the side of pbrt-v4's square, the width of a "
          "lat-long map); unset: the source's texel count", (None, None, None), "envmap_resolution", int, 4, 65536),
     Knob("spectrum.step_nm", "wavelength step (nm) of the CIE 1931 integration that reduces named spectra and "
-         "blackbodies to RGB (converters/spectrum.py; the error stops falling at the table's own 1 nm)",
+         "blackbodies to RGB (converters/common/spectrum.py; the error stops falling at the table's own 1 nm)",
          (5.0, 1.0, 0.5), "spectrum_step_nm", float, 0.05, 50.0),
     Knob("fit.quadrature", "node-count multiplier of the Gauss-Legendre quadrature of the plastic albedo fit "
-         "(converters/plastic_fit.py: 64 x 96 x 48 nodes at 1)", (0.25, 0.5, 1.0), "fit_quadrature", float, 0.0625, 8.0),
+         "(converters/common/plastic_fit.py: 64 x 96 x 48 nodes at 1)", (0.25, 0.5, 1.0), "fit_quadrature", float, 0.0625, 8.0),
 )}
 
 #: The knob values of the conversion running in this thread (api.save sets them): for converters that are

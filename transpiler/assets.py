@@ -113,7 +113,7 @@ def _relative(src: Path, source_dir: Path) -> str:
         rel = src.resolve().relative_to(generated_dir().resolve())
     except ValueError:
         pass
-    else:  # a generator's own folder for one key (`@<hash>`, converters/envmap_mapping.py) is not part of the name
+    else:  # a generator's own folder for one key (`@<hash>`, converters/common/envmap_mapping.py) is not part of the name
         return Path(*(part for part in rel.parts if not part.startswith("@"))).as_posix()
     try:
         rel = src.resolve().relative_to(source_dir.resolve())

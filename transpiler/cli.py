@@ -95,7 +95,7 @@ def _parser() -> argparse.ArgumentParser:
                                         "from the rule tables (docs/support.md)")
     support_arguments(sp)
     cv = sub.add_parser("converters", help="list the value converters rules can name, with their source file:line and domains")
-    cv.add_argument("names", nargs="*", metavar="NAME", help="converter names or prefixes (e.g. camera. or ior.named)")
+    cv.add_argument("names", nargs="*", metavar="NAME", help="converter names or prefixes (e.g. common.camera. or common.ior.named)")
     return p
 
 
@@ -128,7 +128,7 @@ def _converters(names: list[str]) -> int:
 
 def _source_of(func: Callable[..., Any]) -> str:
     """`file:line` of a converter's registration (its `@converter` line), the file relative to the folder that
-    holds the package (`transpiler/converters/ior.py:12`), so that a rule's converter name leads to its code."""
+    holds the package (`transpiler/converters/common/ior.py:12`), so that a rule's converter name leads to its code."""
     import inspect
 
     code = inspect.unwrap(func).__code__

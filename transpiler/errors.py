@@ -35,6 +35,16 @@ class Loc:
             return cls(head[0], int(head[1]))
         return cls(str(text))
 
+    @classmethod
+    def of_element(cls, e: dict) -> "Loc | None":
+        """The location of a canonical element, from its `loc` (`file:line:col`); None when it has none."""
+        src = e.get("loc")
+        if not src:
+            return None
+        head, _, col = str(src).rpartition(":")
+        file, _, line = head.rpartition(":")
+        return cls(file, int(line), int(col)) if line.isdigit() and col.isdigit() else cls(str(src))
+
 
 class TranspileError(Exception):
     """Any failure the user should see as one line: `file:line:col: message`."""

@@ -92,7 +92,7 @@ def flatten_instances(scene: dict, report: Report) -> dict:
 def finite_normals(scene: dict, report: Report) -> dict:
     """No NaN or infinite normal reaches any target: a mesh whose normals have non-finite rows (a PLY file, or
     inline normals, an OBJ or serialized file) gets those rows recomputed from the faces around each vertex (meshes.repair_normals), so it
-    keeps its smooth shading (converters/shading.py: a mesh with normals is smooth on every target); a file is
+    keeps its smooth shading (converters/common/shading.py: a mesh with normals is smooth on every target); a file is
     rewritten as a generated PLY. Reported per mesh at its source line."""
     from pathlib import Path
 

@@ -39,7 +39,7 @@ def test_a_closed_stdout_ends_a_listing_quietly():
         assert (p.wait(), err) == (0, b""), command
     res = subprocess.run(f"'{sys.executable}' -m transpiler converters | head -1", shell=True, cwd=ROOT,
                          capture_output=True, text=True)
-    assert res.stdout.startswith("array.") and res.stderr == ""
+    assert res.stdout.startswith("common.camera.") and res.stderr == ""
 
 
 def test_missing_assets_are_counted_with_the_first_few_and_the_way_out(tmp_path):

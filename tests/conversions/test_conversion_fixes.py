@@ -105,7 +105,7 @@ def test_mitsuba_bitmap_to_luxrender_writes_gamma_2_2(tmp_path, version):
     assert ('Texture "_texture2" "color" "imagemap"\n    "string filename" ["tex.png"]\n'
             '    "float gamma" [2.2]\n    "float gain" [1]\n') in lxm
     [e] = entries(report, "gamma", stage="export")
-    assert (e.element, e.status, e.converter, e.source) == ("texture (bitmap)", "approximated", "lux.gamma_out",
+    assert (e.element, e.status, e.converter, e.source) == ("texture (bitmap)", "approximated", "luxrender.values.gamma_out",
                                                             f"{f}:4:1")
     assert e.reason == "Lux 1.x decodes image maps by a pure power law; the srgb curve is written as gamma 2.2"
     assert (tmp_path / "out" / "tex.png").is_file()
@@ -122,11 +122,11 @@ def test_srgb_bitmap_with_a_scale_to_luxrender(tmp_path):
     assert '"float gamma" [2.2]\n    "float gain" [1.3703509847201236]\n' in (
         path.parent / "scene-Materials.lxm").read_text()
     [e] = entries(report, "gamma", stage="export")
-    assert (e.status, e.converter, e.source) == ("approximated", "lux.gamma_out", f"{f}:2:1")
+    assert (e.status, e.converter, e.source) == ("approximated", "luxrender.values.gamma_out", f"{f}:2:1")
 
 
 def test_lux_imagemap_gamma_round_trip(tmp_path):
-    """A Lux imagemap's gamma is a number both ways (lux.gamma / lux.gamma_out, exact)."""
+    """A Lux imagemap's gamma is a number both ways (luxrender.values.gamma / luxrender.values.gamma_out, exact)."""
     _png(tmp_path / "tex.png")
     f = tmp_path / "scene.lxs"
     f.write_text('WorldBegin\nTexture "t" "color" "imagemap" "string filename" ["tex.png"] "float gamma" [1.8]'
@@ -136,7 +136,7 @@ def test_lux_imagemap_gamma_round_trip(tmp_path):
     params = scene.tree["textures"]["t"]["params"]
     assert params["gamma"] == 1.8 and params["scale"] == pytest.approx(2 ** 1.8, rel=1e-15)
     [e] = entries(scene.report, "gamma")
-    assert (e.status, e.converter, e.source) == ("converted", "lux.gamma", f"{f}:2:62")
+    assert (e.status, e.converter, e.source) == ("converted", "luxrender.values.gamma", f"{f}:2:62")
     path, report = transpiler.convert(f, tmp_path / "out", "luxrender")
     assert '"float gamma" [1.8]\n    "float gain" [2' in (path.parent / "scene-Materials.lxm").read_text()
 
@@ -236,7 +236,7 @@ def test_fresnel_texture_of_a_textured_eta_is_its_mean(tmp_path):
     textures = {"t": {"class": "texture", "type": "bitmap", "params": {"filename": {"file": str(tmp_path / "tex.png")},
                                                                       "gamma": "srgb", "scale": 2}},
                 "c": {"class": "texture", "type": "constant", "params": {"value": {"rgb": [2.0, 3.0, 4.0]}}}}
-    r = get("fresnel.nk_to_luxcore").func({"texture": "t"}, {"texture": "c"}, textures)
+    r = get("luxcore.fresnel.nk_to_luxcore").func({"texture": "t"}, {"texture": "c"}, textures)
     assert isinstance(r, Approx) and r.value.type == "fresnelconst"
     n = r.value.params["n"].value["rgb"]
     assert n == pytest.approx([2 * 0.577580461662, 2 * 0.127437684832, 2 * 0.031896034053], rel=1e-9)
@@ -244,10 +244,10 @@ def test_fresnel_texture_of_a_textured_eta_is_its_mean(tmp_path):
     assert r.reason == ("eta is the texture 't', which a fresnel texture cannot take: the mean of its decoded texels "
                         "(1.155, 0.2549, 0.06379); k is the texture 'c', which a fresnel texture cannot take: its "
                         "constant value (2, 3, 4)")
-    lux = get("fresnel.nk_to_lux").func({"texture": "c"}, 0.0, textures)
+    lux = get("luxrender.fresnel.nk_to_lux").func({"texture": "c"}, 0.0, textures)
     assert isinstance(lux, Approx) and lux.value.type == "fresnelcolor"
     with pytest.raises(ValueError):  # no scene to evaluate the texture in
-        get("fresnel.nk_to_luxcore").func({"texture": "t"}, 1.0)
+        get("luxcore.fresnel.nk_to_luxcore").func({"texture": "t"}, 1.0)
 
 
 def test_textured_conductor_to_luxcore_and_luxrender(tmp_path):
@@ -265,7 +265,7 @@ def test_textured_conductor_to_luxcore_and_luxrender(tmp_path):
     path, report = transpiler.convert(f, tmp_path / "lux", "luxrender")
     lxm = (path.parent / "scene-Materials.lxm").read_text()
     assert '"string type" ["metal"]\n    "string name" ["gold"]' in lxm
-    [e] = [e for e in report.entries if e.converter == "lux_fallback.conductor_to_preset"]
+    [e] = [e for e in report.entries if e.converter == "fallbacks.materials.conductor_to_preset"]
     assert (e.status, e.source) == ("approximated", f"{f}:6:1")
     assert "eta is the texture 'g', taken as its constant value; nearest preset gold" in e.reason
 
@@ -290,7 +290,7 @@ def test_coateddiffuse_equal_uv_roughness_is_the_plastic_alpha(tmp_path):
     params = scene.tree["materials"]["_mat1.1"]["params"]
     assert params["alpha"] == 0.1 and "alpha_u" not in params and "alpha_v" not in params
     [u] = entries(scene.report, "uroughness")
-    assert (u.status, u.converter, u.reason, u.source) == ("converted", "roughness.pbrt4_u_to_alphas", None,
+    assert (u.status, u.converter, u.reason, u.source) == ("converted", "pbrt_v4.roughness.pbrt4_u_to_alphas", None,
                                                            f"{f}:5:58")
     path, report = transpiler.convert(f, tmp_path / "m3", "mitsuba-3")
     text = path.read_text()
@@ -320,11 +320,11 @@ def test_coateddiffuse_unequal_uv_roughness(tmp_path):
     path, report = transpiler.convert(f, tmp_path / "m3", "mitsuba-3")
     assert '<float name="alpha" value="0.03"/>' in path.read_text()
     [e] = entries(report, "alpha_u,alpha_v", stage="export")
-    assert (e.status, e.converter, e.source) == ("approximated", "roughness.isotropic_out", f"{f}:5:1")
+    assert (e.status, e.converter, e.source) == ("approximated", "common.roughness.isotropic_out", f"{f}:5:1")
     assert e.reason == ("the target's plastic is isotropic: u and v alphas 0.01 and 0.09 are written as the single "
                         "alpha (their geometric mean)")
     path, report = transpiler.convert(f, tmp_path / "v4", "pbrt-v4")
-    # written remapped (alpha^2), as every constant pbrt-v4 roughness (roughness_v4.py)
+    # written remapped (alpha^2), as every constant pbrt-v4 roughness (converters/pbrt_v4/roughness.py)
     assert '"bool remaproughness" true "float uroughness" [ 0.0001 ] "float vroughness" [ 0.0081 ]' in path.read_text()
     path, report = transpiler.convert(f, tmp_path / "lc", "luxcore")
     scn = path.with_suffix(".scn").read_text()

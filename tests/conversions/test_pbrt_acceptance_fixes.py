@@ -71,7 +71,7 @@ def test_mitsuba3_instant_shutter_is_pbrt4_default_interval(tmp_path):
     text, report = convert(tmp_path, "scene.xml", MITSUBA3_INSTANT, "pbrt-v4")
     assert "shutteropen" not in text and "shutterclose" not in text
     assert '"float iso" [ 100 ]' in text
-    assert entries(report, param="shutter_open", status="converted", converter="camera.shutter_open_to_pbrt4")
+    assert entries(report, param="shutter_open", status="converted", converter="pbrt_v4.core.shutter_open_to_pbrt4")
     assert not entries(report, param="exposure_scale", status="approximated")
     accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
 
@@ -230,8 +230,8 @@ def test_fbm_used_as_a_colour_is_a_spectrum_scale_of_the_float_fbm(tmp_path):
     assert 'Texture "bright" "spectrum" "scale" "texture tex" "bright-tex" "texture scale" "noise"' in text
     assert '"texture reflectance" "noise-spectrum"' in text
     assert '"spectrum" "fbm"' not in text
-    assert entries(report, element="noise", status="converted", converter="fallback_v4.float_texture_as_spectrum")
-    assert entries(report, param="value", status="converted", converter="value.texture_operand_to_pbrt4")
+    assert entries(report, element="noise", status="converted", converter="fallbacks.textures.float_texture_as_spectrum")
+    assert entries(report, param="value", status="converted", converter="pbrt_v4.materials.texture_operand_to_pbrt4")
     accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
 
 
@@ -262,9 +262,9 @@ def test_blend_with_a_null_is_a_mix_with_a_passthrough_dielectric(tmp_path):
     assert 'MakeNamedMaterial "_half.passthrough" "string type" "dielectric" "float eta" [ 1 ]' in text
     assert '"string materials" [ "_half.passthrough" "red" ] "float amount" [ 0.25 ]' in text
     assert 'MakeNamedMaterial "ghost" "string type" "interface"' in text
-    hits = entries(report, element="half", status="approximated", converter="fallback.blend_null_operand")
+    hits = entries(report, element="half", status="approximated", converter="fallbacks.materials.blend_null_operand")
     assert hits and "eta 1" in hits[0]["reason"]
-    assert entries(report, element="ghost", status="approximated", converter="fallback.blend_null_operand")
+    assert entries(report, element="ghost", status="approximated", converter="fallbacks.materials.blend_null_operand")
     accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
 
 
@@ -287,7 +287,7 @@ def test_luxcore_two_value_haltspp_is_one_sample_count(tmp_path, haltspp, want, 
     cfg = LUXCORE_BUMP_CFG + f"batch.haltspp = {haltspp}\nsampler.type = SOBOL\n"
     text, report = convert(tmp_path, "scene.cfg", cfg, "pbrt-v4", scene__scn=LUXCORE_FBM_SCN, ball__ply=_ply_triangle())
     assert f'Sampler "sobol" "integer pixelsamples" [ {want} ]' in text
-    hits = entries(report, param="batch.haltspp", status="approximated", converter="luxcore.haltspp")
+    hits = entries(report, param="batch.haltspp", status="approximated", converter="luxcore.values.haltspp")
     assert (hits[0]["reason"] if hits else None) is None if why is None else why in hits[0]["reason"]
     accepted("pbrt-v4", tmp_path / "out-pbrt-v4" / "scene.pbrt", tmp_path)
 
@@ -328,9 +328,9 @@ def test_luxcore_random_mapping_is_plain_uv(tmp_path, target):
     text, report = convert(tmp_path, "scene.cfg", LUXCORE_BUMP_CFG, target, scene__scn=LUXCORE_RANDMAP_SCN,
                            ball__ply=_ply_triangle())
     assert '"string mapping" "uv" "float uscale" [ 2 ] "float vscale" [ 2 ] "float udelta" [ 0 ] "float vdelta" [ 0.4 ]' \
-        in text  # LuxCore's checks and pbrt's are both one uv unit wide (luxcore.checker_scale, value.half)
+        in text  # LuxCore's checks and pbrt's are both one uv unit wide (luxcore.values.checker_scale, common.values.half)
     assert "uvrandommapping2d" not in text
-    hits = entries(report, stage="export", param="mapping", status="approximated", converter="texture.mapping2d_to_pbrt")
+    hits = entries(report, stage="export", param="mapping", status="approximated", converter="common.texture.mapping2d_to_pbrt")
     assert hits and "uvrandommapping2d" in hits[0]["reason"]
     accepted(target, tmp_path / f"out-{target}" / "scene.pbrt", tmp_path)
 
@@ -368,7 +368,7 @@ def test_pbrt3_mix_with_none_is_written_with_a_passthrough_glass(tmp_path, targe
         assert '"string namedmaterial1" "red" "string namedmaterial2" "_cutout.passthrough"' in text
     else:
         assert '"string materials" [ "_cutout.passthrough" "red" ] "float amount" [ 0.75 ]' in text
-    hits = entries(report, element="cutout", status="approximated", converter="fallback.blend_null_operand")
+    hits = entries(report, element="cutout", status="approximated", converter="fallbacks.materials.blend_null_operand")
     assert hits and "eta 1" in hits[0]["reason"]
     accepted(target, tmp_path / f"out-{target}" / "scene.pbrt", tmp_path)
 

@@ -26,7 +26,7 @@ def resolve(tree: dict, mid: str | None) -> tuple:
 
 
 def close(a, b, rtol=1e-6):
-    from transpiler.engine.values import equal
+    from transpiler.converters.common.values import equal
 
     if isinstance(a, dict) and ("ref" in a or "texture" in a):
         return isinstance(b, dict) and a.keys() == b.keys()

@@ -29,10 +29,10 @@ def test_cli_lists_a_converter_with_its_domain() -> None:
     import subprocess
     import sys
 
-    res = subprocess.run([sys.executable, "-m", "transpiler", "converters", "ior."], capture_output=True, text=True)
+    res = subprocess.run([sys.executable, "-m", "transpiler", "converters", "common.ior."], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     lines = res.stdout.splitlines()
-    assert lines[0].startswith("ior.f0_to_eta  (inverse ior.fresnel_f0)")
+    assert lines[0].startswith("common.ior.f0_to_eta  (inverse common.ior.fresnel_f0)")
     assert any(ln.strip().startswith("Domain: eta > 0 (1 and 1 + 1e-9 included") for ln in lines)
     bad = subprocess.run([sys.executable, "-m", "transpiler", "converters", "no.such"], capture_output=True, text=True)
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1

@@ -11,53 +11,53 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from transpiler import transforms
-from transpiler.converters import REGISTRY, Approx, get, load_all, unwrap
-from transpiler.converters import camera, color, depth, envmap, ior, light, roughness, spectrum, spot
-from transpiler.converters import filter as filt
+from transpiler.converters import REGISTRY, Approx, get, load_all, pbrt_v3, unwrap
+from transpiler.converters.common import camera, color, depth, envmap, ior, light, roughness, spectrum, spot
+from transpiler.converters.common import filter as filt
 
 load_all()
 
 EXPECTED = {
-    "roughness.pbrt3_to_alpha": "roughness.alpha_to_pbrt3",
-    "roughness.alpha_to_pbrt3": "roughness.pbrt3_to_alpha",
-    "roughness.pbrt3_remap_ok": None,
-    "roughness.oren_nayar_sigma_to_mitsuba_alpha": "roughness.mitsuba_alpha_to_oren_nayar_sigma",
-    "roughness.mitsuba_alpha_to_oren_nayar_sigma": "roughness.oren_nayar_sigma_to_mitsuba_alpha",
-    "roughness.phong_exponent_to_alpha": "roughness.alpha_to_phong_exponent",
-    "roughness.alpha_to_phong_exponent": "roughness.phong_exponent_to_alpha",
-    "depth.mitsuba_to_bounces": "depth.bounces_to_mitsuba",
-    "depth.bounces_to_mitsuba": "depth.mitsuba_to_bounces",
-    "depth.pbrt_to_bounces": "depth.bounces_to_pbrt",
-    "depth.bounces_to_pbrt": "depth.pbrt_to_bounces",
-    "camera.fov_to_x": "camera.fov_from_x",
-    "camera.fov_from_x": "camera.fov_to_x",
-    "camera.pbrt_to_world": "camera.world_to_pbrt",
-    "camera.world_to_pbrt": "camera.pbrt_to_world",
-    "camera.pbrt_fov_to_x": "camera.x_to_pbrt_fov",
-    "camera.x_to_pbrt_fov": "camera.pbrt_fov_to_x",
-    "spot.pbrt_delta_to_beam": "spot.beam_to_pbrt_delta",
-    "spot.beam_to_pbrt_delta": "spot.pbrt_delta_to_beam",
-    "spot.mitsuba_default_beam": None,
-    "light.pbrt3_point_position": "light.position_to_pbrt3",
-    "light.position_to_pbrt3": "light.pbrt3_point_position",
-    "light.pbrt_spot_to_world": "light.spot_to_world_to_pbrt",
-    "light.spot_to_world_to_pbrt": "light.pbrt_spot_to_world",
-    "light.pbrt_distant_direction": "light.direction_to_pbrt_distant",
-    "light.direction_to_pbrt_distant": "light.pbrt_distant_direction",
-    "envmap.pbrt_to_canonical": "envmap.canonical_to_pbrt",
-    "envmap.canonical_to_pbrt": "envmap.pbrt_to_canonical",
-    "color.srgb_to_linear": "color.linear_to_srgb",
-    "color.linear_to_srgb": "color.srgb_to_linear",
-    "color.spectrum_to_rgb": None,
-    "color.rgb_luminance": None,
-    "spectrum.pbrt3_blackbody_to_planck": "spectrum.planck_to_pbrt3_blackbody",
-    "spectrum.planck_to_pbrt3_blackbody": "spectrum.pbrt3_blackbody_to_planck",
-    "spectrum.conductor_rgb": None,
-    "ior.named": None,
-    "ior.fresnel_f0": "ior.f0_to_eta",
-    "ior.f0_to_eta": "ior.fresnel_f0",
-    "filter.pbrt3_gaussian_alpha_to_stddev": "filter.stddev_to_pbrt3_gaussian_alpha",
-    "filter.stddev_to_pbrt3_gaussian_alpha": "filter.pbrt3_gaussian_alpha_to_stddev",
+    "common.roughness.pbrt3_to_alpha": "common.roughness.alpha_to_pbrt3",
+    "common.roughness.alpha_to_pbrt3": "common.roughness.pbrt3_to_alpha",
+    "common.roughness.pbrt3_remap_ok": None,
+    "common.roughness.oren_nayar_sigma_to_mitsuba_alpha": "common.roughness.mitsuba_alpha_to_oren_nayar_sigma",
+    "common.roughness.mitsuba_alpha_to_oren_nayar_sigma": "common.roughness.oren_nayar_sigma_to_mitsuba_alpha",
+    "common.roughness.phong_exponent_to_alpha": "common.roughness.alpha_to_phong_exponent",
+    "common.roughness.alpha_to_phong_exponent": "common.roughness.phong_exponent_to_alpha",
+    "common.depth.mitsuba_to_bounces": "common.depth.bounces_to_mitsuba",
+    "common.depth.bounces_to_mitsuba": "common.depth.mitsuba_to_bounces",
+    "common.depth.pbrt_to_bounces": "common.depth.bounces_to_pbrt",
+    "common.depth.bounces_to_pbrt": "common.depth.pbrt_to_bounces",
+    "common.camera.fov_to_x": "common.camera.fov_from_x",
+    "common.camera.fov_from_x": "common.camera.fov_to_x",
+    "common.camera.pbrt_to_world": "common.camera.world_to_pbrt",
+    "common.camera.world_to_pbrt": "common.camera.pbrt_to_world",
+    "common.camera.pbrt_fov_to_x": "common.camera.x_to_pbrt_fov",
+    "common.camera.x_to_pbrt_fov": "common.camera.pbrt_fov_to_x",
+    "common.spot.pbrt_delta_to_beam": "common.spot.beam_to_pbrt_delta",
+    "common.spot.beam_to_pbrt_delta": "common.spot.pbrt_delta_to_beam",
+    "common.spot.mitsuba_default_beam": None,
+    "common.light.pbrt3_point_position": "common.light.position_to_pbrt3",
+    "common.light.position_to_pbrt3": "common.light.pbrt3_point_position",
+    "common.light.pbrt_spot_to_world": "common.light.spot_to_world_to_pbrt",
+    "common.light.spot_to_world_to_pbrt": "common.light.pbrt_spot_to_world",
+    "common.light.pbrt_distant_direction": "common.light.direction_to_pbrt_distant",
+    "common.light.direction_to_pbrt_distant": "common.light.pbrt_distant_direction",
+    "common.envmap.pbrt_to_canonical": "common.envmap.canonical_to_pbrt",
+    "common.envmap.canonical_to_pbrt": "common.envmap.pbrt_to_canonical",
+    "common.color.srgb_to_linear": "common.color.linear_to_srgb",
+    "common.color.linear_to_srgb": "common.color.srgb_to_linear",
+    "common.color.spectrum_to_rgb": None,
+    "common.color.rgb_luminance": None,
+    "pbrt_v3.pbrt3_blackbody_to_planck": "pbrt_v3.planck_to_pbrt3_blackbody",
+    "pbrt_v3.planck_to_pbrt3_blackbody": "pbrt_v3.pbrt3_blackbody_to_planck",
+    "common.spectrum.conductor_rgb": None,
+    "common.ior.named": None,
+    "common.ior.fresnel_f0": "common.ior.f0_to_eta",
+    "common.ior.f0_to_eta": "common.ior.fresnel_f0",
+    "common.filter.pbrt3_gaussian_alpha_to_stddev": "common.filter.stddev_to_pbrt3_gaussian_alpha",
+    "common.filter.stddev_to_pbrt3_gaussian_alpha": "common.filter.pbrt3_gaussian_alpha_to_stddev",
 }
 
 
@@ -91,11 +91,11 @@ def test_every_registered_inverse_exists():
 
 
 SCALAR_CONVERTERS = [
-    "roughness.pbrt3_to_alpha", "roughness.alpha_to_pbrt3", "roughness.oren_nayar_sigma_to_mitsuba_alpha",
-    "roughness.mitsuba_alpha_to_oren_nayar_sigma", "roughness.phong_exponent_to_alpha",
-    "roughness.alpha_to_phong_exponent", "color.srgb_to_linear", "color.linear_to_srgb",
-    "ior.fresnel_f0", "ior.f0_to_eta", "filter.pbrt3_gaussian_alpha_to_stddev",
-    "filter.stddev_to_pbrt3_gaussian_alpha", "spot.mitsuba_default_beam",
+    "common.roughness.pbrt3_to_alpha", "common.roughness.alpha_to_pbrt3", "common.roughness.oren_nayar_sigma_to_mitsuba_alpha",
+    "common.roughness.mitsuba_alpha_to_oren_nayar_sigma", "common.roughness.phong_exponent_to_alpha",
+    "common.roughness.alpha_to_phong_exponent", "common.color.srgb_to_linear", "common.color.linear_to_srgb",
+    "common.ior.fresnel_f0", "common.ior.f0_to_eta", "common.filter.pbrt3_gaussian_alpha_to_stddev",
+    "common.filter.stddev_to_pbrt3_gaussian_alpha", "common.spot.mitsuba_default_beam",
 ]
 
 
@@ -770,7 +770,7 @@ def test_planck_luminance_matches_mitsuba():
                                  (5000, 0.983), (6500, 0.886), (10000, 0.444)])
 def test_pbrt3_blackbody_luminance_table(T, Y):
     # pbrt-v3 src/core/spectrum.cpp BlackbodyNormalized: luminance of pbrt-v3 "blackbody [T 1]" (peak-normalised)
-    c = spectrum.pbrt3_blackbody_to_planck([T, 1.0])
+    c = pbrt_v3.pbrt3_blackbody_to_planck([T, 1.0])
     lam = color.LAMBDAS
     samples = np.stack([lam, c["scale"] * spectrum.planck(lam, c["blackbody"])], axis=1)
     assert color.spectrum_to_xyz(samples)[1] == pytest.approx(Y, rel=0.02, abs=1e-3)
@@ -782,11 +782,11 @@ def test_pbrt3_blackbody_luminance_table(T, Y):
 def test_blackbody_domain(T, s, lam):
     b = spectrum.planck(lam, T)
     assert finite(b) and b >= 0
-    c = spectrum.pbrt3_blackbody_to_planck([T, s])
+    c = pbrt_v3.pbrt3_blackbody_to_planck([T, s])
     assert math.isfinite(c["scale"]) and c["scale"] > 0 and c["blackbody"] == T
     peak = spectrum.planck(spectrum.WIEN_B / T * 1e9, T)
     assert c["scale"] * peak == pytest.approx(s, rel=1e-12)
-    back = spectrum.planck_to_pbrt3_blackbody(c)
+    back = pbrt_v3.planck_to_pbrt3_blackbody(c)
     assert back[0] == T and back[1] == pytest.approx(s, rel=1e-12)
 
 
@@ -799,18 +799,18 @@ def test_planck_vectorised_no_overflow():
 
 
 def test_blackbody_pairs_and_errors():
-    res = spectrum.pbrt3_blackbody_to_planck([3000, 1, 6500, 2])
+    res = pbrt_v3.pbrt3_blackbody_to_planck([3000, 1, 6500, 2])
     assert is_approx(res) and res.value["blackbody"] == 3000.0
-    assert spectrum.planck_to_pbrt3_blackbody(res.value)[1] == pytest.approx(1.0)
-    assert spectrum.pbrt3_blackbody_to_planck(np.array([[2700.0, 3.0]]))["blackbody"] == 2700.0
-    assert spectrum.planck_to_pbrt3_blackbody((5000, 1.0))[0] == 5000.0
+    assert pbrt_v3.planck_to_pbrt3_blackbody(res.value)[1] == pytest.approx(1.0)
+    assert pbrt_v3.pbrt3_blackbody_to_planck(np.array([[2700.0, 3.0]]))["blackbody"] == 2700.0
+    assert pbrt_v3.planck_to_pbrt3_blackbody((5000, 1.0))[0] == 5000.0
     with pytest.raises(ValueError):
-        spectrum.planck_to_pbrt3_blackbody({"rgb": [1, 1, 1]})
+        pbrt_v3.planck_to_pbrt3_blackbody({"rgb": [1, 1, 1]})
     for bad in ([3000], [float("nan"), 1]):  # structural: not a (T, s) pair, not a number
         with pytest.raises(ValueError):
-            spectrum.pbrt3_blackbody_to_planck(bad)
+            pbrt_v3.pbrt3_blackbody_to_planck(bad)
     for cold in ([0, 1], [-10, 1]):  # T <= 0 emits nothing: black, reported
-        res = spectrum.pbrt3_blackbody_to_planck(cold)
+        res = pbrt_v3.pbrt3_blackbody_to_planck(cold)
         assert is_approx(res) and res.value == {"blackbody": spectrum.T_MIN, "scale": 0.0}
     with pytest.raises(ValueError):
         spectrum.planck(500.0, 0.0)

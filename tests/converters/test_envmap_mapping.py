@@ -1,4 +1,4 @@
-"""The envmap export fallbacks (transpiler/converters/envmap_mapping.py): resampling an
+"""The envmap export fallbacks (transpiler/converters/common/envmap_mapping.py): resampling an
 environment map between lat-long and pbrt-v4's equal-area parameterisation."""
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 import transpiler
 from transpiler import converters, equal_area as ea, generated, images
 from transpiler.cli import main
-from transpiler.converters import envmap_mapping
+from transpiler.converters.common import envmap_mapping
 from transpiler.errors import ConversionError, MissingAsset
 
 converters.load_all()
@@ -20,7 +20,7 @@ H, W = 16, 32
 
 def fb(name):
     """The fallback, its requested image written as the exporter writes it (generated.fulfil_element)."""
-    func = converters.get(f"fallback.{name}").func
+    func = converters.get(f"fallbacks.lights.{name}").func
 
     def run(e, scene):
         new, *rest = func(e, scene)
@@ -167,7 +167,7 @@ def test_an_equal_area_envmap_is_resampled_on_export(tmp_path, target):
     exrs = sorted((tmp_path / "out" / "envmaps").glob("*.exr"))
     assert [p.name for p in exrs] == [f"v4sky-latlong-{W}x{H}.exr"] and f"envmaps/{exrs[0].name}" in text
     assert images.read_image(exrs[0]).pixels.shape == (H, W, 3)
-    entry = [en for en in scene.report.entries if en.converter == "fallback.envmap_to_latlong"][0]
+    entry = [en for en in scene.report.entries if en.converter == "fallbacks.lights.envmap_to_latlong"][0]
     assert entry.status == "approximated" and "2x2 samples" in entry.reason and "%" in entry.reason
     assert entry.source.endswith("in.pbrt:4:1")
     assert not [en for en in scene.report.entries if en.param == "mapping"]  # consumed, not "dropped"

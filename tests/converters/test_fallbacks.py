@@ -11,7 +11,9 @@ converters.load_all()
 
 
 def fb(name):
-    return converters.get(f"fallback.{name}").func
+    """The fallback `name` of the module of its class (fallbacks.materials, fallbacks.shapes)."""
+    module = "shapes" if name.endswith("_to_mesh") else "materials"
+    return converters.get(f"fallbacks.{module}.{name}").func
 
 
 def mat(type_, id_=None, **params):

@@ -1,6 +1,6 @@
 """A layered plastic written as a FresnelBlend-family substrate keeps its diffuse albedo
-(fallback.plastic_to_substrate for pbrt-v3, fallback.plastic_to_glossy2 for LuxCore and Lux 1.x,
-fallback.substrate_to_plastic back; transpiler/converters/plastic_fit.py).
+(fallbacks.materials.plastic_to_substrate for pbrt-v3, fallbacks.materials.plastic_to_glossy2 for LuxCore and Lux 1.x,
+fallbacks.materials.substrate_to_plastic back; transpiler/converters/common/plastic_fit.py).
 
 The expected values are computed here by other quadratures than the module's Gauss-Legendre rules
 (scipy.integrate.quad, a midpoint rule), with a Fresnel function of the test's own. The render check
@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from transpiler import converters
-from transpiler.converters import plastic_fit
+from transpiler.converters.common import plastic_fit
 
 converters.load_all()
 integrate = pytest.importorskip("scipy.integrate")
@@ -26,7 +26,7 @@ ETA = 1.49 / 1.000277  # Mitsuba's default polypropylene / air
 
 
 def fb(name):
-    return converters.get(f"fallback.{name}").func
+    return converters.get(f"fallbacks.materials.{name}").func
 
 
 def plastic(**params):

@@ -1,4 +1,4 @@
-"""A mesh without normals: pbrt shades it flat, Mitsuba smooths it unless face_normals (converters/shading.py).
+"""A mesh without normals: pbrt shades it flat, Mitsuba smooths it unless face_normals (converters/common/shading.py).
 Found by `transpiler verify`: the pbrt sample's box rendered with smooth shading in Mitsuba 3."""
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ def test_smooth_shading_pbrt_cannot_give_is_reported(tmp_path):
     scene = v3(tmp_path, BOX_FACE)
     scene.tree["shapes"][0]["params"]["face_normals"] = False  # as a Mitsuba mesh without normals
     transpiler.save(scene, tmp_path / "p", "pbrt-v3")
-    entry = next(e for e in scene.report.entries if e.converter == "shape.pbrt_shading_out")
+    entry = next(e for e in scene.report.entries if e.converter == "common.shading.pbrt_shading_out")
     assert entry.status == "approximated" and "pbrt shades it flat" in entry.reason
 
 
@@ -36,7 +36,7 @@ def test_flat_survives_the_round_trip_to_pbrt_exactly(tmp_path):
     m3 = transpiler.save(scene, tmp_path / "m3", "mitsuba-3")
     back = transpiler.load(m3)
     transpiler.save(back, tmp_path / "p", "pbrt-v3")
-    assert not [e for e in back.report.entries if e.converter == "shape.pbrt_shading_out" and e.status != "converted"]
+    assert not [e for e in back.report.entries if e.converter == "common.shading.pbrt_shading_out" and e.status != "converted"]
 
 
 def test_a_luxcore_ply_without_normals_is_flat_in_mitsuba(tmp_path):

@@ -1,5 +1,5 @@
 """Named spectra and blackbodies reduced to RGB through the tabulated CIE 1931 observer (issue 7 item 5):
-expected values computed here independently of converters/color.py and spectrum.py (a direct trapezoid of the raw
+expected values computed here independently of converters/common/color.py and spectrum.py (a direct trapezoid of the raw
 tables), the white point, the step knob, the reverse pick and the shipped data."""
 from __future__ import annotations
 
@@ -13,10 +13,12 @@ import numpy as np
 import pytest
 
 import transpiler
-from transpiler.converters import Approx, color, spectrum
-from transpiler.converters.pbrt4_materials import GLASS_ND
+from transpiler.converters import Approx
+from transpiler.converters.common import color
+from transpiler.converters.common import spectrum
+from transpiler.converters.pbrt_v4.materials import GLASS_ND
 
-DATA = Path(spectrum.__file__).resolve().parent / "data"
+DATA = Path(spectrum.__file__).resolve().parent.parent / "data"
 ROOT = Path(__file__).resolve().parents[2]
 # XYZ -> linear sRGB (IEC 61966-2-1 / Rec.709, D65), the 6-digit matrix of pbrt-v3 and Mitsuba
 M = np.array([[3.240479, -1.537150, -0.498535], [-0.969256, 1.875991, 0.041556], [0.055648, -0.204043, 1.057311]])
@@ -160,7 +162,7 @@ def test_every_named_spectrum_is_sane():
         assert np.all(np.isfinite(eta)) and np.all(np.isfinite(k))
     for g in spectrum.GLASS_NAMES:
         assert np.all((spectrum.glass_rgb(g).value > 1.4) & (spectrum.glass_rgb(g).value < 2.0)), g
-        # the table at the d line is the catalogue n_d pbrt4_materials writes for a one-number IOR
+        # the table at the d line is the catalogue n_d pbrt_v4.materials writes for a one-number IOR
         assert spectrum.glass_ior(g) == pytest.approx(GLASS_ND[g], abs=2e-3), g
     assert set(spectrum.GLASS_NAMES) == set(GLASS_ND)
     # every Mitsuba preset (data/ior/*.spd) is a canonical named conductor
@@ -196,7 +198,7 @@ def test_pbrt4_export_picks_the_named_metal(tmp_path):
     out, report = transpiler.convert(tmp_path / "in.xml", tmp_path / "o", "pbrt-v4")
     text = out.read_text()
     assert '"spectrum eta" "metal-Cu-eta" "spectrum k" "metal-Cu-k"' in text
-    e = next(e for e in report.entries if e.converter == "value.conductor_eta_to_pbrt4")
+    e = next(e for e in report.entries if e.converter == "pbrt_v4.materials.conductor_eta_to_pbrt4")
     assert e.status == "approximated" and "relative RMS 1.39%" in e.reason
 
 
@@ -229,7 +231,7 @@ def test_mitsuba_export_picks_the_preset(tmp_path, target):
     out, report = transpiler.convert(tmp_path / "in.xml", tmp_path / "o", target)
     text = out.read_text()
     assert '<string name="material" value="Au"/>' in text and '<rgb name="eta" value="0.5, 0.5, 0.9"/>' in text
-    e = next(e for e in report.entries if e.converter == "conductor.material_to_mitsuba")
+    e = next(e for e in report.entries if e.converter == "common.spectrum.material_to_mitsuba")
     assert e.status == "approximated" and "the reduction of Mitsuba's Au preset" in e.reason
     # an RGB only near a preset (a hand-typed copper, 1.4%) is rendered as given by Mitsuba's RGB variants: kept
     assert not spectrum.picks_named({"rgb": [0.2, 0.9, 1.1]}, {"rgb": [3.9, 2.4, 2.1]})

@@ -61,7 +61,7 @@ CONE = 'WorldBegin\nShape "cone" "float radius" 1 "float height" 2\nWorldEnd\n'
 def test_the_level_sets_the_tessellation_and_the_report_says_so(level, segments, tmp_path):
     (tmp_path / "cone.pbrt").write_text(CONE)
     _, report = transpiler.convert(tmp_path / "cone.pbrt", tmp_path / "o", "mitsuba-3", accuracy=level)
-    entry = next(e for e in report.entries if e.converter == "fallback.tessellate")
+    entry = next(e for e in report.entries if e.converter == "fallbacks.shapes.tessellate_shape")
     assert f"{segments} segments per circle; tessellation.segments={segments}" in entry.reason
     assert report.to_dict()["accuracy"] == {"level": level, "knobs": accuracy.resolve(level)}
 
@@ -107,7 +107,7 @@ def test_the_spectrum_step_reaches_the_reduction(tmp_path):
 def test_the_fit_quadrature_knob_converges_and_is_reported():
     """fit.quadrature scales the plastic albedo fit's node counts: the rough interface's transmittance
     converges as it rises, and the fallback's report entry names the value used."""
-    from transpiler.converters import plastic_fit
+    from transpiler.converters.common import plastic_fit
 
     tbar = {q: plastic_fit.interface(1.49, 0.3, "beckmann", q)[0] for q in (0.25, 1.0, 4.0)}
     assert abs(tbar[1.0] - tbar[4.0]) < abs(tbar[0.25] - tbar[4.0]) and abs(tbar[1.0] - tbar[4.0]) < 1e-4
@@ -121,5 +121,5 @@ def test_the_fit_knob_value_is_in_the_plastic_entry(tmp_path):
     from conftest import SCENES
 
     _, report = transpiler.convert(SCENES / "cornell-box.xml", tmp_path / "o", "pbrt-v3", accuracy="fast")
-    entry = next(e for e in report.entries if e.converter == "fallback.plastic_to_substrate")
+    entry = next(e for e in report.entries if e.converter == "fallbacks.materials.plastic_to_substrate")
     assert "fit.quadrature=0.25" in entry.reason

@@ -144,11 +144,11 @@ def test_a_blackbody_at_or_below_zero_kelvin_imports_black() -> None:
     """Planck's law is 0 at T = 0 and negative below: every reader's blackbody comes in as scale 0, reported."""
     from transpiler.converters import get
 
-    for name, raw in (("value.mitsuba_blackbody", [0.0, 3.0]), ("value.mitsuba3_blackbody", -20.0),
-                      ("spectrum.pbrt3_blackbody_to_planck", [-1.0, 1.0]), ("spectrum.pbrt4_blackbody", 0.0),
-                      ("luxcore.blackbody", 0.0)):
+    for name, raw in (("mitsuba_0_6.mitsuba_blackbody", [0.0, 3.0]), ("mitsuba_3.mitsuba3_blackbody", -20.0),
+                      ("pbrt_v3.pbrt3_blackbody_to_planck", [-1.0, 1.0]), ("pbrt_v4.core.pbrt4_blackbody", 0.0),
+                      ("luxcore.values.blackbody", 0.0)):
         r = get(name).func(raw)
         assert r.value == {"blackbody": 1.0, "scale": 0.0}, (name, r)
         assert "emits nothing" in r.reason
-    hot = get("value.mitsuba_blackbody").func([1e9])
+    hot = get("mitsuba_0_6.mitsuba_blackbody").func([1e9])
     assert hot.value == {"blackbody": 1e7, "scale": 1.0} and "lowered" in hot.reason

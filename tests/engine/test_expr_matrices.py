@@ -36,7 +36,7 @@ def test_solve_refuses_what_it_cannot_invert():
 
 
 def test_diffuse_fresnel_and_rgb():
-    from transpiler.converters import plastic_fit
+    from transpiler.converters.common import plastic_fit
 
     assert expr.evaluate("diffuse_fresnel(1.5)", {}) == pytest.approx(1 - plastic_fit.interface(1.5)[1], abs=1e-5)
     assert expr.evaluate("rgb(c)", {"c": {"rgb": [0.1, 0.2, 0.3]}}) == [0.1, 0.2, 0.3]

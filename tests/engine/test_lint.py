@@ -23,8 +23,8 @@ def test_misspelled_converter_is_located(tmp_path):
     shutil.copy(ROOT / "rules" / "pbrt-v3.materials.yaml", tmp_path / "pbrt-v3.materials.yaml")
     p = tmp_path / "pbrt-v3.materials.yaml"
     lines = p.read_text().split("\n")
-    n = next(i for i, l in enumerate(lines) if "roughness.pbrt3_to_alpha" in l)
-    lines[n] = lines[n].replace("roughness.pbrt3_to_alpha", "roughness.pbrt3_to_alfa")
+    n = next(i for i, l in enumerate(lines) if "common.roughness.pbrt3_to_alpha" in l)
+    lines[n] = lines[n].replace("common.roughness.pbrt3_to_alpha", "roughness.pbrt3_to_alfa")
     p.write_text("\n".join(lines))
     res = lint(tmp_path)
     assert res.returncode == 1
@@ -43,6 +43,6 @@ def test_parameter_rule_outside_the_schema_is_located(tmp_path):
 def test_exported_parameter_needs_an_invertible_converter(tmp_path):
     p = tmp_path / "pbrt-v3.yaml"
     p.write_text("format: pbrt-v3\nclasses:\n  material:\n    rules:\n      - native: matte\n        canonical: diffuse\n"
-                 "        params:\n          Kd: {canonical: reflectance, converter: color.rgb_luminance}\n")
+                 "        params:\n          Kd: {canonical: reflectance, converter: common.color.rgb_luminance}\n")
     res = lint(tmp_path)
     assert res.returncode == 1 and "pbrt-v3.yaml:8:" in res.stderr and "no inverse" in res.stderr

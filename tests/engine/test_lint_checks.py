@@ -105,8 +105,8 @@ def test_exported_converter_without_inverse(tmp_path: Path) -> None:
     d = _copy(tmp_path, "pbrt-v3")
     p = d / "pbrt-v3.materials.yaml"
     n = _edit(p, "Kd: {canonical: reflectance, type: spectrum, default: 0.5}",
-              "Kd: {canonical: reflectance, type: spectrum, default: 0.5, converter: color.rgb_luminance}")
-    assert lint(d) == [f"{p}:{n}:1: converter 'color.rgb_luminance' has no inverse, but this parameter is exported"]
+              "Kd: {canonical: reflectance, type: spectrum, default: 0.5, converter: common.color.rgb_luminance}")
+    assert lint(d) == [f"{p}:{n}:1: converter 'common.color.rgb_luminance' has no inverse, but this parameter is exported"]
 
 
 def test_import_rule_shadowed_by_an_earlier_one(tmp_path: Path) -> None:
@@ -144,7 +144,7 @@ def test_condition_that_can_never_hold(tmp_path: Path) -> None:
 def test_fallback_that_is_never_used(tmp_path: Path) -> None:
     p = tmp_path / "pbrt-v3.yaml"
     p.write_text("format: pbrt-v3\nclasses:\n  material:\n    rules:\n      - native: matte\n        canonical: diffuse\n"
-                 "    fallbacks:\n      diffuse: {converter: fallback.plastic_to_substrate, reason: \"never\"}\n",
+                 "    fallbacks:\n      diffuse: {converter: fallbacks.materials.plastic_to_substrate, reason: \"never\"}\n",
                  encoding="utf-8")
     assert lint(tmp_path) == [f"{p}:8:1: fallback for material 'diffuse' is never used: the export rule at "
                               "pbrt-v3.yaml:6 takes every 'diffuse'"]
@@ -166,15 +166,16 @@ def test_cli_exit_status_and_location(tmp_path: Path) -> None:
     assert res.returncode == 1 and res.stderr.startswith(f"{p}:{n}:1: 'reflectanse'")
 
 
-@pytest.mark.parametrize("name", ["roughness.pbrt4_to_alpha"])
+@pytest.mark.parametrize("name", ["pbrt_v4.roughness.pbrt4_to_alpha"])
 def test_converters_names_their_source(name: str) -> None:
     res = subprocess.run([sys.executable, "-m", "transpiler", "converters", name], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     lines = res.stdout.splitlines()
-    assert lines[0] == f"{name}  (inverse roughness.alpha_to_pbrt4)"
+    assert lines[0] == f"{name}  (inverse pbrt_v4.roughness.alpha_to_pbrt4)"
     path, line = lines[1].strip().rsplit(":", 1)
     source = (ROOT / path).read_text(encoding="utf-8").split("\n")
-    assert path == "transpiler/converters/roughness_v4.py" and f'@converter("{name}"' in source[int(line) - 1]
+    assert path == "transpiler/converters/pbrt_v4/roughness.py" and source[int(line) - 1].startswith("@converter")
+    assert source[int(line)].startswith(f"def {name.rsplit('.', 1)[1]}(")
     assert lines[2].strip().startswith("pbrt-v4 roughness to alpha")
 
 
@@ -200,8 +201,9 @@ def test_every_vocabulary_name_is_documented() -> None:
 
 
 def test_every_converter_is_located_at_its_registration() -> None:
-    """`transpiler converters` (all of them) names, for each, the file:line of its `@converter("name"` line, or of
-    the function's `def` for one registered in a loop (fallback.file_to_ply_bottom and _top)."""
+    """`transpiler converters` (all of them) names, for each, the file:line of its `@converter` line (the module
+    the name begins with, the function named by its last part), or of the function's `def` for one a factory makes
+    (fallbacks.shapes.file_to_ply_bottom and _top)."""
     res = subprocess.run([sys.executable, "-m", "transpiler", "converters"], capture_output=True, text=True, cwd=ROOT)
     assert res.returncode == 0, res.stderr
     lines = res.stdout.splitlines()
@@ -211,9 +213,12 @@ def test_every_converter_is_located_at_its_registration() -> None:
     for i in heads:
         name = lines[i].split()[0]
         path, line = lines[i + 1].strip().rsplit(":", 1)
+        module, func = name.rsplit(".", 1)
+        assert path == "transpiler/converters/" + module.replace(".", "/") + ".py", (name, path)
         source = files.setdefault(path, (ROOT / path).read_text(encoding="utf-8").split("\n"))
         at = source[int(line) - 1]
-        assert f'@converter("{name}"' in at or at.lstrip().startswith("def "), (name, lines[i + 1])
+        assert (at.startswith("@converter") and source[int(line)].startswith(f"def {func}(")) \
+            or at.lstrip().startswith("def "), (name, lines[i + 1])
 
 
 def test_condition_of_a_direction_the_rule_is_not_used_in(tmp_path: Path) -> None:
@@ -227,8 +232,8 @@ def test_condition_of_a_direction_the_rule_is_not_used_in(tmp_path: Path) -> Non
 def test_converter_argument_that_names_no_parameter(tmp_path: Path) -> None:
     d = _copy(tmp_path, "pbrt-v3")
     p = d / "pbrt-v3.materials.yaml"
-    n = _edit(p, "converter: roughness.pbrt3_to_alpha, args: [remaproughness]}",
-              "converter: roughness.pbrt3_to_alpha, args: [remaproughnes]}")
+    n = _edit(p, "converter: common.roughness.pbrt3_to_alpha, args: [remaproughness]}",
+              "converter: common.roughness.pbrt3_to_alpha, args: [remaproughnes]}")
     assert lint(d) == [f"{p}:{n}:1: parameter 'roughness' reads 'remaproughnes', which this rule lists no parameter "
                        "for: the converter always gets nothing there (list it, with `canonical: ~` when it maps to "
                        "nothing); did you mean 'remaproughness'?"]

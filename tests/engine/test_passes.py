@@ -98,8 +98,8 @@ def _mesh_element() -> dict:
                        "indices": np.array([[0, 1, 2]])}}
 
 
-@pytest.mark.parametrize("name,suffix", [("fallback.mesh_to_ply_top", ".ply"), ("fallback.mesh_to_ply_bottom", ".ply"),
-                                         ("fallback.mesh_to_obj", ".obj"), ("luxcore.mesh_to_ply", "-st.ply")])
+@pytest.mark.parametrize("name,suffix", [("fallbacks.shapes.mesh_to_ply_top", ".ply"), ("fallbacks.shapes.mesh_to_ply_bottom", ".ply"),
+                                         ("fallbacks.shapes.mesh_to_obj", ".obj"), ("fallbacks.shapes.mesh_to_luxcore_ply", "-st.ply")])
 def test_a_mesh_fallback_asks_for_its_file_and_fulfil_writes_it(name, suffix):
     converters.load_all()
     before = set((meshes.generated_dir()).rglob("*"))
@@ -144,7 +144,7 @@ def test_disk_with_a_hole_is_tessellated_for_mitsuba_with_its_deviation(tmp_path
     p.write_text('WorldBegin\nShape "disk" "float innerradius" [ 0.5 ]\nWorldEnd\n')
     s = transpiler.load(p)
     transpiler.save(s, tmp_path / "m", "mitsuba-0.6", tessellation=resolution)
-    entry = [e for e in s.report.entries if e.converter == "fallback.tessellate"][0]
+    entry = [e for e in s.report.entries if e.converter == "fallbacks.shapes.tessellate_shape"][0]
     assert f"{triangles} triangles" in entry.reason and "max deviation" in entry.reason
     dev = float(entry.reason.split("max deviation ")[1].split()[0])
     n = resolution or 64

@@ -26,7 +26,7 @@ def _report(folder: str) -> Report:
     r.add("import", "sampler (sobol)", "approximated", reason="no Sobol sampler", source=f"{folder}/scene.xml:1:1")
     r.add("import", "material 'b' (disney)", "approximated", reason="a diffuse of its base colour",
           source=f"{folder}/scene.xml:30:1")
-    r.add("import", "light (sky)", "approximated", param="gain", converter="luxcore.sky2_gain",
+    r.add("import", "light (sky)", "approximated", param="gain", converter="luxcore.sky.sky2_gain",
           reason="sky2 is 55000 times as bright", source=f"{folder}/scene.xml:31:2")
     r.add("import", "material 'c' (matte)", "exact", source=f"{folder}/scene.xml:40:1")
     return r
@@ -41,7 +41,7 @@ def test_groups_put_what_changes_the_image_first_with_counts_and_relative_locati
         "  dropped x4: shape (obj): referenced mesh file not found: ...; shape dropped",
         "      at scene.xml:2:1 models/m2.obj; scene.xml:9:1 models/m9.obj; scene.xml:14:1 models/m14.obj; ... 1 more",
         # tier 0, parameters
-        "  scene.xml:31:2: approximated by luxcore.sky2_gain: light (sky) parameter 'gain': sky2 is 55000 times as "
+        "  scene.xml:31:2: approximated by luxcore.sky.sky2_gain: light (sky) parameter 'gain': sky2 is 55000 times as "
         "bright",
         "  scene.xml:4:5: dropped: material 'a' (glass) parameter 'tint': no rule for this glass parameter",
         # tier 1, render settings; tier 2, what no pixel shows (an id)

@@ -63,7 +63,7 @@ def test_mitsuba_copper_becomes_rgb_eta_k_with_a_report_entry(tmp_path):
     assert m["params"]["eta"] == {"named": "metal-Cu-eta"}
     text = to_pbrt(s, tmp_path)
     assert '"string type" "mirror"' not in text and '"rgb eta" [ 0.1044' in text
-    assert any(e.converter == "value.conductor_spectrum_rgb" and e.status == "approximated" for e in s.report.entries)
+    assert any(e.converter == "common.spectrum.conductor_spectrum_rgb" and e.status == "approximated" for e in s.report.entries)
 
 
 def test_depth_counts_one_more_in_mitsuba(tmp_path):
@@ -182,7 +182,7 @@ def test_pbrt_xyz_colour_becomes_linear_srgb(tmp_path):
     s = pbrt_scene(tmp_path, 'Material "matte" "xyz Kd" [ 0.9505 1.0 1.089 ]\nShape "sphere"')
     rgb = inner(s.tree, s.tree["shapes"][0]["material"])["params"]["reflectance"]["rgb"]
     assert rgb == pytest.approx([1.0, 1.0, 1.0], abs=2e-3)  # D65 white
-    assert any(e.converter == "value.xyz_to_rgb" for e in s.report.entries)
+    assert any(e.converter == "pbrt_v3.xyz_to_rgb" for e in s.report.entries)
 
 
 def test_mirrored_mesh_without_normals_keeps_its_facing(tmp_path):

@@ -42,7 +42,7 @@ COLOURS = ["0.8, 0.1, 0.1", "0.1, 0.8, 0.1", "0.1, 0.1, 0.8"]
 def test_a_hundred_shapes_sharing_three_plastics_cost_three_fits(tmp_path):
     _, report = transpiler.convert(_plastics(tmp_path, 100, COLOURS, False), tmp_path / "o", "pbrt-v3")
     assert _spent(report)["fitting"] == {"computed": 3, "reused": 0}
-    assert [r["converter"] for r in report.steps] == ["fallback.plastic_to_substrate"] * 3
+    assert [r["converter"] for r in report.steps] == ["fallbacks.materials.plastic_to_substrate"] * 3
 
 
 def test_a_hundred_equal_materials_under_other_names_are_fitted_once_per_distinct_one(tmp_path):

@@ -28,7 +28,7 @@ def test_rows_follow_the_import_rule_then_the_targets_export_rule():
     assert disney.reason == "the Disney BRDF has no canonical counterpart yet; a diffuse of its base colour"
     plastic = _row("mitsuba-0.6", "pbrt-v3", "material", "plastic")
     assert (plastic.status, plastic.target) == ("approximated", "(fallback)")
-    assert "fallback.plastic_to_substrate" in plastic.converters
+    assert "fallbacks.materials.plastic_to_substrate" in plastic.converters
     assert plastic.reason.startswith("pbrt-v3's plastic is not energy-conserving")
     dropped = _row("pbrt-v3", "mitsuba-3", "material", "disney")
     assert (dropped.status, dropped.reason, dropped.canonical) == ("dropped", "the Disney material has no counterpart "
@@ -37,7 +37,7 @@ def test_rows_follow_the_import_rule_then_the_targets_export_rule():
     assert (curve.status, curve.reason) == ("dropped", "pbrt-v4 has no shape of this kind and no fallback for it")
     assert _row("pbrt-v3", "mitsuba-3", "filter", "mitchell").status == "exact"
     metal = _row("pbrt-v3", "mitsuba-3", "material", "metal")
-    assert metal.status == "converted" and "roughness.pbrt3_to_alpha" in metal.converters
+    assert metal.status == "converted" and "common.roughness.pbrt3_to_alpha" in metal.converters
     # an approximation that depends on a value, and a parameter the target has no place for
     assert any(c.startswith("ext_ior differs: ") for c in metal.conditional)
     assert _row("mitsuba-3", "pbrt-v4", "material", "twosided").unexported == ["bsdf_back"]
@@ -51,7 +51,7 @@ def test_the_table_agrees_with_a_conversion_report(tmp_path):
     approximated row of mitsuba-0.6 -> pbrt-v3."""
     scene = transpiler.load(SCENES / "cornell-box.xml")
     _, report = transpiler.convert(SCENES / "cornell-box.xml", tmp_path / "o", "pbrt-v3")
-    fallbacks = {e.element for e in report.entries if e.converter and e.converter.startswith("fallback.")
+    fallbacks = {e.element for e in report.entries if e.converter and e.converter.startswith("fallbacks.")
                  and e.param is None and e.status == "approximated"}
     assert fallbacks == {"material 'plastic' (plastic)"}
     native = {m["id"]: m["native"]["type"] for m in scene.tree["materials"].values() if m.get("native")}

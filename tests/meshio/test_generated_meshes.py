@@ -7,7 +7,7 @@ from unittest import mock
 import numpy as np
 
 from transpiler import meshes
-from transpiler.converters.mitsuba3 import to_mitsuba3_ply
+from transpiler.converters.mitsuba_3 import to_mitsuba3_ply
 from transpiler.meshio import Mesh
 
 

@@ -1,7 +1,7 @@
 """Property-based tests of area-light power normalisation (issue 7 item 3): meshes with zero-area triangles
 (repeated vertices, collinear points), scaled by 1e-8 .. 1e8, moved by up to 1e8, mirrored; the world area
-(meshes.world_area) and the Lux / LuxCore emitted radiance that divides by it (converters/lux.py
-area_radiance, converters/luxcore.py emission_radiance).
+(meshes.world_area) and the Lux / LuxCore emitted radiance that divides by it (converters/luxrender/values.py
+area_radiance, converters/luxcore/values.py emission_radiance).
 
 The reference area uses another formula, |A e1 x A e2| = |det A| |A^-T (e1 x e2)|, so the two agree only if
 both are right; tolerance 1e-12 x the condition number of A."""
@@ -71,7 +71,7 @@ POWER = edges(0.0, 1e4, 0.0, 100.0)
 RGB = st.tuples(*[edges(0.0, 10.0, 0.0, 1.0)] * 3).map(list)
 
 
-@covers("luxcore.emission_radiance", "luxcore.radiance_to_emission")
+@covers("luxcore.values.emission_radiance", "luxcore.values.radiance_to_emission")
 @given(meshes_with_degenerates(), affine(), RGB, POWER, edges(0.0, 100.0, 0.0, 17.0),
        st.sampled_from([90.0, 45.0, 1e-9, 0.0]))
 def test_luxcore_emission_power(mesh, m, rgb, power, eff, theta) -> None:
@@ -79,7 +79,7 @@ def test_luxcore_emission_power(mesh, m, rgb, power, eff, theta) -> None:
     reported), equal to the formula with the reference area to 1e-9 relative."""
     p, tri = mesh
     shape = canonical_shape(p, tri, m)
-    le = run("luxcore.emission_radiance", {"rgb": rgb}, 1.0, power, eff, True, False, theta, shape)
+    le = run("luxcore.values.emission_radiance", {"rgb": rgb}, 1.0, power, eff, True, False, theta, shape)
     out = le.value["rgb"]
     assert all(x >= 0 for x in out)
     y = 0.212671 * rgb[0] + 0.715160 * rgb[1] + 0.072169 * rgb[2]
@@ -94,16 +94,16 @@ def test_luxcore_emission_power(mesh, m, rgb, power, eff, theta) -> None:
             k = math.pi if theta >= 90 else (4 * math.pi * math.sin(math.radians(theta) / 2) ** 2 if theta > 0 else 1.0)
             expect = [c * power * eff / (y * k * area) for c in rgb]
             assert all(close(a, b, 1e-9, 1e-300) for a, b in zip(out, expect))
-    assert run("luxcore.radiance_to_emission", le.value).value == le.value
+    assert run("luxcore.values.radiance_to_emission", le.value).value == le.value
 
 
-@covers("lux.area_radiance", "lux.radiance_to_area_L")
+@covers("luxrender.values.area_radiance", "luxrender.values.radiance_to_area_L")
 @given(meshes_with_degenerates(), affine(), RGB, POWER, edges(0.0, 100.0, 0.0, 17.0), log_uniform(1e-8, 1e8))
 def test_lux_area_power(mesh, m, rgb, power, efficacy, gain) -> None:
     """Lux area light Le = L x gain x P x efficacy / (pi A Y): finite for every mesh; a zero-area mesh is not
     normalised (reported); round trip through the export (power 0) exact to 1e-12."""
     p, tri = mesh
-    le = run("lux.area_radiance", {"rgb": rgb}, gain, power, efficacy, lux_shape(p, tri, m), None)
+    le = run("luxrender.values.area_radiance", {"rgb": rgb}, gain, power, efficacy, lux_shape(p, tri, m), None)
     out = le.value["rgb"]
     assert all(x >= 0 for x in out)
     y = 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
@@ -115,5 +115,5 @@ def test_lux_area_power(mesh, m, rgb, power, efficacy, gain) -> None:
         # cannot overflow (thorough profile: rgb (0, 0, 2.2e-308) gave inf and NaN, a smaller one 1/0)
         expect = [c / y * gain * power * efficacy / (math.pi * area) for c in rgb]
         assert all(close(a, b, 1e-9, 1e-300) for a, b in zip(out, expect))
-    back = run("lux.radiance_to_area_L", le.value, 1.0, 0.0).value
+    back = run("luxrender.values.radiance_to_area_L", le.value, 1.0, 0.0).value
     assert all(close(a, b, 1e-12) for a, b in zip(back["rgb"], out))

@@ -177,7 +177,7 @@ def record(selected: list[Case], jobs: int = 2) -> dict[str, dict[str, dict]]:
 
     A fresh process per case, because an output name may depend on what the process converted before: an
     environment map's name gains a hash when another map of the same stem was written earlier in the same
-    process (`converters/envmap_mapping._name`), so a reused worker would record names that depend on the
+    process (`converters/common/envmap_mapping._name`), so a reused worker would record names that depend on the
     order of the cases."""
     with ProcessPoolExecutor(max_workers=max(1, jobs), max_tasks_per_child=1) as pool:
         return dict(pool.map(_case_task, selected, chunksize=1))

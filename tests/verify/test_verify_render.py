@@ -123,7 +123,7 @@ def _light_doubled(rules: Path) -> None:
 def _roughness_unconverted(rules: Path) -> None:
     """pbrt-v3: metal's roughness taken as the microfacet alpha, without pbrt's remapping."""
     _edit(rules, "pbrt-v3.materials.yaml", "- native: metal",
-          ",\n                      converter: roughness.pbrt3_to_alpha, args: [remaproughness]}", "}")
+          ",\n                      converter: common.roughness.pbrt3_to_alpha, args: [remaproughness]}", "}")
 
 
 # A rough copper floor seen at a grazing angle with a ceiling light mirrored in it: its highlight's

@@ -1,7 +1,12 @@
-"""Named value converters that rule tables refer to (`roughness.pbrt3_to_alpha`).
+"""Named value converters that rule tables refer to (`common.roughness.pbrt3_to_alpha`).
 
-A converter is a small pure function registered under a dotted name, with the
-name of its inverse where one exists. Forward converters run on import
+A converter is a small pure function registered under its module below this
+package and its own name (`common.roughness.pbrt3_to_alpha` is the function
+pbrt3_to_alpha of common/roughness.py), with the name of its inverse where one
+exists. The modules are grouped by owner: `common/` (what several formats
+share), one module or package per format (`pbrt_v3`, `pbrt_v4`, `mitsuba_0_6`,
+`mitsuba_3`, `luxrender`, `luxcore`: only that format's rules name them) and
+`fallbacks/` (export fallbacks by canonical class). Forward converters run on import
 (native value -> canonical value); the inverse runs on export. Extra
 positional arguments are other parameter values named by the rule (`args`
 on import are native names, `export_args` on export are canonical names).
@@ -13,8 +18,9 @@ returns NaN or inf: out-of-domain input is clamped with an Approx, or raises
 """
 from __future__ import annotations
 
+import importlib
+import pkgutil
 import threading
-
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -62,17 +68,31 @@ def _domain(doc: str) -> str:
 REGISTRY: dict[str, Converter] = {}
 
 
-def converter(name: str, inverse: str | None = None) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
-    """Register `func` under `name`; `inverse` names the converter that undoes it."""
+def name_of(func: Callable[..., Any]) -> str:
+    """The registered name of converter function `func`: its module below this package, a dot, its name
+    (`common.roughness.pbrt3_to_alpha`)."""
+    module = func.__module__
+    if not module.startswith(__name__ + "."):
+        raise RuntimeError(f"converter {func.__name__!r} is defined outside {__name__} ({module})")
+    return f"{module[len(__name__) + 1:]}.{func.__name__}"
 
-    def register(func: Callable[..., Any]) -> Callable[..., Any]:
+
+def converter(func: Callable[..., Any] | None = None, *,
+              inverse: str | Callable[..., Any] | None = None) -> Any:
+    """Register `func` under `<module>.<function>` (name_of); `inverse` is the converter that undoes it: its
+    function, or its full name when it is defined further down or elsewhere. Used bare (`@converter`) or with
+    the inverse (`@converter(inverse=...)`)."""
+
+    def register(f: Callable[..., Any]) -> Callable[..., Any]:
+        name = name_of(f)
         if name in REGISTRY:
             raise RuntimeError(f"converter {name!r} registered twice")
-        doc = (func.__doc__ or "").strip()
-        REGISTRY[name] = Converter(name, func, inverse, doc.split("\n")[0], _domain(doc))
-        return func
+        inv = inverse if inverse is None or isinstance(inverse, str) else name_of(inverse)
+        doc = (f.__doc__ or "").strip()
+        REGISTRY[name] = Converter(name, f, inv, doc.split("\n")[0], _domain(doc))
+        return f
 
-    return register
+    return register(func) if func is not None else register
 
 
 def get(name: str) -> Converter:
@@ -97,20 +117,22 @@ _LOAD_LOCK = threading.RLock()
 
 
 def load_all() -> None:
-    """Import every converter module so that the registry is complete.
+    """Import every converter module (subpackages included) so that the registry is complete, and check that
+    every inverse a converter names is registered.
 
     Thread-safe (`verify --jobs` converts scenes side by side): the flag is set only once every module
-    is imported, so no thread sees a half-filled registry; the lock is re-entrant because a converter
-    module may itself call get() while it is imported."""
+    is imported, so no thread sees a half-filled registry; the lock is re-entrant so that a load started while
+    another is under way in the same thread returns."""
     global _LOADED
     if _LOADED:
         return
-    import importlib
-    import pkgutil
-
     with _LOAD_LOCK:
         if _LOADED:
             return
-        for info in pkgutil.iter_modules(__path__):
-            importlib.import_module(f"{__name__}.{info.name}")
+        for info in pkgutil.walk_packages(__path__, prefix=f"{__name__}."):
+            importlib.import_module(info.name)
+        missing = sorted(f"{c.name} -> {c.inverse}" for c in REGISTRY.values()
+                         if c.inverse and c.inverse not in REGISTRY)
+        if missing:
+            raise RuntimeError(f"converters name an inverse that is not registered: {', '.join(missing)}")
         _LOADED = True

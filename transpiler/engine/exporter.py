@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from .. import canonical, converters, generated, progress
+from ..converters.common.values import equal
 from ..errors import ConversionError, Loc, MissingAsset
 from ..limits import MAX_NESTING
 from ..meshio.mesh import MeshError
@@ -28,7 +29,7 @@ from ..report import Report
 from . import expr, gc_paused
 from .steps import Steps
 from .tables import LineDict, RuleTable
-from .values import equal, from_literal
+from .values import from_literal
 
 _MAX_FALLBACKS = 8
 # Pseudo-parameters that are structure, not parameters, in the native tree.
@@ -125,7 +126,7 @@ class Exporter:
         would be met otherwise)."""
         if self._depth >= MAX_NESTING:
             raise ConversionError(f"{canonical.describe(e)}: materials, textures and media refer to each other more "
-                                  f"than {MAX_NESTING} deep (transpiler/limits.py)", _loc(e) or self._where())
+                                  f"than {MAX_NESTING} deep (transpiler/limits.py)", Loc.of_element(e) or self._where())
         self._depth += 1
 
     def material(self, mid: str, marks: frozenset = frozenset(), merges: tuple = (), name: str | None = None) -> str | None:
@@ -285,12 +286,12 @@ class Exporter:
             try:
                 result = self.steps.run(conv.name, conv.func, e, self.scene, before)
             except MeshError as exc:  # a mesh file import did not read (transpiler.meshes.check_file reads the rest)
-                raise ConversionError(f"{before}: {exc}", _loc(e)) from None
+                raise ConversionError(f"{before}: {exc}", Loc.of_element(e)) from None
             except (ValueError, ArithmeticError) as exc:  # outside the fallback's domain (a sphere of radius 0)
-                raise ConversionError(f"{before}: {conv.name}: {exc}", _loc(e)) from None
+                raise ConversionError(f"{before}: {conv.name}: {exc}", Loc.of_element(e)) from None
             except MissingAsset as exc:
                 if self.scene["options"].get("missing_assets") != "warn":
-                    exc.loc = exc.loc or _loc(e)
+                    exc.loc = exc.loc or Loc.of_element(e)
                     raise
                 self.report.add("export", canonical.describe(e), "dropped", reason=f"{exc.message}; {e['class']} dropped",
                                 source=e.get("loc"))
@@ -331,7 +332,7 @@ class Exporter:
         what = canonical.describe(e)
         # A float texture of a format with typed textures takes float operands (pbrt's float scale/mix/constant).
         float_operands = datatype == "float" and e["class"] == "texture" and self.table.cls("texture").typed
-        node = Node(kind=e["class"], type=rule["native"], id=e.get("id"), loc=_loc(e))
+        node = Node(kind=e["class"], type=rule["native"], id=e.get("id"), loc=Loc.of_element(e))
         self._building.append(e)
         try:
             return self._fill(e, rule, marks, node, what, float_operands)
@@ -340,7 +341,7 @@ class Exporter:
 
     def _where(self) -> Loc | None:
         """The source location of the element being exported (where a reference it holds was written)."""
-        return next((_loc(e) for e in reversed(self._building) if e.get("loc")), None)
+        return next((Loc.of_element(e) for e in reversed(self._building) if e.get("loc")), None)
 
     def _fill(self, e: dict, rule: LineDict, marks: frozenset, node: Node, what: str, float_operands: bool) -> Node:
         """`_build`'s body: the parameters and structure of `node` from element `e` and its rule."""
@@ -436,7 +437,7 @@ class Exporter:
             try:
                 result = inv.func(*values, *args, *export_args)
             except (ValueError, ArithmeticError) as exc:
-                raise ConversionError(f"{what} parameter {pname!r}: {exc}", _loc(e)) from None
+                raise ConversionError(f"{what} parameter {pname!r}: {exc}", Loc.of_element(e)) from None
             value, reason = converters.unwrap(result)
             value = generated.fulfil(value)  # a file the converter asked for, written into the generated folder
             conv_name = inv.name
@@ -485,7 +486,7 @@ class Exporter:
                 how = f"inverse of {prule['expr']}"
         except (ValueError, ArithmeticError, TypeError, KeyError, IndexError, np.linalg.LinAlgError) as exc:
             raise ConversionError(f"{canonical.describe(e)} parameter {pname!r}: {type(exc).__name__}: {exc}",
-                                  _loc(e)) from None
+                                  Loc.of_element(e)) from None
         if value is expr.MISSING:
             return None
         if cname:
@@ -634,12 +635,3 @@ def _public(name: str | None) -> str | None:
 def _inner_materials(materials: dict) -> set[str]:
     """The materials some material refers to (so they were written through that material), in one pass."""
     return {v["ref"] for m in materials.values() for v in m["params"].values() if isinstance(v, dict) and "ref" in v}
-
-
-def _loc(e: dict) -> Loc | None:
-    src = e.get("loc")
-    if not src:
-        return None
-    file, _, rest = src.rpartition(":")
-    file2, _, line = file.rpartition(":")
-    return Loc(file2, int(line), int(rest)) if line.isdigit() and rest.isdigit() else Loc(src)

@@ -21,6 +21,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from .. import transforms
+from ..converters.common.spectrum import picks_named
 from ..errors import ConversionError, RuleError
 
 
@@ -44,9 +45,7 @@ def _scalar(v: Any) -> Any:
 
 
 def _near_named(eta: Any, k: Any) -> bool:
-    """A coloured RGB eta/k that is a named conductor's RGB (spectrum.picks_named; Mitsuba's `material` presets)."""
-    from ..converters.spectrum import picks_named
-
+    """A coloured RGB eta/k that is a named conductor's RGB (common.spectrum.picks_named; Mitsuba's `material` presets)."""
     return picks_named(eta, k)
 
 

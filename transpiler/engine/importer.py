@@ -641,10 +641,10 @@ def _one_value(value: Any, slot: str | None, what: str, loc: Any) -> Any:
     return plain(items[0]) if isinstance(items[0], np.generic) else items[0]
 
 
-#: Values per item of a vector slot. A slot whose converter reads rows (array.rows3, array.rows2: mesh arrays) takes
+#: Values per item of a vector slot. A slot whose converter reads rows (common.values.rows3, common.values.rows2: mesh arrays) takes
 #: any whole, nonzero number of items; any other takes one.
 _VECTOR_SLOTS = {"point": 3, "vector": 3, "normal": 3, "point2": 2}
-_ROWS = {"array.rows3", "array.rows2"}
+_ROWS = {"common.values.rows3", "common.values.rows2"}
 _NUMBER_SLOTS = {"integer", "float", "point", "vector", "normal", "point2", "rgb", "matrix", "floats", "integers"}
 _NUMERIC_TYPES = {"integer", "float", "rgb", "srgb", "xyz", "point", "vector", "normal", "point2", "vector2",
                   "blackbody"}
@@ -727,7 +727,7 @@ def _check_count(p: Param, prule: LineDict, what: str, loc: Any) -> Param:
             ok, need = n in (1, 3), "1 or 3 numbers"  # LuxCore: a grey or an RGB
         else:
             # One number (pbrt-v3 src/core/paramset.cpp FindOneFloat matches a single value only; pbrt-v4 refuses
-            # more); a converter of a LuxCore slot may take more (gains of 3 numbers, luxcore.mean).
+            # more); a converter of a LuxCore slot may take more (gains of 3 numbers, luxcore.values.mean).
             ok = n == 1 or untyped and "converter" in prule
             need = "1 number" if slot == "float_texture" else "1 number or a colour"
         if not ok:

@@ -23,19 +23,19 @@ import numpy as np
 
 #: Converter name -> the kind of expensive step it is (the report's `steps` and `step_totals`).
 STEP_OF: dict[str, str] = {
-    "fallback.envmap_to_equal_area": "resampling",
-    "fallback.envmap_to_latlong": "resampling",
-    "fallback.tessellate": "tessellation",
-    "fallback.loopsubdiv_to_mesh": "tessellation",
-    "fallback.plastic_to_substrate": "fitting",
-    "fallback.plastic_to_glossy2": "fitting",
-    "fallback.substrate_to_plastic": "fitting",
-    "fallback.phong_to_plastic": "fitting",
-    "fallback.ward_to_plastic": "fitting",
-    "fallback.uber_to_plastic": "fitting",
-    "fallback_v4.substrate_to_coateddiffuse": "fitting",
-    "fallback_v4.uber_to_coateddiffuse": "fitting",
-    "fallback.texture_to_constant": "baking",
+    "fallbacks.lights.envmap_to_equal_area": "resampling",
+    "fallbacks.lights.envmap_to_latlong": "resampling",
+    "fallbacks.shapes.tessellate_shape": "tessellation",
+    "fallbacks.shapes.loopsubdiv_to_mesh": "tessellation",
+    "fallbacks.materials.plastic_to_substrate": "fitting",
+    "fallbacks.materials.plastic_to_glossy2": "fitting",
+    "fallbacks.materials.substrate_to_plastic": "fitting",
+    "fallbacks.materials.phong_to_plastic": "fitting",
+    "fallbacks.materials.ward_to_plastic": "fitting",
+    "fallbacks.materials.uber_to_plastic": "fitting",
+    "fallbacks.materials.substrate_to_coateddiffuse": "fitting",
+    "fallbacks.materials.uber_to_coateddiffuse": "fitting",
+    "fallbacks.textures.texture_to_constant": "baking",
 }
 KINDS = ("resampling", "tessellation", "fitting", "baking")
 

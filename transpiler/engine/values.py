@@ -38,28 +38,3 @@ def from_literal(value: Any, slot: str | None) -> Any:
     if slot == "matrix" and value is not None:
         return np.asarray(value, dtype=np.float64).reshape(4, 4)
     return value
-
-
-def equal(a: Any, b: Any, rtol: float = 1e-9) -> bool:
-    """Value equality that treats a gray rgb as its number and compares arrays numerically."""
-    if isinstance(a, dict) and "rgb" in a and not isinstance(b, dict):
-        return all(_close(x, b, rtol) for x in a["rgb"])
-    if isinstance(b, dict) and "rgb" in b and not isinstance(a, dict):
-        return equal(b, a, rtol)
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(equal(a[k], b[k], rtol) for k in a)
-    if isinstance(a, (list, tuple, np.ndarray)) or isinstance(b, (list, tuple, np.ndarray)):
-        try:
-            return bool(np.allclose(np.asarray(a, dtype=float), np.asarray(b, dtype=float), rtol=rtol, atol=1e-12))
-        except (TypeError, ValueError):
-            return False
-    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool) and not isinstance(b, bool):
-        return _close(a, b, rtol)
-    return a == b
-
-
-def _close(a: Any, b: Any, rtol: float) -> bool:
-    try:
-        return abs(float(a) - float(b)) <= rtol * max(abs(float(a)), abs(float(b))) + 1e-12
-    except (TypeError, ValueError):
-        return False

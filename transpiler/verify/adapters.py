@@ -338,7 +338,7 @@ def _directive_span(text: str, name: str) -> tuple[int, int] | None:
 def patch_pbrt_v4(text: str, s: RenderSettings) -> str:
     """The main pbrt-v4 file with the Film's size set (crop removed), the Integrator replaced, a box PixelFilter and
     the Sampler's own seed removed, so that `--seed` varies the renders."""
-    from ..converters.depth import bounces_to_pbrt
+    from ..converters.common.depth import bounces_to_pbrt
 
     depth = bounces_to_pbrt(s.max_bounces)
     depth = getattr(depth, "value", depth)
@@ -379,7 +379,7 @@ def patch_pbrt_v3(text: str, s: RenderSettings, shift: int = 0) -> str:
     crop window, the camera's screen window widened to the left by `shift` pixels (the file's own window or
     pbrt-v3's default from the file's aspect ratio, cameras/perspective.cpp CreatePerspectiveCamera), the
     Integrator, a random Sampler with `s.spp` samples and a box PixelFilter of one pixel."""
-    from ..converters.depth import bounces_to_pbrt
+    from ..converters.common.depth import bounces_to_pbrt
 
     depth = bounces_to_pbrt(s.max_bounces)
     depth = getattr(depth, "value", depth)

@@ -68,7 +68,7 @@ def render_mitsuba3(spec: dict[str, Any]) -> list[np.ndarray]:
     seed are overridden besides."""
     import mitsuba as mi
 
-    from ..converters.depth import bounces_to_mitsuba
+    from ..converters.common.depth import bounces_to_mitsuba
 
     mi.set_variant(spec.get("variant", "scalar_rgb"))
     scene = _load_mitsuba3_with_box_filter(mi, spec["scene"])
@@ -91,7 +91,7 @@ def render_luxcore(spec: dict[str, Any]) -> list[np.ndarray]:
     """Load the .cfg as it is; override film size, engine, depth, sample count and seed; write no files."""
     import pyluxcore
 
-    from ..converters.luxcore import bounces_to_depth, bounces_to_lobe_depth
+    from ..converters.luxcore.values import bounces_to_depth, bounces_to_lobe_depth
     from ..converters import Approx
 
     cfg = os.path.abspath(spec["scene"])
@@ -152,7 +152,7 @@ def _screenwindow_at(scene_props: Any, full_w: int, full_h: int, h: int) -> list
     """The screen window that makes LuxCore's image at height `h` frame the scene as at the file's height.
 
     LuxCore's perspective raster is one pixel off in y at any resolution (measured; the LuxCore writer
-    corrects it for the film's own size: converters/luxcore.screenwindow), so a file rendered smaller
+    corrects it for the film's own size: converters/luxcore/values.py screenwindow), so a file rendered smaller
     would move by one small pixel minus one full-size pixel. The window's y bounds move by that
     difference; without a window in the file, LuxCore's default is used (slg/cameras/projective.cpp).
     """

@@ -54,7 +54,7 @@ def test_power_is_normalised_by_the_object_area(tmp_path):
     assert np.allclose(_radiance(s), [4.454447, 2.227224, 8.908894], atol=1e-6)
     assert np.allclose(_radiance(s), expected, rtol=1e-12)
     e = _entry(s)
-    assert e.status == "converted" and e.converter == "luxcore.emission_radiance"
+    assert e.status == "converted" and e.converter == "luxcore.values.emission_radiance"
 
 
 def test_the_area_is_in_world_space_and_per_object(tmp_path):

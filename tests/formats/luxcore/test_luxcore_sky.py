@@ -1,4 +1,4 @@
-"""LuxCore's sky2 and sun are Z-up in light space, the canonical sky Y-up (converters/luxcore_sky.py): the
+"""LuxCore's sky2 and sun are Z-up in light space, the canonical sky Y-up (converters/luxcore/sky.py): the
 frame is changed both ways, so a sun above LuxCore's horizon stays above the horizon in every target."""
 from __future__ import annotations
 
@@ -9,7 +9,8 @@ from conftest import CORPUS
 from snippets import mitsuba
 
 import transpiler
-from transpiler.converters import Approx, luxcore_sky
+from transpiler.converters import Approx
+from transpiler.converters.luxcore import sky as luxcore_sky
 
 
 def test_the_frame_change_round_trips_and_keeps_the_sun_above_the_horizon():

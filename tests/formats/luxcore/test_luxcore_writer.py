@@ -64,7 +64,7 @@ def test_linear_exr_is_written_with_gamma_1(tmp_path):
     scn = out.with_suffix(".scn").read_text()
     assert "scene.textures.lin.gamma = 1" in scn.splitlines()
     assert "scene.textures.png.gamma = 2.2" in scn.splitlines()
-    assert any(e.converter == "luxcore.gamma_out" and e.status == "approximated" for e in report.entries)
+    assert any(e.converter == "luxcore.values.gamma_out" and e.status == "approximated" for e in report.entries)
 
 
 @needs_luxcore

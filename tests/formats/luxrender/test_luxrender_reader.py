@@ -12,7 +12,8 @@ from snippets import inner as _inner
 
 import transpiler
 from transpiler import transforms
-from transpiler.converters import Approx, lux
+from transpiler.converters import Approx
+from transpiler.converters.luxrender import values as lux
 from transpiler.errors import ParseError
 from transpiler.formats import detect
 from transpiler.readers.pbrt import read_pbrt

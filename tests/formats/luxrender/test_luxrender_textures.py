@@ -51,7 +51,7 @@ def test_luxcore_fresnelcolor_gives_the_approximated_n_k_with_its_formula(tmp_pa
     assert rgb(p["k"]) == pytest.approx([6.0, 2 * math.sqrt(0.25 / 0.75), 0.0], rel=1e-12)
     assert p["eta"]["rgb"][0] == pytest.approx(37.97366596, rel=1e-9)
     entry = next(e for e in s.report.entries if e.param == "fresnel")
-    assert entry.status == "converted" and entry.converter == "fresnel.luxcore_nk"
+    assert entry.status == "converted" and entry.converter == "luxcore.fresnel.luxcore_nk"
     assert "(1 + sqrt R) / (1 - sqrt R)" in entry.reason and "2 sqrt(R / (1 - R))" in entry.reason
     assert "fc" not in s.tree["textures"]  # the fresnel texture is the material's data, not a texture
     assert not any(e.status == "dropped" for e in s.report.entries)
@@ -142,7 +142,7 @@ def test_mitsuba_gold_and_rgb_metal_become_luxcore_fresnelconst(tmp_path):
     # the named Au spectrum reduced to RGB (spectrum.py), not LuxCore's own gold table
     assert "scene.textures.au-fresnel.n = 0.08005042839 0.4046552778 1.561354419" in lines
     assert "scene.textures.x-fresnel.type = fresnelconst" in lines and "scene.textures.x-fresnel.n = 0.2 0.9 1.1" in lines
-    e = next(e for e in report.entries if e.converter == "fresnel.nk_to_luxcore" and e.status == "approximated")
+    e = next(e for e in report.entries if e.converter == "luxcore.fresnel.nk_to_luxcore" and e.status == "approximated")
     assert "named metal-Au-eta reduced to RGB" in e.reason
 
 
@@ -162,7 +162,7 @@ def test_luxcore_renders_our_metal2_with_fresnelconst(tmp_path):
     centre = img[8:16, 12:20].mean(axis=(0, 1))
     # Under a white sky the sphere's centre shows the conductor's colour: its normal reflectance F0 = (0.952, 0.616,
     # 0.501) times one factor for all channels (roughness, grazing rim); measured (0.871, 0.565, 0.459), 0.915 x F0.
-    from transpiler.converters.lux_fresnel import normal_reflectance
+    from transpiler.converters.luxrender.fresnel import normal_reflectance
     ratio = centre / normal_reflectance(np.array([0.2, 0.9, 1.1]), np.array([3.9, 2.4, 2.1]))
     assert 0.8 < ratio.mean() < 1.0 and np.ptp(ratio) < 0.03 * ratio.mean()
 
@@ -194,7 +194,7 @@ def test_lux_layered_is_kept_for_lux_and_nested_blends_elsewhere(tmp_path):
     mid = bsdfs["_stack.layer2"]
     assert mid.find("float").get("value") == "0.5" and [r.get("id") for r in mid.iter("ref")] == ["_stack.layer3", "red"]
     assert bsdfs["_stack.layer3"].get("type") == "mask" and [r.get("id") for r in bsdfs["_stack.layer3"].iter("ref")] == ["blue"]
-    e = next(e for e in s.report.entries if e.converter == "fallback.layered_to_blend")
+    e = next(e for e in s.report.entries if e.converter == "fallbacks.materials.layered_to_blend")
     assert e.status == "approximated" and "layer weights 0.25, 0.375, 0.3, 0.075 passes through" in e.reason
 
 
@@ -221,7 +221,7 @@ def test_band_round_trips_luxcore_and_is_its_mean_in_mitsuba3(tmp_path):
     # mean over amount in [0, 1]: 0.2 x first + trapezoids + 0.1 x last = (0.4, 0.35, 0.25)
     refl = [b for b in root.iter("bsdf") if b.get("type") == "diffuse"][0].find("rgb")
     assert [float(x) for x in refl.get("value").split(",")] == pytest.approx([0.4, 0.35, 0.25], abs=1e-12)
-    e = next(e for e in s.report.entries if e.converter == "fallback.texture_to_constant")
+    e = next(e for e in s.report.entries if e.converter == "fallbacks.textures.texture_to_constant")
     assert e.status == "approximated" and "the band's mean value over amount in [0, 1]" in e.reason
 
 

@@ -16,7 +16,7 @@ from test_luxrender_reader import GEO, MAIN, MATS
 from snippets import inner as _inner
 
 import transpiler
-from transpiler.engine.values import equal
+from transpiler.converters.common.values import equal
 
 
 def _png(path, w=4, h=4):
@@ -174,14 +174,14 @@ def test_fallbacks_for_types_lux_lacks(tmp_path):
     assert m["rough"]["params"]["int_ior"] == pytest.approx(1.33)
     assert _inner(back, "cu")["params"]["eta"] == {"named": "metal-Cu-eta"}
     # The rgb conductor (gold-like) becomes metal2 with a fresnelcolor whose Kr keeps its normal reflectance
-    # through Lux's n, k approximation (converters/lux_fresnel.py), reported approximated.
+    # through Lux's n, k approximation (converters/common/fresnel.py), reported approximated.
     assert '"texture fresnel" ["cond-fresnel"]' in text and 'Texture "cond-fresnel" "fresnel" "fresnelcolor"' in text
-    from transpiler.converters.lux_fresnel import normal_reflectance
+    from transpiler.converters.luxrender.fresnel import normal_reflectance
     got = _inner(back, "cond")["params"]
     f0 = normal_reflectance(np.array(got["eta"]["rgb"]), np.array(got["k"]["rgb"]))
     want = normal_reflectance(np.array([0.143, 0.374, 1.442]), np.array([3.983, 2.385, 1.603]))
     assert np.allclose(f0, want, atol=1e-9)
-    assert any(e.status == "approximated" and e.converter == "fresnel.nk_to_lux" for e in report.entries)
+    assert any(e.status == "approximated" and e.converter == "luxrender.fresnel.nk_to_lux" for e in report.entries)
     assert m["blend"]["params"]["weight"] == 0.3
 
 

@@ -105,11 +105,11 @@ def test_removed_integrator_and_sampler_are_replaced_and_reported(removed):
     assert not integ.xpath("*[@name='strict_normals' or @name='strictNormals']")
     (sampler,) = root.xpath("//sensor/sampler")
     assert sampler.get("type") == "independent" and _value(sampler, "integer", "sample_count") == "8"
-    assert _entry(entries, "fallback.integrator_to_mitsuba3")[0].status == "approximated"
-    assert "8 samples per pixel kept" in _entry(entries, "fallback.sampler_to_mitsuba3")[0].reason
+    assert _entry(entries, "fallbacks.settings.integrator_to_mitsuba3")[0].status == "approximated"
+    assert "8 samples per pixel kept" in _entry(entries, "fallbacks.settings.sampler_to_mitsuba3")[0].reason
     (film,) = root.xpath("//film")
     assert film.get("type") == "hdrfilm" and _value(film, "string", "file_format") == "openexr"
-    assert _entry(entries, "film.format_to_mitsuba3")[0].status == "approximated"
+    assert _entry(entries, "mitsuba_3.format_to_mitsuba3")[0].status == "approximated"
 
 
 def test_removed_bsdfs_become_their_nearest_replacements(removed):
@@ -124,8 +124,8 @@ def test_removed_bsdfs_become_their_nearest_replacements(removed):
     assert co.get("type") == "plastic" and co.xpath("ref[@name='diffuse_reflectance']/@id") == ["tex"]
     dt = _by_id(root, "dt")
     assert dt.get("type") == "principledthin" and _value(dt, "float", "diff_trans") == "2"
-    for conv in ("fallback.phong_to_plastic", "fallback.ward_to_plastic", "fallback.coating_to_base",
-                 "fallback.mixture_to_blend"):
+    for conv in ("fallbacks.materials.phong_to_plastic", "fallbacks.materials.ward_to_plastic", "fallbacks.materials.coating_to_base",
+                 "fallbacks.materials.mixture_to_blend"):
         assert _entry(entries, conv)[0].status == "approximated"
 
 
@@ -148,7 +148,7 @@ def test_changed_defaults_and_limits_are_written_explicitly(removed):
     assert cu.get("type") == "conductor" and _value(cu, "string", "material") == "Cu"
     bright = _by_id(root, "bright")  # Mitsuba 3 refuses an RGB reflectance above 1
     assert _value(bright, "rgb", "reflectance") == "1.0, 0.5, 0.2"
-    assert any(e.converter == "value.to_mitsuba3_reflectance" and e.status == "approximated" for e in entries)
+    assert any(e.converter == "mitsuba_3.to_mitsuba3_reflectance" and e.status == "approximated" for e in entries)
     # 0.6 uscale/uoffset compute uv * s + o: to_uv = Translate(o) Scale(s) (not Mitsuba 3's own upgrade)
     (m,) = _by_id(root, "tex").xpath("transform[@name='to_uv']/matrix/@value")
     assert [float(x) for x in m.split()][:4] == [2.0, 0.0, 0.0, 0.25]
@@ -181,7 +181,7 @@ def test_sky_and_sun_become_one_sunsky_in_mitsuba3s_frame(removed):
     (m,) = env.xpath("transform[@name='to_world']/matrix/@value")
     # 3's local frame is Z-up with X north; 0.6's Y-up: 0.6 x = -3 y, y = 3 z, z = 3 x
     assert np.array_equal(np.array(m.split(), float).reshape(4, 4)[:3, :3], [[0, -1, 0], [0, 0, 1], [1, 0, 0]])
-    assert "merged" in _entry(entries, "fallback.sun_to_sunsky")[0].reason
+    assert "merged" in _entry(entries, "fallbacks.lights.sun_to_sunsky")[0].reason
 
 
 def test_sunsky_frame_round_trips_through_mitsuba3(tmp_path):
@@ -308,7 +308,7 @@ def test_a_scale_texture_becomes_its_texture_with_the_factor_reported(tmp_path):
         'Texture "bump" "float" "scale" "texture tex1" "img" "float tex2" [ 0.05 ]\n'
         'Material "matte" "texture bumpmap" "bump"\nShape "sphere"\nWorldEnd\n')
     out, report = transpiler.convert(tmp_path / "s.pbrt", tmp_path / "out", "mitsuba-3")
-    (fb,) = [e for e in report.entries if e.converter == "fallback.scale_texture_to_inner"]
+    (fb,) = [e for e in report.entries if e.converter == "fallbacks.textures.scale_texture_to_inner"]
     assert fb.status == "approximated" and "scale x 0.05" in fb.reason
     assert any(e.param == "scale" and e.status == "approximated" and "bump" in e.element for e in report.entries)
     root = etree.parse(str(out)).getroot()

@@ -11,7 +11,7 @@ import transpiler
 from transpiler import converters
 from transpiler.engine.exporter import Exporter
 from transpiler.engine.tables import load_table
-from transpiler.engine.values import equal
+from transpiler.converters.common.values import equal
 from transpiler.report import Report
 
 from snippets import mitsuba, v3, v4
@@ -45,32 +45,32 @@ def pv(node, name):
 
 @pytest.mark.parametrize("r,alpha", [(0.0, 0.0), (1.0, 1.0), (0.09, 0.3), (0.01, 0.1), (0.25, 0.5)])
 def test_pbrt4_roughness_is_the_square_of_alpha(r, alpha):
-    assert conv("roughness.pbrt4_to_alpha")(r, True) == pytest.approx(alpha, abs=1e-15)
-    assert conv("roughness.alpha_to_pbrt4")(alpha, True) == pytest.approx(r, abs=1e-15)
+    assert conv("pbrt_v4.roughness.pbrt4_to_alpha")(r, True) == pytest.approx(alpha, abs=1e-15)
+    assert conv("pbrt_v4.roughness.alpha_to_pbrt4")(alpha, True) == pytest.approx(r, abs=1e-15)
 
 
 def test_pbrt4_roughness_exact_at_the_ends_and_identity_without_remap():
-    assert conv("roughness.pbrt4_to_alpha")(0.0, True) == 0.0
-    assert conv("roughness.pbrt4_to_alpha")(1.0, True) == 1.0
-    assert conv("roughness.alpha_to_pbrt4")(0.0, True) == 0.0
-    assert conv("roughness.alpha_to_pbrt4")(1.0, True) == 1.0
-    assert conv("roughness.pbrt4_to_alpha")(0.3, False) == 0.3
-    assert conv("roughness.alpha_to_pbrt4")(0.3, False) == 0.3
+    assert conv("pbrt_v4.roughness.pbrt4_to_alpha")(0.0, True) == 0.0
+    assert conv("pbrt_v4.roughness.pbrt4_to_alpha")(1.0, True) == 1.0
+    assert conv("pbrt_v4.roughness.alpha_to_pbrt4")(0.0, True) == 0.0
+    assert conv("pbrt_v4.roughness.alpha_to_pbrt4")(1.0, True) == 1.0
+    assert conv("pbrt_v4.roughness.pbrt4_to_alpha")(0.3, False) == 0.3
+    assert conv("pbrt_v4.roughness.alpha_to_pbrt4")(0.3, False) == 0.3
     # sqrt then square gives the written value back, not 0.010000000000000002
-    assert conv("roughness.alpha_to_pbrt4")(conv("roughness.pbrt4_to_alpha")(0.01, True), True) == 0.01
+    assert conv("pbrt_v4.roughness.alpha_to_pbrt4")(conv("pbrt_v4.roughness.pbrt4_to_alpha")(0.01, True), True) == 0.01
 
 
 def test_pbrt4_roughness_never_gives_nan():
-    out = conv("roughness.pbrt4_to_alpha")(-0.5, True)
+    out = conv("pbrt_v4.roughness.pbrt4_to_alpha")(-0.5, True)
     assert isinstance(out, converters.Approx) and out.value == 0.0
     with pytest.raises(ValueError):
-        conv("roughness.pbrt4_to_alpha")(float("nan"), True)
+        conv("pbrt_v4.roughness.pbrt4_to_alpha")(float("nan"), True)
     t = {"texture": "r"}
-    assert conv("roughness.pbrt4_to_alpha")(t, False) == t
-    assert isinstance(conv("roughness.alpha_to_pbrt4")(t, True), converters.Approx)
-    assert conv("roughness.pbrt4_remap_ok")(0.1, 0.2) is True
-    assert conv("roughness.pbrt4_remap_ok")(0.1, t) is False
-    assert conv("roughness.pbrt4_remap_ok")(0.1, None) is True
+    assert conv("pbrt_v4.roughness.pbrt4_to_alpha")(t, False) == t
+    assert isinstance(conv("pbrt_v4.roughness.alpha_to_pbrt4")(t, True), converters.Approx)
+    assert conv("pbrt_v4.roughness.pbrt4_remap_ok")(0.1, 0.2) is True
+    assert conv("pbrt_v4.roughness.pbrt4_remap_ok")(0.1, t) is False
+    assert conv("pbrt_v4.roughness.pbrt4_remap_ok")(0.1, None) is True
 
 
 # -- import from pbrt-v4 ----------------------------------------------------------------------------------------
@@ -185,7 +185,7 @@ def test_measured_becomes_a_reported_gray_diffuse_in_pbrt_v3(tmp_path):
     s = v4(tmp_path, 'MakeNamedMaterial "ms" "string type" "measured" "string filename" "x.bsdf"')
     report = Report()
     Exporter(load_table("pbrt-v3"), s.tree, report).run()
-    hits = [e for e in report.entries if e.converter == "fallback_v4.measured_to_diffuse"]
+    hits = [e for e in report.entries if e.converter == "fallbacks.materials.measured_to_diffuse"]
     assert hits and hits[0].status == "approximated" and "measured" in hits[0].element
 
 
@@ -200,7 +200,7 @@ def test_v3_plastic_defaults_become_explicit_v4_values(tmp_path):
     assert n.type == "coateddiffuse"
     assert equal(pv(n, "reflectance"), 0.25)  # v3 Kd 0.25, not v4's 0.5
     assert pv(n, "remaproughness") is True and pv(n, "roughness") == pytest.approx(alpha ** 2, rel=1e-14)
-    assert any(e.converter == "fallback_v4.plastic_additive_to_coateddiffuse" and e.status == "approximated"
+    assert any(e.converter == "fallbacks.materials.plastic_additive_to_coateddiffuse" and e.status == "approximated"
                for e in report.entries)
 
 
@@ -272,7 +272,7 @@ def test_mitsuba_metal_pbrt_v4_lacks_is_reduced_to_rgb(tmp_path):
     s = mitsuba(tmp_path, '<bsdf type="conductor" id="c"><string name="material" value="Cr"/></bsdf>')
     nodes, report = export(s)
     assert "rgb" in pv(nodes["c"], "eta")
-    assert any(e.converter == "value.conductor_eta_to_pbrt4" and e.status == "approximated" for e in report.entries)
+    assert any(e.converter == "pbrt_v4.materials.conductor_eta_to_pbrt4" and e.status == "approximated" for e in report.entries)
 
 
 def test_mitsuba_coating_blend_mixture_mask_difftrans(tmp_path):
@@ -289,7 +289,7 @@ def test_mitsuba_coating_blend_mixture_mask_difftrans(tmp_path):
     assert pv(nodes["cc"], "interface.eta") == pytest.approx(1.5046 / 1.000277)
     assert nodes["cd"].type == "coateddiffuse"
     assert nodes["mk"].type == "diffuse"
-    assert any(e.converter == "fallback_v4.mask_to_base" and "opacity 0.5" in (e.reason or "") for e in report.entries)
+    assert any(e.converter == "fallbacks.materials.mask_to_base" and "opacity 0.5" in (e.reason or "") for e in report.entries)
     assert nodes["dt"].type == "diffusetransmission" and pv(nodes["dt"], "reflectance") == 0
     assert pv(nodes["bl"], "materials") == ["cd", "dt"] and pv(nodes["bl"], "amount") == 0.7
     outer = nodes["mx"]
@@ -376,10 +376,10 @@ def test_pbrt_v4_round_trip_keeps_every_material(tmp_path):
     assert not [e for e in b.report.entries if e.status in ("approximated", "dropped") and "material" in e.element]
 
 
-# -- fallbacks_v4 on hand-built canonical elements ------------------------------------------------------------
+# -- the pbrt-v4 material fallbacks on hand-built canonical elements ----------------------------------------
 
 def fb(name):
-    return converters.get(f"fallback_v4.{name}").func
+    return converters.get(f"fallbacks.materials.{name}").func
 
 
 def mat(type_, id_=None, **params):
@@ -455,7 +455,7 @@ def test_albedo_above_one_is_clamped_for_pbrt_v4(tmp_path):
     s = v3(tmp_path, 'MakeNamedMaterial "d" "string type" "matte" "rgb Kd" [ 1.2 0.5 0.1 ]')
     nodes, report = export(s)
     assert pv(nodes["d"], "reflectance") == {"rgb": [1.0, 0.5, 0.1]}
-    assert any(e.converter == "value.albedo_to_pbrt4" and e.status == "approximated" for e in report.entries)
+    assert any(e.converter == "pbrt_v4.materials.albedo_to_pbrt4" and e.status == "approximated" for e in report.entries)
     t = v4(tmp_path, 'MakeNamedMaterial "dt" "string type" "diffusetransmission" "float scale" [ 2 ] '
                      '"rgb transmittance" [ 0.6 0.6 0.6 ]')
     assert t.tree["materials"]["dt"]["params"]["transmittance"] == pytest.approx(1.2)
@@ -468,7 +468,7 @@ def test_translucent_with_a_textured_factor_keeps_kd_and_says_so():
     factor was not applied (a Lux mattetranslucent scene has one; it used to crash)."""
     e = {"class": "material", "type": "translucent", "id": "t",
          "params": {"diffuse": {"rgb": [0.5, 0.4, 0.3]}, "reflect": {"texture": "r"}, "transmit": 0.5}}
-    out, detail = conv("fallback_v4.translucent_to_difftrans")(e, {"materials": {}, "textures": {}})
+    out, detail = conv("fallbacks.materials.translucent_to_pbrt4_difftrans")(e, {"materials": {}, "textures": {}})
     assert out["type"] == "difftrans"
     assert out["params"]["reflectance"] == {"rgb": [0.5, 0.4, 0.3]}
     assert out["params"]["transmittance"] == {"rgb": [0.25, 0.2, 0.15]}

@@ -10,7 +10,7 @@ import transpiler
 from transpiler import converters
 from transpiler.engine.exporter import Exporter
 from transpiler.engine.tables import load_table
-from transpiler.engine.values import equal
+from transpiler.converters.common.values import equal
 from transpiler.report import Report
 
 from snippets import mitsuba, v3, v4
@@ -86,7 +86,7 @@ def test_mitsuba_bitmap_mirror_wrap_is_approximated(tmp_path):
                           '<string name="wrapMode" value="mirror"/></texture>')
     nodes, report = export(s.tree)
     assert pv(nodes[("texture", "t")], "wrap") == "repeat"
-    assert any(e.converter == "texture.wrap_to_pbrt4" and e.status == "approximated" for e in report.entries)
+    assert any(e.converter == "pbrt_v4.materials.wrap_to_pbrt4" and e.status == "approximated" for e in report.entries)
 
 
 def test_checkerboard_scale_halved_and_back(tmp_path):
@@ -150,7 +150,7 @@ def test_v3_scale_texture_with_a_colour_becomes_its_mean(tmp_path):
     s = v3(tmp_path, 'Texture "s" "color" "scale" "rgb tex1" [ 1 1 1 ] "rgb tex2" [ 0.2 0.4 0.6 ]')
     nodes, report = export(s.tree)
     assert pv(nodes[("texture", "s")], "scale") == pytest.approx(0.4)
-    assert any(e.converter == "value.gray_to_pbrt4" and e.status == "approximated" for e in report.entries)
+    assert any(e.converter == "pbrt_v4.materials.gray_to_pbrt4" and e.status == "approximated" for e in report.entries)
 
 
 # -- media --------------------------------------------------------------------------------------------------

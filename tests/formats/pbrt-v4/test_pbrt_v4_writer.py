@@ -30,27 +30,27 @@ YV3 = {1800: 0.021, 2700: 0.276, 3000: 0.416, 4000: 0.826, 5000: 0.983, 5500: 0.
 @pytest.mark.parametrize("T", sorted(YV3))
 def test_v3_blackbody_becomes_the_v4_scale_of_equal_luminance(T):
     """v3 [T s] has luminance s * Yv3(T); the v4 light writes `blackbody T` with scale s * Yv3(T)."""
-    canonical = conv("spectrum.pbrt3_blackbody_to_planck")([T, 2.0])
-    scale = conv("emission.pbrt4_light_scale")(canonical)
+    canonical = conv("pbrt_v3.pbrt3_blackbody_to_planck")([T, 2.0])
+    scale = conv("pbrt_v4.core.pbrt4_light_scale")(canonical)
     assert scale == pytest.approx(2.0 * YV3[T], abs=1.5e-3)  # the table has 3 digits; our CIE fit agrees to 0.7%
-    assert conv("emission.pbrt4_unnormalized")(canonical) == {"native": "blackbody", "value": [float(T)]}
+    assert conv("pbrt_v4.core.pbrt4_unnormalized")(canonical) == {"native": "blackbody", "value": [float(T)]}
 
 
 @pytest.mark.parametrize("T,scale", [(1800, 1.0), (2700, 3.5), (6500, 0.25), (20000, 10.0)])
 def test_v4_blackbody_light_round_trips_exactly(T, scale):
-    peak = conv("spectrum.pbrt4_blackbody")([T])
+    peak = conv("pbrt_v4.core.pbrt4_blackbody")([T])
     assert peak["blackbody"] == T
-    assert conv("spectrum.planck_to_pbrt3_blackbody")(peak) == pytest.approx([T, 1.0], rel=1e-12)  # peak-normalised
-    assert conv("spectrum.blackbody_to_pbrt4")(peak) == [T]
-    canonical = conv("emission.pbrt4_normalized")(peak, scale)
-    assert conv("emission.pbrt4_light_scale")(canonical) == pytest.approx(scale, rel=1e-12)
+    assert conv("pbrt_v3.planck_to_pbrt3_blackbody")(peak) == pytest.approx([T, 1.0], rel=1e-12)  # peak-normalised
+    assert conv("pbrt_v4.core.blackbody_to_pbrt4")(peak) == [T]
+    canonical = conv("pbrt_v4.core.pbrt4_normalized")(peak, scale)
+    assert conv("pbrt_v4.core.pbrt4_light_scale")(canonical) == pytest.approx(scale, rel=1e-12)
     # Luminance `scale` means scale times the luminance of a flat spectrum of 1.
-    flat = conv("emission.pbrt4_normalized")({"spectrum": [[360, 1], [830, 1]]}, scale)
+    flat = conv("pbrt_v4.core.pbrt4_normalized")({"spectrum": [[360, 1], [830, 1]]}, scale)
     assert flat == {"spectrum": [[360.0, scale], [830.0, scale]]}
 
 
 def test_rgb_lights_are_not_renormalised_and_spectra_are():
-    f = conv("emission.pbrt4_normalized")
+    f = conv("pbrt_v4.core.pbrt4_normalized")
     assert f({"rgb": [17, 12, 4]}, 2.0) == {"rgb": [34.0, 24.0, 8.0]}
     assert f(3.0, 0.5) == 1.5
     assert f({"spectrum": [[300, 4], [900, 4]]}, 1.0) == {"spectrum": [[300.0, 1.0], [900.0, 1.0]]}
@@ -63,14 +63,14 @@ def test_rgb_lights_are_not_renormalised_and_spectra_are():
 
 
 def test_film_iso_and_shutter_interval_give_the_exposure_scale():
-    to, back = conv("film.pbrt4_iso_to_scale"), conv("film.scale_to_pbrt4_iso")
+    to, back = conv("pbrt_v4.core.pbrt4_iso_to_scale"), conv("pbrt_v4.core.scale_to_pbrt4_iso")
     assert to(100, 0, 1) == 1.0
     assert to(200, 0, 0.5) == 1.0
     assert to(400, 0.25, 0.75) == 2.0
     assert to(100, 1, 0) == 1.0  # pbrt-v4 swaps reversed shutter times
     assert back(2.0, 0, 0.5) == 400.0
     assert back(1.0, None, None) == 100.0
-    # A shutter that does not open is written as pbrt-v4's default 0..1 (camera.shutter_open_to_pbrt4): iso 100 s.
+    # A shutter that does not open is written as pbrt-v4's default 0..1 (pbrt_v4.core.shutter_open_to_pbrt4): iso 100 s.
     assert back(1.0, 0.5, 0.5) == 100.0
     assert back(2.0, 0.75, 0.25) == 400.0  # reversed times are written ordered
     neg = to(-1, 0, 1)  # a negative iso is clamped to 0 (black), reported
@@ -81,20 +81,20 @@ def test_film_iso_and_shutter_interval_give_the_exposure_scale():
 
 def test_point_light_from_is_in_light_space_in_v4():
     ctm = np.array([[0, -1, 0, 5], [1, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]], dtype=float)  # Rz(90) then +5 x
-    assert conv("light.pbrt4_point_position")([1, 0, 0], ctm).tolist() == [5.0, 1.0, 0.0]
-    assert conv("light.pbrt3_point_position")([1, 0, 0], ctm).tolist() == [6.0, 0.0, 0.0]
-    assert np.allclose(conv("light.position_to_pbrt4")([5, 1, 0], ctm), [1, 0, 0])
+    assert conv("pbrt_v4.core.pbrt4_point_position")([1, 0, 0], ctm).tolist() == [5.0, 1.0, 0.0]
+    assert conv("common.light.pbrt3_point_position")([1, 0, 0], ctm).tolist() == [6.0, 0.0, 0.0]
+    assert np.allclose(conv("pbrt_v4.core.position_to_pbrt4")([5, 1, 0], ctm), [1, 0, 0])
 
 
 def test_light_sampler_names_and_bilinear_patches():
-    assert conv("integrator.pbrt4_light_sampler")("bvh") == "spatial"
-    assert conv("integrator.light_sampler_to_pbrt4")("spatial") == "bvh"
-    assert conv("integrator.light_sampler_to_pbrt4")("power") == "power"
-    assert isinstance(conv("integrator.light_sampler_to_pbrt4")("nonsense"), Approx)
-    tris = conv("mesh.pbrt4_bilinear_indices")([0, 1, 2, 3, 4, 5, 6, 7])
+    assert conv("pbrt_v4.core.pbrt4_light_sampler")("bvh") == "spatial"
+    assert conv("pbrt_v4.core.light_sampler_to_pbrt4")("spatial") == "bvh"
+    assert conv("pbrt_v4.core.light_sampler_to_pbrt4")("power") == "power"
+    assert isinstance(conv("pbrt_v4.core.light_sampler_to_pbrt4")("nonsense"), Approx)
+    tris = conv("pbrt_v4.core.pbrt4_bilinear_indices")([0, 1, 2, 3, 4, 5, 6, 7])
     assert tris.tolist() == [[0, 1, 3], [0, 3, 2], [4, 5, 7], [4, 7, 6]]
     with pytest.raises(ValueError):
-        conv("mesh.pbrt4_bilinear_indices")([0, 1, 2])
+        conv("pbrt_v4.core.pbrt4_bilinear_indices")([0, 1, 2])
 
 
 # -- writer --------------------------------------------------------------------------------
@@ -192,7 +192,7 @@ def test_v4_output_reads_back_with_the_same_values(written):
 def test_cone_is_tessellated_and_the_redefined_material_renamed(written):
     scene, out, text = written
     entries = scene.report.entries
-    assert any(e.converter == "fallback.tessellate" and "cone" in (e.element or "") for e in entries)
+    assert any(e.converter == "fallbacks.shapes.tessellate_shape" and "cone" in (e.element or "") for e in entries)
     if (ROOT / "rules" / "pbrt-v4.materials.yaml").exists():
         assert 'MakeNamedMaterial "m#2"' in text and 'MakeNamedMaterial "m"' in text
     assert any("renamed 'm#2'" in (e.reason or "") for e in entries)
@@ -224,7 +224,7 @@ def test_big_meshes_go_to_ply_and_small_ones_stay_inline(tmp_path):
 
 
 def test_envmap_is_resampled_to_equal_area_with_the_v3_light_transform(tmp_path):
-    pytest.importorskip("transpiler.converters.envmap_mapping")
+    pytest.importorskip("transpiler.converters.common.envmap_mapping")
     from conftest import write_png8
 
     write_png8(tmp_path / "sky.png", (np.random.default_rng(0).random((8, 16, 3)) * 255).astype("uint8"))
@@ -294,14 +294,14 @@ def test_check_reports_a_syntax_error_as_one_problem(tmp_path):
 
 def test_power_and_illuminance_targets_fold_into_the_emission():
     """pbrt-v4 lights.cpp: point x P/4pi, spot x P/k_e, distant x E, uniform infinite x E/pi (after normalisation)."""
-    assert conv("emission.pbrt4_point_power")({"rgb": [1, 2, 3]}, 1.0, 4 * math.pi) == {"rgb": pytest.approx([1, 2, 3])}
-    assert conv("emission.pbrt4_point_power")({"rgb": [1, 2, 3]}, 2.0, None) == {"rgb": [2.0, 4.0, 6.0]}
+    assert conv("pbrt_v4.core.pbrt4_point_power")({"rgb": [1, 2, 3]}, 1.0, 4 * math.pi) == {"rgb": pytest.approx([1, 2, 3])}
+    assert conv("pbrt_v4.core.pbrt4_point_power")({"rgb": [1, 2, 3]}, 2.0, None) == {"rgb": [2.0, 4.0, 6.0]}
     k_e = 2 * math.pi * ((1 - math.cos(math.radians(25))) + (math.cos(math.radians(25)) - math.cos(math.radians(30))) / 2)
-    assert conv("emission.pbrt4_spot_power")(1.0, 1.0, 10.0, 30.0, 5.0) == pytest.approx(10.0 / k_e, rel=1e-12)
-    assert conv("emission.pbrt4_distant_illuminance")({"rgb": [1, 1, 1]}, 0.5, 3.0) == {"rgb": [1.5, 1.5, 1.5]}
-    assert conv("emission.pbrt4_uniform_illuminance")(2.0, 1.0, math.pi) == pytest.approx(2.0)
-    bb = conv("emission.pbrt4_point_power")(conv("spectrum.pbrt4_blackbody")([3000]), 1.0, 8 * math.pi)
-    assert conv("emission.pbrt4_light_scale")(bb) == pytest.approx(2.0, rel=1e-12)  # luminance 1 x 8pi/4pi
+    assert conv("pbrt_v4.core.pbrt4_spot_power")(1.0, 1.0, 10.0, 30.0, 5.0) == pytest.approx(10.0 / k_e, rel=1e-12)
+    assert conv("pbrt_v4.core.pbrt4_distant_illuminance")({"rgb": [1, 1, 1]}, 0.5, 3.0) == {"rgb": [1.5, 1.5, 1.5]}
+    assert conv("pbrt_v4.core.pbrt4_uniform_illuminance")(2.0, 1.0, math.pi) == pytest.approx(2.0)
+    bb = conv("pbrt_v4.core.pbrt4_point_power")(conv("pbrt_v4.core.pbrt4_blackbody")([3000]), 1.0, 8 * math.pi)
+    assert conv("pbrt_v4.core.pbrt4_light_scale")(bb) == pytest.approx(2.0, rel=1e-12)  # luminance 1 x 8pi/4pi
 
 
 def test_a_v4_point_light_with_a_power_reads_to_its_intensity(tmp_path):
@@ -321,14 +321,14 @@ def test_v3_directlighting_becomes_a_depth_one_path_tracer(tmp_path):
     scene = transpiler.load(src)
     out = transpiler.save(scene, tmp_path / "o", "pbrt-v4")
     assert 'Integrator "path" "integer maxdepth" [ 1 ]' in out.read_text()
-    assert any(e.converter == "fallback.direct_to_path_depth1" and e.status == "approximated" for e in scene.report.entries)
+    assert any(e.converter == "fallbacks.settings.direct_to_path_depth1" and e.status == "approximated" for e in scene.report.entries)
     assert check_file(out) == []
 
 
 def test_film_formats_pbrt_v4_cannot_write_become_exr():
-    f = conv("film.format_to_pbrt4_filename")
+    f = conv("pbrt_v4.core.format_to_pbrt4_filename")
     assert [f(x) for x in ("exr", "png", "pfm")] == ["render.exr", "render.png", "render.pfm"]
     for x in ("tga", "jpeg", "hdr"):
         r = f(x)
         assert isinstance(r, Approx) and r.value == "render.exr"
-    assert conv("film.pbrt4_filename_to_format")("a/b.PNG") == "png"
+    assert conv("pbrt_v4.core.pbrt4_filename_to_format")("a/b.PNG") == "png"

@@ -1,0 +1,1 @@
+"""Converters of LuxRender 1.x (rules/luxrender*.yaml): scene values, band textures, Fresnel textures."""
