@@ -2,7 +2,8 @@
 names exists (with its inverse where export needs one); the canonical domain table
 (rules/canonical.domains.yaml) against its own schema; then the mistakes that load without error
 (transpiler/lint_checks.py): canonical names outside the vocabulary, expression and argument names nothing
-provides, a `format:` line that contradicts the file name, parameter order on export and rules that can never match."""
+provides, a `format:` line that contradicts the file name, a converter of another format's module, parameter order
+on export and rules that can never match."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -50,6 +51,7 @@ def _semantic(valid: list[tuple[Path, LineDict]]) -> list[tuple[Loc, str]]:
     by_format: dict[str, list[LineDict]] = {}
     for path, doc in valid:
         problems += lint_checks.check_format_line(doc, path, known)
+        problems += lint_checks.check_converter_owner(doc, path, known)
         problems += lint_checks.check_canonical_names(lint_checks.canonical_uses(doc))
         by_format.setdefault(doc["format"], []).append(doc)
     for docs in by_format.values():

@@ -10,6 +10,8 @@ every mapping key: engine.tables.LineDict):
 - names in `when`, `export_when` and `fixed.expr` expressions that no parameter provides: the name is always
   missing, so the condition never holds (or always does, negated);
 - a `format:` line that does not match the file's name (the loader picks files by name and then refuses it);
+- a converter of another format's module (transpiler/converters/<format module>): only that format's rules name it,
+  shared ones live in converters/common and converters/fallbacks;
 - converter arguments (`args`) that name no parameter: the converter silently gets nothing;
 - parameter order on export: the exporter fills a native node in rule order and a converter's `args` read native
   values already written, so an argument written by a later parameter is read as nothing;
@@ -280,6 +282,38 @@ def check_argument_names(fmt_docs: list[LineDict]) -> list[Problem]:
     return problems
 
 
+def _converter_names(node: Any) -> Iterator[tuple[str, Loc]]:
+    """Every converter a rule file names (a `converter:` key anywhere: parameters, values, fallbacks), with the
+    key's location."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            if key == "converter" and isinstance(value, str) and isinstance(node, LineDict):
+                yield value, node.loc(key)
+            else:
+                yield from _converter_names(value)
+    elif isinstance(node, list):
+        for item in node:
+            yield from _converter_names(item)
+
+
+def check_converter_owner(doc: LineDict, path: Path, known_formats: set[str]) -> list[Problem]:
+    """A format's converters (transpiler/converters/<format module>, `pbrt_v4.core.pbrt4_normalized`) are named
+    only by that format's rules (rules/<format>.yaml, rules/<format>.*.yaml, by the file's name); `common.*` and
+    `fallbacks.*` by any. A converter that several formats need belongs in converters/common (or
+    converters/fallbacks)."""
+    fmt = format_of_file(path, known_formats)
+    owners = {converters.format_module(f): f for f in known_formats}
+    problems: list[Problem] = []
+    for name, loc in _converter_names(doc):
+        top = name.split(".", 1)[0]
+        if top in converters.SHARED or top not in owners or owners[top] == fmt:
+            continue
+        problems.append((loc, f"converter {name!r} is {owners[top]}'s (transpiler/converters/{top}), which only "
+                              f"{owners[top]}'s rules may name; a converter that {fmt} shares belongs in "
+                              "converters/common"))
+    return problems
+
+
 def _unknown_names(text: str, known: set[str], loc: Loc, key: str, what: str) -> list[Problem]:
     out = []
     for name in sorted(expression_names(text) - known):
@@ -288,12 +322,19 @@ def _unknown_names(text: str, known: set[str], loc: Loc, key: str, what: str) ->
     return out
 
 
+def format_of_file(path: Path, known_formats: set[str]) -> str:
+    """The format whose table a rule file is by its name: `<format>.yaml` or `<format>.<part>.yaml` (the longest
+    known format the name starts with)."""
+    stem = path.stem
+    candidates = sorted((f for f in known_formats if f and (stem == f or stem.startswith(f + "."))), key=len)
+    return candidates[-1] if candidates else stem.split(".")[0]
+
+
 def check_format_line(doc: LineDict, path: Path, known_formats: set[str]) -> list[Problem]:
     """The `format:` line names the format of the file's name (`<format>.yaml` or `<format>.<part>.yaml`): the
     loader picks a format's files by name and refuses one that declares another format."""
-    declared, stem = doc.get("format"), path.stem
-    candidates = sorted((f for f in known_formats | {declared} if stem == f or stem.startswith(f + ".")), key=len)
-    expected = candidates[-1] if candidates else stem.split(".")[0]
+    declared = doc.get("format")
+    expected = format_of_file(path, known_formats | {declared})
     if declared == expected:
         return []
     return [(doc.loc("format"), f"format {declared!r} does not match the file name {path.name!r}, which makes it a "

@@ -150,6 +150,37 @@ def test_fallback_that_is_never_used(tmp_path: Path) -> None:
                               "pbrt-v3.yaml:6 takes every 'diffuse'"]
 
 
+def test_a_format_names_only_its_own_or_shared_converters(tmp_path: Path) -> None:
+    """A pbrt-v4 rule that names a LuxCore converter is reported at its `converter` key; common and fallback
+    converters stay nameable by any format."""
+    d = _copy(tmp_path, "pbrt-v4")
+    p = d / "pbrt-v4.materials.yaml"
+    old = "converter: pbrt_v4.roughness.pbrt4_to_alpha"
+    n = _edit(p, old, "converter: luxcore.values.gamma")
+    assert lint(d) == [f"{p}:{n}:1: converter 'luxcore.values.gamma' is luxcore's (transpiler/converters/luxcore), "
+                       "which only luxcore's rules may name; a converter that pbrt-v4 shares belongs in "
+                       "converters/common"]
+
+
+def test_real_rules_name_only_their_own_or_shared_converters() -> None:
+    from transpiler import formats
+    from transpiler.engine.tables import load_yaml
+    from transpiler.lint_checks import check_converter_owner
+
+    files = [p for p in sorted(RULES.glob("*.yaml")) if p.name != "canonical.domains.yaml"]
+    docs = [load_yaml(p) for p in files]
+    assert all(check_converter_owner(doc, p, set(formats.FORMATS)) == [] for p, doc in zip(files, docs))
+    named = {c for doc in docs for c in _all_converters(doc)}
+    assert any(c.startswith("common.") for c in named) and any(c.startswith("fallbacks.") for c in named)
+    assert any(c.startswith("luxcore.") for c in named) and any(c.startswith("mitsuba_0_6.") for c in named)
+
+
+def _all_converters(node) -> list[str]:
+    from transpiler.lint_checks import _converter_names
+
+    return [name for name, _ in _converter_names(node)]
+
+
 def test_domain_table_names_are_canonical(tmp_path: Path) -> None:
     p = tmp_path / "canonical.domains.yaml"
     shutil.copy(RULES / "canonical.domains.yaml", p)

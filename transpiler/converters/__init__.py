@@ -67,6 +67,15 @@ def _domain(doc: str) -> str:
 
 REGISTRY: dict[str, Converter] = {}
 
+#: The packages whose converters any format's rules may name; every other top-level module or package holds one
+#: format's converters (format_module), which only that format's rules name.
+SHARED = ("common", "fallbacks")
+
+
+def format_module(fmt: str) -> str:
+    """The module or package of format `fmt`'s converters: its id with `-` and `.` as `_` (`pbrt-v4` -> `pbrt_v4`)."""
+    return fmt.replace("-", "_").replace(".", "_")
+
 
 def name_of(func: Callable[..., Any]) -> str:
     """The registered name of converter function `func`: its module below this package, a dot, its name
