@@ -109,7 +109,7 @@ def _no_camera_mirror(rules: Path) -> None:
     """LuxCore: the mirrored pbrt camera's swapped screen window is not written."""
     text = (rules / "luxcore.yaml").read_text()
     broken = re.sub(r"screenwindow: \{canonical: to_world, type: floats, import: false, "
-                    r"converter: luxcore\.screenwindow,.*?\(measured\)\"\}",
+                    r"converter: luxcore\.values\.screenwindow,.*?\(measured\)\"\}",
                     'screenwindow: {drop: "broken on purpose"}', text, count=1, flags=re.S)
     assert broken != text
     (rules / "luxcore.yaml").write_text(broken)
