@@ -91,6 +91,7 @@ def layered_to_blend(e: dict, scene: dict) -> tuple[dict, str]:
     return node, "; ".join(notes)
 
 
+# -- LuxCore wrappers -------------------------------------------------------------------------
 @converter
 def wrapper_to_base(e: dict, scene: dict) -> dict:
     """A wrapper LuxCore does not express (an opacity mask, a normal map) -> its base material, unwrapped.
@@ -101,6 +102,7 @@ def wrapper_to_base(e: dict, scene: dict) -> dict:
     return base_in_place(e, scene["materials"].get((e["params"].get("bsdf") or {}).get("ref", "")))
 
 
+# -- plastic, substrate, phong, ward, uber, translucent, coating, mixture, mask ----------------
 def _spec_scale(v, s: float):
     """A constant spectrum times a number (textures and files are kept unscaled)."""
     if isinstance(v, (int, float)) and not isinstance(v, bool):
@@ -513,6 +515,7 @@ def blend_null_operand(e: dict, scene: dict) -> tuple[dict, str]:
                  "specular bounce toward maxdepth)")
 
 
+# -- pbrt-v4: to its coated materials and diffusetransmission; its own types (measured, coated) for others --
 def _num(v: Any) -> float | None:
     """The gray value of a constant (a number or an rgb with equal parts), else None."""
     if isinstance(v, (int, float)) and not isinstance(v, bool):
@@ -756,6 +759,7 @@ def coatedconductor_to_coating(e: dict, scene: dict) -> tuple[dict, str]:
     return out, ("layer " + ", ".join(lost) + " not carried over") if lost else "coating over the conductor"
 
 
+# -- for LuxRender 1.x -----------------------------------------------------------------------
 # Lux 1.x metal presets (LuxRender/Lux materials/metal.cpp) and the canonical named spectra they are.
 _PRESETS = {"Al": "aluminium", "Ag": "silver", "Au": "gold", "Cu": "copper"}
 
@@ -854,6 +858,7 @@ def unwrap_bsdf(e: dict, scene: dict) -> tuple[dict, str]:
     return mask_to_lux_base(e, scene)[0], "the normal map is lost"
 
 
+# -- hair and subsurface, which Mitsuba 3 (and others) lack -----------------------------------
 def _sigma_a_from_reflectance(c: Any, beta_n: float) -> Any:
     """pbrt-v4's HairBxDF::SigmaAFromReflectance (src/pbrt/bxdfs.cpp): the absorption that gives
     hair of azimuthal roughness beta_n the colour c (per channel, c in (0, 1])."""

@@ -16,7 +16,7 @@ from ...tessellate import tessellate
 from .. import converter
 
 
-# -- meshes -------------------------------------------------------------------------------------
+# -- LuxCore's PLY -------------------------------------------------------------------------------
 def _ply_uv_names(path: Path) -> set[str]:
     with open(path, "rb") as f:
         head = f.read(8192)
@@ -61,6 +61,7 @@ def mesh_to_luxcore_ply(e: dict, scene: dict) -> tuple[dict, str]:
     return new, detail
 
 
+# -- meshes -------------------------------------------------------------------------------------
 @converter
 def rectangle_to_mesh(e: dict, scene: dict) -> dict:
     """Mitsuba rectangle -> the same two triangles as an inline mesh (exact).
