@@ -1,4 +1,5 @@
-"""The format converters (converters/common, pbrt_v3.py, mitsuba_0_6.py, mitsuba_3.py): each with its inverse, at the edges."""
+"""The format converters (converters/common, pbrt_v3.py, mitsuba_0_6.py, mitsuba_3.py): each with its inverse, at the
+edges."""
 from __future__ import annotations
 
 import numpy as np
