@@ -109,7 +109,7 @@ def _no_camera_mirror(rules: Path) -> None:
     """LuxCore: the mirrored pbrt camera's swapped screen window is not written."""
     text = (rules / "luxcore.yaml").read_text()
     broken = re.sub(r"screenwindow: \{canonical: to_world, type: floats, import: false, "
-                    r"converter: luxcore\.screenwindow,.*?\(measured\)\"\}",
+                    r"converter: luxcore\.values\.screenwindow,.*?\(measured\)\"\}",
                     'screenwindow: {drop: "broken on purpose"}', text, count=1, flags=re.S)
     assert broken != text
     (rules / "luxcore.yaml").write_text(broken)
@@ -123,7 +123,7 @@ def _light_doubled(rules: Path) -> None:
 def _roughness_unconverted(rules: Path) -> None:
     """pbrt-v3: metal's roughness taken as the microfacet alpha, without pbrt's remapping."""
     _edit(rules, "pbrt-v3.materials.yaml", "- native: metal",
-          ",\n                      converter: roughness.pbrt3_to_alpha, args: [remaproughness]}", "}")
+          ",\n                      converter: common.roughness.pbrt3_to_alpha, args: [remaproughness]}", "}")
 
 
 # A rough copper floor seen at a grazing angle with a ceiling light mirrored in it: its highlight's
