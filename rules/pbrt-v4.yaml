@@ -11,9 +11,50 @@ declare:
   family: pbrt
   detect: {python: transpiler.formats.pbrt_dialect_of}
   read: {python: transpiler.readers.pbrt.read_pbrt, kwargs: {dialect: pbrt-v4}}
-  write: {python: transpiler.writers.pbrt.write, args: [pbrt-v4]}
-  templates: [pbrt-v4.pbrt.j2]
+  write: {template: pbrt-v4.pbrt.j2}
   meshes: [ply]
+syntax:
+  note: "Written by the generic template writer (templates/pbrt-v4.pbrt.j2 and this table)"
+  string:
+    quote: '"'
+    escape: table
+    escapes: {"\\": "\\\\", "\"": "\\\"", "\n": "\\n", "\r": "\\r", "\t": "\\t", "\b": "\\b", "\f": "\\f"}
+    control: "_"
+    note: "the escapes pbrt-v4 src/pbrt/parser.cpp decodes; another control character, which pbrt cannot read in a string, as _"
+  number: {in_arrays: repr}
+  array: {open: "[ ", sep: " ", close: " ]"}
+  matrix: {layout: column-major, note: "Transform [ m00 m10 m20 m30 ... ]: pbrt reads the 16 numbers column by column"}
+  bool: ["false", "true"]
+  param:
+    note: "a parameter list is \"type name\" [ values ]; blackbody and named spectra are converted by the value rules first"
+    values:
+      texture: '"texture {name}" {string}'
+      ref: '"string {name}" {string}'
+      rgb: '"rgb {name}" [ {numbers} ]'
+      spectrum: '"spectrum {name}" [ {numbers} ]'
+      spectrum_file: '"spectrum {name}" {string}'
+      file: '"string {name}" {string}'
+    slots:
+      bool: '"bool {name}" {bool}'
+      string: &strings {strings: '"string {name}" [ {strings} ]', other: '"string {name}" {string}'}
+      file: *strings
+      image: *strings
+      material: *strings
+      object: *strings
+      texture: '"texture {name}" {string}'
+      spectrum: &rgb '"rgb {name}" [ {triple} ]'
+      rgb: *rgb
+      float_texture: '"float {name}" [ {number} ]'
+      blackbody: '"blackbody {name}" [ {numbers} ]'
+      integer: &integers '"integer {name}" [ {integers} ]'
+      integers: *integers
+      floats: '"float {name}" [ {numbers} ]'
+      named: '"spectrum {name}" {string}'
+      float: {numbers: '"float {name}" [ {numbers} ]', other: '"float {name}" [ {number} ]'}
+      point2: {numbers: '"point2 {name}" [ {numbers} ]', other: '"point2 {name}" [ {number} ]'}
+      point: {numbers: '"point3 {name}" [ {numbers} ]', other: '"point3 {name}" [ {number} ]', note: "pbrt-v4 knows only point3/vector3 of the geometric types (src/pbrt/paramdict.cpp ParameterTypeTraits)"}
+      vector: {numbers: '"vector3 {name}" [ {numbers} ]', other: '"vector3 {name}" [ {number} ]'}
+      normal: {numbers: '"normal {name}" [ {numbers} ]', other: '"normal {name}" [ {number} ]'}
 assets:
   images: [exr, png, pfm, hdr, tga, bmp, jpeg]
   note: "pbrt-v4 src/pbrt/util/image.cpp Image::Read: EXR, PNG, PFM, HDR, and stb's TGA/BMP/JPEG"

@@ -36,7 +36,7 @@ class Format:
     detect: dict = field(default_factory=dict)
     meshes: tuple[str, ...] = ()  # the mesh file formats the renderer reads
     templates: tuple[str, ...] = ()
-    declaration: dict = field(default_factory=dict)  # the whole header, for the generic reader and writer
+    declaration: dict = field(default_factory=dict)  # the whole header and the syntax table, for the generic reader and writer
 
 
 def _python(dotted: str) -> Callable[..., Any]:
@@ -62,7 +62,7 @@ def _reader(decl: dict, fid: str) -> Callable[[Path], NativeScene] | None:
 def _writer(decl: dict, fid: str) -> Callable[[NativeScene, str, str], Any] | None:
     """The write function of a header's `write` entry: a Python writer named by module path, called with the
     native tree, the source's name and the entry's `args` (`@stem`: the output's stem), or the generic template
-    writer (`template:` plus the header's `syntax` table). Either runs with the cyclic GC paused
+    writer (`template:`, or `files:` one template per output file, plus the header's `syntax` table). Either runs with the cyclic GC paused
     (engine.gc_paused): a writer builds strings and lists, no cycles, and the collector's scans of a 100,000-element
     tree made LuxCore's write stage 1.8x slower per element than at 10,000 (benchmarks/scaling.py)."""
     spec = decl.get("write")
@@ -83,7 +83,7 @@ def _writer(decl: dict, fid: str) -> Callable[[NativeScene, str, str], Any] | No
         from .writers import template
 
         with gc_paused():
-            return template.write(native, source, stem, spec["template"], decl.get("syntax") or {})
+            return template.write(native, source, stem, spec, decl.get("syntax") or {}, fid)
 
     return write_template
 
@@ -95,7 +95,8 @@ def _format(fid: str, decl: dict) -> Format:
     return Format(fid, decl.get("description", fid), exts[0] if exts else "", _reader(decl, fid), _writer(decl, fid),
                   (lambda s: _python(stem)(s)) if stem else None, exts, decl.get("family", ""),
                   dict(decl.get("detect") or {}), tuple(decl.get("meshes") or ()),
-                  tuple([write["template"]] if "template" in write else decl.get("templates") or ()), decl)
+                  tuple([write["template"]] if "template" in write else [f["template"] for f in write["files"]]
+                        if "files" in write else decl.get("templates") or ()), decl)
 
 
 def _headers() -> list[tuple[int, str, dict]]:
@@ -107,7 +108,9 @@ def _headers() -> list[tuple[int, str, dict]]:
         doc = load_yaml(path)
         # Only the main file, rules/<id>.yaml, holds a header; rules/<id>.<part>.yaml hold rules.
         if isinstance(doc, dict) and doc.get("format") == path.stem and isinstance(doc.get("declare"), dict):
-            found.append((int(doc["declare"].get("order", 1000)), str(doc["format"]), doc["declare"]))
+            # The `syntax` table, beside the header, belongs to the format's writer.
+            decl = {**doc["declare"], "syntax": doc.get("syntax") or {}}
+            found.append((int(decl.get("order", 1000)), str(doc["format"]), decl))
     return sorted(found, key=lambda t: (t[0], t[1]))
 
 

@@ -81,11 +81,19 @@ def test_odd_names_survive_every_writer(to, tmp_path):
     assert verdict.accepted, verdict.message
 
 
-def test_a_pbrt_string_escapes_what_pbrt_decodes_and_replaces_the_rest():
-    from transpiler.writers.pbrt import _string
+def _string_of(fmt):
+    """The string syntax of `fmt`'s writer (its rule header's syntax table)."""
+    from transpiler import formats
+    from transpiler.writers.template import Syntax
 
-    assert _string('a"b\\c\nd\te\x01f') == '"a\\"b\\\\c\\nd\\te_f"'
-    assert _string("plain [name] #1") == '"plain [name] #1"'
+    return Syntax(formats.get(fmt).declaration["syntax"], fmt=fmt).string
+
+
+def test_a_pbrt_string_escapes_what_pbrt_decodes_and_replaces_the_rest():
+    for fmt in ("pbrt-v3", "pbrt-v4"):
+        _string = _string_of(fmt)
+        assert _string('a"b\\c\nd\te\x01f') == '"a\\"b\\\\c\\nd\\te_f"'
+        assert _string("plain [name] #1") == '"plain [name] #1"'
 
 
 def test_a_lux_string_writes_other_controls_as_three_decimal_digits():

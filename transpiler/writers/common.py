@@ -74,16 +74,22 @@ def num(v: Any) -> str:
     return repr(f)
 
 
-def nums(values: Any, integer: bool = False) -> str:
-    """Many numbers, formatted by numpy in one call (never a Python loop per float)."""
+def num_texts(values: Any, integer: bool = False) -> list[str]:
+    """Many numbers as texts, formatted by numpy in one call (never a Python loop per float): integers as
+    integers, floats as numpy's shortest round-trip repr (an integral float keeps its `.0`), -0.0 as 0.0."""
     a = np.asarray(values)
     if a.dtype.kind == "f" and not np.isfinite(a).all():
         raise ConversionError("refusing to write non-finite numbers")
     if integer or a.dtype.kind in "iu":
-        return " ".join(a.astype(np.int64).reshape(-1).astype(str).tolist())
+        return a.astype(np.int64).reshape(-1).astype(str).tolist()
     flat = a.astype(np.float64, copy=False).reshape(-1) + 0.0  # + 0.0 turns -0.0 into 0.0
     # astype(str) is numpy's shortest round-trip repr, done in C for the whole array.
-    return " ".join(flat.astype(str).tolist())
+    return flat.astype(str).tolist()
+
+
+def nums(values: Any, integer: bool = False) -> str:
+    """Many numbers separated by spaces (num_texts)."""
+    return " ".join(num_texts(values, integer))
 
 
 # The canonical typed-value kinds (engine/values.py), in the order a dict is tested for them.

@@ -1,26 +1,31 @@
-"""The generic writer: a format's template plus the `syntax` table of its rule header.
+"""The generic writer: a format's templates plus the `syntax` table of its rule header.
 
-A format declared with `write: {template: NAME}` (rules/<id>.yaml) is written by rendering templates/NAME with the
-exported native tree; the template lays out the structure (which node goes where) and the Jinja filters below
-write every value as the `syntax` table says: numbers (shortest text that reads back to the same double, never a
-non-finite one), booleans, strings and their escaping, arrays, colours, matrices and their layout, references,
-file paths, and textures inlined as objects. No Python here knows any format; a format whose syntax these kinds
-cannot say keeps its own writer module.
+A format declared with `write: {template: NAME}` (or `write: {files: [{suffix, template}, ...]}` for a scene
+split over several files; rules/<id>.yaml) is written by rendering templates/NAME with the exported native tree.
+The template lays out the structure (which node goes where); the filters and functions below write every value
+as the `syntax` table says: numbers (shortest text that reads back to the same double, never a non-finite one),
+booleans, strings and their escaping, arrays, colours, spectra, matrices and their layout, references (by id, or
+by a name made safe and unique), file paths, textures inlined as objects, and each parameter of a typed
+parameter list (`param`: a pattern per slot type and per value kind, such as `"float {name}" [ {numbers} ]`).
+No Python here knows any format; docs/formats.md lists the keys.
 """
 from __future__ import annotations
 
 import json
-from typing import Any, Iterator
+import re
+from typing import Any, Iterable, Iterator
 
 import numpy as np
 
+from .. import transforms
 from ..errors import ConversionError
 from ..native import NativeScene, Node, Param
-from .common import comment_text, environment, num
+from .common import _C0, comment_text, environment, num, num_texts, value_kind
 
 _DEFAULTS: dict[str, Any] = {
     "bool": ["false", "true"],
     "string": {"quote": '"', "escape": "json"},
+    "number": {"in_arrays": "scalar"},
     "array": {"open": "[", "sep": ", ", "close": "]"},
     "object": {"open": "{", "sep": ", ", "close": "}", "pair": ": ", "type_key": "type"},
     "rgb": "array",
@@ -29,23 +34,170 @@ _DEFAULTS: dict[str, Any] = {
     "reference": "string",
     "file": "string",
     "texture": "inline",
+    "name": {},
+    "param": {},
+    "names": None,
 }
 
 
-class Syntax:
-    """How each value kind is written, from a rule header's `syntax` table over the defaults above."""
+class _Seq(list):
+    """Texts of one value's items; in a pattern `{field}` joins them with a space, `{field:SEP}` with SEP, and
+    `{field[i]}` is one of them."""
 
-    def __init__(self, table: dict, scene: NativeScene):
+    def __format__(self, spec: str) -> str:
+        return (spec or " ").join(self)
+
+
+class _Ref:
+    """A reference in a pattern: `{ref}` the id as a string, `{ref:CATEGORY}` the name `names` gives it in that
+    category (the same id always the same name)."""
+
+    def __init__(self, syntax: "Syntax", target: Any):
+        self.syntax, self.target = syntax, target
+
+    def __format__(self, spec: str) -> str:
+        s = self.syntax
+        return s.string(s.names(spec, self.target) if spec and s.names is not None else self.target)
+
+
+class Names:
+    """Names a format can hold: every character the `unsafe` pattern matches replaced, unique per category
+    (`base`, `base_2`, ...); an id is named once per category, a missing one (None) gets a fresh name each time."""
+
+    def __init__(self, unsafe: str, replace: str = "_"):
+        self.unsafe, self.replace = re.compile(unsafe), replace
+        self.map: dict[tuple[str, str], str] = {}
+        self.used: dict[str, set[str]] = {}
+        # (cat, base) -> the suffix the last search for a free `base_k` ended at: names are never freed, so the
+        # next free one is not below it (a search from 2 for each of 100,000 unnamed lights was quadratic).
+        self.next: dict[tuple[str, str], int] = {}
+
+    def __call__(self, cat: str, name: str | None) -> str:
+        key = (cat, name or "")
+        if key in self.map and name is not None:
+            return self.map[key]
+        base = self.unsafe.sub(self.replace, name or cat.rstrip("s")) or cat.rstrip("s")
+        used = self.used.setdefault(cat, set())
+        out, k = base, self.next.get((cat, base), 1)
+        if k > 1:
+            out = f"{base}_{k}"
+        while out in used:
+            k += 1
+            out = f"{base}_{k}"
+        self.next[(cat, base)] = k
+        used.add(out)
+        if name is not None:
+            self.map[key] = out
+        return out
+
+
+def _kind(v: Any) -> str:
+    """The value kind a `param` pattern is looked up by: a typed value's kind (`rgb`, `texture`, ...), `node`,
+    `bool`, `string`, `integer`, `float`, `strings` or `numbers`."""
+    if isinstance(v, Node):
+        return "node"
+    if isinstance(v, dict):
+        return value_kind(v)
+    if isinstance(v, (bool, np.bool_)):
+        return "bool"
+    if isinstance(v, str):
+        return "string"
+    if isinstance(v, (list, tuple, np.ndarray)) and np.ndim(v) > 0:
+        return "strings" if len(v) and all(isinstance(x, str) for x in v) else "numbers"
+    return "integer" if isinstance(v, (int, np.integer)) else "float"
+
+
+# The keys a value of each kind is looked up by in a `param` entry, most specific first.
+_LOOKUP = {"integer": ("integer", "number"), "float": ("float", "number")}
+
+
+def _pick(entry: Any, kind: str) -> str | None:
+    if not isinstance(entry, dict):
+        return entry
+    for key in (*_LOOKUP.get(kind, (kind,)), "other"):
+        if key in entry:
+            return entry[key]
+    return None
+
+
+class _Fields(dict):
+    """The fields of one parameter's pattern, each computed when the pattern names it."""
+
+    def __init__(self, syntax: "Syntax", name: str, value: Any, whole: Any):
+        super().__init__()
+        self.syntax, self.name, self.value, self.whole = syntax, name, value, whole
+
+    def __missing__(self, key: str) -> Any:
+        s, v = self.syntax, self.value
+        if key == "name":
+            out: Any = s.param_name(self.name)
+        elif key == "string":
+            out = s.string(v)
+        elif key == "strings":
+            out = _Seq(s.string(x) for x in v)
+        elif key == "number":
+            out = num(v)
+        elif key == "integer":
+            out = num(int(v))
+        elif key == "numbers":
+            out = _Seq(num_texts(v))
+        elif key == "integers":
+            out = _Seq(num_texts(v, integer=True))
+        elif key == "triple":
+            a = np.asarray(v, dtype=np.float64).reshape(-1)
+            out = _Seq(num_texts(np.repeat(a, 3) if a.size == 1 else a))
+        elif key == "pairs":
+            a = np.asarray(v, dtype=np.float64).reshape(-1, 2)
+            out = _Seq(f"{num(x)}:{num(y)}" for x, y in a)
+        elif key == "bool":
+            out = s.boolean(v)
+        elif key == "ref":
+            out = _Ref(s, v)
+        elif key == "matrix":
+            out = _Seq(num_texts(s.laid_out(v)))
+        elif key == "scale":
+            out = num(self.whole.get("scale", 1.0))
+        else:
+            raise KeyError(key)
+        self[key] = out
+        return out
+
+
+class Syntax:
+    """How each value kind is written, from a rule header's `syntax` table over the defaults above; `fmt` (the
+    format's id) names the format in a refusal."""
+
+    def __init__(self, table: dict, scene: NativeScene | None = None, fmt: str = ""):
         self.table = {**_DEFAULTS, **{k: v for k, v in table.items() if k != "note"}}
-        self.by_id = {n.id: n for n in scene.nodes if n.id}
+        self.fmt = fmt
+        self.by_id = {n.id: n for n in scene.nodes if n.id} if scene is not None else {}
+        spec = self.table["string"]
+        self._json = spec.get("escape", "json") == "json"
+        self._quote = spec.get("quote", '"')
+        self._escapes = dict(spec.get("escapes") or {})
+        self._control = spec.get("control")
+        special = "".join(sorted(set(self._escapes) | (_C0 if self._control is not None else set())))
+        self._special = re.compile(f"[{re.escape(special)}]").search if special else None
+        self._repr_arrays = self.table["number"].get("in_arrays") == "repr"
+        names = self.table["names"]
+        self.names = Names(names["unsafe"], names.get("replace", "_")) if names else None
+        self._name_format = self.table["name"].get("format")
+        self._hidden = self.table["name"].get("hidden")
+        self._slots = self.table["param"].get("slots") or {}
+        self._values = self.table["param"].get("values") or {}
+        self.node_pattern: Any = None  # a `node` value's writer, when the template gives one (set_node)
 
     def string(self, s: Any) -> str:
-        spec = self.table["string"]
+        """A quoted string: JSON escaping, or the `escapes` table with `control` for any other C0 character."""
         text = str(s)
-        if spec.get("escape", "json") == "json":
+        if self._json:
             return json.dumps(text, ensure_ascii=False)
-        q = spec.get("quote", '"')
-        return f"{q}{text}{q}"
+        q = self._quote
+        if self._special is None or not self._special(text):
+            return f"{q}{text}{q}"
+        esc, control = self._escapes, self._control
+        return q + "".join(esc[c] if c in esc else control.format(code=ord(c)) if c in _C0 and control is not None
+                           else c for c in text) + q
 
     def number(self, v: Any) -> str:
         return num(v)
@@ -58,15 +210,20 @@ class Syntax:
         return a["open"] + a["sep"].join(items) + a["close"]
 
     def numbers(self, v: Any) -> str:
+        if self._repr_arrays:
+            return self.array(num_texts(np.asarray(v, dtype=np.float64)))
         flat = np.asarray(v, dtype=np.float64).reshape(-1)
         return self.array([num(x) for x in flat.tolist()])
 
-    def matrix(self, m: Any) -> str:
+    def laid_out(self, m: Any) -> np.ndarray:
         """A 4x4 (column-vector convention, p' = M p) as 16 numbers, rows first or columns first."""
         a = np.asarray(m, dtype=np.float64).reshape(4, 4)
         if self.table["matrix"].get("layout") == "column-major":
             a = a.T
-        return self.numbers(a)
+        return a.reshape(16)
+
+    def matrix(self, m: Any) -> str:
+        return self.numbers(self.laid_out(m))
 
     def rgb(self, c: Any) -> str:
         c = [float(x) for x in np.asarray(c, dtype=np.float64).reshape(-1)]
@@ -82,15 +239,15 @@ class Syntax:
 
     def node(self, n: Node) -> str:
         """A node written inline as an object: its type, then its parameters."""
-        return self.obj([(self.table["object"]["type_key"], self.string(n.type)), *self.params(n)])
+        return self.obj([(self.table["object"]["type_key"], self.string(n.type)), *self.pairs(n)])
 
-    def params(self, n: Node) -> list[tuple[str, str]]:
-        """The written parameters of `n`; one with no value (a reference the exporter could not write, reported
-        there) is left out."""
+    def pairs(self, n: Node) -> list[tuple[str, str]]:
+        """The written parameters of `n` as (name, value) for an object; one with no value (a reference the
+        exporter could not write, reported there) is left out."""
         return [(k, self.value(p)) for k, p in n.params.items() if p.value is not None]
 
     def value(self, p: Any) -> str:
-        """One parameter (a Param or a bare value) in the format's syntax."""
+        """One parameter (a Param or a bare value) as an object's value."""
         slot, v = (p.type, p.value) if isinstance(p, Param) else (None, p)
         if isinstance(v, dict) and "native" in v:
             slot, v = v["native"], v["value"]
@@ -124,13 +281,110 @@ class Syntax:
             return num(int(v))
         return self.number(v)
 
+    # Typed parameter lists: the `param` table.
 
-def write(native: NativeScene, source: str, stem: str, template: str, syntax: dict) -> str:
-    """The scene text of `native` through templates/`template` and the header's `syntax` table."""
-    s = Syntax(syntax, native)
+    def param_name(self, name: str) -> str:
+        """A parameter's name as `name.format` writes it (`{string}`: quoted); a `name.hidden` one as nothing."""
+        if self._hidden and name.startswith(self._hidden):
+            return ""
+        return self._name_format.format(string=self.string(name)) if self._name_format else name
+
+    def param(self, name: str, p: Any) -> str | None:
+        """One parameter as the `param` table writes it: a typed value (or a node) by its kind's pattern in
+        `values`; another value by its slot's pattern in `slots` (a text, or texts per value kind), else by its
+        kind's pattern in `values`. None for no value; a ConversionError when no pattern says it."""
+        slot, v = (p.type, p.value) if isinstance(p, Param) else (None, p)
+        if isinstance(v, dict) and "native" in v:
+            slot, v = v["native"], v["value"]
+        if v is None:
+            return None
+        kind = _kind(v)
+        if isinstance(v, Node):
+            if self.node_pattern is None:
+                raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for a nested object")
+            return self.node_pattern(v)
+        if isinstance(v, dict):
+            pattern = _pick(self._values.get(kind), kind)
+            if pattern is None:
+                raise ConversionError(f"parameter {name!r}: a {kind} value needs a rule converter for {self.fmt}")
+            return pattern.format_map(_Fields(self, name, v[kind], v))
+        pattern = _pick(self._slots.get(slot), kind)
+        if pattern is None:
+            pattern = _pick(self._values.get(kind), kind)
+        if pattern is None:
+            raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for slot {slot!r}")
+        return pattern.format_map(_Fields(self, name, v, v))
+
+    def params(self, n: Node | None, sep: str = " ", skip: Iterable[str] = ()) -> str:
+        """The parameter list of `n`, each as `param` writes it, joined by `sep`."""
+        if n is None:
+            return ""
+        texts = (self.param(k, p) for k, p in n.params.items() if k not in skip)
+        return sep.join(t for t in texts if t is not None)
+
+    def props(self, n: Node | None, prefix: str = "", skip: Iterable[str] = ()) -> list[tuple[str, str]]:
+        """(prefix + name, value) of each written parameter of `n`, for `key = value` lines; a parameter with a
+        hidden name (`name.hidden`), which such a line cannot say, is left out."""
+        if n is None:
+            return []
+        out = []
+        for k, p in n.params.items():
+            if k in skip or (self._hidden and k.startswith(self._hidden)):
+                continue
+            text = self.param(k, p)
+            if text is not None:
+                out.append((prefix + k, text))
+        return out
+
+
+def is_identity(m: Any) -> bool:
+    """No transform, or exactly the identity."""
+    return m is None or bool(np.allclose(m, np.eye(4), rtol=0, atol=0))
+
+
+def look_at(camera_from_world: Any, mirror: bool = False) -> str | None:
+    """A camera matrix (world to camera) as the 9 numbers of a look-at (eye, target, up; each three separated by
+    two spaces) when it is one, after a mirror in x when `mirror`; else None."""
+    m = np.asarray(camera_from_world, dtype=np.float64)
+    if mirror:
+        m = np.diag([-1.0, 1.0, 1.0, 1.0]) @ m
+    try:
+        world = transforms.inverse(m)
+    except ValueError:
+        return None
+    r = world[:3, :3]
+    if not (transforms.is_rigid(world, 1e-9) and transforms.det(r) > 0 and np.allclose(world[3], [0, 0, 0, 1])):
+        return None
+    eye, d, up = world[:3, 3], r[:, 2], r[:, 1]
+    # Two inversions leave ~1e-16 noise; 15 significant digits keep every real digit.
+    tidy = [np.array([float(f"{x:.15g}") for x in v]) for v in (eye, eye + d, up)]
+    try:
+        rebuilt = transforms.inverse(transforms.look_at_to_world(*tidy))
+    except ValueError:  # an eye so far out that eye + dir rounds to eye (1e20): the matrix form says it
+        return None
+    if not np.allclose(rebuilt, m, rtol=1e-9, atol=1e-9):
+        return None
+    return "  ".join(" ".join(num_texts(v)) for v in tidy)
+
+
+def grouped(found: Iterable[Node], key: str) -> dict[Any, list[Node]]:
+    """The nodes that have `extra[key]`, grouped by its value in order of first appearance."""
+    out: dict[Any, list[Node]] = {}
+    for n in found:
+        if key in n.extra:
+            out.setdefault(n.extra[key], []).append(n)
+    return out
+
+
+def ungrouped(found: Iterable[Node], key: str) -> list[Node]:
+    """The nodes without `extra[key]`."""
+    return [n for n in found if key not in n.extra]
+
+
+def _render(native: NativeScene, source: str, stem: str, template: str, s: Syntax, **extra: Any) -> str:
     env = environment(False).overlay()
     env.filters.update(value=s.value, string=s.string, matrix=s.matrix, rgb=s.rgb, numbers=s.numbers,
-                       node=s.node, comment=comment_text)
+                       node=s.node, comment=comment_text, number=num)
 
     def nodes(kind: str) -> list[Node]:
         return native.of_kind(kind)
@@ -143,7 +397,19 @@ def write(native: NativeScene, source: str, stem: str, template: str, syntax: di
         """The written parameters of one or more nodes, in order (a shape's and its emitter's)."""
         for n in found:
             if n is not None:
-                yield from s.params(n)
+                yield from s.pairs(n)
 
-    return env.get_template(template).render(scene=native, source=source, stem=stem, nodes=nodes, single=single,
-                                             pairs=pairs, by_id=s.by_id, obj=s.obj)
+    return env.get_template(template).render(
+        scene=native, source=source, stem=stem, nodes=nodes, single=single, pairs=pairs, by_id=s.by_id, obj=s.obj,
+        params=s.params, props=s.props, names=s.names, string=s.string, matrix=s.matrix, look_at=look_at, is_identity=is_identity, grouped=grouped,
+        ungrouped=ungrouped, syntax=s, **extra)
+
+
+def write(native: NativeScene, source: str, stem: str, spec: dict, syntax: dict,
+          fmt: str = "") -> str | list[tuple[str, str]]:
+    """The scene text of `native` through the header's `write` entry (`template`, or `files`: one template per
+    output file, each rendered with its `suffix`) and its `syntax` table; (suffix, text) pairs for several files."""
+    if "files" not in spec:
+        return _render(native, source, stem, spec["template"], Syntax(syntax, native, fmt))
+    s = Syntax(syntax, native, fmt)  # one Syntax: a name given in one file is the same in the next
+    return [(f["suffix"], _render(native, source, stem, f["template"], s, suffix=f["suffix"])) for f in spec["files"]]
