@@ -10,10 +10,42 @@ declare:
   extensions: [.cfg, .scn]
   family: luxcore
   read: {python: transpiler.readers.luxcore.read_luxcore}
-  write: {python: transpiler.writers.luxcore.write, args: ["@stem"]}
+  write:
+    files:
+      - {suffix: .cfg, template: luxcore.cfg.j2}
+      - {suffix: .scn, template: luxcore.scn.j2}
   file_stem: transpiler.writers.common.controls_replaced
-  templates: [luxcore.cfg.j2, luxcore.scn.j2]
   meshes: [ply]
+syntax:
+  note: "Written by the generic template writer (templates/luxcore.cfg.j2, luxcore.scn.j2 and this table): one `key = value` property a line (src/luxrays/utils/properties.cpp)"
+  string:
+    quote: '"'
+    escape: table
+    escapes: {"\\": "\\\\", "\"": "\\\""}
+    control: "_"
+    note: "backslash and quote escaped, as transpiler/readers/luxcore.py reads them; a control character, which a one-line property cannot hold, as _"
+  number: {in_arrays: repr}
+  array: {open: "", sep: " ", close: ""}
+  matrix: {layout: column-major, note: "properties.cpp Property::Get<Matrix4x4> reads the 16 numbers column by column"}
+  bool: ["0", "1"]
+  name: {hidden: "@"}
+  names: {unsafe: '[^A-Za-z0-9_\-]', note: "a name is one part of a dotted key: no `.`, no spaces (src/luxrays/utils/properties.cpp)"}
+  param:
+    values:
+      rgb: "{numbers}"
+      texture: "{ref:textures}"
+      ref: "{ref:materials}"
+      medium: "{ref:volumes}"
+      file: "{string}"
+      bool: "{bool}"
+      string: "{string}"
+      number: "{number}"
+      strings: "{strings}"
+      numbers: "{numbers}"
+    slots:
+      material: {string: "{ref:materials}"}
+      texture: {string: "{ref:textures}"}
+      spectrum: {number: "{triple}", note: "a colour property takes three numbers (light colours refuse one)"}
 assets:
   images: [png, jpeg, exr, hdr, tga, bmp]
   note: "LuxCore reads images through OpenImageIO (src/slg/imagemap/imagemapcache.cpp)"

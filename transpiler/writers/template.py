@@ -304,13 +304,13 @@ class Syntax:
                 raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for a nested object")
             return self.node_pattern(v)
         if isinstance(v, dict):
-            pattern = _pick(self._values.get(kind), kind)
+            pattern = _pick(self._values, kind)
             if pattern is None:
                 raise ConversionError(f"parameter {name!r}: a {kind} value needs a rule converter for {self.fmt}")
             return pattern.format_map(_Fields(self, name, v[kind], v))
         pattern = _pick(self._slots.get(slot), kind)
         if pattern is None:
-            pattern = _pick(self._values.get(kind), kind)
+            pattern = _pick(self._values, kind)
         if pattern is None:
             raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for slot {slot!r}")
         return pattern.format_map(_Fields(self, name, v, v))
@@ -337,9 +337,11 @@ class Syntax:
         return out
 
 
-def is_identity(m: Any) -> bool:
-    """No transform, or exactly the identity."""
-    return m is None or bool(np.allclose(m, np.eye(4), rtol=0, atol=0))
+def is_identity(m: Any, close: bool = False) -> bool:
+    """No transform, or exactly the identity (`close`: within numpy's default tolerance of it)."""
+    if m is None:
+        return True
+    return bool(np.allclose(m, np.eye(4)) if close else np.allclose(m, np.eye(4), rtol=0, atol=0))
 
 
 def look_at(camera_from_world: Any, mirror: bool = False) -> str | None:
