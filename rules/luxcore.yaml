@@ -14,7 +14,7 @@ declare:
     files:
       - {suffix: .cfg, template: luxcore.cfg.j2}
       - {suffix: .scn, template: luxcore.scn.j2}
-  file_stem: transpiler.writers.common.controls_replaced
+  file_stem: {unsafe: '[\x00-\x1f]', note: "a control character, which a one-line property cannot hold"}
   meshes: [ply]
 syntax:
   note: "Written by the generic template writer (templates/luxcore.cfg.j2, luxcore.scn.j2 and this table): one `key = value` property a line (src/luxrays/utils/properties.cpp)"

@@ -8,10 +8,58 @@ declare:
   extensions: [.lxs, .lxm, .lxo]
   family: pbrt
   read: {python: transpiler.readers.pbrt.read_pbrt, kwargs: {dialect: luxrender}}
-  write: {python: transpiler.writers.lux.write, args: ["@stem"]}
-  file_stem: transpiler.writers.lux.file_stem
-  templates: [luxrender.lxs.j2]
+  write:
+    files:
+      - {suffix: .lxs, template: luxrender.lxs.j2}
+      - {suffix: -Materials.lxm, template: luxrender.lxs.j2}
+      - {suffix: -Geometry.lxo, template: luxrender.lxs.j2}
+  file_stem:
+    unsafe: '[^-a-zA-Z_.0-9/ ]'
+    empty: scene
+    note: "an Include names two of the files, and takes its file name raw, of these characters only (core/pbrtlex.l and core/luxlex.l, INCL_FILE; the later lexer adds ' \\ and :)"
   meshes: [ply]
+syntax:
+  note: "Written by the generic template writer (templates/luxrender.lxs.j2, once per file, and this table): Lux's color type, quoted bools, texture references, no rgb/spectrum/blackbody types (core/paramset.cpp)"
+  string:
+    quote: '"'
+    escape: table
+    escapes: {"\\": "\\\\", "\"": "\\\"", "\n": "\\n", "\t": "\\t", "\r": "\\r", "\b": "\\b", "\f": "\\f"}
+    control: '\{code:03d}'
+    note: "the escapes of LuxRender 1.x (core/luxlex.l) and of LuxCore's .lxs parser (src/luxcore/luxparser/luxlex.l): \\n \\t \\r \\b \\f \\\" \\\\ and \\ddd, three decimal digits"
+  number: {in_arrays: repr}
+  array: {open: "[ ", sep: " ", close: " ]"}
+  matrix: {layout: column-major}
+  bool: ["false", "true"]
+  param:
+    note: "a parameter list is \"type name\" [values]"
+    values:
+      texture: '"texture {name}" [{string}]'
+      ref: '"string {name}" [{string}]'
+      rgb: '"color {name}" [{numbers}]'
+      file: '"string {name}" [{string}]'
+      bool: '"bool {name}" ["{bool}"]'
+      integer: '"integer {name}" [{integer}]'
+      float: '"float {name}" [{number}]'
+    slots:
+      bool: '"bool {name}" ["{bool}"]'
+      string: &strings {strings: '"string {name}" [{strings}]', other: '"string {name}" [{string}]'}
+      file: *strings
+      image: *strings
+      material: *strings
+      object: *strings
+      texture: '"texture {name}" [{string}]'
+      spectrum: &color '"color {name}" [{triple}]'
+      rgb: *color
+      blackbody_color: *color
+      spectrum_color: *color
+      integer: &integers '"integer {name}" [{integers}]'
+      integers: *integers
+      float_texture: &floats {numbers: '"float {name}" [{numbers}]', other: '"float {name}" [{number}]'}
+      float: *floats
+      floats: *floats
+      point: '"point {name}" [{numbers}]'
+      vector: '"vector {name}" [{numbers}]'
+      normal: '"normal {name}" [{numbers}]'
 assets:
   images: [png, exr, tga, hdr, pfm, jpeg, bmp]
   note: "Lux 1.x reads images through FreeImage/OpenImageIO (Lux textures/imagemap.cpp)"

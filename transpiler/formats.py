@@ -88,12 +88,23 @@ def _writer(decl: dict, fid: str) -> Callable[[NativeScene, str, str], Any] | No
     return write_template
 
 
+def _file_stem(spec: Any) -> Callable[[str], str] | None:
+    """The output stem as a header's `file_stem` entry makes it: every character its `unsafe` pattern matches as
+    `replace` (`_`), `empty` when nothing is left; or a Python function named by module path."""
+    if not spec:
+        return None
+    if isinstance(spec, str):
+        return lambda s: _python(spec)(s)
+    unsafe, by, empty = re.compile(spec["unsafe"]), spec.get("replace", "_"), spec.get("empty", "")
+    return lambda s: unsafe.sub(by, s) or empty or s
+
+
 def _format(fid: str, decl: dict) -> Format:
     exts = tuple(decl.get("extensions") or ())
-    stem = decl.get("file_stem")
+    stem = _file_stem(decl.get("file_stem"))
     write = decl.get("write") or {}
     return Format(fid, decl.get("description", fid), exts[0] if exts else "", _reader(decl, fid), _writer(decl, fid),
-                  (lambda s: _python(stem)(s)) if stem else None, exts, decl.get("family", ""),
+                  stem, exts, decl.get("family", ""),
                   dict(decl.get("detect") or {}), tuple(decl.get("meshes") or ()),
                   tuple([write["template"]] if "template" in write else [f["template"] for f in write["files"]]
                         if "files" in write else decl.get("templates") or ()), decl)

@@ -97,9 +97,10 @@ def test_a_pbrt_string_escapes_what_pbrt_decodes_and_replaces_the_rest():
 
 
 def test_a_lux_string_writes_other_controls_as_three_decimal_digits():
+    from transpiler import formats
     from transpiler.readers.pbrt_tokens import Lexer
-    from transpiler.writers.lux import _string, file_stem
 
+    _string, file_stem = _string_of("luxrender"), formats.get("luxrender").file_stem
     text = _string('a"\x01\x1fb\n')
     assert text == '"a\\"\\001\\031b\\n"'
     assert Lexer(text, "x.lxs", lux_escapes=True).next().value == 'a"\x01\x1fb\n'

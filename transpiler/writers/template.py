@@ -315,11 +315,13 @@ class Syntax:
             raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for slot {slot!r}")
         return pattern.format_map(_Fields(self, name, v, v))
 
-    def params(self, n: Node | None, sep: str = " ", skip: Iterable[str] = ()) -> str:
-        """The parameter list of `n`, each as `param` writes it, joined by `sep`."""
+    def params(self, n: Node | None, sep: str = " ", skip: Iterable[str] = (), float_operands: bool = False) -> str:
+        """The parameter list of `n`, each as `param` writes it, joined by `sep`. `float_operands`: a colour slot
+        (`spectrum`) of `n` holds a float (a colour as its mean), for a float texture whose operands the renderer
+        reads as floats."""
         if n is None:
             return ""
-        texts = (self.param(k, p) for k, p in n.params.items() if k not in skip)
+        texts = (self.param(k, _as_float(p) if float_operands else p) for k, p in n.params.items() if k not in skip)
         return sep.join(t for t in texts if t is not None)
 
     def props(self, n: Node | None, prefix: str = "", skip: Iterable[str] = ()) -> list[tuple[str, str]]:
@@ -335,6 +337,16 @@ class Syntax:
             if text is not None:
                 out.append((prefix + k, text))
         return out
+
+
+def _as_float(p: Param) -> Param:
+    """A colour slot's value as a float: a colour's mean, a number as itself; any other parameter unchanged."""
+    v = p.value
+    if p.type == "spectrum" and isinstance(v, dict) and "rgb" in v:
+        return Param("float", float(np.mean(v["rgb"])), p.loc)
+    if p.type == "spectrum" and isinstance(v, (int, float)) and not isinstance(v, bool):
+        return Param("float", float(v), p.loc)
+    return p
 
 
 def is_identity(m: Any, close: bool = False) -> bool:
