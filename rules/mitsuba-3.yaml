@@ -10,9 +10,49 @@ declare:
   family: xml
   detect: {head_regex: "<scene[^>]*version\\s*=\\s*[\"'](?:[2-9]|[1-9][0-9]+)\\."}
   read: {python: transpiler.readers.mitsuba.read_mitsuba}
-  write: {python: transpiler.writers.mitsuba.write, args: ["3.0.0"]}
-  templates: [mitsuba-0.6.xml.j2]
+  write: {template: mitsuba.xml.j2, vars: {version: "3.0.0", transform: to_world}}
   meshes: [ply, obj, serialized]
+syntax:
+  note: "Written by the generic template writer (templates/mitsuba.xml.j2 and this table): one element per property, its values in attributes"
+  string:
+    quote: '"'
+    escape: table
+    escapes: {"&": "&amp;", "<": "&lt;", ">": "&gt;", "\"": "&#34;", "'": "&#39;", "$": "\\$",
+              "\t": "&#9;", "\n": "&#10;", "\r": "&#13;"}
+    control: "_"
+    note: "an attribute value, XML-escaped. $: Mitsuba substitutes $name in every attribute value; Mitsuba 3 reads \\$ as a plain $ (src/core/xml.cpp). XML 1.0 holds no C0 control character but tab, newline and return, and an attribute's newline, return or tab is read back as a space unless written as a character reference (XML 1.0 section 3.3.3): those three as references, any other as _"
+  number: {in_arrays: repr}
+  array: {open: "", sep: " ", close: ""}
+  matrix: {layout: row-major, note: "<matrix value=...> is row-major"}
+  bool: ["false", "true"]
+  name: {format: ' name={string}', hidden: "@", note: "a property without a name (an unnamed nested reference) is written without the attribute"}
+  param:
+    values:
+      texture: &ref '<ref{name} id={string}/>'
+      ref: *ref
+      medium: *ref
+      rgb: '<rgb{name} value="{triple:, }"/>'
+      spectrum: '<spectrum{name} value="{pairs:, }"/>'
+      spectrum_file: '<spectrum{name} filename={string}/>'
+      file: '<string{name} value={string}/>'
+      blackbody: {pattern: '<spectrum{name} type="blackbody"><float name="temperature" value="{number}"/></spectrum>', fixed: {scale: 1},
+                  note: "a spectrum plugin with a temperature and no scale (src/spectra/blackbody.cpp): a scaled blackbody is sampled into a spectrum by the value rules"}
+    slots:
+      object: '<ref id={string}/>'
+      bool: '<boolean{name} value="{bool}"/>'
+      string: &string '<string{name} value={string}/>'
+      file: *string
+      image: *string
+      material: *string
+      integer: '<integer{name} value="{integer}"/>'
+      float: &float '<float{name} value="{number}"/>'
+      float_texture: *float
+      spectrum: &rgb '<rgb{name} value="{triple:, }"/>'
+      rgb: *rgb
+      point: '<point{name} x="{scalars[0]}" y="{scalars[1]}" z="{scalars[2]}"/>'
+      vector: '<vector{name} x="{scalars[0]}" y="{scalars[1]}" z="{scalars[2]}"/>'
+      matrix: "<transform{name}>\n{indent}\t<matrix value=\"{matrix}\"/>\n{indent}</transform>"
+      texture: *ref
 assets:
   images: [png, jpeg, exr, hdr, pfm, tga, bmp]
   note: "mitsuba3 src/core/bitmap.cpp"

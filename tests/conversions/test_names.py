@@ -108,15 +108,9 @@ def test_a_lux_string_writes_other_controls_as_three_decimal_digits():
 
 
 def test_a_mitsuba_attribute_keeps_newlines_and_writes_dollars_as_each_version_reads_them():
-    from transpiler.writers import mitsuba
-
-    assert str(mitsuba._attr("a\nb<c>\x02")) == "a&#10;b&lt;c&gt;_"
-    token = mitsuba._DOLLAR.set("\\$")
-    try:
-        assert str(mitsuba._attr("$x")) == "\\$x"
-    finally:
-        mitsuba._DOLLAR.reset(token)
-    assert str(mitsuba._attr("$x")) == "_x"
+    assert _string_of("mitsuba-0.6")("a\nb<c>\x02") == '"a&#10;b&lt;c&gt;_"'
+    assert _string_of("mitsuba-3")("$x") == '"\\$x"'
+    assert _string_of("mitsuba-0.6")("$x") == '"_x"'
 
 
 def test_an_xml_comment_never_holds_two_dashes(tmp_path):

@@ -1,5 +1,5 @@
-"""What every writer shares: the Jinja environment over templates/, number
-formatting done by numpy in one call per array, and atomic file output."""
+"""The generic writer's groundwork (template.py): the Jinja environment over templates/, number formatting
+(numpy in one call per array), the control-character replacements, and which typed value a dict is."""
 from __future__ import annotations
 
 import re
@@ -14,7 +14,7 @@ from ..resources import templates_dir
 
 
 @lru_cache(maxsize=None)
-def environment(autoescape: bool) -> jinja2.Environment:
+def environment() -> jinja2.Environment:
     """The Jinja environment over templates/; compiled templates are kept in the user's cache folder
     (transpiler.cache), which saves compiling them in every run (Jinja checks each template's modification
     time, so an edited template is compiled again)."""
@@ -22,8 +22,8 @@ def environment(autoescape: bool) -> jinja2.Environment:
 
     folder = cache_dir()
     bytecode = None
-    if folder is not None:  # one folder per environment: autoescaping is compiled into the code
-        sub = folder / f"jinja-{jinja2.__version__}-{'escaped' if autoescape else 'plain'}"
+    if folder is not None:  # the writers' syntax tables escape every value: no autoescaping
+        sub = folder / f"jinja-{jinja2.__version__}-plain"
         try:
             sub.mkdir(exist_ok=True)
             bytecode = jinja2.FileSystemBytecodeCache(str(sub))
@@ -31,7 +31,7 @@ def environment(autoescape: bool) -> jinja2.Environment:
             bytecode = None
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_dir())),
-        autoescape=autoescape,
+        autoescape=False,
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
@@ -87,17 +87,12 @@ def num_texts(values: Any, integer: bool = False) -> list[str]:
     return flat.astype(str).tolist()
 
 
-def nums(values: Any, integer: bool = False) -> str:
-    """Many numbers separated by spaces (num_texts)."""
-    return " ".join(num_texts(values, integer))
-
-
 # The canonical typed-value kinds (engine/values.py), in the order a dict is tested for them.
 VALUE_KINDS = ("texture", "ref", "medium", "rgb", "spectrum", "spectrum_file", "file", "blackbody", "named")
 
 
 def value_kind(v: dict) -> str:
-    """Which typed value a canonical dict is, so each writer needs only a table of syntax per kind."""
+    """Which typed value a canonical dict is, so a syntax table needs only a pattern per kind."""
     for kind in VALUE_KINDS:
         if kind in v:
             return kind

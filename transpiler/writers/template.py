@@ -7,7 +7,7 @@ as the `syntax` table says: numbers (shortest text that reads back to the same d
 booleans, strings and their escaping, arrays, colours, spectra, matrices and their layout, references (by id, or
 by a name made safe and unique), file paths, textures inlined as objects, and each parameter of a typed
 parameter list (`param`: a pattern per slot type and per value kind, such as `"float {name}" [ {numbers} ]`).
-No Python here knows any format; docs/formats.md lists the keys.
+No Python here knows any format; docs/rules.md (section 8) lists the keys, docs/formats.md what a template sees.
 """
 from __future__ import annotations
 
@@ -123,9 +123,10 @@ def _pick(entry: Any, kind: str) -> str | None:
 class _Fields(dict):
     """The fields of one parameter's pattern, each computed when the pattern names it."""
 
-    def __init__(self, syntax: "Syntax", name: str, value: Any, whole: Any):
+    def __init__(self, syntax: "Syntax", name: str, value: Any, whole: Any, indent: str):
         super().__init__()
         self.syntax, self.name, self.value, self.whole = syntax, name, value, whole
+        self["indent"] = indent
 
     def __missing__(self, key: str) -> Any:
         s, v = self.syntax, self.value
@@ -141,6 +142,8 @@ class _Fields(dict):
             out = num(int(v))
         elif key == "numbers":
             out = _Seq(num_texts(v))
+        elif key == "scalars":
+            out = _Seq(num(x) for x in np.asarray(v, dtype=np.float64).reshape(-1).tolist())
         elif key == "integers":
             out = _Seq(num_texts(v, integer=True))
         elif key == "triple":
@@ -185,7 +188,6 @@ class Syntax:
         self._hidden = self.table["name"].get("hidden")
         self._slots = self.table["param"].get("slots") or {}
         self._values = self.table["param"].get("values") or {}
-        self.node_pattern: Any = None  # a `node` value's writer, when the template gives one (set_node)
 
     def string(self, s: Any) -> str:
         """A quoted string: JSON escaping, or the `escapes` table with `control` for any other C0 character."""
@@ -289,10 +291,12 @@ class Syntax:
             return ""
         return self._name_format.format(string=self.string(name)) if self._name_format else name
 
-    def param(self, name: str, p: Any) -> str | None:
-        """One parameter as the `param` table writes it: a typed value (or a node) by its kind's pattern in
-        `values`; another value by its slot's pattern in `slots` (a text, or texts per value kind), else by its
-        kind's pattern in `values`. None for no value; a ConversionError when no pattern says it."""
+    def param(self, name: str, p: Any, indent: str = "") -> str | None:
+        """One parameter as the `param` table writes it: a typed value by its kind's pattern in `values` (a text,
+        or `pattern` with the `fixed` values it requires of the value's other keys); another value by its slot's
+        pattern in `slots` (a text, or texts per value kind), else by its kind's pattern in `values`. `indent`
+        is the pattern's `{indent}` (a pattern of several lines). None for no value; a ConversionError when no
+        pattern says it, and for a nested node, which the template writes itself (node_of)."""
         slot, v = (p.type, p.value) if isinstance(p, Param) else (None, p)
         if isinstance(v, dict) and "native" in v:
             slot, v = v["native"], v["value"]
@@ -300,20 +304,24 @@ class Syntax:
             return None
         kind = _kind(v)
         if isinstance(v, Node):
-            if self.node_pattern is None:
-                raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for a nested object")
-            return self.node_pattern(v)
+            raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for a nested object here")
         if isinstance(v, dict):
             pattern = _pick(self._values, kind)
             if pattern is None:
                 raise ConversionError(f"parameter {name!r}: a {kind} value needs a rule converter for {self.fmt}")
-            return pattern.format_map(_Fields(self, name, v[kind], v))
+            if isinstance(pattern, dict):
+                for key, want in (pattern.get("fixed") or {}).items():
+                    if key in v and v[key] != want:
+                        raise ConversionError(f"parameter {name!r}: {self.fmt} writes a {kind} value only with "
+                                              f"{key} {want}; the rule table must convert it")
+                pattern = pattern["pattern"]
+            return pattern.format_map(_Fields(self, name, v[kind], v, indent))
         pattern = _pick(self._slots.get(slot), kind)
         if pattern is None:
             pattern = _pick(self._values, kind)
         if pattern is None:
             raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for slot {slot!r}")
-        return pattern.format_map(_Fields(self, name, v, v))
+        return pattern.format_map(_Fields(self, name, v, v, indent))
 
     def params(self, n: Node | None, sep: str = " ", skip: Iterable[str] = (), float_operands: bool = False) -> str:
         """The parameter list of `n`, each as `param` writes it, joined by `sep`. `float_operands`: a colour slot
@@ -347,6 +355,14 @@ def _as_float(p: Param) -> Param:
     if p.type == "spectrum" and isinstance(v, (int, float)) and not isinstance(v, bool):
         return Param("float", float(v), p.loc)
     return p
+
+
+def node_of(p: Any) -> Node | None:
+    """The node a parameter holds (a nested object, which a template writes as an element of its own), else None."""
+    v = p.value if isinstance(p, Param) else p
+    if isinstance(v, dict) and "native" in v:
+        v = v["value"]
+    return v if isinstance(v, Node) else None
 
 
 def is_identity(m: Any, close: bool = False) -> bool:
@@ -396,7 +412,7 @@ def ungrouped(found: Iterable[Node], key: str) -> list[Node]:
 
 
 def _render(native: NativeScene, source: str, stem: str, template: str, s: Syntax, **extra: Any) -> str:
-    env = environment(False).overlay()
+    env = environment().overlay()
     env.filters.update(value=s.value, string=s.string, matrix=s.matrix, rgb=s.rgb, numbers=s.numbers,
                        node=s.node, comment=comment_text, number=num)
 
@@ -415,15 +431,18 @@ def _render(native: NativeScene, source: str, stem: str, template: str, s: Synta
 
     return env.get_template(template).render(
         scene=native, source=source, stem=stem, nodes=nodes, single=single, pairs=pairs, by_id=s.by_id, obj=s.obj,
-        params=s.params, props=s.props, names=s.names, string=s.string, matrix=s.matrix, look_at=look_at, is_identity=is_identity, grouped=grouped,
+        param=s.param, params=s.params, props=s.props, node_of=node_of, names=s.names, string=s.string, matrix=s.matrix, look_at=look_at, is_identity=is_identity, grouped=grouped,
         ungrouped=ungrouped, syntax=s, **extra)
 
 
 def write(native: NativeScene, source: str, stem: str, spec: dict, syntax: dict,
           fmt: str = "") -> str | list[tuple[str, str]]:
     """The scene text of `native` through the header's `write` entry (`template`, or `files`: one template per
-    output file, each rendered with its `suffix`) and its `syntax` table; (suffix, text) pairs for several files."""
-    if "files" not in spec:
-        return _render(native, source, stem, spec["template"], Syntax(syntax, native, fmt))
+    output file, each rendered with its `suffix`; `vars`: fixed template variables) and its `syntax` table;
+    (suffix, text) pairs for several files."""
     s = Syntax(syntax, native, fmt)  # one Syntax: a name given in one file is the same in the next
-    return [(f["suffix"], _render(native, source, stem, f["template"], s, suffix=f["suffix"])) for f in spec["files"]]
+    extra = dict(spec.get("vars") or {})
+    if "files" not in spec:
+        return _render(native, source, stem, spec["template"], s, **extra)
+    return [(f["suffix"], _render(native, source, stem, f["template"], s, suffix=f["suffix"], **extra))
+            for f in spec["files"]]
