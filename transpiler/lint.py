@@ -2,7 +2,8 @@
 names exists (with its inverse where export needs one); the canonical domain table
 (rules/canonical.domains.yaml) against its own schema; then the mistakes that load without error
 (transpiler/lint_checks.py): canonical names outside the vocabulary, expression and argument names nothing
-provides, a `format:` line that contradicts the file name, parameter order on export and rules that can never match."""
+provides, a `format:` line that contradicts the file name, parameter order on export, rules that can never match
+and writer patterns (`syntax.param`) that name a field the writer does not fill."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -51,6 +52,7 @@ def _semantic(valid: list[tuple[Path, LineDict]]) -> list[tuple[Loc, str]]:
     for path, doc in valid:
         problems += lint_checks.check_format_line(doc, path, known)
         problems += lint_checks.check_canonical_names(lint_checks.canonical_uses(doc))
+        problems += lint_checks.check_syntax_patterns(doc)
         by_format.setdefault(doc["format"], []).append(doc)
     for docs in by_format.values():
         problems += lint_checks.check_expression_names(docs)

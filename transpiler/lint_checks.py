@@ -16,7 +16,9 @@ every mapping key: engine.tables.LineDict):
 - rules that can never match: an element rule after an earlier one of the same native (import) or canonical
   (export) type with no condition, or with the same condition; a condition no value can satisfy, or one of a
   direction the rule is not used in; `children`, which no code reads; a fallback for a type an unconditional
-  export rule already takes.
+  export rule already takes;
+- `syntax.param` patterns that name a field the generic writer does not fill, or whose braces do not pair: the
+  pattern would fail only when a scene first writes a parameter through it.
 """
 from __future__ import annotations
 
@@ -285,6 +287,29 @@ def _unknown_names(text: str, known: set[str], loc: Loc, key: str, what: str) ->
     for name in sorted(expression_names(text) - known):
         out.append((loc, f"{key} reads {name!r}, which is no {what}: it is always missing, so the condition "
                          f"never sees a value{_hint(name, known)}"))
+    return out
+
+
+def check_syntax_patterns(doc: LineDict) -> list[Problem]:
+    """Every pattern of the `syntax.param` table (writers/template.py) parses and names only fields the writer
+    fills."""
+    from .writers.template import pattern_problem
+
+    param = (doc.get("syntax") or {}).get("param") or {}
+    out: list[Problem] = []
+    for table in ("values", "slots"):
+        entries = param.get(table) or {}
+        for key, entry in entries.items():
+            if key == "note":
+                continue
+            if isinstance(entry, dict):  # texts per value kind, or a typed value's pattern with its fixed values
+                items = [(k, v, entry) for k, v in entry.items() if k not in ("note", "fixed")]
+            else:
+                items = [(key, entry, entries)]
+            for k, text, holder in items:
+                problem = pattern_problem(text) if isinstance(text, str) else None
+                if problem:
+                    out.append((holder.loc(k), f"syntax.param.{table}.{key}: {problem}"))
     return out
 
 

@@ -240,3 +240,12 @@ def test_converter_argument_of_another_class_that_names_no_parameter(tmp_path: P
     n = _edit(p, '"film:xresolution"', '"film:xresolutoin"')
     assert lint(d) == [f"{p}:{n}:1: parameter 'fov' reads 'film:xresolutoin', but no film rule lists a parameter "
                        "'xresolutoin': the converter always gets nothing there; did you mean 'xresolution'?"]
+
+
+def test_writer_pattern_that_names_an_unknown_field(tmp_path: Path) -> None:
+    d = _copy(tmp_path, "pbrt-v3")
+    p = d / "pbrt-v3.yaml"
+    n = _edit(p, """float_texture: '"float {name}" [ {number} ]'""", """float_texture: '"float {name}" [ {numbr} ]'""")
+    [problem] = lint(d)
+    assert problem.startswith(f"{p}:{n}:1: syntax.param.slots.float_texture: the pattern "
+                              """'"float {name}" [ {numbr} ]' names {numbr}, which the writer does not fill (fields: """)

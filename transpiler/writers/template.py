@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import re
+import string as _string
 from typing import Any, Iterable, Iterator
 
 import numpy as np
@@ -117,6 +118,24 @@ def _pick(entry: Any, kind: str) -> str | None:
     for key in (*_LOOKUP.get(kind, (kind,)), "other"):
         if key in entry:
             return entry[key]
+    return None
+
+
+#: The fields a `param` pattern may name (`_Fields`).
+FIELDS = frozenset(("name", "string", "strings", "number", "integer", "numbers", "scalars", "integers", "triple",
+                    "pairs", "bool", "ref", "matrix", "scale", "indent"))
+
+
+def pattern_problem(text: str) -> str | None:
+    """What is wrong with a `param` pattern (a field the writer does not fill, unpaired braces), else None."""
+    try:
+        parsed = list(_string.Formatter().parse(text))
+    except ValueError as exc:
+        return f"the pattern {text!r} does not parse: {exc}"
+    for _, field, _, _ in parsed:
+        root = re.match(r"\w*", field).group() if field is not None else None
+        if root is not None and root not in FIELDS:
+            return f"the pattern {text!r} names {{{root}}}, which the writer does not fill (fields: {', '.join(sorted(FIELDS))})"
     return None
 
 
