@@ -92,9 +92,17 @@ class Names:
         return out
 
 
+# The kind of a value of these exact types (the common ones), without the tests below.
+_KIND_OF_TYPE = {bool: "bool", np.bool_: "bool", str: "string", int: "integer", np.int64: "integer",
+                 float: "float", np.float64: "float"}
+
+
 def _kind(v: Any) -> str:
     """The value kind a `param` pattern is looked up by: a typed value's kind (`rgb`, `texture`, ...), `node`,
     `bool`, `string`, `integer`, `float`, `strings` or `numbers`."""
+    kind = _KIND_OF_TYPE.get(type(v))
+    if kind is not None:
+        return kind
     if isinstance(v, Node):
         return "node"
     if isinstance(v, dict):
@@ -121,68 +129,97 @@ def _pick(entry: Any, kind: str) -> str | None:
     return None
 
 
-#: The fields a `param` pattern may name (`_Fields`).
-FIELDS = frozenset(("name", "string", "strings", "number", "integer", "numbers", "scalars", "integers", "triple",
-                    "pairs", "bool", "ref", "matrix", "scale", "indent"))
+def _scalars(s: "Syntax", v: Any, whole: Any) -> _Seq:
+    return _Seq(num(x) for x in np.asarray(v, dtype=np.float64).reshape(-1).tolist())
+
+
+def _triple(s: "Syntax", v: Any, whole: Any) -> _Seq:
+    a = np.asarray(v, dtype=np.float64).reshape(-1)
+    return _Seq(num_texts(np.repeat(a, 3) if a.size == 1 else a))
+
+
+def _pairs(s: "Syntax", v: Any, whole: Any) -> _Seq:
+    return _Seq(f"{num(x)}:{num(y)}" for x, y in np.asarray(v, dtype=np.float64).reshape(-1, 2))
+
+
+#: How each field of a `param` pattern is written from the parameter's value (`whole`: the typed value it is
+#: the payload of); `name` and `indent` are the parameter's.
+_FIELD_TEXT: dict[str, Any] = {
+    "string": lambda s, v, whole: s.string(v),
+    "strings": lambda s, v, whole: _Seq(s.string(x) for x in v),
+    "number": lambda s, v, whole: num(v),
+    "integer": lambda s, v, whole: num(int(v)),
+    "numbers": lambda s, v, whole: _Seq(num_texts(v)),
+    "scalars": _scalars,
+    "integers": lambda s, v, whole: _Seq(num_texts(v, integer=True)),
+    "triple": _triple,
+    "pairs": _pairs,
+    "bool": lambda s, v, whole: s.boolean(v),
+    "ref": lambda s, v, whole: _Ref(s, v),
+    "matrix": lambda s, v, whole: _Seq(num_texts(s.laid_out(v))),
+    "scale": lambda s, v, whole: num(whole.get("scale", 1.0)),
+}
+#: The fields a `param` pattern may name.
+FIELDS = frozenset((*_FIELD_TEXT, "name", "indent"))
+
+
+def _parse(text: str) -> list[tuple[str, str | None, int | None, str]]:
+    """A pattern as (literal text, field, index, format spec) parts; a ValueError for unpaired braces."""
+    parts = []
+    for literal, field, spec, _ in _string.Formatter().parse(text):
+        root, index = None, None
+        if field is not None:
+            m = re.fullmatch(r"(\w*)(?:\[(\d+)\])?", field)
+            root, index = (m.group(1), int(m.group(2)) if m.group(2) else None) if m else (field, None)
+        parts.append((literal, root, index, spec or ""))
+    return parts
 
 
 def pattern_problem(text: str) -> str | None:
     """What is wrong with a `param` pattern (a field the writer does not fill, unpaired braces), else None."""
     try:
-        parsed = list(_string.Formatter().parse(text))
+        parts = _parse(text)
     except ValueError as exc:
         return f"the pattern {text!r} does not parse: {exc}"
-    for _, field, _, _ in parsed:
-        root = re.match(r"\w*", field).group() if field is not None else None
-        if root is not None and root not in FIELDS:
-            return f"the pattern {text!r} names {{{root}}}, which the writer does not fill (fields: {', '.join(sorted(FIELDS))})"
+    for _, field, _, _ in parts:
+        if field is not None and field not in FIELDS:
+            return (f"the pattern {text!r} names {{{field}}}, which the writer does not fill "
+                    f"(fields: {', '.join(sorted(FIELDS))})")
     return None
 
 
-class _Fields(dict):
-    """The fields of one parameter's pattern, each computed when the pattern names it."""
+# Fields whose text is one string (the others are _Seq or _Ref, written through format()).
+_TEXT_FIELDS = frozenset(("name", "indent", "string", "number", "integer", "bool", "scale"))
 
-    def __init__(self, syntax: "Syntax", name: str, value: Any, whole: Any, indent: str):
-        super().__init__()
-        self.syntax, self.name, self.value, self.whole = syntax, name, value, whole
-        self["indent"] = indent
 
-    def __missing__(self, key: str) -> Any:
-        s, v = self.syntax, self.value
-        if key == "name":
-            out: Any = s.param_name(self.name)
-        elif key == "string":
-            out = s.string(v)
-        elif key == "strings":
-            out = _Seq(s.string(x) for x in v)
-        elif key == "number":
-            out = num(v)
-        elif key == "integer":
-            out = num(int(v))
-        elif key == "numbers":
-            out = _Seq(num_texts(v))
-        elif key == "scalars":
-            out = _Seq(num(x) for x in np.asarray(v, dtype=np.float64).reshape(-1).tolist())
-        elif key == "integers":
-            out = _Seq(num_texts(v, integer=True))
-        elif key == "triple":
-            a = np.asarray(v, dtype=np.float64).reshape(-1)
-            out = _Seq(num_texts(np.repeat(a, 3) if a.size == 1 else a))
-        elif key == "pairs":
-            a = np.asarray(v, dtype=np.float64).reshape(-1, 2)
-            out = _Seq(f"{num(x)}:{num(y)}" for x, y in a)
-        elif key == "bool":
-            out = s.boolean(v)
-        elif key == "ref":
-            out = _Ref(s, v)
-        elif key == "matrix":
-            out = _Seq(num_texts(s.laid_out(v)))
-        elif key == "scale":
-            out = num(self.whole.get("scale", 1.0))
-        else:
-            raise KeyError(key)
-        self[key] = out
-        return out
+class _Pattern:
+    """One `param` pattern, compiled once into a function of one parameter that computes each field it names
+    once and joins the pattern's texts (a ConversionError for a field the writer does not fill)."""
+
+    __slots__ = ("fill",)
+
+    def __init__(self, text: str):
+        parts = _parse(text)
+        fields = sorted({f for _, f, _, _ in parts if f is not None})
+        unknown = [f for f in fields if f not in FIELDS]
+        if unknown:
+            raise ConversionError(f"the writer pattern {text!r} names {{{unknown[0]}}}, which it does not fill")
+        body = ["def fill(s, name, v, whole, indent):"]
+        for f in fields:
+            value = {"name": "s.param_name(name)", "indent": "indent"}.get(f, f"F[{f!r}](s, v, whole)")
+            body.append(f"    f_{f} = {value}")
+        texts = []
+        for literal, field, index, spec in parts:
+            if literal:
+                texts.append(repr(literal))
+            if field is not None:
+                ref = f"f_{field}" + (f"[{index}]" if index is not None else "")
+                plain = not spec and (index is not None or field in _TEXT_FIELDS)
+                texts.append(ref if plain else f"format({ref}, {spec!r})")
+        body.append("    return " + (" + ".join(texts) or "''"))
+        scope: dict[str, Any] = {"F": _FIELD_TEXT}
+        exec("\n".join(body), scope)  # the field names are FIELDS' identifiers, the texts repr()s
+        self.fill = scope["fill"]
 
 
 class Syntax:
@@ -207,6 +244,8 @@ class Syntax:
         self._hidden = self.table["name"].get("hidden")
         self._slots = self.table["param"].get("slots") or {}
         self._values = self.table["param"].get("values") or {}
+        self._patterns: dict[tuple, tuple[_Pattern | None, tuple]] = {}  # (slot, kind) -> its pattern, parsed once
+        self._names: dict[str, str] = {}
 
     def string(self, s: Any) -> str:
         """A quoted string: JSON escaping, or the `escapes` table with `control` for any other C0 character."""
@@ -306,41 +345,58 @@ class Syntax:
 
     def param_name(self, name: str) -> str:
         """A parameter's name as `name.format` writes it (`{string}`: quoted); a `name.hidden` one as nothing."""
-        if self._hidden and name.startswith(self._hidden):
-            return ""
-        return self._name_format.format(string=self.string(name)) if self._name_format else name
+        text = self._names.get(name)
+        if text is None:
+            if self._hidden and name.startswith(self._hidden):
+                text = ""
+            else:
+                text = self._name_format.format(string=self.string(name)) if self._name_format else name
+            self._names[name] = text
+        return text
 
     def param(self, name: str, p: Any, indent: str = "") -> str | None:
         """One parameter as the `param` table writes it: a typed value by its kind's pattern in `values` (a text,
         or `pattern` with the `fixed` values it requires of the value's other keys); another value by its slot's
         pattern in `slots` (a text, or texts per value kind), else by its kind's pattern in `values`. `indent`
         is the pattern's `{indent}` (a pattern of several lines). None for no value; a ConversionError when no
-        pattern says it, and for a nested node, which the template writes itself (node_of)."""
+        pattern says it, and for a nested node, which the template writes itself (param_lines)."""
         slot, v = (p.type, p.value) if isinstance(p, Param) else (None, p)
         if isinstance(v, dict) and "native" in v:
             slot, v = v["native"], v["value"]
         if v is None:
             return None
         kind = _kind(v)
-        if isinstance(v, Node):
-            raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for a nested object here")
-        if isinstance(v, dict):
-            pattern = _pick(self._values, kind)
-            if pattern is None:
+        typed = isinstance(v, dict)
+        key = (None if typed else slot, kind)
+        found = self._patterns.get(key)
+        if found is None:
+            found = self._patterns[key] = self._pattern(slot, kind, typed)
+        pattern, fixed = found
+        if pattern is None:
+            if kind == "node":
+                raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for a nested object here")
+            if typed:
                 raise ConversionError(f"parameter {name!r}: a {kind} value needs a rule converter for {self.fmt}")
-            if isinstance(pattern, dict):
-                for key, want in (pattern.get("fixed") or {}).items():
-                    if key in v and v[key] != want:
-                        raise ConversionError(f"parameter {name!r}: {self.fmt} writes a {kind} value only with "
-                                              f"{key} {want}; the rule table must convert it")
-                pattern = pattern["pattern"]
-            return pattern.format_map(_Fields(self, name, v[kind], v, indent))
-        pattern = _pick(self._slots.get(slot), kind)
-        if pattern is None:
-            pattern = _pick(self._values, kind)
-        if pattern is None:
             raise ConversionError(f"parameter {name!r}: no {self.fmt} syntax for slot {slot!r}")
-        return pattern.format_map(_Fields(self, name, v, v, indent))
+        if not typed:
+            return pattern.fill(self, name, v, v, indent)
+        for k, want in fixed:
+            if k in v and v[k] != want:
+                raise ConversionError(f"parameter {name!r}: {self.fmt} writes a {kind} value only with {k} {want}; "
+                                      "the rule table must convert it")
+        return pattern.fill(self, name, v[kind], v, indent)
+
+    def _pattern(self, slot: str | None, kind: str, typed: bool) -> tuple[_Pattern | None, tuple]:
+        """The parsed pattern for a value of `kind` in `slot` (see param) and the fixed values it requires."""
+        if kind == "node":
+            return None, ()
+        text = _pick(self._values, kind) if typed else _pick(self._slots.get(slot), kind)
+        if text is None and not typed:
+            text = _pick(self._values, kind)
+        fixed: tuple = ()
+        if isinstance(text, dict):
+            fixed, text = tuple((text.get("fixed") or {}).items()), text["pattern"]
+        return (_Pattern(text) if text is not None else None), fixed
 
     def params(self, n: Node | None, sep: str = " ", skip: Iterable[str] = (), float_operands: bool = False) -> str:
         """The parameter list of `n`, each as `param` writes it, joined by `sep`. `float_operands`: a colour slot
@@ -348,8 +404,30 @@ class Syntax:
         reads as floats."""
         if n is None:
             return ""
-        texts = (self.param(k, _as_float(p) if float_operands else p) for k, p in n.params.items() if k not in skip)
-        return sep.join(t for t in texts if t is not None)
+        texts = []
+        for k, p in n.params.items():
+            if k in skip:
+                continue
+            text = self.param(k, _as_float(p) if float_operands else p)
+            if text is not None:
+                texts.append(text)
+        return sep.join(texts)
+
+    def param_lines(self, n: Node, indent: str = "") -> list[str | Node]:
+        """Each written parameter of `n` as `param` writes it, with `indent`; a nested node (which the template
+        writes as an element of its own) as the node."""
+        out: list[str | Node] = []
+        for k, p in n.params.items():
+            v = p.value
+            if isinstance(v, dict) and "native" in v:
+                v = v["value"]
+            if isinstance(v, Node):
+                out.append(v)
+                continue
+            text = self.param(k, p, indent)
+            if text is not None:
+                out.append(text)
+        return out
 
     def props(self, n: Node | None, prefix: str = "", skip: Iterable[str] = ()) -> list[tuple[str, str]]:
         """(prefix + name, value) of each written parameter of `n`, for `key = value` lines; a parameter with a
@@ -376,19 +454,20 @@ def _as_float(p: Param) -> Param:
     return p
 
 
-def node_of(p: Any) -> Node | None:
-    """The node a parameter holds (a nested object, which a template writes as an element of its own), else None."""
-    v = p.value if isinstance(p, Param) else p
-    if isinstance(v, dict) and "native" in v:
-        v = v["value"]
-    return v if isinstance(v, Node) else None
+_EYE = np.eye(4)
+# np.allclose's default tolerance against the identity: |m - I| <= atol + rtol * |I|.
+_CLOSE_TO_EYE = 1e-8 + 1e-5 * _EYE
 
 
 def is_identity(m: Any, close: bool = False) -> bool:
-    """No transform, or exactly the identity (`close`: within numpy's default tolerance of it)."""
+    """No transform, or exactly the identity (`close`: within numpy's default tolerance of it, as np.allclose
+    says, here without its per-call overhead, which a scene of many shapes paid once per shape)."""
     if m is None:
         return True
-    return bool(np.allclose(m, np.eye(4)) if close else np.allclose(m, np.eye(4), rtol=0, atol=0))
+    a = np.asarray(m, dtype=np.float64)
+    if not close:
+        return bool(np.array_equal(a, _EYE))
+    return bool((np.abs(a - _EYE) <= _CLOSE_TO_EYE).all())
 
 
 def look_at(camera_from_world: Any, mirror: bool = False) -> str | None:
@@ -450,7 +529,7 @@ def _render(native: NativeScene, source: str, stem: str, template: str, s: Synta
 
     return env.get_template(template).render(
         scene=native, source=source, stem=stem, nodes=nodes, single=single, pairs=pairs, by_id=s.by_id, obj=s.obj,
-        param=s.param, params=s.params, props=s.props, node_of=node_of, names=s.names, string=s.string, matrix=s.matrix, look_at=look_at, is_identity=is_identity, grouped=grouped,
+        param=s.param, params=s.params, param_lines=s.param_lines, props=s.props, names=s.names, string=s.string, matrix=s.matrix, look_at=look_at, is_identity=is_identity, grouped=grouped,
         ungrouped=ungrouped, syntax=s, **extra)
 
 
