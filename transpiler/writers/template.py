@@ -100,9 +100,14 @@ _KIND_OF_TYPE = {bool: "bool", np.bool_: "bool", str: "string", int: "integer", 
 def _kind(v: Any) -> str:
     """The value kind a `param` pattern is looked up by: a typed value's kind (`rgb`, `texture`, ...), `node`,
     `bool`, `string`, `integer`, `float`, `strings` or `numbers`."""
-    kind = _KIND_OF_TYPE.get(type(v))
+    t = type(v)
+    kind = _KIND_OF_TYPE.get(t)
     if kind is not None:
         return kind
+    if t is list or t is tuple:
+        return "strings" if v and all(isinstance(x, str) for x in v) else "numbers"
+    if t is np.ndarray and v.ndim > 0 and v.dtype.kind in "biuf":
+        return "numbers"
     if isinstance(v, Node):
         return "node"
     if isinstance(v, dict):
@@ -530,7 +535,7 @@ def _render(native: NativeScene, source: str, stem: str, template: str, s: Synta
     return env.get_template(template).render(
         scene=native, source=source, stem=stem, nodes=nodes, single=single, pairs=pairs, by_id=s.by_id, obj=s.obj,
         param=s.param, params=s.params, param_lines=s.param_lines, props=s.props, names=s.names, string=s.string, matrix=s.matrix, look_at=look_at, is_identity=is_identity, grouped=grouped,
-        ungrouped=ungrouped, syntax=s, **extra)
+        ungrouped=ungrouped, **extra)
 
 
 def write(native: NativeScene, source: str, stem: str, spec: dict, syntax: dict,
