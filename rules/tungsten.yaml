@@ -42,7 +42,8 @@ syntax:
   bool: ["false", "true"]
   string: {quote: '"', escape: json}
   array: {open: "[", sep: ", ", close: "]"}
-  rgb: gray_or_array
+  rgb: array
+  note: "rgb: array writes every colour as three numbers, a grey one too"
   spectrum: refuse
   matrix: {layout: row-major, note: "JsonPtr::get(Mat4f &): dst[i] = the i-th of 16 numbers; Mat4f stores rows"}
   reference: string

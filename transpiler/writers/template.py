@@ -204,7 +204,10 @@ class _Pattern:
     __slots__ = ("fill",)
 
     def __init__(self, text: str):
-        parts = _parse(text)
+        try:
+            parts = _parse(text)
+        except ValueError as exc:
+            raise ConversionError(f"the writer pattern {text!r} does not parse: {exc}") from None
         fields = sorted({f for _, f, _, _ in parts if f is not None})
         unknown = [f for f in fields if f not in FIELDS]
         if unknown:
