@@ -62,12 +62,12 @@ def fingerprint(kind: str, files: Iterable[Path]) -> str:
 
 
 def source_files(*names: str) -> list[Path]:
-    """The package's own modules (`engine/tables.py`) and every module of its subpackages (`converters/`) named:
+    """The package's own modules (`engine/tables.py`) and every module below the folders named (`converters/`):
     what a cached value depends on besides its input files."""
     out: list[Path] = []
     for name in names:
         p = _PKG / name
-        out += sorted(p.glob("*.py")) if p.is_dir() else [p]
+        out += sorted(p.rglob("*.py")) if p.is_dir() else [p]  # with its subpackages (converters/common/, ...)
     return out
 
 

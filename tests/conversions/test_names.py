@@ -81,17 +81,26 @@ def test_odd_names_survive_every_writer(to, tmp_path):
     assert verdict.accepted, verdict.message
 
 
-def test_a_pbrt_string_escapes_what_pbrt_decodes_and_replaces_the_rest():
-    from transpiler.writers.pbrt import _string
+def _string_of(fmt):
+    """The string syntax of `fmt`'s writer (its rule header's syntax table)."""
+    from transpiler import formats
+    from transpiler.writers.template import Syntax
 
-    assert _string('a"b\\c\nd\te\x01f') == '"a\\"b\\\\c\\nd\\te_f"'
-    assert _string("plain [name] #1") == '"plain [name] #1"'
+    return Syntax(formats.get(fmt).declaration["syntax"], fmt=fmt).string
+
+
+def test_a_pbrt_string_escapes_what_pbrt_decodes_and_replaces_the_rest():
+    for fmt in ("pbrt-v3", "pbrt-v4"):
+        _string = _string_of(fmt)
+        assert _string('a"b\\c\nd\te\x01f') == '"a\\"b\\\\c\\nd\\te_f"'
+        assert _string("plain [name] #1") == '"plain [name] #1"'
 
 
 def test_a_lux_string_writes_other_controls_as_three_decimal_digits():
+    from transpiler import formats
     from transpiler.readers.pbrt_tokens import Lexer
-    from transpiler.writers.lux import _string, file_stem
 
+    _string, file_stem = _string_of("luxrender"), formats.get("luxrender").file_stem
     text = _string('a"\x01\x1fb\n')
     assert text == '"a\\"\\001\\031b\\n"'
     assert Lexer(text, "x.lxs", luxrender_escapes=True).next().value == 'a"\x01\x1fb\n'
@@ -99,15 +108,9 @@ def test_a_lux_string_writes_other_controls_as_three_decimal_digits():
 
 
 def test_a_mitsuba_attribute_keeps_newlines_and_writes_dollars_as_each_version_reads_them():
-    from transpiler.writers import mitsuba
-
-    assert str(mitsuba._attr("a\nb<c>\x02")) == "a&#10;b&lt;c&gt;_"
-    token = mitsuba._DOLLAR.set("\\$")
-    try:
-        assert str(mitsuba._attr("$x")) == "\\$x"
-    finally:
-        mitsuba._DOLLAR.reset(token)
-    assert str(mitsuba._attr("$x")) == "_x"
+    assert _string_of("mitsuba-0.6")("a\nb<c>\x02") == '"a&#10;b&lt;c&gt;_"'
+    assert _string_of("mitsuba-3")("$x") == '"\\$x"'
+    assert _string_of("mitsuba-0.6")("$x") == '"_x"'
 
 
 def test_an_xml_comment_never_holds_two_dashes(tmp_path):

@@ -63,3 +63,12 @@ def test_the_cli_output_is_the_same_with_a_cold_and_a_warm_cache(tmp_path):
         outs.append((tmp_path / run / "cornell-box.xml").read_bytes())
     assert outs[0] == outs[1]
     assert any(p.name.startswith("jinja-") for p in (tmp_path / "c").iterdir())
+
+
+def test_a_cached_table_depends_on_every_converter_module():
+    """The rule tables are checked against the converters, which live in subpackages (converters/common/,
+    converters/luxcore/, ...): an edit to any of them must give a new cache entry."""
+    from transpiler.cache import source_files
+
+    names = {p.relative_to(p.parents[2]).as_posix() for p in source_files("converters")}
+    assert "converters/common/camera.py" in names and "converters/luxcore/values.py" in names
