@@ -178,6 +178,28 @@ def escalate(row: dict, work: Path) -> dict:
     return again
 
 
+def rereport(row: dict, work: Path) -> dict:
+    """The row's image-changing report entries from a conversion by the code as it is now (renders are kept):
+    a report entry added after the renders (an approximation found by them) is then counted."""
+    from transpiler import api
+    from transpiler.errors import TranspileError
+
+    if row["verdict"] == "error":
+        return row
+    out = work / "rereport" / (row["scene"].replace("/", "__") + "--" + row["to"])
+    try:
+        scene = api.load(CORPUS / row["scene"], row["from"], allow_outside_assets=True)
+        api.save(scene, out, row["to"], overwrite=True)
+    except (TranspileError, OSError, ValueError) as exc:
+        return {**row, "visual": [f"conversion now fails: {exc}"]}
+    report = json.loads(scene.report.to_json())
+    row = dict(row)
+    row["visual"] = [f"{e['element']}{' ' + e['param'] if e.get('param') else ''}: {e['status']}: "
+                     f"{(e.get('reason') or '')[:160]}" for e in visual_entries(report)]
+    shutil.rmtree(out, ignore_errors=True)
+    return row
+
+
 def classify(row: dict) -> str:
     if row["verdict"] == "pass":
         return "passed"
@@ -188,7 +210,7 @@ def classify(row: dict) -> str:
     return "failed, cause reported" if row.get("visual") else "failed, clean report"
 
 
-def markdown(rows: list[dict], upgrades: list[dict], command: str, jobs: int = 2) -> str:
+def markdown(rows: list[dict], upgrades: list[dict], command: str, jobs: int = 2, note: str = "") -> str:
     counts: dict[str, int] = {}
     for r in rows:
         counts[classify(r)] = counts.get(classify(r), 0) + 1
@@ -197,6 +219,7 @@ def markdown(rows: list[dict], upgrades: list[dict], command: str, jobs: int = 2
              f"default settings (transpiler/verify/settings.py), {jobs} jobs. Each row: a corpus scene verified against "
              "one other renderer; *explained* means the conversion report has an approximated or dropped entry "
              "that can change the image (listed).", "",
+             *([note, ""] if note else []),
              "| | verifications |", "|---|---|", f"| verified | {len(rows)} |"]
     for k in ("passed", "failed, cause reported", "failed, clean report", "inconclusive, cause reported",
               "inconclusive, clean report", "error"):
@@ -233,6 +256,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-escalate", action="store_true",
                     help=f"keep inconclusive rows as they are (default: verify them again at {ESCALATE}x spp)")
     ap.add_argument("--only-upgrade", action="store_true", help="only the pbrt --upgrade comparison")
+    ap.add_argument("--note", default="", help="a paragraph for the top of the Markdown file (which runs made it)")
+    ap.add_argument("--rereport", action="store_true",
+                    help="recompute every kept row's report entries with the code as it is now (no renders)")
     ap.add_argument("--defer", default="volumetric",
                     help="verify scenes whose path contains this text last (default: the slow volumetric caustics)")
     ap.add_argument("--json", default=str(ROOT / "benchmarks" / "fidelity.json"))
@@ -271,6 +297,9 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_escalate:  # rows kept by --resume from a run that did not escalate
             list(pool.map(again, [r for r in list(done["rows"]) if r["verdict"] == "inconclusive"
                                   and "default" not in r and args.only in r["scene"]]))
+    if args.rereport:
+        done["rows"] = [rereport(r, work) for r in done["rows"]]
+        store.write_text(json.dumps(done, indent=1), encoding="utf-8")
     if not args.no_upgrade:
         have_up = {u["scene"] for u in done["upgrades"]}
         for path, fmt in scenes(args.luxcore):
@@ -280,7 +309,11 @@ def main(argv: list[str] | None = None) -> int:
     order = {(p, t): i for i, (p, t) in enumerate((p, t) for p, _ in scenes(args.luxcore) for t in RENDERABLE)}
     done["rows"].sort(key=lambda r: order.get((r["scene"], r["to"]), 1 << 30))
     store.write_text(json.dumps(done, indent=1), encoding="utf-8")
-    text = markdown(done["rows"], done["upgrades"], "python benchmarks/fidelity.py " + " ".join(argv or sys.argv[1:]), args.jobs)
+    shown = list(argv or sys.argv[1:])
+    if "--note" in shown:  # the note is printed as a paragraph of its own
+        del shown[shown.index("--note"):shown.index("--note") + 2]
+    text = markdown(done["rows"], done["upgrades"], "python benchmarks/fidelity.py " + " ".join(shown), args.jobs,
+                    args.note)
     Path(args.out).write_text(text, encoding="utf-8")
     print(text)
     shutil.rmtree(work, ignore_errors=True)
