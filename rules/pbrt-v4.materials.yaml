@@ -89,7 +89,6 @@ classes:
       - native: coateddiffuse
         canonical: plastic
         wrap: [twosided]
-        approximate: "pbrt-v4's coateddiffuse simulates the coat by a random walk between its interfaces (src/pbrt/bxdfs.h LayeredBxDF, thickness 0.01, one sample), the canonical plastic is Mitsuba's analytic coat over a diffuse base (src/bsdfs/roughplastic.cpp): two models of the same layers, measured 33% apart in red in one tile of Bitterli's coffee (pbrt-v4 against Mitsuba 3's roughplastic, transpiler verify)"
         fixed:
           specular_reflectance: {value: 1, reason: "pbrt-v4 coateddiffuse has no specular factor: the coat's Fresnel sets the highlight"}
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "pbrt-v4 surfaces sit in vacuum"}
