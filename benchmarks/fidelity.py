@@ -87,6 +87,12 @@ def visual_entries(report: dict) -> list[dict]:
 ESCALATE = 4
 
 
+def visual_lines(report: dict) -> list[str]:
+    """The image-changing entries of a report, one line each, as the table lists them."""
+    return [f"{e['element']}{' ' + e['param'] if e.get('param') else ''}: {e['status']}: "
+            f"{(e.get('reason') or '')[:160]}" for e in visual_entries(report)]
+
+
 def verify_row(path: str, fmt: str, target: str, work: Path, spp_factor: int = 1, spp: int | None = None) -> dict:
     """One verification; `spp` (the default settings' samples times `spp_factor`) re-runs an inconclusive row."""
     from transpiler.errors import TranspileError
@@ -109,8 +115,7 @@ def verify_row(path: str, fmt: str, target: str, work: Path, spp_factor: int = 1
         row["pixels"] = f"{c.significant_pixels}/{c.pixels}"
     report_path = out / "converted-report.json"
     report = json.loads(report_path.read_text()) if report_path.is_file() else {}
-    row["visual"] = [f"{e['element']}{' ' + e['param'] if e.get('param') else ''}: {e['status']}: "
-                     f"{(e.get('reason') or '')[:160]}" for e in visual_entries(report)]
+    row["visual"] = visual_lines(report)
     shutil.rmtree(out / "converted", ignore_errors=True)  # keep verify.json, the picture and the report
     return row
 
@@ -194,8 +199,7 @@ def rereport(row: dict, work: Path) -> dict:
         return {**row, "visual": [f"conversion now fails: {exc}"]}
     report = json.loads(scene.report.to_json())
     row = dict(row)
-    row["visual"] = [f"{e['element']}{' ' + e['param'] if e.get('param') else ''}: {e['status']}: "
-                     f"{(e.get('reason') or '')[:160]}" for e in visual_entries(report)]
+    row["visual"] = visual_lines(report)
     shutil.rmtree(out, ignore_errors=True)
     return row
 
