@@ -83,6 +83,10 @@ classes:
                                  the canonical alpha, their geometric mean, reported"}
         fixed:
           alpha: {value: 0}
+          layer_model: &closed_form_plastic
+            value: closed_form
+            reason: "Mitsuba's plastic sums the light reflected inside the coat in closed form (the internal diffuse
+                     Fresnel reflectance, mitsuba-renderer/mitsuba src/bsdfs/roughplastic.cpp); pbrt-v4's coateddiffuse random walk gives another colour and highlight"
         ignore: {distribution: "a smooth plastic has no microfacet distribution"}
       - native: roughplastic
         canonical: plastic
@@ -91,6 +95,8 @@ classes:
           distribution: {canonical: distribution, type: string, default: beckmann}
           alpha: {canonical: alpha, type: float_texture, default: 0.1}
           sampleVisible: {canonical: ~, type: bool}
+        fixed:
+          layer_model: *closed_form_plastic
       - native: coating
         canonical: coating
         export_when: "alpha == 0"

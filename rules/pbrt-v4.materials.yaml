@@ -94,6 +94,7 @@ classes:
           ext_ior: {value: 1.0, tolerance: 0.001, reason: "pbrt-v4 surfaces sit in vacuum"}
           distribution: {value: ggx, reason: "pbrt-v4's coat is Trowbridge-Reitz (GGX) only; the Beckmann alpha is used as the GGX alpha"}
           nonlinear: {value: true, reason: "pbrt-v4 simulates the bounces inside the coat (LayeredBxDF random walk, bxdfs.h): the colour shift that Mitsuba's nonlinear=false removes stays"}
+          layer_model: {value: random_walk, reason: "pbrt-v4's coateddiffuse follows light through the coat by a random walk (LayeredBxDF::f, src/pbrt/bxdfs.h); a closed-form plastic (Mitsuba, Tungsten) gives another colour and highlight"}
         params:
           reflectance: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: pbrt_v4.materials.pbrt4_albedo}
           eta: {canonical: int_ior, type: float, default: 1.5, converter: pbrt_v4.materials.pbrt4_eta, export_args: [ext_ior]}

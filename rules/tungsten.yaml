@@ -269,6 +269,7 @@ classes:
         fixed: &plastic_fixed
           ext_ior: {value: 1, tolerance: 0.001}
           specular_reflectance: {value: 1, reason: "Tungsten's plastic coat has no specular tint"}
+          layer_model: {value: closed_form, reason: "Tungsten's plastic sums the light reflected inside the coat in closed form (the internal diffuse Fresnel reflectance, PlasticBsdf::eval); pbrt-v4's coateddiffuse random walk gives another colour and highlight"}
       - native: rough_plastic
         canonical: plastic
         wrap: [twosided]

@@ -1,8 +1,9 @@
-"""Mutation fuzzing (issue 14): every mutant of the sample and test scenes in every format (tests/support/fuzz_scenes.py:
+"""Mutation fuzzing: every mutant of the sample and test scenes in every format (tests/support/fuzz_scenes.py:
 byte flips, truncation, huge and non-finite numbers, empty values, unbalanced brackets, deep nesting, wrong value
 counts, mangled strings and meshes) ends in exit 0 with no NaN or inf in the output, or in exit 1 with one located
-line; never an internal error, a traceback or a printed warning. Seeded and deterministic: 2,000 mutants here,
-TRANSPILER_FUZZ=50000 for more (TRANSPILER_FUZZ_SEED picks another sequence)."""
+line; never an internal error, a traceback or a printed warning. Seeded and deterministic: 2,000 mutants in the full
+run (150 of another sequence in the quick one), TRANSPILER_FUZZ=50000 for more (TRANSPILER_FUZZ_SEED picks another
+sequence)."""
 from __future__ import annotations
 
 import os
@@ -13,6 +14,8 @@ import fuzz_scenes
 
 COUNT = int(os.environ.get("TRANSPILER_FUZZ", "2000"))
 SEED = int(os.environ.get("TRANSPILER_FUZZ_SEED", "0"))
+#: the quick run's share (-m "not slow"): a sample of another sequence, a few seconds
+QUICK_COUNT = 150
 
 
 @pytest.mark.parametrize("seed", fuzz_scenes.seeds(), ids=lambda s: s.name)
@@ -23,11 +26,15 @@ def test_every_seed_scene_converts_to_every_target(seed, tmp_path):
         assert o.kind == "ok", f"{seed.name} -> {to}: {o.why or o.stderr}"
 
 
-def test_mutants_end_in_success_or_one_located_line(tmp_path):
-    result = fuzz_scenes.run(COUNT, SEED, work=tmp_path / "work")
+@pytest.mark.parametrize("count,seed", [
+    pytest.param(QUICK_COUNT, SEED + 1000, id="quick"),  # another sequence, so the full run adds its mutants
+    pytest.param(COUNT, SEED, id="full", marks=pytest.mark.slow),
+])
+def test_mutants_end_in_success_or_one_located_line(tmp_path, count, seed):
+    result = fuzz_scenes.run(count, seed, work=tmp_path / "work")
     failures = result["failures"]
     if failures:
-        lines = [f"{len(failures)} of {COUNT} mutants failed ({result['counts']}); the first ones, written under "
+        lines = [f"{len(failures)} of {count} mutants failed ({result['counts']}); the first ones, written under "
                  f"{tmp_path}:"]
         for k, s, files, what, to, o in failures[:10]:
             d = tmp_path / f"mutant{k}"
@@ -37,6 +44,6 @@ def test_mutants_end_in_success_or_one_located_line(tmp_path):
             lines.append(f"  #{k} {s.name} -> {to} ({d / s.main}): {what}\n      {o.why or o.stderr.strip()[:300]}")
         pytest.fail("\n".join(lines))
     counts = result["counts"]
-    assert counts["ok"] + counts["located"] == COUNT
+    assert counts["ok"] + counts["located"] == count
     # Both outcomes occur: the mutations are neither all harmless nor all fatal.
-    assert counts["ok"] > COUNT // 10 and counts["located"] > COUNT // 10, counts
+    assert counts["ok"] > count // 10 and counts["located"] > count // 10, counts

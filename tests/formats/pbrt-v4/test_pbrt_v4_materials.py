@@ -143,6 +143,19 @@ def test_coateddiffuse_is_the_layered_plastic(tmp_path):
     nodes, _ = export(s)
     assert nodes["p"].type == "coateddiffuse" and pv(nodes["p"], "roughness") == 0.04
     assert pv(nodes["p"], "remaproughness") is True
+    assert p["params"]["layer_model"] == "random_walk"
+    assert not [e for e in _.entries if e.param == "layer_model"]  # pbrt-v4 to pbrt-v4 keeps the model
+
+
+@pytest.mark.parametrize("target", ["mitsuba-3", "mitsuba-0.6", "tungsten"])
+def test_coateddiffuse_to_a_closed_form_plastic_is_reported(tmp_path, target):
+    """pbrt-v4's random-walk coat and Mitsuba's or Tungsten's closed-form plastic differ (Bitterli's coffee: +33% red
+    in Mitsuba 3), so the report says so; the other targets' plastic fallbacks report their own approximation."""
+    s = v4(tmp_path, 'MakeNamedMaterial "p" "string type" "coateddiffuse" "rgb reflectance" [ 0.7 0.2 0.1 ]')
+    transpiler.save(s, tmp_path / target, target)
+    hits = [e for e in s.report.entries if e.param == "layer_model"]
+    assert [(e.status, e.element) for e in hits] == [("approximated", "material (plastic)")]
+    assert "random walk" in hits[0].reason
 
 
 def test_displacement_and_normalmap_become_wrappers_and_come_back(tmp_path):
@@ -263,6 +276,8 @@ def test_mitsuba_alpha_and_layered_plastic(tmp_path):
     nodes, report = export(s)
     assert pv(nodes["c"], "roughness") == 0.01 and pv(nodes["c"], "remaproughness") is True
     assert nodes["p"].type == "coateddiffuse" and pv(nodes["p"], "roughness") == 0.01
+    assert [(e.status, e.reason.split(" (")[0]) for e in report.entries if e.param == "layer_model"] == [
+        ("approximated", "pbrt-v4's coateddiffuse follows light through the coat by a random walk")]
     assert pv(nodes["p"], "eta") == pytest.approx(1.49 / 1.000277)
     # A perfect mirror (eta 0, k 1, no reflectance factor) stays eta 0 / k 1.
     assert pv(nodes["m"], "eta") == 0.0 and pv(nodes["m"], "k") == 1.0
