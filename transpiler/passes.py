@@ -7,7 +7,10 @@ rule table calls for it (`applies(table)`: "has no instancing" is a table with n
 the passes of one stage in order; the API calls it once when a scene is loaded (`run(tree, None, ...)`) and once
 per save, between the validated tree and the exporter (`run(tree, format, ...)`); the exporter runs no pass.
 
-A pass reports what it did under stage `pass`, converter `pass.<name>`, at the element's source line.
+A pass reports what it did under stage `pass`, converter `pass.<name>`, at the element's source line. The fallback
+passes (tessellation, mesh files, environment map resampling) carry out what the target's rule table declares in
+its `fallbacks:` (engine/fallbacks.py, shared with the exporter) and report under the fallback's converter name; the
+exporter carries out the fallbacks left (material fits, texture baking, merged suns and skies).
 """
 from __future__ import annotations
 
@@ -16,7 +19,9 @@ from typing import Callable
 
 import numpy as np
 
-from . import canonical
+from . import canonical, progress
+from .engine import fallbacks
+from .engine.steps import Steps
 from .engine.tables import RuleTable, load_table
 from .report import Report
 
@@ -27,13 +32,14 @@ class Pass:
 
     `needs`: what it works on in the canonical tree; `produces`: what the tree holds after it; `target`: whether it
     depends on the target (False: it runs after every import); `applies`: for a target pass, whether the target's
-    rule table calls for it; `func(tree, report, options)`: the pass, returning the tree (a new one when it
+    rule table calls for it; `func(tree, report, options, table)`: the pass (table: the target's rule table, None
+    for a target-independent pass), returning the tree (a new one when it
     changes the tree's structure; the caller's tree is never modified by a target pass)."""
 
     name: str
     needs: str
     produces: str
-    func: Callable[[dict, Report, dict], dict]
+    func: Callable[[dict, Report, dict, RuleTable | None], dict]
     target: bool = True
     applies: Callable[[RuleTable], bool] = lambda table: True
 
@@ -141,16 +147,91 @@ def has_no_instancing(table: RuleTable) -> bool:
     return not table.cls("instance").rules
 
 
+#: The fallbacks each fallback pass runs: a target's `fallbacks:` entry naming one of these converters is carried
+#: out by that pass, before export; the exporter carries out the others (material fits, texture baking, merged
+#: suns and skies), whose rule depends on how the element is used (a texture's data type, a wrapper's marks) or on
+#: another element.
+TESSELLATION = frozenset({"fallbacks.shapes.tessellate_shape", "fallbacks.shapes.rectangle_to_mesh",
+                          "fallbacks.shapes.cube_to_mesh", "fallbacks.shapes.loopsubdiv_to_mesh"})
+MESH_FILES = frozenset({"fallbacks.shapes.mesh_to_luxcore_ply", "fallbacks.shapes.mesh_to_ply_top",
+                        "fallbacks.shapes.mesh_to_ply_bottom", "fallbacks.shapes.mesh_to_obj",
+                        "fallbacks.shapes.file_to_ply_top", "fallbacks.shapes.file_to_ply_bottom",
+                        "fallbacks.shapes.file_to_obj"})
+ENVMAP_RESAMPLING = frozenset({"fallbacks.lights.envmap_to_latlong", "fallbacks.lights.envmap_to_equal_area"})
+
+
+def _declares(cls: str, names: frozenset) -> Callable[[RuleTable], bool]:
+    """Whether a target's table names one of `names` as a fallback of class `cls`."""
+    return lambda table: any(fb["converter"] in names for fb in table.cls(cls).fallbacks.values())
+
+
+def _fallback_pass(cls: str, key: str, names: frozenset, label: str) -> Callable[[dict, Report, dict, RuleTable], dict]:
+    """A pass that carries out the target's fallbacks in `names` for the elements of `tree[key]` (class `cls`)
+    that the target has no rule for, as the exporter would (engine/fallbacks.py), reported under stage `pass`."""
+
+    def run(tree: dict, report: Report, options: dict, table: RuleTable) -> dict:
+        declared = table.cls(cls).fallbacks
+        scene = dict(tree)
+        for k in ("materials", "textures", "media"):  # a fallback may add helper elements: into copies
+            scene[k] = dict(tree[k])
+        scene["options"] = dict(options)
+        steps = Steps()
+        out, changed = [], False
+        total = len(tree[key])
+        for i, e in enumerate(tree[key]):
+            if not i & 63:
+                progress.advance(label, i, total)
+            for _ in range(_MAX_FALLBACKS):
+                fb = declared.get(e["type"])
+                if fb is None or fb["converter"] not in names:
+                    break
+                where = dict(e["params"])
+                where.update(fallbacks.ref_types(e, scene["materials"]))
+                if table.export_rule(cls, e["type"], where) is not None:
+                    break
+                e, changed = fallbacks.apply(fb, e, scene, report, steps, stage="pass"), True
+                if e is None:
+                    break
+            if e is not None:
+                out.append(e)
+        report.steps.extend(steps.runs)
+        if not changed:
+            return tree
+        del scene["options"]
+        scene[key] = out
+        return scene
+
+    return run
+
+
+#: Fallbacks that chain (a partial sphere tessellated, then written as a PLY) stop after this many.
+_MAX_FALLBACKS = 8
+
+
 #: The passes in the order they run (target-independent ones run at load, the others per save, in this order).
 PIPELINE: tuple[Pass, ...] = (
     Pass("finite_normals", needs="meshes whose vertex normals may hold NaN or infinite components (inline or in "
                                  "a mesh file)",
          produces="the same meshes with those normals recomputed from the faces; a file with them rewritten as a "
                   "generated PLY (plymesh)",
-         func=lambda tree, report, options: finite_normals(tree, report), target=False),
+         func=lambda tree, report, options, table: finite_normals(tree, report), target=False),
     Pass("flatten_instances", needs="instances of objects (shapes with `object`)",
          produces="no instance and no object: each instance's shapes copied with composed to_world",
-         func=lambda tree, report, options: flatten_instances(tree, report), applies=has_no_instancing),
+         func=lambda tree, report, options, table: flatten_instances(tree, report), applies=has_no_instancing),
+    Pass("tessellation", needs="analytic shapes the target has no rule for (a cone, a partial sphere, a subdivision "
+                               "surface, a LuxCore-bound sphere) whose table names a tessellating fallback",
+         produces="those shapes as inline triangle meshes (trianglemesh), the deviation reported",
+         func=_fallback_pass("shape", "shapes", TESSELLATION, "tessellation"), applies=_declares("shape", TESSELLATION)),
+    Pass("mesh_files", needs="meshes the target cannot hold as they are (inline meshes for a target that reads mesh "
+                             "files only, a mesh file of a format it does not read)",
+         produces="plymesh or objmesh shapes naming generated files (transpiler/generated.py), written into the "
+                  "output's generated folder",
+         func=_fallback_pass("shape", "shapes", MESH_FILES, "mesh files"), applies=_declares("shape", MESH_FILES)),
+    Pass("envmap_resampling", needs="environment maps in a mapping the target does not read (latitude-longitude "
+                                    "for pbrt-v4, equal-area for the others)",
+         produces="envmap lights naming a resampled image file in the target's mapping",
+         func=_fallback_pass("light", "lights", ENVMAP_RESAMPLING, "envmap resampling"),
+         applies=_declares("light", ENVMAP_RESAMPLING)),
 )
 
 
@@ -177,6 +258,8 @@ def run(tree: dict, target: str | None, report: Report, options: dict | None = N
     table calls for (rules/<target>*.yaml, loaded with the rules folder in use). `options` are the export options
     (api.export_options), for passes with knobs."""
     opts = options or {}
+    table = load_table(target) if target is not None else None
     for name in planned(target):
-        tree = by_name(name).func(tree, report, opts)
+        progress.stage(f"pass: {name}")
+        tree = by_name(name).func(tree, report, opts, table)
     return tree

@@ -82,7 +82,7 @@ def test_mitsuba3_gets_the_map_raised_to_the_gamma(tmp_path):
     assert np.allclose(px, FLOAT_PX.astype(np.float64) ** 2.2, rtol=1e-6)
     assert np.allclose(px[0, 0], [0.21763764, 0.04736614, 4.59479342], rtol=1e-6)
     assert 'name="scale" value="3' in out.read_text()
-    e = next(e for e in scene.report.entries if e.stage == "export" and e.converter == "fallbacks.lights.envmap_to_latlong")
+    e = next(e for e in scene.report.entries if e.stage == "pass" and e.converter == "fallbacks.lights.envmap_to_latlong")
     assert e.status == "converted" and "gamma 2.2 applied" in e.reason
 
 

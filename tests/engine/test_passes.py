@@ -17,27 +17,63 @@ CONVERTERS = Path(transpiler.__file__).parent / "converters"
 
 
 def test_the_pipeline_is_named_ordered_and_says_what_each_pass_needs_and_produces():
-    assert [p.name for p in passes.PIPELINE] == ["finite_normals", "flatten_instances"]
+    assert [p.name for p in passes.PIPELINE] == ["finite_normals", "flatten_instances", "tessellation", "mesh_files",
+                                                 "envmap_resampling"]
     for p in passes.PIPELINE:
         assert p.needs and p.produces and passes.by_name(p.name) is p
     # finite values complete the import (canonical.validate runs right after it); the rest depend on the target
     assert passes.planned(None) == ["finite_normals"]
 
 
-@pytest.mark.parametrize("target,expected", [("pbrt-v4", []), ("mitsuba-3", []),
-                                             ("luxcore", ["flatten_instances"]), ("tungsten", ["flatten_instances"])])
+FALLBACK_PASSES = ["tessellation", "mesh_files", "envmap_resampling"]
+
+
+@pytest.mark.parametrize("target,expected", [("pbrt-v4", FALLBACK_PASSES), ("mitsuba-3", FALLBACK_PASSES),
+                                             ("luxcore", ["flatten_instances", *FALLBACK_PASSES]),
+                                             ("tungsten", ["flatten_instances", "mesh_files"])])
 def test_a_target_pass_applies_when_the_targets_rules_call_for_it(target, expected):
-    """flatten_instances applies to a target whose rule table has no `instance` rule (has_no_instancing)."""
+    """flatten_instances applies to a target whose rule table has no `instance` rule (has_no_instancing); a
+    fallback pass to a target whose `fallbacks:` name one of its converters (Tungsten's name no tessellation and
+    no resampling)."""
     assert passes.planned(target) == expected
+
+
+def test_tessellation_and_mesh_files_run_before_export_and_leave_the_tree_alone(tmp_path):
+    """A cone for Mitsuba 3 is tessellated by the tessellation pass, then written as a PLY by the mesh-file pass:
+    the exporter is given a plymesh, the report says both under stage `pass`, the loaded tree keeps its cone."""
+    p = tmp_path / "c.pbrt"
+    p.write_text('WorldBegin\nShape "cone" "float radius" [ 1 ] "float height" [ 2 ]\nShape "sphere"\nWorldEnd\n')
+    s = transpiler.load(p)
+    report = Report()
+    tree = passes.run(s.tree, "mitsuba-3", report, {})
+    assert [sh["type"] for sh in tree["shapes"]] == ["plymesh", "sphere"]
+    assert [sh["type"] for sh in s.tree["shapes"]] == ["cone", "sphere"]
+    assert Path(tree["shapes"][0]["params"]["filename"]["file"]).is_file()
+    done = [(e.stage, e.converter, e.reason.split(" (now ")[1].split(";")[0].rstrip(")")) for e in report.entries]
+    assert done == [("pass", "fallbacks.shapes.tessellate_shape", "trianglemesh"),
+                    ("pass", "fallbacks.shapes.mesh_to_ply_top", "plymesh")]
+    assert [r["step"] for r in report.steps] == ["tessellation"]
+    # the whole sphere has a Mitsuba 3 rule: untouched, and nothing reported for it
+    assert tree["shapes"][1] is s.tree["shapes"][1]
+
+
+def test_a_tree_without_fallbacks_to_run_is_returned_as_it_is(tmp_path):
+    p = tmp_path / "s.pbrt"
+    p.write_text('WorldBegin\nShape "sphere"\nWorldEnd\n')
+    s = transpiler.load(p)
+    report = Report()
+    assert passes.run(s.tree, "mitsuba-3", report, {}) is s.tree and not report.entries
 
 
 def test_run_flattens_for_a_target_without_instancing_and_leaves_the_tree_alone(tmp_path):
     s = scene_with_instances(tmp_path)
     report = Report()
-    assert passes.run(s.tree, "mitsuba-3", report) is s.tree and not report.entries
+    assert passes.run(s.tree, "pbrt-v4", report) is s.tree and not report.entries
     flat = passes.run(s.tree, "luxcore", report)
     assert flat["instances"] == [] and len(flat["shapes"]) == 2 and len(s.tree["instances"]) == 2
-    assert {e.converter for e in report.entries} == {"pass.flatten_instances"}
+    # each copy, an inline mesh, then becomes a PLY with LuxCore's uv names (the mesh_files pass)
+    assert [e.converter for e in report.entries] == ["pass.flatten_instances"] * 2 + \
+        ["fallbacks.shapes.mesh_to_luxcore_ply"] * 2
 
 
 def test_the_exporter_runs_no_pass(tmp_path):

@@ -8,8 +8,9 @@ differently are `unwrap`ped (pbrt's materials are two-sided, so a canonical
 `twosided` disappears) or `merge`d into their inner material (a bump map
 becomes pbrt's `bumpmap` parameter).
 
-The tree it is given has been through the target's passes (transpiler/passes.py, run by the API); the exporter
-runs none. A file a converter or fallback asks for (transpiler/generated.py) is written by `generated.fulfil` as
+The tree it is given has been through the target's passes (transpiler/passes.py, run by the API): tessellation,
+mesh files and environment map resampling are done; the exporter runs no pass, and carries out the fallbacks left
+(engine/fallbacks.py), those whose rule depends on how the element is used. A file a converter or fallback asks for (transpiler/generated.py) is written by `generated.fulfil` as
 soon as the result comes back, before any rule reads it.
 """
 from __future__ import annotations
@@ -21,12 +22,11 @@ import numpy as np
 
 from .. import canonical, converters, generated, progress
 from ..converters.common.values import equal
-from ..errors import ConversionError, Loc, MissingAsset
+from ..errors import ConversionError, Loc
 from ..limits import MAX_NESTING
-from ..meshio.mesh import MeshError
 from ..native import NativeScene, Node, Param
 from ..report import Report
-from . import expr, gc_paused
+from . import expr, fallbacks, gc_paused
 from .steps import Steps
 from .tables import LineDict, RuleTable
 from .values import from_literal
@@ -281,38 +281,10 @@ class Exporter:
             fb = self.table.cls(cls).fallbacks.get(e["type"])
             if fb is None:
                 break
-            conv = converters.get(fb["converter"])
-            before = canonical.describe(e)
-            try:
-                result = self.steps.run(conv.name, conv.func, e, self.scene, before)
-            except MeshError as exc:  # a mesh file import did not read (transpiler.meshes.check_file reads the rest)
-                raise ConversionError(f"{before}: {exc}", Loc.of_element(e)) from None
-            except (ValueError, ArithmeticError) as exc:  # outside the fallback's domain (a sphere of radius 0)
-                raise ConversionError(f"{before}: {conv.name}: {exc}", Loc.of_element(e)) from None
-            except MissingAsset as exc:
-                if self.scene["options"].get("missing_assets") != "warn":
-                    exc.loc = exc.loc or Loc.of_element(e)
-                    raise
-                self.report.add("export", canonical.describe(e), "dropped", reason=f"{exc.message}; {e['class']} dropped",
-                                source=e.get("loc"))
-                return e, None
-            # A fallback may say what it did in figures (a tessellation's deviation): (element, detail), and
-            # whether this time it was exact: (element, detail, exact) (an environment map only linearised).
-            new, detail = result[:2] if isinstance(result, tuple) else (result, None)
-            new = generated.fulfil_element(new)  # the files it asked for, written before any rule reads them
-            exact = result[2] if isinstance(result, tuple) and len(result) > 2 else fb.get("exact")
-            extra = f"; {detail}" if detail else ""
-            knobs = self.scene["options"].get("accuracy_knobs") or {}
-            if fb.get("accuracy"):  # the knob values this approximation used (transpiler/accuracy.py)
-                extra += "; " + ", ".join(f"{k}={knobs.get(k, 'default') if knobs.get(k) is not None else 'source'}"
-                                          for k in fb["accuracy"])
-            if new is None:  # merged into another element (a sun into the sky of the same sunsky)
-                self.report.add("export", before, "approximated", converter=conv.name,
-                                reason=f"{fb['reason']} (merged{extra})", source=e.get("loc"))
+            new = fallbacks.apply(fb, e, self.scene, self.report, self.steps)
+            if new is None:
                 return e, None
             e = new
-            self.report.add("export", before, "converted" if exact else "approximated", converter=conv.name,
-                            reason=f"{fb['reason']} (now {e['type']}{extra})", source=e.get("loc"))
         if inline_constant and cls == "texture" and e["type"] == "constant" and "value" in e["params"]:
             return e, None
         self.report.add("export", canonical.describe(e), "dropped",
@@ -322,11 +294,7 @@ class Exporter:
 
     def _ref_types(self, e: dict) -> dict[str, str]:
         """`<param>_type` for each parameter of e that names a material: that material's canonical type."""
-        out = {}
-        for pname, v in e["params"].items():
-            if isinstance(v, dict) and "ref" in v and v["ref"] in self.scene["materials"]:
-                out[f"{pname}_type"] = self.scene["materials"][v["ref"]]["type"]
-        return out
+        return fallbacks.ref_types(e, self.scene["materials"])
 
     def _build(self, e: dict, rule: LineDict, marks: frozenset, datatype: str | None = None) -> Node:
         what = canonical.describe(e)
