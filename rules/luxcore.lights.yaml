@@ -108,7 +108,7 @@ classes:
         params:
           "@transform": {canonical: to_world, type: matrix, converter: luxcore.sky.sky_frame_to_world,
                          default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                         note: "LuxCore's sky and sun are Z-up in light space, the canonical sky Y-up (converters/luxcore_sky.py)"}
+                         note: "LuxCore's sky and sun are Z-up in light space, the canonical sky Y-up (transpiler/converters/luxcore/sky.py)"}
           dir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxcore.sky.sky_dir_in,
                 args: ["@transform"], export_args: [to_world], note: "towards the sun (src/slg/lights/sunlight.cpp)"}
           turbidity: {canonical: turbidity, type: float, default: 2.2}
@@ -122,13 +122,13 @@ classes:
         params:
           "@transform": {canonical: to_world, type: matrix, converter: luxcore.sky.sky_frame_to_world,
                          default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
-                         note: "LuxCore's sky and sun are Z-up in light space, the canonical sky Y-up (converters/luxcore_sky.py)"}
+                         note: "LuxCore's sky and sun are Z-up in light space, the canonical sky Y-up (transpiler/converters/luxcore/sky.py)"}
           dir: {canonical: sun_direction, type: vector, default: [0, 0, 1], converter: luxcore.sky.sky_dir_in,
                 args: ["@transform"], export_args: [to_world]}
           turbidity: {canonical: turbidity, type: float, default: 2.2}
           groundalbedo: {canonical: albedo, type: spectrum}
           gain: {canonical: scale, type: float, default: 1, converter: luxcore.sky.sky2_gain,
-                 note: "brightness calibrated against Mitsuba 3's sunsky by rendering (converters/luxcore_sky.py)"}
+                 note: "brightness calibrated against Mitsuba 3's sunsky by rendering (transpiler/converters/luxcore/sky.py)"}
           ground.enable: {drop: "the ground disk is not converted"}
           ground.color: {drop: "the ground disk is not converted"}
           ground.autoscale: {drop: "the ground disk is not converted"}

@@ -74,7 +74,7 @@ classes:
         approximate: *luxcore_conductor_fresnel
         when: "has_fresnel"
         export_when: "not is_texture(eta) and not is_texture(k)"
-        note: "the fresnel texture's complex IOR becomes eta and k (converters/lux_fresnel.py: fresnelcolor by LuxCore's
+        note: "the fresnel texture's complex IOR becomes eta and k (transpiler/converters/luxcore/fresnel.py: fresnelcolor by LuxCore's
                n, k approximation of its kr, fresnelconst n k, fresnelpreset as the RGB n, k LuxCore renders it with,
                fresnelsopra / fresnelluxpop files as sampled spectra); export writes fresnelconst (RGB n, k)"
         params:
@@ -296,7 +296,7 @@ classes:
       reason: "this LuxCore material has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
       layered: {converter: fallbacks.materials.layered_to_blend, reason: "LuxCore has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
-      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "LuxCore has no layered plastic; glossy2 with Ks = F0(IOR) x specular (Bitterli's mapping) and Kd matching the plastic's diffuse albedo under glossy2's Kd/pi (1 - Schlick(Ks, wi.h)) lobe (converters/plastic_fit.py)"}
+      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "LuxCore has no layered plastic; glossy2 with Ks = F0(IOR) x specular (Bitterli's mapping) and Kd matching the plastic's diffuse albedo under glossy2's Kd/pi (1 - Schlick(Ks, wi.h)) lobe (transpiler/converters/common/plastic_fit.py)"}
       plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "pbrt-v3's additive plastic via a layered plastic to glossy2"}
       uber: {converter: fallbacks.materials.uber_to_plastic, reason: "LuxCore has no uber material; its Kd, Ks and eta as glossy2"}
       phong: {converter: fallbacks.materials.phong_to_plastic, reason: "LuxCore has no phong; glossy2 with alpha = sqrt(2/(n+2))"}

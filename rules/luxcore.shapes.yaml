@@ -14,7 +14,7 @@ classes:
                 note: "uvs are read from s/t properties only (src/luxrays/core/exttrianglemeshfile.cpp)"}
           "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: luxcore.values.ply_flat_shading,
                             args: [ply], export_args: [filename],
-                            note: "LuxCore shades a PLY without normals flat; Mitsuba would smooth it (converters/shading.py)"}
+                            note: "LuxCore shades a PLY without normals flat; Mitsuba would smooth it (transpiler/converters/common/shading.py)"}
           appliedtransformation: {drop: "a record of a baked transformation"}
           id: {drop: "object ids are not converted"}
           camerainvisible: {drop: "camera visibility is not converted"}

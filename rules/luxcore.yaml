@@ -63,7 +63,7 @@ classes:
           lookat.orig: {canonical: to_world, type: point, default: [0, 0, 0], converter: luxcore.values.lookat_to_world,
                         args: [lookat.target, up, screenwindow, fieldofview, "film:film.width", "film:film.height"],
                         note: "no mirror between LuxCore and Mitsuba look-ats (checked by rendering: docs/canonical.md section 12); orig = target is the identity;
-                               LuxCore's one-pixel raster offset is folded in as a tilt (converters/luxcore.py)"}
+                               LuxCore's one-pixel raster offset is folded in as a tilt (transpiler/converters/luxcore/values.py, lookat_to_world)"}
           lookat.target: {canonical: to_world, type: point, import: false, converter: luxcore.values.camera_target}
           up: {canonical: to_world, type: vector, import: false, converter: luxcore.values.camera_up}
           screenwindow: {canonical: to_world, type: floats, import: false, converter: luxcore.values.screenwindow,

@@ -162,7 +162,7 @@ classes:
         canonical: conductor
         wrap: [twosided]
         export_when: "not is_texture(eta) and not is_texture(k)"
-        note: "the fresnel texture's complex IOR becomes eta and k (converters/lux_fresnel.py: fresnelcolor by Lux's n, k
+        note: "the fresnel texture's complex IOR becomes eta and k (transpiler/converters/luxrender/fresnel.py: fresnelcolor by Lux's n, k
                approximation of its Kr, constant = a dielectric IOR (k 0), preset as the named spectrum, sopra / luxpop /
                fresnelname files as sampled spectra); export writes `preset` for Al/Ag/Au/Cu named spectra (after the
                `metal` rule), else fresnelcolor with the Kr that keeps the normal reflectance (Lux 1.x has no n, k constant)"
@@ -314,7 +314,7 @@ classes:
       params: {reflectance: 0.9}
       reason: "an unknown Lux material type: a matte of Lux's default colour instead"
     fallbacks:
-      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "Lux glossy is a Schlick coat over a Lambert base (schlickbsdf.cpp); Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo (converters/plastic_fit.py)"}
+      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "Lux glossy is a Schlick coat over a Lambert base (schlickbsdf.cpp); Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo (transpiler/converters/common/plastic_fit.py)"}
       plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "the additive plastic becomes a layered plastic, then Lux glossy"}
       uber: {converter: fallbacks.materials.uber_to_plastic, reason: "Lux 1.x has no uber material; a plastic of its diffuse and specular colours"}
       phong: {converter: fallbacks.materials.phong_to_plastic, reason: "Lux 1.x has no Phong BRDF; alpha = sqrt(2/(n+2))"}

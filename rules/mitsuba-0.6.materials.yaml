@@ -182,6 +182,6 @@ classes:
       subsurface: {converter: fallbacks.materials.subsurface_to_diffuse, reason: "subsurface scattering is not converted to Mitsuba 0.6's dipole; a diffuse surface of the material's albedo"}
       hair: {converter: fallbacks.materials.hair_to_diffuse, reason: "Mitsuba 0.6 has no hair BSDF; a diffuse surface of the hair's colour"}
       plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
-      substrate: {converter: fallbacks.materials.substrate_to_plastic, reason: "Mitsuba 0.6 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (converters/plastic_fit.py)"}
+      substrate: {converter: fallbacks.materials.substrate_to_plastic, reason: "Mitsuba 0.6 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (transpiler/converters/common/plastic_fit.py)"}
       translucent: {converter: fallbacks.materials.translucent_to_difftrans, reason: "Mitsuba 0.6 has no translucent material; its reflection lobes are lost"}
       uber: {converter: fallbacks.materials.uber_to_plastic, reason: "Mitsuba 0.6 has no uber material; rough plastic with its Kd, Ks and eta"}

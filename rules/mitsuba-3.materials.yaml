@@ -153,6 +153,6 @@ classes:
       coating: {converter: fallbacks.materials.coating_to_base, reason: "Mitsuba 3 has no coating; over a diffuse base it is plastic, over any other base the base is kept uncoated (none in src/bsdfs)"}
       mixture: {converter: fallbacks.materials.mixture_to_blend, reason: "Mitsuba 3 has no mixturebsdf; nested blendbsdfs whose weights multiply out to the mixture's (none in src/bsdfs)"}
       plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "pbrt-v3's plastic adds a Lambert and a microfacet lobe; Mitsuba's plastic couples them through a dielectric layer (IOR 1.5)"}
-      substrate: {converter: fallbacks.materials.substrate_to_plastic, reason: "Mitsuba 3 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (converters/plastic_fit.py)"}
+      substrate: {converter: fallbacks.materials.substrate_to_plastic, reason: "Mitsuba 3 has no FresnelBlend; rough plastic with IOR 1.5, the mean alpha and the substrate's diffuse albedo (transpiler/converters/common/plastic_fit.py)"}
       translucent: {converter: fallbacks.materials.translucent_to_difftrans, reason: "Mitsuba 3 has no translucent material; its reflection lobes are lost"}
       uber: {converter: fallbacks.materials.uber_to_plastic, reason: "Mitsuba 3 has no uber material; rough plastic with its Kd, Ks and eta"}

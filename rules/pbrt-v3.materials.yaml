@@ -161,7 +161,7 @@ classes:
       coatedconductor: {converter: fallbacks.materials.coatedconductor_to_conductor, reason: "pbrt-v3 has no coated conductor; the conductor alone (the clear coat is lost)"}
       measured: {converter: fallbacks.materials.measured_to_diffuse, reason: "pbrt-v3 cannot read pbrt-v4's measured BSDFs; a gray diffuse keeps the geometry visible"}
       subsurface: {converter: fallbacks.materials.subsurface_to_diffuse, reason: "pbrt-v4's subsurface parameters are not converted to pbrt-v3's; a diffuse surface of the material's albedo"}
-      plastic: {converter: fallbacks.materials.plastic_to_substrate, accuracy: [fit.quadrature], reason: "pbrt-v3's plastic is not energy-conserving; substrate (FresnelBlend) with Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo (23/28 Kd (1-Ks); converters/plastic_fit.py) is the closer layered model"}
+      plastic: {converter: fallbacks.materials.plastic_to_substrate, accuracy: [fit.quadrature], reason: "pbrt-v3's plastic is not energy-conserving; substrate (FresnelBlend) with Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo (23/28 Kd (1-Ks); transpiler/converters/common/plastic_fit.py) is the closer layered model"}
       thindielectric: {converter: fallbacks.materials.thin_to_dielectric, reason: "pbrt-v3 has no thin dielectric; a solid dielectric refracts where the sheet would not"}
       coating: {converter: fallbacks.materials.coating_to_base, reason: "pbrt-v3 has no coating layer"}
       phong: {converter: fallbacks.materials.phong_to_plastic, reason: "pbrt-v3 has no Phong BRDF; alpha = sqrt(2/(n+2))"}

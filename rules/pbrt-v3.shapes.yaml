@@ -47,7 +47,7 @@ classes:
           discarddegenerateUVs: {drop: "a v3 loader option with no counterpart"}
           "@flat_shading": {canonical: face_normals, type: bool, default: false, converter: common.shading.pbrt_flat_shading,
                             args: [N], export_args: [normals],
-                            note: "pbrt shades a mesh without N flat; Mitsuba would smooth it (converters/shading.py)"}
+                            note: "pbrt shades a mesh without N flat; Mitsuba would smooth it (transpiler/converters/common/shading.py)"}
           "@reverse_orientation": {canonical: flip_normals, default: false, converter: common.shape.pbrt_mesh_orientation,
                                    args: ["@transform", N], note: "after N: a mirrored mesh without N faces the other way"}
       - native: plymesh

@@ -70,7 +70,7 @@ classes:
         params:
           eta: {canonical: eta, type: spectrum, default: {named: metal-Cu-eta}, converter: pbrt_v4.materials.pbrt4_conductor_eta, export_args: [k],
                 note: "default copper, metal-Cu-eta / metal-Cu-k (materials.cpp ConductorMaterial::Create); an RGB eta/k within 2% of one of
-                       pbrt-v4's named metals is written as that metal's spectrum (converters/spectrum.py conductor_to_named)"}
+                       pbrt-v4's named metals is written as that metal's spectrum (transpiler/converters/common/spectrum.py, conductor_to_named)"}
           k: {canonical: k, type: spectrum, default: {named: metal-Cu-k}, converter: pbrt_v4.materials.pbrt4_conductor_k, export_args: [eta]}
           reflectance: {canonical: [eta, k, specular_reflectance], type: spectrum, converter: pbrt_v4.materials.pbrt4_reflectance,
                         export: false, note: "eta 1, k = 2 sqrt(r)/sqrt(1-r), r <= 0.9999 (materials.h); given with eta/k it is fatal in pbrt-v4"}

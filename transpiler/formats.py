@@ -153,7 +153,8 @@ def get(fmt: str) -> Format:
         raise UnknownFormat(f"unknown format {fmt!r} (known: {', '.join(FORMATS)})") from None
 
 
-# Signals that tell pbrt-v4 from pbrt-v3 text (pbrt.md 0, 1): each is one kind of evidence, counted once.
+# Signals that tell pbrt-v4 from pbrt-v3 text (what pbrt-v4's src/pbrt/parser.cpp and scene.cpp accept and pbrt-v3
+# refuses): each is one kind of evidence, counted once.
 # v4: its own directives, bare bools, its film/sampler/material names and filter radii.
 _PBRT_V4_SIGNS = (
     r'^[ \t]*(?:ColorSpace|Option|Import|Attribute)[ \t]+"',
