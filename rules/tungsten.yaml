@@ -389,6 +389,13 @@ classes:
         params: *mesh
         fixed: *uv
     fallbacks:
+      sphere: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Tungsten spheres are whole (Sphere); the partial sphere is tessellated"}
+      disk: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Tungsten disks have no hole and are whole (Disk); the disk is tessellated"}
+      cylinder: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Tungsten has no cylinder primitive; tessellated"}
+      cone: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Tungsten has no cone; tessellated"}
+      paraboloid: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Tungsten has no paraboloid; tessellated"}
+      hyperboloid: {converter: fallbacks.shapes.tessellate_shape, accuracy: [tessellation.segments], reason: "Tungsten has no hyperboloid; tessellated"}
+      loopsubdiv: {converter: fallbacks.shapes.loopsubdiv_to_mesh, reason: "Tungsten has no subdivision surfaces; the control mesh is used"}
       trianglemesh: {exact: true, converter: fallbacks.shapes.mesh_to_obj, reason: "Tungsten reads meshes from OBJ or .wo3 files; written as OBJ"}
       plymesh: {exact: true, converter: fallbacks.shapes.file_to_obj, reason: "Tungsten reads no PLY; written as OBJ"}
       serialized: {exact: true, converter: fallbacks.shapes.file_to_obj, reason: "Tungsten reads no .serialized; written as OBJ"}

@@ -285,10 +285,15 @@ class Tungsten(Renderer):
             images = []
             for seed in seeds:
                 out = f"verify-{seed}.pfm"
-                proc = subprocess.run([exe, "--threads", str(max(1, (os.cpu_count() or 2))), "--restart",
-                                       "--spp", str(settings.spp), "--seed", str(seed), "--output-directory",
-                                       str(stage), "--hdr-output-file", out, str(main)],
-                                      capture_output=True, text=True, timeout=RENDER_TIMEOUT_S, cwd=stage)
+                for _attempt in range(2):
+                    proc = subprocess.run([exe, "--threads", str(max(1, (os.cpu_count() or 2))), "--restart",
+                                           "--spp", str(settings.spp), "--seed", str(seed), "--output-directory",
+                                           str(stage), "--hdr-output-file", out, str(main)],
+                                          capture_output=True, text=True, timeout=RENDER_TIMEOUT_S, cwd=stage)
+                    # Tungsten's thread pool now and then aborts at exit ("pthread_mutex_destroy failed", a mutex
+                    # destroyed while held): the same seed is rendered once more, which gives the same image.
+                    if proc.returncode == 0 or "pthread_mutex_destroy" not in proc.stderr:
+                        break
                 if proc.returncode != 0 or not (stage / out).is_file():
                     lines = (proc.stderr.strip() or proc.stdout.strip()).splitlines()
                     raise RenderError(f"tungsten failed on {scene}: {(lines or [f'exit status {proc.returncode}'])[-1]}")
