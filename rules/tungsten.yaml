@@ -33,6 +33,8 @@ declare:
       ext_medium: {role: exterior, kind: medium}
     params: {bsdf0: material, bsdf1: material}
     textures: [albedo, roughness, bump, ratio, emission]
+    files: {infinite_sphere: [emission]}
+    files_note: "an infinite_sphere's emission string is its lat-long map, read as the envmap's file"
     image_texture: bitmap
     image_key: file
   write: {template: tungsten.json.j2}
@@ -327,11 +329,37 @@ classes:
           power: {drop: "emitted power is not converted; give emission"}
         fixed:
           twosided: {value: false, reason: "Tungsten's emitters emit on the normal side only (Quad::evalDirect)"}
+      # InfiniteSphere (src/core/primitives/InfiniteSphere.cpp): local direction w -> u = atan2(w.z, w.x)/2pi + 1/2,
+      # v = acos(-w.y)/pi, and BitmapTexture reads row (1 - v) h: the top row is +y, as in Mitsuba's lat-long map,
+      # whose u = atan2(w.x, -w.z)/2pi (mitsuba3 src/emitters/envmap.cpp). The same texel lies at Q w_mitsuba,
+      # Q = rotation about y taking x to -z and z to x, so to_world = transform @ Q. Only the transform's
+      # rotation is used (InfiniteSphere::prepareForRender: extractRotation).
+      - native: infinite_sphere
+        canonical: envmap
+        when: "suffix(emission) in ['.hdr', '.pfm', '.exr', '.png', '.jpg', '.jpeg', '.tga', '.bmp']"
+        export_when: "(mapping == 'latlong' or not has_mapping) and not has_gamma"
+        ignore: {mapping: "Tungsten reads lat-long maps only (export_when); others are resampled by the envmap fallback"}
+        params:
+          emission: {canonical: filename, type: image}
+          transform: {canonical: to_world, type: matrix, default: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                      expr: "(matrix(transform) if is_list(transform) else translate(transform.position or 0) @ euler((transform.rotation or 0) * [1, -1, 1], 'yxz') @ (frame((transform.look_at or 0) - (transform.position or 0), transform.up or [0, 1, 0]) if transform.look_at else scale(1)) @ scale(transform.scale or 1)) @ matrix([0, 0, 1, 0, 0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 0, 1])",
+                      export_expr: "to_world @ matrix([0, 0, -1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1])"}
+          sample: {canonical: ~, type: bool, note: "importance sampling of the map (default true)"}
+          bump_strength: {canonical: ~, type: float, note: "a primitive's bump scale: an emitter has no bsdf to bump"}
+          bsdf: {canonical: ~, type: string, note: "the null bsdf of an emitter"}
+        fixed:
+          scale: {value: 1, reason: "a lat-long map written as Tungsten's emission file name has no scale: the map renders at scale 1"}
       - native: infinite_sphere
         canonical: constant
+        when: "not is_texture(emission)"
         params:
           emission: {canonical: radiance, type: spectrum, default: 1}
-          transform: {canonical: ~, type: matrix}
+          transform: {canonical: ~, type: matrix, note: "a constant radiance is the same in every direction"}
+          sample: {canonical: ~, type: bool}
+          bump_strength: {canonical: ~, type: float, note: "a primitive's bump scale: an emitter has no bsdf to bump"}
+          bsdf: {canonical: ~, type: string, note: "the null bsdf of an emitter"}
+    fallbacks:
+      envmap: {converter: fallbacks.lights.envmap_to_latlong, accuracy: [envmap.resolution, envmap.supersample], reason: "Tungsten reads lat-long maps with no gamma only; the map is resampled and/or its gamma applied (texel^gamma) into a float EXR, same frame"}
     unknown:
       reason: "this Tungsten emitter has no counterpart"
   shape:

@@ -30,11 +30,10 @@ FALLBACK_PASSES = ["tessellation", "mesh_files", "envmap_resampling"]
 
 @pytest.mark.parametrize("target,expected", [("pbrt-v4", FALLBACK_PASSES), ("mitsuba-3", FALLBACK_PASSES),
                                              ("luxcore", ["flatten_instances", *FALLBACK_PASSES]),
-                                             ("tungsten", ["flatten_instances", "tessellation", "mesh_files"])])
+                                             ("tungsten", ["flatten_instances", *FALLBACK_PASSES])])
 def test_a_target_pass_applies_when_the_targets_rules_call_for_it(target, expected):
     """flatten_instances applies to a target whose rule table has no `instance` rule (has_no_instancing); a
-    fallback pass to a target whose `fallbacks:` name one of its converters (Tungsten's name no environment
-    map resampling)."""
+    fallback pass to a target whose `fallbacks:` name one of its converters."""
     assert passes.planned(target) == expected
 
 

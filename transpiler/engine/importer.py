@@ -568,7 +568,12 @@ class Importer:
         for k, p in node.params.items():
             v = p.value
             # A texture reference is {"texture": name} (so `is_texture(x)` holds in `when`), not its bare name.
-            names[k] = {"texture": v} if p.type == "texture" else (v if isinstance(v, (int, float, str, bool)) else True)
+            if p.type == "texture":
+                names[k] = {"texture": v}
+            elif isinstance(v, Node) and v.kind == "texture":  # an inline texture object is a texture too
+                names[k] = {"texture": v.type}
+            else:
+                names[k] = v if isinstance(v, (int, float, str, bool)) else True
         return names
 
 

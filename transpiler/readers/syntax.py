@@ -71,6 +71,8 @@ class _Builder:
         self.type_key = spec.get("type_key", "type")
         self.id_key = spec.get("id_key", "name")
         self.textures = set(spec.get("textures") or ())
+        # type -> keys whose string is a file name, not an image texture (Tungsten's infinite_sphere emission)
+        self.files = {t: set(keys) for t, keys in (spec.get("files") or {}).items()}
 
     def run(self, doc: dict) -> None:
         for key, targets in (self.spec.get("sections") or {}).items():
@@ -126,11 +128,13 @@ class _Builder:
                 role, ckind = children[k]["role"], children[k]["kind"]
                 node.children[role] = self.node(v, {"kind": ckind}) if isinstance(v, dict) else str(v)
                 continue
-            node.params[k] = self.param(k, v, loc)
+            node.params[k] = self.param(k, v, loc, typ)
         return node
 
-    def param(self, key: str, v: Any, loc: Loc) -> Param:
+    def param(self, key: str, v: Any, loc: Loc, typ: str = "") -> Param:
         refs = self.spec.get("params") or {}
+        if isinstance(v, str) and key in self.files.get(typ, ()):
+            return Param("string", v, loc)
         if key in refs and isinstance(v, str):
             return Param("ref", v, loc)
         if key in refs and isinstance(v, dict):
