@@ -71,7 +71,7 @@ class _Builder:
         self.type_key = spec.get("type_key", "type")
         self.id_key = spec.get("id_key", "name")
         self.textures = set(spec.get("textures") or ())
-        # type -> keys whose string is a file name, not an image texture (Tungsten's infinite_sphere emission)
+        # type -> keys whose string is a file name, not an image texture (an environment light's map)
         self.files = {t: set(keys) for t, keys in (spec.get("files") or {}).items()}
 
     def run(self, doc: dict) -> None:

@@ -13,6 +13,15 @@ from transpiler import api, formats
 BITTERLI = [r["path"] for r in corpus_rows({"tungsten"}) if r["path"].startswith("gonsolo__bitterli/")]
 
 
+def test_no_python_names_tungsten_but_the_verify_adapter():
+    """Tungsten is rules, a template and the generic JSON reader: the only Python that names it runs the binary."""
+    from conftest import ROOT
+
+    naming = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "transpiler").rglob("*.py")
+                    if "tungsten" in p.read_text(encoding="utf-8").lower())
+    assert naming == ["transpiler/verify/adapters.py"]
+
+
 def test_declared_read_and_write():
     f = formats.get("tungsten")
     assert f.read is not None and f.write is not None
