@@ -132,17 +132,6 @@ def test_bmp_left_to_openimageio(tmp_path):
         assert images._read_plain(path, "bmp") is None, field
 
 
-@pytest.mark.parametrize("cut", [10, 40, 54, 60, -1])
-def test_truncated_bmp_is_one_line(tmp_path, cut):
-    data = bmp_bytes(codes(4, 5, 3))
-    path = tmp_path / "t.bmp"
-    path.write_bytes(data[:cut])
-    assert images._read_plain(path, "bmp") is None
-    with pytest.raises(ImageError) as e:
-        read_image(path)
-    assert "\n" not in str(e.value) and "t.bmp" in str(e.value)
-
-
 # --------------------------------------------------------------------------- TGA
 
 
@@ -208,15 +197,16 @@ def test_tga_left_to_openimageio(tmp_path):
     assert "\n" not in str(e.value)
 
 
-@pytest.mark.parametrize("cut", [3, 17, 18, 40, -1])
-def test_truncated_tga_is_one_line(tmp_path, cut):
-    data = tga_bytes(codes(4, 5, 3))
-    path = tmp_path / "t.tga"
+@pytest.mark.parametrize("fmt,cut", [*[("bmp", c) for c in (10, 40, 54, 60, -1)],
+                                     *[("tga", c) for c in (3, 17, 18, 40, -1)]])
+def test_a_truncated_bmp_or_tga_is_one_line(tmp_path, fmt, cut):
+    data = (bmp_bytes if fmt == "bmp" else tga_bytes)(codes(4, 5, 3))
+    path = tmp_path / f"t.{fmt}"
     path.write_bytes(data[:cut])
-    assert images._read_plain(path, "tga") is None
+    assert images._read_plain(path, fmt) is None
     with pytest.raises(ImageError) as e:
         read_image(path)
-    assert "\n" not in str(e.value) and "t.tga" in str(e.value)
+    assert "\n" not in str(e.value) and path.name in str(e.value)
 
 
 # --------------------------------------------------------------------------- PFM
