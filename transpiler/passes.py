@@ -8,9 +8,10 @@ the passes of one stage in order; the API calls it once when a scene is loaded (
 per save, between the validated tree and the exporter (`run(tree, format, ...)`); the exporter runs no pass.
 
 A pass reports what it did under stage `pass`, converter `pass.<name>`, at the element's source line. The fallback
-passes (tessellation, mesh files, environment map resampling) carry out what the target's rule table declares in
-its `fallbacks:` (engine/fallbacks.py, shared with the exporter) and report under the fallback's converter name; the
-exporter carries out the fallbacks left (material fits, texture baking, merged suns and skies).
+passes (tessellation, mesh files, environment map resampling, texture baking) carry out what the target's rule
+table declares in its `fallbacks:` (engine/fallbacks.py, shared with the exporter) and report under the fallback's
+converter name; the exporter carries out the fallbacks left (material fits, a texture one data type of the target
+takes, merged suns and skies).
 """
 from __future__ import annotations
 
@@ -148,9 +149,8 @@ def has_no_instancing(table: RuleTable) -> bool:
 
 
 #: The fallbacks each fallback pass runs: a target's `fallbacks:` entry naming one of these converters is carried
-#: out by that pass, before export; the exporter carries out the others (material fits, texture baking, merged
-#: suns and skies), whose rule depends on how the element is used (a texture's data type, a wrapper's marks) or on
-#: another element.
+#: out by that pass, before export; the exporter carries out the others (material fits, merged suns and skies),
+#: whose rule depends on how the element is used (a wrapper's marks) or on another element.
 TESSELLATION = frozenset({"fallbacks.shapes.tessellate_shape", "fallbacks.shapes.rectangle_to_mesh",
                           "fallbacks.shapes.cube_to_mesh", "fallbacks.shapes.loopsubdiv_to_mesh"})
 MESH_FILES = frozenset({"fallbacks.shapes.mesh_to_luxcore_ply", "fallbacks.shapes.mesh_to_ply_top",
@@ -204,6 +204,73 @@ def _fallback_pass(cls: str, key: str, names: frozenset, label: str) -> Callable
     return run
 
 
+BAKING = frozenset({"fallbacks.textures.texture_to_constant"})
+
+
+def _texture_refs(value, found: set) -> None:
+    """The texture ids `value` names ({"texture": id}), looking into dicts and lists."""
+    if isinstance(value, dict):
+        if isinstance(value.get("texture"), str):
+            found.add(value["texture"])
+        for v in value.values():
+            if isinstance(v, (dict, list)):
+                _texture_refs(v, found)
+    elif isinstance(value, list):
+        for v in value:
+            if isinstance(v, (dict, list)):
+                _texture_refs(v, found)
+
+
+def _referenced_textures(tree: dict) -> set[str]:
+    """The ids of the textures some element's parameter names."""
+    found: set[str] = set()
+    groups = [tree["materials"].values(), tree["textures"].values(), tree["media"].values(), tree["lights"],
+              tree["shapes"]]
+    for group in groups:
+        for e in group:
+            _texture_refs(e["params"], found)
+    for key in canonical.SINGLE:
+        if tree.get(key):
+            _texture_refs(tree[key]["params"], found)
+    return found
+
+
+def _bake_textures(tree: dict, report: Report, options: dict, table: RuleTable) -> dict:
+    """Bake the textures the target has no rule for, as a float or as a spectrum, and whose table names a baking
+    fallback: each a constant (engine/fallbacks.py). A texture one data type of the target takes (pbrt-v4's
+    float-only fbm) is left to the exporter, which knows the type it is used as; an anonymous texture nothing
+    names is left out, as the exporter leaves it."""
+    declared = table.cls("texture").fallbacks
+    todo = [tid for tid, t in tree["textures"].items()
+            if (declared.get(t["type"]) or {}).get("converter") in BAKING]
+    if not todo:
+        return tree
+    used = _referenced_textures(tree)
+    scene = dict(tree)
+    for k in ("materials", "textures", "media"):
+        scene[k] = dict(tree[k])
+    scene["options"] = dict(options)
+    steps, changed = Steps(), False
+    for tid in todo:
+        e = tree["textures"][tid]
+        if tid.startswith("_") and tid not in used:
+            continue
+        where = dict(e["params"])
+        where.update(fallbacks.ref_types(e, scene["materials"]))
+        if any(table.export_rule("texture", e["type"], {**where, "datatype": d}) is not None
+               for d in ("float", "spectrum")):
+            continue
+        new = fallbacks.apply(declared[e["type"]], e, scene, report, steps, stage="pass")
+        if new is not None:
+            scene["textures"][tid] = new
+            changed = True
+    report.steps.extend(steps.runs)
+    if not changed:
+        return tree
+    del scene["options"]
+    return scene
+
+
 #: Fallbacks that chain (a partial sphere tessellated, then written as a PLY) stop after this many.
 _MAX_FALLBACKS = 8
 
@@ -232,6 +299,10 @@ PIPELINE: tuple[Pass, ...] = (
          produces="envmap lights naming a resampled image file in the target's mapping",
          func=_fallback_pass("light", "lights", ENVMAP_RESAMPLING, "envmap resampling"),
          applies=_declares("light", ENVMAP_RESAMPLING)),
+    Pass("texture_baking", needs="textures the target has no rule for as a float or as a spectrum (procedural "
+                                 "noise, bands) whose table names a baking fallback",
+         produces="constant textures of each one's representative value, under the same id",
+         func=_bake_textures, applies=_declares("texture", BAKING)),
 )
 
 

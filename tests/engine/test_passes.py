@@ -18,7 +18,7 @@ CONVERTERS = Path(transpiler.__file__).parent / "converters"
 
 def test_the_pipeline_is_named_ordered_and_says_what_each_pass_needs_and_produces():
     assert [p.name for p in passes.PIPELINE] == ["finite_normals", "flatten_instances", "tessellation", "mesh_files",
-                                                 "envmap_resampling"]
+                                                 "envmap_resampling", "texture_baking"]
     for p in passes.PIPELINE:
         assert p.needs and p.produces and passes.by_name(p.name) is p
     # finite values complete the import (canonical.validate runs right after it); the rest depend on the target
@@ -28,7 +28,8 @@ def test_the_pipeline_is_named_ordered_and_says_what_each_pass_needs_and_produce
 FALLBACK_PASSES = ["tessellation", "mesh_files", "envmap_resampling"]
 
 
-@pytest.mark.parametrize("target,expected", [("pbrt-v4", FALLBACK_PASSES), ("mitsuba-3", FALLBACK_PASSES),
+@pytest.mark.parametrize("target,expected", [("pbrt-v4", [*FALLBACK_PASSES, "texture_baking"]),
+                                             ("mitsuba-3", [*FALLBACK_PASSES, "texture_baking"]),
                                              ("luxcore", ["flatten_instances", *FALLBACK_PASSES]),
                                              ("tungsten", ["flatten_instances", *FALLBACK_PASSES])])
 def test_a_target_pass_applies_when_the_targets_rules_call_for_it(target, expected):
@@ -54,6 +55,22 @@ def test_tessellation_and_mesh_files_run_before_export_and_leave_the_tree_alone(
     assert [r["step"] for r in report.steps] == ["tessellation"]
     # the whole sphere has a Mitsuba 3 rule: untouched, and nothing reported for it
     assert tree["shapes"][1] is s.tree["shapes"][1]
+
+
+def test_a_procedural_texture_is_baked_before_export(tmp_path):
+    """Mitsuba 3 has no fbm: the texture_baking pass makes it a constant under the same id, reported under stage
+    `pass`; pbrt-v4 has fbm and gets the texture as it is."""
+    p = tmp_path / "t.pbrt"
+    p.write_text('WorldBegin\nTexture "n" "float" "fbm"\nMaterial "coateddiffuse" "texture roughness" "n"\n'
+                 'Shape "sphere"\nWorldEnd\n')
+    s = transpiler.load(p, "pbrt-v4")
+    report = Report()
+    tree = passes.run(s.tree, "mitsuba-3", report, {})
+    assert tree["textures"]["n"]["type"] == "constant" and s.tree["textures"]["n"]["type"] == "fbm"
+    assert [(e.stage, e.element, e.converter) for e in report.entries] == [
+        ("pass", "texture 'n' (fbm)", "fallbacks.textures.texture_to_constant")]
+    assert [r["step"] for r in report.steps] == ["baking"]
+    assert passes.run(s.tree, "pbrt-v4", Report(), {}) is s.tree
 
 
 def test_a_tree_without_fallbacks_to_run_is_returned_as_it_is(tmp_path):

@@ -9,7 +9,7 @@ differently are `unwrap`ped (pbrt's materials are two-sided, so a canonical
 becomes pbrt's `bumpmap` parameter).
 
 The tree it is given has been through the target's passes (transpiler/passes.py, run by the API): tessellation,
-mesh files and environment map resampling are done; the exporter runs no pass, and carries out the fallbacks left
+mesh files, environment map resampling and texture baking are done; the exporter runs no pass, and carries out the fallbacks left
 (engine/fallbacks.py), those whose rule depends on how the element is used. A file a converter or fallback asks
 for (transpiler/generated.py) is written by `generated.fulfil` as soon as the result comes back, before any rule
 reads it.

@@ -3,8 +3,8 @@
 A canonical element the target has no rule for goes through the fallback its table names for the element's type
 (`fallbacks:` in rules/<format>*.yaml: a canonical-to-canonical converter and the reason). `apply` runs one, writes
 the files it asks for (transpiler/generated.py) and reports it, so that an element converted in a pass
-(transpiler/passes.py: tessellation, mesh files, environment map resampling) and one converted by the exporter
-read the same in the report.
+(transpiler/passes.py: tessellation, mesh files, environment map resampling, texture baking) and one converted by
+the exporter read the same in the report.
 """
 from __future__ import annotations
 
