@@ -52,6 +52,11 @@ _X_MAX = 709.0
 ALPHA_MAX_REMAP = float(_poly(np.float64(_X_MAX)))
 
 
+def _unremapped(a: np.ndarray, scalar: bool, what: str) -> Any:
+    """A value taken as it is (no remapping): negatives clamped to 0, reported."""
+    return wrap(out(np.maximum(a, 0.0), scalar), bool(np.any(a < 0)), f"negative {what} clamped to 0")
+
+
 @converter(inverse="common.roughness.alpha_to_pbrt3")
 def pbrt3_to_alpha(r: Number, remap: bool | None = True) -> Number | Approx:
     """pbrt-v3 roughness to alpha: polynomial in ln(max(r, 1e-3)) when remapping (pbrt-v3 src/core/microfacet.h RoughnessToAlpha), else identity.
@@ -62,8 +67,7 @@ def pbrt3_to_alpha(r: Number, remap: bool | None = True) -> Number | Approx:
         return r if not as_bool(remap, True) else Approx(r, _TEXTURE_REMAP)
     a, scalar = as_array(r, "roughness")
     if not as_bool(remap, True):
-        neg = bool(np.any(a < 0))
-        return wrap(out(np.maximum(a, 0.0), scalar), neg, "negative roughness clamped to 0")
+        return _unremapped(a, scalar, "roughness")
     # Values below 1e-3 (negative included) are what pbrt itself renders as 1e-3: exact.
     x = np.log(np.maximum(a, R_MIN))
     return out(_poly(x), scalar)
@@ -105,8 +109,7 @@ def alpha_to_pbrt3(alpha: Number, remap: bool | None = True) -> Number | Approx:
         return alpha if not as_bool(remap, True) else Approx(alpha, _TEXTURE_REMAP)
     a, scalar = as_array(alpha, "alpha")
     if not as_bool(remap, True):
-        neg = bool(np.any(a < 0))
-        return wrap(out(np.maximum(a, 0.0), scalar), neg, "negative alpha clamped to 0")
+        return _unremapped(a, scalar, "alpha")
     low = a < ALPHA_MIN_REMAP
     huge = a > ALPHA_MAX_REMAP
     x = _solve_log_roughness(np.clip(a, ALPHA_MIN_REMAP, ALPHA_MAX_REMAP))

@@ -121,16 +121,21 @@ def times_scale(v: Any, s: Any) -> Any:
 SRGB_EXT = {".png", ".tga", ".jpg", ".jpeg", ".bmp"}
 
 
+def _rows(v: Any, n: int) -> np.ndarray:
+    """A flat list of n-vectors as an N x n array; a count that is not a multiple of n raises ValueError."""
+    a = np.asarray(v)
+    if a.size % n:
+        raise ValueError(f"{a.size} values are not a whole number of {n}-vectors")
+    return a.reshape(-1, n)
+
+
 @converter(inverse="common.values.flat")
 def rows3(v: Any) -> np.ndarray:
     """A flat list of 3-vectors (pbrt P, N, S, indices) as an N x 3 array, the canonical mesh layout.
 
     Domain: a flat list of numbers whose count is a multiple of 3: an N x 3 array, exact; another count raises
     ValueError."""
-    a = np.asarray(v)
-    if a.size % 3:
-        raise ValueError(f"{a.size} values are not a whole number of 3-vectors")
-    return a.reshape(-1, 3)
+    return _rows(v, 3)
 
 
 @converter(inverse="common.values.flat")
@@ -139,10 +144,7 @@ def rows2(v: Any) -> np.ndarray:
 
     Domain: a flat list of numbers whose count is a multiple of 2: an N x 2 array, exact; another count raises
     ValueError."""
-    a = np.asarray(v)
-    if a.size % 2:
-        raise ValueError(f"{a.size} values are not a whole number of 2-vectors")
-    return a.reshape(-1, 2)
+    return _rows(v, 2)
 
 
 @converter(inverse=rows3)
