@@ -136,17 +136,19 @@ classes:
       - native: glossy2
         canonical: substrate
         wrap: [twosided]
-        approximate: "LuxCore's glossy2 is a Schlick coat over a Lambert base (glossy2.cpp): its diffuse Kd/pi (1 - Schlick(ks, wi.h)) is not FresnelBlend's Ashikhmin-Shirley lobe (albedo 0.996 vs 23/28 of Kd (1-Ks); canonical.md 6.4), and its Schlick distribution and extras differ; kd is scaled to keep the diffuse albedo, ks copied"
+        approximate: "LuxCore's glossy2 is a Schlick coat over a Lambert base (glossy2.cpp): its diffuse Kd/pi (1 - Schlick(ks, wi.h)) exp(-ka d (1/mu_i + 1/mu_o)) is not FresnelBlend's Ashikhmin-Shirley lobe (canonical.md 6.4), and its Schlick distribution and extras differ; kd is scaled to keep the diffuse albedo, ka d kept as the coat absorption (written to stand in for FresnelBlend's falloff), ks copied"
         params:
-          kd: {canonical: diffuse_reflectance, type: spectrum, default: 0.5, converter: common.plastic_fit.schlick_kd,
-               note: "the canonical substrate's Kd is FresnelBlend's: x (1 - Q)/(23/28) keeps the diffuse albedo (canonical.md 6.4)"}
+          kd: {canonical: [diffuse_reflectance, coat_absorption], type: spectrum, default: 0.5, converter: common.plastic_fit.schlick_kd,
+               args: [ka, d],
+               note: "the canonical substrate's Kd is FresnelBlend's: x P(tau)/(23/28) keeps the diffuse albedo, tau = ka d the coat absorption (material.cpp CoatingAbsorption; canonical.md 6.4)"}
           bumptex: {wrap: bumpmap, canonical: map, type: float_texture}
           ks: {canonical: specular_reflectance, type: spectrum, default: 0.5, converter: luxcore.values.glossy_ks, args: [index]}
           index: {canonical: ~, type: float, export_value: 0}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
-          ka: {drop: "coating absorption is not converted"}
-          d: {drop: "coating absorption is not converted"}
+          ka: {canonical: ~, type: spectrum, default: 0, converter: common.plastic_fit.coat_ka, export_args: [coat_absorption, diffuse_reflectance],
+               note: "read into coat_absorption with d; written as the coat absorption, or FresnelBlend's falloff stand-in (canonical.md 6.4)"}
+          d: {canonical: ~, type: float, default: 0, converter: common.plastic_fit.coat_d, export_args: [coat_absorption, diffuse_reflectance]}
           multibounce: {drop: "no counterpart"}
           doublesided: {drop: "no counterpart"}
       - native: glossycoating
@@ -296,7 +298,7 @@ classes:
       reason: "this LuxCore material has no counterpart yet; a gray diffuse keeps the geometry visible"
     fallbacks:
       layered: {converter: fallbacks.materials.layered_to_blend, reason: "LuxCore has no layered material; nested blends front to back, layer i weighted by its opacity times the transparency of the layers in front, the last one masked by its opacity (light passing between layers is not followed)"}
-      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "LuxCore has no layered plastic; glossy2 with Ks = F0(IOR) x specular (Bitterli's mapping) and Kd matching the plastic's diffuse albedo under glossy2's Kd/pi (1 - Schlick(Ks, wi.h)) lobe (transpiler/converters/common/plastic_fit.py)"}
+      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "LuxCore has no layered plastic; glossy2 with Ks = F0(IOR) x specular (Bitterli's mapping) and Kd matching the plastic's diffuse albedo under glossy2's Kd/pi (1 - Schlick(Ks, wi.h)) lobe, its coat absorption ka d fitted to the coat's grazing falloff T(mu) (transpiler/converters/common/plastic_fit.py)"}
       plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "pbrt-v3's additive plastic via a layered plastic to glossy2"}
       uber: {converter: fallbacks.materials.uber_to_plastic, reason: "LuxCore has no uber material; its Kd, Ks and eta as glossy2"}
       phong: {converter: fallbacks.materials.phong_to_plastic, reason: "LuxCore has no phong; glossy2 with alpha = sqrt(2/(n+2))"}

@@ -33,14 +33,16 @@ classes:
         note: "Lux 1.x 'glossy' is the Glossy2 class: a diffuse base under a Schlick-Fresnel glossy coat, pbrt's FresnelBlend family (materials/glossy2.cpp)"
         params: &glossy
           index: {canonical: ~, type: float, default: 0, export_value: 0}
-          Kd: {canonical: diffuse_reflectance, type: spectrum, default: 1, converter: common.plastic_fit.schlick_kd,
-               note: "the canonical substrate's Kd is FresnelBlend's: x (1 - Q)/(23/28) keeps the diffuse albedo (canonical.md 6.4)"}
+          Kd: {canonical: [diffuse_reflectance, coat_absorption], type: spectrum, default: 1, converter: common.plastic_fit.schlick_kd,
+               args: [Ka, d],
+               note: "the canonical substrate's Kd is FresnelBlend's: x P(tau)/(23/28) keeps the diffuse albedo, tau = Ka d the coat absorption (schlickbsdf.cpp CoatingAbsorption; canonical.md 6.4)"}
           Ks: {canonical: specular_reflectance, type: spectrum, default: 1, converter: luxrender.values.glossy_ks, args: [index],
                note: "index > 0 scales Ks by ((n-1)/(n+1))^2 (glossy2.cpp)"}
           uroughness: {canonical: alpha_u, type: float_texture, default: 0.1}
           vroughness: {canonical: alpha_v, type: float_texture, default: 0.1}
-          Ka: {drop: "coating absorption is not converted"}
-          d: {drop: "coating absorption depth is not converted"}
+          Ka: {canonical: ~, type: spectrum, default: 0, converter: common.plastic_fit.coat_ka, export_args: [coat_absorption, diffuse_reflectance],
+               note: "read into coat_absorption with d; written as the coat absorption, or FresnelBlend's falloff stand-in (canonical.md 6.4)"}
+          d: {canonical: ~, type: float, default: 0, converter: common.plastic_fit.coat_d, export_args: [coat_absorption, diffuse_reflectance]}
           multibounce: {drop: "multiple-bounce coating simulation is not converted"}
           separable: {drop: "the separable coating model switch is not converted"}
           sigma: {drop: "the base's Oren-Nayar roughness is not converted"}
@@ -314,7 +316,7 @@ classes:
       params: {reflectance: 0.9}
       reason: "an unknown Lux material type: a matte of Lux's default colour instead"
     fallbacks:
-      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "Lux glossy is a Schlick coat over a Lambert base (schlickbsdf.cpp); Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo (transpiler/converters/common/plastic_fit.py)"}
+      plastic: {converter: fallbacks.materials.plastic_to_glossy2, accuracy: [fit.quadrature], reason: "Lux glossy is a Schlick coat over a Lambert base (schlickbsdf.cpp); Ks = F0(IOR) x specular and Kd matching the plastic's diffuse albedo, its coat absorption Ka d fitted to the coat's grazing falloff (transpiler/converters/common/plastic_fit.py)"}
       plastic_additive: {converter: fallbacks.materials.plastic_additive_to_plastic, reason: "the additive plastic becomes a layered plastic, then Lux glossy"}
       uber: {converter: fallbacks.materials.uber_to_plastic, reason: "Lux 1.x has no uber material; a plastic of its diffuse and specular colours"}
       phong: {converter: fallbacks.materials.phong_to_plastic, reason: "Lux 1.x has no Phong BRDF; alpha = sqrt(2/(n+2))"}

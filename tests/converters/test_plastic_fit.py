@@ -227,16 +227,29 @@ def test_a_large_eta_stays_finite(nonlinear):
     assert 0.0 < kd <= 1.0
 
 
-def test_a_texture_is_wrapped_in_a_scale_texture():
+def test_a_texture_keeps_its_texels_under_the_most_absorption_a_texel_of_1_allows():
+    """A textured rho: glossy2's coat absorption is lowered until a texel of 1 needs Kd 1, so the texture is kept
+    unscaled and still reaches the plastic's albedo (0.0377 here, below the falloff fit 0.0580)."""
     scene = {"textures": {"t": {"class": "texture", "type": "bitmap", "id": "t", "params": {"filename": "a.png"}}}}
     e = plastic(diffuse_reflectance={"texture": "t"}, alpha=0.1)
     out, detail = fb("plastic_to_glossy2")(e, scene)
-    ref = out["params"]["diffuse_reflectance"]["texture"]
-    tex = scene["textures"][ref]
     f0 = ((ETA - 1.0) / (ETA + 1.0)) ** 2
+    tau = out["params"]["coat_absorption"]
+    assert out["params"]["diffuse_reflectance"] == {"texture": "t"} and set(scene["textures"]) == {"t"}
+    assert plastic_fit.schlick_albedo(tau) * (1 - f0) == pytest.approx(
+        float(plastic_fit.plastic_albedo(1.0, ETA, 0.1, "ggx")), rel=1e-12)
+    assert tau == pytest.approx(0.03771, abs=1e-5) and tau < plastic_fit.plastic_tau(ETA, 0.1, "ggx")
+
+
+def test_a_texture_is_wrapped_in_a_scale_texture_when_no_absorption_can_carry_it():
+    """A smooth coat of IOR 1 has no falloff to fit (tau 0): the texture is scaled by glossy2's Kd/rho, stored x K."""
+    scene = {"textures": {"t": {"class": "texture", "type": "bitmap", "id": "t", "params": {"filename": "a.png"}}}}
+    e = plastic(diffuse_reflectance={"texture": "t"}, int_ior=1.0, ext_ior=1.0)
+    out, detail = fb("plastic_to_glossy2")(e, scene)
+    tex = scene["textures"][out["params"]["diffuse_reflectance"]["texture"]]
+    assert out["params"]["coat_absorption"] == 0.0
     assert tex["type"] == "scale" and tex["params"]["value"] == {"texture": "t"}
-    assert tex["params"]["scale"] / K == pytest.approx(
-        float(plastic_fit.plastic_albedo(1.0, ETA, 0.1, "ggx")) / (plastic_fit.lobe_factor("schlick") * (1 - f0)))
+    assert tex["params"]["scale"] / K == pytest.approx(1.0 / plastic_fit.lobe_factor("schlick"))
     assert "scale texture" in detail
 
 
@@ -304,9 +317,10 @@ def test_plastic_sphere_renders_alike_in_luxcore_and_mitsuba3(rho, alpha, nonlin
 
 
 def test_a_substrate_and_glossy2_keep_the_diffuse_albedo_both_ways(tmp_path):
-    """pbrt-v3 substrate Kd written as LuxCore glossy2 and back: glossy2's diffuse albedo (1 - Q) Kd (1 - Ks) is
-    1.21290 x FresnelBlend's 23/28 Kd (1 - Ks) for the same Kd, so Kd x 23/28/(1 - Q) keeps it (they were copied,
-    a 21% difference in the diffuse light of every such material)."""
+    """pbrt-v3 substrate Kd written as LuxCore glossy2 and back: glossy2 gets FresnelBlend's grazing falloff as its
+    coat absorption tau = 0.2262 (ka 0.2262, d 1), under which its diffuse albedo is P(tau) Kd (1 - Ks) against
+    FresnelBlend's 23/28 Kd (1 - Ks), so Kd x (23/28)/P(tau) keeps it (they were copied once, a 21% difference in the
+    diffuse light of every such material, and the falloff was lost)."""
     import transpiler
 
     (tmp_path / "s.pbrt").write_text(
@@ -316,7 +330,13 @@ def test_a_substrate_and_glossy2_keep_the_diffuse_albedo_both_ways(tmp_path):
     scn = (tmp_path / "lc" / "s.scn").read_text()
     kd = [float(x) for x in next(ln for ln in scn.splitlines() if ln.endswith(tuple("0123456789")) and ".kd = " in ln)
           .split("=")[1].split()]
-    assert kd == pytest.approx([0.5 / K, 0.25 / K, 0.1 / K], rel=1e-12)
+    tau = plastic_fit.fresnelblend_tau()
+    assert tau == pytest.approx(0.22618, abs=1e-5)
+    factor = (23 / 28) / plastic_fit.schlick_albedo(tau)
+    assert kd == pytest.approx([0.5 * factor, 0.25 * factor, 0.1 * factor], rel=1e-12)
+    ka = next(ln for ln in scn.splitlines() if ".ka = " in ln).split("=")[1].split()
+    assert [float(x) for x in ka] == pytest.approx([tau] * 3, rel=1e-12)
+    assert next(ln for ln in scn.splitlines() if ln.split("=")[0].strip().endswith(".d")).split("=")[1].strip() == "1"
     back, _ = transpiler.convert(out, tmp_path / "v3", "pbrt-v3")
     assert '"rgb Kd" [ 0.5 0.25 0.1 ]' in back.read_text() or all(
         f"{v:.6g}" in back.read_text() for v in (0.5, 0.25, 0.1))

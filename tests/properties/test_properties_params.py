@@ -16,6 +16,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from transpiler.converters.common import plastic_fit
+
 from properties import affine, close, covers, edges, log_uniform, run
 
 BIG = sys.float_info.max
@@ -272,21 +274,66 @@ def test_luminance_over_the_whole_range(rgb) -> None:
 K_SCHLICK = (1.0 - 0.00368450) / (23.0 / 28.0)
 
 
+def _rgb_or_number(v):
+    return v["rgb"] if isinstance(v, dict) else [v] * 3
+
+
 @covers("common.plastic_fit.schlick_kd", "common.plastic_fit.kd_to_schlick")
 @given(st.one_of(edges(0.0, 1.0, 0.0, 1.0, 1e-300, 0.5),
-                 st.tuples(*[st.floats(0.0, 1.0)] * 3).map(lambda t: {"rgb": list(t)})))
-def test_schlick_kd_keeps_the_diffuse_albedo(kd) -> None:
-    """glossy2 Kd -> canonical FresnelBlend Kd x (1 - Q)/(23/28) and back, exact to 1e-12 for Kd in [0, 1]; a
-    canonical Kd above K written to glossy2 is clamped to 1, reported; textures pass, reported."""
-    fwd = run("common.plastic_fit.schlick_kd", kd)
+                 st.tuples(*[st.floats(0.0, 1.0)] * 3).map(lambda t: {"rgb": list(t)})),
+       st.one_of(st.none(), st.floats(0.0, 1.0), st.tuples(*[st.floats(0.0, 1.0)] * 3).map(lambda t: {"rgb": list(t)})),
+       st.one_of(st.none(), st.floats(-1.0, 3.0)))
+def test_schlick_kd_keeps_the_diffuse_albedo(kd, ka, d) -> None:
+    """glossy2 (kd, ka, d) -> canonical (FresnelBlend Kd x P(tau)/(23/28), tau = clamp(ka) d if d > 0) and back
+    exact to 1e-12 for Kd in [0, 1]; with no absorption the factor is K = (1 - Q)/(23/28)."""
+    fwd = run("common.plastic_fit.schlick_kd", kd, ka, d)
     assert not fwd.approx
-    vals = fwd.value["rgb"] if isinstance(fwd.value, dict) else [fwd.value]
-    src = kd["rgb"] if isinstance(kd, dict) else [kd]
-    assert all(close(v, s * K_SCHLICK, 1e-6) or v == s == 0.0 for v, s in zip(vals, src))
-    back = run("common.plastic_fit.kd_to_schlick", fwd.value)
-    got = back.value["rgb"] if isinstance(back.value, dict) else [back.value]
-    assert all(abs(g - s) <= 1e-12 * max(1.0, s) for g, s in zip(got, src))
-    over = run("common.plastic_fit.kd_to_schlick", 2.0 * K_SCHLICK)
+    kd_c, tau = fwd.value
+    depth = d if d is not None and d > 0 else 0.0
+    want_tau = [x * depth for x in _rgb_or_number(ka if ka is not None else 0.0)]
+    assert _rgb_or_number(tau) == pytest.approx(want_tau, rel=1e-12, abs=0.0)
+    factors = [plastic_fit.schlick_albedo(t) / (23 / 28) for t in want_tau]
+    src = _rgb_or_number(kd)
+    got = _rgb_or_number(kd_c)
+    assert all(close(g, s * f, 1e-12) or g == s == 0.0 for g, s, f in zip(got, src, factors))
+    if not any(want_tau):
+        assert all(close(g, s * K_SCHLICK, 1e-6) or g == s == 0.0 for g, s in zip(got, src))
+    back = run("common.plastic_fit.kd_to_schlick", kd_c, tau)
+    assert not back.approx
+    assert all(abs(g - s) <= 1e-12 * max(1.0, s) for g, s in zip(_rgb_or_number(back.value), src))
+
+
+@covers("common.plastic_fit.coat_ka", "common.plastic_fit.coat_d")
+@given(st.one_of(st.none(), st.floats(0.0, 5.0), st.tuples(*[st.floats(0.0, 5.0)] * 3).map(lambda t: {"rgb": list(t)})),
+       st.one_of(edges(0.0, 1.0, 0.0, 1.0, 0.5), st.tuples(*[st.floats(0.0, 1.0)] * 3).map(lambda t: {"rgb": list(t)})))
+def test_coat_ka_and_d_write_the_coat_absorption(tau, kd) -> None:
+    """ka in [0, 1] and d with ka x d = tau; none written for tau 0; with no tau, FresnelBlend's stand-in for kd."""
+    ka = run("common.plastic_fit.coat_ka", tau, kd).value
+    d = run("common.plastic_fit.coat_d", tau, kd).value
+    want = plastic_fit.stand_in_tau(kd) if tau is None else tau
+    want = _rgb_or_number(want)
+    if not any(want):
+        assert ka is None and d is None
+        return
+    ka3 = _rgb_or_number(ka)
+    assert all(0.0 <= k <= 1.0 for k in ka3) and d >= 1.0
+    assert [k * d for k in ka3] == pytest.approx(want, rel=1e-12)
+
+
+def test_the_fresnelblend_stand_in_keeps_kd_at_most_1() -> None:
+    """Without a coat absorption, tau is FresnelBlend's fit (0.2262) where Kd allows, less for a bright Kd, and the
+    glossy2 Kd then stays <= 1 with the albedo kept; a textured Kd gets none."""
+    assert plastic_fit.stand_in_tau(0.3) == pytest.approx(0.22618, abs=1e-5)
+    for kd in (0.3, 0.6, 0.9, 1.0):
+        tau = plastic_fit.stand_in_tau(kd)
+        out = run("common.plastic_fit.kd_to_schlick", kd, None)
+        assert out.approx and "coat absorption" in out.reason
+        assert out.value <= 1.0 + 1e-12
+        assert out.value * plastic_fit.schlick_albedo(tau) == pytest.approx(kd * 23 / 28, rel=1e-9)
+    assert plastic_fit.stand_in_tau(1.0) < 0.06 and plastic_fit.stand_in_tau({"texture": "t"}) == 0.0
+    over = run("common.plastic_fit.kd_to_schlick", 2.0 * K_SCHLICK, 0.0)
     assert over.approx and over.value == 1.0 and "clamped" in over.reason
     tex = run("common.plastic_fit.schlick_kd", {"texture": "t"})
-    assert tex.approx and tex.value == {"texture": "t"}
+    assert tex.approx and tex.value == ({"texture": "t"}, 0.0)
+    textured_ka = run("common.plastic_fit.schlick_kd", 0.5, {"texture": "a"}, 1.0)
+    assert textured_ka.approx and textured_ka.value[1] == 0.0 and "textured coat absorption" in textured_ka.reason

@@ -17,8 +17,13 @@ The stand-ins' diffuse lobes and their albedos, with Ks the normal-incidence ref
   28/(23 pi) Kd (1-Ks)(1-(1-mu_i/2)^5)(1-(1-mu_o/2)^5), albedo (23/28) Kd (1-Ks) (exactly: the mean of
   1-(1-mu/2)^5 is 23/28).
 - LuxCore glossy2 and Lux 1.x glossy (slg/materials/glossy2.cpp, core/reflection/bsdf/schlickbsdf.cpp):
-  Kd/pi (1 - S(wi.h)), S the Schlick Fresnel of Ks at the half vector: albedo Kd (1-Ks)(1-Q),
-  Q = (1/pi^2) int int (1 - wi.h)^5 mu_i mu_o dwi dwo (`schlick_q`, about 0.0212).
+  Kd/pi (1 - S(wi.h)) exp(-tau (1/mu_i + 1/mu_o)), S the Schlick Fresnel of Ks at the half vector and tau = ka d
+  the coat absorption (CoatingAbsorption in slg/materials/material.cpp): albedo Kd (1-Ks) P(tau), P(0) = 1 - Q,
+  Q = (1/pi^2) int int (1 - wi.h)^5 mu_i mu_o dwi dwo (`schlick_q`, 0.0036845).
+
+glossy2 has no grazing falloff of its own, but its coat absorption exp(-tau/mu) per direction is one: the tau
+whose falloff best matches (cosine-weighted least squares of the normalised directional albedos) FresnelBlend's
+1 - (1 - mu/2)^5 (`fresnelblend_tau`, 0.226) or a plastic's T(mu) (`plastic_tau`, 0.03-0.09) is what we write.
 
 Everything is a vectorised numpy quadrature (Gauss-Legendre), cached per (eta, alpha, distribution).
 """
@@ -160,17 +165,103 @@ def plastic_rho(albedo: Any, eta: float, alpha: float = 0.0, distribution: str =
 def schlick_q() -> float:
     """Q = (1/pi^2) int int (1 - wi.h)^5 mu_i mu_o dwi dwo: the part of the cosine-weighted albedo the Schlick
     factor (1 - S) of LuxCore's glossy2 removes beyond (1 - Ks)."""
+    return 1.0 - schlick_albedo(0.0)
+
+
+@lru_cache(maxsize=1)
+def _schlick_kernel() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes mu, weights w on [0, 1] and M_ij = int_0^pi (1 - (1 - wi.h)^5) dphi at (mu_i, mu_j)."""
     mu, w = gauss_legendre(128)
     phi, wp = gauss_legendre(128, 0.0, math.pi)
     s = np.sqrt(1.0 - mu * mu)
     cos_io = mu[:, None, None] * mu[None, :, None] + s[:, None, None] * s[None, :, None] * np.cos(phi)[None, None]
     c_h = np.sqrt(np.clip(0.5 * (1.0 + cos_io), 0.0, 1.0))
-    return float(4.0 / math.pi * np.einsum("ijk,i,j,k->", (1.0 - c_h) ** 5, w * mu, w * mu, wp))
+    return mu, w, np.einsum("ijk,k->ij", 1.0 - (1.0 - c_h) ** 5, wp)
 
 
-def lobe_factor(model: str) -> float:
-    """Albedo of a stand-in's diffuse lobe per unit Kd (1 - Ks): `fresnelblend` (pbrt-v3) or `schlick` (Lux)."""
-    return AS_FACTOR if model == "fresnelblend" else 1.0 - schlick_q()
+def schlick_albedo(tau: float | np.ndarray) -> float | np.ndarray:
+    """P(tau) = (1/pi^2) int int (1 - (1 - wi.h)^5) exp(-tau (1/mu_i + 1/mu_o)) mu_i mu_o dwi dwo: glossy2's diffuse
+    albedo per unit Kd (1 - Ks) under a coat absorption tau = ka d (P(0) = 1 - Q); per element of an array."""
+    mu, w, m = _schlick_kernel()
+    t = np.asarray(tau, dtype=float)
+    wm = w * mu * np.exp(-t.reshape(-1, 1) / mu)  # (T, N)
+    out = 4.0 / math.pi * np.einsum("ti,ij,tj->t", wm, m, wm)
+    return float(out[0]) if t.ndim == 0 else out.reshape(t.shape)
+
+
+def max_tau(albedo: float) -> float:
+    """The largest tau with P(tau) >= albedo (P falls from 1 - Q at 0 to 0): the most coat absorption a glossy2 Kd
+    <= 1 can carry and still reach a diffuse albedo `albedo` per unit (1 - Ks); 0 when even tau 0 cannot."""
+    if albedo >= schlick_albedo(0.0):
+        return 0.0
+    if albedo <= 0.0:
+        return math.inf
+    lo, hi = 0.0, 1.0
+    while schlick_albedo(hi) > albedo:
+        lo, hi = hi, 2.0 * hi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if schlick_albedo(mid) >= albedo else (lo, mid)
+    return lo
+
+
+def _falloff_tau(shape: np.ndarray, mu: np.ndarray, w: np.ndarray) -> float:
+    """The tau >= 0 whose exp(-tau/mu), normalised to a cosine-weighted mean of 1, is closest to `shape` (sampled
+    at the Gauss-Legendre nodes mu, w of [0, 1]) in cosine-weighted least squares: a golden-section search."""
+    def norm(f: np.ndarray) -> np.ndarray:
+        return f / (2.0 * np.sum(f * mu * w))
+
+    target = norm(shape)
+
+    def err(t: float) -> float:
+        return float(np.sum(w * mu * (norm(np.exp(-t / mu)) - target) ** 2))
+
+    lo, hi, g = 0.0, 2.0, (math.sqrt(5.0) - 1.0) / 2.0
+    a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+    fa, fb = err(a), err(b)
+    for _ in range(80):
+        if fa < fb:
+            hi, b, fb = b, a, fa
+            a = hi - g * (hi - lo)
+            fa = err(a)
+        else:
+            lo, a, fa = a, b, fb
+            b = lo + g * (hi - lo)
+            fb = err(b)
+    t = 0.5 * (lo + hi)
+    return t if err(t) < err(0.0) else 0.0
+
+
+@lru_cache(maxsize=1)
+def fresnelblend_tau() -> float:
+    """The glossy2 coat absorption whose grazing falloff best matches FresnelBlend's 1 - (1 - mu/2)^5 (0.226)."""
+    mu, w = gauss_legendre(256)
+    return _falloff_tau(1.0 - (1.0 - mu / 2.0) ** 5, mu, w)
+
+
+def plastic_tau(eta: float, alpha: float = 0.0, distribution: str = "ggx") -> float:
+    """The glossy2 coat absorption whose grazing falloff best matches a plastic coat's transmittance T(mu)
+    (the shape of its diffuse lobe per direction); 0 for no coat (eta 1, smooth)."""
+    return _plastic_tau(float(eta), float(alpha), str(distribution), _quadrature())
+
+
+@lru_cache(maxsize=256)
+def _plastic_tau(eta: float, alpha: float, distribution: str, quadrature: float) -> float:
+    n_mu, n_u, n_phi = (max(4, round(n * quadrature)) for n in (_N_MU, _N_U, _N_PHI))
+    mu, w = gauss_legendre(max(n_mu, _N_MU))
+    if alpha <= 0.0:
+        if eta == 1.0:
+            return 0.0
+        t = 1.0 - fresnel(mu, eta)
+    else:
+        t = _rough(mu, eta, alpha, distribution, True, n_u, n_phi)
+    return _falloff_tau(np.maximum(t, 0.0), mu, w)
+
+
+def lobe_factor(model: str, tau: float = 0.0) -> float:
+    """Albedo of a stand-in's diffuse lobe per unit Kd (1 - Ks): `fresnelblend` (pbrt-v3) or `schlick` (Lux) under
+    a coat absorption tau."""
+    return AS_FACTOR if model == "fresnelblend" else schlick_albedo(float(tau))
 
 
 def channels(v: Any) -> np.ndarray | None:
@@ -190,19 +281,19 @@ def constant_like(a: np.ndarray, like: Any) -> Any:
     return vals[0]
 
 
-def schlick_to_fresnelblend() -> float:
-    """K = (1 - Q) / (23/28): a Schlick-coat (glossy2) Kd is a canonical FresnelBlend Kd of K times it with the
-    same diffuse albedo for the same Ks (docs/canonical.md 6.4)."""
-    return lobe_factor("schlick") / lobe_factor("fresnelblend")
+def schlick_to_fresnelblend(tau: float = 0.0) -> float:
+    """K = P(tau) / (23/28): a Schlick-coat (glossy2) Kd under coat absorption tau is a canonical FresnelBlend Kd
+    of K times it with the same diffuse albedo for the same Ks (1.21290 with no absorption; docs/canonical.md 6.4)."""
+    return lobe_factor("schlick", tau) / lobe_factor("fresnelblend")
 
 
-def _scale_kd(kd: Any, factor: float, what: str) -> Any:
+def _scale_kd(kd: Any, factor: float | np.ndarray, what: str) -> Any:
     """A constant Kd times `factor`, clamped to [0, 1] (reported); a texture kept, reported (a converter makes
     no textures)."""
     c = channels(kd)
     if c is None:
         if isinstance(kd, dict) and "texture" in kd:
-            return Approx(kd, f"a textured Kd is kept as it is: {what} (x {factor:.5f}) is not applied to it")
+            return Approx(kd, f"a textured Kd is kept as it is: {what} is not applied to it")
         return kd
     out = c * factor
     clipped = np.clip(out, 0.0, None)
@@ -211,29 +302,141 @@ def _scale_kd(kd: Any, factor: float, what: str) -> Any:
     return constant_like(clipped, kd)
 
 
-@converter(inverse="common.plastic_fit.kd_to_schlick")
-def schlick_kd(kd: Any, *_: Any) -> Any:
-    """LuxCore glossy2 / Lux glossy Kd -> the canonical substrate's FresnelBlend Kd with the same diffuse albedo:
-    x K = (1 - Q)/(23/28) = 1.21290 (glossy2's diffuse Kd/pi (1 - Schlick(Ks, wi.h)), albedo (1 - Q) Kd (1 - Ks);
-    FresnelBlend's 23/28 Kd (1 - Ks): slg/materials/glossy2.cpp, pbrt-v3 src/core/reflection.cpp).
+def _tau_value(tau: np.ndarray) -> Any:
+    """A coat absorption as a canonical value: a number when grey, else RGB."""
+    return float(tau[0]) if np.ptp(tau) == 0.0 else {"rgb": [float(x) for x in np.broadcast_to(tau, 3)]}
 
-    Domain: a number or RGB >= 0: exact (the albedo; the angular shape of the lobe differs, which the rule's
-    approximate entry says); negative parts clamped to 0, reported; a texture kept, reported; spectra pass.
-    Round trip with kd_to_schlick 1e-12 relative."""
-    return _scale_kd(kd, schlick_to_fresnelblend(), "glossy2's diffuse albedo is 1.21290 x FresnelBlend's")
+
+def _numbers(v: Any) -> np.ndarray | None:
+    """A constant as channels: a number, an RGB value or a native list of 1 or 3 numbers (an argument read
+    as the file gives it); None for anything else (a texture)."""
+    c = channels(v)
+    if c is None and isinstance(v, (list, tuple)) and len(v) in (1, 3) and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+        c = np.asarray(v, dtype=float)
+    return c
+
+
+def _coat_tau(ka: Any, d: Any) -> tuple[np.ndarray, str]:
+    """tau = clamp(ka, 0, 1) x d per channel, as LuxCore and Lux apply it (0 unless d > 0); a textured ka or d is
+    taken as no absorption, with the reason."""
+    ka_c = np.array([0.0]) if ka is None else _numbers(ka)
+    d_c = np.array([0.0]) if d is None else _numbers(d)
+    if ka_c is None or d_c is None:
+        return np.array([0.0]), "a textured coat absorption (ka, d) is not converted: read as none"
+    depth = float(d_c[0])
+    if not depth > 0.0 or not math.isfinite(depth):
+        return np.zeros_like(ka_c), ""
+    return np.clip(ka_c, 0.0, 1.0) * depth, ""
+
+
+def _albedo_factor(tau: np.ndarray) -> np.ndarray:
+    """P(tau) / (23/28) per channel: a glossy2 Kd under coat absorption tau times this is the canonical
+    (FresnelBlend) Kd with the same diffuse albedo."""
+    return np.array([schlick_albedo(float(t)) for t in tau]) / AS_FACTOR
+
+
+@converter(inverse="common.plastic_fit.kd_to_schlick")
+def schlick_kd(kd: Any, ka: Any = None, d: Any = None, *_: Any) -> Any:
+    """LuxCore glossy2 / Lux glossy (kd, ka, d) -> the canonical substrate's (diffuse_reflectance, coat_absorption):
+    the FresnelBlend Kd with the same diffuse albedo, Kd x P(tau)/(23/28) (x 1.21290 with no absorption), and
+    tau = clamp(ka, 0, 1) d (glossy2's base is Kd/pi (1 - Schlick(ks, wi.h)) exp(-tau (1/mu_i + 1/mu_o)),
+    FresnelBlend's albedo 23/28 Kd (1 - Ks): slg/materials/glossy2.cpp and material.cpp CoatingAbsorption,
+    pbrt-v3 src/core/reflection.cpp).
+
+    Domain: kd a number or RGB >= 0: exact (the albedo; the lobe's angular shape differs, which the rule's
+    approximate entry says); negative parts clamped to 0, reported; a texture kept, reported; spectra pass. ka a
+    number or RGB (clamped to [0, 1] as LuxCore does), d a number (no absorption unless > 0); a textured ka or d is
+    read as no absorption, reported. Round trip with kd_to_schlick 1e-12 relative."""
+    tau, why = _coat_tau(ka, d)
+    factor = _albedo_factor(tau)
+    c = channels(kd)
+    if c is not None and factor.size > c.size:
+        kd = {"rgb": [float(x) for x in np.broadcast_to(c, 3)]}
+    shown = f"{factor[0]:.5f}" if np.ptp(factor) == 0.0 else str(np.round(factor, 5).tolist())
+    out = _scale_kd(kd, factor, f"glossy2's diffuse albedo under coat absorption tau is P(tau) Kd (1-Ks), "
+                                f"FresnelBlend's 23/28 Kd (1-Ks): x {shown}")
+    value, reason = (out.value, out.reason) if isinstance(out, Approx) else (out, "")
+    reason = "; ".join(r for r in (reason, why) if r)
+    result = (value, _tau_value(tau))
+    return Approx(result, reason) if reason else result
 
 
 @converter(inverse=schlick_kd)
-def kd_to_schlick(kd: Any, *_: Any) -> Any:
-    """The canonical substrate's FresnelBlend Kd -> a glossy2 / Lux glossy Kd with the same diffuse albedo:
-    x 1/K = 0.82447, clamped to 1 (reported).
+def kd_to_schlick(kd: Any, tau: Any = None, *_: Any) -> Any:
+    """The canonical substrate's (diffuse_reflectance, coat_absorption) -> a glossy2 / Lux glossy Kd with the same
+    diffuse albedo under the coat absorption written (`coat_ka`, `coat_d`): x (23/28)/P(tau), clamped to 1
+    (reported). With no coat_absorption (a pbrt-v3 substrate) tau is `stand_in_tau(kd)`: `fresnelblend_tau`, whose
+    exp(-tau/mu) falloff stands in for FresnelBlend's 1 - (1 - mu/2)^5, or less where Kd would pass 1 (reported).
 
-    Domain: a number or RGB: exact inside [0, K]; above, clamped to 1 (glossy2 refuses nothing but a Kd above 1
-    reflects more than it receives), reported; a texture kept, reported. Round trip with schlick_kd 1e-12."""
-    out = _scale_kd(kd, 1.0 / schlick_to_fresnelblend(), "glossy2's diffuse albedo is 1.21290 x FresnelBlend's")
+    Domain: kd a number or RGB: exact inside the range that stays <= 1; above, clamped to 1 (glossy2 refuses nothing
+    but a Kd above 1 reflects more than it receives), reported; a texture kept, reported. tau None, a number or RGB
+    >= 0. Round trip with schlick_kd 1e-12."""
+    t, why = _export_tau(tau, kd)
+    factor = 1.0 / _albedo_factor(t)
+    c = channels(kd)
+    if c is not None and factor.size > c.size:
+        kd = {"rgb": [float(x) for x in np.broadcast_to(c, 3)]}
+    shown = f"{factor[0]:.5f}" if np.ptp(factor) == 0.0 else str(np.round(factor, 5).tolist())
+    out = _scale_kd(kd, factor, f"glossy2's diffuse albedo under coat absorption tau is P(tau) Kd (1-Ks), "
+                                f"FresnelBlend's 23/28 Kd (1-Ks): x {shown}")
     value, reason = (out.value, out.reason) if isinstance(out, Approx) else (out, "")
     c = channels(value)
     if c is not None and np.any(c > 1.0 + 1e-12):
-        return Approx(constant_like(np.minimum(c, 1.0), value), "; ".join(
-            r for r in (reason, f"Kd {np.round(c, 4).tolist()} clamped to 1") if r))
-    return out
+        value = constant_like(np.minimum(c, 1.0), value)
+        reason = "; ".join(r for r in (reason, f"Kd {np.round(c, 4).tolist()} clamped to 1") if r)
+    reason = "; ".join(r for r in (why, reason) if r)
+    return Approx(value, reason) if reason else value
+
+
+def stand_in_tau(kd: Any) -> float:
+    """The coat absorption that stands in for FresnelBlend's falloff under a canonical Kd: `fresnelblend_tau`, less
+    where the glossy2 Kd that keeps the albedo would pass 1 (`max_tau`); 0 for a Kd that is not a constant."""
+    c = channels(kd)
+    if c is None:
+        return 0.0
+    return min(fresnelblend_tau(), max_tau(AS_FACTOR * float(np.max(np.clip(c, 0.0, None)))))
+
+
+def _export_tau(tau: Any, kd: Any) -> tuple[np.ndarray, str]:
+    """The coat absorption to write: the canonical one, or FresnelBlend's stand-in when there is none."""
+    if tau is None:
+        t = stand_in_tau(kd)
+        if t <= 0.0:
+            return np.array([0.0]), ""
+        bound = "" if t == fresnelblend_tau() else f", less than the best fit {fresnelblend_tau():.4f} to keep Kd <= 1"
+        return np.array([t]), (f"FresnelBlend's diffuse falloff 1 - (1 - mu/2)^5 per direction as glossy2's coat "
+                               f"absorption exp(-{t:.4f}/mu) (least squares, cosine-weighted{bound}; "
+                               f"transpiler/converters/common/plastic_fit.py)")
+    c = channels(tau)
+    if c is None:
+        return np.array([0.0]), "a coat absorption that is not a constant is not written"
+    return np.clip(np.where(np.isfinite(c), c, 0.0), 0.0, None), ""
+
+
+@converter
+def coat_ka(tau: Any = None, kd: Any = None, *_: Any) -> Any:
+    """glossy2 / Lux glossy `ka` for the canonical coat_absorption tau (FresnelBlend's stand-in for the canonical
+    Kd when None, `stand_in_tau`): tau
+    itself when it is at most 1, else tau / max(tau) (`coat_d` writes the depth); None (not written) for none.
+
+    Domain: tau None, a number or RGB >= 0 (negative or non-finite parts as 0), kd any canonical Kd; exact:
+    ka x d = tau."""
+    t, _ = _export_tau(tau, kd)
+    top = float(np.max(t))
+    if top <= 0.0:
+        return None
+    return _tau_value(t if top <= 1.0 else t / top)
+
+
+@converter
+def coat_d(tau: Any = None, kd: Any = None, *_: Any) -> Any:
+    """glossy2 / Lux glossy `d` for the canonical coat_absorption tau: 1, or max(tau) above 1 (`coat_ka`); None
+    (not written) for none.
+
+    Domain: as coat_ka; exact."""
+    t, _ = _export_tau(tau, kd)
+    top = float(np.max(t))
+    if top <= 0.0:
+        return None
+    return 1.0 if top <= 1.0 else top

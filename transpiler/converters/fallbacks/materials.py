@@ -197,9 +197,15 @@ def _plastic_to_fresnelblend(e: dict, scene: dict, model: str) -> tuple[dict, st
         ks_c = np.array([f0])
         notes.append(f"Ks not constant: Kd fitted for Ks = F0 = {f0:.4f}")
     rho = p.get("diffuse_reflectance", 0.5)
-    c = plastic_fit.lobe_factor(model)
     rho_c = channels(rho)
     one_minus_ks = np.maximum(1.0 - ks_c, 1e-12)
+    tau = 0.0
+    if model == "schlick":
+        # glossy2's coat absorption as the coat's grazing falloff, as much as a Kd <= 1 allows (plastic_fit.py)
+        top = 1.0 if rho_c is None else float(np.max(np.clip(rho_c, 0.0, 1.0)))
+        need = float(np.max(plastic_fit.plastic_albedo(top, eta, a, dist, nonlinear) / one_minus_ks))
+        tau = min(plastic_fit.plastic_tau(eta, a, dist), plastic_fit.max_tau(need))
+    c = plastic_fit.lobe_factor(model, tau)
     if rho_c is not None:
         factor = plastic_fit.plastic_albedo(rho_c, eta, a, dist, nonlinear) / (c * one_minus_ks)
         factor = np.where(rho_c > 0.0, factor / np.where(rho_c > 0.0, rho_c, 1.0), 0.0)
@@ -212,7 +218,9 @@ def _plastic_to_fresnelblend(e: dict, scene: dict, model: str) -> tuple[dict, st
     e["type"] = "substrate"
     e["params"] = {"diffuse_reflectance": kd, "specular_reflectance": ks,
                    "alpha_u": p.get("alpha_u", alpha), "alpha_v": p.get("alpha_v", alpha)}  # u/v of an anisotropic coat
-    formula = "FresnelBlend 23/28" if model == "fresnelblend" else "Schlick coat 1-Q"
+    if model == "schlick":
+        e["params"]["coat_absorption"] = tau
+    formula = "FresnelBlend 23/28" if model == "fresnelblend" else f"Schlick coat P(tau), coat absorption tau {tau:.4f}"
     f = np.atleast_1d(factor)
     shown = f"{f[0]:.4f}" if np.ptp(f) < 1e-12 else str(np.round(f, 4).tolist())
     detail = (f"Kd = A_plastic(rho, eta {eta:.4g}, alpha, nonlinear)/(c (1-Ks)), c = {c:.5f} ({formula}): "
@@ -237,8 +245,20 @@ def _fresnelblend_to_plastic(e: dict, scene: dict, model: str) -> tuple[dict, st
         spec, snote = ks, "; a Ks texture kept unscaled as the specular reflectance, Kd fitted for Ks = F0(1.5)"
     else:
         spec, snote = _fit_scale(ks, np.array([1.0 / f0]), scene, e.get("id"), "ks")
+    absorbed = _coat_absorption_note(p)
     out = _plastic(e, kd, spec, alpha)
-    return out, f"rho = plastic_rho(c (1-Ks) Kd, 1.5, alpha), c = {c:.5f}: diffuse albedo matched{note}{snote}"
+    return out, f"rho = plastic_rho(c (1-Ks) Kd, 1.5, alpha), c = {c:.5f}: diffuse albedo matched{note}{snote}{absorbed}"
+
+
+def _coat_absorption_note(p: dict) -> str:
+    """What a target without glossy2's coat absorption says of a substrate that has one (its albedo is in Kd)."""
+    tau = channels(p.get("coat_absorption"))
+    if tau is None and "coat_absorption" in p:
+        return "; a coat absorption that is not a constant is not reproduced"
+    if tau is None or not np.any(tau > 0.0):
+        return ""
+    return (f"; the coat absorption exp(-{_fmt(p['coat_absorption'])} (1/mu_i + 1/mu_o)) is not reproduced "
+            f"(its albedo is in Kd)")
 
 
 @converter
@@ -263,15 +283,15 @@ def plastic_to_glossy2(e: dict, scene: dict) -> tuple[dict, str]:
     The canonical substrate's Kd is FresnelBlend's, so the fitted glossy2 Kd is stored x K (`schlick_kd`) and
     the glossy2 rule writes it back x 1/K."""
     out, why = _plastic_to_fresnelblend(e, scene, "schlick")
-    kd = out["params"]["diffuse_reflectance"]
+    kd, tau = out["params"]["diffuse_reflectance"], out["params"]["coat_absorption"]
     if isinstance(kd, dict) and "texture" in kd:
         tex = scene.get("textures", {}).get(kd["texture"], {})
         if tex.get("type") == "scale" and isinstance(tex.get("params", {}).get("scale"), (int, float, dict)):
             sc = tex["params"]["scale"]
-            k = schlick_to_fresnelblend()
+            k = schlick_to_fresnelblend(tau)
             tex["params"]["scale"] = sc * k if isinstance(sc, (int, float)) else {"rgb": [x * k for x in sc["rgb"]]}
     else:
-        out["params"]["diffuse_reflectance"] = schlick_kd(kd)
+        out["params"]["diffuse_reflectance"] = unwrap(schlick_kd(kd, tau, 1.0))[0][0]
     return out, why
 
 
@@ -597,6 +617,7 @@ def substrate_to_coateddiffuse(e: dict, scene: dict) -> tuple[dict, str]:
         clamped = min(max(eta, 1.01), 4.0)
         note = f"Ks {f0:g} as the coat's F0: IOR {clamped:.4g}" + (" (clamped)" if clamped != eta else "")
         eta = clamped
+    note += _coat_absorption_note(p)
     return _coated_diffuse(e, kd, p, eta), note
 
 
