@@ -12,7 +12,7 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import assets, canonical, formats, inputs, passes, progress
+from . import assets, canonical, formats, inputs, meshes, passes, progress
 from . import outdir as output
 from .engine.exporter import Exporter
 from .engine.importer import Importer
@@ -163,7 +163,8 @@ def _save(scene: Scene, outdir: Path, fmt: formats.Format, missing_assets: str, 
     from . import accuracy
 
     try:
-        with accuracy.using(knobs), inputs.using(scene.policy):  # export's mesh reads are bounded as the scene's
+        # export's mesh reads are bounded as the scene's, and each mesh file is read once
+        with accuracy.using(knobs), inputs.using(scene.policy), meshes.shared_reads():
             tree = passes.run(scene.tree, format, report, options)
             native = Exporter(table, tree, report, options).run()
         progress.stage("finding assets")

@@ -17,6 +17,18 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
     An image (slot `image`) in a format the target does not read is converted first."""
     plan: dict[Path, str] = {}
     used: set[str] = set()
+    roots: list[tuple[Path, Path]] = []
+    relative: dict[Path, str] = {}  # thousands of shapes name a few files: each is placed once
+
+    def _rel(src: Path) -> str:
+        rel = relative.get(src)
+        if rel is None:
+            if not roots:
+                from .meshes import generated_dir
+
+                roots.append((generated_dir().resolve(), source_dir.resolve()))
+            rel = relative[src] = _relative(src, source_dir, roots[0])
+        return rel
 
     def visit(node: Node) -> None:
         for name, p in list(node.params.items()):
@@ -28,10 +40,10 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
                     where = f"{node.kind} {node.id or node.type} parameter {name!r}"
                     if missing == "warn":
                         report.add("export", where, "dropped", reason=f"referenced file {src} is missing; path kept")
-                        p.value = _relative(src, source_dir) if key == "file" else {key: _relative(src, source_dir)}
+                        p.value = _rel(src) if key == "file" else {key: _rel(src)}
                         continue
                     raise MissingAsset(f"{where}: referenced file not found: {src}", node.loc)
-                wanted = _printable_name(_relative(src, source_dir))
+                wanted = _printable_name(_rel(src))
                 if p.type == "image" and readable_images is not None:
                     src, wanted = _readable_image(src, wanted, readable_images, node, name, report)
                 rel = plan.get(src)
@@ -104,20 +116,22 @@ def _printable_name(rel: str) -> str:
     return "".join("_" if c == "$" or (c < " " or c == "\x7f") else c for c in rel)
 
 
-def _relative(src: Path, source_dir: Path) -> str:
+def _relative(src: Path, source_dir: Path, roots: tuple[Path, Path] | None = None) -> str:
     """Keep the folder layout below the scene's folder (or below the generated files' folder); flatten anything
-    outside it."""
-    from .meshes import generated_dir
+    outside it. `roots`: the generated folder and `source_dir`, resolved (by the caller, once for many files)."""
+    if roots is None:
+        from .meshes import generated_dir
 
+        roots = (generated_dir().resolve(), source_dir.resolve())
+    resolved = src.resolve()
     try:
-        rel = src.resolve().relative_to(generated_dir().resolve())
+        rel = resolved.relative_to(roots[0])
     except ValueError:
         pass
     else:  # a generator's own folder for one key (`@<hash>`, converters/common/envmap_mapping.py) is not part of the name
         return Path(*(part for part in rel.parts if not part.startswith("@"))).as_posix()
     try:
-        rel = src.resolve().relative_to(source_dir.resolve())
-        return rel.as_posix()
+        return resolved.relative_to(roots[1]).as_posix()
     except ValueError:
         return Path("assets", src.name).as_posix()
 

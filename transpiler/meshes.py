@@ -5,18 +5,54 @@ from __future__ import annotations
 
 import atexit
 import hashlib
+import os
 import shutil
 import tempfile
 import threading
+from contextlib import contextmanager
+from contextvars import ContextVar
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable, Iterator, TypeVar
 
 import numpy as np
+
+T = TypeVar("T")
 
 if TYPE_CHECKING:
     from .meshio.mesh import Mesh
 
 _GENERATED = threading.local()
+
+
+_SHARED_READS: ContextVar[dict | None] = ContextVar("transpiler_shared_mesh_reads", default=None)
+
+
+@contextmanager
+def shared_reads() -> Iterator[None]:
+    """Inside the block (one export), a mesh file read through `read_once` is parsed once: a Mitsuba scene whose
+    thousands of shapes name a dozen OBJ files would otherwise read each file once per shape."""
+    token = _SHARED_READS.set({})
+    try:
+        yield
+    finally:
+        _SHARED_READS.reset(token)
+
+
+def read_once(path: str | Path, part: object, load: Callable[[], T]) -> T:
+    """`load()`, or what it gave for the same file (device and inode, size, mtime) and `part` (a shape index) earlier
+    in the same `shared_reads` block; outside one, always `load()`. Callers must not change what it returns
+    (meshes are replaced, not edited: `flip_v`, `dataclasses.replace`)."""
+    cache = _SHARED_READS.get()
+    if cache is None:
+        return load()
+    try:
+        st = os.stat(path)
+        key = (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, part)
+    except OSError:
+        return load()
+    if key not in cache:
+        cache[key] = load()
+    return cache[key]
 
 
 def generated_dir() -> Path:
@@ -316,9 +352,8 @@ def _check_key(kind: str, path: str | Path, shape_index: int) -> tuple:
     """A file's identity while it is unchanged, with the input bound it was read under (a refusal depends on it)."""
     from .inputs import current
 
-    p = Path(path)
-    st = p.stat()
-    return (str(p.resolve()), st.st_mtime_ns, st.st_size, kind, int(shape_index), current().max_input_size)
+    st = os.stat(path)  # the device and inode name the file through any symlink, without resolving its path
+    return (st.st_dev, st.st_ino, st.st_mtime_ns, st.st_size, kind, int(shape_index), current().max_input_size)
 
 
 def finite_part(mesh: "Mesh") -> tuple["Mesh", int, int]:

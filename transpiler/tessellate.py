@@ -511,4 +511,27 @@ def tessellate(shape_type: str, params: Mapping[str, Any] | None = None, *,
         raise ValueError(f"cannot tessellate shape type {shape_type!r}; known: {', '.join(SHAPES)}") from None
     params = params or {}
     kwargs = {name: params[name] for name in names if params.get(name) is not None}
-    return func(**kwargs, resolution=resolution, tolerance=tolerance)
+    try:
+        key = (shape_type, tuple(sorted((k, float(v)) for k, v in kwargs.items())), resolution, tolerance)
+        hash(key)
+    except (TypeError, ValueError):  # a value that is not one number: tessellated (and refused) as it is
+        return func(**kwargs, resolution=resolution, tolerance=tolerance)
+    return _tessellated(key, func, kwargs)
+
+
+def _tessellated(key: tuple, func: Callable[..., tuple[Mesh, float]], kwargs: dict) -> tuple[Mesh, float]:
+    """`func`'s mesh for one set of parameters, built once per process (scenes repeat the same unit sphere
+    thousands of times) and returned read-only, so that no caller can change what another one holds."""
+    hit = _TESSELLATED.get(key)
+    if hit is None:
+        mesh, deviation = func(**kwargs, resolution=key[2], tolerance=key[3])
+        for a in (mesh.positions, mesh.indices, mesh.normals, mesh.uvs):
+            if isinstance(a, np.ndarray):
+                a.flags.writeable = False
+        if len(_TESSELLATED) >= 256:
+            _TESSELLATED.pop(next(iter(_TESSELLATED)))
+        hit = _TESSELLATED[key] = (mesh, deviation)
+    return hit
+
+
+_TESSELLATED: dict[tuple, tuple[Mesh, float]] = {}

@@ -69,3 +69,40 @@ def test_rectangle_and_cube_meshes_are_exact():
     c = fb("cube_to_mesh")({"class": "shape", "type": "cube", "params": {}}, {})
     assert c["params"]["positions"].shape == (24, 3) and c["params"]["indices"].shape == (12, 3)
     assert abs(c["params"]["positions"]).max() == 1.0
+
+
+def test_spheres_and_disks_of_any_radius_share_the_unit_mesh():
+    """A full sphere of radius r is the unit sphere's mesh under to_world x diag(r, r, r, 1), a disk's under
+    diag(r, r, 1, 1) (its height kept): the same positions for every radius, so the content-hashed mesh files of a
+    scene of many small spheres are one file; the deviation is stated for the real radius."""
+    import numpy as np
+
+    from transpiler.tessellate import tessellate
+
+    tess = converters.get("fallbacks.shapes.tessellate_shape").func
+    move = np.array([[1.0, 0, 0, 2], [0, 1, 0, 3], [0, 0, 1, 4], [0, 0, 0, 1]])
+    outs = [tess({"class": "shape", "type": "sphere", "params": {"radius": r, "to_world": move}}, {}) for r in (0.3, 2.5)]
+    unit, dev1 = tessellate("sphere", {"radius": 1.0})
+    for (e, detail), r in zip(outs, (0.3, 2.5)):
+        assert e["type"] == "trianglemesh" and np.array_equal(e["params"]["positions"], unit.positions)
+        assert np.allclose(e["params"]["to_world"], move @ np.diag([r, r, r, 1.0]), rtol=0, atol=0)
+        assert f"max deviation {dev1 * r:.3g}" in detail
+    disk, _ = tess({"class": "shape", "type": "disk", "params": {"radius": 0.4, "height": 0.25}}, {})
+    assert np.array_equal(disk["params"]["positions"], tessellate("disk", {"radius": 1.0, "height": 0.25})[0].positions)
+    assert np.array_equal(disk["params"]["to_world"], np.diag([0.4, 0.4, 1.0, 1.0]))
+    # clipped spheres and holed disks keep their own meshes
+    clipped, _ = tess({"class": "shape", "type": "sphere", "params": {"radius": 0.5, "z_min": 0.0}}, {})
+    assert "to_world" not in clipped["params"] and np.abs(clipped["params"]["positions"]).max() <= 0.5 + 1e-12
+    holed, _ = tess({"class": "shape", "type": "disk", "params": {"radius": 0.5, "inner_radius": 0.1}}, {})
+    assert "to_world" not in holed["params"]
+
+
+def test_a_luxcore_scene_of_spheres_writes_one_mesh_file(tmp_path):
+    import transpiler
+
+    spheres = "".join(f'AttributeBegin\nTranslate {i} 0 0\nShape "sphere" "float radius" [ {0.1 + 0.05 * i} ]\nAttributeEnd\n'
+                      for i in range(6))
+    (tmp_path / "s.pbrt").write_text('LookAt 0 0 5 0 0 0 0 1 0\nCamera "perspective"\nWorldBegin\n'
+                                     f'Material "matte"\n{spheres}WorldEnd\n')
+    transpiler.convert(tmp_path / "s.pbrt", tmp_path / "lc", "luxcore")
+    assert len(list((tmp_path / "lc" / "meshes").iterdir())) == 1

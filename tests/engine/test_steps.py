@@ -84,3 +84,75 @@ def test_shapes_the_target_lacks_are_tessellated_and_timed(tmp_path):
     _, report = transpiler.convert(tmp_path / "cone.pbrt", tmp_path / "o", "mitsuba-3")
     # the two cones differ in their transform, which the tessellation bakes in: two runs
     assert _spent(report)["tessellation"] == {"computed": 2, "reused": 0}
+
+
+def test_step_keys_tell_types_apart_and_clones_share_only_read_only_arrays():
+    """The step cache's key distinguishes 1, 1.0, True and '1' (as the JSON it replaced did); a cloned element
+    shares a read-only array (a tessellated unit mesh) and copies a writeable one."""
+    from transpiler.engine import steps
+
+    keys = {steps.key_of("c", {"class": "shape", "type": "t", "params": {"x": v}}, {}) for v in (1, 1.0, True, "1", None)}
+    assert len(keys) == 5
+    frozen = np.arange(6.0)
+    frozen.flags.writeable = False
+    live = np.arange(6.0)
+    e = {"params": {"positions": frozen, "normals": live, "nested": [{"a": 1.0}], "t": (1, "x")}}
+    c = steps.clone(e)
+    assert c["params"]["positions"] is frozen
+    assert c["params"]["normals"] is not live and np.array_equal(c["params"]["normals"], live)
+    assert c == {"params": {"positions": frozen, "normals": c["params"]["normals"], "nested": [{"a": 1.0}], "t": (1, "x")}}
+    assert c["params"]["nested"] is not e["params"]["nested"]
+
+
+def test_a_tessellation_is_computed_once_and_read_only():
+    from transpiler.tessellate import tessellate
+
+    a, dev_a = tessellate("sphere", {"radius": 1.0}, resolution=24)
+    b, dev_b = tessellate("sphere", {"radius": 1.0, "to_world": np.eye(4)}, resolution=24)
+    assert a is b and dev_a == dev_b
+    assert not a.positions.flags.writeable and not a.indices.flags.writeable
+    c, _ = tessellate("sphere", {"radius": 1.0}, resolution=32)
+    assert c is not a and c.n_triangles > a.n_triangles
+
+
+def test_a_mesh_file_is_read_once_per_export(tmp_path):
+    """Inside meshes.shared_reads (one export) a file is parsed once however many shapes name it; changed on
+    disk, it is read again; outside the block, every time."""
+    import os
+
+    from transpiler import meshes
+
+    f = tmp_path / "m.obj"
+    f.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    calls = []
+
+    def load():
+        calls.append(1)
+        return len(calls)
+
+    with meshes.shared_reads():
+        assert [meshes.read_once(f, 0, load) for _ in range(5)] == [1] * 5
+        assert meshes.read_once(f, 1, load) == 2  # another shape index of the file
+        f.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\n")
+        os.utime(f, ns=(1, 1))
+        assert meshes.read_once(f, 0, load) == 3
+    assert meshes.read_once(f, 0, load) == 4 and meshes.read_once(f, 0, load) == 5
+
+
+def test_a_mitsuba_scene_of_many_shapes_on_one_obj_reads_it_once(tmp_path, monkeypatch):
+    from transpiler.meshio import obj
+
+    (tmp_path / "m.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+    shapes = "".join(f'<shape type="obj"><string name="filename" value="m.obj"/>'
+                     f'<transform name="toWorld"><translate x="{i}"/></transform></shape>' for i in range(20))
+    sensor = ('<sensor type="perspective"><float name="fov" value="40"/><film type="hdrfilm">'
+              '<integer name="width" value="8"/><integer name="height" value="8"/></film></sensor>')
+    (tmp_path / "s.xml").write_text(f'<scene version="0.6.0">{sensor}{shapes}</scene>')
+    reads = []
+    real = obj.read_obj
+    monkeypatch.setattr(obj, "read_obj", lambda *a, **k: reads.append(a[0]) or real(*a, **k))
+    scene = transpiler.load(tmp_path / "s.xml")
+    before = len(reads)
+    transpiler.save(scene, tmp_path / "out", "pbrt-v3")
+    assert len(reads) - before == 1
+    assert len(list((tmp_path / "out" / "meshes").iterdir())) == 1

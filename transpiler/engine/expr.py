@@ -16,7 +16,7 @@ import ast
 import math
 import operator
 from functools import lru_cache
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 import numpy as np
 
@@ -200,8 +200,111 @@ MISSING = _Missing()
 
 def evaluate(text: str, names: Mapping[str, Any]) -> Any:
     """Evaluate `text` with `names` (parameter values); `has_x` is true when x is set."""
-    tree = compile_expr(text)
-    return _eval(tree.body, names)
+    return _closure(text)(names)
+
+
+@lru_cache(maxsize=None)
+def _closure(text: str) -> Callable[[Mapping[str, Any]], Any]:
+    """`text` as a Python closure over the names, built once: the same semantics as `_eval`, without dispatching
+    on the node type at every evaluation (rules evaluate their `when` for every element of big scenes)."""
+    return _build(compile_expr(text).body)
+
+
+_BIN_OPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
+            ast.Pow: operator.pow, ast.MatMult: operator.matmul}
+_LAZY_FUNCS = ("is_texture", "named", "near_named")  # called even with a missing argument
+
+
+def _build(node: ast.AST) -> Callable[[Mapping[str, Any]], Any]:
+    """The closure of one node (see `_eval`, which it mirrors case by case)."""
+    if isinstance(node, ast.Constant):
+        value = node.value
+        return lambda names: value
+    if isinstance(node, ast.Name):
+        ident = node.id
+        if ident in ("true", "True"):
+            return lambda names: True
+        if ident in ("false", "False"):
+            return lambda names: False
+        if ident in ("none", "None", "missing"):
+            return lambda names: MISSING
+        if ident.startswith("has_"):
+            key = ident[4:]
+            return lambda names: key in names
+        return lambda names: names.get(ident, MISSING)
+    if isinstance(node, ast.Attribute):
+        owner_of, attr = _build(node.value), node.attr
+
+        def attribute(names):
+            owner = owner_of(names)
+            return owner.get(attr, MISSING) if isinstance(owner, Mapping) else MISSING
+        return attribute
+    if isinstance(node, ast.BoolOp):
+        parts = [_build(v) for v in node.values]
+        if isinstance(node.op, ast.And):
+            return lambda names: all(_truthy(f(names)) for f in parts)
+
+        def either(names):
+            last: Any = MISSING
+            for f in parts:
+                last = f(names)
+                if _truthy(last):
+                    return last
+            return last
+        return either
+    if isinstance(node, ast.UnaryOp):
+        operand = _build(node.operand)
+        if isinstance(node.op, ast.Not):
+            return lambda names: not _truthy(operand(names))
+        return lambda names: -operand(names)
+    if isinstance(node, ast.IfExp):
+        test, body, orelse = _build(node.test), _build(node.body), _build(node.orelse)
+        return lambda names: body(names) if _truthy(test(names)) else orelse(names)
+    if isinstance(node, ast.BinOp):
+        left, right, op = _build(node.left), _build(node.right), _BIN_OPS[type(node.op)]
+        matmul = isinstance(node.op, ast.MatMult)
+
+        def binop(names):
+            a, b = left(names), right(names)
+            if a is MISSING or b is MISSING:
+                return MISSING
+            if matmul or _is_list(a) or _is_list(b):
+                try:  # vectors element-wise, matrices by product
+                    return op(np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64))
+                except (TypeError, ValueError):
+                    return MISSING
+            try:
+                return op(_comparable(a), _comparable(b))
+            except (TypeError, ZeroDivisionError):
+                return MISSING
+        return binop
+    if isinstance(node, ast.Compare):
+        first = _build(node.left)
+        chain = [(op, _build(comp)) for op, comp in zip(node.ops, node.comparators)]
+
+        def compare(names):
+            left = first(names)
+            for op, comp in chain:
+                right = comp(names)
+                if not _compare(op, left, right):
+                    return False
+                left = right
+            return True
+        return compare
+    if isinstance(node, (ast.Tuple, ast.List)):
+        elts = [_build(e) for e in node.elts]
+        return lambda names: [f(names) for f in elts]
+    if isinstance(node, ast.Call):
+        args_of = [_build(a) for a in node.args]
+        func, lazy = FUNCS[node.func.id], node.func.id in _LAZY_FUNCS
+
+        def call(names):
+            args = [f(names) for f in args_of]
+            if not lazy and any(a is MISSING for a in args):
+                return MISSING
+            return func(*args)
+        return call
+    raise RuleError(f"cannot evaluate {ast.dump(node)}")
 
 
 def _eval(node: ast.AST, names: Mapping[str, Any]) -> Any:

@@ -34,6 +34,7 @@ class Importer:
         self.native = native
         self.report = report
         self.scene = canonical.new_scene({"file": str(native.source), "format": native.format})
+        self._resolved: dict[tuple[str | None, str], str] = {}  # (naming file, name) -> the file (_resolve)
         self.by_id: dict[str, Node] = {n.id: n for n in native.nodes if n.id}
         # Ids of nested elements too (a Mitsuba bsdf with an id inside a bumpmap).
         for key, node in (native.extra.get("ids") or {}).items():
@@ -493,9 +494,14 @@ class Importer:
 
         if "\x00" in name or not name.strip():
             raise ConversionError(f"file name {name!r} is empty or holds a NUL character", loc or node.loc)
+        here = node.loc.file if node.loc is not None and node.loc.file else None
+        memo = self._resolved  # thousands of shapes name the same few files
+        known = memo.get((here, name))
+        if known is not None:
+            return known
         p = Path(name)
         top = Path(self.native.source).resolve().parent
-        bases = [] if p.is_absolute() else [Path(node.loc.file).parent] if node.loc is not None and node.loc.file else []
+        bases = [] if p.is_absolute() else [Path(here).parent] if here else []
         bases += [top] + [top / d for d in self.native.extra.get("paths") or []]
         bases += list(top.parents)[:3]
         found = next((b / p for b in ([Path("/")] if p.is_absolute() else bases) if (b / p).exists()), None)
@@ -503,6 +509,7 @@ class Importer:
         if not self.options.get("allow_outside_assets") and not path.is_relative_to(top):
             raise ConversionError(f"referenced file {name!r} lies outside the scene's folder {top} "
                                   "(use --allow-outside-assets to accept it)", loc or node.loc)
+        memo[(here, name)] = str(path)
         return str(path)
 
     def _native_param(self, node: Node, pname: str) -> Param | None:

@@ -40,15 +40,22 @@ STEP_OF: dict[str, str] = {
 KINDS = ("resampling", "tessellation", "fitting", "baking")
 
 
+_SCALAR_TEXT = {float: repr, int: repr, bool: repr, str: repr, type(None): repr}  # distinct per type and value
+
+
 def _digest(value: Any, h: "hashlib._Hash") -> None:
-    """Feed a canonical value to the hash: arrays by dtype, shape and bytes, the rest as sorted JSON."""
-    if isinstance(value, np.ndarray):
+    """Feed a canonical value to the hash: arrays by dtype, shape and bytes, numbers and strings by their repr
+    (exact, and distinct across types: 1, 1.0, True, '1'), the rest as sorted JSON."""
+    text = _SCALAR_TEXT.get(type(value))
+    if text is not None:
+        h.update(text(value).encode())
+    elif isinstance(value, np.ndarray):
         h.update(f"nd{value.dtype.str}{value.shape}".encode())
         h.update(np.ascontiguousarray(value).tobytes())
     elif isinstance(value, dict):
         h.update(b"{")
         for k in sorted(value):
-            h.update(json.dumps(k).encode())
+            h.update(repr(k).encode())
             _digest(value[k], h)
         h.update(b"}")
     elif isinstance(value, (list, tuple)):
@@ -79,18 +86,35 @@ class Steps:
         """`func(copy of e, scene)`, or a copy of the result of an earlier run on an equal element."""
         kind = STEP_OF.get(name)
         if kind is None:
-            return func(copy.deepcopy(e), scene)
+            return func(clone(e), scene)
         key = key_of(name, e, scene.get("options", {}))
         t0 = time.perf_counter()
         cached = key in self._cache
         if cached:
-            result = _rebind(copy.deepcopy(self._cache[key]), e)
+            result = _rebind(clone(self._cache[key]), e)
         else:
-            result = func(copy.deepcopy(e), scene)
-            self._cache[key] = copy.deepcopy(result)
+            result = func(clone(e), scene)
+            self._cache[key] = clone(result)
         self.runs.append({"step": kind, "converter": name, "element": describe, "cached": cached,
                           "seconds": time.perf_counter() - t0, "source": e.get("loc")})
         return result
+
+
+def clone(value: Any) -> Any:
+    """A deep copy of a canonical value (dicts, lists, tuples, scalars, arrays) that shares read-only arrays
+    (a tessellated unit mesh: nothing may change them) instead of copying them; other objects by copy.deepcopy."""
+    kind = type(value)
+    if kind is dict:
+        return {k: clone(v) for k, v in value.items()}
+    if kind is list:
+        return [clone(v) for v in value]
+    if kind in (str, float, int, bool, type(None)):
+        return value
+    if kind is tuple:
+        return tuple(clone(v) for v in value)
+    if kind is np.ndarray:
+        return value if not value.flags.writeable else value.copy()
+    return copy.deepcopy(value)
 
 
 def _rebind(result: Any, e: dict) -> Any:
@@ -99,7 +123,7 @@ def _rebind(result: Any, e: dict) -> Any:
     if isinstance(new, dict):
         for k, v in e.items():
             if k not in ("type", "params", "class"):
-                new[k] = copy.deepcopy(v)
+                new[k] = clone(v)
     return result
 
 

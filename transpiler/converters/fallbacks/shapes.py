@@ -2,6 +2,7 @@
 the files a target reads (binary PLY, OBJ, LuxCore's PLY)."""
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from pathlib import Path
 from typing import Callable
@@ -135,14 +136,20 @@ def _read(e: dict):
     f = e["params"]["filename"]["file"]
     if not Path(f).is_file():
         raise MissingAsset(f"referenced mesh file not found: {f}")
-    try:
-        if e["type"] == "wo3mesh":
+    kind = e["type"]
+    index = int(e["params"].get("shape_index", 0)) if kind == "serialized" else 0
+
+    def load():
+        if kind == "wo3mesh":
             return wo3.read_wo3(f)
-        if e["type"] == "objmesh":
+        if kind == "objmesh":
             return meshes.merge(obj.read_obj(f))
-        if e["type"] == "serialized":
-            return serialized.read_serialized(f, int(e["params"].get("shape_index", 0)))
+        if kind == "serialized":
+            return serialized.read_serialized(f, index)
         return ply.read_ply(f)
+
+    try:
+        return meshes.read_once(f, (kind, index), load)
     except ValueError as exc:  # a malformed mesh file, or one beyond --max-input-size: located at its shape
 
         raise ConversionError(str(exc), Loc.of_element(e)) from None
@@ -220,6 +227,23 @@ def file_to_obj(e: dict, scene: dict) -> tuple:
 _ANALYTIC = ("radius", "z_min", "z_max", "phi_max", "inner_radius", "height", "p1", "p2")
 
 
+def _unit_shape(kind: str, params: dict) -> tuple[dict, list[float] | None]:
+    """A full sphere (no z clipping) or a disk without a hole as the unit one and the scale that makes it this one
+    (diag(r, r, r, 1); a disk's height stays: diag(r, r, 1, 1)), so scenes of many small spheres or disks share one
+    tessellated mesh (the mesh of radius r is r times the unit mesh: the same rings and segments); others as they
+    are, with None."""
+    r = params.get("radius", 1.0)
+    if not isinstance(r, (int, float)) or isinstance(r, bool) or not math.isfinite(r) or r <= 0.0 or r == 1.0:
+        return params, None
+    r = float(r)
+    if kind == "sphere" and params.get("z_min") in (None, -r) and params.get("z_max") in (None, r):
+        unit = {k: v for k, v in params.items() if k not in ("z_min", "z_max")}
+        return {**unit, "radius": 1.0}, [r, r, r, 1.0]
+    if kind == "disk" and not params.get("inner_radius"):
+        return {**params, "radius": 1.0}, [r, r, 1.0, 1.0]
+    return params, None
+
+
 @converter
 def tessellate_shape(e: dict, scene: dict) -> tuple[dict, str]:
     """An analytic shape the target lacks -> a triangle mesh (resolution from --tessellation, default 64 segments
@@ -227,12 +251,19 @@ def tessellate_shape(e: dict, scene: dict) -> tuple[dict, str]:
 
     Domain: an analytic shape of tessellate.SHAPES (sphere, cylinder, disk, cone, paraboloid, hyperboloid, rectangle,
     cube; parameters radius, z_min, z_max, phi_max, inner_radius, height, p1, p2): a trianglemesh, the max deviation
-    reported; other parameters (material, to_world, emitters) kept. Another type raises ValueError."""
+    reported; other parameters (material, to_world, emitters) kept; a full sphere or a disk without a hole becomes the
+    unit one's mesh under to_world x diag(r, r, r | 1, 1) (`_unit_shape`). Another type raises ValueError."""
     resolution = (scene.get("options") or {}).get("tessellation")
-    mesh, deviation = tessellate(e["type"], e["params"], resolution=resolution)
+    shape_params, scale = _unit_shape(e["type"], e["params"])
+    mesh, deviation = tessellate(e["type"], shape_params, resolution=resolution)
     size = max(float(np.abs(mesh.positions).max()), 1e-30)
     params = {k: v for k, v in e["params"].items() if k not in _ANALYTIC}
     params.update(positions=mesh.positions, indices=mesh.indices, normals=mesh.normals, uvs=mesh.uvs)
+    if scale is not None:  # the unit shape's mesh, scaled by the transform: one mesh file for every radius
+        to_world = np.asarray(params.get("to_world", np.eye(4)), dtype=np.float64)
+        params["to_world"] = to_world @ np.diag(scale)
+        deviation *= scale[0]
+        size *= scale[0]
     e["type"] = "trianglemesh"
     e["params"] = params
     return e, (f"{mesh.n_triangles} triangles, max deviation {deviation:.3g} "
