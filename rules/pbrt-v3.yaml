@@ -93,6 +93,7 @@ classes:
           frameaspectratio: {drop: "the frame aspect ratio follows the film resolution"}
           screenwindow: {drop: "a custom screen window is not converted"}
   film:
+    absent: {native: image, reason: "the file has no Film: pbrt-v3 uses image (src/core/api.cpp RenderOptions::FilmName) at its defaults, 1280 x 720 (src/core/film.cpp CreateFilm)"}
     rules:
       - native: image
         canonical: image
@@ -107,6 +108,7 @@ classes:
         fixed:
           pixel_format: {value: rgb, reason: "pbrt-v3 writes RGB images"}
   sampler:
+    absent: {native: halton, reason: "the file has no Sampler: pbrt-v3 uses halton (src/core/api.cpp RenderOptions::SamplerName) with its 16 samples a pixel (src/samplers/halton.cpp CreateHaltonSampler)"}
     rules:
       - {native: halton, canonical: halton, params: {pixelsamples: {canonical: sample_count, type: integer, default: 16},
                                                      samplepixelcenter: {drop: "no counterpart"}}}
@@ -138,6 +140,7 @@ classes:
     fallbacks:
       hammersley: {converter: fallbacks.settings.sampler_to_halton, reason: "pbrt-v3 has no Hammersley sampler; Halton is the closest low-discrepancy sequence"}
   filter:
+    absent: {native: box, reason: "the file has no PixelFilter: pbrt-v3 uses box (src/core/api.cpp RenderOptions::FilterName) of width 0.5 (src/filters/box.cpp CreateBoxFilter)"}
     rules:
       - native: box
         canonical: box
@@ -169,6 +172,7 @@ classes:
           xwidth: {canonical: radius_x, type: float, default: 2}
           ywidth: {canonical: radius_y, type: float, default: 2}
   integrator:
+    absent: {native: path, reason: "the file has no Integrator: pbrt-v3 uses path (src/core/api.cpp RenderOptions::IntegratorName) with maxdepth 5 (src/integrators/path.cpp CreatePathIntegrator)"}
     rules:
       - &path
         native: path

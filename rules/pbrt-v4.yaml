@@ -121,6 +121,7 @@ classes:
           shutteropen: {drop: "not converted", type: float}
           shutterclose: {drop: "not converted", type: float}
   film:
+    absent: {native: rgb, reason: "the file has no Film: pbrt-v4 uses rgb (src/pbrt/scene.cpp BasicSceneBuilder::BasicSceneBuilder) at its defaults, 1280 x 720 (src/pbrt/film.cpp FilmBaseParameters)"}
     rules:
       - &rgbfilm
         native: rgb
@@ -159,6 +160,7 @@ classes:
           lambdamin: {drop: "spectral range has no counterpart"}
           lambdamax: {drop: "spectral range has no counterpart"}
   sampler:
+    absent: {native: zsobol, reason: "the file has no Sampler: pbrt-v4 uses zsobol (src/pbrt/scene.cpp BasicSceneBuilder::BasicSceneBuilder) with 16 samples a pixel (src/pbrt/samplers.cpp ZSobolSampler::Create)"}
     rules:
       - native: sobol
         canonical: sobol
@@ -202,6 +204,7 @@ classes:
     fallbacks:
       hammersley: {converter: fallbacks.settings.sampler_to_halton, reason: "pbrt-v4 has no Hammersley sampler; Halton is the closest low-discrepancy sequence"}
   filter:
+    absent: {native: gaussian, reason: "the file has no PixelFilter: pbrt-v4 uses gaussian (src/pbrt/scene.cpp BasicSceneBuilder::BasicSceneBuilder) at its defaults (src/pbrt/filters.cpp GaussianFilter::Create)"}
     rules:
       - native: box
         canonical: box

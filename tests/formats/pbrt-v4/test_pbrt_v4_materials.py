@@ -339,7 +339,8 @@ def test_diffusetransmission_scale_on_a_texture_is_kept(tmp_path):
                      '"texture transmittance" "t" "float scale" [ 0.5 ]')
     p = s.tree["materials"]["dt"]["params"]
     assert p == {"scale": 0.5, "reflectance": {"texture": "t"}, "transmittance": {"texture": "t"}}
-    assert not [e for e in s.report.entries if e.status in ("approximated", "dropped")]
+    # (the file's absent Sampler is pbrt-v4's zsobol, read as Sobol' and reported: not this material's)
+    assert not [e for e in s.report.entries if e.status in ("approximated", "dropped") and "sampler" not in e.element]
     nodes, _ = export(s)
     assert pv(nodes["dt"], "scale") == 0.5 and pv(nodes["dt"], "reflectance") == {"texture": "t"}
 
