@@ -96,6 +96,7 @@ classes:
     unknown:
       reason: "this Mitsuba sensor type has no counterpart"
   film:
+    absent: {native: hdrfilm, reason: "the sensor has no film: Mitsuba uses hdrfilm of 768 x 576 (src/librender/sensor.cpp Sensor::Sensor; src/librender/film.cpp Film::Film)"}
     rules:
       - native: ldrfilm
         canonical: image
@@ -135,6 +136,7 @@ classes:
           pixelFormat: {canonical: pixel_format, type: string, default: rgb}
           componentFormat: {drop: "the output precision is a file choice"}
   sampler:
+    absent: {native: independent, reason: "the sensor has no sampler: Mitsuba uses independent with sampleCount 4 (src/librender/sensor.cpp Sensor::Sensor)"}
     rules:
       - {native: independent, canonical: independent, params: {sampleCount: {canonical: sample_count, type: integer, default: 4}}}
       - native: stratified
@@ -166,6 +168,7 @@ classes:
     fallbacks:
       maxmindist: {converter: fallbacks.settings.sampler_to_lowdiscrepancy, reason: "Mitsuba 0.6 has no max-min-distance sampler; ldsampler is the nearest"}
   filter:
+    absent: {native: gaussian, reason: "the film has no rfilter: Mitsuba uses gaussian of stddev 0.5 (src/librender/film.cpp Film::Film)"}
     rules:
       - native: box
         canonical: box

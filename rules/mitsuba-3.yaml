@@ -99,6 +99,7 @@ classes:
     unknown:
       reason: "this Mitsuba 3 sensor type has no counterpart"
   film:
+    absent: {native: hdrfilm, reason: "the sensor has no film: Mitsuba uses hdrfilm of 768 x 576 (src/render/sensor.cpp Sensor::Sensor; src/render/film.cpp Film::Film)"}
     rules:
       - native: hdrfilm
         canonical: image
@@ -119,6 +120,7 @@ classes:
         fixed:
           exposure_scale: {value: 1, reason: "hdrfilm has no exposure; the scale is not applied"}
   sampler:
+    absent: {native: independent, reason: "the sensor has no sampler: Mitsuba uses independent with sample_count 4 (src/render/sensor.cpp Sensor::Sensor)"}
     rules:
       - {native: independent, canonical: independent, params: {sample_count: {canonical: sample_count, type: integer, default: 4},
                                                                seed: {canonical: seed, type: integer, default: 0}}}
@@ -151,6 +153,7 @@ classes:
       sobol: {converter: fallbacks.settings.sampler_to_mitsuba3, reason: "Mitsuba 3 has no Sobol sampler (none in src/samplers)"}
       maxmindist: {converter: fallbacks.settings.sampler_to_mitsuba3, reason: "Mitsuba 3 has no max-min-distance sampler"}
   filter:
+    absent: {native: gaussian, reason: "the film has no rfilter: Mitsuba uses gaussian of stddev 0.5 (src/render/film.cpp Film::Film)"}
     rules:
       - native: box
         canonical: box
