@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from transpiler import converters
+from transpiler.converters import unwrap
 from transpiler.converters.common import plastic_fit
 
 converters.load_all()
@@ -102,11 +103,17 @@ def test_kd_for_the_sample_plastic_is_exact():
     assert out["params"]["diffuse_reflectance"]["rgb"] == pytest.approx(a / (as_factor() * (1 - f0)), rel=1e-9)
     assert "diffuse albedo matched" in detail and "23/28" in detail
     out, detail = fb("plastic_to_glossy2")(plastic(), {})
-    # the canonical substrate's Kd is FresnelBlend's: glossy2's fitted Kd times K, written back divided by K
-    glossy_kd = np.asarray(out["params"]["diffuse_reflectance"]["rgb"]) / K
-    assert glossy_kd == pytest.approx(a / ((1 - schlick_q_midpoint()) * (1 - f0)), rel=3e-6)
-    # the figures: Kd/rho = 1.1521 for pbrt-v3 (its lobe reflects 23/28 of Kd (1 - Ks)), 0.9499 for LuxCore
-    assert glossy_kd[0] / 0.1 == pytest.approx(0.9499, abs=1e-4)
+    # the canonical substrate's Kd is FresnelBlend's, so it keeps the albedo whatever glossy2's coat absorption:
+    # divided by K = (1 - Q)/(23/28) it is the Kd a glossy2 without absorption would need (0.9499 rho) ...
+    canonical_kd = np.asarray(out["params"]["diffuse_reflectance"]["rgb"])
+    assert canonical_kd / K == pytest.approx(a / ((1 - schlick_q_midpoint()) * (1 - f0)), rel=3e-6)
+    assert canonical_kd[0] / K / 0.1 == pytest.approx(0.9499, abs=1e-4)
+    # ... and glossy2 is written with the absorption fitted to the coat's T(mu), tau 0.0880, and Kd 1.3129 rho
+    tau = out["params"]["coat_absorption"]
+    assert tau == pytest.approx(plastic_fit.plastic_tau(ETA), rel=1e-12) and tau == pytest.approx(0.0880, abs=1e-4)
+    written = unwrap(plastic_fit.kd_to_schlick(out["params"]["diffuse_reflectance"], tau))[0]["rgb"]
+    assert np.asarray(written) == pytest.approx(a / (plastic_fit.schlick_albedo(tau) * (1 - f0)), rel=3e-6)
+    assert written[0] / 0.1 == pytest.approx(1.3129, abs=1e-4)
     out, _ = fb("plastic_to_substrate")(plastic(), {})
     assert out["params"]["diffuse_reflectance"]["rgb"][0] / 0.1 == pytest.approx(1.1521, abs=1e-4)
 
