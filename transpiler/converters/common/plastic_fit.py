@@ -336,6 +336,18 @@ def _albedo_factor(tau: np.ndarray) -> np.ndarray:
     return np.array([schlick_albedo(float(t)) for t in tau]) / AS_FACTOR
 
 
+def _kd_times(kd: Any, factor: np.ndarray) -> tuple[Any, str]:
+    """Kd x the per-channel factor between glossy2's and FresnelBlend's diffuse albedo (a number becomes RGB when
+    the factor is coloured), with the reason when it is not exact (`_scale_kd`)."""
+    c = channels(kd)
+    if c is not None and factor.size > c.size:
+        kd = {"rgb": [float(x) for x in np.broadcast_to(c, 3)]}
+    shown = f"{factor[0]:.5f}" if np.ptp(factor) == 0.0 else str(np.round(factor, 5).tolist())
+    out = _scale_kd(kd, factor, f"glossy2's diffuse albedo under coat absorption tau is P(tau) Kd (1-Ks), "
+                                f"FresnelBlend's 23/28 Kd (1-Ks): x {shown}")
+    return (out.value, out.reason) if isinstance(out, Approx) else (out, "")
+
+
 @converter(inverse="common.plastic_fit.kd_to_schlick")
 def schlick_kd(kd: Any, ka: Any = None, d: Any = None, *_: Any) -> Any:
     """LuxCore glossy2 / Lux glossy (kd, ka, d) -> the canonical substrate's (diffuse_reflectance, coat_absorption):
@@ -349,14 +361,7 @@ def schlick_kd(kd: Any, ka: Any = None, d: Any = None, *_: Any) -> Any:
     number or RGB (clamped to [0, 1] as LuxCore does), d a number (no absorption unless > 0); a textured ka or d is
     read as no absorption, reported. Round trip with kd_to_schlick 1e-12 relative."""
     tau, why = _coat_tau(ka, d)
-    factor = _albedo_factor(tau)
-    c = channels(kd)
-    if c is not None and factor.size > c.size:
-        kd = {"rgb": [float(x) for x in np.broadcast_to(c, 3)]}
-    shown = f"{factor[0]:.5f}" if np.ptp(factor) == 0.0 else str(np.round(factor, 5).tolist())
-    out = _scale_kd(kd, factor, f"glossy2's diffuse albedo under coat absorption tau is P(tau) Kd (1-Ks), "
-                                f"FresnelBlend's 23/28 Kd (1-Ks): x {shown}")
-    value, reason = (out.value, out.reason) if isinstance(out, Approx) else (out, "")
+    value, reason = _kd_times(kd, _albedo_factor(tau))
     reason = "; ".join(r for r in (reason, why) if r)
     result = (value, _tau_value(tau))
     return Approx(result, reason) if reason else result
@@ -373,14 +378,7 @@ def kd_to_schlick(kd: Any, tau: Any = None, *_: Any) -> Any:
     but a Kd above 1 reflects more than it receives), reported; a texture kept, reported. tau None, a number or RGB
     >= 0. Round trip with schlick_kd 1e-12."""
     t, why = _export_tau(tau, kd)
-    factor = 1.0 / _albedo_factor(t)
-    c = channels(kd)
-    if c is not None and factor.size > c.size:
-        kd = {"rgb": [float(x) for x in np.broadcast_to(c, 3)]}
-    shown = f"{factor[0]:.5f}" if np.ptp(factor) == 0.0 else str(np.round(factor, 5).tolist())
-    out = _scale_kd(kd, factor, f"glossy2's diffuse albedo under coat absorption tau is P(tau) Kd (1-Ks), "
-                                f"FresnelBlend's 23/28 Kd (1-Ks): x {shown}")
-    value, reason = (out.value, out.reason) if isinstance(out, Approx) else (out, "")
+    value, reason = _kd_times(kd, 1.0 / _albedo_factor(t))
     c = channels(value)
     if c is not None and np.any(c > 1.0 + 1e-12):
         value = constant_like(np.minimum(c, 1.0), value)

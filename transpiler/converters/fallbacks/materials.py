@@ -275,13 +275,15 @@ def plastic_to_substrate(e: dict, scene: dict) -> tuple[dict, str]:
 
 @converter
 def plastic_to_glossy2(e: dict, scene: dict) -> tuple[dict, str]:
-    """Layered plastic -> LuxCore glossy2 / Lux glossy (Kd/pi (1 - Schlick(Ks, wi.h)) diffuse): Ks = F0(eta) x
-    specular, alpha kept, Kd = A_plastic / ((1 - Q)(1 - Ks)) (`_plastic_to_fresnelblend`).
+    """Layered plastic -> LuxCore glossy2 / Lux glossy (Kd/pi (1 - Schlick(Ks, wi.h)) exp(-tau (1/mu_i + 1/mu_o))
+    diffuse): Ks = F0(eta) x specular, alpha kept, the coat absorption tau fitted to the coat's grazing falloff
+    T(mu) (`plastic_fit.plastic_tau`, lowered so that Kd stays <= 1), Kd = A_plastic / (P(tau)(1 - Ks))
+    (`_plastic_to_fresnelblend`).
 
-    Domain: a canonical layered plastic, as fallbacks.materials.plastic_to_substrate with the Schlick coat's c = 1 - Q: becomes
-    substrate (Kd, Ks, alpha_u/v), Kd and Ks clamped to [0, 1] in glossy2's terms; other parameters dropped.
-    The canonical substrate's Kd is FresnelBlend's, so the fitted glossy2 Kd is stored x K (`schlick_kd`) and
-    the glossy2 rule writes it back x 1/K."""
+    Domain: a canonical layered plastic, as fallbacks.materials.plastic_to_substrate with glossy2's c = P(tau):
+    becomes substrate (Kd, Ks, alpha_u/v, coat_absorption tau), Kd and Ks clamped to [0, 1] in glossy2's terms;
+    other parameters dropped. The canonical substrate's Kd is FresnelBlend's, so the fitted glossy2 Kd is stored
+    x K(tau) (`schlick_kd`) and the glossy2 rule writes it back x 1/K(tau)."""
     out, why = _plastic_to_fresnelblend(e, scene, "schlick")
     kd, tau = out["params"]["diffuse_reflectance"], out["params"]["coat_absorption"]
     if isinstance(kd, dict) and "texture" in kd:
