@@ -12,7 +12,7 @@ import numpy as np
 from ... import meshes
 from ...errors import ConversionError, Loc, MissingAsset
 from ...generated import MeshFile
-from ...meshio import Mesh, obj, ply, serialized, wo3
+from ...meshio import Mesh
 from ...tessellate import tessellate
 from .. import converter
 
@@ -138,18 +138,8 @@ def _read(e: dict):
         raise MissingAsset(f"referenced mesh file not found: {f}")
     kind = e["type"]
     index = int(e["params"].get("shape_index", 0)) if kind == "serialized" else 0
-
-    def load():
-        if kind == "wo3mesh":
-            return wo3.read_wo3(f)
-        if kind == "objmesh":
-            return meshes.merge(obj.read_obj(f))
-        if kind == "serialized":
-            return serialized.read_serialized(f, index)
-        return ply.read_ply(f)
-
     try:
-        return meshes.read_once(f, (kind, index), load)
+        return meshes.read_once(f, (kind, index), lambda: meshes.read_file(kind, f, index))
     except ValueError as exc:  # a malformed mesh file, or one beyond --max-input-size: located at its shape
 
         raise ConversionError(str(exc), Loc.of_element(e)) from None
