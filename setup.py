@@ -1,10 +1,11 @@
 """Copy the top-level rules/, templates/ and docs/ into the package when building a
 wheel, so that a non-editable install finds them at run time
-(transpiler/resources.py looks in the source tree first, then in the package)."""
+(transpiler/resources.py looks in the source tree first, then in the package), and build the
+optional compiled number parser (transpiler/numtext.py falls back to numpy without it)."""
 import shutil
 from pathlib import Path
 
-from setuptools import setup
+from setuptools import Extension, setup
 from setuptools.command.build_py import build_py
 
 
@@ -22,4 +23,7 @@ class BuildWithData(build_py):
                 shutil.copytree(src, target)
 
 
-setup(cmdclass={"build_py": BuildWithData})
+# optional=True: a machine without a C compiler installs the package all the same, on the numpy path.
+setup(cmdclass={"build_py": BuildWithData},
+      ext_modules=[Extension("transpiler._numtext", ["transpiler/_numtext.c"], optional=True,
+                             extra_compile_args=["-O2"])])

@@ -40,6 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import numtext
 from .mesh import Mesh, MeshError
 
 __all__ = ["read_obj", "write_obj"]
@@ -182,7 +183,7 @@ class _Parser:
                 if len(counts) and counts.min() == counts.max():  # a table: numpy's C reader is faster
                     vals = np.loadtxt(io.BytesIO(buf), dtype=dtype, comments=None, ndmin=2).ravel()
                 else:
-                    vals = np.fromstring(buf, dtype=dtype, sep=" ")
+                    vals = numtext.fromstring(buf, dtype)
         except (ValueError, DeprecationWarning):
             vals = None
         if vals is None or len(vals) != int(counts.sum()):

@@ -14,7 +14,7 @@ chain from the element's first byte is followed by pointer doubling (log2(rows) 
 For faces the candidates are first narrowed to offsets where a row of >= 3 in-range indices
 could start. Values are then gathered at the row offsets.
 
-Reading, ascii: the body is parsed by one `np.fromstring` call; the rows are the non-empty
+Reading, ascii: the body is parsed by one `numtext.fromstring` call (compiled, or numpy); the rows are the non-empty
 lines, found from the token and newline positions; lists are walked property by property over
 all rows at once. Numbers go through float64 on the way, so float32 data written in ascii with
 up to 9 significant digits comes back as the nearest float32 (binary is bit-exact).
@@ -33,12 +33,12 @@ from __future__ import annotations
 import mmap
 import os
 import re
-import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import numtext
 from .mesh import Mesh, MeshError
 
 __all__ = ["read_ply", "write_ply", "ply_header", "nonfinite_normals"]
@@ -676,12 +676,10 @@ def _tokenize(body: bytes, path):
     first[1:] &= space[:-1]
     tok = np.flatnonzero(first)
     del first, space
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        try:
-            values = np.fromstring(body, dtype=np.float64, sep=" ")
-        except (ValueError, DeprecationWarning):
-            values = None
+    try:
+        values = numtext.fromstring(body, np.float64)
+    except ValueError:
+        values = None
     if values is None or len(values) != len(tok):
         raise _bad(path, "ascii body has a token that is not a number")
     if len(tok) == 0:

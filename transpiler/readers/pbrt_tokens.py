@@ -7,7 +7,7 @@ business of each reader.
 Speed matters for meshes written inline: a bracket body that holds no `"` and
 no `#` is handed out whole as one BODY token (found with `str.find`, so the
 regex engine never walks the numbers), and `parse_numbers` turns it into a
-numpy array in one `np.fromstring` call. Only bodies with strings or comments
+numpy array in one call (compiled, or `np.fromstring`). Only bodies with strings or comments
 go through the token-by-token path. Locations are kept as character offsets
 and turned into 1-based line/column on demand from a newline index (bisect).
 """
@@ -20,6 +20,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .. import numtext
 from ..errors import Loc, ParseError
 
 # Token kinds.
@@ -197,33 +198,8 @@ def _newline_offsets(text: str) -> list[int]:
 
 # -- numbers --------------------------------------------------------------
 
-def _fromstring_raises() -> bool:
-    try:
-        np.fromstring("1 x", sep=" ")
-    except ValueError:
-        return True
-    return False
-
-
-_RAISES = _fromstring_raises()
-
-
-def _fromstring(body: str, dtype) -> np.ndarray:
-    """np.fromstring that raises ValueError on any unparsed text (numpy < 2
-    only warned and returned a prefix)."""
-    if _RAISES:
-        return np.fromstring(body, dtype=dtype, sep=" ")
-    import warnings
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", DeprecationWarning)
-        try:
-            return np.fromstring(body, dtype=dtype, sep=" ")
-        except DeprecationWarning as e:  # pragma: no cover - old numpy
-            raise ValueError(str(e)) from None
-
-
 def parse_numbers(body: str, integer: bool = False) -> np.ndarray:
-    """All numbers of a whitespace-separated body in one numpy call.
+    """All numbers of a whitespace-separated body in one call (transpiler/numtext.py: compiled, or numpy).
 
     Returns float64, or int64 when `integer` and every item is an integer
     literal; an integer request with non-integer items returns float64, so
@@ -232,12 +208,7 @@ def parse_numbers(body: str, integer: bool = False) -> np.ndarray:
     """
     if not body or body.isspace():
         return np.empty(0, dtype=np.int64 if integer else np.float64)
-    if integer:
-        try:
-            return _fromstring(body, np.int64)
-        except ValueError:
-            pass
-    return _fromstring(body, np.float64)
+    return numtext.numbers(body, integer)
 
 
 def is_number(word: str) -> bool:
