@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 from functools import lru_cache
-from typing import TYPE_CHECKING, Any, Iterator
+from typing import TYPE_CHECKING, Any, Callable, Iterator
 
 import numpy as np
 
@@ -82,14 +82,37 @@ if TYPE_CHECKING:
 
 
 @lru_cache(maxsize=1)
+def _schema() -> dict:
+    return json.loads((schemas_dir() / "canonical.schema.json").read_text(encoding="utf-8"))
+
+
+@lru_cache(maxsize=1)
 def _validator() -> jsonschema.protocols.Validator:
     import jsonschema
 
-    schema = json.loads((schemas_dir() / "canonical.schema.json").read_text(encoding="utf-8"))
     base = jsonschema.Draft202012Validator
     checker = base.TYPE_CHECKER.redefine_many({"ndarray": _is_ndarray, "array": _is_array, "number": _is_number})
     cls = jsonschema.validators.extend(base, type_checker=checker)
-    return cls(schema)
+    return cls(_schema())
+
+
+#: The instance tests of `_validator`'s types, for the compiled check (jsonschema's own for the JSON ones).
+_TYPES = {"object": lambda v: isinstance(v, dict), "string": lambda v: isinstance(v, str),
+          "boolean": lambda v: isinstance(v, bool), "null": lambda v: v is None,
+          "integer": lambda v: (isinstance(v, int) and not isinstance(v, bool)) or (isinstance(v, float) and v.is_integer()),
+          "number": lambda v: _is_number(None, v), "array": lambda v: _is_array(None, v),
+          "ndarray": lambda v: _is_ndarray(None, v)}
+
+
+@lru_cache(maxsize=1)
+def _fast_check() -> Callable[[Any], bool] | None:
+    """The schema as a compiled predicate (schema_check.py), or None when it uses a keyword that module lacks."""
+    from .schema_check import Unsupported, compile_schema
+
+    try:
+        return compile_schema(_schema(), _TYPES)
+    except Unsupported:
+        return None
 
 
 #: `_kind` of the exact types most values have, found by one dict look-up (bool is not among them: it is "b").
@@ -137,9 +160,13 @@ def _representatives(scene: dict) -> dict:
 
 def validate(scene: dict, stage: str) -> None:
     """Check the tree against the schema and the conventions no schema can state."""
-    import jsonschema
+    reduced = _representatives(scene)
+    check = _fast_check()
+    err = None
+    if check is None or not check(reduced):  # only a tree the compiled check rejects pays for importing jsonschema
+        import jsonschema
 
-    err = jsonschema.exceptions.best_match(_validator().iter_errors(_representatives(scene)))
+        err = jsonschema.exceptions.best_match(_validator().iter_errors(reduced))
     if err is not None:
         # Locate the problem in the full tree (slow, but only on failure).
         err = jsonschema.exceptions.best_match(_validator().iter_errors(scene)) or err
