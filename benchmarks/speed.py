@@ -473,7 +473,10 @@ def run_once(m: Measurement, workdir: Path) -> Run:
     """Run `m` once in a fresh process inside a fresh folder (its outputs are removed after)."""
     rundir = Path(tempfile.mkdtemp(prefix="run-", dir=workdir))
     result, usage = rundir / "result.json", rundir / "usage.json"
-    env = dict(os.environ, **{RESULT_ENV: str(result), "PYTHONPATH": str(ROOT)})
+    # OpenBLAS on one thread in every child, as the `transpiler` command runs (transpiler/console.py): its thread
+    # pool costs about 80 ms of CPU at numpy's import and does nothing for these stages.
+    env = dict(os.environ, **{RESULT_ENV: str(result), "PYTHONPATH": str(ROOT),
+                              "OPENBLAS_NUM_THREADS": os.environ.get("OPENBLAS_NUM_THREADS", "1")})
     argv = [a.replace("{rundir}", str(rundir)) for a in m.argv]
     try:
         with open(rundir / "stdout", "wb") as out, open(rundir / "stderr", "wb") as err:

@@ -105,11 +105,23 @@ def converter(func: Callable[..., Any] | None = None, *,
 
 
 def get(name: str) -> Converter:
-    load_all()
-    try:
-        return REGISTRY[name]
-    except KeyError:
-        raise KeyError(f"unknown converter {name!r}") from None
+    """The converter registered as `name`. Its module is imported alone first (the name says which), so that
+    a conversion imports the few converter modules its rules name rather than all of them."""
+    conv = REGISTRY.get(name)
+    if conv is None:
+        module = name.rpartition(".")[0]
+        if module and not _LOADED:
+            try:
+                importlib.import_module(f"{__name__}.{module}")
+            except ModuleNotFoundError:
+                pass
+            conv = REGISTRY.get(name)
+        if conv is None:
+            load_all()
+            conv = REGISTRY.get(name)
+        if conv is None:
+            raise KeyError(f"unknown converter {name!r}")
+    return conv
 
 
 def unwrap(value: Any) -> tuple[Any, str | None]:
