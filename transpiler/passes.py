@@ -105,6 +105,7 @@ def finite_normals(scene: dict, report: Report) -> dict:
 
     from . import meshes
 
+    sound: set[tuple[str, str, int]] = set()  # (kind, file, index) whose normals are finite: shapes share files
     for shape in scene["shapes"]:
         p = shape["params"]
         if shape["type"] == "trianglemesh" and p.get("normals") is not None and p.get("positions") is not None:
@@ -116,10 +117,14 @@ def finite_normals(scene: dict, report: Report) -> dict:
             p["normals"] = fixed
             where = "inline normals"
         elif shape["type"] in ("plymesh", "objmesh", "serialized", "wo3mesh") and isinstance(p.get("filename"), dict):
-            path = Path(str(p["filename"].get("file", "")))
+            file = str(p["filename"].get("file", ""))
             index = p.get("shape_index", 0) if isinstance(p.get("shape_index", 0), int) else 0
+            if (shape["type"], file, index) in sound:
+                continue
+            path = Path(file)
             try:
                 if not path.is_file() or not meshes.nonfinite_normals(shape["type"], path, index):
+                    sound.add((shape["type"], file, index))
                     continue
                 mesh = meshes.read_file(shape["type"], path, index)
             except (OSError, ValueError):

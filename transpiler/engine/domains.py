@@ -25,9 +25,16 @@ def _table(directory: str) -> dict:
     return cached("domains", [path, *source_files("engine/tables.py")], lambda: load_yaml(path) or {})
 
 
-def bounds(cls: str, ctype: str, param: str) -> dict | None:
-    """The bounds of `param` of a canonical element of class `cls` and type `ctype`, or None."""
-    table = _table(str(rules_dir()))
+def current_table() -> dict:
+    """The domain table of the rules folder in use; an importer looks it up once, not per value."""
+    return _table(str(rules_dir()))
+
+
+def bounds(cls: str, ctype: str, param: str, table: dict | None = None) -> dict | None:
+    """The bounds of `param` of a canonical element of class `cls` and type `ctype` in `table` (by default
+    the current one), or None."""
+    if table is None:
+        table = current_table()
     by_type = table.get(cls) or {}
     for key in (ctype, "*"):
         b = (by_type.get(key) or {}).get(param)
@@ -44,15 +51,15 @@ def _clamp_numbers(a: np.ndarray, b: dict) -> np.ndarray:
     return a
 
 
-def clamp(cls: str, ctype: str, param: str, value: Any) -> tuple[Any, str | None]:
+def clamp(cls: str, ctype: str, param: str, value: Any, table: dict | None = None) -> tuple[Any, str | None]:
     """(value, None) when `value` lies in its domain or has none; else (the clamped value, the reason)."""
-    b = bounds(cls, ctype, param)
+    b = bounds(cls, ctype, param, table)
     if b is None or value is None or isinstance(value, (str, bool)):
         return value, None
     if isinstance(value, dict):
         if set(value) != {"rgb"}:
             return value, None  # a texture, a named or sampled spectrum: not known here
-        inner, why = clamp(cls, ctype, param, value["rgb"])
+        inner, why = clamp(cls, ctype, param, value["rgb"], table)
         return ({"rgb": inner} if why else value), why
     try:
         a = np.asarray(value, dtype=np.float64)

@@ -46,6 +46,7 @@ class Importer:
         self._counter = 0
         self._depth = 0  # references being followed (register inside register)
         self._imported: dict[int, str] = {}  # id(Node) -> canonical id of nested nodes
+        self._domains = domains.current_table()  # rules/canonical.domains.yaml of the rules in use
 
     # -- entry point -------------------------------------------------------
     def run(self) -> dict:
@@ -113,18 +114,22 @@ class Importer:
         from ..meshio.mesh import MeshError
 
         kept = []
+        sound: set[tuple[str, str, int]] = set()  # (kind, file, index) checked sound: thousands of shapes share a file
         for e in self.scene["shapes"]:
             kept.append(e)
             f = e["params"].get("filename")
             if e["type"] not in ("plymesh", "objmesh", "serialized", "wo3mesh") or not isinstance(f, dict) \
-                    or not isinstance(f.get("file"), str) or not Path(f["file"]).is_file():
+                    or not isinstance(f.get("file"), str):
                 continue
             index = e["params"].get("shape_index", 0)
             index = index if isinstance(index, int) else 0
+            if (e["type"], f["file"], index) in sound or not Path(f["file"]).is_file():
+                continue
             name = Path(f["file"]).name
             try:
                 problem = meshes.check_file(e["type"], f["file"], index)
                 if problem is None:
+                    sound.add((e["type"], f["file"], index))
                     continue
                 mesh, triangles, vertices = meshes.finite_part(meshes.read_file(e["type"], f["file"], index))
             except MeshError as exc:
@@ -371,11 +376,10 @@ class Importer:
             return f"texture {p.value!r} ({target.type}) could not be imported"
         return None
 
-    @staticmethod
-    def _in_domain(e: dict, cname: str, value: Any, notes: list[str]) -> Any:
+    def _in_domain(self, e: dict, cname: str, value: Any, notes: list[str]) -> Any:
         """`value` clamped into the domain of canonical `cname` (rules/canonical.domains.yaml); a clamp's
         reason goes into `notes`."""
-        fixed, why = domains.clamp(e["class"], e["type"], cname, value)
+        fixed, why = domains.clamp(e["class"], e["type"], cname, value, self._domains)
         if why:
             notes.append(why)
         return fixed
