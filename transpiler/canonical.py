@@ -120,12 +120,14 @@ _PLAIN_KINDS = {float: "n", int: "n", str: "s"}
 
 
 def _kind(v: Any) -> Any:
-    """A value's structural signature: what the schema can tell apart (not the numbers)."""
+    """A value's structural signature: what the schema can tell apart (not the numbers). Dict keys keep their
+    order: two dicts alike but for the order of their keys get two signatures, so both are validated (a little
+    more work, never less checking), and elements built by one rule, which have one order, share one."""
     plain = _PLAIN_KINDS.get(type(v))
     if plain is not None:
         return plain
     if type(v) is dict:
-        return ("d", tuple(sorted((k, _kind(x)) for k, x in v.items())))
+        return ("d", tuple([(k, _kind(x)) for k, x in v.items()]))
     if isinstance(v, bool):
         return "b"
     if isinstance(v, (int, float, np.number)):
