@@ -2,6 +2,7 @@
 (numpy in one call per array), the control-character replacements, and which typed value a dict is."""
 from __future__ import annotations
 
+import math
 import re
 from functools import lru_cache
 from typing import Any
@@ -74,13 +75,27 @@ def num(v: Any) -> str:
     return repr(f)
 
 
+#: Up to this many numbers, num_texts formats them in Python: cheaper than numpy's calls for so few.
+_FEW = 32
+
+
 def num_texts(values: Any, integer: bool = False) -> list[str]:
     """Many numbers as texts, formatted by numpy in one call (never a Python loop per float): integers as
     integers, floats as numpy's shortest round-trip repr (an integral float keeps its `.0`), -0.0 as 0.0."""
     a = np.asarray(values)
-    if a.dtype.kind == "f" and not np.isfinite(a).all():
+    kind = a.dtype.kind
+    if a.size <= _FEW and ((kind == "f" and not integer) or kind == "i" or (kind == "u" and a.dtype.itemsize < 8)):
+        # A few numbers (a colour, a radius, a matrix): Python's repr is numpy's shortest repr of a float64
+        # (tests/engine/test_writer_numbers.py compares them) without numpy's per-call cost.
+        items = a.reshape(-1).tolist()
+        if kind != "f":
+            return [str(x) for x in items]
+        if not all(map(math.isfinite, items)):
+            raise ConversionError("refusing to write non-finite numbers")
+        return [repr(x + 0.0) for x in items]  # + 0.0 turns -0.0 into 0.0
+    if kind == "f" and not np.isfinite(a).all():
         raise ConversionError("refusing to write non-finite numbers")
-    if integer or a.dtype.kind in "iu":
+    if integer or kind in "iu":
         return a.astype(np.int64).reshape(-1).astype(str).tolist()
     flat = a.astype(np.float64, copy=False).reshape(-1) + 0.0  # + 0.0 turns -0.0 into 0.0
     # astype(str) is numpy's shortest round-trip repr, done in C for the whole array.
