@@ -95,3 +95,16 @@ def test_numbers_errors_as_numpy_does():
         numtext.fromstring("1 2 3.5 " * 20, np.int64)
     assert numtext.numbers("1 2 3.5 " * 20, integer=True).dtype == np.float64
     assert numtext.numbers("1 2 nan " * 20).size == 60  # numpy's path: nan is a number to it
+
+
+def test_the_numpy_path_alone_gives_the_same_values():
+    import subprocess
+    import sys
+
+    code = ("from transpiler import numtext; import numpy as np; assert not numtext.compiled(); "
+            "a = numtext.numbers('1 -2.5 3e2 7', integer=False); b = numtext.numbers('4 5 6', integer=True); "
+            "print(a.tolist(), b.dtype, b.tolist())")
+    env = dict(os.environ, TRANSPILER_PURE_PYTHON="1")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[1.0, -2.5, 300.0, 7.0] int64 [4, 5, 6]"
+    assert numtext.numbers("1 -2.5 3e2 7").tolist() == [1.0, -2.5, 300.0, 7.0]
