@@ -25,5 +25,4 @@ class BuildWithData(build_py):
 
 # optional=True: a machine without a C compiler installs the package all the same, on the numpy path.
 setup(cmdclass={"build_py": BuildWithData},
-      ext_modules=[Extension("transpiler._numtext", ["transpiler/_numtext.c"], optional=True,
-                             extra_compile_args=["-O2"])])
+      ext_modules=[Extension("transpiler._numtext", ["transpiler/_numtext.c"], optional=True)])

@@ -5,14 +5,18 @@
  * separated by C-locale whitespace; the caller then uses numpy's own parser, so every text this module
  * accepts gives the values np.fromstring(text, sep=" ") gives.
  *
- * Floats are correctly rounded, as numpy's are (numpy/_core/src/multiarray/numpyos.c NumPyOS_ascii_strtod
- * ends in CPython's PyOS_string_to_double, David Gay's dtoa): a mantissa of at most 2^53 scaled by 10^k,
+ * Floats are correctly rounded, as numpy's are (numpy/_core/src/multiarray/numpyos.c: NumPyOS_ascii_strtod
+ * hands every number that is not nan or inf to NumPyOS_ascii_strtod_plain, which is CPython's
+ * PyOS_string_to_double, David Gay's dtoa): a mantissa of at most 2^53 scaled by 10^k,
  * |k| <= 22, is one IEEE multiplication or division of two exact doubles (Clinger's fast path); any other
- * number goes to PyOS_string_to_double itself. Integers are parsed exactly up to 18 digits; longer ones
+ * number (more than 19 digits, leading zeros included, or a larger mantissa or exponent) goes to
+ * PyOS_string_to_double itself. Integers are parsed exactly up to 18 digits; longer ones
  * (numpy saturates them) send the text back to numpy. An integer request that meets a non-integer number
- * parses the whole text as floats, as the numpy path does (int64 fromstring fails, then float64). */
+ * parses the whole text as floats, as the numpy path does (int64 fromstring fails, then float64). A number
+ * beyond the double range (1e309) also goes back to numpy, so every array this module returns is finite. */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -78,30 +82,22 @@ static int parse_all(const unsigned char *s, Py_ssize_t n, int integer, void *ou
             negative = *p == '-';
             p++;
         }
+        /* Digits go into the mantissa in two tight loops (integer part, fraction); with more than 19 of them
+         * (leading zeros included) it may have overflowed, and the number takes the slow path. */
         uint64_t mantissa = 0;
-        int digits = 0, significant = 0, truncated = 0, point = 0;
-        int scale = 0; /* power of ten the accumulated mantissa is multiplied by */
-        for (;; p++) {
-            if (p < end && is_digit(*p)) {
-                unsigned d = *p - '0';
-                digits++;
-                if (mantissa == 0 && d == 0) {
-                    if (point) scale--;
-                } else if (significant < 19) {
-                    mantissa = mantissa * 10 + d;
-                    significant++;
-                    if (point) scale--;
-                } else {
-                    truncated = 1;
-                    if (!point) scale++;
-                }
-            } else if (p < end && *p == '.' && !point) {
-                point = 1;
-            } else {
-                break;
-            }
+        const unsigned char *q = p;
+        while (p < end && is_digit(*p)) mantissa = mantissa * 10 + (unsigned)(*p++ - '0');
+        int digits = (int)(p - q), fraction = 0, point = 0;
+        if (p < end && *p == '.') {
+            point = 1;
+            q = ++p;
+            while (p < end && is_digit(*p)) mantissa = mantissa * 10 + (unsigned)(*p++ - '0');
+            fraction = (int)(p - q);
+            digits += fraction;
         }
         if (digits == 0) return NOT_PLAIN;
+        int truncated = digits > 19;
+        int scale = -fraction; /* power of ten the mantissa is multiplied by */
         int exponent = 0, has_exponent = 0;
         if (p < end && (*p == 'e' || *p == 'E')) {
             p++;
@@ -119,19 +115,20 @@ static int parse_all(const unsigned char *s, Py_ssize_t n, int integer, void *ou
         if (p < end && !is_space(*p)) return NOT_PLAIN;
         if (integer) {
             if (point || has_exponent) return NOT_INTEGER;
-            if (truncated || significant > 18) return NOT_PLAIN; /* beyond int64 for numpy to saturate */
+            if (digits > 18) return NOT_PLAIN; /* perhaps beyond int64, which numpy saturates */
             iout[k++] = negative ? -(int64_t)mantissa : (int64_t)mantissa;
             continue;
         }
         int e10 = scale + exponent;
         double v;
-        if (mantissa == 0) {
+        if (!truncated && mantissa == 0) {
             v = 0.0;
         } else if (!truncated && mantissa <= (UINT64_C(1) << 53) && e10 >= -22 && e10 <= 22) {
             v = e10 >= 0 ? (double)mantissa * POW10[e10] : (double)mantissa / POW10[-e10];
         } else {
             int status = slow_double(start, p, &v);
             if (status != OK) return status;
+            if (!isfinite(v)) return NOT_PLAIN; /* beyond the double range: numpy's path says so */
             dout[k++] = v; /* the sign was part of the text */
             continue;
         }

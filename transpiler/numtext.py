@@ -39,6 +39,8 @@ _NUMPY_RAISES = _numpy_raises()
 
 
 def _numpy(text: str | bytes, dtype) -> np.ndarray:
+    if text.isspace():  # numpy reads a text of whitespace alone as one number, -1.0 (or 0): it holds none
+        return np.empty(0, dtype=dtype)
     if _NUMPY_RAISES:
         return np.fromstring(text, dtype=dtype, sep=" ")
     with warnings.catch_warnings():  # pragma: no cover - numpy < 2 only warned and returned a prefix
@@ -65,14 +67,20 @@ def fromstring(text: str | bytes, dtype) -> np.ndarray:
 
 def numbers(text: str | bytes, integer: bool = False) -> np.ndarray:
     """All numbers of `text`: int64 when `integer` and every item is an integer literal, else float64."""
+    return checked_numbers(text, integer)[0]
+
+
+def checked_numbers(text: str | bytes, integer: bool = False) -> tuple[np.ndarray, bool]:
+    """`numbers(text, integer)` and whether every value is known to be finite and within int64 (true of
+    what the compiled parser returns), so the caller can skip its own check."""
     if _compiled is not None:
         got = _compiled.parse(text, integer)
         if got is not None:
             code, buf = got
-            return np.frombuffer(buf, dtype=np.int64 if code == "q" else np.float64)
+            return np.frombuffer(buf, dtype=np.int64 if code == "q" else np.float64), True
     if integer:
         try:
-            return _numpy(text, np.int64)
+            return _numpy(text, np.int64), False
         except ValueError:
             pass
-    return _numpy(text, np.float64)
+    return _numpy(text, np.float64), False

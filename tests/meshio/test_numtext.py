@@ -54,7 +54,7 @@ def test_halfway_and_long_mantissas_match_numpy():
     # 2^53 + 1 is halfway between two doubles; 9007199254740993 and longer mantissas leave the fast path
     words = ["9007199254740993", "9007199254740992.5", "0.1000000000000000055511151231257827",
              "1.7976931348623157e308", "4.9e-324", "2.4703282292062327e-324", "123456789012345678901234567890",
-             "-0.0", "0e400", "1e-400", "1e309", "-1e309", "00000000000000000000000000012.5e-1"]
+             "-0.0", "0e400", "1e-400", "00000000000000000000000000012.5e-1"]
     text = " ".join(words)
     assert _compiled(text)[1].tobytes() == _numpy(text, np.float64).tobytes()
 
@@ -71,15 +71,19 @@ def test_integers_and_the_switch_to_floats():
     assert _compiled("9223372036854775808 1", True) is None
 
 
-@pytest.mark.parametrize("text", ["1 2 nan", "inf", "1 0x10", "1e", "1e+ 2", "--1", "1..2", "1.2.3", "2e3x",
+@pytest.mark.parametrize("text", ["1 2 nan", "inf", "1 1e309", "-1e309", "1.8e308", "1 0x10", "1e", "1e+ 2", "--1", "1..2", "1.2.3", "2e3x",
                                   ". 1", "1\x002", "1,2", "\u00e91"])
 def test_anything_else_goes_back_to_numpy(text):
+    """Not plain decimals, or beyond the double range: numpy parses them (to inf, which the readers refuse),
+    so every array the C parser returns is finite."""
     assert _compiled(text) is None and _compiled(text, True) is None
 
 
 def test_every_c_locale_whitespace_separates():
     assert _compiled("1\x0b2\x0c3\r4\t5\n6  7")[1].tolist() == [1, 2, 3, 4, 5, 6, 7]
     assert _compiled("   ")[1].size == 0 and _compiled("")[1].size == 0
+    # numpy alone reads whitespace as one number (-1.0); numtext's numpy path gives none, as the C path does
+    assert numtext._numpy(" \n ", np.float64).size == 0 and numtext._numpy("\t", np.int64).size == 0
 
 
 def test_bytes_and_results_are_writable():
@@ -108,3 +112,37 @@ def test_the_numpy_path_alone_gives_the_same_values():
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[1.0, -2.5, 300.0, 7.0] int64 [4, 5, 6]"
     assert numtext.numbers("1 -2.5 3e2 7").tolist() == [1.0, -2.5, 300.0, 7.0]
+
+
+def test_random_texts_either_match_numpy_or_go_back_to_it():
+    """Texts of number-like characters, most of them malformed: whatever the C parser accepts, numpy parses to
+    the same values; whatever numpy refuses, the C parser hands back."""
+    rng = np.random.default_rng(21)
+    alphabet = np.array(list("0123456789+-.eE \n\t\rnaifx,"))
+    weights = np.array([3.0] * 10 + [0.6, 0.6, 1.5, 0.6, 0.3, 3.0, 0.5, 0.3, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1])
+    weights /= weights.sum()
+    accepted = 0
+    for _ in range(4000):
+        text = "".join(rng.choice(alphabet, size=int(rng.integers(1, 40)), p=weights))
+        if text.isspace():  # numpy reads whitespace alone as [-1.0]; numtext gives no number either way
+            continue
+        for integer, dtype in ((False, np.float64), (True, np.int64)):
+            got = _compiled(text, integer)
+            want = _numpy(text, dtype)
+            if got is None:
+                continue
+            accepted += 1
+            code, arr = got
+            if integer and code == "d":  # the numpy path: int64 fails, float64 parses
+                assert want is None
+                want = _numpy(text, np.float64)
+            assert want is not None, repr(text)
+            assert arr.dtype == want.dtype and arr.tobytes() == want.tobytes(), repr(text)
+    assert accepted > 1000
+
+
+def test_checked_numbers_says_when_the_values_need_no_range_check():
+    arr, checked = numtext.checked_numbers("1 2.5 -3")
+    assert arr.tolist() == [1.0, 2.5, -3.0] and checked is True  # the C parser returns finite values only
+    arr, checked = numtext.checked_numbers("1 1e309")
+    assert arr[1] == np.inf and checked is False  # numpy's path: the reader checks the range itself

@@ -31,7 +31,7 @@ from ..inputs import check_inside, excerpt
 from ..native import NativeScene, Param
 from .pbrt_tokens import (
     BODY, LBRACKET, RBRACKET, STRING, WORD, Lexer, Token,
-    find_bad_number, is_integer, is_number, parse_numbers, read_text,
+    find_bad_number, is_integer, is_number, parse_checked_numbers, read_text,
 )
 
 __all__ = ["PbrtGrammar", "describe"]
@@ -262,14 +262,15 @@ class PbrtGrammar:
                         raise lex.error(f"expected a number, got {describe(t)}", t)
                 body = " ".join(t.value for t in items)  # type: ignore[union-attr]
             try:
-                arr = parse_numbers(body, integer)
+                arr, checked = parse_checked_numbers(body, integer)
             except ValueError:
                 bad = find_bad_number(self._words(vtok, items))
                 raise lex.error(f"expected a number, got '{bad.value}'" if bad
                                 else "malformed number list", bad or vtok) from None
             if integer and arr.dtype != np.int64:
                 arr = self._truncate(arr, self._words(vtok, items))
-            self._check_range(arr, lambda: self._words(vtok, items))
+            if not checked:
+                self._check_range(arr, lambda: self._words(vtok, items))
             return arr
         if vtok.kind != WORD:
             raise lex.error(f"expected a number, got {describe(vtok)}", vtok)

@@ -206,9 +206,15 @@ def parse_numbers(body: str, integer: bool = False) -> np.ndarray:
     the reader decides between truncating and refusing. Raises ValueError
     when an item is not a number (see `find_bad_number`).
     """
+    return parse_checked_numbers(body, integer)[0]
+
+
+def parse_checked_numbers(body: str, integer: bool = False) -> tuple[np.ndarray, bool]:
+    """`parse_numbers`, and whether the numbers are known to be finite and within int64
+    (numtext.checked_numbers), so the reader can skip its own range check."""
     if not body or body.isspace():
-        return np.empty(0, dtype=np.int64 if integer else np.float64)
-    return numtext.numbers(body, integer)
+        return np.empty(0, dtype=np.int64 if integer else np.float64), True
+    return numtext.checked_numbers(body, integer)
 
 
 def is_number(word: str) -> bool:
