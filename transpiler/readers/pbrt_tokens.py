@@ -9,12 +9,12 @@ no `#` is handed out whole as one BODY token (found with `str.find`, so the
 regex engine never walks the numbers), and `parse_numbers` turns it into a
 numpy array in one call (compiled, or `np.fromstring`). Only bodies with strings or comments
 go through the token-by-token path. Locations are kept as character offsets
-and turned into 1-based line/column on demand from a newline index (bisect).
+and turned into 1-based line/column on demand by counting newlines from a cursor
+that follows the reader through the file (no index of every line is built).
 """
 from __future__ import annotations
 
 import re
-from bisect import bisect_right
 from pathlib import Path
 from typing import NamedTuple
 
@@ -94,7 +94,8 @@ class Lexer:
         self.file = str(file)
         self.pos = 0
         self._peeked: Token | None = None
-        self._lines: list[int] | None = None
+        # Lexer.loc's cursor: an offset, the newlines before it and where its line starts.
+        self._at = self._line = self._line_start = 0
         self._luxrender = luxrender_escapes
         self._escape_re = _LUXRENDER_ESCAPE_RE if luxrender_escapes else _OCTAL_ESCAPE_RE if octal_escapes else _ESCAPE_RE
 
@@ -102,11 +103,18 @@ class Lexer:
     def loc(self, where: int | Token) -> Loc:
         """1-based line and column of an offset or token."""
         pos = where.pos if isinstance(where, Token) else where
-        if self._lines is None:
-            self._lines = _newline_offsets(self.text)
-        line = bisect_right(self._lines, pos - 1)  # newlines before pos
-        start = self._lines[line - 1] + 1 if line else 0
-        return Loc(self.file, line + 1, pos - start + 1)
+        text, at = self.text, self._at
+        if pos >= at:  # the reader asks in file order: count the newlines from the cursor on, and move it
+            n = text.count("\n", at, pos)
+            if n:
+                self._line += n
+                self._line_start = text.rfind("\n", at, pos) + 1
+            self._at = pos
+            return Loc(self.file, self._line + 1, pos - self._line_start + 1)
+        # an earlier token (a directive, once its parameters are read): back from the cursor
+        n = text.count("\n", pos, at)
+        start = text.rfind("\n", 0, pos) + 1 if n else self._line_start
+        return Loc(self.file, self._line - n + 1, pos - start + 1)
 
     def eof_loc(self) -> Loc:
         return self.loc(len(self.text))
@@ -177,23 +185,6 @@ class Lexer:
         base = tok.pos + 1
         return [Token(WORD, m.group(), base + m.start())
                 for m in _WORD_IN_BODY_RE.finditer(tok.value)]
-
-
-#: Characters of an ASCII text searched for newlines at once: the copies `_newline_offsets` makes stay this small.
-_NEWLINE_CHUNK = 1 << 23
-
-
-def _newline_offsets(text: str) -> list[int]:
-    """The offsets of every newline of `text`, for `Lexer.loc`. An ASCII text is scanned by numpy a chunk at a
-    time, so a 500 MB file is not copied whole (with a mask of the same size) for its first error location."""
-    if not text.isascii():
-        return [m.start() for m in re.finditer("\n", text)]
-    out: list[int] = []
-    for start in range(0, len(text), _NEWLINE_CHUNK):
-        buf = np.frombuffer(text[start:start + _NEWLINE_CHUNK].encode("ascii"), dtype=np.uint8)
-        hits = np.flatnonzero(buf == 10)
-        out += (hits + start).tolist() if start else hits.tolist()
-    return out
 
 
 # -- numbers --------------------------------------------------------------

@@ -632,3 +632,20 @@ def test_ids_unique_across_kinds(tmp_path):
     sh = nodes(s, "shape")[0]
     assert sh.children == {"bsdf": "Wood#2", "interior": "Wood#3"}
     assert nodes(s, "material")[0].params["Kd"].value == "Wood"
+
+
+def test_lexer_locations_in_any_order_match_a_count_from_the_start():
+    """Lexer.loc counts newlines from a cursor that follows the reader; asked in any order (an earlier directive
+    once its parameters are read, an error far back) it gives the line and column a count from the start gives."""
+    import random
+
+    rng = random.Random(4)
+    text = "".join(rng.choice(["a", "b", " ", "\n", "\n\n", "xyz"]) for _ in range(3000))
+    lex = Lexer(text, "t.pbrt")
+    positions = [rng.randrange(len(text) + 1) for _ in range(400)]
+    positions += sorted(rng.randrange(len(text) + 1) for _ in range(400))
+    for pos in positions:
+        line = text.count("\n", 0, pos) + 1
+        col = pos - (text.rfind("\n", 0, pos) + 1) + 1
+        loc = lex.loc(pos)
+        assert (loc.line, loc.col) == (line, col), pos
