@@ -899,3 +899,19 @@ def test_gaussian_round_trip(alpha):
     s = filt.pbrt3_gaussian_alpha_to_stddev(alpha)
     assert finite(s)
     assert filt.stddev_to_pbrt3_gaussian_alpha(s) == pytest.approx(alpha, rel=1e-12)
+
+
+def test_get_imports_only_the_module_a_name_names():
+    """A conversion imports the converter modules its rules name, not all 31 (part of the CLI's fixed cost)."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from transpiler import converters as c; "
+            "f = c.get('common.roughness.pbrt3_to_alpha'); "
+            "mods = sorted(m for m in sys.modules if m.startswith('transpiler.converters.')); "
+            "print(f.name, c._LOADED, 'transpiler.converters.luxcore' in mods, "
+            "'transpiler.converters.common.roughness' in mods)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["common.roughness.pbrt3_to_alpha", "False", "False", "True"]
+    with pytest.raises(KeyError, match="unknown converter 'common.roughness.no_such'"):
+        get("common.roughness.no_such")

@@ -106,21 +106,28 @@ def converter(func: Callable[..., Any] | None = None, *,
 
 def get(name: str) -> Converter:
     """The converter registered as `name`. Its module is imported alone first (the name says which), so that
-    a conversion imports the few converter modules its rules name rather than all of them."""
+    a conversion imports the few converter modules its rules name rather than all of them. A converter is
+    handed out only once its module has finished importing (import_module waits for another thread's import
+    of the same module), so it never runs before the module-level names it calls exist."""
     conv = REGISTRY.get(name)
+    if conv is not None and _LOADED:
+        return conv
+    module = name.rpartition(".")[0]
+    if conv is not None and module in _READY:
+        return conv
+    if module:
+        try:
+            importlib.import_module(f"{__name__}.{module}")
+        except ModuleNotFoundError:
+            pass
+        else:
+            _READY.add(module)
+        conv = REGISTRY.get(name)
     if conv is None:
-        module = name.rpartition(".")[0]
-        if module and not _LOADED:
-            try:
-                importlib.import_module(f"{__name__}.{module}")
-            except ModuleNotFoundError:
-                pass
-            conv = REGISTRY.get(name)
-        if conv is None:
-            load_all()
-            conv = REGISTRY.get(name)
-        if conv is None:
-            raise KeyError(f"unknown converter {name!r}")
+        load_all()
+        conv = REGISTRY.get(name)
+    if conv is None:
+        raise KeyError(f"unknown converter {name!r}")
     return conv
 
 
@@ -135,6 +142,8 @@ def unwrap(value: Any) -> tuple[Any, str | None]:
 
 _LOADED = False
 _LOAD_LOCK = threading.RLock()
+#: Converter modules (below this package) whose import has finished, for `get`.
+_READY: set[str] = set()
 
 
 def load_all() -> None:
