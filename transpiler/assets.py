@@ -19,6 +19,7 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
     used: set[str] = set()
     roots: list[tuple[Path, Path]] = []
     relative: dict[Path, str] = {}  # thousands of shapes name a few files: each is placed once
+    folders: dict[Path, Path] = {}  # each folder resolved once: thousands of generated meshes share one
 
     def _rel(src: Path) -> str:
         rel = relative.get(src)
@@ -27,7 +28,7 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
                 from .meshes import generated_dir
 
                 roots.append((generated_dir().resolve(), source_dir.resolve()))
-            rel = relative[src] = _relative(src, source_dir, roots[0])
+            rel = relative[src] = _relative(src, source_dir, roots[0], _resolved(src, folders))
         return rel
 
     def visit(node: Node) -> None:
@@ -116,14 +117,29 @@ def _printable_name(rel: str) -> str:
     return "".join("_" if c == "$" or (c < " " or c == "\x7f") else c for c in rel)
 
 
-def _relative(src: Path, source_dir: Path, roots: tuple[Path, Path] | None = None) -> str:
+def _resolved(src: Path, folders: dict[Path, Path]) -> Path:
+    """`src.resolve()`, with its folder's resolution kept in `folders` for the next file of the same folder
+    (resolving walks every component with an lstat); a file that is itself a symlink is resolved whole."""
+    if src.name in ("", ".", "..") or os.path.islink(src):
+        return src.resolve()
+    parent = src.parent
+    folder = folders.get(parent)
+    if folder is None:
+        folder = folders[parent] = parent.resolve()
+    return folder / src.name
+
+
+def _relative(src: Path, source_dir: Path, roots: tuple[Path, Path] | None = None,
+              resolved: Path | None = None) -> str:
     """Keep the folder layout below the scene's folder (or below the generated files' folder); flatten anything
-    outside it. `roots`: the generated folder and `source_dir`, resolved (by the caller, once for many files)."""
+    outside it. `roots`: the generated folder and `source_dir`, resolved (by the caller, once for many files);
+    `resolved`: `src` resolved, when the caller has it."""
     if roots is None:
         from .meshes import generated_dir
 
         roots = (generated_dir().resolve(), source_dir.resolve())
-    resolved = src.resolve()
+    if resolved is None:
+        resolved = src.resolve()
     try:
         rel = resolved.relative_to(roots[0])
     except ValueError:

@@ -85,3 +85,20 @@ def test_assets_are_found_relative_to_the_including_file(tmp_path):
                  '<shape type="sphere"><ref id="d"/></shape></scene>')
     transpiler.save(transpiler.load(src), tmp_path / "o", "pbrt-v3")
     assert (tmp_path / "o" / "parts" / "tex" / "t.png").is_file()
+
+
+def test_asset_paths_resolve_through_symlinked_folders_and_files(tmp_path):
+    """assets._resolved resolves each folder once and a symlinked file whole: the same as Path.resolve."""
+    from transpiler.assets import _resolved
+
+    real = tmp_path / "real"
+    (real / "sub").mkdir(parents=True)
+    (real / "sub" / "m.ply").write_text("x")
+    (real / "other.ply").write_text("y")
+    (tmp_path / "linkdir").symlink_to(real / "sub")
+    (real / "sub" / "alias.ply").symlink_to(real / "other.ply")
+    folders: dict = {}
+    for p in [tmp_path / "linkdir" / "m.ply", tmp_path / "linkdir" / "alias.ply", real / "sub" / ".." / "other.ply",
+              tmp_path / "linkdir" / "missing.ply", tmp_path / "linkdir" / "m.ply"]:
+        assert _resolved(p, folders) == p.resolve()
+    assert _resolved(tmp_path / "linkdir" / "alias.ply", folders) == real / "other.ply"
