@@ -87,17 +87,18 @@ static int parse_all(const unsigned char *s, Py_ssize_t n, int integer, void *ou
         uint64_t mantissa = 0;
         const unsigned char *q = p;
         while (p < end && is_digit(*p)) mantissa = mantissa * 10 + (unsigned)(*p++ - '0');
-        int digits = (int)(p - q), fraction = 0, point = 0;
+        Py_ssize_t digits = p - q, fraction = 0;
+        int point = 0;
         if (p < end && *p == '.') {
             point = 1;
             q = ++p;
             while (p < end && is_digit(*p)) mantissa = mantissa * 10 + (unsigned)(*p++ - '0');
-            fraction = (int)(p - q);
+            fraction = p - q;
             digits += fraction;
         }
         if (digits == 0) return NOT_PLAIN;
         int truncated = digits > 19;
-        int scale = -fraction; /* power of ten the mantissa is multiplied by */
+        int scale = truncated ? 0 : -(int)fraction; /* power of ten the mantissa is multiplied by */
         int exponent = 0, has_exponent = 0;
         if (p < end && (*p == 'e' || *p == 'E')) {
             p++;

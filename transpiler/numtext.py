@@ -1,9 +1,10 @@
 """Numbers of a whitespace-separated text as one numpy array, for scene readers and ASCII mesh files.
 
 The compiled module `transpiler._numtext` (built from `_numtext.c` when a C compiler is present at install)
-parses plain decimal numbers three to ten times faster than `np.fromstring`; any text it does not take
-(no extension, `nan`, hex floats, integers beyond 64 bits, malformed items) goes to `np.fromstring`, whose
-values and errors it reproduces exactly. TRANSPILER_PURE_PYTHON=1 turns the compiled path off.
+parses plain decimal numbers six to ten times faster than `np.fromstring`, to the same bits; any text it
+does not take (`nan`, hex floats, integers of more than 18 digits, numbers beyond the double range,
+malformed items), and every text when it is not built, goes to `np.fromstring`. TRANSPILER_PURE_PYTHON=1
+turns the compiled path off.
 """
 from __future__ import annotations
 
@@ -18,7 +19,6 @@ except ImportError:  # built without a C compiler: numpy alone
     _compiled = None
 if os.environ.get("TRANSPILER_PURE_PYTHON"):
     _compiled = None
-
 
 
 def compiled() -> bool:
