@@ -577,8 +577,8 @@ def find_peers(args: argparse.Namespace, workdir: Path) -> tuple[dict[str, Any],
                          "meshes and builds the scene) stands in for its parser.")
     except ImportError:
         notes.append("mitsuba is not installed: its parser's rows are missing.")
-    built = any(ROOT.joinpath("transpiler").glob("_numtext*.so")) or \
-        any(ROOT.joinpath("transpiler").glob("_numtext*.pyd"))  # the children import transpiler from ROOT
+    # the children import transpiler from ROOT: the extension counts only if it was built there
+    built = any(p.suffix in (".so", ".pyd") for p in ROOT.joinpath("transpiler").glob("_numtext*"))
     notes.append("numbers: the compiled parser (transpiler/_numtext.c) was built." if built else
                  "numbers: transpiler/_numtext.c is not built here: numpy's parser was used (transpiler/numtext.py).")
     return peers, notes

@@ -51,18 +51,28 @@ def _numpy(text: str | bytes, dtype) -> np.ndarray:
             raise ValueError(str(e)) from None
 
 
+def _parse(text: str | bytes, integer: bool) -> np.ndarray | None:
+    """The compiled parser's array (int64 when `integer` and every item is an integer literal, else float64;
+    every value finite), or None when it is not built or hands the text back."""
+    if _compiled is None:
+        return None
+    got = _compiled.parse(text, integer)
+    if got is None:
+        return None
+    code, buf = got
+    return np.frombuffer(buf, dtype=np.int64 if code == "q" else np.float64)
+
+
 def fromstring(text: str | bytes, dtype) -> np.ndarray:
     """`np.fromstring(text, dtype, sep=" ")` for float64 or int64, raising ValueError on any unparsed text.
     An int64 request for a text with a non-integer number raises ValueError, as numpy does."""
-    if _compiled is not None:
-        integer = dtype is np.int64 or np.dtype(dtype) == np.int64
-        got = _compiled.parse(text, integer)
-        if got is not None:
-            code, buf = got
-            if integer and code != "q":
-                raise ValueError("a number of the text is not an integer")
-            return np.frombuffer(buf, dtype=np.int64 if code == "q" else np.float64)
-    return _numpy(text, dtype)
+    integer = dtype is np.int64 or np.dtype(dtype) == np.int64
+    arr = _parse(text, integer)
+    if arr is None:
+        return _numpy(text, dtype)
+    if integer and arr.dtype != np.int64:
+        raise ValueError("a number of the text is not an integer")
+    return arr
 
 
 def numbers(text: str | bytes, integer: bool = False) -> np.ndarray:
@@ -73,11 +83,9 @@ def numbers(text: str | bytes, integer: bool = False) -> np.ndarray:
 def checked_numbers(text: str | bytes, integer: bool = False) -> tuple[np.ndarray, bool]:
     """`numbers(text, integer)` and whether every value is known to be finite and within int64 (true of
     what the compiled parser returns), so the caller can skip its own check."""
-    if _compiled is not None:
-        got = _compiled.parse(text, integer)
-        if got is not None:
-            code, buf = got
-            return np.frombuffer(buf, dtype=np.int64 if code == "q" else np.float64), True
+    arr = _parse(text, integer)
+    if arr is not None:
+        return arr, True
     if integer:
         try:
             return _numpy(text, np.int64), False

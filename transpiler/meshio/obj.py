@@ -413,14 +413,10 @@ def _unique_rows(cols: list[np.ndarray]) -> tuple[list[np.ndarray], np.ndarray]:
 
 
 def _count_numbers(text: bytes, dtype) -> int:
-    """How many numbers numpy reads from `text`, -1 when it does not read all of it."""
-    if not text.strip():
-        return 0
+    """How many numbers `text` holds (numtext.fromstring), -1 when it does not read all of it."""
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error")
-            return len(np.fromstring(text, dtype=dtype, sep=" "))
-    except (ValueError, DeprecationWarning):
+        return len(numtext.fromstring(text, dtype))
+    except ValueError:
         return -1
 
 
