@@ -23,7 +23,7 @@ from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator
+from typing import BinaryIO, Iterator
 
 from .errors import ConversionError, Loc, ParseError
 
@@ -98,22 +98,45 @@ def _too_big(path: Path | str, what: str, loc: Loc | None) -> ParseError:
     return ParseError(f"{text} (a larger --max-input-size accepts it)", loc or Loc.of(path))
 
 
+def open_regular(path: Path, loc: Loc | None = None) -> tuple[BinaryIO, int]:
+    """A scene file opened for reading, and its size: refused unless it is a regular file, and refused
+    beyond `max_input_size` before any of it is read (OSError as `open` raises it)."""
+    # O_NONBLOCK: a FIFO put where a checked regular file was is refused instead of blocking the open.
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    f = open(fd, "rb")
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise ParseError(f"{path} is not a regular file" if loc else "not a regular file", loc or Loc.of(path))
+        check_size(st.st_size, path, loc)
+    except BaseException:
+        f.close()
+        raise
+    return f, st.st_size
+
+
+def check_size(size: int, path: Path | str, loc: Loc | None = None) -> None:
+    """Refuse a file once `size` bytes of it are known to pass `max_input_size`."""
+    limit = current().max_input_size
+    if size > limit:
+        raise _too_big(path, f"holds {size_text(size)}, more than --max-input-size {size_text(limit)}", loc)
+
+
 def read_bytes(path: Path, loc: Loc | None = None) -> bytes:
     """The bytes of a scene file, refused beyond `max_input_size` before it is read (OSError as
     Path.read_bytes raises it)."""
+    f, size = open_regular(path, loc)
+    with f:
+        return read_open(f, size, path, loc)
+
+
+def read_open(f: BinaryIO, size: int, path: Path, loc: Loc | None = None) -> bytes:
+    """The rest of a file that `open_regular` opened, `size` bytes by its fstat; a file that grows while
+    it is read is bounded too."""
     limit = current().max_input_size
-    # O_NONBLOCK: a FIFO put where a checked regular file was is refused instead of blocking the open.
-    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    with open(fd, "rb") as f:
-        st = os.fstat(f.fileno())
-        if not stat.S_ISREG(st.st_mode):
-            raise ParseError(f"{path} is not a regular file" if loc else "not a regular file", loc or Loc.of(path))
-        size = st.st_size
-        if size > limit:
-            raise _too_big(path, f"holds {size_text(size)}, more than --max-input-size {size_text(limit)}", loc)
-        data = f.read(size + 1)  # not read(limit): CPython allocates the size asked for up front
-        if len(data) > size:  # a file that grows while it is read is bounded too
-            data += f.read(limit + 1 - len(data))
+    data = f.read(size + 1)  # not read(limit): CPython allocates the size asked for up front
+    if len(data) > size:
+        data += f.read(limit + 1 - len(data))
     if len(data) > limit:
         raise _too_big(path, f"holds more than --max-input-size {size_text(limit)}", loc)
     return data

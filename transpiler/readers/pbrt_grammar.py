@@ -30,8 +30,8 @@ from ..errors import Loc, ParseError
 from ..inputs import check_inside, excerpt
 from ..native import NativeScene, Param
 from .pbrt_tokens import (
-    BODY, LBRACKET, RBRACKET, STRING, WORD, Lexer, Token,
-    find_bad_number, is_integer, is_number, parse_checked_numbers, read_text,
+    BODY, LBRACKET, RBRACKET, STRING, WORD, Lexer, Token, open_lexer,
+    find_bad_number, is_integer, is_number, parse_checked_numbers,
 )
 
 __all__ = ["PbrtGrammar", "describe"]
@@ -104,6 +104,13 @@ class PbrtGrammar:
 
     # ------------------------------------------------------------------ driver
     def read(self) -> NativeScene:
+        try:
+            return self._read()
+        finally:
+            for lex, _ in self.lexers:
+                lex.close()
+
+    def _read(self) -> NativeScene:
         self._open(self.path, None)
         handlers = self.handlers
         while self.lexers:
@@ -111,6 +118,7 @@ class PbrtGrammar:
             tok = lex.next()
             if tok is None:
                 self.lexers.pop()
+                lex.close()
                 if self.lexers:
                     self.lex = self.lexers[-1][0]
                 continue
@@ -142,15 +150,15 @@ class PbrtGrammar:
         if at is not None:  # an included file follows the assets' folder rule, checked before it is read
             check_inside(path, self.main_dir, at)
         try:
-            text = read_text(path, at)
+            lex = open_lexer(path, at, luxrender_escapes=self.luxrender_escapes)
         except OSError:
             if at is None:
                 raise ParseError(f"cannot open scene file '{path}'", Loc.of(path)) from None
             raise ParseError(f"cannot open included file '{path}'", at) from None
         if path not in self.scene.files:
             self.scene.files.append(path)
-        self.lex = Lexer(text, path, luxrender_escapes=self.luxrender_escapes)
-        self.lexers.append((self.lex, resolved))
+        self.lex = lex
+        self.lexers.append((lex, resolved))
 
     def _warn(self, message: str, loc: Loc | None = None, key: Any = None) -> None:
         if key is not None:

@@ -11,12 +11,18 @@ numpy array in one call (compiled, or `np.fromstring`). Only bodies with strings
 go through the token-by-token path. Locations are kept as character offsets
 and turned into 1-based line/column on demand by counting newlines from a cursor
 that follows the reader through the file (no index of every line is built).
+
+Memory matters too: an ASCII file larger than `WINDOW` is read through a window
+that moves on as the tokens are read (`open_lexer`), so a mesh-heavy file's text
+is not held whole, nor twice (bytes and str), while its arrays are built.
 """
 from __future__ import annotations
 
+import bisect
+import os
 import re
 from pathlib import Path
-from typing import NamedTuple
+from typing import BinaryIO, NamedTuple
 
 import numpy as np
 
@@ -69,9 +75,14 @@ def read_text(path: str | Path, loc: Loc | None = None) -> str:
     """The text of a scene file: UTF-8 (a BOM is dropped), latin-1 as a
     fallback, gzip-compressed when the name ends in `.gz`; bounded by
     --max-input-size (transpiler/inputs.py), refused at `loc` beyond it."""
-    from ..inputs import gunzip, read_bytes
+    from ..inputs import read_bytes
 
-    data = read_bytes(Path(path), loc)
+    return _decode(read_bytes(Path(path), loc), path, loc)
+
+
+def _decode(data: bytes, path: str | Path, loc: Loc | None) -> str:
+    from ..inputs import gunzip
+
     if str(path).endswith(".gz"):
         data = gunzip(data, path, loc)
     if data[:2] in (b"\xff\xfe", b"\xfe\xff"):
@@ -86,41 +97,187 @@ def read_text(path: str | Path, loc: Loc | None = None) -> str:
                          "refuses it sooner)", loc or Loc.of(path)) from None
 
 
+#: An ASCII file larger than this is read a window of about this many characters at a time: a mesh-heavy
+#: file's text is then not held whole (nor twice, as bytes and as str) while its arrays are built.
+WINDOW = 8 << 20
+#: How much text before the token being read a new window keeps, so that the location of the directive
+#: whose parameters ran past the old window is still counted in memory.
+_LOOKBEHIND = 1 << 18
+
+
+def open_lexer(path: Path, loc: Loc | None = None, **options: bool) -> Lexer:
+    """A Lexer over the scene file `path` (read_text's rules; `loc` is where the file is named).
+
+    A large plain-ASCII file is read through a window (`WINDOW`); any other is read whole."""
+    from ..inputs import open_regular, read_open
+
+    f, size = open_regular(path, loc)
+    try:
+        if size > WINDOW and not str(path).endswith(".gz"):
+            first = os.pread(f.fileno(), WINDOW, 0)
+            if first.isascii():
+                lexer = Lexer(first.decode("ascii"), path, **options)
+                lexer._source = _Source(f, path, loc, len(first) < WINDOW)
+                lexer._scan = lexer._scan_window  # type: ignore[method-assign]
+                lexer._edge = len(first) if lexer._source.more else len(first) + 1
+                f = None  # the lexer owns it now
+                return lexer
+        data = read_open(f, size, path, loc)
+    finally:
+        if f is not None:
+            f.close()
+    return Lexer(_decode(data, path, loc), path, **options)
+
+
+class _Source:
+    """The open file behind a windowed Lexer, and what is known about the lines before its window."""
+
+    def __init__(self, f: BinaryIO, path: Path, loc: Loc | None, at_end: bool) -> None:
+        self.f, self.fd, self.path, self.loc = f, f.fileno(), path, loc
+        self.more = not at_end  # False once a read came back short: the window ends at the end of the file
+        # Window starts seen so far, with the newlines before each and where its line starts.
+        self.starts: list[int] = [0]
+        self.lines: list[int] = [0]
+        self.line_starts: list[int] = [0]
+
+    def read(self, start: int, end: int) -> bytes:
+        from ..inputs import check_size
+
+        data = os.pread(self.fd, end - start, start)
+        if len(data) < end - start:
+            self.more = False
+        check_size(start + len(data), self.path, self.loc)
+        return data
+
+    def find(self, byte: bytes, start: int) -> int:
+        """The offset of the first `byte` at or after `start`, -1 if the file has none, -2 if a
+        non-ASCII byte comes first (read in chunks, holding none of them)."""
+        while True:
+            chunk = os.pread(self.fd, WINDOW, start)
+            i = chunk.find(byte)
+            if not (chunk if i < 0 else chunk[:i]).isascii():
+                return -2
+            if i >= 0:
+                return start + i
+            if len(chunk) < WINDOW:
+                return -1
+            start += len(chunk)
+
+    def close(self) -> None:
+        self.f.close()
+
+
 class Lexer:
-    """Tokens of one file, read on demand with one token of look-ahead."""
+    """Tokens of one file, read on demand with one token of look-ahead.
+
+    `text` is the file's text, or for a large ASCII file (`open_lexer`) a window of it that starts at
+    character `base`; token offsets are always offsets in the whole file."""
+
+    _source: _Source | None = None
 
     def __init__(self, text: str, file: str | Path, octal_escapes: bool = False, luxrender_escapes: bool = False) -> None:
         self.text = text
         self.file = str(file)
-        self.pos = 0
+        self.base = 0  # the file offset of text[0]
+        self.pos = 0   # the scan position in text
+        self._edge = len(text) + 1  # a token ending here may go on past the window (never, without one)
         self._peeked: Token | None = None
-        # Lexer.loc's cursor: an offset, the newlines before it and where its line starts.
+        # Lexer.loc's cursor: a file offset, the newlines before it and where its line starts.
         self._at = self._line = self._line_start = 0
         self._luxrender = luxrender_escapes
         self._escape_re = _LUXRENDER_ESCAPE_RE if luxrender_escapes else _OCTAL_ESCAPE_RE if octal_escapes else _ESCAPE_RE
 
+    def close(self) -> None:
+        """Close the file behind a windowed lexer (nothing to do for a text read whole)."""
+        if self._source is not None:
+            self._source.close()
+
+    @property
+    def end(self) -> int:
+        """The file offset of the end of the text read so far (of the file, once the last token is read)."""
+        return self.base + len(self.text)
+
     # -- locations -------------------------------------------------------
     def loc(self, where: int | Token) -> Loc:
-        """1-based line and column of an offset or token."""
+        """1-based line and column of a file offset or token."""
         pos = where.pos if isinstance(where, Token) else where
-        text, at = self.text, self._at
+        text, at, base = self.text, self._at, self.base
         if pos >= at:  # the reader asks in file order: count the newlines from the cursor on, and move it
-            n = text.count("\n", at, pos)
+            n = text.count("\n", at - base, pos - base)
             if n:
                 self._line += n
-                self._line_start = text.rfind("\n", at, pos) + 1
+                self._line_start = base + text.rfind("\n", at - base, pos - base) + 1
             self._at = pos
             return Loc(self.file, self._line + 1, pos - self._line_start + 1)
+        if pos < base:
+            return self._loc_before_window(pos)
         # an earlier token (a directive, once its parameters are read): back from the cursor
-        n = text.count("\n", pos, at)
-        start = text.rfind("\n", 0, pos) + 1 if n else self._line_start
+        n = text.count("\n", pos - base, at - base)
+        if not n:
+            return Loc(self.file, self._line + 1, pos - self._line_start + 1)
+        r = text.rfind("\n", 0, pos - base)
+        start = self._source.line_starts[-1] if r < 0 and base else base + r + 1  # type: ignore[union-attr]
         return Loc(self.file, self._line - n + 1, pos - start + 1)
 
+    def _loc_before_window(self, pos: int) -> Loc:
+        """The location of an offset before the window, counted in the file from the window start before it."""
+        src = self._source
+        assert src is not None
+        i = bisect.bisect_right(src.starts, pos) - 1
+        start = src.starts[i]
+        data = os.pread(src.fd, pos - start, start)
+        n = data.count(b"\n")
+        line_start = start + data.rfind(b"\n") + 1 if n else src.line_starts[i]
+        return Loc(self.file, src.lines[i] + n + 1, pos - line_start + 1)
+
     def eof_loc(self) -> Loc:
-        return self.loc(len(self.text))
+        while self._slide():
+            pass
+        return self.loc(self.end)
 
     def error(self, message: str, where: int | Token) -> ParseError:
         return ParseError(message, self.loc(where))
+
+    # -- the window ------------------------------------------------------
+    def _slide(self, until: int | None = None) -> bool:
+        """Move the window on from the scan position, to the file offset `until` at least; False at the end
+        of the file. The text before the scan position is dropped, but for `_LOOKBEHIND` characters."""
+        src = self._source
+        if src is None or not src.more:
+            return False
+        base, text = self.base, self.text
+        scan = base + self.pos
+        keep = max(base, scan - _LOOKBEHIND)
+        if self._at < keep:  # move the cursor to the new window start through the text being dropped
+            self.loc(keep)
+        if keep > base:  # record the new start: the newlines before it, and where its line starts
+            n = text.count("\n", keep - base, self._at - base)
+            r = text.rfind("\n", 0, keep - base)
+            src.starts.append(keep)
+            src.lines.append(self._line - n)
+            src.line_starts.append(base + r + 1 if r >= 0 else src.line_starts[-1])
+        old_end = base + len(text)
+        new_end = max(old_end + max(WINDOW, old_end - keep), (until or 0) + WINDOW)
+        data = src.read(old_end, new_end)
+        if not data.isascii():
+            self._read_whole()
+            return True
+        self.text = text[keep - base:] + data.decode("ascii")
+        self.base = keep
+        self.pos = scan - keep
+        self._edge = len(self.text) if src.more else len(self.text) + 1
+        return True
+
+    def _read_whole(self) -> None:
+        """The window met a byte outside ASCII: read the whole file as `read_text` does. Every offset handed
+        out so far lies in the ASCII part before that byte, where a character is a byte, so it stays valid."""
+        src = self._source
+        assert src is not None
+        scan = self.base + self.pos
+        self.text = read_text(src.path, src.loc)
+        self.base, self.pos = 0, scan
+        self._edge = len(self.text) + 1
+        src.more = False
 
     # -- tokens ----------------------------------------------------------
     def peek(self) -> Token | None:
@@ -136,37 +293,60 @@ class Lexer:
         return self._scan()
 
     def _scan(self) -> Token | None:
+        return self._token(_TOKEN_RE.match(self.text, self.pos))
+
+    def _scan_window(self) -> Token | None:
+        """`_scan` of a windowed lexer (open_lexer binds it): a token that reaches the window's edge may go on
+        past it, and an unmatched rest may be only the blank end of the window, so the window moves on first."""
         m = _TOKEN_RE.match(self.text, self.pos)
+        if (m is None or m.end() >= self._edge or m.lastindex == 4) and self._slide():
+            return self._scan_window()
+        return self._token(m)
+
+    def _token(self, m: re.Match | None) -> Token | None:
         if m is None:
             self.pos = len(self.text)
             return None
         self.pos = m.end()
         idx = m.lastindex
+        base = self.base
         if idx == 3:
-            return _new_token(Token, (WORD, m.group(3), m.start(3)))
+            return _new_token(Token, (WORD, m.group(3), base + m.start(3)))
         if idx == 1:
             s = m.group(1)
             if "\\" in s:
-                s = self._unescape(s, m.start(1))
-            return _new_token(Token, (STRING, s, m.start(1) - 1))
+                s = self._unescape(s, base + m.start(1))
+            return _new_token(Token, (STRING, s, base + m.start(1) - 1))
         if idx == 2:
             p = m.start(2)
             if m.group(2) == "]":
-                return _new_token(Token, (RBRACKET, "]", p))
+                return _new_token(Token, (RBRACKET, "]", base + p))
             return self._bracket(p)
-        raise self.error("unterminated string", m.start(4))
+        raise self.error("unterminated string", base + m.start(4))
 
     def _bracket(self, p: int) -> Token:
-        """`[` at offset p: the whole body as one BODY token when it is plain."""
-        text = self.text
-        q = text.find("]", p + 1)
+        """`[` at text offset p: the whole body as one BODY token when it is plain."""
+        q = self.text.find("]", p + 1)
+        if q < 0 and self._source is not None and self._source.more:
+            self.pos = p  # the window keeps the bracket
+            close = self._source.find(b"]", self.end)
+            if close == -1:
+                raise self.error("missing ']' (end of file reached)", self.base + p)
+            if close == -2:
+                self._read_whole()
+            else:
+                self._slide(close)
+            p = self.pos
+            q = self.text.find("]", p + 1)
+        text, base = self.text, self.base
         if q < 0:
-            raise self.error("missing ']' (end of file reached)", p)
+            raise self.error("missing ']' (end of file reached)", base + p)
         body = text[p + 1:q]
         if '"' in body or "#" in body or "[" in body:
-            return Token(LBRACKET, "[", p)
+            self.pos = p + 1
+            return Token(LBRACKET, "[", base + p)
         self.pos = q + 1
-        return Token(BODY, body, p)
+        return Token(BODY, body, base + p)
 
     def _unescape(self, s: str, start: int) -> str:
         def repl(m: re.Match) -> str:

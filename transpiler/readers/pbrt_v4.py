@@ -77,7 +77,7 @@ class _ImportLexer(Lexer):
         tok = super().next()
         if tok is None and not self._ended:
             self._ended = True
-            return Token(WORD, _IMPORT_END, len(self.text))
+            return Token(WORD, _IMPORT_END, self.end)
         return tok
 
 
