@@ -34,6 +34,7 @@ plot beside it (`speed.png`, time against input size, log-log). A measurement, n
 from __future__ import annotations
 
 import argparse
+import compileall
 import datetime as _dt
 import json
 import os
@@ -577,6 +578,11 @@ def find_peers(args: argparse.Namespace, workdir: Path) -> tuple[dict[str, Any],
                          "meshes and builds the scene) stands in for its parser.")
     except ImportError:
         notes.append("mitsuba is not installed: its parser's rows are missing.")
+    # An install compiles the package's bytecode; a source tree run with PYTHONDONTWRITEBYTECODE set would have
+    # every child compile every module it imports (0.2 s of the CLI's fixed cost here, and part of the regions,
+    # which import readers and converters lazily). py_compile writes the .pyc files whatever that variable says.
+    compileall.compile_dir(str(ROOT / "transpiler"), quiet=1)
+    notes.append("bytecode: transpiler/ was compiled to __pycache__ before the runs, as an install does.")
     # the children import transpiler from ROOT: the extension counts only if it was built there
     built = any(p.suffix in (".so", ".pyd") for p in ROOT.joinpath("transpiler").glob("_numtext*"))
     notes.append("numbers: the compiled parser (transpiler/_numtext.c) was built." if built else

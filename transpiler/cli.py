@@ -15,12 +15,21 @@ from . import __version__, formats
 from .inputs import DEFAULT_MAX_INPUT_SIZE
 
 
-def _parser() -> argparse.ArgumentParser:
-    from .verify.settings import DEFAULT_SEEDS, DEFAULT_SPP, SPP_FACTOR
-
+def _parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The command line's parser; with `command` (a name of _COMMANDS), one that knows that command alone, which
+    parses its arguments and words its errors alike, without building (and importing for) the others."""
     p = argparse.ArgumentParser(prog="transpiler", description="Convert scenes between physically based renderers.")
     p.add_argument("--version", action="version", version=f"transpiler {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
+    for name, add in _COMMANDS.items():
+        if command is None or name == command:
+            add(sub)
+        else:  # a bare entry, so that the usage lines list every command as the whole parser's do
+            sub.add_parser(name)
+    return p
+
+
+def _convert_arguments(sub: Any) -> None:
     c = sub.add_parser("convert", help="convert a scene to another format")
     c.add_argument("input", type=Path,
                    help="the scene file to convert (its main file: .pbrt, .xml, .lxs, .cfg), or a folder: every "
@@ -60,6 +69,11 @@ def _parser() -> argparse.ArgumentParser:
     loud.add_argument("-v", "--verbose", action="store_true",
                       help="after the summary, every report entry on stderr, one line each (what --report holds)")
     c.add_argument("--rules", type=Path, metavar="DIR", help="use the rule tables in DIR instead of the bundled ones")
+
+
+def _verify_arguments(sub: Any) -> None:
+    from .verify.settings import DEFAULT_SEEDS, DEFAULT_SPP, SPP_FACTOR
+
     v = sub.add_parser("verify", help="convert, render both sides with their own renderers, and compare")
     v.add_argument("input", type=Path, help="a scene file, or a folder of scenes")
     v.add_argument("--to", required=True, choices=formats.writable(), metavar="FORMAT")
@@ -84,19 +98,36 @@ def _parser() -> argparse.ArgumentParser:
     _accuracy_args(v)
     v.add_argument("-o", "--output", required=True, type=Path, metavar="OUTDIR")
     v.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+
+
+def _lint_arguments(sub: Any) -> None:
     lint = sub.add_parser("lint", help="validate rule tables: the schema, converter names, canonical names, "
                                        "expression names, format lines, parameter order, rules that never match "
                                        "(docs/rules.md)")
     lint.add_argument("rules_dir", nargs="?", type=Path)
+
+
+def _formats_arguments(sub: Any) -> None:
     sub.add_parser("formats", help="list the supported formats")
+
+
+def _support_arguments(sub: Any) -> None:
     from .support import add_arguments as support_arguments
 
     sp = sub.add_parser("support", help="what maps exactly, is converted, approximated or dropped between formats, "
                                         "from the rule tables (docs/support.md)")
     support_arguments(sp)
+
+
+def _converters_arguments(sub: Any) -> None:
     cv = sub.add_parser("converters", help="list the value converters rules can name, with their source file:line and domains")
     cv.add_argument("names", nargs="*", metavar="NAME", help="converter names or prefixes (e.g. common.camera. or common.ior.named)")
-    return p
+
+
+#: Each command and what adds its parser, in the order `--help` lists them.
+_COMMANDS: dict[str, Callable[[Any], None]] = {
+    "convert": _convert_arguments, "verify": _verify_arguments, "lint": _lint_arguments,
+    "formats": _formats_arguments, "support": _support_arguments, "converters": _converters_arguments}
 
 
 def _size(text: str) -> int:
@@ -178,7 +209,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _main(argv: list[str] | None) -> int:
-    args = _parser().parse_args(argv)
+    words = sys.argv[1:] if argv is None else argv
+    args = _parser(words[0] if words and words[0] in _COMMANDS else None).parse_args(argv)
     try:
         if args.command == "formats":
             for f in formats.FORMATS.values():

@@ -19,7 +19,6 @@ import os
 import re
 import secrets
 import shutil
-import tempfile
 from pathlib import Path
 from typing import Callable
 
@@ -27,6 +26,7 @@ from .errors import ConversionError, Loc
 
 STAGE_PREFIX = ".transpiler-"
 GENERATED_PREFIX = "transpiler-generated-"
+_PREFIXES = (STAGE_PREFIX, GENERATED_PREFIX)
 _LEFTOVER = re.compile(r"(?:\.transpiler-|transpiler-generated-)(\d+)-[0-9a-z_]+")
 
 
@@ -66,6 +66,8 @@ def remove_leftovers(folder: Path) -> list[Path]:
         return removed
     uid = os.getuid() if hasattr(os, "getuid") else None
     for entry in entries:
+        if not entry.name.startswith(_PREFIXES):  # cheaper than the regex, for a folder of many files
+            continue
         m = _LEFTOVER.fullmatch(entry.name)
         if not m or not entry.is_dir(follow_symlinks=False):
             continue
@@ -81,12 +83,13 @@ def remove_leftovers(folder: Path) -> list[Path]:
 
 
 def clean_leftovers(outdir: Path) -> None:
-    """Remove dead runs' staging folders where a run on OUTDIR puts them: beside and inside OUTDIR, and
-    the converters' folders in the temporary directory."""
+    """Remove dead runs' staging folders where a run on OUTDIR puts them: beside and inside OUTDIR. (The
+    converters' folders in the temporary directory are cleaned by the run that next stages there,
+    meshes.generated_dir: a conversion that generates nothing need not list a temporary directory that
+    may hold thousands of other programs' files.)"""
     remove_leftovers(outdir.parent if str(outdir.parent) else Path("."))
     if outdir.is_dir():
         remove_leftovers(outdir)
-    remove_leftovers(Path(tempfile.gettempdir()))
 
 
 def check(outdir: Path, rels: list[str], overwrite: bool) -> None:

@@ -72,3 +72,18 @@ def test_a_cached_table_depends_on_every_converter_module():
 
     names = {p.relative_to(p.parents[2]).as_posix() for p in source_files("converters")}
     assert "converters/common/camera.py" in names and "converters/luxcore/values.py" in names
+
+
+def test_the_cached_conductor_table_is_every_conductors_fresh_reduction(tmp_path, monkeypatch):
+    from transpiler.converters.common import spectrum
+
+    monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path / "c"))
+    spectrum._conductor_table.cache_clear()
+    built = spectrum._conductor_table(1.0, "E")  # built and stored
+    spectrum._conductor_table.cache_clear()
+    stored = spectrum._conductor_table(1.0, "E")  # read back from the folder
+    spectrum._conductor_table.cache_clear()
+    assert [p.name.startswith("conductor-rgb-1.0-E-") for p in (tmp_path / "c").iterdir()] == [True]
+    metals = [n for n in spectrum.NAMED_SPECTRA if n.startswith("metal-")]
+    assert sorted(stored) == metals and len(metals) > 40
+    assert stored == built == {n: spectrum._reduce_named(n, 1.0, "E") for n in metals}

@@ -251,6 +251,25 @@ WHITES = ("D65", "E")
 def _named_rgb(name: str, step_nm: float, white: str) -> tuple[float, float, float]:
     if white not in WHITES:
         raise ValueError(f"white must be one of {WHITES}, got {white!r}")
+    table = _conductor_table(step_nm, white) if name.startswith("metal-") else {}
+    return table[name] if name in table else _reduce_named(name, step_nm, white)
+
+
+@lru_cache(maxsize=16)
+def _conductor_table(step_nm: float, white: str) -> dict[str, tuple[float, float, float]]:
+    """Every conductor table's RGB under one reduction, kept in the disk cache (transpiler/cache.py):
+    `nearest_conductor` compares all of them, and reducing them all took 70 ms, a quarter of a small
+    conversion. The entry is named by the spectra, the CIE tables and the code that reduces them."""
+    from ...cache import cached, source_files
+
+    names = [n for n in NAMED_SPECTRA if n.startswith("metal-")]
+    files = [_NAMED_FILE, *sorted(color.DATA_DIR.glob("*.csv")),
+             *source_files("converters/common/spectrum.py", "converters/common/color.py")]
+    return cached(f"conductor-rgb-{step_nm!r}-{white}", files,
+                  lambda: {n: _reduce_named(n, step_nm, white) for n in names})
+
+
+def _reduce_named(name: str, step_nm: float, white: str) -> tuple[float, float, float]:
     glass = name.startswith("glass-")
     rgb = color.reduce_rgb(named_samples(name), illuminant=white == "E", extrapolate=glass, step_nm=step_nm)
     # 10 significant digits: far below the integration error, and written files stay short
@@ -371,6 +390,13 @@ def rgb3(v: Any) -> np.ndarray | None:
     return None
 
 
+@lru_cache(maxsize=64)
+def _conductor_vectors(keys: tuple[str, ...], step_nm: float,
+                       whites: tuple[str, ...]) -> list[tuple[str, list[np.ndarray]]]:
+    """Each conductor's RGB (eta, k) as one 6-vector per white, for `nearest_conductor`'s comparisons."""
+    return [(key, [np.concatenate(conductor_rgb(key, step_nm, w).value) for w in whites]) for key in keys]
+
+
 def nearest_conductor(eta: Any, k: Any, names: Any = None, step_nm: float | None = None,
                       whites: tuple[str, ...] = WHITES) -> tuple[str, float]:
     """(key, relative RMS distance) of the named conductor among `names` (default all) whose RGB eta, k (under any
@@ -382,9 +408,9 @@ def nearest_conductor(eta: Any, k: Any, names: Any = None, step_nm: float | None
     target = np.concatenate([e, kk])
     norm = float(np.linalg.norm(target)) or 1.0
     best, dist = "", float("inf")
-    for key in (CONDUCTOR_NAMES + PBRT4_ONLY if names is None else tuple(names)):
-        d = min(float(np.linalg.norm(np.concatenate(conductor_rgb(key, step_nm, w).value) - target)) / norm
-                for w in whites)
+    keys = CONDUCTOR_NAMES + PBRT4_ONLY if names is None else tuple(names)
+    for key, vectors in _conductor_vectors(keys, step_nm, tuple(whites)):
+        d = min(float(np.linalg.norm(v - target)) / norm for v in vectors)
         if d < dist - 1e-12:  # ties (a *_palik table equal to the plain one) keep the first, sorted name
             best, dist = key, d
     return best, dist
