@@ -375,14 +375,43 @@ def _lxml_walk(path: str) -> dict:
     return {"shapes": shapes, "matrices": matrices}
 
 
+def _import_stage_modules(source: str, target: str | None, task: str) -> None:
+    """Import what the stage would import lazily on its first call (the reader's module; for load and convert the
+    engine and every converter module; for convert the writers), so that the region times the stage and the
+    imports stay in the process CPU and the CLI fixed cost, as the child's docstring says."""
+    import importlib
+
+    from transpiler import formats
+
+    for fid in (source, target) if task == "convert" else (source,):
+        for entry in (formats.FORMATS[fid].declaration.get(key) for key in ("read", "write")):
+            if isinstance(entry, dict) and "python" in entry:
+                importlib.import_module(entry["python"].rpartition(".")[0])
+    if task == "read":
+        return
+    from transpiler import converters
+
+    converters.load_all()
+    for module in ("transpiler.api", "transpiler.engine.importer", "transpiler.passes", "transpiler.canonical",
+                   "transpiler.schema_check", "transpiler.report", "transpiler.meshes", "transpiler.meshio.ply"):
+        importlib.import_module(module)
+    if task == "convert":
+        for module in ("transpiler.engine.exporter", "transpiler.writers.template", "transpiler.assets",
+                       "transpiler.outdir", "transpiler.generated"):
+            importlib.import_module(module)
+
+
 def child(spec: dict) -> None:
     """Run one stage on one input in this (fresh) process; write the timed region's CPU and wall seconds to the
-    file named by $SPEED_BENCH_RESULT. Imports happen before the region."""
+    file named by $SPEED_BENCH_RESULT. Imports happen before the region, the stage's lazy ones included
+    (`_import_stage_modules`); reading the cached rule tables and templates stays in it."""
     task = spec["task"]
     path = spec["path"]
     if task in ("read", "load", "convert"):
         import transpiler
         from transpiler import formats, inputs
+
+        _import_stage_modules(spec["format"], spec.get("to"), task)
     elif task == "mi_parse":
         import mitsuba as mi
         parser = getattr(mi, "parser", None)
@@ -823,7 +852,8 @@ def write_markdown(path: Path, ms: list[Measurement], inputs: dict[str, Generate
         f"Every number is the median of up to {repeat} runs, each in a fresh process, interleaved (repetition 1 "
         "of everything, then 2, ...). *Process* CPU is the child's user + system time, start-up and imports "
         "included; *region* CPU is the stage alone (read: the reader; load: read, import and validate; convert: "
-        "load, export and writing every file), and for pbrt the whole process; for minipbrt, its `load()`. "
+        "load, export and writing every file; the modules a stage imports on its first call are imported before "
+        "its region), and for pbrt the whole process; for minipbrt, its `load()`. "
         "The CLI goals compare process CPU, the reader goals region CPU. Peak RSS is the child's own "
         "(about 10 MB is the floor: the small launcher it is started from). MB is 10^6 bytes.", "",
         "## Goals", "", *goals(ms, inputs), "",
