@@ -138,7 +138,7 @@ def generated_path(mesh: "Mesh", stem: str, suffix: str = "ply") -> Path:
     h = hashlib.sha1()
     for arr in (mesh.positions, mesh.indices, mesh.normals, mesh.uvs, mesh.colors):
         if arr is not None:
-            h.update(np.ascontiguousarray(arr).tobytes())
+            h.update(np.ascontiguousarray(arr).data)  # the buffer itself: no copy of the bytes
     safe = "".join(c if c.isalnum() or c in "-_" else "_" for c in stem) or "mesh"
     return generated_dir() / "meshes" / f"{safe}-{h.hexdigest()[:8]}.{suffix}"
 

@@ -51,7 +51,7 @@ def _digest(value: Any, h: "hashlib._Hash") -> None:
         h.update(text(value).encode())
     elif isinstance(value, np.ndarray):
         h.update(f"nd{value.dtype.str}{value.shape}".encode())
-        h.update(np.ascontiguousarray(value).tobytes())
+        h.update(np.ascontiguousarray(value).data)  # the buffer itself: no copy of the bytes
     elif isinstance(value, dict):
         h.update(b"{")
         for k in sorted(value):
