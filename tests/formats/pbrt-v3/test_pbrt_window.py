@@ -193,3 +193,21 @@ def test_the_window_files_are_closed_after_a_failed_read(tmp_path, monkeypatch):
     with pytest.raises(ParseError, match="unknown directive 'Bogus'"):
         read_pbrt(main)
     assert len(os.listdir("/proc/self/fd")) == before
+
+
+@pytest.mark.parametrize("dialect,directive", [("pbrt-v3", "Include"), ("pbrt-v4", "Include"),
+                                               ("pbrt-v4", "Import")])
+def test_included_and_imported_files_read_through_a_window_give_the_same_scene(tmp_path, monkeypatch, dialect,
+                                                                               directive):
+    rng = np.random.default_rng(2)
+    shapes = "".join(
+        f'AttributeBegin\nTranslate {x:.6f} {y:.6f} {z:.6f}\n# shape {i}\n'
+        f'Shape "trianglemesh" "integer indices" [ 0 1 2 ] "point3 P" [ {" ".join(f"{v:.7g}" for v in rng.random(9))} ]\n'
+        "AttributeEnd\n" for i, (x, y, z) in enumerate(rng.random((60, 3))))
+    (tmp_path / "geometry.pbrt").write_text(shapes)
+    main = tmp_path / "main.pbrt"
+    main.write_text(f'Camera "perspective"\nWorldBegin\n{directive} "geometry.pbrt"\n'
+                    'Shape "sphere" "float radius" [ 2 ]\n' + ("WorldEnd\n" if dialect == "pbrt-v3" else ""))
+    expected = dump(read_pbrt(main, dialect))
+    small_window(monkeypatch, 64, 16)
+    assert dump(read_pbrt(main, dialect)) == expected
