@@ -258,11 +258,15 @@ class Lexer:
             src.line_starts.append(base + r + 1 if r >= 0 else src.line_starts[-1])
         old_end = base + len(text)
         new_end = max(old_end + max(WINDOW, old_end - keep), (until or 0) + WINDOW)
-        data = src.read(old_end, new_end)
+        # The new window is read from the file whole, the kept part again, rather than joined to the old one:
+        # a window grown for a body of hundreds of MB then costs its bytes and its text, not a third copy.
+        self.text = text = ""
+        data = src.read(keep, new_end)
         if not data.isascii():
             self._read_whole()
             return True
-        self.text = text[keep - base:] + data.decode("ascii")
+        self.text = data.decode("ascii")
+        del data
         self.base = keep
         self.pos = scan - keep
         self._edge = len(self.text) if src.more else len(self.text) + 1
