@@ -375,6 +375,44 @@ def _lxml_walk(path: str) -> dict:
     return {"shapes": shapes, "matrices": matrices}
 
 
+def _report_of(n: int) -> Any:
+    """A conversion report of `n` entries as a small-shape conversion makes them (seeded): per element one entry
+    for the element and about ten for its parameters, mostly exact, some converted, a few approximated or
+    dropped with a reason that holds the element's figures, each at its own file:line:col."""
+    from transpiler.report import Report
+
+    rng = np.random.default_rng(SEED)
+    report = Report(source="/scenes/big.pbrt", source_format="pbrt-v3", target_format="pbrt-v4")
+    params = ("radius", "Kd", "Ks", "roughness", "eta", "k", "zmin", "zmax", "phimax", "indices")
+    draws = rng.random(n)
+    for i in range(n):
+        element, line = f"shape _shape{i // 11} (sphere)", i // 11 + 7
+        source = f"/scenes/big.pbrt:{line}:{1 + i % 11 * 9}"
+        if i % 11 == 0:
+            report.add("import", element, "exact", source=source)
+            continue
+        param, d = params[i % 11 - 1], draws[i]
+        if d < 0.8:
+            report.add("import", element, "exact", param=param, source=source)
+        elif d < 0.95:
+            report.add("export", element, "converted", param=param, converter="common.roughness.to_alpha",
+                       source=source)
+        elif d < 0.99:
+            report.add("export", element, "approximated", param=param, converter="common.ior.fit",
+                       reason=f"fitted to {d:.6f} (error {d / 7:.2e})", source=source)
+        else:
+            report.add("export", element, "dropped", param=param, reason="pbrt-v4 sphere has no counterpart",
+                       source=source)
+    return report
+
+
+def _report_run(report: Any, path: str) -> dict:
+    """The report's part of a conversion: the JSON streamed to a file, and the summary for stderr."""
+    report.write_json(path)
+    summary = report.summary()
+    return {"entries": len(report.entries), "json_mb": os.path.getsize(path) / MB, "summary_lines": summary.count("\n") + 1}
+
+
 def _import_stage_modules(source: str, target: str | None, task: str) -> None:
     """Import what the stage would import lazily on its first call (the reader's module; for load and convert the
     engine and every converter module; for convert the writers), so that the region times the stage and the
@@ -419,6 +457,8 @@ def child(spec: dict) -> None:
             config = parser.ParserConfig("scalar_rgb")
         else:
             mi.set_variant("scalar_rgb")
+    elif task == "report":
+        report = _report_of(int(spec["entries"]))
     w0, c0 = time.perf_counter(), time.process_time()
     info: dict = {}
     if task == "read":
@@ -428,6 +468,8 @@ def child(spec: dict) -> None:
         transpiler.load(path, spec["format"])
     elif task == "convert":
         transpiler.convert(path, spec["out"], spec["to"], from_format=spec["format"])
+    elif task == "report":
+        info = _report_run(report, path)
     elif task == "lxml":
         info = _lxml_walk(path)
     elif task == "mi_parse":
@@ -576,6 +618,18 @@ def fixed_cost_measurements(workdir: Path) -> list[Measurement]:
             Measurement("tiny.pbrt", "fixed", "python -c pass", False, [sys.executable, "-c", "pass"], "process")]
 
 
+#: Entries of the report measurement (--quick: a tenth).
+REPORT_ENTRIES = 1_000_000
+
+
+def report_measurements(workdir: Path, quick: bool) -> list[Measurement]:
+    """Writing and summarising a report of a million entries (what a conversion of ~90k small shapes makes)."""
+    n = REPORT_ENTRIES // 10 if quick else REPORT_ENTRIES
+    spec = {"task": "report", "entries": n, "path": "{rundir}/report.json"}
+    return [Measurement(f"{n:,} entries", "report", "report: write_json + summary", True,
+                        [sys.executable, str(Path(__file__).resolve()), "--child", json.dumps(spec)], "child")]
+
+
 def find_peers(args: argparse.Namespace, workdir: Path) -> tuple[dict[str, Any], list[str]]:
     """The peers available here, and a note for each one that is not."""
     peers: dict[str, Any] = {}
@@ -713,7 +767,8 @@ def goals(ms: list[Measurement], inputs: dict[str, Generated]) -> list[str]:
               "load / read": "<= 1.5", "convert / load": "<= 1.5",
               "time per element, largest / smallest": "<= 1.3",
               "peak RSS / (2 x float32 payload + 100 MB)": "<= 1",
-              "CLI fixed cost": "< 0.2 s CPU"}
+              "CLI fixed cost": "< 0.2 s CPU",
+              "report of 1M entries, streamed": "seconds (< 10 s CPU)"}
     for name, g in inputs.items():
         conv = by.get((name, "convert -> pbrt-v4"))
         for peer in ("pbrt --upgrade", "pbrt --upgrade --toply"):
@@ -780,6 +835,12 @@ def goals(ms: list[Measurement], inputs: dict[str, Generated]) -> list[str]:
         v = cli.median("cpu") - empty.median("cpu")
         row("CLI fixed cost", "a one-shape pbrt-v3 scene -> pbrt-v4", v,
             f"{v:.2f} s ({cli.median('cpu'):.2f} s, less {empty.median('cpu'):.2f} s for `python -c pass`)", v < 0.2)
+    for m in ms:
+        if m.kind == "report" and m.region is not None:
+            rss = m.median("rss_mb")
+            row("report of 1M entries, streamed", f"{m.input}: JSON written and summarised", m.region,
+                f"{m.region:.2f} s CPU (peak RSS {rss:.0f} MB with the entries held, as in a conversion)"
+                if rss else f"{m.region:.2f} s CPU", m.region < 10)
     return rows
 
 
@@ -857,7 +918,7 @@ def write_markdown(path: Path, ms: list[Measurement], inputs: dict[str, Generate
         "The CLI goals compare process CPU, the reader goals region CPU. Peak RSS is the child's own "
         "(about 10 MB is the floor: the small launcher it is started from). MB is 10^6 bytes.", "",
         "## Goals", "", *goals(ms, inputs), "",
-        "Not measured here: the report's size and time for 1M elements, the progress bar.", "",
+        "Not measured here: the progress bar (tests/cli/test_progress.py checks when it shows).", "",
         "## Every measurement", "", *measurement_table(ms, inputs), ""]
     if notes:
         text += ["## Notes", "", *[f"- {n}" for n in notes], ""]
@@ -947,6 +1008,7 @@ def main(argv: list[str] | None = None) -> int:
             inputs[g.name] = g
             ms += measurements_for(g, convert, peers)
         ms += fixed_cost_measurements(workdir)
+        ms += report_measurements(workdir, args.quick)
 
         def save(machine: dict[str, str] | None = None) -> None:
             """The runs so far as --json (after every run, so that a run cut short keeps what it measured;

@@ -89,3 +89,21 @@ def test_sizes_and_max_mb_choose_the_inputs():
     args = speed.argparse.Namespace(sizes=["mesh=1,10", "small=1000,100000"], quick=False, max_mb=5.0,
                                     convert_max=["mitsuba=1"], kinds="mesh,small,mitsuba")
     assert speed.plan(args) == [("mesh", 1.0, True), ("small", 1000.0, True), ("mitsuba", 1.0, True)]
+
+
+def test_the_report_measurement_writes_every_entry_and_a_summary(tmp_path):
+    import json
+
+    report = speed._report_of(1100)
+    statuses = {e.status for e in report.entries}
+    assert len(report.entries) == 1100 and statuses == {"exact", "converted", "approximated", "dropped"}
+    info = speed._report_run(report, str(tmp_path / "r.json"))
+    data = json.loads((tmp_path / "r.json").read_text())
+    assert info["entries"] == len(data["entries"]) == 1100 and info["summary_lines"] > 2
+    assert data["entries"][1] == {"stage": "import", "element": "shape _shape0 (sphere)", "status": "exact",
+                                  "param": "radius", "converter": None, "reason": None,
+                                  "source": "/scenes/big.pbrt:7:10"}
+    m = speed.Measurement("1,100 entries", "report", "report: write_json + summary", True, [], "child")
+    m.runs = [speed.Run(1.0, 1.0, 80.0, 0.25, 0.25)]
+    assert "| report of 1M entries, streamed | 1,100 entries: JSON written and summarised | 0.25 s CPU" in \
+        "\n".join(speed.goals([m], {}))
