@@ -103,6 +103,7 @@ WINDOW = 8 << 20
 #: How much text before the token being read a new window keeps, so that the location of the directive
 #: whose parameters ran past the old window is still counted in memory.
 _LOOKBEHIND = 1 << 18
+_HAS_PREAD = hasattr(os, "pread")  # not on Windows, where every file is read whole
 
 
 def open_lexer(path: Path, loc: Loc | None = None, **options: bool) -> Lexer:
@@ -113,7 +114,7 @@ def open_lexer(path: Path, loc: Loc | None = None, **options: bool) -> Lexer:
 
     f, size = open_regular(path, loc)
     try:
-        if size > WINDOW and not str(path).endswith(".gz"):
+        if size > WINDOW and _HAS_PREAD and not str(path).endswith(".gz"):
             first = os.pread(f.fileno(), WINDOW, 0)
             if first.isascii():
                 lexer = Lexer(first.decode("ascii"), path, **options)

@@ -211,3 +211,12 @@ def test_included_and_imported_files_read_through_a_window_give_the_same_scene(t
     expected = dump(read_pbrt(main, dialect))
     small_window(monkeypatch, 64, 16)
     assert dump(read_pbrt(main, dialect)) == expected
+
+
+def test_without_pread_a_large_file_is_read_whole(tmp_path, monkeypatch):
+    path = tmp_path / "s.pbrt"
+    path.write_text('Shape "sphere"\n' * 20)
+    small_window(monkeypatch, 32, 4)
+    monkeypatch.setattr(pbrt_tokens, "_HAS_PREAD", False)
+    lex = open_lexer(path)
+    assert lex._source is None and len(tokens(lex)) == 40
