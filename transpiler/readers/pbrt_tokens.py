@@ -117,10 +117,8 @@ def open_lexer(path: Path, loc: Loc | None = None, **options: bool) -> Lexer:
         if size > WINDOW and _HAS_PREAD and not str(path).endswith(".gz"):
             first = os.pread(f.fileno(), WINDOW, 0)
             if first.isascii():
-                lexer = Lexer(first.decode("ascii"), path, **options)
-                lexer._source = _Source(f, path, loc, len(first) < WINDOW)
-                lexer._scan = lexer._scan_window  # type: ignore[method-assign]
-                lexer._edge = len(first) if lexer._source.more else len(first) + 1
+                lexer = Lexer(first.decode("ascii"), path, source=_Source(f, path, loc, len(first) < WINDOW),
+                              **options)
                 f = None  # the lexer owns it now
                 return lexer
         data = read_open(f, size, path, loc)
@@ -176,12 +174,13 @@ class Lexer:
 
     _source: _Source | None = None
 
-    def __init__(self, text: str, file: str | Path, octal_escapes: bool = False, luxrender_escapes: bool = False) -> None:
-        self.text = text
+    def __init__(self, text: str, file: str | Path, octal_escapes: bool = False, luxrender_escapes: bool = False,
+                 source: _Source | None = None) -> None:
         self.file = str(file)
-        self.base = 0  # the file offset of text[0]
-        self.pos = 0   # the scan position in text
-        self._edge = len(text) + 1  # a token ending here may go on past the window (never, without one)
+        if source is not None:  # a window of the file (open_lexer): its scans check the window's edge
+            self._source = source
+            self._scan = self._scan_window  # type: ignore[method-assign]
+        self._hold(text, 0, 0)
         self._peeked: Token | None = None
         # Lexer.loc's cursor: a file offset, the newlines before it and where its line starts.
         self._at = self._line = self._line_start = 0
@@ -266,11 +265,7 @@ class Lexer:
         if not data.isascii():
             self._read_whole()
             return True
-        self.text = data.decode("ascii")
-        del data
-        self.base = keep
-        self.pos = scan - keep
-        self._edge = len(self.text) if src.more else len(self.text) + 1
+        self._hold(data.decode("ascii"), keep, scan - keep)
         return True
 
     def _read_whole(self) -> None:
@@ -279,10 +274,15 @@ class Lexer:
         src = self._source
         assert src is not None
         scan = self.base + self.pos
-        self.text = read_text(src.path, src.loc)
-        self.base, self.pos = 0, scan
-        self._edge = len(self.text) + 1
         src.more = False
+        self._hold(read_text(src.path, src.loc), 0, scan)
+
+    def _hold(self, text: str, base: int, pos: int) -> None:
+        """Make `text` the window, starting at file offset `base`, with the scan at `pos` in it."""
+        self.text, self.base, self.pos = text, base, pos
+        # A token that ends at the window's edge may go on past it, unless the window ends the file.
+        more = self._source is not None and self._source.more
+        self._edge = len(text) if more else len(text) + 1
 
     # -- tokens ----------------------------------------------------------
     def peek(self) -> Token | None:
