@@ -12,7 +12,7 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import assets, canonical, formats, inputs, meshes, passes, progress
+from . import assets, canonical, formats, generated, inputs, meshes, passes, progress
 from . import outdir as output
 from .engine.exporter import Exporter
 from .engine.importer import Importer
@@ -164,7 +164,7 @@ def _save(scene: Scene, outdir: Path, fmt: formats.Format, missing_assets: str, 
 
     try:
         # export's mesh reads are bounded as the scene's, and each mesh file is read once
-        with accuracy.using(knobs), inputs.using(scene.policy), meshes.shared_reads():
+        with accuracy.using(knobs), inputs.using(scene.policy), meshes.shared_reads(), generated.recording() as made:
             tree = passes.run(scene.tree, format, report, options)
             native = Exporter(table, tree, report, options).run()
         progress.stage("finding assets")
@@ -189,7 +189,7 @@ def _save(scene: Scene, outdir: Path, fmt: formats.Format, missing_assets: str, 
     output.clean_leftovers(outdir)
     output.check(outdir, [*(f for f, _ in files), *copies.values()], overwrite)
     progress.stage(f"copying {len(copies)} files" if copies else "writing files")
-    output.write(outdir, files, lambda stage: assets.copy_into(copies, stage))
+    output.write(outdir, files, lambda stage: assets.copy_into(copies, stage, made))
     report.outputs = [f for f, _ in files] + sorted(plan.values())
     return outdir / scene_name
 

@@ -152,13 +152,25 @@ def _relative(src: Path, source_dir: Path, roots: tuple[Path, Path] | None = Non
         return Path("assets", src.name).as_posix()
 
 
-def copy_into(plan: dict[Path, str], stage: Path) -> None:
+def copy_into(plan: dict[Path, str], stage: Path, moves: frozenset[Path] | set[Path] = frozenset()) -> None:
+    """Put each planned file at its name in the staging folder: a copy, or, for the generated files in `moves`
+    (an export's own, which nothing else names: generated.recording), a rename when the two folders are on
+    one file system (no second write of every generated mesh)."""
     import shutil
 
+    made: set[Path] = set()
     for src, rel in sorted(plan.items(), key=lambda kv: kv[1]):
         dest = stage / rel
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(src, dest)
+        if dest.parent not in made:
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            made.add(dest.parent)
+        if src in moves:
+            try:
+                os.rename(src, dest)
+            except OSError:  # another file system (EXDEV), or a name the rename refuses: copy it
+                shutil.copyfile(src, dest)
+        else:
+            shutil.copyfile(src, dest)
         os.chmod(dest, 0o644)
 
 

@@ -4,18 +4,20 @@ A converter is a function of values (docs/architecture.md, "converters"): it nev
 needs a new file (a mesh as PLY or OBJ for a target that reads no inline mesh, a PLY with LuxCore's s/t uv names,
 an environment map resampled into another mapping), it puts a request where the file's value goes,
 `{"file": MeshFile(...)}` or `{"file": ImageFile(...)}`; the exporter hands every converter's and fallback's
-result to `fulfil`, which writes the requested files into the generated folder (meshes.generated_dir, moved into
-OUTDIR by assets.collect) and puts their paths in place, before any rule or converter reads the value. The file's
-name is decided by the request alone (a mesh by its content: meshes.generated_path), so a request gives the same
-bytes and the same name wherever it is written.
+result to `fulfil`, which writes the requested files into the generated folder (meshes.generated_dir; put into
+OUTDIR by assets.copy_into, moved there when this export wrote them: `recording`) and puts their paths in place,
+before any rule or converter reads the value. The file's name is decided by the request alone (a mesh by its
+content: meshes.generated_path), so a request gives the same bytes and the same name wherever it is written.
 
 Requests are immutable and copied by reference (the exporter's step cache deep-copies results: engine/steps.py).
 """
 from __future__ import annotations
 
+import threading
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Iterator
 
 import numpy as np
 
@@ -55,13 +57,16 @@ class MeshFile(FileRequest):
         return base.with_name(base.stem + self.variant + base.suffix) if self.variant else base
 
     def write(self) -> Path:
-        from .meshes import write_generated
+        from .meshes import ensure_generated
 
-        base = write_generated(self.mesh, self.stem, self.suffix)
+        base, fresh = ensure_generated(self.mesh, self.stem, self.suffix)
+        if fresh:
+            _made(base)
         if not self.variant:
             return base
         path = base.with_name(base.stem + self.variant + base.suffix)
         if not path.exists():
+            _made(path)
             data = bytearray(base.read_bytes())
             end = data.find(b"end_header")
             head = bytes(data[:end])
@@ -89,8 +94,31 @@ class ImageFile(FileRequest):
         if self.target.exists():  # the target's name is decided by what it holds (envmap_mapping._path)
             return self.target
         self.target.parent.mkdir(parents=True, exist_ok=True)
+        _made(self.target)
         images.write_image(images.Image(np.asarray(self.pixels, dtype=np.float32), "linear", 32, "exr"), self.target)
         return self.target
+
+
+_MADE = threading.local()
+
+
+@contextmanager
+def recording() -> Iterator[set[Path]]:
+    """Collect the files that requests write inside the block (not those already there): an export's own
+    files, which nothing else names, so OUTDIR may take them by a move rather than a copy (assets.copy_into).
+    A later request for the same file writes it again, since it is gone from the generated folder."""
+    outer = getattr(_MADE, "files", None)
+    _MADE.files = made = set()
+    try:
+        yield made
+    finally:
+        _MADE.files = outer
+
+
+def _made(path: Path) -> None:
+    files = getattr(_MADE, "files", None)
+    if files is not None:
+        files.add(path)
 
 
 def fulfil(value: Any) -> Any:

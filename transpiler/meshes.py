@@ -147,16 +147,22 @@ def write_generated(mesh: "Mesh", stem: str, suffix: str = "ply") -> Path:
     """Write a Mesh as binary PLY (or, `suffix` "obj", as OBJ) into the generated folder, named by its content
     (generated_path); for the importer, the passes and generated.MeshFile (converters ask for files, they write
     none)."""
+    return ensure_generated(mesh, stem, suffix)[0]
+
+
+def ensure_generated(mesh: "Mesh", stem: str, suffix: str = "ply") -> tuple[Path, bool]:
+    """`write_generated`, and whether this call wrote the file (False: it was there already)."""
     from .meshio.obj import write_obj
     from .meshio.ply import write_ply
 
     write = write_obj if suffix == "obj" else write_ply
     path = generated_path(mesh, stem, suffix)
     path.parent.mkdir(parents=True, exist_ok=True)
-    if not path.exists():
+    fresh = not path.exists()
+    if fresh:
         write(mesh, path)
     _remember(path, mesh)
-    return path
+    return path, fresh
 
 
 #: How many of the meshes last written by `write_generated` stay in memory (per thread): the converter that

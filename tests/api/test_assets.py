@@ -2,6 +2,8 @@
 refused outside the scene's folder unless allowed."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -102,3 +104,42 @@ def test_asset_paths_resolve_through_symlinked_folders_and_files(tmp_path):
               tmp_path / "linkdir" / "missing.ply", tmp_path / "linkdir" / "m.ply"]:
         assert _resolved(p, folders) == p.resolve()
     assert _resolved(tmp_path / "linkdir" / "alias.ply", folders) == real / "other.ply"
+
+
+MESH = ('Shape "trianglemesh" "point P" [ 0 0 0  1 0 0  1 1 0  0 1 0 ] "integer indices" [ 0 1 2  0 2 3 ]'
+        ' "normal N" [ 0 0 1  0 0 1  0 0 1  0 0 1 ]')
+
+
+def test_a_scene_saved_twice_gets_its_generated_meshes_both_times(tmp_path):
+    """The export's own files are moved into OUTDIR, not copied: a second save of the same loaded scene writes them
+    again, with the same names and bytes, and the generated folder keeps none of them."""
+    from transpiler import meshes
+
+    src = _write(tmp_path / "m.pbrt", f"WorldBegin\n{MESH}\n")
+    scene = transpiler.load(src)
+    first = transpiler.save(scene, tmp_path / "a", "mitsuba-3")
+    second = transpiler.save(scene, tmp_path / "b", "mitsuba-3")
+    plys_a = sorted(p.relative_to(tmp_path / "a") for p in (tmp_path / "a").rglob("*.ply"))
+    plys_b = sorted(p.relative_to(tmp_path / "b") for p in (tmp_path / "b").rglob("*.ply"))
+    assert len(plys_a) == 1 and plys_a == plys_b
+    assert (tmp_path / "a" / plys_a[0]).read_bytes() == (tmp_path / "b" / plys_b[0]).read_bytes()
+    assert first.read_text() == second.read_text() and plys_a[0].as_posix() in first.read_text()
+    assert not (meshes.generated_dir() / plys_a[0]).exists()
+    assert (tmp_path / "a" / plys_a[0]).stat().st_mode & 0o777 == 0o644
+
+
+def test_a_mesh_file_the_import_rewrote_is_copied_so_every_save_has_it(tmp_path):
+    """A PLY with a non-finite vertex is rewritten into the generated folder at load and named by the scene itself:
+    each save copies it, so it is still there for the next."""
+    from transpiler.meshio import Mesh
+    from transpiler.meshio.ply import write_ply
+
+    p = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [np.nan, 0, 0]], dtype=np.float32)
+    write_ply(Mesh(p, np.array([[0, 1, 2], [0, 2, 3], [0, 3, 4]])), tmp_path / "m.ply")
+    src = _write(tmp_path / "s.pbrt", 'WorldBegin\nShape "plymesh" "string filename" "m.ply"\n')
+    scene = transpiler.load(src)
+    rewritten = scene.tree["shapes"][0]["params"]["filename"]["file"]
+    for out in ("a", "b", "c"):
+        transpiler.save(scene, tmp_path / out, "mitsuba-3")
+        plys = list((tmp_path / out).rglob("*.ply"))
+        assert len(plys) == 1 and plys[0].read_bytes() == Path(rewritten).read_bytes()

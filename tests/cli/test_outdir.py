@@ -162,8 +162,8 @@ def test_the_scene_file_is_moved_in_last_and_a_failed_move_is_undone(tmp_path, m
 KILL_IN_STAGE = """import os, signal, sys
 import transpiler.assets as a
 copy = a.copy_into
-def copy_and_die(plan, stage):
-    copy(plan, stage)
+def copy_and_die(plan, stage, moves):
+    copy(plan, stage, moves)
     os.kill(os.getpid(), signal.SIGKILL)
 a.copy_into = copy_and_die"""
 

@@ -243,13 +243,13 @@ def test_a_conversion_writes_its_generated_meshes_outside_the_converters(tmp_pat
     import inspect
 
     writers = []
-    real = meshes.write_generated
+    real = meshes.ensure_generated
 
     def watched(*args, **kwargs):
         writers.append([Path(f.filename).parent.name for f in inspect.stack()[1:4]])
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(meshes, "write_generated", watched)
+    monkeypatch.setattr(meshes, "ensure_generated", watched)
     p = tmp_path / "d.pbrt"
     p.write_text('WorldBegin\nShape "disk" "float innerradius" [ 0.5 ]\nWorldEnd\n')
     out, _ = transpiler.convert(p, tmp_path / "o", target)
