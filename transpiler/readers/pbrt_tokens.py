@@ -4,6 +4,11 @@ It knows lexical syntax only: whitespace, `#` comments, double-quoted strings,
 `[` `]` and bare tokens. Which directives and parameter types exist is the
 business of each reader.
 
+Tokens are scanned in batches by the compiled scanner `transpiler/_pbrtscan.c` when it
+was built (TRANSPILER_PURE_PYTHON=1 turns it off): it gives the regex path's tokens, and
+leaves to that path the ones it does not take (strings with escapes, errors, a token at a
+window's edge, text outside ASCII).
+
 Speed matters for meshes written inline: a bracket body that holds no `"` and
 no `#` is handed out whole as one BODY token (found with `str.find`, so the
 regex engine never walks the numbers), and `parse_numbers` turns it into a
@@ -28,6 +33,13 @@ import numpy as np
 
 from .. import numtext
 from ..errors import Loc, ParseError
+
+try:
+    from .. import _pbrtscan
+except ImportError:  # built without a C compiler: the regex path alone
+    _pbrtscan = None
+if os.environ.get("TRANSPILER_PURE_PYTHON"):
+    _pbrtscan = None
 
 # Token kinds.
 STRING = "string"      # a quoted string; value is the decoded text
@@ -61,6 +73,10 @@ _NUMBER_RE = re.compile(
 )
 _INT_RE = re.compile(r'[+-]?\d+')
 _new_token = tuple.__new__  # Token(...) without NamedTuple's slower __new__
+if _pbrtscan is not None:
+    _pbrtscan.setup(Token, WORD, STRING, LBRACKET, RBRACKET, BODY)
+#: How many tokens one call of the compiled scanner hands out at most.
+_BATCH = 512
 _ESCAPES = {"b": "\b", "f": "\f", "n": "\n", "r": "\r", "t": "\t",
             "\\": "\\", "'": "'", '"': '"'}
 _ESCAPE_RE = re.compile(r'\\(.)')
@@ -179,9 +195,12 @@ class Lexer:
         self.file = str(file)
         if source is not None:  # a window of the file (open_lexer): its scans check the window's edge
             self._source = source
-            self._scan = self._scan_window  # type: ignore[method-assign]
+            self._scan_one = self._scan_window  # type: ignore[method-assign]
         self._hold(text, 0, 0)
         self._peeked: Token | None = None
+        # Tokens the compiled scanner handed out and the reader has not taken yet, last first (list.pop).
+        self._batch: list[Token] = []
+        self._compiled = _pbrtscan is not None
         # Lexer.loc's cursor: a file offset, the newlines before it and where its line starts.
         self._at = self._line = self._line_start = 0
         self._luxrender = luxrender_escapes
@@ -287,7 +306,7 @@ class Lexer:
     # -- tokens ----------------------------------------------------------
     def peek(self) -> Token | None:
         if self._peeked is None:
-            self._peeked = self._scan()
+            self._peeked = self._batch.pop() if self._batch else self._scan()
         return self._peeked
 
     def next(self) -> Token | None:
@@ -295,9 +314,26 @@ class Lexer:
         if tok is not None:
             self._peeked = None
             return tok
+        if self._batch:
+            return self._batch.pop()
         return self._scan()
 
     def _scan(self) -> Token | None:
+        """The next token: a batch from the compiled scanner, or (for a token it leaves, and when it is not
+        built) one from the regex path. The batch is taken only once the last one is used up, so `pos` is
+        then where the reader is, as the window (`_slide`) needs."""
+        if self._compiled:
+            got = _pbrtscan.scan(self.text, self.pos, self._edge, self.base, _BATCH)
+            if got is None:  # not ASCII
+                self._compiled = False
+            else:
+                batch, self.pos = got
+                if batch:
+                    self._batch = batch
+                    return batch.pop()
+        return self._scan_one()
+
+    def _scan_one(self) -> Token | None:
         return self._token(_TOKEN_RE.match(self.text, self.pos))
 
     def _scan_window(self) -> Token | None:
@@ -305,7 +341,7 @@ class Lexer:
         past it, and an unmatched rest may be only the blank end of the window, so the window moves on first."""
         m = _TOKEN_RE.match(self.text, self.pos)
         if (m is None or m.end() >= self._edge or m.lastindex == 4) and self._slide():
-            return self._scan_window()
+            return self._scan()
         return self._token(m)
 
     def _token(self, m: re.Match | None) -> Token | None:
