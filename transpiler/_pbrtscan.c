@@ -126,14 +126,9 @@ static PyObject *scan(PyObject *self, PyObject *args) {
             const char *close = memchr(s + p + 1, ']', (size_t)(n - p - 1));
             if (close == NULL) break;
             Py_ssize_t q = close - s;
-            int plain = 1;
-            for (Py_ssize_t i = p + 1; i < q; i++) {
-                char b = s[i];
-                if (b == '"' || b == '#' || b == '[') {
-                    plain = 0;
-                    break;
-                }
-            }
+            /* three memchr calls (each many bytes a cycle) cost less than one loop over a mesh's long body */
+            size_t len = (size_t)(q - p - 1);
+            int plain = !memchr(s + p + 1, '"', len) && !memchr(s + p + 1, '#', len) && !memchr(s + p + 1, '[', len);
             if (plain) {
                 next = q + 1;
                 stop_after = q - p - 1 > BIG_BODY;
