@@ -20,6 +20,9 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 static const double POW10[23] = {
     1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
@@ -30,10 +33,28 @@ enum { OK = 0, NOT_PLAIN = 1, NOT_INTEGER = 2, PY_ERROR = 3 };
 static inline int is_space(unsigned char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 static inline int is_digit(unsigned char c) { return c >= '0' && c <= '9'; }
 
+/* The number of whitespace-separated items: the starts of runs of non-space bytes. With SSE2 (every x86-64),
+ * 16 bytes at a time: a bit mask of the spaces, and the non-space bytes whose predecessor is a space. */
 static Py_ssize_t count_tokens(const unsigned char *s, Py_ssize_t n) {
     Py_ssize_t count = 0;
     int in_space = 1;
-    for (Py_ssize_t i = 0; i < n; i++) {
+    Py_ssize_t i = 0;
+#ifdef __SSE2__
+    const __m128i blank = _mm_set1_epi8(' '), tab = _mm_set1_epi8('\t'), four = _mm_set1_epi8(4);
+    unsigned carry = 1; /* whether the byte before the block is a space (or the text starts there) */
+    for (; i + 16 <= n; i += 16) {
+        __m128i v = _mm_loadu_si128((const __m128i *)(s + i));
+        __m128i shifted = _mm_sub_epi8(v, tab); /* '\t'..'\r' -> 0..4, unsigned */
+        __m128i control = _mm_cmpeq_epi8(_mm_min_epu8(shifted, four), shifted);
+        __m128i space = _mm_or_si128(_mm_cmpeq_epi8(v, blank), control);
+        unsigned mask = (unsigned)_mm_movemask_epi8(space);
+        unsigned before = ((mask << 1) | carry) & 0xFFFFu;
+        count += __builtin_popcount(~mask & before & 0xFFFFu);
+        carry = mask >> 15;
+    }
+    in_space = (int)carry;
+#endif
+    for (; i < n; i++) {
         int sp = is_space(s[i]);
         count += in_space & !sp;
         in_space = sp;

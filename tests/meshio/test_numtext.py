@@ -86,6 +86,25 @@ def test_every_c_locale_whitespace_separates():
     assert numtext._numpy(" \n ", np.float64).size == 0 and numtext._numpy("\t", np.int64).size == 0
 
 
+def test_items_are_counted_across_every_run_of_whitespace():
+    """The items are counted 16 bytes at a time: runs of every whitespace byte, of any length, at every offset
+    of a block, with the text's start and end inside a run or not, give each number once."""
+    rng = np.random.default_rng(8)
+    blanks = [" ", "\t", "\n", "\r", "\x0b", "\x0c"]
+    for _ in range(400):
+        values = rng.integers(-999, 999, rng.integers(0, 60))
+        parts = ["".join(rng.choice(blanks, rng.integers(1, 20))) for _ in range(len(values) + 1)]
+        if rng.random() < 0.5:
+            parts[0] = ""
+        if rng.random() < 0.5:
+            parts[-1] = ""
+        text = parts[0] + "".join(f"{v}{p}" for v, p in zip(values, parts[1:]))
+        if not values.size:
+            text = text or " "
+        got = _compiled(text, True)
+        assert got is not None and got[1].tolist() == values.tolist(), repr(text)
+
+
 def test_bytes_and_results_are_writable():
     arr = numtext.fromstring(b"1 2 3 " * 20, np.float64)
     arr[0] = 7.0
