@@ -15,6 +15,9 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #define BIG_BODY 1024
 
@@ -162,10 +165,43 @@ static PyObject *scan(PyObject *self, PyObject *args) {
     return Py_BuildValue("(Nn)", out, pos);
 }
 
+/* newlines(text, start, end) -> (count, offset of the last one or -1): the newlines of text[start:end] of an
+ * ASCII text, 16 bytes at a time with SSE2 (str.count walks them one by one); None for a text that is not
+ * ASCII. What Lexer.loc counts between two locations. */
+static PyObject *newlines(PyObject *self, PyObject *args) {
+    PyObject *text;
+    Py_ssize_t start, end;
+    if (!PyArg_ParseTuple(args, "Unn", &text, &start, &end)) return NULL;
+    if (!PyUnicode_IS_ASCII(text)) Py_RETURN_NONE;
+    const char *s = (const char *)PyUnicode_DATA(text);
+    Py_ssize_t n = PyUnicode_GET_LENGTH(text);
+    if (start < 0) start = 0;
+    if (end > n) end = n;
+    Py_ssize_t count = 0, last = -1, i = start;
+#ifdef __SSE2__
+    const __m128i nl = _mm_set1_epi8('\n');
+    for (; i + 16 <= end; i += 16) {
+        unsigned mask = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128((const __m128i *)(s + i)), nl));
+        if (mask) {
+            count += __builtin_popcount(mask);
+            last = i + 31 - __builtin_clz(mask);
+        }
+    }
+#endif
+    for (; i < end; i++) {
+        if (s[i] == '\n') {
+            count++;
+            last = i;
+        }
+    }
+    return Py_BuildValue("(nn)", count, last);
+}
+
 static PyMethodDef methods[] = {
     {"setup", setup, METH_VARARGS, "setup(Token, WORD, STRING, LBRACKET, RBRACKET, BODY): the token type and kinds"},
     {"scan", scan, METH_VARARGS,
      "scan(text, pos, edge, base, limit) -> (tokens reversed, new pos) or None for a text that is not ASCII"},
+    {"newlines", newlines, METH_VARARGS, "newlines(text, start, end) -> (count, last offset or -1) or None"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_pbrtscan",

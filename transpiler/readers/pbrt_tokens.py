@@ -77,6 +77,9 @@ if _pbrtscan is not None:
     _pbrtscan.setup(Token, WORD, STRING, LBRACKET, RBRACKET, BODY)
 #: How many tokens one call of the compiled scanner hands out at most.
 _BATCH = 512
+#: From how many characters on Lexer.loc counts newlines with the compiled scanner (below, str.count costs less
+#: than the call).
+_LONG_SPAN = 1024
 _ESCAPES = {"b": "\b", "f": "\f", "n": "\n", "r": "\r", "t": "\t",
             "\\": "\\", "'": "'", '"': '"'}
 _ESCAPE_RE = re.compile(r'\\(.)')
@@ -222,10 +225,17 @@ class Lexer:
         pos = where.pos if isinstance(where, Token) else where
         text, at, base = self.text, self._at, self.base
         if pos >= at:  # the reader asks in file order: count the newlines from the cursor on, and move it
-            n = text.count("\n", at - base, pos - base)
+            # past a mesh body, compiled (16 bytes at a time; None for a text that is not ASCII)
+            got = _pbrtscan.newlines(text, at - base, pos - base) if pos - at > _LONG_SPAN and self._compiled \
+                else None
+            if got is None:
+                n = text.count("\n", at - base, pos - base)
+                last = text.rfind("\n", at - base, pos - base) if n else -1
+            else:
+                n, last = got
             if n:
                 self._line += n
-                self._line_start = base + text.rfind("\n", at - base, pos - base) + 1
+                self._line_start = base + last + 1
             self._at = pos
             return Loc(self.file, self._line + 1, pos - self._line_start + 1)
         if pos < base:

@@ -129,3 +129,33 @@ def test_scenes_read_the_same_without_it(path, dialect, monkeypatch):
     expected = read()
     regex_only(monkeypatch)
     assert read() == expected
+
+
+def test_locations_past_long_bodies_are_counted_right():
+    """Past a span longer than _LONG_SPAN the newlines are counted by the compiled scanner: every token's line and
+    column are still those counted from the start of the text, with CRLF, blank lines and a last line without a
+    newline."""
+    rng = random.Random(4)
+    parts = []
+    for i in range(60):
+        rows = ["  ".join(f"{rng.uniform(-1, 1):.6f}" for _ in range(rng.randint(1, 12))) for _ in range(rng.randint(0, 90))]
+        newline = rng.choice(["\n", "\r\n", "\n\n"])
+        parts.append(f'Shape "trianglemesh" "point P" [ {newline.join(rows)} ]')
+    text = "\n".join(parts) + ' "last"'
+    assert max(len(p) for p in parts) > 3 * pbrt_tokens._LONG_SPAN
+    lex = Lexer(text, "t.pbrt")
+    while (tok := lex.next()) is not None:
+        loc = lex.loc(tok)
+        assert (loc.line, loc.col) == true_loc(text, tok.pos)
+    assert (lex.eof_loc().line, lex.eof_loc().col) == true_loc(text, len(text))
+
+
+def test_newlines_counts_as_str_count_does():
+    rng = random.Random(9)
+    for _ in range(300):
+        text = "".join(rng.choice("ab\n\r ") for _ in range(rng.randint(0, 200)))
+        a = rng.randint(0, len(text))
+        b = rng.randint(a, len(text))
+        n = text.count("\n", a, b)
+        assert compiled.newlines(text, a, b) == (n, text.rfind("\n", a, b) if n else -1)
+    assert compiled.newlines("caf\u00e9\n", 0, 5) is None
