@@ -139,6 +139,16 @@ def save(scene: Scene, outdir: PathLike, format: str, *, missing_assets: str = "
     (transpiler/accuracy.py). `rules`: a folder of rule tables (default: the one the scene was loaded with).
     The save's report (the load's entries, then this export's) becomes `scene.report`.
     """
+    return _save_scene(scene, outdir, format, missing_assets, name, tessellation, envmap_resolution,
+                       envmap_supersample, accuracy, settings, overwrite, rules, validated=False)
+
+
+def _save_scene(scene: Scene, outdir: PathLike, format: str, missing_assets: str, name: str | None,
+                tessellation: int | None, envmap_resolution: int | None, envmap_supersample: int | None,
+                accuracy: str, settings: dict | None, overwrite: bool, rules: PathLike | None,
+                validated: bool) -> Path:
+    """`save`; `validated`: the tree is the one `load` validated, untouched since (`convert`), so it is not
+    validated again."""
     outdir = Path(outdir)
     fmt = formats.get(format)
     if fmt.write is None:
@@ -147,18 +157,19 @@ def save(scene: Scene, outdir: PathLike, format: str, *, missing_assets: str = "
     with using_rules(folder):
         return _save(scene, outdir, fmt, missing_assets, name, overwrite,
                      export_options(missing_assets, accuracy, settings, tessellation, envmap_resolution,
-                                    envmap_supersample), accuracy)
+                                    envmap_supersample), accuracy, validated)
 
 
 def _save(scene: Scene, outdir: Path, fmt: formats.Format, missing_assets: str, name: str | None, overwrite: bool,
-          options_knobs: tuple[dict, dict], level: str) -> Path:
+          options_knobs: tuple[dict, dict], level: str, validated: bool = False) -> Path:
     format = fmt.id
     output.check(outdir, [], overwrite)  # an OUTDIR that is a file is refused before the work
     options, knobs = options_knobs
     report = Report(str(scene.source), scene.format, format, entries=list(scene.imported))
     report.accuracy = {"level": level, "knobs": knobs}
     scene.report = report
-    canonical.validate(scene.tree, "before export")
+    if not validated:  # a tree the caller may have changed since `load`
+        canonical.validate(scene.tree, "before export")
     table = load_table(format)
     from . import accuracy
 
@@ -228,7 +239,10 @@ def convert(input: PathLike, outdir: PathLike, to: str, *, from_format: str | No
                               + (f": {first.reason}" if first.reason else "")
                               + (f" ({len(lossy) - 1} more)" if len(lossy) > 1 else ""),
                               _loc_of(first.source), lossy)
-    path = save(scene, outdir, to, missing_assets=missing_assets, overwrite=overwrite, **knob_args)
+    # The tree is load's, validated there, and nothing between changed it (the strict probe's passes build
+    # new trees): validating it again before the export would only repeat that.
+    path = _save_scene(scene, outdir, to, missing_assets, None, tessellation, envmap_resolution, envmap_supersample,
+                       accuracy, settings, overwrite, None, validated=True)
     return path, scene.report
 
 

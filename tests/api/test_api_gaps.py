@@ -108,3 +108,24 @@ def test_the_wheel_carries_py_typed_and_the_canonical_docs(tmp_path):
     [wheel] = tmp_path.glob("transpiler-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {"transpiler/py.typed", "transpiler/data/docs/canonical.md"} <= names
+
+
+def test_a_tree_changed_after_load_is_validated_again_by_save(tmp_path):
+    scene = transpiler.load(SCENES / "cornell-box.pbrt")
+    scene.tree["shapes"][0]["params"]["radius"] = float("nan")
+    with pytest.raises(transpiler.TranspileError, match="is not finite .*before export"):
+        transpiler.save(scene, tmp_path / "o", "mitsuba-3")
+    assert not (tmp_path / "o").exists()
+
+
+def test_convert_validates_the_tree_once_since_nothing_changes_it_between_load_and_save(tmp_path, monkeypatch):
+    from transpiler import canonical
+
+    stages = []
+    real = canonical.validate
+    monkeypatch.setattr(canonical, "validate", lambda tree, stage: (stages.append(stage), real(tree, stage))[1])
+    transpiler.convert(SCENES / "cornell-box.pbrt", tmp_path / "a", "mitsuba-3")
+    assert stages == ["after import"]
+    transpiler.save(transpiler.load(SCENES / "cornell-box.pbrt"), tmp_path / "b", "mitsuba-3")
+    assert stages == ["after import", "after import", "before export"]
+    assert (tmp_path / "a" / "cornell-box.xml").read_bytes() == (tmp_path / "b" / "cornell-box.xml").read_bytes()
