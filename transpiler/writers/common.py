@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import re
 from functools import lru_cache
+from types import BuiltinMethodType, FunctionType, MethodType
 from typing import Any
 
 import jinja2
@@ -12,6 +13,40 @@ import numpy as np
 
 from ..errors import ConversionError
 from ..resources import templates_dir
+
+
+#: Whether a function has no `jinja_pass_arg` (Jinja's mark for pass_context and its kin), by function: asking the
+#: function each time costs more than the call (an AttributeError for a bound method).
+_PLAIN: dict[Any, bool] = {}
+
+
+class _Context(jinja2.runtime.Context):
+    """Jinja's template context, with a shorter way through `call` for a plain function, bound method or built-in
+    method (the writers' helpers, a dict's `get`): Jinja looks for `pass_context` and its kin on the callable and
+    on its `__call__` at every call, a fifth of writing a scene of many small shapes; a callable marked
+    `jinja_pass_arg`, a callable class (a macro) and anything else take Jinja's own way."""
+
+    def call(__self, __obj: Any, *args: Any, **kwargs: Any) -> Any:  # noqa: N805 - Jinja's names, kept apart from kwargs
+        kind = type(__obj)
+        f = __obj.__func__ if kind is MethodType else __obj if kind is FunctionType else None
+        if f is not None:
+            plain = _PLAIN.get(f)
+            if plain is None:
+                if len(_PLAIN) > 4096:  # closures made per render: keep the table small
+                    _PLAIN.clear()
+                plain = _PLAIN[f] = not hasattr(f, "jinja_pass_arg")
+        else:
+            plain = kind is BuiltinMethodType  # a built-in takes no attribute, so no mark
+        if plain:
+            if kwargs:
+                kwargs.pop("_block_vars", None)
+                kwargs.pop("_loop_vars", None)
+            try:
+                return __obj(*args, **kwargs)
+            except StopIteration:  # as Jinja's call: a generator's end is no error of the template
+                return __self.environment.undefined("value was undefined because a callable raised a"
+                                                    " StopIteration exception")
+        return super().call(__obj, *args, **kwargs)
 
 
 @lru_cache(maxsize=None)
@@ -39,6 +74,7 @@ def environment() -> jinja2.Environment:
         keep_trailing_newline=True,
         bytecode_cache=bytecode,
     )
+    env.context_class = _Context
     return env
 
 
