@@ -7,7 +7,6 @@ from transpiler.writers.common import _Context, environment
 def test_template_calls_keep_jinjas_meaning():
     """The writers' context calls a plain function, bound method or dict method directly; a function marked
     pass_context still gets the context, a macro still runs, and a StopIteration is still an undefined value."""
-
     env = environment().overlay()
     assert env.context_class is _Context
 
