@@ -3,19 +3,48 @@ vectors (p' = M @ p), right-handed, angles in degrees. Shared by every reader
 and writer so that Translate/Rotate/Scale/LookAt mean one thing everywhere."""
 from __future__ import annotations
 
+import math
+import os
+
 import numpy as np
 
 IDENTITY = np.eye(4)
 
+try:
+    from . import _affine
+except ImportError:  # built without a C compiler: numpy's product
+    _affine = None
+if os.environ.get("TRANSPILER_PURE_PYTHON"):
+    _affine = None
+
+
+def compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a @ b of two 4x4 float64 matrices (b acts first), as a new array.
+
+    Compiled (transpiler/_affine.c) when it was built: each entry a fused multiply-add chain over k from +0.0,
+    which is what numpy's `@` gives on x86-64 OpenBLAS, for a third of its cost on one small product, and the
+    same on every machine; otherwise numpy's `@`. A readers' composition of thousands of small transforms is
+    most of what it costs."""
+    if _affine is not None:
+        out = np.empty((4, 4))
+        try:
+            _affine.mul4(a, b, out)
+            return out
+        except (TypeError, BufferError, ValueError):  # not C-contiguous float64 4x4: numpy's way
+            pass
+    return np.asarray(a, dtype=np.float64) @ np.asarray(b, dtype=np.float64)
+
 
 def translate(x: float, y: float, z: float) -> np.ndarray:
-    m = np.eye(4)
-    m[:3, 3] = (x, y, z)
+    m = IDENTITY.copy()  # a copy and three items cost a third of np.eye and a slice
+    m[0, 3], m[1, 3], m[2, 3] = x, y, z
     return m
 
 
 def scale(x: float, y: float, z: float) -> np.ndarray:
-    return np.diag([float(x), float(y), float(z), 1.0])
+    m = IDENTITY.copy()
+    m[0, 0], m[1, 1], m[2, 2] = float(x), float(y), float(z)
+    return m
 
 
 def rotate(angle_deg: float, axis) -> np.ndarray:
@@ -23,18 +52,20 @@ def rotate(angle_deg: float, axis) -> np.ndarray:
 
     Same formula as pbrt-v3 `Rotate` (src/core/transform.cpp) and Mitsuba's
     `Transform::rotate`; a zero axis is an error in both, so it raises here.
+    In Python floats, to the bits numpy's arithmetic gives: the axis length is
+    sqrt(x*x + y*y + z*z) summed left to right, as np.linalg.norm's dot does.
     """
-    a = np.asarray(axis, dtype=np.float64)
-    n = np.linalg.norm(a)
-    if not np.isfinite(n) or n == 0.0:
+    x, y, z = (float(v) for v in axis)
+    n = math.sqrt(x * x + y * y + z * z) if all(map(math.isfinite, (x, y, z))) else math.nan
+    if not math.isfinite(n) or n == 0.0:
         raise ValueError("rotation axis has zero length")
-    x, y, z = a / n
-    t = np.radians(angle_deg)
-    s, c = np.sin(t), np.cos(t)
-    m = np.eye(4)
-    m[0, :3] = (x * x + (1 - x * x) * c, x * y * (1 - c) - z * s, x * z * (1 - c) + y * s)
-    m[1, :3] = (x * y * (1 - c) + z * s, y * y + (1 - y * y) * c, y * z * (1 - c) - x * s)
-    m[2, :3] = (x * z * (1 - c) - y * s, y * z * (1 - c) + x * s, z * z + (1 - z * z) * c)
+    x, y, z = x / n, y / n, z / n
+    t = math.radians(angle_deg)
+    s, c = math.sin(t), math.cos(t)
+    m = IDENTITY.copy()
+    m[0, 0], m[0, 1], m[0, 2] = x * x + (1 - x * x) * c, x * y * (1 - c) - z * s, x * z * (1 - c) + y * s
+    m[1, 0], m[1, 1], m[1, 2] = x * y * (1 - c) + z * s, y * y + (1 - y * y) * c, y * z * (1 - c) - x * s
+    m[2, 0], m[2, 1], m[2, 2] = x * z * (1 - c) - y * s, y * z * (1 - c) + x * s, z * z + (1 - z * z) * c
     return m
 
 

@@ -666,6 +666,10 @@ class _Reader:
 
     def _xyz(self, el: Any, ctx: _File, loc: Loc, default: float) -> np.ndarray:
         """x/y/z attributes (missing = default) or value="x, y, z" (1 number = replicated)."""
+        return np.array(self._xyz_values(el, ctx, loc, default), dtype=np.float64)
+
+    def _xyz_values(self, el: Any, ctx: _File, loc: Loc, default: float) -> list[float]:
+        """`_xyz` as three floats (a transform's operands: no array to make and take apart)."""
         value = self._attr(el, "value", ctx)
         x, y, z = (self._attr(el, a, ctx) for a in ("x", "y", "z"))
         what = f"<{el.tag}>"
@@ -677,9 +681,8 @@ class _Reader:
                 nums = nums * 3
             elif len(nums) != 3:
                 raise ParseError(f"{what}: need 1 or 3 numbers, got {len(nums)}", loc)
-            return np.array(nums, dtype=np.float64)
-        return np.array([default if a is None else _num(a, loc, what) for a in (x, y, z)],
-                        dtype=np.float64)
+            return nums
+        return [default if a is None else _num(a, loc, what) for a in (x, y, z)]
 
     def _triple(self, el: Any, name: str, ctx: _File, loc: Loc, required: bool) -> np.ndarray | None:
         v = self._attr(el, name, ctx)
@@ -706,11 +709,11 @@ class _Reader:
                     raise ParseError(f"<matrix>: need 16 (or 9) numbers, got {len(nums)}", cl)
                 op = transforms.from_row_major(nums)
             elif t == "translate":
-                op = transforms.translate(*self._xyz(c, ctx, cl, 0.0))
+                op = transforms.translate(*self._xyz_values(c, ctx, cl, 0.0))
             elif t == "scale":
-                op = transforms.scale(*self._xyz(c, ctx, cl, 1.0))
+                op = transforms.scale(*self._xyz_values(c, ctx, cl, 1.0))
             elif t == "rotate":
-                axis = self._xyz(c, ctx, cl, 0.0)
+                axis = self._xyz_values(c, ctx, cl, 0.0)
                 angle = _num(self._req(c, "angle", ctx, cl), cl, "<rotate> angle")
                 try:
                     op = transforms.rotate(angle, axis)
@@ -726,7 +729,7 @@ class _Reader:
                     raise ParseError(f"<{t}>: {exc}", cl) from None
             else:
                 raise ParseError(f"unknown transform element <{t}>", cl)
-            m = op if m is None else op @ m
+            m = op if m is None else transforms.compose(op, m)
         return np.eye(4) if m is None else m
 
     def _animation(self, el: Any, ctx: _File, loc: Loc) -> Param:

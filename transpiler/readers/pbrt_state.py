@@ -169,7 +169,7 @@ class PbrtSceneBuilder(PbrtGrammar):
         self.ctm = (ns, ne)
 
     def _post(self, m: np.ndarray) -> None:
-        self._apply(lambda c: c @ m)
+        self._apply(lambda c: transforms.compose(c, m))
 
     def _cached(self, key: tuple, make: Callable[[], np.ndarray]) -> np.ndarray:
         """Scenes repeat the same Rotate/Translate/Scale; build each matrix once."""
