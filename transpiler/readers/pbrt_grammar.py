@@ -198,12 +198,17 @@ class PbrtGrammar:
         for i in range(n):
             if i:
                 tok = self._need(f"{n} numbers")
-            if tok.kind != WORD or not is_number(tok.value):
-                raise self.lex.error(
-                    f"'{self.dtok.value}' needs {n} numbers, got {describe(tok)}", tok)
-            v = float(tok.value)
+            w = tok.value
+            try:
+                # float() takes what _NUMBER_RE takes, and besides underscores (1_0) and blanks around the
+                # number (a form feed is part of a bare token), which pbrt does not
+                if tok.kind != WORD or "_" in w or not w.isprintable():
+                    raise ValueError(w)
+                v = float(w)
+            except ValueError:
+                raise self.lex.error(f"'{self.dtok.value}' needs {n} numbers, got {describe(tok)}", tok) from None
             if not math.isfinite(v):
-                raise self.lex.error(f"number '{_short(tok.value)}' is not finite", tok)
+                raise self.lex.error(f"number '{_short(w)}' is not finite", tok)
             out.append(v)
         return out
 

@@ -649,3 +649,18 @@ def test_lexer_locations_in_any_order_match_a_count_from_the_start():
         col = pos - (text.rfind("\n", 0, pos) + 1) + 1
         loc = lex.loc(pos)
         assert (loc.line, loc.col) == (line, col), pos
+
+
+@pytest.mark.parametrize("word,shown", [("1_0", "'1_0'"), ("1\f", "'1\\x0c'"), ("0x10", "'0x10'"), ("1e", "'1e'"),
+                                        ('"1"', "string '1'")])
+def test_transform_arguments_are_numbers_as_pbrt_writes_them(tmp_path, word, shown):
+    """Python's float() takes underscores and blanks around a number; pbrt's parser does not, nor does the reader."""
+    msg, path = error_of(tmp_path, f"Translate 0 {word} 2\n")
+    assert "'Translate' needs 3 numbers" in msg and msg.startswith(f"{path}:1:")
+
+
+def test_transform_arguments_past_the_float_range_are_refused(tmp_path):
+    msg, _ = error_of(tmp_path, "Rotate 1e999 0 0 1\n")
+    assert "number '1e999' is not finite" in msg
+    scene = read_pbrt(write(tmp_path, "s.pbrt", "WorldBegin\nTranslate 1.5 -2 +.25\nShape \"sphere\"\n"))
+    assert nodes(scene, "shape")[0].transform[:3, 3].tolist() == [1.5, -2.0, 0.25]
