@@ -231,11 +231,12 @@ class Importer:
             if pname in node.params and "drop" not in prule:
                 node.params[pname] = _check_count(node.params[pname], prule, f"{what} parameter {pname!r}", node.loc)
         covered = set()
+        cwhat = canonical.describe(e)  # what the parameters' report entries name (e's id and type do not change)
         for pname, prule in (rule.get("params") or {}).items():
             covered.add(pname)
             if prule.get("import") is False:
                 continue
-            self._param(node, e, pname, prule, wraps, parent)
+            self._param(node, e, pname, prule, wraps, parent, cwhat)
         for cname, fixed in (rule.get("fixed") or {}).items():
             if "expr" in fixed and cname not in e["params"]:
                 value = expr.evaluate(fixed["expr"], e["params"])
@@ -251,9 +252,13 @@ class Importer:
             e = self._wrap(e, wraps)
         return e
 
-    def _param(self, node: Node, e: dict, pname: str, prule: LineDict, wraps: list, parent: dict | None = None) -> None:
+    def _param(self, node: Node, e: dict, pname: str, prule: LineDict, wraps: list, parent: dict | None = None,
+               what: str | None = None) -> None:
+        """One parameter of `node` into canonical element `e` by its rule, reported; `what` is
+        `canonical.describe(e)`, when the caller has it."""
         p = self._native_param(node, pname)
-        what = canonical.describe(e)
+        if what is None:
+            what = canonical.describe(e)
         if "expr" in prule and prule.get("canonical") is not None:
             self._expr_param(node, e, pname, prule, p)
             return

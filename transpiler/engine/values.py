@@ -24,7 +24,7 @@ def plain(value: Any) -> Any:
         if value.ndim == 2 and value.shape == (4, 4):
             return value.astype(np.float64)
         if value.size <= SMALL and value.ndim == 1:
-            return [v.item() for v in value]
+            return value.tolist()  # each item as .item() gives it
         return value
     return value
 
