@@ -915,3 +915,22 @@ def test_get_imports_only_the_module_a_name_names():
     assert out == ["common.roughness.pbrt3_to_alpha", "False", "False", "True"]
     with pytest.raises(KeyError, match="unknown converter 'common.roughness.no_such'"):
         get("common.roughness.no_such")
+
+
+@pytest.mark.parametrize("with_normals", [True, False])
+def test_ply_has_normals_says_what_the_header_says_for_files_read_and_files_just_generated(tmp_path, with_normals):
+    """A PLY the conversion just wrote is answered from its mesh in memory, any other from its header: the same."""
+    from transpiler import meshes
+    from transpiler.converters.common.shape import ply_has_normals
+    from transpiler.meshio import Mesh
+    from transpiler.meshio.ply import write_ply
+
+    p = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype=np.float64)
+    mesh = Mesh(p, np.array([[0, 1, 2]]), np.tile([0.0, 0.0, 1.0], (3, 1)) if with_normals else None)
+    generated = meshes.write_generated(mesh, "tri")
+    assert meshes.generated_mesh(generated) is mesh
+    elsewhere = tmp_path / "tri.ply"
+    write_ply(mesh, elsewhere)
+    assert ply_has_normals({"file": str(generated)}) is with_normals
+    assert ply_has_normals(str(elsewhere)) is with_normals
+    assert ply_has_normals(str(tmp_path / "missing.ply")) is False

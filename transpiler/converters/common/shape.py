@@ -179,9 +179,16 @@ def pbrt_mesh_orientation(reverse: Any, ctm: Any = None, normals: Any = None) ->
 
 
 def ply_has_normals(path: Any) -> bool:
-    """Whether a PLY file declares vertex normals (nx), read from its header only."""
+    """Whether a PLY file declares vertex normals (nx), read from its header only; a PLY the conversion has just
+    generated is not read: its mesh says (meshes.generated_mesh; write_ply writes nx when it has normals)."""
+    from ...meshes import generated_mesh
+
+    name = str(path.get("file") if isinstance(path, dict) else path)
+    mesh = generated_mesh(name)
+    if mesh is not None:
+        return mesh.normals is not None
     try:
-        with open(str(path.get("file") if isinstance(path, dict) else path), "rb") as f:
+        with open(name, "rb") as f:
             head = f.read(8192)
     except (OSError, TypeError):
         return False
