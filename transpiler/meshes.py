@@ -56,17 +56,27 @@ def read_once(path: str | Path, part: object, load: Callable[[], T]) -> T:
 
 
 def generated_dir() -> Path:
-    """A folder for the files a conversion generates (moved into OUTDIR by assets), one per thread so that
-    conversions running side by side (`verify --jobs`) never write or read each other's files."""
+    """A folder for the files a conversion generates (put into OUTDIR by assets), one per thread and process so
+    that conversions running side by side (`verify --jobs`, or worker processes forked from one that has
+    converted already) never write, read or move each other's files."""
     path = getattr(_GENERATED, "path", None)
-    if path is None:
+    if path is None or _GENERATED.pid != os.getpid():  # a forked child has its parent's thread-locals
         from .outdir import GENERATED_PREFIX, make_dir, remove_leftovers
 
         tmp = Path(tempfile.gettempdir())
         remove_leftovers(tmp)  # the folders of runs killed before their atexit ran
         path = _GENERATED.path = make_dir(tmp, GENERATED_PREFIX, 0o700)  # its pid tells a later run it is live
-        atexit.register(shutil.rmtree, path, True)
+        _GENERATED.pid = os.getpid()
+        _GENERATED.meshes, _GENERATED.written = {}, set()  # what the parent wrote is not in this folder
+        atexit.register(_remove_own, path, os.getpid())
     return path
+
+
+def _remove_own(path: Path, pid: int) -> None:
+    """At exit, remove the generated folder `path` if this process made it (a forked child that exits normally
+    runs its parent's exit handlers too, and must leave the parent's folder alone)."""
+    if os.getpid() == pid:
+        shutil.rmtree(path, ignore_errors=True)
 
 
 def rectangle() -> dict:

@@ -143,3 +143,33 @@ def test_a_mesh_file_the_import_rewrote_is_copied_so_every_save_has_it(tmp_path)
         transpiler.save(scene, tmp_path / out, "mitsuba-3")
         plys = list((tmp_path / out).rglob("*.ply"))
         assert len(plys) == 1 and plys[0].read_bytes() == Path(rewritten).read_bytes()
+
+
+def test_a_process_forked_after_a_conversion_generates_into_a_folder_of_its_own(tmp_path):
+    """Worker processes forked from one that has converted (a process pool) inherit its thread-locals: each must
+    still get its own generated folder, or one worker would move away a mesh another worker's scene names."""
+    import multiprocessing
+    import os
+
+    from transpiler import meshes
+
+    src = _write(tmp_path / "m.pbrt", f"WorldBegin\n{MESH}\n")
+    transpiler.convert(src, tmp_path / "parent", "mitsuba-3")
+    parent = meshes.generated_dir()
+    ctx = multiprocessing.get_context("fork")
+    with ctx.Pool(2) as pool:
+        results = pool.starmap(_convert_in_child, [(str(src), str(tmp_path / f"child{i}")) for i in range(4)])
+    assert all(folder != str(parent) for folder, _ in results)
+    assert all(f"-{pid}-" in os.path.basename(folder) for folder, pid in results)
+    assert parent.is_dir()  # the children's exits left the parent's folder alone
+    for i in range(4):
+        assert len(list((tmp_path / f"child{i}").rglob("*.ply"))) == 1
+
+
+def _convert_in_child(src: str, out: str) -> tuple[str, int]:
+    import os
+
+    from transpiler import meshes
+
+    transpiler.convert(src, out, "mitsuba-3")
+    return str(meshes.generated_dir()), os.getpid()
