@@ -11,11 +11,10 @@ import pytest
 
 from transpiler.errors import ParseError
 from transpiler.readers import pbrt_tokens
-from transpiler.readers.pbrt import read_pbrt
 from transpiler.readers.pbrt_tokens import BODY, LBRACKET, RBRACKET, STRING, WORD, Lexer, Token, open_lexer
 
 sys.path.insert(0, str(Path(__file__).parent))
-from test_pbrt_window import dump, pbrt_scenes, random_text, small_window, tokens, true_loc  # noqa: E402
+from test_pbrt_window import pbrt_scenes, random_text, read_or_error, small_window, tokens, true_loc  # noqa: E402
 
 if os.environ.get("TRANSPILER_REQUIRE_EXT"):  # CI: the extension must have been built
     from transpiler import _pbrtscan as compiled
@@ -120,15 +119,9 @@ def test_a_text_outside_ascii_is_read_by_the_regex_path():
 
 @pytest.mark.parametrize("path,dialect", pbrt_scenes(), ids=lambda v: v.name if isinstance(v, Path) else v)
 def test_scenes_read_the_same_without_it(path, dialect, monkeypatch):
-    def read():
-        try:
-            return dump(read_pbrt(path, dialect))
-        except ParseError as exc:
-            return ("error", str(exc))
-
-    expected = read()
+    expected = read_or_error(path, dialect)
     regex_only(monkeypatch)
-    assert read() == expected
+    assert read_or_error(path, dialect) == expected
 
 
 def test_locations_past_long_bodies_are_counted_right():

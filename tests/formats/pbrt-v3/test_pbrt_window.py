@@ -168,17 +168,19 @@ def pbrt_scenes() -> list[tuple[Path, str]]:
     return found
 
 
+def read_or_error(path: Path, dialect: str) -> object:
+    """The scene read as plain data (`dump`), or the error it gives."""
+    try:
+        return dump(read_pbrt(path, dialect))
+    except ParseError as exc:
+        return ("error", str(exc))
+
+
 @pytest.mark.parametrize("path,dialect", pbrt_scenes(), ids=lambda v: v.name if isinstance(v, Path) else v)
 def test_windowed_reading_gives_the_same_scene(path, dialect, monkeypatch):
-    def read():
-        try:
-            return dump(read_pbrt(path, dialect))
-        except ParseError as exc:
-            return ("error", str(exc))
-
-    expected = read()
+    expected = read_or_error(path, dialect)
     small_window(monkeypatch, 97, 13)
-    assert read() == expected
+    assert read_or_error(path, dialect) == expected
 
 
 def test_the_window_files_are_closed_after_a_failed_read(tmp_path, monkeypatch):
