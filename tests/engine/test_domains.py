@@ -126,6 +126,21 @@ def test_clamp_keeps_kinds_and_skips_what_it_cannot_know() -> None:
                for ps in t.values() for b in ps.values() for k in ("min", "max", "above", "otherwise"))
 
 
+def test_bounded_lists_what_clamp_would_look_up() -> None:
+    """The importer skips `clamp` for a parameter `bounded` does not name: the two must agree on every entry."""
+    table = {"material": {"*": {"alpha": {"min": 0, "why": "any material"}, "eta": {"min": 1, "why": "any"}},
+                          "conductor": {"eta": {"min": 0, "why": "a conductor's own"}}}}
+    assert domains.bounded("material", "conductor", table) == {
+        "alpha": {"min": 0, "why": "any material"}, "eta": {"min": 0, "why": "a conductor's own"}}
+    assert domains.bounded("material", "diffuse", table) == table["material"]["*"]
+    assert domains.bounded("shape", "sphere", table) == {}
+    real = domains.current_table()
+    for cls, types in real.items():
+        for ctype in types:
+            for param in {p for t in types.values() for p in t}:
+                assert (param in domains.bounded(cls, ctype, real)) == (domains.bounds(cls, ctype, param, real) is not None)
+
+
 def test_lint_checks_the_domain_table(tmp_path: Path) -> None:
     bad = tmp_path / "rules"
     bad.mkdir()

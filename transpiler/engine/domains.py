@@ -43,6 +43,14 @@ def bounds(cls: str, ctype: str, param: str, table: dict | None = None) -> dict 
     return None
 
 
+def bounded(cls: str, ctype: str, table: dict) -> dict:
+    """Every bounded parameter of a canonical element of class `cls` and type `ctype` in `table`, with its bounds:
+    the type's own entries over the class's `*` ones, as `bounds` looks them up. A caller that meets many
+    elements of few types keeps this per type and skips `clamp` for a parameter it does not name."""
+    by_type = table.get(cls) or {}
+    return {**(by_type.get("*") or {}), **(by_type.get(ctype) or {})}
+
+
 def _clamp_numbers(a: np.ndarray, b: dict) -> np.ndarray:
     if "above" in b:
         a = np.where(a <= float(b["above"]), float(b["otherwise"]), a)

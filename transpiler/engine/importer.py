@@ -47,6 +47,8 @@ class Importer:
         self._depth = 0  # references being followed (register inside register)
         self._imported: dict[int, str] = {}  # id(Node) -> canonical id of nested nodes
         self._domains = domains.current_table()  # rules/canonical.domains.yaml of the rules in use
+        self._bounded: dict[tuple[str, str], dict] = {}  # (class, type) -> its bounded parameters (domains.bounded)
+        self._plans: dict[int, tuple] = {}  # id(rule) -> (rule, what element does with its parameters: _plan)
 
     # -- entry point -------------------------------------------------------
     def run(self) -> dict:
@@ -225,16 +227,16 @@ class Importer:
             if "value" in fixed:
                 e["params"][cname] = from_literal(fixed["value"], None)
         wraps: list[tuple[str, str | None, Any]] = [(w, None, None) for w in rule.get("wrap", [])]
-        for pname, prule in (rule.get("params") or {}).items():
+        checked, imported, covered = self._plan(rule)
+        present = node.params
+        for pname, prule in checked:
             # Every value's count first, so that no converter (nor one that reads it as an argument) meets a
             # list where one number belongs.
-            if pname in node.params and "drop" not in prule:
-                node.params[pname] = _check_count(node.params[pname], prule, f"{what} parameter {pname!r}", node.loc)
-        covered = set()
+            if pname in present:
+                present[pname] = _check_count(present[pname], prule, f"{what} parameter {pname!r}", node.loc)
         cwhat = canonical.describe(e)  # what the parameters' report entries name (e's id and type do not change)
-        for pname, prule in (rule.get("params") or {}).items():
-            covered.add(pname)
-            if prule.get("import") is False:
+        for pname, prule, unless_absent in imported:
+            if unless_absent and pname not in present:
                 continue
             self._param(node, e, pname, prule, wraps, parent, cwhat)
         for cname, fixed in (rule.get("fixed") or {}).items():
@@ -251,6 +253,21 @@ class Importer:
         if wraps and node.kind == "material":
             e = self._wrap(e, wraps)
         return e
+
+    def _plan(self, rule: LineDict) -> tuple[list, list, frozenset]:
+        """What `element` does with a rule's parameters, worked out once per rule: those whose value count is
+        checked, those imported in the rule's order (each with whether a node that lacks it is skipped: no
+        default, no expression and no `@` source can give it a value, so `_param` would do nothing), and the
+        names the rule covers."""
+        plan = self._plans.get(id(rule))
+        if plan is None or plan[0] is not rule:
+            params = rule.get("params") or {}
+            checked = [(n, r) for n, r in params.items() if "drop" not in r]
+            imported = [(n, r, not n.startswith("@") and not (("expr" in r or "default" in r)
+                                                               and r.get("canonical") is not None))
+                        for n, r in params.items() if r.get("import") is not False]
+            plan = self._plans[id(rule)] = (rule, checked, imported, frozenset(params))
+        return plan[1], plan[2], plan[3]
 
     def _param(self, node: Node, e: dict, pname: str, prule: LineDict, wraps: list, parent: dict | None = None,
                what: str | None = None) -> None:
@@ -384,7 +401,13 @@ class Importer:
     def _in_domain(self, e: dict, cname: str, value: Any, notes: list[str]) -> Any:
         """`value` clamped into the domain of canonical `cname` (rules/canonical.domains.yaml); a clamp's
         reason goes into `notes`."""
-        fixed, why = domains.clamp(e["class"], e["type"], cname, value, self._domains)
+        key = (e["class"], e["type"])
+        bounded = self._bounded.get(key)
+        if bounded is None:
+            bounded = self._bounded[key] = domains.bounded(key[0], key[1], self._domains)
+        if cname not in bounded:
+            return value
+        fixed, why = domains.clamp(key[0], key[1], cname, value, self._domains)
         if why:
             notes.append(why)
         return fixed
