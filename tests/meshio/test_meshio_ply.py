@@ -568,3 +568,56 @@ def test_reading_works_in_a_forked_child_after_the_parent_used_its_threads(tmp_p
             pytest.fail("the forked child hung reading a PLY file")
         time.sleep(0.02)
     assert os.waitstatus_to_exitcode(status) == 0
+
+
+_VERTS = ("vertex", [("float", "x"), ("float", "y"), ("float", "z")], [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)])
+
+
+@pytest.mark.parametrize("fmt", ["binary_little_endian", "binary_big_endian"])
+@pytest.mark.parametrize("faces, expected", [
+    ([(0, 1, 2), (0, 2, 3)], True),
+    ([(0, 1, 2, 3)], False),
+    ([(0, 1, 2), (0, 1, 2, 3), (0, 2, 3)], False),
+    ([(0, 1)] + [(0, 1, 2)] * 5 + [(0, 1, 2, 3)], False),  # a 2-gon and a quad: as many bytes as 7 triangles
+    ([], True),
+])
+def test_triangles_only_tells_from_the_face_counts(tmp_path, fmt, faces, expected) -> None:
+    """triangles_only answers as the face lists a full read finds (every count 3), for either byte order."""
+    from transpiler.meshio.ply import triangles_only
+
+    p = tmp_path / "m.ply"
+    make_ply(p, fmt, [_VERTS, ("face", [("list", "uchar", "int", "vertex_indices")], [(f,) for f in faces])])
+    assert triangles_only(p) is expected
+    if expected:
+        assert read_ply(p).n_triangles == len(faces)
+
+
+def test_triangles_only_with_fixed_face_properties_and_wide_counts(tmp_path) -> None:
+    from transpiler.meshio.ply import triangles_only
+
+    props = [("int", "flags"), ("list", "ushort", "uint", "vertex_indices"), ("float", "quality")]
+    p = tmp_path / "m.ply"
+    make_ply(p, "binary_little_endian", [_VERTS, ("face", props, [(7, (0, 1, 2), 0.5), (8, (0, 2, 3), 1.5)])])
+    assert triangles_only(p) is True
+    make_ply(p, "binary_little_endian", [_VERTS, ("face", props, [(7, (0, 1, 2), 0.5), (8, (0, 1, 2, 3), 1.5)])])
+    assert triangles_only(p) is False
+
+
+def test_triangles_only_leaves_to_a_full_read_what_it_cannot_tell(tmp_path) -> None:
+    """None (read the mesh) for ascii, a list before the faces, another face list, and a file cut short."""
+    from transpiler.meshio.ply import triangles_only
+
+    tri = ("face", [("list", "uchar", "int", "vertex_indices")], [((0, 1, 2),), ((0, 2, 3),)])
+    p = tmp_path / "m.ply"
+    make_ply(p, "ascii", [_VERTS, tri])
+    assert triangles_only(p) is None
+    listed = ("vertex", [("float", "x"), ("list", "uchar", "float", "w")], [(0, (1.0,)), (1, ()), (2, ()), (3, ())])
+    make_ply(p, "binary_little_endian", [listed, tri])
+    assert triangles_only(p) is None
+    two = ("face", [("list", "uchar", "int", "vertex_indices"), ("list", "uchar", "float", "texcoord")],
+           [((0, 1, 2), (0.0,) * 6)])
+    make_ply(p, "binary_little_endian", [_VERTS, two])
+    assert triangles_only(p) is None
+    make_ply(p, "binary_little_endian", [_VERTS, tri])
+    p.write_bytes(p.read_bytes()[:-1])
+    assert triangles_only(p) is None

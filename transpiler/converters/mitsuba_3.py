@@ -15,7 +15,7 @@ import numpy as np
 
 from ..generated import MeshFile
 from ..meshes import is_generated_triangles
-from ..meshio.ply import ply_header, read_ply
+from ..meshio.ply import ply_header, read_ply, triangles_only
 from . import Approx, converter
 from .common.medium import coefficient_rgb, gray_or_rgb
 from .common.spectrum import clamp_temperature, planck
@@ -337,6 +337,8 @@ def to_mitsuba3_ply(v: Any, *_: Any) -> Any:
     if path is None or path.suffix.lower() != ".ply" or is_generated_triangles(path) or not path.is_file():
         return v  # a file write_generated wrote holds triangles only: nothing to rewrite, no need to read it
     try:
+        if triangles_only(path):
+            return v  # told by the face counts alone, without reading the mesh
         faces = next((e["count"] for e in ply_header(path)["elements"] if e["name"] == "face"), 0)
         mesh = read_ply(path)
     except ValueError:

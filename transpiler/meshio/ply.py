@@ -216,6 +216,42 @@ def ply_header(path) -> dict:
     }
 
 
+def triangles_only(path) -> bool | None:
+    """Whether every face of a binary PLY is a triangle, read from the face counts alone (a strided view of the
+    mapped file, no mesh built): True or False when the layout allows the test, None when it does not (an ascii
+    file, a list property before the faces, a face element with other lists, a file too short for triangles);
+    the caller then reads the mesh. Exact: if face 0 starts at its offset and every count at the offsets that
+    triangles give reads 3, each face is a triangle, and a count other than 3 there means some face is not one."""
+    with open(path, "rb") as f:
+        h = _read_header(f, path)
+        endian = _FORMATS.get(h.format)
+        if endian is None:
+            return None
+        off = h.size
+        for e in h.elements:
+            if e.name == "face":
+                break
+            if e.has_lists:
+                return None
+            off += e.count * _binary_row_dtype(e, endian).itemsize
+        else:
+            return True  # no faces at all
+        lists = [i for i, p in enumerate(e.props) if p.is_list]
+        if len(lists) != 1 or e.props[lists[0]].name not in _FACE_LISTS:
+            return None
+        if e.count == 0:
+            return True
+        li = lists[0]
+        count_t = _scalar(e.props[li].count_type, endian)
+        before = sum(_scalar(p.type, endian).itemsize for p in e.props[:li])
+        row = _binary_row_dtype(e, endian, [3]).itemsize
+        buf = _map_file(f)
+        if len(buf) < off + e.count * row:
+            return None
+        counts = np.ndarray((e.count,), dtype=count_t, buffer=buf, offset=off + before, strides=(row,))
+        return bool((counts == 3).all())
+
+
 # ------------------------------------------------------------------------------ element data
 
 class _Table:
