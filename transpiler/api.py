@@ -14,6 +14,7 @@ from pathlib import Path
 
 from . import assets, canonical, formats, generated, inputs, meshes, passes, progress
 from . import outdir as output
+from .engine import gc_paused
 from .engine.exporter import Exporter
 from .engine.importer import Importer
 from .engine.tables import load_table
@@ -78,7 +79,7 @@ def load(path: PathLike, format: str | None = None, *, allow_outside_assets: boo
         formats.get(format)  # an unknown format: UnknownFormat, before the file is read
     folder = _rules_folder(rules)
     try:
-        with using_rules(folder):
+        with using_rules(folder), gc_paused():
             return _load(path, format, allow_outside_assets, max_input_size, folder)
     except TranspileError as exc:
         raise _located(exc, path) from None
@@ -154,7 +155,7 @@ def _save_scene(scene: Scene, outdir: PathLike, format: str, missing_assets: str
     if fmt.write is None:
         raise ConversionError(f"writing {format} is not supported yet")
     folder = _rules_folder(rules) or scene.rules
-    with using_rules(folder):
+    with using_rules(folder), gc_paused():
         return _save(scene, outdir, fmt, missing_assets, name, overwrite,
                      export_options(missing_assets, accuracy, settings, tessellation, envmap_resolution,
                                     envmap_supersample), accuracy, validated)
@@ -219,6 +220,15 @@ def convert(input: PathLike, outdir: PathLike, to: str, *, from_format: str | No
     if formats.get(to).write is None:  # an unknown target: UnknownFormat before any work
         raise ConversionError(f"writing {to} is not supported yet")
     output.check(Path(outdir), [], overwrite)  # an OUTDIR that is a file: refused before any work
+    with gc_paused():  # the whole conversion, as load and save each pause it (engine.gc_paused)
+        return _convert(input, outdir, to, from_format, strict, missing_assets, allow_outside_assets, tessellation,
+                        envmap_resolution, envmap_supersample, accuracy, settings, max_input_size, overwrite, rules)
+
+
+def _convert(input: PathLike, outdir: PathLike, to: str, from_format: str | None, strict: bool, missing_assets: str,
+             allow_outside_assets: bool, tessellation: int | None, envmap_resolution: int | None,
+             envmap_supersample: int | None, accuracy: str, settings: dict | None, max_input_size: int,
+             overwrite: bool, rules: PathLike | None) -> tuple[Path, Report]:
     scene = load(input, from_format, allow_outside_assets=allow_outside_assets, max_input_size=max_input_size,
                  rules=rules)
     knob_args = dict(tessellation=tessellation, envmap_resolution=envmap_resolution,

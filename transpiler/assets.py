@@ -62,8 +62,11 @@ def collect(native: NativeScene, source_dir: Path, missing: str, report: Report,
             if isinstance(child, Node):
                 visit(child)
 
-    for node in native.nodes:
-        visit(node)
+    try:
+        for node in native.nodes:
+            visit(node)
+    finally:
+        del visit, _rel  # each is a closure cell of the other's scope: a cycle holding the report and the scene
     return plan
 
 

@@ -40,8 +40,10 @@ def read_pbrt(path: str | Path, dialect: str = "pbrt-v3") -> NativeScene:
         raise ValueError(f"unsupported pbrt dialect {dialect!r} (known: {', '.join(DIALECTS)})")
     enabled = gc.isenabled()
     gc.disable()  # many small containers; cyclic GC nearly doubles parse time
+    reader = cls(Path(path), dialect)
     try:
-        return cls(Path(path), dialect).read()
+        return reader.read()
     finally:
+        reader.handlers.clear()  # bound methods of the reader: a cycle that would hold it, and all it read
         if enabled:
             gc.enable()

@@ -198,7 +198,6 @@ class Lexer:
         self.file = str(file)
         if source is not None:  # a window of the file (open_lexer): its scans check the window's edge
             self._source = source
-            self._scan_one = self._scan_window  # type: ignore[method-assign]
         self._hold(text, 0, 0)
         self._peeked: Token | None = None
         # Tokens the compiled scanner handed out and the reader has not taken yet, last first (list.pop).
@@ -341,13 +340,15 @@ class Lexer:
                 if batch:
                     self._batch = batch
                     return batch.pop()
-        return self._scan_one()
+        # Chosen per call rather than bound to the instance once: a bound method held by its own object is a
+        # cycle, and would keep the lexer and its window alive until the cyclic collector runs.
+        return self._scan_window() if self._source is not None else self._scan_one()
 
     def _scan_one(self) -> Token | None:
         return self._token(_TOKEN_RE.match(self.text, self.pos))
 
     def _scan_window(self) -> Token | None:
-        """`_scan` of a windowed lexer (open_lexer binds it): a token that reaches the window's edge may go on
+        """`_scan` of a windowed lexer (one `open_lexer` made): a token that reaches the window's edge may go on
         past it, and an unmatched rest may be only the blank end of the window, so the window moves on first."""
         m = _TOKEN_RE.match(self.text, self.pos)
         if (m is None or m.end() >= self._edge or m.lastindex == 4) and self._slide():

@@ -32,9 +32,13 @@ class _Context(jinja2.runtime.Context):
         if f is not None:
             plain = _PLAIN.get(f)
             if plain is None:
-                if len(_PLAIN) > 4096:  # closures made per render: keep the table small
-                    _PLAIN.clear()
-                plain = _PLAIN[f] = not hasattr(f, "jinja_pass_arg")
+                plain = not hasattr(f, "jinja_pass_arg")
+                # A closure is made per render (writers/template.py _render) and holds that render's scene: kept
+                # here, it would keep the scene alive; it is asked each time instead (a few calls a render).
+                if f.__closure__ is None:
+                    if len(_PLAIN) > 4096:  # functions made at run time (none today): keep the table small
+                        _PLAIN.clear()
+                    _PLAIN[f] = plain
         else:
             plain = kind is BuiltinMethodType  # a built-in takes no attribute, so no mark
         if plain:

@@ -518,9 +518,14 @@ def ungrouped(found: Iterable[Node], key: str) -> list[Node]:
 
 
 def _render(native: NativeScene, source: str, stem: str, template: str, s: Syntax, **extra: Any) -> str:
+    """One template rendered for `native`. The filters are the overlay's own (Jinja's overlay shares its parent's
+    dict: writing into it would leave this scene's Syntax in the shared environment, and hand it to another
+    thread's render). What the render leaves in cycles (a macro and its context, the overlay and the templates
+    it cached) is emptied at the end, so that the scene is freed as soon as its writer is done with it, not when
+    the cyclic collector next runs (engine.gc_paused)."""
     env = environment().overlay()
-    env.filters.update(value=s.value, string=s.string, matrix=s.matrix, rgb=s.rgb, numbers=s.numbers,
-                       node=s.node, comment=comment_text, number=num)
+    env.filters = {**env.filters, "value": s.value, "string": s.string, "matrix": s.matrix, "rgb": s.rgb,
+                   "numbers": s.numbers, "node": s.node, "comment": comment_text, "number": num}
 
     def nodes(kind: str) -> list[Node]:
         return native.of_kind(kind)
@@ -535,10 +540,21 @@ def _render(native: NativeScene, source: str, stem: str, template: str, s: Synta
             if n is not None:
                 yield from s.pairs(n)
 
-    return env.get_template(template).render(
+    tpl = env.get_template(template)
+    ctx = tpl.new_context(dict(
         scene=native, source=source, stem=stem, nodes=nodes, single=single, pairs=pairs, by_id=s.by_id, obj=s.obj,
-        param=s.param, params=s.params, param_lines=s.param_lines, props=s.props, names=s.names, string=s.string, matrix=s.matrix, look_at=look_at, is_identity=is_identity, grouped=grouped,
-        ungrouped=ungrouped, **extra)
+        param=s.param, params=s.params, param_lines=s.param_lines, props=s.props, names=s.names, string=s.string,
+        matrix=s.matrix, look_at=look_at, is_identity=is_identity, grouped=grouped, ungrouped=ungrouped, **extra))
+    try:
+        return env.concat(tpl.root_render_func(ctx))  # Template.render's own two steps
+    except Exception:
+        env.handle_exception()  # raises the error, located in the template, as Template.render does
+        raise
+    finally:
+        ctx.vars.clear()
+        ctx.parent.clear()
+        env.filters = {}
+        env.cache.clear()
 
 
 def write(native: NativeScene, source: str, stem: str, spec: dict, syntax: dict,
