@@ -115,3 +115,19 @@ def test_scenes_written_on_threads_at_once_are_each_their_own(tmp_path: Path) ->
     with ThreadPoolExecutor(max_workers=4) as pool:
         together = list(pool.map(convert, enumerate(sources * 3)))
     assert all(text == alone[p] for p, text in together)
+
+
+def test_a_windowed_pbrt_read_leaves_no_cycles(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The lexer of a large file reads it through a window (readers/pbrt_tokens.open_lexer): it too is freed when
+    the read is done. The window is shrunk so that both scenes are read through it."""
+    from transpiler.readers import pbrt_tokens
+
+    monkeypatch.setattr(pbrt_tokens, "WINDOW", 1024)
+    monkeypatch.setattr(pbrt_tokens, "_LOOKBEHIND", 256)
+    small, big = tmp_path / "small.pbrt", tmp_path / "big.pbrt"
+    small.write_text(_pbrt(20))
+    big.write_text(_pbrt(400))
+    assert small.stat().st_size > 1024
+    _cycles_left(small, tmp_path / "warm", "pbrt-v4")
+    few, many = _cycles_left(small, tmp_path / "a", "pbrt-v4"), _cycles_left(big, tmp_path / "b", "pbrt-v4")
+    assert many <= few + 10 and many < 300
