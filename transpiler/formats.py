@@ -154,42 +154,50 @@ def get(fmt: str) -> Format:
 
 
 # Signals that tell pbrt-v4 from pbrt-v3 text (what pbrt-v4's src/pbrt/parser.cpp and scene.cpp accept and pbrt-v3
-# refuses): each is one kind of evidence, counted once.
+# refuses): each is one kind of evidence, counted once. Each pattern comes with words one of which any text it
+# matches holds: a text without them is not searched (a pattern that finds nothing scans the whole 64 KB head).
 # v4: its own directives, bare bools, its film/sampler/material names and filter radii.
 _PBRT_V4_SIGNS = (
-    r'^[ \t]*(?:ColorSpace|Option|Import|Attribute)[ \t]+"',
-    r'"bool[ \t]+[A-Za-z_]\w*"[ \t\r\n]*\[?[ \t\r\n]*(?:true|false)\b',
-    r'^[ \t]*Film[ \t]+"(?:rgb|gbuffer|spectral)"',
-    r'^[ \t]*Sampler[ \t]+"(?:zsobol|paddedsobol|pmj02bn|independent)"',
-    r'(?:^[ \t]*Material[ \t]+|"string[ \t]+type"[ \t\r\n]*\[?[ \t\r\n]*)"(?:diffuse|coateddiffuse|coatedconductor|'
-    r'conductor|dielectric|thindielectric|diffusetransmission|measured|interface)"',
-    r'"float[ \t]+[xy]radius"',
-    r'"(?:point3|vector3)[ \t]+\w+"',
-    r'^[ \t]*LightSource[ \t]+"infinite"[^A-Z]*"string[ \t]+filename"',
-    r'^[ \t]*(?:LightSource|AreaLightSource)[ \t]+"[a-z]+"[^A-Z]*"float[ \t]+scale"',
+    (r'^[ \t]*(?:ColorSpace|Option|Import|Attribute)[ \t]+"', ("ColorSpace", "Option", "Import", "Attribute")),
+    (r'"bool[ \t]+[A-Za-z_]\w*"[ \t\r\n]*\[?[ \t\r\n]*(?:true|false)\b', ('"bool',)),
+    (r'^[ \t]*Film[ \t]+"(?:rgb|gbuffer|spectral)"', ("Film",)),
+    (r'^[ \t]*Sampler[ \t]+"(?:zsobol|paddedsobol|pmj02bn|independent)"', ("Sampler",)),
+    (r'(?:^[ \t]*Material[ \t]+|"string[ \t]+type"[ \t\r\n]*\[?[ \t\r\n]*)"(?:diffuse|coateddiffuse|coatedconductor|'
+     r'conductor|dielectric|thindielectric|diffusetransmission|measured|interface)"', ("Material", '"string')),
+    (r'"float[ \t]+[xy]radius"', ("radius",)),
+    (r'"(?:point3|vector3)[ \t]+\w+"', ('"point3', '"vector3')),
+    (r'^[ \t]*LightSource[ \t]+"infinite"[^A-Z]*"string[ \t]+filename"', ('"infinite"',)),
+    (r'^[ \t]*(?:LightSource|AreaLightSource)[ \t]+"[a-z]+"[^A-Z]*"float[ \t]+scale"', ("scale",)),
 )
 # v3: WorldEnd, quoted bools, its film/sampler/material names, filter widths and v3-only types.
 _PBRT_V3_SIGNS = (
-    r'^[ \t]*WorldEnd\b',
-    r'"bool[ \t]+[A-Za-z_]\w*"[ \t\r\n]*\[?[ \t\r\n]*"(?:true|false)"',
-    r'^[ \t]*Film[ \t]+"image"',
-    r'^[ \t]*Sampler[ \t]+"(?:lowdiscrepancy|02sequence|maxmindist|random)"',
-    r'(?:^[ \t]*Material[ \t]+|"string[ \t]+type"[ \t\r\n]*\[?[ \t\r\n]*)"(?:matte|plastic|metal|glass|mirror|'
-    r'substrate|uber|translucent|kdsubsurface|fourier)"',
-    r'"float[ \t]+[xy]width"',
-    r'"(?:point|vector|color|xyz)[ \t]+\w+"',
+    (r'^[ \t]*WorldEnd\b', ("WorldEnd",)),
+    (r'"bool[ \t]+[A-Za-z_]\w*"[ \t\r\n]*\[?[ \t\r\n]*"(?:true|false)"', ('"bool',)),
+    (r'^[ \t]*Film[ \t]+"image"', ("Film",)),
+    (r'^[ \t]*Sampler[ \t]+"(?:lowdiscrepancy|02sequence|maxmindist|random)"', ("Sampler",)),
+    (r'(?:^[ \t]*Material[ \t]+|"string[ \t]+type"[ \t\r\n]*\[?[ \t\r\n]*)"(?:matte|plastic|metal|glass|mirror|'
+     r'substrate|uber|translucent|kdsubsurface|fourier)"', ("Material", '"string')),
+    (r'"float[ \t]+[xy]width"', ("width",)),
+    (r'"(?:point|vector|color|xyz)[ \t]+\w+"', ('"point', '"vector', '"color', '"xyz')),
 )
+
+
+def _signs(text: str, signs: tuple[tuple[str, tuple[str, ...]], ...]) -> int:
+    """How many of `signs` the text shows (each pattern searched only where one of its words occurs)."""
+    return sum(1 for pattern, words in signs
+               if any(w in text for w in words) and re.search(pattern, text, re.M))
 
 
 def _pbrt_dialect(head: str, complete: bool = False) -> str:
     """pbrt-v4 when more kinds of v4-only evidence than v3-only evidence appear in the text (comments removed);
     pbrt-v3 otherwise, and for a file with no evidence either way (the v3 reader is the lenient default).
     `complete`: `head` is the whole file, so a missing WorldEnd counts too."""
-    text = re.sub(r"#[^\n]*", "", head)
-    v4 = sum(1 for p in _PBRT_V4_SIGNS if re.search(p, text, re.M))
-    if complete and re.search(r"^[ \t]*WorldBegin\b", text, re.M) and not re.search(r"^[ \t]*WorldEnd\b", text, re.M):
+    text = re.sub(r"#[^\n]*", "", head) if "#" in head else head
+    v4 = _signs(text, _PBRT_V4_SIGNS)
+    if complete and "WorldBegin" in text and re.search(r"^[ \t]*WorldBegin\b", text, re.M) \
+            and not ("WorldEnd" in text and re.search(r"^[ \t]*WorldEnd\b", text, re.M)):
         v4 += 1  # a whole file with a world block and no WorldEnd: pbrt-v3 requires one
-    v3 = sum(1 for p in _PBRT_V3_SIGNS if re.search(p, text, re.M))
+    v3 = _signs(text, _PBRT_V3_SIGNS)
     return "pbrt-v4" if v4 > v3 else "pbrt-v3"
 
 

@@ -240,6 +240,33 @@ def test_detect_tells_v3_from_v4(tmp_path, text, fmt):
     assert formats.detect(p) == fmt
 
 
+def test_each_detection_sign_is_searched_wherever_it_can_match():
+    """A sign is searched only in a text holding one of its words (formats._signs): every match of each pattern, in
+    every example below and every corpus pbrt file's head, holds one of them, so no text is skipped that the
+    pattern would have matched."""
+    import re
+
+    examples = [
+        'ColorSpace "srgb"\nOption "bool disablepixeljitter" true\nImport "a.pbrt"\nAttribute "shape" "float r" 1\n',
+        'Shape "sphere" "bool x" [ true ] "bool y" "false"\nFilm "rgb"\nFilm "gbuffer"\nFilm "image"\n',
+        'Sampler "zsobol"\nSampler "02sequence"\nMaterial "coateddiffuse"\nMaterial "matte"\n',
+        'MakeNamedMaterial "m" "string type" [ "conductor" ] "string type" "uber"\n',
+        'PixelFilter "gaussian" "float xradius" 2 "float ywidth" 2\nShape "x" "point3 P" [0 0 0] "vector3 N" [1]\n',
+        'LightSource "infinite" "rgb L" [1 1 1] "string filename" "sky.exr"\nAreaLightSource "diffuse" "float scale" 2\n',
+        'Shape "x" "point P" [0] "vector v" [1] "color c" [1 1 1] "xyz w" [1 1 1]\nWorldBegin\nWorldEnd\n',
+    ]
+    heads = examples
+    if CORPUS.is_dir():
+        heads += [p.read_bytes()[:65536].decode("utf-8", "replace") for p in sorted(CORPUS.rglob("*.pbrt"))]
+    matched = set()
+    for text in heads:
+        for pattern, words in formats._PBRT_V4_SIGNS + formats._PBRT_V3_SIGNS:
+            for m in re.finditer(pattern, text, re.M):
+                matched.add(pattern)
+                assert any(w in m.group(0) for w in words), (pattern, m.group(0))
+    assert matched == {p for p, _ in formats._PBRT_V4_SIGNS + formats._PBRT_V3_SIGNS}  # every sign was tried
+
+
 def test_detect_agrees_with_the_corpus_index():
     need_corpus()
     with open(CORPUS / "INDEX.tsv", newline="", encoding="utf-8") as f:
