@@ -126,9 +126,22 @@ def child(spec: dict) -> dict:
     stats = pstats.Stats(prof).stats  # type: ignore[attr-defined]
     whole = sum(v[2] for v in stats.values())
     rows = sorted(stats.items(), key=lambda kv: -kv[1][2])[:TOP]
-    best["profile"] = [{"function": f"{Path(fn).name}:{line}({name})", "calls": v[1], "self_share": v[2] / whole}
+    best["profile"] = [{"function": f"{_short(fn)}:{line}({name})", "calls": v[1], "self_share": v[2] / whole}
                        for (fn, line, name), v in rows]
     return best
+
+
+def _short(filename: str) -> str:
+    """A profiled function's file as the table shows it: below the repository (transpiler/engine/exporter.py,
+    templates/pbrt-v4.pbrt.j2), a package's own name and below (jinja2/runtime.py), or `builtin`."""
+    p = Path(filename)
+    if filename.startswith("~") or not p.is_absolute():
+        return "builtin"
+    if p.is_relative_to(ROOT):
+        return p.relative_to(ROOT).as_posix()
+    parts = p.parts
+    at = max((i for i, part in enumerate(parts) if part in ("site-packages", "lib")), default=len(parts) - 2)
+    return "/".join(parts[at + 1:])
 
 
 def _cpu_of(argv: list[str], calls: int, env: dict) -> float:
