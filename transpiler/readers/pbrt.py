@@ -40,10 +40,12 @@ def read_pbrt(path: str | Path, dialect: str = "pbrt-v3") -> NativeScene:
         raise ValueError(f"unsupported pbrt dialect {dialect!r} (known: {', '.join(DIALECTS)})")
     enabled = gc.isenabled()
     gc.disable()  # many small containers; cyclic GC nearly doubles parse time
-    reader = cls(Path(path), dialect)
+    reader = None
     try:
+        reader = cls(Path(path), dialect)
         return reader.read()
     finally:
-        reader.handlers.clear()  # bound methods of the reader: a cycle that would hold it, and all it read
+        if reader is not None:
+            reader.handlers.clear()  # bound methods of the reader: a cycle that would hold it, and all it read
         if enabled:
             gc.enable()
