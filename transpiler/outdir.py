@@ -201,7 +201,12 @@ def _make_parents(folder: Path, stop: Path | None = None) -> list[Path]:
         missing.append(d)
     created = []
     for d in reversed(missing):
-        os.mkdir(d)
+        try:
+            os.mkdir(d)
+        except FileExistsError:
+            if d.is_dir() and not d.is_symlink():
+                continue  # made meanwhile by another conversion (convert_many on threads): not ours to remove
+            raise
         created.append(d)
     return created
 

@@ -227,3 +227,25 @@ def test_a_symlinked_folder_in_outdir_leading_out_of_it_is_not_written_through(t
     assert (res.returncode, res.stderr) == (1, f"transpiler: error: {out / 'meshes'}: is a symlink that leads out "
                                                "of OUTDIR; the output needs a folder there\n")
     assert list(elsewhere.iterdir()) == [] and sorted(p.name for p in out.iterdir()) == ["meshes"]
+
+
+def test_a_parent_folder_made_meanwhile_by_another_conversion_is_taken_and_not_removed(tmp_path, monkeypatch):
+    """Two conversions on threads (convert_many with a ThreadPoolExecutor) may both find OUTDIR's parent missing;
+    the one that makes it second takes it as it is, and counts it as not its own (a failure removes only its own)."""
+    from transpiler import outdir
+
+    shared = tmp_path / "all"
+    real_mkdir = os.mkdir
+
+    def mkdir_after_the_other(path, *args):
+        if Path(path) == shared:
+            real_mkdir(path, *args)  # the other conversion got there first
+        elif Path(path).name == "raced":
+            Path(path).write_text("x")  # a file appeared there meanwhile
+        return real_mkdir(path, *args)
+
+    monkeypatch.setattr(outdir.os, "mkdir", mkdir_after_the_other)
+    assert outdir._make_parents(shared / "one") == [shared / "one"]
+    assert shared.is_dir() and (shared / "one").is_dir()
+    with pytest.raises(FileExistsError):  # a file in the way is still an error
+        outdir._make_parents(tmp_path / "raced" / "two")
